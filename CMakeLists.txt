@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(erc_swarm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+# Never -march=native: the packaged FCL was built without it (Eigen alignment mismatch).
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fcl REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+
+# Where the programs find the shipped DDS profiles and scenarios when run from the build tree.
+set(ERC_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+enable_testing()
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(agent)
+add_subdirectory(world)
+add_subdirectory(tools)
+add_subdirectory(tests)

@@ -1,0 +1,38 @@
+// erc-agent: one robot's onboard software, as its own process.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
+
+#include "agent/agent_node.h"
+#include "common/dds_node.h"
+#include "common/scenario.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"erc-agent: one robot of a swarm. Reads its own odometry and range scan and its\n"
+               "peers' states over DDS, runs its controller, publishes its state and command.\n"
+               "Exit code: 0 the run ended, 1 the world was lost, 2 bad input or failed start."};
+  std::string scenario_path, profiles = erc::dds::default_profiles_path();
+  std::vector<std::string> overrides;
+  int domain = 0, robot_id = -1;
+  app.add_option("scenario", scenario_path, "scenario YAML file")->required();
+  app.add_option("--id", robot_id, "this robot's id in the scenario")->required();
+  app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    return erc::agent::run_agent_node(scenario, {domain, profiles, robot_id}, g_stop);
+  } catch (const std::exception& e) {
+    std::cerr << "erc-agent " << robot_id << ": " << e.what() << "\n";
+    return 2;
+  }
+}

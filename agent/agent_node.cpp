@@ -1,0 +1,281 @@
+#include "agent/agent_node.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "agent/controller.h"
+#include "agent/peer_table.h"
+#include "common/dds_node.h"
+#include "common/dynamics.h"
+#include "common/wire.h"
+#include "idl/erc_msgsPubSubTypes.h"
+
+namespace erc::agent {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<int> swarm_ids(const Scenario& s) {
+  std::vector<int> ids;
+  for (const RobotSpec& r : s.robots) ids.push_back(r.id);
+  return ids;
+}
+
+class AgentNode {
+ public:
+  AgentNode(const Scenario& scenario, const AgentNodeOptions& options)
+      : scenario_(scenario),
+        id_(options.robot_id),
+        lockstep_(scenario.run.clock == ClockMode::kLockstep),
+        controller_(make_controller(make_context(scenario, options.robot_id))),
+        peers_(options.robot_id, swarm_ids(scenario)),
+        incarnation_(dds::new_incarnation()),
+        state_stamper_(incarnation_),
+        command_stamper_(incarnation_),
+        epoch_(Clock::now()),
+        participant_(options.domain_id, options.profiles_file,
+                     "erc-agent-" + std::to_string(options.robot_id)),
+        state_writer_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
+        command_writer_(participant_, dds::kCommandTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
+        state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
+                      [this](const msg::RobotState& m, const dds::fdds::SampleInfo&) { on_state(m); }),
+        odometry_reader_(participant_, dds::kOdometryTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
+                         [this](const msg::Odometry& m, const dds::fdds::SampleInfo&) { on_odometry(m); }),
+        scan_reader_(participant_, dds::kScanTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
+                     [this](const msg::RangeScan& m, const dds::fdds::SampleInfo&) { on_scan(m); }),
+        status_reader_(participant_, dds::kWorldStatusTopic, "lockstep_reader",
+                       [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo&) { on_status(m); }) {
+    if (scenario.index_of(id_) < 0) throw std::invalid_argument("robot id " + std::to_string(id_) + " is not in the scenario");
+  }
+
+  int run(const std::atomic<bool>& stop) { return lockstep_ ? run_lockstep(stop) : run_realtime(stop); }
+
+ private:
+  double now_s() const { return std::chrono::duration<double>(Clock::now() - epoch_).count(); }
+
+  void on_state(const msg::RobotState& m) {
+    PeerSample s;
+    s.id = static_cast<int>(m.robot_id());
+    if (s.id == id_) return;  // our own samples come back to us
+    s.incarnation = m.header().incarnation();
+    s.seq = m.header().seq();
+    s.step = m.header().step();
+    s.stamp_ns = m.header().stamp_ns();
+    s.position = dds::from_wire(m.position());
+    s.velocity = dds::from_wire(m.velocity());
+    s.mode = dds::mode_from_wire(m.mode());
+    s.kappa = m.kappa();
+    s.leader = m.leader();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (accepted(peers_.update(s, now_s()))) changed_.notify_all();
+  }
+  void on_odometry(const msg::Odometry& m) {
+    if (static_cast<int>(m.robot_id()) != id_ || !dds::all_finite(m.position()) ||
+        !dds::all_finite(m.velocity())) {
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::int64_t step = m.header().step();
+    if (odometry_ && step < odometry_->step) return;
+    odometry_ = Odometry{step, BodyState{dds::from_wire(m.position()), dds::from_wire(m.velocity())}};
+    changed_.notify_all();
+  }
+  void on_scan(const msg::RangeScan& m) {
+    if (static_cast<int>(m.robot_id()) != id_) return;
+    std::vector<Vec3> points;
+    for (const msg::Vector3& p : m.points()) {
+      if (dds::all_finite(p)) points.push_back(dds::from_wire(p));
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::int64_t step = m.header().step();
+    if (scan_ && step < scan_->step) return;
+    scan_ = Scan{step, std::move(points)};
+    changed_.notify_all();
+  }
+  void on_status(const msg::WorldStatus& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (m.phase() == msg::PHASE_ENDED) ended_ = true;
+    changed_.notify_all();
+  }
+
+  void publish_state(std::int64_t step, const BodyState& body) {
+    msg::RobotState m;
+    m.robot_id(static_cast<std::uint32_t>(id_));
+    m.header(state_stamper_.next(step));
+    m.position(dds::to_wire(body.position));
+    m.velocity(dds::to_wire(body.velocity));
+    m.mode(dds::mode_to_wire(last_.mode));
+    m.kappa(last_.kappa);
+    m.leader(last_.leader);
+    m.controller(scenario_.controller.name.substr(0, 16));
+    state_writer_.write(m);
+  }
+  void publish_command(std::int64_t step, const Decision& d) {
+    msg::Command m;
+    m.robot_id(static_cast<std::uint32_t>(id_));
+    m.header(command_stamper_.next(step));
+    m.acceleration(dds::to_wire(d.acceleration));
+    m.mode(dds::mode_to_wire(d.mode));
+    m.kappa(d.kappa);
+    m.leader(d.leader);
+    command_writer_.write(m);
+  }
+
+  Observation observe(const BodyState& body, std::int64_t step, std::vector<Vec3> points,
+                      std::vector<PeerState> peers) const {
+    Observation obs;
+    obs.step = step;
+    obs.position = body.position;
+    obs.velocity = body.velocity;
+    obs.peers = std::move(peers);
+    obs.obstacle_points = std::move(points);
+    return obs;
+  }
+
+  // Lockstep: odometry and scan of step k in hand, publish the state for k (simultaneous), wait
+  // for every peer's state of the step it must see, compute, command.
+  int run_lockstep(const std::atomic<bool>& stop) {
+    const bool sequential = scenario_.run.update == UpdateOrder::kSequential;
+    const BodyLimits limits{scenario_.v_max_mps, scenario_.u_max_mps2};
+    std::int64_t step = 0;
+    bool published_initial = false;
+    while (true) {
+      BodyState body;
+      std::vector<Vec3> points;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        const double timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
+        const bool ok = changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
+          return ended_ || stop || (odometry_ && odometry_->step >= step && scan_ && scan_->step >= step);
+        });
+        if (ended_ || stop) return 0;
+        if (!ok) {
+          std::fprintf(stderr, "erc-agent %d: no odometry for step %ld within %.1f s: world lost\n", id_,
+                       static_cast<long>(step), timeout_s);
+          return 1;
+        }
+        step = odometry_->step;
+        body = odometry_->body;
+        points = scan_->points;
+      }
+      if (!sequential || !published_initial) publish_state(step, body);
+      published_initial = true;
+
+      std::vector<PeerState> seen;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        const double timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
+        auto needed_step = [&](int peer) { return sequential && peer < id_ ? step + 1 : step; };
+        changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
+          if (ended_ || stop) return true;
+          for (int peer : peers_.peer_ids()) {
+            const PeerSample* s = peers_.latest(peer);
+            if (s == nullptr || s->step < needed_step(peer)) return false;
+          }
+          return true;
+        });
+        if (ended_ || stop) return 0;
+        // Whoever did not report in time is left out; the world ends the run if it is lost.
+        for (int peer : peers_.peer_ids()) {
+          const PeerSample* s = peers_.latest(peer);
+          if (s != nullptr && s->step == needed_step(peer)) {
+            seen.push_back(PeerState{peer, s->position, s->velocity, 0.0});
+          }
+        }
+      }
+      const Decision d = controller_->compute(observe(body, step, std::move(points), std::move(seen)));
+      last_ = d;
+      publish_command(step, d);
+      if (sequential) {
+        // Robots after us wait for our step k+1 state: the world will integrate exactly this.
+        integrate(body, d.acceleration, scenario_.step_s, limits);
+        publish_state(step + 1, body);
+      }
+      ++step;
+    }
+  }
+
+  // Realtime: a control loop on our own timer with whatever data is newest.
+  int run_realtime(const std::atomic<bool>& stop) {
+    const double period_s = scenario_.step_s / scenario_.run.time_scale;
+    const double stale_s = std::max(10 * period_s, 0.2);
+    auto next = Clock::now();
+    auto last_odometry = Clock::now();
+    std::int64_t last_step = -1;
+    while (!stop) {
+      std::optional<Observation> obs;
+      BodyState body;
+      std::int64_t step = 0;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (ended_) return 0;
+        if (odometry_ && scan_) {
+          body = odometry_->body;
+          step = odometry_->step;
+          obs = observe(body, step, scan_->points, peers_.fresh_peers(now_s(), stale_s));
+        }
+      }
+      if (obs) {
+        if (step != last_step) last_odometry = Clock::now(), last_step = step;
+        publish_state(step, body);
+        const Decision d = controller_->compute(*obs);
+        last_ = d;
+        publish_command(step, d);
+      }
+      const double silent_s = std::chrono::duration<double>(Clock::now() - last_odometry).count();
+      if (silent_s > std::max(scenario_.run.agent_timeout_s, scenario_.run.startup_timeout_s)) {
+        std::fprintf(stderr, "erc-agent %d: no odometry for %.1f s: world lost\n", id_, silent_s);
+        return 1;
+      }
+      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
+      std::this_thread::sleep_until(next);
+    }
+    return 0;
+  }
+
+  struct Odometry {
+    std::int64_t step;
+    BodyState body;
+  };
+  struct Scan {
+    std::int64_t step;
+    std::vector<Vec3> points;
+  };
+
+  const Scenario& scenario_;
+  int id_;
+  bool lockstep_;
+  std::unique_ptr<Controller> controller_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  PeerTable peers_;
+  std::optional<Odometry> odometry_;
+  std::optional<Scan> scan_;
+  bool ended_ = false;
+  Decision last_;
+  std::uint64_t incarnation_;
+  dds::HeaderStamper state_stamper_, command_stamper_;  // seq is per writer
+  Clock::time_point epoch_;
+  dds::Participant participant_;
+  dds::Writer<msg::RobotState, msg::RobotStatePubSubType> state_writer_;
+  dds::Writer<msg::Command, msg::CommandPubSubType> command_writer_;
+  // Readers last: their callbacks use everything above.
+  dds::Reader<msg::RobotState, msg::RobotStatePubSubType> state_reader_;
+  dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_reader_;
+  dds::Reader<msg::RangeScan, msg::RangeScanPubSubType> scan_reader_;
+  dds::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> status_reader_;
+};
+
+}  // namespace
+
+int run_agent_node(const Scenario& scenario, const AgentNodeOptions& options,
+                   const std::atomic<bool>& stop) {
+  AgentNode node(scenario, options);
+  return node.run(stop);
+}
+
+}  // namespace erc::agent

@@ -1,0 +1,22 @@
+// erc-agent's DDS edge: one robot's onboard loop around its controller. It reads its own
+// odometry and scan and its peers' states, and publishes its state and its command.
+#pragma once
+
+#include <atomic>
+#include <string>
+
+#include "common/scenario.h"
+
+namespace erc::agent {
+
+struct AgentNodeOptions {
+  int domain_id = 0;
+  std::string profiles_file;
+  int robot_id = 0;
+};
+
+// Runs until the world ends the run (returns 0), or the world is lost (returns 1).
+int run_agent_node(const Scenario& scenario, const AgentNodeOptions& options,
+                   const std::atomic<bool>& stop);
+
+}  // namespace erc::agent

@@ -1,0 +1,65 @@
+// What a robot's controller sees and decides. Pure values: no middleware types.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/geometry.h"
+#include "common/run_record.h"
+#include "common/scenario.h"
+
+namespace erc::agent {
+
+struct PeerState {
+  int id = 0;
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  double age_s = 0.0;  // since the peer's state was received (0 in lockstep)
+};
+
+struct Observation {
+  std::int64_t step = 0;
+  Vec3 position = Vec3::Zero();  // own odometry
+  Vec3 velocity = Vec3::Zero();
+  std::vector<PeerState> peers;            // sorted by id, self excluded
+  std::vector<Vec3> obstacle_points;       // own range sensor: nearest point of each obstacle
+};
+
+struct Decision {
+  Vec3 acceleration = Vec3::Zero();     // command, already within u_max
+  Vec3 desired_velocity = Vec3::Zero();
+  Mode mode = Mode::kFormation;
+  double kappa = 1.0;
+  int leader = -1;
+};
+
+// Everything a controller knows before the run: its id and the swarm's task, from the scenario.
+struct ControllerContext {
+  int self_id = 0;
+  std::map<int, Vec3> task_offsets;  // delta*_j by robot id
+  double formation_width_m = 0.0;    // w_f
+  double radius_m = 0.3;
+  double step_s = 0.05;
+  double u_max_mps2 = 2.0;
+  double sensing_range_m = 3.0;
+  std::uint64_t seed = 1;
+  ControllerParams params;
+};
+
+ControllerContext make_context(const Scenario& scenario, int robot_id);
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  // Pure in the observation, but a controller with a random term advances its own generator.
+  virtual Decision compute(const Observation& obs) = 0;
+};
+
+// `erc`, `apf` or `iapf`; anything else throws std::invalid_argument listing the known names.
+std::unique_ptr<Controller> make_controller(const ControllerContext& context);
+const std::vector<std::string>& known_controllers();
+
+}  // namespace erc::agent

@@ -1,0 +1,146 @@
+// The controllers selectable by name. ERC follows the paper; APF and IAPF are the baselines as
+// PAPER_SETUP.md defines them (formation + migration + avoidance, no modes, a random term).
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "agent/behaviors.h"
+#include "common/formation.h"
+
+namespace erc::agent {
+
+ControllerContext make_context(const Scenario& scenario, int robot_id) {
+  ControllerContext ctx;
+  ctx.self_id = robot_id;
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
+    ctx.task_offsets[scenario.robots[i].id] = scenario.task.offsets.at(i);
+  }
+  ctx.formation_width_m = formation_width(scenario.task.offsets, scenario.controller.u_ref);
+  ctx.radius_m = scenario.radius_m;
+  ctx.step_s = scenario.step_s;
+  ctx.u_max_mps2 = scenario.u_max_mps2;
+  ctx.sensing_range_m = scenario.sensing_range_m;
+  ctx.seed = scenario.seed;
+  ctx.params = scenario.controller;
+  return ctx;
+}
+
+namespace {
+
+class ErcController final : public Controller {
+ public:
+  explicit ErcController(ControllerContext ctx) : ctx_(std::move(ctx)) {}
+
+  Decision compute(const Observation& obs) override {
+    const ControllerParams& p = ctx_.params;
+    Decision d;
+    const ModeChoice choice = choose_mode(obs.position, obs.obstacle_points, ctx_);
+    d.mode = choice.mode;
+    d.kappa = choice.kappa;
+    Vec3 v = migration(p.v_ref_mps, p.u_ref);
+    if (choice.mode == Mode::kFormation) {
+      v += formation(obs, ctx_, p.apply_kappa ? choice.kappa : 1.0);
+    } else {
+      d.leader = select_leader(obs, p.u_ref);
+      v += tailgating(obs, ctx_, d.leader);
+    }
+    v += obstacle_avoidance(obs, p) + inter_agent_avoidance(obs, p);
+    d.desired_velocity = v;
+    d.acceleration = acceleration_toward(v, obs.velocity, ctx_.step_s, ctx_.u_max_mps2);
+    return d;
+  }
+
+ private:
+  ControllerContext ctx_;
+};
+
+// Random term of the baselines: 0.02 * (U[0,1), U[0,1), 0), one generator per robot and seed.
+class RandomTerm {
+ public:
+  RandomTerm(std::uint64_t seed, int robot_id)
+      : gen_(seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(robot_id) + 1) {}
+  Vec3 next(double gain) {
+    const double a = uniform(), b = uniform();
+    return gain * Vec3(a, b, 0.0);
+  }
+
+ private:
+  // 53 random bits: the same sequence on every standard library.
+  double uniform() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
+  std::mt19937_64 gen_;
+};
+
+enum class Baseline { kApf, kIapf };
+
+class BaselineController final : public Controller {
+ public:
+  BaselineController(ControllerContext ctx, Baseline kind)
+      : ctx_(std::move(ctx)), kind_(kind), random_(ctx_.seed, ctx_.self_id) {}
+
+  Decision compute(const Observation& obs) override {
+    const ControllerParams& p = ctx_.params;
+    Decision d;
+    d.mode = Mode::kNone;
+    Vec3 v = migration(p.v_ref_mps, p.u_ref) + formation(obs, ctx_, 1.0);
+    if (kind_ == Baseline::kIapf) {
+      v += obstacle_avoidance(obs, p) + inter_agent_avoidance(obs, p);
+    } else {
+      v += apf_obstacle(obs) + apf_inter_agent(obs);
+    }
+    v += random_.next(p.random_gain);
+    d.desired_velocity = v;
+    d.acceleration = acceleration_toward(v, obs.velocity, ctx_.step_s, ctx_.u_max_mps2);
+    return d;
+  }
+
+ private:
+  // k_o * 2 (r_a - d) / (r_a - r) p_hat, for obstacle points within r_a.
+  Vec3 apf_obstacle(const Observation& obs) const {
+    const ControllerParams& p = ctx_.params;
+    Vec3 sum = Vec3::Zero();
+    for (const Vec3& o : obs.obstacle_points) {
+      const Vec3 rel = obs.position - o;
+      const double dist = rel.norm();
+      if (dist < p.alert_radius_m && dist > 0.0) {
+        sum += 2.0 * (p.alert_radius_m - dist) / (p.alert_radius_m - ctx_.radius_m) * (rel / dist);
+      }
+    }
+    return p.k_o * sum;
+  }
+  // k_i (r_a - d) / (r_a - 2r) p_hat, for peers within r_a.
+  Vec3 apf_inter_agent(const Observation& obs) const {
+    const ControllerParams& p = ctx_.params;
+    Vec3 sum = Vec3::Zero();
+    for (const PeerState& peer : obs.peers) {
+      const Vec3 rel = obs.position - peer.position;
+      const double dist = rel.norm();
+      if (dist < p.alert_radius_m && dist > 0.0) {
+        sum += (p.alert_radius_m - dist) / (p.alert_radius_m - 2.0 * ctx_.radius_m) * (rel / dist);
+      }
+    }
+    return p.k_i * sum;
+  }
+
+  ControllerContext ctx_;
+  Baseline kind_;
+  RandomTerm random_;
+};
+
+}  // namespace
+
+const std::vector<std::string>& known_controllers() {
+  static const std::vector<std::string> names = {"erc", "apf", "iapf"};
+  return names;
+}
+
+std::unique_ptr<Controller> make_controller(const ControllerContext& context) {
+  const std::string& name = context.params.name;
+  if (name == "erc") return std::make_unique<ErcController>(context);
+  if (name == "apf") return std::make_unique<BaselineController>(context, Baseline::kApf);
+  if (name == "iapf") return std::make_unique<BaselineController>(context, Baseline::kIapf);
+  std::string known;
+  for (const std::string& n : known_controllers()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown controller '" + name + "': expected one of " + known);
+}
+
+}  // namespace erc::agent

@@ -1,0 +1,72 @@
+// What a robot knows of its peers: their newest valid states, with ages. Filters what the
+// network delivers before the controller sees it.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "agent/controller.h"
+
+namespace erc::agent {
+
+struct PeerSample {
+  int id = 0;
+  std::uint64_t incarnation = 0;
+  std::uint64_t seq = 0;
+  std::int64_t step = 0;
+  std::int64_t stamp_ns = 0;  // sender's clock when written
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  Mode mode = Mode::kFormation;
+  double kappa = 1.0;
+  int leader = -1;
+};
+
+enum class PeerVerdict {
+  kAccepted,
+  kNewIncarnation,    // accepted: the peer restarted (or is seen for the first time)
+  kSelf,              // rejected: our own id
+  kUnknownId,         // rejected: not in the scenario
+  kNonFinite,         // rejected: NaN or infinity in a value
+  kStaleSeq,          // rejected: seq not above the last accepted one of this incarnation
+  kStaleIncarnation,  // rejected: from an incarnation older than the bound one
+};
+const char* to_string(PeerVerdict verdict);
+inline bool accepted(PeerVerdict v) {
+  return v == PeerVerdict::kAccepted || v == PeerVerdict::kNewIncarnation;
+}
+
+class PeerTable {
+ public:
+  PeerTable(int self_id, const std::vector<int>& swarm_ids);
+
+  // `now_s` is the receiver's clock (any monotonic origin).
+  PeerVerdict update(const PeerSample& sample, double now_s);
+
+  const PeerSample* latest(int id) const;
+  // Seconds since the newest accepted sample of `id`; +infinity if none.
+  double age_s(int id, double now_s) const;
+  int restarts(int id) const;  // incarnation changes after the first
+  // Peers with a sample no older than max_age_s, sorted by id, as the controller wants them.
+  std::vector<PeerState> fresh_peers(double now_s, double max_age_s) const;
+  // Drops what is known of `id` (a lost peer) until it sends again.
+  void forget(int id);
+
+  const std::vector<int>& peer_ids() const { return peer_ids_; }
+  std::uint64_t rejected() const { return rejected_; }
+
+ private:
+  struct Entry {
+    PeerSample sample;
+    double received_s = 0.0;
+    int incarnations = 0;
+  };
+  int self_id_;
+  std::vector<int> peer_ids_;
+  std::map<int, std::optional<Entry>> entries_;
+  std::uint64_t rejected_ = 0;
+};
+
+}  // namespace erc::agent

@@ -1,0 +1,156 @@
+// The DDS edge: participants created from the project's XML profiles, typed writers and
+// readers that hand samples to a callback. Nothing else in the project includes Fast DDS.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace erc::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Topic names of the wire contract (idl/README.md).
+inline constexpr const char* kStateTopic = "erc/state";
+inline constexpr const char* kOdometryTopic = "erc/odometry";
+inline constexpr const char* kScanTopic = "erc/scan";
+inline constexpr const char* kCommandTopic = "erc/command";
+inline constexpr const char* kWorldStatusTopic = "erc/world_status";
+
+// The profiles file: ERC_DDS_PROFILES if set, else the one shipped in deploy/dds/.
+std::string default_profiles_path();
+// Random per process start; never 0.
+std::uint64_t new_incarnation();
+// CLOCK_REALTIME in nanoseconds, for message stamps.
+std::int64_t wall_clock_ns();
+
+class Participant {
+ public:
+  // Loads `profiles_file` (once per process) and creates a participant from
+  // `participant_profile` on `domain_id`. Throws DdsError with the reason.
+  Participant(int domain_id, const std::string& profiles_file, const std::string& name,
+              const std::string& participant_profile = "erc_loopback");
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // The topic `name` of type T (a fastddsgen PubSubType), registered once.
+  template <class PubSubType>
+  fdds::Topic* topic(const std::string& name) {
+    fdds::TypeSupport type(new PubSubType());
+    return topic_impl(name, type);
+  }
+  fdds::Publisher* publisher() const { return publisher_; }
+  fdds::Subscriber* subscriber() const { return subscriber_; }
+  fdds::DomainParticipant* get() const { return participant_; }
+
+ private:
+  fdds::Topic* topic_impl(const std::string& name, fdds::TypeSupport& type);
+
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+};
+
+// Counts matched peers of an endpoint.
+class MatchCounter : public fdds::DataWriterListener, public fdds::DataReaderListener {
+ public:
+  int matched() const { return matched_.load(); }
+  std::function<void()> on_change;
+
+ protected:
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override;
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override;
+
+ private:
+  std::atomic<int> matched_{0};
+};
+
+template <class Msg, class PubSubType>
+class Writer {
+ public:
+  Writer(Participant& p, const std::string& topic_name, const std::string& profile)
+      : participant_(p) {
+    fdds::Topic* t = p.template topic<PubSubType>(topic_name);
+    writer_ = p.publisher()->create_datawriter_with_profile(t, profile, &listener_,
+                                                            fdds::StatusMask::publication_matched());
+    if (writer_ == nullptr) {
+      throw DdsError("cannot create writer on " + topic_name + " with profile " + profile);
+    }
+  }
+  ~Writer() {
+    writer_->set_listener(nullptr);
+    participant_.publisher()->delete_datawriter(writer_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  bool write(Msg& msg) { return writer_->write(&msg); }
+  int matched() const { return listener_.matched(); }
+  MatchCounter& matches() { return listener_; }
+
+ private:
+  Participant& participant_;
+  MatchCounter listener_;
+  fdds::DataWriter* writer_ = nullptr;
+};
+
+// Hands every valid sample to `on_sample`, on Fast DDS's receive thread.
+template <class Msg, class PubSubType>
+class Reader : public MatchCounter {
+ public:
+  using Callback = std::function<void(const Msg&, const fdds::SampleInfo&)>;
+
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile, Callback cb)
+      : participant_(p), callback_(std::move(cb)) {
+    fdds::Topic* t = p.template topic<PubSubType>(topic_name);
+    reader_ = p.subscriber()->create_datareader_with_profile(
+        t, profile, this,
+        fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+    if (reader_ == nullptr) {
+      throw DdsError("cannot create reader on " + topic_name + " with profile " + profile);
+    }
+  }
+  ~Reader() override {
+    reader_->set_listener(nullptr);
+    participant_.subscriber()->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+ protected:
+  void on_data_available(fdds::DataReader* reader) override {
+    Msg msg;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) callback_(msg, info);
+    }
+  }
+
+ private:
+  Participant& participant_;
+  Callback callback_;
+  fdds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace erc::dds

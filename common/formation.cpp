@@ -1,0 +1,61 @@
+#include "common/formation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace erc {
+
+std::vector<Vec3> polygon_offsets(int n, double radius_m) {
+  std::vector<Vec3> out;
+  if (n <= 0) return out;
+  out.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+    out.emplace_back(radius_m * std::cos(a), radius_m * std::sin(a), 0.0);
+  }
+  return out;
+}
+
+std::vector<Vec3> vshape_offsets(int n, double spacing_m) {
+  std::vector<Vec3> out;
+  if (n <= 0) return out;
+  out.reserve(static_cast<std::size_t>(n));
+  out.emplace_back(spacing_m, 0.0, 0.0);
+  const int arm_points = n - 1;
+  const int left = (arm_points + 1) / 2;  // the extra point of an even n goes left
+  const int right = arm_points / 2;
+  // Left arm from its far end (largest y) in towards the tip, then the right arm outwards.
+  for (int k = left; k >= 1; --k) {
+    out.emplace_back((1.0 - k) * spacing_m, 0.5 * k * spacing_m, 0.0);
+  }
+  for (int k = 1; k <= right; ++k) {
+    out.emplace_back((1.0 - k) * spacing_m, -0.5 * k * spacing_m, 0.0);
+  }
+  return out;
+}
+
+std::vector<Vec3> line_offsets(int n, double spacing_m) {
+  std::vector<Vec3> out;
+  if (n <= 0) return out;
+  out.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) out.emplace_back(-static_cast<double>(i) * spacing_m, 0.0, 0.0);
+  return out;
+}
+
+double formation_width(const std::vector<Vec3>& offsets, const Vec3& u_ref) {
+  const Vec3 left = left_of(u_ref);
+  const double norm = left.norm();
+  if (offsets.empty() || norm == 0.0) return 0.0;
+  const Vec3 unit = left / norm;
+  double lo = unit.dot(offsets.front());
+  double hi = lo;
+  for (const Vec3& o : offsets) {
+    const double c = unit.dot(o);
+    lo = std::min(lo, c);
+    hi = std::max(hi, c);
+  }
+  return hi - lo;
+}
+
+}  // namespace erc

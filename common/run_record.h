@@ -1,0 +1,100 @@
+// What a run leaves behind: per-step rows, collisions, the outcome and the summary metrics.
+// The world and the in-process runner both fill these, so their outputs can be compared byte
+// for byte.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/geometry.h"
+
+namespace erc {
+
+enum class Outcome { kRunning, kSuccess, kCollision, kTimeout, kAgentLost, kInterrupted };
+const char* to_string(Outcome outcome);
+
+enum class Mode : std::uint8_t { kFormation = 0, kTailgating = 1, kNone = 2 };
+const char* to_string(Mode mode);
+
+// One robot at one step. Row k holds the state at step k and the acceleration applied from
+// k-1 to k, with the mode, kappa and leader the controller chose then (row 0: the start, u = 0).
+struct StepRow {
+  int robot = 0;
+  std::int64_t step = 0;
+  double t_s = 0.0;
+  Vec3 p = Vec3::Zero(), v = Vec3::Zero(), u = Vec3::Zero();
+  Mode mode = Mode::kFormation;
+  double kappa = 1.0;
+  int leader = -1;
+};
+
+enum class CollisionKind { kRobotRobot, kRobotObstacle };
+
+struct CollisionEvent {
+  double t_s = 0.0;
+  std::int64_t step = 0;
+  CollisionKind kind = CollisionKind::kRobotRobot;
+  int robot = 0;
+  int other = 0;  // robot id, or obstacle index
+  std::string other_name;  // obstacle name when known
+  double distance_m = 0.0;
+};
+
+struct RunSummary {
+  Outcome outcome = Outcome::kRunning;
+  std::string reason;  // one line, e.g. "robot 3 sent no command for 5 s"
+  std::int64_t steps = 0;
+  double travel_time_s = 0.0;
+  double order_polarization = 0.0;
+  double order_pairwise = 0.0;
+  double mean_speed_paper = 0.0;
+  double mean_speed = 0.0;
+  double energy_paper = 0.0;
+  double min_robot_distance_m = 0.0;
+  double min_obstacle_clearance_m = 0.0;
+  std::vector<CollisionEvent> collisions;
+  std::vector<int> lost_robots;
+  std::string controller;
+  std::string scenario;
+  std::uint64_t seed = 0;
+  std::string clock;
+  std::string update;
+  double wall_time_s = 0.0;
+};
+
+void write_csv_header(std::ostream& out);
+void write_csv_row(std::ostream& out, const StepRow& row);
+// JSON with every field of RunSummary; doubles with 17 significant digits.
+std::string to_json(const RunSummary& summary);
+// The human-readable result table printed at the end of a run.
+std::string format_result_table(const RunSummary& summary);
+
+}  // namespace erc
+
+namespace erc {
+
+// Writes a run directory: steps.csv as the run goes, then summary.json and scenario.yaml.
+class RunRecorder {
+ public:
+  // Creates `dir` (and parents). Throws std::runtime_error naming the path on failure.
+  RunRecorder(const std::string& dir, const std::string& resolved_scenario_yaml);
+  ~RunRecorder();
+  RunRecorder(const RunRecorder&) = delete;
+  RunRecorder& operator=(const RunRecorder&) = delete;
+
+  void add(const std::vector<StepRow>& rows);
+  void finish(const RunSummary& summary);
+
+ private:
+  std::string dir_;
+  std::unique_ptr<std::ofstream> csv_;
+};
+
+// Writes `text` to `path` through a temporary file and a rename, so readers never see half.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace erc

@@ -1,0 +1,129 @@
+// A scenario: everything one run needs, loaded from YAML and validated before anything starts.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/geometry.h"
+
+namespace erc {
+
+// Bad input. The message is one line: "FILE:LINE: KEY: expected EXPECTED, found FOUND".
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class ObstacleKind { kPolygon, kBox, kCylinder, kSphere };
+
+struct Obstacle {
+  ObstacleKind kind = ObstacleKind::kPolygon;
+  std::string name;
+  // kPolygon: convex polygon in the xy plane, counter-clockwise after loading, extruded over z.
+  std::vector<Vec2> polygon;
+  double z_min_m = -1.0;
+  double z_max_m = 3.0;
+  // kBox: axis-aligned, center and full edge lengths. kCylinder: axis along z, center is the
+  // middle of the axis. kSphere: center and radius.
+  Vec3 center = Vec3::Zero();
+  Vec3 size_m = Vec3::Zero();
+  double radius_m = 0.0;
+  double height_m = 0.0;
+};
+
+struct MapSpec {
+  double x_min_m = -20.0, x_max_m = 25.0;  // arena, for plots and the monitor
+  double y_min_m = 0.0, y_max_m = 6.5;
+  std::vector<Obstacle> obstacles;
+};
+
+struct RobotSpec {
+  int id = 0;
+  Vec3 start = Vec3::Zero();
+};
+
+// Task configuration: offsets delta*_i, one per robot in the order of Scenario::robots.
+struct TaskSpec {
+  std::string shape = "polygon";  // polygon | vshape | line | offsets
+  double radius_m = 1.0;          // polygon
+  double spacing_m = 1.0;         // vshape, line
+  std::vector<Vec3> offsets;      // resolved, whatever the shape
+};
+
+// How the width estimate (eq. 12) picks its points.
+enum class WidthRange {
+  kSensing,    // the paper: only points within the sensing range
+  kUnlimited,  // published implementation: every obstacle's nearest point, however far
+};
+
+struct ControllerParams {
+  std::string name = "erc";  // erc | apf | iapf
+  double v_ref_mps = 1.0;
+  Vec3 u_ref = Vec3(1.0, 0.0, 0.0);  // unit after loading
+  double d_ref_m = 1.0;
+  double lambda = 8.0;               // tailgating when w_e <= lambda * r
+  double alert_radius_m = 0.9;       // r_a
+  double k_f = 1.0, k_t = 1.0, k_o = 8.0, k_i = 8.0;
+  double obstacle_term_scale = 0.5;  // published implementation multiplies v^o by 0.5 ...
+  double inter_agent_term_scale = 2.0;  // ... and v^i by 2
+  double random_gain = 0.02;         // apf, iapf: random term 0.02 * U[0,1)^2
+  // Fidelity options (PAPER_SETUP.md notes 1, 2, 5). Paper: true, kSensing, true.
+  bool apply_kappa = true;
+  WidthRange width_range = WidthRange::kSensing;
+  bool inter_agent_peer_velocity = true;  // the paper's "+ v_j" in v_ij
+};
+
+enum class ClockMode { kLockstep, kRealtime };
+enum class UpdateOrder { kSimultaneous, kSequential };
+
+struct RunSpec {
+  ClockMode clock = ClockMode::kLockstep;
+  UpdateOrder update = UpdateOrder::kSimultaneous;
+  double time_scale = 1.0;        // realtime: sim seconds per wall second
+  double agent_timeout_s = 5.0;   // no command from a live agent for this long: agent_lost
+  double startup_timeout_s = 30.0;  // all agents must join within this
+};
+
+struct Scenario {
+  std::string name;           // from the file name unless given
+  std::string source_path;    // the file it came from
+  std::uint64_t seed = 1;
+  double radius_m = 0.3;      // r, every robot
+  std::vector<RobotSpec> robots;
+  TaskSpec task;
+  ControllerParams controller;
+  double sensing_range_m = 3.0;
+  double v_max_mps = 2.0;
+  double u_max_mps2 = 2.0;
+  MapSpec map;
+  double goal_x_m = 22.0;     // success: every robot past this along u_ref (x)
+  double step_s = 0.05;       // tau
+  double time_limit_s = 60.0;
+  RunSpec run;
+
+  int robot_count() const { return static_cast<int>(robots.size()); }
+  // Index of robot `id` in `robots`, or -1.
+  int index_of(int id) const;
+  int steps_limit() const;
+};
+
+// "key.sub=value" overrides applied on top of the file, in order. Keys use the YAML paths.
+using Overrides = std::vector<std::string>;
+
+// Loads, applies overrides, resolves the task offsets and validates. Throws ScenarioError.
+Scenario load_scenario(const std::string& path, const Overrides& overrides = {});
+// The same from YAML text; `origin` names it in error messages.
+Scenario load_scenario_text(const std::string& yaml_text, const std::string& origin,
+                            const Overrides& overrides = {});
+// The resolved scenario as YAML that load_scenario_text accepts and that gives the same run.
+std::string to_yaml(const Scenario& scenario);
+
+const char* to_string(ClockMode mode);
+const char* to_string(UpdateOrder order);
+const char* to_string(WidthRange range);
+
+}  // namespace erc

@@ -1,0 +1,222 @@
+#include "agent/behaviors.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace erc::agent {
+namespace {
+
+ControllerContext context() {
+  ControllerContext ctx;
+  ctx.self_id = 0;
+  ctx.task_offsets = {{0, Vec3(0, 0, 0)}, {1, Vec3(1, 0, 0)}, {2, Vec3(0, 1, 0)}};
+  ctx.formation_width_m = 2.0 * std::sin(2.0 * M_PI / 5.0);  // the pentagon's
+  ctx.radius_m = 0.3;
+  ctx.step_s = 0.05;
+  ctx.u_max_mps2 = 2.0;
+  return ctx;
+}
+
+Observation at(const Vec3& p, std::vector<PeerState> peers = {}, std::vector<Vec3> points = {}) {
+  Observation obs;
+  obs.position = p;
+  obs.peers = std::move(peers);
+  obs.obstacle_points = std::move(points);
+  return obs;
+}
+
+void expect_vec(const Vec3& actual, const Vec3& expected, double tol = 1e-12) {
+  EXPECT_NEAR(actual.x(), expected.x(), tol);
+  EXPECT_NEAR(actual.y(), expected.y(), tol);
+  EXPECT_NEAR(actual.z(), expected.z(), tol);
+}
+
+TEST(Migration, IsPreferredSpeedAlongGoalDirection) {
+  expect_vec(migration(1.5, Vec3(0, 1, 0)), Vec3(0, 1.5, 0));
+}
+
+TEST(Formation, PullsTowardOffsetsScaledByKappa) {
+  const ControllerContext ctx = context();
+  const Observation obs = at(Vec3::Zero(), {{1, Vec3(2, 0, 0), Vec3::Zero(), 0}});
+  expect_vec(formation(obs, ctx, 1.0), Vec3(1, 0, 0));    // 2 - 1*(1 - 0)
+  expect_vec(formation(obs, ctx, 0.5), Vec3(1.5, 0, 0));  // 2 - 0.5*(1 - 0)
+  expect_vec(formation(obs, ctx, 0.0), Vec3(2, 0, 0));
+}
+
+TEST(Formation, SumsOverPeersAndSkipsUnknownOnes) {
+  ControllerContext ctx = context();
+  ctx.params.k_f = 2.0;
+  const Observation obs = at(Vec3(1, 1, 0), {{1, Vec3(2, 1, 0), Vec3::Zero(), 0},
+                                             {2, Vec3(1, 3, 0), Vec3::Zero(), 0},
+                                             {9, Vec3(50, 50, 0), Vec3::Zero(), 0}});
+  // (1,0) - (1,0) + (0,2) - (0,1) = (0,1), times k_f = 2
+  expect_vec(formation(obs, ctx, 1.0), Vec3(0, 2, 0));
+}
+
+TEST(SelectLeader, NearestAheadWithPositiveProjection) {
+  struct Case {
+    std::vector<double> peer_x;  // peers 1..n at these x, y = 0
+    int expected;
+  };
+  const std::vector<Case> cases = {
+      {{1.0, 0.5, -1.0}, 2},  // the nearest ahead
+      {{-1.0, -0.5}, -1},     // nobody ahead: the robot leads
+      {{0.0, 2.0}, 2},        // level with the robot is not ahead
+      {{0.5, 0.5}, 1},        // a tie goes to the lowest id
+  };
+  for (const Case& c : cases) {
+    std::vector<PeerState> peers;
+    for (std::size_t i = 0; i < c.peer_x.size(); ++i) {
+      peers.push_back({static_cast<int>(i) + 1, Vec3(c.peer_x[i], 3.0 * i, 0), Vec3::Zero(), 0});
+    }
+    EXPECT_EQ(select_leader(at(Vec3::Zero(), peers), Vec3(1, 0, 0)), c.expected);
+  }
+}
+
+TEST(Tailgating, FollowsLeaderAtDistanceBehindItsHeading) {
+  const ControllerContext ctx = context();
+  const Observation obs = at(Vec3::Zero(), {{1, Vec3(1, 0, 0), Vec3(0, 2, 0), 0}});
+  // k_t (p_l - p - d_ref v_l/|v_l|) + v_l = (1,0) - (0,1) + (0,2)
+  expect_vec(tailgating(obs, ctx, 1), Vec3(1, 1, 0));
+}
+
+TEST(Tailgating, LeaderAtRestFallsBackToGoalDirection) {
+  const ControllerContext ctx = context();
+  const Observation obs = at(Vec3::Zero(), {{1, Vec3(3, 0.5, 0), Vec3::Zero(), 0}});
+  const Vec3 v = tailgating(obs, ctx, 1);
+  ASSERT_TRUE(v.allFinite());
+  expect_vec(v, Vec3(2, 0.5, 0));
+}
+
+TEST(Tailgating, NoLeaderGivesZero) {
+  expect_vec(tailgating(at(Vec3::Zero()), context(), -1), Vec3::Zero());
+}
+
+TEST(ObstacleAvoidance, RepulsionInsideAlertRadiusOnly) {
+  ControllerParams p;  // k_o 8, scale 0.5, r_a 0.9
+  const Vec3 near = obstacle_avoidance(at(Vec3::Zero(), {}, {Vec3(0, -0.5, 0)}), p);
+  const double magnitude = 8.0 * 0.5 * (1.0 / 0.5 - 1.0 / 0.9) / 0.25;
+  expect_vec(near, Vec3(0, magnitude, 0), 1e-12);
+  expect_vec(obstacle_avoidance(at(Vec3::Zero(), {}, {Vec3(0, -0.95, 0)}), p), Vec3::Zero());
+}
+
+TEST(InterAgentAvoidance, RepulsionAndOptionalPeerVelocity) {
+  ControllerParams p;  // k_i 8, scale 2
+  p.inter_agent_peer_velocity = false;
+  const Observation obs = at(Vec3::Zero(), {{1, Vec3(0.6, 0, 0), Vec3(1, 0, 0), 0},
+                                            {2, Vec3(0, 2, 0), Vec3(1, 0, 0), 0}});
+  const double magnitude = 16.0 * (1.0 / 0.6 - 1.0 / 0.9) / 0.36;
+  expect_vec(inter_agent_avoidance(obs, p), Vec3(-magnitude, 0, 0), 1e-12);
+  p.inter_agent_peer_velocity = true;  // the paper's + v_j, for the peer within r_a only
+  expect_vec(inter_agent_avoidance(obs, p), Vec3(-magnitude + 16.0, 0, 0), 1e-12);
+}
+
+TEST(EstimateWidth, NearestAheadOnEachSide) {
+  const Vec3 p(0, 3, 0);
+  const std::vector<Vec3> points = {Vec3(1, 4, 0), Vec3(2, 5, 0), Vec3(2, 1.5, 0),
+                                    Vec3(-1, 3.2, 0) /* behind */};
+  const WidthEstimate w = estimate_width(p, points, Vec3(1, 0, 0));
+  ASSERT_TRUE(w.left && w.right);
+  expect_vec(*w.left, Vec3(1, 4, 0));
+  expect_vec(*w.right, Vec3(2, 1.5, 0));
+  EXPECT_DOUBLE_EQ(w.width_m, 2.5);
+}
+
+TEST(EstimateWidth, OneSideOnlyHasNoWidth) {
+  const WidthEstimate w = estimate_width(Vec3(0, 3, 0), {Vec3(1, 4, 0)}, Vec3(1, 0, 0));
+  EXPECT_TRUE(w.left.has_value());
+  EXPECT_FALSE(w.right.has_value());
+}
+
+TEST(ChooseMode, Algorithm1) {
+  const ControllerContext ctx = context();  // lambda 8, r 0.3: tailgating at <= 2.4 m
+  const double wf = ctx.formation_width_m;
+  struct Case {
+    double width;  // points at y = 3 +- width/2, 1 m ahead
+    Mode mode;
+    double kappa;
+  };
+  const std::vector<Case> cases = {
+      {2.39, Mode::kTailgating, 0.0},
+      {2.3, Mode::kTailgating, 0.0},
+      {2.5, Mode::kFormation, (2.5 - 0.6) / wf},
+      {wf + 0.6, Mode::kFormation, 1.0},
+      {5.0, Mode::kFormation, 1.0},
+  };
+  for (const Case& c : cases) {
+    const ModeChoice m = choose_mode(Vec3(0, 3, 0), {Vec3(1, 3 + c.width / 2, 0), Vec3(1, 3 - c.width / 2, 0)}, ctx);
+    EXPECT_EQ(m.mode, c.mode) << "width " << c.width;
+    EXPECT_NEAR(m.kappa, c.kappa, 1e-12) << "width " << c.width;
+    EXPECT_NEAR(m.width_m, c.width, 1e-12);
+  }
+  const ModeChoice open = choose_mode(Vec3(0, 3, 0), {}, ctx);
+  EXPECT_EQ(open.mode, Mode::kFormation);
+  EXPECT_EQ(open.kappa, 1.0);
+  const ModeChoice one_wall = choose_mode(Vec3(0, 3, 0), {Vec3(1, 3.5, 0)}, ctx);
+  EXPECT_EQ(one_wall.mode, Mode::kFormation);
+  EXPECT_EQ(one_wall.kappa, 1.0);
+}
+
+TEST(AccelerationToward, BoundedByUmax) {
+  expect_vec(acceleration_toward(Vec3(0.05, 0, 0), Vec3::Zero(), 0.05, 2.0), Vec3(1, 0, 0));
+  expect_vec(acceleration_toward(Vec3(3, 4, 0), Vec3::Zero(), 0.05, 2.0), Vec3(1.2, 1.6, 0));
+}
+
+TEST(Controllers, UnknownNameListsKnownOnes) {
+  ControllerContext ctx = context();
+  ctx.params.name = "pid";
+  try {
+    make_controller(ctx);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "unknown controller 'pid': expected one of erc, apf, iapf");
+  }
+}
+
+TEST(Controllers, ErcTailgatesInANarrowGapAndReportsLeader) {
+  ControllerContext ctx = context();
+  auto erc = make_controller(ctx);
+  Observation obs = at(Vec3(0, 3, 0), {{1, Vec3(1.5, 3, 0), Vec3(1, 0, 0), 0}},
+                       {Vec3(1, 4, 0), Vec3(1, 2, 0)});  // 2 m wide
+  const Decision d = erc->compute(obs);
+  EXPECT_EQ(d.mode, Mode::kTailgating);
+  EXPECT_EQ(d.leader, 1);
+  EXPECT_EQ(d.kappa, 0.0);
+  // migration (1,0) + tailgating (1.5-1, 0) + (1,0): desired (2.5, 0)
+  expect_vec(d.desired_velocity, Vec3(2.5, 0, 0));
+  expect_vec(d.acceleration, Vec3(2, 0, 0));
+}
+
+TEST(Controllers, BaselinesHaveNoModeAndARandomTermInRange) {
+  for (const char* name : {"apf", "iapf"}) {
+    ControllerContext ctx = context();
+    ctx.params.name = name;
+    ctx.step_s = 1.0;  // acceleration = desired velocity - velocity, unclipped below
+    ctx.u_max_mps2 = 100.0;
+    auto c = make_controller(ctx);
+    const Decision d = c->compute(at(Vec3::Zero()));
+    EXPECT_EQ(d.mode, Mode::kNone);
+    const Vec3 random = d.desired_velocity - Vec3(1, 0, 0);
+    EXPECT_GE(random.x(), 0.0);
+    EXPECT_LT(random.x(), 0.02);
+    EXPECT_GE(random.y(), 0.0);
+    EXPECT_LT(random.y(), 0.02);
+    EXPECT_EQ(random.z(), 0.0);
+  }
+}
+
+TEST(Controllers, ApfObstacleTermIsLinearInDepth) {
+  ControllerContext ctx = context();
+  ctx.params.name = "apf";
+  ctx.params.random_gain = 0.0;
+  ctx.step_s = 1.0;
+  ctx.u_max_mps2 = 1000.0;
+  auto c = make_controller(ctx);
+  const Decision d = c->compute(at(Vec3::Zero(), {}, {Vec3(0, -0.6, 0)}));
+  // k_o 2 (r_a - d)/(r_a - r) = 8 * 2 * 0.3 / 0.6 = 8, pointing away (+y)
+  expect_vec(d.desired_velocity, Vec3(1, 8, 0), 1e-12);
+}
+
+}  // namespace
+}  // namespace erc::agent

@@ -1,0 +1,898 @@
+#include "common/scenario.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "common/formation.h"
+
+namespace erc {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kScenarioDir = std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/";
+const std::string kTopKeys =
+    "name, seed, robots, task, controller, sensing, limits, map, goal, time, run";
+const std::string kControllerKeys =
+    "name, v_ref_mps, u_ref, d_ref_m, lambda, alert_radius_m, k_f, k_t, k_o, k_i, "
+    "obstacle_term_scale, inter_agent_term_scale, random_gain, apply_kappa, width_range, "
+    "inter_agent_peer_velocity";
+const std::string kNoRobots =
+    "at least one robot (robots.starts, robots.list or robots.count), found none";
+const std::string kConvex = "expected a convex polygon of at least 3 points, found ";
+
+Scenario load(const std::string& text, const Overrides& overrides = {}) {
+  return load_scenario_text(text, "test.yaml", overrides);
+}
+
+// The ScenarioError message of loading `text`, or "" (and a test failure) if it loads.
+std::string error_of(const std::string& text, const Overrides& overrides = {}) {
+  try {
+    load(text, overrides);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "loaded without error:\n" << text;
+  return "";
+}
+
+std::string error_of_file(const std::string& path) {
+  try {
+    load_scenario(path);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "loaded without error: " << path;
+  return "";
+}
+
+void expect_vec(const Vec3& a, const Vec3& b, const std::string& what) {
+  EXPECT_EQ(a.x(), b.x()) << what;
+  EXPECT_EQ(a.y(), b.y()) << what;
+  EXPECT_EQ(a.z(), b.z()) << what;
+}
+
+// Field-by-field, exact. source_path is where it came from, not what it is, and is skipped.
+void expect_same(const Scenario& a, const Scenario& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.radius_m, b.radius_m);
+  ASSERT_EQ(a.robots.size(), b.robots.size());
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    EXPECT_EQ(a.robots[i].id, b.robots[i].id) << i;
+    expect_vec(a.robots[i].start, b.robots[i].start, "robots[" + std::to_string(i) + "]");
+  }
+  EXPECT_EQ(a.task.shape, b.task.shape);
+  EXPECT_EQ(a.task.radius_m, b.task.radius_m);
+  EXPECT_EQ(a.task.spacing_m, b.task.spacing_m);
+  ASSERT_EQ(a.task.offsets.size(), b.task.offsets.size());
+  for (std::size_t i = 0; i < a.task.offsets.size(); ++i) {
+    expect_vec(a.task.offsets[i], b.task.offsets[i], "offsets[" + std::to_string(i) + "]");
+  }
+  const ControllerParams& c = a.controller;
+  const ControllerParams& d = b.controller;
+  EXPECT_EQ(c.name, d.name);
+  EXPECT_EQ(c.v_ref_mps, d.v_ref_mps);
+  expect_vec(c.u_ref, d.u_ref, "u_ref");
+  EXPECT_EQ(c.d_ref_m, d.d_ref_m);
+  EXPECT_EQ(c.lambda, d.lambda);
+  EXPECT_EQ(c.alert_radius_m, d.alert_radius_m);
+  EXPECT_EQ(c.k_f, d.k_f);
+  EXPECT_EQ(c.k_t, d.k_t);
+  EXPECT_EQ(c.k_o, d.k_o);
+  EXPECT_EQ(c.k_i, d.k_i);
+  EXPECT_EQ(c.obstacle_term_scale, d.obstacle_term_scale);
+  EXPECT_EQ(c.inter_agent_term_scale, d.inter_agent_term_scale);
+  EXPECT_EQ(c.random_gain, d.random_gain);
+  EXPECT_EQ(c.apply_kappa, d.apply_kappa);
+  EXPECT_EQ(c.width_range, d.width_range);
+  EXPECT_EQ(c.inter_agent_peer_velocity, d.inter_agent_peer_velocity);
+  EXPECT_EQ(a.sensing_range_m, b.sensing_range_m);
+  EXPECT_EQ(a.v_max_mps, b.v_max_mps);
+  EXPECT_EQ(a.u_max_mps2, b.u_max_mps2);
+  EXPECT_EQ(a.map.x_min_m, b.map.x_min_m);
+  EXPECT_EQ(a.map.x_max_m, b.map.x_max_m);
+  EXPECT_EQ(a.map.y_min_m, b.map.y_min_m);
+  EXPECT_EQ(a.map.y_max_m, b.map.y_max_m);
+  ASSERT_EQ(a.map.obstacles.size(), b.map.obstacles.size());
+  for (std::size_t i = 0; i < a.map.obstacles.size(); ++i) {
+    SCOPED_TRACE("obstacle " + std::to_string(i));
+    const Obstacle& o = a.map.obstacles[i];
+    const Obstacle& p = b.map.obstacles[i];
+    EXPECT_EQ(o.kind, p.kind);
+    EXPECT_EQ(o.name, p.name);
+    ASSERT_EQ(o.polygon.size(), p.polygon.size());
+    for (std::size_t k = 0; k < o.polygon.size(); ++k) {
+      EXPECT_EQ(o.polygon[k].x(), p.polygon[k].x());
+      EXPECT_EQ(o.polygon[k].y(), p.polygon[k].y());
+    }
+    EXPECT_EQ(o.z_min_m, p.z_min_m);
+    EXPECT_EQ(o.z_max_m, p.z_max_m);
+    expect_vec(o.center, p.center, "center");
+    expect_vec(o.size_m, p.size_m, "size");
+    EXPECT_EQ(o.radius_m, p.radius_m);
+    EXPECT_EQ(o.height_m, p.height_m);
+  }
+  EXPECT_EQ(a.goal_x_m, b.goal_x_m);
+  EXPECT_EQ(a.step_s, b.step_s);
+  EXPECT_EQ(a.time_limit_s, b.time_limit_s);
+  EXPECT_EQ(a.run.clock, b.run.clock);
+  EXPECT_EQ(a.run.update, b.run.update);
+  EXPECT_EQ(a.run.time_scale, b.run.time_scale);
+  EXPECT_EQ(a.run.agent_timeout_s, b.run.agent_timeout_s);
+  EXPECT_EQ(a.run.startup_timeout_s, b.run.startup_timeout_s);
+}
+
+double signed_area(const std::vector<Vec2>& p) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2& u = p[i];
+    const Vec2& v = p[(i + 1) % p.size()];
+    a += u.x() * v.y() - u.y() * v.x();
+  }
+  return 0.5 * a;
+}
+
+// A directory of its own for the tests that need real files.
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("erc-scenario-test-" + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string path() const { return path_.string(); }
+
+ private:
+  fs::path path_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Loading what is there
+
+TEST(Scenario, MinimalFileGivesTheDefaults) {
+  const Scenario s = load("robots:\n  starts: [[0, 0], [1, 2, 3]]\n");
+  const Scenario defaults;
+  EXPECT_EQ(s.name, "test");
+  EXPECT_EQ(s.source_path, "test.yaml");
+  EXPECT_EQ(s.seed, defaults.seed);
+  EXPECT_EQ(s.radius_m, defaults.radius_m);
+  ASSERT_EQ(s.robot_count(), 2);
+  EXPECT_EQ(s.robots[0].id, 0);
+  EXPECT_EQ(s.robots[1].id, 1);
+  expect_vec(s.robots[0].start, Vec3(0, 0, 0), "2-d start");
+  expect_vec(s.robots[1].start, Vec3(1, 2, 3), "3-d start");
+  EXPECT_EQ(s.task.shape, "polygon");
+  ASSERT_EQ(s.task.offsets.size(), 2u);
+  expect_vec(s.task.offsets[0], Vec3(1, 0, 0), "offset 0");
+  EXPECT_NEAR(s.task.offsets[1].x(), -1.0, 1e-15);
+  EXPECT_EQ(s.controller.name, "erc");
+  EXPECT_EQ(s.controller.lambda, defaults.controller.lambda);
+  expect_vec(s.controller.u_ref, Vec3(1, 0, 0), "u_ref");
+  EXPECT_EQ(s.sensing_range_m, defaults.sensing_range_m);
+  EXPECT_EQ(s.map.x_min_m, -20.0);
+  EXPECT_EQ(s.map.y_max_m, 6.5);
+  EXPECT_TRUE(s.map.obstacles.empty());
+  EXPECT_EQ(s.goal_x_m, defaults.goal_x_m);
+  EXPECT_EQ(s.step_s, defaults.step_s);
+  EXPECT_EQ(s.time_limit_s, defaults.time_limit_s);
+  EXPECT_EQ(s.run.clock, ClockMode::kLockstep);
+  EXPECT_EQ(s.run.update, UpdateOrder::kSimultaneous);
+  EXPECT_EQ(s.steps_limit(), 1200);
+}
+
+TEST(Scenario, EmptySectionsMeanDefaults) {
+  const Scenario s = load("robots: {count: 1}\ncontroller:\nrun: {}\nmap:\n  obstacles:\n");
+  EXPECT_EQ(s.controller.lambda, 8.0);
+  EXPECT_TRUE(s.map.obstacles.empty());
+}
+
+TEST(Scenario, NameDefaultsToTheFileNameWithoutExtension) {
+  const std::string text = "robots: {count: 1}\n";
+  EXPECT_EQ(load_scenario_text(text, "/some/dir/narrow-gap.yaml").name, "narrow-gap");
+  EXPECT_EQ(load_scenario_text(text, "other.yml").name, "other");
+  EXPECT_EQ(load_scenario_text(text, "plain").name, "plain");
+  EXPECT_EQ(load_scenario_text("name: given\n" + text, "x.yaml").name, "given");
+}
+
+TEST(Scenario, CountAlonePlacesAColumnAtTheArenaEdge) {
+  const Scenario s = load("map:\n  arena: {x: [-10, 10], y: [0, 8]}\nrobots:\n  count: 4\n");
+  ASSERT_EQ(s.robot_count(), 4);
+  const double ys[] = {1.0, 3.0, 5.0, 7.0};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(s.robots[i].id, i);
+    expect_vec(s.robots[i].start, Vec3(-8.0, ys[i], 0.0), "robot " + std::to_string(i));
+  }
+}
+
+TEST(Scenario, CountMayAccompanyStarts) {
+  EXPECT_EQ(load("robots:\n  count: 2\n  starts: [[0, 0], [1, 1]]\n").robot_count(), 2);
+}
+
+TEST(Scenario, ListKeepsIdsAndOrder) {
+  const Scenario s = load(
+      "robots:\n  list:\n    - {id: 7, start: [1, 2]}\n    - {id: 0, start: [3, 4, 5]}\n"
+      "    - {id: 3, start: [6, 7]}\n");
+  ASSERT_EQ(s.robot_count(), 3);
+  EXPECT_EQ(s.robots[0].id, 7);
+  EXPECT_EQ(s.robots[1].id, 0);
+  expect_vec(s.robots[1].start, Vec3(3, 4, 5), "id 0");
+  EXPECT_EQ(s.index_of(7), 0);
+  EXPECT_EQ(s.index_of(0), 1);
+  EXPECT_EQ(s.index_of(3), 2);
+  EXPECT_EQ(s.index_of(1), -1);
+  EXPECT_EQ(s.index_of(-1), -1);
+}
+
+TEST(Scenario, TaskShapesResolveToOffsets) {
+  const std::string robots = "robots: {count: 5}\n";
+  const Scenario v = load(robots + "task: {shape: vshape, spacing_m: 2}\n");
+  const std::vector<Vec3> vs = vshape_offsets(5, 2.0);
+  ASSERT_EQ(v.task.offsets.size(), 5u);
+  for (int i = 0; i < 5; ++i) expect_vec(v.task.offsets[i], vs[i], "vshape");
+
+  const Scenario l = load(robots + "task: {shape: line, spacing_m: 1.5}\n");
+  expect_vec(l.task.offsets[4], Vec3(-6, 0, 0), "line");
+
+  const Scenario p = load(robots + "task: {shape: polygon, radius_m: 2}\n");
+  const std::vector<Vec3> ps = polygon_offsets(5, 2.0);
+  for (int i = 0; i < 5; ++i) expect_vec(p.task.offsets[i], ps[i], "polygon");
+
+  const Scenario o = load(
+      "robots: {count: 2}\ntask:\n  shape: offsets\n  offsets: [[1, 2], [3, 4, 5]]\n");
+  expect_vec(o.task.offsets[0], Vec3(1, 2, 0), "offsets 0");
+  expect_vec(o.task.offsets[1], Vec3(3, 4, 5), "offsets 1");
+}
+
+TEST(Scenario, UrefIsNormalised) {
+  const Scenario s = load("robots: {count: 1}\ncontroller: {u_ref: [3, 4]}\n");
+  EXPECT_DOUBLE_EQ(s.controller.u_ref.x(), 0.6);
+  EXPECT_DOUBLE_EQ(s.controller.u_ref.y(), 0.8);
+  EXPECT_EQ(s.controller.u_ref.z(), 0.0);
+  EXPECT_NEAR(s.controller.u_ref.norm(), 1.0, 1e-15);
+}
+
+TEST(Scenario, PolygonsAreStoredCounterClockwise) {
+  const Scenario s = load(
+      "robots: {count: 1}\nmap:\n  obstacles:\n"
+      "    - {name: cw, polygon: [[0, 0], [0, 1], [1, 1], [1, 0]]}\n"
+      "    - {name: ccw, polygon: [[0, 0], [1, 0], [1, 1], [0, 1]], z: [0, 2]}\n");
+  ASSERT_EQ(s.map.obstacles.size(), 2u);
+  for (const Obstacle& o : s.map.obstacles) {
+    SCOPED_TRACE(o.name);
+    EXPECT_EQ(o.kind, ObstacleKind::kPolygon);
+    ASSERT_EQ(o.polygon.size(), 4u);
+    EXPECT_GT(signed_area(o.polygon), 0.0);
+  }
+  const Obstacle& ccw = s.map.obstacles[1];
+  EXPECT_EQ(ccw.polygon[1], Vec2(1, 0));  // counter-clockwise input is kept as given
+  EXPECT_EQ(ccw.z_min_m, 0.0);
+  EXPECT_EQ(ccw.z_max_m, 2.0);
+  EXPECT_EQ(s.map.obstacles[0].z_min_m, -1.0);  // default z range
+  EXPECT_EQ(s.map.obstacles[0].z_max_m, 3.0);
+}
+
+TEST(Scenario, ReadsBoxCylinderAndSphere) {
+  const Scenario s = load(
+      "robots: {count: 1}\nmap:\n  obstacles:\n"
+      "    - {name: crate, box: {center: [1, 2, 0], size: [1, 1, 2]}}\n"
+      "    - {name: pole, cylinder: {center: [3, 3], radius_m: 0.2, height_m: 3}}\n"
+      "    - {name: ball, sphere: {center: [3, 3, 1], radius_m: 0.25}}\n");
+  ASSERT_EQ(s.map.obstacles.size(), 3u);
+  const Obstacle& box = s.map.obstacles[0];
+  EXPECT_EQ(box.kind, ObstacleKind::kBox);
+  EXPECT_EQ(box.name, "crate");
+  expect_vec(box.center, Vec3(1, 2, 0), "box center");
+  expect_vec(box.size_m, Vec3(1, 1, 2), "box size");
+  const Obstacle& pole = s.map.obstacles[1];
+  EXPECT_EQ(pole.kind, ObstacleKind::kCylinder);
+  expect_vec(pole.center, Vec3(3, 3, 0), "cylinder center");
+  EXPECT_EQ(pole.radius_m, 0.2);
+  EXPECT_EQ(pole.height_m, 3.0);
+  const Obstacle& ball = s.map.obstacles[2];
+  EXPECT_EQ(ball.kind, ObstacleKind::kSphere);
+  expect_vec(ball.center, Vec3(3, 3, 1), "sphere center");
+  EXPECT_EQ(ball.radius_m, 0.25);
+}
+
+TEST(Scenario, StepsLimitRounds) {
+  struct Case {
+    double step, limit;
+    int steps;
+  };
+  for (const Case& c : {Case{0.05, 60.0, 1200}, Case{0.3, 1.0, 3}, Case{0.4, 1.0, 3},
+                        Case{0.1, 0.04, 0}, Case{1.0, 7.0, 7}}) {
+    Scenario s;
+    s.step_s = c.step;
+    s.time_limit_s = c.limit;
+    EXPECT_EQ(s.steps_limit(), c.steps) << c.step << " " << c.limit;
+  }
+}
+
+TEST(Scenario, ToStringNamesMatchTheYamlWords) {
+  EXPECT_STREQ(to_string(ClockMode::kLockstep), "lockstep");
+  EXPECT_STREQ(to_string(ClockMode::kRealtime), "realtime");
+  EXPECT_STREQ(to_string(UpdateOrder::kSimultaneous), "simultaneous");
+  EXPECT_STREQ(to_string(UpdateOrder::kSequential), "sequential");
+  EXPECT_STREQ(to_string(WidthRange::kSensing), "sensing");
+  EXPECT_STREQ(to_string(WidthRange::kUnlimited), "unlimited");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Overrides
+
+TEST(Scenario, OverridesSetValuesAtTheirPaths) {
+  const std::string text =
+      "robots:\n  starts: [[0, 0], [1, 0], [2, 0]]\ncontroller: {lambda: 5}\n"
+      "map:\n  obstacles:\n    - {polygon: [[0, 0], [1, 0], [0, 1]]}\n";
+  const Scenario s = load(text, {"controller.lambda=8", "run.update=sequential",
+                                 "controller.apply_kappa=false", "robots.starts=[[0,0],[1,1]]",
+                                 "sensing.range_m=4.5", "map.obstacles[0].z=[0, 2]",
+                                 "controller.width_range=unlimited", "name=from-override",
+                                 "seed=42", "controller.lambda=9"});
+  EXPECT_EQ(s.controller.lambda, 9.0);  // later overrides win
+  EXPECT_EQ(s.run.update, UpdateOrder::kSequential);
+  EXPECT_FALSE(s.controller.apply_kappa);
+  EXPECT_EQ(s.controller.width_range, WidthRange::kUnlimited);
+  ASSERT_EQ(s.robot_count(), 2);
+  expect_vec(s.robots[1].start, Vec3(1, 1, 0), "overridden start");
+  ASSERT_EQ(s.task.offsets.size(), 2u);  // offsets follow the overridden robots
+  EXPECT_EQ(s.sensing_range_m, 4.5);
+  EXPECT_EQ(s.map.obstacles[0].z_max_m, 2.0);
+  EXPECT_EQ(s.name, "from-override");
+  EXPECT_EQ(s.seed, 42u);
+}
+
+TEST(Scenario, OverrideMayReachIntoListsAndStartFromNothing) {
+  const Scenario s = load("", {"robots.count=3", "robots.radius_m=0.25"});
+  EXPECT_EQ(s.robot_count(), 3);
+  EXPECT_EQ(s.radius_m, 0.25);
+  const Scenario t = load("robots:\n  starts: [[0, 0], [1, 0]]\n", {"robots.starts[1]=[5, 6]"});
+  expect_vec(t.robots[1].start, Vec3(5, 6, 0), "indexed override");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors: the whole message, file, line, key, expected and found.
+
+struct ErrorCase {
+  const char* name;
+  std::string yaml;
+  Overrides overrides;
+  std::string message;  // exact, unless `prefix` is set
+  bool prefix = false;
+};
+
+const std::string kBase = "robots:\n  count: 2\n";  // two lines, so a case's own text starts on 3
+
+std::string one_obstacle(const std::string& item) {
+  return "robots: {count: 1}\nmap:\n  obstacles:\n    - " + item + "\n";  // the item on line 4
+}
+
+const std::vector<ErrorCase>& error_cases() {
+  static const std::vector<ErrorCase> cases = {
+      // Unknown keys, at every level.
+      {"unknown_top_level_key", kBase + "robot: 1\n", {},
+       "test.yaml:3: robot: expected one of " + kTopKeys + ", found robot"},
+      {"unknown_controller_key",
+       "name: x\nseed: 2\nrobots:\n  count: 2\ncontroller:\n  lambda: 8\n  lamda: 8\n", {},
+       "test.yaml:7: controller.lamda: expected one of " + kControllerKeys + ", found lamda"},
+      {"unknown_obstacle_key",
+       "robots: {count: 1}\nmap:\n  obstacles:\n    - {box: {center: [0, 0, 0], size: [1, 1, 1]}}\n"
+       "    - cylinder:\n        center: [0, 0]\n        radius_m: 1\n        height: 2\n",
+       {},
+       "test.yaml:8: map.obstacles[1].cylinder.height: expected one of center, radius_m, "
+       "height_m, found height"},
+      {"unknown_robot_list_key", "robots:\n  list:\n    - {id: 0, start: [0, 0], heading: 1}\n", {},
+       "test.yaml:3: robots.list[0].heading: expected one of id, start, found heading"},
+      {"unknown_key_in_small_section", kBase + "goal: {y: 3}\n", {},
+       "test.yaml:3: goal.y: expected one of x, found y"},
+      {"duplicate_key", "robots: {count: 1}\ngoal: {x: 1}\ngoal: {x: 2}\n", {},
+       "test.yaml:3: goal: expected each key at most once, found goal again (first on line 2)"},
+      // Wrong types.
+      {"number_found_string", kBase + "controller:\n  lambda: abc\n", {},
+       "test.yaml:4: controller.lambda: expected a number, found \"abc\""},
+      {"number_found_quoted_number", kBase + "time: {step_s: \"0.1\"}\n", {},
+       "test.yaml:3: time.step_s: expected a number, found \"0.1\""},
+      {"number_found_sequence", kBase + "sensing:\n  range_m: [3]\n", {},
+       "test.yaml:4: sensing.range_m: expected a number, found a sequence [3]"},
+      {"number_found_empty_value", kBase + "controller:\n  lambda:\n  k_f: 1\n", {},
+       "test.yaml:4: controller.lambda: expected a number, found null"},
+      {"number_found_infinity", kBase + "goal: {x: .inf}\n", {},
+       "test.yaml:3: goal.x: expected a number, found \".inf\""},
+      {"bool_found_yes", kBase + "controller: {apply_kappa: yes}\n", {},
+       "test.yaml:3: controller.apply_kappa: expected true or false, found \"yes\""},
+      {"section_found_scalar", kBase + "controller: 5\n", {},
+       "test.yaml:3: controller: expected a mapping of " + kControllerKeys + ", found \"5\""},
+      {"top_level_not_a_mapping", "- a\n- b\n", {},
+       "test.yaml:1: (top level): expected a mapping of name, seed, robots, task, ..., found a "
+       "sequence [a, b]"},
+      {"seed_negative", kBase + "seed: -1\n", {},
+       "test.yaml:3: seed: expected a non-negative integer, found -1"},
+      {"seed_fraction", kBase + "seed: 1.5\n", {},
+       "test.yaml:3: seed: expected a non-negative integer, found 1.5"},
+      {"name_empty", kBase + "name: \"\"\n", {}, "test.yaml:3: name: expected a non-empty name, found \"\""},
+      {"name_not_a_string", kBase + "name: [a]\n", {},
+       "test.yaml:3: name: expected a string, found a sequence [a]"},
+      {"obstacles_not_a_list", "robots: {count: 1}\nmap:\n  obstacles: {a: 1}\n", {},
+       "test.yaml:3: map.obstacles: expected a list of obstacles, found a mapping {a: 1}"},
+      // Unknown names.
+      {"unknown_controller_name", kBase + "controller:\n  name: pid\n", {},
+       "test.yaml:4: controller.name: expected one of erc, apf, iapf, found \"pid\""},
+      {"unknown_width_range", kBase + "controller: {width_range: all}\n", {},
+       "test.yaml:3: controller.width_range: expected one of sensing, unlimited, found \"all\""},
+      {"unknown_shape", kBase + "task: {shape: circle}\n", {},
+       "test.yaml:3: task.shape: expected one of polygon, vshape, line, offsets, found \"circle\""},
+      {"unknown_clock", kBase + "run:\n  clock: fast\n", {},
+       "test.yaml:4: run.clock: expected one of lockstep, realtime, found \"fast\""},
+      {"unknown_update", kBase + "run: {update: parallel}\n", {},
+       "test.yaml:3: run.update: expected one of simultaneous, sequential, found \"parallel\""},
+      // Out of range.
+      {"lambda_not_above_2", kBase + "controller:\n  lambda: 2\n", {},
+       "test.yaml:4: controller.lambda: expected a number > 2, found 2"},
+      {"range_zero", kBase + "sensing: {range_m: 0}\n", {},
+       "test.yaml:3: sensing.range_m: expected a number > 0, found 0"},
+      {"gain_negative", kBase + "controller: {k_o: -0.5}\n", {},
+       "test.yaml:3: controller.k_o: expected a number >= 0, found -0.5"},
+      {"robot_radius_negative", "robots:\n  radius_m: -0.3\n  count: 2\n", {},
+       "test.yaml:2: robots.radius_m: expected a number > 0, found -0.3"},
+      {"step_zero", kBase + "time:\n  step_s: 0\n", {},
+       "test.yaml:4: time.step_s: expected a number > 0, found 0"},
+      {"z_reversed", one_obstacle("{polygon: [[0, 0], [1, 0], [0, 1]], z: [3, -1]}"), {},
+       "test.yaml:4: map.obstacles[0].z: expected [min, max] with min < max, found [3, -1]"},
+      {"z_empty_range", one_obstacle("{polygon: [[0, 0], [1, 0], [0, 1]], z: [1, 1]}"), {},
+       "test.yaml:4: map.obstacles[0].z: expected [min, max] with min < max, found [1, 1]"},
+      {"arena_reversed", "robots: {count: 1}\nmap:\n  arena: {x: [5, 1]}\n", {},
+       "test.yaml:3: map.arena.x: expected [min, max] with min < max, found [5, 1]"},
+      {"box_edge_zero", one_obstacle("{box: {center: [0, 0, 0], size: [1, 0, 1]}}"), {},
+       "test.yaml:4: map.obstacles[0].box.size[1]: expected a number > 0, found 0"},
+      {"uref_zero", kBase + "controller:\n  u_ref: [0, 0, 0]\n", {},
+       "test.yaml:4: controller.u_ref: expected a non-zero direction, found [0, 0, 0]"},
+      {"uref_vertical", kBase + "controller:\n  u_ref: [0, 0, 1]\n", {},
+       "test.yaml:4: controller.u_ref: expected a direction with a non-zero x or y component, "
+       "found [0, 0, 1]"},
+      // Robots.
+      {"no_robots_section", "seed: 3\n", {}, "test.yaml:1: robots: expected " + kNoRobots},
+      {"empty_file", "", {}, "test.yaml:1: robots: expected " + kNoRobots},
+      {"robots_without_any", "seed: 3\nrobots:\n  radius_m: 0.2\n", {},
+       "test.yaml:3: robots: expected " + kNoRobots},
+      {"starts_empty", "robots:\n  starts: []\n", {},
+       "test.yaml:2: robots.starts: expected at least one robot, found an empty sequence"},
+      {"count_zero", "robots: {count: 0}\n", {},
+       "test.yaml:1: robots.count: expected a robot count from 1 to 10000, found 0"},
+      {"count_not_integer", "robots: {count: 2.5}\n", {},
+       "test.yaml:1: robots.count: expected a robot count from 1 to 10000, found 2.5"},
+      {"count_disagrees_with_starts", "robots:\n  count: 3\n  starts: [[0, 0], [1, 1]]\n", {},
+       "test.yaml:2: robots.count: expected 2 (the number of robots.starts), found 3"},
+      {"count_disagrees_with_list", "robots:\n  list: [{id: 0, start: [0, 0]}]\n  count: 2\n", {},
+       "test.yaml:3: robots.count: expected 1 (the number of robots.list entries), found 2"},
+      {"starts_and_list", "robots:\n  starts: [[0, 0]]\n  list: [{id: 0, start: [0, 0]}]\n", {},
+       "test.yaml:3: robots.list: expected robots.starts or robots.list, found both"},
+      {"duplicate_robot_id",
+       "robots:\n  list:\n    - {id: 4, start: [0, 0]}\n    - {id: 7, start: [1, 0]}\n"
+       "    - {id: 4, start: [2, 0]}\n",
+       {},
+       "test.yaml:5: robots.list[2].id: expected a unique robot id, found 4 (already used by "
+       "robots.list[0])"},
+      {"missing_robot_start", "robots:\n  list:\n    - {id: 0, start: [0, 0]}\n    - id: 1\n", {},
+       "test.yaml:4: robots.list[1].start: expected a start point [x, y] or [x, y, z], found "
+       "nothing"},
+      {"missing_robot_id", "robots:\n  list:\n    - {start: [0, 0]}\n", {},
+       "test.yaml:3: robots.list[0].id: expected a robot id from 0 to 2147483647, found nothing"},
+      {"negative_robot_id", "robots:\n  list:\n    - {id: -1, start: [0, 0]}\n", {},
+       "test.yaml:3: robots.list[0].id: expected a robot id from 0 to 2147483647, found -1"},
+      {"start_too_short", "robots:\n  starts: [[0, 0], [1]]\n", {},
+       "test.yaml:2: robots.starts[1]: expected a point [x, y] or [x, y, z], found a sequence [1]"},
+      {"start_coordinate_not_a_number", "robots:\n  starts:\n    - [0, 0]\n    - [1, y]\n", {},
+       "test.yaml:4: robots.starts[1][1]: expected a number, found \"y\""},
+      // Task offsets.
+      {"offsets_count_wrong",
+       "robots: {count: 3}\ntask:\n  shape: offsets\n  offsets:\n    - [1, 0, 0]\n    - [0, 1]\n", {},
+       "test.yaml:5: task.offsets: expected 3 offsets (one per robot), found 2 offsets"},
+      {"offsets_missing", "robots: {count: 3}\ntask: {shape: offsets}\n", {},
+       "test.yaml:2: task.offsets: expected 3 offsets (one per robot), found none"},
+      {"offsets_with_another_shape", "robots: {count: 1}\ntask:\n  shape: line\n  offsets: [[0, 0]]\n",
+       {}, "test.yaml:4: task.offsets: expected offsets only with task.shape: offsets, found "
+           "task.shape: line"},
+      // Polygons.
+      {"polygon_non_convex", one_obstacle("{polygon: [[0, 0], [4, 0], [4, 4], [2, 1], [0, 4]]}"), {},
+       "test.yaml:4: map.obstacles[0].polygon: " + kConvex + "a non-convex corner at [2, 1] (index 3)"},
+      {"polygon_collinear", one_obstacle("{polygon: [[0, 0], [1, 0], [2, 0], [1, 1]]}"), {},
+       "test.yaml:4: map.obstacles[0].polygon: " + kConvex + "collinear points at [1, 0] (index 1)"},
+      {"polygon_all_on_a_line", one_obstacle("{polygon: [[0, 0], [1, 1], [2, 2]]}"), {},
+       "test.yaml:4: map.obstacles[0].polygon: " + kConvex + "collinear points at [0, 0] (index 0)"},
+      {"polygon_repeated_point", one_obstacle("{polygon: [[0, 0], [1, 0], [1, 0], [0, 1]]}"), {},
+       "test.yaml:4: map.obstacles[0].polygon: " + kConvex + "a repeated point [1, 0] at index 2"},
+      {"polygon_two_points", one_obstacle("{polygon: [[0, 0], [1, 1]]}"), {},
+       "test.yaml:4: map.obstacles[0].polygon: " + kConvex + "2 points"},
+      {"polygon_star",
+       one_obstacle("{polygon: [[0, 10], [5.88, -8.09], [-9.51, 3.09], [9.51, 3.09], "
+                    "[-5.88, -8.09]]}"),
+       {}, "test.yaml:4: map.obstacles[0].polygon: " + kConvex +
+               "a self-intersecting outline winding 2 times"},
+      {"polygon_point_with_z", one_obstacle("{polygon: [[0, 0], [1, 0, 0], [0, 1]]}"), {},
+       "test.yaml:4: map.obstacles[0].polygon[1]: expected a point [x, y], found a sequence "
+       "[1, 0, 0]"},
+      {"polygon_in_a_later_obstacle",
+       "robots: {count: 1}\nmap:\n  obstacles:\n    - {polygon: [[0, 0], [1, 0], [0, 1]]}\n"
+       "    - {polygon: [[0, 0], [1, 0], [0, 1]]}\n    - name: bad\n"
+       "      polygon: [[0, 0], [1, 0], [1, 1], [0.9, 0.2], [0, 1]]\n",
+       {},
+       "test.yaml:7: map.obstacles[2].polygon: " + kConvex +
+           "a non-convex corner at [0.9, 0.2] (index 3)"},
+      // Obstacle kinds.
+      {"obstacle_without_kind", one_obstacle("{name: x}"), {},
+       "test.yaml:4: map.obstacles[0]: expected exactly one of polygon, box, cylinder, sphere, "
+       "found none"},
+      {"obstacle_with_two_kinds",
+       one_obstacle("{polygon: [[0, 0], [1, 0], [0, 1]], box: {center: [0, 0], size: [1, 1, 1]}}"),
+       {},
+       "test.yaml:4: map.obstacles[0]: expected exactly one of polygon, box, cylinder, sphere, "
+       "found polygon and box"},
+      {"z_with_box", one_obstacle("{box: {center: [0, 0, 0], size: [1, 1, 1]}, z: [0, 1]}"), {},
+       "test.yaml:4: map.obstacles[0].z: expected z only with polygon, found box"},
+      {"sphere_without_radius", one_obstacle("{sphere: {center: [0, 0, 1]}}"), {},
+       "test.yaml:4: map.obstacles[0].sphere.radius_m: expected a number > 0, found nothing"},
+      {"cylinder_without_center", one_obstacle("{cylinder: {radius_m: 1, height_m: 1}}"), {},
+       "test.yaml:4: map.obstacles[0].cylinder.center: expected a point [x, y] or [x, y, z], found "
+       "nothing"},
+      // YAML itself.
+      {"syntax_error", "robots: {count: 1}\ncontroller: [1,\n", {},
+       "test.yaml:3: yaml: expected valid YAML, found a syntax error (", true},
+      {"two_documents", "robots: {count: 1}\n---\nseed: 2\n", {},
+       "test.yaml:3: yaml: expected one YAML document, found 2 documents"},
+      // Overrides.
+      {"override_unknown_key", kBase, {"controller.lamda=8"},
+       "--set controller.lamda=8: controller.lamda: expected one of " + kControllerKeys +
+           ", found lamda"},
+      {"override_unknown_section", kBase, {"foo.bar=1"},
+       "--set foo.bar=1: foo: expected one of " + kTopKeys + ", found foo"},
+      {"override_bad_number", kBase, {"controller.lambda=abc"},
+       "--set controller.lambda=abc: controller.lambda: expected a number, found \"abc\""},
+      {"override_out_of_range", kBase + "controller: {lambda: 8}\n", {"controller.lambda=1.5"},
+       "--set controller.lambda=1.5: controller.lambda: expected a number > 2, found 1.5"},
+      {"override_bad_bool", kBase, {"controller.apply_kappa=maybe"},
+       "--set controller.apply_kappa=maybe: controller.apply_kappa: expected true or false, found "
+       "\"maybe\""},
+      {"override_empty_value", kBase, {"time.step_s="},
+       "--set time.step_s=: time.step_s: expected a number, found null"},
+      {"override_bad_list", kBase, {"robots.starts=[[0, 0], [1]]"},
+       "--set robots.starts=[[0, 0], [1]]: robots.starts[1]: expected a point [x, y] or [x, y, z], "
+       "found a sequence [1]"},
+      {"override_not_key_value", kBase, {"controller.lambda"},
+       "--set controller.lambda: controller.lambda: expected key=value, found no \"=\""},
+      {"override_empty_path_part", kBase, {"controller..lambda=8"},
+       "--set controller..lambda=8: controller..lambda: expected a key path such as "
+       "controller.lambda or map.obstacles[0].z, found \"controller..lambda\""},
+      {"override_empty_key", kBase, {"=8"},
+       "--set =8: (key): expected a key path such as controller.lambda or map.obstacles[0].z, "
+       "found \"\""},
+      {"override_bad_yaml", kBase, {"robots.starts=[[0, 0]"},
+       "--set robots.starts=[[0, 0]: robots.starts: expected a YAML value, found a syntax error (",
+       true},
+      {"override_index_out_of_range", one_obstacle("{polygon: [[0, 0], [1, 0], [0, 1]]}"),
+       {"map.obstacles[3].z=[0, 1]"},
+       "--set map.obstacles[3].z=[0, 1]: map.obstacles[3]: expected an index below 1, found 3"},
+      {"override_through_a_scalar", kBase, {"robots.count.x=1"},
+       "--set robots.count.x=1: robots.count: expected a mapping, found \"2\""},
+      {"override_index_into_a_mapping", kBase, {"robots[0]=1"},
+       "--set robots[0]=1: robots: expected a sequence, found a mapping {count: 2}"},
+      {"override_count_disagrees", "robots:\n  starts: [[0, 0], [1, 1]]\n", {"robots.count=3"},
+       "--set robots.count=3: robots.count: expected 2 (the number of robots.starts), found 3"},
+      {"override_error_after_good_one", kBase, {"controller.lambda=9", "run.clock=wall"},
+       "--set run.clock=wall: run.clock: expected one of lockstep, realtime, found \"wall\""},
+      {"file_error_still_names_file_line", kBase + "controller:\n  k_f: -1\n", {"controller.k_t=2"},
+       "test.yaml:4: controller.k_f: expected a number >= 0, found -1"},
+  };
+  return cases;
+}
+
+class ScenarioErrorTest : public ::testing::TestWithParam<ErrorCase> {};
+
+TEST_P(ScenarioErrorTest, GivesOneLineNamingWhereWhatAndWhy) {
+  const ErrorCase& c = GetParam();
+  const std::string message = error_of(c.yaml, c.overrides);
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  if (c.prefix) {
+    EXPECT_EQ(message.substr(0, c.message.size()), c.message) << message;
+  } else {
+    EXPECT_EQ(message, c.message);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenario, ScenarioErrorTest, ::testing::ValuesIn(error_cases()),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// Every range rule, through an override so the message is predictable.
+struct RangeCase {
+  const char* key;
+  const char* bad;
+  const char* expected;
+  const char* boundary_ok;  // a value just inside the range
+};
+
+class ScenarioRangeTest : public ::testing::TestWithParam<RangeCase> {};
+
+TEST_P(ScenarioRangeTest, RejectsOutsideAcceptsInside) {
+  const RangeCase& c = GetParam();
+  const std::string bad = std::string(c.key) + "=" + c.bad;
+  EXPECT_EQ(error_of(kBase, {bad}),
+            "--set " + bad + ": " + c.key + ": expected " + c.expected + ", found " + c.bad);
+  EXPECT_NO_THROW(load(kBase, {std::string(c.key) + "=" + c.boundary_ok}));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenario, ScenarioRangeTest,
+    ::testing::Values(RangeCase{"robots.radius_m", "0", "a number > 0", "0.01"},
+                      RangeCase{"time.step_s", "0", "a number > 0", "0.001"},
+                      RangeCase{"time.limit_s", "-1", "a number > 0", "1"},
+                      RangeCase{"controller.lambda", "2", "a number > 2", "2.001"},
+                      RangeCase{"controller.v_ref_mps", "0", "a number > 0", "0.1"},
+                      RangeCase{"controller.d_ref_m", "0", "a number > 0", "0.1"},
+                      RangeCase{"controller.alert_radius_m", "0", "a number > 0", "0.1"},
+                      RangeCase{"controller.k_f", "-1", "a number >= 0", "0"},
+                      RangeCase{"controller.k_t", "-0.1", "a number >= 0", "0"},
+                      RangeCase{"controller.k_o", "-8", "a number >= 0", "0"},
+                      RangeCase{"controller.k_i", "-8", "a number >= 0", "0"},
+                      RangeCase{"controller.obstacle_term_scale", "-1", "a number >= 0", "0"},
+                      RangeCase{"controller.inter_agent_term_scale", "-1", "a number >= 0", "0"},
+                      RangeCase{"controller.random_gain", "-0.02", "a number >= 0", "0"},
+                      RangeCase{"sensing.range_m", "0", "a number > 0", "0.5"},
+                      RangeCase{"limits.v_max_mps", "0", "a number > 0", "0.5"},
+                      RangeCase{"limits.u_max_mps2", "-2", "a number > 0", "0.5"},
+                      RangeCase{"run.time_scale", "0", "a number > 0", "10"},
+                      RangeCase{"run.agent_timeout_s", "0", "a number > 0", "0.5"},
+                      RangeCase{"run.startup_timeout_s", "-30", "a number > 0", "0.5"}),
+    [](const auto& info) {
+      std::string name = info.param.key;
+      for (char& ch : name) {
+        if (ch == '.') ch = '_';
+      }
+      return name;
+    });
+
+TEST(ScenarioFile, UnreadableFileSaysWhy) {
+  EXPECT_EQ(error_of_file("/nonexistent-dir/missing.yaml"),
+            "/nonexistent-dir/missing.yaml: cannot read: No such file or directory");
+  const TempDir dir;
+  EXPECT_EQ(error_of_file(dir.path()), dir.path() + ": cannot read: Is a directory");
+}
+
+TEST(ScenarioFile, ErrorsNameTheFilePath) {
+  const TempDir dir;
+  const std::string path = dir.write("broken.yaml", "robots:\n  count: 2\ntime: {step_s: -1}\n");
+  EXPECT_EQ(error_of_file(path), path + ":3: time.step_s: expected a number > 0, found -1");
+}
+
+TEST(ScenarioFile, LoadsFromAFileWithOverrides) {
+  const TempDir dir;
+  const std::string path = dir.write("small-run.yaml", "robots:\n  count: 2\n");
+  const Scenario s = load_scenario(path, {"controller.name=apf"});
+  EXPECT_EQ(s.name, "small-run");
+  EXPECT_EQ(s.source_path, path);
+  EXPECT_EQ(s.controller.name, "apf");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The shipped scenarios
+
+const char* const kShipped[] = {"paper-pentagon", "paper-vshape", "published-pentagon",
+                                "published-vshape"};
+
+TEST(ShippedScenarios, AllLoad) {
+  for (const char* name : kShipped) {
+    SCOPED_TRACE(name);
+    Scenario s;
+    ASSERT_NO_THROW(s = load_scenario(kScenarioDir + name + ".yaml"));
+    EXPECT_EQ(s.name, name);
+    EXPECT_EQ(s.robot_count(), 5);
+    EXPECT_EQ(s.map.obstacles.size(), 6u);
+    EXPECT_EQ(s.task.offsets.size(), 5u);
+  }
+}
+
+TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
+  const Scenario s = load_scenario(kScenarioDir + "paper-pentagon.yaml");
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_EQ(s.radius_m, 0.3);
+  const Vec3 starts[] = {Vec3(-18.0, 3, 0), Vec3(-18.1, 5, 0), Vec3(-18.2, 4, 0),
+                         Vec3(-18.3, 2, 0), Vec3(-18.4, 1, 0)};
+  ASSERT_EQ(s.robot_count(), 5);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(s.robots[i].id, i);
+    expect_vec(s.robots[i].start, starts[i], "start " + std::to_string(i));
+  }
+  EXPECT_EQ(s.task.shape, "polygon");
+  EXPECT_EQ(s.task.radius_m, 1.0);
+  const std::vector<Vec3> pentagon = polygon_offsets(5, 1.0);
+  for (int i = 0; i < 5; ++i) expect_vec(s.task.offsets[i], pentagon[i], "offset");
+  EXPECT_NEAR(formation_width(s.task.offsets, s.controller.u_ref),
+              2.0 * std::sin(72.0 * std::numbers::pi / 180.0), 1e-12);
+
+  const ControllerParams& c = s.controller;
+  EXPECT_EQ(c.name, "erc");
+  EXPECT_EQ(c.v_ref_mps, 1.0);
+  expect_vec(c.u_ref, Vec3(1, 0, 0), "u_ref");
+  EXPECT_EQ(c.d_ref_m, 1.0);
+  EXPECT_EQ(c.lambda, 8.0);
+  EXPECT_EQ(c.alert_radius_m, 0.9);
+  EXPECT_EQ(c.k_f, 1.0);
+  EXPECT_EQ(c.k_t, 1.0);
+  EXPECT_EQ(c.k_o, 8.0);
+  EXPECT_EQ(c.k_i, 8.0);
+  EXPECT_EQ(c.obstacle_term_scale, 0.5);
+  EXPECT_EQ(c.inter_agent_term_scale, 2.0);
+  EXPECT_TRUE(c.apply_kappa);
+  EXPECT_EQ(c.width_range, WidthRange::kSensing);
+  EXPECT_TRUE(c.inter_agent_peer_velocity);
+  EXPECT_EQ(s.sensing_range_m, 3.0);
+  EXPECT_EQ(s.v_max_mps, 2.0);
+  EXPECT_EQ(s.u_max_mps2, 2.0);
+  EXPECT_EQ(s.step_s, 0.05);
+  EXPECT_EQ(s.time_limit_s, 60.0);
+  EXPECT_EQ(s.steps_limit(), 1200);
+  EXPECT_EQ(s.goal_x_m, 22.0);
+  EXPECT_EQ(s.run.update, UpdateOrder::kSimultaneous);
+  EXPECT_EQ(s.run.clock, ClockMode::kLockstep);
+
+  EXPECT_EQ(s.map.x_min_m, -20.0);
+  EXPECT_EQ(s.map.x_max_m, 25.0);
+  EXPECT_EQ(s.map.y_min_m, 0.0);
+  EXPECT_EQ(s.map.y_max_m, 6.5);
+  // The paper's polygons, as listed; stored counter-clockwise, so compare as vertex cycles.
+  const std::vector<std::vector<Vec2>> polygons = {
+      {Vec2(-5, 3), Vec2(-5.5, 3.5), Vec2(-4.5, 4), Vec2(-4, 3)},
+      {Vec2(-10, 0.7), Vec2(-9.5, 1.5), Vec2(-8.5, 1.9), Vec2(-9, 0.7)},
+      {Vec2(-12, 5), Vec2(-11.5, 4.5), Vec2(-10.5, 4.7), Vec2(-11.5, 5.5)},
+      {Vec2(-3, 0.5), Vec2(-2.5, 1), Vec2(-1.5, 1.2), Vec2(-2, 0.1)},
+      {Vec2(0, 0), Vec2(5, 3), Vec2(15, 3), Vec2(20, 0)},
+      {Vec2(0, 6.5), Vec2(10, 4), Vec2(15, 4), Vec2(20, 6.5)},
+  };
+  ASSERT_EQ(s.map.obstacles.size(), polygons.size());
+  for (std::size_t k = 0; k < polygons.size(); ++k) {
+    SCOPED_TRACE("obstacle " + std::to_string(k));
+    const Obstacle& o = s.map.obstacles[k];
+    EXPECT_EQ(o.kind, ObstacleKind::kPolygon);
+    EXPECT_EQ(o.z_min_m, -1.0);
+    EXPECT_EQ(o.z_max_m, 3.0);
+    EXPECT_GT(signed_area(o.polygon), 0.0);
+    std::vector<Vec2> given = polygons[k];
+    if (signed_area(given) < 0) std::reverse(given.begin(), given.end());
+    ASSERT_EQ(o.polygon.size(), given.size());
+    // Same cycle: find the rotation that lines the first stored vertex up.
+    std::size_t shift = 0;
+    while (shift < given.size() && given[shift] != o.polygon[0]) ++shift;
+    ASSERT_LT(shift, given.size());
+    for (std::size_t i = 0; i < given.size(); ++i) {
+      EXPECT_EQ(o.polygon[i], given[(i + shift) % given.size()]) << i;
+    }
+  }
+}
+
+TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
+  const Scenario paper = load_scenario(kScenarioDir + "paper-pentagon.yaml");
+  const Scenario paper_v = load_scenario(kScenarioDir + "paper-vshape.yaml");
+  EXPECT_EQ(paper_v.task.shape, "vshape");
+  EXPECT_EQ(paper_v.task.spacing_m, 1.0);
+  const std::vector<Vec3> v = vshape_offsets(5, 1.0);
+  for (int i = 0; i < 5; ++i) expect_vec(paper_v.task.offsets[i], v[i], "vshape offset");
+
+  for (const char* name : {"published-pentagon", "published-vshape"}) {
+    SCOPED_TRACE(name);
+    const Scenario pub = load_scenario(kScenarioDir + name + ".yaml");
+    EXPECT_FALSE(pub.controller.apply_kappa);
+    EXPECT_EQ(pub.controller.width_range, WidthRange::kUnlimited);
+    EXPECT_FALSE(pub.controller.inter_agent_peer_velocity);
+    EXPECT_EQ(pub.run.update, UpdateOrder::kSequential);
+    // Everything else is the paper's.
+    Scenario same = std::string(name) == "published-pentagon" ? paper : paper_v;
+    same.name = pub.name;
+    same.controller.apply_kappa = false;
+    same.controller.width_range = WidthRange::kUnlimited;
+    same.controller.inter_agent_peer_velocity = false;
+    same.run.update = UpdateOrder::kSequential;
+    expect_same(pub, same);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// to_yaml round trip
+
+TEST(ScenarioYaml, ShippedScenariosRoundTrip) {
+  for (const char* name : kShipped) {
+    SCOPED_TRACE(name);
+    const Scenario s = load_scenario(kScenarioDir + name + ".yaml");
+    const std::string yaml = to_yaml(s);
+    Scenario back;
+    ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip")) << yaml;
+    expect_same(back, s);
+    EXPECT_EQ(to_yaml(back), yaml);
+  }
+}
+
+TEST(ScenarioYaml, EverythingRoundTrips) {
+  const std::string text = R"(name: "odd \"name\": with # and\ttab"
+seed: 18446744073709551615
+robots:
+  radius_m: 0.123456789
+  list:
+    - {id: 9, start: [0.1, -0.2, 0.3]}
+    - {id: 2, start: [1e-7, 12345.678]}
+    - {id: 5, start: [-3, 2]}
+task:
+  shape: offsets
+  radius_m: 1.25
+  spacing_m: 0.75
+  offsets: [[0.1, 0.2, 0.3], [1, 0], [-2, 1.5]]
+controller:
+  name: iapf
+  v_ref_mps: 0.7
+  u_ref: [1, 1, 0]
+  d_ref_m: 1.1
+  lambda: 2.5
+  alert_radius_m: 0.3
+  k_f: 0
+  k_t: 2
+  k_o: 3
+  k_i: 4
+  obstacle_term_scale: 0.1
+  inter_agent_term_scale: 0.2
+  random_gain: 0.0
+  apply_kappa: false
+  width_range: unlimited
+  inter_agent_peer_velocity: false
+sensing: {range_m: 2.2}
+limits: {v_max_mps: 1.7, u_max_mps2: 0.9}
+map:
+  arena: {x: [-1, 1], y: [-2, 3.3]}
+  obstacles:
+    - {name: tri, polygon: [[0, 0], [0, 1], [1, 0]], z: [0.5, 1.5]}
+    - {box: {center: [1, 2, 0.5], size: [1, 0.5, 2]}}
+    - {name: pole, cylinder: {center: [3, 3, 1], radius_m: 0.2, height_m: 3}}
+    - {name: ball, sphere: {center: [3, 3, 0], radius_m: 0.2}}
+goal: {x: -3.5}
+time: {step_s: 0.01, limit_s: 12.5}
+run:
+  clock: realtime
+  update: sequential
+  time_scale: 3
+  agent_timeout_s: 0.5
+  startup_timeout_s: 7
+)";
+  const Scenario s = load(text);
+  EXPECT_EQ(s.name, "odd \"name\": with # and\ttab");
+  EXPECT_EQ(s.seed, 18446744073709551615u);
+  const std::string yaml = to_yaml(s);
+  Scenario back;
+  ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip")) << yaml;
+  expect_same(back, s);
+  EXPECT_EQ(to_yaml(back), yaml);
+}
+
+TEST(ScenarioYaml, GeneratedRobotsAndShapesRoundTrip) {
+  for (const char* shape : {"polygon", "vshape", "line"}) {
+    SCOPED_TRACE(shape);
+    const Scenario s = load("robots: {count: 7}\ncontroller: {u_ref: [0.3, -0.7, 0.1]}\n",
+                            {std::string("task.shape=") + shape, "task.spacing_m=0.3",
+                             "task.radius_m=2.7"});
+    const Scenario back = load_scenario_text(to_yaml(s), "round-trip");
+    expect_same(back, s);
+  }
+}
+
+}  // namespace
+}  // namespace erc

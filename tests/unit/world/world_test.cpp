@@ -1,0 +1,88 @@
+#include "world/world.h"
+
+#include <gtest/gtest.h>
+
+#include "common/scenario.h"
+
+namespace erc::world {
+namespace {
+
+// Two robots heading for a goal 1 m ahead, one wall below them.
+Scenario two_robots(const std::string& extra = "") {
+  return load_scenario_text(
+      "robots:\n"
+      "  radius_m: 0.3\n"
+      "  starts: [[0, 2, 0], [0, 4, 0]]\n"
+      "task: {shape: line, spacing_m: 1.0}\n"
+      "map:\n"
+      "  arena: {x: [-1, 5], y: [0, 6]}\n"
+      "  obstacles:\n"
+      "    - {name: floor, polygon: [[-1, 0], [5, 0], [5, 1], [-1, 1]], z: [-1, 3]}\n"
+      "goal: {x: 1.0}\n"
+      "time: {step_s: 0.1, limit_s: 2.0}\n" + extra,
+      "test.yaml");
+}
+
+TEST(World, IntegratesWithBoundsAndRecordsRows) {
+  World w(two_robots());
+  ASSERT_EQ(w.rows().size(), 2u);
+  EXPECT_EQ(w.rows()[0].step, 0);
+  // 10 m/s^2 is clipped to u_max = 2: v = 0.2, p = 0.02 after one step of 0.1 s.
+  w.advance({{Vec3(10, 0, 0)}, {Vec3(0, 0, 0)}});
+  EXPECT_EQ(w.step(), 1);
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.2, 1e-15);
+  EXPECT_NEAR(w.body(0).position.x(), 0.02, 1e-15);
+  EXPECT_NEAR(w.rows()[0].u.x(), 2.0, 1e-15);
+  EXPECT_EQ(w.rows()[1].p, Vec3(0, 4, 0));
+}
+
+TEST(World, ScanSeesTheFloorWithinRange) {
+  World w(two_robots());
+  const std::vector<Vec3> near = w.scan(0);  // 1 m above the floor's top
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_NEAR(near[0].y(), 1.0, 1e-9);
+  EXPECT_NEAR(near[0].x(), 0.0, 1e-9);
+  EXPECT_TRUE(w.scan(1).size() == 1u);  // 3 m: at the edge of the 3 m range
+  World short_range(two_robots("sensing: {range_m: 2.0}\n"));
+  EXPECT_TRUE(short_range.scan(1).empty());
+}
+
+TEST(World, RobotCollisionEndsTheRun) {
+  World w(two_robots());
+  // Robot 1 dives at robot 0 at full acceleration until they touch.
+  Outcome o = Outcome::kRunning;
+  for (int k = 0; k < 20 && o == Outcome::kRunning; ++k) o = w.advance({{Vec3::Zero()}, {Vec3(0, -2, 0)}});
+  ASSERT_EQ(o, Outcome::kCollision);
+  ASSERT_FALSE(w.collisions().empty());
+  const CollisionEvent& c = w.collisions()[0];
+  EXPECT_EQ(c.kind, CollisionKind::kRobotRobot);
+  EXPECT_LT(c.distance_m, 0.6);
+  EXPECT_EQ(w.summary().outcome, Outcome::kCollision);
+}
+
+TEST(World, ObstacleCollisionNamesTheObstacle) {
+  World w(two_robots());
+  Outcome o = Outcome::kRunning;
+  for (int k = 0; k < 20 && o == Outcome::kRunning; ++k) o = w.advance({{Vec3(0, -2, 0)}, {Vec3::Zero()}});
+  ASSERT_EQ(o, Outcome::kCollision);
+  EXPECT_EQ(w.collisions()[0].kind, CollisionKind::kRobotObstacle);
+  EXPECT_EQ(w.collisions()[0].other_name, "floor");
+  EXPECT_LT(w.collisions()[0].distance_m, 0.3);
+}
+
+TEST(World, SuccessWhenAllPastGoalAndTimeoutOtherwise) {
+  World w(two_robots());
+  Outcome o = Outcome::kRunning;
+  while (o == Outcome::kRunning) o = w.advance({{Vec3(2, 0, 0)}, {Vec3(2, 0, 0)}});
+  EXPECT_EQ(o, Outcome::kSuccess);
+  EXPECT_GT(w.body(0).position.x(), 1.0);
+
+  World slow(two_robots());
+  o = Outcome::kRunning;
+  while (o == Outcome::kRunning) o = slow.advance({{Vec3::Zero()}, {Vec3::Zero()}});
+  EXPECT_EQ(o, Outcome::kTimeout);
+  EXPECT_EQ(slow.step(), 20);
+}
+
+}  // namespace
+}  // namespace erc::world

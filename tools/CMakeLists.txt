@@ -1,0 +1,13 @@
+# erc::runner: world and controllers stepped in one process (the reference, and batch work).
+add_library(erc_runner STATIC runner/inprocess_runner.cpp)
+add_library(erc::runner ALIAS erc_runner)
+target_link_libraries(erc_runner PUBLIC erc::world_core erc::agent_core)
+
+add_executable(erc-sim runner/erc_sim.cpp)
+target_link_libraries(erc-sim PRIVATE erc::runner CLI11::CLI11)
+
+add_executable(erc-launch launch/erc_launch.cpp)
+target_link_libraries(erc-launch PRIVATE erc::core CLI11::CLI11)
+target_compile_definitions(erc-launch PRIVATE
+  ERC_WORLD_BIN="$<TARGET_FILE:erc-world>" ERC_AGENT_BIN="$<TARGET_FILE:erc-agent>")
+add_dependencies(erc-launch erc-world erc-agent)

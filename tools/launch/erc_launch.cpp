@@ -1,0 +1,200 @@
+// erc-launch: starts one erc-world and one erc-agent per robot from a scenario, supervises them,
+// forwards Ctrl-C, and leaves no process behind.
+#include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/run_record.h"
+#include "common/scenario.h"
+
+namespace {
+
+volatile sig_atomic_t g_signal = 0;
+void on_signal(int sig) { g_signal = sig; }
+
+std::string program_path(const char* env, const char* built) {
+  if (const char* dir = std::getenv("ERC_BIN_DIR"); dir != nullptr && *dir != '\0') {
+    return std::string(dir) + "/" + std::filesystem::path(built).filename().string();
+  }
+  (void)env;
+  return built;
+}
+
+// Starts `argv` in process group `pgid` (0: a new group led by the child). Returns its pid.
+pid_t spawn(const std::vector<std::string>& argv, pid_t pgid) {
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    setpgid(0, pgid);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    std::fprintf(stderr, "erc-launch: cannot start %s: %s\n", args[0], std::strerror(errno));
+    _exit(127);
+  }
+  setpgid(pid, pgid == 0 ? pid : pgid);  // also from the parent: no race with the child
+  return pid;
+}
+
+std::string describe(int status) {
+  if (WIFEXITED(status)) return "exited with code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  return "stopped";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"erc-launch: runs a scenario as a decentralized swarm: one erc-world process and one\n"
+               "erc-agent process per robot, talking over DDS on this host's loopback.\n"
+               "Exit code: 0 success, 1 collision, timeout or agent lost, 2 bad input or failed\n"
+               "start, 130 interrupted."};
+  std::string scenario_path, clock, update, summary_path, record_dir, profiles;
+  double time_scale = 0.0;
+  std::vector<std::string> overrides;
+  int domain = 0;
+  bool quiet = false;
+  app.add_option("scenario", scenario_path, "scenario YAML file")->required();
+  app.add_option("--clock", clock, "lockstep (default) or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--update", update, "simultaneous (default) or sequential (lockstep only)")
+      ->check(CLI::IsMember({"simultaneous", "sequential"}));
+  app.add_option("--time-scale", time_scale, "realtime: simulated seconds per wall second")->check(CLI::PositiveNumber);
+  app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8 (repeatable)");
+  app.add_option("--domain", domain, "DDS domain id (distinct per concurrent run)")->check(CLI::Range(0, 232));
+  app.add_option("--summary", summary_path, "write the run's summary JSON to this file");
+  app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml to this directory");
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file (default: the loopback profiles)");
+  app.add_flag("--quiet", quiet, "no progress line");
+  CLI11_PARSE(app, argc, argv);
+
+  if (!clock.empty()) overrides.push_back("run.clock=" + clock);
+  if (!update.empty()) overrides.push_back("run.update=" + update);
+  if (time_scale > 0.0) overrides.push_back("run.time_scale=" + std::to_string(time_scale));
+
+  // Validate everything before anything starts.
+  erc::Scenario scenario;
+  try {
+    scenario = erc::load_scenario(scenario_path, overrides);
+  } catch (const std::exception& e) {
+    std::cerr << "erc-launch: " << e.what() << "\n";
+    return 2;
+  }
+  const std::string world_bin = program_path("ERC_WORLD", ERC_WORLD_BIN);
+  const std::string agent_bin = program_path("ERC_AGENT", ERC_AGENT_BIN);
+  for (const std::string& bin : {world_bin, agent_bin}) {
+    if (access(bin.c_str(), X_OK) != 0) {
+      std::cerr << "erc-launch: " << bin << ": not an executable program: " << std::strerror(errno) << "\n";
+      return 2;
+    }
+  }
+  // Children read the resolved scenario, so all of them run exactly what was validated here.
+  char tmpl[] = "/tmp/erc-launch-XXXXXX";
+  if (mkdtemp(tmpl) == nullptr) {
+    std::cerr << "erc-launch: cannot create a temporary directory: " << std::strerror(errno) << "\n";
+    return 2;
+  }
+  const std::string tmp_dir = tmpl;
+  const std::string resolved = tmp_dir + "/scenario.yaml";
+  try {
+    erc::write_file_atomically(resolved, erc::to_yaml(scenario));
+  } catch (const std::exception& e) {
+    std::cerr << "erc-launch: " << e.what() << "\n";
+    return 2;
+  }
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
+
+  std::vector<std::string> common = {"--domain", std::to_string(domain)};
+  if (!profiles.empty()) common.insert(common.end(), {"--dds-profiles", profiles});
+
+  std::vector<std::string> world_args = {world_bin, resolved};
+  world_args.insert(world_args.end(), common.begin(), common.end());
+  if (!summary_path.empty()) world_args.insert(world_args.end(), {"--summary", summary_path});
+  if (!record_dir.empty()) world_args.insert(world_args.end(), {"--record", record_dir});
+  if (quiet) world_args.push_back("--quiet");
+
+  std::map<pid_t, std::string> children;  // still running
+  pid_t group = 0;
+  int world_status = -1;
+  pid_t world_pid = -1;
+  try {
+    world_pid = spawn(world_args, 0);
+    group = world_pid;
+    children[world_pid] = "erc-world";
+    for (const erc::RobotSpec& r : scenario.robots) {
+      std::vector<std::string> a = {agent_bin, resolved, "--id", std::to_string(r.id)};
+      a.insert(a.end(), common.begin(), common.end());
+      children[spawn(a, group)] = "erc-agent " + std::to_string(r.id);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "erc-launch: " << e.what() << "\n";
+    if (group > 0) kill(-group, SIGKILL);
+    while (waitpid(-1, nullptr, 0) > 0) {}
+    std::filesystem::remove_all(tmp_dir);
+    return 2;
+  }
+
+  using Clock = std::chrono::steady_clock;
+  std::optional<Clock::time_point> world_done;
+  bool forwarded = false, terminated = false, killed = false;
+  while (!children.empty()) {
+    if (g_signal != 0 && !forwarded) {
+      forwarded = true;
+      kill(-group, SIGINT);  // the world writes its summary and ends the run for everyone
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-group, &status, WNOHANG);
+    if (pid > 0) {
+      const std::string name = children[pid];
+      children.erase(pid);
+      if (pid == world_pid) {
+        world_status = status;
+        world_done = Clock::now();
+        if (!WIFEXITED(status)) std::cerr << "erc-launch: erc-world " << describe(status) << "\n";
+      } else if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && !world_done && !forwarded) {
+        std::cerr << "erc-launch: " << name << " " << describe(status) << "\n";
+      }
+      continue;
+    }
+    // Once the world has ended the run, agents get 3 s to leave, then SIGTERM, then SIGKILL.
+    if (world_done) {
+      const double since = std::chrono::duration<double>(Clock::now() - *world_done).count();
+      if (since > 3.0 && !terminated) {
+        terminated = true;
+        kill(-group, SIGTERM);
+      } else if (since > 5.0 && !killed) {
+        killed = true;
+        kill(-group, SIGKILL);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::filesystem::remove_all(tmp_dir);
+
+  if (world_status < 0) return 2;
+  if (WIFEXITED(world_status)) return WEXITSTATUS(world_status);
+  return forwarded ? 130 : 1;
+}

@@ -1,0 +1,36 @@
+// erc-sim: the in-process runner on the command line. Same world and controllers as a
+// distributed lockstep run, in one process, without DDS.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "common/run_record.h"
+#include "common/scenario.h"
+#include "tools/runner/inprocess_runner.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"erc-sim: runs a scenario in one process without DDS (the reference for the\n"
+               "distributed lockstep run). Exit code: 0 success, 1 collision or timeout, 2 bad input."};
+  std::string scenario_path, update, summary_path, record_dir;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  app.add_option("scenario", scenario_path, "scenario YAML file")->required();
+  app.add_option("--update", update, "simultaneous (default) or sequential")
+      ->check(CLI::IsMember({"simultaneous", "sequential"}));
+  app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
+  app.add_option("--summary", summary_path, "write the summary JSON here");
+  app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
+  app.add_flag("--quiet", quiet, "print nothing but errors");
+  CLI11_PARSE(app, argc, argv);
+  if (!update.empty()) overrides.push_back("run.update=" + update);
+  try {
+    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    const erc::RunSummary summary = erc::runner::run_inprocess(scenario, {record_dir, nullptr});
+    if (!summary_path.empty()) erc::write_file_atomically(summary_path, erc::to_json(summary));
+    if (!quiet) std::cout << erc::format_result_table(summary) << std::flush;
+    return summary.outcome == erc::Outcome::kSuccess ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "erc-sim: " << e.what() << "\n";
+    return 2;
+  }
+}

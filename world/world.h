@@ -1,0 +1,74 @@
+// The simulated world: bodies, obstacles, range sensors and ground truth. One step of the world
+// is one call of advance(); the tick order is fixed there.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/dynamics.h"
+#include "common/metrics.h"
+#include "common/run_record.h"
+#include "common/scenario.h"
+#include "world/obstacle_scene.h"
+
+namespace erc::world {
+
+// What a robot's controller asked for at one step, as the world records it.
+struct ControlInput {
+  Vec3 acceleration = Vec3::Zero();
+  Mode mode = Mode::kFormation;
+  double kappa = 1.0;
+  int leader = -1;
+};
+
+class World {
+ public:
+  explicit World(const Scenario& scenario);
+
+  const Scenario& scenario() const { return scenario_; }
+  int robot_count() const { return static_cast<int>(bodies_.size()); }
+  std::int64_t step() const { return step_; }
+  double time_s() const { return static_cast<double>(step_) * scenario_.step_s; }
+  const BodyState& body(int index) const { return bodies_.at(index); }
+  // Range of the synthesized sensor: the sensing range, or unlimited for the published
+  // implementation's width estimate (controller.width_range: unlimited).
+  double scan_range_m() const { return scan_range_m_; }
+  // Nearest point of every obstacle within scan_range_m() of robot `index`, by obstacle index.
+  std::vector<Vec3> scan(int index) const;
+
+  // Applies one command per robot (in robot order), integrates to the next step, checks
+  // collisions, the goal and the time limit. Returns the outcome so far (kRunning to go on).
+  Outcome advance(const std::vector<ControlInput>& commands);
+  // Ends the run from outside (an agent lost, an interrupt).
+  void finish(Outcome outcome, const std::string& reason, const std::vector<int>& lost = {});
+
+  Outcome outcome() const { return outcome_; }
+  // Rows of the current step, one per robot (after construction: the start, step 0).
+  const std::vector<StepRow>& rows() const { return rows_; }
+  double min_robot_distance_m() const { return min_robot_distance_m_; }
+  double min_obstacle_clearance_m() const { return min_obstacle_clearance_m_; }
+  const std::vector<CollisionEvent>& collisions() const { return collisions_; }
+  // Metrics so far, outcome and collisions included; wall time is the caller's to fill.
+  RunSummary summary() const;
+
+ private:
+  void measure();  // ground-truth distances and collisions at the current step
+
+  Scenario scenario_;
+  ObstacleScene scene_;
+  BodyLimits limits_;
+  double scan_range_m_;
+  std::vector<BodyState> bodies_;
+  std::vector<StepRow> rows_;
+  std::int64_t step_ = 0;
+  MetricsAccumulator metrics_;
+  double min_robot_distance_m_ = 0.0;
+  double min_obstacle_clearance_m_ = 0.0;
+  std::vector<CollisionEvent> collisions_;
+  Outcome outcome_ = Outcome::kRunning;
+  std::string reason_;
+  std::vector<int> lost_;
+};
+
+}  // namespace erc::world

@@ -1,0 +1,53 @@
+// erc-world: the simulator process of a swarm run.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "common/dds_node.h"
+#include "common/scenario.h"
+#include "world/world_node.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"erc-world: simulates the robots' bodies and range sensors of a scenario and\n"
+               "publishes them over DDS; ends the run on success, collision, timeout or a lost agent.\n"
+               "Exit code: 0 success, 1 collision/timeout/agent lost, 2 bad input or failed start,\n"
+               "130 interrupted."};
+  std::string scenario_path, record_dir, summary_path, profiles = erc::dds::default_profiles_path();
+  std::vector<std::string> overrides;
+  int domain = 0;
+  bool quiet = false;
+  app.add_option("scenario", scenario_path, "scenario YAML file")->required();
+  app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
+  app.add_option("--summary", summary_path, "write the summary JSON here");
+  app.add_flag("--quiet", quiet, "no progress line");
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    erc::world::WorldNodeOptions options{domain, profiles, record_dir, summary_path, quiet};
+    const erc::RunSummary summary = erc::world::run_world_node(scenario, options, g_stop);
+    std::cout << erc::format_result_table(summary) << std::flush;
+    switch (summary.outcome) {
+      case erc::Outcome::kSuccess: return 0;
+      case erc::Outcome::kInterrupted: return 130;
+      default: return 1;
+    }
+  } catch (const erc::ScenarioError& e) {
+    std::cerr << "erc-world: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "erc-world: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,304 @@
+#include "world/world_node.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "common/dds_node.h"
+#include "common/wire.h"
+#include "idl/erc_msgsPubSubTypes.h"
+#include "world/world.h"
+
+namespace erc::world {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using msg::Command;
+using msg::CommandPubSubType;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Commands as they arrive, on Fast DDS's thread; the run loop waits on `changed`.
+struct CommandInbox {
+  std::mutex mutex;
+  std::condition_variable changed;
+  struct Latest {
+    std::int64_t step = -1;
+    ControlInput input;
+    Clock::time_point received;
+  };
+  std::map<int, Latest> latest;  // by robot id
+};
+
+class WorldNode {
+ public:
+  WorldNode(const Scenario& scenario, const WorldNodeOptions& options)
+      : scenario_(scenario),
+        options_(options),
+        world_(scenario),
+        incarnation_(dds::new_incarnation()),
+        odometry_stamper_(incarnation_),
+        scan_stamper_(incarnation_),
+        status_stamper_(incarnation_),
+        participant_(options.domain_id, options.profiles_file, "erc-world"),
+        odometry_(participant_, dds::kOdometryTopic, writer_profile()),
+        scan_(participant_, dds::kScanTopic, writer_profile()),
+        status_(participant_, dds::kWorldStatusTopic, "lockstep_writer"),
+        commands_(participant_, dds::kCommandTopic, reader_profile(),
+                  [this](const Command& c, const dds::fdds::SampleInfo&) { on_command(c); }) {
+    for (int i = 0; i < world_.robot_count(); ++i) index_of_id_[scenario.robots[i].id] = i;
+  }
+
+  RunSummary run(const std::atomic<bool>& stop) {
+    const auto wall_start = Clock::now();
+    std::optional<RunRecorder> recorder;
+    if (!options_.record_dir.empty()) {
+      recorder.emplace(options_.record_dir, to_yaml(scenario_));
+      recorder->add(world_.rows());
+    }
+    if (scenario_.run.clock == ClockMode::kLockstep) {
+      run_lockstep(stop, recorder);
+    } else {
+      run_realtime(stop, recorder);
+    }
+    RunSummary summary = world_.summary();
+    summary.wall_time_s = seconds_since(wall_start);
+    publish_status(msg::PHASE_ENDED);
+    if (recorder) recorder->finish(summary);
+    if (!options_.summary_path.empty()) write_file_atomically(options_.summary_path, to_json(summary));
+    // Give the agents a moment to read the end of the run before the participant goes away.
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    return summary;
+  }
+
+ private:
+  const std::string& writer_profile() const {
+    static const std::string lockstep = "lockstep_writer", realtime = "realtime_writer";
+    return scenario_.run.clock == ClockMode::kLockstep ? lockstep : realtime;
+  }
+  const std::string& reader_profile() const {
+    static const std::string lockstep = "lockstep_reader", realtime = "realtime_reader";
+    return scenario_.run.clock == ClockMode::kLockstep ? lockstep : realtime;
+  }
+
+  void on_command(const Command& c) {
+    const auto it = index_of_id_.find(static_cast<int>(c.robot_id()));
+    if (it == index_of_id_.end() || !dds::all_finite(c.acceleration())) return;
+    std::lock_guard<std::mutex> lock(inbox_.mutex);
+    CommandInbox::Latest& l = inbox_.latest[static_cast<int>(c.robot_id())];
+    const std::int64_t step = c.header().step();
+    if (step < l.step) return;  // a late duplicate
+    l.step = step;
+    l.input = ControlInput{dds::from_wire(c.acceleration()), dds::mode_from_wire(c.mode()),
+                           c.kappa(), c.leader()};
+    l.received = Clock::now();
+    inbox_.changed.notify_all();
+  }
+
+  void publish_sensors() {
+    const std::int64_t step = world_.step();
+    for (int i = 0; i < world_.robot_count(); ++i) {
+      const int id = scenario_.robots[i].id;
+      msg::Odometry odo;
+      odo.robot_id(static_cast<std::uint32_t>(id));
+      odo.header(odometry_stamper_.next(step));
+      odo.position(dds::to_wire(world_.body(i).position));
+      odo.velocity(dds::to_wire(world_.body(i).velocity));
+      msg::RangeScan scan;
+      scan.robot_id(static_cast<std::uint32_t>(id));
+      scan.header(scan_stamper_.next(step));
+      scan.range_m(std::isfinite(world_.scan_range_m()) ? world_.scan_range_m() : -1.0);
+      for (const Vec3& p : world_.scan(i)) scan.points().push_back(dds::to_wire(p));
+      // Scan first: an agent starts its step when the odometry arrives, with the scan in hand.
+      scan_.write(scan);
+      odometry_.write(odo);
+    }
+  }
+
+  void publish_status(std::uint8_t phase) {
+    msg::WorldStatus s;
+    s.header(status_stamper_.next(world_.step()));
+    s.scenario(scenario_.name.substr(0, 64));
+    s.clock(scenario_.run.clock == ClockMode::kLockstep ? 0 : 1);
+    s.sim_time_s(world_.time_s());
+    s.step_s(scenario_.step_s);
+    s.phase(phase);
+    s.outcome(static_cast<std::uint8_t>(world_.outcome()));
+    s.robots_expected(static_cast<std::uint32_t>(world_.robot_count()));
+    s.robots_alive(static_cast<std::uint32_t>(world_.robot_count() - lost_.size()));
+    s.min_robot_distance_m(world_.min_robot_distance_m());
+    s.min_obstacle_clearance_m(world_.min_obstacle_clearance_m());
+    for (const CollisionEvent& c : world_.collisions()) {
+      if (s.collisions().size() >= 64) break;
+      msg::Collision m;
+      m.t_s(c.t_s);
+      m.kind(c.kind == CollisionKind::kRobotRobot ? msg::COLLISION_ROBOT_ROBOT
+                                                  : msg::COLLISION_ROBOT_OBSTACLE);
+      m.robot_a(static_cast<std::uint32_t>(c.robot));
+      m.other(c.other);
+      m.distance_m(c.distance_m);
+      s.collisions().push_back(m);
+    }
+    for (int id : lost_) s.lost_robots().push_back(static_cast<std::uint32_t>(id));
+    status_.write(s);
+  }
+
+  void progress(bool force = false) {
+    if (options_.quiet) return;
+    const auto now = Clock::now();
+    if (!force && now - last_progress_ < std::chrono::milliseconds(500)) return;
+    last_progress_ = now;
+    std::fprintf(stderr, "\rerc-world: step %ld/%d  t=%.2f s  min robot dist %.3f m  ",
+                 static_cast<long>(world_.step()), scenario_.steps_limit(), world_.time_s(),
+                 world_.min_robot_distance_m());
+    if (force) std::fputc('\n', stderr);
+  }
+
+  void end_lost(const std::vector<int>& missing, double waited_s, bool startup) {
+    lost_ = missing;
+    std::string ids;
+    for (int id : missing) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "robot%s %s sent no command for step %ld within %.1f s%s",
+                  missing.size() > 1 ? "s" : "", ids.c_str(), static_cast<long>(world_.step()),
+                  waited_s, startup ? " (start-up)" : "");
+    world_.finish(Outcome::kAgentLost, buf, missing);
+  }
+
+  void run_lockstep(const std::atomic<bool>& stop, std::optional<RunRecorder>& recorder) {
+    std::vector<ControlInput> commands(world_.robot_count());
+    while (world_.outcome() == Outcome::kRunning) {
+      publish_sensors();
+      publish_status(msg::PHASE_RUNNING);
+      const std::int64_t step = world_.step();
+      const bool startup = step == 0;
+      const double timeout_s = startup ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s;
+      const Clock::time_point deadline =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+      std::vector<int> missing;
+      {
+        std::unique_lock<std::mutex> lock(inbox_.mutex);
+        auto all_in = [&] {
+          missing.clear();
+          for (const RobotSpec& r : scenario_.robots) {
+            auto it = inbox_.latest.find(r.id);
+            if (it == inbox_.latest.end() || it->second.step < step) missing.push_back(r.id);
+          }
+          return missing.empty();
+        };
+        while (!all_in() && !stop) {
+          if (inbox_.changed.wait_until(lock, std::min<Clock::time_point>(deadline, Clock::now() + std::chrono::milliseconds(100))) ==
+                  std::cv_status::timeout &&
+              Clock::now() >= deadline) {
+            break;
+          }
+        }
+        if (missing.empty()) {
+          for (int i = 0; i < world_.robot_count(); ++i) {
+            commands[i] = inbox_.latest[scenario_.robots[i].id].input;
+          }
+        }
+      }
+      if (stop) {
+        world_.finish(Outcome::kInterrupted, "interrupted");
+        break;
+      }
+      if (!missing.empty()) {
+        end_lost(missing, timeout_s, startup);
+        break;
+      }
+      world_.advance(commands);
+      if (recorder) recorder->add(world_.rows());
+      progress();
+    }
+    progress(true);
+  }
+
+  void run_realtime(const std::atomic<bool>& stop, std::optional<RunRecorder>& recorder) {
+    const auto period = std::chrono::duration<double>(scenario_.step_s / scenario_.run.time_scale);
+    const auto start = Clock::now();
+    std::vector<ControlInput> commands(world_.robot_count());
+    // Start-up: publish the start until every agent has sent a command, or give up.
+    std::vector<int> missing;
+    while (!stop) {
+      publish_sensors();
+      publish_status(msg::PHASE_WAITING);
+      {
+        std::unique_lock<std::mutex> lock(inbox_.mutex);
+        missing.clear();
+        for (const RobotSpec& r : scenario_.robots) {
+          if (!inbox_.latest.count(r.id)) missing.push_back(r.id);
+        }
+      }
+      if (missing.empty() || seconds_since(start) > scenario_.run.startup_timeout_s) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!missing.empty() && !stop) {
+      end_lost(missing, scenario_.run.startup_timeout_s, true);
+      return;
+    }
+    auto next = Clock::now();
+    while (world_.outcome() == Outcome::kRunning) {
+      if (stop) {
+        world_.finish(Outcome::kInterrupted, "interrupted");
+        break;
+      }
+      // Zero-order hold: each robot's newest command; a silent robot is lost after the timeout.
+      missing.clear();
+      {
+        std::lock_guard<std::mutex> lock(inbox_.mutex);
+        const auto now = Clock::now();
+        for (int i = 0; i < world_.robot_count(); ++i) {
+          const auto& l = inbox_.latest[scenario_.robots[i].id];
+          commands[i] = l.input;
+          if (std::chrono::duration<double>(now - l.received).count() > scenario_.run.agent_timeout_s) {
+            missing.push_back(scenario_.robots[i].id);
+          }
+        }
+      }
+      if (!missing.empty()) {
+        end_lost(missing, scenario_.run.agent_timeout_s, false);
+        break;
+      }
+      world_.advance(commands);
+      if (recorder) recorder->add(world_.rows());
+      publish_sensors();
+      publish_status(msg::PHASE_RUNNING);
+      progress();
+      next += std::chrono::duration_cast<Clock::duration>(period);
+      std::this_thread::sleep_until(next);
+    }
+    progress(true);
+  }
+
+  const Scenario& scenario_;
+  WorldNodeOptions options_;
+  World world_;
+  std::uint64_t incarnation_;
+  dds::HeaderStamper odometry_stamper_, scan_stamper_, status_stamper_;  // seq is per writer
+  dds::Participant participant_;
+  dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry_;
+  dds::Writer<msg::RangeScan, msg::RangeScanPubSubType> scan_;
+  dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> status_;
+  CommandInbox inbox_;
+  std::map<int, int> index_of_id_;
+  dds::Reader<Command, CommandPubSubType> commands_;  // last: callbacks use the members above
+  std::vector<int> lost_;
+  Clock::time_point last_progress_{};
+};
+
+}  // namespace
+
+RunSummary run_world_node(const Scenario& scenario, const WorldNodeOptions& options,
+                          const std::atomic<bool>& stop) {
+  WorldNode node(scenario, options);
+  return node.run(stop);
+}
+
+}  // namespace erc::world

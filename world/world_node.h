@@ -1,0 +1,25 @@
+// erc-world's DDS edge: publishes each robot's odometry and range scan, collects commands,
+// advances the world core, publishes WorldStatus. Lockstep or realtime, as the scenario says.
+#pragma once
+
+#include <atomic>
+#include <string>
+
+#include "common/run_record.h"
+#include "common/scenario.h"
+
+namespace erc::world {
+
+struct WorldNodeOptions {
+  int domain_id = 0;
+  std::string profiles_file;
+  std::string record_dir;    // empty: no recording
+  std::string summary_path;  // empty: none
+  bool quiet = false;        // no progress line
+};
+
+// Runs the whole run; returns its summary. `stop` set from a signal handler interrupts it.
+RunSummary run_world_node(const Scenario& scenario, const WorldNodeOptions& options,
+                          const std::atomic<bool>& stop);
+
+}  // namespace erc::world
