@@ -44,9 +44,12 @@ Vec3 tailgating(const Observation& obs, const ControllerContext& ctx, int leader
 
 namespace {
 
-// (1/d - 1/r_a) / d^2 * p_hat for a threat at relative position rel (from threat to robot).
-Vec3 repulsion(const Vec3& rel, double d, double alert_radius_m) {
-  return (1.0 / d - 1.0 / alert_radius_m) / (d * d) * (rel / d);
+// scale (1/d - 1/r_a) / d^2 * p_hat for a threat at relative position rel (threat to robot).
+// Evaluated in the published implementation's order, ((s (1/d - 1/r_a)) / d^2) rel / d: the
+// published figures depend on it to the last bit (PAPER_SETUP.md re-run values).
+Vec3 repulsion(const Vec3& rel, double d, double alert_radius_m, double scale) {
+  const double magnitude = scale * (1.0 / d - 1.0 / alert_radius_m) / (d * d);
+  return Vec3(magnitude * rel) / d;
 }
 
 }  // namespace
@@ -56,9 +59,11 @@ Vec3 obstacle_avoidance(const Observation& obs, const ControllerParams& params) 
   for (const Vec3& o : obs.obstacle_points) {
     const Vec3 rel = obs.position - o;
     const double d = rel.norm();
-    if (d < params.alert_radius_m && d > 0.0) sum += repulsion(rel, d, params.alert_radius_m);
+    if (d < params.alert_radius_m && d > 0.0) {
+      sum += repulsion(rel, d, params.alert_radius_m, params.obstacle_term_scale);
+    }
   }
-  return params.k_o * params.obstacle_term_scale * sum;
+  return params.k_o * sum;
 }
 
 Vec3 inter_agent_avoidance(const Observation& obs, const ControllerParams& params) {
@@ -67,11 +72,11 @@ Vec3 inter_agent_avoidance(const Observation& obs, const ControllerParams& param
     const Vec3 rel = obs.position - peer.position;
     const double d = rel.norm();
     if (d < params.alert_radius_m && d > 0.0) {
-      sum += repulsion(rel, d, params.alert_radius_m);
+      sum += repulsion(rel, d, params.alert_radius_m, params.inter_agent_term_scale);
       if (params.inter_agent_peer_velocity) sum += peer.velocity;
     }
   }
-  return params.k_i * params.inter_agent_term_scale * sum;
+  return params.k_i * sum;
 }
 
 WidthEstimate estimate_width(const Vec3& position, const std::vector<Vec3>& points,

@@ -44,7 +44,9 @@ class ErcController final : public Controller {
       d.leader = select_leader(obs, p.u_ref);
       v += tailgating(obs, ctx_, d.leader);
     }
-    v += obstacle_avoidance(obs, p) + inter_agent_avoidance(obs, p);
+    // Summed left to right, ((v^m + v^f|t) + v^o) + v^i, as the published implementation does.
+    v += obstacle_avoidance(obs, p);
+    v += inter_agent_avoidance(obs, p);
     d.desired_velocity = v;
     d.acceleration = acceleration_toward(v, obs.velocity, ctx_.step_s, ctx_.u_max_mps2);
     return d;
@@ -83,9 +85,11 @@ class BaselineController final : public Controller {
     d.mode = Mode::kNone;
     Vec3 v = migration(p.v_ref_mps, p.u_ref) + formation(obs, ctx_, 1.0);
     if (kind_ == Baseline::kIapf) {
-      v += obstacle_avoidance(obs, p) + inter_agent_avoidance(obs, p);
+      v += obstacle_avoidance(obs, p);
+      v += inter_agent_avoidance(obs, p);
     } else {
-      v += apf_obstacle(obs) + apf_inter_agent(obs);
+      v += apf_obstacle(obs);
+      v += apf_inter_agent(obs);
     }
     v += random_.next(p.random_gain);
     d.desired_velocity = v;

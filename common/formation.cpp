@@ -11,7 +11,8 @@ std::vector<Vec3> polygon_offsets(int n, double radius_m) {
   if (n <= 0) return out;
   out.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+    // (2 pi / n) i, in the published implementation's order: its figures depend on the bits.
+    const double a = 2.0 * std::numbers::pi / static_cast<double>(n) * static_cast<double>(i);
     out.emplace_back(radius_m * std::cos(a), radius_m * std::sin(a), 0.0);
   }
   return out;

@@ -441,9 +441,10 @@ std::string point_text(const Vec2& p) {
 // ---------------------------------------------------------------------------------------------
 // Sections
 
-// Convex polygon check; reorders `pts` counter-clockwise. Collinear or repeated points, reflex
+// Convex polygon check. The vertices keep the order they were given in (either orientation):
+// the nearest-point arithmetic then rounds as the published implementation's does. Collinear or repeated points, reflex
 // corners and self-intersecting (star) outlines are all rejected.
-void check_convex(std::vector<Vec2>& pts, const Node& n, const std::string& path) {
+void check_convex(const std::vector<Vec2>& pts, const Node& n, const std::string& path) {
   const std::string expected = "a convex polygon of at least 3 points";
   const std::size_t count = pts.size();
   if (count < 3) {
@@ -480,7 +481,6 @@ void check_convex(std::vector<Vec2>& pts, const Node& n, const std::string& path
     fail(n.loc, path, expected,
          "a self-intersecting outline winding " + std::to_string(turns) + " times");
   }
-  if (sign < 0) std::reverse(pts.begin(), pts.end());
 }
 
 Obstacle read_obstacle(const Node& node, const std::string& path) {

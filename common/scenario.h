@@ -23,7 +23,8 @@ enum class ObstacleKind { kPolygon, kBox, kCylinder, kSphere };
 struct Obstacle {
   ObstacleKind kind = ObstacleKind::kPolygon;
   std::string name;
-  // kPolygon: convex polygon in the xy plane, counter-clockwise after loading, extruded over z.
+  // kPolygon: convex polygon in the xy plane, vertices in the order given (either orientation),
+  // extruded over z.
   std::vector<Vec2> polygon;
   double z_min_m = -1.0;
   double z_max_m = 3.0;

@@ -7,3 +7,21 @@ add_executable(unit_tests ${UNIT_TEST_SOURCES})
 target_link_libraries(unit_tests PRIVATE erc::runner GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE ERC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+
+# Integration tests: real processes over DDS, each on a DDS domain of its own (so they run in
+# parallel) and, where the machine allows, in a network namespace with only loopback.
+set(ERC_INTEGRATION_DOMAIN 40)
+function(erc_integration_test name)
+  math(EXPR domain "${ERC_INTEGRATION_DOMAIN} + 1")
+  set(ERC_INTEGRATION_DOMAIN ${domain} PARENT_SCOPE)
+  add_test(NAME integration.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/${name}.sh)
+  set_tests_properties(integration.${name} PROPERTIES
+    ENVIRONMENT "ERC_BUILD=${PROJECT_BINARY_DIR};ERC_TOP=${PROJECT_SOURCE_DIR};ERC_DOMAIN=${domain}"
+    TIMEOUT 300)
+endfunction()
+erc_integration_test(bad_input)
+erc_integration_test(reproduce_published)
+erc_integration_test(determinism)
+erc_integration_test(realtime)
+erc_integration_test(agent_loss)

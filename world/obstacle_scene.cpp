@@ -31,6 +31,12 @@ struct Prism {
   std::vector<Vec2> v;       // vertices, counter-clockwise
   std::vector<Vec2> e;       // e[i] = v[i+1] - v[i]
   std::vector<double> e2;    // |e[i]|^2 > 0
+  // The same polygon in the order the scenario lists it, for the nearest-point arithmetic:
+  // a + t (b - a) rounds differently when an edge runs the other way, and a robot straight
+  // above a wall's horizontal edge is "ahead" of it or not by that rounding. Keeping the
+  // given order makes the results equal the published implementation's to the last bit.
+  std::vector<Vec2> g, ge;
+  std::vector<double> ge2;
   double z_min = 0, z_max = 0;
 };
 
@@ -51,18 +57,18 @@ Vec3 prism_nearest(const Prism& pr, const Vec3& p) {
   if (inside) return Vec3(q.x(), q.y(), z);
   // For each edge: the perpendicular foot when it falls within the edge, else the nearer
   // endpoint; the closest over the edges (the first one on an exact tie).
-  Vec2 best = pr.v[0];
+  Vec2 best = pr.g[0];
   double best_d2 = kInf;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec2& a = pr.v[i];
-    const double t = (q - a).dot(pr.e[i]) / pr.e2[i];
+    const Vec2& a = pr.g[i];
+    const double t = (q - a).dot(pr.ge[i]) / pr.ge2[i];
     Vec2 c;
     if (t <= 0) {
       c = a;
     } else if (t >= 1) {
-      c = pr.v[(i + 1) % n];
+      c = pr.g[(i + 1) % n];
     } else {
-      c = a + t * pr.e[i];
+      c = a + t * pr.ge[i];
     }
     const double d2 = (q - c).squaredNorm();
     if (d2 < best_d2) {
@@ -104,6 +110,7 @@ Prism make_prism(int index, const Obstacle& o) {
 
   double area2 = 0;  // twice the signed area
   for (std::size_t i = 0; i < n; ++i) area2 += cross2(pr.v[i], pr.v[(i + 1) % n]);
+  pr.g = pr.v;
   if (area2 < 0) {
     std::reverse(pr.v.begin(), pr.v.end());
     area2 = -area2;
@@ -114,9 +121,13 @@ Prism make_prism(int index, const Obstacle& o) {
 
   pr.e.resize(n);
   pr.e2.resize(n);
+  pr.ge.resize(n);
+  pr.ge2.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     pr.e[i] = pr.v[(i + 1) % n] - pr.v[i];
     pr.e2[i] = pr.e[i].squaredNorm();
+    pr.ge[i] = pr.g[(i + 1) % n] - pr.g[i];
+    pr.ge2[i] = pr.ge[i].squaredNorm();
   }
   double turning = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -263,7 +274,7 @@ struct ClearanceSearch {
 };
 
 bool clearance_step(fcl::CollisionObjectd* tree_object, fcl::CollisionObjectd* /*query*/,
-                           void* data, double& min_dist) {
+                    void* data, double& min_dist) {
   auto* s = static_cast<ClearanceSearch*>(data);
   const int i = index_of(tree_object);
   const double d = s->scene->nearest_point(s->p, i).distance_m;

@@ -8,6 +8,8 @@
 #include <optional>
 #include <thread>
 
+#include <unistd.h>
+
 #include "common/dds_node.h"
 #include "common/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -149,15 +151,17 @@ class WorldNode {
     status_.write(s);
   }
 
-  void progress(bool force = false) {
+  // On a terminal one line redrawn twice a second; in a log a line every 5 s.
+  void progress(bool final = false) {
     if (options_.quiet) return;
+    static const bool tty = isatty(STDERR_FILENO) != 0;
     const auto now = Clock::now();
-    if (!force && now - last_progress_ < std::chrono::milliseconds(500)) return;
+    if (!final && now - last_progress_ < (tty ? std::chrono::milliseconds(500) : std::chrono::seconds(5))) return;
     last_progress_ = now;
-    std::fprintf(stderr, "\rerc-world: step %ld/%d  t=%.2f s  min robot dist %.3f m  ",
-                 static_cast<long>(world_.step()), scenario_.steps_limit(), world_.time_s(),
-                 world_.min_robot_distance_m());
-    if (force) std::fputc('\n', stderr);
+    std::fprintf(stderr, "%serc-world: step %ld/%d  t=%.2f s  min robot distance %.3f m  clearance %.3f m%s",
+                 tty ? "\r" : "", static_cast<long>(world_.step()), scenario_.steps_limit(),
+                 world_.time_s(), world_.min_robot_distance_m(), world_.min_obstacle_clearance_m(),
+                 tty && !final ? "  " : "\n");
   }
 
   void end_lost(const std::vector<int>& missing, double waited_s, bool startup) {

@@ -109,7 +109,7 @@ TEST(InterAgentAvoidance, RepulsionAndOptionalPeerVelocity) {
   const double magnitude = 16.0 * (1.0 / 0.6 - 1.0 / 0.9) / 0.36;
   expect_vec(inter_agent_avoidance(obs, p), Vec3(-magnitude, 0, 0), 1e-12);
   p.inter_agent_peer_velocity = true;  // the paper's + v_j, for the peer within r_a only
-  expect_vec(inter_agent_avoidance(obs, p), Vec3(-magnitude + 16.0, 0, 0), 1e-12);
+  expect_vec(inter_agent_avoidance(obs, p), Vec3(-magnitude + 8.0, 0, 0), 1e-12);  // k_i v_j
 }
 
 TEST(EstimateWidth, NearestAheadOnEachSide) {

@@ -267,7 +267,7 @@ TEST(Scenario, UrefIsNormalised) {
   EXPECT_NEAR(s.controller.u_ref.norm(), 1.0, 1e-15);
 }
 
-TEST(Scenario, PolygonsAreStoredCounterClockwise) {
+TEST(Scenario, PolygonsKeepTheirVertexOrder) {
   const Scenario s = load(
       "robots: {count: 1}\nmap:\n  obstacles:\n"
       "    - {name: cw, polygon: [[0, 0], [0, 1], [1, 1], [1, 0]]}\n"
@@ -277,10 +277,11 @@ TEST(Scenario, PolygonsAreStoredCounterClockwise) {
     SCOPED_TRACE(o.name);
     EXPECT_EQ(o.kind, ObstacleKind::kPolygon);
     ASSERT_EQ(o.polygon.size(), 4u);
-    EXPECT_GT(signed_area(o.polygon), 0.0);
   }
+  EXPECT_LT(signed_area(s.map.obstacles[0].polygon), 0.0);  // clockwise, as given
+  EXPECT_EQ(s.map.obstacles[0].polygon[1], Vec2(0, 1));
   const Obstacle& ccw = s.map.obstacles[1];
-  EXPECT_EQ(ccw.polygon[1], Vec2(1, 0));  // counter-clockwise input is kept as given
+  EXPECT_EQ(ccw.polygon[1], Vec2(1, 0));
   EXPECT_EQ(ccw.z_min_m, 0.0);
   EXPECT_EQ(ccw.z_max_m, 2.0);
   EXPECT_EQ(s.map.obstacles[0].z_min_m, -1.0);  // default z range
@@ -753,7 +754,7 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
   EXPECT_EQ(s.map.x_max_m, 25.0);
   EXPECT_EQ(s.map.y_min_m, 0.0);
   EXPECT_EQ(s.map.y_max_m, 6.5);
-  // The paper's polygons, as listed; stored counter-clockwise, so compare as vertex cycles.
+  // The paper's polygons, exactly as listed.
   const std::vector<std::vector<Vec2>> polygons = {
       {Vec2(-5, 3), Vec2(-5.5, 3.5), Vec2(-4.5, 4), Vec2(-4, 3)},
       {Vec2(-10, 0.7), Vec2(-9.5, 1.5), Vec2(-8.5, 1.9), Vec2(-9, 0.7)},
@@ -769,17 +770,7 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
     EXPECT_EQ(o.kind, ObstacleKind::kPolygon);
     EXPECT_EQ(o.z_min_m, -1.0);
     EXPECT_EQ(o.z_max_m, 3.0);
-    EXPECT_GT(signed_area(o.polygon), 0.0);
-    std::vector<Vec2> given = polygons[k];
-    if (signed_area(given) < 0) std::reverse(given.begin(), given.end());
-    ASSERT_EQ(o.polygon.size(), given.size());
-    // Same cycle: find the rotation that lines the first stored vertex up.
-    std::size_t shift = 0;
-    while (shift < given.size() && given[shift] != o.polygon[0]) ++shift;
-    ASSERT_LT(shift, given.size());
-    for (std::size_t i = 0; i < given.size(); ++i) {
-      EXPECT_EQ(o.polygon[i], given[(i + shift) % given.size()]) << i;
-    }
+    EXPECT_EQ(o.polygon, polygons[k]);
   }
 }
 
@@ -805,6 +796,15 @@ TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
     same.controller.width_range = WidthRange::kUnlimited;
     same.controller.inter_agent_peer_velocity = false;
     same.run.update = UpdateOrder::kSequential;
+    if (same.task.shape == "polygon") {
+      // The published pentagon lists its offsets as numpy computes them: within 4e-16 of ours.
+      EXPECT_EQ(pub.task.shape, "offsets");
+      ASSERT_EQ(pub.task.offsets.size(), 5u);
+      for (int i = 0; i < 5; ++i) {
+        EXPECT_LT((pub.task.offsets[i] - same.task.offsets[i]).norm(), 4e-16) << i;
+      }
+      same.task = pub.task;
+    }
     expect_same(pub, same);
   }
 }

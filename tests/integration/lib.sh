@@ -1,0 +1,33 @@
+# Shared by the integration tests. Each test runs in a network namespace of its own with only
+# the loopback interface (when it can make one), so nothing it starts can reach another host
+# whatever a DDS profile says; its DDS domain id is its own, so tests run in parallel.
+set -euo pipefail
+
+: "${ERC_BUILD:?set by ctest}" "${ERC_TOP:?set by ctest}" "${ERC_DOMAIN:?set by ctest}"
+LAUNCH=$ERC_BUILD/tools/erc-launch
+SIM=$ERC_BUILD/tools/erc-sim
+PY=/usr/bin/python3
+SCEN=$ERC_TOP/deploy/scenarios
+WORK=$(mktemp -d /tmp/erc-test-XXXXXX)
+trap 'rm -rf "$WORK"' EXIT
+
+# Re-runs the calling script inside `unshare -n` with lo up, once.
+isolate() {
+  if [ -z "${ERC_ISOLATED:-}" ] && command -v unshare > /dev/null && unshare -n true 2> /dev/null; then
+    export ERC_ISOLATED=1
+    exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" "$@"
+  fi
+}
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# json FILE KEY: a top-level value of a summary.
+json() { "$PY" -c 'import json,sys; v=json.load(open(sys.argv[1]))[sys.argv[2]]; print(v if not isinstance(v,(list,dict)) else json.dumps(v))' "$1" "$2"; }
+
+# No project process of this test's domain may be left running.
+assert_no_leftovers() {
+  sleep 0.3
+  local left
+  left=$(pgrep -af "erc-(world|agent).*--domain $ERC_DOMAIN( |\$)" || true)
+  [ -z "$left" ] || fail "processes left behind: $left"
+}
