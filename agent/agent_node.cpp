@@ -82,6 +82,7 @@ class AgentNode {
     const std::int64_t step = m.header().step();
     if (odometry_ && step < odometry_->step) return;
     odometry_ = Odometry{step, BodyState{dds::from_wire(m.position()), dds::from_wire(m.velocity())}};
+    ++odometry_count_;
     changed_.notify_all();
   }
   void on_scan(const msg::RangeScan& m) {
@@ -199,42 +200,78 @@ class AgentNode {
     }
   }
 
-  // Realtime: a control loop on our own timer with whatever data is newest.
+  // Realtime: the control loop runs when the robot's odometry arrives (as on a robot whose state
+  // estimator ticks at the control rate), with whatever peer data is newest. It waits at most half
+  // a period for peers' states of the same step, and computes without the late ones.
+  // Without odometry it keeps re-publishing its state once a period, and gives up on the world
+  // after the timeout.
   int run_realtime(const std::atomic<bool>& stop) {
     const double period_s = scenario_.step_s / scenario_.run.time_scale;
     const double stale_s = std::max(10 * period_s, 0.2);
-    auto next = Clock::now();
+    const auto period = std::chrono::duration<double>(period_s);
+    const auto peer_wait = std::chrono::duration<double>(0.5 * period_s);
     auto last_odometry = Clock::now();
     std::int64_t last_step = -1;
+    std::uint64_t odometry_seen = 0;
+    BodyState body;
+    bool have_state = false;
     while (!stop) {
       std::optional<Observation> obs;
-      BodyState body;
       std::int64_t step = 0;
       {
-        std::lock_guard<std::mutex> lock(mutex_);
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait_for(lock, period, [&] {
+          return ended_ || stop || (scan_ && odometry_count_ > odometry_seen);
+        });
         if (ended_) return 0;
-        if (odometry_ && scan_) {
+        const bool fresh = scan_ && odometry_count_ > odometry_seen;
+        odometry_seen = odometry_count_;
+        if (fresh && odometry_->step > last_step) {
           body = odometry_->body;
           step = odometry_->step;
+          have_state = true;
+          last_odometry = Clock::now();
+          lock.unlock();
+          publish_state(step, body);
+          lock.lock();
+          // The swarm starts together: no command until every peer has been heard (the world
+          // keeps publishing the start meanwhile), unless the start-up timeout runs out.
+          if (!heard_all_peers()) {
+            if (std::chrono::duration<double>(Clock::now() - epoch_).count() < scenario_.run.startup_timeout_s) continue;
+          }
+          last_step = step;
+          changed_.wait_for(lock, peer_wait, [&] {
+            for (int peer : peers_.peer_ids()) {
+              const PeerSample* s = peers_.latest(peer);
+              if (s == nullptr || s->step < step) return ended_ || stop;
+            }
+            return true;
+          });
           obs = observe(body, step, scan_->points, peers_.fresh_peers(now_s(), stale_s));
         }
       }
       if (obs) {
-        if (step != last_step) last_odometry = Clock::now(), last_step = step;
-        publish_state(step, body);
         const Decision d = controller_->compute(*obs);
         last_ = d;
         publish_command(step, d);
+        continue;
       }
+      if (have_state) publish_state(last_step, body);  // keep peers and monitors informed
       const double silent_s = std::chrono::duration<double>(Clock::now() - last_odometry).count();
-      if (silent_s > std::max(scenario_.run.agent_timeout_s, scenario_.run.startup_timeout_s)) {
+      const double limit_s = last_step < 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
+      if (silent_s > limit_s) {
         std::fprintf(stderr, "erc-agent %d: no odometry for %.1f s: world lost\n", id_, silent_s);
         return 1;
       }
-      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
-      std::this_thread::sleep_until(next);
     }
     return 0;
+  }
+
+  bool heard_all_peers() const {
+    for (int peer : peers_.peer_ids()) {
+      if (peers_.latest(peer) == nullptr) return false;
+    }
+    return true;
   }
 
   struct Odometry {
@@ -254,6 +291,7 @@ class AgentNode {
   std::condition_variable changed_;
   PeerTable peers_;
   std::optional<Odometry> odometry_;
+  std::uint64_t odometry_count_ = 0;  // samples received, repeats of a step included
   std::optional<Scan> scan_;
   bool ended_ = false;
   Decision last_;

@@ -261,6 +261,8 @@ class WorldNode {
         for (int i = 0; i < world_.robot_count(); ++i) {
           const auto& l = inbox_.latest[scenario_.robots[i].id];
           commands[i] = l.input;
+          ++commands_applied_;
+          if (l.step != world_.step()) ++commands_late_;
           if (std::chrono::duration<double>(now - l.received).count() > scenario_.run.agent_timeout_s) {
             missing.push_back(scenario_.robots[i].id);
           }
@@ -276,9 +278,14 @@ class WorldNode {
       publish_status(msg::PHASE_RUNNING);
       progress();
       next += std::chrono::duration_cast<Clock::duration>(period);
+      if (Clock::now() > next + std::chrono::duration_cast<Clock::duration>(period)) ++ticks_overrun_;
       std::this_thread::sleep_until(next);
     }
     progress(true);
+    if (!options_.quiet || commands_late_ > 0) {
+      std::fprintf(stderr, "erc-world: realtime: %ld of %ld commands were not for the current step; %ld ticks overran\n",
+                   commands_late_, commands_applied_, ticks_overrun_);
+    }
   }
 
   const Scenario& scenario_;
@@ -295,6 +302,7 @@ class WorldNode {
   dds::Reader<Command, CommandPubSubType> commands_;  // last: callbacks use the members above
   std::vector<int> lost_;
   Clock::time_point last_progress_{};
+  long commands_applied_ = 0, commands_late_ = 0, ticks_overrun_ = 0;  // realtime statistics
 };
 
 }  // namespace

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # A realtime run at --time-scale 4 completes, with the outcome and travel time of the lockstep run
-# within a few percent.
+# within a few percent. On the forest pentagon: on the paper's full map the paper's ERC passes
+# within millimetres of contact, so any timing difference can flip the outcome (PAPER_SETUP.md
+# note 3; making ERC safe is a later issue).
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-scenario=$SCEN/published-pentagon.yaml
-"$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --update simultaneous --summary "$WORK/lock.json" --quiet > /dev/null || true
-"$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --update simultaneous --clock realtime --time-scale 4 --summary "$WORK/rt.json" --quiet > "$WORK/out" 2>&1 || true
+scenario=$SCEN/forest-pentagon.yaml
+"$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --summary "$WORK/lock.json" --quiet > /dev/null || true
+"$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --clock realtime --time-scale 4 --summary "$WORK/rt.json" --quiet > "$WORK/out" 2>&1 || true
 cat "$WORK/out"
 lo=$(json "$WORK/lock.json" outcome); ro=$(json "$WORK/rt.json" outcome)
 [ "$lo" = "$ro" ] || fail "outcome: lockstep $lo, realtime $ro"
