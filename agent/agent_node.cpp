@@ -43,9 +43,9 @@ class AgentNode {
         command_writer_(participant_, dds::kCommandTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
                       [this](const msg::RobotState& m, const dds::fdds::SampleInfo&) { on_state(m); }),
-        odometry_reader_(participant_, dds::kOdometryTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
+        odometry_reader_(participant_, dds::robot_topic(dds::kOdometryTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
                          [this](const msg::Odometry& m, const dds::fdds::SampleInfo&) { on_odometry(m); }),
-        scan_reader_(participant_, dds::kScanTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
+        scan_reader_(participant_, dds::robot_topic(dds::kScanTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
                      [this](const msg::RangeScan& m, const dds::fdds::SampleInfo&) { on_scan(m); }),
         status_reader_(participant_, dds::kWorldStatusTopic, "lockstep_reader",
                        [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo&) { on_status(m); }) {

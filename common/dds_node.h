@@ -32,8 +32,14 @@ class DdsError : public std::runtime_error {
 
 // Topic names of the wire contract (idl/README.md).
 inline constexpr const char* kStateTopic = "erc/state";
+// Odometry and scans go on one topic per robot, "erc/odometry/<id>": each agent then receives
+// only its own. (A content filter on one shared topic was measured 3x slower in lockstep, a
+// shared topic read by everyone 1.3x slower.)
 inline constexpr const char* kOdometryTopic = "erc/odometry";
 inline constexpr const char* kScanTopic = "erc/scan";
+inline std::string robot_topic(const char* base, int robot_id) {
+  return std::string(base) + "/" + std::to_string(robot_id);
+}
 inline constexpr const char* kCommandTopic = "erc/command";
 inline constexpr const char* kWorldStatusTopic = "erc/world_status";
 

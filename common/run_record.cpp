@@ -110,7 +110,8 @@ std::string to_json(const RunSummary& s) {
   o << "  \"seed\": " << s.seed << ",\n";
   o << "  \"clock\": " << quoted(s.clock) << ",\n";
   o << "  \"update\": " << quoted(s.update) << ",\n";
-  o << "  \"wall_time_s\": " << num(s.wall_time_s) << "\n";
+  o << "  \"wall_time_s\": " << num(s.wall_time_s) << ",\n";
+  o << "  \"startup_wall_s\": " << num(s.startup_wall_s) << "\n";
   o << "}\n";
   return o.str();
 }
@@ -147,7 +148,8 @@ std::string format_result_table(const RunSummary& s) {
                                  (c.other_name.empty() ? std::to_string(c.other) : c.other_name);
     row("", "t=" + fixed(c.t_s, 2) + " s  " + what + " at " + fixed(c.distance_m, 3) + " m");
   }
-  row("wall time", fixed(s.wall_time_s, 2) + " s");
+  row("wall time", fixed(s.wall_time_s, 2) + " s" +
+                       (s.startup_wall_s > 0 ? " (" + fixed(s.startup_wall_s, 2) + " s start-up)" : ""));
   return o.str();
 }
 

@@ -64,6 +64,7 @@ struct RunSummary {
   std::string clock;
   std::string update;
   double wall_time_s = 0.0;
+  double startup_wall_s = 0.0;  // of wall_time_s: until every agent had sent its first command
 };
 
 void write_csv_header(std::ostream& out);

@@ -49,12 +49,17 @@ class WorldNode {
         scan_stamper_(incarnation_),
         status_stamper_(incarnation_),
         participant_(options.domain_id, options.profiles_file, "erc-world"),
-        odometry_(participant_, dds::kOdometryTopic, writer_profile()),
-        scan_(participant_, dds::kScanTopic, writer_profile()),
         status_(participant_, dds::kWorldStatusTopic, "lockstep_writer"),
         commands_(participant_, dds::kCommandTopic, reader_profile(),
                   [this](const Command& c, const dds::fdds::SampleInfo&) { on_command(c); }) {
-    for (int i = 0; i < world_.robot_count(); ++i) index_of_id_[scenario.robots[i].id] = i;
+    for (int i = 0; i < world_.robot_count(); ++i) {
+      index_of_id_[scenario.robots[i].id] = i;
+      const int id = scenario.robots[i].id;
+      odometry_.push_back(std::make_unique<OdometryWriter>(
+          participant_, dds::robot_topic(dds::kOdometryTopic, id), writer_profile()));
+      scan_.push_back(std::make_unique<ScanWriter>(participant_, dds::robot_topic(dds::kScanTopic, id),
+                                                   writer_profile()));
+    }
   }
 
   RunSummary run(const std::atomic<bool>& stop) {
@@ -71,6 +76,7 @@ class WorldNode {
     }
     RunSummary summary = world_.summary();
     summary.wall_time_s = seconds_since(wall_start);
+    summary.startup_wall_s = std::chrono::duration<double>(started_ - wall_start).count();
     publish_status(msg::PHASE_ENDED);
     if (recorder) recorder->finish(summary);
     if (!options_.summary_path.empty()) write_file_atomically(options_.summary_path, to_json(summary));
@@ -118,8 +124,8 @@ class WorldNode {
       scan.range_m(std::isfinite(world_.scan_range_m()) ? world_.scan_range_m() : -1.0);
       for (const Vec3& p : world_.scan(i)) scan.points().push_back(dds::to_wire(p));
       // Scan first: an agent starts its step when the odometry arrives, with the scan in hand.
-      scan_.write(scan);
-      odometry_.write(odo);
+      scan_[i]->write(scan);
+      odometry_[i]->write(odo);
     }
   }
 
@@ -152,6 +158,16 @@ class WorldNode {
   }
 
   // On a terminal one line redrawn twice a second; in a log a line every 5 s.
+  // Status while running: at 50 Hz of wall time at most, and at every collision, so that the
+  // status does not cost the lockstep loop a sample per agent per step.
+  void maybe_publish_status() {
+    const auto now = Clock::now();
+    if (now - last_status_ < std::chrono::milliseconds(20) && world_.collisions().size() == collisions_published_) return;
+    last_status_ = now;
+    collisions_published_ = world_.collisions().size();
+    publish_status(msg::PHASE_RUNNING);
+  }
+
   void progress(bool final = false) {
     if (options_.quiet) return;
     static const bool tty = isatty(STDERR_FILENO) != 0;
@@ -179,7 +195,7 @@ class WorldNode {
     std::vector<ControlInput> commands(world_.robot_count());
     while (world_.outcome() == Outcome::kRunning) {
       publish_sensors();
-      publish_status(msg::PHASE_RUNNING);
+      maybe_publish_status();
       const std::int64_t step = world_.step();
       const bool startup = step == 0;
       const double timeout_s = startup ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s;
@@ -210,13 +226,14 @@ class WorldNode {
         }
       }
       if (stop) {
-        world_.finish(Outcome::kInterrupted, "interrupted");
+        world_.finish(Outcome::kInterrupted, "stopped by a signal");
         break;
       }
       if (!missing.empty()) {
         end_lost(missing, timeout_s, startup);
         break;
       }
+      if (startup) started_ = Clock::now();
       world_.advance(commands);
       if (recorder) recorder->add(world_.rows());
       progress();
@@ -247,10 +264,11 @@ class WorldNode {
       end_lost(missing, scenario_.run.startup_timeout_s, true);
       return;
     }
+    started_ = Clock::now();
     auto next = Clock::now();
     while (world_.outcome() == Outcome::kRunning) {
       if (stop) {
-        world_.finish(Outcome::kInterrupted, "interrupted");
+        world_.finish(Outcome::kInterrupted, "stopped by a signal");
         break;
       }
       // Zero-order hold: each robot's newest command; a silent robot is lost after the timeout.
@@ -275,7 +293,7 @@ class WorldNode {
       world_.advance(commands);
       if (recorder) recorder->add(world_.rows());
       publish_sensors();
-      publish_status(msg::PHASE_RUNNING);
+      maybe_publish_status();
       progress();
       next += std::chrono::duration_cast<Clock::duration>(period);
       if (Clock::now() > next + std::chrono::duration_cast<Clock::duration>(period)) ++ticks_overrun_;
@@ -294,14 +312,19 @@ class WorldNode {
   std::uint64_t incarnation_;
   dds::HeaderStamper odometry_stamper_, scan_stamper_, status_stamper_;  // seq is per writer
   dds::Participant participant_;
-  dds::Writer<msg::Odometry, msg::OdometryPubSubType> odometry_;
-  dds::Writer<msg::RangeScan, msg::RangeScanPubSubType> scan_;
+  using OdometryWriter = dds::Writer<msg::Odometry, msg::OdometryPubSubType>;
+  using ScanWriter = dds::Writer<msg::RangeScan, msg::RangeScanPubSubType>;
+  std::vector<std::unique_ptr<OdometryWriter>> odometry_;  // by robot index
+  std::vector<std::unique_ptr<ScanWriter>> scan_;
   dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> status_;
   CommandInbox inbox_;
   std::map<int, int> index_of_id_;
   dds::Reader<Command, CommandPubSubType> commands_;  // last: callbacks use the members above
   std::vector<int> lost_;
   Clock::time_point last_progress_{};
+  Clock::time_point started_{};
+  Clock::time_point last_status_{};
+  std::size_t collisions_published_ = 0;  // every agent's first command in
   long commands_applied_ = 0, commands_late_ = 0, ticks_overrun_ = 0;  // realtime statistics
 };
 

@@ -126,7 +126,7 @@
           <nanosec>1000000</nanosec>
         </initialHeartbeatDelay>
         <heartbeatPeriod>
-          <nanosec>50000000</nanosec>
+          <nanosec>10000000</nanosec>
         </heartbeatPeriod>
         <nackResponseDelay>
           <sec>0</sec>

@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
 
   using Clock = std::chrono::steady_clock;
   std::optional<Clock::time_point> world_done;
-  bool forwarded = false, terminated = false, killed = false;
+  bool forwarded = false, terminated = false, killed = false, failed_start = false;
   while (!children.empty()) {
     if (g_signal != 0 && !forwarded) {
       forwarded = true;
@@ -176,6 +176,12 @@ int main(int argc, char** argv) {
         if (!WIFEXITED(status)) std::cerr << "erc-launch: erc-world " << describe(status) << "\n";
       } else if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && !world_done && !forwarded) {
         std::cerr << "erc-launch: " << name << " " << describe(status) << "\n";
+        // An agent that could not start (exit 2) fails the whole start at once. One that dies
+        // mid-run is for the world to notice, as it would be on real robots: agent_lost.
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 2) {
+          failed_start = true;
+          kill(-group, SIGTERM);
+        }
       }
       continue;
     }
@@ -194,7 +200,7 @@ int main(int argc, char** argv) {
   }
   std::filesystem::remove_all(tmp_dir);
 
-  if (world_status < 0) return 2;
+  if (failed_start || world_status < 0) return 2;
   if (WIFEXITED(world_status)) return WEXITSTATUS(world_status);
   return forwarded ? 130 : 1;
 }
