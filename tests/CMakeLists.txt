@@ -27,3 +27,5 @@ erc_integration_test(realtime)
 erc_integration_test(agent_loss)
 erc_integration_test(loopback_only)
 set_tests_properties(integration.loopback_only PROPERTIES SKIP_RETURN_CODE 77)
+# A realtime run needs its deadlines: nothing else may load the two cores meanwhile.
+set_tests_properties(integration.realtime PROPERTIES RUN_SERIAL TRUE)
