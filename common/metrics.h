@@ -22,6 +22,8 @@ class MetricsAccumulator {
   void fill(RunSummary& summary) const;
 
   long steps() const { return steps_; }
+  double min_robot_distance_m() const { return min_robot_distance_m_; }
+  double min_obstacle_clearance_m() const { return min_obstacle_clearance_m_; }
 
  private:
   int n_;

@@ -11,3 +11,12 @@ target_link_libraries(erc-launch PRIVATE erc::core CLI11::CLI11)
 target_compile_definitions(erc-launch PRIVATE
   ERC_WORLD_BIN="$<TARGET_FILE:erc-world>" ERC_AGENT_BIN="$<TARGET_FILE:erc-agent>")
 add_dependencies(erc-launch erc-world erc-agent)
+
+# erc-monitor: the live dashboard (pure model + ncurses view + DDS edge).
+find_package(Curses REQUIRED)
+add_library(erc_monitor_core STATIC monitor/monitor_model.cpp)
+add_library(erc::monitor_core ALIAS erc_monitor_core)
+target_link_libraries(erc_monitor_core PUBLIC erc::core)
+add_executable(erc-monitor monitor/erc_monitor.cpp monitor/dashboard.cpp)
+target_include_directories(erc-monitor PRIVATE ${CURSES_INCLUDE_DIRS})
+target_link_libraries(erc-monitor PRIVATE erc::monitor_core erc::world_core erc::dds CLI11::CLI11 ${CURSES_LIBRARIES})

@@ -48,6 +48,9 @@ class World {
   const std::vector<StepRow>& rows() const { return rows_; }
   double min_robot_distance_m() const { return min_robot_distance_m_; }
   double min_obstacle_clearance_m() const { return min_obstacle_clearance_m_; }
+  // The same over the run so far, the start included.
+  double run_min_robot_distance_m() const { return metrics_.min_robot_distance_m(); }
+  double run_min_obstacle_clearance_m() const { return metrics_.min_obstacle_clearance_m(); }
   const std::vector<CollisionEvent>& collisions() const { return collisions_; }
   // Metrics so far, outcome and collisions included; wall time is the caller's to fill.
   RunSummary summary() const;

@@ -142,6 +142,8 @@ class WorldNode {
     s.robots_alive(static_cast<std::uint32_t>(world_.robot_count() - lost_.size()));
     s.min_robot_distance_m(world_.min_robot_distance_m());
     s.min_obstacle_clearance_m(world_.min_obstacle_clearance_m());
+    s.run_min_robot_distance_m(world_.run_min_robot_distance_m());
+    s.run_min_obstacle_clearance_m(world_.run_min_obstacle_clearance_m());
     for (const CollisionEvent& c : world_.collisions()) {
       if (s.collisions().size() >= 64) break;
       msg::Collision m;

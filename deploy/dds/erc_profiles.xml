@@ -18,9 +18,14 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- Initial peers 127.0.0.1 expand to the metatraffic ports of participant ids 0..N-1 of the
-             domain. Needs to be >= the number of participants of one domain on this host. -->
-        <maxInitialPeersRange>64</maxInitialPeersRange>
+        <!-- Initial peers 127.0.0.1 expand to the metatraffic unicast ports of participant ids
+             0..N-1 of the domain (7410 + 250*domain + 2*id). N must be >= the number of participants
+             of one domain on this host: two participants whose ids are both >= N never meet.
+             100 keeps every port of domain d below the ports of domain d+1; domain ids 0..231. -->
+        <maxInitialPeersRange>100</maxInitialPeersRange>
+        <!-- Bursts (60 robots answering one step) overflow the 208 KiB default; the kernel caps this
+             at net.core.rmem_max for non-root processes. -->
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
       <!-- Shared memory only (erc_shm). -->
       <transport_descriptor>
@@ -49,7 +54,7 @@
               <sec>10</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <sec>2</sec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>
@@ -90,7 +95,7 @@
               <sec>10</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <sec>2</sec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>

@@ -1,0 +1,204 @@
+// erc-monitor: attaches read-only to a running swarm over DDS and shows its order and safety
+// live, as a terminal dashboard, or as JSON lines / CSV for scripts.
+#include <CLI/CLI.hpp>
+#include <ncurses.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "common/dds_node.h"
+#include "common/scenario.h"
+#include "common/wire.h"
+#include "idl/erc_msgsPubSubTypes.h"
+#include "tools/monitor/dashboard.h"
+#include "tools/monitor/monitor_model.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+using Clock = std::chrono::steady_clock;
+
+erc::monitor::Phase phase_from_wire(std::uint8_t p) {
+  switch (p) {
+    case erc::msg::PHASE_WAITING: return erc::monitor::Phase::kWaiting;
+    case erc::msg::PHASE_RUNNING: return erc::monitor::Phase::kRunning;
+    case erc::msg::PHASE_ENDED: return erc::monitor::Phase::kEnded;
+    default: return erc::monitor::Phase::kUnknown;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "erc-monitor: attaches read-only to a running swarm and shows, live, what the paper plots\n"
+      "after the fact: order, distances against 2r and r, modes, kappa, each robot's health.\n"
+      "Keys: q quit, p pause, m map on/off, ? help.\n"
+      "Exit code: 0 normal end (q, end of run with --json, snapshot printed with --once),\n"
+      "1 no swarm seen within --timeout (with --once or --json), 2 bad input."};
+  std::string scenario_path, csv_path, profiles = erc::dds::default_profiles_path();
+  int domain = 0;
+  bool json = false, once = false;
+  double interval_s = -1.0, timeout_s = 10.0, exit_after_end_s = -1.0, lost_after_s = 1.0;
+  app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, 232));
+  app.add_option("--scenario", scenario_path, "the swarm's scenario: map, expected robots, task offsets");
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  app.add_flag("--json", json, "print one JSON object per interval to stdout, no dashboard; ends with the run");
+  app.add_option("--interval", interval_s, "seconds between refreshes / JSON lines (default 0.1 dashboard, 1.0 JSON)")
+      ->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--csv", csv_path, "also record what the monitor saw, one row per robot per interval");
+  app.add_flag("--once", once, "print one JSON snapshot as soon as the swarm is seen, and exit");
+  app.add_option("--timeout", timeout_s, "--once / --json: give up (exit 1) if no swarm is seen this long")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--exit-after-end", exit_after_end_s, "dashboard: leave this many seconds after the run ends");
+  app.add_option("--lost-after", lost_after_s, "a robot silent this long is shown as lost")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  if (interval_s < 0) interval_s = (json || once) ? 1.0 : 0.1;
+  const bool dashboard = !json && !once;
+  if (dashboard && (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO))) {
+    std::cerr << "erc-monitor: the dashboard needs a terminal; use --json or --once\n";
+    return 2;
+  }
+
+  erc::monitor::MonitorConfig config;
+  config.lost_after_s = lost_after_s;
+  std::optional<erc::Scenario> scenario;
+  std::unique_ptr<erc::monitor::Dashboard> ui;
+  std::ofstream csv;
+  try {
+    if (!scenario_path.empty()) {
+      scenario = erc::load_scenario(scenario_path);
+      config.radius_m = scenario->radius_m;
+      for (std::size_t i = 0; i < scenario->robots.size(); ++i) {
+        config.expected_ids.push_back(scenario->robots[i].id);
+        config.task_offsets[scenario->robots[i].id] = scenario->task.offsets[i];
+      }
+    }
+    if (!csv_path.empty()) {
+      csv.open(csv_path, std::ios::trunc);
+      if (!csv) throw std::runtime_error(csv_path + ": cannot write");
+      csv << erc::monitor::csv_header();
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "erc-monitor: " << e.what() << "\n";
+    return 2;
+  }
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const auto epoch = Clock::now();
+  auto now_s = [&] { return std::chrono::duration<double>(Clock::now() - epoch).count(); };
+  std::mutex mutex;
+  erc::monitor::MonitorModel model(config);
+  int rc = 0;
+  try {
+    erc::dds::Participant participant(domain, profiles, "erc-monitor");
+    erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(
+        participant, erc::dds::kStateTopic, "monitor_reader",
+        [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {
+          erc::monitor::StateSample s;
+          s.id = static_cast<int>(m.robot_id());
+          s.incarnation = m.header().incarnation();
+          s.seq = m.header().seq();
+          s.step = m.header().step();
+          s.position = erc::dds::from_wire(m.position());
+          s.velocity = erc::dds::from_wire(m.velocity());
+          s.mode = erc::dds::mode_from_wire(m.mode());
+          s.kappa = m.kappa();
+          s.leader = m.leader();
+          std::lock_guard<std::mutex> lock(mutex);
+          model.on_state(s, now_s());
+        });
+    erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(
+        participant, erc::dds::kWorldStatusTopic, "monitor_reader",
+        [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo&) {
+          erc::monitor::StatusSample s;
+          s.scenario = m.scenario();
+          s.realtime = m.clock() == 1;
+          s.step = m.header().step();
+          s.sim_time_s = m.sim_time_s();
+          s.step_s = m.step_s();
+          s.phase = phase_from_wire(m.phase());
+          s.outcome = static_cast<erc::Outcome>(m.outcome());
+          s.robots_expected = static_cast<int>(m.robots_expected());
+          s.robots_alive = static_cast<int>(m.robots_alive());
+          s.min_robot_distance_m = m.min_robot_distance_m();
+          s.min_obstacle_clearance_m = m.min_obstacle_clearance_m();
+          s.run_min_robot_distance_m = m.run_min_robot_distance_m();
+          s.run_min_obstacle_clearance_m = m.run_min_obstacle_clearance_m();
+          for (const erc::msg::Collision& c : m.collisions()) {
+            erc::CollisionEvent e;
+            e.t_s = c.t_s();
+            e.kind = c.kind() == erc::msg::COLLISION_ROBOT_ROBOT ? erc::CollisionKind::kRobotRobot
+                                                                  : erc::CollisionKind::kRobotObstacle;
+            e.robot = static_cast<int>(c.robot_a());
+            e.other = c.other();
+            e.distance_m = c.distance_m();
+            s.collisions.push_back(e);
+          }
+          for (auto id : m.lost_robots()) s.lost_robots.push_back(static_cast<int>(id));
+          std::lock_guard<std::mutex> lock(mutex);
+          model.on_status(s, now_s());
+        });
+
+    if (dashboard) ui = std::make_unique<erc::monitor::Dashboard>(scenario ? &*scenario : nullptr);
+    std::optional<double> ended_at, first_seen;
+    auto next = Clock::now();
+    while (!g_stop) {
+      erc::monitor::Snapshot snap;
+      bool seen = false, ended = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        model.tick(now_s());
+        snap = model.snapshot(now_s());
+        seen = model.has_data();
+        ended = model.ended();
+      }
+      if (seen && !first_seen) first_seen = now_s();
+      if (ended && !ended_at) ended_at = now_s();
+      if (ui) {
+        if (!ui->draw(snap)) break;  // q
+        if (ended_at && exit_after_end_s >= 0 && now_s() - *ended_at >= exit_after_end_s) break;
+      } else if (once) {
+        // Let a first round of states come in after the first sample.
+        if (first_seen && now_s() - *first_seen >= std::min(1.0, interval_s)) {
+          std::cout << erc::monitor::to_json_line(snap) << std::endl;
+          if (csv) csv << erc::monitor::to_csv_rows(snap);
+          break;
+        }
+      } else if (seen) {
+        std::cout << erc::monitor::to_json_line(snap) << std::endl;
+        if (csv) csv << erc::monitor::to_csv_rows(snap);
+        if (ended) break;
+      }
+      if (ui && seen && csv) csv << erc::monitor::to_csv_rows(snap);
+      if (!ui && !seen && now_s() > timeout_s) {
+        std::cerr << "erc-monitor: no swarm seen on domain " << domain << " within " << timeout_s << " s\n";
+        rc = 1;
+        break;
+      }
+      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ui ? std::min(interval_s, 0.1) : interval_s));
+      if (ui) {
+        ui->wait_key_until(next);
+      } else {
+        std::this_thread::sleep_until(next);
+      }
+    }
+    ui.reset();
+  } catch (const std::exception& e) {
+    ui.reset();
+    std::cerr << "erc-monitor: " << e.what() << "\n";
+    return 2;
+  }
+  return rc;
+}

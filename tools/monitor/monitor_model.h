@@ -1,0 +1,145 @@
+// What erc-monitor knows of a running swarm, from the robots' published states and the world's
+// status: per-robot health (age, rate, loss, restarts), the swarm's order and safety, events.
+// Pure: the DDS edge feeds it, the terminal and JSON views read snapshots.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/geometry.h"
+#include "common/run_record.h"
+
+namespace erc::monitor {
+
+struct StateSample {
+  int id = 0;
+  std::uint64_t incarnation = 0, seq = 0;
+  std::int64_t step = 0;
+  Vec3 position = Vec3::Zero(), velocity = Vec3::Zero();
+  Mode mode = Mode::kFormation;
+  double kappa = 1.0;
+  int leader = -1;
+};
+
+enum class Phase { kUnknown, kWaiting, kRunning, kEnded };
+const char* to_string(Phase phase);
+
+struct StatusSample {
+  std::string scenario;
+  bool realtime = false;
+  std::int64_t step = 0;
+  double sim_time_s = 0.0, step_s = 0.05;
+  Phase phase = Phase::kUnknown;
+  Outcome outcome = Outcome::kRunning;
+  int robots_expected = 0, robots_alive = 0;
+  double min_robot_distance_m = 0, min_obstacle_clearance_m = 0;
+  double run_min_robot_distance_m = 0, run_min_obstacle_clearance_m = 0;
+  std::vector<CollisionEvent> collisions;
+  std::vector<int> lost_robots;
+};
+
+struct MonitorConfig {
+  std::vector<int> expected_ids;    // from the scenario; empty: whoever shows up
+  std::map<int, Vec3> task_offsets; // for the formation error; empty: not computed
+  double radius_m = 0.3;
+  double lost_after_s = 1.0;        // no state for this long: the robot is lost
+  double history_s = 30.0;          // order sparkline, by wall time
+  std::size_t trail_points = 40;
+  std::size_t event_log = 200;
+};
+
+struct RobotView {
+  int id = 0;
+  bool alive = false;
+  Mode mode = Mode::kFormation;
+  double kappa = 1.0;
+  int leader = -1;
+  double speed_mps = 0.0;
+  Vec3 position = Vec3::Zero();
+  double age_ms = 0.0;
+  double rate_hz = 0.0;
+  double loss = 0.0;  // fraction of samples missing by sequence gaps, this incarnation
+  int restarts = 0;
+  std::int64_t step = 0;
+  std::deque<Vec2> trail;
+};
+
+struct Event {
+  double wall_s = 0.0;
+  double sim_s = 0.0;
+  std::string text;
+};
+
+struct Snapshot {
+  double wall_s = 0.0;
+  std::optional<StatusSample> status;
+  std::int64_t step = 0;           // newest step seen
+  double sim_time_s = 0.0;
+  int robots_alive = 0, robots_expected = 0;
+  double order_polarization = 0.0, order_pairwise = 0.0;  // newest complete step
+  double order_polarization_run = 0.0, order_pairwise_run = 0.0;  // mean over complete steps seen
+  long steps_complete = 0;         // steps for which every live robot's state was seen
+  double min_robot_distance_m = 0.0;      // newest complete step, from the states
+  double run_min_robot_distance_m = 0.0;  // over the run: the world's ground truth when known
+  double min_obstacle_clearance_m = 0.0, run_min_obstacle_clearance_m = 0.0;  // world's
+  int collisions = 0;
+  double formation_error_m = 0.0;  // mean |(p_i - c) - kappa (d_i - d_c)| over live robots
+  std::map<Mode, int> modes;
+  double kappa_min = 0.0, kappa_mean = 0.0;
+  std::vector<RobotView> robots;   // by id
+  std::vector<double> order_history;  // polarization, oldest first
+  std::vector<Event> events;          // oldest first
+};
+
+class MonitorModel {
+ public:
+  explicit MonitorModel(MonitorConfig config);
+
+  // `now_s`: the monitor's monotonic clock.
+  void on_state(const StateSample& s, double now_s);
+  void on_status(const StatusSample& s, double now_s);
+  // Ages robots out (events for lost ones); call before a snapshot.
+  void tick(double now_s);
+  Snapshot snapshot(double now_s) const;
+  bool ended() const { return status_ && status_->phase == Phase::kEnded; }
+  bool has_data() const { return !robots_.empty() || status_.has_value(); }
+
+ private:
+  struct Robot {
+    RobotView view;
+    std::uint64_t incarnation = 0;
+    std::uint64_t first_seq = 0, last_seq = 0, received = 0;
+    double last_wall_s = 0.0;
+    std::deque<double> arrivals;  // wall times in the last 2 s
+    bool seen = false;
+  };
+  void event(double now_s, std::string text);
+  void complete_steps(double now_s);
+
+  MonitorConfig config_;
+  std::map<int, Robot> robots_;
+  std::optional<StatusSample> status_;
+  std::size_t collisions_seen_ = 0;
+  // Per step, the velocities and positions seen, until every live robot has reported.
+  std::map<std::int64_t, std::map<int, std::pair<Vec3, Vec3>>> pending_;
+  std::int64_t newest_step_ = 0;
+  std::int64_t last_complete_step_ = -1;
+  double polarization_sum_ = 0.0, pairwise_sum_ = 0.0;
+  long steps_complete_ = 0;
+  double last_polarization_ = 0.0, last_pairwise_ = 0.0, last_min_distance_ = 0.0;
+  double run_min_distance_ = 0.0;
+  std::deque<std::pair<double, double>> history_;  // (wall s, polarization)
+  std::deque<Event> events_;
+};
+
+// One JSON object (one line) with the documented fields.
+std::string to_json_line(const Snapshot& s);
+// CSV: one row per robot per snapshot.
+std::string csv_header();
+std::string to_csv_rows(const Snapshot& s);
+
+}  // namespace erc::monitor
