@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--id", robot_id, "this robot's id in the scenario")->required();
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
   CLI11_PARSE(app, argc, argv);
 

@@ -211,7 +211,8 @@ class AgentNode {
     const auto period = std::chrono::duration<double>(period_s);
     const auto peer_wait = std::chrono::duration<double>(0.5 * period_s);
     auto last_odometry = Clock::now();
-    std::int64_t last_step = -1;
+    std::int64_t last_step = -1;  // of the last command
+    std::int64_t body_step = 0;   // of `body`
     std::uint64_t odometry_seen = 0;
     BodyState body;
     bool have_state = false;
@@ -228,7 +229,7 @@ class AgentNode {
         odometry_seen = odometry_count_;
         if (fresh && odometry_->step > last_step) {
           body = odometry_->body;
-          step = odometry_->step;
+          step = body_step = odometry_->step;
           have_state = true;
           last_odometry = Clock::now();
           lock.unlock();
@@ -256,7 +257,7 @@ class AgentNode {
         publish_command(step, d);
         continue;
       }
-      if (have_state) publish_state(last_step, body);  // keep peers and monitors informed
+      if (have_state) publish_state(body_step, body);  // keep peers and monitors informed
       const double silent_s = std::chrono::duration<double>(Clock::now() - last_odometry).count();
       const double limit_s = last_step < 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
       if (silent_s > limit_s) {

@@ -9,8 +9,9 @@ target_link_libraries(erc-sim PRIVATE erc::runner CLI11::CLI11)
 add_executable(erc-launch launch/erc_launch.cpp)
 target_link_libraries(erc-launch PRIVATE erc::core CLI11::CLI11)
 target_compile_definitions(erc-launch PRIVATE
-  ERC_WORLD_BIN="$<TARGET_FILE:erc-world>" ERC_AGENT_BIN="$<TARGET_FILE:erc-agent>")
-add_dependencies(erc-launch erc-world erc-agent)
+  ERC_WORLD_BIN="$<TARGET_FILE:erc-world>" ERC_AGENT_BIN="$<TARGET_FILE:erc-agent>"
+  ERC_MONITOR_BIN="$<TARGET_FILE:erc-monitor>")
+add_dependencies(erc-launch erc-world erc-agent erc-monitor)
 
 # erc-monitor: the live dashboard (pure model + ncurses view + DDS edge).
 find_package(Curses REQUIRED)

@@ -80,8 +80,12 @@ class WorldNode {
     publish_status(msg::PHASE_ENDED);
     if (recorder) recorder->finish(summary);
     if (!options_.summary_path.empty()) write_file_atomically(options_.summary_path, to_json(summary));
-    // Give the agents a moment to read the end of the run before the participant goes away.
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    // Say it again while the agents and best-effort monitors read it, before the participant
+    // goes away.
+    for (int i = 0; i < 3; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(70));
+      publish_status(msg::PHASE_ENDED);
+    }
     return summary;
   }
 

@@ -6,7 +6,8 @@
   erc_shm: shared-memory transport only (comparison; same host only).
   lockstep_writer / lockstep_reader: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8.
   realtime_writer / realtime_reader, monitor_reader: BEST_EFFORT, VOLATILE, KEEP_LAST 1.
-  Every endpoint profile turns data sharing OFF (2.9 turns it on by itself for bounded types).
+  Every endpoint profile turns data sharing OFF: with the default (AUTOMATIC) 2.9 shares memory
+  through /dev/shm/fast_datasharing_* files for plain types, and a crashed process leaves them behind.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -49,6 +50,11 @@
           </locator>
         </defaultUnicastLocatorList>
         <builtin>
+          <!-- Discovery speed comes from the initial announcements and from the immediate reply a
+               participant sends to a newcomer (a late joiner matches in ~13 ms); the periodic
+               announcement only keeps the lease alive. A crashed peer is dropped after the lease
+               (~10 s); a cleanly deleted one at once. Each announcement is maxInitialPeersRange
+               datagrams. -->
           <discovery_config>
             <leaseDuration>
               <sec>10</sec>
@@ -64,6 +70,8 @@
             </initialAnnouncements>
           </discovery_config>
           <avoid_builtin_multicast>true</avoid_builtin_multicast>
+          <!-- Only a unicast metatraffic locator: no multicast socket is opened and nothing is sent
+               to 239.255.0.1. The port is filled in from domain and participant id. -->
           <metatrafficUnicastLocatorList>
             <locator>
               <udpv4>
@@ -126,6 +134,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <!-- Loss repair, not the loss-free path: a lost sample in a lockstep exchange waits for the next
+           periodic heartbeat (the default 3 s). 10 ms keeps a repair near 10 ms; heartbeats are
+           only sent while a sample is unacknowledged. -->
       <times>
         <initialHeartbeatDelay>
           <nanosec>1000000</nanosec>

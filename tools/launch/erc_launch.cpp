@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -36,12 +37,21 @@ std::string program_path(const char* env, const char* built) {
   return built;
 }
 
-// Starts `argv` in process group `pgid` (0: a new group led by the child). Returns its pid.
-pid_t spawn(const std::vector<std::string>& argv, pid_t pgid) {
+// Starts `argv` in process group `pgid` (0: a new group led by the child; -1: ours, for a child
+// that needs the terminal). With `out`/`err`, its output goes to those files. Returns its pid.
+pid_t spawn(const std::vector<std::string>& argv, pid_t pgid, const std::string& out = "",
+            const std::string& err = "") {
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
-    setpgid(0, pgid);
+    if (pgid >= 0) setpgid(0, pgid);
+    auto redirect = [](const std::string& path, int fd) {
+      if (path.empty()) return;
+      const int f = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      if (f >= 0) dup2(f, fd), close(f);
+    };
+    redirect(out, STDOUT_FILENO);
+    redirect(err, STDERR_FILENO);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     std::vector<char*> args;
@@ -51,7 +61,7 @@ pid_t spawn(const std::vector<std::string>& argv, pid_t pgid) {
     std::fprintf(stderr, "erc-launch: cannot start %s: %s\n", args[0], std::strerror(errno));
     _exit(127);
   }
-  setpgid(pid, pgid == 0 ? pid : pgid);  // also from the parent: no race with the child
+  if (pgid >= 0) setpgid(pid, pgid == 0 ? pid : pgid);  // also from the parent: no race
   return pid;
 }
 
@@ -72,19 +82,24 @@ int main(int argc, char** argv) {
   double time_scale = 0.0;
   std::vector<std::string> overrides;
   int domain = 0;
-  bool quiet = false;
+  bool quiet = false, monitor = false;
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--clock", clock, "lockstep (default) or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--update", update, "simultaneous (default) or sequential (lockstep only)")
       ->check(CLI::IsMember({"simultaneous", "sequential"}));
   app.add_option("--time-scale", time_scale, "realtime: simulated seconds per wall second")->check(CLI::PositiveNumber);
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8 (repeatable)");
-  app.add_option("--domain", domain, "DDS domain id (distinct per concurrent run)")->check(CLI::Range(0, 232));
+  app.add_option("--domain", domain, "DDS domain id (distinct per concurrent run)")->check(CLI::Range(0, 231));
   app.add_option("--summary", summary_path, "write the run's summary JSON to this file");
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml to this directory");
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file (default: the loopback profiles)");
   app.add_flag("--quiet", quiet, "no progress line");
+  app.add_flag("--monitor", monitor, "show the live dashboard (erc-monitor) on this terminal while the swarm runs");
   CLI11_PARSE(app, argc, argv);
+  if (monitor && !(isatty(STDIN_FILENO) && isatty(STDOUT_FILENO))) {
+    std::cerr << "erc-launch: --monitor needs a terminal; going on without it\n";
+    monitor = false;
+  }
 
   if (!clock.empty()) overrides.push_back("run.clock=" + clock);
   if (!update.empty()) overrides.push_back("run.update=" + update);
@@ -100,7 +115,10 @@ int main(int argc, char** argv) {
   }
   const std::string world_bin = program_path("ERC_WORLD", ERC_WORLD_BIN);
   const std::string agent_bin = program_path("ERC_AGENT", ERC_AGENT_BIN);
-  for (const std::string& bin : {world_bin, agent_bin}) {
+  const std::string monitor_bin = program_path("ERC_MONITOR", ERC_MONITOR_BIN);
+  std::vector<std::string> bins = {world_bin, agent_bin};
+  if (monitor) bins.push_back(monitor_bin);
+  for (const std::string& bin : bins) {
     if (access(bin.c_str(), X_OK) != 0) {
       std::cerr << "erc-launch: " << bin << ": not an executable program: " << std::strerror(errno) << "\n";
       return 2;
@@ -134,20 +152,30 @@ int main(int argc, char** argv) {
   world_args.insert(world_args.end(), common.begin(), common.end());
   if (!summary_path.empty()) world_args.insert(world_args.end(), {"--summary", summary_path});
   if (!record_dir.empty()) world_args.insert(world_args.end(), {"--record", record_dir});
-  if (quiet) world_args.push_back("--quiet");
+  if (quiet || monitor) world_args.push_back("--quiet");
+  // With the dashboard on the terminal, the swarm's own output goes to files, shown afterwards.
+  const std::string world_out = monitor ? tmp_dir + "/world.out" : "";
+  const std::string world_err = monitor ? tmp_dir + "/world.err" : "";
+  const std::string agents_err = monitor ? tmp_dir + "/agents.err" : "";
 
   std::map<pid_t, std::string> children;  // still running
   pid_t group = 0;
   int world_status = -1;
-  pid_t world_pid = -1;
+  pid_t world_pid = -1, monitor_pid = -1;
   try {
-    world_pid = spawn(world_args, 0);
+    world_pid = spawn(world_args, 0, world_out, world_err);
     group = world_pid;
     children[world_pid] = "erc-world";
     for (const erc::RobotSpec& r : scenario.robots) {
       std::vector<std::string> a = {agent_bin, resolved, "--id", std::to_string(r.id)};
       a.insert(a.end(), common.begin(), common.end());
-      children[spawn(a, group)] = "erc-agent " + std::to_string(r.id);
+      children[spawn(a, group, agents_err, agents_err)] = "erc-agent " + std::to_string(r.id);
+    }
+    if (monitor) {
+      std::vector<std::string> m = {monitor_bin, "--scenario", resolved, "--exit-after-end", "3"};
+      m.insert(m.end(), common.begin(), common.end());
+      monitor_pid = spawn(m, -1);
+      children[monitor_pid] = "erc-monitor";
     }
   } catch (const std::exception& e) {
     std::cerr << "erc-launch: " << e.what() << "\n";
@@ -166,11 +194,13 @@ int main(int argc, char** argv) {
       kill(-group, SIGINT);  // the world writes its summary and ends the run for everyone
     }
     int status = 0;
-    const pid_t pid = waitpid(-group, &status, WNOHANG);
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
     if (pid > 0) {
       const std::string name = children[pid];
       children.erase(pid);
-      if (pid == world_pid) {
+      if (pid == monitor_pid) {
+        if (!world_done) std::cerr << "erc-launch: monitor closed; the run goes on\n";
+      } else if (pid == world_pid) {
         world_status = status;
         world_done = Clock::now();
         if (!WIFEXITED(status)) std::cerr << "erc-launch: erc-world " << describe(status) << "\n";
@@ -195,8 +225,18 @@ int main(int argc, char** argv) {
         killed = true;
         kill(-group, SIGKILL);
       }
+      // The dashboard leaves by itself 3 s after the end; if it missed the end, it goes now.
+      if (since > 8.0 && children.count(monitor_pid)) kill(monitor_pid, SIGTERM);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (monitor) {  // what the swarm said while the dashboard had the terminal
+    for (const std::string& f : {agents_err, world_err, world_out}) {
+      std::ifstream in(f);
+      // (Streaming an empty file's rdbuf would set failbit on std::cout.)
+      if (in && in.peek() != std::ifstream::traits_type::eof()) std::cout << in.rdbuf();
+    }
+    std::cout << std::flush;
   }
   std::filesystem::remove_all(tmp_dir);
 

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   int domain = 0;
   bool json = false, once = false;
   double interval_s = -1.0, timeout_s = 10.0, exit_after_end_s = -1.0, lost_after_s = 1.0;
-  app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, 232));
+  app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, 231));
   app.add_option("--scenario", scenario_path, "the swarm's scenario: map, expected robots, task offsets");
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
   app.add_flag("--json", json, "print one JSON object per interval to stdout, no dashboard; ends with the run");
