@@ -702,7 +702,8 @@ void read_controller(const Node* node, ControllerParams& c) {
 
 void read_run(const Node* node, RunSpec& r) {
   if (!node) return;
-  const MapView m(*node, "run", {"clock", "update", "time_scale", "agent_timeout_s", "startup_timeout_s"});
+  const MapView m(*node, "run",
+                  {"clock", "update", "time_scale", "agent_timeout_s", "startup_timeout_s", "start_delay_s"});
   if (const Node* n = m.find("clock")) {
     r.clock = as_choice(*n, "run.clock", {"lockstep", "realtime"}) == 0 ? ClockMode::kLockstep
                                                                         : ClockMode::kRealtime;
@@ -715,6 +716,7 @@ void read_run(const Node* node, RunSpec& r) {
   get_number(m, "time_scale", r.time_scale, kPositive);
   get_number(m, "agent_timeout_s", r.agent_timeout_s, kPositive);
   get_number(m, "startup_timeout_s", r.startup_timeout_s, kPositive);
+  get_number(m, "start_delay_s", r.start_delay_s, kNonNegative);
 }
 
 Scenario build(const Node& root, const std::string& default_name) {
@@ -1038,6 +1040,7 @@ std::string to_yaml(const Scenario& s) {
   line("  time_scale: " + num(s.run.time_scale));
   line("  agent_timeout_s: " + num(s.run.agent_timeout_s));
   line("  startup_timeout_s: " + num(s.run.startup_timeout_s));
+  line("  start_delay_s: " + num(s.run.start_delay_s));
   return y;
 }
 

@@ -87,6 +87,8 @@ struct RunSpec {
   double time_scale = 1.0;        // realtime: sim seconds per wall second
   double agent_timeout_s = 5.0;   // no command from a live agent for this long: agent_lost
   double startup_timeout_s = 30.0;  // all agents must join within this
+  double start_delay_s = 0.0;  // wait this long (wall) once all agents are in, before step 1,
+                               // so that monitors and tools can attach to a fast lockstep run
 };
 
 struct Scenario {

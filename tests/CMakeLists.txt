@@ -29,3 +29,6 @@ erc_integration_test(loopback_only)
 set_tests_properties(integration.loopback_only PROPERTIES SKIP_RETURN_CODE 77)
 # A realtime run needs its deadlines: nothing else may load the two cores meanwhile.
 set_tests_properties(integration.realtime PROPERTIES RUN_SERIAL TRUE)
+erc_integration_test(monitor_metrics)
+erc_integration_test(monitor_dashboard)
+set_tests_properties(integration.monitor_dashboard PROPERTIES SKIP_RETURN_CODE 77)

@@ -239,7 +239,12 @@ class WorldNode {
         end_lost(missing, timeout_s, startup);
         break;
       }
-      if (startup) started_ = Clock::now();
+      if (startup) {
+        if (scenario_.run.start_delay_s > 0) {
+          std::this_thread::sleep_for(std::chrono::duration<double>(scenario_.run.start_delay_s));
+        }
+        started_ = Clock::now();
+      }
       world_.advance(commands);
       if (recorder) recorder->add(world_.rows());
       progress();

@@ -97,10 +97,14 @@ void MonitorModel::on_state(const StateSample& s, double now_s) {
   }
 }
 
-// A step counts once every live robot's state of it has been seen.
+// A step counts once the state of every robot that should report has been seen: the expected
+// robots not known to be lost (one not seen yet is waited for), or without a scenario, the live ones.
 void MonitorModel::complete_steps(double now_s) {
   int alive = 0;
-  for (const auto& [id, r] : robots_) alive += r.view.alive ? 1 : 0;
+  for (const auto& [id, r] : robots_) {
+    const bool expected = !config_.expected_ids.empty() && !r.seen;
+    alive += (r.view.alive || expected) ? 1 : 0;
+  }
   while (!pending_.empty()) {
     auto it = pending_.begin();
     const bool complete = alive > 0 && static_cast<int>(it->second.size()) >= alive;
