@@ -21,3 +21,7 @@ target_link_libraries(erc_monitor_core PUBLIC erc::core)
 add_executable(erc-monitor monitor/erc_monitor.cpp monitor/dashboard.cpp)
 target_include_directories(erc-monitor PRIVATE ${CURSES_INCLUDE_DIRS})
 target_link_libraries(erc-monitor PRIVATE erc::monitor_core erc::world_core erc::dds CLI11::CLI11 ${CURSES_LIBRARIES})
+
+# Load generator for observer benchmarks (tools/bench/monitor_cpu_bench.sh).
+add_executable(erc-fake-swarm bench/fake_swarm.cpp)
+target_link_libraries(erc-fake-swarm PRIVATE erc::dds CLI11::CLI11)

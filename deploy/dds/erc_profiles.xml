@@ -122,6 +122,14 @@
           <kind>KEEP_LAST</kind>
           <depth>8</depth>
         </historyQos>
+        <!-- One instance per robot: Fast DDS keeps only 10 instances by default, so a
+             reader of a keyed topic would drop robots beyond the tenth. -->
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -159,6 +167,14 @@
           <kind>KEEP_LAST</kind>
           <depth>8</depth>
         </historyQos>
+        <!-- One instance per robot: Fast DDS keeps only 10 instances by default, so a
+             reader of a keyed topic would drop robots beyond the tenth. -->
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -187,6 +203,14 @@
           <kind>KEEP_LAST</kind>
           <depth>1</depth>
         </historyQos>
+        <!-- One instance per robot: Fast DDS keeps only 10 instances by default, so a
+             reader of a keyed topic would drop robots beyond the tenth. -->
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -207,6 +231,14 @@
           <kind>KEEP_LAST</kind>
           <depth>1</depth>
         </historyQos>
+        <!-- One instance per robot: Fast DDS keeps only 10 instances by default, so a
+             reader of a keyed topic would drop robots beyond the tenth. -->
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -227,6 +259,14 @@
           <kind>KEEP_LAST</kind>
           <depth>1</depth>
         </historyQos>
+        <!-- One instance per robot: Fast DDS keeps only 10 instances by default, so a
+             reader of a keyed topic would drop robots beyond the tenth. -->
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>

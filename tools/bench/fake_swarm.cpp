@@ -1,0 +1,80 @@
+// erc-fake-swarm: publishes the states of N simulated robots at R Hz, and a world status, for
+// load tests of observers such as erc-monitor. The robots circle; nothing is simulated.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <thread>
+
+#include "common/dds_node.h"
+#include "common/wire.h"
+#include "idl/erc_msgsPubSubTypes.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"erc-fake-swarm: N robots' states at R Hz on a DDS domain, for load tests."};
+  int domain = 0, robots = 20;
+  double rate_hz = 20.0, duration_s = 10.0;
+  std::string profiles = erc::dds::default_profiles_path();
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
+  app.add_option("--robots", robots, "number of robots")->check(CLI::Range(1, 1000));
+  app.add_option("--rate", rate_hz, "states per robot per second")->check(CLI::Range(0.1, 1000.0));
+  app.add_option("--duration", duration_s, "seconds to run")->check(CLI::PositiveNumber);
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    erc::dds::Participant p(domain, profiles, "erc-fake-swarm");
+    erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(p, erc::dds::kStateTopic, "realtime_writer");
+    erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(p, erc::dds::kWorldStatusTopic, "realtime_writer");
+    erc::dds::HeaderStamper stamper(erc::dds::new_incarnation());
+    const auto period = std::chrono::duration<double>(1.0 / rate_hz);
+    const auto start = std::chrono::steady_clock::now();
+    auto next = start;
+    for (std::int64_t step = 0; !g_stop; ++step) {
+      const double t = step / rate_hz;
+      if (t >= duration_s) break;
+      for (int i = 0; i < robots; ++i) {
+        const double a = 0.2 * t + 2.0 * M_PI * i / robots;
+        erc::msg::RobotState m;
+        m.robot_id(static_cast<std::uint32_t>(i));
+        m.header(stamper.next(step));
+        m.position(erc::dds::to_wire(erc::Vec3(10 * std::cos(a), 10 * std::sin(a), 0)));
+        m.velocity(erc::dds::to_wire(erc::Vec3(-2 * std::sin(a), 2 * std::cos(a), 0)));
+        m.mode(i % 3 == 0 ? erc::msg::MODE_TAILGATING : erc::msg::MODE_FORMATION);
+        m.kappa(1.0);
+        m.leader(-1);
+        m.controller("fake");
+        states.write(m);
+      }
+      if (step % std::max(1, static_cast<int>(rate_hz / 10)) == 0) {
+        erc::msg::WorldStatus s;
+        s.header(stamper.next(step));
+        s.scenario("fake-swarm");
+        s.clock(1);
+        s.sim_time_s(t);
+        s.step_s(1.0 / rate_hz);
+        s.phase(erc::msg::PHASE_RUNNING);
+        s.robots_expected(static_cast<std::uint32_t>(robots));
+        s.robots_alive(static_cast<std::uint32_t>(robots));
+        s.min_robot_distance_m(1.0);
+        s.min_obstacle_clearance_m(1.0);
+        s.run_min_robot_distance_m(1.0);
+        s.run_min_obstacle_clearance_m(1.0);
+        status.write(s);
+      }
+      next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+      std::this_thread::sleep_until(next);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "erc-fake-swarm: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
