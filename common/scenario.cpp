@@ -703,7 +703,8 @@ void read_controller(const Node* node, ControllerParams& c) {
 void read_run(const Node* node, RunSpec& r) {
   if (!node) return;
   const MapView m(*node, "run",
-                  {"clock", "update", "time_scale", "agent_timeout_s", "startup_timeout_s", "start_delay_s"});
+                  {"clock", "update", "time_scale", "agent_timeout_s", "startup_timeout_s", "start_delay_s",
+                   "lockstep_pace"});
   if (const Node* n = m.find("clock")) {
     r.clock = as_choice(*n, "run.clock", {"lockstep", "realtime"}) == 0 ? ClockMode::kLockstep
                                                                         : ClockMode::kRealtime;
@@ -717,6 +718,7 @@ void read_run(const Node* node, RunSpec& r) {
   get_number(m, "agent_timeout_s", r.agent_timeout_s, kPositive);
   get_number(m, "startup_timeout_s", r.startup_timeout_s, kPositive);
   get_number(m, "start_delay_s", r.start_delay_s, kNonNegative);
+  get_number(m, "lockstep_pace", r.lockstep_pace, kNonNegative);
 }
 
 Scenario build(const Node& root, const std::string& default_name) {
@@ -1041,6 +1043,7 @@ std::string to_yaml(const Scenario& s) {
   line("  agent_timeout_s: " + num(s.run.agent_timeout_s));
   line("  startup_timeout_s: " + num(s.run.startup_timeout_s));
   line("  start_delay_s: " + num(s.run.start_delay_s));
+  line("  lockstep_pace: " + num(s.run.lockstep_pace));
   return y;
 }
 

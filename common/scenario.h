@@ -87,8 +87,10 @@ struct RunSpec {
   double time_scale = 1.0;        // realtime: sim seconds per wall second
   double agent_timeout_s = 5.0;   // no command from a live agent for this long: agent_lost
   double startup_timeout_s = 30.0;  // all agents must join within this
-  double start_delay_s = 0.0;  // wait this long (wall) once all agents are in, before step 1,
-                               // so that monitors and tools can attach to a fast lockstep run
+  double start_delay_s = 0.0;  // lockstep: wait this long (wall) before publishing the start,
+                               // so that monitors and tools can attach to a fast run
+  double lockstep_pace = 0.0;  // lockstep: at most this many sim seconds per wall second, to
+                               // watch a run; 0: as fast as the machine allows
 };
 
 struct Scenario {

@@ -199,6 +199,13 @@ class WorldNode {
 
   void run_lockstep(const std::atomic<bool>& stop, std::optional<RunRecorder>& recorder) {
     std::vector<ControlInput> commands(world_.robot_count());
+    // Before the start goes out, so that observers find every participant meanwhile.
+    const auto delay_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                              std::chrono::duration<double>(scenario_.run.start_delay_s));
+    while (Clock::now() < delay_end && !stop) {
+      publish_status(msg::PHASE_WAITING);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
     while (world_.outcome() == Outcome::kRunning) {
       publish_sensors();
       maybe_publish_status();
@@ -240,10 +247,11 @@ class WorldNode {
         break;
       }
       if (startup) {
-        if (scenario_.run.start_delay_s > 0) {
-          std::this_thread::sleep_for(std::chrono::duration<double>(scenario_.run.start_delay_s));
-        }
         started_ = Clock::now();
+      } else if (scenario_.run.lockstep_pace > 0) {
+        // Paced for watching: the trajectory is the same, only slower.
+        std::this_thread::sleep_until(started_ + std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double>(world_.time_s() / scenario_.run.lockstep_pace)));
       }
       world_.advance(commands);
       if (recorder) recorder->add(world_.rows());

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
                "Exit code: 0 success, 1 collision, timeout or agent lost, 2 bad input or failed\n"
                "start, 130 interrupted."};
   std::string scenario_path, clock, update, summary_path, record_dir, profiles;
-  double time_scale = 0.0;
+  double time_scale = 0.0, pace = -1.0;
   std::vector<std::string> overrides;
   int domain = 0;
   bool quiet = false, monitor = false;
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
   app.add_option("--update", update, "simultaneous (default) or sequential (lockstep only)")
       ->check(CLI::IsMember({"simultaneous", "sequential"}));
   app.add_option("--time-scale", time_scale, "realtime: simulated seconds per wall second")->check(CLI::PositiveNumber);
+  app.add_option("--pace", pace, "lockstep: at most this many simulated seconds per wall second (to watch; same trajectory)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8 (repeatable)");
   app.add_option("--domain", domain, "DDS domain id (distinct per concurrent run)")->check(CLI::Range(0, 231));
   app.add_option("--summary", summary_path, "write the run's summary JSON to this file");
@@ -104,6 +107,13 @@ int main(int argc, char** argv) {
   if (!clock.empty()) overrides.push_back("run.clock=" + clock);
   if (!update.empty()) overrides.push_back("run.update=" + update);
   if (time_scale > 0.0) overrides.push_back("run.time_scale=" + std::to_string(time_scale));
+  if (pace >= 0.0) overrides.push_back("run.lockstep_pace=" + std::to_string(pace));
+  // The dashboard needs a moment to find every agent before a lockstep run gets going.
+  if (monitor && std::none_of(overrides.begin(), overrides.end(), [](const std::string& o) {
+        return o.rfind("run.start_delay_s=", 0) == 0;
+      })) {
+    overrides.insert(overrides.begin(), "run.start_delay_s=2");
+  }
 
   // Validate everything before anything starts.
   erc::Scenario scenario;

@@ -143,10 +143,6 @@ void MonitorModel::on_status(const StatusSample& s, double now_s) {
   const Phase before = first ? Phase::kUnknown : status_->phase;
   status_ = s;
   if (first) event(now_s, "world: " + s.scenario + (s.realtime ? " (realtime)" : " (lockstep)"));
-  if (s.phase != before) {
-    if (s.phase == Phase::kRunning) event(now_s, "run started");
-    if (s.phase == Phase::kEnded) event(now_s, std::string("end of run: ") + erc::to_string(s.outcome));
-  }
   for (std::size_t i = collisions_seen_; i < s.collisions.size(); ++i) {
     const CollisionEvent& c = s.collisions[i];
     event(now_s, "COLLISION t=" + fmt("%.2f", c.t_s) + " s robot " + std::to_string(c.robot) +
@@ -154,6 +150,10 @@ void MonitorModel::on_status(const StatusSample& s, double now_s) {
                      std::to_string(c.other) + " at " + fmt("%.3f", c.distance_m) + " m");
   }
   collisions_seen_ = std::max(collisions_seen_, s.collisions.size());
+  if (s.phase != before) {
+    if (s.phase == Phase::kRunning) event(now_s, "run started");
+    if (s.phase == Phase::kEnded) event(now_s, std::string("end of run: ") + erc::to_string(s.outcome));
+  }
 }
 
 void MonitorModel::tick(double now_s) {

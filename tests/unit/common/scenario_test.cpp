@@ -130,6 +130,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.run.agent_timeout_s, b.run.agent_timeout_s);
   EXPECT_EQ(a.run.startup_timeout_s, b.run.startup_timeout_s);
   EXPECT_EQ(a.run.start_delay_s, b.run.start_delay_s);
+  EXPECT_EQ(a.run.lockstep_pace, b.run.lockstep_pace);
 }
 
 double signed_area(const std::vector<Vec2>& p) {
@@ -659,7 +660,8 @@ INSTANTIATE_TEST_SUITE_P(
                       RangeCase{"run.time_scale", "0", "a number > 0", "10"},
                       RangeCase{"run.agent_timeout_s", "0", "a number > 0", "0.5"},
                       RangeCase{"run.startup_timeout_s", "-30", "a number > 0", "0.5"},
-                      RangeCase{"run.start_delay_s", "-1", "a number >= 0", "0"}),
+                      RangeCase{"run.start_delay_s", "-1", "a number >= 0", "0"},
+                      RangeCase{"run.lockstep_pace", "-2", "a number >= 0", "0"}),
     [](const auto& info) {
       std::string name = info.param.key;
       for (char& ch : name) {
