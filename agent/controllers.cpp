@@ -77,7 +77,10 @@ enum class Baseline { kApf, kIapf };
 class BaselineController final : public Controller {
  public:
   BaselineController(ControllerContext ctx, Baseline kind)
-      : ctx_(std::move(ctx)), kind_(kind), random_(ctx_.seed, ctx_.self_id) {}
+      : ctx_(std::move(ctx)), kind_(kind), random_(ctx_.seed, ctx_.self_id) {
+    // The baselines are defined without the ERC options (PAPER_SETUP.md): no "+ v_j".
+    ctx_.params.inter_agent_peer_velocity = false;
+  }
 
   Decision compute(const Observation& obs) override {
     const ControllerParams& p = ctx_.params;

@@ -25,3 +25,12 @@ target_link_libraries(erc-monitor PRIVATE erc::monitor_core erc::world_core erc:
 # Load generator for observer benchmarks (tools/bench/monitor_cpu_bench.sh).
 add_executable(erc-fake-swarm bench/fake_swarm.cpp)
 target_link_libraries(erc-fake-swarm PRIVATE erc::dds CLI11::CLI11)
+
+# erc-experiment: plans of trials, in parallel, resumable; Table 1.
+add_library(erc_experiment_core STATIC experiment/experiment.cpp)
+add_library(erc::experiment_core ALIAS erc_experiment_core)
+target_link_libraries(erc_experiment_core PUBLIC erc::core yaml-cpp)
+add_executable(erc-experiment experiment/erc_experiment.cpp)
+target_link_libraries(erc-experiment PRIVATE erc::experiment_core erc::runner CLI11::CLI11)
+target_compile_definitions(erc-experiment PRIVATE ERC_LAUNCH_BIN="$<TARGET_FILE:erc-launch>")
+add_dependencies(erc-experiment erc-launch)

@@ -7,8 +7,16 @@ robots:
   radius_m: 0.3
   starts: [[-18.0, 3.0, 0.0], [-18.1, 5.0, 0.0], [-18.2, 4.0, 0.0], [-18.3, 2.0, 0.0], [-18.4, 1.0, 0.0]]
 task:
-  shape: polygon
-  radius_m: 1.0
+  # The pentagon of radius 1, (cos(2 pi i/5), sin(2 pi i/5), 0), listed with the bits numpy's
+  # vectorised sin and cos give (the C library's differ in the last bit): with them every preset
+  # reproduces the published implementation's figures exactly (see published-pentagon.yaml).
+  shape: offsets
+  offsets:
+    - [1.0, 0.0, 0.0]
+    - [0.30901699437494751, 0.95105651629515364, 0.0]
+    - [-0.80901699437494745, 0.58778525229247314, 0.0]
+    - [-0.80901699437494767, -0.58778525229247292, 0.0]
+    - [0.30901699437494728, -0.95105651629515375, 0.0]
 controller:
   name: erc
   v_ref_mps: 1.0

@@ -721,10 +721,11 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
     EXPECT_EQ(s.robots[i].id, i);
     expect_vec(s.robots[i].start, starts[i], "start " + std::to_string(i));
   }
-  EXPECT_EQ(s.task.shape, "polygon");
-  EXPECT_EQ(s.task.radius_m, 1.0);
+  // The pentagon of radius 1, listed as numpy computes it: within 4e-16 of ours.
+  EXPECT_EQ(s.task.shape, "offsets");
   const std::vector<Vec3> pentagon = polygon_offsets(5, 1.0);
-  for (int i = 0; i < 5; ++i) expect_vec(s.task.offsets[i], pentagon[i], "offset");
+  ASSERT_EQ(s.task.offsets.size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_LT((s.task.offsets[i] - pentagon[i]).norm(), 4e-16) << i;
   EXPECT_NEAR(formation_width(s.task.offsets, s.controller.u_ref),
               2.0 * std::sin(72.0 * std::numbers::pi / 180.0), 1e-12);
 
@@ -800,15 +801,6 @@ TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
     same.controller.width_range = WidthRange::kUnlimited;
     same.controller.inter_agent_peer_velocity = false;
     same.run.update = UpdateOrder::kSequential;
-    if (same.task.shape == "polygon") {
-      // The published pentagon lists its offsets as numpy computes them: within 4e-16 of ours.
-      EXPECT_EQ(pub.task.shape, "offsets");
-      ASSERT_EQ(pub.task.offsets.size(), 5u);
-      for (int i = 0; i < 5; ++i) {
-        EXPECT_LT((pub.task.offsets[i] - same.task.offsets[i]).norm(), 4e-16) << i;
-      }
-      same.task = pub.task;
-    }
     expect_same(pub, same);
   }
 }

@@ -1,0 +1,89 @@
+// erc-experiment's core: a plan of scenarios x controllers x presets x trials, the start
+// perturbation of each trial, and the aggregation into Table 1's layout. No processes here.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/run_record.h"
+#include "common/scenario.h"
+
+namespace erc::experiment {
+
+struct StartPerturbation {
+  enum class Kind { kNone, kJitter, kRandom } kind = Kind::kNone;
+  double jitter_m = 0.0;                 // kJitter: uniform in [-j, j] on x and y
+  double x_min = -19.5, x_max = -16.5;   // kRandom: region ...
+  double y_min = 0.8, y_max = 5.7;
+  double min_separation_m = 1.0;         // ... with this separation between robots
+};
+
+struct Preset {
+  std::string name, description;
+  Overrides set;
+};
+
+struct Plan {
+  std::vector<std::string> scenarios;    // files
+  std::vector<std::string> controllers;  // empty: the scenario's own
+  std::vector<std::string> presets;      // empty: "paper" (no overrides)
+  int trials = 10;
+  std::uint64_t seed = 1;
+  StartPerturbation start;
+  Overrides set;                         // applied to every trial, last
+};
+
+// Presets file (deploy/presets.yaml). Throws ScenarioError naming file, line and key.
+std::map<std::string, Preset> load_presets(const std::string& path);
+// Plan file. Throws ScenarioError.
+Plan load_plan(const std::string& path);
+
+struct Trial {
+  std::string scenario_file, scenario_name, controller, preset;
+  int index = 0;                // 0-based within its group
+  std::uint64_t seed = 0;       // the trial's seed (starts, random terms)
+  std::string id() const;       // folder name: scenario__controller__preset__NNN
+};
+
+// Every trial of the plan; trial i of every group shares its seed, hence its starts.
+std::vector<Trial> expand(const Plan& plan);
+// The scenario a trial runs: file + preset + controller + plan overrides + perturbed starts + seed.
+Scenario trial_scenario(const Plan& plan, const std::map<std::string, Preset>& presets, const Trial& t);
+// Starts of `n` robots perturbed from `nominal` by `p`, from `seed`. Throws if random starts
+// cannot be placed with the separation.
+std::vector<Vec3> perturbed_starts(const std::vector<Vec3>& nominal, const StartPerturbation& p,
+                                   std::uint64_t seed);
+
+// What a finished trial left (read back from its summary.json for resuming).
+struct TrialResult {
+  Trial trial;
+  RunSummary summary;
+  bool ok = false;  // false: the trial could not run (failed start)
+  std::string error;
+};
+std::optional<RunSummary> read_summary_json(const std::string& path);
+
+struct Interval {
+  double low = 0, high = 0;
+};
+// Wilson score interval, 95 %.
+Interval wilson95(int successes, int trials);
+
+struct GroupStats {
+  std::string scenario, controller, preset;
+  int trials = 0, successes = 0, collisions = 0, robot_collisions = 0, obstacle_collisions = 0,
+      timeouts = 0, agent_lost = 0, errors = 0;
+  Interval ci;
+  // Over successful trials: {mean, sd}; NaN when none succeeded.
+  std::map<std::string, std::pair<double, double>> metrics;
+  // Over all trials that ran.
+  double min_robot_distance_min = 0, min_clearance_min = 0;
+};
+std::vector<GroupStats> aggregate(const std::vector<TrialResult>& results);
+std::string table_csv(const std::vector<GroupStats>& groups);
+std::string table_md(const std::vector<GroupStats>& groups, const Plan& plan);
+
+}  // namespace erc::experiment
