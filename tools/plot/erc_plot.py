@@ -633,6 +633,7 @@ def load_table(path):
         if len(row) != len(header):
             raise InputError(where, f"{len(row)} fields, expected {len(header)}")
         g = {c: row[col[c]].strip() for c in ("scenario", "controller", "preset")}
+        g["line"] = lineno
         for c in ("trials", "successes", "collisions", "timeouts"):
             g[c] = _integer(row[col[c]], where, c)
             if g[c] < 0:
@@ -645,18 +646,21 @@ def load_table(path):
                 g[c] = math.nan
             else:
                 g[c] = _number(cell, where, c)
+        key = (g["scenario"], g["controller"], g["preset"])
+        if any((h["scenario"], h["controller"], h["preset"]) == key for h in groups):
+            raise InputError(where, f"scenario {key[0]}, controller {key[1]}, preset {key[2]}: "
+                             "a second row for the same group")
         groups.append(g)
     if not groups:
         raise InputError(path, "no data rows after the header")
-    # success_rate and its interval: fractions in [0, 1] (percent, 0..100, is accepted too).
-    if any(g[c] > 1.0 for g in groups for c in TABLE_FRACTIONS if math.isfinite(g[c])):
-        for g in groups:
-            for c in TABLE_FRACTIONS:
-                g[c] /= 100.0
-    for lineno, g in enumerate(groups, start=2):
+    # success_rate and its 95 % interval are fractions in [0, 1].
+    for g in groups:
+        where = f"{path}:{g['line']}"
         for c in TABLE_FRACTIONS:
             if math.isfinite(g[c]) and not 0.0 <= g[c] <= 1.0:
-                raise InputError(path, f"column {c}: {g[c]} is not a rate in [0, 1] (or 0..100 %)")
+                raise InputError(where, f"column {c}: expected a fraction in [0, 1], found {g[c]:g}")
+        if math.isfinite(g["ci_low"]) and math.isfinite(g["ci_high"]) and g["ci_low"] > g["ci_high"] + 1e-9:
+            raise InputError(where, f"ci_low {g['ci_low']:g} > ci_high {g['ci_high']:g}")
     return groups
 
 

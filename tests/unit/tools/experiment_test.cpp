@@ -1,0 +1,117 @@
+#include "tools/experiment/experiment.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace erc::experiment {
+namespace {
+
+TEST(Wilson, KnownIntervals) {
+  const Interval all = wilson95(10, 10);
+  EXPECT_NEAR(all.low, 0.7225, 1e-4);  // the textbook value for 10/10
+  EXPECT_DOUBLE_EQ(all.high, 1.0);
+  const Interval half = wilson95(50, 100);
+  EXPECT_NEAR(half.low, 0.4038, 1e-4);
+  EXPECT_NEAR(half.high, 0.5962, 1e-4);
+  const Interval none = wilson95(0, 20);
+  EXPECT_DOUBLE_EQ(none.low, 0.0);
+  EXPECT_NEAR(none.high, 0.1611, 1e-4);
+}
+
+TEST(PerturbedStarts, JitterStaysInTheBoxAndDependsOnlyOnTheSeed) {
+  const std::vector<Vec3> nominal = {Vec3(0, 0, 0), Vec3(5, 5, 1)};
+  StartPerturbation p;
+  p.kind = StartPerturbation::Kind::kJitter;
+  p.jitter_m = 0.3;
+  const auto a = perturbed_starts(nominal, p, 42), b = perturbed_starts(nominal, p, 42);
+  const auto c = perturbed_starts(nominal, p, 43);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  for (std::size_t i = 0; i < nominal.size(); ++i) {
+    EXPECT_LE(std::abs(a[i].x() - nominal[i].x()), 0.3);
+    EXPECT_LE(std::abs(a[i].y() - nominal[i].y()), 0.3);
+    EXPECT_EQ(a[i].z(), nominal[i].z());
+  }
+}
+
+TEST(PerturbedStarts, RandomStartsKeepTheirSeparation) {
+  const std::vector<Vec3> nominal(5, Vec3::Zero());
+  StartPerturbation p;
+  p.kind = StartPerturbation::Kind::kRandom;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const auto s = perturbed_starts(nominal, p, seed);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      EXPECT_GE(s[i].x(), -19.5);
+      EXPECT_LE(s[i].x(), -16.5);
+      EXPECT_GE(s[i].y(), 0.8);
+      EXPECT_LE(s[i].y(), 5.7);
+      for (std::size_t j = 0; j < i; ++j) EXPECT_GE((s[i] - s[j]).norm(), 1.0);
+    }
+  }
+  p.min_separation_m = 10.0;  // cannot fit 5 robots
+  EXPECT_THROW(perturbed_starts(nominal, p, 1), std::runtime_error);
+}
+
+TrialResult result(const std::string& controller, Outcome o, double travel, CollisionKind kind = CollisionKind::kRobotRobot) {
+  TrialResult r;
+  r.trial.scenario_name = "s";
+  r.trial.controller = controller;
+  r.trial.preset = "paper";
+  r.ok = true;
+  r.summary.outcome = o;
+  r.summary.travel_time_s = travel;
+  r.summary.order_polarization = 0.9;
+  if (o == Outcome::kCollision) r.summary.collisions.push_back({0, 0, kind, 0, 1, "", 0.5});
+  return r;
+}
+
+TEST(Aggregate, CountsOutcomesAndAveragesSuccessesOnly) {
+  const std::vector<TrialResult> rs = {
+      result("erc", Outcome::kSuccess, 30), result("erc", Outcome::kSuccess, 40),
+      result("erc", Outcome::kCollision, 10, CollisionKind::kRobotObstacle), result("erc", Outcome::kTimeout, 60),
+      result("apf", Outcome::kCollision, 5)};
+  const std::vector<GroupStats> g = aggregate(rs);
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_EQ(g[0].controller, "erc");
+  EXPECT_EQ(g[0].trials, 4);
+  EXPECT_EQ(g[0].successes, 2);
+  EXPECT_EQ(g[0].collisions, 1);
+  EXPECT_EQ(g[0].obstacle_collisions, 1);
+  EXPECT_EQ(g[0].timeouts, 1);
+  EXPECT_DOUBLE_EQ(g[0].metrics.at("travel_time").first, 35.0);
+  EXPECT_NEAR(g[0].metrics.at("travel_time").second, std::sqrt(50.0), 1e-12);
+  EXPECT_EQ(g[1].successes, 0);
+  EXPECT_TRUE(std::isnan(g[1].metrics.at("travel_time").first));
+  const std::string csv = table_csv(g);
+  EXPECT_NE(csv.find("s,erc,paper,4,2,1,0,1,1,0,0,0.5000,"), std::string::npos) << csv;
+  Plan plan;
+  plan.trials = 4;
+  const std::string md = table_md(g, plan);
+  EXPECT_NE(md.find("| s | erc | paper | 2/4 ("), std::string::npos) << md;
+  EXPECT_NE(md.find("35.00 ± 7.07"), std::string::npos) << md;
+  EXPECT_NE(md.find("1 robot-obstacle, 1 timeout"), std::string::npos) << md;
+}
+
+TEST(ReadSummary, RoundTripsWhatTheWorldWrites) {
+  RunSummary s;
+  s.outcome = Outcome::kCollision;
+  s.steps = 123;
+  s.travel_time_s = 6.15;
+  s.energy_paper = 1234.5;
+  s.collisions.push_back({6.15, 123, CollisionKind::kRobotObstacle, 2, 1, "wall", 0.29});
+  const std::string path = ::testing::TempDir() + "/summary.json";
+  write_file_atomically(path, to_json(s));
+  const auto back = read_summary_json(path);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->outcome, Outcome::kCollision);
+  EXPECT_EQ(back->steps, 123);
+  EXPECT_DOUBLE_EQ(back->travel_time_s, 6.15);
+  EXPECT_DOUBLE_EQ(back->energy_paper, 1234.5);
+  ASSERT_EQ(back->collisions.size(), 1u);
+  EXPECT_EQ(back->collisions[0].kind, CollisionKind::kRobotObstacle);
+  EXPECT_FALSE(read_summary_json(path + ".missing").has_value());
+}
+
+}  // namespace
+}  // namespace erc::experiment
