@@ -40,6 +40,7 @@ struct Decision {
 struct ControllerContext {
   int self_id = 0;
   std::map<int, Vec3> task_offsets;  // delta*_j by robot id
+  std::vector<Vec3> slots;           // the same offsets in scenario order, for slot agreement
   double formation_width_m = 0.0;    // w_f
   double radius_m = 0.3;
   double step_s = 0.05;
@@ -60,6 +61,11 @@ class Controller {
 
 // `erc`, `apf` or `iapf`; anything else throws std::invalid_argument listing the known names.
 std::unique_ptr<Controller> make_controller(const ControllerContext& context);
+
+// With params.slot_assignment: once the robot sees every peer (at the start, all at rest), it
+// replaces task_offsets by the agreed assignment of slots (agent/slot_assignment.h). Returns
+// true once the offsets are final (always true without the option).
+bool settle_slots(ControllerContext& ctx, const Observation& obs, bool& settled);
 const std::vector<std::string>& known_controllers();
 
 }  // namespace erc::agent

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "agent/behaviors.h"
+#include "agent/slot_assignment.h"
 #include "common/formation.h"
 
 namespace erc::agent {
@@ -15,6 +16,7 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
     ctx.task_offsets[scenario.robots[i].id] = scenario.task.offsets.at(i);
   }
+  ctx.slots = scenario.task.offsets;
   ctx.formation_width_m = formation_width(scenario.task.offsets, scenario.controller.u_ref);
   ctx.radius_m = scenario.radius_m;
   ctx.step_s = scenario.step_s;
@@ -25,6 +27,17 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   return ctx;
 }
 
+bool settle_slots(ControllerContext& ctx, const Observation& obs, bool& settled) {
+  if (settled || !ctx.params.slot_assignment) return settled = true;
+  if (obs.peers.size() + 1 != ctx.slots.size()) return false;  // not everyone seen yet
+  std::map<int, Vec3> positions;
+  positions[ctx.self_id] = obs.position;
+  for (const PeerState& p : obs.peers) positions[p.id] = p.position;
+  if (positions.size() != ctx.slots.size()) return false;
+  for (const auto& [id, slot] : assign_slots(positions, ctx.slots)) ctx.task_offsets[id] = ctx.slots[slot];
+  return settled = true;
+}
+
 namespace {
 
 class ErcController final : public Controller {
@@ -32,6 +45,7 @@ class ErcController final : public Controller {
   explicit ErcController(ControllerContext ctx) : ctx_(std::move(ctx)) {}
 
   Decision compute(const Observation& obs) override {
+    settle_slots(ctx_, obs, slots_settled_);
     const ControllerParams& p = ctx_.params;
     Decision d;
     const ModeChoice choice = choose_mode(obs.position, obs.obstacle_points, ctx_);
@@ -54,6 +68,7 @@ class ErcController final : public Controller {
 
  private:
   ControllerContext ctx_;
+  bool slots_settled_ = false;
 };
 
 // Random term of the baselines: 0.02 * (U[0,1), U[0,1), 0), one generator per robot and seed.
@@ -83,6 +98,7 @@ class BaselineController final : public Controller {
   }
 
   Decision compute(const Observation& obs) override {
+    settle_slots(ctx_, obs, slots_settled_);
     const ControllerParams& p = ctx_.params;
     Decision d;
     d.mode = Mode::kNone;
@@ -131,6 +147,7 @@ class BaselineController final : public Controller {
   ControllerContext ctx_;
   Baseline kind_;
   RandomTerm random_;
+  bool slots_settled_ = false;
 };
 
 }  // namespace

@@ -664,7 +664,8 @@ void read_controller(const Node* node, ControllerParams& c) {
   const MapView m(*node, "controller",
                   {"name", "v_ref_mps", "u_ref", "d_ref_m", "lambda", "alert_radius_m", "k_f", "k_t",
                    "k_o", "k_i", "obstacle_term_scale", "inter_agent_term_scale", "random_gain",
-                   "apply_kappa", "width_range", "inter_agent_peer_velocity"});
+                   "apply_kappa", "width_range", "inter_agent_peer_velocity",
+                   "slot_assignment"});
   if (const Node* n = m.find("name")) {
     static constexpr std::string_view kNames[] = {"erc", "apf", "iapf"};
     c.name = std::string(kNames[as_choice(*n, "controller.name", {"erc", "apf", "iapf"})]);
@@ -698,6 +699,7 @@ void read_controller(const Node* node, ControllerParams& c) {
                         : WidthRange::kUnlimited;
   }
   get_bool(m, "inter_agent_peer_velocity", c.inter_agent_peer_velocity);
+  get_bool(m, "slot_assignment", c.slot_assignment);
 }
 
 void read_run(const Node* node, RunSpec& r) {
@@ -994,6 +996,7 @@ std::string to_yaml(const Scenario& s) {
   line(std::string("  apply_kappa: ") + yaml_bool(c.apply_kappa));
   line(std::string("  width_range: ") + to_string(c.width_range));
   line(std::string("  inter_agent_peer_velocity: ") + yaml_bool(c.inter_agent_peer_velocity));
+  line(std::string("  slot_assignment: ") + yaml_bool(c.slot_assignment));
 
   line("sensing:");
   line("  range_m: " + num(s.sensing_range_m));

@@ -76,6 +76,9 @@ struct ControllerParams {
   bool apply_kappa = true;
   WidthRange width_range = WidthRange::kSensing;
   bool inter_agent_peer_velocity = true;  // the paper's "+ v_j" in v_ij
+  // Project option: the swarm agrees at the start on who takes which formation slot (least
+  // squared distance, computed alike by every robot) instead of slot i for robot i.
+  bool slot_assignment = false;
 };
 
 enum class ClockMode { kLockstep, kRealtime };

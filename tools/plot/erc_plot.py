@@ -1034,7 +1034,7 @@ def plot_distances(run, plt, path):
         ax.set_ylabel("distance (m)")
         ax.set_title(what[0].upper() + what[1:])
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper right", fontsize=9, framealpha=0.9)
+        ax.legend(loc="best", fontsize=9, framealpha=0.9)
     a2.set_xlabel("time (s)")
     a2.set_xlim(t[0], t[-1] if t[-1] > t[0] else t[0] + 1)
     fig.suptitle(f"Distances: {_title(run)}")

@@ -24,7 +24,7 @@ const std::string kTopKeys =
 const std::string kControllerKeys =
     "name, v_ref_mps, u_ref, d_ref_m, lambda, alert_radius_m, k_f, k_t, k_o, k_i, "
     "obstacle_term_scale, inter_agent_term_scale, random_gain, apply_kappa, width_range, "
-    "inter_agent_peer_velocity";
+    "inter_agent_peer_velocity, slot_assignment";
 const std::string kNoRobots =
     "at least one robot (robots.starts, robots.list or robots.count), found none";
 const std::string kConvex = "expected a convex polygon of at least 3 points, found ";
@@ -130,6 +130,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.run.agent_timeout_s, b.run.agent_timeout_s);
   EXPECT_EQ(a.run.startup_timeout_s, b.run.startup_timeout_s);
   EXPECT_EQ(a.run.start_delay_s, b.run.start_delay_s);
+  EXPECT_EQ(a.controller.slot_assignment, b.controller.slot_assignment);
   EXPECT_EQ(a.run.lockstep_pace, b.run.lockstep_pace);
 }
 

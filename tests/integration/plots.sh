@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# erc-plot: a recorded run (one with a collision) gives paths, order, modes and distances PNGs, a
+# fake experiment table gives comparison.png, all real PNGs of a sensible size; a malformed
+# steps.csv or a missing input gives one line naming the file and exit code 2.
+set -euo pipefail
+
+: "${ERC_BUILD:?set by ctest}" "${ERC_TOP:?set by ctest}"
+SIM=$ERC_BUILD/tools/erc-sim
+PLOT=$ERC_TOP/tools/plot/erc_plot.py
+PY=/usr/bin/python3
+WORK=$(mktemp -d /tmp/erc-plots-XXXXXX)
+trap 'rm -rf "$WORK"' EXIT
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+[ -x "$SIM" ] || fail "$SIM is missing"
+[ -x "$PLOT" ] || fail "$PLOT is missing or not executable"
+"$PY" -c 'import matplotlib, numpy' 2> /dev/null || fail "$PY lacks matplotlib or numpy (apt-get install python3-matplotlib)"
+
+# check_png FILE: exists, non-empty, PNG signature, IHDR width >= 600 and height >= 300 px.
+check_png() {
+  local f=$1 magic w h
+  [ -s "$f" ] || fail "$f missing or empty"
+  magic=$(od -An -tx1 -N8 "$f" | tr -d ' \n')
+  [ "$magic" = 89504e470d0a1a0a ] || fail "$f is not a PNG (starts with $magic)"
+  [ "$(od -An -c -j12 -N4 "$f" | tr -d ' \n')" = IHDR ] || fail "$f has no IHDR chunk first"
+  w=$(od -An -tu1 -j16 -N4 "$f" | awk '{print $1 * 16777216 + $2 * 65536 + $3 * 256 + $4}')
+  h=$(od -An -tu1 -j20 -N4 "$f" | awk '{print $1 * 16777216 + $2 * 65536 + $3 * 256 + $4}')
+  [ "$w" -ge 600 ] && [ "$w" -le 8000 ] || fail "$f: width $w px"
+  [ "$h" -ge 300 ] && [ "$h" -le 8000 ] || fail "$f: height $h px"
+  echo "ok $(basename "$f") ${w}x${h} $(wc -c < "$f") bytes"
+}
+
+# expect_error OUTFILE SUBSTRING: exit 2 was seen; stderr is one line 'erc-plot: ...SUBSTRING...'.
+expect_error() {
+  local rc=$1 err=$2 what=$3
+  cat "$err"
+  [ "$rc" -eq 2 ] || fail "exit code $rc, expected 2"
+  [ "$(wc -l < "$err")" -eq 1 ] || fail "expected one line on stderr, got $(wc -l < "$err")"
+  grep -q "^erc-plot: .*$what" "$err" || fail "the message does not name $what"
+}
+
+# 1. A run that ends in a collision (exit code 1 from erc-sim).
+set +e
+"$SIM" "$ERC_TOP/deploy/scenarios/paper-pentagon.yaml" --record "$WORK/run" --quiet
+rc=$?
+set -e
+[ $rc -eq 0 ] || [ $rc -eq 1 ] || fail "erc-sim exited with $rc"
+for f in steps.csv summary.json scenario.yaml; do [ -s "$WORK/run/$f" ] || fail "run has no $f"; done
+
+start=$(date +%s.%N)
+"$PLOT" "$WORK/run" --out "$WORK/figs" > "$WORK/out"
+took=$("$PY" -c 'import sys, time; print("%.1f" % (time.time() - float(sys.argv[1])))' "$start")
+cat "$WORK/out"
+echo "plotted the run in $took s"
+for name in paths order modes distances; do
+  check_png "$WORK/figs/$name.png"
+  grep -qx "$WORK/figs/$name.png" "$WORK/out" || fail "$name.png not printed"
+done
+[ "$(wc -l < "$WORK/out")" -eq 4 ] || fail "expected 4 paths printed"
+[ ! -e "$WORK/run/paths.png" ] || fail "--out ignored: wrote into the run directory"
+"$PY" -c 'import sys; sys.exit(0 if float(sys.argv[1]) < 30 else 1)' "$took" || fail "took $took s"
+
+# Default output directory is the input; SVG on request.
+"$PLOT" "$WORK/run" --format svg --only paths > "$WORK/out-svg"
+grep -qx "$WORK/run/paths.svg" "$WORK/out-svg" || fail "svg path not printed"
+grep -q "<svg" "$WORK/run/paths.svg" || fail "paths.svg is not SVG"
+
+# 2. A fake experiment table: one group without successes (empty metrics).
+mkdir -p "$WORK/exp/trials"
+cat > "$WORK/exp/table.csv" << 'EOF'
+scenario,controller,preset,trials,successes,collisions,timeouts,success_rate,ci_low,ci_high,order_mean,order_sd,travel_time_mean,travel_time_sd,energy_mean,energy_sd,mean_speed_paper_mean,mean_speed_paper_sd,min_robot_distance_mean,min_clearance_mean
+paper-pentagon,erc,paper,10,7,3,0,0.7,0.3968,0.8922,0.925,0.012,28.1,1.4,6900,350,1.28,0.05,0.63,0.41
+paper-pentagon,apf,paper,10,0,8,2,0,0,0.2775,,,,,,,,,,
+forest-pentagon,erc,paper,10,10,0,0,1,0.7225,1,0.95,0.005,40.2,0.8,4100,120,0.9,0.02,0.8,0.6
+forest-pentagon,apf,paper,10,9,1,0,0.9,0.5958,0.9821,0.954,0.004,47.7,1.1,3650,90,0.61,0.02,0.81,0.65
+EOF
+"$PLOT" "$WORK/exp" > "$WORK/out-exp"
+cat "$WORK/out-exp"
+check_png "$WORK/exp/comparison.png"
+grep -qx "$WORK/exp/comparison.png" "$WORK/out-exp" || fail "comparison.png not printed"
+
+# 3. A malformed steps.csv: one line naming the file, exit code 2, nothing written.
+mkdir -p "$WORK/bad"
+cp "$WORK/run/summary.json" "$WORK/run/scenario.yaml" "$WORK/bad/"
+head -n 20 "$WORK/run/steps.csv" > "$WORK/bad/steps.csv"
+sed -i '7s/^\([^,]*,[^,]*,[^,]*\),[^,]*/\1,not-a-number/' "$WORK/bad/steps.csv"
+set +e
+"$PLOT" "$WORK/bad" > /dev/null 2> "$WORK/err"; rc=$?
+set -e
+expect_error $rc "$WORK/err" "$WORK/bad/steps.csv"
+[ -z "$(ls "$WORK/bad"/*.png 2> /dev/null)" ] || fail "figures written for a malformed input"
+
+printf 'robot,step,t\n0,0,0\n' > "$WORK/bad/steps.csv"
+set +e
+"$PLOT" "$WORK/bad" > /dev/null 2> "$WORK/err"; rc=$?
+set -e
+expect_error $rc "$WORK/err" "$WORK/bad/steps.csv"
+
+# A missing input directory and a missing summary.
+set +e
+"$PLOT" "$WORK/nothing-here" > /dev/null 2> "$WORK/err"; rc=$?
+set -e
+expect_error $rc "$WORK/err" "$WORK/nothing-here"
+cp "$WORK/run/steps.csv" "$WORK/bad/steps.csv"
+rm "$WORK/bad/summary.json"
+set +e
+"$PLOT" "$WORK/bad" > /dev/null 2> "$WORK/err"; rc=$?
+set -e
+expect_error $rc "$WORK/err" "$WORK/bad/summary.json"
+
+echo PASS
