@@ -11,6 +11,8 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -127,8 +129,14 @@ int main(int argc, char** argv) {
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < all.size(); ++i) {
     results[i].trial = all[i];
-    const auto done = ex::read_summary_json((fs::path(out_dir) / "trials" / all[i].id() / "summary.json").string());
-    if (done && done->outcome != erc::Outcome::kInterrupted && done->outcome != erc::Outcome::kRunning) {
+    const fs::path dir = fs::path(out_dir) / "trials" / all[i].id();
+    const auto done = ex::read_summary_json((dir / "summary.json").string());
+    // A trial is only taken over if it ran exactly the scenario this plan gives it now.
+    std::ifstream ran((dir / "scenario.yaml").string());
+    std::stringstream ran_text;
+    ran_text << ran.rdbuf();
+    const bool same = ran && ran_text.str() == erc::to_yaml(ex::trial_scenario(plan, preset_table, all[i]));
+    if (same && done && done->outcome != erc::Outcome::kInterrupted && done->outcome != erc::Outcome::kRunning) {
       results[i].summary = *done;
       results[i].ok = true;
     } else {
