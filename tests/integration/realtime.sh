@@ -1,22 +1,23 @@
 #!/usr/bin/env bash
 # A realtime run at --time-scale 4 completes, with the outcome and travel time of the lockstep run
-# within a few percent. On the forest pentagon: on the paper's full map the paper's ERC passes
-# within millimetres of contact, so any timing difference can flip the outcome (PAPER_SETUP.md
-# note 3; making ERC safe is a later issue).
+# within a few percent: on the forest pentagon (a success) and on the paper's pentagon (where the
+# paper's ERC reaches contact).
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-scenario=$SCEN/forest-pentagon.yaml
-"$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --summary "$WORK/lock.json" --quiet > /dev/null || true
-"$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --clock realtime --time-scale 4 --summary "$WORK/rt.json" --quiet > "$WORK/out" 2>&1 || true
-cat "$WORK/out"
-lo=$(json "$WORK/lock.json" outcome); ro=$(json "$WORK/rt.json" outcome)
-[ "$lo" = "$ro" ] || fail "outcome: lockstep $lo, realtime $ro"
-"$PY" - "$WORK/lock.json" "$WORK/rt.json" <<'PYEOF' || fail "travel time differs"
+for name in forest-pentagon paper-pentagon; do
+  scenario=$SCEN/$name.yaml
+  "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --summary "$WORK/lock.json" --quiet > /dev/null || true
+  "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --clock realtime --time-scale 4 --summary "$WORK/rt.json" --quiet > "$WORK/out" 2>&1 || true
+  cat "$WORK/out"
+  lo=$(json "$WORK/lock.json" outcome); ro=$(json "$WORK/rt.json" outcome)
+  [ "$lo" = "$ro" ] || fail "$name outcome: lockstep $lo, realtime $ro"
+  "$PY" - "$WORK/lock.json" "$WORK/rt.json" "$name" <<'PYEOF' || fail "$name: travel time differs"
 import json, sys
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
 rel = abs(b["travel_time_s"] - a["travel_time_s"]) / a["travel_time_s"]
-print("travel time: lockstep %.2f s, realtime %.2f s (%.1f %%)" % (a["travel_time_s"], b["travel_time_s"], 100 * rel))
+print("%s: %s; travel time: lockstep %.2f s, realtime %.2f s (%.1f %%)" % (sys.argv[3], a["outcome"], a["travel_time_s"], b["travel_time_s"], 100 * rel))
 sys.exit(0 if rel <= 0.05 else 1)
 PYEOF
+done
 assert_no_leftovers
 echo PASS
