@@ -1,5 +1,7 @@
 #include "agent/behaviors.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace erc::agent {
@@ -118,6 +120,194 @@ ModeChoice choose_mode(const Vec3& position, const std::vector<Vec3>& points,
 Vec3 acceleration_toward(const Vec3& desired_velocity, const Vec3& velocity, double step_s,
                          double u_max_mps2) {
   return clip_norm((desired_velocity - velocity) / step_s, u_max_mps2);
+}
+
+double closing_speed(const Vec3& to_threat, const Vec3& relative_velocity) {
+  const double d = to_threat.norm();
+  if (!(d > 0.0)) return 0.0;
+  return std::max(0.0, relative_velocity.dot(to_threat) / d);
+}
+
+double threat_alert_radius(const ControllerParams& params, double contact_m, double closing_mps,
+                           double step_s, double u_max_mps2) {
+  if (!params.brake_aware_alert) return params.alert_radius_m;
+  const double needed =
+      contact_m + closing_mps * step_s + closing_mps * closing_mps / (2.0 * u_max_mps2);
+  return std::max(params.alert_radius_m, needed);
+}
+
+Vec3 obstacle_avoidance(const Observation& obs, const ControllerContext& ctx) {
+  const ControllerParams& params = ctx.params;
+  Vec3 sum = Vec3::Zero();
+  for (const Vec3& o : obs.obstacle_points) {
+    const Vec3 rel = obs.position - o;
+    const double d = rel.norm();
+    const double radius = threat_alert_radius(params, ctx.radius_m, closing_speed(-rel, obs.velocity),
+                                              ctx.step_s, ctx.u_max_mps2);
+    if (d < radius && d > 0.0) sum += repulsion(rel, d, radius, params.obstacle_term_scale);
+  }
+  return params.k_o * sum;
+}
+
+Vec3 inter_agent_avoidance(const Observation& obs, const ControllerContext& ctx) {
+  const ControllerParams& params = ctx.params;
+  Vec3 sum = Vec3::Zero();
+  for (const PeerState& peer : obs.peers) {
+    const Vec3 rel = obs.position - peer.position;
+    const double d = rel.norm();
+    const double radius =
+        threat_alert_radius(params, 2.0 * ctx.radius_m,
+                            closing_speed(-rel, obs.velocity - peer.velocity), ctx.step_s,
+                            ctx.u_max_mps2);
+    if (d < radius && d > 0.0) {
+      sum += repulsion(rel, d, radius, params.inter_agent_term_scale);
+      if (params.inter_agent_peer_velocity) {
+        if (params.peer_velocity_approach_only) {
+          const Vec3 away = rel / d;  // p_hat_ij, from j to i
+          sum += std::max(0.0, peer.velocity.dot(away)) * away;
+        } else {
+          sum += peer.velocity;
+        }
+      }
+    }
+  }
+  return params.k_i * sum;
+}
+
+double braking_envelope(double gap_m, double decel_mps2, double step_s) {
+  if (!(gap_m > 0.0)) return 0.0;
+  return decel_mps2 * (std::sqrt(step_s * step_s + 2.0 * gap_m / decel_mps2) - step_s);
+}
+
+std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx) {
+  const ControllerParams& p = ctx.params;
+  const double a = p.speed_cap_decel_fraction * ctx.u_max_mps2;
+  std::vector<SpeedLimit> limits;
+  for (const Vec3& o : obs.obstacle_points) {
+    const Vec3 to = o - obs.position;
+    const double d = to.norm();
+    if (!(d > 0.0)) continue;
+    SpeedLimit l;
+    l.normal = to / d;
+    l.from_obstacle = true;
+    l.gap_m = d - ctx.radius_m - p.speed_cap_margin_m;
+    l.max_mps = braking_envelope(l.gap_m, a, ctx.step_s);
+    limits.push_back(l);
+  }
+  for (const PeerState& peer : obs.peers) {
+    const Vec3 to = peer.position - obs.position;
+    const double d = to.norm();
+    if (!(d > 0.0)) continue;
+    SpeedLimit l;
+    l.normal = to / d;
+    l.from_obstacle = false;
+    l.gap_m = d - 2.0 * ctx.radius_m - p.speed_cap_margin_m;
+    // The gap the peer leaves once it has stopped: a receding peer (w > 0) may stop at u_max and
+    // still adds w^2 / (2 u_max); an approaching one (w < 0) stops at a by its own cap and takes
+    // w^2 / (2 a). This robot must stop in what remains. Each robot bounds only its own approach,
+    // so standing still satisfies every cap, even when squeezed between two threats.
+    const double w = peer.velocity.dot(l.normal);
+    const double peer_stop = w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a);
+    l.max_mps = braking_envelope(l.gap_m + peer_stop, a, ctx.step_s);
+    limits.push_back(l);
+  }
+  return limits;
+}
+
+Vec3 acceleration_with_limits(const Vec3& desired_velocity, const Vec3& velocity,
+                              const std::vector<SpeedLimit>& limits, double step_s,
+                              double u_max_mps2) {
+  // The next velocity is chosen in the disk the robot can reach in one step, |w - v| <= u_max
+  // tau (planar: the robots move in the xy plane, z keeps the plain bound). Among the reachable
+  // velocities that respect every cap, the one nearest to the desired velocity; if none does,
+  // the reachable one that exceeds the caps least. The optimum of a convex problem in the plane
+  // lies at the unconstrained point, on one constraint boundary or at the crossing of two, so
+  // those candidates are enough (exact); the fallback also tries a ring of samples.
+  constexpr double kTol = 1e-9;
+  const double reach = u_max_mps2 * step_s;
+  const Vec3 target(desired_velocity.x(), desired_velocity.y(), velocity.z());
+  auto excess = [&](const Vec3& w) {
+    double worst = 0.0;
+    for (const SpeedLimit& l : limits) worst = std::max(worst, w.dot(l.normal) - l.max_mps);
+    return worst;
+  };
+  auto reachable = [&](const Vec3& w) { return (w - velocity).norm() <= reach * (1.0 + 1e-9) + 1e-12; };
+  Vec3 best = velocity;
+  double best_dist = std::numeric_limits<double>::infinity();
+  bool found = false;
+  auto consider = [&](const Vec3& w) {
+    if (!reachable(w) || excess(w) > kTol) return;
+    const double dist = (w - target).squaredNorm();
+    if (dist < best_dist) best = w, best_dist = dist, found = true;
+  };
+  // Planar geometry helpers: a cap's boundary line {w : w . n = c}, the reach circle.
+  auto n2 = [](const SpeedLimit& l) { return Vec3(l.normal.x(), l.normal.y(), 0.0); };
+  consider(target);
+  consider(velocity + clip_norm(target - velocity, reach));
+  for (const SpeedLimit& l : limits) {
+    const Vec3 n = n2(l);
+    const double nn = n.squaredNorm();
+    if (nn < 1e-12) continue;
+    const double off = target.dot(l.normal) - l.max_mps;
+    consider(target - off / nn * n);  // projection of the target onto the line
+    // The line's crossings with the reach circle.
+    const double dc = (velocity.dot(l.normal) - l.max_mps) / std::sqrt(nn);  // signed distance
+    if (std::abs(dc) <= reach) {
+      const Vec3 u = n / std::sqrt(nn);
+      const Vec3 t(-u.y(), u.x(), 0.0);
+      const Vec3 foot = velocity - dc * u;
+      const double half = std::sqrt(std::max(0.0, reach * reach - dc * dc));
+      consider(foot + half * t);
+      consider(foot - half * t);
+    }
+  }
+  for (std::size_t i = 0; i < limits.size(); ++i) {
+    for (std::size_t j = i + 1; j < limits.size(); ++j) {
+      const Vec3 a = n2(limits[i]), b = n2(limits[j]);
+      const double det = a.x() * b.y() - a.y() * b.x();
+      if (std::abs(det) < 1e-12) continue;
+      // Solve a . w = ca, b . w = cb in the plane (z as in velocity).
+      const double ca = limits[i].max_mps - velocity.z() * limits[i].normal.z();
+      const double cb = limits[j].max_mps - velocity.z() * limits[j].normal.z();
+      consider(Vec3((ca * b.y() - cb * a.y()) / det, (a.x() * cb - b.x() * ca) / det, velocity.z()));
+    }
+  }
+  if (!found) {
+    // No reachable velocity respects every cap: the one that exceeds the obstacles' caps least
+    // (obstacles cannot make room), then the peers' caps least, then the nearest.
+    auto excess_of = [&](const Vec3& w, bool obstacles) {
+      double worst = 0.0;
+      for (const SpeedLimit& l : limits) {
+        if (l.from_obstacle == obstacles) worst = std::max(worst, w.dot(l.normal) - l.max_mps);
+      }
+      return worst;
+    };
+    auto better = [&](const Vec3& w, const Vec3& than) {
+      const double eo = excess_of(w, true), to = excess_of(than, true);
+      if (eo < to - kTol) return true;
+      if (eo > to + kTol) return false;
+      const double ep = excess_of(w, false), tp = excess_of(than, false);
+      if (ep < tp - kTol) return true;
+      if (ep > tp + kTol) return false;
+      return (w - target).squaredNorm() < (than - target).squaredNorm();
+    };
+    best = velocity;
+    auto fallback = [&](const Vec3& w) {
+      if (reachable(w) && better(w, best)) best = w;
+    };
+    fallback(velocity + clip_norm(target - velocity, reach));
+    for (const SpeedLimit& l : limits) {
+      const Vec3 n = n2(l);
+      if (n.norm() > 1e-12) fallback(velocity - reach * n.normalized());
+    }
+    for (int k = 0; k < 64; ++k) {
+      const double ang = 2.0 * M_PI * k / 64.0;
+      for (double f : {0.5, 1.0}) fallback(velocity + f * reach * Vec3(std::cos(ang), std::sin(ang), 0.0));
+    }
+  }
+  Vec3 u = (best - velocity) / step_s;
+  u.z() = clip_norm(Vec3(0, 0, (desired_velocity.z() - velocity.z()) / step_s), u_max_mps2).z();
+  return clip_norm(u, u_max_mps2);  // rounding only
 }
 
 }  // namespace erc::agent

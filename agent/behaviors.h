@@ -51,4 +51,51 @@ ModeChoice choose_mode(const Vec3& position, const std::vector<Vec3>& points,
 Vec3 acceleration_toward(const Vec3& desired_velocity, const Vec3& velocity, double step_s,
                          double u_max_mps2);
 
+// ---- Safety additions. Each is a ControllerParams switch, off in the paper's algorithm; with
+// every switch off the functions below return what the paper's ones above return, bit for bit.
+
+// Speed at which a threat closes in on the robot: the component of the robot's velocity
+// relative to the threat along the direction to it, 0 when it is not closing.
+double closing_speed(const Vec3& to_threat, const Vec3& relative_velocity);
+
+// The alert radius for one threat (params.brake_aware_alert). Off: r_a. On: r_a grown to cover
+// the contact distance d_c plus what a closing speed v_c covers in one control step and while
+// braking at u_max:  r_a' = max(r_a, d_c + v_c tau + v_c^2 / (2 u_max)).
+double threat_alert_radius(const ControllerParams& params, double contact_m, double closing_mps,
+                           double step_s, double u_max_mps2);
+
+// Eqs. 11 and 10 with the per-threat alert radius above (d_c = r for obstacles, 2r for peers).
+// With params.peer_velocity_approach_only the "+ v_j" keeps only the part of v_j that points
+// at robot i: max(0, v_j . p_hat_ij) p_hat_ij.
+Vec3 obstacle_avoidance(const Observation& obs, const ControllerContext& ctx);
+Vec3 inter_agent_avoidance(const Observation& obs, const ControllerContext& ctx);
+
+// Braking-envelope speed caps (params.speed_cap). A constraint v . normal <= max_mps.
+struct SpeedLimit {
+  Vec3 normal = Vec3::UnitX();  // unit, from the robot toward the threat
+  double max_mps = 0.0;
+  double gap_m = 0.0;           // distance left before the contact distance and the margin
+  bool from_obstacle = true;    // an obstacle point (cannot make room) or a peer
+};
+// The largest speed v toward a threat at gap s that can still be cancelled at deceleration a
+// after one control step at v:  v tau + v^2 / (2 a) = s  ->  v = a (sqrt(tau^2 + 2 s / a) - tau);
+// 0 for s <= 0.
+double braking_envelope(double gap_m, double decel_mps2, double step_s);
+// One cap per sensed obstacle point: v_i . n_io <= B(d_io - r - m, a), and one per peer, for
+// robot i to stop in the gap the peer leaves once it has stopped too:
+// v_i . n_ij <= B(d_ij - 2r - m + s_j, a),  w = v_j . n_ij,
+// s_j = w^2 / (2 u_max) if the peer recedes (w >= 0, it may brake at up to u_max),
+// s_j = -w^2 / (2 a) if it approaches (it brakes at a under its own cap).
+// n = unit vector from robot i toward the threat, m = speed_cap_margin_m,
+// a = speed_cap_decel_fraction * u_max. Every cap is >= 0, so v = 0 always satisfies them all.
+std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx);
+// The acceleration toward the velocity that the robot can reach in one step (|w - v| <= u_max
+// tau) nearest to the desired velocity among those that respect every cap; if no reachable
+// velocity does, toward the reachable one that exceeds the obstacles' caps least, then the
+// peers' caps least. Replaces eqs. 14-15's
+// plain bound when the speed cap is on (in the xy plane; z keeps the plain bound).
+Vec3 acceleration_with_limits(const Vec3& desired_velocity, const Vec3& velocity,
+                              const std::vector<SpeedLimit>& limits, double step_s,
+                              double u_max_mps2);
+
 }  // namespace erc::agent

@@ -59,10 +59,15 @@ class ErcController final : public Controller {
       v += tailgating(obs, ctx_, d.leader);
     }
     // Summed left to right, ((v^m + v^f|t) + v^o) + v^i, as the published implementation does.
-    v += obstacle_avoidance(obs, p);
-    v += inter_agent_avoidance(obs, p);
+    v += obstacle_avoidance(obs, ctx_);
+    v += inter_agent_avoidance(obs, ctx_);
     d.desired_velocity = v;
-    d.acceleration = acceleration_toward(v, obs.velocity, ctx_.step_s, ctx_.u_max_mps2);
+    if (p.speed_cap) {
+      d.acceleration = acceleration_with_limits(v, obs.velocity, speed_limits(obs, ctx_),
+                                                ctx_.step_s, ctx_.u_max_mps2);
+    } else {
+      d.acceleration = acceleration_toward(v, obs.velocity, ctx_.step_s, ctx_.u_max_mps2);
+    }
     return d;
   }
 

@@ -664,8 +664,9 @@ void read_controller(const Node* node, ControllerParams& c) {
   const MapView m(*node, "controller",
                   {"name", "v_ref_mps", "u_ref", "d_ref_m", "lambda", "alert_radius_m", "k_f", "k_t",
                    "k_o", "k_i", "obstacle_term_scale", "inter_agent_term_scale", "random_gain",
-                   "apply_kappa", "width_range", "inter_agent_peer_velocity",
-                   "slot_assignment"});
+                   "apply_kappa", "width_range", "inter_agent_peer_velocity", "brake_aware_alert",
+                   "speed_cap", "speed_cap_margin_m", "speed_cap_decel_fraction",
+                   "peer_velocity_approach_only", "slot_assignment"});
   if (const Node* n = m.find("name")) {
     static constexpr std::string_view kNames[] = {"erc", "apf", "iapf"};
     c.name = std::string(kNames[as_choice(*n, "controller.name", {"erc", "apf", "iapf"})]);
@@ -699,6 +700,14 @@ void read_controller(const Node* node, ControllerParams& c) {
                         : WidthRange::kUnlimited;
   }
   get_bool(m, "inter_agent_peer_velocity", c.inter_agent_peer_velocity);
+  get_bool(m, "brake_aware_alert", c.brake_aware_alert);
+  get_bool(m, "speed_cap", c.speed_cap);
+  get_number(m, "speed_cap_margin_m", c.speed_cap_margin_m, kNonNegative);
+  get_number(m, "speed_cap_decel_fraction", c.speed_cap_decel_fraction, kPositive);
+  if (const Node* n = m.find("speed_cap_decel_fraction"); n && c.speed_cap_decel_fraction > 1.0) {
+    fail(n->loc, m.key_path("speed_cap_decel_fraction"), "a number in (0, 1]", n->text);
+  }
+  get_bool(m, "peer_velocity_approach_only", c.peer_velocity_approach_only);
   get_bool(m, "slot_assignment", c.slot_assignment);
 }
 
@@ -996,6 +1005,11 @@ std::string to_yaml(const Scenario& s) {
   line(std::string("  apply_kappa: ") + yaml_bool(c.apply_kappa));
   line(std::string("  width_range: ") + to_string(c.width_range));
   line(std::string("  inter_agent_peer_velocity: ") + yaml_bool(c.inter_agent_peer_velocity));
+  line(std::string("  brake_aware_alert: ") + yaml_bool(c.brake_aware_alert));
+  line(std::string("  speed_cap: ") + yaml_bool(c.speed_cap));
+  line("  speed_cap_margin_m: " + num(c.speed_cap_margin_m));
+  line("  speed_cap_decel_fraction: " + num(c.speed_cap_decel_fraction));
+  line(std::string("  peer_velocity_approach_only: ") + yaml_bool(c.peer_velocity_approach_only));
   line(std::string("  slot_assignment: ") + yaml_bool(c.slot_assignment));
 
   line("sensing:");

@@ -76,6 +76,18 @@ struct ControllerParams {
   bool apply_kappa = true;
   WidthRange width_range = WidthRange::kSensing;
   bool inter_agent_peer_velocity = true;  // the paper's "+ v_j" in v_ij
+  // Safety additions to ERC (not in the paper; all off reproduces it). Each can be measured
+  // alone; the safe scenarios turn them all on. See agent/behaviors.h for the equations.
+  // Alert radius of each threat grown with its closing speed to cover the braking distance.
+  bool brake_aware_alert = false;
+  // Braking-envelope cap on the desired velocity's component toward every sensed obstacle
+  // point and every peer (peers share it in halves), with braking first in the u_max budget.
+  bool speed_cap = false;
+  double speed_cap_margin_m = 0.1;    // kept on top of the contact distance (r, 2r)
+  double speed_cap_decel_fraction = 0.9;  // of u_max: the deceleration a robot plans with
+  // The "+ v_j" term keeps only the part of v_j pointing at robot i (an approaching peer
+  // pushes, a peer moving alongside or away does not drag).
+  bool peer_velocity_approach_only = false;
   // Project option: the swarm agrees at the start on who takes which formation slot (least
   // squared distance, computed alike by every robot) instead of slot i for robot i.
   bool slot_assignment = false;

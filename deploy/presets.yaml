@@ -16,3 +16,31 @@ published-sequential:
     - controller.width_range=unlimited
     - controller.inter_agent_peer_velocity=false
     - run.update=sequential
+safe:
+  description: the project's default preset, the paper's algorithm with ERC's safety additions on
+  set:
+    - controller.speed_cap=true
+    - controller.peer_velocity_approach_only=true
+    - controller.brake_aware_alert=true
+safe-no-speed-cap:
+  description: ablation, safe without the braking-envelope speed cap
+  set:
+    - controller.peer_velocity_approach_only=true
+    - controller.brake_aware_alert=true
+safe-no-approach-only:
+  description: ablation, safe with the paper's full + v_j term
+  set:
+    - controller.speed_cap=true
+    - controller.brake_aware_alert=true
+safe-no-brake-alert:
+  description: ablation, safe without the braking-aware alert radius
+  set:
+    - controller.speed_cap=true
+    - controller.peer_velocity_approach_only=true
+safe-slots:
+  description: safe with the decentralized slot agreement (for random starts)
+  set:
+    - controller.speed_cap=true
+    - controller.peer_velocity_approach_only=true
+    - controller.brake_aware_alert=true
+    - controller.slot_assignment=true

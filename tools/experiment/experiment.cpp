@@ -181,10 +181,21 @@ std::vector<Vec3> perturbed_starts(const std::vector<Vec3>& nominal, const Start
   };
   std::vector<Vec3> out = nominal;
   if (p.kind == StartPerturbation::Kind::kJitter) {
-    for (Vec3& s : out) {
-      s.x() += uniform(-p.jitter_m, p.jitter_m);
-      s.y() += uniform(-p.jitter_m, p.jitter_m);
+    // A draw that puts two robots closer than the contact distance is drawn again: a start in
+    // contact is no trial of the controller.
+    for (int attempt = 0; attempt < 10000; ++attempt) {
+      out = nominal;
+      for (Vec3& s : out) {
+        s.x() += uniform(-p.jitter_m, p.jitter_m);
+        s.y() += uniform(-p.jitter_m, p.jitter_m);
+      }
+      double gap = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        for (std::size_t j = 0; j < i; ++j) gap = std::min(gap, (out[i] - out[j]).norm());
+      }
+      if (gap >= p.contact_m) return out;
     }
+    throw std::runtime_error("cannot jitter the starts without putting robots in contact");
   } else if (p.kind == StartPerturbation::Kind::kRandom) {
     for (std::size_t i = 0; i < out.size(); ++i) {
       bool placed = false;
@@ -217,7 +228,9 @@ Scenario trial_scenario(const Plan& plan, const std::map<std::string, Preset>& p
   Scenario s = load_scenario(t.scenario_file, o);
   std::vector<Vec3> nominal;
   for (const RobotSpec& r : s.robots) nominal.push_back(r.start);
-  const std::vector<Vec3> starts = perturbed_starts(nominal, plan.start, t.seed);
+  StartPerturbation p = plan.start;
+  p.contact_m = 2.0 * s.radius_m;
+  const std::vector<Vec3> starts = perturbed_starts(nominal, p, t.seed);
   for (std::size_t i = 0; i < s.robots.size(); ++i) s.robots[i].start = starts[i];
   s.seed = t.seed;
   return s;

@@ -19,6 +19,7 @@ struct StartPerturbation {
   double x_min = -19.5, x_max = -16.5;   // kRandom: region ...
   double y_min = 0.8, y_max = 5.7;
   double min_separation_m = 1.0;         // ... with this separation between robots
+  double contact_m = 0.0;                // kJitter: draws closer than this are drawn again (2r)
 };
 
 struct Preset {

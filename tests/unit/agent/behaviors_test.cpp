@@ -112,6 +112,153 @@ TEST(InterAgentAvoidance, RepulsionAndOptionalPeerVelocity) {
   expect_vec(inter_agent_avoidance(obs, p), Vec3(-magnitude + 8.0, 0, 0), 1e-12);  // k_i v_j
 }
 
+// ---- Safety additions
+
+TEST(SafetyAdditions, AllOffGivesThePapersTerms) {
+  ControllerContext ctx = context();  // every addition off by default
+  Observation obs = at(Vec3::Zero(), {{1, Vec3(0.5, 0.2, 0), Vec3(-1, 0.3, 0), 0}},
+                       {Vec3(0.1, -0.6, 0), Vec3(-0.7, 0.1, 0)});
+  obs.velocity = Vec3(1.5, -0.5, 0);
+  EXPECT_EQ(obstacle_avoidance(obs, ctx), obstacle_avoidance(obs, ctx.params));
+  EXPECT_EQ(inter_agent_avoidance(obs, ctx), inter_agent_avoidance(obs, ctx.params));
+  EXPECT_EQ(threat_alert_radius(ctx.params, 0.6, 2.0, 0.05, 2.0), 0.9);
+}
+
+TEST(SafetyAdditions, AlertRadiusCoversTheBrakingDistance) {
+  ControllerParams p;
+  p.brake_aware_alert = true;
+  EXPECT_EQ(threat_alert_radius(p, 0.6, 0.0, 0.05, 2.0), 0.9);  // never below r_a
+  EXPECT_NEAR(threat_alert_radius(p, 0.6, 2.0, 0.05, 2.0), 0.6 + 0.1 + 1.0, 1e-12);
+  EXPECT_NEAR(threat_alert_radius(p, 0.3, 1.0, 0.05, 2.0), std::max(0.9, 0.3 + 0.05 + 0.25), 1e-12);
+  EXPECT_DOUBLE_EQ(closing_speed(Vec3(2, 0, 0), Vec3(1, 5, 0)), 1.0);
+  EXPECT_DOUBLE_EQ(closing_speed(Vec3(2, 0, 0), Vec3(-1, 0, 0)), 0.0);  // moving away
+
+  // An obstacle point at 1.2 m, outside r_a: ignored at rest, repelled when closing at 2 m/s
+  // (r_a' = r + v tau + v^2 / (2 u_max) = 0.3 + 0.1 + 1 = 1.4 m).
+  ControllerContext ctx = context();
+  ctx.params.brake_aware_alert = true;
+  Observation obs = at(Vec3::Zero(), {}, {Vec3(1.2, 0, 0)});
+  expect_vec(obstacle_avoidance(obs, ctx), Vec3::Zero());
+  obs.velocity = Vec3(2, 0, 0);
+  const double magnitude = 8.0 * 0.5 * (1.0 / 1.2 - 1.0 / 1.4) / (1.2 * 1.2);
+  expect_vec(obstacle_avoidance(obs, ctx), Vec3(-magnitude, 0, 0), 1e-12);
+}
+
+TEST(SafetyAdditions, PeerVelocityApproachOnlyKeepsThePartPointingAtTheRobot) {
+  ControllerContext ctx = context();
+  ctx.params.inter_agent_peer_velocity = true;
+  ctx.params.peer_velocity_approach_only = true;
+  ctx.params.inter_agent_term_scale = 0.0;  // the + v_j part alone
+  auto with_peer_velocity = [&](const Vec3& vj) {
+    return inter_agent_avoidance(at(Vec3::Zero(), {{1, Vec3(0.6, 0, 0), vj, 0}}), ctx);
+  };
+  expect_vec(with_peer_velocity(Vec3(-1, 0.5, 0)), Vec3(-8, 0, 0));  // k_i (v_j . p_hat) p_hat
+  expect_vec(with_peer_velocity(Vec3(1, 0, 0)), Vec3::Zero());       // moving away
+  expect_vec(with_peer_velocity(Vec3(0, 1, 0)), Vec3::Zero());       // alongside
+}
+
+TEST(SafetyAdditions, BrakingEnvelopeStopsInTheGap) {
+  EXPECT_EQ(braking_envelope(0.0, 2.0, 0.05), 0.0);
+  EXPECT_EQ(braking_envelope(-0.1, 2.0, 0.05), 0.0);
+  for (double s : {0.01, 0.3, 1.0, 4.0}) {
+    const double v = braking_envelope(s, 1.8, 0.05);
+    EXPECT_NEAR(v * 0.05 + v * v / (2.0 * 1.8), s, 1e-12) << s;
+  }
+}
+
+TEST(SafetyAdditions, SpeedLimitsPerObstacleAndPeer) {
+  ControllerContext ctx = context();  // r 0.3, tau 0.05, u_max 2
+  ctx.params.speed_cap_margin_m = 0.1;
+  ctx.params.speed_cap_decel_fraction = 0.5;  // a = 1
+  const std::vector<SpeedLimit> receding = speed_limits(
+      at(Vec3::Zero(), {{1, Vec3(1.5, 0, 0), Vec3(1, 0, 0), 0}}, {Vec3(0, -1, 0)}), ctx);
+  ASSERT_EQ(receding.size(), 2u);
+  expect_vec(receding[0].normal, Vec3(0, -1, 0));
+  EXPECT_TRUE(receding[0].from_obstacle);
+  EXPECT_NEAR(receding[0].max_mps, braking_envelope(1.0 - 0.3 - 0.1, 1.0, 0.05), 1e-12);
+  expect_vec(receding[1].normal, Vec3(1, 0, 0));
+  EXPECT_FALSE(receding[1].from_obstacle);
+  // A receding peer leaves its stopping distance at u_max: + 1 / 4 m.
+  EXPECT_NEAR(receding[1].max_mps, braking_envelope(1.5 - 0.6 - 0.1 + 0.25, 1.0, 0.05), 1e-12);
+  // An approaching one takes its own stopping distance at a: - 1 / 2 m; caps never go below 0.
+  const std::vector<SpeedLimit> approaching =
+      speed_limits(at(Vec3::Zero(), {{1, Vec3(1.5, 0, 0), Vec3(-1, 0, 0), 0}}), ctx);
+  EXPECT_NEAR(approaching[0].max_mps, braking_envelope(1.5 - 0.6 - 0.1 - 0.5, 1.0, 0.05), 1e-12);
+  const std::vector<SpeedLimit> ramming =
+      speed_limits(at(Vec3::Zero(), {{1, Vec3(0.8, 0, 0), Vec3(-2, 0, 0), 0}}), ctx);
+  EXPECT_EQ(ramming[0].max_mps, 0.0);
+}
+
+TEST(SafetyAdditions, AccelerationWithLimitsKeepsThePlainCommandWhenNoCapBinds) {
+  const std::vector<SpeedLimit> none;
+  const std::vector<SpeedLimit> loose = {{Vec3(1, 0, 0), 5.0, 3.0, true}};
+  for (const Vec3& desired : {Vec3(0.5, 0.2, 0), Vec3(3, -4, 0)}) {
+    const Vec3 v(0.4, 0.1, 0);
+    expect_vec(acceleration_with_limits(desired, v, none, 0.05, 2.0),
+               acceleration_toward(desired, v, 0.05, 2.0), 1e-9);
+    expect_vec(acceleration_with_limits(desired, v, loose, 0.05, 2.0),
+               acceleration_toward(desired, v, 0.05, 2.0), 1e-9);
+  }
+}
+
+TEST(SafetyAdditions, AccelerationWithLimitsBrakesFirstAndSlidesAlong) {
+  // Heading for a wall ahead (+x) at 1 m/s with a cap of 0.95 m/s toward it, desired velocity
+  // straight in and sideways: the next velocity meets the cap, the rest of u_max goes sideways.
+  const std::vector<SpeedLimit> wall = {{Vec3(1, 0, 0), 0.95, 0.2, true}};
+  const Vec3 u = acceleration_with_limits(Vec3(5, 5, 0), Vec3(1, 0, 0), wall, 0.05, 2.0);
+  EXPECT_LE(u.norm(), 2.0 + 1e-12);
+  EXPECT_NEAR(1.0 + u.x() * 0.05, 0.95, 1e-9);
+  EXPECT_NEAR(u.y(), std::sqrt(4.0 - 1.0), 1e-9);
+  // A cap out of reach this step: brake along it at u_max.
+  const std::vector<SpeedLimit> tight = {{Vec3(1, 0, 0), 0.0, 0.0, true}};
+  expect_vec(acceleration_with_limits(Vec3(5, 5, 0), Vec3(1, 0, 0), tight, 0.05, 2.0),
+             Vec3(-2, 0, 0), 1e-9);
+}
+
+TEST(SafetyAdditions, AccelerationWithLimitsPutsObstaclesBeforePeers) {
+  // Squeezed: a wall below (no approach allowed) and a peer ahead (cap exceeded by 1 m/s);
+  // moving at (1, -0.5). No reachable velocity meets both: the wall's cap is met first.
+  const std::vector<SpeedLimit> caps = {{Vec3(0, -1, 0), 0.0, 0.0, true},
+                                        {Vec3(1, 0, 0), 0.0, 0.0, false}};
+  const Vec3 v(1, -0.05, 0);
+  const Vec3 u = acceleration_with_limits(Vec3(2, -1, 0), v, caps, 0.05, 2.0);
+  EXPECT_LE(u.norm(), 2.0 + 1e-12);
+  EXPECT_LE((v + 0.05 * u).dot(Vec3(0, -1, 0)), 1e-9);  // not toward the wall any more
+  EXPECT_LT((v + 0.05 * u).x(), 1.0);                    // and braking on the peer
+}
+
+TEST(SafetyAdditions, SpeedCapStopsAtTheMarginWhatTheAlertRadiusCannot) {
+  // A robot at v_max with the migration term driving it into a wall 3 m ahead: the paper's
+  // repulsion acts only within r_a = 0.9 m, too late to stop from 2 m/s (1 m at u_max). With
+  // the cap the robot stops before r + margin.
+  for (bool cap : {false, true}) {
+    SCOPED_TRACE(cap);
+    ControllerContext ctx = context();
+    ctx.params.v_ref_mps = 2.0;
+    ctx.params.speed_cap = cap;
+    ctx.params.speed_cap_margin_m = 0.1;
+    auto c = make_controller(ctx);
+    Vec3 p = Vec3::Zero(), v(2, 0, 0);
+    double closest = 1e9;
+    for (int k = 0; k < 100; ++k) {
+      const Observation obs = [&] {
+        Observation o = at(p, {}, {Vec3(3.0, p.y(), 0)});
+        o.velocity = v;
+        return o;
+      }();
+      const Decision d = c->compute(obs);
+      v = clip_norm(v + d.acceleration * ctx.step_s, 2.0);
+      p += v * ctx.step_s;
+      closest = std::min(closest, 3.0 - p.x());
+    }
+    if (cap) {
+      EXPECT_GE(closest, 0.3 + 0.1 - 1e-9);
+    } else {
+      EXPECT_LT(closest, 0.3);  // contact
+    }
+  }
+}
+
 TEST(EstimateWidth, NearestAheadOnEachSide) {
   const Vec3 p(0, 3, 0);
   const std::vector<Vec3> points = {Vec3(1, 4, 0), Vec3(2, 5, 0), Vec3(2, 1.5, 0),

@@ -24,7 +24,8 @@ const std::string kTopKeys =
 const std::string kControllerKeys =
     "name, v_ref_mps, u_ref, d_ref_m, lambda, alert_radius_m, k_f, k_t, k_o, k_i, "
     "obstacle_term_scale, inter_agent_term_scale, random_gain, apply_kappa, width_range, "
-    "inter_agent_peer_velocity, slot_assignment";
+    "inter_agent_peer_velocity, brake_aware_alert, speed_cap, speed_cap_margin_m, "
+    "speed_cap_decel_fraction, peer_velocity_approach_only, slot_assignment";
 const std::string kNoRobots =
     "at least one robot (robots.starts, robots.list or robots.count), found none";
 const std::string kConvex = "expected a convex polygon of at least 3 points, found ";
@@ -95,6 +96,11 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(c.apply_kappa, d.apply_kappa);
   EXPECT_EQ(c.width_range, d.width_range);
   EXPECT_EQ(c.inter_agent_peer_velocity, d.inter_agent_peer_velocity);
+  EXPECT_EQ(c.brake_aware_alert, d.brake_aware_alert);
+  EXPECT_EQ(c.speed_cap, d.speed_cap);
+  EXPECT_EQ(c.speed_cap_margin_m, d.speed_cap_margin_m);
+  EXPECT_EQ(c.speed_cap_decel_fraction, d.speed_cap_decel_fraction);
+  EXPECT_EQ(c.peer_velocity_approach_only, d.peer_velocity_approach_only);
   EXPECT_EQ(a.sensing_range_m, b.sensing_range_m);
   EXPECT_EQ(a.v_max_mps, b.v_max_mps);
   EXPECT_EQ(a.u_max_mps2, b.u_max_mps2);
@@ -697,7 +703,7 @@ TEST(ScenarioFile, LoadsFromAFileWithOverrides) {
 // The shipped scenarios
 
 const char* const kShipped[] = {"paper-pentagon", "paper-vshape", "published-pentagon",
-                                "published-vshape"};
+                                "published-vshape", "safe-pentagon", "safe-vshape"};
 
 TEST(ShippedScenarios, AllLoad) {
   for (const char* name : kShipped) {
@@ -746,6 +752,10 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
   EXPECT_TRUE(c.apply_kappa);
   EXPECT_EQ(c.width_range, WidthRange::kSensing);
   EXPECT_TRUE(c.inter_agent_peer_velocity);
+  // The paper's algorithm: no safety addition.
+  EXPECT_FALSE(c.brake_aware_alert);
+  EXPECT_FALSE(c.speed_cap);
+  EXPECT_FALSE(c.peer_velocity_approach_only);
   EXPECT_EQ(s.sensing_range_m, 3.0);
   EXPECT_EQ(s.v_max_mps, 2.0);
   EXPECT_EQ(s.u_max_mps2, 2.0);
@@ -804,6 +814,38 @@ TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
     same.run.update = UpdateOrder::kSequential;
     expect_same(pub, same);
   }
+}
+
+TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOn) {
+  for (const char* shape : {"pentagon", "vshape"}) {
+    SCOPED_TRACE(shape);
+    const Scenario paper = load_scenario(kScenarioDir + "paper-" + shape + ".yaml");
+    const Scenario safe = load_scenario(kScenarioDir + "safe-" + shape + ".yaml");
+    EXPECT_TRUE(safe.controller.speed_cap);
+    EXPECT_EQ(safe.controller.speed_cap_margin_m, 0.1);
+    EXPECT_EQ(safe.controller.speed_cap_decel_fraction, 0.9);
+    EXPECT_TRUE(safe.controller.peer_velocity_approach_only);
+    EXPECT_TRUE(safe.controller.brake_aware_alert);
+    Scenario same = paper;
+    same.name = safe.name;
+    same.controller.speed_cap = true;
+    same.controller.peer_velocity_approach_only = true;
+    same.controller.brake_aware_alert = true;
+    expect_same(safe, same);
+  }
+}
+
+TEST(ScenarioErrors, SpeedCapDecelerationIsAFractionOfUmax) {
+  const std::string base = "robots: {starts: [[0, 0, 0]]}\n";
+  EXPECT_NO_THROW(load(base, {"controller.speed_cap_decel_fraction=1"}));
+  try {
+    load(base, {"controller.speed_cap_decel_fraction=1.5"});
+    FAIL() << "accepted 1.5";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected a number in (0, 1], found 1.5"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(load(base, {"controller.speed_cap_decel_fraction=0"}), ScenarioError);
 }
 
 // ---------------------------------------------------------------------------------------------

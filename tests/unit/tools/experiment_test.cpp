@@ -27,6 +27,15 @@ TEST(PerturbedStarts, JitterStaysInTheBoxAndDependsOnlyOnTheSeed) {
   const auto a = perturbed_starts(nominal, p, 42), b = perturbed_starts(nominal, p, 42);
   const auto c = perturbed_starts(nominal, p, 43);
   EXPECT_EQ(a, b);
+  // Robots 0.4 m apart with 0.3 m of jitter: draws in contact (< 0.6 m) are drawn again.
+  StartPerturbation close = p;
+  close.contact_m = 0.6;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    const auto s = perturbed_starts({Vec3(0, 0, 0), Vec3(0.4, 0, 0), Vec3(0, 0.4, 0)}, close, seed);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) EXPECT_GE((s[i] - s[j]).norm(), 0.6);
+    }
+  }
   EXPECT_NE(a, c);
   for (std::size_t i = 0; i < nominal.size(); ++i) {
     EXPECT_LE(std::abs(a[i].x() - nominal[i].x()), 0.3);
