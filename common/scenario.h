@@ -80,8 +80,9 @@ struct ControllerParams {
   // alone; the safe scenarios turn them all on. See agent/behaviors.h for the equations.
   // Alert radius of each threat grown with its closing speed to cover the braking distance.
   bool brake_aware_alert = false;
-  // Braking-envelope cap on the desired velocity's component toward every sensed obstacle
-  // point and every peer (peers share it in halves), with braking first in the u_max budget.
+  // Braking-envelope caps on the velocity component toward every sensed obstacle point and
+  // every peer, so that the robot can always stop short of contact (r, 2r) plus a margin; the
+  // next velocity is the reachable one (within u_max tau) nearest to ERC's that meets them.
   bool speed_cap = false;
   double speed_cap_margin_m = 0.1;    // kept on top of the contact distance (r, 2r)
   double speed_cap_decel_fraction = 0.9;  // of u_max: the deceleration a robot plans with
