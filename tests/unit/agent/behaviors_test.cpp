@@ -365,5 +365,34 @@ TEST(Controllers, ApfObstacleTermIsLinearInDepth) {
   expect_vec(d.desired_velocity, Vec3(1, 8, 0), 1e-12);
 }
 
+
+TEST(Controllers, ApfInterAgentTermIsLinearInDepth) {
+  ControllerContext ctx = context();
+  ctx.params.name = "apf";
+  ctx.params.random_gain = 0.0;
+  ctx.step_s = 1.0;
+  ctx.u_max_mps2 = 1000.0;
+  auto c = make_controller(ctx);
+  // Peer 2 (offset (0,1)) at (0.75, 0): k_i (r_a - d)/(r_a - 2r) = 8 * 0.15 / 0.3 = 4, away (-x);
+  // formation: (0.75, 0) - (0, 1) = (0.75, -1).
+  const Decision d = c->compute(at(Vec3::Zero(), {{2, Vec3(0.75, 0, 0), Vec3(1, 0, 0), 0}}));
+  expect_vec(d.desired_velocity, Vec3(1 + 0.75 - 4, -1, 0), 1e-12);
+}
+
+TEST(Controllers, IapfUsesTheErcRepulsionWithoutThePeerVelocity) {
+  ControllerContext ctx = context();
+  ctx.params.name = "iapf";
+  ctx.params.random_gain = 0.0;
+  ctx.params.inter_agent_peer_velocity = true;  // ignored by the baselines
+  ctx.step_s = 1.0;
+  ctx.u_max_mps2 = 1000.0;
+  auto c = make_controller(ctx);
+  const Decision d = c->compute(at(Vec3::Zero(), {{2, Vec3(0.6, 0, 0), Vec3(1, 0, 0), 0}}, {Vec3(0, -0.5, 0)}));
+  const double peer = 16.0 * (1.0 / 0.6 - 1.0 / 0.9) / 0.36;
+  const double wall = 4.0 * (1.0 / 0.5 - 1.0 / 0.9) / 0.25;
+  // migration (1,0) + formation (0.6, -1) + wall (0, +wall) + peer (-peer, 0)
+  expect_vec(d.desired_velocity, Vec3(1 + 0.6 - peer, -1 + wall, 0), 1e-9);
+}
+
 }  // namespace
 }  // namespace erc::agent
