@@ -30,11 +30,11 @@ namespace {
 volatile sig_atomic_t g_signal = 0;
 void on_signal(int sig) { g_signal = sig; }
 
-std::string program_path(const char* env, const char* built) {
+// The program as built, or from ERC_BIN_DIR when set (installed copies, another build).
+std::string program_path(const char* built) {
   if (const char* dir = std::getenv("ERC_BIN_DIR"); dir != nullptr && *dir != '\0') {
     return std::string(dir) + "/" + std::filesystem::path(built).filename().string();
   }
-  (void)env;
   return built;
 }
 
@@ -123,9 +123,9 @@ int main(int argc, char** argv) {
     std::cerr << "erc-launch: " << e.what() << "\n";
     return 2;
   }
-  const std::string world_bin = program_path("ERC_WORLD", ERC_WORLD_BIN);
-  const std::string agent_bin = program_path("ERC_AGENT", ERC_AGENT_BIN);
-  const std::string monitor_bin = program_path("ERC_MONITOR", ERC_MONITOR_BIN);
+  const std::string world_bin = program_path(ERC_WORLD_BIN);
+  const std::string agent_bin = program_path(ERC_AGENT_BIN);
+  const std::string monitor_bin = program_path(ERC_MONITOR_BIN);
   std::vector<std::string> bins = {world_bin, agent_bin};
   if (monitor) bins.push_back(monitor_bin);
   for (const std::string& bin : bins) {

@@ -353,13 +353,19 @@ TEST(Controllers, BaselinesHaveNoModeAndARandomTermInRange) {
   }
 }
 
-TEST(Controllers, ApfObstacleTermIsLinearInDepth) {
+// A baseline without its random term, whose acceleration does not clip the desired velocity.
+std::unique_ptr<Controller> plain_baseline(const char* name, bool peer_velocity = false) {
   ControllerContext ctx = context();
-  ctx.params.name = "apf";
+  ctx.params.name = name;
   ctx.params.random_gain = 0.0;
+  ctx.params.inter_agent_peer_velocity = peer_velocity;
   ctx.step_s = 1.0;
   ctx.u_max_mps2 = 1000.0;
-  auto c = make_controller(ctx);
+  return make_controller(ctx);
+}
+
+TEST(Controllers, ApfObstacleTermIsLinearInDepth) {
+  auto c = plain_baseline("apf");
   const Decision d = c->compute(at(Vec3::Zero(), {}, {Vec3(0, -0.6, 0)}));
   // k_o 2 (r_a - d)/(r_a - r) = 8 * 2 * 0.3 / 0.6 = 8, pointing away (+y)
   expect_vec(d.desired_velocity, Vec3(1, 8, 0), 1e-12);
@@ -367,12 +373,7 @@ TEST(Controllers, ApfObstacleTermIsLinearInDepth) {
 
 
 TEST(Controllers, ApfInterAgentTermIsLinearInDepth) {
-  ControllerContext ctx = context();
-  ctx.params.name = "apf";
-  ctx.params.random_gain = 0.0;
-  ctx.step_s = 1.0;
-  ctx.u_max_mps2 = 1000.0;
-  auto c = make_controller(ctx);
+  auto c = plain_baseline("apf");
   // Peer 2 (offset (0,1)) at (0.75, 0): k_i (r_a - d)/(r_a - 2r) = 8 * 0.15 / 0.3 = 4, away (-x);
   // formation: (0.75, 0) - (0, 1) = (0.75, -1).
   const Decision d = c->compute(at(Vec3::Zero(), {{2, Vec3(0.75, 0, 0), Vec3(1, 0, 0), 0}}));
@@ -380,13 +381,7 @@ TEST(Controllers, ApfInterAgentTermIsLinearInDepth) {
 }
 
 TEST(Controllers, IapfUsesTheErcRepulsionWithoutThePeerVelocity) {
-  ControllerContext ctx = context();
-  ctx.params.name = "iapf";
-  ctx.params.random_gain = 0.0;
-  ctx.params.inter_agent_peer_velocity = true;  // ignored by the baselines
-  ctx.step_s = 1.0;
-  ctx.u_max_mps2 = 1000.0;
-  auto c = make_controller(ctx);
+  auto c = plain_baseline("iapf", /*peer_velocity=*/true);  // ignored by the baselines
   const Decision d = c->compute(at(Vec3::Zero(), {{2, Vec3(0.6, 0, 0), Vec3(1, 0, 0), 0}}, {Vec3(0, -0.5, 0)}));
   const double peer = 16.0 * (1.0 / 0.6 - 1.0 / 0.9) / 0.36;
   const double wall = 4.0 * (1.0 / 0.5 - 1.0 / 0.9) / 0.25;
