@@ -1154,7 +1154,7 @@ def parse_args(argv):
             "(one line 'erc-plot: FILE: what is wrong' on stderr).\n\n"
             "examples:\n"
             "  erc-plot runs/paper-pentagon\n"
-            "  erc-plot /tmp/run1 --out /tmp/figs --format svg --only paths,order\n"
+            "  erc-plot runs/run1 --out runs/figs --format svg --only paths,order\n"
             "  erc-plot experiments/table1 --low-order 0.9"))
     ap.add_argument("paths", nargs="+", metavar="PATH", help="run or experiment directory")
     ap.add_argument("--out", metavar="DIR", help="where to write the figures (default: each input's directory)")
