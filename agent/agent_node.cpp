@@ -37,8 +37,11 @@ class AgentNode {
         state_stamper_(incarnation_),
         command_stamper_(incarnation_),
         epoch_(Clock::now()),
+        // Participant ids by role (world 0, robot at index k: k + 1) while they fit the
+        // initial peers' range; beyond it Fast DDS picks.
         participant_(options.domain_id, options.profiles_file,
-                     "erc-agent-" + std::to_string(options.robot_id)),
+                     "erc-agent-" + std::to_string(options.robot_id),
+                     scenario.index_of(options.robot_id) + 1 < 64 ? scenario.index_of(options.robot_id) + 1 : -1),
         state_writer_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         command_writer_(participant_, dds::kCommandTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",

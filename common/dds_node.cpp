@@ -43,11 +43,17 @@ void load_profiles_once(const std::string& file) {
 }  // namespace
 
 Participant::Participant(int domain_id, const std::string& profiles_file, const std::string& name,
-                         const std::string& participant_profile) {
+                         int participant_id, const std::string& participant_profile) {
   load_profiles_once(profiles_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Never fall back to the library's default QoS: it multicasts on every interface.
-  participant_ = factory->create_participant_with_profile(domain_id, participant_profile);
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("no DDS participant profile " + participant_profile + " in " + profiles_file);
+  }
+  if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
+  qos.name(name);
+  participant_ = factory->create_participant(domain_id, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create DDS participant '" + name + "' on domain " +
                    std::to_string(domain_id) + " with profile " + participant_profile + " from " +

@@ -54,8 +54,11 @@ class Participant {
  public:
   // Loads `profiles_file` (once per process) and creates a participant from
   // `participant_profile` on `domain_id`. Throws DdsError with the reason.
+  // `participant_id` >= 0 fixes the participant's id (its ports) instead of letting Fast DDS pick
+  // the first free one: processes of one swarm that start at the same instant then never race
+  // for the same id.
   Participant(int domain_id, const std::string& profiles_file, const std::string& name,
-              const std::string& participant_profile = "erc_loopback");
+              int participant_id = -1, const std::string& participant_profile = "erc_loopback");
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

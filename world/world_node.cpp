@@ -48,7 +48,7 @@ class WorldNode {
         odometry_stamper_(incarnation_),
         scan_stamper_(incarnation_),
         status_stamper_(incarnation_),
-        participant_(options.domain_id, options.profiles_file, "erc-world"),
+        participant_(options.domain_id, options.profiles_file, "erc-world", /*participant_id=*/0),
         status_(participant_, dds::kWorldStatusTopic, "lockstep_writer"),
         commands_(participant_, dds::kCommandTopic, reader_profile(),
                   [this](const Command& c, const dds::fdds::SampleInfo&) { on_command(c); }) {

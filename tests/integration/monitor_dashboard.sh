@@ -14,7 +14,7 @@ cleanup_all() { tmux kill-server 2> /dev/null || true; kill -INT $launcher 2> /d
 trap cleanup_all EXIT
 tmux new-session -d -s "$session" -x 80 -y 24 "$MON --domain $ERC_DOMAIN --scenario $scenario"
 screen() { tmux capture-pane -p -t "$session"; }
-for _ in $(seq 100); do screen | grep -q "robots 5/5" && break; sleep 0.1; done
+for _ in $(seq 100); do screen | grep -q "robots 5/5.*RUNNING" && break; sleep 0.1; done
 sleep 1
 screen > "$WORK/screen1"
 cat "$WORK/screen1"

@@ -2,6 +2,8 @@
 // load tests of observers such as erc-monitor. The robots circle; nothing is simulated.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -30,7 +32,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    erc::dds::Participant p(domain, profiles, "erc-fake-swarm");
+    erc::dds::Participant p(domain, profiles, "erc-fake-swarm", /*participant_id=*/80);
     erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(p, erc::dds::kStateTopic, "realtime_writer");
     erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(p, erc::dds::kWorldStatusTopic, "realtime_writer");
     erc::dds::HeaderStamper stamper(erc::dds::new_incarnation());

@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
   erc::monitor::MonitorModel model(config);
   int rc = 0;
   try {
-    erc::dds::Participant participant(domain, profiles, "erc-monitor");
+    // Ids 90-99: out of the way of a swarm's world (0) and agents (1..), which fix theirs.
+    erc::dds::Participant participant(domain, profiles, "erc-monitor", 90 + static_cast<int>(getpid() % 10));
     erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(
         participant, erc::dds::kStateTopic, "monitor_reader",
         [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {
