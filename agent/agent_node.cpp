@@ -148,11 +148,13 @@ class AgentNode {
     std::int64_t step = 0;
     bool published_initial = false;
     while (true) {
+      // The start may take the whole start-up timeout; later a step waits twice the agent
+      // timeout, so that the world, not this robot, is the one that declares a loss.
+      const double timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
       BodyState body;
       std::vector<Vec3> points;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        const double timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
         const bool ok = changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
           return ended_ || stop || (odometry_ && odometry_->step >= step && scan_ && scan_->step >= step);
         });
@@ -172,7 +174,6 @@ class AgentNode {
       std::vector<PeerState> seen;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        const double timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
         auto needed_step = [&](int peer) { return sequential && peer < id_ ? step + 1 : step; };
         changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
           if (ended_ || stop) return true;
@@ -240,7 +241,7 @@ class AgentNode {
           lock.lock();
           // The swarm starts together: no command until every peer has been heard (the world
           // keeps publishing the start meanwhile), unless the start-up timeout runs out.
-          if (!heard_all_peers()) {
+          if (!peers_.heard_from_all()) {
             if (std::chrono::duration<double>(Clock::now() - epoch_).count() < scenario_.run.startup_timeout_s) continue;
           }
           last_step = step;
@@ -269,13 +270,6 @@ class AgentNode {
       }
     }
     return 0;
-  }
-
-  bool heard_all_peers() const {
-    for (int peer : peers_.peer_ids()) {
-      if (peers_.latest(peer) == nullptr) return false;
-    }
-    return true;
   }
 
   struct Odometry {

@@ -88,6 +88,13 @@ std::vector<PeerState> PeerTable::fresh_peers(double now_s, double max_age_s) co
   return out;
 }
 
+bool PeerTable::heard_from_all() const {
+  for (const auto& [id, entry] : entries_) {
+    if (!entry) return false;
+  }
+  return true;
+}
+
 void PeerTable::forget(int id) {
   auto it = entries_.find(id);
   if (it == entries_.end() || !it->second) return;

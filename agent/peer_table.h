@@ -51,6 +51,8 @@ class PeerTable {
   int restarts(int id) const;  // incarnation changes after the first
   // Peers with a sample no older than max_age_s, sorted by id, as the controller wants them.
   std::vector<PeerState> fresh_peers(double now_s, double max_age_s) const;
+  // Whether every peer of the swarm has sent at least one valid sample.
+  bool heard_from_all() const;
   // Drops what is known of `id` (a lost peer) until it sends again.
   void forget(int id);
 

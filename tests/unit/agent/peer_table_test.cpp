@@ -66,6 +66,18 @@ TEST(PeerTable, AgesAndFreshPeersSortedById) {
   EXPECT_EQ(fresh[1].id, 3);
 }
 
+TEST(PeerTable, HeardFromAllOnlyOnceEveryPeerSentAValidSample) {
+  PeerTable t(0, {0, 1, 2});
+  EXPECT_FALSE(t.heard_from_all());
+  t.update(sample(1, 1, 1, 1), 0);
+  PeerSample bad = sample(2, 1, 1, 1);
+  bad.position.x() = std::numeric_limits<double>::quiet_NaN();
+  t.update(bad, 0);
+  EXPECT_FALSE(t.heard_from_all());
+  t.update(sample(2, 1, 1, 1), 0);
+  EXPECT_TRUE(t.heard_from_all());
+}
+
 TEST(PeerTable, ForgottenPeerIsNotFreshUntilItSpeaksAgain) {
   PeerTable t(0, {0, 1});
   t.update(sample(1, 4, 10, 100), 1.0);
