@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 
 #include "agent/controller.h"
@@ -220,9 +221,14 @@ class AgentNode {
     std::uint64_t odometry_seen = 0;
     BodyState body;
     bool have_state = false;
+    bool reported_startup = false, resend = false;
     while (!stop) {
       std::optional<Observation> obs;
       std::int64_t step = 0;
+      if (last_step < 0 && !reported_startup && now_s() > 0.5 * scenario_.run.startup_timeout_s) {
+        report_startup();
+        reported_startup = true;
+      }
       {
         std::unique_lock<std::mutex> lock(mutex_);
         changed_.wait_for(lock, period, [&] {
@@ -231,6 +237,11 @@ class AgentNode {
         if (ended_) return 0;
         const bool fresh = scan_ && odometry_count_ > odometry_seen;
         odometry_seen = odometry_count_;
+        // The world repeats a step while it waits for commands (the start). Best effort sends a
+        // command once: if it left before this writer had matched the world's reader, it is
+        // gone, and the world would wait for it forever. A repeated step is answered again.
+        resend = fresh && last_step >= 0 && odometry_->step == last_step;
+        if (resend) last_odometry = Clock::now();
         if (fresh && odometry_->step > last_step) {
           body = odometry_->body;
           step = body_step = odometry_->step;
@@ -261,6 +272,7 @@ class AgentNode {
         publish_command(step, d);
         continue;
       }
+      if (resend) publish_command(last_step, last_);
       if (have_state) publish_state(body_step, body);  // keep peers and monitors informed
       const double silent_s = std::chrono::duration<double>(Clock::now() - last_odometry).count();
       const double limit_s = last_step < 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
@@ -270,6 +282,25 @@ class AgentNode {
       }
     }
     return 0;
+  }
+
+  // A start that takes long is nearly always discovery: say what this agent has heard and
+  // which endpoints have matched, so that the log shows which link is missing.
+  void report_startup() {
+    std::string missing;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (int peer : peers_.peer_ids()) {
+        if (peers_.latest(peer) == nullptr) missing += " " + std::to_string(peer);
+      }
+      std::fprintf(stderr,
+                   "erc-agent %d: still starting after %.1f s: odometry %s, scan %s, peers not heard:%s; "
+                   "matched: state readers %d, state writers %d, command readers %d, odometry %d, scan %d\n",
+                   id_, now_s(), odometry_ ? "yes" : "no", scan_ ? "yes" : "no",
+                   missing.empty() ? " none" : missing.c_str(), state_writer_.matched(),
+                   state_reader_.matched(), command_writer_.matched(), odometry_reader_.matched(),
+                   scan_reader_.matched());
+    }
   }
 
   struct Odometry {

@@ -186,6 +186,17 @@ class WorldNode {
                  tty && !final ? "  " : "\n");
   }
 
+  // For a failed start: which agents' endpoints this world has matched (discovery) at all.
+  void report_matches() {
+    std::string per_robot;
+    for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
+      per_robot += " " + std::to_string(scenario_.robots[i].id) + ":" + std::to_string(odometry_[i]->matched()) +
+                   "/" + std::to_string(scan_[i]->matched());
+    }
+    std::fprintf(stderr, "erc-world: start-up failed; matched command writers %d, odometry/scan readers per robot:%s\n",
+                 commands_.matched(), per_robot.c_str());
+  }
+
   void end_lost(const std::vector<int>& missing, double waited_s, bool startup) {
     lost_ = missing;
     std::string ids;
@@ -243,6 +254,7 @@ class WorldNode {
         break;
       }
       if (!missing.empty()) {
+        if (startup) report_matches();
         end_lost(missing, timeout_s, startup);
         break;
       }
@@ -280,6 +292,7 @@ class WorldNode {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     if (!missing.empty() && !stop) {
+      report_matches();
       end_lost(missing, scenario_.run.startup_timeout_s, true);
       return;
     }

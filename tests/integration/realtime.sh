@@ -7,15 +7,7 @@ isolate "$@"
 for name in forest-pentagon paper-pentagon; do
   scenario=$SCEN/$name.yaml
   "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --summary "$WORK/lock.json" --quiet > /dev/null || true
-  # A start in which some agents never discover each other (a known, not yet understood
-  # discovery failure, about one suite run in ten) is not what this test measures: it is
-  # reported and tried once more. Any other outcome is compared as it is.
-  for attempt in 1 2; do
-    "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --clock realtime --time-scale 4 --summary "$WORK/rt.json" --quiet > "$WORK/out" 2>&1 || true
-    grep -q '"reason": ".*(start-up)"' "$WORK/rt.json" || break
-    echo "WARNING: $name: realtime start-up failed (agents did not discover each other); attempt $attempt"
-    cat "$WORK/out"
-  done
+  "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --clock realtime --time-scale 4 --summary "$WORK/rt.json" --quiet > "$WORK/out" 2>&1 || true
   cat "$WORK/out"
   lo=$(json "$WORK/lock.json" outcome); ro=$(json "$WORK/rt.json" outcome)
   [ "$lo" = "$ro" ] || fail "$name outcome: lockstep $lo, realtime $ro"
