@@ -1,5 +1,6 @@
 #include "agent/agent_node.h"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -263,7 +264,12 @@ class AgentNode {
             }
             return true;
           });
-          obs = observe(body, step, scan_->points, peers_.fresh_peers(now_s(), stale_s));
+          // A late peer's state is older than our own by whole steps: the controller's age.
+          std::vector<PeerState> peers = peers_.fresh_peers(now_s(), stale_s);
+          for (PeerState& p : peers) {
+            p.age_s = static_cast<double>(std::max<std::int64_t>(0, step - peers_.latest(p.id)->step)) * scenario_.step_s;
+          }
+          obs = observe(body, step, scan_->points, std::move(peers));
         }
       }
       if (obs) {

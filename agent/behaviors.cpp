@@ -201,12 +201,17 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     SpeedLimit l;
     l.normal = to / d;
     l.from_obstacle = false;
+    // A state `age` old (realtime, late peers): since then the peer may have come closer by up
+    // to -w_seen age + u_max age^2 / 2, and be approaching faster by u_max age.
+    const double age = std::max(0.0, peer.age_s);
+    const double w_seen = peer.velocity.dot(l.normal);
     l.gap_m = d - 2.0 * ctx.radius_m - p.speed_cap_margin_m;
+    if (age > 0.0) l.gap_m += w_seen * age - 0.5 * ctx.u_max_mps2 * age * age;
     // The gap the peer leaves once it has stopped: a receding peer (w > 0) may stop at u_max and
     // still adds w^2 / (2 u_max); an approaching one (w < 0) stops at a by its own cap and takes
     // w^2 / (2 a). This robot must stop in what remains. Each robot bounds only its own approach,
     // so standing still satisfies every cap, even when squeezed between two threats.
-    const double w = peer.velocity.dot(l.normal);
+    const double w = w_seen - ctx.u_max_mps2 * age;
     const double peer_stop = w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a);
     l.max_mps = braking_envelope(l.gap_m + peer_stop, a, ctx.step_s);
     limits.push_back(l);

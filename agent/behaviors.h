@@ -88,6 +88,8 @@ double braking_envelope(double gap_m, double decel_mps2, double step_s);
 // s_j = -w^2 / (2 a) if it approaches (it brakes at a under its own cap).
 // n = unit vector from robot i toward the threat, m = speed_cap_margin_m,
 // a = speed_cap_decel_fraction * u_max. Every cap is >= 0, so v = 0 always satisfies them all.
+// A peer state of age t > 0 is taken at its worst since: the gap less -w t + u_max t^2 / 2,
+// and w less u_max t.
 std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx);
 // The acceleration toward the velocity that the robot can reach in one step (|w - v| <= u_max
 // tau) nearest to the desired velocity among those that respect every cap; if no reachable

@@ -17,7 +17,8 @@ struct PeerState {
   int id = 0;
   Vec3 position = Vec3::Zero();
   Vec3 velocity = Vec3::Zero();
-  double age_s = 0.0;  // since the peer's state was received (0 in lockstep)
+  double age_s = 0.0;  // how much older than the observation the peer's state is, in the
+                       // controller's time (simulated s; 0 in lockstep)
 };
 
 struct Observation {

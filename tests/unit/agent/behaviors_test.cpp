@@ -187,6 +187,15 @@ TEST(SafetyAdditions, SpeedLimitsPerObstacleAndPeer) {
   const std::vector<SpeedLimit> ramming =
       speed_limits(at(Vec3::Zero(), {{1, Vec3(0.8, 0, 0), Vec3(-2, 0, 0), 0}}), ctx);
   EXPECT_EQ(ramming[0].max_mps, 0.0);
+  // A state 0.2 s old of a peer approaching at 1 m/s: it may be 0.2 + 0.04 m closer and
+  // approach at 1.4 m/s (stopping in 1.96 / 2 m).
+  const std::vector<SpeedLimit> stale =
+      speed_limits(at(Vec3::Zero(), {{1, Vec3(3, 0, 0), Vec3(-1, 0, 0), 0.2}}), ctx);
+  EXPECT_NEAR(stale[0].gap_m, 3 - 0.6 - 0.1 - 0.24, 1e-12);
+  EXPECT_NEAR(stale[0].max_mps, braking_envelope(3 - 0.6 - 0.1 - 0.24 - 0.98, 1.0, 0.05), 1e-12);
+  const std::vector<SpeedLimit> fresh =
+      speed_limits(at(Vec3::Zero(), {{1, Vec3(3, 0, 0), Vec3(-1, 0, 0), 0}}), ctx);
+  EXPECT_LT(stale[0].max_mps, fresh[0].max_mps);
 }
 
 TEST(SafetyAdditions, AccelerationWithLimitsKeepsThePlainCommandWhenNoCapBinds) {
