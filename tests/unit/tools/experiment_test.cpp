@@ -122,5 +122,41 @@ TEST(ReadSummary, RoundTripsWhatTheWorldWrites) {
   EXPECT_FALSE(read_summary_json(path + ".missing").has_value());
 }
 
+// The shipped `safe` preset, applied to the paper's scenarios, is what the shipped safe-*.yaml
+// files say: a user running either gets the same controller.
+TEST(ShippedPresets, SafePresetOnThePaperScenariosEqualsTheSafeScenarioFiles) {
+  const std::string top = ERC_SOURCE_DIR;
+  const auto presets = load_presets(top + "/deploy/presets.yaml");
+  ASSERT_TRUE(presets.count("safe"));
+  for (const char* shape : {"pentagon", "vshape"}) {
+    SCOPED_TRACE(shape);
+    const std::string dir = top + "/deploy/scenarios/";
+    Scenario from_preset = load_scenario(dir + "paper-" + shape + ".yaml", presets.at("safe").set);
+    Scenario from_file = load_scenario(dir + "safe-" + shape + ".yaml");
+    from_preset.name = from_file.name;
+    EXPECT_EQ(to_yaml(from_preset), to_yaml(from_file));
+  }
+}
+
+// Each ablation differs from `safe` by exactly the addition it names (and safe-at-1mps by v_ref).
+TEST(ShippedPresets, AblationsRemoveOneThingEach) {
+  const auto presets = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
+  const std::string paper = std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/paper-pentagon.yaml";
+  const Scenario safe = load_scenario(paper, presets.at("safe").set);
+  const auto with = [&](const char* name) { return load_scenario(paper, presets.at(name).set); };
+  const auto expect_only = [&](Scenario ablated, const std::string& what, auto restore) {
+    SCOPED_TRACE(what);
+    EXPECT_NE(to_yaml(ablated), to_yaml(safe));
+    restore(ablated.controller);
+    EXPECT_EQ(to_yaml(ablated), to_yaml(safe));
+  };
+  expect_only(with("safe-no-speed-cap"), "speed cap", [](ControllerParams& c) { c.speed_cap = true; });
+  expect_only(with("safe-no-approach-only"), "approach only",
+              [](ControllerParams& c) { c.peer_velocity_approach_only = true; });
+  expect_only(with("safe-no-brake-alert"), "brake alert", [](ControllerParams& c) { c.brake_aware_alert = true; });
+  expect_only(with("safe-at-1mps"), "v_ref", [](ControllerParams& c) { c.v_ref_mps = 1.25; });
+  expect_only(with("safe-slots"), "slots", [](ControllerParams& c) { c.slot_assignment = false; });
+}
+
 }  // namespace
 }  // namespace erc::experiment
