@@ -105,6 +105,9 @@ std::string to_json(const RunSummary& s) {
   o << "  \"lost_robots\": [";
   for (std::size_t i = 0; i < s.lost_robots.size(); ++i) o << (i ? ", " : "") << s.lost_robots[i];
   o << "],\n";
+  o << "  \"left_arena\": [";
+  for (std::size_t i = 0; i < s.left_arena.size(); ++i) o << (i ? ", " : "") << s.left_arena[i];
+  o << "],\n";
   o << "  \"controller\": " << quoted(s.controller) << ",\n";
   o << "  \"scenario\": " << quoted(s.scenario) << ",\n";
   o << "  \"seed\": " << s.seed << ",\n";
@@ -140,6 +143,9 @@ std::string format_result_table(const RunSummary& s) {
   row("energy (paper)", fixed(s.energy_paper, 1) + " m^2/s^3");
   row("min robot-robot distance", fixed(s.min_robot_distance_m, 3) + " m");
   row("min obstacle clearance", fixed(s.min_obstacle_clearance_m, 3) + " m");
+  std::string left;
+  for (int id : s.left_arena) left += (left.empty() ? "robot" + std::string(s.left_arena.size() > 1 ? "s " : " ") : ", ") + std::to_string(id);
+  row("left the arena", left.empty() ? "no" : left);
   row("collisions", std::to_string(s.collisions.size()));
   for (const CollisionEvent& c : s.collisions) {
     std::string what = c.kind == CollisionKind::kRobotRobot

@@ -58,6 +58,10 @@ struct RunSummary {
   double min_obstacle_clearance_m = 0.0;
   std::vector<CollisionEvent> collisions;
   std::vector<int> lost_robots;
+  // Robots whose body was wholly outside the arena (map.arena; centre more than r beyond it) at
+  // some step, by id. The paper's success does not look at the arena: a swarm that goes around
+  // the passage still succeeds.
+  std::vector<int> left_arena;
   std::string controller;
   std::string scenario;
   std::uint64_t seed = 0;

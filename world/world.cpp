@@ -87,6 +87,11 @@ void World::measure() {
                                scenario_.robots[j].id, "", d});
       }
     }
+    // Wholly outside the arena (centre more than r beyond it): around the walls, not grazing.
+    const MapSpec& m = scenario_.map;
+    if (p.x() < m.x_min_m - r || p.x() > m.x_max_m + r || p.y() < m.y_min_m - r || p.y() > m.y_max_m + r) {
+      left_arena_.insert(scenario_.robots[i].id);
+    }
     int nearest = -1;
     const double c = scene_.clearance(p, &nearest);
     min_clearance = std::min(min_clearance, c);
@@ -107,6 +112,7 @@ RunSummary World::summary() const {
   s.reason = reason_;
   s.collisions = collisions_;
   s.lost_robots = lost_;
+  s.left_arena.assign(left_arena_.begin(), left_arena_.end());
   s.controller = scenario_.controller.name;
   s.scenario = scenario_.name;
   s.seed = scenario_.seed;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,7 @@ class World {
   Outcome outcome_ = Outcome::kRunning;
   std::string reason_;
   std::vector<int> lost_;
+  std::set<int> left_arena_;  // ids
 };
 
 }  // namespace erc::world

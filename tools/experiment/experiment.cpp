@@ -273,6 +273,11 @@ std::optional<RunSummary> read_summary_json(const std::string& path) {
   s.min_robot_distance_m = num("min_robot_distance_m");
   s.min_obstacle_clearance_m = num("min_obstacle_clearance_m");
   s.wall_time_s = num("wall_time_s");
+  // Robots that left the arena; a summary written without the field is not taken over.
+  const std::size_t left = text.find("\"left_arena\": [");
+  if (left == std::string::npos) return std::nullopt;
+  std::istringstream ids(text.substr(left + 15, text.find(']', left) - (left + 15)));
+  for (std::string id; std::getline(ids, id, ',');) s.left_arena.push_back(std::stoi(id));
   for (std::size_t pos = 0; (pos = text.find("\"kind\": \"", pos)) != std::string::npos; ++pos) {
     CollisionEvent c;
     c.kind = text.compare(pos + 9, 11, "robot_robot") == 0 ? CollisionKind::kRobotRobot : CollisionKind::kRobotObstacle;
@@ -334,6 +339,7 @@ std::vector<GroupStats> aggregate(const std::vector<TrialResult>& results) {
       switch (s.outcome) {
         case Outcome::kSuccess: {
           ++g.successes;
+          if (!s.left_arena.empty()) ++g.successes_outside_arena;
           const std::vector<double> v = metric_values(s);
           for (std::size_t i = 0; i < v.size(); ++i) values[i].push_back(v[i]);
           break;
@@ -372,7 +378,7 @@ std::string table_csv(const std::vector<GroupStats>& groups) {
   o << "scenario,controller,preset,trials,successes,collisions,robot_collisions,obstacle_collisions,"
        "timeouts,agent_lost,errors,success_rate,ci_low,ci_high";
   for (const std::string& m : kMetricNames) o << ',' << m << "_mean," << m << "_sd";
-  o << ",min_robot_distance_min,min_clearance_min\n";
+  o << ",min_robot_distance_min,min_clearance_min,successes_outside_arena\n";
   for (const GroupStats& g : groups) {
     o << g.scenario << ',' << g.controller << ',' << g.preset << ',' << g.trials << ',' << g.successes << ','
       << g.collisions << ',' << g.robot_collisions << ',' << g.obstacle_collisions << ',' << g.timeouts << ','
@@ -381,7 +387,8 @@ std::string table_csv(const std::vector<GroupStats>& groups) {
     for (const std::string& m : kMetricNames) {
       o << ',' << f(g.metrics.at(m).first, 6) << ',' << f(g.metrics.at(m).second, 6);
     }
-    o << ',' << f(g.min_robot_distance_min, 4) << ',' << f(g.min_clearance_min, 4) << '\n';
+    o << ',' << f(g.min_robot_distance_min, 4) << ',' << f(g.min_clearance_min, 4) << ',' << g.successes_outside_arena
+      << '\n';
   }
   return o.str();
 }
@@ -391,8 +398,8 @@ std::string table_md(const std::vector<GroupStats>& groups, const Plan& plan) {
   const char* start = plan.start.kind == StartPerturbation::Kind::kJitter ? "start jitter"
                       : plan.start.kind == StartPerturbation::Kind::kRandom ? "random starts"
                                                                             : "fixed starts";
-  o << "| Configuration | Method | Preset | Success (95 % CI) | Order Φ | Mean speed (m/s) | Travel time (s) | Mean energy (m²/s³) | Failures |\n";
-  o << "|---|---|---|---|---|---|---|---|---|\n";
+  o << "| Configuration | Method | Preset | Success (95 % CI) | Order Φ | Mean speed (m/s) | Travel time (s) | Mean energy (m²/s³) | Failures | Outside arena |\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|\n";
   auto pm = [](const std::pair<double, double>& v, int digits) {
     return std::isfinite(v.first) ? f(v.first, digits) + " ± " + f(v.second, digits) : std::string("–");
   };
@@ -409,11 +416,13 @@ std::string table_md(const std::vector<GroupStats>& groups, const Plan& plan) {
     o << "| " << g.scenario << " | " << g.controller << " | " << g.preset << " | " << g.successes << "/" << g.trials
       << " (" << f(100 * g.ci.low, 0) << "–" << f(100 * g.ci.high, 0) << " %) | " << pm(g.metrics.at("order"), 4)
       << " | " << pm(g.metrics.at("mean_speed_paper"), 4) << " | " << pm(g.metrics.at("travel_time"), 2) << " | "
-      << pm(g.metrics.at("energy"), 1) << " | " << (failures.empty() ? "–" : failures) << " |\n";
+      << pm(g.metrics.at("energy"), 1) << " | " << (failures.empty() ? "–" : failures) << " | "
+      << (g.successes_outside_arena ? std::to_string(g.successes_outside_arena) : "–") << " |\n";
   }
   o << "\n" << plan.trials << " trials per row, " << start;
   if (plan.start.kind == StartPerturbation::Kind::kJitter) o << " ±" << f(plan.start.jitter_m, 2) << " m";
-  o << ", seed " << plan.seed << ". Metrics: mean ± sd over the successful trials.\n";
+  o << ", seed " << plan.seed << ". Metrics: mean ± sd over the successful trials. Outside arena: successful\n"
+       "trials in which a robot was wholly outside the arena (the paper's success does not look at it).\n";
   return o.str();
 }
 

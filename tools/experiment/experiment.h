@@ -77,6 +77,7 @@ struct GroupStats {
   std::string scenario, controller, preset;
   int trials = 0, successes = 0, collisions = 0, robot_collisions = 0, obstacle_collisions = 0,
       timeouts = 0, agent_lost = 0, errors = 0;
+  int successes_outside_arena = 0;  // successes in which a robot was wholly outside the arena
   Interval ci;
   // Over successful trials: {mean, sd}; NaN when none succeeded.
   std::map<std::string, std::pair<double, double>> metrics;

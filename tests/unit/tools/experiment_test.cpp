@@ -80,8 +80,11 @@ TEST(Aggregate, CountsOutcomesAndAveragesSuccessesOnly) {
       result("erc", Outcome::kSuccess, 30), result("erc", Outcome::kSuccess, 40),
       result("erc", Outcome::kCollision, 10, CollisionKind::kRobotObstacle), result("erc", Outcome::kTimeout, 60),
       result("apf", Outcome::kCollision, 5)};
-  const std::vector<GroupStats> g = aggregate(rs);
+  std::vector<TrialResult> with_bypass = rs;
+  with_bypass[1].summary.left_arena = {2, 3};
+  const std::vector<GroupStats> g = aggregate(with_bypass);
   ASSERT_EQ(g.size(), 2u);
+  EXPECT_EQ(g[0].successes_outside_arena, 1);
   EXPECT_EQ(g[0].controller, "erc");
   EXPECT_EQ(g[0].trials, 4);
   EXPECT_EQ(g[0].successes, 2);
@@ -99,7 +102,8 @@ TEST(Aggregate, CountsOutcomesAndAveragesSuccessesOnly) {
   const std::string md = table_md(g, plan);
   EXPECT_NE(md.find("| s | erc | paper | 2/4 ("), std::string::npos) << md;
   EXPECT_NE(md.find("35.00 ± 7.07"), std::string::npos) << md;
-  EXPECT_NE(md.find("1 robot-obstacle, 1 timeout"), std::string::npos) << md;
+  EXPECT_NE(md.find("1 robot-obstacle, 1 timeout | 1 |"), std::string::npos) << md;
+  EXPECT_NE(csv.find(",1\n"), std::string::npos) << csv;  // successes_outside_arena, last column
 }
 
 TEST(ReadSummary, RoundTripsWhatTheWorldWrites) {
@@ -109,6 +113,7 @@ TEST(ReadSummary, RoundTripsWhatTheWorldWrites) {
   s.travel_time_s = 6.15;
   s.energy_paper = 1234.5;
   s.collisions.push_back({6.15, 123, CollisionKind::kRobotObstacle, 2, 1, "wall", 0.29});
+  s.left_arena = {1, 4};
   const std::string path = ::testing::TempDir() + "/summary.json";
   write_file_atomically(path, to_json(s));
   const auto back = read_summary_json(path);
@@ -119,7 +124,13 @@ TEST(ReadSummary, RoundTripsWhatTheWorldWrites) {
   EXPECT_DOUBLE_EQ(back->energy_paper, 1234.5);
   ASSERT_EQ(back->collisions.size(), 1u);
   EXPECT_EQ(back->collisions[0].kind, CollisionKind::kRobotObstacle);
+  EXPECT_EQ(back->left_arena, std::vector<int>({1, 4}));
   EXPECT_FALSE(read_summary_json(path + ".missing").has_value());
+  // A summary from before the arena was recorded is not taken over: its trial runs again.
+  std::string old = to_json(s);
+  old.erase(old.find("  \"left_arena\""), old.find("\n", old.find("\"left_arena\"")) + 1 - old.find("  \"left_arena\""));
+  write_file_atomically(path, old);
+  EXPECT_FALSE(read_summary_json(path).has_value());
 }
 
 // The shipped `safe` preset, applied to the paper's scenarios, is what the shipped safe-*.yaml

@@ -84,5 +84,22 @@ TEST(World, SuccessWhenAllPastGoalAndTimeoutOtherwise) {
   EXPECT_EQ(slow.step(), 20);
 }
 
+TEST(World, RecordsRobotsThatLeaveTheArena) {
+  World w(two_robots());
+  // Robot 1 backs out over the arena's left edge (x -1) to x -1.5, wholly outside (r 0.3), and
+  // turns back; robot 0 stays inside. Grazing the edge (x -1.1 after 10 steps) does not count.
+  for (int k = 0; k < 10; ++k) w.advance({{Vec3::Zero()}, {Vec3(-2, 0, 0)}});
+  EXPECT_NEAR(w.body(1).position.x(), -1.1, 1e-9);
+  EXPECT_TRUE(w.summary().left_arena.empty());
+  for (int k = 0; k < 6; ++k) w.advance({{Vec3::Zero()}, {Vec3(k < 2 ? -2 : 2, 0, 0)}});
+  EXPECT_EQ(w.outcome(), Outcome::kRunning);
+  EXPECT_EQ(w.summary().left_arena, std::vector<int>({1}));
+  World inside(two_robots());
+  inside.advance({{Vec3::Zero()}, {Vec3::Zero()}});
+  EXPECT_TRUE(inside.summary().left_arena.empty());
+  EXPECT_NE(to_json(w.summary()).find("\"left_arena\": [1]"), std::string::npos);
+  EXPECT_NE(format_result_table(w.summary()).find("robot 1"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace erc::world
