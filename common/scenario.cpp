@@ -545,9 +545,10 @@ Obstacle read_obstacle(const Node& node, const std::string& path) {
 void read_map(const Node& node, MapSpec& map) {
   const MapView m(node, "map", {"arena", "obstacles"});
   if (const Node* n = m.find("arena")) {
-    const MapView a(*n, "map.arena", {"x", "y"});
+    const MapView a(*n, "map.arena", {"x", "y", "walls"});
     if (const Node* x = a.find("x")) std::tie(map.x_min_m, map.x_max_m) = as_interval(*x, "map.arena.x");
     if (const Node* y = a.find("y")) std::tie(map.y_min_m, map.y_max_m) = as_interval(*y, "map.arena.y");
+    get_bool(a, "walls", map.arena_walls);
   }
   if (const Node* n = m.find("obstacles"); n && n->kind != Node::Kind::kNull) {
     const auto& items = as_sequence(*n, "map.obstacles", "a list of obstacles");
@@ -1020,7 +1021,7 @@ std::string to_yaml(const Scenario& s) {
 
   line("map:");
   line("  arena: {x: [" + num(s.map.x_min_m) + ", " + num(s.map.x_max_m) + "], y: [" +
-       num(s.map.y_min_m) + ", " + num(s.map.y_max_m) + "]}");
+       num(s.map.y_min_m) + ", " + num(s.map.y_max_m) + "]" + (s.map.arena_walls ? ", walls: true}" : "}"));
   line(s.map.obstacles.empty() ? "  obstacles: []" : "  obstacles:");
   for (const Obstacle& o : s.map.obstacles) {
     std::string item = "    - {name: " + quote(o.name) + ", ";
@@ -1092,6 +1093,27 @@ const char* to_string(WidthRange range) {
       return "unlimited";
   }
   return "?";
+}
+
+std::vector<Obstacle> solid_obstacles(const MapSpec& map) {
+  std::vector<Obstacle> out = map.obstacles;
+  if (!map.arena_walls) return out;
+  const double w = map.x_max_m - map.x_min_m, h = map.y_max_m - map.y_min_m;
+  const double cx = 0.5 * (map.x_min_m + map.x_max_m), cy = 0.5 * (map.y_min_m + map.y_max_m);
+  auto slab = [&](const char* name, Vec3 center, Vec3 size) {
+    Obstacle o;
+    o.kind = ObstacleKind::kBox;
+    o.name = name;
+    o.center = center;
+    o.size_m = size;
+    out.push_back(o);
+  };
+  // 1 m thick, z in [-1, 3] like a default polygon; the bottom and top ones close the corners.
+  slab("arena-bottom", Vec3(cx, map.y_min_m - 0.5, 1.0), Vec3(w + 2.0, 1.0, 4.0));
+  slab("arena-top", Vec3(cx, map.y_max_m + 0.5, 1.0), Vec3(w + 2.0, 1.0, 4.0));
+  slab("arena-left", Vec3(map.x_min_m - 0.5, cy, 1.0), Vec3(1.0, h, 4.0));
+  slab("arena-right", Vec3(map.x_max_m + 0.5, cy, 1.0), Vec3(1.0, h, 4.0));
+  return out;
 }
 
 }  // namespace erc

@@ -39,8 +39,15 @@ struct Obstacle {
 struct MapSpec {
   double x_min_m = -20.0, x_max_m = 25.0;  // arena, for plots and the monitor
   double y_min_m = 0.0, y_max_m = 6.5;
+  // The arena's edges are walls (sensed and collided with) instead of a drawing: a swarm can no
+  // longer go around the passage. Off in the paper's map, which has none.
+  bool arena_walls = false;
   std::vector<Obstacle> obstacles;
 };
+
+// What the world senses and collides with: the obstacles, then with arena_walls four slabs 1 m
+// thick just outside the arena's edges (named arena-bottom, arena-top, arena-left, arena-right).
+std::vector<Obstacle> solid_obstacles(const MapSpec& map);
 
 struct RobotSpec {
   int id = 0;

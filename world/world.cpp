@@ -8,7 +8,8 @@ namespace erc::world {
 
 World::World(const Scenario& scenario)
     : scenario_(scenario),
-      scene_(scenario.map.obstacles),
+      obstacles_(solid_obstacles(scenario.map)),
+      scene_(obstacles_),
       limits_{scenario.v_max_mps, scenario.u_max_mps2},
       scan_range_m_(scenario.controller.width_range == WidthRange::kUnlimited
                         ? std::numeric_limits<double>::infinity()
@@ -97,7 +98,7 @@ void World::measure() {
     min_clearance = std::min(min_clearance, c);
     if (c < r && nearest >= 0) {
       collisions_.push_back({time_s(), step_, CollisionKind::kRobotObstacle, scenario_.robots[i].id,
-                             nearest, scenario_.map.obstacles[nearest].name, c});
+                             nearest, obstacles_[nearest].name, c});
     }
   }
   min_robot_distance_m_ = min_robot;

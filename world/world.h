@@ -60,6 +60,7 @@ class World {
   void measure();  // ground-truth distances and collisions at the current step
 
   Scenario scenario_;
+  std::vector<Obstacle> obstacles_;  // solid_obstacles(map): the scene's, by index
   ObstacleScene scene_;
   BodyLimits limits_;
   double scan_range_m_;

@@ -421,6 +421,7 @@ std::string table_md(const std::vector<GroupStats>& groups, const Plan& plan) {
   }
   o << "\n" << plan.trials << " trials per row, " << start;
   if (plan.start.kind == StartPerturbation::Kind::kJitter) o << " ±" << f(plan.start.jitter_m, 2) << " m";
+  for (std::size_t i = 0; i < plan.set.size(); ++i) o << (i ? ", " : ", with ") << plan.set[i];
   o << ", seed " << plan.seed << ". Metrics: mean ± sd over the successful trials. Outside arena: successful\n"
        "trials in which a robot was wholly outside the arena (the paper's success does not look at it).\n";
   return o.str();

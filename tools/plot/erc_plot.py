@@ -554,6 +554,7 @@ def load_scenario(path):
         if not lo < hi:
             raise InputError(path, f"map.arena.{axis}: expected min < max, found {iv!r}")
         out["arena_" + axis] = (lo, hi)
+    out["arena_walls"] = arena.get("walls", False) is True
     obstacles = mp.get("obstacles") or []
     if not isinstance(obstacles, list):
         raise InputError(path, "map.obstacles: expected a list")
@@ -849,9 +850,11 @@ def plot_paths(run, plt, path):
         ax.add_patch(patch)
     if scen["obstacles"]:
         ax.fill([], [], facecolor="0.6", edgecolor="0.35", label="obstacles")
-    ax.add_patch(Rectangle((ax0, ay0), ax1 - ax0, ay1 - ay0, fill=False, edgecolor="black",
-                           linestyle="--", linewidth=1.0, zorder=1))
-    ax.plot([], [], color="black", linestyle="--", linewidth=1.0, label="arena")
+    # Walls (map.arena.walls) are drawn solid and thick; a drawn-only arena dashed.
+    arena_style = dict(linestyle="-", linewidth=2.5) if scen["arena_walls"] else dict(linestyle="--", linewidth=1.0)
+    ax.add_patch(Rectangle((ax0, ay0), ax1 - ax0, ay1 - ay0, fill=False, edgecolor="black", zorder=1,
+                           **arena_style))
+    ax.plot([], [], color="black", label="arena walls" if scen["arena_walls"] else "arena", **arena_style)
     if scen["goal_x"] is not None:
         ax.axvline(scen["goal_x"], color="tab:green", linestyle="-.", linewidth=1.5, zorder=2,
                    label=f"goal x = {scen['goal_x']:g} m")

@@ -851,6 +851,33 @@ TEST(ScenarioErrors, SpeedCapDecelerationIsAFractionOfUmax) {
   EXPECT_THROW(load(base, {"controller.speed_cap_decel_fraction=0"}), ScenarioError);
 }
 
+TEST(ScenarioMap, ArenaWallsAreFourSlabsOutsideTheArena) {
+  const std::string text =
+      "robots: {starts: [[1, 1, 0]]}\n"
+      "map: {arena: {x: [0, 10], y: [0, 5], walls: true}, obstacles: [{name: crate, box: {center: [5, 2, 0], size: [1, 1, 1]}}]}\n";
+  const Scenario s = load(text);
+  EXPECT_TRUE(s.map.arena_walls);
+  EXPECT_FALSE(load("robots: {starts: [[1, 1, 0]]}\n").map.arena_walls);
+  const std::vector<Obstacle> solid = solid_obstacles(s.map);
+  ASSERT_EQ(solid.size(), 5u);
+  EXPECT_EQ(solid[0].name, "crate");
+  EXPECT_EQ(solid[1].name, "arena-bottom");
+  expect_vec(solid[1].center, Vec3(5, -0.5, 1), "bottom centre");
+  expect_vec(solid[1].size_m, Vec3(12, 1, 4), "bottom size");
+  EXPECT_EQ(solid[2].name, "arena-top");
+  expect_vec(solid[2].center, Vec3(5, 5.5, 1), "top centre");
+  EXPECT_EQ(solid[3].name, "arena-left");
+  expect_vec(solid[3].center, Vec3(-0.5, 2.5, 1), "left centre");
+  expect_vec(solid[3].size_m, Vec3(1, 5, 4), "left size");
+  EXPECT_EQ(solid[4].name, "arena-right");
+  EXPECT_EQ(solid_obstacles(load("robots: {starts: [[1, 1, 0]]}\n").map).size(), 0u);
+  // The flag survives the resolved scenario, and can be set from the command line.
+  EXPECT_TRUE(load_scenario_text(to_yaml(s), "resolved.yaml").map.arena_walls);
+  EXPECT_TRUE(load("robots: {starts: [[1, 1, 0]]}\n", {"map.arena.walls=true"}).map.arena_walls);
+  EXPECT_NE(error_of("robots: {starts: [[1, 1, 0]]}\nmap: {arena: {walls: 3}}\n").find("map.arena.walls"),
+            std::string::npos);
+}
+
 // ---------------------------------------------------------------------------------------------
 // to_yaml round trip
 

@@ -103,6 +103,9 @@ TEST(Aggregate, CountsOutcomesAndAveragesSuccessesOnly) {
   EXPECT_NE(md.find("| s | erc | paper | 2/4 ("), std::string::npos) << md;
   EXPECT_NE(md.find("35.00 ± 7.07"), std::string::npos) << md;
   EXPECT_NE(md.find("1 robot-obstacle, 1 timeout | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("4 trials per row, fixed starts, seed 1."), std::string::npos) << md;
+  plan.set = {"map.arena.walls=true"};
+  EXPECT_NE(table_md(g, plan).find("fixed starts, with map.arena.walls=true, seed 1."), std::string::npos);
   EXPECT_NE(csv.find(",1\n"), std::string::npos) << csv;  // successes_outside_arena, last column
 }
 

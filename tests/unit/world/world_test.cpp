@@ -84,6 +84,24 @@ TEST(World, SuccessWhenAllPastGoalAndTimeoutOtherwise) {
   EXPECT_EQ(slow.step(), 20);
 }
 
+TEST(World, ArenaWallsAreSensedAndCollidedWith) {
+  // two_robots' arena is y in [0, 6]: robot 1 at y 4 is 2 m below the top edge.
+  World open(two_robots());
+  World walled([] {
+    Scenario s = two_robots();
+    s.map.arena_walls = true;
+    return s;
+  }());
+  EXPECT_EQ(open.scan(1).size(), 1u);  // the floor only
+  bool sees_top = false;
+  for (const Vec3& p : walled.scan(1)) sees_top = sees_top || std::abs(p.y() - 6.0) < 1e-9;
+  EXPECT_TRUE(sees_top);
+  Outcome o = Outcome::kRunning;
+  for (int k = 0; k < 20 && o == Outcome::kRunning; ++k) o = walled.advance({{Vec3::Zero()}, {Vec3(0, 2, 0)}});
+  ASSERT_EQ(o, Outcome::kCollision);
+  EXPECT_EQ(walled.collisions()[0].other_name, "arena-top");
+}
+
 TEST(World, RecordsRobotsThatLeaveTheArena) {
   World w(two_robots());
   // Robot 1 backs out over the arena's left edge (x -1) to x -1.5, wholly outside (r 0.3), and
