@@ -179,9 +179,17 @@ double braking_envelope(double gap_m, double decel_mps2, double step_s) {
   return decel_mps2 * (std::sqrt(step_s * step_s + 2.0 * gap_m / decel_mps2) - step_s);
 }
 
+double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2, double step_s) {
+  if (!(gap_m > 0.0)) return 0.0;
+  return std::min(braking_envelope(gap_m, decel_mps2, step_s),
+                  gap_m / (step_s + speed_bound_mps / (2.0 * decel_mps2)));
+}
+
 std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx) {
   const ControllerParams& p = ctx.params;
   const double a = p.speed_cap_decel_fraction * ctx.u_max_mps2;
+  // No next velocity is faster than this: the caps can then bound a straight stop from it.
+  const double reach = obs.velocity.norm() + ctx.u_max_mps2 * ctx.step_s;
   std::vector<SpeedLimit> limits;
   for (const Vec3& o : obs.obstacle_points) {
     const Vec3 to = o - obs.position;
@@ -191,7 +199,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     l.normal = to / d;
     l.from_obstacle = true;
     l.gap_m = d - ctx.radius_m - p.speed_cap_margin_m;
-    l.max_mps = braking_envelope(l.gap_m, a, ctx.step_s);
+    l.max_mps = straight_stop_cap(l.gap_m, reach, a, ctx.step_s);
     limits.push_back(l);
   }
   for (const PeerState& peer : obs.peers) {
@@ -213,7 +221,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     // so standing still satisfies every cap, even when squeezed between two threats.
     const double w = w_seen - ctx.u_max_mps2 * age;
     const double peer_stop = w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a);
-    l.max_mps = braking_envelope(l.gap_m + peer_stop, a, ctx.step_s);
+    l.max_mps = straight_stop_cap(l.gap_m + peer_stop, reach, a, ctx.step_s);
     limits.push_back(l);
   }
   return limits;

@@ -81,9 +81,18 @@ struct SpeedLimit {
 // after one control step at v:  v tau + v^2 / (2 a) = s  ->  v = a (sqrt(tau^2 + 2 s / a) - tau);
 // 0 for s <= 0.
 double braking_envelope(double gap_m, double decel_mps2, double step_s);
-// One cap per sensed obstacle point: v_i . n_io <= B(d_io - r - m, a), and one per peer, for
+// The envelope above lets the robot cancel each approach by braking along that threat's normal,
+// but it cannot brake along two normals at once: between a wall and a peer, or in a converging
+// passage, every cap held alone and together they could not. A stop along the robot's own
+// velocity v (one step at v, then braking at a) always can, and covers (v . n)(tau + |v| / (2a))
+// toward each threat. With |v| <= s (the speed the robot can reach in one step) the cap
+//   v . n <= min(B(g), g / (tau + s / (2a)))
+// makes that stop fit every gap g at once; 0 for g <= 0.
+double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2, double step_s);
+// One cap per sensed obstacle point: v_i . n_io <= C(d_io - r - m), and one per peer, for
 // robot i to stop in the gap the peer leaves once it has stopped too:
-// v_i . n_ij <= B(d_ij - 2r - m + s_j, a),  w = v_j . n_ij,
+// v_i . n_ij <= C(d_ij - 2r - m + s_j),  w = v_j . n_ij,  C = straight_stop_cap with
+// s = |v_i| + u_max tau,
 // s_j = w^2 / (2 u_max) if the peer recedes (w >= 0, it may brake at up to u_max),
 // s_j = -w^2 / (2 a) if it approaches (it brakes at a under its own cap).
 // n = unit vector from robot i toward the threat, m = speed_cap_margin_m,

@@ -91,7 +91,7 @@ struct ControllerParams {
   // every peer, so that the robot can always stop short of contact (r, 2r) plus a margin; the
   // next velocity is the reachable one (within u_max tau) nearest to ERC's that meets them.
   bool speed_cap = false;
-  double speed_cap_margin_m = 0.15;   // kept on top of the contact distance (r, 2r)
+  double speed_cap_margin_m = 0.1;    // kept on top of the contact distance (r, 2r)
   double speed_cap_decel_fraction = 0.9;  // of u_max: the deceleration a robot plans with
   // The "+ v_j" term keeps only the part of v_j pointing at robot i (an approaching peer
   // pushes, a peer moving alongside or away does not drag).

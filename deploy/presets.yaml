@@ -16,48 +16,43 @@ published-sequential:
     - controller.width_range=unlimited
     - controller.inter_agent_peer_velocity=false
     - run.update=sequential
-# The safe presets cruise at v_ref = 1.25 m/s and keep a 0.15 m margin in the speed cap. The
-# paper gives no v_ref; the published implementation uses 1.0, but its sequential update makes
-# the swarm cruise at 1.11 m/s in formation and up to 1.9 m/s in tailgating, and with the
-# simultaneous update a swarm cruises at v_ref exactly. The pair was chosen on a grid
-# (v_ref 1.2-1.3, margin 0.1-0.15, deceleration 0.8-0.9 u_max; seed 1, 100 trials, jitter and
-# random starts) as the slowest with no contact and a mean travel time within 10 % of the
-# paper's 35.5 s, and checked on 500 other trials (seed 2): README, Results.
-# safe-at-1mps keeps the published v_ref = 1.0 to show what the speed costs and buys.
+# The safe presets cruise at v_ref = 1.3 m/s. The paper gives no v_ref; the published
+# implementation uses 1.0, but its sequential update makes the swarm cruise at 1.11 m/s in
+# formation and up to 1.9 m/s in tailgating, and with the simultaneous update a swarm cruises at
+# v_ref exactly. 1.3 was chosen on a grid (v_ref 1.25-1.45, speed-cap margin 0.1 and 0.15;
+# seed 1, 100 trials, jitter and random starts, with and without the slot agreement) as the
+# slowest with no contact and a mean travel time within 10 % of the paper's 35.5 s, and
+# checked on 500 other trials (seed 2): README, Results. safe-at-1mps keeps the published
+# v_ref = 1.0 to show what the speed costs and buys.
 safe:
   description: the project's default preset, the paper's algorithm with ERC's safety additions on
   set:
-    - controller.v_ref_mps=1.25
-    - controller.speed_cap_margin_m=0.15
+    - controller.v_ref_mps=1.3
     - controller.speed_cap=true
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
 safe-no-speed-cap:
   description: ablation, safe without the braking-envelope speed cap
   set:
-    - controller.v_ref_mps=1.25
-    - controller.speed_cap_margin_m=0.15
+    - controller.v_ref_mps=1.3
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
 safe-no-approach-only:
   description: ablation, safe with the paper's full + v_j term
   set:
-    - controller.v_ref_mps=1.25
-    - controller.speed_cap_margin_m=0.15
+    - controller.v_ref_mps=1.3
     - controller.speed_cap=true
     - controller.brake_aware_alert=true
 safe-no-brake-alert:
   description: ablation, safe without the braking-aware alert radius
   set:
-    - controller.v_ref_mps=1.25
-    - controller.speed_cap_margin_m=0.15
+    - controller.v_ref_mps=1.3
     - controller.speed_cap=true
     - controller.peer_velocity_approach_only=true
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)
   set:
-    - controller.v_ref_mps=1.25
-    - controller.speed_cap_margin_m=0.15
+    - controller.v_ref_mps=1.3
     - controller.speed_cap=true
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
@@ -65,7 +60,6 @@ safe-slots:
 safe-at-1mps:
   description: safe at the published implementation's v_ref = 1.0 m/s
   set:
-    - controller.speed_cap_margin_m=0.15
     - controller.speed_cap=true
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true

@@ -1,5 +1,5 @@
 # paper-vshape with ERC's safety additions on (agent/behaviors.h): the paper's algorithm,
-# run decentralized (simultaneous update), made safe, cruising at v_ref = 1.25 m/s (the `safe`
+# run decentralized (simultaneous update), made safe, cruising at v_ref = 1.3 m/s (the `safe`
 # preset of deploy/presets.yaml). Each addition can be switched off alone.
 name: safe-vshape
 seed: 1
@@ -11,7 +11,7 @@ task:
   spacing_m: 1.0
 controller:
   name: erc
-  v_ref_mps: 1.25                    # the safe preset's cruise speed (deploy/presets.yaml says why)
+  v_ref_mps: 1.3                     # the safe preset's cruise speed (deploy/presets.yaml says why)
   u_ref: [1, 0, 0]
   d_ref_m: 1.0
   lambda: 8.0
@@ -29,7 +29,7 @@ controller:
   inter_agent_peer_velocity: true
   # Safety additions (all false in paper-*.yaml, the defaults).
   speed_cap: true                    # braking-envelope cap toward every obstacle point and peer
-  speed_cap_margin_m: 0.15
+  speed_cap_margin_m: 0.1
   speed_cap_decel_fraction: 0.9      # of u_max
   peer_velocity_approach_only: true  # "+ v_j" keeps only the part of v_j pointing at the robot
   brake_aware_alert: true            # r_a grown with the closing speed's braking distance

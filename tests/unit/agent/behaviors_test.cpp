@@ -166,6 +166,46 @@ TEST(SafetyAdditions, BrakingEnvelopeStopsInTheGap) {
   }
 }
 
+TEST(SafetyAdditions, StraightStopCapFitsAStopAlongTheVelocity) {
+  // Slow: the per-threat envelope binds first.
+  EXPECT_DOUBLE_EQ(straight_stop_cap(0.5, 0.1, 1.8, 0.05), braking_envelope(0.5, 1.8, 0.05));
+  // Fast and oblique: at |v| <= 2.1 a stop along v covers (v . n)(0.05 + 2.1 / 3.6) toward the
+  // threat; the cap keeps that within the gap.
+  const double cap = straight_stop_cap(0.2, 2.1, 1.8, 0.05);
+  EXPECT_NEAR(cap, 0.2 / (0.05 + 2.1 / 3.6), 1e-12);
+  EXPECT_LT(cap, braking_envelope(0.2, 1.8, 0.05));
+  EXPECT_EQ(straight_stop_cap(0.0, 2.0, 1.8, 0.05), 0.0);
+  EXPECT_EQ(straight_stop_cap(-0.1, 2.0, 1.8, 0.05), 0.0);
+}
+
+TEST(SafetyAdditions, SpeedCapHoldsTheMarginBetweenAWallAndAPeer) {
+  // Robot 0 runs at 1.3 m/s under a wall that comes down at 14 degrees, a peer alongside it
+  // just below, pinned on a floor and keeping pace (the squeeze that reached contact with the
+  // per-threat envelopes alone). It takes the capped command every step; neither the wall nor
+  // the peer may come closer than contact plus the margin.
+  ControllerContext ctx = context();
+  ctx.params.speed_cap = true;
+  ctx.params.speed_cap_margin_m = 0.15;
+  ctx.params.speed_cap_decel_fraction = 0.9;
+  const Vec3 n = Vec3(std::tan(14.0 * M_PI / 180.0), 1, 0).normalized();  // the wall's normal
+  auto wall_point = [&](const Vec3& p) { return Vec3(p + (Vec3(0, 4.6, 0) - p).dot(n) * n); };
+  Vec3 p(0, 3.8, 0), v(1.3, 0, 0);
+  double min_wall = 1e9, min_peer = 1e9;
+  for (int k = 0; k < 80; ++k) {
+    const Vec3 peer(p.x(), 3.0, 0), peer_v(v.x(), 0, 0);
+    Observation obs = at(p, {{1, peer, peer_v, 0}}, {wall_point(p)});
+    obs.velocity = v;
+    const Vec3 u = acceleration_with_limits(Vec3(1.3, 0, 0), v, speed_limits(obs, ctx), 0.05, 2.0);
+    v += u * 0.05;
+    p += v * 0.05;
+    min_wall = std::min(min_wall, (wall_point(p) - p).norm());
+    min_peer = std::min(min_peer, p.y() - 3.0);
+  }
+  EXPECT_GE(min_wall, 0.3 + 0.15 - 1e-9);
+  EXPECT_GE(min_peer, 0.6 + 0.15 - 1e-9);
+  EXPECT_LT(v.norm(), 0.05);  // the wedge closes: it has to stop
+}
+
 TEST(SafetyAdditions, SpeedLimitsPerObstacleAndPeer) {
   ControllerContext ctx = context();  // r 0.3, tau 0.05, u_max 2
   ctx.params.speed_cap_margin_m = 0.1;

@@ -822,15 +822,14 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     const Scenario paper = load_scenario(kScenarioDir + "paper-" + shape + ".yaml");
     const Scenario safe = load_scenario(kScenarioDir + "safe-" + shape + ".yaml");
     EXPECT_TRUE(safe.controller.speed_cap);
-    EXPECT_EQ(safe.controller.speed_cap_margin_m, 0.15);
+    EXPECT_EQ(safe.controller.speed_cap_margin_m, 0.1);
     EXPECT_EQ(safe.controller.speed_cap_decel_fraction, 0.9);
     EXPECT_TRUE(safe.controller.peer_velocity_approach_only);
     EXPECT_TRUE(safe.controller.brake_aware_alert);
-    EXPECT_EQ(safe.controller.v_ref_mps, 1.25);
+    EXPECT_EQ(safe.controller.v_ref_mps, 1.3);
     Scenario same = paper;
     same.name = safe.name;
-    same.controller.v_ref_mps = 1.25;
-    same.controller.speed_cap_margin_m = 0.15;
+    same.controller.v_ref_mps = 1.3;
     same.controller.speed_cap = true;
     same.controller.peer_velocity_approach_only = true;
     same.controller.brake_aware_alert = true;

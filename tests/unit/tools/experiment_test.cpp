@@ -168,7 +168,7 @@ TEST(ShippedPresets, AblationsRemoveOneThingEach) {
   expect_only(with("safe-no-approach-only"), "approach only",
               [](ControllerParams& c) { c.peer_velocity_approach_only = true; });
   expect_only(with("safe-no-brake-alert"), "brake alert", [](ControllerParams& c) { c.brake_aware_alert = true; });
-  expect_only(with("safe-at-1mps"), "v_ref", [](ControllerParams& c) { c.v_ref_mps = 1.25; });
+  expect_only(with("safe-at-1mps"), "v_ref", [](ControllerParams& c) { c.v_ref_mps = 1.3; });
   expect_only(with("safe-slots"), "slots", [](ControllerParams& c) { c.slot_assignment = false; });
 }
 
