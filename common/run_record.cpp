@@ -28,15 +28,16 @@ const char* to_string(Mode mode) {
   return "?";
 }
 
-namespace {
-
-// Shortest text that reads back to the same double.
-std::string num(double x) {
+std::string json_number(double x, int significant) {
   if (!std::isfinite(x)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", significant, x);
   return buf;
 }
+
+namespace {
+
+std::string num(double x) { return json_number(x); }
 
 std::string quoted(const std::string& s) {
   std::string out = "\"";
@@ -144,8 +145,8 @@ std::string format_result_table(const RunSummary& s) {
   row("min robot-robot distance", fixed(s.min_robot_distance_m, 3) + " m");
   row("min obstacle clearance", fixed(s.min_obstacle_clearance_m, 3) + " m");
   std::string left;
-  for (int id : s.left_arena) left += (left.empty() ? "robot" + std::string(s.left_arena.size() > 1 ? "s " : " ") : ", ") + std::to_string(id);
-  row("left the arena", left.empty() ? "no" : left);
+  for (int id : s.left_arena) left += (left.empty() ? "" : ", ") + std::to_string(id);
+  row("left the arena", left.empty() ? "no" : (s.left_arena.size() > 1 ? "robots " : "robot ") + left);
   row("collisions", std::to_string(s.collisions.size()));
   for (const CollisionEvent& c : s.collisions) {
     std::string what = c.kind == CollisionKind::kRobotRobot

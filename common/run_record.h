@@ -75,6 +75,9 @@ void write_csv_header(std::ostream& out);
 void write_csv_row(std::ostream& out, const StepRow& row);
 // JSON with every field of RunSummary; doubles with 17 significant digits.
 std::string to_json(const RunSummary& summary);
+// x with `significant` digits (17: the shortest text that reads back to the same double);
+// "null" when not finite, as JSON has no NaN or infinity.
+std::string json_number(double x, int significant = 17);
 // The human-readable result table printed at the end of a run.
 std::string format_result_table(const RunSummary& summary);
 

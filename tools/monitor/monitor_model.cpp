@@ -238,12 +238,7 @@ Snapshot MonitorModel::snapshot(double now_s) const {
 }
 
 namespace {
-std::string num(double x) {
-  if (!std::isfinite(x)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+std::string num(double x) { return json_number(x, 6); }
 }  // namespace
 
 std::string to_json_line(const Snapshot& s) {

@@ -163,6 +163,21 @@ class _Flow:
             return self.single_quoted()
         return self.plain(top, key)
 
+    def closes(self, close, what):
+        """After an item of a flow collection: True, past `close`, at its end;
+        False, past any comma, before the next item. A trailing comma is allowed."""
+        c = self.peek()
+        if c == ",":
+            self.i += 1
+            c = self.peek()
+            if c != close:
+                return False
+        if c == close:
+            self.i += 1
+            return True
+        pair = "[..]" if close == "]" else "{..}"
+        self.fail(f"a flow {what} {pair} is not closed" if not c else f"expected , or {close} in a flow {what}, found {c!r}")
+
     def sequence(self):
         self.i += 1
         items = []
@@ -171,17 +186,8 @@ class _Flow:
             return items
         while True:
             items.append(self.value())
-            c = self.peek()
-            if c == ",":
-                self.i += 1
-                if self.peek() == "]":
-                    self.i += 1
-                    return items
-            elif c == "]":
-                self.i += 1
+            if self.closes("]", "sequence"):
                 return items
-            else:
-                self.fail("a flow sequence [..] is not closed" if not c else f"expected , or ] in a flow sequence, found {c!r}")
 
     def mapping(self):
         self.i += 1
@@ -203,17 +209,8 @@ class _Flow:
             if k in out:
                 self.fail(f"duplicate key {k!r}")
             out[k] = v
-            c = self.peek()
-            if c == ",":
-                self.i += 1
-                if self.peek() == "}":
-                    self.i += 1
-                    return out
-            elif c == "}":
-                self.i += 1
+            if self.closes("}", "mapping"):
                 return out
-            else:
-                self.fail("a flow mapping {..} is not closed" if not c else f"expected , or }} in a flow mapping, found {c!r}")
 
     def double_quoted(self):
         self.i += 1
