@@ -60,13 +60,13 @@ class Controller {
   virtual Decision compute(const Observation& obs) = 0;
 };
 
-// `erc`, `apf` or `iapf`; anything else throws std::invalid_argument listing the known names.
+// The controller params.name names. An external one (no program registers any yet) throws
+// std::invalid_argument naming the built-in ones.
 std::unique_ptr<Controller> make_controller(const ControllerContext& context);
 
 // With params.slot_assignment: once the robot sees every peer (at the start, all at rest), it
 // replaces task_offsets by the agreed assignment of slots (agent/slot_assignment.h). Returns
 // true once the offsets are final (always true without the option).
 bool settle_slots(ControllerContext& ctx, const Observation& obs, bool& settled);
-const std::vector<std::string>& known_controllers();
 
 }  // namespace erc::agent

@@ -157,19 +157,19 @@ class BaselineController final : public Controller {
 
 }  // namespace
 
-const std::vector<std::string>& known_controllers() {
-  static const std::vector<std::string> names = {"erc", "apf", "iapf"};
-  return names;
-}
-
 std::unique_ptr<Controller> make_controller(const ControllerContext& context) {
-  const std::string& name = context.params.name;
-  if (name == "erc") return std::make_unique<ErcController>(context);
-  if (name == "apf") return std::make_unique<BaselineController>(context, Baseline::kApf);
-  if (name == "iapf") return std::make_unique<BaselineController>(context, Baseline::kIapf);
-  std::string known;
-  for (const std::string& n : known_controllers()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown controller '" + name + "': expected one of " + known);
+  switch (context.params.name.kind) {
+    case ControllerKind::kErc:
+      return std::make_unique<ErcController>(context);
+    case ControllerKind::kApf:
+      return std::make_unique<BaselineController>(context, Baseline::kApf);
+    case ControllerKind::kIapf:
+      return std::make_unique<BaselineController>(context, Baseline::kIapf);
+    case ControllerKind::kExternal:
+      break;
+  }
+  throw std::invalid_argument("controller " + context.params.name.text() +
+                              " is not registered in this program; known: " + builtin_controller_names());
 }
 
 }  // namespace erc::agent

@@ -1,5 +1,6 @@
 # erc::core: geometry, scenarios, formations, metrics, run records. No DDS here.
 add_library(erc_core STATIC
+  yaml_reader.cpp
   scenario.cpp
   formation.cpp
   metrics.cpp

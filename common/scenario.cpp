@@ -1,24 +1,17 @@
-// Scenario loading: YAML text -> a located document tree -> overrides -> checked Scenario.
+// Scenario loading: the description of every key (one table), and from it reading with checks,
+// to_yaml, comparison and the key table for the README.
 //
-// yaml-cpp only parses. The document is copied into a small tree whose nodes remember where they
-// came from (file and line, or the --set override that made them), so every error can name its
-// origin, line and dotted key path in one line.
+// Documents come from the located reader (common/yaml_reader.h): every error names its origin,
+// line and dotted key path in one line.
 #include "common/scenario.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <initializer_list>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <string_view>
-#include <system_error>
 #include <tuple>
 
 #include "common/formation.h"
@@ -26,420 +19,83 @@
 namespace erc {
 namespace {
 
+using yaml::as_bool;
+using yaml::as_choice;
+using yaml::as_int;
+using yaml::as_interval;
+using yaml::as_number;
+using yaml::as_point2;
+using yaml::as_point3;
+using yaml::as_sequence;
+using yaml::as_string;
+using yaml::as_uint64;
+using yaml::describe;
+using yaml::Entry;
+using yaml::fail;
+using yaml::format_double;
+using yaml::index_path;
+using yaml::Loc;
+using yaml::MapView;
+using yaml::Node;
+using yaml::quote;
+using yaml::Range;
+using yaml::render;
+using yaml::kAny;
+using yaml::kNonNegative;
+using yaml::kPositive;
+
 constexpr int kMaxRobotCount = 10000;
-
-// ---------------------------------------------------------------------------------------------
-// Text helpers
-
-std::string format_double(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
-std::string escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (u < 0x20 || u == 0x7f) {
-      static constexpr char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 0xf];
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-std::string quote(std::string_view text) { return "\"" + escape(text) + "\""; }
-
-std::string join(std::initializer_list<std::string_view> words) {
-  std::string out;
-  for (const std::string_view w : words) {
-    if (!out.empty()) out += ", ";
-    out += w;
-  }
-  return out;
-}
-
-std::string child_path(const std::string& parent, std::string_view key) {
-  return parent.empty() ? std::string(key) : parent + "." + std::string(key);
-}
-
-std::string index_path(const std::string& parent, std::size_t i) {
-  return parent + "[" + std::to_string(i) + "]";
-}
-
-// ---------------------------------------------------------------------------------------------
-// Located document tree
-
-struct Loc {
-  std::string origin;  // the file (or text origin), or "--set key=value"
-  int line = 0;        // 1-based; 0 when the origin has no lines (overrides)
-};
-
-[[noreturn]] void fail(const Loc& loc, const std::string& key, const std::string& expected,
-                       const std::string& found) {
-  std::string where = loc.line > 0 ? loc.origin + ":" + std::to_string(loc.line) : loc.origin;
-  std::string message = where + ": " + key + ": expected " + expected + ", found " + found;
-  // One line, whatever the inputs held.
-  std::replace(message.begin(), message.end(), '\n', ' ');
-  std::replace(message.begin(), message.end(), '\r', ' ');
-  throw ScenarioError(message);
-}
-
-struct Entry;
-
-struct Node {
-  enum class Kind { kNull, kScalar, kSequence, kMap };
-  Kind kind = Kind::kNull;
-  std::string text;            // kScalar
-  bool plain = true;           // kScalar: neither quoted nor tagged
-  std::vector<Node> items;     // kSequence
-  std::vector<Entry> entries;  // kMap, in document order (duplicates kept, reported later)
-  Loc loc;
-};
-
-struct Entry {
-  std::string key;
-  Loc key_loc;
-  Node value;
-};
-
-// Compact flow rendering for messages, cut short past `limit` characters.
-void render(const Node& n, std::string& out, std::size_t limit) {
-  if (out.size() > limit) return;
-  switch (n.kind) {
-    case Node::Kind::kNull:
-      out += "null";
-      break;
-    case Node::Kind::kScalar:
-      out += n.plain ? escape(n.text) : quote(n.text);
-      break;
-    case Node::Kind::kSequence:
-      out += '[';
-      for (std::size_t i = 0; i < n.items.size() && out.size() <= limit; ++i) {
-        if (i > 0) out += ", ";
-        render(n.items[i], out, limit);
-      }
-      out += ']';
-      break;
-    case Node::Kind::kMap:
-      out += '{';
-      for (std::size_t i = 0; i < n.entries.size() && out.size() <= limit; ++i) {
-        if (i > 0) out += ", ";
-        out += escape(n.entries[i].key);
-        out += ": ";
-        render(n.entries[i].value, out, limit);
-      }
-      out += '}';
-      break;
-  }
-}
-
-std::string render(const Node& n) {
-  constexpr std::size_t kLimit = 60;
-  std::string out;
-  render(n, out, kLimit);
-  if (out.size() > kLimit) out = out.substr(0, kLimit - 3) + "...";
-  return out;
-}
-
-// What a node is, for "found ...": "abc" for a scalar, "a sequence [1, 2]", "a mapping {...}".
-std::string describe(const Node& n) {
-  switch (n.kind) {
-    case Node::Kind::kNull:
-      return "null";
-    case Node::Kind::kScalar:
-      return quote(n.text);
-    case Node::Kind::kSequence:
-      return n.items.empty() ? "an empty sequence" : "a sequence " + render(n);
-    case Node::Kind::kMap:
-      return n.entries.empty() ? "an empty mapping" : "a mapping " + render(n);
-  }
-  return "?";
-}
-
-// Copies a yaml-cpp node. With `lines` false every node gets line 0 (override values).
-Node convert(const YAML::Node& y, const std::string& origin, bool lines, int fallback_line,
-             const std::string& path) {
-  Node n;
-  n.loc.origin = origin;
-  if (lines) {
-    const YAML::Mark mark = y.Mark();
-    n.loc.line = mark.is_null() || mark.line < 0 ? fallback_line : mark.line + 1;
-  }
-  switch (y.Type()) {
-    case YAML::NodeType::Undefined:
-    case YAML::NodeType::Null:
-      n.kind = Node::Kind::kNull;
-      break;
-    case YAML::NodeType::Scalar:
-      n.kind = Node::Kind::kScalar;
-      n.text = y.Scalar();
-      n.plain = y.Tag() == "?";
-      break;
-    case YAML::NodeType::Sequence: {
-      n.kind = Node::Kind::kSequence;
-      std::size_t i = 0;
-      for (const YAML::Node& item : y) {
-        n.items.push_back(convert(item, origin, lines, n.loc.line, index_path(path, i)));
-        ++i;
-      }
-      break;
-    }
-    case YAML::NodeType::Map:
-      n.kind = Node::Kind::kMap;
-      for (auto it = y.begin(); it != y.end(); ++it) {
-        Node key = convert(it->first, origin, lines, n.loc.line, path);
-        if (key.kind != Node::Kind::kScalar) {
-          fail(key.loc, path.empty() ? "(top level)" : path, "a key name", describe(key));
-        }
-        Entry e;
-        e.key = key.text;
-        e.key_loc = key.loc;
-        e.value = convert(it->second, origin, lines, key.loc.line, child_path(path, e.key));
-        // yaml-cpp marks an empty value at the next token, often on the next line: an empty
-        // value belongs to its key's line.
-        if (e.value.kind == Node::Kind::kNull && lines) e.value.loc.line = key.loc.line;
-        n.entries.push_back(std::move(e));
-      }
-      break;
-  }
-  return n;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Reading values
-
-// A mapping with a fixed set of keys. A key with an empty value is read as an empty mapping, so
-// a section whose keys are all commented out means "all defaults".
-class MapView {
- public:
-  MapView(const Node& node, std::string path, std::initializer_list<std::string_view> allowed)
-      : node_(node), path_(std::move(path)) {
-    if (node.kind != Node::Kind::kMap && node.kind != Node::Kind::kNull) {
-      fail(node.loc, path_.empty() ? "(top level)" : path_, "a mapping of " + join(allowed),
-           describe(node));
-    }
-    for (std::size_t i = 0; i < node.entries.size(); ++i) {
-      const Entry& e = node.entries[i];
-      if (std::find(allowed.begin(), allowed.end(), e.key) == allowed.end()) {
-        fail(e.key_loc, key_path(e.key), "one of " + join(allowed), e.key);
-      }
-      for (std::size_t j = 0; j < i; ++j) {
-        if (node.entries[j].key == e.key) {
-          const Loc& first = node.entries[j].key_loc;
-          fail(e.key_loc, key_path(e.key), "each key at most once",
-               e.key + " again (first " +
-                   (first.line > 0 ? "on line " + std::to_string(first.line) : "in " + first.origin) +
-                   ")");
-        }
-      }
-    }
-  }
-
-  const Entry* entry(std::string_view key) const {
-    for (const Entry& e : node_.entries) {
-      if (e.key == key) return &e;
-    }
-    return nullptr;
-  }
-  const Node* find(std::string_view key) const {
-    const Entry* e = entry(key);
-    return e ? &e->value : nullptr;
-  }
-  // The value of a key that must be there; a missing one is reported at the mapping.
-  const Node& need(std::string_view key, const std::string& expected) const {
-    const Node* n = find(key);
-    if (!n) fail(node_.loc, key_path(key), expected, "nothing");
-    return *n;
-  }
-  std::string key_path(std::string_view key) const { return child_path(path_, key); }
-
- private:
-  const Node& node_;
-  std::string path_;
-};
-
-// Drops one leading '+' (YAML allows it, from_chars does not); "+-1" stays invalid.
-std::string_view strip_plus(std::string_view text) {
-  if (text.size() > 1 && text.front() == '+' && text[1] != '+' && text[1] != '-') {
-    text.remove_prefix(1);
-  }
-  return text;
-}
-
-bool parse_double(std::string_view text, double& out) {
-  text = strip_plus(text);
-  if (text.empty()) return false;
-  const char* last = text.data() + text.size();
-  const auto res = std::from_chars(text.data(), last, out, std::chars_format::general);
-  return res.ec == std::errc() && res.ptr == last && std::isfinite(out);
-}
-
-template <typename Int>
-bool parse_integer(std::string_view text, Int& out) {
-  text = strip_plus(text);
-  if (text.empty()) return false;
-  const char* last = text.data() + text.size();
-  const auto res = std::from_chars(text.data(), last, out, 10);
-  return res.ec == std::errc() && res.ptr == last;
-}
-
-double as_number(const Node& n, const std::string& path) {
-  double v = 0.0;
-  if (n.kind == Node::Kind::kScalar && n.plain && parse_double(n.text, v)) return v;
-  fail(n.loc, path, "a number", describe(n));
-}
-
-// A number out of range shows as written; anything else as describe() shows it.
-std::string found_value(const Node& n) {
-  double v = 0.0;
-  return n.kind == Node::Kind::kScalar && n.plain && parse_double(n.text, v) ? n.text : describe(n);
-}
-
-// Which values a number may take.
-struct Range {
-  enum class Kind { kAny, kGreater, kAtLeast };
-  Kind kind = Kind::kAny;
-  double bound = 0.0;
-
-  bool admits(double v) const {
-    switch (kind) {
-      case Kind::kAny:
-        return true;
-      case Kind::kGreater:
-        return v > bound;
-      case Kind::kAtLeast:
-        return v >= bound;
-    }
-    return false;
-  }
-  std::string expected() const {
-    switch (kind) {
-      case Kind::kAny:
-        return "a number";
-      case Kind::kGreater:
-        return "a number > " + format_double(bound);
-      case Kind::kAtLeast:
-        return "a number >= " + format_double(bound);
-    }
-    return "a number";
-  }
-};
-
-constexpr Range kAny{};
-constexpr Range kPositive{Range::Kind::kGreater, 0.0};
-constexpr Range kNonNegative{Range::Kind::kAtLeast, 0.0};
-
-double as_number(const Node& n, const std::string& path, const Range& range) {
-  const double v = as_number(n, path);
-  if (!range.admits(v)) fail(n.loc, path, range.expected(), n.text);
-  return v;
-}
-
-void get_number(const MapView& m, std::string_view key, double& out, const Range& range = kAny) {
-  if (const Node* n = m.find(key)) out = as_number(*n, m.key_path(key), range);
-}
-
-bool as_bool(const Node& n, const std::string& path) {
-  if (n.kind == Node::Kind::kScalar && n.plain) {
-    if (n.text == "true" || n.text == "True" || n.text == "TRUE") return true;
-    if (n.text == "false" || n.text == "False" || n.text == "FALSE") return false;
-  }
-  fail(n.loc, path, "true or false", describe(n));
-}
-
-void get_bool(const MapView& m, std::string_view key, bool& out) {
-  if (const Node* n = m.find(key)) out = as_bool(*n, m.key_path(key));
-}
-
-std::string as_string(const Node& n, const std::string& path) {
-  if (n.kind != Node::Kind::kScalar) fail(n.loc, path, "a string", describe(n));
-  return n.text;
-}
-
-// One of a fixed set of words; returns its index.
-std::size_t as_choice(const Node& n, const std::string& path,
-                      std::initializer_list<std::string_view> choices) {
-  if (n.kind == Node::Kind::kScalar) {
-    std::size_t i = 0;
-    for (const std::string_view c : choices) {
-      if (n.text == c) return i;
-      ++i;
-    }
-  }
-  fail(n.loc, path, "one of " + join(choices), describe(n));
-}
-
-int as_int(const Node& n, const std::string& path, int min, int max, const std::string& expected) {
-  long long v = 0;
-  if (n.kind != Node::Kind::kScalar || !n.plain || !parse_integer(n.text, v)) {
-    fail(n.loc, path, expected, found_value(n));
-  }
-  if (v < min || v > max) fail(n.loc, path, expected, n.text);
-  return static_cast<int>(v);
-}
-
-std::uint64_t as_uint64(const Node& n, const std::string& path) {
-  std::uint64_t v = 0;
-  if (n.kind == Node::Kind::kScalar && n.plain && parse_integer(n.text, v)) return v;
-  fail(n.loc, path, "a non-negative integer", found_value(n));
-}
-
-const std::vector<Node>& as_sequence(const Node& n, const std::string& path,
-                                     const std::string& expected) {
-  if (n.kind != Node::Kind::kSequence) fail(n.loc, path, expected, describe(n));
-  return n.items;
-}
-
-// [x, y] or [x, y, z] (z = 0 when left out).
-Vec3 as_point3(const Node& n, const std::string& path, const std::string& what = "a point") {
-  const std::string expected = what + " [x, y] or [x, y, z]";
-  const auto& items = as_sequence(n, path, expected);
-  if (items.size() != 2 && items.size() != 3) fail(n.loc, path, expected, describe(n));
-  Vec3 p = Vec3::Zero();
-  for (std::size_t i = 0; i < items.size(); ++i) p[static_cast<int>(i)] = as_number(items[i], index_path(path, i));
-  return p;
-}
-
-Vec2 as_point2(const Node& n, const std::string& path) {
-  const std::string expected = "a point [x, y]";
-  const auto& items = as_sequence(n, path, expected);
-  if (items.size() != 2) fail(n.loc, path, expected, describe(n));
-  return Vec2(as_number(items[0], index_path(path, 0)), as_number(items[1], index_path(path, 1)));
-}
-
-// [min, max] with min < max.
-std::pair<double, double> as_interval(const Node& n, const std::string& path) {
-  const std::string expected = "[min, max] with min < max";
-  const auto& items = as_sequence(n, path, expected);
-  if (items.size() != 2) fail(n.loc, path, expected, describe(n));
-  const double lo = as_number(items[0], index_path(path, 0));
-  const double hi = as_number(items[1], index_path(path, 1));
-  if (!(lo < hi)) fail(n.loc, path, expected, render(n));
-  return {lo, hi};
-}
 
 std::string point_text(const Vec2& p) {
   return "[" + format_double(p.x()) + ", " + format_double(p.y()) + "]";
 }
 
+std::string yaml_point(const Vec3& p) {
+  return "[" + format_double(p.x()) + ", " + format_double(p.y()) + ", " + format_double(p.z()) + "]";
+}
+
+const char* yaml_bool(bool b) { return b ? "true" : "false"; }
+
 // ---------------------------------------------------------------------------------------------
-// Sections
+// Obstacles and robot lists: records inside lists, with their own keys
+
+// The keys of a record inside a list item, described once: the reader allows exactly these and
+// the key table lists them.
+struct ItemKey {
+  std::string_view key, type, bounds, doc;
+};
+
+std::vector<std::string_view> key_names(const std::vector<ItemKey>& keys) {
+  std::vector<std::string_view> out;
+  for (const ItemKey& k : keys) out.push_back(k.key);
+  return out;
+}
+
+const std::vector<ItemKey> kObstacleKeys = {
+    {"name", "string", "", "for messages and plots"},
+    {"polygon", "[[x, y], ...]", "convex", "a convex polygon (either orientation), extruded over z"},
+    {"z", "[min, max]", "min < max", "polygon: its z extent (default [-1, 3])"},
+    {"box", "{center, size}", "", "an axis-aligned box"},
+    {"cylinder", "{center, radius_m, height_m}", "", "a cylinder along z; center is the axis' middle"},
+    {"sphere", "{center, radius_m}", "", "a sphere"},
+};
+const std::vector<ItemKey> kBoxKeys = {
+    {"center", "[x, y, z]", "", "the box's centre"},
+    {"size", "[sx, sy, sz]", "each > 0", "full edge lengths"},
+};
+const std::vector<ItemKey> kCylinderKeys = {
+    {"center", "[x, y, z]", "", "the middle of the axis"},
+    {"radius_m", "number", "> 0", "radius"},
+    {"height_m", "number", "> 0", "length along z"},
+};
+const std::vector<ItemKey> kSphereKeys = {
+    {"center", "[x, y, z]", "", "the sphere's centre"},
+    {"radius_m", "number", "> 0", "radius"},
+};
+const std::vector<ItemKey> kRobotListKeys = {
+    {"id", "integer", ">= 0", "the robot's id, unique"},
+    {"start", "[x, y] or [x, y, z]", "", "its start position"},
+};
 
 // Convex polygon check. The vertices keep the order they were given in (either orientation):
 // the nearest-point arithmetic then rounds as the published implementation's does. Collinear or repeated points, reflex
@@ -484,7 +140,7 @@ void check_convex(const std::vector<Vec2>& pts, const Node& n, const std::string
 }
 
 Obstacle read_obstacle(const Node& node, const std::string& path) {
-  const MapView m(node, path, {"name", "polygon", "z", "box", "cylinder", "sphere"});
+  const MapView m(node, path, key_names(kObstacleKeys));
   Obstacle o;
   if (const Node* n = m.find("name")) o.name = as_string(*n, m.key_path("name"));
 
@@ -518,7 +174,7 @@ Obstacle read_obstacle(const Node& node, const std::string& path) {
 
   if (const Node* n = m.find("box")) {
     o.kind = ObstacleKind::kBox;
-    const MapView b(*n, m.key_path("box"), {"center", "size"});
+    const MapView b(*n, m.key_path("box"), key_names(kBoxKeys));
     o.center = as_point3(b.need("center", "a point [x, y] or [x, y, z]"), b.key_path("center"));
     const std::string expected = "edge lengths [sx, sy, sz], each > 0";
     const Node& size = b.need("size", expected);
@@ -529,40 +185,57 @@ Obstacle read_obstacle(const Node& node, const std::string& path) {
     }
   } else if (const Node* n = m.find("cylinder")) {
     o.kind = ObstacleKind::kCylinder;
-    const MapView c(*n, m.key_path("cylinder"), {"center", "radius_m", "height_m"});
+    const MapView c(*n, m.key_path("cylinder"), key_names(kCylinderKeys));
     o.center = as_point3(c.need("center", "a point [x, y] or [x, y, z]"), c.key_path("center"));
     o.radius_m = as_number(c.need("radius_m", kPositive.expected()), c.key_path("radius_m"), kPositive);
     o.height_m = as_number(c.need("height_m", kPositive.expected()), c.key_path("height_m"), kPositive);
   } else if (const Node* n = m.find("sphere")) {
     o.kind = ObstacleKind::kSphere;
-    const MapView s(*n, m.key_path("sphere"), {"center", "radius_m"});
+    const MapView s(*n, m.key_path("sphere"), key_names(kSphereKeys));
     o.center = as_point3(s.need("center", "a point [x, y] or [x, y, z]"), s.key_path("center"));
     o.radius_m = as_number(s.need("radius_m", kPositive.expected()), s.key_path("radius_m"), kPositive);
   }
   return o;
 }
 
-void read_map(const Node& node, MapSpec& map) {
-  const MapView m(node, "map", {"arena", "obstacles"});
-  if (const Node* n = m.find("arena")) {
-    const MapView a(*n, "map.arena", {"x", "y", "walls"});
-    if (const Node* x = a.find("x")) std::tie(map.x_min_m, map.x_max_m) = as_interval(*x, "map.arena.x");
-    if (const Node* y = a.find("y")) std::tie(map.y_min_m, map.y_max_m) = as_interval(*y, "map.arena.y");
-    get_bool(a, "walls", map.arena_walls);
-  }
-  if (const Node* n = m.find("obstacles"); n && n->kind != Node::Kind::kNull) {
-    const auto& items = as_sequence(*n, "map.obstacles", "a list of obstacles");
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      map.obstacles.push_back(read_obstacle(items[i], index_path("map.obstacles", i)));
-    }
-  }
+void read_obstacles(const Node& n, const std::string& path, Scenario& s) {
+  if (n.kind == Node::Kind::kNull) return;
+  const auto& items = as_sequence(n, path, "a list of obstacles");
+  for (std::size_t i = 0; i < items.size(); ++i) s.map.obstacles.push_back(read_obstacle(items[i], index_path(path, i)));
 }
 
-void read_robots(const Node* node, const Loc& top_loc, Scenario& s) {
+std::string obstacle_text(const Obstacle& o) {
+  const auto num = format_double;
+  std::string item = "{name: " + quote(o.name) + ", ";
+  switch (o.kind) {
+    case ObstacleKind::kPolygon: {
+      item += "polygon: [";
+      for (std::size_t i = 0; i < o.polygon.size(); ++i) {
+        if (i > 0) item += ", ";
+        item += point_text(o.polygon[i]);
+      }
+      item += "], z: [" + num(o.z_min_m) + ", " + num(o.z_max_m) + "]";
+      break;
+    }
+    case ObstacleKind::kBox:
+      item += "box: {center: " + yaml_point(o.center) + ", size: " + yaml_point(o.size_m) + "}";
+      break;
+    case ObstacleKind::kCylinder:
+      item += "cylinder: {center: " + yaml_point(o.center) + ", radius_m: " + num(o.radius_m) +
+              ", height_m: " + num(o.height_m) + "}";
+      break;
+    case ObstacleKind::kSphere:
+      item += "sphere: {center: " + yaml_point(o.center) + ", radius_m: " + num(o.radius_m) + "}";
+      break;
+  }
+  return item + "}";
+}
+
+// robots.count, starts and list together (robots.radius_m is read before, as a plain key).
+void read_robots(const MapView* section, const Loc& top_loc, Scenario& s) {
   const std::string none_expected = "at least one robot (robots.starts, robots.list or robots.count)";
-  if (!node) fail(top_loc, "robots", none_expected, "none");
-  const MapView m(*node, "robots", {"radius_m", "count", "starts", "list"});
-  get_number(m, "radius_m", s.radius_m, kPositive);
+  if (!section) fail(top_loc, "robots", none_expected, "none");
+  const MapView& m = *section;
 
   const Node* starts = m.find("starts");
   const Node* list = m.find("list");
@@ -580,10 +253,10 @@ void read_robots(const Node* node, const Loc& top_loc, Scenario& s) {
     std::map<int, std::size_t> seen;  // id -> list index
     for (std::size_t i = 0; i < items.size(); ++i) {
       const std::string path = index_path("robots.list", i);
-      const MapView e(items[i], path, {"id", "start"});
+      const MapView e(items[i], path, key_names(kRobotListKeys));
       const std::string id_expected = "a robot id from 0 to " + std::to_string(std::numeric_limits<int>::max());
       const Node& id_node = e.need("id", id_expected);
-      const int id = as_int(id_node, e.key_path("id"), 0, std::numeric_limits<int>::max(), id_expected);
+      const int id = static_cast<int>(as_int(id_node, e.key_path("id"), 0, std::numeric_limits<int>::max(), id_expected));
       if (const auto it = seen.find(id); it != seen.end()) {
         fail(id_node.loc, e.key_path("id"), "a unique robot id",
              std::to_string(id) + " (already used by " + index_path("robots.list", it->second) + ")");
@@ -597,7 +270,7 @@ void read_robots(const Node* node, const Loc& top_loc, Scenario& s) {
 
   if (const Node* count = m.find("count")) {
     const std::string expected = "a robot count from 1 to " + std::to_string(kMaxRobotCount);
-    const int n = as_int(*count, "robots.count", 1, kMaxRobotCount, expected);
+    const int n = static_cast<int>(as_int(*count, "robots.count", 1, kMaxRobotCount, expected));
     if (starts || list) {
       if (n != s.robot_count()) {
         fail(count->loc, "robots.count",
@@ -612,264 +285,468 @@ void read_robots(const Node* node, const Loc& top_loc, Scenario& s) {
       for (int i = 0; i < n; ++i) s.robots.push_back({i, Vec3(x, s.map.y_min_m + (i + 0.5) * h, 0.0)});
     }
   }
-  if (s.robots.empty()) fail(node->loc, "robots", none_expected, "none");
-}
-
-void read_task(const Node* node, TaskSpec& task) {
-  if (!node) return;
-  const MapView m(*node, "task", {"shape", "radius_m", "spacing_m", "offsets"});
-  if (const Node* n = m.find("shape")) {
-    static constexpr std::string_view kShapes[] = {"polygon", "vshape", "line", "offsets"};
-    task.shape = std::string(kShapes[as_choice(*n, "task.shape", {"polygon", "vshape", "line", "offsets"})]);
-  }
-  get_number(m, "radius_m", task.radius_m, kPositive);
-  get_number(m, "spacing_m", task.spacing_m, kPositive);
-  if (const Node* n = m.find("offsets")) {
-    if (task.shape != "offsets") {
-      fail(n->loc, "task.offsets", "offsets only with task.shape: offsets", "task.shape: " + task.shape);
-    }
-    const auto& items = as_sequence(*n, "task.offsets", "a list of offsets [x, y] or [x, y, z]");
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      task.offsets.push_back(as_point3(items[i], index_path("task.offsets", i), "an offset"));
-    }
-  }
+  if (s.robots.empty()) fail(m.node().loc, "robots", none_expected, "none");
 }
 
 // Fills task.offsets for the robots, or checks the given ones fit.
-void resolve_offsets(const Node* task_node, const Loc& top_loc, Scenario& s) {
+void resolve_offsets(const MapView* task, const Loc& top_loc, Scenario& s) {
   const int n = s.robot_count();
   TaskSpec& t = s.task;
-  if (t.shape == "polygon") {
-    t.offsets = polygon_offsets(n, t.radius_m);
-  } else if (t.shape == "vshape") {
-    t.offsets = vshape_offsets(n, t.spacing_m);
-  } else if (t.shape == "line") {
-    t.offsets = line_offsets(n, t.spacing_m);
-  } else {
-    const std::string expected = std::to_string(n) + " offsets (one per robot)";
-    const Node* offsets = nullptr;
-    if (task_node) {
-      const MapView m(*task_node, "task", {"shape", "radius_m", "spacing_m", "offsets"});
-      offsets = m.find("offsets");
-      if (!offsets) fail(m.find("shape")->loc, "task.offsets", expected, "none");
-    }
-    if (!offsets) fail(top_loc, "task.offsets", expected, "none");
-    if (static_cast<int>(t.offsets.size()) != n) {
-      fail(offsets->loc, "task.offsets", expected, std::to_string(t.offsets.size()) + " offsets");
-    }
+  switch (t.shape) {
+    case TaskShape::kPolygon:
+      t.offsets = polygon_offsets(n, t.radius_m);
+      return;
+    case TaskShape::kVshape:
+      t.offsets = vshape_offsets(n, t.spacing_m);
+      return;
+    case TaskShape::kLine:
+      t.offsets = line_offsets(n, t.spacing_m);
+      return;
+    case TaskShape::kOffsets:
+      break;
+  }
+  const std::string expected = std::to_string(n) + " offsets (one per robot)";
+  const Node* offsets = nullptr;
+  if (task) {
+    offsets = task->find("offsets");
+    if (!offsets) fail(task->find("shape")->loc, "task.offsets", expected, "none");
+  }
+  if (!offsets) fail(top_loc, "task.offsets", expected, "none");
+  if (static_cast<int>(t.offsets.size()) != n) {
+    fail(offsets->loc, "task.offsets", expected, std::to_string(t.offsets.size()) + " offsets");
   }
 }
 
-void read_controller(const Node* node, ControllerParams& c) {
-  if (!node) return;
-  const MapView m(*node, "controller",
-                  {"name", "v_ref_mps", "u_ref", "d_ref_m", "lambda", "alert_radius_m", "k_f", "k_t",
-                   "k_o", "k_i", "obstacle_term_scale", "inter_agent_term_scale", "random_gain",
-                   "apply_kappa", "width_range", "inter_agent_peer_velocity", "brake_aware_alert",
-                   "speed_cap", "speed_cap_margin_m", "speed_cap_decel_fraction",
-                   "peer_velocity_approach_only", "slot_assignment"});
-  if (const Node* n = m.find("name")) {
-    static constexpr std::string_view kNames[] = {"erc", "apf", "iapf"};
-    c.name = std::string(kNames[as_choice(*n, "controller.name", {"erc", "apf", "iapf"})]);
-  }
-  get_number(m, "v_ref_mps", c.v_ref_mps, kPositive);
-  if (const Node* n = m.find("u_ref")) {
-    Vec3 u = as_point3(*n, "controller.u_ref", "a direction");
-    const double norm = u.norm();
-    if (norm == 0.0) fail(n->loc, "controller.u_ref", "a non-zero direction", render(*n));
-    if (u.x() == 0.0 && u.y() == 0.0) {
-      fail(n->loc, "controller.u_ref", "a direction with a non-zero x or y component", render(*n));
-    }
-    // Already unit (to rounding) stays bit-for-bit, so to_yaml output loads back unchanged.
-    if (std::abs(norm - 1.0) > 4.0 * std::numeric_limits<double>::epsilon()) u /= norm;
-    c.u_ref = u;
-  }
-  get_number(m, "d_ref_m", c.d_ref_m, kPositive);
-  get_number(m, "lambda", c.lambda, Range{Range::Kind::kGreater, 2.0});
-  get_number(m, "alert_radius_m", c.alert_radius_m, kPositive);
-  get_number(m, "k_f", c.k_f, kNonNegative);
-  get_number(m, "k_t", c.k_t, kNonNegative);
-  get_number(m, "k_o", c.k_o, kNonNegative);
-  get_number(m, "k_i", c.k_i, kNonNegative);
-  get_number(m, "obstacle_term_scale", c.obstacle_term_scale, kNonNegative);
-  get_number(m, "inter_agent_term_scale", c.inter_agent_term_scale, kNonNegative);
-  get_number(m, "random_gain", c.random_gain, kNonNegative);
-  get_bool(m, "apply_kappa", c.apply_kappa);
-  if (const Node* n = m.find("width_range")) {
-    c.width_range = as_choice(*n, "controller.width_range", {"sensing", "unlimited"}) == 0
-                        ? WidthRange::kSensing
-                        : WidthRange::kUnlimited;
-  }
-  get_bool(m, "inter_agent_peer_velocity", c.inter_agent_peer_velocity);
-  get_bool(m, "brake_aware_alert", c.brake_aware_alert);
-  get_bool(m, "speed_cap", c.speed_cap);
-  get_number(m, "speed_cap_margin_m", c.speed_cap_margin_m, kNonNegative);
-  get_number(m, "speed_cap_decel_fraction", c.speed_cap_decel_fraction, kPositive);
-  if (const Node* n = m.find("speed_cap_decel_fraction"); n && c.speed_cap_decel_fraction > 1.0) {
-    fail(n->loc, m.key_path("speed_cap_decel_fraction"), "a number in (0, 1]", n->text);
-  }
-  get_bool(m, "peer_velocity_approach_only", c.peer_velocity_approach_only);
-  get_bool(m, "slot_assignment", c.slot_assignment);
+// ---------------------------------------------------------------------------------------------
+// The description: one entry per key
+
+// A member reached from the scenario, for reading and (through get) writing.
+template <class T>
+using Ref = std::function<T&(Scenario&)>;
+
+template <class T>
+Ref<T> at(T Scenario::*member) {
+  return [member](Scenario& s) -> T& { return s.*member; };
+}
+template <class S, class T>
+Ref<T> at(S Scenario::*section, T S::*member) {
+  return [section, member](Scenario& s) -> T& { return (s.*section).*member; };
+}
+// Writers only look: the reference is never written through.
+template <class T>
+const T& get(const Ref<T>& ref, const Scenario& s) {
+  return ref(const_cast<Scenario&>(s));
 }
 
-void read_run(const Node* node, RunSpec& r) {
-  if (!node) return;
-  const MapView m(*node, "run",
-                  {"clock", "update", "time_scale", "agent_timeout_s", "startup_timeout_s", "start_delay_s",
-                   "lockstep_pace"});
-  if (const Node* n = m.find("clock")) {
-    r.clock = as_choice(*n, "run.clock", {"lockstep", "realtime"}) == 0 ? ClockMode::kLockstep
-                                                                        : ClockMode::kRealtime;
+using ReadFn = std::function<void(const Node&, const std::string& path, Scenario&)>;
+using WriteFn = std::function<std::string(const Scenario&)>;
+
+// One key of the file. A key with `keys` is a section of further keys.
+struct Key {
+  std::string key;
+  std::string type, bounds, doc;
+  bool has_default = true;  // false: the key table shows none (required, or derived)
+  // Reads the value at `path`. Empty: the section's `finish` reads it with its neighbours.
+  ReadFn read;
+  // The value as to_yaml writes it: its first line follows "key: ", further lines (a block
+  // list) go below the key, indented. Two scenarios are equal when every key writes alike.
+  WriteFn write;
+  // Left out of to_yaml (still compared).
+  std::function<bool(const Scenario&)> omit;
+  // A section:
+  std::vector<Key> keys;
+  bool flow = false;  // written on one line, {a: 1, b: 2}
+  // After the section's keys: the section (nullptr when absent) and the enclosing mapping's
+  // location, for checks that involve several keys.
+  std::function<void(const MapView*, const Loc&, Scenario&)> finish;
+  bool early = false;  // top level: read before the other sections
+  // List items' own keys, for the key table: path suffix ("[]", "[].box") and keys.
+  std::vector<std::pair<std::string, const std::vector<ItemKey>*>> items;
+};
+
+Key value(std::string key, std::string type, std::string bounds, ReadFn read, WriteFn write, std::string doc) {
+  Key k;
+  k.key = std::move(key);
+  k.type = std::move(type);
+  k.bounds = std::move(bounds);
+  k.read = std::move(read);
+  k.write = std::move(write);
+  k.doc = std::move(doc);
+  return k;
+}
+
+Key number(std::string key, Ref<double> ref, Range range, std::string doc) {
+  return value(std::move(key), "number", range.text(),
+               [ref, range](const Node& n, const std::string& path, Scenario& s) { ref(s) = as_number(n, path, range); },
+               [ref](const Scenario& s) { return format_double(get(ref, s)); }, std::move(doc));
+}
+
+Key flag(std::string key, Ref<bool> ref, std::string doc) {
+  return value(std::move(key), "true | false", "",
+               [ref](const Node& n, const std::string& path, Scenario& s) { ref(s) = as_bool(n, path); },
+               [ref](const Scenario& s) { return std::string(yaml_bool(get(ref, s))); }, std::move(doc));
+}
+
+// One of the enum's values, by the names to_string gives them.
+template <class E>
+Key choice(std::string key, Ref<E> ref, std::vector<E> values, std::string doc) {
+  std::vector<std::string_view> names;
+  std::string type;
+  for (const E v : values) {
+    names.push_back(to_string(v));
+    type += (type.empty() ? "" : " | ") + std::string(to_string(v));
   }
-  if (const Node* n = m.find("update")) {
-    r.update = as_choice(*n, "run.update", {"simultaneous", "sequential"}) == 0
-                   ? UpdateOrder::kSimultaneous
-                   : UpdateOrder::kSequential;
+  return value(
+      std::move(key), type, "",
+      [ref, values, names](const Node& n, const std::string& path, Scenario& s) {
+        ref(s) = values[as_choice(n, path, names)];
+      },
+      [ref](const Scenario& s) { return std::string(to_string(get(ref, s))); }, std::move(doc));
+}
+
+Key section(std::string key, std::vector<Key> keys) {
+  Key k;
+  k.key = std::move(key);
+  k.keys = std::move(keys);
+  return k;
+}
+
+std::vector<std::string_view> key_names(const std::vector<Key>& keys) {
+  std::vector<std::string_view> out;
+  for (const Key& k : keys) out.push_back(k.key);
+  return out;
+}
+
+// A block list: one "- item" line per element, "[]" when empty.
+template <class T, class F>
+std::string block_list(const std::vector<T>& items, F item_text) {
+  if (items.empty()) return "[]";
+  std::string out;
+  for (const T& item : items) out += "\n- " + item_text(item);
+  return out;
+}
+
+bool sequential_ids(const Scenario& s) {
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    if (s.robots[i].id != static_cast<int>(i)) return false;
   }
-  get_number(m, "time_scale", r.time_scale, kPositive);
-  get_number(m, "agent_timeout_s", r.agent_timeout_s, kPositive);
-  get_number(m, "startup_timeout_s", r.startup_timeout_s, kPositive);
-  get_number(m, "start_delay_s", r.start_delay_s, kNonNegative);
-  get_number(m, "lockstep_pace", r.lockstep_pace, kNonNegative);
+  return true;
+}
+
+Key controller_name_key() {
+  std::string type;
+  for (const BuiltinController& c : kBuiltinControllers) type += std::string(c.name) + " | ";
+  return value(
+      "name", type + "external:NAME", "",
+      [](const Node& n, const std::string& path, Scenario& s) {
+        const std::optional<ControllerName> name =
+            n.kind == Node::Kind::kScalar ? ControllerName::parse(n.text) : std::nullopt;
+        if (name) {
+          s.controller.name = *name;
+        } else if (n.kind == Node::Kind::kScalar && n.text.starts_with("external:")) {
+          fail(n.loc, path, "external:NAME with NAME of a-z, 0-9, _ and -", describe(n));
+        } else {
+          fail(n.loc, path, "one of " + builtin_controller_names(), describe(n));
+        }
+      },
+      [](const Scenario& s) { return s.controller.name.text(); },
+      "the controller: ERC, the APF or IAPF baseline, or one an agent program registers");
+}
+
+Key u_ref_key() {
+  return value(
+      "u_ref", "[x, y, z]", "non-zero in x or y",
+      [](const Node& n, const std::string& path, Scenario& s) {
+        Vec3 u = as_point3(n, path, "a direction");
+        const double norm = u.norm();
+        if (norm == 0.0) fail(n.loc, path, "a non-zero direction", render(n));
+        if (u.x() == 0.0 && u.y() == 0.0) {
+          fail(n.loc, path, "a direction with a non-zero x or y component", render(n));
+        }
+        // Already unit (to rounding) stays bit-for-bit, so to_yaml output loads back unchanged.
+        if (std::abs(norm - 1.0) > 4.0 * std::numeric_limits<double>::epsilon()) u /= norm;
+        s.controller.u_ref = u;
+      },
+      [](const Scenario& s) { return yaml_point(s.controller.u_ref); },
+      "migration direction, made unit on loading; the goal is along x");
+}
+
+Key interval_key(std::string key, Ref<double> lo, Ref<double> hi, std::string doc) {
+  return value(
+      std::move(key), "[min, max]", "min < max",
+      [lo, hi](const Node& n, const std::string& path, Scenario& s) {
+        std::tie(lo(s), hi(s)) = as_interval(n, path);
+      },
+      [lo, hi](const Scenario& s) { return "[" + format_double(get(lo, s)) + ", " + format_double(get(hi, s)) + "]"; },
+      std::move(doc));
+}
+
+const std::vector<Key>& description() {
+  static const std::vector<Key> keys = [] {
+    const auto c = [](auto member) { return at(&Scenario::controller, member); };
+    const auto run = [](auto member) { return at(&Scenario::run, member); };
+    const auto task = [](auto member) { return at(&Scenario::task, member); };
+    const auto map = [](auto member) { return at(&Scenario::map, member); };
+
+    Key name = value(
+        "name", "string", "non-empty",
+        [](const Node& n, const std::string& path, Scenario& s) {
+          s.name = as_string(n, path);
+          if (s.name.empty()) fail(n.loc, path, "a non-empty name", describe(n));
+        },
+        [](const Scenario& s) { return quote(s.name); }, "the run's name in records and tables; default: the file name");
+    name.has_default = false;
+    name.early = true;
+    Key seed = value(
+        "seed", "integer", ">= 0",
+        [](const Node& n, const std::string& path, Scenario& s) { s.seed = as_uint64(n, path); },
+        [](const Scenario& s) { return std::to_string(s.seed); }, "seeds the baselines' random terms");
+    seed.early = true;
+
+    // robots: count, starts and list are read together by read_robots.
+    Key count = value("count", "integer", "1 to " + std::to_string(kMaxRobotCount), nullptr,
+                      [](const Scenario& s) { return std::to_string(s.robot_count()); },
+                      "number of robots; alone: a column near the arena's low-x edge");
+    count.omit = [](const Scenario&) { return true; };
+    Key starts = value("starts", "[[x, y, z], ...]", "", nullptr,
+                       [](const Scenario& s) {
+                         return block_list(s.robots, [](const RobotSpec& r) { return yaml_point(r.start); });
+                       },
+                       "start positions of robots 0..n-1 (z = 0 when left out)");
+    starts.omit = [](const Scenario& s) { return !sequential_ids(s); };
+    Key list = value("list", "[{id, start}, ...]", "unique ids", nullptr,
+                     [](const Scenario& s) {
+                       return block_list(s.robots, [](const RobotSpec& r) {
+                         return "{id: " + std::to_string(r.id) + ", start: " + yaml_point(r.start) + "}";
+                       });
+                     },
+                     "robots with their own ids, instead of starts");
+    list.omit = [](const Scenario& s) { return sequential_ids(s); };
+    list.items = {{"[]", &kRobotListKeys}};
+    for (Key* k : {&count, &starts, &list}) k->has_default = false;
+    Key robots = section("robots", {number("radius_m", at(&Scenario::radius_m), kPositive, "r, every robot's radius"),
+                                    count, starts, list});
+    robots.finish = [](const MapView* m, const Loc& top, Scenario& s) { read_robots(m, top, s); };
+
+    Key offsets = value(
+        "offsets", "[[x, y, z], ...]", "one per robot",
+        [](const Node& n, const std::string& path, Scenario& s) {
+          if (s.task.shape != TaskShape::kOffsets) {
+            fail(n.loc, path, "offsets only with task.shape: offsets",
+                 std::string("task.shape: ") + to_string(s.task.shape));
+          }
+          const auto& items = as_sequence(n, path, "a list of offsets [x, y] or [x, y, z]");
+          for (std::size_t i = 0; i < items.size(); ++i) {
+            s.task.offsets.push_back(as_point3(items[i], index_path(path, i), "an offset"));
+          }
+        },
+        [](const Scenario& s) { return block_list(s.task.offsets, yaml_point); },
+        "shape offsets: the formation's offsets delta*_i, in robot order");
+    offsets.has_default = false;
+    offsets.omit = [](const Scenario& s) { return s.task.shape != TaskShape::kOffsets; };
+    Key task_section = section(
+        "task", {choice<TaskShape>("shape", task(&TaskSpec::shape),
+                                   {TaskShape::kPolygon, TaskShape::kVshape, TaskShape::kLine, TaskShape::kOffsets},
+                                   "the task formation"),
+                 number("radius_m", task(&TaskSpec::radius_m), kPositive, "polygon: circumradius"),
+                 number("spacing_m", task(&TaskSpec::spacing_m), kPositive, "vshape, line: distance between neighbours"),
+                 offsets});
+    // After the robots: the offsets are resolved for them.
+    task_section.finish = [](const MapView* m, const Loc& top, Scenario& s) { resolve_offsets(m, top, s); };
+
+    Key controller = section(
+        "controller",
+        {controller_name_key(),
+         number("v_ref_mps", c(&ControllerParams::v_ref_mps), kPositive, "migration speed v_ref"),
+         u_ref_key(),
+         number("d_ref_m", c(&ControllerParams::d_ref_m), kPositive, "tailgating distance to the leader"),
+         number("lambda", c(&ControllerParams::lambda), yaml::greater(2.0),
+                "tailgating when the estimated width w_e <= lambda * r"),
+         number("alert_radius_m", c(&ControllerParams::alert_radius_m), kPositive, "r_a: avoidance acts within it"),
+         number("k_f", c(&ControllerParams::k_f), kNonNegative, "formation gain"),
+         number("k_t", c(&ControllerParams::k_t), kNonNegative, "tailgating gain"),
+         number("k_o", c(&ControllerParams::k_o), kNonNegative, "obstacle avoidance gain"),
+         number("k_i", c(&ControllerParams::k_i), kNonNegative, "inter-agent avoidance gain"),
+         number("obstacle_term_scale", c(&ControllerParams::obstacle_term_scale), kNonNegative,
+                "the published implementation's factor on v^o"),
+         number("inter_agent_term_scale", c(&ControllerParams::inter_agent_term_scale), kNonNegative,
+                "the published implementation's factor on v^i"),
+         number("random_gain", c(&ControllerParams::random_gain), kNonNegative,
+                "apf, iapf: random term gain * U[0,1)^2"),
+         flag("apply_kappa", c(&ControllerParams::apply_kappa), "paper; false: published implementation (note 1)"),
+         choice<WidthRange>("width_range", c(&ControllerParams::width_range),
+                            {WidthRange::kSensing, WidthRange::kUnlimited},
+                            "width estimate from points in sensing range (paper) or every obstacle (published, note 2)"),
+         flag("inter_agent_peer_velocity", c(&ControllerParams::inter_agent_peer_velocity),
+              "the paper's \"+ v_j\" in eq. 10; false: published (note 5)"),
+         flag("brake_aware_alert", c(&ControllerParams::brake_aware_alert),
+              "safety: each threat's alert radius grows with its closing speed"),
+         flag("speed_cap", c(&ControllerParams::speed_cap),
+              "safety: braking-envelope caps on the velocity toward every obstacle point and peer"),
+         number("speed_cap_margin_m", c(&ControllerParams::speed_cap_margin_m), kNonNegative,
+                "speed cap: kept on top of the contact distance (r, 2r)"),
+         number("speed_cap_decel_fraction", c(&ControllerParams::speed_cap_decel_fraction),
+                yaml::above_at_most(0.0, 1.0), "speed cap: the deceleration planned with, as a fraction of u_max"),
+         flag("peer_velocity_approach_only", c(&ControllerParams::peer_velocity_approach_only),
+              "safety: \"+ v_j\" keeps only the part of v_j pointing at the robot"),
+         flag("slot_assignment", c(&ControllerParams::slot_assignment),
+              "agree at the start on who takes which slot (least squared distance)")});
+
+    Key walls = flag("walls", map(&MapSpec::arena_walls), "the arena's edges are sensed, solid slabs");
+    walls.omit = [](const Scenario& s) { return !s.map.arena_walls; };
+    Key arena = section("arena", {interval_key("x", map(&MapSpec::x_min_m), map(&MapSpec::x_max_m), "the arena's x range"),
+                                  interval_key("y", map(&MapSpec::y_min_m), map(&MapSpec::y_max_m), "the arena's y range"),
+                                  walls});
+    arena.flow = true;
+    Key obstacles = value(
+        "obstacles", "[{...}, ...]", "", read_obstacles,
+        [](const Scenario& s) { return block_list(s.map.obstacles, obstacle_text); },
+        "each with a name and one of polygon, box, cylinder, sphere");
+    obstacles.items = {{"[]", &kObstacleKeys},
+                       {"[].box", &kBoxKeys},
+                       {"[].cylinder", &kCylinderKeys},
+                       {"[].sphere", &kSphereKeys}};
+    Key map_section = section("map", {arena, obstacles});
+    // Before the robots: robots given only by count are placed inside the arena.
+    map_section.early = true;
+
+    return std::vector<Key>{
+        name,
+        seed,
+        robots,
+        task_section,
+        controller,
+        section("sensing", {number("range_m", at(&Scenario::sensing_range_m), kPositive, "range of every robot's sensor")}),
+        section("limits", {number("v_max_mps", at(&Scenario::v_max_mps), kPositive, "speed limit"),
+                           number("u_max_mps2", at(&Scenario::u_max_mps2), kPositive, "acceleration limit")}),
+        map_section,
+        section("goal", {number("x", at(&Scenario::goal_x_m), kAny, "success: every robot past this x")}),
+        section("time", {number("step_s", at(&Scenario::step_s), kPositive, "tau, the control period"),
+                         number("limit_s", at(&Scenario::time_limit_s), kPositive, "timeout")}),
+        section("run",
+                {choice<ClockMode>("clock", run(&RunSpec::clock), {ClockMode::kLockstep, ClockMode::kRealtime},
+                                   "lockstep: deterministic steps; realtime: a wall-clock timer"),
+                 choice<UpdateOrder>("update", run(&RunSpec::update),
+                                     {UpdateOrder::kSimultaneous, UpdateOrder::kSequential},
+                                     "sequential: robot i sees robots j < i at step k+1 (published)"),
+                 number("time_scale", run(&RunSpec::time_scale), kPositive, "realtime: sim seconds per wall second"),
+                 number("agent_timeout_s", run(&RunSpec::agent_timeout_s), kPositive,
+                        "no command from a live agent for this long: agent_lost"),
+                 number("startup_timeout_s", run(&RunSpec::startup_timeout_s), kPositive,
+                        "all agents must join within this"),
+                 number("start_delay_s", run(&RunSpec::start_delay_s), kNonNegative,
+                        "lockstep: wall seconds before the start, for monitors to attach"),
+                 number("lockstep_pace", run(&RunSpec::lockstep_pace), kNonNegative,
+                        "lockstep: at most this many sim seconds per wall second; 0: unpaced")}),
+    };
+  }();
+  return keys;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Walking the description
+
+void read_key(const Key& k, const MapView& parent, Scenario& s) {
+  const Node* n = parent.find(k.key);
+  if (k.keys.empty()) {
+    if (n && k.read) k.read(*n, parent.key_path(k.key), s);
+    return;
+  }
+  if (!n) {
+    if (k.finish) k.finish(nullptr, parent.node().loc, s);
+    return;
+  }
+  const MapView m(*n, parent.key_path(k.key), key_names(k.keys));
+  for (const Key& child : k.keys) read_key(child, m, s);
+  if (k.finish) k.finish(&m, parent.node().loc, s);
 }
 
 Scenario build(const Node& root, const std::string& default_name) {
   Scenario s;
   s.name = default_name;
-  const MapView top(root, "", {"name", "seed", "robots", "task", "controller", "sensing", "limits",
-                               "map", "goal", "time", "run"});
-  if (const Node* n = top.find("name")) {
-    s.name = as_string(*n, "name");
-    if (s.name.empty()) fail(n->loc, "name", "a non-empty name", describe(*n));
+  const MapView top(root, "", key_names(description()));
+  for (const bool early : {true, false}) {
+    for (const Key& k : description()) {
+      if (k.early == early) read_key(k, top, s);
+    }
   }
-  if (const Node* n = top.find("seed")) s.seed = as_uint64(*n, "seed");
-  // The map comes first: robots given only by count are placed inside the arena.
-  if (const Node* n = top.find("map")) read_map(*n, s.map);
-  read_robots(top.find("robots"), root.loc, s);
-  read_task(top.find("task"), s.task);
-  read_controller(top.find("controller"), s.controller);
-  if (const Node* n = top.find("sensing")) {
-    const MapView m(*n, "sensing", {"range_m"});
-    get_number(m, "range_m", s.sensing_range_m, kPositive);
-  }
-  if (const Node* n = top.find("limits")) {
-    const MapView m(*n, "limits", {"v_max_mps", "u_max_mps2"});
-    get_number(m, "v_max_mps", s.v_max_mps, kPositive);
-    get_number(m, "u_max_mps2", s.u_max_mps2, kPositive);
-  }
-  if (const Node* n = top.find("goal")) {
-    const MapView m(*n, "goal", {"x"});
-    get_number(m, "x", s.goal_x_m);
-  }
-  if (const Node* n = top.find("time")) {
-    const MapView m(*n, "time", {"step_s", "limit_s"});
-    get_number(m, "step_s", s.step_s, kPositive);
-    get_number(m, "limit_s", s.time_limit_s, kPositive);
-  }
-  read_run(top.find("run"), s.run);
-  resolve_offsets(top.find("task"), root.loc, s);
   return s;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Overrides
-
-struct PathPart {
-  std::string key;
-  std::vector<std::size_t> indices;  // "starts[0]" -> key starts, indices {0}
-};
-
-bool key_char(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-         c == '-';
+std::string value_text(const Key& k, const Scenario& s) {
+  if (k.keys.empty()) return k.write(s);
+  std::string out = "{";
+  for (const Key& child : k.keys) {
+    if (child.omit && child.omit(s)) continue;
+    if (out.size() > 1) out += ", ";
+    out += child.key + ": " + value_text(child, s);
+  }
+  return out + "}";
 }
 
-bool parse_key_path(std::string_view text, std::vector<PathPart>& parts) {
-  std::size_t i = 0;
-  while (true) {
-    PathPart part;
-    while (i < text.size() && key_char(text[i])) part.key += text[i++];
-    if (part.key.empty()) return false;
-    while (i < text.size() && text[i] == '[') {
-      const std::size_t close = text.find(']', i);
-      if (close == std::string_view::npos) return false;
-      std::size_t index = 0;
-      const std::string_view digits = text.substr(i + 1, close - i - 1);
-      if (digits.empty() || digits.front() == '+' || !parse_integer(digits, index)) return false;
-      part.indices.push_back(index);
-      i = close + 1;
+void write_keys(const std::vector<Key>& keys, const Scenario& s, const std::string& indent, std::string& out) {
+  for (const Key& k : keys) {
+    if (k.omit && k.omit(s)) continue;
+    if (!k.keys.empty() && !k.flow) {
+      out += indent + k.key + ":\n";
+      write_keys(k.keys, s, indent + "  ", out);
+      continue;
     }
-    parts.push_back(std::move(part));
-    if (i == text.size()) return true;
-    if (text[i] != '.') return false;
-    ++i;
+    const std::string text = value_text(k, s);
+    std::size_t end = text.find('\n');
+    const std::string first = text.substr(0, end);
+    out += indent + k.key + ":" + (first.empty() ? "" : " " + first) + "\n";
+    while (end != std::string::npos) {
+      const std::size_t next = text.find('\n', end + 1);
+      out += indent + "  " + text.substr(end + 1, next == std::string::npos ? next : next - end - 1) + "\n";
+      end = next;
+    }
   }
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
+std::string one_line(std::string text) {
+  if (text.starts_with('\n')) text = "[" + text.substr(3) + "]";  // a block list, as a flow list
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text.compare(i, 3, "\n- ") == 0) {
+      out += ", ";
+      i += 2;
+    } else {
+      out += text[i];
+    }
+  }
+  return out;
 }
 
-void apply_override(Node& root, const std::string& text) {
-  const Loc loc{"--set " + text, 0};
-  const std::size_t eq = text.find('=');
-  if (eq == std::string::npos) fail(loc, text, "key=value", "no \"=\"");
-  const std::string key(trim(std::string_view(text).substr(0, eq)));
-  const std::string value = text.substr(eq + 1);
-  std::vector<PathPart> parts;
-  if (!parse_key_path(key, parts)) {
-    fail(loc, key.empty() ? "(key)" : key, "a key path such as controller.lambda or map.obstacles[0].z",
-         quote(key));
-  }
-
-  YAML::Node parsed;
-  try {
-    parsed = YAML::Load(value);
-  } catch (const YAML::Exception& e) {
-    fail(loc, key, "a YAML value", "a syntax error (" + e.msg + ")");
-  }
-  Node replacement = convert(parsed, loc.origin, false, 0, key);
-
-  Node* cur = &root;
-  std::string path;
-  for (const PathPart& part : parts) {
-    if (cur->kind == Node::Kind::kNull) {
-      cur->kind = Node::Kind::kMap;
-      cur->loc = loc;
+void differences(const std::vector<Key>& keys, const std::string& parent, const Scenario& a, const Scenario& b,
+                 std::vector<std::string>& out) {
+  for (const Key& k : keys) {
+    const std::string path = yaml::child_path(parent, k.key);
+    if (!k.keys.empty()) {
+      differences(k.keys, path, a, b, out);
+      continue;
     }
-    if (cur->kind != Node::Kind::kMap) {
-      fail(loc, path.empty() ? "(top level)" : path, "a mapping", describe(*cur));
+    const std::string ta = k.write(a), tb = k.write(b);
+    if (ta != tb) out.push_back(path + ": " + one_line(ta) + " vs " + one_line(tb));
+  }
+}
+
+void list_keys(const std::vector<Key>& keys, const std::string& parent, const Scenario& defaults,
+               std::vector<ScenarioKey>& out) {
+  for (const Key& k : keys) {
+    const std::string path = yaml::child_path(parent, k.key);
+    if (!k.keys.empty()) {
+      list_keys(k.keys, path, defaults, out);
+      continue;
     }
-    path = child_path(path, part.key);
-    Node* next = nullptr;
-    for (Entry& e : cur->entries) {
-      if (e.key == part.key) {
-        next = &e.value;
-        break;
+    out.push_back({path, k.type, k.has_default ? one_line(k.write(defaults)) : "", k.bounds, k.doc});
+    for (const auto& [suffix, item_keys] : k.items) {
+      for (const ItemKey& ik : *item_keys) {
+        out.push_back({path + suffix + "." + std::string(ik.key), std::string(ik.type), "", std::string(ik.bounds),
+                       std::string(ik.doc)});
       }
     }
-    if (!next) {
-      Entry e;
-      e.key = part.key;
-      e.key_loc = loc;
-      e.value.loc = loc;
-      cur->entries.push_back(std::move(e));
-      next = &cur->entries.back().value;
-    }
-    cur = next;
-    for (const std::size_t index : part.indices) {
-      if (cur->kind != Node::Kind::kSequence) fail(loc, path, "a sequence", describe(*cur));
-      if (index >= cur->items.size()) {
-        fail(loc, index_path(path, index),
-             "an index below " + std::to_string(cur->items.size()), std::to_string(index));
-      }
-      path = index_path(path, index);
-      cur = &cur->items[index];
-    }
   }
-  *cur = std::move(replacement);
 }
 
 std::string default_name(const std::string& origin) {
@@ -879,16 +756,45 @@ std::string default_name(const std::string& origin) {
   return name.empty() ? "scenario" : name;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Writing
-
-std::string yaml_point(const Vec3& p) {
-  return "[" + format_double(p.x()) + ", " + format_double(p.y()) + ", " + format_double(p.z()) + "]";
+Scenario load_document(Node root, const std::string& origin, const Overrides& overrides) {
+  if (root.kind != Node::Kind::kMap) {
+    fail(root.loc, "(top level)", "a mapping of name, seed, robots, task, ...", describe(root));
+  }
+  for (const std::string& o : overrides) yaml::apply_override(root, o);
+  Scenario s = build(root, default_name(origin));
+  s.source_path = origin;
+  return s;
 }
 
-const char* yaml_bool(bool b) { return b ? "true" : "false"; }
-
 }  // namespace
+
+std::string builtin_controller_names() {
+  std::string out;
+  for (const BuiltinController& c : kBuiltinControllers) out += (out.empty() ? "" : ", ") + std::string(c.name);
+  return out;
+}
+
+std::optional<ControllerName> ControllerName::parse(std::string_view text) {
+  for (const BuiltinController& c : kBuiltinControllers) {
+    if (text == c.name) return ControllerName{c.kind, ""};
+  }
+  constexpr std::string_view kPrefix = "external:";
+  if (!text.starts_with(kPrefix) || text.size() == kPrefix.size()) return std::nullopt;
+  const std::string_view name = text.substr(kPrefix.size());
+  const bool ok = std::all_of(name.begin(), name.end(), [](char ch) {
+    return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-';
+  });
+  if (!ok) return std::nullopt;
+  return ControllerName{ControllerKind::kExternal, std::string(name)};
+}
+
+std::string ControllerName::text() const {
+  if (kind == ControllerKind::kExternal) return "external:" + external;
+  for (const BuiltinController& c : kBuiltinControllers) {
+    if (c.kind == kind) return std::string(c.name);
+  }
+  return "?";
+}
 
 int Scenario::index_of(int id) const {
   for (std::size_t i = 0; i < robots.size(); ++i) {
@@ -899,170 +805,48 @@ int Scenario::index_of(int id) const {
 
 int Scenario::steps_limit() const { return static_cast<int>(std::lround(time_limit_s / step_s)); }
 
+bool Scenario::operator==(const Scenario& other) const { return scenario_differences(*this, other).empty(); }
+
+std::vector<std::string> scenario_differences(const Scenario& a, const Scenario& b) {
+  std::vector<std::string> out;
+  differences(description(), "", a, b, out);
+  return out;
+}
+
+std::vector<ScenarioKey> scenario_keys() {
+  std::vector<ScenarioKey> out;
+  list_keys(description(), "", Scenario{}, out);
+  return out;
+}
+
+std::string scenario_keys_markdown() {
+  std::string out = "| key | type | default | bounds | doc |\n|---|---|---|---|---|\n";
+  const auto cell = [](const std::string& text) {
+    std::string escaped;
+    for (const char ch : text) escaped += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    return escaped;
+  };
+  const auto code = [&cell](const std::string& text) { return text.empty() ? std::string() : "`" + cell(text) + "`"; };
+  for (const ScenarioKey& k : scenario_keys()) {
+    out += "| " + code(k.path) + " | " + cell(k.type) + " | " + code(k.default_value) + " | " + cell(k.bounds) + " | " +
+           cell(k.doc) + " |\n";
+  }
+  return out;
+}
+
 Scenario load_scenario_text(const std::string& yaml_text, const std::string& origin,
                             const Overrides& overrides) {
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(yaml_text);
-  } catch (const YAML::Exception& e) {
-    Loc loc{origin, e.mark.is_null() || e.mark.line < 0 ? 0 : e.mark.line + 1};
-    fail(loc, "yaml", "valid YAML",
-         "a syntax error (" + e.msg +
-             (e.mark.is_null() ? std::string() : ", column " + std::to_string(e.mark.column + 1)) +
-             ")");
-  }
-  if (docs.size() > 1) {
-    const YAML::Mark mark = docs[1].Mark();
-    fail(Loc{origin, mark.is_null() ? 0 : mark.line + 1}, "yaml", "one YAML document",
-         std::to_string(docs.size()) + " documents");
-  }
-  Node root;
-  if (docs.empty()) {
-    root.loc = Loc{origin, 1};
-  } else {
-    root = convert(docs[0], origin, true, 1, "");
-  }
-  if (root.kind == Node::Kind::kNull) {
-    root.kind = Node::Kind::kMap;
-    root.loc.line = std::max(root.loc.line, 1);
-  }
-  if (root.kind != Node::Kind::kMap) {
-    fail(root.loc, "(top level)", "a mapping of name, seed, robots, task, ...", describe(root));
-  }
-  for (const std::string& o : overrides) apply_override(root, o);
-  Scenario s = build(root, default_name(origin));
-  s.source_path = origin;
-  return s;
+  return load_document(yaml::parse_document(yaml_text, origin), origin, overrides);
 }
 
 Scenario load_scenario(const std::string& path, const Overrides& overrides) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw ScenarioError(path + ": cannot read: " + std::strerror(errno));
-  std::string text;
-  char buf[65536];
-  while (true) {
-    const std::size_t got = std::fread(buf, 1, sizeof buf, f);
-    text.append(buf, got);
-    if (got < sizeof buf) break;
-  }
-  const bool bad = std::ferror(f) != 0;
-  const int err = errno;
-  std::fclose(f);
-  if (bad) throw ScenarioError(path + ": cannot read: " + std::strerror(err));
-  return load_scenario_text(text, path, overrides);
+  return load_document(yaml::parse_file(path), path, overrides);
 }
 
 std::string to_yaml(const Scenario& s) {
-  std::string y;
-  auto line = [&y](const std::string& text) {
-    y += text;
-    y += '\n';
-  };
-  const auto num = format_double;
-
-  line("name: " + quote(s.name));
-  line("seed: " + std::to_string(s.seed));
-
-  line("robots:");
-  line("  radius_m: " + num(s.radius_m));
-  bool sequential_ids = true;
-  for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    sequential_ids = sequential_ids && s.robots[i].id == static_cast<int>(i);
-  }
-  if (sequential_ids) {
-    line(s.robots.empty() ? "  starts: []" : "  starts:");
-    for (const RobotSpec& r : s.robots) line("    - " + yaml_point(r.start));
-  } else {
-    line("  list:");
-    for (const RobotSpec& r : s.robots) {
-      line("    - {id: " + std::to_string(r.id) + ", start: " + yaml_point(r.start) + "}");
-    }
-  }
-
-  line("task:");
-  line("  shape: " + s.task.shape);
-  line("  radius_m: " + num(s.task.radius_m));
-  line("  spacing_m: " + num(s.task.spacing_m));
-  if (s.task.shape == "offsets") {
-    line(s.task.offsets.empty() ? "  offsets: []" : "  offsets:");
-    for (const Vec3& o : s.task.offsets) line("    - " + yaml_point(o));
-  }
-
-  const ControllerParams& c = s.controller;
-  line("controller:");
-  line("  name: " + c.name);
-  line("  v_ref_mps: " + num(c.v_ref_mps));
-  line("  u_ref: " + yaml_point(c.u_ref));
-  line("  d_ref_m: " + num(c.d_ref_m));
-  line("  lambda: " + num(c.lambda));
-  line("  alert_radius_m: " + num(c.alert_radius_m));
-  line("  k_f: " + num(c.k_f));
-  line("  k_t: " + num(c.k_t));
-  line("  k_o: " + num(c.k_o));
-  line("  k_i: " + num(c.k_i));
-  line("  obstacle_term_scale: " + num(c.obstacle_term_scale));
-  line("  inter_agent_term_scale: " + num(c.inter_agent_term_scale));
-  line("  random_gain: " + num(c.random_gain));
-  line(std::string("  apply_kappa: ") + yaml_bool(c.apply_kappa));
-  line(std::string("  width_range: ") + to_string(c.width_range));
-  line(std::string("  inter_agent_peer_velocity: ") + yaml_bool(c.inter_agent_peer_velocity));
-  line(std::string("  brake_aware_alert: ") + yaml_bool(c.brake_aware_alert));
-  line(std::string("  speed_cap: ") + yaml_bool(c.speed_cap));
-  line("  speed_cap_margin_m: " + num(c.speed_cap_margin_m));
-  line("  speed_cap_decel_fraction: " + num(c.speed_cap_decel_fraction));
-  line(std::string("  peer_velocity_approach_only: ") + yaml_bool(c.peer_velocity_approach_only));
-  line(std::string("  slot_assignment: ") + yaml_bool(c.slot_assignment));
-
-  line("sensing:");
-  line("  range_m: " + num(s.sensing_range_m));
-  line("limits:");
-  line("  v_max_mps: " + num(s.v_max_mps));
-  line("  u_max_mps2: " + num(s.u_max_mps2));
-
-  line("map:");
-  line("  arena: {x: [" + num(s.map.x_min_m) + ", " + num(s.map.x_max_m) + "], y: [" +
-       num(s.map.y_min_m) + ", " + num(s.map.y_max_m) + "]" + (s.map.arena_walls ? ", walls: true}" : "}"));
-  line(s.map.obstacles.empty() ? "  obstacles: []" : "  obstacles:");
-  for (const Obstacle& o : s.map.obstacles) {
-    std::string item = "    - {name: " + quote(o.name) + ", ";
-    switch (o.kind) {
-      case ObstacleKind::kPolygon: {
-        item += "polygon: [";
-        for (std::size_t i = 0; i < o.polygon.size(); ++i) {
-          if (i > 0) item += ", ";
-          item += point_text(o.polygon[i]);
-        }
-        item += "], z: [" + num(o.z_min_m) + ", " + num(o.z_max_m) + "]";
-        break;
-      }
-      case ObstacleKind::kBox:
-        item += "box: {center: " + yaml_point(o.center) + ", size: " + yaml_point(o.size_m) + "}";
-        break;
-      case ObstacleKind::kCylinder:
-        item += "cylinder: {center: " + yaml_point(o.center) + ", radius_m: " + num(o.radius_m) +
-                ", height_m: " + num(o.height_m) + "}";
-        break;
-      case ObstacleKind::kSphere:
-        item += "sphere: {center: " + yaml_point(o.center) + ", radius_m: " + num(o.radius_m) + "}";
-        break;
-    }
-    line(item + "}");
-  }
-
-  line("goal:");
-  line("  x: " + num(s.goal_x_m));
-  line("time:");
-  line("  step_s: " + num(s.step_s));
-  line("  limit_s: " + num(s.time_limit_s));
-  line("run:");
-  line(std::string("  clock: ") + to_string(s.run.clock));
-  line(std::string("  update: ") + to_string(s.run.update));
-  line("  time_scale: " + num(s.run.time_scale));
-  line("  agent_timeout_s: " + num(s.run.agent_timeout_s));
-  line("  startup_timeout_s: " + num(s.run.startup_timeout_s));
-  line("  start_delay_s: " + num(s.run.start_delay_s));
-  line("  lockstep_pace: " + num(s.run.lockstep_pace));
-  return y;
+  std::string out;
+  write_keys(description(), s, "", out);
+  return out;
 }
 
 const char* to_string(ClockMode mode) {
@@ -1081,6 +865,20 @@ const char* to_string(UpdateOrder order) {
       return "simultaneous";
     case UpdateOrder::kSequential:
       return "sequential";
+  }
+  return "?";
+}
+
+const char* to_string(TaskShape shape) {
+  switch (shape) {
+    case TaskShape::kPolygon:
+      return "polygon";
+    case TaskShape::kVshape:
+      return "vshape";
+    case TaskShape::kLine:
+      return "line";
+    case TaskShape::kOffsets:
+      return "offsets";
   }
   return "?";
 }

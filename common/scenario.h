@@ -1,22 +1,19 @@
 // A scenario: everything one run needs, loaded from YAML and validated before anything starts.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
-#include <stdexcept>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "common/geometry.h"
+#include "common/yaml_reader.h"  // ScenarioError
 
 namespace erc {
-
-// Bad input. The message is one line: "FILE:LINE: KEY: expected EXPECTED, found FOUND".
-class ScenarioError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 enum class ObstacleKind { kPolygon, kBox, kCylinder, kSphere };
 
@@ -55,8 +52,10 @@ struct RobotSpec {
 };
 
 // Task configuration: offsets delta*_i, one per robot in the order of Scenario::robots.
+enum class TaskShape { kPolygon, kVshape, kLine, kOffsets };
+
 struct TaskSpec {
-  std::string shape = "polygon";  // polygon | vshape | line | offsets
+  TaskShape shape = TaskShape::kPolygon;
   double radius_m = 1.0;          // polygon
   double spacing_m = 1.0;         // vshape, line
   std::vector<Vec3> offsets;      // resolved, whatever the shape
@@ -68,8 +67,37 @@ enum class WidthRange {
   kUnlimited,  // published implementation: every obstacle's nearest point, however far
 };
 
+enum class ControllerKind { kErc, kApf, kIapf, kExternal };
+
+// The controllers every program has, by name: the one list of them.
+struct BuiltinController {
+  ControllerKind kind;
+  std::string_view name;
+};
+inline constexpr std::array<BuiltinController, 3> kBuiltinControllers = {
+    {{ControllerKind::kErc, "erc"}, {ControllerKind::kApf, "apf"}, {ControllerKind::kIapf, "iapf"}}};
+std::string builtin_controller_names();  // "erc, apf, iapf"
+
+// controller.name: a built-in controller, or "external:NAME" for one that a program built on
+// the agent library registers itself (NAME of a-z, 0-9, _ and -).
+struct ControllerName {
+  ControllerKind kind = ControllerKind::kErc;
+  std::string external;  // kExternal: NAME
+
+  // "erc", "apf", "iapf" or "external:NAME"; nullopt for anything else.
+  static std::optional<ControllerName> parse(std::string_view text);
+  std::string text() const;
+  bool operator==(const ControllerName&) const = default;
+  // Transitional: code that records the name as text (run summaries, state messages) still
+  // reads it as a string; new code uses kind and text().
+  operator std::string() const { return text(); }
+  std::string substr(std::size_t pos, std::size_t count = std::string::npos) const {
+    return text().substr(pos, count);
+  }
+};
+
 struct ControllerParams {
-  std::string name = "erc";  // erc | apf | iapf
+  ControllerName name;
   double v_ref_mps = 1.0;
   Vec3 u_ref = Vec3(1.0, 0.0, 0.0);  // unit after loading
   double d_ref_m = 1.0;
@@ -134,6 +162,8 @@ struct Scenario {
   RunSpec run;
 
   int robot_count() const { return static_cast<int>(robots.size()); }
+  // Every key of the description equal (source_path, where it came from, is not compared).
+  bool operator==(const Scenario& other) const;
   // Index of robot `id` in `robots`, or -1.
   int index_of(int id) const;
   int steps_limit() const;
@@ -150,8 +180,26 @@ Scenario load_scenario_text(const std::string& yaml_text, const std::string& ori
 // The resolved scenario as YAML that load_scenario_text accepts and that gives the same run.
 std::string to_yaml(const Scenario& scenario);
 
+// The keys that differ between two scenarios, one "KEY: A vs B" line each, in file order;
+// empty when they give the same run.
+std::vector<std::string> scenario_differences(const Scenario& a, const Scenario& b);
+
+// One key of a scenario file as its description states it.
+struct ScenarioKey {
+  std::string path;           // "controller.lambda"; list items as "map.obstacles[].box.size"
+  std::string type;           // "number", "true | false", "lockstep | realtime", "[x, y, z]", ...
+  std::string default_value;  // as to_yaml writes it; "" when there is none
+  std::string bounds;         // "> 0", ">= 0", "(0, 1]"; "" when any value of the type goes
+  std::string doc;            // one line
+};
+// Every key, in file order.
+std::vector<ScenarioKey> scenario_keys();
+// The keys as a Markdown table (key, type, default, bounds, doc), as README's Scenarios has it.
+std::string scenario_keys_markdown();
+
 const char* to_string(ClockMode mode);
 const char* to_string(UpdateOrder order);
 const char* to_string(WidthRange range);
+const char* to_string(TaskShape shape);
 
 }  // namespace erc

@@ -1,7 +1,5 @@
 #include "tools/experiment/experiment.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,71 +7,14 @@
 #include <limits>
 #include <random>
 #include <regex>
-#include <set>
+#include <tuple>
 #include <sstream>
 
 #include "common/formation.h"
+#include "common/yaml_reader.h"
 
 namespace erc::experiment {
 namespace {
-
-[[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& key,
-                       const std::string& expected, const std::string& found) {
-  const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
-  throw ScenarioError(file + ":" + std::to_string(line) + ": " + key + ": expected " + expected +
-                      ", found " + found);
-}
-
-std::string shown(const YAML::Node& n) {
-  if (n.IsScalar()) return n.Scalar();
-  if (n.IsSequence()) return "a list";
-  if (n.IsMap()) return "a mapping";
-  return "nothing";
-}
-
-YAML::Node load_file(const std::string& path) {
-  try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ScenarioError(path + ": cannot read");
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": yaml: expected valid YAML, found " + e.msg);
-  }
-}
-
-void check_keys(const std::string& file, const YAML::Node& map, const std::string& where,
-                const std::set<std::string>& allowed) {
-  for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
-    if (!allowed.count(k)) {
-      std::string list;
-      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(file, kv.first, where.empty() ? k : where + "." + k, "one of " + list, k);
-    }
-  }
-}
-
-std::vector<std::string> strings(const std::string& file, const YAML::Node& n, const std::string& key) {
-  std::vector<std::string> out;
-  if (n.IsScalar()) return {n.Scalar()};
-  if (!n.IsSequence()) fail(file, n, key, "a list of names", shown(n));
-  for (const auto& item : n) {
-    if (!item.IsScalar()) fail(file, item, key, "a name", shown(item));
-    out.push_back(item.Scalar());
-  }
-  return out;
-}
-
-double number(const std::string& file, const YAML::Node& n, const std::string& key, double min_exclusive) {
-  double v = 0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(file, n, key, "a number", shown(n));
-  }
-  if (!(v > min_exclusive)) fail(file, n, key, "a number > " + std::to_string(min_exclusive).substr(0, 3), shown(n));
-  return v;
-}
 
 std::string lower_name(std::string s) {
   for (char& c : s) {
@@ -85,57 +26,73 @@ std::string lower_name(std::string s) {
 }  // namespace
 
 std::map<std::string, Preset> load_presets(const std::string& path) {
-  const YAML::Node root = load_file(path);
+  const yaml::Node root = yaml::parse_file(path);
+  if (root.kind != yaml::Node::Kind::kMap) {
+    yaml::fail(root.loc, "(top level)", "a mapping of preset names", yaml::describe(root));
+  }
   std::map<std::string, Preset> out;
-  if (!root.IsMap()) fail(path, root, "presets", "a mapping of preset names", shown(root));
-  for (const auto& kv : root) {
+  for (const yaml::Entry& e : root.entries) {
+    if (out.count(e.key)) yaml::fail(e.key_loc, e.key, "each preset at most once", e.key + " again");
     Preset p;
-    p.name = kv.first.as<std::string>();
-    check_keys(path, kv.second, p.name, {"description", "set"});
-    if (kv.second["description"]) p.description = kv.second["description"].as<std::string>();
-    if (kv.second["set"]) p.set = strings(path, kv.second["set"], p.name + ".set");
+    p.name = e.key;
+    const yaml::MapView m(e.value, e.key, {"description", "set"});
+    if (const yaml::Node* d = m.find("description")) p.description = yaml::as_string(*d, m.key_path("description"));
+    if (const yaml::Node* set = m.find("set")) {
+      p.set = yaml::as_string_list(*set, m.key_path("set"), "a list of overrides", "an override key=value");
+    }
     out[p.name] = p;
   }
   return out;
 }
 
 Plan load_plan(const std::string& path) {
-  const YAML::Node root = load_file(path);
+  const yaml::Node root = yaml::parse_file(path);
+  if (root.kind != yaml::Node::Kind::kMap) {
+    yaml::fail(root.loc, "(top level)", "a mapping of scenarios, controllers, ...", yaml::describe(root));
+  }
+  const yaml::MapView top(root, "", {"scenarios", "controllers", "presets", "trials", "seed", "start", "set"});
   Plan plan;
-  if (!root.IsMap()) fail(path, root, "plan", "a mapping", shown(root));
-  check_keys(path, root, "", {"scenarios", "controllers", "presets", "trials", "seed", "start", "set"});
-  if (!root["scenarios"]) fail(path, root, "scenarios", "a list of scenario files", "nothing");
-  plan.scenarios = strings(path, root["scenarios"], "scenarios");
+  plan.scenarios = yaml::as_string_list(top.need("scenarios", "a list of scenario files"), "scenarios",
+                                          "a list of scenario files", "a scenario file");
   // Scenario paths are relative to the plan file.
   const std::string dir = path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
   for (std::string& s : plan.scenarios) {
     if (!s.empty() && s[0] != '/') s = dir + "/" + s;
   }
-  if (root["controllers"]) plan.controllers = strings(path, root["controllers"], "controllers");
-  if (root["presets"]) plan.presets = strings(path, root["presets"], "presets");
-  if (root["trials"]) plan.trials = static_cast<int>(number(path, root["trials"], "trials", 0));
-  if (root["seed"]) plan.seed = static_cast<std::uint64_t>(number(path, root["seed"], "seed", -1));
-  if (root["set"]) plan.set = strings(path, root["set"], "set");
-  if (const YAML::Node s = root["start"]) {
-    check_keys(path, s, "start", {"jitter_m", "random"});
-    if (s["jitter_m"]) {
+  if (const yaml::Node* n = top.find("controllers")) {
+    plan.controllers = yaml::as_string_list(*n, "controllers", "a list of controller names", "a controller name");
+  }
+  if (const yaml::Node* n = top.find("presets")) {
+    plan.presets = yaml::as_string_list(*n, "presets", "a list of preset names", "a preset name");
+  }
+  if (const yaml::Node* n = top.find("trials")) {
+    plan.trials = static_cast<int>(yaml::as_int(*n, "trials", 1, 1000000, "a trial count from 1 to 1000000"));
+  }
+  if (const yaml::Node* n = top.find("seed")) plan.seed = yaml::as_uint64(*n, "seed");
+  if (const yaml::Node* n = top.find("set")) {
+    plan.set = yaml::as_string_list(*n, "set", "a list of overrides", "an override key=value");
+  }
+  if (const yaml::Node* n = top.find("start")) {
+    const yaml::MapView start(*n, "start", {"jitter_m", "random"});
+    const yaml::Node* jitter = start.find("jitter_m");
+    const yaml::Entry* random = start.entry("random");
+    if (jitter && random) yaml::fail(random->key_loc, "start.random", "start.jitter_m or start.random", "both");
+    if (jitter) {
       plan.start.kind = StartPerturbation::Kind::kJitter;
-      plan.start.jitter_m = number(path, s["jitter_m"], "start.jitter_m", 0);
+      plan.start.jitter_m = yaml::as_number(*jitter, "start.jitter_m", yaml::kPositive);
     }
-    if (const YAML::Node r = s["random"]) {
-      check_keys(path, r, "start.random", {"x", "y", "min_separation_m"});
+    if (random) {
       plan.start.kind = StartPerturbation::Kind::kRandom;
-      auto range = [&](const char* k, double& lo, double& hi) {
-        const YAML::Node n = r[k];
-        if (!n) return;
-        if (!n.IsSequence() || n.size() != 2) fail(path, n, std::string("start.random.") + k, "[min, max]", shown(n));
-        lo = n[0].as<double>();
-        hi = n[1].as<double>();
-        if (!(lo < hi)) fail(path, n, std::string("start.random.") + k, "min < max", "[" + n[0].Scalar() + ", " + n[1].Scalar() + "]");
-      };
-      range("x", plan.start.x_min, plan.start.x_max);
-      range("y", plan.start.y_min, plan.start.y_max);
-      if (r["min_separation_m"]) plan.start.min_separation_m = number(path, r["min_separation_m"], "start.random.min_separation_m", 0);
+      const yaml::MapView r(random->value, "start.random", {"x", "y", "min_separation_m"});
+      if (const yaml::Node* x = r.find("x")) {
+        std::tie(plan.start.x_min, plan.start.x_max) = yaml::as_interval(*x, "start.random.x");
+      }
+      if (const yaml::Node* y = r.find("y")) {
+        std::tie(plan.start.y_min, plan.start.y_max) = yaml::as_interval(*y, "start.random.y");
+      }
+      if (const yaml::Node* m = r.find("min_separation_m")) {
+        plan.start.min_separation_m = yaml::as_number(*m, "start.random.min_separation_m", yaml::kPositive);
+      }
     }
   }
   return plan;

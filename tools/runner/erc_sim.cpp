@@ -13,8 +13,10 @@ int main(int argc, char** argv) {
                "distributed lockstep run). Exit code: 0 success, 1 collision or timeout, 2 bad input."};
   std::string scenario_path, update, summary_path, record_dir;
   std::vector<std::string> overrides;
-  bool quiet = false;
-  app.add_option("scenario", scenario_path, "scenario YAML file")->required();
+  bool quiet = false, describe_keys = false;
+  app.add_option("scenario", scenario_path, "scenario YAML file");
+  app.add_flag("--describe-keys", describe_keys,
+               "print every scenario key (type, default, bounds, doc) as a Markdown table and exit");
   app.add_option("--update", update, "simultaneous (default) or sequential")
       ->check(CLI::IsMember({"simultaneous", "sequential"}));
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
@@ -22,6 +24,14 @@ int main(int argc, char** argv) {
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
   app.add_flag("--quiet", quiet, "print nothing but errors");
   CLI11_PARSE(app, argc, argv);
+  if (describe_keys) {
+    std::cout << erc::scenario_keys_markdown() << std::flush;
+    return 0;
+  }
+  if (scenario_path.empty()) {
+    std::cerr << "erc-sim: scenario is required (or --describe-keys)\n";
+    return 2;
+  }
   if (!update.empty()) overrides.push_back("run.update=" + update);
   try {
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);

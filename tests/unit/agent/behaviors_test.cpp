@@ -359,14 +359,14 @@ TEST(AccelerationToward, BoundedByUmax) {
   expect_vec(acceleration_toward(Vec3(3, 4, 0), Vec3::Zero(), 0.05, 2.0), Vec3(1.2, 1.6, 0));
 }
 
-TEST(Controllers, UnknownNameListsKnownOnes) {
+TEST(Controllers, UnregisteredExternalNameListsKnownOnes) {
   ControllerContext ctx = context();
-  ctx.params.name = "pid";
+  ctx.params.name = ControllerName{ControllerKind::kExternal, "pid"};
   try {
     make_controller(ctx);
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "unknown controller 'pid': expected one of erc, apf, iapf");
+    EXPECT_STREQ(e.what(), "controller external:pid is not registered in this program; known: erc, apf, iapf");
   }
 }
 
@@ -387,7 +387,7 @@ TEST(Controllers, ErcTailgatesInANarrowGapAndReportsLeader) {
 TEST(Controllers, BaselinesHaveNoModeAndARandomTermInRange) {
   for (const char* name : {"apf", "iapf"}) {
     ControllerContext ctx = context();
-    ctx.params.name = name;
+    ctx.params.name = ControllerName::parse(name).value();
     ctx.step_s = 1.0;  // acceleration = desired velocity - velocity, unclipped below
     ctx.u_max_mps2 = 100.0;
     auto c = make_controller(ctx);
@@ -405,7 +405,7 @@ TEST(Controllers, BaselinesHaveNoModeAndARandomTermInRange) {
 // A baseline without its random term, whose acceleration does not clip the desired velocity.
 std::unique_ptr<Controller> plain_baseline(const char* name, bool peer_velocity = false) {
   ControllerContext ctx = context();
-  ctx.params.name = name;
+  ctx.params.name = ControllerName::parse(name).value();
   ctx.params.random_gain = 0.0;
   ctx.params.inter_agent_peer_velocity = peer_velocity;
   ctx.step_s = 1.0;

@@ -7,6 +7,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
+#include <map>
+#include <sstream>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -55,89 +59,23 @@ std::string error_of_file(const std::string& path) {
   return "";
 }
 
+std::string format_double_for_test(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
+
 void expect_vec(const Vec3& a, const Vec3& b, const std::string& what) {
   EXPECT_EQ(a.x(), b.x()) << what;
   EXPECT_EQ(a.y(), b.y()) << what;
   EXPECT_EQ(a.z(), b.z()) << what;
 }
 
-// Field-by-field, exact. source_path is where it came from, not what it is, and is skipped.
+// Every key of the description, exact (source_path, where it came from, is not compared).
 void expect_same(const Scenario& a, const Scenario& b) {
-  EXPECT_EQ(a.name, b.name);
-  EXPECT_EQ(a.seed, b.seed);
-  EXPECT_EQ(a.radius_m, b.radius_m);
-  ASSERT_EQ(a.robots.size(), b.robots.size());
-  for (std::size_t i = 0; i < a.robots.size(); ++i) {
-    EXPECT_EQ(a.robots[i].id, b.robots[i].id) << i;
-    expect_vec(a.robots[i].start, b.robots[i].start, "robots[" + std::to_string(i) + "]");
-  }
-  EXPECT_EQ(a.task.shape, b.task.shape);
-  EXPECT_EQ(a.task.radius_m, b.task.radius_m);
-  EXPECT_EQ(a.task.spacing_m, b.task.spacing_m);
-  ASSERT_EQ(a.task.offsets.size(), b.task.offsets.size());
-  for (std::size_t i = 0; i < a.task.offsets.size(); ++i) {
-    expect_vec(a.task.offsets[i], b.task.offsets[i], "offsets[" + std::to_string(i) + "]");
-  }
-  const ControllerParams& c = a.controller;
-  const ControllerParams& d = b.controller;
-  EXPECT_EQ(c.name, d.name);
-  EXPECT_EQ(c.v_ref_mps, d.v_ref_mps);
-  expect_vec(c.u_ref, d.u_ref, "u_ref");
-  EXPECT_EQ(c.d_ref_m, d.d_ref_m);
-  EXPECT_EQ(c.lambda, d.lambda);
-  EXPECT_EQ(c.alert_radius_m, d.alert_radius_m);
-  EXPECT_EQ(c.k_f, d.k_f);
-  EXPECT_EQ(c.k_t, d.k_t);
-  EXPECT_EQ(c.k_o, d.k_o);
-  EXPECT_EQ(c.k_i, d.k_i);
-  EXPECT_EQ(c.obstacle_term_scale, d.obstacle_term_scale);
-  EXPECT_EQ(c.inter_agent_term_scale, d.inter_agent_term_scale);
-  EXPECT_EQ(c.random_gain, d.random_gain);
-  EXPECT_EQ(c.apply_kappa, d.apply_kappa);
-  EXPECT_EQ(c.width_range, d.width_range);
-  EXPECT_EQ(c.inter_agent_peer_velocity, d.inter_agent_peer_velocity);
-  EXPECT_EQ(c.brake_aware_alert, d.brake_aware_alert);
-  EXPECT_EQ(c.speed_cap, d.speed_cap);
-  EXPECT_EQ(c.speed_cap_margin_m, d.speed_cap_margin_m);
-  EXPECT_EQ(c.speed_cap_decel_fraction, d.speed_cap_decel_fraction);
-  EXPECT_EQ(c.peer_velocity_approach_only, d.peer_velocity_approach_only);
-  EXPECT_EQ(a.sensing_range_m, b.sensing_range_m);
-  EXPECT_EQ(a.v_max_mps, b.v_max_mps);
-  EXPECT_EQ(a.u_max_mps2, b.u_max_mps2);
-  EXPECT_EQ(a.map.x_min_m, b.map.x_min_m);
-  EXPECT_EQ(a.map.x_max_m, b.map.x_max_m);
-  EXPECT_EQ(a.map.y_min_m, b.map.y_min_m);
-  EXPECT_EQ(a.map.y_max_m, b.map.y_max_m);
-  ASSERT_EQ(a.map.obstacles.size(), b.map.obstacles.size());
-  for (std::size_t i = 0; i < a.map.obstacles.size(); ++i) {
-    SCOPED_TRACE("obstacle " + std::to_string(i));
-    const Obstacle& o = a.map.obstacles[i];
-    const Obstacle& p = b.map.obstacles[i];
-    EXPECT_EQ(o.kind, p.kind);
-    EXPECT_EQ(o.name, p.name);
-    ASSERT_EQ(o.polygon.size(), p.polygon.size());
-    for (std::size_t k = 0; k < o.polygon.size(); ++k) {
-      EXPECT_EQ(o.polygon[k].x(), p.polygon[k].x());
-      EXPECT_EQ(o.polygon[k].y(), p.polygon[k].y());
-    }
-    EXPECT_EQ(o.z_min_m, p.z_min_m);
-    EXPECT_EQ(o.z_max_m, p.z_max_m);
-    expect_vec(o.center, p.center, "center");
-    expect_vec(o.size_m, p.size_m, "size");
-    EXPECT_EQ(o.radius_m, p.radius_m);
-    EXPECT_EQ(o.height_m, p.height_m);
-  }
-  EXPECT_EQ(a.goal_x_m, b.goal_x_m);
-  EXPECT_EQ(a.step_s, b.step_s);
-  EXPECT_EQ(a.time_limit_s, b.time_limit_s);
-  EXPECT_EQ(a.run.clock, b.run.clock);
-  EXPECT_EQ(a.run.update, b.run.update);
-  EXPECT_EQ(a.run.time_scale, b.run.time_scale);
-  EXPECT_EQ(a.run.agent_timeout_s, b.run.agent_timeout_s);
-  EXPECT_EQ(a.run.startup_timeout_s, b.run.startup_timeout_s);
-  EXPECT_EQ(a.run.start_delay_s, b.run.start_delay_s);
-  EXPECT_EQ(a.controller.slot_assignment, b.controller.slot_assignment);
-  EXPECT_EQ(a.run.lockstep_pace, b.run.lockstep_pace);
+  EXPECT_EQ(scenario_differences(a, b), std::vector<std::string>{});
+  EXPECT_TRUE(a == b);
 }
 
 double signed_area(const std::vector<Vec2>& p) {
@@ -186,11 +124,11 @@ TEST(Scenario, MinimalFileGivesTheDefaults) {
   EXPECT_EQ(s.robots[1].id, 1);
   expect_vec(s.robots[0].start, Vec3(0, 0, 0), "2-d start");
   expect_vec(s.robots[1].start, Vec3(1, 2, 3), "3-d start");
-  EXPECT_EQ(s.task.shape, "polygon");
+  EXPECT_EQ(s.task.shape, TaskShape::kPolygon);
   ASSERT_EQ(s.task.offsets.size(), 2u);
   expect_vec(s.task.offsets[0], Vec3(1, 0, 0), "offset 0");
   EXPECT_NEAR(s.task.offsets[1].x(), -1.0, 1e-15);
-  EXPECT_EQ(s.controller.name, "erc");
+  EXPECT_EQ(s.controller.name.text(), "erc");
   EXPECT_EQ(s.controller.lambda, defaults.controller.lambda);
   expect_vec(s.controller.u_ref, Vec3(1, 0, 0), "u_ref");
   EXPECT_EQ(s.sensing_range_m, defaults.sensing_range_m);
@@ -696,7 +634,7 @@ TEST(ScenarioFile, LoadsFromAFileWithOverrides) {
   const Scenario s = load_scenario(path, {"controller.name=apf"});
   EXPECT_EQ(s.name, "small-run");
   EXPECT_EQ(s.source_path, path);
-  EXPECT_EQ(s.controller.name, "apf");
+  EXPECT_EQ(s.controller.name.text(), "apf");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -729,7 +667,7 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
     expect_vec(s.robots[i].start, starts[i], "start " + std::to_string(i));
   }
   // The pentagon of radius 1, listed as numpy computes it: within 4e-16 of ours.
-  EXPECT_EQ(s.task.shape, "offsets");
+  EXPECT_EQ(s.task.shape, TaskShape::kOffsets);
   const std::vector<Vec3> pentagon = polygon_offsets(5, 1.0);
   ASSERT_EQ(s.task.offsets.size(), 5u);
   for (int i = 0; i < 5; ++i) EXPECT_LT((s.task.offsets[i] - pentagon[i]).norm(), 4e-16) << i;
@@ -737,7 +675,7 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
               2.0 * std::sin(72.0 * std::numbers::pi / 180.0), 1e-12);
 
   const ControllerParams& c = s.controller;
-  EXPECT_EQ(c.name, "erc");
+  EXPECT_EQ(c.name.text(), "erc");
   EXPECT_EQ(c.v_ref_mps, 1.0);
   expect_vec(c.u_ref, Vec3(1, 0, 0), "u_ref");
   EXPECT_EQ(c.d_ref_m, 1.0);
@@ -793,7 +731,7 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
 TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
   const Scenario paper = load_scenario(kScenarioDir + "paper-pentagon.yaml");
   const Scenario paper_v = load_scenario(kScenarioDir + "paper-vshape.yaml");
-  EXPECT_EQ(paper_v.task.shape, "vshape");
+  EXPECT_EQ(paper_v.task.shape, TaskShape::kVshape);
   EXPECT_EQ(paper_v.task.spacing_m, 1.0);
   const std::vector<Vec3> v = vshape_offsets(5, 1.0);
   for (int i = 0; i < 5; ++i) expect_vec(paper_v.task.offsets[i], v[i], "vshape offset");
@@ -960,6 +898,165 @@ TEST(ScenarioYaml, GeneratedRobotsAndShapesRoundTrip) {
     const Scenario back = load_scenario_text(to_yaml(s), "round-trip");
     expect_same(back, s);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The description
+
+TEST(ScenarioDescription, EveryKeyHasATypeAndOneDocLine) {
+  const std::vector<ScenarioKey> keys = scenario_keys();
+  ASSERT_GT(keys.size(), 50u);
+  for (const ScenarioKey& k : keys) {
+    SCOPED_TRACE(k.path);
+    EXPECT_FALSE(k.type.empty());
+    EXPECT_FALSE(k.doc.empty());
+    EXPECT_EQ(k.doc.find('\n'), std::string::npos);
+    EXPECT_EQ(std::count_if(keys.begin(), keys.end(), [&](const ScenarioKey& o) { return o.path == k.path; }), 1);
+  }
+}
+
+const std::string kTwoRobots = "robots:\n  starts: [[0, 0], [1, 1]]\n";
+
+// Plain keys: those an override can give directly (not inside list items).
+bool plain_key(const ScenarioKey& k) { return k.path.find("[]") == std::string::npos; }
+
+TEST(ScenarioDescription, EveryDefaultReadsBackAsTheDefault) {
+  const Scenario base = load(kTwoRobots);
+  int checked = 0;
+  for (const ScenarioKey& k : scenario_keys()) {
+    if (!plain_key(k) || k.default_value.empty()) continue;
+    SCOPED_TRACE(k.path);
+    const Scenario given = load(kTwoRobots, {k.path + "=" + k.default_value});
+    EXPECT_EQ(scenario_differences(given, base), std::vector<std::string>{});
+    ++checked;
+  }
+  EXPECT_GT(checked, 40);
+  // And the defaults are what to_yaml writes for a scenario that gives none.
+  const std::string yaml = to_yaml(base);
+  EXPECT_NE(yaml.find("  lambda: 8\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("  arena: {x: [-20, 25], y: [0, 6.5]}\n"), std::string::npos) << yaml;
+}
+
+// Another value a key may take than the one in `s`: for numbers, flags and choices it is
+// derived from the description, so a new key of these kinds needs nothing here.
+std::string other_value(const ScenarioKey& k) {
+  if (k.type == "number") {
+    const double d = std::stod(k.default_value);
+    return d == 0.0 ? "1" : format_double_for_test(d * 0.5);
+  }
+  if (k.type == "true | false") return k.default_value == "true" ? "false" : "true";
+  if (k.type.find(" | ") != std::string::npos) {
+    const std::string first = k.type.substr(0, k.type.find(" | "));
+    const std::size_t second_start = k.type.find(" | ") + 3;
+    const std::string second = k.type.substr(second_start, k.type.find(" | ", second_start) - second_start);
+    return k.default_value == first ? second : first;
+  }
+  return "";
+}
+
+TEST(ScenarioDescription, EqualityDetectsAChangeOfEveryKey) {
+  const std::string text =
+      kTwoRobots + "task: {shape: offsets, offsets: [[0, 0], [1, 0]]}\n"
+      "map: {obstacles: [{name: a, box: {center: [5, 2, 0], size: [1, 1, 1]}}]}\n";
+  const Scenario base = load(text);
+  // The keys whose other value is not a number, flag or choice of the default.
+  const std::map<std::string, std::function<void(Scenario&)>> special = {
+      {"name", [](Scenario& s) { s.name = "other"; }},
+      {"seed", [](Scenario& s) { s.seed = 2; }},
+      {"robots.count", [](Scenario& s) { s.robots.push_back({2, Vec3(2, 2, 0)}); }},
+      {"robots.starts", [](Scenario& s) { s.robots[1].start.z() = 1.0; }},
+      {"robots.list", [](Scenario& s) { s.robots[1].id = 5; }},
+      {"task.shape", [](Scenario& s) { s.task.shape = TaskShape::kLine; }},
+      {"task.offsets", [](Scenario& s) { s.task.offsets[1].y() = 0.5; }},
+      {"controller.name", [](Scenario& s) { s.controller.name = ControllerName{ControllerKind::kExternal, "x"}; }},
+      {"controller.u_ref", [](Scenario& s) { s.controller.u_ref = Vec3(0, 1, 0); }},
+      {"map.arena.x", [](Scenario& s) { s.map.x_max_m = 30.0; }},
+      {"map.arena.y", [](Scenario& s) { s.map.y_min_m = -1.0; }},
+      {"map.obstacles", [](Scenario& s) { s.map.obstacles[0].size_m.z() = 2.0; }},
+  };
+  int checked = 0;
+  for (const ScenarioKey& k : scenario_keys()) {
+    if (!plain_key(k)) continue;
+    SCOPED_TRACE(k.path);
+    Scenario changed = base;
+    if (const auto it = special.find(k.path); it != special.end()) {
+      it->second(changed);
+    } else {
+      const std::string other = other_value(k);
+      ASSERT_FALSE(other.empty()) << "give " << k.path << " a changed value in `special`";
+      changed = load(text, {k.path + "=" + other});
+    }
+    EXPECT_FALSE(changed == base);
+    const std::vector<std::string> diff = scenario_differences(base, changed);
+    EXPECT_TRUE(std::any_of(diff.begin(), diff.end(), [&](const std::string& d) { return d.starts_with(k.path + ": "); }))
+        << ::testing::PrintToString(diff);
+    ++checked;
+  }
+  EXPECT_GT(checked, 45);
+  // Where a scenario came from is not what it is.
+  Scenario moved = base;
+  moved.source_path = "elsewhere.yaml";
+  EXPECT_TRUE(moved == base);
+}
+
+TEST(ScenarioDescription, DifferencesNameKeyAndBothValues) {
+  const Scenario a = load(kTwoRobots);
+  Scenario b = a;
+  b.controller.lambda = 9.5;
+  b.map.arena_walls = true;
+  EXPECT_EQ(scenario_differences(a, b),
+            (std::vector<std::string>{"controller.lambda: 8 vs 9.5", "map.arena.walls: false vs true"}));
+  b = a;
+  b.robots[1].start.x() = 3;
+  EXPECT_EQ(scenario_differences(a, b),
+            (std::vector<std::string>{"robots.starts: [[0, 0, 0], [1, 1, 0]] vs [[0, 0, 0], [3, 1, 0]]",
+                                      "robots.list: [{id: 0, start: [0, 0, 0]}, {id: 1, start: [1, 1, 0]}] vs "
+                                      "[{id: 0, start: [0, 0, 0]}, {id: 1, start: [3, 1, 0]}]"}));
+}
+
+TEST(ScenarioDescription, ReadmeKeyTableIsTheGeneratedOne) {
+  std::ifstream in(std::string(ERC_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(in) << "README.md not found";
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string open = "<!-- keys -->\n", close = "<!-- /keys -->";
+  const std::size_t begin = readme.find(open);
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = readme.find(close, begin);
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_EQ(readme.substr(begin + open.size(), end - begin - open.size()), scenario_keys_markdown())
+      << "regenerate it: erc-sim --describe-keys";
+}
+
+TEST(ScenarioDescription, MarkdownRowsEscapeBars) {
+  const std::string md = scenario_keys_markdown();
+  EXPECT_EQ(md.substr(0, md.find('\n')), "| key | type | default | bounds | doc |");
+  EXPECT_NE(md.find("| `run.clock` | lockstep \\| realtime | `lockstep` |  | "), std::string::npos) << md;
+  EXPECT_NE(md.find("| `controller.speed_cap_decel_fraction` | number | `0.9` | (0, 1] | "), std::string::npos);
+  EXPECT_NE(md.find("| `map.obstacles[].box.size` | "), std::string::npos);
+}
+
+TEST(ScenarioControllerName, ExternalNamesAreStoredAndWrittenBack) {
+  const Scenario s = load(kTwoRobots, {"controller.name=external:my_ctl-2"});
+  EXPECT_EQ(s.controller.name.kind, ControllerKind::kExternal);
+  EXPECT_EQ(s.controller.name.external, "my_ctl-2");
+  EXPECT_EQ(s.controller.name.text(), "external:my_ctl-2");
+  const Scenario back = load_scenario_text(to_yaml(s), "round-trip");
+  EXPECT_EQ(back.controller.name, s.controller.name);
+  EXPECT_EQ(load(kTwoRobots, {"controller.name=iapf"}).controller.name.kind, ControllerKind::kIapf);
+  EXPECT_EQ(builtin_controller_names(), "erc, apf, iapf");
+}
+
+TEST(ScenarioControllerName, BadExternalNamesSayWhatIsAllowed) {
+  for (const char* bad : {"external:My", "external:a b", "external:x.y"}) {
+    SCOPED_TRACE(bad);
+    const std::string set = std::string("controller.name=") + bad;
+    EXPECT_EQ(error_of(kTwoRobots, {set}), "--set " + set +
+                                               ": controller.name: expected external:NAME with NAME of a-z, 0-9, "
+                                               "_ and -, found \"" + bad + "\"");
+  }
+  EXPECT_FALSE(ControllerName::parse("external:"));  // in YAML, a mapping {external: null}
+  EXPECT_FALSE(ControllerName::parse("ERC"));
+  EXPECT_FALSE(ControllerName::parse("externalx"));
 }
 
 }  // namespace

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 namespace erc::experiment {
 namespace {
@@ -170,6 +174,104 @@ TEST(ShippedPresets, AblationsRemoveOneThingEach) {
   expect_only(with("safe-no-brake-alert"), "brake alert", [](ControllerParams& c) { c.brake_aware_alert = true; });
   expect_only(with("safe-at-1mps"), "v_ref", [](ControllerParams& c) { c.v_ref_mps = 1.3; });
   expect_only(with("safe-slots"), "slots", [](ControllerParams& c) { c.slot_assignment = false; });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Presets and plan files: the same located reader and one-line errors as scenarios
+
+class InputFiles : public ::testing::Test {
+ protected:
+  void SetUp() override { std::filesystem::create_directories(dir_); }
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  // Each case's file, loaded with `load`, fails with "FILE:" + its message.
+  template <class Case, class F>
+  void expect_errors(const std::vector<Case>& cases, F load) const {
+    for (const Case& c : cases) {
+      SCOPED_TRACE(c.name);
+      const std::string path = write(std::string(c.name) + ".yaml", c.text);
+      std::string error;
+      try {
+        load(path);
+      } catch (const ScenarioError& e) {
+        error = e.what();
+      }
+      EXPECT_EQ(error, path + ":" + c.message);
+    }
+  }
+  const std::filesystem::path dir_ =
+      std::filesystem::temp_directory_path() / ("erc-input-test-" + std::to_string(::getpid()));
+};
+
+struct FileCase {
+  const char* name;
+  std::string text;
+  std::string message;  // after "FILE:"
+};
+
+TEST_F(InputFiles, PresetErrorsNameFileLineAndKey) {
+  const std::vector<FileCase> cases = {
+      {"not_a_mapping", "- a\n", "1: (top level): expected a mapping of preset names, found a sequence [a]"},
+      {"unknown_key", "safe:\n  set: []\n  sett: [a=1]\n", "3: safe.sett: expected one of description, set, found sett"},
+      {"set_not_a_list", "safe:\n  set: {a: 1}\n", "2: safe.set: expected a list of overrides, found a mapping {a: 1}"},
+      {"set_item_not_text", "safe:\n  set:\n    - a=1\n    - [b]\n",
+       "4: safe.set[1]: expected an override key=value, found a sequence [b]"},
+      {"preset_not_a_mapping", "safe: 3\n", "1: safe: expected a mapping of description, set, found \"3\""},
+      {"description_not_text", "safe: {description: [a]}\n",
+       "1: safe.description: expected a string, found a sequence [a]"},
+      {"twice", "safe: {}\nsafe: {}\n", "2: safe: expected each preset at most once, found safe again"},
+  };
+  expect_errors(cases, [](const std::string& path) { load_presets(path); });
+  const auto ok = load_presets(write("ok.yaml", "a:\n  description: d\n  set: [x.y=1, z=2]\nb: {set: w=3}\n"));
+  ASSERT_EQ(ok.size(), 2u);
+  EXPECT_EQ(ok.at("a").description, "d");
+  EXPECT_EQ(ok.at("a").set, (Overrides{"x.y=1", "z=2"}));
+  EXPECT_EQ(ok.at("b").set, (Overrides{"w=3"}));
+}
+
+TEST_F(InputFiles, PlanErrorsNameFileLineAndKey) {
+  const std::string keys = "scenarios, controllers, presets, trials, seed, start, set";
+  const std::vector<FileCase> cases = {
+      {"unknown_key", "scenarios: [a.yaml]\ntrial: 3\n", "2: trial: expected one of " + keys + ", found trial"},
+      {"no_scenarios", "trials: 3\n", "1: scenarios: expected a list of scenario files, found nothing"},
+      {"scenarios_mapping", "scenarios: {a: 1}\n", "1: scenarios: expected a list of scenario files, found a mapping {a: 1}"},
+      {"trials_zero", "scenarios: [a.yaml]\ntrials: 0\n", "2: trials: expected a trial count from 1 to 1000000, found 0"},
+      {"trials_fraction", "scenarios: [a.yaml]\ntrials: 2.5\n",
+       "2: trials: expected a trial count from 1 to 1000000, found 2.5"},
+      {"seed_negative", "scenarios: [a.yaml]\nseed: -1\n", "2: seed: expected a non-negative integer, found -1"},
+      {"jitter_zero", "scenarios: [a.yaml]\nstart:\n  jitter_m: 0\n", "3: start.jitter_m: expected a number > 0, found 0"},
+      {"start_unknown", "scenarios: [a.yaml]\nstart: {jitter: 1}\n",
+       "2: start.jitter: expected one of jitter_m, random, found jitter"},
+      {"start_both", "scenarios: [a.yaml]\nstart:\n  jitter_m: 0.3\n  random: {}\n",
+       "4: start.random: expected start.jitter_m or start.random, found both"},
+      {"random_reversed", "scenarios: [a.yaml]\nstart:\n  random:\n    x: [2, 1]\n",
+       "4: start.random.x: expected [min, max] with min < max, found [2, 1]"},
+      {"random_unknown", "scenarios: [a.yaml]\nstart: {random: {z: [0, 1]}}\n",
+       "2: start.random.z: expected one of x, y, min_separation_m, found z"},
+      {"controllers_nested", "scenarios: [a.yaml]\ncontrollers: [erc, [apf]]\n",
+       "2: controllers[1]: expected a controller name, found a sequence [apf]"},
+      {"syntax", "scenarios: [a.yaml\n", "2: yaml: expected valid YAML, found a syntax error (end of sequence flow not found, column 1)"},
+  };
+  expect_errors(cases, [](const std::string& path) { load_plan(path); });
+  const Plan plan = load_plan(write("ok.yaml",
+                                    "scenarios: a.yaml\ncontrollers: [erc, apf]\ntrials: 4\nseed: 9\n"
+                                    "start: {random: {x: [0, 1], min_separation_m: 0.5}}\nset: [run.update=sequential]\n"));
+  EXPECT_EQ(plan.scenarios, std::vector<std::string>{(dir_ / "a.yaml").string()});
+  EXPECT_EQ(plan.controllers, (std::vector<std::string>{"erc", "apf"}));
+  EXPECT_EQ(plan.trials, 4);
+  EXPECT_EQ(plan.seed, 9u);
+  EXPECT_EQ(plan.start.kind, StartPerturbation::Kind::kRandom);
+  EXPECT_EQ(plan.start.x_max, 1.0);
+  EXPECT_EQ(plan.start.y_max, 5.7);
+  EXPECT_EQ(plan.start.min_separation_m, 0.5);
+  EXPECT_EQ(plan.set, Overrides{"run.update=sequential"});
 }
 
 }  // namespace

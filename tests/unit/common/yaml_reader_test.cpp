@@ -1,0 +1,153 @@
+#include "common/yaml_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+
+namespace erc::yaml {
+namespace {
+
+// The value of `k` in the one-line document "k: VALUE".
+Node value_of(const std::string& value) {
+  const Node root = parse_document("k: " + value + "\n", "t.yaml");
+  return root.entries.at(0).value;
+}
+
+std::string error_of(const std::function<void()>& read) {
+  try {
+    read();
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct ReadCase {
+  const char* name;
+  std::string value;
+  std::function<void(const Node&)> read;
+  std::string message;  // "" when the read succeeds
+};
+
+const std::vector<ReadCase>& read_cases() {
+  static const std::vector<ReadCase> cases = {
+      {"number", "2.5", [](const Node& n) { EXPECT_EQ(as_number(n, "k"), 2.5); }, ""},
+      {"number_with_plus", "+1e3", [](const Node& n) { EXPECT_EQ(as_number(n, "k"), 1000.0); }, ""},
+      {"number_found_word", "abc", [](const Node& n) { as_number(n, "k"); },
+       "t.yaml:1: k: expected a number, found \"abc\""},
+      {"number_found_quoted", "\"2\"", [](const Node& n) { as_number(n, "k"); },
+       "t.yaml:1: k: expected a number, found \"2\""},
+      {"number_found_sequence", "[1]", [](const Node& n) { as_number(n, "k"); },
+       "t.yaml:1: k: expected a number, found a sequence [1]"},
+      {"number_found_null", "", [](const Node& n) { as_number(n, "k"); }, "t.yaml:1: k: expected a number, found null"},
+      {"number_not_positive", "0", [](const Node& n) { as_number(n, "k", kPositive); },
+       "t.yaml:1: k: expected a number > 0, found 0"},
+      {"number_negative", "-0.5", [](const Node& n) { as_number(n, "k", kNonNegative); },
+       "t.yaml:1: k: expected a number >= 0, found -0.5"},
+      {"number_not_above_bound", "2", [](const Node& n) { as_number(n, "k", greater(2)); },
+       "t.yaml:1: k: expected a number > 2, found 2"},
+      {"number_above_upper", "1.5", [](const Node& n) { as_number(n, "k", above_at_most(0, 1)); },
+       "t.yaml:1: k: expected a number in (0, 1], found 1.5"},
+      {"number_at_upper", "1", [](const Node& n) { EXPECT_EQ(as_number(n, "k", above_at_most(0, 1)), 1.0); }, ""},
+      {"bool", "False", [](const Node& n) { EXPECT_FALSE(as_bool(n, "k")); }, ""},
+      {"bool_found_yes", "yes", [](const Node& n) { as_bool(n, "k"); },
+       "t.yaml:1: k: expected true or false, found \"yes\""},
+      {"string_found_mapping", "{a: 1}", [](const Node& n) { as_string(n, "k"); },
+       "t.yaml:1: k: expected a string, found a mapping {a: 1}"},
+      {"choice", "b", [](const Node& n) { EXPECT_EQ(as_choice(n, "k", {"a", "b"}), 1u); }, ""},
+      {"choice_unknown", "c", [](const Node& n) { as_choice(n, "k", {"a", "b"}); },
+       "t.yaml:1: k: expected one of a, b, found \"c\""},
+      {"int_fraction", "2.5", [](const Node& n) { as_int(n, "k", 1, 10, "a count from 1 to 10"); },
+       "t.yaml:1: k: expected a count from 1 to 10, found 2.5"},
+      {"int_too_big", "11", [](const Node& n) { as_int(n, "k", 1, 10, "a count from 1 to 10"); },
+       "t.yaml:1: k: expected a count from 1 to 10, found 11"},
+      {"uint64_negative", "-1", [](const Node& n) { as_uint64(n, "k"); },
+       "t.yaml:1: k: expected a non-negative integer, found -1"},
+      {"string_list_of_one", "a", [](const Node& n) { EXPECT_EQ(as_string_list(n, "k", "names", "a name").size(), 1u); },
+       ""},
+      {"string_list_found_mapping", "{a: 1}", [](const Node& n) { as_string_list(n, "k", "a list of names", "a name"); },
+       "t.yaml:1: k: expected a list of names, found a mapping {a: 1}"},
+      {"string_list_item_not_scalar", "[a, [b]]",
+       [](const Node& n) { as_string_list(n, "k", "a list of names", "a name"); },
+       "t.yaml:1: k[1]: expected a name, found a sequence [b]"},
+      {"point3_too_short", "[1]", [](const Node& n) { as_point3(n, "k"); },
+       "t.yaml:1: k: expected a point [x, y] or [x, y, z], found a sequence [1]"},
+      {"point3_bad_coordinate", "[1, y]", [](const Node& n) { as_point3(n, "k"); },
+       "t.yaml:1: k[1]: expected a number, found \"y\""},
+      {"point2_with_z", "[1, 2, 3]", [](const Node& n) { as_point2(n, "k"); },
+       "t.yaml:1: k: expected a point [x, y], found a sequence [1, 2, 3]"},
+      {"interval_reversed", "[2, 1]", [](const Node& n) { as_interval(n, "k"); },
+       "t.yaml:1: k: expected [min, max] with min < max, found [2, 1]"},
+      {"mapping_unknown_key", "{a: 1, c: 2}", [](const Node& n) { MapView(n, "k", {"a", "b"}); },
+       "t.yaml:1: k.c: expected one of a, b, found c"},
+      {"mapping_found_scalar", "5", [](const Node& n) { MapView(n, "k", {"a", "b"}); },
+       "t.yaml:1: k: expected a mapping of a, b, found \"5\""},
+      {"mapping_missing_key", "{a: 1}", [](const Node& n) { MapView(n, "k", {"a", "b"}).need("b", "a number"); },
+       "t.yaml:1: k.b: expected a number, found nothing"},
+      {"mapping_null_is_empty", "", [](const Node& n) { EXPECT_EQ(MapView(n, "k", {"a"}).find("a"), nullptr); }, ""},
+  };
+  return cases;
+}
+
+class YamlReadTest : public ::testing::TestWithParam<ReadCase> {};
+
+TEST_P(YamlReadTest, ReadsOrFailsWithTheExactMessage) {
+  const ReadCase& c = GetParam();
+  const Node n = value_of(c.value);
+  EXPECT_EQ(error_of([&] { c.read(n); }), c.message);
+}
+
+INSTANTIATE_TEST_SUITE_P(YamlReader, YamlReadTest, ::testing::ValuesIn(read_cases()),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(YamlReader, DocumentErrorsNameTheLine) {
+  EXPECT_EQ(error_of([] { parse_document("a: 1\n---\nb: 2\n", "t.yaml"); }),
+            "t.yaml:3: yaml: expected one YAML document, found 2 documents");
+  EXPECT_EQ(error_of([] { parse_document("a: [1,\n", "t.yaml"); }).substr(0, 47),
+            "t.yaml:2: yaml: expected valid YAML, found a sy");
+  EXPECT_EQ(error_of([] {
+              const Node root = parse_document("a: 1\nb: 2\na: 3\n", "t.yaml");
+              MapView(root, "", {"a", "b"});
+            }),
+            "t.yaml:3: a: expected each key at most once, found a again (first on line 1)");
+  EXPECT_EQ(error_of([] { parse_file("/nonexistent-dir/x.yaml"); }),
+            "/nonexistent-dir/x.yaml: cannot read: No such file or directory");
+}
+
+TEST(YamlReader, EmptyDocumentIsAnEmptyMappingOnLineOne) {
+  const Node root = parse_document("", "t.yaml");
+  EXPECT_EQ(root.kind, Node::Kind::kMap);
+  EXPECT_EQ(root.loc.line, 1);
+}
+
+TEST(YamlReader, LinesFollowTheDocument) {
+  const Node root = parse_document("a:\n  b: 1\n  c:\n    - 2\n    - 3\n", "t.yaml");
+  const Node& a = root.entries.at(0).value;
+  EXPECT_EQ(a.entries.at(0).key_loc.line, 2);
+  EXPECT_EQ(a.entries.at(1).value.items.at(1).loc.line, 5);
+  EXPECT_EQ(a.entries.at(1).value.items.at(1).text, "3");
+}
+
+TEST(YamlReader, OverridesReplaceOrCreateAtTheirPath) {
+  Node root = parse_document("a: {b: [1, 2]}\n", "t.yaml");
+  apply_override(root, "a.b[1]=5");
+  apply_override(root, "c.d=x");
+  EXPECT_EQ(root.entries.at(0).value.entries.at(0).value.items.at(1).text, "5");
+  EXPECT_EQ(root.entries.at(0).value.entries.at(0).value.items.at(1).loc.origin, "--set a.b[1]=5");
+  EXPECT_EQ(root.entries.at(1).key, "c");
+  EXPECT_EQ(root.entries.at(1).value.entries.at(0).value.text, "x");
+  EXPECT_EQ(error_of([&] { apply_override(root, "a.b[2]=1"); }),
+            "--set a.b[2]=1: a.b[2]: expected an index below 2, found 2");
+  EXPECT_EQ(error_of([&] { apply_override(root, "a.b"); }), "--set a.b: a.b: expected key=value, found no \"=\"");
+}
+
+TEST(YamlReader, RangeTextForTables) {
+  EXPECT_EQ(kAny.text(), "");
+  EXPECT_EQ(kPositive.text(), "> 0");
+  EXPECT_EQ(at_least(0.5).text(), ">= 0.5");
+  EXPECT_EQ(above_at_most(0, 1).text(), "(0, 1]");
+}
+
+}  // namespace
+}  // namespace erc::yaml
