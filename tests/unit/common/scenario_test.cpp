@@ -25,11 +25,15 @@ namespace fs = std::filesystem;
 const std::string kScenarioDir = std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/";
 const std::string kTopKeys =
     "name, seed, robots, task, controller, sensing, limits, map, goal, time, run";
-const std::string kControllerKeys =
-    "name, v_ref_mps, u_ref, d_ref_m, lambda, alert_radius_m, k_f, k_t, k_o, k_i, "
-    "obstacle_term_scale, inter_agent_term_scale, random_gain, apply_kappa, width_range, "
-    "inter_agent_peer_velocity, brake_aware_alert, speed_cap, speed_cap_margin_m, "
-    "speed_cap_decel_fraction, peer_velocity_approach_only, slot_assignment";
+// The controller's keys in the description's order: the list every unknown-key message gives.
+std::string controller_keys() {
+  std::string out;
+  for (const ScenarioKey& k : scenario_keys()) {
+    if (k.path.starts_with("controller.")) out += (out.empty() ? "" : ", ") + k.path.substr(11);
+  }
+  return out;
+}
+const std::string kControllerKeys = controller_keys();
 const std::string kNoRobots =
     "at least one robot (robots.starts, robots.list or robots.count), found none";
 const std::string kConvex = "expected a convex polygon of at least 3 points, found ";
@@ -997,6 +1001,15 @@ TEST(ScenarioDescription, EqualityDetectsAChangeOfEveryKey) {
   Scenario moved = base;
   moved.source_path = "elsewhere.yaml";
   EXPECT_TRUE(moved == base);
+}
+
+TEST(ScenarioDescription, ControllerKeysKeepTheirFileOrder) {
+  // The shipped keys, in the order files and to_yaml give them; new keys go after these.
+  EXPECT_EQ(kControllerKeys.substr(0, kControllerKeys.find(", slot_assignment") + 17),
+            "name, v_ref_mps, u_ref, d_ref_m, lambda, alert_radius_m, k_f, k_t, k_o, k_i, "
+            "obstacle_term_scale, inter_agent_term_scale, random_gain, apply_kappa, width_range, "
+            "inter_agent_peer_velocity, brake_aware_alert, speed_cap, speed_cap_margin_m, "
+            "speed_cap_decel_fraction, peer_velocity_approach_only, slot_assignment");
 }
 
 TEST(ScenarioDescription, DifferencesNameKeyAndBothValues) {
