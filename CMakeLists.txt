@@ -12,6 +12,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(fcl REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)

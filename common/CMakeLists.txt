@@ -7,7 +7,7 @@ add_library(erc_core STATIC
   dynamics.cpp)
 add_library(erc::core ALIAS erc_core)
 target_include_directories(erc_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(erc_core PUBLIC Eigen3::Eigen yaml-cpp)
+target_link_libraries(erc_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(erc_core PUBLIC ERC_SOURCE_DIR="${ERC_SOURCE_DIR}")
 
 # erc::dds: participants from the XML profiles, typed endpoints, message checks.

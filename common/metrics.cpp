@@ -42,16 +42,39 @@ MetricsAccumulator::MetricsAccumulator(int robot_count, double step_s)
       min_robot_distance_m_(std::numeric_limits<double>::infinity()),
       min_obstacle_clearance_m_(std::numeric_limits<double>::infinity()) {}
 
-void MetricsAccumulator::add_step(const std::vector<Vec3>& velocities,
-                                  const std::vector<Vec3>& accelerations) {
+StepOrder step_order(const std::vector<Vec3>& velocities) {
+  return {polarization(velocities), pairwise_order(velocities)};
+}
+
+void count_modes(const std::vector<StepRow>& rows, StepMetrics& m) {
+  m.formation = m.tailgating = m.none = 0;
+  double kappa_sum = 0.0;
+  for (const StepRow& r : rows) {
+    switch (r.mode) {
+      case Mode::kFormation:
+        ++m.formation;
+        kappa_sum += r.kappa;
+        break;
+      case Mode::kTailgating: ++m.tailgating; break;
+      case Mode::kNone: ++m.none; break;
+    }
+  }
+  m.kappa_mean_formation =
+      m.formation > 0 ? kappa_sum / m.formation : std::numeric_limits<double>::quiet_NaN();
+}
+
+StepOrder MetricsAccumulator::add_step(const std::vector<Vec3>& velocities,
+                                       const std::vector<Vec3>& accelerations) {
   ++steps_;
-  polarization_sum_ += polarization(velocities);
-  pairwise_sum_ += pairwise_order(velocities);
+  const StepOrder order = step_order(velocities);
+  polarization_sum_ += order.polarization;
+  pairwise_sum_ += order.pairwise;
   for (int i = 0; i < n_; ++i) {
     speed_sum_ += velocities[i].norm();
     speed_sq_sum_[i] += velocities[i].squaredNorm();
     accel_sq_sum_[i] += accelerations[i].squaredNorm();
   }
+  return order;
 }
 
 void MetricsAccumulator::add_distances(double min_robot_distance_m,

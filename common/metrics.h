@@ -9,12 +9,22 @@
 
 namespace erc {
 
+struct StepOrder {
+  double polarization = 0.0;
+  double pairwise = 0.0;
+};
+StepOrder step_order(const std::vector<Vec3>& velocities);
+
+// Robots per mode and the mean kappa of those in formation, into `metrics`.
+void count_modes(const std::vector<StepRow>& rows, StepMetrics& metrics);
+
 class MetricsAccumulator {
  public:
   MetricsAccumulator(int robot_count, double step_s);
 
   // Velocities and applied accelerations of every robot after step k >= 1, in robot order.
-  void add_step(const std::vector<Vec3>& velocities, const std::vector<Vec3>& accelerations);
+  // Returns the step's order (order_polarization and order_pairwise of a StepMetrics).
+  StepOrder add_step(const std::vector<Vec3>& velocities, const std::vector<Vec3>& accelerations);
   // Ground-truth distances at a step (the start included).
   void add_distances(double min_robot_distance_m, double min_obstacle_clearance_m);
 

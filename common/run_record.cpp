@@ -1,9 +1,16 @@
 #include "common/run_record.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
 #include <ostream>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 namespace erc {
 
@@ -37,27 +44,184 @@ std::string json_number(double x, int significant) {
 
 namespace {
 
+using Json = nlohmann::ordered_json;
+
 std::string num(double x) { return json_number(x); }
 
-std::string quoted(const std::string& s) {
+// A CSV field: as it is, or quoted (quotes doubled) when it holds a separator, quote or newline.
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
+}
+
+const char* to_string(CollisionKind kind) {
+  return kind == CollisionKind::kRobotRobot ? "robot_robot" : "robot_obstacle";
+}
+
+Json to_value(const RunSummary& s) {
+  Json j;
+  j["outcome"] = to_string(s.outcome);
+  j["reason"] = s.reason;
+  j["steps"] = s.steps;
+  j["travel_time_s"] = s.travel_time_s;
+  j["order_polarization"] = s.order_polarization;
+  j["order_pairwise"] = s.order_pairwise;
+  j["mean_speed_paper"] = s.mean_speed_paper;
+  j["mean_speed"] = s.mean_speed;
+  j["energy_paper"] = s.energy_paper;
+  j["min_robot_distance_m"] = s.min_robot_distance_m;
+  j["min_obstacle_clearance_m"] = s.min_obstacle_clearance_m;
+  j["collisions"] = Json::array();
+  for (const CollisionEvent& c : s.collisions) {
+    Json e;
+    e["t_s"] = c.t_s;
+    e["step"] = c.step;
+    e["kind"] = to_string(c.kind);
+    e["robots"] = Json::array({c.robot});
+    if (c.kind == CollisionKind::kRobotRobot) {
+      e["robots"].push_back(c.other);
+    } else {
+      e["obstacle"] = c.other;
+      e["obstacle_name"] = c.other_name;
+    }
+    e["distance_m"] = c.distance_m;
+    j["collisions"].push_back(e);
+  }
+  j["lost_robots"] = s.lost_robots;
+  j["left_arena"] = s.left_arena;
+  j["controller"] = s.controller;
+  j["scenario"] = s.scenario;
+  j["seed"] = s.seed;
+  j["clock"] = s.clock;
+  j["update"] = s.update;
+  j["wall_time_s"] = s.wall_time_s;
+  j["startup_wall_s"] = s.startup_wall_s;
+  return j;
+}
+
+// summary.json's layout: the top-level object one field a line, a list of objects one object a
+// line, anything deeper inline; doubles through json_number (17 significant digits, null when
+// not finite), which nlohmann's shortest-text dump would not give.
+void append(std::string& out, const Json& v, int depth) {
+  if (v.is_number_float()) {
+    out += num(v.get<double>());
+  } else if (v.is_object()) {
+    const bool lines = depth == 0;
+    out += lines ? "{\n  " : "{";
+    bool first = true;
+    for (const auto& [key, value] : v.items()) {
+      if (!first) out += lines ? ",\n  " : ", ";
+      first = false;
+      out += Json(key).dump() + ": ";
+      append(out, value, depth + 1);
+    }
+    out += lines ? "\n}\n" : "}";
+  } else if (v.is_array()) {
+    const bool lines = depth == 1 && !v.empty() && v.front().is_object();
+    out += lines ? "[\n    " : "[";
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i > 0) out += lines ? ",\n    " : ", ";
+      append(out, v[i], depth + 1);
+    }
+    out += lines ? "\n  ]" : "]";
+  } else {
+    out += v.dump(-1, ' ', false, Json::error_handler_t::replace);
+  }
+}
+
+// Typed access to one JSON object's fields; errors name the source and the key path.
+class Fields {
+ public:
+  Fields(const nlohmann::json& object, std::string source, std::string path)
+      : j_(object), source_(std::move(source)), path_(std::move(path)) {
+    if (!j_.is_object()) fail(path_.empty() ? "(top)" : path_, "a JSON object", j_);
+  }
+
+  const nlohmann::json& at(const std::string& key, const std::string& expected) const {
+    const auto it = j_.find(key);
+    if (it == j_.end()) throw SummaryError(source_ + ": " + key_path(key) + ": expected " + expected + ", found nothing");
+    return *it;
+  }
+  std::string text(const std::string& key) const {
+    const nlohmann::json& v = at(key, "a string");
+    if (!v.is_string()) fail(key_path(key), "a string", v);
+    return v.get<std::string>();
+  }
+  // A number, or null (what a non-finite double is written as): NaN.
+  double number(const std::string& key) const {
+    const nlohmann::json& v = at(key, "a number or null");
+    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!v.is_number()) fail(key_path(key), "a number or null", v);
+    return v.get<double>();
+  }
+  std::int64_t integer(const std::string& key) const { return integer_of(at(key, "an integer"), key_path(key)); }
+  std::uint64_t unsigned_integer(const std::string& key) const {
+    const nlohmann::json& v = at(key, "an integer >= 0");
+    if (!v.is_number_unsigned()) fail(key_path(key), "an integer >= 0", v);
+    return v.get<std::uint64_t>();
+  }
+  std::vector<int> ids(const std::string& key) const {
+    const nlohmann::json& v = at(key, "a list of robot ids");
+    if (!v.is_array()) fail(key_path(key), "a list of robot ids", v);
+    std::vector<int> out;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      out.push_back(static_cast<int>(integer_of(v[i], key_path(key) + "[" + std::to_string(i) + "]")));
+    }
+    return out;
+  }
+  Fields object(const std::string& key, std::size_t index) const {
+    return Fields(at(key, "a list")[index], source_, key_path(key) + "[" + std::to_string(index) + "]");
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& expected, const nlohmann::json& found) const {
+    std::string shown = found.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    if (shown.size() > 40) shown = shown.substr(0, 37) + "...";
+    throw SummaryError(source_ + ": " + key + ": expected " + expected + ", found " + shown);
+  }
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+ private:
+  std::int64_t integer_of(const nlohmann::json& v, const std::string& key) const {
+    if (!v.is_number_integer()) fail(key, "an integer", v);
+    return v.get<std::int64_t>();
+  }
+
+  const nlohmann::json& j_;
+  std::string source_;
+  std::string path_;
+};
+
+Outcome outcome_of(const Fields& f) {
+  const std::string name = f.text("outcome");
+  for (Outcome o : {Outcome::kRunning, Outcome::kSuccess, Outcome::kCollision, Outcome::kTimeout,
+                    Outcome::kAgentLost, Outcome::kInterrupted}) {
+    if (name == to_string(o)) return o;
+  }
+  f.fail("outcome", "one of running, success, collision, timeout, agent_lost, interrupted", name);
+}
+
+CollisionEvent collision_of(const Fields& f) {
+  CollisionEvent c;
+  c.t_s = f.number("t_s");
+  c.step = f.integer("step");
+  const std::string kind = f.text("kind");
+  if (kind != "robot_robot" && kind != "robot_obstacle") f.fail(f.key_path("kind"), "robot_robot or robot_obstacle", kind);
+  c.kind = kind == "robot_robot" ? CollisionKind::kRobotRobot : CollisionKind::kRobotObstacle;
+  const std::vector<int> robots = f.ids("robots");
+  const std::size_t expected = c.kind == CollisionKind::kRobotRobot ? 2 : 1;
+  if (robots.size() != expected) {
+    f.fail(f.key_path("robots"), expected == 2 ? "two robot ids" : "one robot id", robots);
+  }
+  c.robot = robots[0];
+  if (c.kind == CollisionKind::kRobotRobot) {
+    c.other = robots[1];
+  } else {
+    c.other = static_cast<int>(f.integer("obstacle"));
+    c.other_name = f.text("obstacle_name");
+  }
+  c.distance_m = f.number("distance_m");
+  return c;
 }
 
 }  // namespace
@@ -74,50 +238,73 @@ void write_csv_row(std::ostream& out, const StepRow& r) {
   out << ',' << to_string(r.mode) << ',' << num(r.kappa) << ',' << r.leader << '\n';
 }
 
+void write_metrics_header(std::ostream& out) {
+  out << "step,t_s,order_polarization,order_pairwise,min_robot_distance_m,closest_robot_a,"
+         "closest_robot_b,min_obstacle_clearance_m,clearance_robot,nearest_obstacle,formation,"
+         "tailgating,none,kappa_mean_formation\n";
+}
+
+void write_metrics_row(std::ostream& out, const StepMetrics& m) {
+  out << m.step << ',' << num(m.t_s) << ',' << num(m.order_polarization) << ','
+      << num(m.order_pairwise) << ',' << num(m.min_robot_distance_m) << ',' << m.closest_robot_a
+      << ',' << m.closest_robot_b << ',' << num(m.min_obstacle_clearance_m) << ','
+      << m.clearance_robot << ',' << csv_text(m.nearest_obstacle) << ',' << m.formation << ','
+      << m.tailgating << ',' << m.none << ',' << num(m.kappa_mean_formation) << '\n';
+}
+
 std::string to_json(const RunSummary& s) {
-  std::ostringstream o;
-  o << "{\n";
-  o << "  \"outcome\": " << quoted(to_string(s.outcome)) << ",\n";
-  o << "  \"reason\": " << quoted(s.reason) << ",\n";
-  o << "  \"steps\": " << s.steps << ",\n";
-  o << "  \"travel_time_s\": " << num(s.travel_time_s) << ",\n";
-  o << "  \"order_polarization\": " << num(s.order_polarization) << ",\n";
-  o << "  \"order_pairwise\": " << num(s.order_pairwise) << ",\n";
-  o << "  \"mean_speed_paper\": " << num(s.mean_speed_paper) << ",\n";
-  o << "  \"mean_speed\": " << num(s.mean_speed) << ",\n";
-  o << "  \"energy_paper\": " << num(s.energy_paper) << ",\n";
-  o << "  \"min_robot_distance_m\": " << num(s.min_robot_distance_m) << ",\n";
-  o << "  \"min_obstacle_clearance_m\": " << num(s.min_obstacle_clearance_m) << ",\n";
-  o << "  \"collisions\": [";
-  for (std::size_t i = 0; i < s.collisions.size(); ++i) {
-    const CollisionEvent& c = s.collisions[i];
-    o << (i ? ",\n    " : "\n    ") << "{\"t_s\": " << num(c.t_s) << ", \"step\": " << c.step
-      << ", \"kind\": "
-      << quoted(c.kind == CollisionKind::kRobotRobot ? "robot_robot" : "robot_obstacle")
-      << ", \"robots\": [" << c.robot;
-    if (c.kind == CollisionKind::kRobotRobot) o << ", " << c.other;
-    o << "]";
-    if (c.kind == CollisionKind::kRobotObstacle) {
-      o << ", \"obstacle\": " << c.other << ", \"obstacle_name\": " << quoted(c.other_name);
-    }
-    o << ", \"distance_m\": " << num(c.distance_m) << "}";
+  std::string out;
+  append(out, to_value(s), 0);
+  return out;
+}
+
+RunSummary from_json(const std::string& text, const std::string& source) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann's message: "[json.exception.parse_error.N] parse error at line L, column C: what".
+    const std::string what = e.what();
+    const std::size_t colon = what.find(": ");
+    const std::size_t at = std::min(e.byte, text.size());
+    const long line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at > 0 ? at - 1 : 0), '\n');
+    throw SummaryError(source + ":" + std::to_string(line) + ": expected JSON, found " +
+                       (colon == std::string::npos ? what : what.substr(colon + 2)));
   }
-  o << (s.collisions.empty() ? "],\n" : "\n  ],\n");
-  o << "  \"lost_robots\": [";
-  for (std::size_t i = 0; i < s.lost_robots.size(); ++i) o << (i ? ", " : "") << s.lost_robots[i];
-  o << "],\n";
-  o << "  \"left_arena\": [";
-  for (std::size_t i = 0; i < s.left_arena.size(); ++i) o << (i ? ", " : "") << s.left_arena[i];
-  o << "],\n";
-  o << "  \"controller\": " << quoted(s.controller) << ",\n";
-  o << "  \"scenario\": " << quoted(s.scenario) << ",\n";
-  o << "  \"seed\": " << s.seed << ",\n";
-  o << "  \"clock\": " << quoted(s.clock) << ",\n";
-  o << "  \"update\": " << quoted(s.update) << ",\n";
-  o << "  \"wall_time_s\": " << num(s.wall_time_s) << ",\n";
-  o << "  \"startup_wall_s\": " << num(s.startup_wall_s) << "\n";
-  o << "}\n";
-  return o.str();
+  const Fields f(j, source, "");
+  RunSummary s;
+  s.outcome = outcome_of(f);
+  s.reason = f.text("reason");
+  s.steps = f.integer("steps");
+  s.travel_time_s = f.number("travel_time_s");
+  s.order_polarization = f.number("order_polarization");
+  s.order_pairwise = f.number("order_pairwise");
+  s.mean_speed_paper = f.number("mean_speed_paper");
+  s.mean_speed = f.number("mean_speed");
+  s.energy_paper = f.number("energy_paper");
+  s.min_robot_distance_m = f.number("min_robot_distance_m");
+  s.min_obstacle_clearance_m = f.number("min_obstacle_clearance_m");
+  const nlohmann::json& collisions = f.at("collisions", "a list of collisions");
+  if (!collisions.is_array()) f.fail("collisions", "a list of collisions", collisions);
+  for (std::size_t i = 0; i < collisions.size(); ++i) s.collisions.push_back(collision_of(f.object("collisions", i)));
+  s.lost_robots = f.ids("lost_robots");
+  s.left_arena = f.ids("left_arena");
+  s.controller = f.text("controller");
+  s.scenario = f.text("scenario");
+  s.seed = f.unsigned_integer("seed");
+  s.clock = f.text("clock");
+  s.update = f.text("update");
+  s.wall_time_s = f.number("wall_time_s");
+  s.startup_wall_s = f.number("startup_wall_s");
+  return s;
+}
+
+RunSummary read_summary(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SummaryError(path + ": cannot read: " + std::strerror(errno));
+  std::stringstream text;
+  text << in.rdbuf();
+  return from_json(text.str(), path);
 }
 
 std::string format_result_table(const RunSummary& s) {
@@ -162,11 +349,7 @@ std::string format_result_table(const RunSummary& s) {
 
 }  // namespace erc
 
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <stdexcept>
 
 namespace erc {
 
@@ -190,16 +373,21 @@ RunRecorder::RunRecorder(const std::string& dir, const std::string& resolved_sce
   csv_ = std::make_unique<std::ofstream>(dir + "/steps.csv", std::ios::trunc);
   if (!*csv_) throw std::runtime_error(dir + "/steps.csv: cannot write: " + std::strerror(errno));
   write_csv_header(*csv_);
+  metrics_ = std::make_unique<std::ofstream>(dir + "/metrics.csv", std::ios::trunc);
+  if (!*metrics_) throw std::runtime_error(dir + "/metrics.csv: cannot write: " + std::strerror(errno));
+  write_metrics_header(*metrics_);
 }
 
 RunRecorder::~RunRecorder() = default;
 
-void RunRecorder::add(const std::vector<StepRow>& rows) {
+void RunRecorder::add(const std::vector<StepRow>& rows, const StepMetrics& metrics) {
   for (const StepRow& row : rows) write_csv_row(*csv_, row);
+  write_metrics_row(*metrics_, metrics);
 }
 
 void RunRecorder::finish(const RunSummary& summary) {
   csv_->flush();
+  metrics_->flush();
   write_file_atomically(dir_ + "/summary.json", to_json(summary));
 }
 

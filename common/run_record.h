@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <fstream>
 #include <iosfwd>
+#include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,26 @@ struct StepRow {
   Mode mode = Mode::kFormation;
   double kappa = 1.0;
   int leader = -1;
+};
+
+// Ground truth at one step as the world measures it: one row of metrics.csv. Row k is the state
+// of step k with the decisions that produced it (row 0: the start, at rest, no decision yet).
+struct StepMetrics {
+  std::int64_t step = 0;
+  double t_s = 0.0;
+  double order_polarization = 0.0;  // polarization() of the step's velocities
+  double order_pairwise = 0.0;      // pairwise_order() of them
+  // Between robot centres; +infinity with fewer than two robots (ids -1).
+  double min_robot_distance_m = std::numeric_limits<double>::infinity();
+  int closest_robot_a = -1, closest_robot_b = -1;  // ids of that pair
+  // Robot centre to obstacle surface over everything solid (the arena's walls included); the
+  // robot's id and the obstacle's name. +infinity, -1 and "" without obstacles.
+  double min_obstacle_clearance_m = std::numeric_limits<double>::infinity();
+  int clearance_robot = -1;
+  std::string nearest_obstacle;
+  int formation = 0, tailgating = 0, none = 0;  // robots per mode
+  // Mean kappa over the robots in formation; NaN when none is.
+  double kappa_mean_formation = std::numeric_limits<double>::quiet_NaN();
 };
 
 enum class CollisionKind { kRobotRobot, kRobotObstacle };
@@ -71,10 +93,29 @@ struct RunSummary {
   double startup_wall_s = 0.0;  // of wall_time_s: until every agent had sent its first command
 };
 
+// steps.csv: robot,step,t,px,py,pz,vx,vy,vz,ux,uy,uz,mode,kappa,leader.
 void write_csv_header(std::ostream& out);
 void write_csv_row(std::ostream& out, const StepRow& row);
-// JSON with every field of RunSummary; doubles with 17 significant digits.
+// metrics.csv: the fields of StepMetrics in their order (t_s, then the names as above); numbers
+// like summary.json's (non-finite: null), an obstacle name quoted when it holds , or ".
+void write_metrics_header(std::ostream& out);
+void write_metrics_row(std::ostream& out, const StepMetrics& row);
+
+// JSON with every field of RunSummary: one field a line, one collision a line; doubles with 17
+// significant digits, null when not finite.
 std::string to_json(const RunSummary& summary);
+
+// A summary that cannot be read. The message is one line: "SOURCE: KEY: expected X, found Y"
+// (SOURCE:LINE when the text is not JSON).
+class SummaryError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+// The summary to_json wrote (every field required; others are ignored). null reads back as NaN,
+// so a non-finite double returns as NaN. `source` names the text in errors.
+RunSummary from_json(const std::string& text, const std::string& source = "summary.json");
+// from_json of a file; a missing or unreadable file is a SummaryError naming it too.
+RunSummary read_summary(const std::string& path);
 // x with `significant` digits (17: the shortest text that reads back to the same double);
 // "null" when not finite, as JSON has no NaN or infinity.
 std::string json_number(double x, int significant = 17);
@@ -85,7 +126,8 @@ std::string format_result_table(const RunSummary& summary);
 
 namespace erc {
 
-// Writes a run directory: steps.csv as the run goes, then summary.json and scenario.yaml.
+// Writes a run directory: scenario.yaml first, steps.csv and metrics.csv as the run goes, then
+// summary.json.
 class RunRecorder {
  public:
   // Creates `dir` (and parents). Throws std::runtime_error naming the path on failure.
@@ -94,12 +136,14 @@ class RunRecorder {
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
 
-  void add(const std::vector<StepRow>& rows);
+  // One step: every robot's row and the world's measurements.
+  void add(const std::vector<StepRow>& rows, const StepMetrics& metrics);
   void finish(const RunSummary& summary);
 
  private:
   std::string dir_;
   std::unique_ptr<std::ofstream> csv_;
+  std::unique_ptr<std::ofstream> metrics_;
 };
 
 // Writes `text` to `path` through a temporary file and a rename, so readers never see half.

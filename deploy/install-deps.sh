@@ -7,9 +7,9 @@ packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libfcl-dev libccd-dev
-  libyaml-cpp-dev libcli11-dev libspdlog-dev libncurses-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libncurses-dev
   libgtest-dev libbenchmark-dev
-  python3 python3-matplotlib
+  python3 python3-matplotlib python3-yaml
   tmux iproute2 procps
 )
 

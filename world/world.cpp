@@ -22,6 +22,10 @@ World::World(const Scenario& scenario)
     row.p = r.start;
     rows_.push_back(row);
   }
+  std::vector<Vec3> at_rest(bodies_.size(), Vec3::Zero());
+  const StepOrder order = step_order(at_rest);
+  metrics_row_.order_polarization = order.polarization;
+  metrics_row_.order_pairwise = order.pairwise;
   measure();
 }
 
@@ -52,7 +56,9 @@ Outcome World::advance(const std::vector<ControlInput>& commands) {
     velocities.push_back(row.v);
     accelerations.push_back(applied);
   }
-  metrics_.add_step(velocities, accelerations);
+  const StepOrder order = metrics_.add_step(velocities, accelerations);
+  metrics_row_.order_polarization = order.polarization;
+  metrics_row_.order_pairwise = order.pairwise;
   measure();
 
   bool all_past_goal = true;
@@ -76,34 +82,45 @@ void World::finish(Outcome outcome, const std::string& reason, const std::vector
 
 void World::measure() {
   const double r = scenario_.radius_m;
-  double min_robot = std::numeric_limits<double>::infinity();
-  double min_clearance = std::numeric_limits<double>::infinity();
+  StepMetrics& m = metrics_row_;
+  m.step = step_;
+  m.t_s = time_s();
+  m.min_robot_distance_m = m.min_obstacle_clearance_m = std::numeric_limits<double>::infinity();
+  m.closest_robot_a = m.closest_robot_b = m.clearance_robot = -1;
+  m.nearest_obstacle.clear();
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     const Vec3& p = bodies_[i].position;
     for (std::size_t j = i + 1; j < bodies_.size(); ++j) {
       const double d = (p - bodies_[j].position).norm();
-      min_robot = std::min(min_robot, d);
+      if (d < m.min_robot_distance_m) {
+        m.min_robot_distance_m = d;
+        m.closest_robot_a = scenario_.robots[i].id;
+        m.closest_robot_b = scenario_.robots[j].id;
+      }
       if (d < 2.0 * r) {
         collisions_.push_back({time_s(), step_, CollisionKind::kRobotRobot, scenario_.robots[i].id,
                                scenario_.robots[j].id, "", d});
       }
     }
     // Wholly outside the arena (centre more than r beyond it): around the walls, not grazing.
-    const MapSpec& m = scenario_.map;
-    if (p.x() < m.x_min_m - r || p.x() > m.x_max_m + r || p.y() < m.y_min_m - r || p.y() > m.y_max_m + r) {
+    const MapSpec& a = scenario_.map;
+    if (p.x() < a.x_min_m - r || p.x() > a.x_max_m + r || p.y() < a.y_min_m - r || p.y() > a.y_max_m + r) {
       left_arena_.insert(scenario_.robots[i].id);
     }
     int nearest = -1;
     const double c = scene_.clearance(p, &nearest);
-    min_clearance = std::min(min_clearance, c);
+    if (c < m.min_obstacle_clearance_m) {
+      m.min_obstacle_clearance_m = c;
+      m.clearance_robot = scenario_.robots[i].id;
+      m.nearest_obstacle = obstacles_[nearest].name;
+    }
     if (c < r && nearest >= 0) {
       collisions_.push_back({time_s(), step_, CollisionKind::kRobotObstacle, scenario_.robots[i].id,
                              nearest, obstacles_[nearest].name, c});
     }
   }
-  min_robot_distance_m_ = min_robot;
-  min_obstacle_clearance_m_ = min_clearance;
-  metrics_.add_distances(min_robot, min_clearance);
+  count_modes(rows_, m);
+  metrics_.add_distances(m.min_robot_distance_m, m.min_obstacle_clearance_m);
 }
 
 RunSummary World::summary() const {

@@ -47,8 +47,10 @@ class World {
   Outcome outcome() const { return outcome_; }
   // Rows of the current step, one per robot (after construction: the start, step 0).
   const std::vector<StepRow>& rows() const { return rows_; }
-  double min_robot_distance_m() const { return min_robot_distance_m_; }
-  double min_obstacle_clearance_m() const { return min_obstacle_clearance_m_; }
+  double min_robot_distance_m() const { return metrics_row_.min_robot_distance_m; }
+  double min_obstacle_clearance_m() const { return metrics_row_.min_obstacle_clearance_m; }
+  // Everything measured at the current step (order, distances, clearance, modes): metrics.csv.
+  const StepMetrics& step_metrics() const { return metrics_row_; }
   // The same over the run so far, the start included.
   double run_min_robot_distance_m() const { return metrics_.min_robot_distance_m(); }
   double run_min_obstacle_clearance_m() const { return metrics_.min_obstacle_clearance_m(); }
@@ -68,8 +70,7 @@ class World {
   std::vector<StepRow> rows_;
   std::int64_t step_ = 0;
   MetricsAccumulator metrics_;
-  double min_robot_distance_m_ = 0.0;
-  double min_obstacle_clearance_m_ = 0.0;
+  StepMetrics metrics_row_;
   std::vector<CollisionEvent> collisions_;
   Outcome outcome_ = Outcome::kRunning;
   std::string reason_;

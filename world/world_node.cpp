@@ -67,7 +67,7 @@ class WorldNode {
     std::optional<RunRecorder> recorder;
     if (!options_.record_dir.empty()) {
       recorder.emplace(options_.record_dir, to_yaml(scenario_));
-      recorder->add(world_.rows());
+      recorder->add(world_.rows(), world_.step_metrics());
     }
     if (scenario_.run.clock == ClockMode::kLockstep) {
       run_lockstep(stop, recorder);
@@ -266,7 +266,7 @@ class WorldNode {
             std::chrono::duration<double>(world_.time_s() / scenario_.run.lockstep_pace)));
       }
       world_.advance(commands);
-      if (recorder) recorder->add(world_.rows());
+      if (recorder) recorder->add(world_.rows(), world_.step_metrics());
       progress();
     }
     progress(true);
@@ -323,7 +323,7 @@ class WorldNode {
         break;
       }
       world_.advance(commands);
-      if (recorder) recorder->add(world_.rows());
+      if (recorder) recorder->add(world_.rows(), world_.step_metrics());
       publish_sensors();
       maybe_publish_status();
       progress();

@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <random>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -237,53 +237,14 @@ Scenario trial_scenario(const Plan& plan, const std::map<std::string, Preset>& p
 }
 
 std::optional<RunSummary> read_summary_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
-  auto field = [&](const std::string& key) -> std::optional<std::string> {
-    const std::regex re("\"" + key + "\": (\"[^\"]*\"|[-+0-9.eE]+|null)");
-    std::smatch m;
-    if (!std::regex_search(text, m, re)) return std::nullopt;
-    std::string v = m[1];
-    if (!v.empty() && v[0] == '"') v = v.substr(1, v.size() - 2);
-    return v;
-  };
-  auto num = [&](const std::string& key) {
-    const auto v = field(key);
-    return v && *v != "null" ? std::stod(*v) : std::numeric_limits<double>::quiet_NaN();
-  };
-  RunSummary s;
-  const auto outcome = field("outcome");
-  if (!outcome || text.find("\"wall_time_s\"") == std::string::npos) return std::nullopt;  // incomplete
-  const std::map<std::string, Outcome> outcomes = {
-      {"success", Outcome::kSuccess}, {"collision", Outcome::kCollision}, {"timeout", Outcome::kTimeout},
-      {"agent_lost", Outcome::kAgentLost}, {"interrupted", Outcome::kInterrupted}, {"running", Outcome::kRunning}};
-  const auto o = outcomes.find(*outcome);
-  if (o == outcomes.end()) return std::nullopt;
-  s.outcome = o->second;
-  s.steps = static_cast<std::int64_t>(num("steps"));
-  s.travel_time_s = num("travel_time_s");
-  s.order_polarization = num("order_polarization");
-  s.order_pairwise = num("order_pairwise");
-  s.mean_speed_paper = num("mean_speed_paper");
-  s.mean_speed = num("mean_speed");
-  s.energy_paper = num("energy_paper");
-  s.min_robot_distance_m = num("min_robot_distance_m");
-  s.min_obstacle_clearance_m = num("min_obstacle_clearance_m");
-  s.wall_time_s = num("wall_time_s");
-  // Robots that left the arena; a summary written without the field is not taken over.
-  const std::size_t left = text.find("\"left_arena\": [");
-  if (left == std::string::npos) return std::nullopt;
-  std::istringstream ids(text.substr(left + 15, text.find(']', left) - (left + 15)));
-  for (std::string id; std::getline(ids, id, ',');) s.left_arena.push_back(std::stoi(id));
-  for (std::size_t pos = 0; (pos = text.find("\"kind\": \"", pos)) != std::string::npos; ++pos) {
-    CollisionEvent c;
-    c.kind = text.compare(pos + 9, 11, "robot_robot") == 0 ? CollisionKind::kRobotRobot : CollisionKind::kRobotObstacle;
-    s.collisions.push_back(c);
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  // A summary that cannot be read (half written, or from a build that lacked a field of today's)
+  // is no error here: its trial is simply run again.
+  try {
+    return read_summary(path);
+  } catch (const SummaryError&) {
+    return std::nullopt;
   }
-  return s;
 }
 
 Interval wilson95(int k, int n) {

@@ -22,7 +22,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
   std::optional<RunRecorder> recorder;
   if (!options.record_dir.empty()) {
     recorder.emplace(options.record_dir, to_yaml(scenario));
-    recorder->add(world.rows());
+    recorder->add(world.rows(), world.step_metrics());
   }
   const bool sequential = scenario.run.update == UpdateOrder::kSequential;
   const BodyLimits limits{scenario.v_max_mps, scenario.u_max_mps2};
@@ -54,7 +54,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
       if (sequential) integrate(published[i], d.acceleration, scenario.step_s, limits);
     }
     world.advance(commands);
-    if (recorder) recorder->add(world.rows());
+    if (recorder) recorder->add(world.rows(), world.step_metrics());
     if (options.on_step && !options.on_step(world.step(), scenario.steps_limit()) &&
         world.outcome() == Outcome::kRunning) {
       world.finish(Outcome::kInterrupted, "interrupted");

@@ -102,6 +102,49 @@ TEST(World, ArenaWallsAreSensedAndCollidedWith) {
   EXPECT_EQ(walled.collisions()[0].other_name, "arena-top");
 }
 
+// metrics.csv's row: order, distances with who they are between, the nearest obstacle (an
+// arena wall when walls are on) and the modes, all of the current step.
+TEST(World, StepMetricsAreTheStepsGroundTruth) {
+  Scenario s = two_robots();
+  s.map.arena_walls = true;
+  World w(s);
+  const StepMetrics& m = w.step_metrics();
+  EXPECT_EQ(m.step, 0);
+  EXPECT_EQ(m.order_polarization, 0.0);  // at rest
+  EXPECT_DOUBLE_EQ(m.min_robot_distance_m, 2.0);
+  EXPECT_EQ(m.closest_robot_a, 0);
+  EXPECT_EQ(m.closest_robot_b, 1);
+  // Robot 0 is 1 m from the floor and from the left wall: the lower index, the floor, wins.
+  EXPECT_DOUBLE_EQ(m.min_obstacle_clearance_m, 1.0);
+  EXPECT_EQ(m.clearance_robot, 0);
+  EXPECT_EQ(m.nearest_obstacle, "floor");
+  EXPECT_EQ(m.formation, 2);
+  EXPECT_EQ(m.kappa_mean_formation, 1.0);
+  // Robot 1 climbs towards the top wall (y 6) in tailgating; robot 0 rests in formation.
+  for (int k = 0; k < 10; ++k) {
+    w.advance({{Vec3::Zero(), Mode::kFormation, 0.5, -1}, {Vec3(0, 2, 0), Mode::kTailgating, 1.0, 0}});
+  }
+  EXPECT_EQ(m.step, 10);
+  EXPECT_DOUBLE_EQ(m.t_s, 1.0);
+  EXPECT_DOUBLE_EQ(m.order_polarization, 0.5);  // one robot moving, one at rest
+  EXPECT_DOUBLE_EQ(m.order_pairwise, 0.0);
+  EXPECT_NEAR(m.min_obstacle_clearance_m, 6.0 - w.body(1).position.y(), 1e-12);
+  EXPECT_LT(m.min_obstacle_clearance_m, 1.0);
+  EXPECT_EQ(m.clearance_robot, 1);
+  EXPECT_EQ(m.nearest_obstacle, "arena-top");
+  EXPECT_EQ(m.min_obstacle_clearance_m, w.min_obstacle_clearance_m());
+  EXPECT_EQ(m.formation, 1);
+  EXPECT_EQ(m.tailgating, 1);
+  EXPECT_EQ(m.none, 0);
+  EXPECT_EQ(m.kappa_mean_formation, 0.5);
+  EXPECT_EQ(w.summary().min_obstacle_clearance_m, m.min_obstacle_clearance_m);  // ever closer
+  // Without walls the same motion stays nearest to the floor.
+  World open(two_robots());
+  for (int k = 0; k < 10; ++k) open.advance({{Vec3::Zero()}, {Vec3(0, 2, 0)}});
+  EXPECT_EQ(open.step_metrics().nearest_obstacle, "floor");
+  EXPECT_DOUBLE_EQ(open.step_metrics().min_obstacle_clearance_m, 1.0);
+}
+
 TEST(World, RecordsRobotsThatLeaveTheArena) {
   World w(two_robots());
   // Robot 1 backs out over the arena's left edge (x -1) to x -1.5, wholly outside (r 0.3), and

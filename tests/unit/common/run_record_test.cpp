@@ -1,0 +1,263 @@
+#include "common/run_record.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace erc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+RunSummary sample_summary() {
+  RunSummary s;
+  s.outcome = Outcome::kCollision;
+  s.reason = "robot \"3\"\tstopped";
+  s.steps = 123;
+  s.travel_time_s = 6.15;
+  s.order_polarization = 0.1;
+  s.order_pairwise = 1.0 / 3.0;
+  s.mean_speed_paper = 1.25;
+  s.mean_speed = 0.0;
+  s.energy_paper = 1234.5;
+  s.min_robot_distance_m = 0.59;
+  s.min_obstacle_clearance_m = kInf;
+  s.collisions.push_back({6.15, 123, CollisionKind::kRobotObstacle, 2, 1, "wall", 0.29});
+  s.collisions.push_back({6.2, 124, CollisionKind::kRobotRobot, 0, 4, "", 0.5});
+  s.lost_robots = {3};
+  s.left_arena = {1, 4};
+  s.controller = "erc";
+  s.scenario = "paper-pentagon";
+  s.seed = 18446744073709551615ull;
+  s.clock = "lockstep";
+  s.update = "sequential";
+  s.wall_time_s = std::numeric_limits<double>::quiet_NaN();
+  s.startup_wall_s = 0.25;
+  return s;
+}
+
+TEST(RunRecord, StepsCsvRow) {
+  std::ostringstream out;
+  write_csv_header(out);
+  StepRow r;
+  r.robot = 3;
+  r.step = 7;
+  r.t_s = 0.35;
+  r.p = Vec3(-18, 3.5, 0);
+  r.v = Vec3(1.0 / 3.0, 0, -0.5);
+  r.mode = Mode::kTailgating;
+  r.kappa = 0.75;
+  r.leader = 2;
+  write_csv_row(out, r);
+  EXPECT_EQ(out.str(),
+            "robot,step,t,px,py,pz,vx,vy,vz,ux,uy,uz,mode,kappa,leader\n"
+            "3,7,0.34999999999999998,-18,3.5,0,0.33333333333333331,0,-0.5,0,0,0,tailgating,0.75,2\n");
+}
+
+TEST(RunRecord, MetricsCsvRow) {
+  std::ostringstream out;
+  write_metrics_header(out);
+  StepMetrics m;
+  m.step = 4;
+  m.t_s = 0.2;
+  m.order_polarization = 0.5;
+  m.order_pairwise = -0.25;
+  m.min_robot_distance_m = 0.75;
+  m.closest_robot_a = 1;
+  m.closest_robot_b = 3;
+  m.min_obstacle_clearance_m = 0.5;
+  m.clearance_robot = 3;
+  m.nearest_obstacle = "arena-top";
+  m.formation = 2;
+  m.tailgating = 1;
+  m.none = 0;
+  m.kappa_mean_formation = 0.875;
+  write_metrics_row(out, m);
+  // No obstacle, no robot in formation: null for the non-finite values, -1 and "" for nobody.
+  write_metrics_row(out, StepMetrics{});
+  // A name with a separator or quote is quoted, quotes doubled.
+  m.nearest_obstacle = "wall, \"north\"";
+  write_metrics_row(out, m);
+  EXPECT_EQ(out.str(),
+            "step,t_s,order_polarization,order_pairwise,min_robot_distance_m,closest_robot_a,"
+            "closest_robot_b,min_obstacle_clearance_m,clearance_robot,nearest_obstacle,formation,"
+            "tailgating,none,kappa_mean_formation\n"
+            "4,0.20000000000000001,0.5,-0.25,0.75,1,3,0.5,3,arena-top,2,1,0,0.875\n"
+            "0,0,0,0,null,-1,-1,null,-1,,0,0,0,null\n"
+            "4,0.20000000000000001,0.5,-0.25,0.75,1,3,0.5,3,\"wall, \"\"north\"\"\",2,1,0,0.875\n");
+}
+
+// The exact text: field names, order and number formatting are what readers of summary.json
+// (the experiment tables, the plots, other tools) rely on.
+TEST(RunRecord, SummaryJsonText) {
+  EXPECT_EQ(to_json(sample_summary()),
+            "{\n"
+            "  \"outcome\": \"collision\",\n"
+            "  \"reason\": \"robot \\\"3\\\"\\tstopped\",\n"
+            "  \"steps\": 123,\n"
+            "  \"travel_time_s\": 6.1500000000000004,\n"
+            "  \"order_polarization\": 0.10000000000000001,\n"
+            "  \"order_pairwise\": 0.33333333333333331,\n"
+            "  \"mean_speed_paper\": 1.25,\n"
+            "  \"mean_speed\": 0,\n"
+            "  \"energy_paper\": 1234.5,\n"
+            "  \"min_robot_distance_m\": 0.58999999999999997,\n"
+            "  \"min_obstacle_clearance_m\": null,\n"
+            "  \"collisions\": [\n"
+            "    {\"t_s\": 6.1500000000000004, \"step\": 123, \"kind\": \"robot_obstacle\", \"robots\": [2], "
+            "\"obstacle\": 1, \"obstacle_name\": \"wall\", \"distance_m\": 0.28999999999999998},\n"
+            "    {\"t_s\": 6.2000000000000002, \"step\": 124, \"kind\": \"robot_robot\", \"robots\": [0, 4], "
+            "\"distance_m\": 0.5}\n"
+            "  ],\n"
+            "  \"lost_robots\": [3],\n"
+            "  \"left_arena\": [1, 4],\n"
+            "  \"controller\": \"erc\",\n"
+            "  \"scenario\": \"paper-pentagon\",\n"
+            "  \"seed\": 18446744073709551615,\n"
+            "  \"clock\": \"lockstep\",\n"
+            "  \"update\": \"sequential\",\n"
+            "  \"wall_time_s\": null,\n"
+            "  \"startup_wall_s\": 0.25\n"
+            "}\n");
+  RunSummary empty;
+  const std::string text = to_json(empty);
+  EXPECT_NE(text.find("  \"collisions\": [],\n  \"lost_robots\": [],\n  \"left_arena\": [],\n"), std::string::npos)
+      << text;
+}
+
+TEST(RunRecord, SummaryRoundTrip) {
+  const RunSummary s = sample_summary();
+  const RunSummary back = from_json(to_json(s));
+  EXPECT_EQ(back.outcome, s.outcome);
+  EXPECT_EQ(back.reason, s.reason);
+  EXPECT_EQ(back.steps, s.steps);
+  EXPECT_EQ(back.travel_time_s, s.travel_time_s);  // 17 digits read back to the same double
+  EXPECT_EQ(back.order_polarization, s.order_polarization);
+  EXPECT_EQ(back.order_pairwise, s.order_pairwise);
+  EXPECT_EQ(back.mean_speed_paper, s.mean_speed_paper);
+  EXPECT_EQ(back.mean_speed, s.mean_speed);
+  EXPECT_EQ(back.energy_paper, s.energy_paper);
+  EXPECT_EQ(back.min_robot_distance_m, s.min_robot_distance_m);
+  // Non-finite values are written null and come back NaN.
+  EXPECT_TRUE(std::isnan(back.min_obstacle_clearance_m));
+  EXPECT_TRUE(std::isnan(back.wall_time_s));
+  EXPECT_EQ(back.startup_wall_s, 0.25);
+  ASSERT_EQ(back.collisions.size(), 2u);
+  EXPECT_EQ(back.collisions[0].kind, CollisionKind::kRobotObstacle);
+  EXPECT_EQ(back.collisions[0].robot, 2);
+  EXPECT_EQ(back.collisions[0].other, 1);
+  EXPECT_EQ(back.collisions[0].other_name, "wall");
+  EXPECT_EQ(back.collisions[0].step, 123);
+  EXPECT_EQ(back.collisions[0].t_s, 6.15);
+  EXPECT_EQ(back.collisions[0].distance_m, 0.29);
+  EXPECT_EQ(back.collisions[1].kind, CollisionKind::kRobotRobot);
+  EXPECT_EQ(back.collisions[1].robot, 0);
+  EXPECT_EQ(back.collisions[1].other, 4);
+  EXPECT_EQ(back.lost_robots, std::vector<int>({3}));
+  EXPECT_EQ(back.left_arena, std::vector<int>({1, 4}));
+  EXPECT_EQ(back.controller, "erc");
+  EXPECT_EQ(back.scenario, "paper-pentagon");
+  EXPECT_EQ(back.seed, s.seed);
+  EXPECT_EQ(back.clock, "lockstep");
+  EXPECT_EQ(back.update, "sequential");
+  // What is read writes the same text again.
+  EXPECT_EQ(to_json(back), to_json(s));
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    from_json(text, "run/summary.json");
+  } catch (const SummaryError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(RunRecord, MalformedSummaryNamesFileAndField) {
+  const std::string good = to_json(sample_summary());
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const std::size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  EXPECT_EQ(error_of(with("\"steps\": 123", "\"steps\": 12.5")),
+            "run/summary.json: steps: expected an integer, found 12.5");
+  EXPECT_EQ(error_of(with("\"outcome\": \"collision\"", "\"outcome\": \"crash\"")),
+            "run/summary.json: outcome: expected one of running, success, collision, timeout, "
+            "agent_lost, interrupted, found \"crash\"");
+  EXPECT_EQ(error_of(with("  \"left_arena\": [1, 4],\n", "")),
+            "run/summary.json: left_arena: expected a list of robot ids, found nothing");
+  EXPECT_EQ(error_of(with("\"energy_paper\": 1234.5", "\"energy_paper\": \"high\"")),
+            "run/summary.json: energy_paper: expected a number or null, found \"high\"");
+  EXPECT_EQ(error_of(with("\"robots\": [0, 4]", "\"robots\": [0]")),
+            "run/summary.json: collisions[1].robots: expected two robot ids, found [0]");
+  EXPECT_EQ(error_of(with("\"left_arena\": [1, 4]", "\"left_arena\": [1, \"x\"]")),
+            "run/summary.json: left_arena[1]: expected an integer, found \"x\"");
+  EXPECT_EQ(error_of("[1, 2]"), "run/summary.json: (top): expected a JSON object, found [1,2]");
+  // Cut off in the middle (a summary half written): not JSON, with the line where it ends.
+  EXPECT_EQ(error_of("{\n  \"outcome\": \"success\",\n  \"steps\": "),
+            "run/summary.json:3: expected JSON, found syntax error while parsing value - unexpected "
+            "end of input; expected '[', '{', or a literal");
+  EXPECT_EQ(error_of(""),
+            "run/summary.json:1: expected JSON, found syntax error while parsing value - unexpected "
+            "end of input; expected '[', '{', or a literal");
+}
+
+TEST(RunRecord, ReadSummaryFile) {
+  const std::string dir = ::testing::TempDir() + "/run_record_read";
+  std::filesystem::create_directories(dir);
+  write_file_atomically(dir + "/summary.json", to_json(sample_summary()));
+  EXPECT_EQ(read_summary(dir + "/summary.json").steps, 123);
+  try {
+    read_summary(dir + "/missing.json");
+    FAIL() << "no error for a missing file";
+  } catch (const SummaryError& e) {
+    EXPECT_EQ(std::string(e.what()), dir + "/missing.json: cannot read: No such file or directory");
+  }
+}
+
+TEST(RunRecorder, WritesEveryFileOfARun) {
+  const std::string dir = ::testing::TempDir() + "/run_record_recorder/run";
+  std::filesystem::remove_all(dir);
+  {
+    RunRecorder rec(dir, "name: x\n");
+    StepRow row;
+    row.robot = 0;
+    StepMetrics m;
+    m.min_robot_distance_m = 1.5;
+    rec.add({row}, m);
+    row.step = m.step = 1;
+    rec.add({row}, m);
+    rec.finish(sample_summary());
+  }
+  EXPECT_EQ(read_text(dir + "/scenario.yaml"), "name: x\n");
+  std::ostringstream steps, metrics;
+  write_csv_header(steps);
+  write_metrics_header(metrics);
+  StepRow row;
+  StepMetrics m;
+  m.min_robot_distance_m = 1.5;
+  for (int k = 0; k < 2; ++k) {
+    row.step = m.step = k;
+    write_csv_row(steps, row);
+    write_metrics_row(metrics, m);
+  }
+  EXPECT_EQ(read_text(dir + "/steps.csv"), steps.str());
+  EXPECT_EQ(read_text(dir + "/metrics.csv"), metrics.str());
+  EXPECT_EQ(read_text(dir + "/summary.json"), to_json(sample_summary()));
+}
+
+}  // namespace
+}  // namespace erc
