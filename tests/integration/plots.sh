@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # erc-plot: a recorded run (one with a collision) gives paths, order, modes and distances PNGs, a
-# fake experiment table gives comparison.png, all real PNGs of a sensible size; a malformed
-# steps.csv or a missing input gives one line naming the file and exit code 2.
+# fake experiment table gives comparison.png, all real PNGs of a sensible size; with the arena's
+# walls on, the distances and order it draws are the world's (metrics.csv, summary.json's
+# minima), walls included; a malformed steps.csv, metrics.csv or scenario.yaml, or a missing
+# input gives one line naming the file and exit code 2.
 set -euo pipefail
 
 : "${ERC_BUILD:?set by ctest}" "${ERC_TOP:?set by ctest}"
@@ -15,7 +17,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 [ -x "$SIM" ] || fail "$SIM is missing"
 [ -x "$PLOT" ] || fail "$PLOT is missing or not executable"
-"$PY" -c 'import matplotlib, numpy' 2> /dev/null || fail "$PY lacks matplotlib or numpy (apt-get install python3-matplotlib)"
+"$PY" -c 'import matplotlib, numpy, yaml' 2> /dev/null || fail "$PY lacks matplotlib, numpy or yaml (apt-get install python3-matplotlib python3-yaml)"
 
 # check_png FILE: exists, non-empty, PNG signature, IHDR width >= 600 and height >= 300 px.
 check_png() {
@@ -46,7 +48,7 @@ set +e
 rc=$?
 set -e
 [ $rc -eq 0 ] || [ $rc -eq 1 ] || fail "erc-sim exited with $rc"
-for f in steps.csv summary.json scenario.yaml; do [ -s "$WORK/run/$f" ] || fail "run has no $f"; done
+for f in steps.csv metrics.csv summary.json scenario.yaml; do [ -s "$WORK/run/$f" ] || fail "run has no $f"; done
 
 start=$(date +%s.%N)
 "$PLOT" "$WORK/run" --out "$WORK/figs" > "$WORK/out"
@@ -66,7 +68,44 @@ done
 grep -qx "$WORK/run/paths.svg" "$WORK/out-svg" || fail "svg path not printed"
 grep -q "<svg" "$WORK/run/paths.svg" || fail "paths.svg is not SVG"
 
-# 2. A fake experiment table: one group without successes (empty metrics).
+# 2. The arena's edges as walls: what distances.png and order.png draw is the world's record.
+set +e
+"$SIM" "$ERC_TOP/deploy/scenarios/paper-pentagon.yaml" --set map.arena.walls=true --record "$WORK/walls" --quiet
+rc=$?
+set -e
+[ $rc -eq 0 ] || [ $rc -eq 1 ] || fail "erc-sim (walls) exited with $rc"
+"$PLOT" "$WORK/walls" --out "$WORK/walls-figs" --dump-series > "$WORK/out-walls"
+for name in paths order modes distances; do check_png "$WORK/walls-figs/$name.png"; done
+"$PY" - "$WORK/walls" "$WORK/walls-figs" << 'EOF'
+import csv, json, math, sys
+run, figs = sys.argv[1], sys.argv[2]
+rows = list(csv.DictReader(open(f"{run}/metrics.csv")))
+summary = json.load(open(f"{run}/summary.json"))
+def column(name, first=0):
+    return [None if r[name] == "null" else float(r[name]) for r in rows[first:]]
+def fail(what):
+    sys.exit(f"FAIL: {what}")
+drawn = json.load(open(f"{figs}/distances.series.json"))
+for key in ("min_robot_distance_m", "min_obstacle_clearance_m"):
+    if drawn[key]["x"] != column("t_s") or drawn[key]["y"] != column(key):
+        fail(f"distances.png: the {key} curve is not metrics.csv's")
+    if min(drawn[key]["y"]) != summary[key]:
+        fail(f"distances.png: min {key} {min(drawn[key]['y'])!r} != summary.json's {summary[key]!r}")
+walls = sum(r["nearest_obstacle"].startswith("arena-") for r in rows)
+if walls == 0:
+    fail("no step with an arena wall as the nearest obstacle: the walls case is not exercised")
+order = json.load(open(f"{figs}/order.series.json"))
+for key in ("order_polarization", "order_pairwise"):
+    y = order[key]["y"]
+    if y != column(key, 1):
+        fail(f"order.png: the {key} curve is not metrics.csv's (steps 1..K)")
+    if abs(sum(y) / len(y) - summary[key]) > 1e-12:
+        fail(f"order.png: mean {key} {sum(y) / len(y)!r} != summary.json's {summary[key]!r}")
+print(f"walls: {len(rows)} steps drawn as recorded, an arena wall nearest at {walls} of them, "
+      f"min clearance {summary['min_obstacle_clearance_m']:.4f} m")
+EOF
+
+# 3. A fake experiment table: one group without successes (empty metrics).
 mkdir -p "$WORK/exp/trials"
 cat > "$WORK/exp/table.csv" << 'EOF'
 scenario,controller,preset,trials,successes,collisions,timeouts,success_rate,ci_low,ci_high,order_mean,order_sd,travel_time_mean,travel_time_sd,energy_mean,energy_sd,mean_speed_paper_mean,mean_speed_paper_sd,min_robot_distance_mean,min_clearance_mean
@@ -80,7 +119,7 @@ cat "$WORK/out-exp"
 check_png "$WORK/exp/comparison.png"
 grep -qx "$WORK/exp/comparison.png" "$WORK/out-exp" || fail "comparison.png not printed"
 
-# 3. A malformed steps.csv: one line naming the file, exit code 2, nothing written.
+# 4. A malformed steps.csv: one line naming the file, exit code 2, nothing written.
 mkdir -p "$WORK/bad"
 cp "$WORK/run/summary.json" "$WORK/run/scenario.yaml" "$WORK/bad/"
 head -n 20 "$WORK/run/steps.csv" > "$WORK/bad/steps.csv"
@@ -97,7 +136,22 @@ set +e
 set -e
 expect_error $rc "$WORK/err" "$WORK/bad/steps.csv"
 
-# A missing input directory and a missing summary.
+# A metrics.csv that does not match steps.csv, a scenario.yaml that is not YAML.
+cp "$WORK/run/steps.csv" "$WORK/run/metrics.csv" "$WORK/bad/"
+sed -i '$d' "$WORK/bad/metrics.csv"
+set +e
+"$PLOT" "$WORK/bad" > /dev/null 2> "$WORK/err"; rc=$?
+set -e
+expect_error $rc "$WORK/err" "$WORK/bad/metrics.csv: .* rows, expected"
+cp "$WORK/run/metrics.csv" "$WORK/bad/"
+printf 'name: x\nmap: {arena: [1, 2\n' > "$WORK/bad/scenario.yaml"
+set +e
+"$PLOT" "$WORK/bad" > /dev/null 2> "$WORK/err"; rc=$?
+set -e
+expect_error $rc "$WORK/err" "$WORK/bad/scenario.yaml:3: not valid YAML"
+cp "$WORK/run/scenario.yaml" "$WORK/bad/"
+
+# A missing input directory, a missing summary and a recording without metrics.csv.
 set +e
 "$PLOT" "$WORK/nothing-here" > /dev/null 2> "$WORK/err"; rc=$?
 set -e
@@ -108,5 +162,11 @@ set +e
 "$PLOT" "$WORK/bad" > /dev/null 2> "$WORK/err"; rc=$?
 set -e
 expect_error $rc "$WORK/err" "$WORK/bad/summary.json"
+cp "$WORK/run/summary.json" "$WORK/bad/"
+rm "$WORK/bad/metrics.csv"
+set +e
+"$PLOT" "$WORK/bad" > /dev/null 2> "$WORK/err"; rc=$?
+set -e
+expect_error $rc "$WORK/err" "$WORK/bad/metrics.csv: missing"
 
 echo PASS
