@@ -149,6 +149,11 @@ set +e
 "$PLOT" "$WORK/bad" > /dev/null 2> "$WORK/err"; rc=$?
 set -e
 expect_error $rc "$WORK/err" "$WORK/bad/scenario.yaml:3: not valid YAML"
+grep -v '^  arena:' "$WORK/run/scenario.yaml" > "$WORK/bad/scenario.yaml"
+set +e
+"$PLOT" "$WORK/bad" > /dev/null 2> "$WORK/err"; rc=$?
+set -e
+expect_error $rc "$WORK/err" "$WORK/bad/scenario.yaml: not a scenario the runtime wrote (KeyError: 'arena')"
 cp "$WORK/run/scenario.yaml" "$WORK/bad/"
 
 # A missing input directory, a missing summary and a recording without metrics.csv.
