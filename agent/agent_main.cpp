@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "agent/agent_node.h"
-#include "common/dds_node.h"
+#include "common/dds/dds_node.h"
 #include "common/scenario.h"
 
 namespace {

@@ -11,9 +11,10 @@
 
 #include "agent/controller.h"
 #include "agent/peer_table.h"
-#include "common/dds_node.h"
+#include "common/dds/dds_node.h"
 #include "common/dynamics.h"
-#include "common/wire.h"
+#include "common/dds/wire.h"
+#include "common/lockstep.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
 namespace erc::agent {
@@ -33,6 +34,7 @@ class AgentNode {
       : scenario_(scenario),
         id_(options.robot_id),
         lockstep_(scenario.run.clock == ClockMode::kLockstep),
+        schedule_(scenario),
         controller_(make_controller(make_context(scenario, options.robot_id))),
         peers_(options.robot_id, swarm_ids(scenario)),
         incarnation_(dds::new_incarnation()),
@@ -63,89 +65,53 @@ class AgentNode {
   double now_s() const { return std::chrono::duration<double>(Clock::now() - epoch_).count(); }
 
   void on_state(const msg::RobotState& m) {
-    PeerSample s;
-    s.id = static_cast<int>(m.robot_id());
-    if (s.id == id_) return;  // our own samples come back to us
-    s.incarnation = m.header().incarnation();
-    s.seq = m.header().seq();
-    s.step = m.header().step();
-    s.stamp_ns = m.header().stamp_ns();
-    s.position = dds::from_wire(m.position());
-    s.velocity = dds::from_wire(m.velocity());
-    s.mode = dds::mode_from_wire(m.mode());
-    s.kappa = m.kappa();
-    s.leader = m.leader();
+    const dds::StateMessage s = dds::from_wire(m);
+    if (s.robot_id == id_) return;  // our own samples come back to us
+    const PeerSample sample{s.robot_id,         s.header.incarnation, s.header.seq,
+                            s.header.step,      s.header.stamp_ns,    s.body.position,
+                            s.body.velocity,    s.mode,               s.kappa,
+                            s.leader};
     std::lock_guard<std::mutex> lock(mutex_);
-    if (accepted(peers_.update(s, now_s()))) changed_.notify_all();
+    if (accepted(peers_.update(sample, now_s()))) changed_.notify_all();
   }
   void on_odometry(const msg::Odometry& m) {
-    if (static_cast<int>(m.robot_id()) != id_ || !dds::all_finite(m.position()) ||
-        !dds::all_finite(m.velocity())) {
-      return;
-    }
+    const dds::OdometryMessage o = dds::from_wire(m);
+    if (o.robot_id != id_ || !dds::finite(o.body)) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::int64_t step = m.header().step();
-    if (odometry_ && step < odometry_->step) return;
-    odometry_ = Odometry{step, BodyState{dds::from_wire(m.position()), dds::from_wire(m.velocity())}};
+    if (odometry_ && o.header.step < odometry_->step) return;
+    odometry_ = Odometry{o.header.step, o.body};
     ++odometry_count_;
     changed_.notify_all();
   }
   void on_scan(const msg::RangeScan& m) {
-    if (static_cast<int>(m.robot_id()) != id_) return;
-    std::vector<Vec3> points;
-    for (const msg::Vector3& p : m.points()) {
-      if (dds::all_finite(p)) points.push_back(dds::from_wire(p));
-    }
+    dds::ScanMessage s = dds::from_wire(m);
+    if (s.robot_id != id_) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::int64_t step = m.header().step();
-    if (scan_ && step < scan_->step) return;
-    scan_ = Scan{step, std::move(points)};
+    if (scan_ && s.header.step < scan_->step) return;
+    scan_ = Scan{s.header.step, std::move(s.points)};
     changed_.notify_all();
   }
   void on_status(const msg::WorldStatus& m) {
+    const dds::StatusMessage s = dds::from_wire(m);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (m.phase() == msg::PHASE_ENDED) ended_ = true;
+    if (s.phase == dds::WorldPhase::kEnded) ended_ = true;
     changed_.notify_all();
   }
 
   void publish_state(std::int64_t step, const BodyState& body) {
-    msg::RobotState m;
-    m.robot_id(static_cast<std::uint32_t>(id_));
-    m.header(state_stamper_.next(step));
-    m.position(dds::to_wire(body.position));
-    m.velocity(dds::to_wire(body.velocity));
-    m.mode(dds::mode_to_wire(last_.mode));
-    m.kappa(last_.kappa);
-    m.leader(last_.leader);
-    m.controller(scenario_.controller.name.substr(0, 16));
+    msg::RobotState m = dds::to_wire(dds::StateMessage{id_, state_stamper_.next(step), body, last_.mode,
+                                                       last_.kappa, last_.leader, scenario_.controller.name});
     state_writer_.write(m);
   }
   void publish_command(std::int64_t step, const Decision& d) {
-    msg::Command m;
-    m.robot_id(static_cast<std::uint32_t>(id_));
-    m.header(command_stamper_.next(step));
-    m.acceleration(dds::to_wire(d.acceleration));
-    m.mode(dds::mode_to_wire(d.mode));
-    m.kappa(d.kappa);
-    m.leader(d.leader);
+    msg::Command m = dds::to_wire(
+        dds::CommandMessage{id_, command_stamper_.next(step), d.acceleration, d.mode, d.kappa, d.leader});
     command_writer_.write(m);
-  }
-
-  Observation observe(const BodyState& body, std::int64_t step, std::vector<Vec3> points,
-                      std::vector<PeerState> peers) const {
-    Observation obs;
-    obs.step = step;
-    obs.position = body.position;
-    obs.velocity = body.velocity;
-    obs.peers = std::move(peers);
-    obs.obstacle_points = std::move(points);
-    return obs;
   }
 
   // Lockstep: odometry and scan of step k in hand, publish the state for k (simultaneous), wait
   // for every peer's state of the step it must see, compute, command.
   int run_lockstep(const std::atomic<bool>& stop) {
-    const bool sequential = scenario_.run.update == UpdateOrder::kSequential;
     const BodyLimits limits{scenario_.v_max_mps, scenario_.u_max_mps2};
     std::int64_t step = 0;
     bool published_initial = false;
@@ -170,13 +136,13 @@ class AgentNode {
         body = odometry_->body;
         points = scan_->points;
       }
-      if (!sequential || !published_initial) publish_state(step, body);
+      if (!schedule_.predicts_next_state() || !published_initial) publish_state(step, body);
       published_initial = true;
 
       std::vector<PeerState> seen;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        auto needed_step = [&](int peer) { return sequential && peer < id_ ? step + 1 : step; };
+        auto needed_step = [&](int peer) { return schedule_.peer_step_seen(id_, peer, step); };
         changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
           if (ended_ || stop) return true;
           for (int peer : peers_.peer_ids()) {
@@ -194,10 +160,10 @@ class AgentNode {
           }
         }
       }
-      const Decision d = controller_->compute(observe(body, step, std::move(points), std::move(seen)));
+      const Decision d = controller_->compute(make_observation(step, body, std::move(points), std::move(seen)));
       last_ = d;
       publish_command(step, d);
-      if (sequential) {
+      if (schedule_.predicts_next_state()) {
         // Robots after us wait for our step k+1 state: the world will integrate exactly this.
         integrate(body, d.acceleration, scenario_.step_s, limits);
         publish_state(step + 1, body);
@@ -269,7 +235,7 @@ class AgentNode {
           for (PeerState& p : peers) {
             p.age_s = static_cast<double>(std::max<std::int64_t>(0, step - peers_.latest(p.id)->step)) * scenario_.step_s;
           }
-          obs = observe(body, step, scan_->points, std::move(peers));
+          obs = make_observation(step, body, scan_->points, std::move(peers));
         }
       }
       if (obs) {
@@ -321,6 +287,7 @@ class AgentNode {
   const Scenario& scenario_;
   int id_;
   bool lockstep_;
+  LockstepSchedule schedule_;
   std::unique_ptr<Controller> controller_;
   std::mutex mutex_;
   std::condition_variable changed_;

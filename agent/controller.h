@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/dynamics.h"
 #include "common/geometry.h"
 #include "common/run_record.h"
 #include "common/scenario.h"
@@ -28,6 +29,11 @@ struct Observation {
   std::vector<PeerState> peers;            // sorted by id, self excluded
   std::vector<Vec3> obstacle_points;       // own range sensor: nearest point of each obstacle
 };
+
+// The one way an observation is put together (the agent node and the in-process runner): the
+// robot's own body and scan, and its peers sorted by id.
+Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
+                             std::vector<PeerState> peers);
 
 struct Decision {
   Vec3 acceleration = Vec3::Zero();     // command, already within u_max

@@ -1,5 +1,6 @@
 // The controllers selectable by name. ERC follows the paper; APF and IAPF are the baselines as
 // PAPER_SETUP.md defines them (formation + migration + avoidance, no modes, a random term).
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -25,6 +26,18 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   ctx.seed = scenario.seed;
   ctx.params = scenario.controller;
   return ctx;
+}
+
+Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
+                             std::vector<PeerState> peers) {
+  std::sort(peers.begin(), peers.end(), [](const PeerState& a, const PeerState& b) { return a.id < b.id; });
+  Observation obs;
+  obs.step = step;
+  obs.position = body.position;
+  obs.velocity = body.velocity;
+  obs.peers = std::move(peers);
+  obs.obstacle_points = std::move(obstacle_points);
+  return obs;
 }
 
 bool settle_slots(ControllerContext& ctx, const Observation& obs, bool& settled) {

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "common/dds_node.h"
+#include "common/dds/dds_node.h"
 #include "common/scenario.h"
 #include "world/world_node.h"
 

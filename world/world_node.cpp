@@ -10,8 +10,9 @@
 
 #include <unistd.h>
 
-#include "common/dds_node.h"
-#include "common/wire.h"
+#include "common/dds/dds_node.h"
+#include "common/dds/wire.h"
+#include "common/lockstep.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "world/world.h"
 
@@ -44,6 +45,7 @@ class WorldNode {
       : scenario_(scenario),
         options_(options),
         world_(scenario),
+        schedule_(scenario),
         incarnation_(dds::new_incarnation()),
         odometry_stamper_(incarnation_),
         scan_stamper_(incarnation_),
@@ -77,14 +79,14 @@ class WorldNode {
     RunSummary summary = world_.summary();
     summary.wall_time_s = seconds_since(wall_start);
     summary.startup_wall_s = std::chrono::duration<double>(started_ - wall_start).count();
-    publish_status(msg::PHASE_ENDED);
+    publish_status(dds::WorldPhase::kEnded);
     if (recorder) recorder->finish(summary);
     if (!options_.summary_path.empty()) write_file_atomically(options_.summary_path, to_json(summary));
     // Say it again while the agents and best-effort monitors read it, before the participant
     // goes away.
     for (int i = 0; i < 3; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(70));
-      publish_status(msg::PHASE_ENDED);
+      publish_status(dds::WorldPhase::kEnded);
     }
     return summary;
   }
@@ -99,16 +101,14 @@ class WorldNode {
     return scenario_.run.clock == ClockMode::kLockstep ? lockstep : realtime;
   }
 
-  void on_command(const Command& c) {
-    const auto it = index_of_id_.find(static_cast<int>(c.robot_id()));
-    if (it == index_of_id_.end() || !dds::all_finite(c.acceleration())) return;
+  void on_command(const Command& wire) {
+    const dds::CommandMessage c = dds::from_wire(wire);
+    if (!index_of_id_.count(c.robot_id) || !c.acceleration.allFinite()) return;
     std::lock_guard<std::mutex> lock(inbox_.mutex);
-    CommandInbox::Latest& l = inbox_.latest[static_cast<int>(c.robot_id())];
-    const std::int64_t step = c.header().step();
-    if (step < l.step) return;  // a late duplicate
-    l.step = step;
-    l.input = ControlInput{dds::from_wire(c.acceleration()), dds::mode_from_wire(c.mode()),
-                           c.kappa(), c.leader()};
+    CommandInbox::Latest& l = inbox_.latest[c.robot_id];
+    if (c.header.step < l.step) return;  // a late duplicate
+    l.step = c.header.step;
+    l.input = ControlInput{c.acceleration, c.mode, c.kappa, c.leader};
     l.received = Clock::now();
     inbox_.changed.notify_all();
   }
@@ -117,50 +117,34 @@ class WorldNode {
     const std::int64_t step = world_.step();
     for (int i = 0; i < world_.robot_count(); ++i) {
       const int id = scenario_.robots[i].id;
-      msg::Odometry odo;
-      odo.robot_id(static_cast<std::uint32_t>(id));
-      odo.header(odometry_stamper_.next(step));
-      odo.position(dds::to_wire(world_.body(i).position));
-      odo.velocity(dds::to_wire(world_.body(i).velocity));
-      msg::RangeScan scan;
-      scan.robot_id(static_cast<std::uint32_t>(id));
-      scan.header(scan_stamper_.next(step));
-      scan.range_m(std::isfinite(world_.scan_range_m()) ? world_.scan_range_m() : -1.0);
-      for (const Vec3& p : world_.scan(i)) scan.points().push_back(dds::to_wire(p));
+      msg::RangeScan scan = dds::to_wire(
+          dds::ScanMessage{id, scan_stamper_.next(step), world_.scan_range_m(), world_.scan(i)});
+      msg::Odometry odo = dds::to_wire(dds::OdometryMessage{id, odometry_stamper_.next(step), world_.body(i)});
       // Scan first: an agent starts its step when the odometry arrives, with the scan in hand.
       scan_[i]->write(scan);
       odometry_[i]->write(odo);
     }
   }
 
-  void publish_status(std::uint8_t phase) {
-    msg::WorldStatus s;
-    s.header(status_stamper_.next(world_.step()));
-    s.scenario(scenario_.name.substr(0, 64));
-    s.clock(scenario_.run.clock == ClockMode::kLockstep ? 0 : 1);
-    s.sim_time_s(world_.time_s());
-    s.step_s(scenario_.step_s);
-    s.phase(phase);
-    s.outcome(static_cast<std::uint8_t>(world_.outcome()));
-    s.robots_expected(static_cast<std::uint32_t>(world_.robot_count()));
-    s.robots_alive(static_cast<std::uint32_t>(world_.robot_count() - lost_.size()));
-    s.min_robot_distance_m(world_.min_robot_distance_m());
-    s.min_obstacle_clearance_m(world_.min_obstacle_clearance_m());
-    s.run_min_robot_distance_m(world_.run_min_robot_distance_m());
-    s.run_min_obstacle_clearance_m(world_.run_min_obstacle_clearance_m());
-    for (const CollisionEvent& c : world_.collisions()) {
-      if (s.collisions().size() >= 64) break;
-      msg::Collision m;
-      m.t_s(c.t_s);
-      m.kind(c.kind == CollisionKind::kRobotRobot ? msg::COLLISION_ROBOT_ROBOT
-                                                  : msg::COLLISION_ROBOT_OBSTACLE);
-      m.robot_a(static_cast<std::uint32_t>(c.robot));
-      m.other(c.other);
-      m.distance_m(c.distance_m);
-      s.collisions().push_back(m);
-    }
-    for (int id : lost_) s.lost_robots().push_back(static_cast<std::uint32_t>(id));
-    status_.write(s);
+  void publish_status(dds::WorldPhase phase) {
+    dds::StatusMessage s;
+    s.header = status_stamper_.next(world_.step());
+    s.scenario = scenario_.name;
+    s.realtime = scenario_.run.clock != ClockMode::kLockstep;
+    s.sim_time_s = world_.time_s();
+    s.step_s = scenario_.step_s;
+    s.phase = phase;
+    s.outcome = world_.outcome();
+    s.robots_expected = world_.robot_count();
+    s.robots_alive = world_.robot_count() - static_cast<int>(lost_.size());
+    s.min_robot_distance_m = world_.min_robot_distance_m();
+    s.min_obstacle_clearance_m = world_.min_obstacle_clearance_m();
+    s.run_min_robot_distance_m = world_.run_min_robot_distance_m();
+    s.run_min_obstacle_clearance_m = world_.run_min_obstacle_clearance_m();
+    s.collisions = world_.collisions();
+    s.lost_robots = lost_;
+    msg::WorldStatus m = dds::to_wire(s);
+    status_.write(m);
   }
 
   // On a terminal one line redrawn twice a second; in a log a line every 5 s.
@@ -171,7 +155,7 @@ class WorldNode {
     if (now - last_status_ < std::chrono::milliseconds(20) && world_.collisions().size() == collisions_published_) return;
     last_status_ = now;
     collisions_published_ = world_.collisions().size();
-    publish_status(msg::PHASE_RUNNING);
+    publish_status(dds::WorldPhase::kRunning);
   }
 
   void progress(bool final = false) {
@@ -214,7 +198,7 @@ class WorldNode {
     const auto delay_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                               std::chrono::duration<double>(scenario_.run.start_delay_s));
     while (Clock::now() < delay_end && !stop) {
-      publish_status(msg::PHASE_WAITING);
+      publish_status(dds::WorldPhase::kWaiting);
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     while (world_.outcome() == Outcome::kRunning) {
@@ -232,7 +216,9 @@ class WorldNode {
           missing.clear();
           for (const RobotSpec& r : scenario_.robots) {
             auto it = inbox_.latest.find(r.id);
-            if (it == inbox_.latest.end() || it->second.step < step) missing.push_back(r.id);
+            if (it == inbox_.latest.end() || it->second.step < schedule_.command_step_awaited(step)) {
+              missing.push_back(r.id);
+            }
           }
           return missing.empty();
         };
@@ -280,7 +266,7 @@ class WorldNode {
     std::vector<int> missing;
     while (!stop) {
       publish_sensors();
-      publish_status(msg::PHASE_WAITING);
+      publish_status(dds::WorldPhase::kWaiting);
       {
         std::unique_lock<std::mutex> lock(inbox_.mutex);
         missing.clear();
@@ -341,6 +327,7 @@ class WorldNode {
   const Scenario& scenario_;
   WorldNodeOptions options_;
   World world_;
+  LockstepSchedule schedule_;
   std::uint64_t incarnation_;
   dds::HeaderStamper odometry_stamper_, scan_stamper_, status_stamper_;  // seq is per writer
   dds::Participant participant_;

@@ -9,8 +9,8 @@
 #include <csignal>
 #include <thread>
 
-#include "common/dds_node.h"
-#include "common/wire.h"
+#include "common/dds/dds_node.h"
+#include "common/dds/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
 namespace {
@@ -44,32 +44,25 @@ int main(int argc, char** argv) {
       if (t >= duration_s) break;
       for (int i = 0; i < robots; ++i) {
         const double a = 0.2 * t + 2.0 * M_PI * i / robots;
-        erc::msg::RobotState m;
-        m.robot_id(static_cast<std::uint32_t>(i));
-        m.header(stamper.next(step));
-        m.position(erc::dds::to_wire(erc::Vec3(10 * std::cos(a), 10 * std::sin(a), 0)));
-        m.velocity(erc::dds::to_wire(erc::Vec3(-2 * std::sin(a), 2 * std::cos(a), 0)));
-        m.mode(i % 3 == 0 ? erc::msg::MODE_TAILGATING : erc::msg::MODE_FORMATION);
-        m.kappa(1.0);
-        m.leader(-1);
-        m.controller("fake");
+        const erc::BodyState body{erc::Vec3(10 * std::cos(a), 10 * std::sin(a), 0),
+                                  erc::Vec3(-2 * std::sin(a), 2 * std::cos(a), 0)};
+        erc::msg::RobotState m = erc::dds::to_wire(erc::dds::StateMessage{
+            i, stamper.next(step), body, i % 3 == 0 ? erc::Mode::kTailgating : erc::Mode::kFormation, 1.0, -1, "fake"});
         states.write(m);
       }
       if (step % std::max(1, static_cast<int>(rate_hz / 10)) == 0) {
-        erc::msg::WorldStatus s;
-        s.header(stamper.next(step));
-        s.scenario("fake-swarm");
-        s.clock(1);
-        s.sim_time_s(t);
-        s.step_s(1.0 / rate_hz);
-        s.phase(erc::msg::PHASE_RUNNING);
-        s.robots_expected(static_cast<std::uint32_t>(robots));
-        s.robots_alive(static_cast<std::uint32_t>(robots));
-        s.min_robot_distance_m(1.0);
-        s.min_obstacle_clearance_m(1.0);
-        s.run_min_robot_distance_m(1.0);
-        s.run_min_obstacle_clearance_m(1.0);
-        status.write(s);
+        erc::dds::StatusMessage s;
+        s.header = stamper.next(step);
+        s.scenario = "fake-swarm";
+        s.realtime = true;
+        s.sim_time_s = t;
+        s.step_s = 1.0 / rate_hz;
+        s.phase = erc::dds::WorldPhase::kRunning;
+        s.robots_expected = s.robots_alive = robots;
+        s.min_robot_distance_m = s.min_obstacle_clearance_m = 1.0;
+        s.run_min_robot_distance_m = s.run_min_obstacle_clearance_m = 1.0;
+        erc::msg::WorldStatus w = erc::dds::to_wire(s);
+        status.write(w);
       }
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
       std::this_thread::sleep_until(next);

@@ -14,9 +14,9 @@
 #include <optional>
 #include <thread>
 
-#include "common/dds_node.h"
+#include "common/dds/dds_node.h"
 #include "common/scenario.h"
-#include "common/wire.h"
+#include "common/dds/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "tools/monitor/dashboard.h"
 #include "tools/monitor/monitor_model.h"
@@ -28,13 +28,26 @@ void on_signal(int) { g_stop = true; }
 
 using Clock = std::chrono::steady_clock;
 
-erc::monitor::Phase phase_from_wire(std::uint8_t p) {
+erc::monitor::Phase to_monitor(erc::dds::WorldPhase p) {
   switch (p) {
-    case erc::msg::PHASE_WAITING: return erc::monitor::Phase::kWaiting;
-    case erc::msg::PHASE_RUNNING: return erc::monitor::Phase::kRunning;
-    case erc::msg::PHASE_ENDED: return erc::monitor::Phase::kEnded;
-    default: return erc::monitor::Phase::kUnknown;
+    case erc::dds::WorldPhase::kWaiting: return erc::monitor::Phase::kWaiting;
+    case erc::dds::WorldPhase::kRunning: return erc::monitor::Phase::kRunning;
+    case erc::dds::WorldPhase::kEnded: return erc::monitor::Phase::kEnded;
+    case erc::dds::WorldPhase::kUnknown: break;
   }
+  return erc::monitor::Phase::kUnknown;
+}
+
+erc::monitor::StateSample to_monitor(const erc::dds::StateMessage& m) {
+  return {m.robot_id, m.header.incarnation, m.header.seq, m.header.step,
+          m.body.position, m.body.velocity, m.mode, m.kappa, m.leader};
+}
+
+erc::monitor::StatusSample to_monitor(erc::dds::StatusMessage m) {
+  return {std::move(m.scenario), m.realtime, m.header.step, m.sim_time_s, m.step_s,
+          to_monitor(m.phase), m.outcome, m.robots_expected, m.robots_alive,
+          m.min_robot_distance_m, m.min_obstacle_clearance_m, m.run_min_robot_distance_m,
+          m.run_min_obstacle_clearance_m, std::move(m.collisions), std::move(m.lost_robots)};
 }
 
 }  // namespace
@@ -107,47 +120,14 @@ int main(int argc, char** argv) {
     erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(
         participant, erc::dds::kStateTopic, "monitor_reader",
         [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {
-          erc::monitor::StateSample s;
-          s.id = static_cast<int>(m.robot_id());
-          s.incarnation = m.header().incarnation();
-          s.seq = m.header().seq();
-          s.step = m.header().step();
-          s.position = erc::dds::from_wire(m.position());
-          s.velocity = erc::dds::from_wire(m.velocity());
-          s.mode = erc::dds::mode_from_wire(m.mode());
-          s.kappa = m.kappa();
-          s.leader = m.leader();
+          const erc::monitor::StateSample s = to_monitor(erc::dds::from_wire(m));
           std::lock_guard<std::mutex> lock(mutex);
           model.on_state(s, now_s());
         });
     erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(
         participant, erc::dds::kWorldStatusTopic, "monitor_reader",
         [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo&) {
-          erc::monitor::StatusSample s;
-          s.scenario = m.scenario();
-          s.realtime = m.clock() == 1;
-          s.step = m.header().step();
-          s.sim_time_s = m.sim_time_s();
-          s.step_s = m.step_s();
-          s.phase = phase_from_wire(m.phase());
-          s.outcome = static_cast<erc::Outcome>(m.outcome());
-          s.robots_expected = static_cast<int>(m.robots_expected());
-          s.robots_alive = static_cast<int>(m.robots_alive());
-          s.min_robot_distance_m = m.min_robot_distance_m();
-          s.min_obstacle_clearance_m = m.min_obstacle_clearance_m();
-          s.run_min_robot_distance_m = m.run_min_robot_distance_m();
-          s.run_min_obstacle_clearance_m = m.run_min_obstacle_clearance_m();
-          for (const erc::msg::Collision& c : m.collisions()) {
-            erc::CollisionEvent e;
-            e.t_s = c.t_s();
-            e.kind = c.kind() == erc::msg::COLLISION_ROBOT_ROBOT ? erc::CollisionKind::kRobotRobot
-                                                                  : erc::CollisionKind::kRobotObstacle;
-            e.robot = static_cast<int>(c.robot_a());
-            e.other = c.other();
-            e.distance_m = c.distance_m();
-            s.collisions.push_back(e);
-          }
-          for (auto id : m.lost_robots()) s.lost_robots.push_back(static_cast<int>(id));
+          const erc::monitor::StatusSample s = to_monitor(erc::dds::from_wire(m));
           std::lock_guard<std::mutex> lock(mutex);
           model.on_status(s, now_s());
         });

@@ -1,12 +1,12 @@
 #include "tools/runner/inprocess_runner.h"
 
-#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
 
 #include "agent/controller.h"
 #include "common/dynamics.h"
+#include "common/lockstep.h"
 #include "world/world.h"
 
 namespace erc::runner {
@@ -24,34 +24,31 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
     recorder.emplace(options.record_dir, to_yaml(scenario));
     recorder->add(world.rows());
   }
-  const bool sequential = scenario.run.update == UpdateOrder::kSequential;
+  const LockstepSchedule schedule(scenario);
   const BodyLimits limits{scenario.v_max_mps, scenario.u_max_mps2};
+  std::vector<int> decision_order;  // robot indices
+  for (int id : schedule.decision_order()) decision_order.push_back(scenario.index_of(id));
 
-  // Robots decide in ascending id order (what "earlier" means for the sequential update), and
-  // see their peers sorted by id, as an agent's peer table gives them.
-  std::vector<int> by_id(n);
-  for (int i = 0; i < n; ++i) by_id[i] = i;
-  std::sort(by_id.begin(), by_id.end(),
-            [&](int a, int b) { return scenario.robots[a].id < scenario.robots[b].id; });
-
-  std::vector<BodyState> published(n);  // what each robot's peers see of it this step
+  std::vector<BodyState> predicted(n);  // each robot's next state, as its agent predicts it
   std::vector<world::ControlInput> commands(n);
   while (world.outcome() == Outcome::kRunning) {
-    for (int i = 0; i < n; ++i) published[i] = world.body(i);
-    for (int i : by_id) {
-      agent::Observation obs;
-      obs.step = world.step();
-      obs.position = world.body(i).position;
-      obs.velocity = world.body(i).velocity;
-      for (int j : by_id) {
+    const std::int64_t k = world.step();
+    for (int i : decision_order) {
+      const int self = scenario.robots[i].id;
+      std::vector<agent::PeerState> peers;
+      for (int j : decision_order) {
         if (j == i) continue;
-        obs.peers.push_back({scenario.robots[j].id, published[j].position, published[j].velocity, 0.0});
+        const int peer = scenario.robots[j].id;
+        const BodyState& seen = schedule.peer_step_seen(self, peer, k) == k ? world.body(j) : predicted[j];
+        peers.push_back({peer, seen.position, seen.velocity, 0.0});
       }
-      obs.obstacle_points = world.scan(i);
-      const agent::Decision d = controllers[i]->compute(obs);
+      const agent::Decision d =
+          controllers[i]->compute(agent::make_observation(k, world.body(i), world.scan(i), std::move(peers)));
       commands[i] = {d.acceleration, d.mode, d.kappa, d.leader};
-      // Sequential update: robots after i already see i's next state, as the agent predicts it.
-      if (sequential) integrate(published[i], d.acceleration, scenario.step_s, limits);
+      if (schedule.predicts_next_state()) {
+        predicted[i] = world.body(i);
+        integrate(predicted[i], d.acceleration, scenario.step_s, limits);
+      }
     }
     world.advance(commands);
     if (recorder) recorder->add(world.rows());

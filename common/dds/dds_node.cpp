@@ -1,4 +1,4 @@
-#include "common/dds_node.h"
+#include "common/dds/dds_node.h"
 
 #include <chrono>
 #include <cstdlib>

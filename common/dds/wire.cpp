@@ -1,0 +1,222 @@
+#include "common/dds/wire.h"
+
+#include <cmath>
+#include <limits>
+
+#include "common/dds/dds_node.h"
+
+namespace erc::dds {
+namespace {
+
+msg::MsgHeader header_to_wire(const Header& h) {
+  msg::MsgHeader out;
+  out.incarnation(h.incarnation);
+  out.seq(h.seq);
+  out.step(static_cast<std::uint32_t>(h.step));
+  out.stamp_ns(h.stamp_ns);
+  return out;
+}
+
+Header header_from_wire(const msg::MsgHeader& h) {
+  return Header{h.incarnation(), h.seq(), static_cast<std::int64_t>(h.step()), h.stamp_ns()};
+}
+
+std::uint8_t phase_to_wire(WorldPhase phase) {
+  switch (phase) {
+    case WorldPhase::kWaiting: return msg::PHASE_WAITING;
+    case WorldPhase::kRunning: return msg::PHASE_RUNNING;
+    case WorldPhase::kEnded: return msg::PHASE_ENDED;
+    case WorldPhase::kUnknown: break;
+  }
+  return 255;
+}
+
+WorldPhase phase_from_wire(std::uint8_t code) {
+  switch (code) {
+    case msg::PHASE_WAITING: return WorldPhase::kWaiting;
+    case msg::PHASE_RUNNING: return WorldPhase::kRunning;
+    case msg::PHASE_ENDED: return WorldPhase::kEnded;
+    default: return WorldPhase::kUnknown;
+  }
+}
+
+// RobotState and Odometry carry a body the same way: robot_id, header, position, velocity.
+template <class Wire>
+Wire body_to_wire(int robot_id, const Header& header, const BodyState& body) {
+  Wire out;
+  out.robot_id(static_cast<std::uint32_t>(robot_id));
+  out.header(header_to_wire(header));
+  out.position(to_wire(body.position));
+  out.velocity(to_wire(body.velocity));
+  return out;
+}
+
+// The OUTCOME_* codes are Outcome's values in order.
+Outcome outcome_from_wire(std::uint8_t code) {
+  return code <= static_cast<std::uint8_t>(Outcome::kInterrupted) ? static_cast<Outcome>(code)
+                                                                  : Outcome::kRunning;
+}
+
+}  // namespace
+
+Vec3 from_wire(const msg::Vector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+
+msg::Vector3 to_wire(const Vec3& v) {
+  msg::Vector3 out;
+  out.x(v.x());
+  out.y(v.y());
+  out.z(v.z());
+  return out;
+}
+
+Mode mode_from_wire(std::uint8_t code) {
+  switch (code) {
+    case msg::MODE_FORMATION: return Mode::kFormation;
+    case msg::MODE_TAILGATING: return Mode::kTailgating;
+    default: return Mode::kNone;
+  }
+}
+
+std::uint8_t mode_to_wire(Mode mode) {
+  switch (mode) {
+    case Mode::kFormation: return msg::MODE_FORMATION;
+    case Mode::kTailgating: return msg::MODE_TAILGATING;
+    case Mode::kNone: break;
+  }
+  return msg::MODE_NONE;
+}
+
+msg::RobotState to_wire(const StateMessage& m) {
+  msg::RobotState out = body_to_wire<msg::RobotState>(m.robot_id, m.header, m.body);
+  out.mode(mode_to_wire(m.mode));
+  out.kappa(m.kappa);
+  out.leader(m.leader);
+  out.controller(m.controller.substr(0, 16));
+  return out;
+}
+
+StateMessage from_wire(const msg::RobotState& m) {
+  StateMessage out;
+  out.robot_id = static_cast<int>(m.robot_id());
+  out.header = header_from_wire(m.header());
+  out.body = BodyState{from_wire(m.position()), from_wire(m.velocity())};
+  out.mode = mode_from_wire(m.mode());
+  out.kappa = m.kappa();
+  out.leader = m.leader();
+  out.controller = m.controller();
+  return out;
+}
+
+msg::Odometry to_wire(const OdometryMessage& m) {
+  return body_to_wire<msg::Odometry>(m.robot_id, m.header, m.body);
+}
+
+OdometryMessage from_wire(const msg::Odometry& m) {
+  return OdometryMessage{static_cast<int>(m.robot_id()), header_from_wire(m.header()),
+                         BodyState{from_wire(m.position()), from_wire(m.velocity())}};
+}
+
+msg::RangeScan to_wire(const ScanMessage& m) {
+  msg::RangeScan out;
+  out.robot_id(static_cast<std::uint32_t>(m.robot_id));
+  out.header(header_to_wire(m.header));
+  out.range_m(std::isfinite(m.range_m) ? m.range_m : -1.0);
+  for (const Vec3& p : m.points) out.points().push_back(to_wire(p));
+  return out;
+}
+
+ScanMessage from_wire(const msg::RangeScan& m) {
+  ScanMessage out;
+  out.robot_id = static_cast<int>(m.robot_id());
+  out.header = header_from_wire(m.header());
+  out.range_m = m.range_m() < 0 ? std::numeric_limits<double>::infinity() : m.range_m();
+  for (const msg::Vector3& p : m.points()) {
+    const Vec3 v = from_wire(p);
+    if (v.allFinite()) out.points.push_back(v);
+  }
+  return out;
+}
+
+msg::Command to_wire(const CommandMessage& m) {
+  msg::Command out;
+  out.robot_id(static_cast<std::uint32_t>(m.robot_id));
+  out.header(header_to_wire(m.header));
+  out.acceleration(to_wire(m.acceleration));
+  out.mode(mode_to_wire(m.mode));
+  out.kappa(m.kappa);
+  out.leader(m.leader);
+  return out;
+}
+
+CommandMessage from_wire(const msg::Command& m) {
+  return CommandMessage{static_cast<int>(m.robot_id()), header_from_wire(m.header()),
+                        from_wire(m.acceleration()), mode_from_wire(m.mode()), m.kappa(), m.leader()};
+}
+
+msg::WorldStatus to_wire(const StatusMessage& m) {
+  msg::WorldStatus out;
+  out.header(header_to_wire(m.header));
+  out.scenario(m.scenario.substr(0, 64));
+  out.clock(m.realtime ? 1 : 0);
+  out.sim_time_s(m.sim_time_s);
+  out.step_s(m.step_s);
+  out.phase(phase_to_wire(m.phase));
+  out.outcome(static_cast<std::uint8_t>(m.outcome));
+  out.robots_expected(static_cast<std::uint32_t>(m.robots_expected));
+  out.robots_alive(static_cast<std::uint32_t>(m.robots_alive));
+  out.min_robot_distance_m(m.min_robot_distance_m);
+  out.min_obstacle_clearance_m(m.min_obstacle_clearance_m);
+  out.run_min_robot_distance_m(m.run_min_robot_distance_m);
+  out.run_min_obstacle_clearance_m(m.run_min_obstacle_clearance_m);
+  for (const CollisionEvent& c : m.collisions) {
+    if (out.collisions().size() >= 64) break;
+    msg::Collision w;
+    w.t_s(c.t_s);
+    w.kind(c.kind == CollisionKind::kRobotRobot ? msg::COLLISION_ROBOT_ROBOT : msg::COLLISION_ROBOT_OBSTACLE);
+    w.robot_a(static_cast<std::uint32_t>(c.robot));
+    w.other(c.other);
+    w.distance_m(c.distance_m);
+    out.collisions().push_back(w);
+  }
+  for (int id : m.lost_robots) {
+    if (out.lost_robots().size() >= 64) break;
+    out.lost_robots().push_back(static_cast<std::uint32_t>(id));
+  }
+  return out;
+}
+
+StatusMessage from_wire(const msg::WorldStatus& m) {
+  StatusMessage out;
+  out.header = header_from_wire(m.header());
+  out.scenario = m.scenario();
+  out.realtime = m.clock() == 1;
+  out.sim_time_s = m.sim_time_s();
+  out.step_s = m.step_s();
+  out.phase = phase_from_wire(m.phase());
+  out.outcome = outcome_from_wire(m.outcome());
+  out.robots_expected = static_cast<int>(m.robots_expected());
+  out.robots_alive = static_cast<int>(m.robots_alive());
+  out.min_robot_distance_m = m.min_robot_distance_m();
+  out.min_obstacle_clearance_m = m.min_obstacle_clearance_m();
+  out.run_min_robot_distance_m = m.run_min_robot_distance_m();
+  out.run_min_obstacle_clearance_m = m.run_min_obstacle_clearance_m();
+  for (const msg::Collision& c : m.collisions()) {
+    CollisionEvent e;
+    e.t_s = c.t_s();
+    e.kind = c.kind() == msg::COLLISION_ROBOT_ROBOT ? CollisionKind::kRobotRobot : CollisionKind::kRobotObstacle;
+    e.robot = static_cast<int>(c.robot_a());
+    e.other = c.other();
+    e.distance_m = c.distance_m();
+    out.collisions.push_back(e);
+  }
+  for (auto id : m.lost_robots()) out.lost_robots.push_back(static_cast<int>(id));
+  return out;
+}
+
+bool finite(const BodyState& body) { return body.position.allFinite() && body.velocity.allFinite(); }
+
+Header HeaderStamper::next(std::int64_t step) {
+  return Header{incarnation_, ++seq_, step, wall_clock_ns()};
+}
+
+}  // namespace erc::dds

@@ -1,0 +1,114 @@
+// Every conversion between the wire types (idl/erc_msgs.idl) and the cores' value types, in both
+// directions, with the checks a receiver applies. The rest of the project sends and receives
+// these values and never touches a generated field.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/dynamics.h"
+#include "common/geometry.h"
+#include "common/run_record.h"
+#include "idl/erc_msgs.h"
+
+namespace erc::dds {
+
+struct Header {
+  std::uint64_t incarnation = 0;
+  std::uint64_t seq = 0;
+  std::int64_t step = 0;
+  std::int64_t stamp_ns = 0;  // sender's wall clock when written
+};
+
+// erc/state
+struct StateMessage {
+  int robot_id = 0;
+  Header header;
+  BodyState body;
+  Mode mode = Mode::kFormation;
+  double kappa = 1.0;
+  int leader = -1;
+  std::string controller;  // cut to 16 characters on the wire
+};
+
+// erc/odometry/<id>
+struct OdometryMessage {
+  int robot_id = 0;
+  Header header;
+  BodyState body;
+};
+
+// erc/scan/<id>
+struct ScanMessage {
+  int robot_id = 0;
+  Header header;
+  double range_m = 0.0;  // +infinity: unlimited (-1 on the wire)
+  std::vector<Vec3> points;
+};
+
+// erc/command
+struct CommandMessage {
+  int robot_id = 0;
+  Header header;
+  Vec3 acceleration = Vec3::Zero();
+  Mode mode = Mode::kFormation;
+  double kappa = 1.0;
+  int leader = -1;
+};
+
+enum class WorldPhase { kUnknown, kWaiting, kRunning, kEnded };
+
+// erc/world_status
+struct StatusMessage {
+  Header header;
+  std::string scenario;  // cut to 64 characters on the wire
+  bool realtime = false;
+  double sim_time_s = 0.0;
+  double step_s = 0.0;
+  WorldPhase phase = WorldPhase::kUnknown;
+  Outcome outcome = Outcome::kRunning;
+  int robots_expected = 0;
+  int robots_alive = 0;
+  double min_robot_distance_m = 0.0;  // at this step
+  double min_obstacle_clearance_m = 0.0;
+  double run_min_robot_distance_m = 0.0;  // over the run so far
+  double run_min_obstacle_clearance_m = 0.0;
+  std::vector<CollisionEvent> collisions;  // at most 64 go on the wire
+  std::vector<int> lost_robots;            // at most 64 go on the wire
+};
+
+Vec3 from_wire(const msg::Vector3& v);
+msg::Vector3 to_wire(const Vec3& v);
+Mode mode_from_wire(std::uint8_t code);  // unknown codes: Mode::kNone
+std::uint8_t mode_to_wire(Mode mode);
+
+msg::RobotState to_wire(const StateMessage& m);
+msg::Odometry to_wire(const OdometryMessage& m);
+msg::RangeScan to_wire(const ScanMessage& m);
+msg::Command to_wire(const CommandMessage& m);
+msg::WorldStatus to_wire(const StatusMessage& m);
+
+StateMessage from_wire(const msg::RobotState& m);
+OdometryMessage from_wire(const msg::Odometry& m);
+// Non-finite points are dropped: a sensor glitch must not reach the controller.
+ScanMessage from_wire(const msg::RangeScan& m);
+CommandMessage from_wire(const msg::Command& m);
+StatusMessage from_wire(const msg::WorldStatus& m);
+
+// Whether a body or command can be used at all (no NaN, no infinity).
+bool finite(const BodyState& body);
+
+// Stamps headers: the writer's incarnation, its next seq, the step, the wall clock.
+class HeaderStamper {
+ public:
+  explicit HeaderStamper(std::uint64_t incarnation) : incarnation_(incarnation) {}
+  Header next(std::int64_t step);
+  std::uint64_t incarnation() const { return incarnation_; }
+
+ private:
+  std::uint64_t incarnation_;
+  std::uint64_t seq_ = 0;
+};
+
+}  // namespace erc::dds
