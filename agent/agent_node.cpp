@@ -177,84 +177,120 @@ class AgentNode {
   // a period for peers' states of the same step, and computes without the late ones.
   // Without odometry it keeps re-publishing its state once a period, and gives up on the world
   // after the timeout.
-  int run_realtime(const std::atomic<bool>& stop) {
-    const double period_s = scenario_.step_s / scenario_.run.time_scale;
-    const double stale_s = std::max(10 * period_s, 0.2);
-    const auto period = std::chrono::duration<double>(period_s);
-    const auto peer_wait = std::chrono::duration<double>(0.5 * period_s);
-    auto last_odometry = Clock::now();
+  enum class RealtimeState { kStarting, kRunning, kEnded, kWorldLost };
+  enum class RealtimeEvent {
+    kEnded,         // the world ended the run, or a signal came
+    kNewStep,       // odometry of a step after the last command's
+    kRepeatedStep,  // odometry of the last command's step again (the world waits for it)
+    kQuiet,         // a period without odometry
+  };
+  struct RealtimeLoop {
+    Clock::time_point last_odometry = Clock::now();
     std::int64_t last_step = -1;  // of the last command
     std::int64_t body_step = 0;   // of `body`
     std::uint64_t odometry_seen = 0;
     BodyState body;
     bool have_state = false;
-    bool reported_startup = false, resend = false;
-    while (!stop) {
-      std::optional<Observation> obs;
-      std::int64_t step = 0;
-      if (last_step < 0 && !reported_startup && now_s() > 0.5 * scenario_.run.startup_timeout_s) {
+    bool reported_startup = false;
+  };
+
+  int run_realtime(const std::atomic<bool>& stop) {
+    RealtimeLoop loop;
+    RealtimeState state = RealtimeState::kStarting;
+    while (state != RealtimeState::kEnded && state != RealtimeState::kWorldLost) {
+      if (state == RealtimeState::kStarting && !loop.reported_startup &&
+          now_s() > 0.5 * scenario_.run.startup_timeout_s) {
         report_startup();
-        reported_startup = true;
+        loop.reported_startup = true;
       }
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        changed_.wait_for(lock, period, [&] {
-          return ended_ || stop || (scan_ && odometry_count_ > odometry_seen);
-        });
-        if (ended_) return 0;
-        const bool fresh = scan_ && odometry_count_ > odometry_seen;
-        odometry_seen = odometry_count_;
+      state = transition(state, next_event(loop, stop), loop);
+    }
+    return state == RealtimeState::kWorldLost ? 1 : 0;
+  }
+
+  // Every transition of the realtime loop.
+  RealtimeState transition(RealtimeState state, RealtimeEvent event, RealtimeLoop& loop) {
+    switch (event) {
+      case RealtimeEvent::kEnded:
+        return RealtimeState::kEnded;
+      case RealtimeEvent::kNewStep:
+        loop.last_odometry = Clock::now();
+        publish_state(loop.body_step, loop.body);
+        if (!may_command()) return state;
+        command(loop);
+        return RealtimeState::kRunning;
+      case RealtimeEvent::kRepeatedStep:
         // The world repeats a step while it waits for commands (the start). Best effort sends a
         // command once: if it left before this writer had matched the world's reader, it is
         // gone, and the world would wait for it forever. A repeated step is answered again.
-        resend = fresh && last_step >= 0 && odometry_->step == last_step;
-        if (resend) last_odometry = Clock::now();
-        if (fresh && odometry_->step > last_step) {
-          body = odometry_->body;
-          step = body_step = odometry_->step;
-          have_state = true;
-          last_odometry = Clock::now();
-          lock.unlock();
-          publish_state(step, body);
-          lock.lock();
-          // The swarm starts together: no command until every peer has been heard (the world
-          // keeps publishing the start meanwhile), unless the start-up timeout runs out.
-          if (!peers_.heard_from_all()) {
-            if (std::chrono::duration<double>(Clock::now() - epoch_).count() < scenario_.run.startup_timeout_s) continue;
-          }
-          last_step = step;
-          changed_.wait_for(lock, peer_wait, [&] {
-            for (int peer : peers_.peer_ids()) {
-              const PeerSample* s = peers_.latest(peer);
-              if (s == nullptr || s->step < step) return ended_ || stop;
-            }
-            return true;
-          });
-          // A late peer's state is older than our own by whole steps: the controller's age.
-          std::vector<PeerState> peers = peers_.fresh_peers(now_s(), stale_s);
-          for (PeerState& p : peers) {
-            p.age_s = static_cast<double>(std::max<std::int64_t>(0, step - peers_.latest(p.id)->step)) * scenario_.step_s;
-          }
-          obs = make_observation(step, body, scan_->points, std::move(peers));
-        }
-      }
-      if (obs) {
-        const Decision d = controller_->compute(*obs);
-        last_ = d;
-        publish_command(step, d);
-        continue;
-      }
-      if (resend) publish_command(last_step, last_);
-      if (have_state) publish_state(body_step, body);  // keep peers and monitors informed
-      const double silent_s = std::chrono::duration<double>(Clock::now() - last_odometry).count();
-      const double limit_s = last_step < 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
-      if (silent_s > limit_s) {
-        std::fprintf(stderr, "erc-agent %d: no odometry for %.1f s: world lost\n", id_, silent_s);
-        return 1;
-      }
+        loop.last_odometry = Clock::now();
+        publish_command(loop.last_step, last_);
+        break;
+      case RealtimeEvent::kQuiet:
+        break;
     }
-    return 0;
+    if (loop.have_state) publish_state(loop.body_step, loop.body);  // keep peers and monitors informed
+    return world_silent(loop) ? RealtimeState::kWorldLost : state;
   }
+
+  // Waits at most a period for odometry (with a scan in hand).
+  RealtimeEvent next_event(RealtimeLoop& loop, const std::atomic<bool>& stop) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, std::chrono::duration<double>(period_s()), [&] {
+      return ended_ || stop || (scan_ && odometry_count_ > loop.odometry_seen);
+    });
+    if (ended_ || stop) return RealtimeEvent::kEnded;
+    const bool fresh = scan_ && odometry_count_ > loop.odometry_seen;
+    loop.odometry_seen = odometry_count_;
+    if (!fresh) return RealtimeEvent::kQuiet;
+    if (odometry_->step == loop.last_step) return RealtimeEvent::kRepeatedStep;
+    loop.body = odometry_->body;
+    loop.body_step = odometry_->step;
+    loop.have_state = true;
+    return RealtimeEvent::kNewStep;
+  }
+
+  // The swarm starts together: no command until every peer has been heard (the world keeps
+  // publishing the start meanwhile), unless the start-up timeout runs out.
+  bool may_command() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return peers_.heard_from_all() ||
+           std::chrono::duration<double>(Clock::now() - epoch_).count() >= scenario_.run.startup_timeout_s;
+  }
+
+  // Computes and publishes the command for the step of `loop.body`.
+  void command(RealtimeLoop& loop) {
+    const std::int64_t step = loop.last_step = loop.body_step;
+    Observation obs;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait_for(lock, std::chrono::duration<double>(0.5 * period_s()), [&] {
+        for (int peer : peers_.peer_ids()) {
+          const PeerSample* s = peers_.latest(peer);
+          if (s == nullptr || s->step < step) return ended_;
+        }
+        return true;
+      });
+      // A late peer's state is older than our own by whole steps: the controller's age.
+      std::vector<PeerState> peers = peers_.fresh_peers(now_s(), std::max(10 * period_s(), 0.2));
+      for (PeerState& p : peers) {
+        p.age_s = static_cast<double>(std::max<std::int64_t>(0, step - peers_.latest(p.id)->step)) * scenario_.step_s;
+      }
+      obs = make_observation(step, loop.body, scan_->points, std::move(peers));
+    }
+    last_ = controller_->compute(obs);
+    publish_command(step, last_);
+  }
+
+  bool world_silent(const RealtimeLoop& loop) const {
+    const double silent_s = std::chrono::duration<double>(Clock::now() - loop.last_odometry).count();
+    const double limit_s = loop.last_step < 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
+    if (silent_s <= limit_s) return false;
+    std::fprintf(stderr, "erc-agent %d: no odometry for %.1f s: world lost\n", id_, silent_s);
+    return true;
+  }
+
+  double period_s() const { return scenario_.step_s / scenario_.run.time_scale; }
 
   // A start that takes long is nearly always discovery: say what this agent has heard and
   // which endpoints have matched, so that the log shows which link is missing.
