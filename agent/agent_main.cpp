@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    erc::agent::check_robot_id(scenario, robot_id);
     return erc::agent::run_agent_node(scenario, {domain, profiles, robot_id}, g_stop);
   } catch (const std::exception& e) {
     std::cerr << "erc-agent " << robot_id << ": " << e.what() << "\n";

@@ -56,7 +56,6 @@ class AgentNode {
                      [this](const msg::RangeScan& m, const dds::fdds::SampleInfo&) { on_scan(m); }),
         status_reader_(participant_, dds::kWorldStatusTopic, "lockstep_reader",
                        [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo&) { on_status(m); }) {
-    if (scenario.index_of(id_) < 0) throw std::invalid_argument("robot id " + std::to_string(id_) + " is not in the scenario");
   }
 
   int run(const std::atomic<bool>& stop) { return lockstep_ ? run_lockstep(stop) : run_realtime(stop); }
@@ -348,8 +347,17 @@ class AgentNode {
 
 }  // namespace
 
+void check_robot_id(const Scenario& scenario, int robot_id) {
+  if (scenario.index_of(robot_id) >= 0) return;
+  std::string ids;
+  for (int id : swarm_ids(scenario)) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+  throw std::invalid_argument("--id: expected one of the robot ids of scenario " + scenario.name + " (" + ids +
+                              "), found " + std::to_string(robot_id));
+}
+
 int run_agent_node(const Scenario& scenario, const AgentNodeOptions& options,
                    const std::atomic<bool>& stop) {
+  check_robot_id(scenario, options.robot_id);  // before any participant: an unknown id would take the world's
   AgentNode node(scenario, options);
   return node.run(stop);
 }

@@ -15,7 +15,10 @@ struct AgentNodeOptions {
   int robot_id = 0;
 };
 
-// Runs until the world ends the run (returns 0), or the world is lost (returns 1).
+// Throws std::invalid_argument, naming the scenario's ids, if `robot_id` is not among them.
+void check_robot_id(const Scenario& scenario, int robot_id);
+
+// Checks the robot id first, then creates the participant. Runs until the world ends the run (returns 0), or the world is lost (returns 1).
 int run_agent_node(const Scenario& scenario, const AgentNodeOptions& options,
                    const std::atomic<bool>& stop);
 

@@ -17,5 +17,16 @@ cat "$WORK/out2" "$WORK/out3"
 [ $rc -eq 2 ] && [ $rc3 -eq 2 ] || fail "exit codes $rc $rc3"
 grep -q "controller.lambda: expected a number > 2, found 1" "$WORK/out2" || fail "override message"
 grep -q "missing.yaml: cannot read" "$WORK/out3" || fail "missing file message"
+# An unknown robot id is refused before any DDS participant exists: with a profiles file that
+# does not exist, a participant would fail on it, so only the id check can speak here.
+set +e
+"$ERC_BUILD/agent/erc-agent" "$SCEN/paper-pentagon.yaml" --id 7 --domain "$ERC_DOMAIN" \
+  --dds-profiles "$WORK/no-such-profiles.xml" > "$WORK/out4" 2>&1; rc=$?
+set -e
+cat "$WORK/out4"
+[ $rc -eq 2 ] || fail "unknown --id: exit code $rc, expected 2"
+[ "$(wc -l < "$WORK/out4")" -eq 1 ] || fail "unknown --id: expected one line"
+grep -qx "erc-agent 7: --id: expected one of the robot ids of scenario paper-pentagon (0, 1, 2, 3, 4), found 7" \
+  "$WORK/out4" || fail "unknown --id message"
 assert_no_leftovers
 echo PASS
