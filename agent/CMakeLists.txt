@@ -7,6 +7,14 @@ add_library(erc_agent_core STATIC
 add_library(erc::agent_core ALIAS erc_agent_core)
 target_link_libraries(erc_agent_core PUBLIC erc::core)
 
-# erc-agent: one robot's process, a thin DDS edge around the controller.
-add_executable(erc-agent agent_main.cpp agent_node.cpp)
-target_link_libraries(erc-agent PRIVATE erc::agent_core erc::dds CLI11::CLI11)
+# erc::agent_node: one robot's DDS edge and erc-agent's whole program (agent_main), for programs
+# that register controllers of their own.
+add_library(erc_agent_node STATIC
+  agent_main.cpp
+  agent_node.cpp)
+add_library(erc::agent_node ALIAS erc_agent_node)
+target_link_libraries(erc_agent_node PUBLIC erc::agent_core erc::dds PRIVATE CLI11::CLI11)
+
+# erc-agent: one robot's process.
+add_executable(erc-agent erc_agent.cpp)
+target_link_libraries(erc-agent PRIVATE erc::agent_node)

@@ -1,22 +1,26 @@
-// erc-agent: one robot's onboard software, as its own process.
+#include "agent/agent_main.h"
+
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <csignal>
 #include <iostream>
 
 #include "agent/agent_node.h"
+#include "agent/controller.h"
 #include "common/dds/dds_node.h"
 #include "common/scenario.h"
 
+namespace erc::agent {
 namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 }  // namespace
 
-int main(int argc, char** argv) {
+int agent_main(int argc, char** argv) {
   CLI::App app{"erc-agent: one robot of a swarm. Reads its own odometry and range scan and its\n"
                "peers' states over DDS, runs its controller, publishes its state and command.\n"
                "Exit code: 0 the run ended, 1 the world was lost, 2 bad input or failed start."};
-  std::string scenario_path, profiles = erc::dds::default_profiles_path();
+  std::string scenario_path, profiles = dds::default_profiles_path();
   std::vector<std::string> overrides;
   int domain = 0, robot_id = -1;
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
@@ -24,16 +28,25 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  // Runs while parsing, before the required options are checked, like --help.
+  app.add_flag_callback(
+      "--list-controllers",
+      [] {
+        for (const std::string& name : controller_names()) std::cout << name << "\n";
+        throw CLI::Success();
+      },
+      "print the controller names this program runs (built-in and registered), one per line");
   CLI11_PARSE(app, argc, argv);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
-    erc::agent::check_robot_id(scenario, robot_id);
-    return erc::agent::run_agent_node(scenario, {domain, profiles, robot_id}, g_stop);
+    const Scenario scenario = load_scenario(scenario_path, overrides);
+    return run_agent_node(scenario, {domain, profiles, robot_id}, g_stop);
   } catch (const std::exception& e) {
     std::cerr << "erc-agent " << robot_id << ": " << e.what() << "\n";
     return 2;
   }
 }
+
+}  // namespace erc::agent

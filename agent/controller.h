@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -66,7 +67,14 @@ class Controller {
   virtual Decision compute(const Observation& obs) = 0;
 };
 
-// `erc`, `apf` or `iapf`; anything else throws std::invalid_argument listing the known names.
+// A controller from outside the project, registered by name before the run starts (a program
+// built on agent_main, agent/agent_main.h). A scenario selects it as `external:NAME`.
+using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;
+void register_controller(const std::string& name, ControllerFactory factory);
+inline constexpr const char* kExternalPrefix = "external:";
+
+// `erc`, `apf`, `iapf`, or `external:NAME` of a registered controller; anything else throws
+// std::invalid_argument listing the names there are.
 std::unique_ptr<Controller> make_controller(const ControllerContext& context);
 
 // With params.slot_assignment: once the robot sees every peer (at the start, all at rest), it
@@ -74,5 +82,7 @@ std::unique_ptr<Controller> make_controller(const ControllerContext& context);
 // true once the offsets are final (always true without the option).
 bool settle_slots(ControllerContext& ctx, const Observation& obs, bool& settled);
 const std::vector<std::string>& known_controllers();
+// The built-in names, then `external:NAME` of every registered controller (sorted by name).
+std::vector<std::string> controller_names();
 
 }  // namespace erc::agent

@@ -175,13 +175,34 @@ const std::vector<std::string>& known_controllers() {
   return names;
 }
 
+namespace {
+std::map<std::string, ControllerFactory>& registry() {
+  static std::map<std::string, ControllerFactory> factories;
+  return factories;
+}
+}  // namespace
+
+void register_controller(const std::string& name, ControllerFactory factory) {
+  registry()[name] = std::move(factory);
+}
+
+std::vector<std::string> controller_names() {
+  std::vector<std::string> names = known_controllers();
+  for (const auto& [name, factory] : registry()) names.push_back(kExternalPrefix + name);
+  return names;
+}
+
 std::unique_ptr<Controller> make_controller(const ControllerContext& context) {
   const std::string& name = context.params.name;
+  if (name.rfind(kExternalPrefix, 0) == 0) {
+    const auto it = registry().find(name.substr(std::string(kExternalPrefix).size()));
+    if (it != registry().end()) return it->second(context);
+  }
   if (name == "erc") return std::make_unique<ErcController>(context);
   if (name == "apf") return std::make_unique<BaselineController>(context, Baseline::kApf);
   if (name == "iapf") return std::make_unique<BaselineController>(context, Baseline::kIapf);
   std::string known;
-  for (const std::string& n : known_controllers()) known += (known.empty() ? "" : ", ") + n;
+  for (const std::string& n : controller_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown controller '" + name + "': expected one of " + known);
 }
 

@@ -28,5 +28,15 @@ cat "$WORK/out4"
 [ "$(wc -l < "$WORK/out4")" -eq 1 ] || fail "unknown --id: expected one line"
 grep -qx "erc-agent 7: --id: expected one of the robot ids of scenario paper-pentagon (0, 1, 2, 3, 4), found 7" \
   "$WORK/out4" || fail "unknown --id message"
+# An agent program that does not run the scenario's controller: refused before anything starts.
+printf '#!/bin/sh\necho apf\n' > "$WORK/apf-only"
+chmod +x "$WORK/apf-only"
+set +e
+"$LAUNCH" "$SCEN/paper-pentagon.yaml" --agent-bin "$WORK/apf-only" --domain "$ERC_DOMAIN" > "$WORK/out5" 2>&1; rc=$?
+set -e
+cat "$WORK/out5"
+[ $rc -eq 2 ] || fail "--agent-bin: exit code $rc, expected 2"
+grep -qx "erc-launch: --agent-bin $WORK/apf-only: expected a program that runs controller erc, found one that lists apf" \
+  "$WORK/out5" || fail "--agent-bin message"
 assert_no_leftovers
 echo PASS

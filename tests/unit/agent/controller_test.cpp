@@ -1,0 +1,67 @@
+#include "agent/controller.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace erc::agent {
+namespace {
+
+class FixedController final : public Controller {
+ public:
+  explicit FixedController(int self_id) : self_id_(self_id) {}
+  Decision compute(const Observation&) override {
+    Decision d;
+    d.leader = self_id_;
+    return d;
+  }
+
+ private:
+  int self_id_;
+};
+
+ControllerContext context_named(const std::string& name) {
+  ControllerContext ctx;
+  ctx.self_id = 7;
+  ctx.params.name = name;
+  return ctx;
+}
+
+TEST(ControllerRegistry, ExternalNameFindsTheRegisteredFactory) {
+  register_controller("fixed", [](const ControllerContext& ctx) { return std::make_unique<FixedController>(ctx.self_id); });
+  const auto controller = make_controller(context_named("external:fixed"));
+  EXPECT_EQ(controller->compute(Observation{}).leader, 7);
+  const std::vector<std::string> names = controller_names();
+  ASSERT_EQ(names.size(), 4u);
+  EXPECT_EQ(names[0], "erc");
+  EXPECT_EQ(names[3], "external:fixed");
+}
+
+TEST(ControllerRegistry, MissingExternalNameListsTheRegisteredOnes) {
+  register_controller("fixed", [](const ControllerContext& ctx) { return std::make_unique<FixedController>(ctx.self_id); });
+  try {
+    make_controller(context_named("external:nobody"));
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "unknown controller 'external:nobody': expected one of erc, apf, iapf, external:fixed");
+  }
+}
+
+TEST(ControllerRegistry, BuiltInNamesAreNotLookedUpInTheRegistry) {
+  EXPECT_THROW(make_controller(context_named("fixed")), std::invalid_argument);
+}
+
+TEST(MakeObservation, SortsPeersById) {
+  const Observation obs = make_observation(3, BodyState{Vec3(1, 2, 0), Vec3(0, 1, 0)}, {Vec3(5, 5, 0)},
+                                           {{4, Vec3::Zero(), Vec3::Zero(), 0.0}, {2, Vec3::Zero(), Vec3::Zero(), 0.0}});
+  EXPECT_EQ(obs.step, 3);
+  EXPECT_EQ(obs.position, Vec3(1, 2, 0));
+  EXPECT_EQ(obs.velocity, Vec3(0, 1, 0));
+  ASSERT_EQ(obs.peers.size(), 2u);
+  EXPECT_EQ(obs.peers[0].id, 2);
+  EXPECT_EQ(obs.peers[1].id, 4);
+  ASSERT_EQ(obs.obstacle_points.size(), 1u);
+}
+
+}  // namespace
+}  // namespace erc::agent
