@@ -7,9 +7,10 @@ add_library(erc_core STATIC
   dynamics.cpp
   lockstep.cpp)
 add_library(erc::core ALIAS erc_core)
-target_include_directories(erc_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(erc_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(erc_core PUBLIC Eigen3::Eigen yaml-cpp)
-target_compile_definitions(erc_core PUBLIC ERC_SOURCE_DIR="${ERC_SOURCE_DIR}")
+# Only in the build tree: an installed program finds its data next to itself (common/dds/dds_node.h).
+target_compile_definitions(erc_core PUBLIC $<BUILD_INTERFACE:ERC_SOURCE_DIR="${ERC_SOURCE_DIR}">)
 
 # erc::dds: the DDS edge (common/dds/).
 add_subdirectory(dds)

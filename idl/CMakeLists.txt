@@ -14,5 +14,5 @@ add_library(erc::msgs ALIAS erc_msgs)
 # Generated code is not ours to keep warning-free.
 target_compile_options(erc_msgs PRIVATE -w)
 set_target_properties(erc_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(erc_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(erc_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 target_link_libraries(erc_msgs PUBLIC fastcdr fastrtps)

@@ -34,3 +34,5 @@ erc_integration_test(monitor_dashboard)
 set_tests_properties(integration.monitor_dashboard PROPERTIES SKIP_RETURN_CODE 77)
 erc_integration_test(experiment)
 erc_integration_test(plots)
+# Installs into a temporary prefix and builds the example controller against it.
+erc_integration_test(package)

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <mutex>
 #include <random>
 #include <set>
@@ -10,6 +11,12 @@ namespace erc::dds {
 
 std::string default_profiles_path() {
   if (const char* env = std::getenv("ERC_DDS_PROFILES"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = program.parent_path() / "../share/erc/dds/erc_profiles.xml";
+    if (std::filesystem::exists(installed, ec)) return installed.lexically_normal().string();
+  }
   return std::string(ERC_SOURCE_DIR) + "/deploy/dds/erc_profiles.xml";
 }
 

@@ -43,7 +43,8 @@ inline std::string robot_topic(const char* base, int robot_id) {
 inline constexpr const char* kCommandTopic = "erc/command";
 inline constexpr const char* kWorldStatusTopic = "erc/world_status";
 
-// The profiles file: ERC_DDS_PROFILES if set, else the one shipped in deploy/dds/.
+// The profiles file, the first of: $ERC_DDS_PROFILES; ../share/erc/dds/erc_profiles.xml next to
+// the running program (an installed copy); the source tree's deploy/dds/erc_profiles.xml.
 std::string default_profiles_path();
 // Random per process start; never 0.
 std::uint64_t new_incarnation();

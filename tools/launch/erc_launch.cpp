@@ -30,11 +30,16 @@ namespace {
 volatile sig_atomic_t g_signal = 0;
 void on_signal(int sig) { g_signal = sig; }
 
-// The program as built, or from ERC_BIN_DIR when set (installed copies, another build).
+// The program from ERC_BIN_DIR when set (another build); else next to this one, if there (an
+// installed copy); else as built.
 std::string program_path(const char* built) {
+  const std::string name = std::filesystem::path(built).filename().string();
   if (const char* dir = std::getenv("ERC_BIN_DIR"); dir != nullptr && *dir != '\0') {
-    return std::string(dir) + "/" + std::filesystem::path(built).filename().string();
+    return std::string(dir) + "/" + name;
   }
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && access((self.parent_path() / name).c_str(), X_OK) == 0) return (self.parent_path() / name).string();
   return built;
 }
 
@@ -72,6 +77,27 @@ std::string describe(int status) {
   return "stopped";
 }
 
+// The controller names `agent_bin --list-controllers` prints, one per line.
+std::vector<std::string> agent_controllers(const std::string& agent_bin) {
+  const std::string command = "'" + agent_bin + "' --list-controllers 2>/dev/null";
+  FILE* out = popen(command.c_str(), "r");
+  if (out == nullptr) throw std::runtime_error(agent_bin + ": cannot run: " + std::strerror(errno));
+  std::vector<std::string> names;
+  std::string line;
+  for (int c; (c = std::fgetc(out)) != EOF;) {
+    if (c != '\n') {
+      line += static_cast<char>(c);
+    } else if (!line.empty()) {
+      names.push_back(line);
+      line.clear();
+    }
+  }
+  if (!line.empty()) names.push_back(line);
+  const int status = pclose(out);
+  if (status != 0) throw std::runtime_error(agent_bin + " --list-controllers: " + describe(status));
+  return names;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,6 +106,7 @@ int main(int argc, char** argv) {
                "Exit code: 0 success, 1 collision, timeout or agent lost, 2 bad input or failed\n"
                "start, 130 interrupted."};
   std::string scenario_path, clock, update, summary_path, record_dir, profiles;
+  std::string agent_bin = program_path(ERC_AGENT_BIN);
   double time_scale = 0.0, pace = -1.0;
   std::vector<std::string> overrides;
   int domain = 0;
@@ -96,6 +123,7 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary_path, "write the run's summary JSON to this file");
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml to this directory");
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file (default: the loopback profiles)");
+  app.add_option("--agent-bin", agent_bin, "the agent program to start for every robot (default: the built erc-agent)");
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--monitor", monitor, "show the live dashboard (erc-monitor) on this terminal while the swarm runs");
   CLI11_PARSE(app, argc, argv);
@@ -124,7 +152,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string world_bin = program_path(ERC_WORLD_BIN);
-  const std::string agent_bin = program_path(ERC_AGENT_BIN);
   const std::string monitor_bin = program_path(ERC_MONITOR_BIN);
   std::vector<std::string> bins = {world_bin, agent_bin};
   if (monitor) bins.push_back(monitor_bin);
@@ -133,6 +160,20 @@ int main(int argc, char** argv) {
       std::cerr << "erc-launch: " << bin << ": not an executable program: " << std::strerror(errno) << "\n";
       return 2;
     }
+  }
+  // The agent program must know the scenario's controller, or every robot would fail to start.
+  try {
+    const std::vector<std::string> names = agent_controllers(agent_bin);
+    if (std::find(names.begin(), names.end(), scenario.controller.name) == names.end()) {
+      std::string listed;
+      for (const std::string& n : names) listed += (listed.empty() ? "" : ", ") + n;
+      std::cerr << "erc-launch: --agent-bin " << agent_bin << ": expected a program that runs controller "
+                << scenario.controller.name << ", found one that lists " << (listed.empty() ? "none" : listed) << "\n";
+      return 2;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "erc-launch: " << e.what() << "\n";
+    return 2;
   }
   // Children read the resolved scenario, so all of them run exactly what was validated here.
   char tmpl[] = "/tmp/erc-launch-XXXXXX";

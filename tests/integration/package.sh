@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The install package: install into a temporary prefix, build the example controller against it
+# with find_package(erc), and run a swarm whose every robot is the example agent.
+source "$(dirname "$0")/lib.sh"
+isolate "$@"
+prefix=$WORK/prefix
+cmake --install "$ERC_BUILD" --prefix "$prefix" > "$WORK/install.log" || { cat "$WORK/install.log"; fail "install"; }
+for f in bin/erc-agent bin/erc-world bin/erc-launch share/erc/dds/erc_profiles.xml \
+         share/erc/scenarios/paper-pentagon.yaml lib/cmake/erc/ercConfig.cmake include/erc/idl/erc_msgs.h \
+         include/erc/agent/agent_main.h include/erc/common/dds/wire.h; do
+  [ -e "$prefix/$f" ] || fail "not installed: $f"
+done
+cmake -S "$ERC_TOP/tests/package/example_controller" -B "$WORK/example" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$WORK/configure.log" 2>&1 || { cat "$WORK/configure.log"; fail "configure"; }
+cmake --build "$WORK/example" -j2 > "$WORK/build.log" 2>&1 || { cat "$WORK/build.log"; fail "build"; }
+agent=$WORK/example/example-agent
+"$agent" --list-controllers > "$WORK/names"
+cat "$WORK/names"
+[ "$(cat "$WORK/names")" = "$(printf 'erc\napf\niapf\nexternal:example')" ] || fail "--list-controllers"
+# The installed launcher starts the installed world; every robot is the example agent.
+# (The scenario names a built-in controller until scenarios accept controller.name: external:NAME.)
+set +e
+"$prefix/bin/erc-launch" "$ERC_TOP/tests/package/open-field.yaml" --agent-bin "$agent" --domain "$ERC_DOMAIN" \
+  --summary "$WORK/summary.json" --quiet > "$WORK/out" 2>&1; rc=$?
+set -e
+cat "$WORK/out"
+[ $rc -eq 0 ] || fail "exit code $rc, expected 0"
+[ "$(json "$WORK/summary.json" outcome)" = success ] || fail "outcome"
+assert_no_leftovers
+echo PASS
