@@ -11,9 +11,10 @@
 
 #include "agent/controller.h"
 #include "agent/peer_table.h"
-#include "common/dds_node.h"
+#include "common/dds/dds_node.h"
 #include "common/dynamics.h"
-#include "common/wire.h"
+#include "common/dds/wire.h"
+#include "common/lockstep.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
 namespace erc::agent {
@@ -33,6 +34,7 @@ class AgentNode {
       : scenario_(scenario),
         id_(options.robot_id),
         lockstep_(scenario.run.clock == ClockMode::kLockstep),
+        schedule_(scenario),
         controller_(make_controller(make_context(scenario, options.robot_id))),
         peers_(options.robot_id, swarm_ids(scenario)),
         incarnation_(dds::new_incarnation()),
@@ -54,7 +56,6 @@ class AgentNode {
                      [this](const msg::RangeScan& m, const dds::fdds::SampleInfo&) { on_scan(m); }),
         status_reader_(participant_, dds::kWorldStatusTopic, "lockstep_reader",
                        [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo&) { on_status(m); }) {
-    if (scenario.index_of(id_) < 0) throw std::invalid_argument("robot id " + std::to_string(id_) + " is not in the scenario");
   }
 
   int run(const std::atomic<bool>& stop) { return lockstep_ ? run_lockstep(stop) : run_realtime(stop); }
@@ -63,89 +64,53 @@ class AgentNode {
   double now_s() const { return std::chrono::duration<double>(Clock::now() - epoch_).count(); }
 
   void on_state(const msg::RobotState& m) {
-    PeerSample s;
-    s.id = static_cast<int>(m.robot_id());
-    if (s.id == id_) return;  // our own samples come back to us
-    s.incarnation = m.header().incarnation();
-    s.seq = m.header().seq();
-    s.step = m.header().step();
-    s.stamp_ns = m.header().stamp_ns();
-    s.position = dds::from_wire(m.position());
-    s.velocity = dds::from_wire(m.velocity());
-    s.mode = dds::mode_from_wire(m.mode());
-    s.kappa = m.kappa();
-    s.leader = m.leader();
+    const dds::StateMessage s = dds::from_wire(m);
+    if (s.robot_id == id_) return;  // our own samples come back to us
+    const PeerSample sample{s.robot_id,         s.header.incarnation, s.header.seq,
+                            s.header.step,      s.header.stamp_ns,    s.body.position,
+                            s.body.velocity,    s.mode,               s.kappa,
+                            s.leader};
     std::lock_guard<std::mutex> lock(mutex_);
-    if (accepted(peers_.update(s, now_s()))) changed_.notify_all();
+    if (accepted(peers_.update(sample, now_s()))) changed_.notify_all();
   }
   void on_odometry(const msg::Odometry& m) {
-    if (static_cast<int>(m.robot_id()) != id_ || !dds::all_finite(m.position()) ||
-        !dds::all_finite(m.velocity())) {
-      return;
-    }
+    const dds::OdometryMessage o = dds::from_wire(m);
+    if (o.robot_id != id_ || !dds::finite(o.body)) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::int64_t step = m.header().step();
-    if (odometry_ && step < odometry_->step) return;
-    odometry_ = Odometry{step, BodyState{dds::from_wire(m.position()), dds::from_wire(m.velocity())}};
+    if (odometry_ && o.header.step < odometry_->step) return;
+    odometry_ = Odometry{o.header.step, o.body};
     ++odometry_count_;
     changed_.notify_all();
   }
   void on_scan(const msg::RangeScan& m) {
-    if (static_cast<int>(m.robot_id()) != id_) return;
-    std::vector<Vec3> points;
-    for (const msg::Vector3& p : m.points()) {
-      if (dds::all_finite(p)) points.push_back(dds::from_wire(p));
-    }
+    dds::ScanMessage s = dds::from_wire(m);
+    if (s.robot_id != id_) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::int64_t step = m.header().step();
-    if (scan_ && step < scan_->step) return;
-    scan_ = Scan{step, std::move(points)};
+    if (scan_ && s.header.step < scan_->step) return;
+    scan_ = Scan{s.header.step, std::move(s.points)};
     changed_.notify_all();
   }
   void on_status(const msg::WorldStatus& m) {
+    const dds::StatusMessage s = dds::from_wire(m);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (m.phase() == msg::PHASE_ENDED) ended_ = true;
+    if (s.phase == dds::WorldPhase::kEnded) ended_ = true;
     changed_.notify_all();
   }
 
   void publish_state(std::int64_t step, const BodyState& body) {
-    msg::RobotState m;
-    m.robot_id(static_cast<std::uint32_t>(id_));
-    m.header(state_stamper_.next(step));
-    m.position(dds::to_wire(body.position));
-    m.velocity(dds::to_wire(body.velocity));
-    m.mode(dds::mode_to_wire(last_.mode));
-    m.kappa(last_.kappa);
-    m.leader(last_.leader);
-    m.controller(scenario_.controller.name.substr(0, 16));
+    msg::RobotState m = dds::to_wire(dds::StateMessage{id_, state_stamper_.next(step), body, last_.mode,
+                                                       last_.kappa, last_.leader, scenario_.controller.name});
     state_writer_.write(m);
   }
   void publish_command(std::int64_t step, const Decision& d) {
-    msg::Command m;
-    m.robot_id(static_cast<std::uint32_t>(id_));
-    m.header(command_stamper_.next(step));
-    m.acceleration(dds::to_wire(d.acceleration));
-    m.mode(dds::mode_to_wire(d.mode));
-    m.kappa(d.kappa);
-    m.leader(d.leader);
+    msg::Command m = dds::to_wire(
+        dds::CommandMessage{id_, command_stamper_.next(step), d.acceleration, d.mode, d.kappa, d.leader});
     command_writer_.write(m);
-  }
-
-  Observation observe(const BodyState& body, std::int64_t step, std::vector<Vec3> points,
-                      std::vector<PeerState> peers) const {
-    Observation obs;
-    obs.step = step;
-    obs.position = body.position;
-    obs.velocity = body.velocity;
-    obs.peers = std::move(peers);
-    obs.obstacle_points = std::move(points);
-    return obs;
   }
 
   // Lockstep: odometry and scan of step k in hand, publish the state for k (simultaneous), wait
   // for every peer's state of the step it must see, compute, command.
   int run_lockstep(const std::atomic<bool>& stop) {
-    const bool sequential = scenario_.run.update == UpdateOrder::kSequential;
     const BodyLimits limits{scenario_.v_max_mps, scenario_.u_max_mps2};
     std::int64_t step = 0;
     bool published_initial = false;
@@ -170,13 +135,13 @@ class AgentNode {
         body = odometry_->body;
         points = scan_->points;
       }
-      if (!sequential || !published_initial) publish_state(step, body);
+      if (!schedule_.predicts_next_state() || !published_initial) publish_state(step, body);
       published_initial = true;
 
       std::vector<PeerState> seen;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        auto needed_step = [&](int peer) { return sequential && peer < id_ ? step + 1 : step; };
+        auto needed_step = [&](int peer) { return schedule_.peer_step_seen(id_, peer, step); };
         changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
           if (ended_ || stop) return true;
           for (int peer : peers_.peer_ids()) {
@@ -194,10 +159,10 @@ class AgentNode {
           }
         }
       }
-      const Decision d = controller_->compute(observe(body, step, std::move(points), std::move(seen)));
+      const Decision d = controller_->compute(make_observation(step, body, std::move(points), std::move(seen)));
       last_ = d;
       publish_command(step, d);
-      if (sequential) {
+      if (schedule_.predicts_next_state()) {
         // Robots after us wait for our step k+1 state: the world will integrate exactly this.
         integrate(body, d.acceleration, scenario_.step_s, limits);
         publish_state(step + 1, body);
@@ -211,84 +176,120 @@ class AgentNode {
   // a period for peers' states of the same step, and computes without the late ones.
   // Without odometry it keeps re-publishing its state once a period, and gives up on the world
   // after the timeout.
-  int run_realtime(const std::atomic<bool>& stop) {
-    const double period_s = scenario_.step_s / scenario_.run.time_scale;
-    const double stale_s = std::max(10 * period_s, 0.2);
-    const auto period = std::chrono::duration<double>(period_s);
-    const auto peer_wait = std::chrono::duration<double>(0.5 * period_s);
-    auto last_odometry = Clock::now();
+  enum class RealtimeState { kStarting, kRunning, kEnded, kWorldLost };
+  enum class RealtimeEvent {
+    kEnded,         // the world ended the run, or a signal came
+    kNewStep,       // odometry of a step after the last command's
+    kRepeatedStep,  // odometry of the last command's step again (the world waits for it)
+    kQuiet,         // a period without odometry
+  };
+  struct RealtimeLoop {
+    Clock::time_point last_odometry = Clock::now();
     std::int64_t last_step = -1;  // of the last command
     std::int64_t body_step = 0;   // of `body`
     std::uint64_t odometry_seen = 0;
     BodyState body;
     bool have_state = false;
-    bool reported_startup = false, resend = false;
-    while (!stop) {
-      std::optional<Observation> obs;
-      std::int64_t step = 0;
-      if (last_step < 0 && !reported_startup && now_s() > 0.5 * scenario_.run.startup_timeout_s) {
+    bool reported_startup = false;
+  };
+
+  int run_realtime(const std::atomic<bool>& stop) {
+    RealtimeLoop loop;
+    RealtimeState state = RealtimeState::kStarting;
+    while (state != RealtimeState::kEnded && state != RealtimeState::kWorldLost) {
+      if (state == RealtimeState::kStarting && !loop.reported_startup &&
+          now_s() > 0.5 * scenario_.run.startup_timeout_s) {
         report_startup();
-        reported_startup = true;
+        loop.reported_startup = true;
       }
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        changed_.wait_for(lock, period, [&] {
-          return ended_ || stop || (scan_ && odometry_count_ > odometry_seen);
-        });
-        if (ended_) return 0;
-        const bool fresh = scan_ && odometry_count_ > odometry_seen;
-        odometry_seen = odometry_count_;
+      state = transition(state, next_event(loop, stop), loop);
+    }
+    return state == RealtimeState::kWorldLost ? 1 : 0;
+  }
+
+  // Every transition of the realtime loop.
+  RealtimeState transition(RealtimeState state, RealtimeEvent event, RealtimeLoop& loop) {
+    switch (event) {
+      case RealtimeEvent::kEnded:
+        return RealtimeState::kEnded;
+      case RealtimeEvent::kNewStep:
+        loop.last_odometry = Clock::now();
+        publish_state(loop.body_step, loop.body);
+        if (!may_command()) return state;
+        command(loop);
+        return RealtimeState::kRunning;
+      case RealtimeEvent::kRepeatedStep:
         // The world repeats a step while it waits for commands (the start). Best effort sends a
         // command once: if it left before this writer had matched the world's reader, it is
         // gone, and the world would wait for it forever. A repeated step is answered again.
-        resend = fresh && last_step >= 0 && odometry_->step == last_step;
-        if (resend) last_odometry = Clock::now();
-        if (fresh && odometry_->step > last_step) {
-          body = odometry_->body;
-          step = body_step = odometry_->step;
-          have_state = true;
-          last_odometry = Clock::now();
-          lock.unlock();
-          publish_state(step, body);
-          lock.lock();
-          // The swarm starts together: no command until every peer has been heard (the world
-          // keeps publishing the start meanwhile), unless the start-up timeout runs out.
-          if (!peers_.heard_from_all()) {
-            if (std::chrono::duration<double>(Clock::now() - epoch_).count() < scenario_.run.startup_timeout_s) continue;
-          }
-          last_step = step;
-          changed_.wait_for(lock, peer_wait, [&] {
-            for (int peer : peers_.peer_ids()) {
-              const PeerSample* s = peers_.latest(peer);
-              if (s == nullptr || s->step < step) return ended_ || stop;
-            }
-            return true;
-          });
-          // A late peer's state is older than our own by whole steps: the controller's age.
-          std::vector<PeerState> peers = peers_.fresh_peers(now_s(), stale_s);
-          for (PeerState& p : peers) {
-            p.age_s = static_cast<double>(std::max<std::int64_t>(0, step - peers_.latest(p.id)->step)) * scenario_.step_s;
-          }
-          obs = observe(body, step, scan_->points, std::move(peers));
-        }
-      }
-      if (obs) {
-        const Decision d = controller_->compute(*obs);
-        last_ = d;
-        publish_command(step, d);
-        continue;
-      }
-      if (resend) publish_command(last_step, last_);
-      if (have_state) publish_state(body_step, body);  // keep peers and monitors informed
-      const double silent_s = std::chrono::duration<double>(Clock::now() - last_odometry).count();
-      const double limit_s = last_step < 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
-      if (silent_s > limit_s) {
-        std::fprintf(stderr, "erc-agent %d: no odometry for %.1f s: world lost\n", id_, silent_s);
-        return 1;
-      }
+        loop.last_odometry = Clock::now();
+        publish_command(loop.last_step, last_);
+        break;
+      case RealtimeEvent::kQuiet:
+        break;
     }
-    return 0;
+    if (loop.have_state) publish_state(loop.body_step, loop.body);  // keep peers and monitors informed
+    return world_silent(loop) ? RealtimeState::kWorldLost : state;
   }
+
+  // Waits at most a period for odometry (with a scan in hand).
+  RealtimeEvent next_event(RealtimeLoop& loop, const std::atomic<bool>& stop) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, std::chrono::duration<double>(period_s()), [&] {
+      return ended_ || stop || (scan_ && odometry_count_ > loop.odometry_seen);
+    });
+    if (ended_ || stop) return RealtimeEvent::kEnded;
+    const bool fresh = scan_ && odometry_count_ > loop.odometry_seen;
+    loop.odometry_seen = odometry_count_;
+    if (!fresh) return RealtimeEvent::kQuiet;
+    if (odometry_->step == loop.last_step) return RealtimeEvent::kRepeatedStep;
+    loop.body = odometry_->body;
+    loop.body_step = odometry_->step;
+    loop.have_state = true;
+    return RealtimeEvent::kNewStep;
+  }
+
+  // The swarm starts together: no command until every peer has been heard (the world keeps
+  // publishing the start meanwhile), unless the start-up timeout runs out.
+  bool may_command() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return peers_.heard_from_all() ||
+           std::chrono::duration<double>(Clock::now() - epoch_).count() >= scenario_.run.startup_timeout_s;
+  }
+
+  // Computes and publishes the command for the step of `loop.body`.
+  void command(RealtimeLoop& loop) {
+    const std::int64_t step = loop.last_step = loop.body_step;
+    Observation obs;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait_for(lock, std::chrono::duration<double>(0.5 * period_s()), [&] {
+        for (int peer : peers_.peer_ids()) {
+          const PeerSample* s = peers_.latest(peer);
+          if (s == nullptr || s->step < step) return ended_;
+        }
+        return true;
+      });
+      // A late peer's state is older than our own by whole steps: the controller's age.
+      std::vector<PeerState> peers = peers_.fresh_peers(now_s(), std::max(10 * period_s(), 0.2));
+      for (PeerState& p : peers) {
+        p.age_s = static_cast<double>(std::max<std::int64_t>(0, step - peers_.latest(p.id)->step)) * scenario_.step_s;
+      }
+      obs = make_observation(step, loop.body, scan_->points, std::move(peers));
+    }
+    last_ = controller_->compute(obs);
+    publish_command(step, last_);
+  }
+
+  bool world_silent(const RealtimeLoop& loop) const {
+    const double silent_s = std::chrono::duration<double>(Clock::now() - loop.last_odometry).count();
+    const double limit_s = loop.last_step < 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
+    if (silent_s <= limit_s) return false;
+    std::fprintf(stderr, "erc-agent %d: no odometry for %.1f s: world lost\n", id_, silent_s);
+    return true;
+  }
+
+  double period_s() const { return scenario_.step_s / scenario_.run.time_scale; }
 
   // A start that takes long is nearly always discovery: say what this agent has heard and
   // which endpoints have matched, so that the log shows which link is missing.
@@ -321,6 +322,7 @@ class AgentNode {
   const Scenario& scenario_;
   int id_;
   bool lockstep_;
+  LockstepSchedule schedule_;
   std::unique_ptr<Controller> controller_;
   std::mutex mutex_;
   std::condition_variable changed_;
@@ -345,8 +347,17 @@ class AgentNode {
 
 }  // namespace
 
+void check_robot_id(const Scenario& scenario, int robot_id) {
+  if (scenario.index_of(robot_id) >= 0) return;
+  std::string ids;
+  for (int id : swarm_ids(scenario)) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+  throw std::invalid_argument("--id: expected one of the robot ids of scenario " + scenario.name + " (" + ids +
+                              "), found " + std::to_string(robot_id));
+}
+
 int run_agent_node(const Scenario& scenario, const AgentNodeOptions& options,
                    const std::atomic<bool>& stop) {
+  check_robot_id(scenario, options.robot_id);  // before any participant: an unknown id would take the world's
   AgentNode node(scenario, options);
   return node.run(stop);
 }

@@ -2,11 +2,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "common/dynamics.h"
 #include "common/geometry.h"
 #include "common/run_record.h"
 #include "common/scenario.h"
@@ -28,6 +30,11 @@ struct Observation {
   std::vector<PeerState> peers;            // sorted by id, self excluded
   std::vector<Vec3> obstacle_points;       // own range sensor: nearest point of each obstacle
 };
+
+// The one way an observation is put together (the agent node and the in-process runner): the
+// robot's own body and scan, and its peers sorted by id.
+Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
+                             std::vector<PeerState> peers);
 
 struct Decision {
   Vec3 acceleration = Vec3::Zero();     // command, already within u_max
@@ -60,13 +67,20 @@ class Controller {
   virtual Decision compute(const Observation& obs) = 0;
 };
 
-// The controller params.name names. An external one (no program registers any yet) throws
-// std::invalid_argument naming the built-in ones.
+// A controller from outside the project, registered by name before the run starts (a program
+// built on agent_main, agent/agent_main.h). A scenario selects it as `external:NAME`.
+using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;
+void register_controller(const std::string& name, ControllerFactory factory);
+
+// `erc`, `apf`, `iapf`, or `external:NAME` of a registered controller; anything else throws
+// std::invalid_argument listing the names there are.
 std::unique_ptr<Controller> make_controller(const ControllerContext& context);
 
 // With params.slot_assignment: once the robot sees every peer (at the start, all at rest), it
 // replaces task_offsets by the agreed assignment of slots (agent/slot_assignment.h). Returns
 // true once the offsets are final (always true without the option).
 bool settle_slots(ControllerContext& ctx, const Observation& obs, bool& settled);
+// The built-in names, then `external:NAME` of every registered controller (sorted by name).
+std::vector<std::string> controller_names();
 
 }  // namespace erc::agent

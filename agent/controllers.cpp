@@ -1,5 +1,6 @@
 // The controllers selectable by name. ERC follows the paper; APF and IAPF are the baselines as
 // PAPER_SETUP.md defines them (formation + migration + avoidance, no modes, a random term).
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -25,6 +26,18 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   ctx.seed = scenario.seed;
   ctx.params = scenario.controller;
   return ctx;
+}
+
+Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
+                             std::vector<PeerState> peers) {
+  std::sort(peers.begin(), peers.end(), [](const PeerState& a, const PeerState& b) { return a.id < b.id; });
+  Observation obs;
+  obs.step = step;
+  obs.position = body.position;
+  obs.velocity = body.velocity;
+  obs.peers = std::move(peers);
+  obs.obstacle_points = std::move(obstacle_points);
+  return obs;
 }
 
 bool settle_slots(ControllerContext& ctx, const Observation& obs, bool& settled) {
@@ -157,6 +170,24 @@ class BaselineController final : public Controller {
 
 }  // namespace
 
+namespace {
+std::map<std::string, ControllerFactory>& registry() {
+  static std::map<std::string, ControllerFactory> factories;
+  return factories;
+}
+}  // namespace
+
+void register_controller(const std::string& name, ControllerFactory factory) {
+  registry()[name] = std::move(factory);
+}
+
+std::vector<std::string> controller_names() {
+  std::vector<std::string> names;
+  for (const BuiltinController& b : kBuiltinControllers) names.emplace_back(b.name);
+  for (const auto& [name, factory] : registry()) names.push_back(ControllerName{ControllerKind::kExternal, name}.text());
+  return names;
+}
+
 std::unique_ptr<Controller> make_controller(const ControllerContext& context) {
   switch (context.params.name.kind) {
     case ControllerKind::kErc:
@@ -166,10 +197,14 @@ std::unique_ptr<Controller> make_controller(const ControllerContext& context) {
     case ControllerKind::kIapf:
       return std::make_unique<BaselineController>(context, Baseline::kIapf);
     case ControllerKind::kExternal:
+      if (const auto it = registry().find(context.params.name.external); it != registry().end()) {
+        return it->second(context);
+      }
       break;
   }
-  throw std::invalid_argument("controller " + context.params.name.text() +
-                              " is not registered in this program; known: " + builtin_controller_names());
+  std::string known;
+  for (const std::string& n : controller_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown controller '" + context.params.name.text() + "': expected one of " + known);
 }
 
 }  // namespace erc::agent
