@@ -1,10 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One *_test.cpp per header, mirroring the source folders.
+# *_test.cpp files, mirroring the source folders (not every header has one: the DDS edges are
+# tested by the integration tests).
 file(GLOB_RECURSE UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(unit_tests ${UNIT_TEST_SOURCES})
-target_link_libraries(unit_tests PRIVATE erc::runner erc::monitor_core erc::experiment_core GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE erc::runner erc::monitor_core erc::experiment_core erc::launch_core GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE ERC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
@@ -34,3 +35,5 @@ erc_integration_test(monitor_dashboard)
 set_tests_properties(integration.monitor_dashboard PROPERTIES SKIP_RETURN_CODE 77)
 erc_integration_test(experiment)
 erc_integration_test(plots)
+erc_integration_test(failed_start)
+erc_integration_test(launch_children)

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "common/dds_node.h"
+#include "common/log.h"
 #include "common/scenario.h"
 #include "world/world_node.h"
 
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   int domain = 0;
   bool quiet = false;
+  erc::log::Level log_level = erc::log::Level::info;
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
@@ -29,7 +31,9 @@ int main(int argc, char** argv) {
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
   app.add_option("--summary", summary_path, "write the summary JSON here");
   app.add_flag("--quiet", quiet, "no progress line");
-  CLI11_PARSE(app, argc, argv);
+  erc::log::add_level_option(app, log_level);
+  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::log::setup("erc-world", log_level);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -41,13 +45,12 @@ int main(int argc, char** argv) {
     switch (summary.outcome) {
       case erc::Outcome::kSuccess: return 0;
       case erc::Outcome::kInterrupted: return 130;
+      // Agents that never joined: a failed start, not a result.
+      case erc::Outcome::kAgentLost: return summary.steps == 0 ? 2 : 1;
       default: return 1;
     }
-  } catch (const erc::ScenarioError& e) {
-    std::cerr << "erc-world: " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
-    std::cerr << "erc-world: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
 }

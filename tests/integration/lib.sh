@@ -31,3 +31,13 @@ assert_no_leftovers() {
   left=$(pgrep -af "erc-(world|agent).*--domain $ERC_DOMAIN( |\$)" || true)
   [ -z "$left" ] || fail "processes left behind: $left"
 }
+
+# status_of OUTFILE COMMAND...: runs COMMAND with its stdout and stderr in OUTFILE, shows them
+# on stderr and prints its exit code: rc=$(status_of "$WORK/out" cmd args).
+status_of() {
+  local out=$1 rc=0
+  shift
+  "$@" > "$out" 2>&1 || rc=$?
+  cat "$out" >&2
+  echo $rc
+}

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "common/dds_node.h"
+#include "common/log.h"
 #include "common/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
@@ -23,12 +24,15 @@ int main(int argc, char** argv) {
   int domain = 0, robots = 20;
   double rate_hz = 20.0, duration_s = 10.0;
   std::string profiles = erc::dds::default_profiles_path();
+  erc::log::Level log_level = erc::log::Level::info;
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
   app.add_option("--robots", robots, "number of robots")->check(CLI::Range(1, 1000));
   app.add_option("--rate", rate_hz, "states per robot per second")->check(CLI::Range(0.1, 1000.0));
   app.add_option("--duration", duration_s, "seconds to run")->check(CLI::PositiveNumber);
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
-  CLI11_PARSE(app, argc, argv);
+  erc::log::add_level_option(app, log_level);
+  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::log::setup("erc-fake-swarm", log_level);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
@@ -75,7 +79,7 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_until(next);
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "erc-fake-swarm: %s\n", e.what());
+    spdlog::error("{}", e.what());
     return 2;
   }
   return 0;

@@ -17,6 +17,7 @@
 #include <mutex>
 #include <thread>
 
+#include "common/log.h"
 #include "common/run_record.h"
 #include "tools/experiment/experiment.h"
 #include "tools/runner/inprocess_runner.h"
@@ -36,10 +37,11 @@ std::string launcher_path() {
 
 // Runs erc-launch for one trial; returns its exit status (-1 if it could not start).
 int run_launcher(const std::string& scenario, const std::string& summary, const std::string& record,
-                 int domain) {
+                 int domain, erc::log::Level log_level) {
   std::vector<std::string> args = {launcher_path(), scenario, "--domain", std::to_string(domain),
                                    "--summary", summary, "--quiet"};
   if (!record.empty()) args.insert(args.end(), {"--record", record});
+  if (log_level != erc::log::Level::info) args.insert(args.end(), {"--log-level", std::string(erc::log::level_name(log_level))});
   const pid_t pid = fork();
   if (pid < 0) return -1;
   if (pid == 0) {
@@ -79,6 +81,7 @@ int main(int argc, char** argv) {
   double jitter = -1.0;
   bool random_starts = false, inprocess = false, record = false, quiet = false;
   std::uint64_t seed = 0;
+  erc::log::Level log_level = erc::log::Level::info;
   app.add_option("plan", plan_file, "plan file (YAML: scenarios, controllers, presets, trials, seed, start, set)");
   app.add_option("--scenario", scenarios, "scenario file(s)");
   app.add_option("--controller", controllers, "controller name(s): erc, apf, iapf (default: the scenario's)");
@@ -95,7 +98,9 @@ int main(int argc, char** argv) {
   app.add_option("--domain-base", domain_base, "first DDS domain id; job k uses base + k")->check(CLI::Range(0, 200));
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_flag("--quiet", quiet, "no progress bar");
-  CLI11_PARSE(app, argc, argv);
+  erc::log::add_level_option(app, log_level);
+  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::log::setup("erc-experiment", log_level);
 
   ex::Plan plan;
   std::map<std::string, ex::Preset> preset_table;
@@ -117,7 +122,7 @@ int main(int argc, char** argv) {
     // Validate every trial's scenario before anything runs.
     for (const ex::Trial& t : all) ex::trial_scenario(plan, preset_table, t);
   } catch (const std::exception& e) {
-    std::cerr << "erc-experiment: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
 
@@ -169,7 +174,7 @@ int main(int argc, char** argv) {
         } else {
           const std::string scenario = (dir / "scenario.yaml").string();
           erc::write_file_atomically(scenario, erc::to_yaml(s));
-          const int code = run_launcher(scenario, summary, record ? (dir / "run").string() : "", domain_base + slot);
+          const int code = run_launcher(scenario, summary, record ? (dir / "run").string() : "", domain_base + slot, log_level);
           if (code == 2 || code < 0) throw std::runtime_error("erc-launch failed to start (exit " + std::to_string(code) + ")");
         }
         const auto got = ex::read_summary_json(summary);
@@ -182,7 +187,8 @@ int main(int argc, char** argv) {
       } catch (const std::exception& e) {
         r.error = e.what();
         ++failed;
-        std::fprintf(stderr, "\nerc-experiment: trial %s: %s\n", r.trial.id().c_str(), e.what());
+        if (!quiet && isatty(STDERR_FILENO)) std::fputc('\n', stderr);  // off the progress bar's line
+        spdlog::error("trial {}: {}", r.trial.id(), e.what());
       }
       ++finished;
     }
@@ -221,11 +227,11 @@ int main(int argc, char** argv) {
   const std::string md = ex::table_md(groups, plan);
   erc::write_file_atomically((fs::path(out_dir) / "table.md").string(), md);
   std::cout << md;
-  std::fprintf(stderr, "erc-experiment: %zu trials run in %.1f s (%.1f/min, %s, %d jobs), %zu resumed; %s\n",
-               todo.size(), elapsed, elapsed > 0 ? 60.0 * todo.size() / elapsed : 0.0,
-               inprocess ? "in-process" : "multi-process", jobs, resumed, (fs::path(out_dir) / "table.md").c_str());
+  spdlog::info("{} trials run in {:.1f} s ({:.1f}/min, {}, {} jobs), {} resumed; {}", todo.size(), elapsed,
+               elapsed > 0 ? 60.0 * todo.size() / elapsed : 0.0, inprocess ? "in-process" : "multi-process", jobs,
+               resumed, (fs::path(out_dir) / "table.md").string());
   if (g_stop) {
-    std::fprintf(stderr, "erc-experiment: interrupted; run the same command again to resume\n");
+    spdlog::warn("interrupted; run the same command again to resume");
     return 1;
   }
   return failed > 0 ? 1 : 0;

@@ -22,8 +22,10 @@
 #include <thread>
 #include <vector>
 
+#include "common/log.h"
 #include "common/run_record.h"
 #include "common/scenario.h"
+#include "tools/launch/launch_args.h"
 
 namespace {
 
@@ -59,7 +61,7 @@ pid_t spawn(const std::vector<std::string>& argv, pid_t pgid, const std::string&
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
     execv(args[0], args.data());
-    std::fprintf(stderr, "erc-launch: cannot start %s: %s\n", args[0], std::strerror(errno));
+    spdlog::error("cannot start {}: {}", args[0], std::strerror(errno));
     _exit(127);
   }
   if (pgid >= 0) setpgid(pid, pgid == 0 ? pid : pgid);  // also from the parent: no race
@@ -79,17 +81,18 @@ int main(int argc, char** argv) {
                "erc-agent process per robot, talking over DDS on this host's loopback.\n"
                "Exit code: 0 success, 1 collision, timeout or agent lost, 2 bad input or failed\n"
                "start, 130 interrupted."};
-  std::string scenario_path, clock, update, summary_path, record_dir, profiles;
-  double time_scale = 0.0, pace = -1.0;
+  std::string scenario_path, summary_path, record_dir, profiles;
+  erc::launch::RunFlags run_flags;
   std::vector<std::string> overrides;
   int domain = 0;
   bool quiet = false, monitor = false;
+  erc::log::Level log_level = erc::log::Level::info;
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
-  app.add_option("--clock", clock, "lockstep (default) or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--update", update, "simultaneous (default) or sequential (lockstep only)")
+  app.add_option("--clock", run_flags.clock, "lockstep (default) or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--update", run_flags.update, "simultaneous (default) or sequential (lockstep only)")
       ->check(CLI::IsMember({"simultaneous", "sequential"}));
-  app.add_option("--time-scale", time_scale, "realtime: simulated seconds per wall second")->check(CLI::PositiveNumber);
-  app.add_option("--pace", pace, "lockstep: at most this many simulated seconds per wall second (to watch; same trajectory)")
+  app.add_option("--time-scale", run_flags.time_scale, "realtime: simulated seconds per wall second")->check(CLI::PositiveNumber);
+  app.add_option("--pace", run_flags.pace, "lockstep: at most this many simulated seconds per wall second (to watch; same trajectory)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8 (repeatable)");
   app.add_option("--domain", domain, "DDS domain id (distinct per concurrent run)")->check(CLI::Range(0, 231));
@@ -98,16 +101,16 @@ int main(int argc, char** argv) {
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file (default: the loopback profiles)");
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--monitor", monitor, "show the live dashboard (erc-monitor) on this terminal while the swarm runs");
-  CLI11_PARSE(app, argc, argv);
+  erc::log::add_level_option(app, log_level);
+  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::log::setup("erc-launch", log_level);
   if (monitor && !(isatty(STDIN_FILENO) && isatty(STDOUT_FILENO))) {
-    std::cerr << "erc-launch: --monitor needs a terminal; going on without it\n";
+    spdlog::warn("--monitor needs a terminal; going on without it");
     monitor = false;
   }
 
-  if (!clock.empty()) overrides.push_back("run.clock=" + clock);
-  if (!update.empty()) overrides.push_back("run.update=" + update);
-  if (time_scale > 0.0) overrides.push_back("run.time_scale=" + std::to_string(time_scale));
-  if (pace >= 0.0) overrides.push_back("run.lockstep_pace=" + std::to_string(pace));
+  // Numbers go on as the exact text of the double given (std::to_string kept 6 decimals).
+  for (const std::string& o : erc::launch::run_overrides(run_flags)) overrides.push_back(o);
   // The dashboard needs a moment to find every agent before a lockstep run gets going.
   if (monitor && std::none_of(overrides.begin(), overrides.end(), [](const std::string& o) {
         return o.rfind("run.start_delay_s=", 0) == 0;
@@ -120,7 +123,7 @@ int main(int argc, char** argv) {
   try {
     scenario = erc::load_scenario(scenario_path, overrides);
   } catch (const std::exception& e) {
-    std::cerr << "erc-launch: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
   const std::string world_bin = program_path(ERC_WORLD_BIN);
@@ -130,14 +133,14 @@ int main(int argc, char** argv) {
   if (monitor) bins.push_back(monitor_bin);
   for (const std::string& bin : bins) {
     if (access(bin.c_str(), X_OK) != 0) {
-      std::cerr << "erc-launch: " << bin << ": not an executable program: " << std::strerror(errno) << "\n";
+      spdlog::error("{}: not an executable program: {}", bin, std::strerror(errno));
       return 2;
     }
   }
   // Children read the resolved scenario, so all of them run exactly what was validated here.
   char tmpl[] = "/tmp/erc-launch-XXXXXX";
   if (mkdtemp(tmpl) == nullptr) {
-    std::cerr << "erc-launch: cannot create a temporary directory: " << std::strerror(errno) << "\n";
+    spdlog::error("cannot create a temporary directory: {}", std::strerror(errno));
     return 2;
   }
   const std::string tmp_dir = tmpl;
@@ -145,7 +148,7 @@ int main(int argc, char** argv) {
   try {
     erc::write_file_atomically(resolved, erc::to_yaml(scenario));
   } catch (const std::exception& e) {
-    std::cerr << "erc-launch: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
 
@@ -157,6 +160,10 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> common = {"--domain", std::to_string(domain)};
   if (!profiles.empty()) common.insert(common.end(), {"--dds-profiles", profiles});
+  // Passed on only when not the default, which every child has anyway.
+  if (log_level != erc::log::Level::info) {
+    common.insert(common.end(), {"--log-level", std::string(erc::log::level_name(log_level))});
+  }
 
   std::vector<std::string> world_args = {world_bin, resolved};
   world_args.insert(world_args.end(), common.begin(), common.end());
@@ -186,9 +193,11 @@ int main(int argc, char** argv) {
       m.insert(m.end(), common.begin(), common.end());
       monitor_pid = spawn(m, -1);
       children[monitor_pid] = "erc-monitor";
+      erc::log::hold();  // the dashboard owns the terminal until it closes
     }
   } catch (const std::exception& e) {
-    std::cerr << "erc-launch: " << e.what() << "\n";
+    erc::log::release();
+    spdlog::error("{}", e.what());
     if (group > 0) kill(-group, SIGKILL);
     while (waitpid(-1, nullptr, 0) > 0) {}
     std::filesystem::remove_all(tmp_dir);
@@ -209,13 +218,14 @@ int main(int argc, char** argv) {
       const std::string name = children[pid];
       children.erase(pid);
       if (pid == monitor_pid) {
-        if (!world_done) std::cerr << "erc-launch: monitor closed; the run goes on\n";
+        erc::log::release();
+        if (!world_done) spdlog::info("monitor closed; the run goes on");
       } else if (pid == world_pid) {
         world_status = status;
         world_done = Clock::now();
-        if (!WIFEXITED(status)) std::cerr << "erc-launch: erc-world " << describe(status) << "\n";
+        if (!WIFEXITED(status)) spdlog::error("erc-world {}", describe(status));
       } else if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && !world_done && !forwarded) {
-        std::cerr << "erc-launch: " << name << " " << describe(status) << "\n";
+        spdlog::error("{} {}", name, describe(status));
         // An agent that could not start (exit 2) fails the whole start at once. One that dies
         // mid-run is for the world to notice, as it would be on real robots: agent_lost.
         if (WIFEXITED(status) && WEXITSTATUS(status) == 2) {
@@ -240,6 +250,7 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  erc::log::release();
   if (monitor) {  // what the swarm said while the dashboard had the terminal
     for (const std::string& f : {agents_err, world_err, world_out}) {
       std::ifstream in(f);

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/dds_node.h"
+#include "common/log.h"
 #include "common/scenario.h"
 #include "common/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
   int domain = 0;
   bool json = false, once = false;
   double interval_s = -1.0, timeout_s = 10.0, exit_after_end_s = -1.0, lost_after_s = 1.0;
+  erc::log::Level log_level = erc::log::Level::info;
   app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, 231));
   app.add_option("--scenario", scenario_path, "the swarm's scenario: map, expected robots, task offsets");
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
@@ -62,11 +64,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--exit-after-end", exit_after_end_s, "dashboard: leave this many seconds after the run ends");
   app.add_option("--lost-after", lost_after_s, "a robot silent this long is shown as lost")->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  erc::log::add_level_option(app, log_level);
+  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::log::setup("erc-monitor", log_level);
   if (interval_s < 0) interval_s = (json || once) ? 1.0 : 0.1;
   const bool dashboard = !json && !once;
   if (dashboard && (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO))) {
-    std::cerr << "erc-monitor: the dashboard needs a terminal; use --json or --once\n";
+    spdlog::error("the dashboard needs a terminal; use --json or --once");
     return 2;
   }
 
@@ -90,7 +94,7 @@ int main(int argc, char** argv) {
       csv << erc::monitor::csv_header();
     }
   } catch (const std::exception& e) {
-    std::cerr << "erc-monitor: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
 
@@ -152,7 +156,11 @@ int main(int argc, char** argv) {
           model.on_status(s, now_s());
         });
 
-    if (dashboard) ui = std::make_unique<erc::monitor::Dashboard>(scenario ? &*scenario : nullptr);
+    if (dashboard) {
+      // The dashboard owns the terminal: lines logged meanwhile are written once it closes.
+      erc::log::hold();
+      ui = std::make_unique<erc::monitor::Dashboard>(scenario ? &*scenario : nullptr);
+    }
     std::optional<double> ended_at, first_seen;
     auto next = Clock::now();
     while (!g_stop) {
@@ -184,7 +192,7 @@ int main(int argc, char** argv) {
       }
       if (ui && seen && csv) csv << erc::monitor::to_csv_rows(snap);
       if (!ui && !seen && now_s() > timeout_s) {
-        std::cerr << "erc-monitor: no swarm seen on domain " << domain << " within " << timeout_s << " s\n";
+        spdlog::error("no swarm seen on domain {} within {} s", domain, timeout_s);
         rc = 1;
         break;
       }
@@ -196,9 +204,11 @@ int main(int argc, char** argv) {
       }
     }
     ui.reset();
+    erc::log::release();
   } catch (const std::exception& e) {
     ui.reset();
-    std::cerr << "erc-monitor: " << e.what() << "\n";
+    erc::log::release();
+    spdlog::error("{}", e.what());
     return 2;
   }
   return rc;

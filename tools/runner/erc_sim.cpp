@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "common/log.h"
 #include "common/run_record.h"
 #include "common/scenario.h"
 #include "tools/runner/inprocess_runner.h"
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   std::string scenario_path, update, summary_path, record_dir;
   std::vector<std::string> overrides;
   bool quiet = false;
+  erc::log::Level log_level = erc::log::Level::info;
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--update", update, "simultaneous (default) or sequential")
       ->check(CLI::IsMember({"simultaneous", "sequential"}));
@@ -21,7 +23,9 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary_path, "write the summary JSON here");
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
   app.add_flag("--quiet", quiet, "print nothing but errors");
-  CLI11_PARSE(app, argc, argv);
+  erc::log::add_level_option(app, log_level);
+  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::log::setup("erc-sim", log_level);
   if (!update.empty()) overrides.push_back("run.update=" + update);
   try {
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
@@ -30,7 +34,7 @@ int main(int argc, char** argv) {
     if (!quiet) std::cout << erc::format_result_table(summary) << std::flush;
     return summary.outcome == erc::Outcome::kSuccess ? 0 : 1;
   } catch (const std::exception& e) {
-    std::cerr << "erc-sim: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
 }

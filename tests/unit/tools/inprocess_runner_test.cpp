@@ -1,0 +1,118 @@
+#include "tools/runner/inprocess_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace erc::runner {
+namespace {
+
+std::string scenario_file(const std::string& name) { return std::string(ERC_SCENARIO_DIR) + "/" + name; }
+
+// The published implementation's own re-run of its ERC rows (paper-reference.md): what the
+// runner must give with that implementation's options and sequential update.
+struct PublishedCase {
+  const char* file;
+  long steps;
+  double polarization, mean_speed_paper, energy_paper;
+};
+
+class PublishedRerun : public ::testing::TestWithParam<PublishedCase> {};
+
+TEST_P(PublishedRerun, Reproduced) {
+  const PublishedCase& c = GetParam();
+  const RunSummary s = run_inprocess(load_scenario(scenario_file(c.file)));
+  EXPECT_EQ(s.outcome, Outcome::kSuccess);
+  EXPECT_EQ(s.steps, c.steps);
+  EXPECT_NEAR(s.travel_time_s, c.steps * 0.05, 1e-9);
+  EXPECT_NEAR(s.order_polarization, c.polarization, 5e-5);
+  EXPECT_NEAR(s.mean_speed_paper, c.mean_speed_paper, 5e-5);
+  EXPECT_NEAR(s.energy_paper, c.energy_paper, 0.05);
+  EXPECT_TRUE(s.collisions.empty());
+  EXPECT_EQ(s.update, "sequential");
+}
+
+INSTANTIATE_TEST_SUITE_P(InprocessRunner, PublishedRerun,
+                         ::testing::Values(PublishedCase{"published-pentagon.yaml", 710, 0.9417, 0.9773, 7001.6},
+                                           PublishedCase{"published-vshape.yaml", 714, 0.9596, 0.9519, 6232.9}));
+
+TEST(InprocessRunner, SameScenarioSameRun) {
+  const Scenario s = load_scenario(scenario_file("safe-pentagon.yaml"), {"robots.starts[1]=[-18.3,4.6]"});
+  RunSummary a = run_inprocess(s), b = run_inprocess(s);
+  a.wall_time_s = b.wall_time_s = 0.0;
+  EXPECT_EQ(to_json(a), to_json(b));
+}
+
+TEST(InprocessRunner, UpdateOrderChangesTheRun) {
+  // Robots that see the earlier robots' next states (sequential) move differently from robots
+  // that all decide on the same step's states (simultaneous).
+  const Scenario seq = load_scenario(scenario_file("published-vshape.yaml"));
+  const Scenario sim = load_scenario(scenario_file("published-vshape.yaml"), {"run.update=simultaneous"});
+  const RunSummary a = run_inprocess(seq), b = run_inprocess(sim);
+  EXPECT_EQ(b.update, "simultaneous");
+  EXPECT_NE(a.steps, b.steps);
+  EXPECT_NE(a.order_polarization, b.order_polarization);
+}
+
+TEST(InprocessRunner, CollisionEndsTheRunAtTheFirstContact) {
+  // The paper's algorithm run decentralized touches on its own pentagon (paper-reference.md).
+  const RunSummary s = run_inprocess(load_scenario(scenario_file("paper-pentagon.yaml")));
+  ASSERT_EQ(s.outcome, Outcome::kCollision);
+  ASSERT_FALSE(s.collisions.empty());
+  EXPECT_DOUBLE_EQ(s.collisions.front().t_s, s.travel_time_s);
+  EXPECT_EQ(s.collisions.front().step, s.steps);
+  EXPECT_LT(s.min_robot_distance_m, 0.6);
+}
+
+TEST(InprocessRunner, TimeLimitEndsTheRun) {
+  const Scenario sc = load_scenario(scenario_file("safe-pentagon.yaml"), {"time.limit_s=2"});
+  const RunSummary s = run_inprocess(sc);
+  EXPECT_EQ(s.outcome, Outcome::kTimeout);
+  EXPECT_EQ(s.steps, sc.steps_limit());
+  EXPECT_EQ(s.steps, 40);
+}
+
+TEST(InprocessRunner, OnStepSeesEveryStepAndCanStop) {
+  const Scenario sc = load_scenario(scenario_file("safe-pentagon.yaml"));
+  std::vector<long> seen;
+  InprocessOptions o;
+  o.on_step = [&](long step, long limit) {
+    EXPECT_EQ(limit, sc.steps_limit());
+    seen.push_back(step);
+    return step < 10;
+  };
+  const RunSummary s = run_inprocess(sc, o);
+  EXPECT_EQ(s.outcome, Outcome::kInterrupted);
+  EXPECT_EQ(s.steps, 10);
+  EXPECT_EQ(seen, (std::vector<long>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
+}
+
+TEST(InprocessRunner, RecordsTheRun) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("erc-runner-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const Scenario sc = load_scenario(scenario_file("safe-pentagon.yaml"), {"time.limit_s=1"});
+  InprocessOptions o;
+  o.record_dir = dir.string();
+  const RunSummary s = run_inprocess(sc, o);
+  std::ifstream csv(dir / "steps.csv");
+  long lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  // A header, then one row per robot per step, the start (step 0) included.
+  EXPECT_EQ(lines, 1 + sc.robot_count() * (s.steps + 1));
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
+  // The recorded scenario gives the same run again.
+  RunSummary again = run_inprocess(load_scenario((dir / "scenario.yaml").string()));
+  RunSummary first = s;
+  again.wall_time_s = first.wall_time_s = 0.0;
+  EXPECT_EQ(to_json(again), to_json(first));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace erc::runner

@@ -1,0 +1,24 @@
+// What erc-launch's own flags become for the processes it starts: scenario overrides whose
+// numbers read back to exactly the double the user gave (no rounding on the way).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace erc::launch {
+
+// The shortest text that reads back to exactly x (std::to_chars): 2, 0.1, 1e-07.
+std::string exact_number(double x);
+
+struct RunFlags {
+  std::string clock;         // empty: the scenario's
+  std::string update;        // empty: the scenario's
+  double time_scale = 0.0;   // <= 0: the scenario's
+  double pace = -1.0;        // < 0: the scenario's
+};
+
+// "run.clock=...", "run.update=...", "run.time_scale=...", "run.lockstep_pace=..." for the
+// flags that were given, in that order.
+std::vector<std::string> run_overrides(const RunFlags& flags);
+
+}  // namespace erc::launch
