@@ -1,5 +1,5 @@
 // The controllers selectable by name. ERC follows the paper; APF and IAPF are the baselines as
-// PAPER_SETUP.md defines them (formation + migration + avoidance, no modes, a random term).
+// in tools/results/paper-reference.md (formation + migration + avoidance, no modes, a random term).
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -98,7 +98,7 @@ class BaselineController final : public Controller {
  public:
   BaselineController(ControllerContext ctx, Baseline kind)
       : ctx_(std::move(ctx)), kind_(kind), random_(ctx_.seed, ctx_.self_id) {
-    // The baselines are defined without the ERC options (PAPER_SETUP.md): no "+ v_j".
+    // The baselines are defined without the ERC options (paper-reference.md, note 5): no "+ v_j".
     ctx_.params.inter_agent_peer_velocity = false;
   }
 

@@ -1,5 +1,5 @@
 // The paper's Table 1 metrics, computed incrementally from the per-step rows
-// (definitions: PAPER_SETUP.md, "How Table 1's columns are computed").
+// (definitions: tools/results/paper-reference.md, "Metrics").
 #pragma once
 
 #include <vector>
