@@ -1,4 +1,4 @@
-# erc::core: geometry, scenarios, formations, metrics, run records. No DDS here.
+# erc::core: geometry, scenarios, formations, metrics, run records, the log format. No DDS here.
 add_library(erc_core STATIC
   yaml_reader.cpp
   scenario.cpp
@@ -6,10 +6,12 @@ add_library(erc_core STATIC
   metrics.cpp
   run_record.cpp
   dynamics.cpp
-  lockstep.cpp)
+  lockstep.cpp
+  log.cpp)
 add_library(erc::core ALIAS erc_core)
 target_include_directories(erc_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(erc_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(erc_core PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog CLI11::CLI11
+                      PRIVATE nlohmann_json::nlohmann_json)
 # Only in the build tree: an installed program finds its data next to itself (common/dds/dds_node.h).
 target_compile_definitions(erc_core PUBLIC $<BUILD_INTERFACE:ERC_SOURCE_DIR="${ERC_SOURCE_DIR}">)
 
