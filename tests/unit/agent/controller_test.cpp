@@ -23,7 +23,7 @@ class FixedController final : public Controller {
 ControllerContext context_named(const std::string& name) {
   ControllerContext ctx;
   ctx.self_id = 7;
-  ctx.params.name = name;
+  ctx.params.name = ControllerName::parse(name).value();
   return ctx;
 }
 
@@ -47,8 +47,12 @@ TEST(ControllerRegistry, MissingExternalNameListsTheRegisteredOnes) {
   }
 }
 
-TEST(ControllerRegistry, BuiltInNamesAreNotLookedUpInTheRegistry) {
-  EXPECT_THROW(make_controller(context_named("fixed")), std::invalid_argument);
+TEST(ControllerRegistry, OnlyExternalNamesReachTheRegistry) {
+  EXPECT_FALSE(ControllerName::parse("fixed"));  // a scenario cannot name a registered one bare
+  register_controller("fixed", [](const ControllerContext& ctx) { return std::make_unique<FixedController>(ctx.self_id); });
+  ControllerContext ctx;
+  ctx.params.name = {ControllerKind::kExternal, "fixed"};
+  EXPECT_NO_THROW(make_controller(ctx));
 }
 
 TEST(MakeObservation, SortsPeersById) {
