@@ -61,7 +61,6 @@ class ErcController final : public Controller {
     // Summed left to right, ((v^m + v^f|t) + v^o) + v^i, as the published implementation does.
     v += obstacle_avoidance(obs, ctx_);
     v += inter_agent_avoidance(obs, ctx_);
-    if (p.dummy_gain > 0.0) v *= 1.0 + p.dummy_gain;
     d.desired_velocity = v;
     if (p.speed_cap) {
       d.acceleration = acceleration_with_limits(v, obs.velocity, speed_limits(obs, ctx_),

@@ -590,8 +590,7 @@ const std::vector<Key>& description() {
          flag("peer_velocity_approach_only", c(&ControllerParams::peer_velocity_approach_only),
               "safety: \"+ v_j\" keeps only the part of v_j pointing at the robot"),
          flag("slot_assignment", c(&ControllerParams::slot_assignment),
-              "agree at the start on who takes which slot (least squared distance)"),
-         number("dummy_gain", c(&ControllerParams::dummy_gain), kNonNegative, "ERC: scales the desired velocity by 1 + it")});
+              "agree at the start on who takes which slot (least squared distance)")});
 
     Key walls = flag("walls", map(&MapSpec::arena_walls), "the arena's edges are sensed, solid slabs");
     walls.omit = [](const Scenario& s) { return !s.map.arena_walls; };

@@ -127,7 +127,6 @@ struct ControllerParams {
   // Project option: the swarm agrees at the start on who takes which formation slot (least
   // squared distance, computed alike by every robot) instead of slot i for robot i.
   bool slot_assignment = false;
-  double dummy_gain = 0.0;
 };
 
 enum class ClockMode { kLockstep, kRealtime };
