@@ -4,7 +4,7 @@ include(GoogleTest)
 # One *_test.cpp per header, mirroring the source folders.
 file(GLOB_RECURSE UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(unit_tests ${UNIT_TEST_SOURCES})
-target_link_libraries(unit_tests PRIVATE erc::runner erc::monitor_core erc::experiment_core GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE erc::runner erc::monitor_core erc::experiment_core erc::dds GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE ERC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
