@@ -53,7 +53,6 @@ struct ControllerContext {
   double radius_m = 0.3;
   double step_s = 0.05;
   double u_max_mps2 = 2.0;
-  double sensing_range_m = 3.0;
   std::uint64_t seed = 1;
   ControllerParams params;
 };

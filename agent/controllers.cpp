@@ -22,7 +22,6 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   ctx.radius_m = scenario.radius_m;
   ctx.step_s = scenario.step_s;
   ctx.u_max_mps2 = scenario.u_max_mps2;
-  ctx.sensing_range_m = scenario.sensing_range_m;
   ctx.seed = scenario.seed;
   ctx.params = scenario.controller;
   return ctx;

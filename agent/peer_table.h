@@ -33,7 +33,6 @@ enum class PeerVerdict {
   kStaleSeq,          // rejected: seq not above the last accepted one of this incarnation
   kStaleIncarnation,  // rejected: from an incarnation older than the bound one
 };
-const char* to_string(PeerVerdict verdict);
 inline bool accepted(PeerVerdict v) {
   return v == PeerVerdict::kAccepted || v == PeerVerdict::kNewIncarnation;
 }
@@ -46,29 +45,21 @@ class PeerTable {
   PeerVerdict update(const PeerSample& sample, double now_s);
 
   const PeerSample* latest(int id) const;
-  // Seconds since the newest accepted sample of `id`; +infinity if none.
-  double age_s(int id, double now_s) const;
-  int restarts(int id) const;  // incarnation changes after the first
   // Peers with a sample no older than max_age_s, sorted by id, as the controller wants them.
   std::vector<PeerState> fresh_peers(double now_s, double max_age_s) const;
   // Whether every peer of the swarm has sent at least one valid sample.
   bool heard_from_all() const;
-  // Drops what is known of `id` (a lost peer) until it sends again.
-  void forget(int id);
 
   const std::vector<int>& peer_ids() const { return peer_ids_; }
-  std::uint64_t rejected() const { return rejected_; }
 
  private:
   struct Entry {
     PeerSample sample;
     double received_s = 0.0;
-    int incarnations = 0;
   };
   int self_id_;
   std::vector<int> peer_ids_;
   std::map<int, std::optional<Entry>> entries_;
-  std::uint64_t rejected_ = 0;
 };
 
 }  // namespace erc::agent

@@ -34,3 +34,11 @@ add_executable(erc-experiment experiment/erc_experiment.cpp)
 target_link_libraries(erc-experiment PRIVATE erc::experiment_core erc::runner CLI11::CLI11)
 target_compile_definitions(erc-experiment PRIVATE ERC_LAUNCH_BIN="$<TARGET_FILE:erc-launch>")
 add_dependencies(erc-experiment erc-launch)
+
+# Cost of the obstacle scene's queries (google-benchmark; not built by default, not a test):
+#   cmake --build build --target erc-obstacle-scene-bench
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(erc-obstacle-scene-bench EXCLUDE_FROM_ALL bench/obstacle_scene_bench.cpp)
+  target_link_libraries(erc-obstacle-scene-bench PRIVATE erc::world_core benchmark::benchmark)
+endif()

@@ -95,13 +95,11 @@ fdds::Topic* Participant::topic_impl(const std::string& name, fdds::TypeSupport&
 void MatchCounter::on_publication_matched(fdds::DataWriter*,
                                           const fdds::PublicationMatchedStatus& s) {
   matched_ = s.current_count;
-  if (on_change) on_change();
 }
 
 void MatchCounter::on_subscription_matched(fdds::DataReader*,
                                            const fdds::SubscriptionMatchedStatus& s) {
   matched_ = s.current_count;
-  if (on_change) on_change();
 }
 
 }  // namespace erc::dds

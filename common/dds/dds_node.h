@@ -86,7 +86,6 @@ class Participant {
 class MatchCounter : public fdds::DataWriterListener, public fdds::DataReaderListener {
  public:
   int matched() const { return matched_.load(); }
-  std::function<void()> on_change;
 
  protected:
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override;
@@ -117,7 +116,6 @@ class Writer {
 
   bool write(Msg& msg) { return writer_->write(&msg); }
   int matched() const { return listener_.matched(); }
-  MatchCounter& matches() { return listener_; }
 
  private:
   Participant& participant_;

@@ -104,7 +104,6 @@ class HeaderStamper {
  public:
   explicit HeaderStamper(std::uint64_t incarnation) : incarnation_(incarnation) {}
   Header next(std::int64_t step);
-  std::uint64_t incarnation() const { return incarnation_; }
 
  private:
   std::uint64_t incarnation_;
