@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
-#include <cstdio>
+#include <spdlog/spdlog.h>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -127,8 +127,7 @@ class AgentNode {
         });
         if (ended_ || stop) return 0;
         if (!ok) {
-          std::fprintf(stderr, "erc-agent %d: no odometry for step %ld within %.1f s: world lost\n", id_,
-                       static_cast<long>(step), timeout_s);
+          spdlog::error("erc-agent {}: no odometry for step {} within {:.1f} s: world lost", id_, step, timeout_s);
           return 1;
         }
         step = odometry_->step;
@@ -285,7 +284,7 @@ class AgentNode {
     const double silent_s = std::chrono::duration<double>(Clock::now() - loop.last_odometry).count();
     const double limit_s = loop.last_step < 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
     if (silent_s <= limit_s) return false;
-    std::fprintf(stderr, "erc-agent %d: no odometry for %.1f s: world lost\n", id_, silent_s);
+    spdlog::error("erc-agent {}: no odometry for {:.1f} s: world lost", id_, silent_s);
     return true;
   }
 
@@ -300,13 +299,11 @@ class AgentNode {
       for (int peer : peers_.peer_ids()) {
         if (peers_.latest(peer) == nullptr) missing += " " + std::to_string(peer);
       }
-      std::fprintf(stderr,
-                   "erc-agent %d: still starting after %.1f s: odometry %s, scan %s, peers not heard:%s; "
-                   "matched: state readers %d, state writers %d, command readers %d, odometry %d, scan %d\n",
-                   id_, now_s(), odometry_ ? "yes" : "no", scan_ ? "yes" : "no",
-                   missing.empty() ? " none" : missing.c_str(), state_writer_.matched(),
-                   state_reader_.matched(), command_writer_.matched(), odometry_reader_.matched(),
-                   scan_reader_.matched());
+      spdlog::warn("erc-agent {}: still starting after {:.1f} s: odometry {}, scan {}, peers not heard:{}; "
+                   "matched: state readers {}, state writers {}, command readers {}, odometry {}, scan {}",
+                   id_, now_s(), odometry_ ? "yes" : "no", scan_ ? "yes" : "no", missing.empty() ? " none" : missing,
+                   state_writer_.matched(), state_reader_.matched(), command_writer_.matched(),
+                   odometry_reader_.matched(), scan_reader_.matched());
     }
   }
 

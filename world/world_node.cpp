@@ -8,6 +8,7 @@
 #include <optional>
 #include <thread>
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include "common/dds/dds_node.h"
@@ -177,8 +178,8 @@ class WorldNode {
       per_robot += " " + std::to_string(scenario_.robots[i].id) + ":" + std::to_string(odometry_[i]->matched()) +
                    "/" + std::to_string(scan_[i]->matched());
     }
-    std::fprintf(stderr, "erc-world: start-up failed; matched command writers %d, odometry/scan readers per robot:%s\n",
-                 commands_.matched(), per_robot.c_str());
+    spdlog::error("erc-world: start-up failed; matched command writers {}, odometry/scan readers per robot:{}",
+                  commands_.matched(), per_robot);
   }
 
   void end_lost(const std::vector<int>& missing, double waited_s, bool startup) {
@@ -319,7 +320,7 @@ class WorldNode {
     }
     progress(true);
     if (!options_.quiet || commands_late_ > 0) {
-      std::fprintf(stderr, "erc-world: realtime: %ld of %ld commands were not for the current step; %ld ticks overran\n",
+      spdlog::info("erc-world: realtime: {} of {} commands were not for the current step; {} ticks overran",
                    commands_late_, commands_applied_, ticks_overrun_);
     }
   }
