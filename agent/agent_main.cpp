@@ -8,6 +8,7 @@
 #include "agent/agent_node.h"
 #include "agent/controller.h"
 #include "common/dds/dds_node.h"
+#include "common/log.h"
 #include "common/scenario.h"
 
 namespace erc::agent {
@@ -36,7 +37,10 @@ int agent_main(int argc, char** argv) {
         throw CLI::Success();
       },
       "print the controller names this program runs (built-in and registered), one per line");
-  CLI11_PARSE(app, argc, argv);
+  log::Level log_level = log::Level::info;
+  log::add_level_option(app, log_level);
+  if (const auto rc = log::parse_command_line(app, argc, argv)) return *rc;
+  log::setup("erc-agent " + std::to_string(robot_id), log_level);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -44,7 +48,7 @@ int agent_main(int argc, char** argv) {
     const Scenario scenario = load_scenario(scenario_path, overrides);
     return run_agent_node(scenario, {domain, profiles, robot_id}, g_stop);
   } catch (const std::exception& e) {
-    std::cerr << "erc-agent " << robot_id << ": " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
 }

@@ -99,7 +99,7 @@ class AgentNode {
 
   void publish_state(std::int64_t step, const BodyState& body) {
     msg::RobotState m = dds::to_wire(dds::StateMessage{id_, state_stamper_.next(step), body, last_.mode,
-                                                       last_.kappa, last_.leader, scenario_.controller.name});
+                                                       last_.kappa, last_.leader, scenario_.controller.name.text()});
     state_writer_.write(m);
   }
   void publish_command(std::int64_t step, const Decision& d) {
@@ -127,7 +127,7 @@ class AgentNode {
         });
         if (ended_ || stop) return 0;
         if (!ok) {
-          spdlog::error("erc-agent {}: no odometry for step {} within {:.1f} s: world lost", id_, step, timeout_s);
+          spdlog::error("no odometry for step {} within {:.1f} s: world lost", step, timeout_s);
           return 1;
         }
         step = odometry_->step;
@@ -284,7 +284,7 @@ class AgentNode {
     const double silent_s = std::chrono::duration<double>(Clock::now() - loop.last_odometry).count();
     const double limit_s = loop.last_step < 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
     if (silent_s <= limit_s) return false;
-    spdlog::error("erc-agent {}: no odometry for {:.1f} s: world lost", id_, silent_s);
+    spdlog::error("no odometry for {:.1f} s: world lost", silent_s);
     return true;
   }
 
@@ -299,9 +299,9 @@ class AgentNode {
       for (int peer : peers_.peer_ids()) {
         if (peers_.latest(peer) == nullptr) missing += " " + std::to_string(peer);
       }
-      spdlog::warn("erc-agent {}: still starting after {:.1f} s: odometry {}, scan {}, peers not heard:{}; "
+      spdlog::warn("still starting after {:.1f} s: odometry {}, scan {}, peers not heard:{}; "
                    "matched: state readers {}, state writers {}, command readers {}, odometry {}, scan {}",
-                   id_, now_s(), odometry_ ? "yes" : "no", scan_ ? "yes" : "no", missing.empty() ? " none" : missing,
+                   now_s(), odometry_ ? "yes" : "no", scan_ ? "yes" : "no", missing.empty() ? " none" : missing,
                    state_writer_.matched(), state_reader_.matched(), command_writer_.matched(),
                    odometry_reader_.matched(), scan_reader_.matched());
     }

@@ -88,12 +88,6 @@ struct ControllerName {
   static std::optional<ControllerName> parse(std::string_view text);
   std::string text() const;
   bool operator==(const ControllerName&) const = default;
-  // Transitional: code that records the name as text (run summaries, state messages) still
-  // reads it as a string; new code uses kind and text().
-  operator std::string() const { return text(); }
-  std::string substr(std::size_t pos, std::size_t count = std::string::npos) const {
-    return text().substr(pos, count);
-  }
 };
 
 struct ControllerParams {

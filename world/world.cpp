@@ -131,7 +131,7 @@ RunSummary World::summary() const {
   s.collisions = collisions_;
   s.lost_robots = lost_;
   s.left_arena.assign(left_arena_.begin(), left_arena_.end());
-  s.controller = scenario_.controller.name;
+  s.controller = scenario_.controller.name.text();
   s.scenario = scenario_.name;
   s.seed = scenario_.seed;
   s.clock = to_string(scenario_.run.clock);

@@ -178,7 +178,7 @@ class WorldNode {
       per_robot += " " + std::to_string(scenario_.robots[i].id) + ":" + std::to_string(odometry_[i]->matched()) +
                    "/" + std::to_string(scan_[i]->matched());
     }
-    spdlog::error("erc-world: start-up failed; matched command writers {}, odometry/scan readers per robot:{}",
+    spdlog::error("start-up failed; matched command writers {}, odometry/scan readers per robot:{}",
                   commands_.matched(), per_robot);
   }
 
@@ -320,7 +320,7 @@ class WorldNode {
     }
     progress(true);
     if (!options_.quiet || commands_late_ > 0) {
-      spdlog::info("erc-world: realtime: {} of {} commands were not for the current step; {} ticks overran",
+      spdlog::info("realtime: {} of {} commands were not for the current step; {} ticks overran",
                    commands_late_, commands_applied_, ticks_overrun_);
     }
   }

@@ -26,7 +26,7 @@ set -e
 cat "$WORK/out4"
 [ $rc -eq 2 ] || fail "unknown --id: exit code $rc, expected 2"
 [ "$(wc -l < "$WORK/out4")" -eq 1 ] || fail "unknown --id: expected one line"
-grep -qx "erc-agent 7: --id: expected one of the robot ids of scenario paper-pentagon (0, 1, 2, 3, 4), found 7" \
+grep -qx "erc-agent 7: error: --id: expected one of the robot ids of scenario paper-pentagon (0, 1, 2, 3, 4), found 7" \
   "$WORK/out4" || fail "unknown --id message"
 # An agent program that does not run the scenario's controller: refused before anything starts.
 printf '#!/bin/sh\necho apf\n' > "$WORK/apf-only"
@@ -36,7 +36,7 @@ set +e
 set -e
 cat "$WORK/out5"
 [ $rc -eq 2 ] || fail "--agent-bin: exit code $rc, expected 2"
-grep -qx "erc-launch: --agent-bin $WORK/apf-only: expected a program that runs controller erc, found one that lists apf" \
+grep -qx "erc-launch: error: --agent-bin $WORK/apf-only: expected a program that runs controller erc, found one that lists apf" \
   "$WORK/out5" || fail "--agent-bin message"
 assert_no_leftovers
 echo PASS

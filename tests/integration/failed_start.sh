@@ -11,11 +11,11 @@ for clock in lockstep realtime; do
   [ "$rc" -eq 2 ] || fail "$clock: erc-world exited $rc, expected 2"
   [ "$(json "$WORK/s.json" outcome)" = agent_lost ] || fail "$clock: outcome $(json "$WORK/s.json" outcome)"
   [ "$(json "$WORK/s.json" lost_robots)" = "[0, 1, 2, 3, 4]" ] || fail "$clock: lost robots"
-  grep -q "erc-world: start-up failed" "$WORK/out" || fail "$clock: no start-up message"
+  grep -q "erc-world: error: start-up failed" "$WORK/out" || fail "$clock: no start-up message"
 done
 mkdir -p "$WORK/bin"
 ln -s "$WORLD" "$WORK/bin/erc-world"
-printf '#!/usr/bin/env bash\nwhile true; do sleep 0.2; done\n' > "$WORK/bin/erc-agent"
+printf '#!/usr/bin/env bash\n[ "$1" = --list-controllers ] && { echo erc; exit 0; }\nwhile true; do sleep 0.2; done\n' > "$WORK/bin/erc-agent"
 chmod +x "$WORK/bin/erc-agent"
 rc=$(status_of "$WORK/out" env ERC_BIN_DIR="$WORK/bin" "$LAUNCH" "$SCEN/paper-pentagon.yaml" \
   --set run.startup_timeout_s=1 --domain "$ERC_DOMAIN" --quiet)

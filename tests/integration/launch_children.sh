@@ -8,6 +8,7 @@ mkdir -p "$WORK/bin"
 for program in erc-world erc-agent; do
   cat > "$WORK/bin/$program" <<SH
 #!/usr/bin/env bash
+[ "\$1" = --list-controllers ] && { echo erc; exit 0; }
 echo "\$*" >> "$WORK/$program.args"
 cp "\$1" "$WORK/$program.yaml"
 SH

@@ -18,13 +18,20 @@ agent=$WORK/example/example-agent
 cat "$WORK/names"
 [ "$(cat "$WORK/names")" = "$(printf 'erc\napf\niapf\nexternal:example')" ] || fail "--list-controllers"
 # The installed launcher starts the installed world; every robot is the example agent.
-# (The scenario names a built-in controller until scenarios accept controller.name: external:NAME.)
 set +e
 "$prefix/bin/erc-launch" "$ERC_TOP/tests/package/open-field.yaml" --agent-bin "$agent" --domain "$ERC_DOMAIN" \
-  --summary "$WORK/summary.json" --quiet > "$WORK/out" 2>&1; rc=$?
+  --summary "$WORK/summary.json" --record "$WORK/run" --quiet > "$WORK/out" 2>&1; rc=$?
 set -e
 cat "$WORK/out"
 [ $rc -eq 0 ] || fail "exit code $rc, expected 0"
 [ "$(json "$WORK/summary.json" outcome)" = success ] || fail "outcome"
+# The example's own code drove the robots: it decides mode "none", which ERC never does.
+"$PY" - "$WORK/run/steps.csv" <<'PYEOF' || fail "the example controller did not decide every step"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))[5:]  # after the start rows
+modes = {r["mode"] for r in rows}
+print("modes decided after the start:", modes, "in", len(rows), "rows")
+sys.exit(0 if rows and modes == {"none"} else 1)
+PYEOF
 assert_no_leftovers
 echo PASS

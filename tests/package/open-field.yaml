@@ -13,7 +13,7 @@ task:
     - [-0.809, -0.588, 0.0]
     - [0.309, -0.951, 0.0]
 controller:
-  name: erc
+  name: external:example
   v_ref_mps: 1.0
   u_ref: [1, 0, 0]
 sensing:

@@ -111,7 +111,7 @@ std::vector<Trial> expand(const Plan& plan) {
   for (const std::string& file : plan.scenarios) {
     const Scenario base = load_scenario(file);
     const std::vector<std::string> controllers =
-        plan.controllers.empty() ? std::vector<std::string>{base.controller.name} : plan.controllers;
+        plan.controllers.empty() ? std::vector<std::string>{base.controller.name.text()} : plan.controllers;
     for (const std::string& c : controllers) {
       for (const std::string& p : presets) {
         for (int i = 0; i < plan.trials; ++i) {

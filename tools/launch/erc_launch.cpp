@@ -79,9 +79,10 @@ std::string describe(int status) {
   return "stopped";
 }
 
-// The controller names `agent_bin --list-controllers` prints, one per line.
+// The controller names `agent_bin --list-controllers` prints, one per line. A program that does
+// not answer within 10 s is an error, not a launcher that hangs.
 std::vector<std::string> agent_controllers(const std::string& agent_bin) {
-  const std::string command = "'" + agent_bin + "' --list-controllers 2>/dev/null";
+  const std::string command = "timeout 10 '" + agent_bin + "' --list-controllers 2>/dev/null";
   FILE* out = popen(command.c_str(), "r");
   if (out == nullptr) throw std::runtime_error(agent_bin + ": cannot run: " + std::strerror(errno));
   std::vector<std::string> names;

@@ -366,7 +366,7 @@ TEST(Controllers, UnregisteredExternalNameListsKnownOnes) {
     make_controller(ctx);
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "controller external:pid is not registered in this program; known: erc, apf, iapf");
+    EXPECT_STREQ(e.what(), "unknown controller 'external:pid': expected one of erc, apf, iapf");
   }
 }
 
