@@ -4,7 +4,8 @@ add_library(erc_core STATIC
   formation.cpp
   metrics.cpp
   run_record.cpp
-  dynamics.cpp)
+  dynamics.cpp
+  fault_model.cpp)
 add_library(erc::core ALIAS erc_core)
 target_include_directories(erc_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(erc_core PUBLIC Eigen3::Eigen yaml-cpp)

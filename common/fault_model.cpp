@@ -1,0 +1,240 @@
+#include "common/fault_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace erc::faults {
+namespace {
+
+// splitmix64: a tiny generator whose output is fixed by its definition (unlike the standard
+// library's distributions), so a seed gives the same draws with any compiler.
+std::uint64_t next(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+// Each directed link's stream: the seed mixed with both endpoints, so that links are
+// independent and adding traffic on one link leaves every other link's draws unchanged.
+std::uint64_t link_seed(std::uint64_t seed, int from, int to) {
+  std::uint64_t s = seed;
+  s ^= next(s) + static_cast<std::uint64_t>(static_cast<std::int64_t>(from) + 2);
+  s ^= next(s) * 31 + static_cast<std::uint64_t>(static_cast<std::int64_t>(to) + 2);
+  next(s);
+  return s;
+}
+
+std::string ids_text(const std::vector<int>& ids) {
+  std::ostringstream out;
+  out << "[";
+  for (std::size_t i = 0; i < ids.size(); ++i) out << (i ? ", " : "") << (ids[i] == kWorld ? "world" : std::to_string(ids[i]));
+  out << "]";
+  return out.str();
+}
+
+std::string set_text(const EndpointSet& set) { return set.all ? "*" : ids_text(set.ids); }
+
+std::string number(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+[[noreturn]] void bad(const std::string& field, const std::string& expected, double found) {
+  throw std::invalid_argument(field + ": expected " + expected + ", found " + number(found));
+}
+
+void check_window(const TimeWindow& w, const std::string& path) {
+  if (!std::isfinite(w.at_s) || w.at_s < 0.0) bad(path + ".at_s", "a time >= 0", w.at_s);
+  if (!(w.until_s > w.at_s)) bad(path + ".until_s", "a time after at_s = " + number(w.at_s), w.until_s);
+}
+
+void check_probability(double p, const std::string& field) {
+  if (!(p >= 0.0 && p <= 1.0)) bad(field, "a probability in [0, 1]", p);
+}
+
+void check_non_negative(double x, const std::string& field) {
+  if (!(std::isfinite(x) && x >= 0.0)) bad(field, "a finite number >= 0", x);
+}
+
+}  // namespace
+
+std::string endpoint_name(int endpoint) {
+  return endpoint == kWorld ? "world" : "robot " + std::to_string(endpoint);
+}
+
+bool EndpointSet::contains(int endpoint) const {
+  return all || std::find(ids.begin(), ids.end(), endpoint) != ids.end();
+}
+
+int Partition::group_of(int endpoint) const {
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    if (std::find(groups[g].begin(), groups[g].end(), endpoint) != groups[g].end()) return static_cast<int>(g);
+  }
+  return -1;
+}
+
+bool Partition::separates(int from, int to) const {
+  const int a = group_of(from), b = group_of(to);
+  return a >= 0 && b >= 0 && a != b;
+}
+
+const char* to_string(DropCause cause) {
+  switch (cause) {
+    case DropCause::kNone: return "none";
+    case DropCause::kLoss: return "loss";
+    case DropCause::kPartition: return "partition";
+    case DropCause::kQueue: return "queue";
+  }
+  return "?";
+}
+
+void validate(const NetworkFaults& faults) {
+  for (std::size_t i = 0; i < faults.links.size(); ++i) {
+    const LinkRule& r = faults.links[i];
+    const std::string path = "links[" + std::to_string(i) + "]";
+    check_probability(r.loss, path + ".loss");
+    check_probability(r.duplicate, path + ".duplicate");
+    check_non_negative(r.delay_ms, path + ".delay_ms");
+    check_non_negative(r.jitter_ms, path + ".jitter_ms");
+    check_non_negative(r.bandwidth_kbps, path + ".bandwidth_kbps");
+    if (!(std::isfinite(r.burst_len) && r.burst_len >= 1.0)) bad(path + ".burst_len", "a mean burst length >= 1", r.burst_len);
+    if (r.burst_len > 1.0 && r.loss < 1.0 && r.burst_len < 1.0 / (1.0 - r.loss)) {
+      bad(path + ".burst_len", "1 or at least 1 / (1 - loss) = " + number(1.0 / (1.0 - r.loss)), r.burst_len);
+    }
+    check_window(r.window, path);
+  }
+  for (std::size_t i = 0; i < faults.partitions.size(); ++i) {
+    const Partition& p = faults.partitions[i];
+    const std::string path = "partitions[" + std::to_string(i) + "]";
+    if (p.groups.size() < 2) bad(path + ".groups", "at least 2 groups", static_cast<double>(p.groups.size()));
+    std::vector<int> seen;
+    for (const auto& group : p.groups) {
+      for (int id : group) {
+        if (std::find(seen.begin(), seen.end(), id) != seen.end()) {
+          throw std::invalid_argument(path + ".groups: expected each endpoint in one group, found " +
+                                      endpoint_name(id) + " twice");
+        }
+        seen.push_back(id);
+      }
+    }
+    check_window(p.window, path);
+  }
+}
+
+FaultModel::FaultModel(NetworkFaults faults) : faults_(std::move(faults)) { validate(faults_); }
+
+FaultModel::LinkState& FaultModel::state_of(int from, int to) {
+  auto [it, added] = links_.try_emplace({from, to});
+  if (added) {
+    it->second.rng = link_seed(faults_.seed, from, to);
+    it->second.in_burst.assign(faults_.links.size(), false);
+  }
+  return it->second;
+}
+
+double FaultModel::uniform01(LinkState& link) {
+  return static_cast<double>(next(link.rng) >> 11) * 0x1.0p-53;
+}
+
+bool FaultModel::lose(const LinkRule& rule, bool& in_burst, LinkState& link) {
+  if (rule.loss <= 0.0) return false;
+  if (rule.burst_len <= 1.0 || rule.loss >= 1.0) return uniform01(link) < rule.loss;
+  // Gilbert-Elliott: the chain moves first, then the message shares the state's fate.
+  const double leave_bad = 1.0 / rule.burst_len;
+  const double enter_bad = rule.loss / (rule.burst_len * (1.0 - rule.loss));
+  const double u = uniform01(link);
+  in_burst = in_burst ? u >= leave_bad : u < enter_bad;
+  return in_burst;
+}
+
+bool FaultModel::cut(int from, int to, double t_s) const {
+  return std::any_of(faults_.partitions.begin(), faults_.partitions.end(),
+                     [&](const Partition& p) { return p.window.active(t_s) && p.separates(from, to); });
+}
+
+Fate FaultModel::send(int from, int to, double t_s, std::size_t bytes) {
+  LinkCounts& count = counts_[{from, to}];
+  ++count.sent;
+  Fate fate;
+  const auto drop = [&](DropCause cause) {
+    fate.dropped = cause;
+    fate.copies = 0;
+    ++count.dropped;
+    if (cause == DropCause::kPartition) ++count.partitioned;
+    return fate;
+  };
+  if (cut(from, to, t_s)) return drop(DropCause::kPartition);
+
+  LinkState& link = state_of(from, to);
+  double bandwidth_kbps = 0.0;
+  for (const LinkRule& rule : faults_.links) {
+    if (rule.bandwidth_kbps > 0.0 && rule.window.active(t_s) && rule.from.contains(from) && rule.to.contains(to)) {
+      bandwidth_kbps = bandwidth_kbps > 0.0 ? std::min(bandwidth_kbps, rule.bandwidth_kbps) : rule.bandwidth_kbps;
+    }
+  }
+  // The sender's queue: a message leaves when the ones before it have been sent.
+  double queued_s = 0.0;
+  if (bandwidth_kbps > 0.0) {
+    const double departs_s = std::max(t_s, link.busy_until_s);
+    if (departs_s - t_s > kMaxQueueS) return drop(DropCause::kQueue);
+    const double transmit_s = static_cast<double>(bytes) * 8.0 / (bandwidth_kbps * 1000.0);
+    link.busy_until_s = departs_s + transmit_s;
+    queued_s = link.busy_until_s - t_s;
+  }
+
+  fate.delay_s = {queued_s, queued_s};
+  bool duplicate = false;
+  for (std::size_t i = 0; i < faults_.links.size(); ++i) {
+    const LinkRule& rule = faults_.links[i];
+    if (!rule.window.active(t_s) || !rule.from.contains(from) || !rule.to.contains(to)) continue;
+    bool in_burst = link.in_burst[i];
+    const bool lost = lose(rule, in_burst, link);
+    link.in_burst[i] = in_burst;
+    if (lost) return drop(DropCause::kLoss);
+    const auto draw_delay = [&] {
+      if (rule.jitter_ms <= 0.0) return rule.delay_ms * 1e-3;
+      const double ms = rule.delay_ms + (2.0 * uniform01(link) - 1.0) * rule.jitter_ms;
+      return std::max(0.0, ms) * 1e-3;
+    };
+    fate.delay_s[0] += draw_delay();
+    if (rule.duplicate > 0.0 && uniform01(link) < rule.duplicate) duplicate = true;
+    fate.delay_s[1] += draw_delay();
+  }
+  fate.copies = duplicate ? 2 : 1;
+  ++count.delivered;
+  if (fate.delay_s[0] > 0.0) ++count.delayed;
+  if (duplicate) ++count.duplicated;
+  return fate;
+}
+
+std::vector<FaultEvent> FaultModel::schedule() const {
+  std::vector<FaultEvent> events;
+  const auto add = [&](const TimeWindow& w, const std::string& name, const std::string& detail,
+                       const char* end) {
+    events.push_back({w.at_s, name + " starts: " + detail});
+    if (std::isfinite(w.until_s)) events.push_back({w.until_s, name + " " + end});
+  };
+  for (std::size_t i = 0; i < faults_.links.size(); ++i) {
+    const LinkRule& r = faults_.links[i];
+    std::ostringstream d;
+    d << set_text(r.from) << " -> " << set_text(r.to) << " loss " << r.loss;
+    if (r.burst_len > 1.0) d << " burst " << r.burst_len;
+    if (r.delay_ms > 0.0 || r.jitter_ms > 0.0) d << " delay " << r.delay_ms << " +- " << r.jitter_ms << " ms";
+    if (r.duplicate > 0.0) d << " duplicate " << r.duplicate;
+    if (r.bandwidth_kbps > 0.0) d << " bandwidth " << r.bandwidth_kbps << " kbps";
+    add(r.window, "link rule " + std::to_string(i), d.str(), "ends");
+  }
+  for (std::size_t i = 0; i < faults_.partitions.size(); ++i) {
+    std::string groups;
+    for (const auto& g : faults_.partitions[i].groups) groups += (groups.empty() ? "" : " | ") + ids_text(g);
+    add(faults_.partitions[i].window, "partition " + std::to_string(i), groups, "heals");
+  }
+  std::stable_sort(events.begin(), events.end(), [](const FaultEvent& a, const FaultEvent& b) { return a.t_s < b.t_s; });
+  return events;
+}
+
+}  // namespace erc::faults
