@@ -1,0 +1,230 @@
+#include "common/dds/fault_transport.h"
+
+#include <fastdds/rtps/transport/ChainingTransport.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <queue>
+#include <set>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace erc::dds {
+
+namespace rtps = eprosima::fastdds::rtps;
+using eprosima::fastrtps::rtps::Locator_t;
+using eprosima::fastrtps::rtps::octet;
+using Clock = std::chrono::steady_clock;
+
+LinkFaults::LinkFaults(faults::NetworkFaults faults, int self,
+                       std::function<std::optional<int>(std::uint32_t)> endpoint_of,
+                       std::function<double()> sim_now_s, double time_scale)
+    : self_(self),
+      endpoint_of_(std::move(endpoint_of)),
+      sim_now_s_(std::move(sim_now_s)),
+      time_scale_(time_scale),
+      model_(std::move(faults)) {}
+
+std::optional<faults::Fate> LinkFaults::on_datagram(std::uint32_t sender_participant_id, std::size_t bytes) {
+  const std::optional<int> from = endpoint_of_(sender_participant_id);
+  if (!from || *from == self_) return std::nullopt;
+  const double now_s = sim_now_s_();
+  std::lock_guard<std::mutex> lock(mutex_);
+  faults::Fate fate = model_.send(*from, self_, now_s, bytes);
+  for (double& d : fate.delay_s) d /= time_scale_;
+  return fate;
+}
+
+void LinkFaults::replace(faults::NetworkFaults faults) {
+  faults::FaultModel next(std::move(faults));  // validates before anything changes
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& [link, c] : model_.counts()) {
+    faults::LinkCounts& sum = earlier_counts_[link];
+    sum.sent += c.sent;
+    sum.delivered += c.delivered;
+    sum.dropped += c.dropped;
+    sum.delayed += c.delayed;
+    sum.duplicated += c.duplicated;
+    sum.partitioned += c.partitioned;
+  }
+  model_ = std::move(next);
+}
+
+std::map<std::pair<int, int>, faults::LinkCounts> LinkFaults::counts() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::map<std::pair<int, int>, faults::LinkCounts> all = earlier_counts_;
+  for (const auto& [link, c] : model_.counts()) {
+    faults::LinkCounts& sum = all[link];
+    sum.sent += c.sent;
+    sum.delivered += c.delivered;
+    sum.dropped += c.dropped;
+    sum.delayed += c.delayed;
+    sum.duplicated += c.duplicated;
+    sum.partitioned += c.partitioned;
+  }
+  return all;
+}
+
+std::optional<std::uint32_t> rtps_sender_participant_id(const std::uint8_t* data, std::size_t size) {
+  // Header: "RTPS", version (2), vendor id (2), GUID prefix (12); Fast DDS writes the
+  // participant id little-endian into the prefix's bytes 8-11.
+  if (size < 20 || std::memcmp(data, "RTPS", 4) != 0) return std::nullopt;
+  const std::uint8_t* id = data + 8 + 8;
+  return static_cast<std::uint32_t>(id[0]) | static_cast<std::uint32_t>(id[1]) << 8 |
+         static_cast<std::uint32_t>(id[2]) << 16 | static_cast<std::uint32_t>(id[3]) << 24;
+}
+
+namespace {
+
+class FaultTransport : public rtps::ChainingTransport {
+ public:
+  FaultTransport(const FaultTransportDescriptor& descriptor)
+      : rtps::ChainingTransport(descriptor),
+        descriptor_(descriptor),
+        faults_(descriptor.faults),
+        delivery_([this] { deliver_loop(); }) {}
+
+  ~FaultTransport() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    delivery_.join();
+  }
+
+  // Fast DDS sizes its send buffers from this.
+  rtps::TransportDescriptorInterface* get_configuration() override { return &descriptor_; }
+
+  // Faults are applied on the receiving side only: outgoing datagrams pass unchanged.
+  bool send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource, const octet* buffer, uint32_t size,
+            eprosima::fastrtps::rtps::LocatorsIterator* begin, eprosima::fastrtps::rtps::LocatorsIterator* end,
+            const Clock::time_point& timeout) override {
+    return low_sender_resource->send(buffer, size, begin, end, timeout);
+  }
+
+  void receive(rtps::TransportReceiverInterface* next, const octet* buffer, uint32_t size,
+               const Locator_t& local, const Locator_t& remote) override {
+    const std::optional<std::uint32_t> sender = rtps_sender_participant_id(buffer, size);
+    const std::optional<faults::Fate> fate = sender ? faults_->on_datagram(*sender, size) : std::nullopt;
+    if (!fate) {
+      next->OnDataReceived(buffer, size, local, remote);
+      return;
+    }
+    const Clock::time_point now = Clock::now();
+    for (int copy = 0; copy < fate->copies; ++copy) {
+      const double delay_s = fate->delay_s[static_cast<std::size_t>(copy)];
+      if (delay_s <= 0.0) {
+        next->OnDataReceived(buffer, size, local, remote);
+        continue;
+      }
+      Pending p{now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(delay_s)),
+                0, next, local, remote, std::vector<octet>(buffer, buffer + size)};
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (closed_.count(local) != 0) return;
+        p.sequence = sequence_++;
+        pending_.push(std::move(p));
+      }
+      wake_.notify_all();
+    }
+  }
+
+  // Fast DDS closes a channel before it destroys the receiver behind it: from here on nothing
+  // may be handed to that receiver, neither a pending datagram nor one that arrives meanwhile.
+  bool CloseInputChannel(const Locator_t& locator) override {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      closed_.insert(locator);
+      std::priority_queue<Pending, std::vector<Pending>, Later> kept;
+      while (!pending_.empty()) {
+        if (!(pending_.top().local == locator)) kept.push(pending_.top());
+        pending_.pop();
+      }
+      pending_ = std::move(kept);
+      idle_.wait(lock, [&] { return !delivering_ || !(delivering_local_ == locator); });
+    }
+    return rtps::ChainingTransport::CloseInputChannel(locator);
+  }
+
+ private:
+  struct Pending {
+    Clock::time_point due;
+    std::uint64_t sequence = 0;  // equal due times keep their arrival order
+    rtps::TransportReceiverInterface* next = nullptr;
+    Locator_t local, remote;
+    std::vector<octet> data;
+  };
+  struct Later {
+    bool operator()(const Pending& a, const Pending& b) const {
+      return a.due != b.due ? a.due > b.due : a.sequence > b.sequence;
+    }
+  };
+
+  void deliver_loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stopping_) {
+      if (pending_.empty()) {
+        wake_.wait(lock);
+        continue;
+      }
+      if (Clock::now() < pending_.top().due) {
+        wake_.wait_until(lock, pending_.top().due);
+        continue;
+      }
+      Pending p = pending_.top();
+      pending_.pop();
+      delivering_ = true;
+      delivering_local_ = p.local;
+      lock.unlock();
+      // Fast DDS serializes this with its own receive thread (ReceiverResource's mutex).
+      p.next->OnDataReceived(p.data.data(), static_cast<uint32_t>(p.data.size()), p.local, p.remote);
+      lock.lock();
+      delivering_ = false;
+      idle_.notify_all();
+    }
+  }
+
+  FaultTransportDescriptor descriptor_;
+  std::shared_ptr<LinkFaults> faults_;
+  std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  std::priority_queue<Pending, std::vector<Pending>, Later> pending_;
+  std::set<Locator_t> closed_;
+  std::uint64_t sequence_ = 0;
+  bool stopping_ = false;
+  bool delivering_ = false;
+  Locator_t delivering_local_;
+  std::thread delivery_;  // last: starts once everything above exists
+};
+
+}  // namespace
+
+FaultTransportDescriptor::FaultTransportDescriptor(std::shared_ptr<rtps::TransportDescriptorInterface> udp,
+                                                   std::shared_ptr<LinkFaults> link_faults)
+    : rtps::ChainingTransportDescriptor(std::move(udp)), faults(std::move(link_faults)) {}
+
+rtps::TransportInterface* FaultTransportDescriptor::create_transport() const { return new FaultTransport(*this); }
+
+void install_fault_transport(eprosima::fastdds::dds::DomainParticipantQos& qos, std::shared_ptr<LinkFaults> faults) {
+  auto& transport = qos.transport();
+  if (transport.use_builtin_transports) {
+    throw std::invalid_argument("network faults need a participant profile with useBuiltinTransports false");
+  }
+  int wrapped = 0;
+  for (auto& descriptor : transport.user_transports) {
+    if (std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(descriptor)) {
+      descriptor = std::make_shared<FaultTransportDescriptor>(descriptor, faults);
+      ++wrapped;
+    } else {
+      throw std::invalid_argument("network faults need a participant profile whose transports are all UDPv4 "
+                                  "(shared memory would bypass them)");
+    }
+  }
+  if (wrapped == 0) throw std::invalid_argument("network faults need a participant profile with a UDPv4 transport");
+}
+
+}  // namespace erc::dds

@@ -1,0 +1,79 @@
+// Network faults on real datagrams: a Fast DDS ChainingTransport around the participant's UDPv4
+// transport that applies the fault model (common/fault_model.h) to every datagram it receives,
+// discovery included, so a partition also stops discovery and a healed one must rediscover.
+//
+// Faults are applied where a datagram arrives, because only there are both ends of the link
+// known: the receiver is this participant, the sender is named in the RTPS header (its GUID
+// prefix, whose bytes 8-11 carry the sender's participant id in Fast DDS 2.9.1). A delayed
+// datagram is kept and handed to Fast DDS later by one delivery thread per transport.
+// Datagrams from participants that are no endpoint of the model (monitors, the fault tool)
+// pass untouched. Shared memory and data sharing bypass every transport: faulted participants
+// must have them off (the default profiles do).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <utility>
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
+
+#include "common/fault_model.h"
+
+namespace erc::dds {
+
+// The model of one participant's incoming links, shared by its transport and its node (which
+// reads the counts and may change the faults while the run goes on). Thread-safe.
+class LinkFaults {
+ public:
+  // self: this participant's endpoint (faults::kWorld or a robot id). endpoint_of: the endpoint
+  // of a sender's participant id, or nullopt for one that is not on the model's links.
+  // sim_now_s: the run's simulated time now (the model's windows are in simulated time).
+  // time_scale: simulated seconds per wall second (a delay of d simulated seconds waits
+  // d / time_scale on the wall clock).
+  LinkFaults(faults::NetworkFaults faults, int self,
+             std::function<std::optional<int>(std::uint32_t participant_id)> endpoint_of,
+             std::function<double()> sim_now_s, double time_scale);
+
+  // The fate of a datagram of `bytes` from the participant `sender_participant_id`, counted;
+  // nullopt when the sender is not on the model's links. The delays are in wall seconds.
+  std::optional<faults::Fate> on_datagram(std::uint32_t sender_participant_id, std::size_t bytes);
+
+  // Replaces the faults from now on (live control); the link streams start again from the seed.
+  void replace(faults::NetworkFaults faults);
+  std::map<std::pair<int, int>, faults::LinkCounts> counts() const;
+  int self() const { return self_; }
+
+ private:
+  const int self_;
+  const std::function<std::optional<int>(std::uint32_t)> endpoint_of_;
+  const std::function<double()> sim_now_s_;
+  const double time_scale_;
+  mutable std::mutex mutex_;
+  faults::FaultModel model_;
+  std::map<std::pair<int, int>, faults::LinkCounts> earlier_counts_;  // of replaced models
+};
+
+// The participant id in an RTPS message's header, or nullopt if `data` is no RTPS message.
+std::optional<std::uint32_t> rtps_sender_participant_id(const std::uint8_t* data, std::size_t size);
+
+// Put in DomainParticipantQos::transport().user_transports in place of the UDPv4 descriptor it
+// wraps (Fast DDS 2.9.1's XML cannot name a chaining transport).
+struct FaultTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
+  FaultTransportDescriptor(std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> udp,
+                           std::shared_ptr<LinkFaults> faults);
+  eprosima::fastdds::rtps::TransportInterface* create_transport() const override;
+
+  std::shared_ptr<LinkFaults> faults;
+};
+
+// Wraps every UDPv4 transport of `qos` (a participant's, from the XML profiles) in the fault
+// transport. Throws std::invalid_argument if the participant has no UDPv4 transport or has a
+// transport that would bypass faults (shared memory, builtin transports).
+void install_fault_transport(eprosima::fastdds::dds::DomainParticipantQos& qos, std::shared_ptr<LinkFaults> faults);
+
+}  // namespace erc::dds

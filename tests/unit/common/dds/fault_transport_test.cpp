@@ -1,0 +1,252 @@
+// The fault transport against a real participant pair: one participant writes states best
+// effort on loopback, the other receives them through the fault transport; the measured loss,
+// delay and partition match the configured ones.
+#include "common/dds/fault_transport.h"
+
+#include <gtest/gtest.h>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "idl/erc_msgs.h"
+#include "idl/erc_msgsPubSubTypes.h"
+
+namespace erc::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+// Each test on a domain of its own, away from the integration tests' 40-99.
+int test_domain(int offset) {
+  const char* base = std::getenv("ERC_UNIT_DDS_DOMAIN");
+  return (base ? std::atoi(base) : 200) + offset;
+}
+
+class Receiver : public fdds::DataReaderListener {
+ public:
+  void on_data_available(fdds::DataReader* reader) override {
+    erc::msg::RobotState s;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const auto now = Clock::now().time_since_epoch();
+      std::lock_guard<std::mutex> lock(mutex);
+      arrivals.push_back({s.header().seq(), std::chrono::duration<double>(now).count() -
+                                                static_cast<double>(s.header().stamp_ns()) * 1e-9});
+    }
+  }
+  struct Arrival {
+    std::uint64_t seq;
+    double latency_s;
+  };
+  std::mutex mutex;
+  std::vector<Arrival> arrivals;
+};
+
+struct Pair {
+  // Participant 1 (robot 0) writes; participant 2 (robot 1) reads through `faults`.
+  Pair(int domain, faults::NetworkFaults spec, std::function<double()> sim_now_s) {
+    eprosima::fastrtps::LibrarySettingsAttributes lib;
+    lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;  // both live in this process
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    EXPECT_EQ(factory->load_XML_profiles_file(ERC_DDS_PROFILES), ReturnCode_t::RETCODE_OK);
+    link = std::make_shared<LinkFaults>(
+        std::move(spec), 1, [](std::uint32_t id) -> std::optional<int> {
+          if (id == 1 || id == 2) return static_cast<int>(id) - 1;
+          return std::nullopt;
+        },
+        std::move(sim_now_s), 1.0);
+    writer_p = make(domain, 1, nullptr);
+    reader_p = make(domain, 2, link);
+    type = fdds::TypeSupport(new erc::msg::RobotStatePubSubType());
+    type.register_type(writer_p);
+    type.register_type(reader_p);
+    auto* wt = writer_p->create_topic("erc/test", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    auto* rt = reader_p->create_topic("erc/test", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
+    wq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    wq.history().depth = 1;
+    wq.data_sharing().off();
+    fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
+    rq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    rq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    rq.data_sharing().off();
+    writer = writer_p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT)->create_datawriter(wt, wq);
+    reader = reader_p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)->create_datareader(rt, rq, &receiver);
+  }
+  ~Pair() {
+    for (auto* p : {writer_p, reader_p}) {
+      p->delete_contained_entities();
+      fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
+    }
+  }
+  fdds::DomainParticipant* make(int domain, int id, std::shared_ptr<LinkFaults> faults) {
+    fdds::DomainParticipantQos qos;
+    EXPECT_EQ(fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile("erc_loopback", qos),
+              ReturnCode_t::RETCODE_OK);
+    qos.wire_protocol().participant_id = id;
+    if (faults) install_fault_transport(qos, faults);
+    return fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+  }
+  // Both sides matched: the writer knows the reader and the reader the writer.
+  bool matched(std::chrono::seconds limit) {
+    const auto until = Clock::now() + limit;
+    fdds::PublicationMatchedStatus w;
+    fdds::SubscriptionMatchedStatus r;
+    while (Clock::now() < until) {
+      writer->get_publication_matched_status(w);
+      reader->get_subscription_matched_status(r);
+      if (w.current_count > 0 && r.current_count > 0) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+  void write(std::uint64_t seq) {
+    erc::msg::RobotState s;
+    s.robot_id(0);
+    s.header().seq(seq);
+    s.header().stamp_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count());
+    writer->write(&s);
+  }
+
+  std::shared_ptr<LinkFaults> link;
+  fdds::DomainParticipant* writer_p = nullptr;
+  fdds::DomainParticipant* reader_p = nullptr;
+  fdds::TypeSupport type;
+  fdds::DataWriter* writer = nullptr;
+  fdds::DataReader* reader = nullptr;
+  Receiver receiver;
+};
+
+faults::NetworkFaults robot_links(double loss, double delay_ms, double jitter_ms) {
+  faults::NetworkFaults f;
+  f.seed = 3;
+  faults::LinkRule r;
+  r.from = faults::EndpointSet::of({0});
+  r.to = faults::EndpointSet::of({1});
+  r.loss = loss;
+  r.delay_ms = delay_ms;
+  r.jitter_ms = jitter_ms;
+  f.links.push_back(r);
+  return f;
+}
+
+TEST(FaultTransport, SenderParticipantIdFromTheHeader) {
+  std::uint8_t m[20] = {'R', 'T', 'P', 'S', 2, 3, 1, 15, 1, 15, 7, 7, 1, 2, 3, 4, 0x2a, 0x01, 0, 0};
+  EXPECT_EQ(rtps_sender_participant_id(m, sizeof m), 0x12au);
+  EXPECT_FALSE(rtps_sender_participant_id(m, 19));
+  m[0] = 'X';
+  EXPECT_FALSE(rtps_sender_participant_id(m, sizeof m));
+}
+
+std::vector<double> latencies(const std::vector<Receiver::Arrival>& a) {
+  std::vector<double> l;
+  for (const auto& x : a) l.push_back(x.latency_s);
+  std::sort(l.begin(), l.end());
+  return l;
+}
+
+double quantile(const std::vector<double>& sorted, double q) {
+  return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
+}
+
+// Writes n states 2 ms apart and waits for the last to arrive.
+std::vector<Receiver::Arrival> send_states(Pair& pair, int n) {
+  EXPECT_TRUE(pair.matched(std::chrono::seconds(5)));
+  for (int i = 1; i <= n; ++i) {
+    pair.write(i);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::lock_guard<std::mutex> lock(pair.receiver.mutex);
+  return pair.receiver.arrivals;
+}
+
+TEST(FaultTransport, LossAndDelayOnRealDatagrams) {
+  Pair pair(test_domain(0), robot_links(0.2, 30.0, 0.0), [] { return 1.0; });
+  const int n = 1000;
+  const std::vector<Receiver::Arrival> a = send_states(pair, n);
+  // 20 % of the data datagrams lost: 800 +- 5 sd (sd = 12.6).
+  EXPECT_NEAR(static_cast<double>(a.size()), 800.0, 63.0);
+  ASSERT_FALSE(a.empty());
+  // Never early; late only by loopback and scheduling (a loaded machine adds some outliers).
+  const std::vector<double> l = latencies(a);
+  EXPECT_GE(l.front(), 0.030);
+  EXPECT_LT(quantile(l, 0.5), 0.033);
+  EXPECT_LT(quantile(l, 0.9), 0.040);
+  // Discovery and heartbeats share the link: the transport saw more than the data.
+  const faults::LinkCounts c = pair.link->counts().at({0, 1});
+  EXPECT_GE(c.sent, static_cast<std::uint64_t>(n));
+  EXPECT_NEAR(static_cast<double>(c.dropped) / c.sent, 0.2, 0.04);
+  EXPECT_EQ(c.delivered + c.dropped, c.sent);
+}
+
+// Jitter reorders datagrams, and Fast DDS 2.9.1's best-effort reader takes a sample only if it
+// is newer than every sample it has seen from that writer (WriterProxy::received_change_set
+// marks the ones in between lost): on a best-effort topic, reordering turns into loss.
+TEST(FaultTransport, JitterReordersAndBestEffortDropsTheOvertaken) {
+  Pair pair(test_domain(1), robot_links(0.0, 30.0, 10.0), [] { return 1.0; });
+  const int n = 1000;
+  const std::vector<Receiver::Arrival> a = send_states(pair, n);
+  ASSERT_GT(a.size(), 50u);
+  EXPECT_LT(a.size(), static_cast<std::size_t>(0.8 * n));
+  for (std::size_t i = 1; i < a.size(); ++i) ASSERT_GT(a[i].seq, a[i - 1].seq);
+  const std::vector<double> l = latencies(a);
+  EXPECT_GE(l.front(), 0.020);  // 30 - 10 ms at the earliest
+  EXPECT_LT(quantile(l, 0.9), 0.045);
+  const faults::LinkCounts c = pair.link->counts().at({0, 1});
+  EXPECT_EQ(c.dropped, 0u);  // the transport delivered everything, Fast DDS dropped the late
+  EXPECT_EQ(c.delivered, c.sent);
+}
+
+TEST(FaultTransport, PartitionCutsDataUntilItHeals) {
+  std::atomic<double> sim_s{0.0};
+  faults::NetworkFaults f;
+  faults::Partition p;
+  p.groups = {{0}, {1}};
+  p.window = {1.0, 2.0};
+  f.partitions.push_back(p);
+  Pair pair(test_domain(2), f, [&] { return sim_s.load(); });
+  ASSERT_TRUE(pair.matched(std::chrono::seconds(5)));
+  const auto received = [&] {
+    std::lock_guard<std::mutex> lock(pair.receiver.mutex);
+    return pair.receiver.arrivals.size();
+  };
+  pair.write(1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(received(), 1u);
+  sim_s = 1.5;
+  for (int i = 2; i <= 50; ++i) {
+    pair.write(i);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(received(), 1u);
+  sim_s = 2.5;
+  pair.write(51);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(received(), 2u);
+  EXPECT_GT(pair.link->counts().at({0, 1}).partitioned, 48u);
+}
+
+}  // namespace
+}  // namespace erc::dds
