@@ -110,6 +110,16 @@ struct LinkCounts {
   std::uint64_t delayed = 0;     // delivered later than sent (delay or queueing > 0)
   std::uint64_t duplicated = 0;  // delivered twice
   std::uint64_t partitioned = 0;  // of dropped: cut by a partition
+
+  LinkCounts& operator+=(const LinkCounts& o) {
+    sent += o.sent;
+    delivered += o.delivered;
+    dropped += o.dropped;
+    delayed += o.delayed;
+    duplicated += o.duplicated;
+    partitioned += o.partitioned;
+    return *this;
+  }
 };
 
 // A change of the fault schedule: a rule or a partition that opens or closes.

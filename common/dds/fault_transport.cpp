@@ -41,30 +41,14 @@ std::optional<faults::Fate> LinkFaults::on_datagram(std::uint32_t sender_partici
 void LinkFaults::replace(faults::NetworkFaults faults) {
   faults::FaultModel next(std::move(faults));  // validates before anything changes
   std::lock_guard<std::mutex> lock(mutex_);
-  for (const auto& [link, c] : model_.counts()) {
-    faults::LinkCounts& sum = earlier_counts_[link];
-    sum.sent += c.sent;
-    sum.delivered += c.delivered;
-    sum.dropped += c.dropped;
-    sum.delayed += c.delayed;
-    sum.duplicated += c.duplicated;
-    sum.partitioned += c.partitioned;
-  }
+  for (const auto& [link, c] : model_.counts()) earlier_counts_[link] += c;
   model_ = std::move(next);
 }
 
 std::map<std::pair<int, int>, faults::LinkCounts> LinkFaults::counts() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::map<std::pair<int, int>, faults::LinkCounts> all = earlier_counts_;
-  for (const auto& [link, c] : model_.counts()) {
-    faults::LinkCounts& sum = all[link];
-    sum.sent += c.sent;
-    sum.delivered += c.delivered;
-    sum.dropped += c.dropped;
-    sum.delayed += c.delayed;
-    sum.duplicated += c.duplicated;
-    sum.partitioned += c.partitioned;
-  }
+  for (const auto& [link, c] : model_.counts()) all[link] += c;
   return all;
 }
 
