@@ -3,6 +3,7 @@ add_library(erc_agent_core STATIC
   behaviors.cpp
   controllers.cpp
   peer_table.cpp
+  peer_inbox.cpp
   slot_assignment.cpp)
 add_library(erc::agent_core ALIAS erc_agent_core)
 target_link_libraries(erc_agent_core PUBLIC erc::core)

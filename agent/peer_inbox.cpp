@@ -1,0 +1,35 @@
+#include "agent/peer_inbox.h"
+
+#include <algorithm>
+
+namespace erc::agent {
+namespace {
+// Arrival times are sums of send times and delays: a sample due exactly at a step must not miss
+// it by a rounding error.
+constexpr double kTimeSlackS = 1e-9;
+}  // namespace
+
+PeerInbox::PeerInbox(int self_id, const faults::NetworkFaults& faults) : self_id_(self_id), model_(faults) {}
+
+void PeerInbox::send(const PeerSample& sample, double sent_s, std::size_t bytes) {
+  const faults::Fate fate = model_.send(sample.id, self_id_, sent_s, bytes);
+  for (int copy = 0; copy < fate.copies; ++copy) {
+    held_.push_back({sent_s + fate.delay_s[static_cast<std::size_t>(copy)], sent_++, sample});
+  }
+}
+
+std::vector<PeerSample> PeerInbox::take_arrived(double now_s) {
+  const auto due = std::stable_partition(held_.begin(), held_.end(),
+                                         [&](const Held& h) { return h.arrive_s > now_s + kTimeSlackS; });
+  std::vector<Held> arrived(std::make_move_iterator(due), std::make_move_iterator(held_.end()));
+  held_.erase(due, held_.end());
+  std::sort(arrived.begin(), arrived.end(), [](const Held& a, const Held& b) {
+    return a.arrive_s != b.arrive_s ? a.arrive_s < b.arrive_s : a.order < b.order;
+  });
+  std::vector<PeerSample> out;
+  out.reserve(arrived.size());
+  for (Held& h : arrived) out.push_back(std::move(h.sample));
+  return out;
+}
+
+}  // namespace erc::agent

@@ -1,0 +1,43 @@
+// Network faults in simulated time, for lockstep and in-process runs: every peer state a robot
+// would receive passes the fault model of its link (peer -> robot) once, in the order it was
+// sent, and is held until it arrives. Realtime runs apply the same model to real datagrams
+// (common/dds/fault_transport.h). The lockstep agent and the in-process runner feed an inbox the
+// same samples in the same order, so one seed gives the same run in both.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "agent/peer_table.h"
+#include "common/fault_model.h"
+
+namespace erc::agent {
+
+class PeerInbox {
+ public:
+  // The inbox of robot `self_id` under `faults` (only the links into self_id are used).
+  PeerInbox(int self_id, const faults::NetworkFaults& faults);
+
+  // `sample` leaves its sender at simulated time sent_s, `bytes` long on the wire.
+  void send(const PeerSample& sample, double sent_s, std::size_t bytes);
+  // The held samples that have arrived by now_s, in arrival order (equal times: sending order),
+  // removed from the inbox. A duplicated sample comes out twice.
+  std::vector<PeerSample> take_arrived(double now_s);
+
+  const faults::FaultModel& model() const { return model_; }
+  std::size_t held() const { return held_.size(); }
+
+ private:
+  struct Held {
+    double arrive_s = 0.0;
+    std::uint64_t order = 0;
+    PeerSample sample;
+  };
+  int self_id_;
+  faults::FaultModel model_;
+  std::vector<Held> held_;
+  std::uint64_t sent_ = 0;
+};
+
+}  // namespace erc::agent
