@@ -7,6 +7,7 @@ add_library(erc_core STATIC
   run_record.cpp
   dynamics.cpp
   lockstep.cpp
+  fault_model.cpp
   log.cpp)
 add_library(erc::core ALIAS erc_core)
 target_include_directories(erc_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
