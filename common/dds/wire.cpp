@@ -168,6 +168,10 @@ msg::WorldStatus to_wire(const StatusMessage& m) {
   out.min_obstacle_clearance_m(m.min_obstacle_clearance_m);
   out.run_min_robot_distance_m(m.run_min_robot_distance_m);
   out.run_min_obstacle_clearance_m(m.run_min_obstacle_clearance_m);
+  out.order_polarization(m.order_polarization);
+  out.order_pairwise(m.order_pairwise);
+  out.run_order_polarization(m.run_order_polarization);
+  out.run_order_pairwise(m.run_order_pairwise);
   for (const CollisionEvent& c : m.collisions) {
     if (out.collisions().size() >= 64) break;
     msg::Collision w;
@@ -200,6 +204,10 @@ StatusMessage from_wire(const msg::WorldStatus& m) {
   out.min_obstacle_clearance_m = m.min_obstacle_clearance_m();
   out.run_min_robot_distance_m = m.run_min_robot_distance_m();
   out.run_min_obstacle_clearance_m = m.run_min_obstacle_clearance_m();
+  out.order_polarization = m.order_polarization();
+  out.order_pairwise = m.order_pairwise();
+  out.run_order_polarization = m.run_order_polarization();
+  out.run_order_pairwise = m.run_order_pairwise();
   for (const msg::Collision& c : m.collisions()) {
     CollisionEvent e;
     e.t_s = c.t_s();

@@ -74,6 +74,10 @@ struct StatusMessage {
   double min_obstacle_clearance_m = 0.0;
   double run_min_robot_distance_m = 0.0;  // over the run so far
   double run_min_obstacle_clearance_m = 0.0;
+  double order_polarization = 0.0;  // at this step
+  double order_pairwise = 0.0;
+  double run_order_polarization = 0.0;  // mean over the run's steps so far
+  double run_order_pairwise = 0.0;
   std::vector<CollisionEvent> collisions;  // at most 64 go on the wire
   std::vector<int> lost_robots;            // at most 64 go on the wire
 };

@@ -7,9 +7,6 @@
 
 namespace erc::launch {
 
-// The shortest text that reads back to exactly x (std::to_chars): 2, 0.1, 1e-07.
-std::string exact_number(double x);
-
 struct RunFlags {
   std::string clock;         // empty: the scenario's
   std::string update;        // empty: the scenario's
@@ -18,7 +15,8 @@ struct RunFlags {
 };
 
 // "run.clock=...", "run.update=...", "run.time_scale=...", "run.lockstep_pace=..." for the
-// flags that were given, in that order.
+// flags that were given, in that order; numbers as the shortest text that reads back to exactly
+// the same double (erc::yaml::format_double: 2, 0.1, 1e-07).
 std::vector<std::string> run_overrides(const RunFlags& flags);
 
 }  // namespace erc::launch

@@ -48,7 +48,8 @@ erc::monitor::StatusSample to_monitor(erc::dds::StatusMessage m) {
   return {std::move(m.scenario), m.realtime, m.header.step, m.sim_time_s, m.step_s,
           to_monitor(m.phase), m.outcome, m.robots_expected, m.robots_alive,
           m.min_robot_distance_m, m.min_obstacle_clearance_m, m.run_min_robot_distance_m,
-          m.run_min_obstacle_clearance_m, std::move(m.collisions), std::move(m.lost_robots)};
+          m.run_min_obstacle_clearance_m, m.order_polarization, m.order_pairwise,
+          m.run_order_polarization, m.run_order_pairwise, std::move(m.collisions), std::move(m.lost_robots)};
 }
 
 }  // namespace

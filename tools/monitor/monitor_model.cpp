@@ -186,10 +186,17 @@ Snapshot MonitorModel::snapshot(double now_s) const {
   }
   s.min_robot_distance_m = last_min_distance_;
   s.run_min_robot_distance_m = run_min_distance_;
+  // With a world, its ground truth replaces what the states give (a swarm without a simulator,
+  // real robots, has only the states). The order history stays per complete step of states.
   if (status_) {
+    s.order_polarization = status_->order_polarization;
+    s.order_pairwise = status_->order_pairwise;
+    s.order_polarization_run = status_->run_order_polarization;
+    s.order_pairwise_run = status_->run_order_pairwise;
+    s.min_robot_distance_m = status_->min_robot_distance_m;
     s.min_obstacle_clearance_m = status_->min_obstacle_clearance_m;
     s.run_min_obstacle_clearance_m = status_->run_min_obstacle_clearance_m;
-    s.run_min_robot_distance_m = std::min(run_min_distance_, status_->run_min_robot_distance_m);
+    s.run_min_robot_distance_m = status_->run_min_robot_distance_m;
     s.collisions = static_cast<int>(status_->collisions.size());
   }
   double kappa_sum = 0.0;

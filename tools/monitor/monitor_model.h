@@ -38,6 +38,8 @@ struct StatusSample {
   int robots_expected = 0, robots_alive = 0;
   double min_robot_distance_m = 0, min_obstacle_clearance_m = 0;
   double run_min_robot_distance_m = 0, run_min_obstacle_clearance_m = 0;
+  double order_polarization = 0, order_pairwise = 0;          // the world's, at its step
+  double run_order_polarization = 0, run_order_pairwise = 0;  // the world's, over the run
   std::vector<CollisionEvent> collisions;
   std::vector<int> lost_robots;
 };
@@ -80,10 +82,11 @@ struct Snapshot {
   std::int64_t step = 0;           // newest step seen
   double sim_time_s = 0.0;
   int robots_alive = 0, robots_expected = 0;
-  double order_polarization = 0.0, order_pairwise = 0.0;  // newest complete step
-  double order_polarization_run = 0.0, order_pairwise_run = 0.0;  // mean over complete steps seen
+  // The world's when a world status is known; else from the newest complete step of states.
+  double order_polarization = 0.0, order_pairwise = 0.0;
+  double order_polarization_run = 0.0, order_pairwise_run = 0.0;  // mean over the run
   long steps_complete = 0;         // steps for which every live robot's state was seen
-  double min_robot_distance_m = 0.0;      // newest complete step, from the states
+  double min_robot_distance_m = 0.0;      // the world's, else from the newest complete step
   double run_min_robot_distance_m = 0.0;  // over the run: the world's ground truth when known
   double min_obstacle_clearance_m = 0.0, run_min_obstacle_clearance_m = 0.0;  // world's
   int collisions = 0;

@@ -39,7 +39,13 @@ TEST_P(PublishedRerun, Reproduced) {
 
 INSTANTIATE_TEST_SUITE_P(InprocessRunner, PublishedRerun,
                          ::testing::Values(PublishedCase{"published-pentagon.yaml", 710, 0.9417, 0.9773, 7001.6},
-                                           PublishedCase{"published-vshape.yaml", 714, 0.9596, 0.9519, 6232.9}));
+                                           PublishedCase{"published-vshape.yaml", 714, 0.9596, 0.9519, 6232.9}),
+                         [](const auto& info) {
+                           std::string name = info.param.file;
+                           name = name.substr(0, name.find('.'));
+                           for (char& c : name) c = c == '-' ? '_' : c;
+                           return name;
+                         });
 
 TEST(InprocessRunner, SameScenarioSameRun) {
   const Scenario s = load_scenario(scenario_file("safe-pentagon.yaml"), {"robots.starts[1]=[-18.3,4.6]"});

@@ -15,7 +15,7 @@ class ExactNumber : public ::testing::TestWithParam<double> {};
 
 TEST_P(ExactNumber, ReadsBackToTheSameDouble) {
   const double x = GetParam();
-  const std::string text = exact_number(x);
+  const std::string text = yaml::format_double(x);
   EXPECT_EQ(std::strtod(text.c_str(), nullptr), x) << text;
 }
 
@@ -24,10 +24,10 @@ INSTANTIATE_TEST_SUITE_P(LaunchArgs, ExactNumber,
                                            std::numeric_limits<double>::max(), 0.0000015, 1e21));
 
 TEST(LaunchArgs, ShortestText) {
-  EXPECT_EQ(exact_number(2.0), "2");
-  EXPECT_EQ(exact_number(0.1), "0.1");
-  EXPECT_EQ(exact_number(1e-7), "1e-07");
-  EXPECT_EQ(exact_number(0.25), "0.25");
+  EXPECT_EQ(yaml::format_double(2.0), "2");
+  EXPECT_EQ(yaml::format_double(0.1), "0.1");
+  EXPECT_EQ(yaml::format_double(1e-7), "1e-07");
+  EXPECT_EQ(yaml::format_double(0.25), "0.25");
 }
 
 TEST(LaunchArgs, OverridesOnlyForGivenFlags) {

@@ -96,6 +96,31 @@ TEST(MonitorModel, ModeSwitchesCollisionsAndEndAreEvents) {
   EXPECT_TRUE(m.ended());
 }
 
+TEST(MonitorModel, TheWorldsGroundTruthReplacesWhatTheStatesGive) {
+  MonitorModel m(two_robots());
+  // Robots moving at right angles: polarization sqrt(0.5) from the states.
+  m.on_state(state(0, 1, 1, Vec3(1, 0, 0)), 0.0);
+  m.on_state(state(1, 1, 1, Vec3(0, 1, 0)), 0.0);
+  m.tick(0.0);
+  EXPECT_NEAR(m.snapshot(0.0).order_polarization, std::sqrt(0.5), 1e-12);
+  StatusSample st;
+  st.phase = Phase::kRunning;
+  st.order_polarization = 0.25;
+  st.order_pairwise = 0.5;
+  st.run_order_polarization = 0.75;
+  st.run_order_pairwise = 0.125;
+  st.min_robot_distance_m = 1.5;
+  st.run_min_robot_distance_m = 1.25;
+  m.on_status(st, 0.1);
+  const Snapshot s = m.snapshot(0.1);
+  EXPECT_EQ(s.order_polarization, 0.25);
+  EXPECT_EQ(s.order_pairwise, 0.5);
+  EXPECT_EQ(s.order_polarization_run, 0.75);
+  EXPECT_EQ(s.order_pairwise_run, 0.125);
+  EXPECT_EQ(s.min_robot_distance_m, 1.5);
+  EXPECT_EQ(s.run_min_robot_distance_m, 1.25);
+}
+
 TEST(MonitorModel, JsonLineHasTheDocumentedFields) {
   MonitorModel m(two_robots());
   m.on_state(state(0, 1, 0, Vec3(1, 0, 0)), 0.0);
