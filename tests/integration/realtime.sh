@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# A realtime run at --time-scale 4 completes, with the outcome and travel time of the lockstep run
-# within a few percent: on the forest pentagon (a success) and on the paper's pentagon (where the
-# paper's ERC reaches contact).
+# A realtime run completes with the outcome and travel time of the lockstep run within a few
+# percent: on the forest pentagon (a success) at --time-scale 4, and on the paper's pentagon (where
+# the paper's ERC reaches contact) at --time-scale 2. The paper's run is chaotic: at 4 (12.5 ms a
+# tick) a handful of commands that miss their tick on two cores were once enough to bring the
+# contact forward from 27.75 s to 18.3 s (1 of 11 runs here); at 2 no command was late in 5 runs.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-for name in forest-pentagon paper-pentagon; do
+for run in forest-pentagon:4 paper-pentagon:2; do
+  name=${run%%:*} scale=${run##*:}
   scenario=$SCEN/$name.yaml
   "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --summary "$WORK/lock.json" --quiet > /dev/null || true
-  "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --clock realtime --time-scale 4 --summary "$WORK/rt.json" --quiet > "$WORK/out" 2>&1 || true
+  "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --clock realtime --time-scale "$scale" --summary "$WORK/rt.json" --quiet > "$WORK/out" 2>&1 || true
   cat "$WORK/out"
   lo=$(json "$WORK/lock.json" outcome); ro=$(json "$WORK/rt.json" outcome)
   [ "$lo" = "$ro" ] || fail "$name outcome: lockstep $lo, realtime $ro"
