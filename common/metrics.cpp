@@ -90,8 +90,8 @@ void MetricsAccumulator::fill(RunSummary& summary) const {
   summary.min_obstacle_clearance_m = min_obstacle_clearance_m_;
   if (steps_ == 0 || n_ == 0) return;
   const double k = static_cast<double>(steps_);
-  summary.order_polarization = polarization_sum_ / k;
-  summary.order_pairwise = pairwise_sum_ / k;
+  summary.order_polarization = mean_polarization();
+  summary.order_pairwise = mean_pairwise();
   summary.mean_speed = speed_sum_ / (k * n_);
   double speed_norms = 0.0, accel_norms = 0.0;
   for (int i = 0; i < n_; ++i) {

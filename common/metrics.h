@@ -34,6 +34,13 @@ class MetricsAccumulator {
   long steps() const { return steps_; }
   double min_robot_distance_m() const { return min_robot_distance_m_; }
   double min_obstacle_clearance_m() const { return min_obstacle_clearance_m_; }
+  // Order over steps 1..k so far (0 before the first step), as fill() reports it.
+  double mean_polarization() const {
+    return steps_ > 0 ? polarization_sum_ / static_cast<double>(steps_) : 0.0;
+  }
+  double mean_pairwise() const {
+    return steps_ > 0 ? pairwise_sum_ / static_cast<double>(steps_) : 0.0;
+  }
 
  private:
   int n_;

@@ -54,6 +54,8 @@ class World {
   // The same over the run so far, the start included.
   double run_min_robot_distance_m() const { return metrics_.min_robot_distance_m(); }
   double run_min_obstacle_clearance_m() const { return metrics_.min_obstacle_clearance_m(); }
+  double run_order_polarization() const { return metrics_.mean_polarization(); }
+  double run_order_pairwise() const { return metrics_.mean_pairwise(); }
   const std::vector<CollisionEvent>& collisions() const { return collisions_; }
   // Metrics so far, outcome and collisions included; wall time is the caller's to fill.
   RunSummary summary() const;

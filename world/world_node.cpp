@@ -144,9 +144,8 @@ class WorldNode {
     s.run_min_obstacle_clearance_m = world_.run_min_obstacle_clearance_m();
     s.order_polarization = world_.step_metrics().order_polarization;
     s.order_pairwise = world_.step_metrics().order_pairwise;
-    const RunSummary so_far = world_.summary();
-    s.run_order_polarization = so_far.order_polarization;
-    s.run_order_pairwise = so_far.order_pairwise;
+    s.run_order_polarization = world_.run_order_polarization();
+    s.run_order_pairwise = world_.run_order_pairwise();
     s.collisions = world_.collisions();
     s.lost_robots = lost_;
     msg::WorldStatus m = dds::to_wire(s);
