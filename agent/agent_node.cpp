@@ -10,8 +10,10 @@
 #include <thread>
 
 #include "agent/controller.h"
+#include "agent/peer_inbox.h"
 #include "agent/peer_table.h"
 #include "common/dds/dds_node.h"
+#include "common/dds/fault_transport.h"
 #include "common/dynamics.h"
 #include "common/dds/wire.h"
 #include "common/lockstep.h"
@@ -28,6 +30,16 @@ std::vector<int> swarm_ids(const Scenario& s) {
   return ids;
 }
 
+// Realtime runs apply network faults to real datagrams; lockstep ones in simulated time
+// (PeerInbox), so their participants stay plain.
+std::shared_ptr<dds::LinkFaults> realtime_link_faults(const Scenario& s, int robot_id,
+                                                      std::shared_ptr<std::atomic<double>> sim_time_s) {
+  if (s.run.clock != ClockMode::kRealtime || s.faults.network.empty()) return nullptr;
+  return std::make_shared<dds::LinkFaults>(
+      s.faults.network, robot_id, dds::endpoint_by_participant_id(s),
+      [sim_time_s] { return sim_time_s->load(); }, s.run.time_scale);
+}
+
 class AgentNode {
  public:
   AgentNode(const Scenario& scenario, const AgentNodeOptions& options)
@@ -37,6 +49,10 @@ class AgentNode {
         schedule_(scenario),
         controller_(make_controller(make_context(scenario, options.robot_id))),
         peers_(options.robot_id, swarm_ids(scenario)),
+        inbox_(options.robot_id, scenario.faults.network),
+        heard_(options.robot_id, swarm_ids(scenario)),
+        forget_after_s_(forget_peer_after_s(scenario.controller, scenario.step_s)),
+        link_faults_(realtime_link_faults(scenario, options.robot_id, sim_time_s_)),
         incarnation_(dds::new_incarnation()),
         state_stamper_(incarnation_),
         command_stamper_(incarnation_),
@@ -45,7 +61,8 @@ class AgentNode {
         // initial peers' range; beyond it Fast DDS picks.
         participant_(options.domain_id, options.profiles_file,
                      "erc-agent-" + std::to_string(options.robot_id),
-                     scenario.index_of(options.robot_id) + 1 < 64 ? scenario.index_of(options.robot_id) + 1 : -1),
+                     scenario.index_of(options.robot_id) + 1 < dds::kFixedParticipantIds ? scenario.index_of(options.robot_id) + 1 : -1,
+                     "erc_loopback", link_faults_),
         state_writer_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         command_writer_(participant_, dds::kCommandTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
@@ -79,6 +96,7 @@ class AgentNode {
     std::lock_guard<std::mutex> lock(mutex_);
     if (odometry_ && o.header.step < odometry_->step) return;
     odometry_ = Odometry{o.header.step, o.body};
+    sim_time_s_->store(static_cast<double>(o.header.step) * scenario_.step_s);
     ++odometry_count_;
     changed_.notify_all();
   }
@@ -150,13 +168,20 @@ class AgentNode {
           return true;
         });
         if (ended_ || stop) return 0;
-        // Whoever did not report in time is left out; the world ends the run if it is lost.
+        // Every state a peer published for the step passes the fault model of its link, once;
+        // what has arrived by now is what the robot knows (a perfect network: all of it). Whoever
+        // did not report in time is known by an older state, or not at all.
+        const double now = static_cast<double>(step) * scenario_.step_s;
         for (int peer : peers_.peer_ids()) {
           const PeerSample* s = peers_.latest(peer);
-          if (s != nullptr && s->step == needed_step(peer)) {
-            seen.push_back(PeerState{peer, s->position, s->velocity, 0.0});
+          std::int64_t& fed = fed_step_.try_emplace(peer, -1).first->second;
+          if (s != nullptr && s->step == needed_step(peer) && s->step > fed) {
+            inbox_.send(*s, now, kStateSampleBytes);
+            fed = s->step;
           }
         }
+        for (const PeerSample& s : inbox_.take_arrived(now)) heard_.update(s, now);
+        seen = heard_.known_peers(step, scenario_.step_s, forget_after_s_);
       }
       const Decision d = controller_->compute(make_observation(step, body, std::move(points), std::move(seen)));
       last_ = d;
@@ -270,11 +295,7 @@ class AgentNode {
         return true;
       });
       // A late peer's state is older than our own by whole steps: the controller's age.
-      std::vector<PeerState> peers = peers_.fresh_peers(now_s(), std::max(10 * period_s(), 0.2));
-      for (PeerState& p : peers) {
-        p.age_s = static_cast<double>(std::max<std::int64_t>(0, step - peers_.latest(p.id)->step)) * scenario_.step_s;
-      }
-      obs = make_observation(step, loop.body, scan_->points, std::move(peers));
+      obs = make_observation(step, loop.body, scan_->points, peers_.known_peers(step, scenario_.step_s, forget_after_s_));
     }
     last_ = controller_->compute(obs);
     publish_command(step, last_);
@@ -323,7 +344,17 @@ class AgentNode {
   std::unique_ptr<Controller> controller_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  PeerTable peers_;
+  PeerTable peers_;  // what DDS delivers
+  // Lockstep: the network fault model between DDS and the controller (simulated time), and what
+  // has passed it.
+  PeerInbox inbox_;
+  PeerTable heard_;
+  std::map<int, std::int64_t> fed_step_;  // by peer: the step of the last state put in the inbox
+  double forget_after_s_;
+  // Realtime with network faults: the fault transport's model of this robot's incoming links,
+  // on the run's simulated time (the newest odometry's).
+  std::shared_ptr<std::atomic<double>> sim_time_s_ = std::make_shared<std::atomic<double>>(0.0);
+  std::shared_ptr<dds::LinkFaults> link_faults_;
   std::optional<Odometry> odometry_;
   std::uint64_t odometry_count_ = 0;  // samples received, repeats of a step included
   std::optional<Scan> scan_;

@@ -122,6 +122,14 @@ Vec3 acceleration_toward(const Vec3& desired_velocity, const Vec3& velocity, dou
   return clip_norm((desired_velocity - velocity) / step_s, u_max_mps2);
 }
 
+Observation extrapolate_peers(const Observation& obs) {
+  Observation out = obs;
+  for (PeerState& peer : out.peers) {
+    if (peer.age_s > 0.0) peer.position += peer.velocity * peer.age_s;
+  }
+  return out;
+}
+
 double closing_speed(const Vec3& to_threat, const Vec3& relative_velocity) {
   const double d = to_threat.norm();
   if (!(d > 0.0)) return 0.0;
@@ -209,17 +217,24 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     SpeedLimit l;
     l.normal = to / d;
     l.from_obstacle = false;
-    // A state `age` old (realtime, late peers): since then the peer may have come closer by up
-    // to -w_seen age + u_max age^2 / 2, and be approaching faster by u_max age.
+    // A state `age` old (late or lost messages): since then the peer may have come closer by up
+    // to -w_seen age + u_max age^2 / 2, and be approaching faster by u_max age, though never
+    // faster than v_max: past that its possible positions grow at v_max.
     const double age = std::max(0.0, peer.age_s);
     const double w_seen = peer.velocity.dot(l.normal);
     l.gap_m = d - 2.0 * ctx.radius_m - p.speed_cap_margin_m;
-    if (age > 0.0) l.gap_m += w_seen * age - 0.5 * ctx.u_max_mps2 * age * age;
+    const double to_v_max_s = (ctx.v_max_mps + w_seen) / ctx.u_max_mps2;  // until it approaches at v_max
+    if (age > 0.0 && age <= to_v_max_s) {
+      l.gap_m += w_seen * age - 0.5 * ctx.u_max_mps2 * age * age;
+    } else if (age > 0.0) {
+      const double t1 = std::max(0.0, to_v_max_s);
+      l.gap_m += w_seen * t1 - 0.5 * ctx.u_max_mps2 * t1 * t1 - ctx.v_max_mps * (age - t1);
+    }
     // The gap the peer leaves once it has stopped: a receding peer (w > 0) may stop at u_max and
     // still adds w^2 / (2 u_max); an approaching one (w < 0) stops at a by its own cap and takes
     // w^2 / (2 a). This robot must stop in what remains. Each robot bounds only its own approach,
     // so standing still satisfies every cap, even when squeezed between two threats.
-    const double w = w_seen - ctx.u_max_mps2 * age;
+    const double w = age > 0.0 ? std::max(w_seen - ctx.u_max_mps2 * age, -ctx.v_max_mps) : w_seen;
     const double peer_stop = w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a);
     l.max_mps = straight_stop_cap(l.gap_m + peer_stop, reach, a, ctx.step_s);
     limits.push_back(l);

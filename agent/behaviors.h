@@ -54,6 +54,11 @@ Vec3 acceleration_toward(const Vec3& desired_velocity, const Vec3& velocity, dou
 // ---- Safety additions. Each is a ControllerParams switch, off in the paper's algorithm; with
 // every switch off the functions below return what the paper's ones above return, bit for bit.
 
+// The observation with every peer moved on by its velocity times its age (dead reckoning):
+// a state that arrives late, or is the last one heard, is where the peer was, and a formation
+// steered by stale positions drags backward by v age per peer (params.extrapolate_peers).
+Observation extrapolate_peers(const Observation& obs);
+
 // Speed at which a threat closes in on the robot: the component of the robot's velocity
 // relative to the threat along the direction to it, 0 when it is not closing.
 double closing_speed(const Vec3& to_threat, const Vec3& relative_velocity);
@@ -98,7 +103,8 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
 // n = unit vector from robot i toward the threat, m = speed_cap_margin_m,
 // a = speed_cap_decel_fraction * u_max. Every cap is >= 0, so v = 0 always satisfies them all.
 // A peer state of age t > 0 is taken at its worst since: the gap less -w t + u_max t^2 / 2,
-// and w less u_max t.
+// and w less u_max t, with the peer's approach speed never above v_max (past that the gap
+// shrinks by v_max t).
 std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx);
 // The acceleration toward the velocity that the robot can reach in one step (|w - v| <= u_max
 // tau) nearest to the desired velocity among those that respect every cap; if no reachable

@@ -22,6 +22,7 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   ctx.radius_m = scenario.radius_m;
   ctx.step_s = scenario.step_s;
   ctx.u_max_mps2 = scenario.u_max_mps2;
+  ctx.v_max_mps = scenario.v_max_mps;
   ctx.seed = scenario.seed;
   ctx.params = scenario.controller;
   return ctx;
@@ -56,9 +57,13 @@ class ErcController final : public Controller {
  public:
   explicit ErcController(ControllerContext ctx) : ctx_(std::move(ctx)) {}
 
-  Decision compute(const Observation& obs) override {
-    settle_slots(ctx_, obs, slots_settled_);
+  Decision compute(const Observation& observed) override {
+    settle_slots(ctx_, observed, slots_settled_);
     const ControllerParams& p = ctx_.params;
+    // The behaviours steer by where the peers are now, as far as the robot can tell; the speed
+    // cap takes the worst of where they could be (from the states as received).
+    const Observation extrapolated = p.extrapolate_peers ? extrapolate_peers(observed) : Observation{};
+    const Observation& obs = p.extrapolate_peers ? extrapolated : observed;
     Decision d;
     const ModeChoice choice = choose_mode(obs.position, obs.obstacle_points, ctx_);
     d.mode = choice.mode;
@@ -75,7 +80,7 @@ class ErcController final : public Controller {
     v += inter_agent_avoidance(obs, ctx_);
     d.desired_velocity = v;
     if (p.speed_cap) {
-      d.acceleration = acceleration_with_limits(v, obs.velocity, speed_limits(obs, ctx_),
+      d.acceleration = acceleration_with_limits(v, obs.velocity, speed_limits(observed, ctx_),
                                                 ctx_.step_s, ctx_.u_max_mps2);
     } else {
       d.acceleration = acceleration_toward(v, obs.velocity, ctx_.step_s, ctx_.u_max_mps2);

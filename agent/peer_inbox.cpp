@@ -1,6 +1,7 @@
 #include "agent/peer_inbox.h"
 
 #include <algorithm>
+#include <map>
 
 namespace erc::agent {
 namespace {
@@ -29,6 +30,27 @@ std::vector<PeerSample> PeerInbox::take_arrived(double now_s) {
   std::vector<PeerSample> out;
   out.reserve(arrived.size());
   for (Held& h : arrived) out.push_back(std::move(h.sample));
+  return out;
+}
+
+PeerSample state_sample(int id, std::int64_t step, const BodyState& body) {
+  PeerSample s;
+  s.id = id;
+  s.incarnation = 1;
+  s.seq = static_cast<std::uint64_t>(step) + 1;
+  s.step = step;
+  s.position = body.position;
+  s.velocity = body.velocity;
+  return s;
+}
+
+std::vector<LinkSummary> link_summaries(const std::vector<PeerInbox>& inboxes) {
+  std::map<std::pair<int, int>, faults::LinkCounts> sum;
+  for (const PeerInbox& inbox : inboxes) {
+    for (const auto& [link, counts] : inbox.model().counts()) sum[link] += counts;
+  }
+  std::vector<LinkSummary> out;
+  for (const auto& [link, counts] : sum) out.push_back({link.first, link.second, counts});
   return out;
 }
 

@@ -14,6 +14,14 @@
 
 namespace erc::agent {
 
+// The size the bandwidth limit counts for one state sample in simulated runs: about what one
+// RobotState takes on the wire (RTPS header, INFO_TS and DATA submessages, CDR payload).
+constexpr std::size_t kStateSampleBytes = 180;
+
+// The sample a lockstep peer publishes for `step` (its seq follows its steps, as a writer's
+// would: one state a step).
+PeerSample state_sample(int id, std::int64_t step, const BodyState& body);
+
 class PeerInbox {
  public:
   // The inbox of robot `self_id` under `faults` (only the links into self_id are used).
@@ -39,5 +47,8 @@ class PeerInbox {
   std::vector<Held> held_;
   std::uint64_t sent_ = 0;
 };
+
+// The counts of every inbox's links, summed per link and sorted by (from, to).
+std::vector<LinkSummary> link_summaries(const std::vector<PeerInbox>& inboxes);
 
 }  // namespace erc::agent

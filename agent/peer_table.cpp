@@ -45,16 +45,20 @@ const PeerSample* PeerTable::latest(int id) const {
   return it != entries_.end() && it->second ? &it->second->sample : nullptr;
 }
 
-std::vector<PeerState> PeerTable::fresh_peers(double now_s, double max_age_s) const {
+std::vector<PeerState> PeerTable::known_peers(std::int64_t step, double step_s, double forget_after_s) const {
   std::vector<PeerState> out;
   for (int id : peer_ids_) {
     const std::optional<Entry>& e = entries_.at(id);
     if (!e) continue;
-    const double age = now_s - e->received_s;
-    if (age > max_age_s) continue;
+    const double age = static_cast<double>(std::max<std::int64_t>(0, step - e->sample.step)) * step_s;
+    if (age > forget_after_s) continue;
     out.push_back(PeerState{id, e->sample.position, e->sample.velocity, age});
   }
   return out;
+}
+
+double forget_peer_after_s(const ControllerParams& params, double step_s) {
+  return params.remember_peers ? std::numeric_limits<double>::infinity() : kForgetPeerSteps * step_s;
 }
 
 bool PeerTable::heard_from_all() const {

@@ -37,6 +37,12 @@ inline bool accepted(PeerVerdict v) {
   return v == PeerVerdict::kAccepted || v == PeerVerdict::kNewIncarnation;
 }
 
+// How long a robot keeps a peer it no longer hears from in its controller's view: with
+// controller.remember_peers for ever (its possible positions keep growing, agent/behaviors.h),
+// else kForgetPeerSteps control periods.
+constexpr int kForgetPeerSteps = 10;
+double forget_peer_after_s(const ControllerParams& params, double step_s);
+
 class PeerTable {
  public:
   PeerTable(int self_id, const std::vector<int>& swarm_ids);
@@ -45,8 +51,10 @@ class PeerTable {
   PeerVerdict update(const PeerSample& sample, double now_s);
 
   const PeerSample* latest(int id) const;
-  // Peers with a sample no older than max_age_s, sorted by id, as the controller wants them.
-  std::vector<PeerState> fresh_peers(double now_s, double max_age_s) const;
+  // Every peer heard from, sorted by id, as the controller wants them, each aged by how many
+  // steps its newest state is behind `step` (0 when it is not behind); peers older than
+  // forget_after_s are left out.
+  std::vector<PeerState> known_peers(std::int64_t step, double step_s, double forget_after_s) const;
   // Whether every peer of the swarm has sent at least one valid sample.
   bool heard_from_all() const;
 

@@ -60,6 +60,9 @@ const char* to_string(CollisionKind kind) {
   return kind == CollisionKind::kRobotRobot ? "robot_robot" : "robot_obstacle";
 }
 
+// A link's end in summary.json: the robot id, or "world".
+Json endpoint_value(int endpoint) { return endpoint == faults::kWorld ? Json("world") : Json(endpoint); }
+
 Json to_value(const RunSummary& s) {
   Json j;
   j["outcome"] = to_string(s.outcome);
@@ -98,6 +101,27 @@ Json to_value(const RunSummary& s) {
   j["update"] = s.update;
   j["wall_time_s"] = s.wall_time_s;
   j["startup_wall_s"] = s.startup_wall_s;
+  // Only a run with faults has these: a run without keeps the summary it always had.
+  if (!s.faults.empty()) j["faults"] = Json::array();
+  for (const faults::FaultEvent& e : s.faults) {
+    Json f;
+    f["t_s"] = e.t_s;
+    f["what"] = e.what;
+    j["faults"].push_back(f);
+  }
+  if (!s.links.empty()) j["links"] = Json::array();
+  for (const LinkSummary& l : s.links) {
+    Json e;
+    e["from"] = endpoint_value(l.from);
+    e["to"] = endpoint_value(l.to);
+    e["sent"] = l.counts.sent;
+    e["delivered"] = l.counts.delivered;
+    e["dropped"] = l.counts.dropped;
+    e["delayed"] = l.counts.delayed;
+    e["duplicated"] = l.counts.duplicated;
+    e["partitioned"] = l.counts.partitioned;
+    j["links"].push_back(e);
+  }
   return j;
 }
 
@@ -170,6 +194,16 @@ class Fields {
       out.push_back(static_cast<int>(integer_of(v[i], key_path(key) + "[" + std::to_string(i) + "]")));
     }
     return out;
+  }
+  bool has(const std::string& key) const { return j_.contains(key); }
+  // A link's end: a robot id or "world".
+  int endpoint(const std::string& key) const {
+    const nlohmann::json& v = at(key, "a robot id or \"world\"");
+    if (v.is_string() && v.get<std::string>() == "world") return faults::kWorld;
+    if (!v.is_number_integer() || v.get<std::int64_t>() < 0 || v.get<std::int64_t>() > std::numeric_limits<int>::max()) {
+      fail(key_path(key), "a robot id or \"world\"", v);
+    }
+    return static_cast<int>(v.get<std::int64_t>());
   }
   Fields object(const std::string& key, std::size_t index) const {
     return Fields(at(key, "a list")[index], source_, key_path(key) + "[" + std::to_string(index) + "]");
@@ -296,6 +330,32 @@ RunSummary from_json(const std::string& text, const std::string& source) {
   s.update = f.text("update");
   s.wall_time_s = f.number("wall_time_s");
   s.startup_wall_s = f.number("startup_wall_s");
+  // A run without faults (and every recording made before fault injection existed) has neither.
+  if (f.has("faults")) {
+    const nlohmann::json& events = f.at("faults", "a list of fault events");
+    if (!events.is_array()) f.fail("faults", "a list of fault events", events);
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const Fields e = f.object("faults", i);
+      s.faults.push_back({e.number("t_s"), e.text("what")});
+    }
+  }
+  if (f.has("links")) {
+    const nlohmann::json& links = f.at("links", "a list of links");
+    if (!links.is_array()) f.fail("links", "a list of links", links);
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      const Fields e = f.object("links", i);
+      LinkSummary l;
+      l.from = e.endpoint("from");
+      l.to = e.endpoint("to");
+      l.counts.sent = e.unsigned_integer("sent");
+      l.counts.delivered = e.unsigned_integer("delivered");
+      l.counts.dropped = e.unsigned_integer("dropped");
+      l.counts.delayed = e.unsigned_integer("delayed");
+      l.counts.duplicated = e.unsigned_integer("duplicated");
+      l.counts.partitioned = e.unsigned_integer("partitioned");
+      s.links.push_back(l);
+    }
+  }
   return s;
 }
 
@@ -334,6 +394,20 @@ std::string format_result_table(const RunSummary& s) {
   std::string left;
   for (int id : s.left_arena) left += (left.empty() ? "" : ", ") + std::to_string(id);
   row("left the arena", left.empty() ? "no" : (s.left_arena.size() > 1 ? "robots " : "robot ") + left);
+  if (!s.links.empty()) {
+    faults::LinkCounts robots, world;  // robot-robot links; links to or from the world
+    for (const LinkSummary& l : s.links) (l.from == faults::kWorld || l.to == faults::kWorld ? world : robots) += l.counts;
+    const auto share = [&fixed](std::uint64_t part, std::uint64_t whole) {
+      return whole == 0 ? std::string("-") : fixed(100.0 * static_cast<double>(part) / static_cast<double>(whole), 1) + " %";
+    };
+    const auto line = [&](const faults::LinkCounts& c) {
+      return std::to_string(c.sent) + " sent, " + share(c.dropped, c.sent) + " dropped (" + share(c.partitioned, c.sent) +
+             " by partitions), " + share(c.delayed, c.sent) + " delayed, " + share(c.duplicated, c.sent) + " duplicated";
+    };
+    if (robots.sent > 0) row("robot-robot messages", line(robots));
+    if (world.sent > 0) row("world-robot messages", line(world));
+  }
+  if (!s.faults.empty()) row("fault events", std::to_string(s.faults.size()) + " (faults.csv)");
   row("collisions", std::to_string(s.collisions.size()));
   for (const CollisionEvent& c : s.collisions) {
     std::string what = c.kind == CollisionKind::kRobotRobot
@@ -388,6 +462,11 @@ void RunRecorder::add(const std::vector<StepRow>& rows, const StepMetrics& metri
 void RunRecorder::finish(const RunSummary& summary) {
   csv_->flush();
   metrics_->flush();
+  if (!summary.faults.empty()) {
+    std::string events = "t_s,what\n";
+    for (const faults::FaultEvent& e : summary.faults) events += num(e.t_s) + "," + csv_text(e.what) + "\n";
+    write_file_atomically(dir_ + "/faults.csv", events);
+  }
   write_file_atomically(dir_ + "/summary.json", to_json(summary));
 }
 

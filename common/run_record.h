@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/fault_model.h"
 #include "common/geometry.h"
 
 namespace erc {
@@ -66,6 +67,14 @@ struct CollisionEvent {
   double distance_m = 0.0;
 };
 
+// What one directed link did over a run (common/fault_model.h counts it), robot ids or
+// faults::kWorld ("world" in summary.json).
+struct LinkSummary {
+  int from = 0;
+  int to = 0;
+  faults::LinkCounts counts;
+};
+
 struct RunSummary {
   Outcome outcome = Outcome::kRunning;
   std::string reason;  // one line, e.g. "robot 3 sent no command for 5 s"
@@ -91,6 +100,12 @@ struct RunSummary {
   std::string update;
   double wall_time_s = 0.0;
   double startup_wall_s = 0.0;  // of wall_time_s: until every agent had sent its first command
+  // Every fault that started or ended, scheduled or live, in time order (also faults.csv).
+  // summary.json has `faults` and `links` only when they are not empty.
+  std::vector<faults::FaultEvent> faults;
+  // Per directed link with traffic under a fault model, sorted by (from, to); empty in a run
+  // without network faults.
+  std::vector<LinkSummary> links;
 };
 
 // steps.csv: robot,step,t,px,py,pz,vx,vy,vz,ux,uy,uz,mode,kappa,leader.

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/fault_model.h"
 #include "common/geometry.h"
 #include "common/yaml_reader.h"  // ScenarioError
 
@@ -121,6 +122,13 @@ struct ControllerParams {
   // Project option: the swarm agrees at the start on who takes which formation slot (least
   // squared distance, computed alike by every robot) instead of slot i for robot i.
   bool slot_assignment = false;
+  // A peer the robot no longer hears from stays in its view however old its newest state is;
+  // the speed cap then takes its worst possible position (agent/behaviors.h). Off: a peer
+  // unheard for 10 control periods is left out (agent/peer_table.h).
+  bool remember_peers = false;
+  // The behaviours (formation, tailgating, avoidance) use each peer's state moved on by its
+  // velocity times its age: late states no longer drag the formation backward.
+  bool extrapolate_peers = false;
 };
 
 enum class ClockMode { kLockstep, kRealtime };
@@ -136,6 +144,29 @@ struct RunSpec {
                                // so that monitors and tools can attach to a fast run
   double lockstep_pace = 0.0;  // lockstep: at most this many sim seconds per wall second, to
                                // watch a run; 0: as fast as the machine allows
+};
+
+// Process faults: what happens to one robot's agent (or the world) at a simulated time.
+enum class ProcessAction {
+  kKill,     // SIGKILL; the robot's agent stays dead
+  kPause,    // SIGSTOP for for_s, then SIGCONT
+  kRestart,  // SIGKILL, then for_s later a new agent process (a new incarnation) for the robot
+};
+const char* to_string(ProcessAction action);
+
+struct ProcessFault {
+  int target = 0;  // a robot id, or faults::kWorld (only kill)
+  ProcessAction action = ProcessAction::kKill;
+  double at_s = 0.0;
+  double for_s = 0.0;  // pause: how long stopped; restart: how long dead
+};
+
+// The scenario's `faults:` section: network faults (common/fault_model.h) and process faults.
+struct FaultSpec {
+  faults::NetworkFaults network;  // network.seed is faults.seed
+  std::vector<ProcessFault> processes;
+
+  bool empty() const { return network.empty() && processes.empty(); }
 };
 
 struct Scenario {
@@ -154,6 +185,7 @@ struct Scenario {
   double step_s = 0.05;       // tau
   double time_limit_s = 60.0;
   RunSpec run;
+  FaultSpec faults;
 
   int robot_count() const { return static_cast<int>(robots.size()); }
   // Every key of the description equal (source_path, where it came from, is not compared).

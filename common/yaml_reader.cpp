@@ -345,10 +345,23 @@ void apply_override(Node& root, const std::string& text) {
     }
     cur = next;
     for (const std::size_t index : part.indices) {
+      // A missing list starts empty, and the index just past its end adds an item: a fault
+      // rule can be given on the command line alone (--set faults.network[0].loss=0.2).
+      if (cur->kind == Node::Kind::kNull) {
+        cur->kind = Node::Kind::kSequence;
+        cur->loc = loc;
+      }
       if (cur->kind != Node::Kind::kSequence) fail(loc, path, "a sequence", describe(*cur));
-      if (index >= cur->items.size()) {
+      if (index > cur->items.size()) {
         fail(loc, index_path(path, index),
-             "an index below " + std::to_string(cur->items.size()), std::to_string(index));
+             "an index up to " + std::to_string(cur->items.size()) + " (" + std::to_string(cur->items.size()) +
+                 " adds an item)",
+             std::to_string(index));
+      }
+      if (index == cur->items.size()) {
+        Node added;
+        added.loc = loc;
+        cur->items.push_back(std::move(added));
       }
       path = index_path(path, index);
       cur = &cur->items[index];
@@ -412,6 +425,8 @@ bool Range::admits(double v) const {
       return v >= bound;
     case Kind::kAboveAtMost:
       return v > bound && v <= upper;
+    case Kind::kWithin:
+      return v >= bound && v <= upper;
   }
   return false;
 }
@@ -426,6 +441,8 @@ std::string Range::text() const {
       return ">= " + format_double(bound);
     case Kind::kAboveAtMost:
       return "(" + format_double(bound) + ", " + format_double(upper) + "]";
+    case Kind::kWithin:
+      return "[" + format_double(bound) + ", " + format_double(upper) + "]";
   }
   return "";
 }
@@ -435,6 +452,7 @@ std::string Range::expected() const {
     case Kind::kAny:
       return "a number";
     case Kind::kAboveAtMost:
+    case Kind::kWithin:
       return "a number in " + text();
     default:
       return "a number " + text();

@@ -58,7 +58,8 @@ Node parse_document(const std::string& text, const std::string& origin);
 // The same from a file; "PATH: cannot read: REASON" when it cannot be read.
 Node parse_file(const std::string& path);
 // Applies one "key.sub[2].x=value" override to a document: the value replaces (or creates) the
-// node at that path, located at "--set key=value".
+// node at that path, located at "--set key=value". An index one past a list's end (or 0 of a
+// list that is not there) adds an item.
 void apply_override(Node& root, const std::string& text);
 
 // Text helpers for messages and for writing YAML.
@@ -98,10 +99,10 @@ class MapView {
 
 // Which values a number may take.
 struct Range {
-  enum class Kind { kAny, kGreater, kAtLeast, kAboveAtMost };
+  enum class Kind { kAny, kGreater, kAtLeast, kAboveAtMost, kWithin };
   Kind kind = Kind::kAny;
   double bound = 0.0;
-  double upper = 0.0;  // kAboveAtMost: (bound, upper]
+  double upper = 0.0;  // kAboveAtMost: (bound, upper]; kWithin: [bound, upper]
 
   bool admits(double v) const;
   std::string expected() const;  // "a number > 0", "a number in (0, 1]"
@@ -114,6 +115,7 @@ constexpr Range kNonNegative{Range::Kind::kAtLeast, 0.0};
 constexpr Range greater(double b) { return Range{Range::Kind::kGreater, b}; }
 constexpr Range at_least(double b) { return Range{Range::Kind::kAtLeast, b}; }
 constexpr Range above_at_most(double lo, double hi) { return Range{Range::Kind::kAboveAtMost, lo, hi}; }
+constexpr Range within(double lo, double hi) { return Range{Range::Kind::kWithin, lo, hi}; }
 
 bool parse_double(std::string_view text, double& out);
 

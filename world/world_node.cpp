@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "common/dds/dds_node.h"
+#include "common/dds/fault_transport.h"
 #include "common/dds/wire.h"
 #include "common/lockstep.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -51,7 +52,13 @@ class WorldNode {
         odometry_stamper_(incarnation_),
         scan_stamper_(incarnation_),
         status_stamper_(incarnation_),
-        participant_(options.domain_id, options.profiles_file, "erc-world", /*participant_id=*/0),
+        link_faults_(scenario.run.clock == ClockMode::kRealtime && !scenario.faults.network.empty()
+                         ? std::make_shared<dds::LinkFaults>(
+                               scenario.faults.network, faults::kWorld, dds::endpoint_by_participant_id(scenario),
+                               [this] { return sim_time_s_.load(); }, scenario.run.time_scale)
+                         : nullptr),
+        participant_(options.domain_id, options.profiles_file, "erc-world", /*participant_id=*/0, "erc_loopback",
+                     link_faults_),
         status_(participant_, dds::kWorldStatusTopic, "lockstep_writer"),
         commands_(participant_, dds::kCommandTopic, reader_profile(),
                   [this](const Command& c, const dds::fdds::SampleInfo&) { on_command(c); }) {
@@ -314,6 +321,7 @@ class WorldNode {
         break;
       }
       world_.advance(commands);
+      sim_time_s_.store(world_.time_s());
       if (recorder) recorder->add(world_.rows(), world_.step_metrics());
       publish_sensors();
       maybe_publish_status();
@@ -335,6 +343,10 @@ class WorldNode {
   LockstepSchedule schedule_;
   std::uint64_t incarnation_;
   dds::HeaderStamper odometry_stamper_, scan_stamper_, status_stamper_;  // seq is per writer
+  // Realtime with network faults: the model of the world's incoming links (commands), on the
+  // run's simulated time.
+  std::atomic<double> sim_time_s_{0.0};
+  std::shared_ptr<dds::LinkFaults> link_faults_;
   dds::Participant participant_;
   using OdometryWriter = dds::Writer<msg::Odometry, msg::OdometryPubSubType>;
   using ScanWriter = dds::Writer<msg::RangeScan, msg::RangeScanPubSubType>;

@@ -7,6 +7,8 @@
 #include <random>
 #include <set>
 
+#include "common/dds/fault_transport.h"
+
 namespace erc::dds {
 
 std::string default_profiles_path() {
@@ -50,7 +52,8 @@ void load_profiles_once(const std::string& file) {
 }  // namespace
 
 Participant::Participant(int domain_id, const std::string& profiles_file, const std::string& name,
-                         int participant_id, const std::string& participant_profile) {
+                         int participant_id, const std::string& participant_profile,
+                         std::shared_ptr<LinkFaults> faults) {
   load_profiles_once(profiles_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Never fall back to the library's default QoS: it multicasts on every interface.
@@ -59,6 +62,7 @@ Participant::Participant(int domain_id, const std::string& profiles_file, const 
     throw DdsError("no DDS participant profile " + participant_profile + " in " + profiles_file);
   }
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
+  if (faults) install_fault_transport(qos, std::move(faults));
   qos.name(name);
   participant_ = factory->create_participant(domain_id, qos);
   if (participant_ == nullptr) {

@@ -25,6 +25,8 @@ namespace erc::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
+class LinkFaults;  // fault_transport.h
+
 class DdsError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -58,8 +60,10 @@ class Participant {
   // `participant_id` >= 0 fixes the participant's id (its ports) instead of letting Fast DDS pick
   // the first free one: processes of one swarm that start at the same instant then never race
   // for the same id.
+  // With `faults`, every datagram it receives passes the fault transport (fault_transport.h).
   Participant(int domain_id, const std::string& profiles_file, const std::string& name,
-              int participant_id = -1, const std::string& participant_profile = "erc_loopback");
+              int participant_id = -1, const std::string& participant_profile = "erc_loopback",
+              std::shared_ptr<LinkFaults> faults = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

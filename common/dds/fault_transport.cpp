@@ -211,4 +211,19 @@ void install_fault_transport(eprosima::fastdds::dds::DomainParticipantQos& qos, 
   if (wrapped == 0) throw std::invalid_argument("network faults need a participant profile with a UDPv4 transport");
 }
 
+std::function<std::optional<int>(std::uint32_t)> endpoint_by_participant_id(const Scenario& scenario) {
+  if (scenario.robot_count() + 1 >= kFixedParticipantIds) {
+    throw std::invalid_argument("network faults on real packets need every participant's id fixed by its role: at most " +
+                                std::to_string(kFixedParticipantIds - 2) + " robots, found " +
+                                std::to_string(scenario.robot_count()));
+  }
+  std::vector<int> ids;
+  for (const RobotSpec& r : scenario.robots) ids.push_back(r.id);
+  return [ids](std::uint32_t participant_id) -> std::optional<int> {
+    if (participant_id == 0) return faults::kWorld;
+    if (participant_id <= ids.size()) return ids[participant_id - 1];
+    return std::nullopt;
+  };
+}
+
 }  // namespace erc::dds

@@ -23,6 +23,7 @@
 #include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
 
 #include "common/fault_model.h"
+#include "common/scenario.h"
 
 namespace erc::dds {
 
@@ -57,6 +58,13 @@ class LinkFaults {
   faults::FaultModel model_;
   std::map<std::pair<int, int>, faults::LinkCounts> earlier_counts_;  // of replaced models
 };
+
+// Who a participant of a swarm is, by its participant id: the world has 0, the robot at index k
+// of the scenario k + 1 (agent/agent_node.cpp, world/world_node.cpp fix them so); anything else
+// (monitors, tools) is no endpoint.
+// Throws std::invalid_argument when the swarm is too large for ids fixed by role.
+constexpr int kFixedParticipantIds = 64;  // the agents fix ids below this (agent/agent_node.cpp)
+std::function<std::optional<int>(std::uint32_t participant_id)> endpoint_by_participant_id(const Scenario& scenario);
 
 // The participant id in an RTPS message's header, or nullopt if `data` is no RTPS message.
 std::optional<std::uint32_t> rtps_sender_participant_id(const std::uint8_t* data, std::size_t size);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 namespace erc::agent {
@@ -50,16 +51,33 @@ TEST(PeerTable, BindsNewestIncarnation) {
   EXPECT_EQ(t.update(sample(1, 9, 2, 2100), 1), PeerVerdict::kAccepted);
 }
 
-TEST(PeerTable, FreshPeersSortedByIdWithAges) {
+TEST(PeerTable, KnownPeersSortedByIdAgedInStepsAndForgottenPastTheLimit) {
   PeerTable t(1, {3, 1, 0, 2});
-  t.update(sample(3, 1, 1, 1), 10.0);
-  t.update(sample(0, 1, 1, 1), 10.5);
-  t.update(sample(2, 1, 1, 1), 8.0);
-  const std::vector<PeerState> fresh = t.fresh_peers(11.0, 2.0);
-  ASSERT_EQ(fresh.size(), 2u);  // peer 2 is 3 s old
-  EXPECT_EQ(fresh[0].id, 0);
-  EXPECT_DOUBLE_EQ(fresh[0].age_s, 0.5);
-  EXPECT_EQ(fresh[1].id, 3);
+  PeerSample s3 = sample(3, 1, 1, 1), s0 = sample(0, 1, 1, 1), s2 = sample(2, 1, 1, 1);
+  s3.step = 20;
+  s0.step = 21;  // ahead of the robot (a predicted state): age 0, not negative
+  s2.step = 4;
+  t.update(s3, 0.0);
+  t.update(s0, 0.0);
+  t.update(s2, 0.0);
+  const std::vector<PeerState> known = t.known_peers(20, 0.05, 0.5);
+  ASSERT_EQ(known.size(), 2u);  // peer 2 is 16 steps (0.8 s) behind
+  EXPECT_EQ(known[0].id, 0);
+  EXPECT_EQ(known[0].age_s, 0.0);
+  EXPECT_EQ(known[1].id, 3);
+  EXPECT_EQ(known[1].age_s, 0.0);
+  const std::vector<PeerState> all = t.known_peers(30, 0.05, std::numeric_limits<double>::infinity());
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[1].id, 2);
+  EXPECT_DOUBLE_EQ(all[1].age_s, 26 * 0.05);
+  EXPECT_DOUBLE_EQ(all[2].age_s, 10 * 0.05);
+}
+
+TEST(PeerTable, RememberPeersKeepsThemForEver) {
+  ControllerParams p;
+  EXPECT_DOUBLE_EQ(forget_peer_after_s(p, 0.05), kForgetPeerSteps * 0.05);
+  p.remember_peers = true;
+  EXPECT_TRUE(std::isinf(forget_peer_after_s(p, 0.05)));
 }
 
 TEST(PeerTable, HeardFromAllOnlyOnceEveryPeerSentAValidSample) {

@@ -175,6 +175,52 @@ TEST(RunRecord, SummaryRoundTrip) {
   EXPECT_EQ(to_json(back), to_json(s));
 }
 
+TEST(RunRecord, FaultEventsAndLinksRoundTripAndAreLeftOutWhenEmpty) {
+  RunSummary s = sample_summary();
+  s.faults = {{0.0, "link rule 0 starts: * -> * loss 0.2"}, {10.5, "partition 0 starts: [0, 1] | [2, world]"}};
+  faults::LinkCounts c;
+  c.sent = 100;
+  c.delivered = 79;
+  c.dropped = 21;
+  c.delayed = 79;
+  c.duplicated = 3;
+  c.partitioned = 5;
+  s.links = {{faults::kWorld, 2, c}, {0, 1, c}};
+  const std::string text = to_json(s);
+  EXPECT_NE(text.find("{\"from\": \"world\", \"to\": 2, \"sent\": 100, \"delivered\": 79, \"dropped\": 21, "
+                      "\"delayed\": 79, \"duplicated\": 3, \"partitioned\": 5}"),
+            std::string::npos)
+      << text;
+  const RunSummary back = from_json(text);
+  ASSERT_EQ(back.faults.size(), 2u);
+  EXPECT_EQ(back.faults[1].t_s, 10.5);
+  EXPECT_EQ(back.faults[1].what, s.faults[1].what);
+  ASSERT_EQ(back.links.size(), 2u);
+  EXPECT_EQ(back.links[0].from, faults::kWorld);
+  EXPECT_EQ(back.links[1].to, 1);
+  EXPECT_EQ(back.links[1].counts.duplicated, 3u);
+  EXPECT_EQ(back.links[1].counts.partitioned, 5u);
+  EXPECT_EQ(to_json(back), text);
+  // Without faults neither key is written (the summary of an unfaulted run is what it was).
+  const std::string plain = to_json(sample_summary());
+  EXPECT_EQ(plain.find("\"faults\""), std::string::npos);
+  EXPECT_EQ(plain.find("\"links\""), std::string::npos);
+  EXPECT_TRUE(from_json(plain).links.empty());
+}
+
+TEST(RunRecord, BadLinkEndpointNamesTheField) {
+  RunSummary s = sample_summary();
+  s.links = {{0, 1, {}}};
+  std::string text = to_json(s);
+  text.replace(text.find("\"from\": 0"), 9, "\"from\": \"moon\"");
+  try {
+    from_json(text, "run/summary.json");
+    ADD_FAILURE() << "read";
+  } catch (const SummaryError& e) {
+    EXPECT_EQ(std::string(e.what()), "run/summary.json: links[0].from: expected a robot id or \"world\", found \"moon\"");
+  }
+}
+
 std::string error_of(const std::string& text) {
   try {
     from_json(text, "run/summary.json");

@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 
 const std::string kScenarioDir = std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/";
 const std::string kTopKeys =
-    "name, seed, robots, task, controller, sensing, limits, map, goal, time, run";
+    "name, seed, robots, task, controller, sensing, limits, map, goal, time, run, faults";
 // The controller's keys in the description's order: the list every unknown-key message gives.
 std::string controller_keys() {
   std::string out;
@@ -538,7 +538,7 @@ const std::vector<ErrorCase>& error_cases() {
        true},
       {"override_index_out_of_range", one_obstacle("{polygon: [[0, 0], [1, 0], [0, 1]]}"),
        {"map.obstacles[3].z=[0, 1]"},
-       "--set map.obstacles[3].z=[0, 1]: map.obstacles[3]: expected an index below 1, found 3"},
+       "--set map.obstacles[3].z=[0, 1]: map.obstacles[3]: expected an index up to 1 (1 adds an item), found 3"},
       {"override_through_a_scalar", kBase, {"robots.count.x=1"},
        "--set robots.count.x=1: robots.count: expected a mapping, found \"2\""},
       {"override_index_into_a_mapping", kBase, {"robots[0]=1"},
@@ -977,6 +977,10 @@ TEST(ScenarioDescription, EqualityDetectsAChangeOfEveryKey) {
       {"map.arena.x", [](Scenario& s) { s.map.x_max_m = 30.0; }},
       {"map.arena.y", [](Scenario& s) { s.map.y_min_m = -1.0; }},
       {"map.obstacles", [](Scenario& s) { s.map.obstacles[0].size_m.z() = 2.0; }},
+      {"faults.seed", [](Scenario& s) { s.faults.network.seed = 2; }},
+      {"faults.network", [](Scenario& s) { s.faults.network.links.push_back({}); }},
+      {"faults.partitions", [](Scenario& s) { s.faults.network.partitions.push_back({{{0}, {1}}, {}}); }},
+      {"faults.processes", [](Scenario& s) { s.faults.processes.push_back({}); }},
   };
   int checked = 0;
   for (const ScenarioKey& k : scenario_keys()) {
@@ -1071,6 +1075,108 @@ TEST(ScenarioControllerName, BadExternalNamesSayWhatIsAllowed) {
   EXPECT_FALSE(ControllerName::parse("ERC"));
   EXPECT_FALSE(ControllerName::parse("externalx"));
 }
+
+}  // namespace
+}  // namespace erc
+
+namespace erc {
+namespace {
+
+const std::string kFaultsBase = "robots:\n  count: 3\n";
+
+TEST(ScenarioFaults, AbsentMeansNoneAndWritesNoSection) {
+  const Scenario s = load(kFaultsBase);
+  EXPECT_TRUE(s.faults.empty());
+  EXPECT_EQ(to_yaml(s).find("faults"), std::string::npos);
+}
+
+TEST(ScenarioFaults, ReadsLinksPartitionsAndProcesses) {
+  const Scenario s = load(kFaultsBase + R"(faults:
+  seed: 7
+  network:
+    - {from: "*", to: [1, world], loss: 0.2, delay_ms: 100, jitter_ms: 20}
+    - {from: 2, to: 0, burst_len: 4, loss: 0.5, duplicate: 0.1, bandwidth_kbps: 64, at_s: 3, until_s: 9}
+  partitions:
+    - {groups: [[0, 1], [2, world]], at_s: 10, until_s: 20}
+  processes:
+    - {robot: 1, action: restart, at_s: 12, for_s: 3}
+    - {robot: world, action: kill, at_s: 30}
+)");
+  const faults::NetworkFaults& n = s.faults.network;
+  EXPECT_EQ(n.seed, 7u);
+  ASSERT_EQ(n.links.size(), 2u);
+  EXPECT_TRUE(n.links[0].from.all);
+  EXPECT_FALSE(n.links[0].to.all);
+  EXPECT_EQ(n.links[0].to.ids, (std::vector<int>{1, faults::kWorld}));
+  EXPECT_DOUBLE_EQ(n.links[0].delay_ms, 100);
+  EXPECT_TRUE(std::isinf(n.links[0].window.until_s));
+  EXPECT_EQ(n.links[1].from.ids, std::vector<int>{2});
+  EXPECT_DOUBLE_EQ(n.links[1].burst_len, 4);
+  EXPECT_DOUBLE_EQ(n.links[1].window.at_s, 3);
+  EXPECT_DOUBLE_EQ(n.links[1].window.until_s, 9);
+  ASSERT_EQ(n.partitions.size(), 1u);
+  EXPECT_EQ(n.partitions[0].groups[1], (std::vector<int>{2, faults::kWorld}));
+  ASSERT_EQ(s.faults.processes.size(), 2u);
+  EXPECT_EQ(s.faults.processes[0].action, ProcessAction::kRestart);
+  EXPECT_DOUBLE_EQ(s.faults.processes[0].for_s, 3);
+  EXPECT_EQ(s.faults.processes[1].target, faults::kWorld);
+  // And back: to_yaml gives the same faults.
+  EXPECT_TRUE(scenario_differences(s, load_scenario_text(to_yaml(s), "again.yaml")).empty()) << to_yaml(s);
+}
+
+TEST(ScenarioFaults, OverridesReachIntoTheLists) {
+  const Scenario s = load(kFaultsBase, {"faults.network[0].loss=0.3", "faults.network[0].delay_ms=50"});
+  ASSERT_EQ(s.faults.network.links.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.faults.network.links[0].loss, 0.3);
+  EXPECT_TRUE(s.faults.network.links[0].from.all);
+  const Scenario a = load(kFaultsBase, {"faults.seed=5"});
+  EXPECT_EQ(a.faults.network.seed, 5u);
+  EXPECT_NE(to_yaml(a).find("faults:"), std::string::npos);  // a non-default seed is written
+}
+
+struct FaultErrorCase {
+  const char* name;
+  std::string faults;
+  std::string message;
+};
+
+class ScenarioFaultErrorTest : public ::testing::TestWithParam<FaultErrorCase> {};
+
+TEST_P(ScenarioFaultErrorTest, NamesLineKeyExpectedAndFound) {
+  const FaultErrorCase& c = GetParam();
+  EXPECT_EQ(error_of(kFaultsBase + "faults:\n" + c.faults), c.message);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenario, ScenarioFaultErrorTest,
+    ::testing::Values(
+        FaultErrorCase{"loss_above_one", "  network: [{loss: 1.5}]\n",
+                       "test.yaml:4: faults.network[0].loss: expected a number in [0, 1], found 1.5"},
+        FaultErrorCase{"unknown_robot", "  network: [{from: 7, loss: 0.1}]\n",
+                       "test.yaml:4: faults.network[0].from: expected a robot id of the scenario (0, 1, 2) or "
+                       "world, found 7"},
+        FaultErrorCase{"burst_too_short", "  network: [{loss: 0.5, burst_len: 1.5}]\n",
+                       "test.yaml:4: faults.network[0].burst_len: expected 1 or at least 1 / (1 - loss) = 2, "
+                       "found 1.5"},
+        FaultErrorCase{"until_before_at", "  network: [{loss: 0.1, at_s: 5, until_s: 5}]\n",
+                       "test.yaml:4: faults.network[0].until_s: expected a number > 5, found 5"},
+        FaultErrorCase{"unknown_key", "  network: [{los: 0.1}]\n",
+                       "test.yaml:4: faults.network[0].los: expected one of from, to, loss, burst_len, delay_ms, "
+                       "jitter_ms, duplicate, bandwidth_kbps, at_s, until_s, found los"},
+        FaultErrorCase{"one_group", "  partitions: [{groups: [[0, 1, 2]]}]\n",
+                       "test.yaml:4: faults.partitions[0].groups: expected at least 2 groups of endpoints "
+                       "[[ids], ...], found a sequence [[0, 1, 2]]"},
+        FaultErrorCase{"robot_in_two_groups", "  partitions:\n    - groups: [[0, 1], [1, 2]]\n",
+                       "test.yaml:5: faults.partitions[0].groups[1][0]: expected each endpoint in one group, "
+                       "found 1 (already in faults.partitions[0].groups[0])"},
+        FaultErrorCase{"pause_without_duration", "  processes:\n    - {robot: 1, action: pause, at_s: 3}\n",
+                       "test.yaml:5: faults.processes[0].for_s: expected how long, for pause, found none"},
+        FaultErrorCase{"pause_the_world", "  processes:\n    - {robot: world, action: pause, at_s: 3, for_s: 1}\n",
+                       "test.yaml:5: faults.processes[0].action: expected kill for the world, found pause"},
+        FaultErrorCase{"bad_action", "  processes:\n    - {robot: 1, action: freeze, at_s: 3}\n",
+                       "test.yaml:5: faults.processes[0].action: expected one of kill, pause, restart, found "
+                       "\"freeze\""}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace erc

@@ -137,8 +137,15 @@ TEST(YamlReader, OverridesReplaceOrCreateAtTheirPath) {
   EXPECT_EQ(root.entries.at(0).value.entries.at(0).value.items.at(1).loc.origin, "--set a.b[1]=5");
   EXPECT_EQ(root.entries.at(1).key, "c");
   EXPECT_EQ(root.entries.at(1).value.entries.at(0).value.text, "x");
-  EXPECT_EQ(error_of([&] { apply_override(root, "a.b[2]=1"); }),
-            "--set a.b[2]=1: a.b[2]: expected an index below 2, found 2");
+  EXPECT_EQ(error_of([&] { apply_override(root, "a.b[3]=1"); }),
+            "--set a.b[3]=1: a.b[3]: expected an index up to 2 (2 adds an item), found 3");
+  // One past the end adds an item; a list that is not there starts empty.
+  apply_override(root, "a.b[2]=7");
+  EXPECT_EQ(root.entries.at(0).value.entries.at(0).value.items.at(2).text, "7");
+  apply_override(root, "e[0].f=1");
+  const Node& e = root.entries.at(2).value;
+  EXPECT_EQ(e.kind, Node::Kind::kSequence);
+  EXPECT_EQ(e.items.at(0).entries.at(0).key, "f");
   EXPECT_EQ(error_of([&] { apply_override(root, "a.b"); }), "--set a.b: a.b: expected key=value, found no \"=\"");
 }
 
