@@ -238,6 +238,18 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     const double peer_stop = w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a);
     l.max_mps = straight_stop_cap(l.gap_m + peer_stop, reach, a, ctx.step_s);
     limits.push_back(l);
+    if (p.remember_peers && age > kLostPeerSteps * ctx.step_s && !(l.gap_m > 0.0)) {
+      // A lost peer (not a late one) may by now be anywhere in a disc that reaches this robot:
+      // no direction is known to be safe, so the robot stops (caps of 0 all round) until it
+      // hears from the peer again. The peer, in the same position, stops too.
+      const Vec3 side(-l.normal.y(), l.normal.x(), 0.0);
+      for (const Vec3& n : {Vec3(-l.normal), side, Vec3(-side)}) {
+        SpeedLimit stop = l;
+        stop.normal = n;
+        stop.max_mps = 0.0;
+        limits.push_back(stop);
+      }
+    }
   }
   return limits;
 }

@@ -104,7 +104,9 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
 // a = speed_cap_decel_fraction * u_max. Every cap is >= 0, so v = 0 always satisfies them all.
 // A peer state of age t > 0 is taken at its worst since: the gap less -w t + u_max t^2 / 2,
 // and w less u_max t, with the peer's approach speed never above v_max (past that the gap
-// shrinks by v_max t).
+// shrinks by v_max t). With params.remember_peers, a peer lost for more than kLostPeerSteps
+// periods whose possible positions reach the robot (gap <= 0) adds caps of 0 in four directions:
+// the robot stops until it hears from the peer again.
 std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx);
 // The acceleration toward the velocity that the robot can reach in one step (|w - v| <= u_max
 // tau) nearest to the desired velocity among those that respect every cap; if no reachable

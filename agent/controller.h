@@ -15,6 +15,11 @@
 
 namespace erc::agent {
 
+// A peer whose newest state is older than this many control periods is lost rather than late:
+// without controller.remember_peers it leaves the robot's view, with it the robot stops when the
+// peer could be upon it (agent/behaviors.h).
+constexpr int kLostPeerSteps = 10;
+
 struct PeerState {
   int id = 0;
   Vec3 position = Vec3::Zero();

@@ -39,8 +39,7 @@ inline bool accepted(PeerVerdict v) {
 
 // How long a robot keeps a peer it no longer hears from in its controller's view: with
 // controller.remember_peers for ever (its possible positions keep growing, agent/behaviors.h),
-// else kForgetPeerSteps control periods.
-constexpr int kForgetPeerSteps = 10;
+// else kLostPeerSteps control periods.
 double forget_peer_after_s(const ControllerParams& params, double step_s);
 
 class PeerTable {

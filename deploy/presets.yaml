@@ -31,24 +31,32 @@ safe:
     - controller.speed_cap=true
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
+    - controller.remember_peers=true
+    - controller.extrapolate_peers=true
 safe-no-speed-cap:
   description: ablation, safe without the braking-envelope speed cap
   set:
     - controller.v_ref_mps=1.3
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
+    - controller.remember_peers=true
+    - controller.extrapolate_peers=true
 safe-no-approach-only:
   description: ablation, safe with the paper's full + v_j term
   set:
     - controller.v_ref_mps=1.3
     - controller.speed_cap=true
     - controller.brake_aware_alert=true
+    - controller.remember_peers=true
+    - controller.extrapolate_peers=true
 safe-no-brake-alert:
   description: ablation, safe without the braking-aware alert radius
   set:
     - controller.v_ref_mps=1.3
     - controller.speed_cap=true
     - controller.peer_velocity_approach_only=true
+    - controller.remember_peers=true
+    - controller.extrapolate_peers=true
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)
   set:
@@ -57,9 +65,29 @@ safe-slots:
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
     - controller.slot_assignment=true
+    - controller.remember_peers=true
+    - controller.extrapolate_peers=true
 safe-at-1mps:
   description: safe at the published implementation's v_ref = 1.0 m/s
   set:
     - controller.speed_cap=true
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
+    - controller.remember_peers=true
+    - controller.extrapolate_peers=true
+safe-no-remember-peers:
+  description: ablation, safe forgetting a peer unheard for 10 periods (matters only with faults)
+  set:
+    - controller.v_ref_mps=1.3
+    - controller.speed_cap=true
+    - controller.peer_velocity_approach_only=true
+    - controller.brake_aware_alert=true
+    - controller.extrapolate_peers=true
+safe-no-extrapolation:
+  description: ablation, safe steering by peers' states as received, however late (matters only with faults)
+  set:
+    - controller.v_ref_mps=1.3
+    - controller.speed_cap=true
+    - controller.peer_velocity_approach_only=true
+    - controller.brake_aware_alert=true
+    - controller.remember_peers=true

@@ -33,6 +33,8 @@ controller:
   speed_cap_decel_fraction: 0.9      # of u_max
   peer_velocity_approach_only: true  # "+ v_j" keeps only the part of v_j pointing at the robot
   brake_aware_alert: true            # r_a grown with the closing speed's braking distance
+  remember_peers: true               # a peer no longer heard stays in view, its possible positions growing
+  extrapolate_peers: true            # late states moved on by velocity x age before steering by them
 sensing:
   range_m: 3.0
 limits:

@@ -191,6 +191,8 @@ Scenario trial_scenario(const Plan& plan, const std::map<std::string, Preset>& p
   const std::vector<Vec3> starts = perturbed_starts(nominal, p, t.seed);
   for (std::size_t i = 0; i < s.robots.size(); ++i) s.robots[i].start = starts[i];
   s.seed = t.seed;
+  // Every trial draws its own network faults, reproducibly from the scenario's fault seed.
+  s.faults.network.seed = s.faults.network.seed * 1000003ULL + t.seed;
   return s;
 }
 

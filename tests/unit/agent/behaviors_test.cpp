@@ -238,6 +238,53 @@ TEST(SafetyAdditions, SpeedLimitsPerObstacleAndPeer) {
   EXPECT_LT(stale[0].max_mps, fresh[0].max_mps);
 }
 
+TEST(SafetyAdditions, AStalePeersPossiblePositionsGrowAtMostAtVmax) {
+  ControllerContext ctx = context();  // u_max 2
+  ctx.v_max_mps = 2.0;
+  ctx.params.speed_cap_decel_fraction = 0.5;  // a = 1
+  // Approaching at 1 m/s, 2 s old: it reaches v_max after 0.5 s (1 * 0.5 + 0.25 = 0.75 m), then
+  // covers 2 m/s * 1.5 s = 3 m more; it now approaches at v_max (stops in 4 / 2 m at a).
+  const std::vector<SpeedLimit> old =
+      speed_limits(at(Vec3::Zero(), {{1, Vec3(10, 0, 0), Vec3(-1, 0, 0), 2.0}}), ctx);
+  EXPECT_NEAR(old[0].gap_m, 10 - 0.6 - 0.1 - 0.75 - 3.0, 1e-12);
+  EXPECT_NEAR(old[0].max_mps, straight_stop_cap(old[0].gap_m - 2.0, 0.1, 1.0, 0.05), 1e-12);
+  // Already at v_max toward the robot: the gap shrinks by v_max t from the start.
+  const std::vector<SpeedLimit> fast =
+      speed_limits(at(Vec3::Zero(), {{1, Vec3(10, 0, 0), Vec3(-2, 0, 0), 1.0}}), ctx);
+  EXPECT_NEAR(fast[0].gap_m, 10 - 0.6 - 0.1 - 2.0, 1e-12);
+}
+
+TEST(SafetyAdditions, ALostPeerThatCouldBeUponTheRobotStopsIt) {
+  ControllerContext ctx = context();
+  ctx.v_max_mps = 2.0;
+  ctx.params.remember_peers = true;
+  // 1 s unheard (20 periods), last seen at rest 1.5 m away: it could be anywhere within 1.5 m.
+  const Observation obs = at(Vec3::Zero(), {{1, Vec3(1.5, 0, 0), Vec3::Zero(), 1.0}});
+  const std::vector<SpeedLimit> lost = speed_limits(obs, ctx);
+  ASSERT_EQ(lost.size(), 4u);
+  for (const SpeedLimit& l : lost) EXPECT_EQ(l.max_mps, 0.0);
+  // Whatever the robot wanted, it brakes toward rest.
+  Observation moving = obs;
+  moving.velocity = Vec3(0, 0.05, 0);
+  const Vec3 u = acceleration_with_limits(Vec3(0, 1, 0), moving.velocity, speed_limits(moving, ctx), 0.05, 2.0);
+  expect_vec(moving.velocity + u * 0.05, Vec3::Zero(), 1e-9);
+  // Late (below kLostPeerSteps periods), or without the option, or far enough: only the cap
+  // toward it.
+  EXPECT_EQ(speed_limits(at(Vec3::Zero(), {{1, Vec3(0.75, 0, 0), Vec3::Zero(), 0.1}}), ctx).size(), 1u);
+  ctx.params.remember_peers = false;
+  EXPECT_EQ(speed_limits(obs, ctx).size(), 1u);
+  ctx.params.remember_peers = true;
+  EXPECT_EQ(speed_limits(at(Vec3::Zero(), {{1, Vec3(5, 0, 0), Vec3::Zero(), 1.0}}), ctx).size(), 1u);
+}
+
+TEST(SafetyAdditions, ExtrapolatePeersMovesEachByVelocityTimesAge) {
+  const Observation obs = at(Vec3::Zero(), {{1, Vec3(1, 0, 0), Vec3(1, 2, 0), 0.5}, {2, Vec3(0, 3, 0), Vec3(1, 0, 0), 0}});
+  const Observation moved = extrapolate_peers(obs);
+  expect_vec(moved.peers[0].position, Vec3(1.5, 1, 0));
+  expect_vec(moved.peers[1].position, Vec3(0, 3, 0));
+  EXPECT_EQ(moved.peers[0].age_s, 0.5);  // the age stays: the speed cap still needs it
+}
+
 TEST(SafetyAdditions, AccelerationWithLimitsKeepsThePlainCommandWhenNoCapBinds) {
   const std::vector<SpeedLimit> none;
   const std::vector<SpeedLimit> loose = {{Vec3(1, 0, 0), 5.0, 3.0, true}};

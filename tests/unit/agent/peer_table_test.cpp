@@ -75,7 +75,7 @@ TEST(PeerTable, KnownPeersSortedByIdAgedInStepsAndForgottenPastTheLimit) {
 
 TEST(PeerTable, RememberPeersKeepsThemForEver) {
   ControllerParams p;
-  EXPECT_DOUBLE_EQ(forget_peer_after_s(p, 0.05), kForgetPeerSteps * 0.05);
+  EXPECT_DOUBLE_EQ(forget_peer_after_s(p, 0.05), kLostPeerSteps * 0.05);
   p.remember_peers = true;
   EXPECT_TRUE(std::isinf(forget_peer_after_s(p, 0.05)));
 }

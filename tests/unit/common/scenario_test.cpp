@@ -769,12 +769,16 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     EXPECT_TRUE(safe.controller.peer_velocity_approach_only);
     EXPECT_TRUE(safe.controller.brake_aware_alert);
     EXPECT_EQ(safe.controller.v_ref_mps, 1.3);
+    EXPECT_TRUE(safe.controller.remember_peers);
+    EXPECT_TRUE(safe.controller.extrapolate_peers);
     Scenario same = paper;
     same.name = safe.name;
     same.controller.v_ref_mps = 1.3;
     same.controller.speed_cap = true;
     same.controller.peer_velocity_approach_only = true;
     same.controller.brake_aware_alert = true;
+    same.controller.remember_peers = true;
+    same.controller.extrapolate_peers = true;
     expect_same(safe, same);
   }
 }

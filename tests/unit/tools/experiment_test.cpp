@@ -174,6 +174,8 @@ TEST(ShippedPresets, AblationsRemoveOneThingEach) {
   expect_only(with("safe-no-brake-alert"), "brake alert", [](ControllerParams& c) { c.brake_aware_alert = true; });
   expect_only(with("safe-at-1mps"), "v_ref", [](ControllerParams& c) { c.v_ref_mps = 1.3; });
   expect_only(with("safe-slots"), "slots", [](ControllerParams& c) { c.slot_assignment = false; });
+  expect_only(with("safe-no-remember-peers"), "remember peers", [](ControllerParams& c) { c.remember_peers = true; });
+  expect_only(with("safe-no-extrapolation"), "extrapolation", [](ControllerParams& c) { c.extrapolate_peers = true; });
 }
 
 // ---------------------------------------------------------------------------------------------
