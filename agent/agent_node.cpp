@@ -75,7 +75,14 @@ class AgentNode {
                        [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo&) { on_status(m); }) {
   }
 
-  int run(const std::atomic<bool>& stop) { return lockstep_ ? run_lockstep(stop) : run_realtime(stop); }
+  int run(const std::atomic<bool>& stop) {
+    const int rc = lockstep_ ? run_lockstep(stop) : run_realtime(stop);
+    if (links_writer_) {
+      report_links(true);  // the world waits for it before its summary
+      if (!links_writer_->wait_for_acknowledgments(1.0)) spdlog::warn("the world did not acknowledge the final link report");
+    }
+    return rc;
+  }
 
  private:
   double now_s() const { return std::chrono::duration<double>(Clock::now() - epoch_).count(); }
@@ -186,6 +193,8 @@ class AgentNode {
       const Decision d = controller_->compute(make_observation(step, body, std::move(points), std::move(seen)));
       last_ = d;
       publish_command(step, d);
+      report_step_ = step;
+      maybe_report_links();
       if (schedule_.predicts_next_state()) {
         // Robots after us wait for our step k+1 state: the world will integrate exactly this.
         integrate(body, d.acceleration, scenario_.step_s, limits);
@@ -241,6 +250,8 @@ class AgentNode {
         publish_state(loop.body_step, loop.body);
         if (!may_command()) return state;
         command(loop);
+        report_step_ = loop.body_step;
+        maybe_report_links();
         return RealtimeState::kRunning;
       case RealtimeEvent::kRepeatedStep:
         // The world repeats a step while it waits for commands (the start). Best effort sends a
@@ -253,6 +264,8 @@ class AgentNode {
         break;
     }
     if (loop.have_state) publish_state(loop.body_step, loop.body);  // keep peers and monitors informed
+    report_step_ = loop.body_step;
+    maybe_report_links();
     return world_silent(loop) ? RealtimeState::kWorldLost : state;
   }
 
@@ -311,6 +324,39 @@ class AgentNode {
 
   double period_s() const { return scenario_.step_s / scenario_.run.time_scale; }
 
+  // Under network faults: what this robot's incoming links delivered and how old its newest
+  // state of each peer is, twice a second (erc/links), for the world's summary and the monitor.
+  void maybe_report_links() {
+    if (!links_writer_ || Clock::now() - last_report_ < std::chrono::milliseconds(500)) return;
+    report_links(false);
+  }
+  void report_links(bool final) {
+    last_report_ = Clock::now();
+    dds::LinkReportMessage r;
+    r.receiver = id_;
+    r.final = final;
+    std::map<std::pair<int, int>, faults::LinkCounts> counts =
+        lockstep_ ? inbox_.model().counts() : link_faults_->counts();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const PeerTable& known = lockstep_ ? heard_ : peers_;
+      for (int peer : known.peer_ids()) counts.try_emplace({peer, id_});
+      for (const auto& [link, c] : counts) {
+        if (link.second != id_) continue;
+        dds::LinkEntry e{link.first, c, -1.0};
+        if (link.first != faults::kWorld) {
+          if (const PeerSample* s = known.latest(link.first)) {
+            e.age_s = static_cast<double>(std::max<std::int64_t>(0, report_step_ - s->step)) * scenario_.step_s;
+          }
+        }
+        r.links.push_back(e);
+      }
+    }
+    r.header = links_stamper_.next(report_step_);
+    msg::LinkReport m = dds::to_wire(r);
+    links_writer_->write(m);
+  }
+
   // A start that takes long is nearly always discovery: say what this agent has heard and
   // which endpoints have matched, so that the log shows which link is missing.
   void report_startup() {
@@ -366,6 +412,15 @@ class AgentNode {
   dds::Participant participant_;
   dds::Writer<msg::RobotState, msg::RobotStatePubSubType> state_writer_;
   dds::Writer<msg::Command, msg::CommandPubSubType> command_writer_;
+  // Only under network faults: erc/links.
+  std::unique_ptr<dds::Writer<msg::LinkReport, msg::LinkReportPubSubType>> links_writer_ =
+      scenario_.faults.network.empty()
+          ? nullptr
+          : std::make_unique<dds::Writer<msg::LinkReport, msg::LinkReportPubSubType>>(participant_, dds::kLinksTopic,
+                                                                                      "lockstep_writer");
+  dds::HeaderStamper links_stamper_{incarnation_};
+  Clock::time_point last_report_{};
+  std::int64_t report_step_ = 0;
   // Readers last: their callbacks use everything above.
   dds::Reader<msg::RobotState, msg::RobotStatePubSubType> state_reader_;
   dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_reader_;

@@ -1,5 +1,6 @@
 #include "world/world_node.h"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -88,6 +89,10 @@ class WorldNode {
     summary.wall_time_s = seconds_since(wall_start);
     summary.startup_wall_s = std::chrono::duration<double>(started_ - wall_start).count();
     publish_status(dds::WorldPhase::kEnded);
+    if (!scenario_.faults.network.empty()) {
+      summary.faults = faults::FaultModel(scenario_.faults.network).schedule();
+      summary.links = collect_links();
+    }
     if (recorder) recorder->finish(summary);
     if (!options_.summary_path.empty()) write_file_atomically(options_.summary_path, to_json(summary));
     // Say it again while the agents and best-effort monitors read it, before the participant
@@ -107,6 +112,47 @@ class WorldNode {
   const std::string& reader_profile() const {
     static const std::string lockstep = "lockstep_reader", realtime = "realtime_reader";
     return scenario_.run.clock == ClockMode::kLockstep ? lockstep : realtime;
+  }
+
+  void on_links(const msg::LinkReport& wire) {
+    const dds::LinkReportMessage r = dds::from_wire(wire);
+    if (!index_of_id_.count(r.receiver)) return;
+    std::lock_guard<std::mutex> lock(inbox_.mutex);
+    link_reports_[{r.receiver, r.header.incarnation}] = r;
+    inbox_.changed.notify_all();
+  }
+
+  // Every link's counts: each agent's last report of each of its incarnations (a restarted agent
+  // counts from zero again), and the world's own incoming links. Waits a little for the agents'
+  // final reports, which they send when they see the run end.
+  std::vector<LinkSummary> collect_links() {
+    std::map<std::pair<int, int>, faults::LinkCounts> sum;
+    {
+      std::unique_lock<std::mutex> lock(inbox_.mutex);
+      const auto all_final = [&] {
+        for (const RobotSpec& r : scenario_.robots) {
+          if (std::find(lost_.begin(), lost_.end(), r.id) != lost_.end()) continue;
+          const dds::LinkReportMessage* newest = nullptr;
+          for (const auto& [key, report] : link_reports_) {
+            if (key.first == r.id && (!newest || report.header.stamp_ns > newest->header.stamp_ns)) newest = &report;
+          }
+          if (!newest || !newest->final) return false;
+        }
+        return true;
+      };
+      if (!inbox_.changed.wait_for(lock, std::chrono::seconds(2), all_final)) {
+        spdlog::warn("not every agent's final link report came within 2 s: the summary's link counts are short");
+      }
+      for (const auto& [key, report] : link_reports_) {
+        for (const dds::LinkEntry& e : report.links) sum[{e.from, report.receiver}] += e.counts;
+      }
+    }
+    if (link_faults_) {
+      for (const auto& [link, counts] : link_faults_->counts()) sum[link] += counts;
+    }
+    std::vector<LinkSummary> out;
+    for (const auto& [link, counts] : sum) out.push_back({link.first, link.second, counts});
+    return out;
   }
 
   void on_command(const Command& wire) {
@@ -355,7 +401,14 @@ class WorldNode {
   dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> status_;
   CommandInbox inbox_;
   std::map<int, int> index_of_id_;
+  std::map<std::pair<int, std::uint64_t>, dds::LinkReportMessage> link_reports_;  // by (robot, incarnation)
   dds::Reader<Command, CommandPubSubType> commands_;  // last: callbacks use the members above
+  std::unique_ptr<dds::Reader<msg::LinkReport, msg::LinkReportPubSubType>> links_ =
+      scenario_.faults.network.empty()
+          ? nullptr
+          : std::make_unique<dds::Reader<msg::LinkReport, msg::LinkReportPubSubType>>(
+                participant_, dds::kLinksTopic, "lockstep_reader",
+                [this](const msg::LinkReport& m, const dds::fdds::SampleInfo&) { on_links(m); });
   std::vector<int> lost_;
   Clock::time_point last_progress_{};
   Clock::time_point started_{};

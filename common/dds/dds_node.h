@@ -119,6 +119,14 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
 
   bool write(Msg& msg) { return writer_->write(&msg); }
+  // Reliable writers: waits until every matched reader has acknowledged what was written (a
+  // last sample written just before the writer goes away would otherwise be lost).
+  bool wait_for_acknowledgments(double timeout_s) {
+    const auto ns = static_cast<std::int64_t>(timeout_s * 1e9);
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1000000000),
+                                                                           static_cast<std::uint32_t>(ns % 1000000000))) ==
+           ReturnCode_t::RETCODE_OK;
+  }
   int matched() const { return listener_.matched(); }
 
  private:

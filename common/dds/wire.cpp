@@ -227,4 +227,45 @@ Header HeaderStamper::next(std::int64_t step) {
   return Header{incarnation_, ++seq_, step, wall_clock_ns()};
 }
 
+msg::LinkReport to_wire(const LinkReportMessage& m) {
+  msg::LinkReport out;
+  out.receiver(m.receiver);
+  out.header(header_to_wire(m.header));
+  out.final_report(m.final);
+  for (const LinkEntry& e : m.links) {
+    if (out.links().size() == 256) break;
+    msg::LinkCount c;
+    c.from_id(e.from);
+    c.sent(e.counts.sent);
+    c.delivered(e.counts.delivered);
+    c.dropped(e.counts.dropped);
+    c.delayed(e.counts.delayed);
+    c.duplicated(e.counts.duplicated);
+    c.partitioned(e.counts.partitioned);
+    c.age_s(e.age_s);
+    out.links().push_back(c);
+  }
+  return out;
+}
+
+LinkReportMessage from_wire(const msg::LinkReport& m) {
+  LinkReportMessage out;
+  out.receiver = m.receiver();
+  out.header = header_from_wire(m.header());
+  out.final = m.final_report();
+  for (const msg::LinkCount& c : m.links()) {
+    LinkEntry e;
+    e.from = c.from_id();
+    e.counts.sent = c.sent();
+    e.counts.delivered = c.delivered();
+    e.counts.dropped = c.dropped();
+    e.counts.delayed = c.delayed();
+    e.counts.duplicated = c.duplicated();
+    e.counts.partitioned = c.partitioned();
+    e.age_s = c.age_s();
+    out.links.push_back(e);
+  }
+  return out;
+}
+
 }  // namespace erc::dds

@@ -82,6 +82,20 @@ struct StatusMessage {
   std::vector<int> lost_robots;            // at most 64 go on the wire
 };
 
+// erc/links
+inline constexpr const char* kLinksTopic = "erc/links";
+struct LinkEntry {
+  int from = 0;  // robot id or faults::kWorld
+  faults::LinkCounts counts;
+  double age_s = -1.0;  // < 0: none
+};
+struct LinkReportMessage {
+  int receiver = 0;  // robot id or faults::kWorld
+  Header header;
+  bool final = false;
+  std::vector<LinkEntry> links;  // at most 256 go on the wire
+};
+
 Vec3 from_wire(const msg::Vector3& v);
 msg::Vector3 to_wire(const Vec3& v);
 Mode mode_from_wire(std::uint8_t code);  // unknown codes: Mode::kNone
@@ -92,6 +106,7 @@ msg::Odometry to_wire(const OdometryMessage& m);
 msg::RangeScan to_wire(const ScanMessage& m);
 msg::Command to_wire(const CommandMessage& m);
 msg::WorldStatus to_wire(const StatusMessage& m);
+msg::LinkReport to_wire(const LinkReportMessage& m);
 
 StateMessage from_wire(const msg::RobotState& m);
 OdometryMessage from_wire(const msg::Odometry& m);
@@ -99,6 +114,7 @@ OdometryMessage from_wire(const msg::Odometry& m);
 ScanMessage from_wire(const msg::RangeScan& m);
 CommandMessage from_wire(const msg::Command& m);
 StatusMessage from_wire(const msg::WorldStatus& m);
+LinkReportMessage from_wire(const msg::LinkReport& m);
 
 // Whether a body or command can be used at all (no NaN, no infinity).
 bool finite(const BodyState& body);
