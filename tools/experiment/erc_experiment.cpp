@@ -92,6 +92,10 @@ int main(int argc, char** argv) {
   app.add_flag("--random-starts", random_starts, "random starts in x [-19.5,-16.5], y [0.8,5.7], 1 m apart");
   app.add_option("--seed", seed, "experiment seed (trial i's seed derives from it)");
   app.add_option("--set", overrides, "scenario override for every trial, e.g. --set run.update=sequential");
+  std::vector<std::string> sweeps;
+  app.add_option("--sweep", sweeps,
+                 "run every group once per value of a key, e.g. --sweep faults.network[0].loss=0,0.2,0.5 "
+                 "(repeatable: every combination; the table gets one row per cell)");
   app.add_option("--jobs", jobs, "trials run at once")->check(CLI::Range(1, 64));
   app.add_flag("--inprocess", inprocess, "run trials with the in-process runner (no DDS, much faster)");
   app.add_flag("--record", record, "keep each trial's steps.csv (for plots)");
@@ -115,6 +119,7 @@ int main(int argc, char** argv) {
     if (jitter >= 0) plan.start = {ex::StartPerturbation::Kind::kJitter, jitter};
     if (random_starts) plan.start.kind = ex::StartPerturbation::Kind::kRandom;
     plan.set.insert(plan.set.end(), overrides.begin(), overrides.end());
+    for (const std::string& sw : sweeps) plan.sweeps.push_back(ex::parse_sweep(sw));
     if (plan.scenarios.empty()) throw erc::ScenarioError("no scenario: give a plan file or --scenario FILE");
     if (domain_base + jobs > 231) throw erc::ScenarioError("--domain-base + --jobs must stay <= 231");
     preset_table = ex::load_presets(presets_file);

@@ -102,7 +102,58 @@ Plan load_plan(const std::string& path) {
 std::string Trial::id() const {
   char n[16];
   std::snprintf(n, sizeof n, "%03d", index);
-  return lower_name(scenario_name) + "__" + lower_name(controller) + "__" + lower_name(preset) + "__" + n;
+  const std::string cell_part = cell_index < 0 ? "" : "__c" + std::to_string(cell_index);
+  return lower_name(scenario_name) + "__" + lower_name(controller) + "__" + lower_name(preset) + cell_part + "__" + n;
+}
+
+std::string Trial::cell_label() const {
+  // The key's last part is enough to tell the cells apart: "loss=0.2, delay_ms=100".
+  std::string out;
+  for (const std::string& o : cell) {
+    const std::size_t eq = o.find('=');
+    const std::size_t dot = o.rfind('.', eq);
+    out += (out.empty() ? "" : ", ") + (dot == std::string::npos ? o : o.substr(dot + 1));
+  }
+  return out;
+}
+
+Sweep parse_sweep(const std::string& text) {
+  const std::string origin = "--sweep " + text;
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ScenarioError(origin + ": expected KEY=V1,V2,..., found " + (eq == 0 ? "no key" : "no \"=\""));
+  }
+  Sweep sweep{text.substr(0, eq), {}};
+  std::string value;
+  int depth = 0;  // inside [...] or {...}: a comma belongs to the value
+  for (const char ch : text.substr(eq + 1) + ",") {
+    if (ch == ',' && depth == 0) {
+      if (value.empty()) throw ScenarioError(origin + ": " + sweep.key + ": expected a value between every two commas, found an empty one");
+      sweep.values.push_back(value);
+      value.clear();
+      continue;
+    }
+    if (ch == '[' || ch == '{') ++depth;
+    if (ch == ']' || ch == '}') --depth;
+    value += ch;
+  }
+  return sweep;
+}
+
+std::vector<Overrides> sweep_cells(const std::vector<Sweep>& sweeps) {
+  std::vector<Overrides> cells{{}};
+  for (const Sweep& sweep : sweeps) {
+    std::vector<Overrides> next;
+    for (const Overrides& cell : cells) {
+      for (const std::string& v : sweep.values) {
+        Overrides c = cell;
+        c.push_back(sweep.key + "=" + v);
+        next.push_back(std::move(c));
+      }
+    }
+    cells = std::move(next);
+  }
+  return cells;
 }
 
 std::vector<Trial> expand(const Plan& plan) {
@@ -114,16 +165,21 @@ std::vector<Trial> expand(const Plan& plan) {
         plan.controllers.empty() ? std::vector<std::string>{base.controller.name.text()} : plan.controllers;
     for (const std::string& c : controllers) {
       for (const std::string& p : presets) {
-        for (int i = 0; i < plan.trials; ++i) {
-          Trial t;
-          t.scenario_file = file;
-          t.scenario_name = base.name;
-          t.controller = c;
-          t.preset = p;
-          t.index = i;
-          // Trial i has the same seed in every group: the same starts for every controller.
-          t.seed = plan.seed * 1000003ULL + static_cast<std::uint64_t>(i);
-          out.push_back(t);
+        const std::vector<Overrides> cells = sweep_cells(plan.sweeps);
+        for (std::size_t cell = 0; cell < cells.size(); ++cell) {
+          for (int i = 0; i < plan.trials; ++i) {
+            Trial t;
+            t.scenario_file = file;
+            t.scenario_name = base.name;
+            t.controller = c;
+            t.preset = p;
+            t.index = i;
+            t.cell = cells[cell];
+            t.cell_index = plan.sweeps.empty() ? -1 : static_cast<int>(cell);
+            // Trial i has the same seed in every group: the same starts for every controller.
+            t.seed = plan.seed * 1000003ULL + static_cast<std::uint64_t>(i);
+            out.push_back(t);
+          }
         }
       }
     }
@@ -183,6 +239,7 @@ Scenario trial_scenario(const Plan& plan, const std::map<std::string, Preset>& p
   o = preset->second.set;
   o.push_back("controller.name=" + t.controller);
   o.insert(o.end(), plan.set.begin(), plan.set.end());
+  o.insert(o.end(), t.cell.begin(), t.cell.end());
   Scenario s = load_scenario(t.scenario_file, o);
   std::vector<Vec3> nominal;
   for (const RobotSpec& r : s.robots) nominal.push_back(r.start);
@@ -236,7 +293,8 @@ std::vector<GroupStats> aggregate(const std::vector<TrialResult>& results) {
   std::map<std::string, std::vector<const TrialResult*>> by_group;
   std::vector<std::string> order;
   for (const TrialResult& r : results) {
-    const std::string key = r.trial.scenario_name + "\x1f" + r.trial.controller + "\x1f" + r.trial.preset;
+    const std::string key =
+        r.trial.scenario_name + "\x1f" + r.trial.controller + "\x1f" + r.trial.preset + "\x1f" + r.trial.cell_label();
     if (!by_group.count(key)) order.push_back(key);
     by_group[key].push_back(&r);
   }
@@ -246,6 +304,7 @@ std::vector<GroupStats> aggregate(const std::vector<TrialResult>& results) {
     g.scenario = rs[0]->trial.scenario_name;
     g.controller = rs[0]->trial.controller;
     g.preset = rs[0]->trial.preset;
+    g.cell = rs[0]->trial.cell_label();
     std::vector<std::vector<double>> values(kMetricNames.size());
     g.min_robot_distance_min = g.min_clearance_min = std::numeric_limits<double>::infinity();
     for (const TrialResult* r : rs) {
@@ -299,7 +358,9 @@ std::string table_csv(const std::vector<GroupStats>& groups) {
   o << "scenario,controller,preset,trials,successes,collisions,robot_collisions,obstacle_collisions,"
        "timeouts,agent_lost,errors,success_rate,ci_low,ci_high";
   for (const std::string& m : kMetricNames) o << ',' << m << "_mean," << m << "_sd";
-  o << ",min_robot_distance_min,min_clearance_min,successes_outside_arena\n";
+  // A swept experiment's rows end with their cell.
+  const bool swept = std::any_of(groups.begin(), groups.end(), [](const GroupStats& g) { return !g.cell.empty(); });
+  o << ",min_robot_distance_min,min_clearance_min,successes_outside_arena" << (swept ? ",cell" : "") << "\n";
   for (const GroupStats& g : groups) {
     o << g.scenario << ',' << g.controller << ',' << g.preset << ',' << g.trials << ',' << g.successes << ','
       << g.collisions << ',' << g.robot_collisions << ',' << g.obstacle_collisions << ',' << g.timeouts << ','
@@ -309,7 +370,7 @@ std::string table_csv(const std::vector<GroupStats>& groups) {
       o << ',' << f(g.metrics.at(m).first, 6) << ',' << f(g.metrics.at(m).second, 6);
     }
     o << ',' << f(g.min_robot_distance_min, 4) << ',' << f(g.min_clearance_min, 4) << ',' << g.successes_outside_arena
-      << '\n';
+      << (swept ? ",\"" + g.cell + "\"" : "") << '\n';  // a cell's label holds commas (and never a quote)
   }
   return o.str();
 }
@@ -319,8 +380,12 @@ std::string table_md(const std::vector<GroupStats>& groups, const Plan& plan) {
   const char* start = plan.start.kind == StartPerturbation::Kind::kJitter ? "start jitter"
                       : plan.start.kind == StartPerturbation::Kind::kRandom ? "random starts"
                                                                             : "fixed starts";
-  o << "| Configuration | Method | Preset | Success (95 % CI) | Order Φ | Mean speed (m/s) | Travel time (s) | Mean energy (m²/s³) | Failures | Outside arena |\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|\n";
+  // A sweep adds its cell and the smallest robot-robot distance of any trial to every row.
+  const bool swept = !plan.sweeps.empty();
+  o << "| Configuration | Method | Preset |" << (swept ? " Cell |" : "")
+    << " Success (95 % CI) | Order Φ | Mean speed (m/s) | Travel time (s) | Mean energy (m²/s³) | Failures | Outside arena |"
+    << (swept ? " Min robot distance (m) |" : "") << "\n";
+  o << "|---|---|---|" << (swept ? "---|" : "") << "---|---|---|---|---|---|---|" << (swept ? "---|" : "") << "\n";
   auto pm = [](const std::pair<double, double>& v, int digits) {
     return std::isfinite(v.first) ? f(v.first, digits) + " ± " + f(v.second, digits) : std::string("–");
   };
@@ -334,15 +399,21 @@ std::string table_md(const std::vector<GroupStats>& groups, const Plan& plan) {
     add(g.timeouts, "timeout");
     add(g.agent_lost, "agent lost");
     add(g.errors, "error");
-    o << "| " << g.scenario << " | " << g.controller << " | " << g.preset << " | " << g.successes << "/" << g.trials
+    o << "| " << g.scenario << " | " << g.controller << " | " << g.preset << " | " << (swept ? g.cell + " | " : "")
+      << g.successes << "/" << g.trials
       << " (" << f(100 * g.ci.low, 0) << "–" << f(100 * g.ci.high, 0) << " %) | " << pm(g.metrics.at("order"), 4)
       << " | " << pm(g.metrics.at("mean_speed_paper"), 4) << " | " << pm(g.metrics.at("travel_time"), 2) << " | "
       << pm(g.metrics.at("energy"), 1) << " | " << (failures.empty() ? "–" : failures) << " | "
-      << (g.successes_outside_arena ? std::to_string(g.successes_outside_arena) : "–") << " |\n";
+      << (g.successes_outside_arena ? std::to_string(g.successes_outside_arena) : "–") << " |"
+      << (swept ? " " + f(g.min_robot_distance_min, 3) + " |" : "") << "\n";
   }
   o << "\n" << plan.trials << " trials per row, " << start;
   if (plan.start.kind == StartPerturbation::Kind::kJitter) o << " ±" << f(plan.start.jitter_m, 2) << " m";
   for (std::size_t i = 0; i < plan.set.size(); ++i) o << (i ? ", " : ", with ") << plan.set[i];
+  for (const Sweep& sw : plan.sweeps) {
+    o << ", " << sw.key << " swept over ";
+    for (std::size_t i = 0; i < sw.values.size(); ++i) o << (i ? ", " : "") << sw.values[i];
+  }
   o << ", seed " << plan.seed << ". Metrics: mean ± sd over the successful trials. Outside arena: successful\n"
        "trials in which a robot was wholly outside the arena (the paper's success does not look at it).\n";
   return o.str();

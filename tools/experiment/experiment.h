@@ -27,6 +27,17 @@ struct Preset {
   Overrides set;
 };
 
+// One swept key: every trial group runs once per value (--sweep KEY=V1,V2,...). Several
+// sweeps multiply: the cells are every combination, the first sweep varying slowest.
+struct Sweep {
+  std::string key;
+  std::vector<std::string> values;
+};
+// "KEY=V1,V2,..." (values split at commas outside brackets). Throws ScenarioError.
+Sweep parse_sweep(const std::string& text);
+// Every combination of the sweeps' values as overrides, in order; one empty cell without sweeps.
+std::vector<Overrides> sweep_cells(const std::vector<Sweep>& sweeps);
+
 struct Plan {
   std::vector<std::string> scenarios;    // files
   std::vector<std::string> controllers;  // empty: the scenario's own
@@ -35,6 +46,7 @@ struct Plan {
   std::uint64_t seed = 1;
   StartPerturbation start;
   Overrides set;                         // applied to every trial, last
+  std::vector<Sweep> sweeps;             // after `set`
 };
 
 // Presets file (deploy/presets.yaml). Throws ScenarioError naming file, line and key.
@@ -46,7 +58,10 @@ struct Trial {
   std::string scenario_file, scenario_name, controller, preset;
   int index = 0;                // 0-based within its group
   std::uint64_t seed = 0;       // the trial's seed (starts, random terms)
-  std::string id() const;       // folder name: scenario__controller__preset__NNN
+  Overrides cell;               // the sweep cell's overrides (empty without sweeps)
+  int cell_index = -1;          // -1 without sweeps
+  std::string id() const;       // folder name: scenario__controller__preset[__cN]__NNN
+  std::string cell_label() const;  // the cell's overrides by their keys' last parts: "loss=0.2, delay_ms=100"
 };
 
 // Every trial of the plan; trial i of every group shares its seed, hence its starts.
@@ -74,7 +89,7 @@ struct Interval {
 Interval wilson95(int successes, int trials);
 
 struct GroupStats {
-  std::string scenario, controller, preset;
+  std::string scenario, controller, preset, cell;
   int trials = 0, successes = 0, collisions = 0, robot_collisions = 0, obstacle_collisions = 0,
       timeouts = 0, agent_lost = 0, errors = 0;
   int successes_outside_arena = 0;  // successes in which a robot was wholly outside the arena

@@ -8,6 +8,8 @@ A run directory (erc-launch / erc-sim --record DIR) gives
   distances.png  min robot-robot distance and min obstacle clearance against 2r and r
 An experiment directory (table.csv) gives
   comparison.png success rate (95 % interval), travel time, order and energy per scenario
+  sweep.png      with erc-experiment --sweep over two keys: success rate and the smallest
+                 robot-robot distance of any trial on the grid of the two keys
 
 It draws what the run recorded and computes no metric of its own: order, distances, clearances
 (arena walls included) and mode counts come from the world's metrics.csv, the run's minima and
@@ -24,7 +26,7 @@ import sys
 
 PROG = "erc-plot"
 RUN_FIGURES = ("paths", "order", "modes", "distances")
-EXPERIMENT_FIGURES = ("comparison",)
+EXPERIMENT_FIGURES = ("comparison", "sweep")
 MODES = ("formation", "tailgating", "none")
 MODE_COLOURS = {"formation": "#4c72b0", "tailgating": "#dd8452", "none": "#9a9a9a"}
 
@@ -239,15 +241,38 @@ TABLE_COLUMNS = tuple((c, _text) for c in ("scenario", "controller", "preset")) 
         "mean_speed_paper_mean", "mean_speed_paper_sd", "min_robot_distance_mean", "min_clearance_mean"))
 
 
+def _cell(text, where, column):
+    """A sweep cell, "loss=0.2, delay_ms=100": [(key, value as a number or text)]."""
+    parts = []
+    for item in (t.strip() for t in text.split(", ") if t.strip()):
+        key, eq, value = item.partition("=")
+        if not eq or not key:
+            raise InputError(where, f"column {column}: expected KEY=VALUE, ..., found {text!r}")
+        try:
+            parts.append((key, float(value)))
+        except ValueError:
+            parts.append((key, value))
+    return tuple(parts)
+
+
+# A swept experiment's table (erc-experiment --sweep) has these too.
+SWEEP_COLUMNS = (("cell", _cell), ("min_robot_distance_min", _metric))
+
+
 def load_table(path):
     groups = []
-    for where, g in read_csv(path, TABLE_COLUMNS, ",".join(c for c, _ in TABLE_COLUMNS[:4]) + ",..."):
+    header = next(csv.reader(_read_text(path).splitlines()[:1]), [])
+    swept = "cell" in [h.strip() for h in header]
+    columns = TABLE_COLUMNS + (SWEEP_COLUMNS if swept else ())
+    for where, g in read_csv(path, columns, ",".join(c for c, _ in TABLE_COLUMNS[:4]) + ",..."):
+        g.setdefault("cell", ())
         if g["successes"] > g["trials"]:
             raise InputError(where, f"successes {g['successes']} > trials {g['trials']}")
-        key = (g["scenario"], g["controller"], g["preset"])
-        if any((h["scenario"], h["controller"], h["preset"]) == key for h in groups):
-            raise InputError(where, f"scenario {key[0]}, controller {key[1]}, preset {key[2]}: "
-                             "a second row for the same group")
+        key = (g["scenario"], g["controller"], g["preset"], g["cell"])
+        if any((h["scenario"], h["controller"], h["preset"], h["cell"]) == key for h in groups):
+            raise InputError(where, f"scenario {key[0]}, controller {key[1]}, preset {key[2]}"
+                             + (f", cell {', '.join(f'{k}={v:g}' if isinstance(v, float) else f'{k}={v}' for k, v in key[3])}" if key[3] else "")
+                             + ": a second row for the same group")
         # success_rate and its 95 % interval are fractions in [0, 1].
         for c in TABLE_FRACTIONS:
             if math.isfinite(g[c]) and not 0.0 <= g[c] <= 1.0:
@@ -657,6 +682,48 @@ def plot_comparison(groups, plt, title):
 # ---------------------------------------------------------------------------------------------
 # Main
 
+def plot_sweep(groups, plt, title):
+    """An experiment swept over two keys (erc-experiment --sweep A=... --sweep B=...): per
+    scenario and preset, success rate and the smallest robot-robot distance of any trial, over
+    the grid of the two keys."""
+    import numpy as np
+    keys = [k for k, _ in groups[0]["cell"]]
+    if len(keys) != 2 or any([k for k, _ in g["cell"]] != keys for g in groups):
+        raise InputError(title, "the sweep figure needs every row swept over the same two keys, found "
+                         + "; ".join(sorted({", ".join(k for k, _ in g["cell"]) for g in groups})))
+    xs = sorted({g["cell"][0][1] for g in groups}, key=lambda v: (isinstance(v, str), v))
+    ys = sorted({g["cell"][1][1] for g in groups}, key=lambda v: (isinstance(v, str), v))
+    variants = list(dict.fromkeys((g["scenario"], g["controller"], g["preset"]) for g in groups))
+    fig, axes = plt.subplots(len(variants), 2, figsize=(10.5, 0.6 + 3.6 * len(variants)), squeeze=False,
+                             layout="constrained")
+    fmt = lambda v: f"{v:g}" if isinstance(v, float) else str(v)
+    for row, variant in enumerate(variants):
+        cells = {(g["cell"][0][1], g["cell"][1][1]): g for g in groups
+                 if (g["scenario"], g["controller"], g["preset"]) == variant}
+        for col, (key, label, cmap, lo, hi, text) in enumerate((
+                ("success_rate", "success (%)", "RdYlGn", 0.0, 100.0, lambda v: f"{v:.0f}"),
+                ("min_robot_distance_min", "smallest robot-robot distance (m)", "viridis", None, None,
+                 lambda v: f"{v:.2f}"))):
+            scale = 100.0 if key == "success_rate" else 1.0
+            grid = np.full((len(ys), len(xs)), np.nan)
+            for (x, y), g in cells.items():
+                grid[ys.index(y), xs.index(x)] = g[key] * scale
+            ax = axes[row, col]
+            im = ax.imshow(grid, origin="lower", cmap=cmap, vmin=lo, vmax=hi, aspect="auto")
+            for (i, j), v in np.ndenumerate(grid):
+                if math.isfinite(v):
+                    ax.text(j, i, text(v), ha="center", va="center", fontsize=9,
+                            color="black" if key == "success_rate" else "white")
+            ax.set_xticks(range(len(xs)), [fmt(v) for v in xs])
+            ax.set_yticks(range(len(ys)), [fmt(v) for v in ys])
+            ax.set_xlabel(keys[0])
+            ax.set_ylabel(keys[1])
+            ax.set_title(f"{variant[0]}, {variant[2]}: {label}")
+            fig.colorbar(im, ax=ax, shrink=0.85)
+    fig.suptitle(f"{title}: sweep over {keys[0]} x {keys[1]}")
+    return fig
+
+
 def load_run(d):
     run = {"dir": d}
     run.update(load_steps(os.path.join(d, "steps.csv")))
@@ -678,7 +745,7 @@ def parse_args(argv):
             "  run directory (steps.csv, metrics.csv, summary.json, scenario.yaml; from --record DIR)\n"
             "      -> paths, order, modes, distances\n"
             "  experiment directory (table.csv)\n"
-            "      -> comparison\n"
+            "      -> comparison, or sweep when erc-experiment --sweep made it\n"
             "A file path (DIR/steps.csv, DIR/table.csv) is accepted too. The paths written are\n"
             "printed, one a line. With several inputs and --out, each input's figures go to\n"
             "OUT/<input folder name>/.\n\n"
@@ -777,7 +844,10 @@ def main(argv=None):
             ]
         else:
             title = os.path.basename(os.path.abspath(d))
-            figures = [("comparison", lambda: plot_comparison(data, plt, title))]
+            if any(g["cell"] for g in data):
+                figures = [("sweep", lambda: plot_sweep(data, plt, title))]
+            else:
+                figures = [("comparison", lambda: plot_comparison(data, plt, title))]
         for name, make in figures:
             if name not in args.only:
                 continue

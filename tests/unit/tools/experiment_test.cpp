@@ -278,3 +278,46 @@ TEST_F(InputFiles, PlanErrorsNameFileLineAndKey) {
 
 }  // namespace
 }  // namespace erc::experiment
+
+namespace erc::experiment {
+namespace {
+
+TEST(Sweep, ParsesValuesKeepingBracketsWhole) {
+  const Sweep s = parse_sweep("faults.partitions[0].groups=[[0, 1], [2]],[[0], [1, 2]]");
+  EXPECT_EQ(s.key, "faults.partitions[0].groups");
+  EXPECT_EQ(s.values, (std::vector<std::string>{"[[0, 1], [2]]", "[[0], [1, 2]]"}));
+  EXPECT_EQ(parse_sweep("a.b=1,2,3").values.size(), 3u);
+  EXPECT_THROW(parse_sweep("a.b"), ScenarioError);
+  EXPECT_THROW(parse_sweep("=1,2"), ScenarioError);
+  EXPECT_THROW(parse_sweep("a.b=1,,2"), ScenarioError);
+}
+
+TEST(Sweep, CellsAreEveryCombinationFirstSweepSlowest) {
+  const std::vector<Overrides> cells = sweep_cells({{"x.loss", {"0", "0.2"}}, {"x.delay_ms", {"0", "100", "300"}}});
+  ASSERT_EQ(cells.size(), 6u);
+  EXPECT_EQ(cells[0], (Overrides{"x.loss=0", "x.delay_ms=0"}));
+  EXPECT_EQ(cells[2], (Overrides{"x.loss=0", "x.delay_ms=300"}));
+  EXPECT_EQ(cells[3], (Overrides{"x.loss=0.2", "x.delay_ms=0"}));
+  EXPECT_EQ(sweep_cells({}).size(), 1u);
+}
+
+TEST(Sweep, EveryGroupRunsOncePerCellWithItsOwnRowAndFolder) {
+  Plan plan;
+  plan.scenarios = {std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/paper-pentagon.yaml"};
+  plan.trials = 2;
+  plan.sweeps = {parse_sweep("faults.network[0].loss=0,0.5")};
+  const std::vector<Trial> trials = expand(plan);
+  ASSERT_EQ(trials.size(), 4u);
+  EXPECT_EQ(trials[2].cell, Overrides{"faults.network[0].loss=0.5"});
+  EXPECT_EQ(trials[2].cell_label(), "loss=0.5");
+  EXPECT_NE(trials[0].id(), trials[2].id());
+  EXPECT_EQ(trials[0].seed, trials[2].seed);  // the same starts in every cell
+  const auto presets = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
+  EXPECT_EQ(trial_scenario(plan, presets, trials[2]).faults.network.links.at(0).loss, 0.5);
+  // Without sweeps, trial folders keep their names (an older experiment resumes).
+  plan.sweeps.clear();
+  EXPECT_EQ(expand(plan)[0].id().find("__c"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace erc::experiment
