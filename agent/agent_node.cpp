@@ -87,7 +87,7 @@ class AgentNode {
     if (s.robot_id != id_) return;
     std::lock_guard<std::mutex> lock(mutex_);
     if (scan_ && s.header.step < scan_->step) return;
-    scan_ = Scan{s.header.step, std::move(s.points)};
+    scan_ = Scan{s.header.step, std::move(s.points), std::move(s.robot_points)};
     changed_.notify_all();
   }
   void on_status(const msg::WorldStatus& m) {
@@ -119,7 +119,7 @@ class AgentNode {
       // timeout, so that the world, not this robot, is the one that declares a loss.
       const double timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
       BodyState body;
-      std::vector<Vec3> points;
+      std::vector<Vec3> points, robot_points;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         const bool ok = changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
@@ -133,6 +133,7 @@ class AgentNode {
         step = odometry_->step;
         body = odometry_->body;
         points = scan_->points;
+        robot_points = scan_->robot_points;
       }
       if (!schedule_.predicts_next_state() || !published_initial) publish_state(step, body);
       published_initial = true;
@@ -158,7 +159,8 @@ class AgentNode {
           }
         }
       }
-      const Decision d = controller_->compute(make_observation(step, body, std::move(points), std::move(seen)));
+      const Decision d = controller_->compute(
+          make_observation(step, body, std::move(points), std::move(robot_points), std::move(seen)));
       last_ = d;
       publish_command(step, d);
       if (schedule_.predicts_next_state()) {
@@ -274,7 +276,7 @@ class AgentNode {
       for (PeerState& p : peers) {
         p.age_s = static_cast<double>(std::max<std::int64_t>(0, step - peers_.latest(p.id)->step)) * scenario_.step_s;
       }
-      obs = make_observation(step, loop.body, scan_->points, std::move(peers));
+      obs = make_observation(step, loop.body, scan_->points, scan_->robot_points, std::move(peers));
     }
     last_ = controller_->compute(obs);
     publish_command(step, last_);
@@ -313,7 +315,7 @@ class AgentNode {
   };
   struct Scan {
     std::int64_t step;
-    std::vector<Vec3> points;
+    std::vector<Vec3> points, robot_points;
   };
 
   const Scenario& scenario_;

@@ -29,12 +29,16 @@ struct Observation {
   Vec3 velocity = Vec3::Zero();
   std::vector<PeerState> peers;            // sorted by id, self excluded
   std::vector<Vec3> obstacle_points;       // own range sensor: nearest point of each obstacle
+  // The same sensor's returns from other robots' bodies (sensing.detect_robots; else empty):
+  // the nearest point of each body within range, nearest first. Which robot it is, and how fast
+  // it moves, the sensor does not say.
+  std::vector<Vec3> robot_points;
 };
 
 // The one way an observation is put together (the agent node and the in-process runner): the
 // robot's own body and scan, and its peers sorted by id.
 Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
-                             std::vector<PeerState> peers);
+                             std::vector<Vec3> robot_points, std::vector<PeerState> peers);
 
 struct Decision {
   Vec3 acceleration = Vec3::Zero();     // command, already within u_max

@@ -28,7 +28,7 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
 }
 
 Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
-                             std::vector<PeerState> peers) {
+                             std::vector<Vec3> robot_points, std::vector<PeerState> peers) {
   std::sort(peers.begin(), peers.end(), [](const PeerState& a, const PeerState& b) { return a.id < b.id; });
   Observation obs;
   obs.step = step;
@@ -36,6 +36,7 @@ Observation make_observation(std::int64_t step, const BodyState& body, std::vect
   obs.velocity = body.velocity;
   obs.peers = std::move(peers);
   obs.obstacle_points = std::move(obstacle_points);
+  obs.robot_points = std::move(robot_points);
   return obs;
 }
 

@@ -554,6 +554,12 @@ const std::vector<Key>& description() {
     // After the robots: the offsets are resolved for them.
     task_section.finish = [](const MapView* m, const Loc& top, Scenario& s) { resolve_offsets(m, top, s); };
 
+    // Written only when on, so that the recordings of scenarios without it stay as they were.
+    Key detect_robots = flag("detect_robots", at(&Scenario::detect_robots),
+                             "the sensor also returns the nearest point of every other robot's body within "
+                             "range_m, apart from the obstacle points");
+    detect_robots.omit = [](const Scenario& s) { return !s.detect_robots; };
+
     Key controller = section(
         "controller",
         {controller_name_key(),
@@ -616,7 +622,8 @@ const std::vector<Key>& description() {
         robots,
         task_section,
         controller,
-        section("sensing", {number("range_m", at(&Scenario::sensing_range_m), kPositive, "range of every robot's sensor")}),
+        section("sensing", {number("range_m", at(&Scenario::sensing_range_m), kPositive, "range of every robot's sensor"),
+                            detect_robots}),
         section("limits", {number("v_max_mps", at(&Scenario::v_max_mps), kPositive, "speed limit"),
                            number("u_max_mps2", at(&Scenario::u_max_mps2), kPositive, "acceleration limit")}),
         map_section,

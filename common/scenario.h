@@ -147,6 +147,9 @@ struct Scenario {
   TaskSpec task;
   ControllerParams controller;
   double sensing_range_m = 3.0;
+  // The range sensor also returns the nearest point of every other robot's body within
+  // sensing_range_m, apart from the obstacle points (World::scan).
+  bool detect_robots = false;
   double v_max_mps = 2.0;
   double u_max_mps2 = 2.0;
   MapSpec map;

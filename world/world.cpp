@@ -1,8 +1,10 @@
 #include "world/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace erc::world {
 
@@ -29,12 +31,31 @@ World::World(const Scenario& scenario)
   measure();
 }
 
-std::vector<Vec3> World::scan(int index) const {
-  std::vector<Vec3> points;
-  for (const ObstaclePoint& o : scene_.nearest_points(bodies_.at(index).position, scan_range_m_)) {
-    points.push_back(o.point);
+SensorScan World::scan(int index) const {
+  SensorScan scan;
+  const Vec3& p = bodies_.at(index).position;
+  for (const ObstaclePoint& o : scene_.nearest_points(p, scan_range_m_)) scan.obstacle_points.push_back(o.point);
+  if (!scenario_.detect_robots) return scan;
+  // Bodies are spheres of radius r: their nearest point is exact in closed form, without FCL.
+  // The range is the sensor's own, also when the width estimate takes every obstacle however
+  // far (width_range: unlimited only concerns the published width estimate). As for obstacles,
+  // a body counts when its surface is within range, and a sensor inside a body (contact, the
+  // run is over) gets its own position.
+  const double r = scenario_.radius_m;
+  std::vector<std::pair<double, int>> in_range;  // (distance to the surface, robot index)
+  for (int j = 0; j < robot_count(); ++j) {
+    if (j == index) continue;
+    const double surface_m = std::max(0.0, (p - bodies_[j].position).norm() - r);
+    if (surface_m <= scenario_.sensing_range_m) in_range.emplace_back(surface_m, j);
   }
-  return points;
+  // Nearest first: the order a bounded message (idl/erc_msgs.idl) keeps when it has to cut.
+  std::sort(in_range.begin(), in_range.end());
+  for (const auto& [surface_m, j] : in_range) {
+    const Vec3 from_centre = p - bodies_[j].position;
+    const double d = from_centre.norm();
+    scan.robot_points.push_back(d <= r ? p : Vec3(bodies_[j].position + (r / d) * from_centre));
+  }
+  return scan;
 }
 
 Outcome World::advance(const std::vector<ControlInput>& commands) {

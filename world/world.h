@@ -23,6 +23,14 @@ struct ControlInput {
   int leader = -1;
 };
 
+// One robot's range scan, as a sensor driver that segments the robots out of the returns
+// delivers it: the controller's width estimate (eq. 12) and mode switch keep reading obstacle
+// points only, and a controller that knows nothing of robot points sees what it always saw.
+struct SensorScan {
+  std::vector<Vec3> obstacle_points;  // nearest point of every obstacle within scan_range_m(), by obstacle index
+  std::vector<Vec3> robot_points;     // with sensing.detect_robots, else none: see World::scan
+};
+
 class World {
  public:
   explicit World(const Scenario& scenario);
@@ -35,8 +43,11 @@ class World {
   // Range of the synthesized sensor: the sensing range, or unlimited for the published
   // implementation's width estimate (controller.width_range: unlimited).
   double scan_range_m() const { return scan_range_m_; }
-  // Nearest point of every obstacle within scan_range_m() of robot `index`, by obstacle index.
-  std::vector<Vec3> scan(int index) const;
+  // Robot `index`'s scan. Obstacle points: the nearest point of every obstacle within
+  // scan_range_m(), by obstacle index. Robot points (sensing.detect_robots): the nearest point
+  // of the body (a sphere of radius r) of every other robot within the sensing range, nearest
+  // first (ties by robot index).
+  SensorScan scan(int index) const;
 
   // Applies one command per robot (in robot order), integrates to the next step, checks
   // collisions, the goal and the time limit. Returns the outcome so far (kRunning to go on).

@@ -118,8 +118,10 @@ class WorldNode {
     const std::int64_t step = world_.step();
     for (int i = 0; i < world_.robot_count(); ++i) {
       const int id = scenario_.robots[i].id;
-      msg::RangeScan scan = dds::to_wire(
-          dds::ScanMessage{id, scan_stamper_.next(step), world_.scan_range_m(), world_.scan(i)});
+      SensorScan sensed = world_.scan(i);
+      msg::RangeScan scan = dds::to_wire(dds::ScanMessage{id, scan_stamper_.next(step), world_.scan_range_m(),
+                                                          std::move(sensed.obstacle_points),
+                                                          std::move(sensed.robot_points)});
       msg::Odometry odo = dds::to_wire(dds::OdometryMessage{id, odometry_stamper_.next(step), world_.body(i)});
       // Scan first: an agent starts its step when the odometry arrives, with the scan in hand.
       scan_[i]->write(scan);

@@ -122,6 +122,12 @@ msg::RangeScan to_wire(const ScanMessage& m) {
   out.header(header_to_wire(m.header));
   out.range_m(std::isfinite(m.range_m) ? m.range_m : -1.0);
   for (const Vec3& p : m.points) out.points().push_back(to_wire(p));
+  // The sequence's bound; nearest first, so a cut keeps the bodies that matter.
+  constexpr std::size_t kMaxRobotPoints = 512;
+  for (const Vec3& p : m.robot_points) {
+    if (out.robot_points().size() >= kMaxRobotPoints) break;
+    out.robot_points().push_back(to_wire(p));
+  }
   return out;
 }
 
@@ -130,10 +136,14 @@ ScanMessage from_wire(const msg::RangeScan& m) {
   out.robot_id = static_cast<int>(m.robot_id());
   out.header = header_from_wire(m.header());
   out.range_m = m.range_m() < 0 ? std::numeric_limits<double>::infinity() : m.range_m();
-  for (const msg::Vector3& p : m.points()) {
-    const Vec3 v = from_wire(p);
-    if (v.allFinite()) out.points.push_back(v);
-  }
+  const auto finite_points = [](const std::vector<msg::Vector3>& wire, std::vector<Vec3>& points) {
+    for (const msg::Vector3& p : wire) {
+      const Vec3 v = from_wire(p);
+      if (v.allFinite()) points.push_back(v);
+    }
+  };
+  finite_points(m.points(), out.points);
+  finite_points(m.robot_points(), out.robot_points);
   return out;
 }
 

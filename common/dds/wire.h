@@ -44,7 +44,8 @@ struct ScanMessage {
   int robot_id = 0;
   Header header;
   double range_m = 0.0;  // +infinity: unlimited (-1 on the wire)
-  std::vector<Vec3> points;
+  std::vector<Vec3> points;        // obstacles
+  std::vector<Vec3> robot_points;  // other robots' bodies, nearest first; the first 512 go on the wire
 };
 
 // erc/command
@@ -95,7 +96,7 @@ msg::WorldStatus to_wire(const StatusMessage& m);
 
 StateMessage from_wire(const msg::RobotState& m);
 OdometryMessage from_wire(const msg::Odometry& m);
-// Non-finite points are dropped: a sensor glitch must not reach the controller.
+// Non-finite points (obstacle or robot) are dropped: a sensor glitch must not reach the controller.
 ScanMessage from_wire(const msg::RangeScan& m);
 CommandMessage from_wire(const msg::Command& m);
 StatusMessage from_wire(const msg::WorldStatus& m);

@@ -42,8 +42,9 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
         const BodyState& seen = schedule.peer_step_seen(self, peer, k) == k ? world.body(j) : predicted[j];
         peers.push_back({peer, seen.position, seen.velocity, 0.0});
       }
-      const agent::Decision d =
-          controllers[i]->compute(agent::make_observation(k, world.body(i), world.scan(i), std::move(peers)));
+      world::SensorScan scan = world.scan(i);
+      const agent::Decision d = controllers[i]->compute(agent::make_observation(
+          k, world.body(i), std::move(scan.obstacle_points), std::move(scan.robot_points), std::move(peers)));
       commands[i] = {d.acceleration, d.mode, d.kappa, d.leader};
       if (schedule.predicts_next_state()) {
         predicted[i] = world.body(i);

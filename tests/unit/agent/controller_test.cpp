@@ -57,6 +57,7 @@ TEST(ControllerRegistry, OnlyExternalNamesReachTheRegistry) {
 
 TEST(MakeObservation, SortsPeersById) {
   const Observation obs = make_observation(3, BodyState{Vec3(1, 2, 0), Vec3(0, 1, 0)}, {Vec3(5, 5, 0)},
+                                           {Vec3(1, 3, 0), Vec3(1, 0, 0)},
                                            {{4, Vec3::Zero(), Vec3::Zero(), 0.0}, {2, Vec3::Zero(), Vec3::Zero(), 0.0}});
   EXPECT_EQ(obs.step, 3);
   EXPECT_EQ(obs.position, Vec3(1, 2, 0));
@@ -65,6 +66,10 @@ TEST(MakeObservation, SortsPeersById) {
   EXPECT_EQ(obs.peers[0].id, 2);
   EXPECT_EQ(obs.peers[1].id, 4);
   ASSERT_EQ(obs.obstacle_points.size(), 1u);
+  // Robot points stay apart from the obstacle points, in the sensor's order.
+  ASSERT_EQ(obs.robot_points.size(), 2u);
+  EXPECT_EQ(obs.robot_points[0], Vec3(1, 3, 0));
+  EXPECT_EQ(obs.robot_points[1], Vec3(1, 0, 0));
 }
 
 }  // namespace

@@ -38,13 +38,70 @@ TEST(World, IntegratesWithBoundsAndRecordsRows) {
 
 TEST(World, ScanSeesTheFloorWithinRange) {
   World w(two_robots());
-  const std::vector<Vec3> near = w.scan(0);  // 1 m above the floor's top
+  const std::vector<Vec3> near = w.scan(0).obstacle_points;  // 1 m above the floor's top
   ASSERT_EQ(near.size(), 1u);
   EXPECT_NEAR(near[0].y(), 1.0, 1e-9);
   EXPECT_NEAR(near[0].x(), 0.0, 1e-9);
-  EXPECT_TRUE(w.scan(1).size() == 1u);  // 3 m: at the edge of the 3 m range
+  EXPECT_TRUE(w.scan(1).obstacle_points.size() == 1u);  // 3 m: at the edge of the 3 m range
   World short_range(two_robots("sensing: {range_m: 2.0}\n"));
-  EXPECT_TRUE(short_range.scan(1).empty());
+  EXPECT_TRUE(short_range.scan(1).obstacle_points.empty());
+  // Without sensing.detect_robots the other robot, 2 m away, is not in the scan.
+  EXPECT_TRUE(w.scan(0).robot_points.empty());
+  EXPECT_TRUE(w.scan(1).robot_points.empty());
+}
+
+// Robot 0 at the origin among four others (r = 0.25, range 3): robot 2 nearest, robot 1 next,
+// robot 3's surface exactly at the range, robot 4 beyond it; a floor 2.8 m below robot 0.
+Scenario crowd(const std::string& sensing = "sensing: {range_m: 3.0}\n") {
+  return load_scenario_text(
+      "robots:\n"
+      "  radius_m: 0.25\n"
+      "  starts: [[0, 0, 0], [0, -2, 0], [1, 0, 0], [3.25, 0, 0], [0, 3.5, 0]]\n"
+      "task: {shape: line, spacing_m: 1.0}\n"
+      "map:\n"
+      "  arena: {x: [-5, 5], y: [-3, 5]}\n"
+      "  obstacles:\n"
+      "    - {name: floor, polygon: [[-5, -3], [5, -3], [5, -2.8], [-5, -2.8]], z: [-1, 3]}\n" + sensing,
+      "crowd.yaml");
+}
+
+TEST(World, ScanReturnsTheNearestPointOfEveryRobotBodyInRangeNearestFirst) {
+  const World w(crowd("sensing: {range_m: 3.0, detect_robots: true}\n"));
+  const SensorScan s = w.scan(0);
+  ASSERT_EQ(s.robot_points.size(), 3u);  // robot 4's surface is 3.25 m away
+  EXPECT_EQ(s.robot_points[0], Vec3(0.75, 0, 0));   // robot 2, surface 0.75 m
+  EXPECT_EQ(s.robot_points[1], Vec3(0, -1.75, 0));  // robot 1, 1.75 m
+  EXPECT_NEAR((s.robot_points[2] - Vec3(3, 0, 0)).norm(), 0.0, 1e-15);  // robot 3, at the range: in
+  // Obstacle points are what they are without the option.
+  EXPECT_EQ(s.obstacle_points, World(crowd()).scan(0).obstacle_points);
+  ASSERT_EQ(s.obstacle_points.size(), 1u);
+  // Seen from robot 1, robot 0 is 1.75 m up; robot 2's nearest point is on the line to its centre.
+  const SensorScan s1 = w.scan(1);
+  ASSERT_GE(s1.robot_points.size(), 2u);
+  EXPECT_EQ(s1.robot_points[0], Vec3(0, -0.25, 0));
+  const Vec3 toward_1 = Vec3(-1, -2, 0).normalized();
+  EXPECT_NEAR((s1.robot_points[1] - (Vec3(1, 0, 0) + 0.25 * toward_1)).norm(), 0.0, 1e-15);
+}
+
+TEST(World, ScanWithoutDetectRobotsHasNoRobotPoints) {
+  const World w(crowd());
+  for (int i = 0; i < w.robot_count(); ++i) EXPECT_TRUE(w.scan(i).robot_points.empty()) << i;
+}
+
+TEST(World, RobotPointsKeepTheSensingRangeWhenTheWidthRangeIsUnlimited) {
+  const World w(crowd("sensing: {range_m: 3.0, detect_robots: true}\ncontroller: {width_range: unlimited}\n"));
+  EXPECT_EQ(w.scan(0).robot_points.size(), 3u);
+  const World nearer(crowd("sensing: {range_m: 1.0, detect_robots: true}\n"));
+  ASSERT_EQ(nearer.scan(0).robot_points.size(), 1u);
+  EXPECT_EQ(nearer.scan(0).robot_points[0], Vec3(0.75, 0, 0));
+}
+
+TEST(World, RobotPointOfABodyAroundTheSensorIsTheSensorItself) {
+  const World w(load_scenario_text("robots: {radius_m: 0.3, starts: [[0, 0, 0], [0.2, 0, 0]]}\n"
+                                   "sensing: {detect_robots: true}\n",
+                                   "contact.yaml"));
+  ASSERT_EQ(w.scan(0).robot_points.size(), 1u);
+  EXPECT_EQ(w.scan(0).robot_points[0], Vec3(0, 0, 0));
 }
 
 TEST(World, RobotCollisionEndsTheRun) {
@@ -92,9 +149,9 @@ TEST(World, ArenaWallsAreSensedAndCollidedWith) {
     s.map.arena_walls = true;
     return s;
   }());
-  EXPECT_EQ(open.scan(1).size(), 1u);  // the floor only
+  EXPECT_EQ(open.scan(1).obstacle_points.size(), 1u);  // the floor only
   bool sees_top = false;
-  for (const Vec3& p : walled.scan(1)) sees_top = sees_top || std::abs(p.y() - 6.0) < 1e-9;
+  for (const Vec3& p : walled.scan(1).obstacle_points) sees_top = sees_top || std::abs(p.y() - 6.0) < 1e-9;
   EXPECT_TRUE(sees_top);
   Outcome o = Outcome::kRunning;
   for (int k = 0; k < 20 && o == Outcome::kRunning; ++k) o = walled.advance({{Vec3::Zero()}, {Vec3(0, 2, 0)}});

@@ -65,20 +65,43 @@ TEST(Wire, OdometryRoundTripAndFiniteCheck) {
 }
 
 TEST(Wire, ScanUnlimitedRangeIsMinusOneOnTheWire) {
-  const ScanMessage in{1, kHeader, kInf, {Vec3(1, 2, 0), Vec3(3, 4, 0)}};
+  const ScanMessage in{1, kHeader, kInf, {Vec3(1, 2, 0), Vec3(3, 4, 0)}, {}};
   const msg::RangeScan wire = to_wire(in);
   EXPECT_EQ(wire.range_m(), -1.0);
   const ScanMessage out = from_wire(wire);
   EXPECT_EQ(out.range_m, kInf);
   ASSERT_EQ(out.points.size(), 2u);
   EXPECT_EQ(out.points[1], Vec3(3, 4, 0));
-  EXPECT_EQ(from_wire(to_wire(ScanMessage{1, kHeader, 3.0, {}})).range_m, 3.0);
+  EXPECT_EQ(from_wire(to_wire(ScanMessage{1, kHeader, 3.0, {}, {}})).range_m, 3.0);
 }
 
 TEST(Wire, ScanDropsNonFinitePoints) {
-  const ScanMessage out = from_wire(to_wire(ScanMessage{1, kHeader, 3.0, {Vec3(kNaN, 0, 0), Vec3(1, 1, 0), Vec3(0, 0, kInf)}}));
+  const ScanMessage out = from_wire(to_wire(ScanMessage{1, kHeader, 3.0, {Vec3(kNaN, 0, 0), Vec3(1, 1, 0), Vec3(0, 0, kInf)},
+                                                        {Vec3(2, 2, 0), Vec3(kNaN, 1, 0)}}));
   ASSERT_EQ(out.points.size(), 1u);
   EXPECT_EQ(out.points[0], Vec3(1, 1, 0));
+  ASSERT_EQ(out.robot_points.size(), 1u);
+  EXPECT_EQ(out.robot_points[0], Vec3(2, 2, 0));
+}
+
+TEST(Wire, ScanCarriesRobotPointsApartFromObstaclePoints) {
+  const ScanMessage in{1, kHeader, 3.0, {Vec3(1, 2, 0)}, {Vec3(0.5, 0.25, 0), Vec3(-1, 2, 0.125)}};
+  const msg::RangeScan wire = to_wire(in);
+  ASSERT_EQ(wire.points().size(), 1u);
+  ASSERT_EQ(wire.robot_points().size(), 2u);
+  const ScanMessage out = from_wire(wire);
+  EXPECT_EQ(out.points, in.points);
+  EXPECT_EQ(out.robot_points, in.robot_points);
+  EXPECT_TRUE(from_wire(to_wire(ScanMessage{1, kHeader, 3.0, {Vec3(1, 2, 0)}, {}})).robot_points.empty());
+}
+
+TEST(Wire, ScanKeepsTheNearestRobotPointsTheSequenceHolds) {
+  ScanMessage in{1, kHeader, 3.0, {}, {}};
+  for (int i = 0; i < 600; ++i) in.robot_points.push_back(Vec3(i, 0, 0));  // nearest first
+  const ScanMessage out = from_wire(to_wire(in));
+  ASSERT_EQ(out.robot_points.size(), 512u);
+  EXPECT_EQ(out.robot_points.front(), Vec3(0, 0, 0));
+  EXPECT_EQ(out.robot_points.back(), Vec3(511, 0, 0));
 }
 
 TEST(Wire, CommandRoundTrip) {
