@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace erc::agent {
 
@@ -136,6 +137,46 @@ double threat_alert_radius(const ControllerParams& params, double contact_m, dou
   return std::max(params.alert_radius_m, needed);
 }
 
+std::vector<SensedRobot> sensed_robots(const Observation& obs, const ControllerContext& ctx) {
+  std::vector<SensedRobot> bodies;
+  if (!ctx.params.avoid_sensed_robots) return bodies;
+  for (const Vec3& q : obs.robot_points) {
+    SensedRobot b;
+    b.point = q;
+    const Vec3 sight = q - obs.position;
+    const double d = sight.norm();
+    // A point at the robot's own centre (inside a body: contact) has no line of sight.
+    b.centre = d > 0.0 ? Vec3(q + (ctx.radius_m / d) * sight) : q;
+    bodies.push_back(b);
+  }
+  // Candidate pairs within tolerance, nearest first; then one to one.
+  struct Pair {
+    double distance_m;
+    std::size_t body, peer;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t j = 0; j < obs.peers.size(); ++j) {
+    const PeerState& peer = obs.peers[j];
+    const double age = std::max(0.0, peer.age_s);
+    const Vec3 expected = peer.position + age * peer.velocity;
+    const double tolerance = ctx.radius_m + 0.5 * ctx.u_max_mps2 * age * age;
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      const double off = (bodies[b].centre - expected).norm();
+      if (off <= tolerance) pairs.push_back({off, b, j});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
+    return std::tie(x.distance_m, x.body, x.peer) < std::tie(y.distance_m, y.body, y.peer);
+  });
+  std::vector<bool> peer_taken(obs.peers.size(), false);
+  for (const Pair& pair : pairs) {
+    if (bodies[pair.body].peer >= 0 || peer_taken[pair.peer]) continue;
+    bodies[pair.body].peer = static_cast<int>(pair.peer);
+    peer_taken[pair.peer] = true;
+  }
+  return bodies;
+}
+
 Vec3 obstacle_avoidance(const Observation& obs, const ControllerContext& ctx) {
   const ControllerParams& params = ctx.params;
   Vec3 sum = Vec3::Zero();
@@ -171,6 +212,14 @@ Vec3 inter_agent_avoidance(const Observation& obs, const ControllerContext& ctx)
       }
     }
   }
+  for (const SensedRobot& body : sensed_robots(obs, ctx)) {
+    if (body.peer >= 0) continue;  // its peer's term above counts it
+    const Vec3 rel = obs.position - body.centre;
+    const double d = rel.norm();
+    const double radius = threat_alert_radius(params, 2.0 * ctx.radius_m, closing_speed(-rel, obs.velocity),
+                                              ctx.step_s, ctx.u_max_mps2);
+    if (d < radius && d > 0.0) sum += repulsion(rel, d, radius, params.inter_agent_term_scale);
+  }
   return params.k_i * sum;
 }
 
@@ -191,6 +240,12 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   // No next velocity is faster than this: the caps can then bound a straight stop from it.
   const double reach = obs.velocity.norm() + ctx.u_max_mps2 * ctx.step_s;
   std::vector<SpeedLimit> limits;
+  // The gap a threat leaves once it has stopped, from its approach w along the normal (w < 0:
+  // approaching): a receding one (w > 0) may stop at u_max and still adds w^2 / (2 u_max); an
+  // approaching one stops at a by its own cap and takes w^2 / (2 a). This robot must stop in
+  // what remains. Each robot bounds only its own approach, so standing still satisfies every
+  // cap, even when squeezed between two threats.
+  const auto stop_of = [&](double w) { return w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a); };
   for (const Vec3& o : obs.obstacle_points) {
     const Vec3 to = o - obs.position;
     const double d = to.norm();
@@ -202,7 +257,10 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     l.max_mps = straight_stop_cap(l.gap_m, reach, a, ctx.step_s);
     limits.push_back(l);
   }
-  for (const PeerState& peer : obs.peers) {
+  // Each peer's own cap (+infinity: none), for the sensed bodies it explains.
+  std::vector<double> peer_cap(obs.peers.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t j = 0; j < obs.peers.size(); ++j) {
+    const PeerState& peer = obs.peers[j];
     const Vec3 to = peer.position - obs.position;
     const double d = to.norm();
     if (!(d > 0.0)) continue;
@@ -215,13 +273,30 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     const double w_seen = peer.velocity.dot(l.normal);
     l.gap_m = d - 2.0 * ctx.radius_m - p.speed_cap_margin_m;
     if (age > 0.0) l.gap_m += w_seen * age - 0.5 * ctx.u_max_mps2 * age * age;
-    // The gap the peer leaves once it has stopped: a receding peer (w > 0) may stop at u_max and
-    // still adds w^2 / (2 u_max); an approaching one (w < 0) stops at a by its own cap and takes
-    // w^2 / (2 a). This robot must stop in what remains. Each robot bounds only its own approach,
-    // so standing still satisfies every cap, even when squeezed between two threats.
-    const double w = w_seen - ctx.u_max_mps2 * age;
-    const double peer_stop = w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a);
-    l.max_mps = straight_stop_cap(l.gap_m + peer_stop, reach, a, ctx.step_s);
+    l.max_mps = straight_stop_cap(l.gap_m + stop_of(w_seen - ctx.u_max_mps2 * age), reach, a, ctx.step_s);
+    peer_cap[j] = l.max_mps;
+    limits.push_back(l);
+  }
+  // Sensed bodies: the gap is the sensor's, of now; the motion is the explaining peer's state
+  // (worst since its age), or, for a body nobody explains, an approach at v_max by a robot that
+  // stops within one step and a brake at a (behaviors.h says why that is enough).
+  const double unknown_stop = -(ctx.v_max_mps * ctx.step_s + ctx.v_max_mps * ctx.v_max_mps / (2.0 * a));
+  for (const SensedRobot& body : sensed_robots(obs, ctx)) {
+    const Vec3 to = body.point - obs.position;
+    const double d = to.norm();
+    if (!(d > 0.0)) continue;
+    SpeedLimit l;
+    l.normal = to / d;
+    l.from_obstacle = false;
+    l.gap_m = d - ctx.radius_m - p.speed_cap_margin_m;
+    double body_stop = unknown_stop;
+    if (body.peer >= 0) {
+      const PeerState& peer = obs.peers[body.peer];
+      body_stop = stop_of(peer.velocity.dot(l.normal) - ctx.u_max_mps2 * std::max(0.0, peer.age_s));
+    }
+    l.max_mps = straight_stop_cap(l.gap_m + body_stop, reach, a, ctx.step_s);
+    // Where the peer's own cap is as tight (to rounding), this one would only repeat it.
+    if (body.peer >= 0 && l.max_mps >= peer_cap[body.peer] - 1e-9) continue;
     limits.push_back(l);
   }
   return limits;

@@ -64,9 +64,30 @@ double closing_speed(const Vec3& to_threat, const Vec3& relative_velocity);
 double threat_alert_radius(const ControllerParams& params, double contact_m, double closing_mps,
                            double step_s, double u_max_mps2);
 
+// A robot body the range sensor returned (Observation::robot_points), as the controller reads
+// it (params.avoid_sensed_robots). The sensor says neither which robot it is nor how it moves.
+struct SensedRobot {
+  Vec3 point = Vec3::Zero();   // the body's nearest point
+  Vec3 centre = Vec3::Zero();  // that point pushed r further along the line of sight
+  int peer = -1;               // index into obs.peers of the peer whose state explains it; -1: none
+};
+// Every robot point with its body's centre, matched one to one with the peers: a body matches
+// a peer when its centre lies within r + u_max t^2 / 2 of the peer's position extrapolated by
+// the state's age t (p_j + v_j t), nearest pairs first. Bodies are at least 2r apart when
+// nothing touches, so within r a body is explained by at most one peer; u_max t^2 / 2 is how
+// far a peer may have strayed from its straight line since. A peer state ahead in time (the
+// sequential update) is within v_max tau < r of its body. Empty without
+// params.avoid_sensed_robots.
+std::vector<SensedRobot> sensed_robots(const Observation& obs, const ControllerContext& ctx);
+
 // Eqs. 11 and 10 with the per-threat alert radius above (d_c = r for obstacles, 2r for peers).
 // With params.peer_velocity_approach_only the "+ v_j" keeps only the part of v_j that points
 // at robot i: max(0, v_j . p_hat_ij) p_hat_ij.
+// With params.avoid_sensed_robots every sensed body no peer explains repels like a peer at its
+// centre, taken at rest: no "+ v_j" and an alert radius from the robot's own closing speed. Its
+// velocity is unknown, and assuming v_max here would push the robot off every silent neighbour
+// at formation distances; the speed cap (speed_limits) is what assumes the worst. A body a peer
+// explains adds nothing: that peer's term already counts it.
 Vec3 obstacle_avoidance(const Observation& obs, const ControllerContext& ctx);
 Vec3 inter_agent_avoidance(const Observation& obs, const ControllerContext& ctx);
 
@@ -99,6 +120,18 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
 // a = speed_cap_decel_fraction * u_max. Every cap is >= 0, so v = 0 always satisfies them all.
 // A peer state of age t > 0 is taken at its worst since: the gap less -w t + u_max t^2 / 2,
 // and w less u_max t.
+// With params.avoid_sensed_robots, one cap per sensed body (sensed_robots), on the gap to its
+// surface as sensed now: v_i . n <= C(d - r - m + s_b). A body a peer explains moves as that
+// peer's state says (s_b = s_j with w from the state, less u_max t); its cap is kept only where
+// it is tighter than the peer's own (a state that places the peer too far), so the worse of the
+// two binds and nothing is counted twice. A body no peer explains may be approaching at up to
+// v_max, and a robot that runs this same rule stops within one step and a brake at a:
+// s_b = -(v_max tau + v_max^2 / (2 a)). Two robots that only sense each other then never close
+// the gap: with E(v) = v tau + v^2 / (2 a) the extent of a stop from approach speed v, each cap
+// keeps E(v_i) <= g - E(v_max) <= g - E(v_j), so E(v_i) + E(v_j) <= g, the gap g after the step
+// stays >= v_i^2 / (2a) + v_j^2 / (2a) >= 0; and when a cap cannot be met the robot brakes at
+// u_max >= a, which keeps that sum within the gap (exact along the line of centres; a turning
+// line of sight is left to the margin).
 std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx);
 // The acceleration toward the velocity that the robot can reach in one step (|w - v| <= u_max
 // tau) nearest to the desired velocity among those that respect every cap; if no reachable

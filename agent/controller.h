@@ -57,6 +57,7 @@ struct ControllerContext {
   double radius_m = 0.3;
   double step_s = 0.05;
   double u_max_mps2 = 2.0;
+  double v_max_mps = 2.0;            // what a robot of unknown velocity may approach at
   std::uint64_t seed = 1;
   ControllerParams params;
 };

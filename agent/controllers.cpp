@@ -22,6 +22,7 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   ctx.radius_m = scenario.radius_m;
   ctx.step_s = scenario.step_s;
   ctx.u_max_mps2 = scenario.u_max_mps2;
+  ctx.v_max_mps = scenario.v_max_mps;
   ctx.seed = scenario.seed;
   ctx.params = scenario.controller;
   return ctx;

@@ -555,6 +555,10 @@ const std::vector<Key>& description() {
     task_section.finish = [](const MapView* m, const Loc& top, Scenario& s) { resolve_offsets(m, top, s); };
 
     // Written only when on, so that the recordings of scenarios without it stay as they were.
+    Key avoid_sensed = flag("avoid_sensed_robots", c(&ControllerParams::avoid_sensed_robots),
+                            "safety: ERC avoids the robot bodies its sensor returns (sensing.detect_robots), "
+                            "taking one no peer state explains to approach at up to v_max");
+    avoid_sensed.omit = [](const Scenario& s) { return !s.controller.avoid_sensed_robots; };
     Key detect_robots = flag("detect_robots", at(&Scenario::detect_robots),
                              "the sensor also returns the nearest point of every other robot's body within "
                              "range_m, apart from the obstacle points");
@@ -596,7 +600,8 @@ const std::vector<Key>& description() {
          flag("peer_velocity_approach_only", c(&ControllerParams::peer_velocity_approach_only),
               "safety: \"+ v_j\" keeps only the part of v_j pointing at the robot"),
          flag("slot_assignment", c(&ControllerParams::slot_assignment),
-              "agree at the start on who takes which slot (least squared distance)")});
+              "agree at the start on who takes which slot (least squared distance)"),
+         avoid_sensed});
 
     Key walls = flag("walls", map(&MapSpec::arena_walls), "the arena's edges are sensed, solid slabs");
     walls.omit = [](const Scenario& s) { return !s.map.arena_walls; };

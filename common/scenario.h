@@ -121,6 +121,10 @@ struct ControllerParams {
   // Project option: the swarm agrees at the start on who takes which formation slot (least
   // squared distance, computed alike by every robot) instead of slot i for robot i.
   bool slot_assignment = false;
+  // Safety addition: ERC also avoids the robot bodies its range sensor returns
+  // (Observation::robot_points, with sensing.detect_robots), so that a robot it hears nothing
+  // from is still never touched. See agent/behaviors.h, sensed_robots() and speed_limits().
+  bool avoid_sensed_robots = false;
 };
 
 enum class ClockMode { kLockstep, kRealtime };

@@ -308,6 +308,134 @@ TEST(SafetyAdditions, SpeedCapStopsAtTheMarginWhatTheAlertRadiusCannot) {
   }
 }
 
+// ---- Sensed robots (controller.avoid_sensed_robots)
+
+Observation sensing(const Vec3& p, std::vector<PeerState> peers, std::vector<Vec3> robot_points) {
+  Observation obs = at(p, std::move(peers));
+  obs.robot_points = std::move(robot_points);
+  return obs;
+}
+
+void expect_same_limits(const std::vector<SpeedLimit>& a, const std::vector<SpeedLimit>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].normal, b[i].normal) << i;
+    EXPECT_EQ(a[i].max_mps, b[i].max_mps) << i;
+    EXPECT_EQ(a[i].gap_m, b[i].gap_m) << i;
+    EXPECT_EQ(a[i].from_obstacle, b[i].from_obstacle) << i;
+  }
+}
+
+TEST(SensedRobots, CentresAndOneToOneMatchesWithThePeers) {
+  ControllerContext ctx = context();  // r 0.3, u_max 2
+  // Bodies (nearest points) at 1 m ahead, 2 m to the left and 3 m behind.
+  const std::vector<Vec3> points = {Vec3(1, 0, 0), Vec3(0, 2, 0), Vec3(-3, 0, 0)};
+  const std::vector<PeerState> peers = {
+      {1, Vec3(1.3, 0, 0), Vec3::Zero(), 0.0},     // exactly the first body's centre
+      {2, Vec3(1.2, 0.1, 0), Vec3::Zero(), 0.0},   // near it too, but farther: no second match
+      {3, Vec3(-0.5, 2.0, 0), Vec3(1, 0, 0), 0.5}, // 0.5 s old at 1 m/s: now at (0, 2.3)
+      {4, Vec3(-2, 0, 0), Vec3::Zero(), 0.0}};     // 1.3 m from the third body's centre
+  EXPECT_TRUE(sensed_robots(sensing(Vec3::Zero(), peers, points), ctx).empty());  // option off
+  ctx.params.avoid_sensed_robots = true;
+  const std::vector<SensedRobot> bodies = sensed_robots(sensing(Vec3::Zero(), peers, points), ctx);
+  ASSERT_EQ(bodies.size(), 3u);
+  expect_vec(bodies[0].centre, Vec3(1.3, 0, 0));
+  expect_vec(bodies[1].centre, Vec3(0, 2.3, 0));
+  expect_vec(bodies[2].centre, Vec3(-3.3, 0, 0));
+  EXPECT_EQ(bodies[0].peer, 0);
+  EXPECT_EQ(bodies[1].peer, 2);
+  EXPECT_EQ(bodies[2].peer, -1);  // no peer state explains it: an unknown robot
+  // Without the age, peer 3's state is 0.5 m off the body: too far to explain it.
+  std::vector<PeerState> fresh = peers;
+  fresh[2].age_s = 0.0;
+  EXPECT_EQ(sensed_robots(sensing(Vec3::Zero(), fresh, points), ctx)[1].peer, -1);
+}
+
+TEST(SensedRobots, UnknownBodyIsCappedAsIfApproachingAtVmax) {
+  ControllerContext ctx = context();  // r 0.3, tau 0.05, u_max 2, v_max 2
+  ctx.params.speed_cap_margin_m = 0.1;
+  ctx.params.speed_cap_decel_fraction = 0.5;  // a = 1
+  const Observation obs = sensing(Vec3::Zero(), {}, {Vec3(2.7, 0, 0)});  // centre 3 m ahead
+  EXPECT_TRUE(speed_limits(obs, ctx).empty());  // option off: the body is ignored
+  ctx.params.avoid_sensed_robots = true;
+  const std::vector<SpeedLimit> limits = speed_limits(obs, ctx);
+  ASSERT_EQ(limits.size(), 1u);
+  expect_vec(limits[0].normal, Vec3(1, 0, 0));
+  EXPECT_FALSE(limits[0].from_obstacle);
+  EXPECT_NEAR(limits[0].gap_m, 3 - 0.6 - 0.1, 1e-12);
+  // It may come at 2 m/s and stop within a step and a brake at a: 0.1 + 4 / 2 m.
+  EXPECT_NEAR(limits[0].max_mps, straight_stop_cap(2.3 - 2.1, 0.1, 1.0, 0.05), 1e-12);
+  EXPECT_GT(limits[0].max_mps, 0.0);
+  // The same body known as a peer at rest leaves this robot the whole gap.
+  ctx.params.avoid_sensed_robots = false;
+  EXPECT_LT(limits[0].max_mps, speed_limits(at(Vec3::Zero(), {{1, Vec3(3, 0, 0), Vec3::Zero(), 0}}), ctx)[0].max_mps);
+  // Nearer than contact + margin + that stop: no approach at all.
+  ctx.params.avoid_sensed_robots = true;
+  EXPECT_EQ(speed_limits(sensing(Vec3::Zero(), {}, {Vec3(2.2, 0, 0)}), ctx)[0].max_mps, 0.0);
+}
+
+TEST(SensedRobots, BodyAPeerExplainsAddsOnlyATighterCap) {
+  ControllerContext ctx = context();
+  ctx.params.speed_cap_margin_m = 0.1;
+  ctx.params.speed_cap_decel_fraction = 0.5;  // a = 1
+  ctx.params.avoid_sensed_robots = true;
+  const PeerState approaching{1, Vec3(3, 0, 0), Vec3(-1, 0, 0), 0.0};
+  // The sensor sees the body where the state says: the peer's cap alone, bit for bit.
+  expect_same_limits(speed_limits(sensing(Vec3::Zero(), {approaching}, {Vec3(2.7, 0, 0)}), ctx),
+                     speed_limits(at(Vec3::Zero(), {approaching}), ctx));
+  // A state 0.2 m too far (still within r of the body): the sensed gap binds, with the state's
+  // velocity (an approach at 1 m/s, stopping in 1 / 2 m) rather than v_max.
+  const PeerState too_far{1, Vec3(3.2, 0, 0), Vec3(-1, 0, 0), 0.0};
+  const std::vector<SpeedLimit> limits = speed_limits(sensing(Vec3::Zero(), {too_far}, {Vec3(2.7, 0, 0)}), ctx);
+  ASSERT_EQ(limits.size(), 2u);
+  EXPECT_NEAR(limits[0].max_mps, braking_envelope(3.2 - 0.6 - 0.1 - 0.5, 1.0, 0.05), 1e-12);  // the peer's
+  EXPECT_NEAR(limits[1].max_mps, braking_envelope(2.7 - 0.3 - 0.1 - 0.5, 1.0, 0.05), 1e-12);  // the body's
+  // A state 0.4 s old puts the peer in the right place, but it may approach faster since:
+  // the peer's own aged cap is the tighter one, and the body adds none.
+  const PeerState stale{1, Vec3(3.4, 0, 0), Vec3(-1, 0, 0), 0.4};
+  ASSERT_EQ(speed_limits(sensing(Vec3::Zero(), {stale}, {Vec3(2.7, 0, 0)}), ctx).size(), 1u);
+}
+
+TEST(SensedRobots, UnknownBodyRepelsLikeAPeerAtRestAndAKnownOneNotTwice) {
+  ControllerContext ctx = context();
+  ctx.params.peer_velocity_approach_only = true;
+  ctx.params.brake_aware_alert = true;
+  Observation unknown = sensing(Vec3::Zero(), {}, {Vec3(0.5, 0, 0)});  // centre 0.8 m ahead
+  unknown.velocity = Vec3(0.5, 0, 0);
+  EXPECT_EQ(inter_agent_avoidance(unknown, ctx), Vec3::Zero());  // option off
+  ctx.params.avoid_sensed_robots = true;
+  Observation as_peer = at(Vec3::Zero(), {{1, Vec3(0.8, 0, 0), Vec3::Zero(), 0}});
+  as_peer.velocity = unknown.velocity;
+  const Vec3 push = inter_agent_avoidance(unknown, ctx);
+  EXPECT_LT(push.x(), 0.0);
+  expect_vec(push, inter_agent_avoidance(as_peer, ctx), 1e-12);
+  // Known as a peer (moving, here) and sensed: the peer's term only.
+  Observation both = sensing(Vec3::Zero(), {{1, Vec3(0.8, 0, 0), Vec3(-1, 0, 0), 0}}, {Vec3(0.5, 0, 0)});
+  Observation peer_only = at(Vec3::Zero(), {{1, Vec3(0.8, 0, 0), Vec3(-1, 0, 0), 0}});
+  EXPECT_EQ(inter_agent_avoidance(both, ctx), inter_agent_avoidance(peer_only, ctx));
+}
+
+TEST(SensedRobots, ErcDecidesAlikeWhenEveryBodyIsAKnownPeer) {
+  // Lockstep: the sensor sees every peer where its state says. The sensed bodies then change
+  // nothing in the decision, to the last bit.
+  ControllerContext ctx = context();
+  ctx.params.speed_cap = true;
+  ctx.params.brake_aware_alert = true;
+  ctx.params.peer_velocity_approach_only = true;
+  ctx.params.avoid_sensed_robots = true;
+  const std::vector<PeerState> peers = {{1, Vec3(0.9, 0.2, 0), Vec3(0.3, -0.4, 0), 0},
+                                        {2, Vec3(-0.3, 1.0, 0), Vec3(1.1, 0.1, 0), 0}};
+  std::vector<Vec3> points;
+  const Vec3 p(0.1, 0.05, 0);
+  for (const PeerState& peer : peers) points.push_back(peer.position + 0.3 * (p - peer.position).normalized());
+  Observation with = sensing(p, peers, points), without = at(p, peers, {Vec3(0.4, -0.6, 0)});
+  with.obstacle_points = without.obstacle_points;
+  with.velocity = without.velocity = Vec3(1.2, 0.3, 0);
+  const Decision a = make_controller(ctx)->compute(with), b = make_controller(ctx)->compute(without);
+  EXPECT_EQ(a.acceleration, b.acceleration);
+  EXPECT_EQ(a.desired_velocity, b.desired_velocity);
+}
+
 TEST(EstimateWidth, NearestAheadOnEachSide) {
   const Vec3 p(0, 3, 0);
   const std::vector<Vec3> points = {Vec3(1, 4, 0), Vec3(2, 5, 0), Vec3(2, 1.5, 0),

@@ -819,6 +819,27 @@ TEST(ScenarioMap, ArenaWallsAreFourSlabsOutsideTheArena) {
             std::string::npos);
 }
 
+TEST(ScenarioSensing, RobotDetectionAndItsUseAreOffByDefaultAndWrittenOnlyWhenOn) {
+  const std::string text = "robots: {starts: [[1, 1, 0]]}\n";
+  const Scenario plain = load(text);
+  EXPECT_FALSE(plain.detect_robots);
+  EXPECT_FALSE(plain.controller.avoid_sensed_robots);
+  // Off: the resolved scenario reads as before the keys existed (recordings stay the same).
+  EXPECT_EQ(to_yaml(plain).find("detect_robots"), std::string::npos);
+  EXPECT_EQ(to_yaml(plain).find("avoid_sensed_robots"), std::string::npos);
+  const Scenario on = load("robots: {starts: [[1, 1, 0]]}\nsensing: {range_m: 2, detect_robots: true}\n",
+                           {"controller.avoid_sensed_robots=true"});
+  EXPECT_TRUE(on.detect_robots);
+  EXPECT_TRUE(on.controller.avoid_sensed_robots);
+  EXPECT_EQ(on.sensing_range_m, 2.0);
+  const Scenario back = load_scenario_text(to_yaml(on), "resolved.yaml");
+  EXPECT_TRUE(back.detect_robots);
+  EXPECT_TRUE(back.controller.avoid_sensed_robots);
+  EXPECT_EQ(scenario_differences(plain, load(text, {"sensing.detect_robots=true"})),
+            (std::vector<std::string>{"sensing.detect_robots: false vs true"}));
+  EXPECT_NE(error_of(text + "sensing: {detect_robots: 2}\n").find("sensing.detect_robots"), std::string::npos);
+}
+
 // ---------------------------------------------------------------------------------------------
 // to_yaml round trip
 

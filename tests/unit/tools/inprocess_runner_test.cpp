@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
+
+#include "agent/controller.h"
+#include "world/world.h"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -118,6 +124,105 @@ TEST(InprocessRunner, RecordsTheRun) {
   again.wall_time_s = first.wall_time_s = 0.0;
   EXPECT_EQ(to_json(again), to_json(first));
   std::filesystem::remove_all(dir);
+}
+
+// ---- Robots the range sensor returns (sensing.detect_robots, controller.avoid_sensed_robots)
+
+// The safe preset's controller with the sensed robots' use, and the sensor on.
+const Overrides kSensedRobots = {"sensing.detect_robots=true", "controller.avoid_sensed_robots=true"};
+
+// Lockstep: every body the sensor returns is a peer whose state is exactly where the body is, so
+// using the sensed bodies changes nothing, to the last bit.
+TEST(InprocessRunner, SensedRobotsThatArePeersChangeNothing) {
+  for (const char* file : {"safe-pentagon.yaml", "safe-vshape.yaml"}) {
+    SCOPED_TRACE(file);
+    Overrides off = {"sensing.detect_robots=false", "controller.avoid_sensed_robots=false"};
+    RunSummary a = run_inprocess(load_scenario(scenario_file(file), off));
+    RunSummary b = run_inprocess(load_scenario(scenario_file(file), kSensedRobots));
+    a.wall_time_s = b.wall_time_s = 0.0;
+    b.scenario = a.scenario;
+    EXPECT_EQ(to_json(a), to_json(b));
+  }
+}
+
+// The sensor on and the controller not using it (or the other way round): the run as without.
+TEST(InprocessRunner, SensorOrControllerOptionAloneChangesNothing) {
+  RunSummary base = run_inprocess(load_scenario(scenario_file("paper-vshape.yaml")));
+  RunSummary sensor = run_inprocess(load_scenario(scenario_file("paper-vshape.yaml"), {"sensing.detect_robots=true"}));
+  RunSummary use = run_inprocess(load_scenario(scenario_file("paper-vshape.yaml"), {"controller.avoid_sensed_robots=true"}));
+  base.wall_time_s = sensor.wall_time_s = use.wall_time_s = 0.0;
+  EXPECT_EQ(to_json(sensor), to_json(base));
+  EXPECT_EQ(to_json(use), to_json(base));
+}
+
+struct CutNetworkRun {
+  double min_distance_m = 0.0;  // centre to centre, over the run
+  Outcome outcome = Outcome::kRunning;
+  std::size_t collisions = 0;
+  std::vector<BodyState> end;  // the bodies at the end
+};
+
+// Two robots head-on (robot 0 bound for +x, robot 1 for -x, both at v_ref = v_max) on an open
+// map, with the network cut: each controller gets its own odometry and scan and no peer state
+// at all, as the in-process runner's loop would give it with every state lost.
+CutNetworkRun head_on_without_peers(const Overrides& extra, double lateral_offset_m = 0.0) {
+  Overrides set = {"controller.v_ref_mps=2", "controller.speed_cap=true", "controller.brake_aware_alert=true",
+                   "controller.peer_velocity_approach_only=true", "sensing.detect_robots=true",
+                   "robots.starts=[[-4,3,0],[4," + std::to_string(3.0 + lateral_offset_m) + ",0]]",
+                   "goal.x=100", "time.limit_s=12"};
+  set.insert(set.end(), extra.begin(), extra.end());
+  const Scenario sc = load_scenario_text("robots: {radius_m: 0.3, starts: [[0, 0], [1, 0]]}\n"
+                                         "map: {arena: {x: [-10, 10], y: [-5, 11]}}\n",
+                                         "head-on.yaml", set);
+  world::World w(sc);
+  std::vector<std::unique_ptr<agent::Controller>> controllers;
+  for (const RobotSpec& r : sc.robots) {
+    agent::ControllerContext ctx = agent::make_context(sc, r.id);
+    if (r.id == 1) ctx.params.u_ref = Vec3(-1, 0, 0);
+    controllers.push_back(agent::make_controller(ctx));
+  }
+  CutNetworkRun run;
+  run.min_distance_m = w.min_robot_distance_m();
+  while (w.outcome() == Outcome::kRunning) {
+    std::vector<world::ControlInput> commands;
+    for (int i = 0; i < w.robot_count(); ++i) {
+      world::SensorScan scan = w.scan(i);
+      const agent::Decision d = controllers[i]->compute(agent::make_observation(
+          w.step(), w.body(i), std::move(scan.obstacle_points), std::move(scan.robot_points), {}));
+      commands.push_back({d.acceleration, d.mode, d.kappa, d.leader});
+    }
+    run.outcome = w.advance(commands);
+    run.min_distance_m = std::min(run.min_distance_m, w.min_robot_distance_m());
+  }
+  run.collisions = w.collisions().size();
+  for (int i = 0; i < w.robot_count(); ++i) run.end.push_back(w.body(i));
+  return run;
+}
+
+TEST(CutNetwork, HeadOnRobotsThatOnlySenseEachOtherNeverTouch) {
+  const CutNetworkRun run = head_on_without_peers({"controller.avoid_sensed_robots=true"});
+  EXPECT_EQ(run.outcome, Outcome::kTimeout);
+  EXPECT_EQ(run.collisions, 0u);
+  // Never within contact plus the speed cap's margin (2r + 0.1 m) ...
+  EXPECT_GE(run.min_distance_m, 0.6 + 0.1 - 1e-9);
+  // ... though they did come close from 8 m apart, and stopped there.
+  EXPECT_LT(run.min_distance_m, 2.5);
+  EXPECT_LT(run.end[0].velocity.norm(), 0.05);
+  EXPECT_LT(run.end[1].velocity.norm(), 0.05);
+}
+
+TEST(CutNetwork, WithoutTheSensedRobotsTheyCollide) {
+  // The same run without using the sensor's robot points: nothing tells either robot of the other.
+  const CutNetworkRun run = head_on_without_peers({"controller.avoid_sensed_robots=false"});
+  EXPECT_EQ(run.outcome, Outcome::kCollision);
+}
+
+TEST(CutNetwork, OffsetRobotsSlideAroundEachOtherWithoutTouching) {
+  // 0.4 m apart sideways: the caps leave the sideways part of the way, and both get past.
+  const CutNetworkRun run = head_on_without_peers({"controller.avoid_sensed_robots=true", "time.limit_s=20"}, 0.4);
+  EXPECT_EQ(run.collisions, 0u);
+  EXPECT_GE(run.min_distance_m, 0.6 + 0.1 - 1e-9);
+  EXPECT_GT(run.end[0].position.x(), run.end[1].position.x() + 2.0);
 }
 
 }  // namespace
