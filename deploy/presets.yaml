@@ -24,6 +24,10 @@ published-sequential:
 # slowest with no contact and a mean travel time within 10 % of the paper's 35.5 s, and
 # checked on 500 other trials (seed 2): README, Results. safe-at-1mps keeps the published
 # v_ref = 1.0 to show what the speed costs and buys.
+# The range sensor returns the other robots' bodies too (sensing.detect_robots), and ERC avoids
+# them (controller.avoid_sensed_robots), so that a robot whose states do not arrive is still
+# never touched; while every state arrives in lockstep this changes no run (each sensed body is
+# a known peer where its state says).
 safe:
   description: the project's default preset, the paper's algorithm with ERC's safety additions on
   set:
@@ -31,24 +35,40 @@ safe:
     - controller.speed_cap=true
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
 safe-no-speed-cap:
   description: ablation, safe without the braking-envelope speed cap
   set:
     - controller.v_ref_mps=1.3
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
 safe-no-approach-only:
   description: ablation, safe with the paper's full + v_j term
   set:
     - controller.v_ref_mps=1.3
     - controller.speed_cap=true
     - controller.brake_aware_alert=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
 safe-no-brake-alert:
   description: ablation, safe without the braking-aware alert radius
   set:
     - controller.v_ref_mps=1.3
     - controller.speed_cap=true
     - controller.peer_velocity_approach_only=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
+safe-no-sensed-robots:
+  description: ablation, safe whose ERC ignores the robot bodies its sensor returns
+  set:
+    - controller.v_ref_mps=1.3
+    - controller.speed_cap=true
+    - controller.peer_velocity_approach_only=true
+    - controller.brake_aware_alert=true
+    - sensing.detect_robots=true
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)
   set:
@@ -57,9 +77,13 @@ safe-slots:
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
     - controller.slot_assignment=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
 safe-at-1mps:
   description: safe at the published implementation's v_ref = 1.0 m/s
   set:
     - controller.speed_cap=true
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true

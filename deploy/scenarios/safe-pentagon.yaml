@@ -41,8 +41,10 @@ controller:
   speed_cap_decel_fraction: 0.9      # of u_max
   peer_velocity_approach_only: true  # "+ v_j" keeps only the part of v_j pointing at the robot
   brake_aware_alert: true            # r_a grown with the closing speed's braking distance
+  avoid_sensed_robots: true          # robot bodies the sensor returns are threats too
 sensing:
   range_m: 3.0
+  detect_robots: true                # the sensor returns other robots' bodies, apart from obstacles
 limits:
   v_max_mps: 2.0
   u_max_mps2: 2.0

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Two lockstep runs of the same scenario give byte-identical recordings (steps.csv, the world's
-# metrics.csv), equal to the in-process runner's, for both update orders.
+# metrics.csv), equal to the in-process runner's, for both update orders; and so does a run whose
+# robots sense each other's bodies.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
 for update in simultaneous sequential; do
@@ -18,5 +19,17 @@ for update in simultaneous sequential; do
   cmp "$WORK/a-$update/scenario.yaml" "$WORK/sim-$update/scenario.yaml" || fail "$update: resolved scenarios differ"
   echo "$update: $rows step rows and $metric_rows metrics rows identical in two distributed runs and the in-process run"
 done
+# The robot points of the range scan travel over DDS as in the in-process runner: with the
+# sequential update a robot sees the earlier robots' next states while its sensor sees their
+# bodies now, so the sensed bodies change the run (checked against a run that ignores them),
+# and the distributed run still equals the in-process one.
+"$LAUNCH" "$SCEN/safe-pentagon.yaml" --update sequential --domain "$ERC_DOMAIN" --record "$WORK/sensed" --quiet > /dev/null || fail "sensed-robots run exited badly"
+"$SIM" "$SCEN/safe-pentagon.yaml" --update sequential --record "$WORK/sim-sensed" --quiet || fail "erc-sim sensed-robots run exited badly"
+"$SIM" "$SCEN/safe-pentagon.yaml" --update sequential --set controller.avoid_sensed_robots=false --record "$WORK/sim-unsensed" --quiet || fail "erc-sim run without sensed robots exited badly"
+grep -q "detect_robots: true" "$WORK/sensed/scenario.yaml" || fail "the run did not sense robots"
+! cmp -s "$WORK/sim-sensed/steps.csv" "$WORK/sim-unsensed/steps.csv" || fail "sensed robots changed nothing: the check would prove nothing"
+cmp "$WORK/sensed/steps.csv" "$WORK/sim-sensed/steps.csv" || fail "sensed robots: lockstep differs from the in-process runner"
+cmp "$WORK/sensed/metrics.csv" "$WORK/sim-sensed/metrics.csv" || fail "sensed robots: lockstep metrics differ from the in-process runner's"
+echo "sensed robots (safe-pentagon, sequential): distributed run identical to the in-process run"
 assert_no_leftovers
 echo PASS

@@ -769,12 +769,16 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     EXPECT_TRUE(safe.controller.peer_velocity_approach_only);
     EXPECT_TRUE(safe.controller.brake_aware_alert);
     EXPECT_EQ(safe.controller.v_ref_mps, 1.3);
+    EXPECT_TRUE(safe.detect_robots);
+    EXPECT_TRUE(safe.controller.avoid_sensed_robots);
     Scenario same = paper;
     same.name = safe.name;
     same.controller.v_ref_mps = 1.3;
     same.controller.speed_cap = true;
     same.controller.peer_velocity_approach_only = true;
     same.controller.brake_aware_alert = true;
+    same.detect_robots = true;
+    same.controller.avoid_sensed_robots = true;
     expect_same(safe, same);
   }
 }

@@ -168,10 +168,17 @@ TEST(ShippedPresets, AblationsRemoveOneThingEach) {
     restore(ablated.controller);
     EXPECT_EQ(to_yaml(ablated), to_yaml(safe));
   };
+  EXPECT_TRUE(safe.detect_robots);
+  for (const char* name : {"safe-no-speed-cap", "safe-no-approach-only", "safe-no-brake-alert", "safe-no-sensed-robots",
+                           "safe-at-1mps", "safe-slots"}) {
+    EXPECT_TRUE(with(name).detect_robots) << name;  // every safe preset senses robots
+  }
   expect_only(with("safe-no-speed-cap"), "speed cap", [](ControllerParams& c) { c.speed_cap = true; });
   expect_only(with("safe-no-approach-only"), "approach only",
               [](ControllerParams& c) { c.peer_velocity_approach_only = true; });
   expect_only(with("safe-no-brake-alert"), "brake alert", [](ControllerParams& c) { c.brake_aware_alert = true; });
+  expect_only(with("safe-no-sensed-robots"), "sensed robots",
+              [](ControllerParams& c) { c.avoid_sensed_robots = true; });
   expect_only(with("safe-at-1mps"), "v_ref", [](ControllerParams& c) { c.v_ref_mps = 1.3; });
   expect_only(with("safe-slots"), "slots", [](ControllerParams& c) { c.slot_assignment = false; });
 }
