@@ -131,7 +131,8 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
 // keeps E(v_i) <= g - E(v_max) <= g - E(v_j), so E(v_i) + E(v_j) <= g, the gap g after the step
 // stays >= v_i^2 / (2a) + v_j^2 / (2a) >= 0; and when a cap cannot be met the robot brakes at
 // u_max >= a, which keeps that sum within the gap (exact along the line of centres; a turning
-// line of sight is left to the margin).
+// line of sight is left to the margin). The sum must hold when the two first sense each other:
+// the sensing range less r and m at least 2 E(v_max) (2.6 m against 2.42 m at the defaults).
 std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx);
 // The acceleration toward the velocity that the robot can reach in one step (|w - v| <= u_max
 // tau) nearest to the desired velocity among those that respect every cap; if no reachable
