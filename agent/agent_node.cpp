@@ -112,7 +112,7 @@ class AgentNode {
     if (s.robot_id != id_) return;
     std::lock_guard<std::mutex> lock(mutex_);
     if (scan_ && s.header.step < scan_->step) return;
-    scan_ = Scan{s.header.step, std::move(s.points)};
+    scan_ = Scan{s.header.step, std::move(s.points), std::move(s.robot_points)};
     changed_.notify_all();
   }
   void on_status(const msg::WorldStatus& m) {
@@ -144,7 +144,7 @@ class AgentNode {
       // timeout, so that the world, not this robot, is the one that declares a loss.
       const double timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
       BodyState body;
-      std::vector<Vec3> points;
+      std::vector<Vec3> points, robot_points;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         const bool ok = changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
@@ -158,6 +158,7 @@ class AgentNode {
         step = odometry_->step;
         body = odometry_->body;
         points = scan_->points;
+        robot_points = scan_->robot_points;
       }
       if (!schedule_.predicts_next_state() || !published_initial) publish_state(step, body);
       published_initial = true;
@@ -190,7 +191,8 @@ class AgentNode {
         for (const PeerSample& s : inbox_.take_arrived(now)) heard_.update(s, now);
         seen = heard_.known_peers(step, scenario_.step_s, forget_after_s_);
       }
-      const Decision d = controller_->compute(make_observation(step, body, std::move(points), std::move(seen)));
+      const Decision d = controller_->compute(
+          make_observation(step, body, std::move(points), std::move(robot_points), std::move(seen)));
       last_ = d;
       publish_command(step, d);
       report_step_ = step;
@@ -308,7 +310,8 @@ class AgentNode {
         return true;
       });
       // A late peer's state is older than our own by whole steps: the controller's age.
-      obs = make_observation(step, loop.body, scan_->points, peers_.known_peers(step, scenario_.step_s, forget_after_s_));
+      obs = make_observation(step, loop.body, scan_->points, scan_->robot_points,
+                             peers_.known_peers(step, scenario_.step_s, forget_after_s_));
     }
     last_ = controller_->compute(obs);
     publish_command(step, last_);
@@ -380,7 +383,7 @@ class AgentNode {
   };
   struct Scan {
     std::int64_t step;
-    std::vector<Vec3> points;
+    std::vector<Vec3> points, robot_points;
   };
 
   const Scenario& scenario_;

@@ -736,6 +736,16 @@ const std::vector<Key>& description() {
     // After the robots: the offsets are resolved for them.
     task_section.finish = [](const MapView* m, const Loc& top, Scenario& s) { resolve_offsets(m, top, s); };
 
+    // Written only when on, so that the recordings of scenarios without it stay as they were.
+    Key avoid_sensed = flag("avoid_sensed_robots", c(&ControllerParams::avoid_sensed_robots),
+                            "safety: ERC avoids the robot bodies its sensor returns (sensing.detect_robots), "
+                            "taking one no peer state explains to approach at up to v_max");
+    avoid_sensed.omit = [](const Scenario& s) { return !s.controller.avoid_sensed_robots; };
+    Key detect_robots = flag("detect_robots", at(&Scenario::detect_robots),
+                             "the sensor also returns the nearest point of every other robot's body within "
+                             "range_m, apart from the obstacle points");
+    detect_robots.omit = [](const Scenario& s) { return !s.detect_robots; };
+
     Key controller = section(
         "controller",
         {controller_name_key(),
@@ -777,7 +787,8 @@ const std::vector<Key>& description() {
               "safety: a peer no longer heard stays in view, its possible positions growing; "
               "false: left out after 10 periods"),
          flag("extrapolate_peers", c(&ControllerParams::extrapolate_peers),
-              "faults: behaviours use each peer's state moved on by velocity x age")});
+              "faults: behaviours use each peer's state moved on by velocity x age"),
+         avoid_sensed});
 
     Key walls = flag("walls", map(&MapSpec::arena_walls), "the arena's edges are sensed, solid slabs");
     walls.omit = [](const Scenario& s) { return !s.map.arena_walls; };
@@ -826,7 +837,8 @@ const std::vector<Key>& description() {
         robots,
         task_section,
         controller,
-        section("sensing", {number("range_m", at(&Scenario::sensing_range_m), kPositive, "range of every robot's sensor")}),
+        section("sensing", {number("range_m", at(&Scenario::sensing_range_m), kPositive, "range of every robot's sensor"),
+                            detect_robots}),
         section("limits", {number("v_max_mps", at(&Scenario::v_max_mps), kPositive, "speed limit"),
                            number("u_max_mps2", at(&Scenario::u_max_mps2), kPositive, "acceleration limit")}),
         map_section,

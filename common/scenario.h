@@ -129,6 +129,10 @@ struct ControllerParams {
   // The behaviours (formation, tailgating, avoidance) use each peer's state moved on by its
   // velocity times its age: late states no longer drag the formation backward.
   bool extrapolate_peers = false;
+  // Safety addition: ERC also avoids the robot bodies its range sensor returns
+  // (Observation::robot_points, with sensing.detect_robots), so that a robot it hears nothing
+  // from is still never touched. See agent/behaviors.h, sensed_robots() and speed_limits().
+  bool avoid_sensed_robots = false;
 };
 
 enum class ClockMode { kLockstep, kRealtime };
@@ -178,6 +182,9 @@ struct Scenario {
   TaskSpec task;
   ControllerParams controller;
   double sensing_range_m = 3.0;
+  // The range sensor also returns the nearest point of every other robot's body within
+  // sensing_range_m, apart from the obstacle points (World::scan).
+  bool detect_robots = false;
   double v_max_mps = 2.0;
   double u_max_mps2 = 2.0;
   MapSpec map;

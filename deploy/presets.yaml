@@ -24,6 +24,10 @@ published-sequential:
 # slowest with no contact and a mean travel time within 10 % of the paper's 35.5 s, and
 # checked on 500 other trials (seed 2): README, Results. safe-at-1mps keeps the published
 # v_ref = 1.0 to show what the speed costs and buys.
+# The range sensor returns the other robots' bodies too (sensing.detect_robots), and ERC avoids
+# them (controller.avoid_sensed_robots), so that a robot whose states do not arrive is still
+# never touched; while every state arrives in lockstep this changes no run (each sensed body is
+# a known peer where its state says).
 safe:
   description: the project's default preset, the paper's algorithm with ERC's safety additions on
   set:
@@ -33,6 +37,8 @@ safe:
     - controller.brake_aware_alert=true
     - controller.remember_peers=true
     - controller.extrapolate_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
 safe-no-speed-cap:
   description: ablation, safe without the braking-envelope speed cap
   set:
@@ -41,6 +47,8 @@ safe-no-speed-cap:
     - controller.brake_aware_alert=true
     - controller.remember_peers=true
     - controller.extrapolate_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
 safe-no-approach-only:
   description: ablation, safe with the paper's full + v_j term
   set:
@@ -49,6 +57,8 @@ safe-no-approach-only:
     - controller.brake_aware_alert=true
     - controller.remember_peers=true
     - controller.extrapolate_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
 safe-no-brake-alert:
   description: ablation, safe without the braking-aware alert radius
   set:
@@ -57,6 +67,18 @@ safe-no-brake-alert:
     - controller.peer_velocity_approach_only=true
     - controller.remember_peers=true
     - controller.extrapolate_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
+safe-no-sensed-robots:
+  description: ablation, safe whose ERC ignores the robot bodies its sensor returns
+  set:
+    - controller.v_ref_mps=1.3
+    - controller.speed_cap=true
+    - controller.peer_velocity_approach_only=true
+    - controller.brake_aware_alert=true
+    - controller.remember_peers=true
+    - controller.extrapolate_peers=true
+    - sensing.detect_robots=true
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)
   set:
@@ -67,6 +89,8 @@ safe-slots:
     - controller.slot_assignment=true
     - controller.remember_peers=true
     - controller.extrapolate_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
 safe-at-1mps:
   description: safe at the published implementation's v_ref = 1.0 m/s
   set:
@@ -75,6 +99,8 @@ safe-at-1mps:
     - controller.brake_aware_alert=true
     - controller.remember_peers=true
     - controller.extrapolate_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
 safe-no-remember-peers:
   description: ablation, safe forgetting a peer unheard for 10 periods (matters only with faults)
   set:
@@ -83,6 +109,8 @@ safe-no-remember-peers:
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
     - controller.extrapolate_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
 safe-no-extrapolation:
   description: ablation, safe steering by peers' states as received, however late (matters only with faults)
   set:
@@ -91,3 +119,5 @@ safe-no-extrapolation:
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
     - controller.remember_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true

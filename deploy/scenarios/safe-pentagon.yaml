@@ -43,8 +43,10 @@ controller:
   brake_aware_alert: true            # r_a grown with the closing speed's braking distance
   remember_peers: true               # a peer no longer heard stays in view, its possible positions growing
   extrapolate_peers: true            # late states moved on by velocity x age before steering by them
+  avoid_sensed_robots: true          # robot bodies the sensor returns are threats too
 sensing:
   range_m: 3.0
+  detect_robots: true                # the sensor returns other robots' bodies, apart from obstacles
 limits:
   v_max_mps: 2.0
   u_max_mps2: 2.0

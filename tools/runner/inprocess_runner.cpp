@@ -57,8 +57,10 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
         inboxes[i].send(agent::state_sample(ids[j], seen_step, seen), now_s, agent::kStateSampleBytes);
       }
       for (const agent::PeerSample& s : inboxes[i].take_arrived(now_s)) heard[i].update(s, now_s);
-      const agent::Decision d = controllers[i]->compute(agent::make_observation(
-          k, world.body(i), world.scan(i), heard[i].known_peers(k, scenario.step_s, forget_after_s)));
+      world::SensorScan scan = world.scan(i);
+      const agent::Decision d = controllers[i]->compute(
+          agent::make_observation(k, world.body(i), std::move(scan.obstacle_points), std::move(scan.robot_points),
+                                  heard[i].known_peers(k, scenario.step_s, forget_after_s)));
       commands[i] = {d.acceleration, d.mode, d.kappa, d.leader};
       if (schedule.predicts_next_state()) {
         predicted[i] = world.body(i);

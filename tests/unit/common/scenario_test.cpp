@@ -771,6 +771,8 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     EXPECT_EQ(safe.controller.v_ref_mps, 1.3);
     EXPECT_TRUE(safe.controller.remember_peers);
     EXPECT_TRUE(safe.controller.extrapolate_peers);
+    EXPECT_TRUE(safe.detect_robots);
+    EXPECT_TRUE(safe.controller.avoid_sensed_robots);
     Scenario same = paper;
     same.name = safe.name;
     same.controller.v_ref_mps = 1.3;
@@ -779,6 +781,8 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     same.controller.brake_aware_alert = true;
     same.controller.remember_peers = true;
     same.controller.extrapolate_peers = true;
+    same.detect_robots = true;
+    same.controller.avoid_sensed_robots = true;
     expect_same(safe, same);
   }
 }
@@ -821,6 +825,27 @@ TEST(ScenarioMap, ArenaWallsAreFourSlabsOutsideTheArena) {
   EXPECT_TRUE(load("robots: {starts: [[1, 1, 0]]}\n", {"map.arena.walls=true"}).map.arena_walls);
   EXPECT_NE(error_of("robots: {starts: [[1, 1, 0]]}\nmap: {arena: {walls: 3}}\n").find("map.arena.walls"),
             std::string::npos);
+}
+
+TEST(ScenarioSensing, RobotDetectionAndItsUseAreOffByDefaultAndWrittenOnlyWhenOn) {
+  const std::string text = "robots: {starts: [[1, 1, 0]]}\n";
+  const Scenario plain = load(text);
+  EXPECT_FALSE(plain.detect_robots);
+  EXPECT_FALSE(plain.controller.avoid_sensed_robots);
+  // Off: the resolved scenario reads as before the keys existed (recordings stay the same).
+  EXPECT_EQ(to_yaml(plain).find("detect_robots"), std::string::npos);
+  EXPECT_EQ(to_yaml(plain).find("avoid_sensed_robots"), std::string::npos);
+  const Scenario on = load("robots: {starts: [[1, 1, 0]]}\nsensing: {range_m: 2, detect_robots: true}\n",
+                           {"controller.avoid_sensed_robots=true"});
+  EXPECT_TRUE(on.detect_robots);
+  EXPECT_TRUE(on.controller.avoid_sensed_robots);
+  EXPECT_EQ(on.sensing_range_m, 2.0);
+  const Scenario back = load_scenario_text(to_yaml(on), "resolved.yaml");
+  EXPECT_TRUE(back.detect_robots);
+  EXPECT_TRUE(back.controller.avoid_sensed_robots);
+  EXPECT_EQ(scenario_differences(plain, load(text, {"sensing.detect_robots=true"})),
+            (std::vector<std::string>{"sensing.detect_robots: false vs true"}));
+  EXPECT_NE(error_of(text + "sensing: {detect_robots: 2}\n").find("sensing.detect_robots"), std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------
