@@ -131,6 +131,15 @@ Observation extrapolate_peers(const Observation& obs) {
   return out;
 }
 
+Observation behaviour_view(const Observation& obs, const ControllerContext& ctx) {
+  Observation out = ctx.params.extrapolate_peers ? extrapolate_peers(obs) : obs;
+  if (ctx.params.remember_peers) {
+    const double lost_s = kLostPeerSteps * ctx.step_s;
+    std::erase_if(out.peers, [lost_s](const PeerState& p) { return p.age_s > lost_s; });
+  }
+  return out;
+}
+
 double closing_speed(const Vec3& to_threat, const Vec3& relative_velocity) {
   const double d = to_threat.norm();
   if (!(d > 0.0)) return 0.0;
@@ -284,6 +293,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     // to -w_seen age + u_max age^2 / 2, and be approaching faster by u_max age, though never
     // faster than v_max: past that its possible positions grow at v_max.
     const double age = std::max(0.0, peer.age_s);
+    if (p.avoid_sensed_robots && age > kLostPeerSteps * ctx.step_s) continue;  // the sensor stands for it
     const double w_seen = peer.velocity.dot(l.normal);
     l.gap_m = d - 2.0 * ctx.radius_m - p.speed_cap_margin_m;
     const double to_v_max_s = (ctx.v_max_mps + w_seen) / ctx.u_max_mps2;  // until it approaches at v_max

@@ -58,6 +58,10 @@ Vec3 acceleration_toward(const Vec3& desired_velocity, const Vec3& velocity, dou
 // a state that arrives late, or is the last one heard, is where the peer was, and a formation
 // steered by stale positions drags backward by v age per peer (params.extrapolate_peers).
 Observation extrapolate_peers(const Observation& obs);
+// What the behaviours steer by: with params.remember_peers without the lost peers (older than
+// kLostPeerSteps periods: where they are now is anyone's guess, and a formation pulled toward
+// a guess stalls), with params.extrapolate_peers extrapolated.
+Observation behaviour_view(const Observation& obs, const ControllerContext& ctx);
 
 // Speed at which a threat closes in on the robot: the component of the robot's velocity
 // relative to the threat along the direction to it, 0 when it is not closing.
@@ -127,7 +131,9 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
 // and w less u_max t, with the peer's approach speed never above v_max (past that the gap
 // shrinks by v_max t). With params.remember_peers, a peer lost for more than kLostPeerSteps
 // periods whose possible positions reach the robot (gap <= 0) adds caps of 0 in four directions:
-// the robot stops until it hears from the peer again.
+// the robot stops until it hears from the peer again; with params.avoid_sensed_robots a lost
+// peer has no cap of its own instead: the sensed bodies below stand for it (in range, or not
+// near at all).
 // With params.avoid_sensed_robots, one cap per sensed body (sensed_robots), on the gap to its
 // surface as sensed now: v_i . n <= C(d - r - m + s_b). A body a peer explains moves as that
 // peer's state says (s_b = s_j with w from the state, less u_max t); its cap is kept only where

@@ -61,10 +61,12 @@ class ErcController final : public Controller {
   Decision compute(const Observation& observed) override {
     settle_slots(ctx_, observed, slots_settled_);
     const ControllerParams& p = ctx_.params;
-    // The behaviours steer by where the peers are now, as far as the robot can tell; the speed
-    // cap takes the worst of where they could be (from the states as received).
-    const Observation extrapolated = p.extrapolate_peers ? extrapolate_peers(observed) : Observation{};
-    const Observation& obs = p.extrapolate_peers ? extrapolated : observed;
+    // The behaviours steer by where the peers are now, as far as the robot can tell, and only by
+    // peers heard lately; the speed cap takes the worst of where any remembered peer could be
+    // (from the states as received).
+    const bool own_view = p.extrapolate_peers || p.remember_peers;
+    const Observation steering = own_view ? behaviour_view(observed, ctx_) : Observation{};
+    const Observation& obs = own_view ? steering : observed;
     Decision d;
     const ModeChoice choice = choose_mode(obs.position, obs.obstacle_points, ctx_);
     d.mode = choice.mode;
