@@ -703,7 +703,7 @@ def plot_sweep(groups, plt, title):
         for col, (key, label, cmap, lo, hi, text) in enumerate((
                 ("success_rate", "success (%)", "RdYlGn", 0.0, 100.0, lambda v: f"{v:.0f}"),
                 ("min_robot_distance_min", "smallest robot-robot distance (m)", "viridis", None, None,
-                 lambda v: f"{v:.2f}"))):
+                 lambda v: f"{v:.3f}"))):
             scale = 100.0 if key == "success_rate" else 1.0
             grid = np.full((len(ys), len(xs)), np.nan)
             for (x, y), g in cells.items():

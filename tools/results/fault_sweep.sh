@@ -3,7 +3,7 @@
 # multi-process run, bit for bit): success and smallest robot-robot distance over loss x delay
 # (jitter +-20 ms on every link), and 10 s partitions of the swarm starting at four points of the
 # run, with and without remembering lost peers. Writes tools/results/fault-sweep.md and
-# fault-partitions.md; the figure is drawn by make_results.sh (or erc_plot.py RUNS/fault-sweep).
+# fault-partitions.md, and the ablations at 20 % loss and 100 ms in fault-ablations.md; the figure is drawn by make_results.sh (or erc_plot.py RUNS/fault-sweep).
 # About 30 s on 2 cores. Usage: tools/results/fault_sweep.sh [RUNS_DIR]   (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -21,3 +21,7 @@ partition() { echo "{groups: [[0, 1], [2, 3, 4]], at_s: $1, until_s: $(( $1 + 10
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe safe-no-remember-peers --trials 100 --jitter 0.3 --inprocess \
   --sweep "faults.partitions[0]=$(partition 8),$(partition 12),$(partition 16),$(partition 20)" \
   --out "$out/fault-partitions" --quiet > "$res/fault-partitions.md"
+"$exp" --scenario "${shapes[@]}" --controller erc --preset safe safe-no-extrapolation safe-no-remember-peers safe-no-sensed-robots \
+  --trials 100 --jitter 0.3 --inprocess \
+  --set 'faults.network[0].loss=0.2' --set 'faults.network[0].delay_ms=100' --set 'faults.network[0].jitter_ms=20' \
+  --out "$out/fault-ablations" --quiet > "$res/fault-ablations.md"
