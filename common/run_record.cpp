@@ -90,6 +90,19 @@ Json to_value(const RunSummary& s) {
     j["collisions"].push_back(e);
   }
   j["lost_robots"] = s.lost_robots;
+  j["losses"] = Json::array();
+  for (const LossEvent& l : s.losses) {
+    Json e;
+    e["robot"] = l.robot;
+    e["step"] = l.step;
+    e["t_s"] = l.t_s;
+    e["rejoined"] = l.rejoined;
+    if (l.rejoined) {
+      e["rejoined_step"] = l.rejoined_step;
+      e["rejoined_t_s"] = l.rejoined_t_s;
+    }
+    j["losses"].push_back(e);
+  }
   j["left_arena"] = s.left_arena;
   j["controller"] = s.controller;
   j["scenario"] = s.scenario;
@@ -157,6 +170,11 @@ class Fields {
     return v.get<double>();
   }
   std::int64_t integer(const std::string& key) const { return integer_of(at(key, "an integer"), key_path(key)); }
+  bool flag(const std::string& key) const {
+    const nlohmann::json& v = at(key, "true or false");
+    if (!v.is_boolean()) fail(key_path(key), "true or false", v);
+    return v.get<bool>();
+  }
   std::uint64_t unsigned_integer(const std::string& key) const {
     const nlohmann::json& v = at(key, "an integer >= 0");
     if (!v.is_number_unsigned()) fail(key_path(key), "an integer >= 0", v);
@@ -224,6 +242,19 @@ CollisionEvent collision_of(const Fields& f) {
   return c;
 }
 
+LossEvent loss_of(const Fields& f) {
+  LossEvent l;
+  l.robot = static_cast<int>(f.integer("robot"));
+  l.step = f.integer("step");
+  l.t_s = f.number("t_s");
+  l.rejoined = f.flag("rejoined");
+  if (l.rejoined) {
+    l.rejoined_step = f.integer("rejoined_step");
+    l.rejoined_t_s = f.number("rejoined_t_s");
+  }
+  return l;
+}
+
 }  // namespace
 
 void write_csv_header(std::ostream& out) {
@@ -235,7 +266,7 @@ void write_csv_row(std::ostream& out, const StepRow& r) {
   for (const Vec3* v : {&r.p, &r.v, &r.u}) {
     out << ',' << num(v->x()) << ',' << num(v->y()) << ',' << num(v->z());
   }
-  out << ',' << to_string(r.mode) << ',' << num(r.kappa) << ',' << r.leader << '\n';
+  out << ',' << (r.braking ? "braking" : to_string(r.mode)) << ',' << num(r.kappa) << ',' << r.leader << '\n';
 }
 
 void write_metrics_header(std::ostream& out) {
@@ -288,6 +319,9 @@ RunSummary from_json(const std::string& text, const std::string& source) {
   if (!collisions.is_array()) f.fail("collisions", "a list of collisions", collisions);
   for (std::size_t i = 0; i < collisions.size(); ++i) s.collisions.push_back(collision_of(f.object("collisions", i)));
   s.lost_robots = f.ids("lost_robots");
+  const nlohmann::json& losses = f.at("losses", "a list of losses");
+  if (!losses.is_array()) f.fail("losses", "a list of losses", losses);
+  for (std::size_t i = 0; i < losses.size(); ++i) s.losses.push_back(loss_of(f.object("losses", i)));
   s.left_arena = f.ids("left_arena");
   s.controller = f.text("controller");
   s.scenario = f.text("scenario");
@@ -341,6 +375,11 @@ std::string format_result_table(const RunSummary& s) {
                            : "robot " + std::to_string(c.robot) + " and obstacle " +
                                  (c.other_name.empty() ? std::to_string(c.other) : c.other_name);
     row("", "t=" + fixed(c.t_s, 2) + " s  " + what + " at " + fixed(c.distance_m, 3) + " m");
+  }
+  if (!s.losses.empty()) row("lost robots", std::to_string(s.lost_robots.size()));
+  for (const LossEvent& l : s.losses) {
+    row("", "t=" + fixed(l.t_s, 2) + " s  robot " + std::to_string(l.robot) +
+                (l.rejoined ? ", rejoined at t=" + fixed(l.rejoined_t_s, 2) + " s" : ""));
   }
   row("wall time", fixed(s.wall_time_s, 2) + " s" +
                        (s.startup_wall_s > 0 ? " (" + fixed(s.startup_wall_s, 2) + " s start-up)" : ""));

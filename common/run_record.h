@@ -32,6 +32,10 @@ struct StepRow {
   Mode mode = Mode::kFormation;
   double kappa = 1.0;
   int leader = -1;
+  // The world's command watchdog braked the robot instead (no fresh command, or its agent lost):
+  // no controller decided, so mode, kappa and leader are kNone, 1 and -1, and steps.csv's mode
+  // column reads "braking".
+  bool braking = false;
 };
 
 // Ground truth at one step as the world measures it: one row of metrics.csv. Row k is the state
@@ -66,6 +70,17 @@ struct CollisionEvent {
   double distance_m = 0.0;
 };
 
+// A robot whose agent fell silent for run.agent_timeout_s: from `step` on it stood braked in the
+// world, an obstacle to the others, until an agent (a restarted one) took it over again.
+struct LossEvent {
+  int robot = 0;
+  std::int64_t step = 0;
+  double t_s = 0.0;
+  bool rejoined = false;
+  std::int64_t rejoined_step = 0;  // when rejoined
+  double rejoined_t_s = 0.0;
+};
+
 struct RunSummary {
   Outcome outcome = Outcome::kRunning;
   std::string reason;  // one line, e.g. "robot 3 sent no command for 5 s"
@@ -79,7 +94,10 @@ struct RunSummary {
   double min_robot_distance_m = 0.0;
   double min_obstacle_clearance_m = 0.0;
   std::vector<CollisionEvent> collisions;
+  // Every robot lost at some point, in the order they were first lost (at start-up: the agents
+  // that never joined); `losses` says when, and whether each came back, one event per loss.
   std::vector<int> lost_robots;
+  std::vector<LossEvent> losses;
   // Robots whose body was wholly outside the arena (map.arena; centre more than r beyond it) at
   // some step, by id. The paper's success does not look at the arena: a swarm that goes around
   // the passage still succeeds.
@@ -93,7 +111,8 @@ struct RunSummary {
   double startup_wall_s = 0.0;  // of wall_time_s: until every agent had sent its first command
 };
 
-// steps.csv: robot,step,t,px,py,pz,vx,vy,vz,ux,uy,uz,mode,kappa,leader.
+// steps.csv: robot,step,t,px,py,pz,vx,vy,vz,ux,uy,uz,mode,kappa,leader (mode: formation,
+// tailgating, none, or braking for a row the watchdog braked).
 void write_csv_header(std::ostream& out);
 void write_csv_row(std::ostream& out, const StepRow& row);
 // metrics.csv: the fields of StepMetrics in their order (t_s, then the names as above); numbers
@@ -101,8 +120,8 @@ void write_csv_row(std::ostream& out, const StepRow& row);
 void write_metrics_header(std::ostream& out);
 void write_metrics_row(std::ostream& out, const StepMetrics& row);
 
-// JSON with every field of RunSummary: one field a line, one collision a line; doubles with 17
-// significant digits, null when not finite.
+// JSON with every field of RunSummary: one field a line, one collision or loss a line; doubles
+// with 17 significant digits, null when not finite.
 std::string to_json(const RunSummary& summary);
 
 // A summary that cannot be read. The message is one line: "SOURCE: KEY: expected X, found Y"

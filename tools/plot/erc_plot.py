@@ -26,6 +26,9 @@ PROG = "erc-plot"
 RUN_FIGURES = ("paths", "order", "modes", "distances")
 EXPERIMENT_FIGURES = ("comparison",)
 MODES = ("formation", "tailgating", "none")
+# steps.csv's mode column: a controller's mode, or the world's watchdog braking the robot (metrics.csv
+# counts those robots under none).
+STEP_MODES = MODES + ("braking",)
 MODE_COLOURS = {"formation": "#4c72b0", "tailgating": "#dd8452", "none": "#9a9a9a"}
 
 
@@ -107,9 +110,9 @@ def read_csv(path, columns, empty_hint):
 
 
 def _mode(text, where, column):
-    if text not in MODES:
-        raise InputError(where, f"column {column}: expected one of {', '.join(MODES)}, found {text!r}")
-    return MODES.index(text)
+    if text not in STEP_MODES:
+        raise InputError(where, f"column {column}: expected one of {', '.join(STEP_MODES)}, found {text!r}")
+    return STEP_MODES.index(text)
 
 
 STEP_COLUMNS = tuple((c, _integer) for c in ("robot", "step")) + \

@@ -35,7 +35,10 @@ RunSummary sample_summary() {
   s.min_obstacle_clearance_m = kInf;
   s.collisions.push_back({6.15, 123, CollisionKind::kRobotObstacle, 2, 1, "wall", 0.29});
   s.collisions.push_back({6.2, 124, CollisionKind::kRobotRobot, 0, 4, "", 0.5});
-  s.lost_robots = {3};
+  s.lost_robots = {3, 1};
+  // Robot 3 lost and taken over again by a restarted agent, robot 1 lost for good.
+  s.losses.push_back({3, 40, 2.0, true, 61, 3.05});
+  s.losses.push_back({1, 100, 5.0, false, 0, 0.0});
   s.left_arena = {1, 4};
   s.controller = "erc";
   s.scenario = "paper-pentagon";
@@ -63,6 +66,31 @@ TEST(RunRecord, StepsCsvRow) {
   EXPECT_EQ(out.str(),
             "robot,step,t,px,py,pz,vx,vy,vz,ux,uy,uz,mode,kappa,leader\n"
             "3,7,0.34999999999999998,-18,3.5,0,0.33333333333333331,0,-0.5,0,0,0,tailgating,0.75,2\n");
+}
+
+// A row the watchdog braked says so in the mode column; the columns stay.
+TEST(RunRecord, StepsCsvRowOfABrakedRobot) {
+  std::ostringstream out;
+  StepRow r;
+  r.robot = 2;
+  r.step = 9;
+  r.t_s = 0.5;
+  r.v = Vec3(0.5, 0, 0);
+  r.u = Vec3(-2, 0, 0);
+  r.mode = Mode::kNone;
+  r.braking = true;
+  write_csv_row(out, r);
+  EXPECT_EQ(out.str(), "2,9,0.5,0,0,0,0.5,0,0,-2,0,0,braking,1,-1\n");
+}
+
+TEST(RunRecord, ResultTableListsLossesAndRejoins) {
+  const std::string table = format_result_table(sample_summary());
+  EXPECT_NE(table.find("  lost robots                  2\n"
+                       "                               t=2.00 s  robot 3, rejoined at t=3.05 s\n"
+                       "                               t=5.00 s  robot 1\n"),
+            std::string::npos)
+      << table;
+  EXPECT_EQ(format_result_table(RunSummary{}).find("lost robots"), std::string::npos);
 }
 
 TEST(RunRecord, MetricsCsvRow) {
@@ -120,7 +148,12 @@ TEST(RunRecord, SummaryJsonText) {
             "    {\"t_s\": 6.2000000000000002, \"step\": 124, \"kind\": \"robot_robot\", \"robots\": [0, 4], "
             "\"distance_m\": 0.5}\n"
             "  ],\n"
-            "  \"lost_robots\": [3],\n"
+            "  \"lost_robots\": [3, 1],\n"
+            "  \"losses\": [\n"
+            "    {\"robot\": 3, \"step\": 40, \"t_s\": 2, \"rejoined\": true, \"rejoined_step\": 61, "
+            "\"rejoined_t_s\": 3.0499999999999998},\n"
+            "    {\"robot\": 1, \"step\": 100, \"t_s\": 5, \"rejoined\": false}\n"
+            "  ],\n"
             "  \"left_arena\": [1, 4],\n"
             "  \"controller\": \"erc\",\n"
             "  \"scenario\": \"paper-pentagon\",\n"
@@ -132,7 +165,8 @@ TEST(RunRecord, SummaryJsonText) {
             "}\n");
   RunSummary empty;
   const std::string text = to_json(empty);
-  EXPECT_NE(text.find("  \"collisions\": [],\n  \"lost_robots\": [],\n  \"left_arena\": [],\n"), std::string::npos)
+  EXPECT_NE(text.find("  \"collisions\": [],\n  \"lost_robots\": [],\n  \"losses\": [],\n  \"left_arena\": [],\n"),
+            std::string::npos)
       << text;
 }
 
@@ -164,7 +198,18 @@ TEST(RunRecord, SummaryRoundTrip) {
   EXPECT_EQ(back.collisions[1].kind, CollisionKind::kRobotRobot);
   EXPECT_EQ(back.collisions[1].robot, 0);
   EXPECT_EQ(back.collisions[1].other, 4);
-  EXPECT_EQ(back.lost_robots, std::vector<int>({3}));
+  EXPECT_EQ(back.lost_robots, std::vector<int>({3, 1}));
+  ASSERT_EQ(back.losses.size(), 2u);
+  EXPECT_EQ(back.losses[0].robot, 3);
+  EXPECT_EQ(back.losses[0].step, 40);
+  EXPECT_EQ(back.losses[0].t_s, 2.0);
+  EXPECT_TRUE(back.losses[0].rejoined);
+  EXPECT_EQ(back.losses[0].rejoined_step, 61);
+  EXPECT_EQ(back.losses[0].rejoined_t_s, 3.05);
+  EXPECT_EQ(back.losses[1].robot, 1);
+  EXPECT_EQ(back.losses[1].step, 100);
+  EXPECT_EQ(back.losses[1].t_s, 5.0);
+  EXPECT_FALSE(back.losses[1].rejoined);
   EXPECT_EQ(back.left_arena, std::vector<int>({1, 4}));
   EXPECT_EQ(back.controller, "erc");
   EXPECT_EQ(back.scenario, "paper-pentagon");
@@ -205,6 +250,13 @@ TEST(RunRecord, MalformedSummaryNamesFileAndField) {
             "run/summary.json: collisions[1].robots: expected two robot ids, found [0]");
   EXPECT_EQ(error_of(with("\"left_arena\": [1, 4]", "\"left_arena\": [1, \"x\"]")),
             "run/summary.json: left_arena[1]: expected an integer, found \"x\"");
+  EXPECT_EQ(error_of(with("\"rejoined\": false", "\"rejoined\": 0")),
+            "run/summary.json: losses[1].rejoined: expected true or false, found 0");
+  // A loss that ended says when.
+  EXPECT_EQ(error_of(with(", \"rejoined_step\": 61", "")),
+            "run/summary.json: losses[0].rejoined_step: expected an integer, found nothing");
+  EXPECT_EQ(error_of(with("  \"losses\": [\n", "  \"losses\": 3, \"x\": [\n")),
+            "run/summary.json: losses: expected a list of losses, found 3");
   EXPECT_EQ(error_of("[1, 2]"), "run/summary.json: (top): expected a JSON object, found [1,2]");
   // Cut off in the middle (a summary half written): not JSON, with the line where it ends.
   EXPECT_EQ(error_of("{\n  \"outcome\": \"success\",\n  \"steps\": "),
