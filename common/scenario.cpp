@@ -481,6 +481,20 @@ Key interval_key(std::string key, Ref<double> lo, Ref<double> hi, std::string do
       std::move(doc));
 }
 
+// The run section, checked against time.step_s (read before it): a realtime command arrives once
+// a step, so a watchdog timeout of a step or less would brake every robot between two commands.
+Key run_section(std::vector<Key> keys) {
+  Key k = section("run", std::move(keys));
+  k.finish = [](const MapView* m, const Loc& top, Scenario& s) {
+    if (s.run.command_timeout_s > s.step_s) return;
+    const std::string expected = "a number > time.step_s (" + format_double(s.step_s) + ")";
+    const Node* given = m ? m->find("command_timeout_s") : nullptr;
+    if (given) fail(given->loc, "run.command_timeout_s", expected, given->text);
+    fail(m ? m->node().loc : top, "run.command_timeout_s", expected, "the default " + format_double(s.run.command_timeout_s));
+  };
+  return k;
+}
+
 const std::vector<Key>& description() {
   static const std::vector<Key> keys = [] {
     const auto c = [](auto member) { return at(&Scenario::controller, member); };
@@ -623,15 +637,17 @@ const std::vector<Key>& description() {
         section("goal", {number("x", at(&Scenario::goal_x_m), kAny, "success: every robot past this x")}),
         section("time", {number("step_s", at(&Scenario::step_s), kPositive, "tau, the control period"),
                          number("limit_s", at(&Scenario::time_limit_s), kPositive, "timeout")}),
-        section("run",
+        run_section(
                 {choice<ClockMode>("clock", run(&RunSpec::clock), {ClockMode::kLockstep, ClockMode::kRealtime},
                                    "lockstep: deterministic steps; realtime: a wall-clock timer"),
                  choice<UpdateOrder>("update", run(&RunSpec::update),
                                      {UpdateOrder::kSimultaneous, UpdateOrder::kSequential},
                                      "sequential: robot i sees robots j < i at step k+1 (published)"),
                  number("time_scale", run(&RunSpec::time_scale), kPositive, "realtime: sim seconds per wall second"),
+                 number("command_timeout_s", run(&RunSpec::command_timeout_s), kPositive,
+                        "sim seconds: a robot whose newest command is older brakes to rest (its watchdog); above time.step_s"),
                  number("agent_timeout_s", run(&RunSpec::agent_timeout_s), kPositive,
-                        "no command from a live agent for this long: agent_lost"),
+                        "wall seconds without a command: the robot is lost (braked, an obstacle); all lost: agent_lost"),
                  number("startup_timeout_s", run(&RunSpec::startup_timeout_s), kPositive,
                         "all agents must join within this"),
                  number("start_delay_s", run(&RunSpec::start_delay_s), kNonNegative,

@@ -130,7 +130,14 @@ struct RunSpec {
   ClockMode clock = ClockMode::kLockstep;
   UpdateOrder update = UpdateOrder::kSimultaneous;
   double time_scale = 1.0;        // realtime: sim seconds per wall second
-  double agent_timeout_s = 5.0;   // no command from a live agent for this long: agent_lost
+  // The world's command watchdog, in simulated seconds: a robot whose newest command is older
+  // brakes to rest at u_max, as a motor controller does when its commands stop. 5 steps of the
+  // paper's tau: a late realtime tick or two passes, while a robot at v_max goes at most 0.5 m
+  // on a stale command. Lockstep commands are never late; only a lost robot's stop.
+  double command_timeout_s = 0.25;
+  // No command for this long (wall time): the robot is lost and stays braked in place; the run
+  // ends (agent_lost) only once every robot is lost.
+  double agent_timeout_s = 5.0;
   double startup_timeout_s = 30.0;  // all agents must join within this
   double start_delay_s = 0.0;  // lockstep: wait this long (wall) before publishing the start,
                                // so that monitors and tools can attach to a fast run

@@ -1,10 +1,16 @@
 #include "world/world.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
 namespace erc::world {
+
+Vec3 watchdog_acceleration(const Vec3& velocity, double step_s, double u_max_mps2) {
+  return clip_norm((Vec3::Zero() - velocity) / step_s, u_max_mps2);  // not -v: no -0 in the records
+}
 
 World::World(const Scenario& scenario)
     : scenario_(scenario),
@@ -14,7 +20,8 @@ World::World(const Scenario& scenario)
       scan_range_m_(scenario.controller.width_range == WidthRange::kUnlimited
                         ? std::numeric_limits<double>::infinity()
                         : scenario.sensing_range_m),
-      metrics_(scenario.robot_count(), scenario.step_s) {
+      metrics_(scenario.robot_count(), scenario.step_s),
+      lost_(scenario.robots.size(), false) {
   for (const RobotSpec& r : scenario.robots) {
     bodies_.push_back(BodyState{r.start, Vec3::Zero()});
     StepRow row;
@@ -34,6 +41,16 @@ std::vector<Vec3> World::scan(int index) const {
   for (const ObstaclePoint& o : scene_.nearest_points(bodies_.at(index).position, scan_range_m_)) {
     points.push_back(o.point);
   }
+  // A lost robot no longer tells the others where it is: their sensors see its body like any
+  // obstacle's surface, whose contact distance r from a robot's centre is then 2r centre to centre.
+  const Vec3& self = bodies_.at(index).position;
+  for (std::size_t j = 0; j < bodies_.size(); ++j) {
+    if (static_cast<int>(j) == index || !lost_[j]) continue;
+    const Vec3 toward_self = self - bodies_[j].position;
+    const double d = toward_self.norm();
+    if (!(d > 0.0) || d - scenario_.radius_m > scan_range_m_) continue;
+    points.push_back(bodies_[j].position + toward_self * (scenario_.radius_m / d));
+  }
   return points;
 }
 
@@ -43,16 +60,22 @@ Outcome World::advance(const std::vector<ControlInput>& commands) {
   ++step_;
   std::vector<Vec3> velocities, accelerations;
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    const Vec3 applied = integrate(bodies_[i], commands[i].acceleration, scenario_.step_s, limits_);
+    const ControlInput& c = commands[i];
+    // The robot's own watchdog: without a fresh command it stops rather than hold the last one.
+    const bool braking = lost_[i] || c.age_s > scenario_.run.command_timeout_s;
+    const Vec3 commanded =
+        braking ? watchdog_acceleration(bodies_[i].velocity, scenario_.step_s, limits_.u_max_mps2) : c.acceleration;
+    const Vec3 applied = integrate(bodies_[i], commanded, scenario_.step_s, limits_);
     StepRow& row = rows_[i];
     row.step = step_;
     row.t_s = time_s();
     row.p = bodies_[i].position;
     row.v = bodies_[i].velocity;
     row.u = applied;
-    row.mode = commands[i].mode;
-    row.kappa = commands[i].kappa;
-    row.leader = commands[i].leader;
+    row.mode = braking ? Mode::kNone : c.mode;
+    row.kappa = braking ? 1.0 : c.kappa;
+    row.leader = braking ? -1 : c.leader;
+    row.braking = braking;
     velocities.push_back(row.v);
     accelerations.push_back(applied);
   }
@@ -61,8 +84,11 @@ Outcome World::advance(const std::vector<ControlInput>& commands) {
   metrics_row_.order_pairwise = order.pairwise;
   measure();
 
+  // Judged on the robots still running; a lost one stands where it stopped.
   bool all_past_goal = true;
-  for (const BodyState& b : bodies_) all_past_goal = all_past_goal && b.position.x() > scenario_.goal_x_m;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (!lost_[i]) all_past_goal = all_past_goal && bodies_[i].position.x() > scenario_.goal_x_m;
+  }
   if (!collisions_.empty()) {
     outcome_ = Outcome::kCollision;
   } else if (all_past_goal) {
@@ -75,9 +101,51 @@ Outcome World::advance(const std::vector<ControlInput>& commands) {
 }
 
 void World::finish(Outcome outcome, const std::string& reason, const std::vector<int>& lost) {
+  for (int id : lost) set_lost(scenario_.index_of(id), true);
   outcome_ = outcome;
   reason_ = reason;
-  lost_ = lost;
+}
+
+void World::set_lost(int index, bool lost) {
+  if (lost_.at(index) == lost) return;
+  lost_[index] = lost;
+  const int id = scenario_.robots[index].id;
+  if (lost) {
+    losses_.push_back({id, step_, time_s()});
+    if (outcome_ == Outcome::kRunning && std::all_of(lost_.begin(), lost_.end(), [](bool l) { return l; })) {
+      outcome_ = Outcome::kAgentLost;
+      reason_ = every_robot_lost_reason();
+    }
+    return;
+  }
+  for (auto it = losses_.rbegin(); it != losses_.rend(); ++it) {
+    if (it->robot != id) continue;
+    it->rejoined = true;
+    it->rejoined_step = step_;
+    it->rejoined_t_s = time_s();
+    break;
+  }
+}
+
+std::vector<int> World::lost_robots() const {
+  std::vector<int> ids;
+  for (std::size_t i = 0; i < lost_.size(); ++i) {
+    if (lost_[i]) ids.push_back(scenario_.robots[i].id);
+  }
+  return ids;
+}
+
+std::string World::every_robot_lost_reason() const {
+  std::string when;
+  for (const RobotSpec& r : scenario_.robots) {
+    const auto last = std::find_if(losses_.rbegin(), losses_.rend(), [&](const LossEvent& l) { return l.robot == r.id; });
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%srobot %d at %.2f s", when.empty() ? "" : ", ", r.id, last->t_s);
+    when += buf;
+  }
+  char head[96];
+  std::snprintf(head, sizeof head, "every robot lost (no command for %.1f s): ", scenario_.run.agent_timeout_s);
+  return head + when;
 }
 
 void World::measure() {
@@ -129,7 +197,10 @@ RunSummary World::summary() const {
   s.outcome = outcome_;
   s.reason = reason_;
   s.collisions = collisions_;
-  s.lost_robots = lost_;
+  for (const LossEvent& l : losses_) {
+    if (std::find(s.lost_robots.begin(), s.lost_robots.end(), l.robot) == s.lost_robots.end()) s.lost_robots.push_back(l.robot);
+  }
+  s.losses = losses_;
   s.left_arena.assign(left_arena_.begin(), left_arena_.end());
   s.controller = scenario_.controller.name.text();
   s.scenario = scenario_.name;

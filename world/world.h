@@ -15,12 +15,21 @@
 
 namespace erc::world {
 
+// The command watchdog's acceleration: toward rest, at most u_max (what a controller's
+// acceleration_toward(0) gives), so that a robot at rest stays at rest.
+Vec3 watchdog_acceleration(const Vec3& velocity, double step_s, double u_max_mps2);
+
 // What a robot's controller asked for at one step, as the world records it.
 struct ControlInput {
   Vec3 acceleration = Vec3::Zero();
   Mode mode = Mode::kFormation;
   double kappa = 1.0;
   int leader = -1;
+  // How old the command is when the world applies it, in simulated seconds: 0 for the step's own
+  // command (lockstep, the in-process runner), (k - j) tau for one of an earlier step j, and in
+  // realtime the wall time since it arrived times run.time_scale. Older than
+  // run.command_timeout_s, the robot's watchdog brakes it instead.
+  double age_s = 0.0;
 };
 
 class World {
@@ -35,14 +44,26 @@ class World {
   // Range of the synthesized sensor: the sensing range, or unlimited for the published
   // implementation's width estimate (controller.width_range: unlimited).
   double scan_range_m() const { return scan_range_m_; }
-  // Nearest point of every obstacle within scan_range_m() of robot `index`, by obstacle index.
+  // Nearest point of every obstacle within scan_range_m() of robot `index`, by obstacle index,
+  // then the nearest point of every other lost robot's body within that range, in robot order.
   std::vector<Vec3> scan(int index) const;
 
   // Applies one command per robot (in robot order), integrates to the next step, checks
-  // collisions, the goal and the time limit. Returns the outcome so far (kRunning to go on).
+  // collisions, the goal and the time limit. A robot that is lost, or whose command is older
+  // than run.command_timeout_s, brakes instead (watchdog_acceleration). Returns the outcome so
+  // far (kRunning to go on): success once every robot not lost is past the goal.
   Outcome advance(const std::vector<ControlInput>& commands);
-  // Ends the run from outside (an agent lost, an interrupt).
+  // Ends the run from outside (an interrupt, agents that never joined: `lost`, from this step).
   void finish(Outcome outcome, const std::string& reason, const std::vector<int>& lost = {});
+
+  // Agents: the node decides when one is lost (nothing heard for run.agent_timeout_s of wall
+  // time) and when it is back (heard again, e.g. a restarted agent). From the current step a
+  // lost robot stays in the world braked to rest: collided with, seen by the others' scans,
+  // not waited for at the goal. Once every robot is lost the run ends with kAgentLost.
+  void set_lost(int index, bool lost);
+  bool lost(int index) const { return lost_.at(index); }
+  std::vector<int> lost_robots() const;  // ids of the robots lost now, in robot order
+  const std::vector<LossEvent>& losses() const { return losses_; }
 
   Outcome outcome() const { return outcome_; }
   // Rows of the current step, one per robot (after construction: the start, step 0).
@@ -62,6 +83,7 @@ class World {
 
  private:
   void measure();  // ground-truth distances and collisions at the current step
+  std::string every_robot_lost_reason() const;
 
   Scenario scenario_;
   std::vector<Obstacle> obstacles_;  // solid_obstacles(map): the scene's, by index
@@ -76,7 +98,8 @@ class World {
   std::vector<CollisionEvent> collisions_;
   Outcome outcome_ = Outcome::kRunning;
   std::string reason_;
-  std::vector<int> lost_;
+  std::vector<bool> lost_;  // by robot index, now
+  std::vector<LossEvent> losses_;
   std::set<int> left_arena_;  // ids
 };
 

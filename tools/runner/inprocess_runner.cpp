@@ -44,7 +44,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
       }
       const agent::Decision d =
           controllers[i]->compute(agent::make_observation(k, world.body(i), world.scan(i), std::move(peers)));
-      commands[i] = {d.acceleration, d.mode, d.kappa, d.leader};
+      commands[i] = {d.acceleration, d.mode, d.kappa, d.leader, /*age_s=*/0.0};  // every command is the step's own
       if (schedule.predicts_next_state()) {
         predicted[i] = world.body(i);
         integrate(predicted[i], d.acceleration, scenario.step_s, limits);

@@ -607,6 +607,7 @@ INSTANTIATE_TEST_SUITE_P(
                       RangeCase{"limits.v_max_mps", "0", "a number > 0", "0.5"},
                       RangeCase{"limits.u_max_mps2", "-2", "a number > 0", "0.5"},
                       RangeCase{"run.time_scale", "0", "a number > 0", "10"},
+                      RangeCase{"run.command_timeout_s", "0", "a number > 0", "0.06"},
                       RangeCase{"run.agent_timeout_s", "0", "a number > 0", "0.5"},
                       RangeCase{"run.startup_timeout_s", "-30", "a number > 0", "0.5"},
                       RangeCase{"run.start_delay_s", "-1", "a number >= 0", "0"},
@@ -618,6 +619,22 @@ INSTANTIATE_TEST_SUITE_P(
       }
       return name;
     });
+
+// A realtime command comes once a step: a watchdog timeout of a step or less would brake every
+// robot between two commands, whichever key makes it so.
+TEST(ScenarioRun, CommandTimeoutMustExceedTheStep) {
+  EXPECT_EQ(load(kBase).run.command_timeout_s, 0.25);
+  EXPECT_EQ(error_of(kBase, {"run.command_timeout_s=0.05"}),
+            "--set run.command_timeout_s=0.05: run.command_timeout_s: expected a number > time.step_s (0.05), "
+            "found 0.05");
+  EXPECT_EQ(error_of(kBase + "time: {step_s: 0.1}\nrun: {command_timeout_s: 0.1}\n"),
+            "test.yaml:4: run.command_timeout_s: expected a number > time.step_s (0.1), found 0.1");
+  EXPECT_EQ(error_of(kBase + "time: {step_s: 0.3}\n"),
+            "test.yaml:1: run.command_timeout_s: expected a number > time.step_s (0.3), found the default 0.25");
+  EXPECT_EQ(error_of(kBase + "time: {step_s: 0.3}\nrun: {clock: realtime}\n"),
+            "test.yaml:4: run.command_timeout_s: expected a number > time.step_s (0.3), found the default 0.25");
+  EXPECT_EQ(load(kBase + "time: {step_s: 0.3}\n", {"run.command_timeout_s=0.31"}).run.command_timeout_s, 0.31);
+}
 
 TEST(ScenarioFile, UnreadableFileSaysWhy) {
   EXPECT_EQ(error_of_file("/nonexistent-dir/missing.yaml"),
@@ -880,6 +897,7 @@ run:
   clock: realtime
   update: sequential
   time_scale: 3
+  command_timeout_s: 0.125
   agent_timeout_s: 0.5
   startup_timeout_s: 7
 )";

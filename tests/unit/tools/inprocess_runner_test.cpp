@@ -54,6 +54,22 @@ TEST(InprocessRunner, SameScenarioSameRun) {
   EXPECT_EQ(to_json(a), to_json(b));
 }
 
+// Every lockstep command is the step's own: even the shortest watchdog timeout the scenario
+// allows (just above a step) never brakes a robot.
+TEST(InprocessRunner, TheWatchdogNeverBrakesALockstepRun) {
+  for (const char* update : {"simultaneous", "sequential"}) {
+    SCOPED_TRACE(update);
+    const Overrides base{std::string("run.update=") + update};
+    Overrides tight = base;
+    tight.push_back("run.command_timeout_s=0.0500001");
+    RunSummary a = run_inprocess(load_scenario(scenario_file("safe-pentagon.yaml"), base));
+    RunSummary b = run_inprocess(load_scenario(scenario_file("safe-pentagon.yaml"), tight));
+    EXPECT_EQ(a.outcome, Outcome::kSuccess);
+    a.wall_time_s = b.wall_time_s = 0.0;
+    EXPECT_EQ(to_json(a), to_json(b));
+  }
+}
+
 TEST(InprocessRunner, UpdateOrderChangesTheRun) {
   // Robots that see the earlier robots' next states (sequential) move differently from robots
   // that all decide on the same step's states (simultaneous).

@@ -162,5 +162,167 @@ TEST(World, RecordsRobotsThatLeaveTheArena) {
   EXPECT_NE(format_result_table(w.summary()).find("robot 1"), std::string::npos);
 }
 
+// two_robots' tau is 0.1 s, u_max 2 m/s^2, the watchdog's timeout the default 0.25 s.
+ControlInput aged(const Vec3& acceleration, double age_s) {
+  ControlInput c{acceleration};
+  c.age_s = age_s;
+  return c;
+}
+
+TEST(WorldWatchdog, HoldsAFreshCommandAndBrakesAtUmaxOnceItIsTooOld) {
+  World w(two_robots());
+  ASSERT_EQ(w.scenario().run.command_timeout_s, 0.25);
+  for (int k = 0; k < 3; ++k) w.advance({aged(Vec3(2, 0, 0), 0.0), {}});
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.6, 1e-12);
+  // Up to the timeout itself the command holds.
+  w.advance({aged(Vec3(2, 0, 0), 0.25), {}});
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.8, 1e-12);
+  EXPECT_FALSE(w.rows()[0].braking);
+  // Beyond it: toward rest at u_max, whatever the stale command says.
+  w.advance({aged(Vec3(2, 0, 0), 0.3), {}});
+  EXPECT_TRUE(w.rows()[0].braking);
+  EXPECT_NEAR(w.rows()[0].u.x(), -2.0, 1e-12);
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.6, 1e-12);
+  EXPECT_EQ(w.rows()[0].mode, Mode::kNone);
+  EXPECT_EQ(w.rows()[0].leader, -1);
+  EXPECT_FALSE(w.rows()[1].braking);  // a fresh command of zero is no braking
+  for (int k = 0; k < 3; ++k) w.advance({aged(Vec3(2, 0, 0), 0.4 + 0.1 * k), {}});
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.0, 1e-12);
+  EXPECT_EQ(w.outcome(), Outcome::kRunning);
+}
+
+TEST(WorldWatchdog, BrakingEndsExactlyAtRestAndAStoppedRobotStaysStopped) {
+  World w(two_robots());
+  w.advance({aged(Vec3(2, 1, 0), 0.0), {}});  // |v| = u_max tau: exactly one step's braking
+  const Vec3 p = w.body(0).position;
+  const Vec3 v = w.body(0).velocity;
+  w.advance({aged(Vec3(2, 1, 0), 1.0), {}});
+  EXPECT_EQ(w.body(0).velocity, Vec3::Zero());
+  EXPECT_NEAR((w.rows()[0].u + v / 0.1).norm(), 0.0, 1e-12);
+  EXPECT_EQ(w.body(0).position, p);
+  for (int k = 0; k < 5; ++k) w.advance({aged(Vec3(2, 1, 0), 1.1 + k), {}});
+  EXPECT_EQ(w.body(0).velocity, Vec3::Zero());
+  EXPECT_EQ(w.body(0).position, p);
+  EXPECT_EQ(w.rows()[0].u, Vec3::Zero());
+  EXPECT_TRUE(w.rows()[0].braking);
+}
+
+TEST(WorldWatchdog, AFreshCommandTakesOverAgain) {
+  World w(two_robots());
+  w.advance({aged(Vec3(0, 2, 0), 0.0), {}});
+  w.advance({aged(Vec3(0, 2, 0), 5.0), {}});
+  ASSERT_TRUE(w.rows()[0].braking);
+  ASSERT_EQ(w.body(0).velocity, Vec3::Zero());
+  w.advance({{Vec3(1, 0, 0), Mode::kTailgating, 0.0, 1, 0.0}, {}});
+  EXPECT_FALSE(w.rows()[0].braking);
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.1, 1e-15);
+  EXPECT_EQ(w.rows()[0].mode, Mode::kTailgating);
+  EXPECT_EQ(w.rows()[0].leader, 1);
+}
+
+TEST(WorldLoss, ALostRobotBrakesWhateverItsLastCommandAndIsSensedAndCollidedWith) {
+  World w(two_robots());
+  w.advance({{Vec3::Zero()}, aged(Vec3(0, -2, 0), 0.0)});  // robot 1 heads for robot 0 at 0.2 m/s
+  EXPECT_EQ(w.scan(0).size(), 1u);  // the floor only while robot 1 is heard from
+  w.set_lost(1, true);
+  EXPECT_TRUE(w.lost(1));
+  EXPECT_EQ(w.lost_robots(), std::vector<int>({1}));
+  w.advance({{Vec3::Zero()}, aged(Vec3(0, -2, 0), 0.0)});
+  EXPECT_TRUE(w.rows()[1].braking);
+  EXPECT_EQ(w.body(1).velocity, Vec3::Zero());
+  // Robot 0's sensor sees robot 1's body: its nearest surface point, r below its centre.
+  const std::vector<Vec3> points = w.scan(0);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_NEAR(points[1].x(), 0.0, 1e-12);
+  EXPECT_NEAR(points[1].y(), w.body(1).position.y() - 0.3, 1e-12);
+  EXPECT_EQ(w.scan(1).size(), 1u);  // not itself
+  World short_range(two_robots("sensing: {range_m: 1.0}\n"));
+  short_range.set_lost(1, true);
+  EXPECT_EQ(short_range.scan(0).size(), 1u);  // 1.7 m to its surface: out of range
+  // Robot 0 drives into the standing robot: a collision, whoever is lost.
+  Outcome o = Outcome::kRunning;
+  for (int k = 0; k < 20 && o == Outcome::kRunning; ++k) o = w.advance({{Vec3(0, 2, 0)}, {}});
+  ASSERT_EQ(o, Outcome::kCollision);
+  EXPECT_EQ(w.collisions()[0].kind, CollisionKind::kRobotRobot);
+}
+
+TEST(WorldLoss, SuccessIsJudgedOnTheRobotsNotLost) {
+  World w(two_robots());
+  w.set_lost(1, true);
+  Outcome o = Outcome::kRunning;
+  while (o == Outcome::kRunning) o = w.advance({{Vec3(2, 0, 0)}, {Vec3(2, 0, 0)}});
+  EXPECT_EQ(o, Outcome::kSuccess);
+  EXPECT_GT(w.body(0).position.x(), 1.0);
+  EXPECT_EQ(w.body(1).position, Vec3(0, 4, 0));  // braked from rest: it never moved
+  const RunSummary s = w.summary();
+  EXPECT_EQ(s.outcome, Outcome::kSuccess);
+  EXPECT_EQ(s.lost_robots, std::vector<int>({1}));
+  ASSERT_EQ(s.losses.size(), 1u);
+  EXPECT_EQ(s.losses[0].robot, 1);
+  EXPECT_EQ(s.losses[0].step, 0);
+  EXPECT_FALSE(s.losses[0].rejoined);
+}
+
+TEST(WorldLoss, ARejoinedRobotIsWaitedForAtTheGoalAgain) {
+  World w(two_robots());
+  w.set_lost(1, true);
+  for (int k = 0; k < 3; ++k) w.advance({{Vec3(2, 0, 0)}, {Vec3(2, 0, 0)}});
+  w.set_lost(1, false);
+  EXPECT_TRUE(w.lost_robots().empty());
+  Outcome o = Outcome::kRunning;
+  while (o == Outcome::kRunning) o = w.advance({{Vec3(2, 0, 0)}, {Vec3(2, 0, 0)}});
+  EXPECT_EQ(o, Outcome::kSuccess);
+  EXPECT_GT(w.body(1).position.x(), 1.0);  // it drove again, and was waited for
+  const RunSummary s = w.summary();
+  EXPECT_EQ(s.lost_robots, std::vector<int>({1}));
+  ASSERT_EQ(s.losses.size(), 1u);
+  EXPECT_EQ(s.losses[0].step, 0);
+  EXPECT_TRUE(s.losses[0].rejoined);
+  EXPECT_EQ(s.losses[0].rejoined_step, 3);
+  EXPECT_NEAR(s.losses[0].rejoined_t_s, 0.3, 1e-12);
+  // Robot 0 alone would have been past the goal two steps earlier than both.
+  World alone(two_robots());
+  alone.set_lost(1, true);
+  o = Outcome::kRunning;
+  while (o == Outcome::kRunning) o = alone.advance({{Vec3(2, 0, 0)}, {Vec3(2, 0, 0)}});
+  EXPECT_LT(alone.step(), w.step());
+}
+
+TEST(WorldLoss, TheRunEndsAsAgentLostOnlyWhenEveryRobotIsLost) {
+  World w(two_robots());
+  w.set_lost(0, true);
+  w.advance({{}, {}});
+  w.set_lost(0, false);  // back before robot 1 goes: one robot still runs
+  w.set_lost(1, true);
+  EXPECT_EQ(w.outcome(), Outcome::kRunning);
+  w.advance({{}, {}});
+  w.set_lost(0, true);
+  EXPECT_EQ(w.outcome(), Outcome::kAgentLost);
+  const RunSummary s = w.summary();
+  EXPECT_EQ(s.outcome, Outcome::kAgentLost);
+  EXPECT_EQ(s.reason, "every robot lost (no command for 5.0 s): robot 0 at 0.20 s, robot 1 at 0.10 s");
+  EXPECT_EQ(s.lost_robots, std::vector<int>({0, 1}));
+  ASSERT_EQ(s.losses.size(), 3u);
+  EXPECT_TRUE(s.losses[0].rejoined);
+  EXPECT_EQ(s.losses[0].rejoined_step, 1);
+  EXPECT_EQ(s.losses[1].robot, 1);
+  EXPECT_EQ(s.losses[2].robot, 0);
+  EXPECT_EQ(s.losses[2].step, 2);
+  EXPECT_FALSE(s.losses[2].rejoined);
+  EXPECT_THROW(w.advance({{}, {}}), std::logic_error);
+}
+
+TEST(WorldLoss, AgentsThatNeverJoinedAreLostAtTheStart) {
+  World w(two_robots());
+  w.finish(Outcome::kAgentLost, "robot 1 sent no command for step 0 within 30.0 s (start-up)", {1});
+  const RunSummary s = w.summary();
+  EXPECT_EQ(s.outcome, Outcome::kAgentLost);
+  EXPECT_EQ(s.reason, "robot 1 sent no command for step 0 within 30.0 s (start-up)");
+  EXPECT_EQ(s.steps, 0);
+  EXPECT_EQ(s.lost_robots, std::vector<int>({1}));
+  ASSERT_EQ(s.losses.size(), 1u);
+  EXPECT_EQ(s.losses[0].step, 0);
+}
+
 }  // namespace
 }  // namespace erc::world
