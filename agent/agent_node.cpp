@@ -94,6 +94,7 @@ class AgentNode {
     const dds::StatusMessage s = dds::from_wire(m);
     std::lock_guard<std::mutex> lock(mutex_);
     if (s.phase == dds::WorldPhase::kEnded) ended_ = true;
+    world_lost_ = s.lost_robots;
     changed_.notify_all();
   }
 
@@ -141,9 +142,14 @@ class AgentNode {
       {
         std::unique_lock<std::mutex> lock(mutex_);
         auto needed_step = [&](int peer) { return schedule_.peer_step_seen(id_, peer, step); };
-        changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
+        // A silent peer is given up on at half the agent timeout, so that this robot's command
+        // still reaches the world in time and only the silent one is declared lost; one the
+        // world reports lost is not waited for at all.
+        const double peer_timeout_s = step == 0 ? timeout_s : 0.5 * scenario_.run.agent_timeout_s;
+        changed_.wait_for(lock, std::chrono::duration<double>(peer_timeout_s), [&] {
           if (ended_ || stop) return true;
           for (int peer : peers_.peer_ids()) {
+            if (std::find(world_lost_.begin(), world_lost_.end(), peer) != world_lost_.end()) continue;
             const PeerSample* s = peers_.latest(peer);
             if (s == nullptr || s->step < needed_step(peer)) return false;
           }
@@ -328,6 +334,7 @@ class AgentNode {
   std::uint64_t odometry_count_ = 0;  // samples received, repeats of a step included
   std::optional<Scan> scan_;
   bool ended_ = false;
+  std::vector<int> world_lost_;  // the robots the world's status reports lost now
   Decision last_;
   std::uint64_t incarnation_;
   dds::HeaderStamper state_stamper_, command_stamper_;  // seq is per writer

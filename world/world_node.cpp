@@ -55,6 +55,7 @@ class WorldNode {
         status_(participant_, dds::kWorldStatusTopic, "lockstep_writer"),
         commands_(participant_, dds::kCommandTopic, reader_profile(),
                   [this](const Command& c, const dds::fdds::SampleInfo&) { on_command(c); }) {
+    lost_at_.resize(world_.robot_count());
     for (int i = 0; i < world_.robot_count(); ++i) {
       index_of_id_[scenario.robots[i].id] = i;
       const int id = scenario.robots[i].id;
@@ -137,7 +138,8 @@ class WorldNode {
     s.phase = phase;
     s.outcome = world_.outcome();
     s.robots_expected = world_.robot_count();
-    s.robots_alive = world_.robot_count() - static_cast<int>(lost_.size());
+    s.lost_robots = world_.lost_robots();
+    s.robots_alive = world_.robot_count() - static_cast<int>(s.lost_robots.size());
     s.min_robot_distance_m = world_.min_robot_distance_m();
     s.min_obstacle_clearance_m = world_.min_obstacle_clearance_m();
     s.run_min_robot_distance_m = world_.run_min_robot_distance_m();
@@ -147,7 +149,6 @@ class WorldNode {
     s.run_order_polarization = world_.run_order_polarization();
     s.run_order_pairwise = world_.run_order_pairwise();
     s.collisions = world_.collisions();
-    s.lost_robots = lost_;
     msg::WorldStatus m = dds::to_wire(s);
     status_.write(m);
   }
@@ -186,15 +187,36 @@ class WorldNode {
                   commands_.matched(), per_robot);
   }
 
-  void end_lost(const std::vector<int>& missing, double waited_s, bool startup) {
-    lost_ = missing;
+  // Agents that never sent their first command: the start failed.
+  void end_startup(const std::vector<int>& missing) {
     std::string ids;
     for (int id : missing) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
     char buf[160];
-    std::snprintf(buf, sizeof buf, "robot%s %s sent no command for step %ld within %.1f s%s",
+    std::snprintf(buf, sizeof buf, "robot%s %s sent no command for step %ld within %.1f s (start-up)",
                   missing.size() > 1 ? "s" : "", ids.c_str(), static_cast<long>(world_.step()),
-                  waited_s, startup ? " (start-up)" : "");
+                  scenario_.run.startup_timeout_s);
     world_.finish(Outcome::kAgentLost, buf, missing);
+  }
+
+  // Loss and return as this node sees them: lost when nothing came for run.agent_timeout_s of
+  // wall time, back with the first command received after that (a restarted agent's: its step
+  // is the world's current one, never below the old agent's last, so on_command takes it). The
+  // agents learn of either from the status at once, before the next step's sensors.
+  void set_lost(int index, bool lost) {
+    const int id = scenario_.robots[index].id;
+    world_.set_lost(index, lost);
+    if (lost) {
+      lost_at_[index] = Clock::now();
+      spdlog::info("robot {} lost at t={:.2f} s: no command for {:.1f} s; it stays braked in place", id,
+                   world_.time_s(), scenario_.run.agent_timeout_s);
+    } else {
+      spdlog::info("robot {} rejoined at t={:.2f} s", id, world_.time_s());
+    }
+    publish_status(dds::WorldPhase::kRunning);
+  }
+  // Under inbox_.mutex.
+  bool heard_since_lost(int index) {
+    return inbox_.latest[scenario_.robots[index].id].received > lost_at_[index];
   }
 
   void run_lockstep(const std::atomic<bool>& stop, std::optional<RunRecorder>& recorder) {
@@ -214,15 +236,18 @@ class WorldNode {
       const double timeout_s = startup ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s;
       const Clock::time_point deadline =
           Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
-      std::vector<int> missing;
+      std::vector<int> missing;       // indices of robots not lost without this step's command
+      std::vector<int> back;          // indices of lost robots heard again
       {
         std::unique_lock<std::mutex> lock(inbox_.mutex);
+        // A lost robot is not waited for: it was once, for the whole agent timeout.
         auto all_in = [&] {
           missing.clear();
-          for (const RobotSpec& r : scenario_.robots) {
-            auto it = inbox_.latest.find(r.id);
+          for (int i = 0; i < world_.robot_count(); ++i) {
+            if (world_.lost(i)) continue;
+            auto it = inbox_.latest.find(scenario_.robots[i].id);
             if (it == inbox_.latest.end() || it->second.step < schedule_.command_step_awaited(step)) {
-              missing.push_back(r.id);
+              missing.push_back(i);
             }
           }
           return missing.empty();
@@ -234,21 +259,29 @@ class WorldNode {
             break;
           }
         }
-        if (missing.empty()) {
-          for (int i = 0; i < world_.robot_count(); ++i) {
-            commands[i] = inbox_.latest[scenario_.robots[i].id].input;
-          }
+        for (int i = 0; i < world_.robot_count(); ++i) {
+          const CommandInbox::Latest& l = inbox_.latest[scenario_.robots[i].id];
+          commands[i] = l.input;
+          // The step's own command is 0 s old; anything older is the lost robots' or the missing.
+          commands[i].age_s = static_cast<double>(std::max<std::int64_t>(0, step - l.step)) * scenario_.step_s;
+          if (world_.lost(i) && heard_since_lost(i)) back.push_back(i);
         }
       }
       if (stop) {
         world_.finish(Outcome::kInterrupted, "stopped by a signal");
         break;
       }
-      if (!missing.empty()) {
-        if (startup) report_matches();
-        end_lost(missing, timeout_s, startup);
+      if (startup && !missing.empty()) {
+        report_matches();
+        std::vector<int> ids;
+        for (int i : missing) ids.push_back(scenario_.robots[i].id);
+        end_startup(ids);
         break;
       }
+      // From the next step on the world waits for a robot that is back again.
+      for (int i : back) set_lost(i, false);
+      for (int i : missing) set_lost(i, true);
+      if (world_.outcome() != Outcome::kRunning) break;  // every robot lost
       if (startup) {
         started_ = Clock::now();
       } else if (scenario_.run.lockstep_pace > 0) {
@@ -284,7 +317,7 @@ class WorldNode {
     }
     if (!missing.empty() && !stop) {
       report_matches();
-      end_lost(missing, scenario_.run.startup_timeout_s, true);
+      end_startup(missing);
       return;
     }
     started_ = Clock::now();
@@ -294,25 +327,26 @@ class WorldNode {
         world_.finish(Outcome::kInterrupted, "stopped by a signal");
         break;
       }
-      // Zero-order hold: each robot's newest command; a silent robot is lost after the timeout.
-      missing.clear();
+      // Each robot's newest command, held until the watchdog's timeout (simulated time since it
+      // arrived); a robot silent for the agent timeout is lost, and back when heard again.
+      std::vector<int> silent, back;  // indices
       {
         std::lock_guard<std::mutex> lock(inbox_.mutex);
         const auto now = Clock::now();
         for (int i = 0; i < world_.robot_count(); ++i) {
           const auto& l = inbox_.latest[scenario_.robots[i].id];
+          const double age_wall_s = std::chrono::duration<double>(now - l.received).count();
           commands[i] = l.input;
+          commands[i].age_s = age_wall_s * scenario_.run.time_scale;
           ++commands_applied_;
           if (l.step != world_.step()) ++commands_late_;
-          if (std::chrono::duration<double>(now - l.received).count() > scenario_.run.agent_timeout_s) {
-            missing.push_back(scenario_.robots[i].id);
-          }
+          if (!world_.lost(i) && age_wall_s > scenario_.run.agent_timeout_s) silent.push_back(i);
+          if (world_.lost(i) && heard_since_lost(i)) back.push_back(i);
         }
       }
-      if (!missing.empty()) {
-        end_lost(missing, scenario_.run.agent_timeout_s, false);
-        break;
-      }
+      for (int i : back) set_lost(i, false);
+      for (int i : silent) set_lost(i, true);
+      if (world_.outcome() != Outcome::kRunning) break;  // every robot lost
       world_.advance(commands);
       if (recorder) recorder->add(world_.rows(), world_.step_metrics());
       publish_sensors();
@@ -344,7 +378,7 @@ class WorldNode {
   CommandInbox inbox_;
   std::map<int, int> index_of_id_;
   dds::Reader<Command, CommandPubSubType> commands_;  // last: callbacks use the members above
-  std::vector<int> lost_;
+  std::vector<Clock::time_point> lost_at_;  // by robot index: when the node declared it lost
   Clock::time_point last_progress_{};
   Clock::time_point started_{};
   Clock::time_point last_status_{};

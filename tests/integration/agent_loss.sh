@@ -1,28 +1,50 @@
 #!/usr/bin/env bash
-# kill -9 of one agent mid-run: the launcher ends the run within 10 s with agent_lost naming the
-# robot, exit code 1, and nothing left running.
+# kill -9 of one agent mid-run (realtime, time scale 4): its robot brakes, and after
+# run.agent_timeout_s (1 s here) without a command it is lost and stays where it stopped; the run
+# goes on and ends on the other robots alone (success once they are past the goal, exit 0), with
+# robot 2 reported lost and not back, its recorded rows braking from the loss on; nothing is left
+# running.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-"$LAUNCH" "$SCEN/paper-pentagon.yaml" --clock realtime --time-scale 1 --domain "$ERC_DOMAIN" \
-  --summary "$WORK/s.json" --quiet > "$WORK/out" 2>&1 &
+goal=-4
+"$LAUNCH" "$SCEN/safe-pentagon.yaml" --clock realtime --time-scale 4 --set run.agent_timeout_s=1 \
+  --set goal.x=$goal --domain "$ERC_DOMAIN" --record "$WORK/rec" --quiet > "$WORK/out" 2>&1 &
 launcher=$!
-# Wait until robot 2's agent runs and the swarm has moved for a second.
+# Wait until robot 2's agent runs and the swarm has moved for a few simulated seconds.
 for _ in $(seq 100); do pgrep -f "erc-agent .* --id 2 --domain $ERC_DOMAIN( |\$)" > /dev/null && break; sleep 0.1; done
-sleep 3
+sleep 1
 victim=$(pgrep -f "erc-agent .* --id 2 --domain $ERC_DOMAIN( |\$)") || fail "agent 2 not running"
 kill -9 "$victim"
-killed_at=$(date +%s.%N)
 set +e
 wait $launcher
 rc=$?
 set -e
-took=$("$PY" -c "import time,sys; print('%.1f' % (time.time() - float(sys.argv[1])))" "$killed_at")
 cat "$WORK/out"
-[ $rc -eq 1 ] || fail "exit code $rc, expected 1"
-[ "$(json "$WORK/s.json" outcome)" = agent_lost ] || fail "outcome $(json "$WORK/s.json" outcome)"
-[ "$(json "$WORK/s.json" lost_robots)" = "[2]" ] || fail "lost robots $(json "$WORK/s.json" lost_robots)"
-grep -q "robot 2" "$WORK/out" || fail "the result does not name robot 2"
-"$PY" -c "import sys; sys.exit(0 if float(sys.argv[1]) <= 10.0 else 1)" "$took" || fail "took $took s"
-echo "run ended $took s after the kill"
+[ $rc -eq 0 ] || fail "exit code $rc, expected 0"
+[ "$(json "$WORK/rec/summary.json" outcome)" = success ] || fail "outcome $(json "$WORK/rec/summary.json" outcome)"
+[ "$(json "$WORK/rec/summary.json" lost_robots)" = "[2]" ] || fail "lost robots $(json "$WORK/rec/summary.json" lost_robots)"
+grep -q "robot 2 lost at" "$WORK/out" || fail "the world did not say robot 2 was lost"
+grep -q "t=[0-9.]* s  robot 2$" "$WORK/out" || fail "the result does not list robot 2 as lost"
+"$PY" - "$WORK/rec" "$goal" <<'PYEOF' || fail "the recording does not show the loss"
+import csv, json, sys
+run, goal = sys.argv[1], float(sys.argv[2])
+s = json.load(open(run + "/summary.json"))
+assert len(s["losses"]) == 1, s["losses"]
+loss = s["losses"][0]
+assert loss["robot"] == 2 and not loss["rejoined"], loss
+rows = {}
+for r in csv.DictReader(open(run + "/steps.csv")):
+    rows.setdefault(int(r["robot"]), []).append(r)
+lost = rows[2][loss["step"] + 1:]
+assert lost and all(r["mode"] == "braking" for r in lost), "robot 2 not braking after its loss"
+assert all(float(r[c]) == 0.0 for c in ("vx", "vy", "vz") for r in lost[-5:]), "robot 2 not at rest"
+assert float(lost[-1]["px"]) < goal, "robot 2 reached the goal: the run proves nothing"
+for robot, rs in rows.items():
+    if robot != 2:
+        assert float(rs[-1]["px"]) > goal, f"robot {robot} short of the goal"
+        assert not any(r["mode"] == "braking" for r in rs), f"robot {robot} braked"
+print(f"robot 2 lost at {loss['t_s']:.2f} s, stopped at x {float(lost[-1]['px']):.2f}; "
+      f"the others past x {goal} at {s['travel_time_s']:.2f} s")
+PYEOF
 assert_no_leftovers
 echo PASS
