@@ -41,11 +41,12 @@ std::vector<Vec3> World::scan(int index) const {
   for (const ObstaclePoint& o : scene_.nearest_points(bodies_.at(index).position, scan_range_m_)) {
     points.push_back(o.point);
   }
-  // A lost robot no longer tells the others where it is: their sensors see its body like any
-  // obstacle's surface, whose contact distance r from a robot's centre is then 2r centre to centre.
+  // A robot its agent no longer drives (braked by the watchdog, or lost) has most likely stopped
+  // telling the others where it is: their sensors see its body like any obstacle's surface, whose
+  // contact distance r from a robot's centre is then 2r centre to centre.
   const Vec3& self = bodies_.at(index).position;
   for (std::size_t j = 0; j < bodies_.size(); ++j) {
-    if (static_cast<int>(j) == index || !lost_[j]) continue;
+    if (static_cast<int>(j) == index || !(lost_[j] || rows_[j].braking)) continue;
     const Vec3 toward_self = self - bodies_[j].position;
     const double d = toward_self.norm();
     if (!(d > 0.0) || d - scenario_.radius_m > scan_range_m_) continue;

@@ -45,7 +45,8 @@ class World {
   // implementation's width estimate (controller.width_range: unlimited).
   double scan_range_m() const { return scan_range_m_; }
   // Nearest point of every obstacle within scan_range_m() of robot `index`, by obstacle index,
-  // then the nearest point of every other lost robot's body within that range, in robot order.
+  // then the nearest point of the body of every other robot that is lost or that the watchdog
+  // braked at the last step, within that range, in robot order.
   std::vector<Vec3> scan(int index) const;
 
   // Applies one command per robot (in robot order), integrates to the next step, checks

@@ -338,10 +338,13 @@ class WorldNode {
           const double age_wall_s = std::chrono::duration<double>(now - l.received).count();
           commands[i] = l.input;
           commands[i].age_s = age_wall_s * scenario_.run.time_scale;
+          if (world_.lost(i)) {
+            if (heard_since_lost(i)) back.push_back(i);
+            continue;
+          }
           ++commands_applied_;
           if (l.step != world_.step()) ++commands_late_;
-          if (!world_.lost(i) && age_wall_s > scenario_.run.agent_timeout_s) silent.push_back(i);
-          if (world_.lost(i) && heard_since_lost(i)) back.push_back(i);
+          if (age_wall_s > scenario_.run.agent_timeout_s) silent.push_back(i);
         }
       }
       for (int i : back) set_lost(i, false);

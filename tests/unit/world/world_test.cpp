@@ -207,6 +207,20 @@ TEST(WorldWatchdog, BrakingEndsExactlyAtRestAndAStoppedRobotStaysStopped) {
   EXPECT_TRUE(w.rows()[0].braking);
 }
 
+// A robot its agent no longer drives shows in the others' scans as soon as it brakes, not only
+// once it is lost, and leaves them when driven again.
+TEST(WorldWatchdog, ABrakedRobotIsInTheOthersScans) {
+  World w(two_robots());
+  w.advance({{}, aged(Vec3::Zero(), 0.0)});
+  EXPECT_EQ(w.scan(0).size(), 1u);  // the floor
+  w.advance({{}, aged(Vec3::Zero(), 0.3)});
+  ASSERT_EQ(w.scan(0).size(), 2u);
+  EXPECT_NEAR((w.scan(0)[1] - Vec3(0, 3.7, 0)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(w.scan(1).size(), 1u);
+  w.advance({{}, aged(Vec3::Zero(), 0.0)});
+  EXPECT_EQ(w.scan(0).size(), 1u);
+}
+
 TEST(WorldWatchdog, AFreshCommandTakesOverAgain) {
   World w(two_robots());
   w.advance({aged(Vec3(0, 2, 0), 0.0), {}});
