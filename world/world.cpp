@@ -8,6 +8,11 @@
 
 namespace erc::world {
 
+double realtime_command_age_s(std::int64_t steps_since_arrival, double wall_since_arrival_s, const Scenario& scenario) {
+  return std::min(static_cast<double>(steps_since_arrival) * scenario.step_s,
+                  wall_since_arrival_s * scenario.run.time_scale);
+}
+
 Vec3 watchdog_acceleration(const Vec3& velocity, double step_s, double u_max_mps2) {
   return clip_norm((Vec3::Zero() - velocity) / step_s, u_max_mps2);  // not -v: no -0 in the records
 }

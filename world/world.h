@@ -19,6 +19,12 @@ namespace erc::world {
 // acceleration_toward(0) gives), so that a robot at rest stays at rest.
 Vec3 watchdog_acceleration(const Vec3& velocity, double step_s, double u_max_mps2);
 
+// A realtime command's age in simulated seconds (ControlInput::age_s): the lesser of the world's
+// steps since it arrived times tau and the wall time since then times run.time_scale, so that on
+// a loaded machine neither the world's own late ticks nor the burst of ticks that catches up
+// after them count against the robot's controller.
+double realtime_command_age_s(std::int64_t steps_since_arrival, double wall_since_arrival_s, const Scenario& scenario);
+
 // What a robot's controller asked for at one step, as the world records it.
 struct ControlInput {
   Vec3 acceleration = Vec3::Zero();
@@ -27,8 +33,8 @@ struct ControlInput {
   int leader = -1;
   // How old the command is when the world applies it, in simulated seconds: 0 for the step's own
   // command (lockstep, the in-process runner), (k - j) tau for one of an earlier step j, and in
-  // realtime the wall time since it arrived times run.time_scale. Older than
-  // run.command_timeout_s, the robot's watchdog brakes it instead.
+  // realtime realtime_command_age_s since it arrived. Older than run.command_timeout_s, the
+  // robot's watchdog brakes it instead.
   double age_s = 0.0;
 };
 

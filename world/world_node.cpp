@@ -36,8 +36,10 @@ struct CommandInbox {
     std::int64_t step = -1;
     ControlInput input;
     Clock::time_point received;
+    std::int64_t received_at_step = 0;  // the world's step then
   };
   std::map<int, Latest> latest;  // by robot id
+  std::int64_t world_step = 0;   // the world's current step, for received_at_step
 };
 
 class WorldNode {
@@ -112,6 +114,7 @@ class WorldNode {
     l.step = c.header.step;
     l.input = ControlInput{c.acceleration, c.mode, c.kappa, c.leader};
     l.received = Clock::now();
+    l.received_at_step = inbox_.world_step;
     inbox_.changed.notify_all();
   }
 
@@ -327,8 +330,8 @@ class WorldNode {
         world_.finish(Outcome::kInterrupted, "stopped by a signal");
         break;
       }
-      // Each robot's newest command, held until the watchdog's timeout (simulated time since it
-      // arrived); a robot silent for the agent timeout is lost, and back when heard again.
+      // Each robot's newest command, held until the watchdog's timeout; a robot silent for the
+      // agent timeout is lost, and back when heard again.
       std::vector<int> silent, back;  // indices
       {
         std::lock_guard<std::mutex> lock(inbox_.mutex);
@@ -337,7 +340,7 @@ class WorldNode {
           const auto& l = inbox_.latest[scenario_.robots[i].id];
           const double age_wall_s = std::chrono::duration<double>(now - l.received).count();
           commands[i] = l.input;
-          commands[i].age_s = age_wall_s * scenario_.run.time_scale;
+          commands[i].age_s = realtime_command_age_s(world_.step() - l.received_at_step, age_wall_s, scenario_);
           if (world_.lost(i)) {
             if (heard_since_lost(i)) back.push_back(i);
             continue;
@@ -351,6 +354,11 @@ class WorldNode {
       for (int i : silent) set_lost(i, true);
       if (world_.outcome() != Outcome::kRunning) break;  // every robot lost
       world_.advance(commands);
+      for (const StepRow& row : world_.rows()) robots_braked_ += row.braking ? 1 : 0;
+      {
+        std::lock_guard<std::mutex> lock(inbox_.mutex);
+        inbox_.world_step = world_.step();
+      }
       if (recorder) recorder->add(world_.rows(), world_.step_metrics());
       publish_sensors();
       maybe_publish_status();
@@ -360,9 +368,9 @@ class WorldNode {
       std::this_thread::sleep_until(next);
     }
     progress(true);
-    if (!options_.quiet || commands_late_ > 0) {
-      spdlog::info("realtime: {} of {} commands were not for the current step; {} ticks overran",
-                   commands_late_, commands_applied_, ticks_overrun_);
+    if (!options_.quiet || commands_late_ > 0 || robots_braked_ > 0) {
+      spdlog::info("realtime: {} of {} commands were not for the current step; {} ticks overran; {} robot steps braked",
+                   commands_late_, commands_applied_, ticks_overrun_, robots_braked_);
     }
   }
 
@@ -386,7 +394,7 @@ class WorldNode {
   Clock::time_point started_{};
   Clock::time_point last_status_{};
   std::size_t collisions_published_ = 0;  // every agent's first command in
-  long commands_applied_ = 0, commands_late_ = 0, ticks_overrun_ = 0;  // realtime statistics
+  long commands_applied_ = 0, commands_late_ = 0, ticks_overrun_ = 0, robots_braked_ = 0;  // realtime statistics
 };
 
 }  // namespace

@@ -207,6 +207,16 @@ TEST(WorldWatchdog, BrakingEndsExactlyAtRestAndAStoppedRobotStaysStopped) {
   EXPECT_TRUE(w.rows()[0].braking);
 }
 
+// tau 0.1 s; at time scale 2 a wall second is 2 simulated seconds.
+TEST(WorldWatchdog, ARealtimeCommandIsAsOldAsBothClocksAgree) {
+  Scenario s = two_robots();
+  s.run.time_scale = 2.0;
+  EXPECT_DOUBLE_EQ(realtime_command_age_s(3, 0.15, s), 0.3);   // on time: as old as its steps
+  EXPECT_DOUBLE_EQ(realtime_command_age_s(1, 0.5, s), 0.1);    // the world ticked late
+  EXPECT_DOUBLE_EQ(realtime_command_age_s(6, 0.05, s), 0.1);   // ticks caught up in a burst
+  EXPECT_DOUBLE_EQ(realtime_command_age_s(0, 0.01, s), 0.0);   // arrived during this step
+}
+
 // A robot its agent no longer drives shows in the others' scans as soon as it brakes, not only
 // once it is lost, and leaves them when driven again.
 TEST(WorldWatchdog, ABrakedRobotIsInTheOthersScans) {
