@@ -18,6 +18,7 @@ line=$(pgrep -af "erc-agent .* --id 2 --domain $ERC_DOMAIN( |\$)") || fail "agen
 kill -9 "${line%% *}"
 for _ in $(seq 100); do grep -q "robot 2 lost at" "$WORK/out" && break; sleep 0.05; done
 grep -q "robot 2 lost at" "$WORK/out" || fail "the world did not declare robot 2 lost"
+sleep 0.5
 # The launcher's own command line for that agent, run again.
 ${line#* } > "$WORK/agent2" 2>&1 &
 agent=$!
@@ -48,8 +49,15 @@ lost_from, back_at = loss["step"] + 1, loss["rejoined_step"]
 # Braked from the loss to the rejoin (the rejoin's own step too when that command was stale),
 # driven by its agent before and after; and it reached the goal.
 assert set(range(lost_from, back_at + 1)) <= set(braking) <= set(range(lost_from, back_at + 2)), (lost_from, back_at, braking[:3], braking[-3:])
+# Meanwhile (1.5 s or more of wall time, paced at 8 simulated seconds per wall second) the run went
+# on without it: had the others waited for its state at every step (half the agent timeout), a
+# few steps at most.
+assert back_at - loss["step"] > 60, f"only {back_at - loss['step']} steps while robot 2 was lost"
 goal = yaml.safe_load(open(run + "/scenario.yaml"))["goal"]["x"]
 assert float(rows[-1]["px"]) > goal, "robot 2 short of the goal"
+# Paced at 8 simulated seconds per wall second, the run takes about 6 s plus the one wait; waiting
+# for the lost robot at every step (the world, or the agents for its state) would take minutes.
+assert s["wall_time_s"] < 20, f"took {s['wall_time_s']:.1f} s"
 print(f"robot 2 lost at {loss['t_s']:.2f} s, rejoined at {loss['rejoined_t_s']:.2f} s, past the goal at {s['travel_time_s']:.2f} s")
 PYEOF
 "$PY" "$ERC_TOP/tools/plot/erc_plot.py" "$WORK/rec" --only modes,paths --out "$WORK/fig" > /dev/null || fail "erc-plot could not read the recording"
