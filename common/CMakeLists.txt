@@ -8,6 +8,7 @@ add_library(erc_core STATIC
   dynamics.cpp
   lockstep.cpp
   fault_model.cpp
+  process_faults.cpp
   log.cpp)
 add_library(erc::core ALIAS erc_core)
 target_include_directories(erc_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -3,7 +3,8 @@
 # multi-process run, bit for bit): success and smallest robot-robot distance over loss x delay
 # (jitter +-20 ms on every link), and 10 s partitions of the swarm starting at four points of the
 # run, with and without remembering lost peers. Writes tools/results/fault-sweep.md and
-# fault-partitions.md, and the ablations at 20 % loss and 100 ms in fault-ablations.md; the figure is drawn by make_results.sh (or erc_plot.py RUNS/fault-sweep).
+# fault-partitions.md, the ablations at 20 % loss and 100 ms in fault-ablations.md, process
+# faults in fault-processes.md; the figure is drawn by make_results.sh (or erc_plot.py RUNS/fault-sweep).
 # About 30 s on 2 cores. Usage: tools/results/fault_sweep.sh [RUNS_DIR]   (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -25,3 +26,8 @@ partition() { echo "{groups: [[0, 1], [2, 3, 4]], at_s: $1, until_s: $(( $1 + 10
   --trials 100 --jitter 0.3 --inprocess \
   --set 'faults.network[0].loss=0.2' --set 'faults.network[0].delay_ms=100' --set 'faults.network[0].jitter_ms=20' \
   --out "$out/fault-ablations" --quiet > "$res/fault-ablations.md"
+# Process faults on robot 2 mid-run (12 s, in the passage's approach): killed for good, killed
+# and restarted 3 s later (a new controller, a new incarnation), paused for 2 s.
+"$exp" --scenario "${shapes[@]}" --controller erc --preset safe --trials 100 --jitter 0.3 --inprocess \
+  --sweep 'faults.processes[0]={robot: 2, action: kill, at_s: 12},{robot: 2, action: restart, at_s: 12, for_s: 3},{robot: 2, action: pause, at_s: 12, for_s: 2}' \
+  --out "$out/fault-processes" --quiet > "$res/fault-processes.md"

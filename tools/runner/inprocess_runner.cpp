@@ -1,5 +1,6 @@
 #include "tools/runner/inprocess_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -9,6 +10,7 @@
 #include "agent/peer_table.h"
 #include "common/dynamics.h"
 #include "common/lockstep.h"
+#include "common/process_faults.h"
 #include "world/world.h"
 
 namespace erc::runner {
@@ -43,19 +45,47 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
   }
   const double forget_after_s = agent::forget_peer_after_s(scenario.controller, scenario.step_s);
 
+  // Process faults in simulated time: a dead or paused agent neither publishes nor commands (the
+  // world's watchdog brakes its robot, which is lost after run.agent_timeout_s); a restarted one
+  // is a new controller and a new incarnation to its peers.
+  const std::vector<ProcessFault>& process_faults = scenario.faults.processes;
+  const double world_killed_s = world_kill_time_s(process_faults);
+  std::vector<AgentStatus> agents(n);
+  std::vector<std::int64_t> commanded_step(n, 0);  // of each robot's newest command
+
   std::vector<BodyState> predicted(n);  // each robot's next state, as its agent predicts it
   std::vector<world::ControlInput> commands(n);
   while (world.outcome() == Outcome::kRunning) {
     const std::int64_t k = world.step();
     const double now_s = world.time_s();
+    if (now_s >= world_killed_s) {
+      world.finish(Outcome::kInterrupted, "the world was killed (faults.processes)");
+      break;
+    }
+    for (int i = 0; i < n && !process_faults.empty(); ++i) {
+      const AgentStatus st = agent_status(process_faults, ids[i], now_s);
+      if (st.restarts > agents[i].restarts) controllers[i] = agent::make_controller(agent::make_context(scenario, ids[i]));
+      agents[i] = st;
+    }
+    const auto running = [&](int i) { return agents[i].condition == AgentCondition::kRunning; };
     for (int i : decision_order) {
       const int self = ids[i];
       for (int j : decision_order) {
-        if (j == i) continue;
+        if (j == i || !running(j)) continue;
         const std::int64_t seen_step = schedule.peer_step_seen(self, ids[j], k);
         const BodyState& seen = seen_step == k ? world.body(j) : predicted[j];
-        inboxes[i].send(agent::state_sample(ids[j], seen_step, seen), now_s, agent::kStateSampleBytes);
+        agent::PeerSample sample = agent::state_sample(ids[j], seen_step, seen);
+        sample.incarnation += static_cast<std::uint64_t>(agents[j].restarts);
+        inboxes[i].send(sample, now_s, agent::kStateSampleBytes);
       }
+      if (!running(i)) {
+        for (const agent::PeerSample& s : inboxes[i].take_arrived(now_s)) heard[i].update(s, now_s);
+        commands[i].age_s = static_cast<double>(k - commanded_step[i]) * scenario.step_s;
+        if (commands[i].age_s > scenario.run.agent_timeout_s && !world.lost(i)) world.set_lost(i, true);
+        continue;
+      }
+      if (world.lost(i)) world.set_lost(i, false);
+      commanded_step[i] = k;
       for (const agent::PeerSample& s : inboxes[i].take_arrived(now_s)) heard[i].update(s, now_s);
       world::SensorScan scan = world.scan(i);
       const agent::Decision d = controllers[i]->compute(
@@ -67,6 +97,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
         integrate(predicted[i], d.acceleration, scenario.step_s, limits);
       }
     }
+    if (world.outcome() != Outcome::kRunning) break;  // every robot lost
     world.advance(commands);
     if (recorder) recorder->add(world.rows(), world.step_metrics());
     if (options.on_step && !options.on_step(world.step(), scenario.steps_limit()) &&
@@ -78,6 +109,13 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
   if (!scenario.faults.network.empty()) {
     summary.faults = faults::FaultModel(scenario.faults.network).schedule();
     summary.links = agent::link_summaries(inboxes);
+  }
+  if (!process_faults.empty()) {
+    for (const faults::FaultEvent& e : process_fault_events(process_faults)) {
+      if (e.t_s <= world.time_s()) summary.faults.push_back(e);
+    }
+    std::stable_sort(summary.faults.begin(), summary.faults.end(),
+                     [](const faults::FaultEvent& a, const faults::FaultEvent& b) { return a.t_s < b.t_s; });
   }
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -12,6 +12,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -239,6 +241,58 @@ TEST(CutNetwork, OffsetRobotsSlideAroundEachOtherWithoutTouching) {
   EXPECT_EQ(run.collisions, 0u);
   EXPECT_GE(run.min_distance_m, 0.6 + 0.1 - 1e-9);
   EXPECT_GT(run.end[0].position.x(), run.end[1].position.x() + 2.0);
+}
+
+}  // namespace
+}  // namespace erc::runner
+
+namespace erc::runner {
+namespace {
+
+Scenario safe_pentagon_with(const Overrides& o) {
+  return load_scenario(std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/safe-pentagon.yaml", o);
+}
+
+TEST(InprocessProcessFaults, ADeadAgentsRobotBrakesIsLostAndARestartTakesItBack) {
+  const std::string dir = testing::TempDir() + "erc-process-faults";
+  const Scenario s = safe_pentagon_with({"faults.processes[0]={robot: 2, action: restart, at_s: 12, for_s: 6}"});
+  const RunSummary r = run_inprocess(s, {dir, {}});
+  EXPECT_EQ(r.outcome, Outcome::kSuccess);
+  ASSERT_EQ(r.losses.size(), 1u);  // lost after run.agent_timeout_s (5 s) of silence, back at 18 s
+  EXPECT_EQ(r.losses[0].robot, 2);
+  EXPECT_NEAR(r.losses[0].t_s, 12.0 + s.run.agent_timeout_s, 0.051);
+  EXPECT_TRUE(r.losses[0].rejoined);
+  EXPECT_NEAR(r.losses[0].rejoined_t_s, 18.0, 0.051);
+  ASSERT_EQ(r.faults.size(), 2u);
+  EXPECT_EQ(r.faults[1].what, "robot 2's agent restarted");
+  // Robot 2's rows: driven before 12 s, braking once its last command is older than the
+  // watchdog's timeout, driven again after the restart.
+  std::ifstream steps(dir + "/steps.csv");
+  std::string line;
+  std::map<long, std::string> mode_of_step;
+  while (std::getline(steps, line)) {
+    if (!line.starts_with("2,")) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    mode_of_step[std::stol(cells[1])] = cells[12];
+  }
+  EXPECT_NE(mode_of_step.at(239), "braking");
+  EXPECT_EQ(mode_of_step.at(250), "braking");
+  EXPECT_EQ(mode_of_step.at(350), "braking");
+  EXPECT_NE(mode_of_step.at(362), "braking");
+}
+
+TEST(InprocessProcessFaults, APausedAgentResumesAsTheSameAndKillingTheWorldInterrupts) {
+  const RunSummary paused = run_inprocess(safe_pentagon_with({"faults.processes[0]={robot: 1, action: pause, at_s: 8, for_s: 2}"}));
+  EXPECT_EQ(paused.outcome, Outcome::kSuccess);
+  EXPECT_TRUE(paused.losses.empty());  // 2 s is below the agent timeout
+  const RunSummary killed = run_inprocess(safe_pentagon_with({"faults.processes[0]={robot: world, action: kill, at_s: 10}"}));
+  EXPECT_EQ(killed.outcome, Outcome::kInterrupted);
+  EXPECT_NEAR(killed.travel_time_s, 10.0, 1e-9);
+  // Without process faults nothing differs from the plain run.
+  EXPECT_EQ(to_json(run_inprocess(safe_pentagon_with({}))).substr(0, 400),
+            to_json(run_inprocess(safe_pentagon_with({"faults.processes=[]"}))).substr(0, 400));
 }
 
 }  // namespace

@@ -1,0 +1,30 @@
+// What a scenario's process faults (faults.processes) do to each agent over simulated time: one
+// definition for every runtime that carries them out.
+#pragma once
+
+#include <vector>
+
+#include "common/fault_model.h"
+#include "common/scenario.h"
+
+namespace erc {
+
+enum class AgentCondition { kRunning, kPaused, kDead };
+
+struct AgentStatus {
+  AgentCondition condition = AgentCondition::kRunning;
+  int restarts = 0;  // restarts completed by now: each one is a new agent (a new incarnation)
+};
+
+// Robot `robot`'s agent at simulated time t_s. Its faults apply in time order: kill leaves it
+// dead; pause stops a running agent for for_s; restart kills it and starts a new one for_s later.
+AgentStatus agent_status(const std::vector<ProcessFault>& faults, int robot, double t_s);
+
+// The simulated time the world is killed, or +infinity.
+double world_kill_time_s(const std::vector<ProcessFault>& faults);
+
+// One event per change of an agent (killed, paused, resumed, restarted) and the world's kill, in
+// time order, for the summary and faults.csv.
+std::vector<faults::FaultEvent> process_fault_events(const std::vector<ProcessFault>& faults);
+
+}  // namespace erc
