@@ -155,6 +155,11 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   }
+  if (!scenario.faults.processes.empty()) {
+    spdlog::warn("faults.processes: {} process fault(s) not carried out: only erc-sim and erc-experiment "
+                 "--inprocess act on them so far; network faults do apply",
+                 scenario.faults.processes.size());
+  }
   const std::string world_bin = program_path(ERC_WORLD_BIN);
   const std::string monitor_bin = program_path(ERC_MONITOR_BIN);
   std::vector<std::string> bins = {world_bin, agent_bin};
