@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# The safe preset's envelope under network faults, in-process (the same model as a lockstep
-# multi-process run, bit for bit): success and smallest robot-robot distance over loss x delay
-# (jitter +-20 ms on every link), and 10 s partitions of the swarm starting at four points of the
-# run, with and without remembering lost peers. Writes tools/results/fault-sweep.md and
-# fault-partitions.md, the ablations at 20 % loss and 100 ms in fault-ablations.md, process
-# faults in fault-processes.md; the figure is drawn by make_results.sh (or erc_plot.py RUNS/fault-sweep).
-# About 30 s on 2 cores. Usage: tools/results/fault_sweep.sh [RUNS_DIR]   (build first)
+# The safe preset under faults, in-process (the same model as a lockstep multi-process run, bit
+# for bit), 100 trials per row:
+#   fault-sweep.md       success and smallest robot-robot distance over loss x delay (jitter
+#                        +-20 ms on every link; the figure: erc_plot.py RUNS/fault-sweep)
+#   fault-partitions.md  10 s partitions starting at four points of the run, with and without
+#                        remembering lost peers and sensing robots (and with neither:
+#                        fault-partitions-neither.md)
+#   fault-ablations.md   every fault-related safety addition removed alone, 20 % loss and 100 ms
+#   fault-processes.md   robot 2's agent killed, restarted, paused
+# About 2 minutes on 2 cores. Usage: tools/results/fault_sweep.sh [RUNS_DIR]   (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
@@ -19,9 +22,13 @@ mkdir -p "$out"
   --sweep 'faults.network[0].loss=0,0.1,0.2,0.3,0.5' --sweep 'faults.network[0].delay_ms=0,50,100,200,300' \
   --out "$out/fault-sweep" --quiet > "$res/fault-sweep.md"
 partition() { echo "{groups: [[0, 1], [2, 3, 4]], at_s: $1, until_s: $(( $1 + 10 ))}"; }
-"$exp" --scenario "${shapes[@]}" --controller erc --preset safe safe-no-remember-peers --trials 100 --jitter 0.3 --inprocess \
-  --sweep "faults.partitions[0]=$(partition 8),$(partition 12),$(partition 16),$(partition 20)" \
+"$exp" --scenario "${shapes[@]}" --controller erc --preset safe safe-no-remember-peers safe-no-sensed-robots --trials 100 \
+  --jitter 0.3 --inprocess --sweep "faults.partitions[0]=$(partition 8),$(partition 12),$(partition 16),$(partition 20)" \
   --out "$out/fault-partitions" --quiet > "$res/fault-partitions.md"
+# Neither remembering lost peers nor sensing robots: what the two additions cover for each other.
+"$exp" --scenario "${shapes[@]}" --controller erc --preset safe-no-remember-peers --trials 100 --jitter 0.3 --inprocess \
+  --set controller.avoid_sensed_robots=false --sweep "faults.partitions[0]=$(partition 12)" \
+  --out "$out/fault-partitions-neither" --quiet > "$res/fault-partitions-neither.md"
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe safe-no-extrapolation safe-no-remember-peers safe-no-sensed-robots \
   --trials 100 --jitter 0.3 --inprocess \
   --set 'faults.network[0].loss=0.2' --set 'faults.network[0].delay_ms=100' --set 'faults.network[0].jitter_ms=20' \

@@ -3,7 +3,7 @@
 # README between its <!-- results:NAME --> markers), runs in runs/results/.
 # In-process trials for the large sweeps (the in-process runner equals the distributed lockstep
 # run bit for bit; the experiment test checks it), real multi-process runs for the safe rows.
-# About 5 minutes on 2 cores. Usage: tools/results/make_results.sh   (build first)
+# About 8 minutes on 2 cores. Usage: tools/results/make_results.sh   (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
