@@ -134,7 +134,7 @@ Observation extrapolate_peers(const Observation& obs) {
 Observation behaviour_view(const Observation& obs, const ControllerContext& ctx) {
   Observation out = ctx.params.extrapolate_peers ? extrapolate_peers(obs) : obs;
   if (ctx.params.remember_peers) {
-    const double lost_s = kLostPeerSteps * ctx.step_s;
+    const double lost_s = lost_peer_age_s(ctx.step_s);
     std::erase_if(out.peers, [lost_s](const PeerState& p) { return p.age_s > lost_s; });
   }
   return out;
@@ -293,7 +293,8 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     // to -w_seen age + u_max age^2 / 2, and be approaching faster by u_max age, though never
     // faster than v_max: past that its possible positions grow at v_max.
     const double age = std::max(0.0, peer.age_s);
-    if (p.avoid_sensed_robots && age > kLostPeerSteps * ctx.step_s) continue;  // the sensor stands for it
+    const bool lost = age > lost_peer_age_s(ctx.step_s);
+    if (p.avoid_sensed_robots && lost) continue;  // the sensor stands for it
     const double w_seen = peer.velocity.dot(l.normal);
     l.gap_m = d - 2.0 * ctx.radius_m - p.speed_cap_margin_m;
     const double to_v_max_s = (ctx.v_max_mps + w_seen) / ctx.u_max_mps2;  // until it approaches at v_max
@@ -306,7 +307,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     l.max_mps = straight_stop_cap(l.gap_m + stop_of(worst_approach(w_seen, age)), reach, a, ctx.step_s);
     peer_cap[j] = l.max_mps;
     limits.push_back(l);
-    if (p.remember_peers && age > kLostPeerSteps * ctx.step_s && !(l.gap_m > 0.0)) {
+    if (p.remember_peers && lost && !(l.gap_m > 0.0)) {
       // A lost peer (not a late one) may by now be anywhere in a disc that reaches this robot:
       // no direction is known to be safe, so the robot stops (caps of 0 all round) until it
       // hears from the peer again. The peer, in the same position, stops too.

@@ -19,6 +19,8 @@ namespace erc::agent {
 // without controller.remember_peers it leaves the robot's view, with it the robot stops when the
 // peer could be upon it (agent/behaviors.h).
 constexpr int kLostPeerSteps = 10;
+// The age past which a peer is lost, in the controller's time.
+inline double lost_peer_age_s(double step_s) { return kLostPeerSteps * step_s; }
 
 struct PeerState {
   int id = 0;

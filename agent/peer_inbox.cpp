@@ -52,9 +52,7 @@ std::vector<LinkSummary> link_summaries(const std::vector<PeerInbox>& inboxes) {
   for (const PeerInbox& inbox : inboxes) {
     for (const auto& [link, counts] : inbox.model().counts()) sum[link] += counts;
   }
-  std::vector<LinkSummary> out;
-  for (const auto& [link, counts] : sum) out.push_back({link.first, link.second, counts});
-  return out;
+  return erc::link_summaries(sum);
 }
 
 }  // namespace erc::agent

@@ -58,7 +58,7 @@ std::vector<PeerState> PeerTable::known_peers(std::int64_t step, double step_s, 
 }
 
 double forget_peer_after_s(const ControllerParams& params, double step_s) {
-  return params.remember_peers ? std::numeric_limits<double>::infinity() : kLostPeerSteps * step_s;
+  return params.remember_peers ? std::numeric_limits<double>::infinity() : lost_peer_age_s(step_s);
 }
 
 bool PeerTable::heard_from_all() const {

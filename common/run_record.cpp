@@ -291,6 +291,12 @@ LossEvent loss_of(const Fields& f) {
 
 }  // namespace
 
+std::vector<LinkSummary> link_summaries(const std::map<std::pair<int, int>, faults::LinkCounts>& counts) {
+  std::vector<LinkSummary> out;
+  for (const auto& [link, c] : counts) out.push_back({link.first, link.second, c});
+  return out;
+}
+
 void write_csv_header(std::ostream& out) {
   out << "robot,step,t,px,py,pz,vx,vy,vz,ux,uy,uz,mode,kappa,leader\n";
 }

@@ -7,9 +7,11 @@
 #include <fstream>
 #include <iosfwd>
 #include <limits>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/fault_model.h"
@@ -78,6 +80,9 @@ struct LinkSummary {
   int to = 0;
   faults::LinkCounts counts;
 };
+
+// Per-link counts (common/fault_model.h, keyed by (from, to)) as summary rows, sorted by link.
+std::vector<LinkSummary> link_summaries(const std::map<std::pair<int, int>, faults::LinkCounts>& counts);
 
 // A robot whose agent fell silent for run.agent_timeout_s: from `step` on it stood braked in the
 // world, an obstacle to the others, until an agent (a restarted one) took it over again.

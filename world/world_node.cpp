@@ -154,9 +154,7 @@ class WorldNode {
     if (link_faults_) {
       for (const auto& [link, counts] : link_faults_->counts()) sum[link] += counts;
     }
-    std::vector<LinkSummary> out;
-    for (const auto& [link, counts] : sum) out.push_back({link.first, link.second, counts});
-    return out;
+    return link_summaries(sum);
   }
 
   void on_command(const Command& wire) {
