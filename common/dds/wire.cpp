@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "common/dds/dds_node.h"
 
@@ -274,6 +275,63 @@ LinkReportMessage from_wire(const msg::LinkReport& m) {
     e.counts.partitioned = c.partitioned();
     e.age_s = c.age_s();
     out.links.push_back(e);
+  }
+  return out;
+}
+
+msg::FaultControl to_wire(const FaultControlMessage& m) {
+  msg::FaultControl out;
+  out.header(header_to_wire(m.header));
+  out.revision(m.revision);
+  out.change(m.change.substr(0, 256));
+  if (m.network_yaml.size() > 16384) {
+    throw std::length_error("live faults: " + std::to_string(m.network_yaml.size()) +
+                            " characters of network faults, at most 16384 fit a control message");
+  }
+  out.network_yaml(m.network_yaml);
+  for (const LiveFaultLine& l : m.active) {
+    if (out.active().size() == 64) break;
+    msg::LiveFault f;
+    f.what(l.what.substr(0, 200));
+    f.at_s(l.at_s);
+    f.until_s(l.until_s);
+    out.active().push_back(f);
+  }
+  const std::size_t first = m.processes.size() > 16 ? m.processes.size() - 16 : 0;
+  for (std::size_t i = first; i < m.processes.size(); ++i) {
+    const LiveProcessCommand& c = m.processes[i];
+    msg::ProcessCommand p;
+    p.command_id(c.command_id);
+    p.robot_id(c.target);
+    p.incarnation(c.incarnation);
+    p.action(c.action == ProcessAction::kKill    ? msg::PROCESS_KILL
+             : c.action == ProcessAction::kPause ? msg::PROCESS_PAUSE
+                                                 : msg::PROCESS_RESTART);
+    p.for_s(c.for_s);
+    out.processes().push_back(p);
+  }
+  return out;
+}
+
+FaultControlMessage from_wire(const msg::FaultControl& m) {
+  FaultControlMessage out;
+  out.header = header_from_wire(m.header());
+  out.revision = m.revision();
+  out.change = m.change().to_string();
+  out.network_yaml = m.network_yaml();
+  for (const msg::LiveFault& f : m.active()) out.active.push_back(LiveFaultLine{f.what().to_string(), f.at_s(), f.until_s()});
+  for (const msg::ProcessCommand& p : m.processes()) {
+    LiveProcessCommand c{p.command_id(), p.robot_id(), p.incarnation(), ProcessAction::kKill, p.for_s()};
+    if (p.action() == msg::PROCESS_KILL) {
+      c.action = ProcessAction::kKill;
+    } else if (p.action() == msg::PROCESS_PAUSE) {
+      c.action = ProcessAction::kPause;
+    } else if (p.action() == msg::PROCESS_RESTART) {
+      c.action = ProcessAction::kRestart;
+    } else {
+      continue;
+    }
+    out.processes.push_back(c);
   }
   return out;
 }

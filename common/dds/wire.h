@@ -10,6 +10,7 @@
 #include "common/dynamics.h"
 #include "common/geometry.h"
 #include "common/run_record.h"
+#include "common/scenario.h"
 #include "idl/erc_msgs.h"
 
 namespace erc::dds {
@@ -97,6 +98,29 @@ struct LinkReportMessage {
   std::vector<LinkEntry> links;  // at most 256 go on the wire
 };
 
+// erc/fault_control (erc-fault's live faults, as a whole; the highest revision counts)
+inline constexpr const char* kFaultControlTopic = "erc/fault_control";
+struct LiveProcessCommand {
+  std::uint32_t command_id = 0;
+  int target = 0;  // robot id or faults::kWorld
+  std::uint64_t incarnation = 0;
+  ProcessAction action = ProcessAction::kKill;
+  double for_s = 0.0;
+};
+struct LiveFaultLine {
+  std::string what;
+  double at_s = 0.0;
+  double until_s = -1.0;  // < 0: until cleared
+};
+struct FaultControlMessage {
+  Header header;
+  std::uint32_t revision = 0;
+  std::string change;        // cut to 256 characters on the wire
+  std::string network_yaml;  // a `faults:` mapping; at most 16384 characters (longer: an error)
+  std::vector<LiveFaultLine> active;           // at most 64 go on the wire
+  std::vector<LiveProcessCommand> processes;   // the newest 16 go on the wire
+};
+
 Vec3 from_wire(const msg::Vector3& v);
 msg::Vector3 to_wire(const Vec3& v);
 Mode mode_from_wire(std::uint8_t code);  // unknown codes: Mode::kNone
@@ -108,6 +132,8 @@ msg::RangeScan to_wire(const ScanMessage& m);
 msg::Command to_wire(const CommandMessage& m);
 msg::WorldStatus to_wire(const StatusMessage& m);
 msg::LinkReport to_wire(const LinkReportMessage& m);
+// Throws std::length_error when network_yaml does not fit the wire.
+msg::FaultControl to_wire(const FaultControlMessage& m);
 
 StateMessage from_wire(const msg::RobotState& m);
 OdometryMessage from_wire(const msg::Odometry& m);
@@ -116,6 +142,8 @@ ScanMessage from_wire(const msg::RangeScan& m);
 CommandMessage from_wire(const msg::Command& m);
 StatusMessage from_wire(const msg::WorldStatus& m);
 LinkReportMessage from_wire(const msg::LinkReport& m);
+// Unknown process actions are dropped.
+FaultControlMessage from_wire(const msg::FaultControl& m);
 
 // Whether a body or command can be used at all (no NaN, no infinity).
 bool finite(const BodyState& body);

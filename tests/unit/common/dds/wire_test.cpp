@@ -208,5 +208,41 @@ TEST(HeaderStamper, SeqCountsPerStamperFromOne) {
   EXPECT_LE(a.stamp_ns, b.stamp_ns);
 }
 
+TEST(Wire, FaultControlRoundTrip) {
+  FaultControlMessage m;
+  m.header = {7, 3, 120, 99};
+  m.revision = 4;
+  m.change = "partition [0, 1] | [2, 3, 4] from 12.00 s";
+  m.network_yaml = "seed: 1\npartitions:\n  - {groups: [[0, 1], [2, 3, 4]], at_s: 12, until_s: null}\n";
+  m.active = {{"partition [0, 1] | [2, 3, 4]", 12.0, -1.0}};
+  m.processes = {{1, 2, 55, ProcessAction::kPause, 2.0}, {2, -1, 9, ProcessAction::kKill, 0.0}};
+  const FaultControlMessage back = from_wire(to_wire(m));
+  EXPECT_EQ(back.header.incarnation, 7u);
+  EXPECT_EQ(back.revision, 4u);
+  EXPECT_EQ(back.change, m.change);
+  EXPECT_EQ(back.network_yaml, m.network_yaml);
+  ASSERT_EQ(back.active.size(), 1u);
+  EXPECT_EQ(back.active[0].what, m.active[0].what);
+  EXPECT_EQ(back.active[0].until_s, -1.0);
+  ASSERT_EQ(back.processes.size(), 2u);
+  EXPECT_EQ(back.processes[0].target, 2);
+  EXPECT_EQ(back.processes[0].incarnation, 55u);
+  EXPECT_EQ(back.processes[0].action, ProcessAction::kPause);
+  EXPECT_EQ(back.processes[0].for_s, 2.0);
+  EXPECT_EQ(back.processes[1].target, -1);
+  EXPECT_EQ(back.processes[1].action, ProcessAction::kKill);
+}
+
+TEST(Wire, FaultControlKeepsTheNewestCommandsAndRefusesOversizedFaults) {
+  FaultControlMessage m;
+  for (std::uint32_t i = 1; i <= 20; ++i) m.processes.push_back({i, 0, 1, ProcessAction::kKill, 0.0});
+  const FaultControlMessage back = from_wire(to_wire(m));
+  ASSERT_EQ(back.processes.size(), 16u);
+  EXPECT_EQ(back.processes.front().command_id, 5u);
+  EXPECT_EQ(back.processes.back().command_id, 20u);
+  m.network_yaml.assign(16385, 'x');
+  EXPECT_THROW(to_wire(m), std::length_error);
+}
+
 }  // namespace
 }  // namespace erc::dds
