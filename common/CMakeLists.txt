@@ -9,6 +9,7 @@ add_library(erc_core STATIC
   lockstep.cpp
   fault_model.cpp
   process_faults.cpp
+  process_signals.cpp
   log.cpp)
 add_library(erc::core ALIAS erc_core)
 target_include_directories(erc_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -1082,6 +1082,32 @@ Scenario load_scenario(const std::string& path, const Overrides& overrides) {
   return load_document(yaml::parse_file(path), path, overrides);
 }
 
+namespace {
+const Key& faults_key() {
+  for (const Key& k : description()) {
+    if (k.key == "faults") return k;
+  }
+  throw std::logic_error("the key table has no faults section");
+}
+}  // namespace
+
+std::string faults_yaml(const Scenario& s) {
+  std::string out;
+  write_keys({faults_key()}, s, "", out);
+  return out;
+}
+
+FaultSpec read_faults_yaml(const Scenario& scenario, const std::string& yaml_text, const std::string& origin) {
+  const Node root = yaml::parse_document(yaml_text, origin);
+  if (root.kind == Node::Kind::kNull) return {};
+  if (root.kind != Node::Kind::kMap) fail(root.loc, "(top level)", "a mapping with a faults section", describe(root));
+  Scenario s = scenario;
+  s.faults = {};
+  const MapView top(root, "", {"faults"});
+  read_key(faults_key(), top, s);
+  return s.faults;
+}
+
 std::string to_yaml(const Scenario& s) {
   std::string out;
   write_keys(description(), s, "", out);

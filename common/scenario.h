@@ -220,6 +220,13 @@ Scenario load_scenario_text(const std::string& yaml_text, const std::string& ori
 // The resolved scenario as YAML that load_scenario_text accepts and that gives the same run.
 std::string to_yaml(const Scenario& scenario);
 
+// The `faults:` section of `scenario` alone, as to_yaml writes it ("" when it has none).
+std::string faults_yaml(const Scenario& scenario);
+// Reads a document holding only a `faults:` section (as faults_yaml writes it) for the robots
+// of `scenario`, with the checks of a scenario file; `origin` names it in errors. Throws
+// ScenarioError. (Live faults travel in this form: one syntax for planned and live faults.)
+FaultSpec read_faults_yaml(const Scenario& scenario, const std::string& yaml_text, const std::string& origin);
+
 // The keys that differ between two scenarios, one "KEY: A vs B" line each, in file order;
 // empty when they give the same run.
 std::vector<std::string> scenario_differences(const Scenario& a, const Scenario& b);

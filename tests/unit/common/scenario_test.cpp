@@ -1181,6 +1181,35 @@ TEST(ScenarioFaults, OverridesReachIntoTheLists) {
   EXPECT_NE(to_yaml(a).find("faults:"), std::string::npos);  // a non-default seed is written
 }
 
+TEST(ScenarioFaults, TheFaultsSectionAloneGoesThereAndBack) {
+  const Scenario s = load(kFaultsBase + R"(faults:
+  seed: 3
+  network: [{from: 0, to: "*", loss: 0.25, at_s: 4}]
+  partitions: [{groups: [[0], [1, 2]], at_s: 5, until_s: 8}]
+)");
+  const std::string text = faults_yaml(s);
+  EXPECT_EQ(text.rfind("faults:\n", 0), 0u) << text;
+  EXPECT_EQ(text.find("robots"), std::string::npos) << text;
+  Scenario plain = load(kFaultsBase);
+  EXPECT_EQ(faults_yaml(plain), "");
+  plain.faults = read_faults_yaml(plain, text, "live");
+  EXPECT_TRUE(scenario_differences(s, plain).empty());
+  EXPECT_TRUE(read_faults_yaml(plain, "", "live").empty());
+}
+
+TEST(ScenarioFaults, AFaultsSectionAloneIsCheckedAgainstTheRobots) {
+  const Scenario s = load(kFaultsBase);
+  try {
+    read_faults_yaml(s, "faults:\n  network: [{from: 7, to: 0, loss: 0.1}]\n", "live");
+    FAIL() << "robot 7 accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("live:2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("7"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_faults_yaml(s, "robots: {count: 2}\n", "live"), ScenarioError);
+  EXPECT_THROW(read_faults_yaml(s, "- 1\n", "live"), ScenarioError);
+}
+
 struct FaultErrorCase {
   const char* name;
   std::string faults;

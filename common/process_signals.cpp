@@ -1,0 +1,78 @@
+#include "common/process_signals.h"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace erc {
+namespace {
+
+// After fork() in a threaded process only async-signal-safe calls are allowed: these are.
+void close_inherited_descriptors() {
+  if (close_range(3, ~0U, 0) == 0) return;
+  const long max_fd = sysconf(_SC_OPEN_MAX);
+  for (long fd = 3; fd < (max_fd > 0 ? max_fd : 1024); ++fd) close(static_cast<int>(fd));
+}
+
+void sleep_wall(double wall_s) {
+  if (!(wall_s > 0)) return;
+  timespec t{static_cast<time_t>(wall_s), static_cast<long>((wall_s - std::floor(wall_s)) * 1e9)};
+  while (nanosleep(&t, &t) != 0 && errno == EINTR) {}
+}
+
+}  // namespace
+
+void carry_out_on_self(ProcessAction action, double wall_s, const std::vector<std::string>& restart_argv) {
+  switch (action) {
+    case ProcessAction::kKill:
+      raise(SIGKILL);
+      break;
+    case ProcessAction::kPause: {
+      const pid_t self = getpid();
+      const pid_t waker = fork();
+      if (waker < 0) throw std::runtime_error(std::string("pause: fork: ") + std::strerror(errno));
+      if (waker == 0) {
+        close_inherited_descriptors();
+        sleep_wall(wall_s);
+        kill(self, SIGCONT);
+        _exit(0);
+      }
+      raise(SIGSTOP);
+      while (waitpid(waker, nullptr, 0) < 0 && errno == EINTR) {}
+      return;
+    }
+    case ProcessAction::kRestart: {
+      if (restart_argv.empty()) throw std::invalid_argument("restart: no command to start again");
+      // Built before fork: the child may not allocate.
+      std::vector<char*> args;
+      for (const std::string& a : restart_argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      const pid_t next = fork();
+      if (next < 0) throw std::runtime_error(std::string("restart: fork: ") + std::strerror(errno));
+      if (next == 0) {
+        close_inherited_descriptors();
+        sleep_wall(wall_s);
+        execv(args[0], args.data());
+        _exit(127);
+      }
+      raise(SIGKILL);
+      break;
+    }
+  }
+}
+
+std::vector<ProcessFault> faults_due(const std::vector<ProcessFault>& faults, int target, double before_s, double now_s) {
+  std::vector<ProcessFault> due;
+  for (const ProcessFault& f : faults) {
+    if (f.target == target && before_s < f.at_s && f.at_s <= now_s) due.push_back(f);
+  }
+  return due;
+}
+
+}  // namespace erc

@@ -1,0 +1,30 @@
+// Process faults carried out on real processes: the process meant does it to itself, with real
+// signals, at the moment its own clock says (a scheduled fault's simulated time, or a live
+// command's arrival). So a fault needs no access to the host the process runs on, and it lands
+// at the right simulated time whatever the start-up took.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/scenario.h"
+
+namespace erc {
+
+// Carries out `action` on the calling process:
+// - kill: SIGKILL, now.
+// - pause: a small waker process is forked to send SIGCONT after `wall_s`, then SIGSTOP; returns
+//   once continued (the waker reaped).
+// - restart: a process is forked that, after `wall_s`, starts `restart_argv` (argv[0] a path)
+//   in its place; then SIGKILL. The new process is a new incarnation with the same arguments.
+// The forked processes close every inherited descriptor but stdin/stdout/stderr first, so that
+// no socket or lock of the dying process outlives it. Returns only for pause.
+void carry_out_on_self(ProcessAction action, double wall_s, const std::vector<std::string>& restart_argv);
+
+// The scheduled process faults of `target` (a robot id or faults::kWorld) that a process seeing
+// its simulated time go from `before_s` to `now_s` must carry out: those with before_s < at_s <=
+// now_s. A process that starts after a fault's time (a restarted one: before_s is then its first
+// time) never carries it out.
+std::vector<ProcessFault> faults_due(const std::vector<ProcessFault>& faults, int target, double before_s, double now_s);
+
+}  // namespace erc
