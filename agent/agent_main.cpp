@@ -1,6 +1,7 @@
 #include "agent/agent_main.h"
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -46,7 +47,12 @@ int agent_main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     const Scenario scenario = load_scenario(scenario_path, overrides);
-    return run_agent_node(scenario, {domain, profiles, robot_id}, g_stop);
+    // A restart (a process fault) runs this program again with the same arguments.
+    std::vector<std::string> restart_argv(argv, argv + argc);
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) restart_argv[0] = self.string();
+    return run_agent_node(scenario, {domain, profiles, robot_id, restart_argv}, g_stop);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

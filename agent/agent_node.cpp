@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -14,9 +15,11 @@
 #include "agent/peer_table.h"
 #include "common/dds/dds_node.h"
 #include "common/dds/fault_transport.h"
+#include "common/dds/live_faults.h"
 #include "common/dynamics.h"
 #include "common/dds/wire.h"
 #include "common/lockstep.h"
+#include "common/process_signals.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
 namespace erc::agent {
@@ -30,11 +33,12 @@ std::vector<int> swarm_ids(const Scenario& s) {
   return ids;
 }
 
-// Realtime runs apply network faults to real datagrams; lockstep ones in simulated time
-// (PeerInbox), so their participants stay plain.
+// Realtime runs apply network faults to real datagrams, planned or set live by erc-fault, so
+// every realtime participant has the fault transport; lockstep ones apply the scenario's in
+// simulated time (PeerInbox), so their participants stay plain.
 std::shared_ptr<dds::LinkFaults> realtime_link_faults(const Scenario& s, int robot_id,
                                                       std::shared_ptr<std::atomic<double>> sim_time_s) {
-  if (s.run.clock != ClockMode::kRealtime || s.faults.network.empty()) return nullptr;
+  if (s.run.clock != ClockMode::kRealtime) return nullptr;
   return std::make_shared<dds::LinkFaults>(
       s.faults.network, robot_id, dds::endpoint_by_participant_id(s),
       [sim_time_s] { return sim_time_s->load(); }, s.run.time_scale);
@@ -45,6 +49,7 @@ class AgentNode {
   AgentNode(const Scenario& scenario, const AgentNodeOptions& options)
       : scenario_(scenario),
         id_(options.robot_id),
+        restart_argv_(options.restart_argv),
         lockstep_(scenario.run.clock == ClockMode::kLockstep),
         schedule_(scenario),
         controller_(make_controller(make_context(scenario, options.robot_id))),
@@ -77,7 +82,7 @@ class AgentNode {
 
   int run(const std::atomic<bool>& stop) {
     const int rc = lockstep_ ? run_lockstep(stop) : run_realtime(stop);
-    if (links_writer_) {
+    if (reporting_links()) {
       report_links(true);  // the world waits for it before its summary
       if (!links_writer_->wait_for_acknowledgments(1.0)) spdlog::warn("the world did not acknowledge the final link report");
     }
@@ -232,6 +237,7 @@ class AgentNode {
     BodyState body;
     bool have_state = false;
     bool reported_startup = false;
+    std::optional<double> time_seen;  // simulated time of the newest odometry this process saw
   };
 
   int run_realtime(const std::atomic<bool>& stop) {
@@ -253,7 +259,16 @@ class AgentNode {
     switch (event) {
       case RealtimeEvent::kEnded:
         return RealtimeState::kEnded;
-      case RealtimeEvent::kNewStep:
+      case RealtimeEvent::kNewStep: {
+        // Scheduled process faults land at their simulated time; a restarted agent starts after
+        // its own restart's time and so does not carry it out again.
+        const double t = static_cast<double>(loop.body_step) * scenario_.step_s;
+        if (loop.time_seen) {
+          for (const ProcessFault& f : faults_due(scenario_.faults.processes, id_, *loop.time_seen, t)) {
+            carry_out(f.action, f.for_s, "faults.processes");
+          }
+        }
+        loop.time_seen = t;
         loop.last_odometry = Clock::now();
         publish_state(loop.body_step, loop.body);
         if (!may_command()) return state;
@@ -261,6 +276,7 @@ class AgentNode {
         report_step_ = loop.body_step;
         maybe_report_links();
         return RealtimeState::kRunning;
+      }
       case RealtimeEvent::kRepeatedStep:
         // The world repeats a step while it waits for commands (the start). Best effort sends a
         // command once: if it left before this writer had matched the world's reader, it is
@@ -315,12 +331,35 @@ class AgentNode {
         }
         return true;
       });
+      note_stale_peers(step);
       // A late peer's state is older than our own by whole steps: the controller's age.
       obs = make_observation(step, loop.body, scan_->points, scan_->robot_points,
                              peers_.known_peers(step, scenario_.step_s, forget_after_s_));
     }
     last_ = controller_->compute(obs);
     publish_command(step, last_);
+  }
+
+  // Says when a peer's newest state falls behind this robot's step by more than half the lost
+  // age (the controller then extrapolates it; at the lost age it counts as lost), and when it is
+  // heard again: the robot's own view of a peer that hangs or is cut off. Under mutex_.
+  void note_stale_peers(std::int64_t step) {
+    constexpr int kStaleSteps = kLostPeerSteps / 2;
+    for (int peer : peers_.peer_ids()) {
+      const PeerSample* s = peers_.latest(peer);
+      if (s == nullptr) continue;
+      const std::int64_t behind = step - s->step;
+      const bool stale = behind > kStaleSteps;
+      if (stale == stale_peers_.count(peer) > 0) continue;
+      if (stale) {
+        stale_peers_.insert(peer);
+        spdlog::info("peer {} stale at t = {:.2f} s: its newest state is {:.2f} s old", peer,
+                     static_cast<double>(step) * scenario_.step_s, static_cast<double>(behind) * scenario_.step_s);
+      } else {
+        stale_peers_.erase(peer);
+        spdlog::info("peer {} heard again at t = {:.2f} s", peer, static_cast<double>(step) * scenario_.step_s);
+      }
+    }
   }
 
   bool world_silent(const RealtimeLoop& loop) const {
@@ -333,10 +372,27 @@ class AgentNode {
 
   double period_s() const { return scenario_.step_s / scenario_.run.time_scale; }
 
+  bool reporting_links() const {
+    return links_writer_ && (!scenario_.faults.network.empty() || (live_faults_ && live_faults_->changed()));
+  }
+
+  // A process fault meant for this agent, from the scenario or from erc-fault.
+  void carry_out(ProcessAction action, double for_s, const char* source) {
+    spdlog::warn("{}: {} of this agent at t = {:.2f} s{}", source, to_string(action), sim_time_s_->load(),
+                 action == ProcessAction::kKill ? "" : fmt::format(" for {:.2f} s", for_s));
+    spdlog::default_logger()->flush();
+    carry_out_on_self(action, for_s / scenario_.run.time_scale, restart_argv_);
+    if (action == ProcessAction::kPause) spdlog::info("resumed after a pause of {:.2f} s", for_s);
+  }
+  void on_live_faults(const dds::LiveFaultChange& c) {
+    spdlog::info("live faults, revision {}: {}", c.revision, c.change);
+    for (const dds::LiveProcessCommand& command : c.mine) carry_out(command.action, command.for_s, "erc-fault");
+  }
+
   // Under network faults: what this robot's incoming links delivered and how old its newest
   // state of each peer is, twice a second (erc/links), for the world's summary and the monitor.
   void maybe_report_links() {
-    if (!links_writer_ || Clock::now() - last_report_ < std::chrono::milliseconds(500)) return;
+    if (!reporting_links() || Clock::now() - last_report_ < std::chrono::milliseconds(500)) return;
     report_links(false);
   }
   void report_links(bool final) {
@@ -394,6 +450,7 @@ class AgentNode {
 
   const Scenario& scenario_;
   int id_;
+  std::vector<std::string> restart_argv_;
   bool lockstep_;
   LockstepSchedule schedule_;
   std::unique_ptr<Controller> controller_;
@@ -404,7 +461,8 @@ class AgentNode {
   // has passed it.
   PeerInbox inbox_;
   PeerTable heard_;
-  std::map<int, std::int64_t> fed_step_;  // by peer: the step of the last state put in the inbox
+  std::map<int, std::int64_t> fed_step_;
+  std::set<int> stale_peers_;  // realtime: peers whose newest state is well behind  // by peer: the step of the last state put in the inbox
   double forget_after_s_;
   // Realtime with network faults: the fault transport's model of this robot's incoming links,
   // on the run's simulated time (the newest odometry's).
@@ -422,9 +480,9 @@ class AgentNode {
   dds::Participant participant_;
   dds::Writer<msg::RobotState, msg::RobotStatePubSubType> state_writer_;
   dds::Writer<msg::Command, msg::CommandPubSubType> command_writer_;
-  // Only under network faults: erc/links.
+  // Under network faults, planned or (realtime) live: erc/links.
   std::unique_ptr<dds::Writer<msg::LinkReport, msg::LinkReportPubSubType>> links_writer_ =
-      scenario_.faults.network.empty()
+      scenario_.faults.network.empty() && lockstep_
           ? nullptr
           : std::make_unique<dds::Writer<msg::LinkReport, msg::LinkReportPubSubType>>(participant_, dds::kLinksTopic,
                                                                                       "lockstep_writer");
@@ -436,6 +494,11 @@ class AgentNode {
   dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_reader_;
   dds::Reader<msg::RangeScan, msg::RangeScanPubSubType> scan_reader_;
   dds::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> status_reader_;
+  std::unique_ptr<dds::LiveFaultReceiver> live_faults_ =
+      lockstep_ ? nullptr
+                : std::make_unique<dds::LiveFaultReceiver>(
+                      participant_, scenario_, id_, incarnation_, link_faults_,
+                      [this](const dds::LiveFaultChange& c) { on_live_faults(c); });
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <string>
+#include <vector>
 
 #include "common/scenario.h"
 
@@ -13,6 +14,7 @@ struct AgentNodeOptions {
   int domain_id = 0;
   std::string profiles_file;
   int robot_id = 0;
+  std::vector<std::string> restart_argv;  // to start this agent again (a restart fault)
 };
 
 // Throws std::invalid_argument, naming the scenario's ids, if `robot_id` is not among them.

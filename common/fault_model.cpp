@@ -92,6 +92,13 @@ const char* to_string(DropCause cause) {
   return "?";
 }
 
+NetworkFaults with_live(const NetworkFaults& planned, const NetworkFaults& live) {
+  NetworkFaults out = planned;
+  out.links.insert(out.links.end(), live.links.begin(), live.links.end());
+  out.partitions.insert(out.partitions.end(), live.partitions.begin(), live.partitions.end());
+  return out;
+}
+
 void validate(const NetworkFaults& faults) {
   for (std::size_t i = 0; i < faults.links.size(); ++i) {
     const LinkRule& r = faults.links[i];

@@ -82,6 +82,10 @@ struct NetworkFaults {
   bool empty() const { return links.empty() && partitions.empty(); }
 };
 
+// The faults while `live` ones (set on a running swarm) apply on top of the `planned` ones: both
+// rule lists and both partition lists, with the planned seed.
+NetworkFaults with_live(const NetworkFaults& planned, const NetworkFaults& live);
+
 // Throws std::invalid_argument naming the first bad field (e.g. "links[1].loss: expected a
 // probability in [0, 1], found 1.5"). The scenario loader reports the same with file and line.
 void validate(const NetworkFaults& faults);

@@ -14,6 +14,9 @@
 
 #include "common/dds/dds_node.h"
 #include "common/dds/fault_transport.h"
+#include "common/dds/live_faults.h"
+#include "common/process_faults.h"
+#include "common/process_signals.h"
 #include "common/dds/wire.h"
 #include "common/lockstep.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -55,7 +58,8 @@ class WorldNode {
         odometry_stamper_(incarnation_),
         scan_stamper_(incarnation_),
         status_stamper_(incarnation_),
-        link_faults_(scenario.run.clock == ClockMode::kRealtime && !scenario.faults.network.empty()
+        // Realtime: always, so that erc-fault can set faults on the running swarm.
+        link_faults_(scenario.run.clock == ClockMode::kRealtime
                          ? std::make_shared<dds::LinkFaults>(
                                scenario.faults.network, faults::kWorld, dds::endpoint_by_participant_id(scenario),
                                [this] { return sim_time_s_.load(); }, scenario.run.time_scale)
@@ -92,10 +96,20 @@ class WorldNode {
     summary.wall_time_s = seconds_since(wall_start);
     summary.startup_wall_s = std::chrono::duration<double>(started_ - wall_start).count();
     publish_status(dds::WorldPhase::kEnded);
-    if (!scenario_.faults.network.empty()) {
+    const bool live = live_faults_ && live_faults_->changed();
+    if (!scenario_.faults.network.empty() || live) {
       summary.faults = faults::FaultModel(scenario_.faults.network).schedule();
       summary.links = collect_links();
     }
+    if (scenario_.run.clock == ClockMode::kRealtime) {  // where agents carry out process faults
+      for (const faults::FaultEvent& e : process_fault_events(scenario_.faults.processes)) {
+        if (e.t_s <= world_.time_s()) summary.faults.push_back(e);
+      }
+      std::lock_guard<std::mutex> lock(inbox_.mutex);
+      summary.faults.insert(summary.faults.end(), live_events_.begin(), live_events_.end());
+    }
+    std::stable_sort(summary.faults.begin(), summary.faults.end(),
+                     [](const faults::FaultEvent& a, const faults::FaultEvent& b) { return a.t_s < b.t_s; });
     if (recorder) recorder->finish(summary);
     if (!options_.summary_path.empty()) write_file_atomically(options_.summary_path, to_json(summary));
     // Say it again while the agents and best-effort monitors read it, before the participant
@@ -115,6 +129,24 @@ class WorldNode {
   const std::string& reader_profile() const {
     static const std::string lockstep = "lockstep_reader", realtime = "realtime_reader";
     return scenario_.run.clock == ClockMode::kLockstep ? lockstep : realtime;
+  }
+
+  // erc-fault's changes are fault events at the world's time; a kill meant for the world is
+  // carried out (the agents then find the world lost).
+  void on_live_faults(const dds::LiveFaultChange& c) {
+    const double t = sim_time_s_.load();
+    spdlog::info("live faults, revision {} at t = {:.2f} s: {}", c.revision, t, c.change);
+    {
+      std::lock_guard<std::mutex> lock(inbox_.mutex);
+      live_events_.push_back({t, "live: " + c.change});
+    }
+    for (const dds::LiveProcessCommand& command : c.mine) kill_self("erc-fault", command.action);
+  }
+  void kill_self(const char* source, ProcessAction action) {
+    if (action != ProcessAction::kKill) return;  // only a kill is meant for the world
+    spdlog::warn("{}: kill of the world at t = {:.2f} s", source, sim_time_s_.load());
+    spdlog::default_logger()->flush();
+    carry_out_on_self(ProcessAction::kKill, 0.0, {});
   }
 
   void on_links(const msg::LinkReport& wire) {
@@ -408,6 +440,9 @@ class WorldNode {
       for (int i : silent) set_lost(i, true);
       if (world_.outcome() != Outcome::kRunning) break;  // every robot lost
       world_.advance(commands);
+      for (const ProcessFault& f : faults_due(scenario_.faults.processes, faults::kWorld, sim_time_s_.load(), world_.time_s())) {
+        kill_self("faults.processes", f.action);
+      }
       sim_time_s_.store(world_.time_s());
       for (const StepRow& row : world_.rows()) robots_braked_ += row.braking ? 1 : 0;
       {
@@ -450,11 +485,17 @@ class WorldNode {
   std::map<std::pair<int, std::uint64_t>, dds::LinkReportMessage> link_reports_;  // by (robot, incarnation)
   dds::Reader<Command, CommandPubSubType> commands_;  // last: callbacks use the members above
   std::unique_ptr<dds::Reader<msg::LinkReport, msg::LinkReportPubSubType>> links_ =
-      scenario_.faults.network.empty()
+      scenario_.faults.network.empty() && scenario_.run.clock == ClockMode::kLockstep
           ? nullptr
           : std::make_unique<dds::Reader<msg::LinkReport, msg::LinkReportPubSubType>>(
                 participant_, dds::kLinksTopic, "lockstep_reader",
                 [this](const msg::LinkReport& m, const dds::fdds::SampleInfo&) { on_links(m); });
+  std::vector<faults::FaultEvent> live_events_;  // erc-fault's changes, at the world's time (inbox_.mutex)
+  std::unique_ptr<dds::LiveFaultReceiver> live_faults_ =
+      scenario_.run.clock == ClockMode::kLockstep
+          ? nullptr
+          : std::make_unique<dds::LiveFaultReceiver>(participant_, scenario_, faults::kWorld, incarnation_, link_faults_,
+                                                     [this](const dds::LiveFaultChange& c) { on_live_faults(c); });
   std::vector<Clock::time_point> lost_at_;  // by robot index: when the node declared it lost
   Clock::time_point last_progress_{};
   Clock::time_point started_{};

@@ -2,6 +2,7 @@
 // forwards Ctrl-C, and leaves no process behind.
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -155,9 +156,9 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  if (!scenario.faults.processes.empty()) {
-    spdlog::warn("faults.processes: {} process fault(s) not carried out: only erc-sim and erc-experiment "
-                 "--inprocess act on them so far; network faults do apply",
+  if (!scenario.faults.processes.empty() && scenario.run.clock == erc::ClockMode::kLockstep) {
+    spdlog::warn("faults.processes: {} process fault(s) not carried out: a lockstep swarm waits for every "
+                 "agent at every step; run it with --clock realtime, or simulated (erc-sim)",
                  scenario.faults.processes.size());
   }
   const std::string world_bin = program_path(ERC_WORLD_BIN);
@@ -199,6 +200,10 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   }
+
+  // A restarted agent (a process fault) is started by a process its dying predecessor forked:
+  // as the subreaper, this launcher becomes its parent, waits for it and stops it at the end.
+  prctl(PR_SET_CHILD_SUBREAPER, 1);
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -255,13 +260,26 @@ int main(int argc, char** argv) {
   using Clock = std::chrono::steady_clock;
   std::optional<Clock::time_point> world_done;
   bool forwarded = false, terminated = false, killed = false, failed_start = false;
-  while (!children.empty()) {
+  auto planned_fault = [&](const std::string& name) {
+    for (const erc::ProcessFault& f : scenario.faults.processes) {
+      if (name == "erc-agent " + std::to_string(f.target) && f.action != erc::ProcessAction::kPause) return true;
+    }
+    return false;
+  };
+  while (true) {
     if (g_signal != 0 && !forwarded) {
       forwarded = true;
       kill(-group, SIGINT);  // the world writes its summary and ends the run for everyone
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid < 0) break;  // no child left, restarted ones included
+    if (pid > 0 && !children.count(pid)) {  // a restarted agent, adopted
+      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && !world_done && !forwarded) {
+        spdlog::error("a restarted agent (pid {}) {}", pid, describe(status));
+      }
+      continue;
+    }
     if (pid > 0) {
       const std::string name = children[pid];
       children.erase(pid);
@@ -272,6 +290,8 @@ int main(int argc, char** argv) {
         world_status = status;
         world_done = Clock::now();
         if (!WIFEXITED(status)) spdlog::error("erc-world {}", describe(status));
+      } else if (WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL && planned_fault(name)) {
+        spdlog::info("{} {} (faults.processes)", name, describe(status));
       } else if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && !world_done && !forwarded) {
         spdlog::error("{} {}", name, describe(status));
         // An agent that could not start (exit 2) fails the whole start at once. One that dies

@@ -1,0 +1,49 @@
+#include "common/dds/live_faults.h"
+
+#include <spdlog/spdlog.h>
+
+namespace erc::dds {
+
+LiveFaultReceiver::LiveFaultReceiver(Participant& participant, const Scenario& scenario, int self,
+                                     std::uint64_t incarnation, std::shared_ptr<LinkFaults> link_faults,
+                                     std::function<void(const LiveFaultChange&)> on_change)
+    : scenario_(scenario),
+      self_(self),
+      incarnation_(incarnation),
+      link_faults_(std::move(link_faults)),
+      on_change_(std::move(on_change)),
+      reader_(participant, kFaultControlTopic, "lockstep_reader",
+              [this](const msg::FaultControl& m, const fdds::SampleInfo&) { on_control(from_wire(m)); }) {}
+
+bool LiveFaultReceiver::changed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return revision_ > 0;
+}
+
+void LiveFaultReceiver::on_control(const FaultControlMessage& m) {
+  LiveFaultChange change;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (m.revision <= revision_) return;  // an older sample (a late joiner gets several)
+    try {
+      change.live = read_faults_yaml(scenario_, m.network_yaml, "live faults revision " + std::to_string(m.revision)).network;
+      if (link_faults_) link_faults_->replace(faults::with_live(scenario_.faults.network, change.live));
+    } catch (const std::exception& e) {
+      // erc-fault checks before it sends: this is a tool of another version or a forged sample.
+      spdlog::error("live faults refused: {}", e.what());
+      return;
+    }
+    revision_ = m.revision;
+    change.revision = m.revision;
+    change.change = m.change;
+    for (const LiveProcessCommand& c : m.processes) {
+      if (c.command_id <= last_command_) continue;
+      last_command_ = c.command_id;
+      change.commands.push_back(c);
+      if (c.target == self_ && c.incarnation == incarnation_) change.mine.push_back(c);
+    }
+  }
+  on_change_(change);
+}
+
+}  // namespace erc::dds
