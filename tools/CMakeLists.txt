@@ -19,7 +19,7 @@ add_dependencies(erc-launch erc-world erc-agent erc-monitor)
 
 # erc-monitor: the live dashboard (pure model + ncurses view + DDS edge).
 find_package(Curses REQUIRED)
-add_library(erc_monitor_core STATIC monitor/monitor_model.cpp)
+add_library(erc_monitor_core STATIC monitor/monitor_model.cpp monitor/network_view.cpp monitor/replay.cpp)
 add_library(erc::monitor_core ALIAS erc_monitor_core)
 target_link_libraries(erc_monitor_core PUBLIC erc::core)
 add_executable(erc-monitor monitor/erc_monitor.cpp monitor/dashboard.cpp)

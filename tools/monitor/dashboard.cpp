@@ -24,6 +24,10 @@ std::string fmt(const char* f, double x) {
   return buf;
 }
 
+std::string right(const std::string& text, std::size_t width) {
+  return text.size() >= width ? text : std::string(width - text.size(), ' ') + text;
+}
+
 const char* short_mode(Mode m) {
   return m == Mode::kFormation ? "formation" : m == Mode::kTailgating ? "tailgating" : "-";
 }
@@ -37,7 +41,8 @@ char spark(double v) {
 
 }  // namespace
 
-Dashboard::Dashboard(const Scenario* scenario) : scenario_(scenario) {
+Dashboard::Dashboard(const Scenario* scenario, std::string source)
+    : scenario_(scenario), source_(std::move(source)) {
   if (scenario_ != nullptr) {
     scene_ = std::make_unique<world::ObstacleScene>(scenario_->map.obstacles);
     x0_ = scenario_->map.x_min_m;
@@ -85,6 +90,7 @@ void Dashboard::wait_key_until(std::chrono::steady_clock::time_point deadline) {
       case 'q': case 'Q': quit_ = true; break;
       case 'p': case 'P': paused_ = !paused_; break;
       case 'm': case 'M': map_on_ = !map_on_; break;
+      case 'l': case 'L': links_on_ = !links_on_; break;
       case '?': case 'h': help_ = !help_; break;
       case KEY_RESIZE: raster_w_ = 0; break;
       default: break;
@@ -106,13 +112,24 @@ void Dashboard::render(const Snapshot& s) {
     if (s.status && s.status->phase == Phase::kEnded) phase += std::string(": ") + erc::to_string(s.status->outcome);
     for (char& c : phase) c = static_cast<char>(std::toupper(c));
     char line[256];
-    std::snprintf(line, sizeof line, " %s  %s  t %.2f s  step %ld  robots %d/%d  %s%s", scen.c_str(),
-                  clock, s.sim_time_s, static_cast<long>(s.step), s.robots_alive, s.robots_expected,
-                  phase.c_str(), paused_ ? "  PAUSED" : "");
+    std::snprintf(line, sizeof line, " %s  %s%s%s  t %.2f s  step %ld  robots %d/%d  %s%s", scen.c_str(),
+                  clock, source_.empty() ? "" : " ", source_.c_str(), s.sim_time_s, static_cast<long>(s.step),
+                  s.robots_alive, s.robots_expected, phase.c_str(), paused_ ? "  PAUSED" : "");
     attron(A_REVERSE);
     mvhline(y, 0, ' ', cols);
     mvaddnstr(y, 0, line, cols);
     attroff(A_REVERSE);
+    ++y;
+  }
+  // Network faults open now (only in runs that have any).
+  if (s.has_faults) {
+    const std::string label = " faults: ";
+    const std::size_t width = static_cast<std::size_t>(std::max(0, cols - static_cast<int>(label.size())));
+    const bool any = !s.faults_active.empty();
+    mvaddnstr(y, 0, label.c_str(), cols);
+    if (any) attron(COLOR_PAIR(kTailgatingC) | A_BOLD);
+    addnstr((any ? join_to_width(s.faults_active, width) : std::string("none open")).c_str(), static_cast<int>(width));
+    if (any) attroff(COLOR_PAIR(kTailgatingC) | A_BOLD);
     ++y;
   }
   // Swarm.
@@ -170,18 +187,19 @@ void Dashboard::render(const Snapshot& s) {
   mvaddnstr(y++, 0, "  id mode       kappa leader speed      x      y  age ms rate Hz  loss restarts", cols);
   attroff(A_BOLD);
   // The table first; the map gets what is left (at least 4 rows, or it is not drawn).
+  const bool below = map_on_ || links_on_;  // what the table leaves room for
   const int table_rows = std::min<int>(static_cast<int>(s.robots.size()),
-                                       std::max(1, bottom - y - (map_on_ ? 5 : 1)));
+                                       std::max(1, bottom - y - (below ? 5 : 1)));
   for (int i = 0; i < table_rows; ++i) {
     const RobotView& v = s.robots[i];
     char line[160];
     std::snprintf(line, sizeof line, "%4d %-10s %5s %6s %5s %6s %6s %7s %7s %5s %8d", v.id,
-                  v.alive ? short_mode(v.mode) : "LOST", fmt("%.2f", v.kappa).c_str(),
+                  !v.alive ? "LOST" : v.stale ? "STALE" : short_mode(v.mode), fmt("%.2f", v.kappa).c_str(),
                   v.leader >= 0 ? std::to_string(v.leader).c_str() : "-", fmt("%.2f", v.speed_mps).c_str(),
                   fmt("%.2f", v.position.x()).c_str(), fmt("%.2f", v.position.y()).c_str(),
                   fmt("%.0f", v.age_ms).c_str(), fmt("%.1f", v.rate_hz).c_str(),
                   fmt("%.1f%%", 100 * v.loss).c_str(), v.restarts);
-    const int colour = v.alive ? mode_colour(v.mode) : kAlarmC;
+    const int colour = v.alive && !v.stale ? mode_colour(v.mode) : kAlarmC;
     attron(COLOR_PAIR(colour));
     mvaddnstr(y++, 0, line, cols);
     attroff(COLOR_PAIR(colour));
@@ -189,20 +207,25 @@ void Dashboard::render(const Snapshot& s) {
   if (table_rows < static_cast<int>(s.robots.size())) {
     mvprintw(y++, 0, "  ... %d more robots", static_cast<int>(s.robots.size()) - table_rows);
   }
-  if (map_on_ && bottom - y >= 3) draw_map(s, y, bottom);
+  if (links_on_ && bottom - y >= 2) {
+    draw_links(s, y, bottom);
+  } else if (map_on_ && bottom - y >= 3) {
+    draw_map(s, y, bottom);
+  }
   // Events.
   const int first = static_cast<int>(s.events.size()) - events_rows;
   for (int i = 0; i < events_rows; ++i) {
     const int k = first + i;
     if (k < 0) continue;
     const Event& e = s.events[k];
-    const bool alarm = e.text.find("COLLISION") != std::string::npos || e.text.find("LOST") != std::string::npos;
+    const bool alarm = e.text.find("COLLISION") != std::string::npos || e.text.find("LOST") != std::string::npos ||
+                       e.text.find(" stale ") != std::string::npos;
     if (alarm) attron(COLOR_PAIR(kAlarmC) | A_BOLD);
     mvaddnstr(bottom + i, 0, (" " + fmt("%7.2f", e.sim_s) + " s  " + e.text).c_str(), cols);
     if (alarm) attroff(COLOR_PAIR(kAlarmC) | A_BOLD);
   }
   attron(A_DIM);
-  mvaddnstr(rows - 1, 0, " q quit  p pause  m map  ? help", cols);
+  mvaddnstr(rows - 1, 0, " q quit  p pause  m map  l links  ? help", cols);
   attroff(A_DIM);
   if (help_) draw_help();
   refresh();
@@ -270,15 +293,70 @@ void Dashboard::draw_map(const Snapshot& s, int top, int bottom) {
   }
 }
 
+// Rows receivers, columns senders (robots, then W the world); each cell the loss over the
+// receiver's last report interval ("--" nothing sent, XX cut) and the age of the newest state.
+void Dashboard::draw_links(const Snapshot& s, int top, int bottom) {
+  if (s.links.empty()) {
+    mvaddnstr(top, 0, " links: no link reports yet (erc/links: only runs with network faults)", COLS);
+    return;
+  }
+  const auto order = [](int a, int b) {  // robots by id, the world last
+    return (a == faults::kWorld) != (b == faults::kWorld) ? b == faults::kWorld : a < b;
+  };
+  std::vector<int> senders, receivers;
+  for (const LinkView& l : s.links) {
+    senders.push_back(l.from);
+    receivers.push_back(l.to);
+  }
+  for (std::vector<int>* v : {&senders, &receivers}) {
+    std::sort(v->begin(), v->end(), order);
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  const auto name = [](int id) { return id == faults::kWorld ? std::string("W") : std::to_string(id); };
+  const int cell = 12, label = 9;
+  const int columns = std::max(0, std::min<int>(static_cast<int>(senders.size()), (COLS - label) / cell));
+  attron(A_BOLD);
+  mvaddnstr(top, 0, " to\from", COLS);
+  for (int c = 0; c < columns; ++c) {
+    mvaddnstr(top, label + c * cell, right(name(senders[c]), 5).c_str(), cell);
+  }
+  attroff(A_BOLD);
+  const int rows = std::min<int>(static_cast<int>(receivers.size()), bottom - top - 1);
+  for (int r = 0; r < rows; ++r) {
+    const int y = top + 1 + r;
+    attron(A_BOLD);
+    mvaddnstr(y, 0, right(name(receivers[r]), 7).c_str(), label);
+    attroff(A_BOLD);
+    for (int c = 0; c < columns; ++c) {
+      const auto it = std::find_if(s.links.begin(), s.links.end(), [&](const LinkView& l) {
+        return l.to == receivers[r] && l.from == senders[c];
+      });
+      if (it == s.links.end()) continue;
+      const std::string loss = it->cut ? "XX" : std::isnan(it->loss_recent) ? "--" : fmt("%.0f%%", 100 * it->loss_recent);
+      const std::string age = it->age_s < 0 ? "-" : it->age_s < 10 ? fmt("%.2fs", it->age_s) : fmt("%.0fs", it->age_s);
+      char text[32];
+      std::snprintf(text, sizeof text, "%5s %6s", loss.c_str(), age.c_str());
+      const int colour = it->cut ? kAlarmC : (!std::isnan(it->loss_recent) && it->loss_recent > 0) ? kTailgatingC : kOkC;
+      attron(COLOR_PAIR(colour) | (it->cut ? A_BOLD : 0));
+      mvaddnstr(y, label + c * cell, text, cell);
+      attroff(COLOR_PAIR(colour) | (it->cut ? A_BOLD : 0));
+    }
+  }
+}
+
 void Dashboard::draw_help() {
   const char* lines[] = {
       " erc-monitor keys ",
       "  q   quit (the swarm goes on)",
       "  p   pause / resume the display",
       "  m   map on / off",
+      "  l   link matrix on / off (instead of the map):",
+      "      loss over the last report, age of the",
+      "      newest state; XX cut (partitioned)",
       "  ?   this help",
       " Map: digits are robots (green formation,",
       " yellow tailgating, red x lost), # obstacles,",
+      " STALE: no state for --stale-after.",
       " dots recent trails. Distances turn red",
       " within 5 % of contact (2r, r).",
   };

@@ -1,5 +1,6 @@
 // erc-monitor: attaches read-only to a running swarm over DDS and shows its order and safety
-// live, as a terminal dashboard, or as JSON lines / CSV for scripts.
+// live, as a terminal dashboard, or as JSON lines / CSV for scripts; or plays a recorded run
+// the same way (--replay, no DDS).
 #include <CLI/CLI.hpp>
 #include <ncurses.h>
 #include <unistd.h>
@@ -15,12 +16,15 @@
 #include <thread>
 
 #include "common/dds/dds_node.h"
+#include "common/fault_model.h"
 #include "common/log.h"
 #include "common/scenario.h"
 #include "common/dds/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "tools/monitor/dashboard.h"
 #include "tools/monitor/monitor_model.h"
+#include "tools/monitor/network_view.h"
+#include "tools/monitor/replay.h"
 
 namespace {
 
@@ -52,32 +56,67 @@ erc::monitor::StatusSample to_monitor(erc::dds::StatusMessage m) {
           m.run_order_polarization, m.run_order_pairwise, std::move(m.collisions), std::move(m.lost_robots)};
 }
 
+erc::monitor::LinkReportSample to_monitor(const erc::dds::LinkReportMessage& m) {
+  erc::monitor::LinkReportSample r{m.receiver, m.header.incarnation, m.header.seq, {}};
+  for (const erc::dds::LinkEntry& e : m.links) r.links.push_back({e.from, e.counts, e.age_s});
+  return r;
+}
+
+erc::monitor::FaultControlSample to_monitor(const erc::dds::FaultControlMessage& m) {
+  erc::monitor::FaultControlSample c{m.revision, m.change, {}};
+  for (const erc::dds::LiveFaultLine& f : m.active) c.active.push_back({f.what, f.at_s, f.until_s});
+  return c;
+}
+
+// What the scenario tells the monitor: the robots to expect, the formation, the fault windows.
+void configure(erc::monitor::MonitorConfig& config, const erc::Scenario& scenario) {
+  config.radius_m = scenario.radius_m;
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
+    config.expected_ids.push_back(scenario.robots[i].id);
+    config.task_offsets[scenario.robots[i].id] = scenario.task.offsets[i];
+  }
+  config.fault_windows = erc::monitor::fault_windows(scenario.faults.network);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
       "erc-monitor: attaches read-only to a running swarm and shows, live, what the paper plots\n"
       "after the fact: order, distances against 2r and r, modes, kappa, each robot's health.\n"
-      "Keys: q quit, p pause, m map on/off, ? help.\n"
+      "Keys: q quit, p pause (a replay too), m map on/off, l link matrix on/off, ? help.\n"
+      "--replay DIR plays a recorded run (erc-sim / erc-launch --record DIR) the same way, no DDS.\n"
       "Exit code: 0 normal end (q, end of run with --json, snapshot printed with --once),\n"
       "1 no swarm seen within --timeout (with --once or --json), 2 bad input."};
-  std::string scenario_path, csv_path, profiles = erc::dds::default_profiles_path();
+  std::string scenario_path, csv_path, replay_dir, profiles = erc::dds::default_profiles_path();
   int domain = 0;
   bool json = false, once = false;
   double interval_s = -1.0, timeout_s = 10.0, exit_after_end_s = -1.0, lost_after_s = 1.0;
+  double stale_after_s = 0.25, speed = 1.0;
   erc::log::Level log_level = erc::log::Level::info;
   app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, 231));
-  app.add_option("--scenario", scenario_path, "the swarm's scenario: map, expected robots, task offsets");
+  CLI::Option* scenario_option =
+      app.add_option("--scenario", scenario_path, "the swarm's scenario: map, expected robots, task offsets, faults");
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
   app.add_flag("--json", json, "print one JSON object per interval to stdout, no dashboard; ends with the run");
   app.add_option("--interval", interval_s, "seconds between refreshes / JSON lines (default 0.1 dashboard, 1.0 JSON)")
       ->check(CLI::Range(0.01, 3600.0));
   app.add_option("--csv", csv_path, "also record what the monitor saw, one row per robot per interval");
-  app.add_flag("--once", once, "print one JSON snapshot as soon as the swarm is seen, and exit");
+  CLI::Option* once_option =
+      app.add_flag("--once", once, "print one JSON snapshot as soon as the swarm is seen, and exit");
   app.add_option("--timeout", timeout_s, "--once / --json: give up (exit 1) if no swarm is seen this long")
       ->check(CLI::PositiveNumber);
   app.add_option("--exit-after-end", exit_after_end_s, "dashboard: leave this many seconds after the run ends");
   app.add_option("--lost-after", lost_after_s, "a robot silent this long is shown as lost")->check(CLI::PositiveNumber);
+  app.add_option("--stale-after", stale_after_s, "a robot silent this long (not yet lost) is shown as stale (default 0.25)")
+      ->check(CLI::PositiveNumber);
+  CLI::Option* replay_option =
+      app.add_option("--replay", replay_dir, "play this recorded run directory instead of attaching over DDS")
+          ->excludes(scenario_option)
+          ->excludes(once_option);
+  app.add_option("--speed", speed, "--replay: this many times the recorded speed (default 1)")
+      ->check(CLI::Range(1e-3, 1e6))
+      ->needs(replay_option);
   erc::log::add_level_option(app, log_level);
   if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-monitor", log_level);
@@ -90,17 +129,22 @@ int main(int argc, char** argv) {
 
   erc::monitor::MonitorConfig config;
   config.lost_after_s = lost_after_s;
+  config.stale_after_s = stale_after_s;
   std::optional<erc::Scenario> scenario;
+  std::optional<erc::monitor::Recording> recording;
   std::unique_ptr<erc::monitor::Dashboard> ui;
   std::ofstream csv;
   try {
-    if (!scenario_path.empty()) {
+    if (!replay_dir.empty()) {
+      recording = erc::monitor::read_recording(replay_dir);
+      scenario = recording->scenario;
+      configure(config, *scenario);
+      config.fault_events = recording->fault_events;  // scheduled and live, as the run had them
+    } else if (!scenario_path.empty()) {
       scenario = erc::load_scenario(scenario_path);
-      config.radius_m = scenario->radius_m;
-      for (std::size_t i = 0; i < scenario->robots.size(); ++i) {
-        config.expected_ids.push_back(scenario->robots[i].id);
-        config.task_offsets[scenario->robots[i].id] = scenario->task.offsets[i];
-      }
+      configure(config, *scenario);
+      // Live runs carry out the scenario's network faults; its process faults only erc-sim does.
+      config.fault_events = erc::faults::FaultModel(scenario->faults.network).schedule();
     }
     if (!csv_path.empty()) {
       csv.open(csv_path, std::ios::trunc);
@@ -119,28 +163,83 @@ int main(int argc, char** argv) {
   std::mutex mutex;
   erc::monitor::MonitorModel model(config);
   int rc = 0;
+  // Live: the monitor's clock, the DDS readers feed the model. Replay: the model's clock is the
+  // recording's (simulated s), so ages, rates and staleness read as they did in the run; the
+  // steps due by the replay position are fed at their own times.
+  double replay_position_s = recording ? recording->steps.front().t_s : 0.0, model_now_s = replay_position_s;
+  std::size_t replay_next = 0;
+  auto replay_last = Clock::now();
+  auto advance = [&] {
+    if (!recording) {
+      model_now_s = now_s();
+      return;
+    }
+    const auto wall = Clock::now();
+    if (!(ui && ui->paused())) replay_position_s += std::chrono::duration<double>(wall - replay_last).count() * speed;
+    replay_last = wall;
+    for (; replay_next < recording->steps.size() && recording->steps[replay_next].t_s <= replay_position_s; ++replay_next) {
+      const erc::monitor::ReplayStep& step = recording->steps[replay_next];
+      // The world's status first, so that events of the step carry its sim time.
+      model.tick(step.t_s);
+      model.on_status(step.status, step.t_s);
+      for (const erc::monitor::StateSample& st : step.states) model.on_state(st, step.t_s);
+      for (const erc::monitor::LinkReportSample& r : step.link_reports) model.on_links(r, step.t_s);
+      model_now_s = step.t_s;
+    }
+  };
+  std::uint64_t events_printed = 0;
+  auto print_json = [&](const erc::monitor::Snapshot& snap) {
+    std::cout << erc::monitor::to_json_line(snap, events_printed) << std::endl;
+    if (!snap.events.empty()) events_printed = snap.events.back().number;
+  };
   try {
     // Ids 90-99: out of the way of a swarm's world (0) and agents (1..), which fix theirs.
-    erc::dds::Participant participant(domain, profiles, "erc-monitor", 90 + static_cast<int>(getpid() % 10));
-    erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(
-        participant, erc::dds::kStateTopic, "monitor_reader",
-        [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {
-          const erc::monitor::StateSample s = to_monitor(erc::dds::from_wire(m));
-          std::lock_guard<std::mutex> lock(mutex);
-          model.on_state(s, now_s());
-        });
-    erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(
-        participant, erc::dds::kWorldStatusTopic, "monitor_reader",
-        [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo&) {
-          const erc::monitor::StatusSample s = to_monitor(erc::dds::from_wire(m));
-          std::lock_guard<std::mutex> lock(mutex);
-          model.on_status(s, now_s());
-        });
+    std::unique_ptr<erc::dds::Participant> participant;
+    std::unique_ptr<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>> states;
+    std::unique_ptr<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>> status;
+    std::unique_ptr<erc::dds::Reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>> links;
+    std::unique_ptr<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>> fault_control;
+    if (!recording) {
+      participant = std::make_unique<erc::dds::Participant>(domain, profiles, "erc-monitor",
+                                                            90 + static_cast<int>(getpid() % 10));
+      states = std::make_unique<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>>(
+          *participant, erc::dds::kStateTopic, "monitor_reader",
+          [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {
+            const erc::monitor::StateSample s = to_monitor(erc::dds::from_wire(m));
+            std::lock_guard<std::mutex> lock(mutex);
+            model.on_state(s, now_s());
+          });
+      status = std::make_unique<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>>(
+          *participant, erc::dds::kWorldStatusTopic, "monitor_reader",
+          [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo&) {
+            const erc::monitor::StatusSample s = to_monitor(erc::dds::from_wire(m));
+            std::lock_guard<std::mutex> lock(mutex);
+            model.on_status(s, now_s());
+          });
+      // Link reports and fault control are few and cumulative: reliable, and a late monitor
+      // gets the newest ones (the profile the world reads erc/links with).
+      links = std::make_unique<erc::dds::Reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>>(
+          *participant, erc::dds::kLinksTopic, "lockstep_reader",
+          [&](const erc::msg::LinkReport& m, const erc::dds::fdds::SampleInfo&) {
+            const erc::monitor::LinkReportSample r = to_monitor(erc::dds::from_wire(m));
+            std::lock_guard<std::mutex> lock(mutex);
+            model.on_links(r, now_s());
+          });
+      fault_control = std::make_unique<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>>(
+          *participant, erc::dds::kFaultControlTopic, "lockstep_reader",
+          [&](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo&) {
+            const erc::monitor::FaultControlSample c = to_monitor(erc::dds::from_wire(m));
+            std::lock_guard<std::mutex> lock(mutex);
+            model.on_fault_control(c, now_s());
+          });
+    }
 
     if (dashboard) {
       // The dashboard owns the terminal: lines logged meanwhile are written once it closes.
       erc::log::hold();
-      ui = std::make_unique<erc::monitor::Dashboard>(scenario ? &*scenario : nullptr);
+      char source[64] = "";
+      if (recording) std::snprintf(source, sizeof source, "REPLAY x%g", speed);
+      ui = std::make_unique<erc::monitor::Dashboard>(scenario ? &*scenario : nullptr, source);
     }
     std::optional<double> ended_at, first_seen;
     auto next = Clock::now();
@@ -149,8 +248,9 @@ int main(int argc, char** argv) {
       bool seen = false, ended = false;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        model.tick(now_s());
-        snap = model.snapshot(now_s());
+        advance();
+        model.tick(model_now_s);
+        snap = model.snapshot(model_now_s);
         seen = model.has_data();
         ended = model.ended();
       }
@@ -162,12 +262,12 @@ int main(int argc, char** argv) {
       } else if (once) {
         // Let a first round of states come in after the first sample.
         if (first_seen && now_s() - *first_seen >= std::min(1.0, interval_s)) {
-          std::cout << erc::monitor::to_json_line(snap) << std::endl;
+          print_json(snap);
           if (csv) csv << erc::monitor::to_csv_rows(snap);
           break;
         }
       } else if (seen) {
-        std::cout << erc::monitor::to_json_line(snap) << std::endl;
+        print_json(snap);
         if (csv) csv << erc::monitor::to_csv_rows(snap);
         if (ended) break;
       }

@@ -22,6 +22,7 @@ const char* to_string(Phase phase) {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string fmt(const char* f, double x) {
   char buf[64];
@@ -32,6 +33,8 @@ std::string fmt(const char* f, double x) {
 
 MonitorModel::MonitorModel(MonitorConfig config) : config_(std::move(config)) {
   run_min_distance_ = kInf;
+  std::stable_sort(config_.fault_events.begin(), config_.fault_events.end(),
+                   [](const faults::FaultEvent& a, const faults::FaultEvent& b) { return a.t_s < b.t_s; });
   for (int id : config_.expected_ids) {
     Robot r;
     r.view.id = id;
@@ -40,9 +43,21 @@ MonitorModel::MonitorModel(MonitorConfig config) : config_(std::move(config)) {
 }
 
 void MonitorModel::event(double now_s, std::string text) {
-  const double sim = status_ ? status_->sim_time_s : 0.0;
-  events_.push_back(Event{now_s, sim, std::move(text)});
+  event_at(now_s, status_ ? status_->sim_time_s : 0.0, std::move(text));
+}
+
+void MonitorModel::event_at(double now_s, double sim_s, std::string text) {
+  events_.push_back(Event{now_s, sim_s, std::move(text), ++events_logged_});
   while (events_.size() > config_.event_log) events_.pop_front();
+}
+
+void MonitorModel::log_fault_events(double now_s) {
+  if (!status_) return;  // sim time unknown
+  while (fault_events_logged_ < config_.fault_events.size() &&
+         config_.fault_events[fault_events_logged_].t_s <= status_->sim_time_s) {
+    const faults::FaultEvent& e = config_.fault_events[fault_events_logged_++];
+    event_at(now_s, e.t_s, e.what);
+  }
 }
 
 void MonitorModel::on_state(const StateSample& s, double now_s) {
@@ -66,7 +81,12 @@ void MonitorModel::on_state(const StateSample& s, double now_s) {
     r.last_seq = s.seq;
     ++r.received;
   }
-  if (r.seen && !v.alive) event(now_s, "robot " + std::to_string(s.id) + " is back");
+  if (r.seen && !v.alive) {
+    event(now_s, "robot " + std::to_string(s.id) + " is back");
+  } else if (r.seen && v.stale) {
+    event(now_s, "robot " + std::to_string(s.id) + " back");
+  }
+  v.stale = false;
   if (r.seen && v.mode != s.mode) {
     event(now_s, "robot " + std::to_string(s.id) + " " + erc::to_string(v.mode) + " -> " +
                      erc::to_string(s.mode));
@@ -150,20 +170,53 @@ void MonitorModel::on_status(const StatusSample& s, double now_s) {
                      std::to_string(c.other) + " at " + fmt("%.3f", c.distance_m) + " m");
   }
   collisions_seen_ = std::max(collisions_seen_, s.collisions.size());
-  if (s.phase != before) {
-    if (s.phase == Phase::kRunning) event(now_s, "run started");
-    if (s.phase == Phase::kEnded) event(now_s, std::string("end of run: ") + erc::to_string(s.outcome));
+  if (s.phase != before && s.phase == Phase::kRunning) event(now_s, "run started");
+  log_fault_events(now_s);
+  if (s.phase != before && s.phase == Phase::kEnded) {
+    event(now_s, std::string("end of run: ") + erc::to_string(s.outcome));
   }
+}
+
+void MonitorModel::on_links(const LinkReportSample& r, double /*now_s*/) {
+  Links& l = links_[r.receiver];
+  const bool fresh = l.newest.empty() && l.previous.empty() && l.seq == 0;
+  if (fresh || r.incarnation != l.incarnation) {
+    // A new reporter counts from zero: nothing of its predecessor's to compare with.
+    l = Links{};
+    l.incarnation = r.incarnation;
+  } else {
+    if (r.seq <= l.seq) return;  // older than what is known
+    l.previous.clear();
+    for (const auto& [from, sample] : l.newest) l.previous[from] = sample.counts;
+  }
+  l.seq = r.seq;
+  l.newest.clear();
+  for (const LinkSample& sample : r.links) l.newest[sample.from] = sample;
+}
+
+void MonitorModel::on_fault_control(const FaultControlSample& c, double now_s) {
+  if (live_revision_ && c.revision <= *live_revision_) return;
+  live_revision_ = c.revision;
+  live_faults_ = c.active;
+  if (!c.change.empty()) event(now_s, "erc-fault: " + c.change);
 }
 
 void MonitorModel::tick(double now_s) {
   for (auto& [id, r] : robots_) {
     if (!r.seen) continue;
     while (!r.arrivals.empty() && r.arrivals.front() < now_s - 2.0) r.arrivals.pop_front();
-    const bool alive = now_s - r.last_wall_s <= config_.lost_after_s;
+    const double silent_s = now_s - r.last_wall_s;
+    const bool alive = silent_s <= config_.lost_after_s;
     if (r.view.alive && !alive && !ended()) event(now_s, "robot " + std::to_string(id) + " LOST");
     r.view.alive = alive;
+    // A run that ended stops its agents: silence then is no fault.
+    const bool stale = alive && silent_s > config_.stale_after_s && !ended();
+    if (stale && !r.view.stale) {
+      event(now_s, "robot " + std::to_string(id) + " stale (no state for " + fmt("%.0f", silent_s * 1e3) + " ms)");
+    }
+    r.view.stale = stale;
   }
+  log_fault_events(now_s);
   while (!history_.empty() && history_.front().first < now_s - config_.history_s) history_.pop_front();
   complete_steps(now_s);
 }
@@ -241,14 +294,42 @@ Snapshot MonitorModel::snapshot(double now_s) const {
   }
   for (const auto& h : history_) s.order_history.push_back(h.second);
   s.events.assign(events_.begin(), events_.end());
+  s.has_faults = !config_.fault_windows.empty() || !config_.fault_events.empty() || live_revision_.has_value();
+  s.faults_active = faults_open_at(config_.fault_windows, live_faults_, s.sim_time_s);
+  for (const auto& [to, l] : links_) {
+    for (const auto& [from, sample] : l.newest) {
+      const auto prev = l.previous.find(from);
+      s.links.push_back(link_view(to, sample, prev == l.previous.end() ? nullptr : &prev->second));
+    }
+  }
   return s;
 }
 
 namespace {
 std::string num(double x) { return json_number(x, 6); }
+
+std::string json_text(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned char>(c));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// A link's end as summary.json names it: the robot id, or "world".
+std::string json_endpoint(int id) { return id == faults::kWorld ? "\"world\"" : std::to_string(id); }
 }  // namespace
 
-std::string to_json_line(const Snapshot& s) {
+std::string to_json_line(const Snapshot& s, std::uint64_t events_after) {
   std::ostringstream o;
   o << "{\"t\": " << num(s.sim_time_s) << ", \"step\": " << s.step
     << ", \"phase\": \"" << (s.status ? to_string(s.status->phase) : "unknown") << "\""
@@ -281,7 +362,31 @@ std::string to_json_line(const Snapshot& s) {
       << ", \"leader\": " << r.leader << ", \"speed\": " << num(r.speed_mps)
       << ", \"x\": " << num(r.position.x()) << ", \"y\": " << num(r.position.y())
       << ", \"age_ms\": " << num(r.age_ms) << ", \"rate_hz\": " << num(r.rate_hz)
-      << ", \"loss\": " << num(r.loss) << ", \"restarts\": " << r.restarts << "}";
+      << ", \"loss\": " << num(r.loss) << ", \"restarts\": " << r.restarts
+      << ", \"stale\": " << (r.stale ? "true" : "false") << "}";
+    first = false;
+  }
+  o << "], \"faults_active\": [";
+  first = true;
+  for (const std::string& f : s.faults_active) {
+    o << (first ? "" : ", ") << json_text(f);
+    first = false;
+  }
+  o << "], \"links\": [";
+  first = true;
+  for (const LinkView& l : s.links) {
+    o << (first ? "" : ", ") << "{\"from\": " << json_endpoint(l.from) << ", \"to\": " << json_endpoint(l.to)
+      << ", \"sent\": " << l.sent << ", \"delivered\": " << l.delivered << ", \"dropped\": " << l.dropped
+      << ", \"loss_recent\": " << num(l.loss_recent) << ", \"age_s\": " << num(l.age_s >= 0 ? l.age_s : kNaN)
+      << ", \"cut\": " << (l.cut ? "true" : "false") << "}";
+    first = false;
+  }
+  o << "], \"events\": [";
+  first = true;
+  for (const Event& e : s.events) {
+    if (e.number <= events_after) continue;
+    o << (first ? "" : ", ") << "{\"n\": " << e.number << ", \"t\": " << num(e.sim_s)
+      << ", \"text\": " << json_text(e.text) << "}";
     first = false;
   }
   o << "]}";

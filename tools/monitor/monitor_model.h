@@ -10,8 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "common/fault_model.h"
 #include "common/geometry.h"
 #include "common/run_record.h"
+#include "tools/monitor/network_view.h"
 
 namespace erc::monitor {
 
@@ -49,6 +51,11 @@ struct MonitorConfig {
   std::map<int, Vec3> task_offsets; // for the formation error; empty: not computed
   double radius_m = 0.3;
   double lost_after_s = 1.0;        // no state for this long: the robot is lost
+  double stale_after_s = 0.25;      // no state for this long (but not lost): stale
+  // The run's scheduled network faults, for the header, and the fault events to log when the
+  // world's sim time reaches them (live: the scenario's schedule; replay: faults.csv).
+  std::vector<FaultWindow> fault_windows;
+  std::vector<faults::FaultEvent> fault_events;
   double history_s = 30.0;          // order sparkline, by wall time
   std::size_t trail_points = 40;
   std::size_t event_log = 200;
@@ -57,6 +64,7 @@ struct MonitorConfig {
 struct RobotView {
   int id = 0;
   bool alive = false;
+  bool stale = false;  // alive, but no state for stale_after_s
   Mode mode = Mode::kFormation;
   double kappa = 1.0;
   int leader = -1;
@@ -74,6 +82,21 @@ struct Event {
   double wall_s = 0.0;
   double sim_s = 0.0;
   std::string text;
+  std::uint64_t number = 0;  // 1, 2, ... in the order logged
+};
+
+// One receiver's report of its incoming links (erc/links).
+struct LinkReportSample {
+  int receiver = 0;  // robot id or faults::kWorld
+  std::uint64_t incarnation = 0, seq = 0;
+  std::vector<LinkSample> links;
+};
+
+// erc-fault's live faults as a whole (erc/fault_control); the highest revision counts.
+struct FaultControlSample {
+  std::uint32_t revision = 0;
+  std::string change;  // what this revision changed
+  std::vector<LiveFault> active;
 };
 
 struct Snapshot {
@@ -96,6 +119,10 @@ struct Snapshot {
   std::vector<RobotView> robots;   // by id
   std::vector<double> order_history;  // polarization, oldest first
   std::vector<Event> events;          // oldest first
+  // Network faults: whether the run has any (scheduled, or live ones seen), those open now.
+  bool has_faults = false;
+  std::vector<std::string> faults_active;
+  std::vector<LinkView> links;        // by (to, from); the world's end is faults::kWorld
 };
 
 class MonitorModel {
@@ -105,6 +132,8 @@ class MonitorModel {
   // `now_s`: the monitor's monotonic clock.
   void on_state(const StateSample& s, double now_s);
   void on_status(const StatusSample& s, double now_s);
+  void on_links(const LinkReportSample& r, double now_s);
+  void on_fault_control(const FaultControlSample& c, double now_s);
   // Ages robots out (events for lost ones); call before a snapshot.
   void tick(double now_s);
   Snapshot snapshot(double now_s) const;
@@ -121,7 +150,17 @@ class MonitorModel {
     bool seen = false;
   };
   void event(double now_s, std::string text);
+  void event_at(double now_s, double sim_s, std::string text);
   void complete_steps(double now_s);
+  // Logs the fault events the world's sim time has reached.
+  void log_fault_events(double now_s);
+
+  // The two newest reports of one receiver (same reporter incarnation), counts by sender.
+  struct Links {
+    std::uint64_t incarnation = 0, seq = 0;
+    std::map<int, LinkSample> newest;
+    std::map<int, faults::LinkCounts> previous;
+  };
 
   MonitorConfig config_;
   std::map<int, Robot> robots_;
@@ -137,10 +176,16 @@ class MonitorModel {
   double run_min_distance_ = 0.0;
   std::deque<std::pair<double, double>> history_;  // (wall s, polarization)
   std::deque<Event> events_;
+  std::uint64_t events_logged_ = 0;
+  std::size_t fault_events_logged_ = 0;
+  std::map<int, Links> links_;  // by receiver
+  std::optional<std::uint32_t> live_revision_;
+  std::vector<LiveFault> live_faults_;
 };
 
-// One JSON object (one line) with the documented fields.
-std::string to_json_line(const Snapshot& s);
+// One JSON object (one line) with the documented fields; "events" holds those numbered above
+// `events_after` (0: all the snapshot has).
+std::string to_json_line(const Snapshot& s, std::uint64_t events_after = 0);
 // CSV: one row per robot per snapshot.
 std::string csv_header();
 std::string to_csv_rows(const Snapshot& s);

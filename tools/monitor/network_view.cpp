@@ -1,0 +1,105 @@
+#include "tools/monitor/network_view.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace erc::monitor {
+namespace {
+
+std::string endpoint(int id) { return id == faults::kWorld ? "W" : std::to_string(id); }
+
+std::string ids(const std::vector<int>& list) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < list.size(); ++i) out += (i ? "," : "") + endpoint(list[i]);
+  return out + "]";
+}
+
+// One robot alone reads as its id, more as a list.
+std::string set_text(const faults::EndpointSet& set) {
+  if (set.all) return "*";
+  return set.ids.size() == 1 ? endpoint(set.ids.front()) : ids(set.ids);
+}
+
+// Up to 3 significant digits, no trailing zeros: 0.2, 100, 0.05.
+std::string number(double x) {
+  std::ostringstream o;
+  o.precision(3);
+  o << x;
+  return o.str();
+}
+
+}  // namespace
+
+std::string short_text(const faults::LinkRule& r) {
+  std::string out;
+  const auto add = [&](const std::string& part) { out += (out.empty() ? "" : " ") + part; };
+  if (r.loss > 0.0) add("loss " + number(r.loss));
+  if (r.burst_len > 1.0) add("burst " + number(r.burst_len));
+  if (r.delay_ms > 0.0 || r.jitter_ms > 0.0) {
+    add("delay " + number(r.delay_ms) + (r.jitter_ms > 0.0 ? "+-" + number(r.jitter_ms) : "") + "ms");
+  }
+  if (r.duplicate > 0.0) add("dup " + number(r.duplicate));
+  if (r.bandwidth_kbps > 0.0) add("bw " + number(r.bandwidth_kbps) + "kbps");
+  if (out.empty()) add("no effect");
+  add(set_text(r.from) + " -> " + set_text(r.to));
+  return out;
+}
+
+std::string short_text(const faults::Partition& p) {
+  std::string groups;
+  for (const auto& g : p.groups) groups += (groups.empty() ? "" : "|") + ids(g);
+  return "partition " + groups;
+}
+
+std::vector<FaultWindow> fault_windows(const faults::NetworkFaults& network) {
+  std::vector<FaultWindow> out;
+  for (const faults::LinkRule& r : network.links) out.push_back({short_text(r), r.window});
+  for (const faults::Partition& p : network.partitions) out.push_back({short_text(p), p.window});
+  return out;
+}
+
+bool open_at(const LiveFault& f, double t_s) { return t_s >= f.at_s && (f.until_s < 0.0 || t_s < f.until_s); }
+
+std::vector<std::string> faults_open_at(const std::vector<FaultWindow>& scheduled,
+                                        const std::vector<LiveFault>& live, double t_s) {
+  std::vector<std::string> out;
+  for (const FaultWindow& f : scheduled) {
+    if (f.window.active(t_s)) out.push_back(f.what);
+  }
+  for (const LiveFault& f : live) {
+    if (open_at(f, t_s)) out.push_back(f.what);
+  }
+  return out;
+}
+
+std::string join_to_width(const std::vector<std::string>& items, std::size_t width) {
+  std::string out;
+  for (const std::string& s : items) out += (out.empty() ? "" : " | ") + s;
+  if (out.size() <= width) return out;
+  if (width <= 3) return out.substr(0, width);
+  return out.substr(0, width - 3) + "...";
+}
+
+LinkView link_view(int to, const LinkSample& newest, const faults::LinkCounts* previous) {
+  const faults::LinkCounts& now = newest.counts;
+  faults::LinkCounts before;
+  if (previous != nullptr && previous->sent <= now.sent && previous->delivered <= now.delivered &&
+      previous->dropped <= now.dropped && previous->partitioned <= now.partitioned) {
+    before = *previous;
+  }
+  LinkView v;
+  v.from = newest.from;
+  v.to = to;
+  v.sent = now.sent;
+  v.delivered = now.delivered;
+  v.dropped = now.dropped;
+  v.age_s = newest.age_s;
+  const std::uint64_t sent = now.sent - before.sent;
+  v.loss_recent = sent > 0 ? static_cast<double>(now.dropped - before.dropped) / static_cast<double>(sent)
+                           : std::numeric_limits<double>::quiet_NaN();
+  v.cut = now.partitioned > before.partitioned && now.delivered == before.delivered;
+  return v;
+}
+
+}  // namespace erc::monitor
