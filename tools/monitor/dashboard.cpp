@@ -316,7 +316,7 @@ void Dashboard::draw_links(const Snapshot& s, int top, int bottom) {
   const int cell = 12, label = 9;
   const int columns = std::max(0, std::min<int>(static_cast<int>(senders.size()), (COLS - label) / cell));
   attron(A_BOLD);
-  mvaddnstr(top, 0, " to\from", COLS);
+  mvaddnstr(top, 0, " to\\from", COLS);
   for (int c = 0; c < columns; ++c) {
     mvaddnstr(top, label + c * cell, right(name(senders[c]), 5).c_str(), cell);
   }

@@ -102,6 +102,10 @@ int main(int argc, char** argv) {
   app.add_option("--interval", interval_s, "seconds between refreshes / JSON lines (default 0.1 dashboard, 1.0 JSON)")
       ->check(CLI::Range(0.01, 3600.0));
   app.add_option("--csv", csv_path, "also record what the monitor saw, one row per robot per interval");
+  erc::Overrides overrides;
+  CLI::Option* set_option =
+      app.add_option("--set", overrides, "with --scenario: override a scenario key as the swarm was started with; repeatable")
+          ->needs(scenario_option);
   CLI::Option* once_option =
       app.add_flag("--once", once, "print one JSON snapshot as soon as the swarm is seen, and exit");
   app.add_option("--timeout", timeout_s, "--once / --json: give up (exit 1) if no swarm is seen this long")
@@ -113,6 +117,7 @@ int main(int argc, char** argv) {
   CLI::Option* replay_option =
       app.add_option("--replay", replay_dir, "play this recorded run directory instead of attaching over DDS")
           ->excludes(scenario_option)
+          ->excludes(set_option)
           ->excludes(once_option);
   app.add_option("--speed", speed, "--replay: this many times the recorded speed (default 1)")
       ->check(CLI::Range(1e-3, 1e6))
@@ -141,7 +146,7 @@ int main(int argc, char** argv) {
       configure(config, *scenario);
       config.fault_events = recording->fault_events;  // scheduled and live, as the run had them
     } else if (!scenario_path.empty()) {
-      scenario = erc::load_scenario(scenario_path);
+      scenario = erc::load_scenario(scenario_path, overrides);
       configure(config, *scenario);
       // Live runs carry out the scenario's network faults; its process faults only erc-sim does.
       config.fault_events = erc::faults::FaultModel(scenario->faults.network).schedule();
