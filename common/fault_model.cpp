@@ -218,6 +218,22 @@ Fate FaultModel::send(int from, int to, double t_s, std::size_t bytes) {
   return fate;
 }
 
+std::string describe(const LinkRule& r) {
+  std::ostringstream d;
+  d << set_text(r.from) << " -> " << set_text(r.to) << " loss " << r.loss;
+  if (r.burst_len > 1.0) d << " burst " << r.burst_len;
+  if (r.delay_ms > 0.0 || r.jitter_ms > 0.0) d << " delay " << r.delay_ms << " +- " << r.jitter_ms << " ms";
+  if (r.duplicate > 0.0) d << " duplicate " << r.duplicate;
+  if (r.bandwidth_kbps > 0.0) d << " bandwidth " << r.bandwidth_kbps << " kbps";
+  return d.str();
+}
+
+std::string describe(const Partition& p) {
+  std::string groups;
+  for (const auto& g : p.groups) groups += (groups.empty() ? "" : " | ") + ids_text(g);
+  return groups;
+}
+
 std::vector<FaultEvent> FaultModel::schedule() const {
   std::vector<FaultEvent> events;
   const auto add = [&](const TimeWindow& w, const std::string& name, const std::string& detail,
@@ -226,19 +242,10 @@ std::vector<FaultEvent> FaultModel::schedule() const {
     if (std::isfinite(w.until_s)) events.push_back({w.until_s, name + " " + end});
   };
   for (std::size_t i = 0; i < faults_.links.size(); ++i) {
-    const LinkRule& r = faults_.links[i];
-    std::ostringstream d;
-    d << set_text(r.from) << " -> " << set_text(r.to) << " loss " << r.loss;
-    if (r.burst_len > 1.0) d << " burst " << r.burst_len;
-    if (r.delay_ms > 0.0 || r.jitter_ms > 0.0) d << " delay " << r.delay_ms << " +- " << r.jitter_ms << " ms";
-    if (r.duplicate > 0.0) d << " duplicate " << r.duplicate;
-    if (r.bandwidth_kbps > 0.0) d << " bandwidth " << r.bandwidth_kbps << " kbps";
-    add(r.window, "link rule " + std::to_string(i), d.str(), "ends");
+    add(faults_.links[i].window, "link rule " + std::to_string(i), describe(faults_.links[i]), "ends");
   }
   for (std::size_t i = 0; i < faults_.partitions.size(); ++i) {
-    std::string groups;
-    for (const auto& g : faults_.partitions[i].groups) groups += (groups.empty() ? "" : " | ") + ids_text(g);
-    add(faults_.partitions[i].window, "partition " + std::to_string(i), groups, "heals");
+    add(faults_.partitions[i].window, "partition " + std::to_string(i), describe(faults_.partitions[i]), "heals");
   }
   std::stable_sort(events.begin(), events.end(), [](const FaultEvent& a, const FaultEvent& b) { return a.t_s < b.t_s; });
   return events;

@@ -82,6 +82,10 @@ struct NetworkFaults {
   bool empty() const { return links.empty() && partitions.empty(); }
 };
 
+// "* -> [1, 2] loss 0.2 delay 100 +- 20 ms", "[0, 1] | [2, 3, 4]": what a rule or partition does.
+std::string describe(const LinkRule& rule);
+std::string describe(const Partition& partition);
+
 // The faults while `live` ones (set on a running swarm) apply on top of the `planned` ones: both
 // rule lists and both partition lists, with the planned seed.
 NetworkFaults with_live(const NetworkFaults& planned, const NetworkFaults& live);

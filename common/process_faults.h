@@ -2,12 +2,23 @@
 // definition for every runtime that carries them out.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "common/fault_model.h"
 #include "common/scenario.h"
 
 namespace erc {
+
+// A process fault given to a running swarm (erc-fault): meant for one process, the incarnation
+// of the target that was running when it was given (a restarted one ignores it).
+struct ProcessCommand {
+  std::uint32_t command_id = 0;  // increasing in the control stream
+  int target = 0;                // robot id or faults::kWorld
+  std::uint64_t incarnation = 0;
+  ProcessAction action = ProcessAction::kKill;
+  double for_s = 0.0;            // pause, restart: simulated seconds
+};
 
 enum class AgentCondition { kRunning, kPaused, kDead };
 

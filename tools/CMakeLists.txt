@@ -46,3 +46,10 @@ if(benchmark_FOUND)
   add_executable(erc-obstacle-scene-bench EXCLUDE_FROM_ALL bench/obstacle_scene_bench.cpp)
   target_link_libraries(erc-obstacle-scene-bench PRIVATE erc::world_core benchmark::benchmark)
 endif()
+
+# erc-fault: live faults for a running realtime swarm (pure edits + DDS edge).
+add_library(erc_fault_core STATIC fault/live_edit.cpp)
+add_library(erc::fault_core ALIAS erc_fault_core)
+target_link_libraries(erc_fault_core PUBLIC erc::core)
+add_executable(erc-fault fault/erc_fault.cpp)
+target_link_libraries(erc-fault PRIVATE erc::fault_core erc::dds CLI11::CLI11)

@@ -42,6 +42,7 @@ struct CommandInbox {
     ControlInput input;
     Clock::time_point received;
     std::int64_t received_at_step = 0;  // the world's step then
+    std::uint64_t incarnation = 0;      // of the agent that sent it
   };
   std::map<int, Latest> latest;  // by robot id
   std::int64_t world_step = 0;   // the world's current step, for received_at_step
@@ -106,7 +107,7 @@ class WorldNode {
         if (e.t_s <= world_.time_s()) summary.faults.push_back(e);
       }
       std::lock_guard<std::mutex> lock(inbox_.mutex);
-      summary.faults.insert(summary.faults.end(), live_events_.begin(), live_events_.end());
+      summary.faults.insert(summary.faults.end(), node_events_.begin(), node_events_.end());
     }
     std::stable_sort(summary.faults.begin(), summary.faults.end(),
                      [](const faults::FaultEvent& a, const faults::FaultEvent& b) { return a.t_s < b.t_s; });
@@ -138,7 +139,15 @@ class WorldNode {
     spdlog::info("live faults, revision {} at t = {:.2f} s: {}", c.revision, t, c.change);
     {
       std::lock_guard<std::mutex> lock(inbox_.mutex);
-      live_events_.push_back({t, "live: " + c.change});
+      node_events_.push_back({t, "live: " + c.change});
+    }
+    // erc-fault leaves once its change is delivered: the world keeps the live faults published
+    // for later erc-fault calls and for agents that start after the change (a restart).
+    if (live_echo_) {
+      dds::FaultControlMessage echo = c.message;
+      echo.header = echo_stamper_.next(std::llround(t / scenario_.step_s));
+      msg::FaultControl m = dds::to_wire(echo);
+      live_echo_->write(m);
     }
     for (const dds::LiveProcessCommand& command : c.mine) kill_self("erc-fault", command.action);
   }
@@ -195,6 +204,12 @@ class WorldNode {
     std::lock_guard<std::mutex> lock(inbox_.mutex);
     CommandInbox::Latest& l = inbox_.latest[c.robot_id];
     if (c.header.step < l.step) return;  // a late duplicate
+    if (l.incarnation != 0 && c.header.incarnation != l.incarnation) {
+      const double t = sim_time_s_.load();
+      spdlog::info("robot {} has a new agent at t = {:.2f} s (incarnation {:016x})", c.robot_id, t, c.header.incarnation);
+      node_events_.push_back({t, "robot " + std::to_string(c.robot_id) + " has a new agent (a new incarnation)"});
+    }
+    l.incarnation = c.header.incarnation;
     l.step = c.header.step;
     l.input = ControlInput{c.acceleration, c.mode, c.kappa, c.leader};
     l.received = Clock::now();
@@ -490,7 +505,15 @@ class WorldNode {
           : std::make_unique<dds::Reader<msg::LinkReport, msg::LinkReportPubSubType>>(
                 participant_, dds::kLinksTopic, "lockstep_reader",
                 [this](const msg::LinkReport& m, const dds::fdds::SampleInfo&) { on_links(m); });
-  std::vector<faults::FaultEvent> live_events_;  // erc-fault's changes, at the world's time (inbox_.mutex)
+  // Realtime: erc-fault's changes and agents that came back as new incarnations, at the world's
+  // time (under inbox_.mutex).
+  std::vector<faults::FaultEvent> node_events_;
+  std::unique_ptr<dds::Writer<msg::FaultControl, msg::FaultControlPubSubType>> live_echo_ =
+      scenario_.run.clock == ClockMode::kLockstep
+          ? nullptr
+          : std::make_unique<dds::Writer<msg::FaultControl, msg::FaultControlPubSubType>>(
+                participant_, dds::kFaultControlTopic, "lockstep_writer");
+  dds::HeaderStamper echo_stamper_{incarnation_};
   std::unique_ptr<dds::LiveFaultReceiver> live_faults_ =
       scenario_.run.clock == ClockMode::kLockstep
           ? nullptr

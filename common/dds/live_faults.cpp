@@ -36,6 +36,7 @@ void LiveFaultReceiver::on_control(const FaultControlMessage& m) {
     revision_ = m.revision;
     change.revision = m.revision;
     change.change = m.change;
+    change.message = m;
     for (const LiveProcessCommand& c : m.processes) {
       if (c.command_id <= last_command_) continue;
       last_command_ = c.command_id;

@@ -23,6 +23,7 @@ struct LiveFaultChange {
   faults::NetworkFaults live;                // now applied on top of the scenario's
   std::vector<LiveProcessCommand> commands;  // new commands, for anyone
   std::vector<LiveProcessCommand> mine;      // of those, the ones for this process (its incarnation)
+  FaultControlMessage message;               // as received
 };
 
 class LiveFaultReceiver {

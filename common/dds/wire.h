@@ -10,6 +10,7 @@
 #include "common/dynamics.h"
 #include "common/geometry.h"
 #include "common/run_record.h"
+#include "common/process_faults.h"
 #include "common/scenario.h"
 #include "idl/erc_msgs.h"
 
@@ -100,13 +101,7 @@ struct LinkReportMessage {
 
 // erc/fault_control (erc-fault's live faults, as a whole; the highest revision counts)
 inline constexpr const char* kFaultControlTopic = "erc/fault_control";
-struct LiveProcessCommand {
-  std::uint32_t command_id = 0;
-  int target = 0;  // robot id or faults::kWorld
-  std::uint64_t incarnation = 0;
-  ProcessAction action = ProcessAction::kKill;
-  double for_s = 0.0;
-};
+using LiveProcessCommand = ProcessCommand;
 struct LiveFaultLine {
   std::string what;
   double at_s = 0.0;

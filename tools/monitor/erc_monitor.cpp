@@ -18,6 +18,7 @@
 #include "common/dds/dds_node.h"
 #include "common/fault_model.h"
 #include "common/log.h"
+#include "common/process_faults.h"
 #include "common/scenario.h"
 #include "common/dds/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -62,9 +63,16 @@ erc::monitor::LinkReportSample to_monitor(const erc::dds::LinkReportMessage& m) 
   return r;
 }
 
-erc::monitor::FaultControlSample to_monitor(const erc::dds::FaultControlMessage& m) {
-  erc::monitor::FaultControlSample c{m.revision, m.change, {}};
+// `robots`: the scenario's robots, against which the live faults are read (without a scenario:
+// every id a swarm's participants can have).
+erc::monitor::FaultControlSample to_monitor(const erc::dds::FaultControlMessage& m, const erc::Scenario& robots) {
+  erc::monitor::FaultControlSample c{m.revision, m.change, {}, {}};
   for (const erc::dds::LiveFaultLine& f : m.active) c.active.push_back({f.what, f.at_s, f.until_s});
+  try {
+    c.partitions = erc::read_faults_yaml(robots, m.network_yaml, "live faults").network.partitions;
+  } catch (const std::exception& e) {
+    spdlog::warn("{}", e.what());
+  }
   return c;
 }
 
@@ -76,6 +84,7 @@ void configure(erc::monitor::MonitorConfig& config, const erc::Scenario& scenari
     config.task_offsets[scenario.robots[i].id] = scenario.task.offsets[i];
   }
   config.fault_windows = erc::monitor::fault_windows(scenario.faults.network);
+  config.partitions = scenario.faults.network.partitions;
 }
 
 }  // namespace
@@ -136,6 +145,7 @@ int main(int argc, char** argv) {
   config.lost_after_s = lost_after_s;
   config.stale_after_s = stale_after_s;
   std::optional<erc::Scenario> scenario;
+  erc::Scenario robots;
   std::optional<erc::monitor::Recording> recording;
   std::unique_ptr<erc::monitor::Dashboard> ui;
   std::ofstream csv;
@@ -148,8 +158,21 @@ int main(int argc, char** argv) {
     } else if (!scenario_path.empty()) {
       scenario = erc::load_scenario(scenario_path, overrides);
       configure(config, *scenario);
-      // Live runs carry out the scenario's network faults; its process faults only erc-sim does.
+      // Live runs carry out the scenario's network faults, and realtime ones its process faults.
       config.fault_events = erc::faults::FaultModel(scenario->faults.network).schedule();
+      if (scenario->run.clock == erc::ClockMode::kRealtime) {
+        for (const erc::faults::FaultEvent& e : erc::process_fault_events(scenario->faults.processes)) {
+          config.fault_events.push_back(e);
+        }
+        std::stable_sort(config.fault_events.begin(), config.fault_events.end(),
+                         [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
+      }
+    }
+    // The robots live faults name are checked against (without a scenario: any id).
+    if (scenario) {
+      robots = *scenario;
+    } else {
+      for (int id = 0; id < 256; ++id) robots.robots.push_back(erc::RobotSpec{id});
     }
     if (!csv_path.empty()) {
       csv.open(csv_path, std::ios::trunc);
@@ -233,7 +256,7 @@ int main(int argc, char** argv) {
       fault_control = std::make_unique<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>>(
           *participant, erc::dds::kFaultControlTopic, "lockstep_reader",
           [&](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo&) {
-            const erc::monitor::FaultControlSample c = to_monitor(erc::dds::from_wire(m));
+            const erc::monitor::FaultControlSample c = to_monitor(erc::dds::from_wire(m), robots);
             std::lock_guard<std::mutex> lock(mutex);
             model.on_fault_control(c, now_s());
           });

@@ -198,6 +198,7 @@ void MonitorModel::on_fault_control(const FaultControlSample& c, double now_s) {
   if (live_revision_ && c.revision <= *live_revision_) return;
   live_revision_ = c.revision;
   live_faults_ = c.active;
+  live_partitions_ = c.partitions;
   if (!c.change.empty()) event(now_s, "erc-fault: " + c.change);
 }
 
@@ -299,7 +300,15 @@ Snapshot MonitorModel::snapshot(double now_s) const {
   for (const auto& [to, l] : links_) {
     for (const auto& [from, sample] : l.newest) {
       const auto prev = l.previous.find(from);
-      s.links.push_back(link_view(to, sample, prev == l.previous.end() ? nullptr : &prev->second));
+      LinkView v = link_view(to, sample, prev == l.previous.end() ? nullptr : &prev->second);
+      // A partition open now cuts its links at once: the measured counts show it only in the
+      // receiver's next report (up to 0.5 s later).
+      for (const auto* partitions : {&config_.partitions, &live_partitions_}) {
+        for (const faults::Partition& p : *partitions) {
+          if (p.window.active(s.sim_time_s) && p.separates(v.from, v.to)) v.cut = true;
+        }
+      }
+      s.links.push_back(v);
     }
   }
   return s;

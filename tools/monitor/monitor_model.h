@@ -55,6 +55,7 @@ struct MonitorConfig {
   // The run's scheduled network faults, for the header, and the fault events to log when the
   // world's sim time reaches them (live: the scenario's schedule; replay: faults.csv).
   std::vector<FaultWindow> fault_windows;
+  std::vector<faults::Partition> partitions;  // the scenario's: their links show as cut while open
   std::vector<faults::FaultEvent> fault_events;
   double history_s = 30.0;          // order sparkline, by wall time
   std::size_t trail_points = 40;
@@ -97,6 +98,7 @@ struct FaultControlSample {
   std::uint32_t revision = 0;
   std::string change;  // what this revision changed
   std::vector<LiveFault> active;
+  std::vector<faults::Partition> partitions;  // the live ones, as erc-fault set them
 };
 
 struct Snapshot {
@@ -181,6 +183,7 @@ class MonitorModel {
   std::map<int, Links> links_;  // by receiver
   std::optional<std::uint32_t> live_revision_;
   std::vector<LiveFault> live_faults_;
+  std::vector<faults::Partition> live_partitions_;
 };
 
 // One JSON object (one line) with the documented fields; "events" holds those numbered above

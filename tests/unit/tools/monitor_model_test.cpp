@@ -307,3 +307,44 @@ TEST(MonitorModel, JsonLineHasTheDocumentedFields) {
 
 }  // namespace
 }  // namespace erc::monitor
+
+namespace erc::monitor {
+namespace {
+
+TEST(MonitorModel, AnOpenPartitionCutsItsLinksBeforeAnyReportShowsIt) {
+  MonitorConfig config;
+  config.expected_ids = {0, 1};
+  config.partitions = {faults::Partition{{{0}, {1}}, {20.0, 30.0}}};  // the scenario's
+  MonitorModel m(config);
+  LinkReportSample r{0, 3, 1, {}};
+  LinkSample from1{1, {}, 0.05};
+  from1.counts.sent = 10, from1.counts.delivered = 10;
+  r.links = {from1};
+  m.on_links(r, 0.0);
+  StatusSample st;
+  st.sim_time_s = 10.0;
+  m.on_status(st, 0.0);
+  EXPECT_FALSE(m.snapshot(0.0).links[0].cut);
+  // A live partition from erc-fault, open from 12 s: cut at once, whatever the counts say.
+  FaultControlSample c;
+  c.revision = 1;
+  c.partitions = {faults::Partition{{{1}, {0}}, {12.0, std::numeric_limits<double>::infinity()}}};
+  m.on_fault_control(c, 0.1);
+  st.sim_time_s = 11.95;
+  m.on_status(st, 0.1);
+  EXPECT_FALSE(m.snapshot(0.1).links[0].cut);
+  st.sim_time_s = 12.0;
+  m.on_status(st, 0.2);
+  EXPECT_TRUE(m.snapshot(0.2).links[0].cut);
+  // Healed (a new revision without it); the scenario's own partition opens at 20 s.
+  c.revision = 2;
+  c.partitions.clear();
+  m.on_fault_control(c, 0.3);
+  EXPECT_FALSE(m.snapshot(0.3).links[0].cut);
+  st.sim_time_s = 20.0;
+  m.on_status(st, 0.4);
+  EXPECT_TRUE(m.snapshot(0.4).links[0].cut);
+}
+
+}  // namespace
+}  // namespace erc::monitor
