@@ -381,7 +381,11 @@ class AgentNode {
     spdlog::warn("{}: {} of this agent at t = {:.2f} s{}", source, to_string(action), sim_time_s_->load(),
                  action == ProcessAction::kKill ? "" : fmt::format(" for {:.2f} s", for_s));
     spdlog::default_logger()->flush();
-    carry_out_on_self(action, for_s / scenario_.run.time_scale, restart_argv_);
+    try {
+      carry_out_on_self(action, for_s / scenario_.run.time_scale, restart_argv_);
+    } catch (const std::exception& e) {  // (on a DDS thread: nothing may escape)
+      spdlog::error("{}: {} not carried out: {}", source, to_string(action), e.what());
+    }
     if (action == ProcessAction::kPause) spdlog::info("resumed after a pause of {:.2f} s", for_s);
   }
   void on_live_faults(const dds::LiveFaultChange& c) {

@@ -46,3 +46,8 @@ erc_integration_test(faults_realtime)
 set_tests_properties(integration.faults_realtime PROPERTIES RUN_SERIAL TRUE)
 erc_integration_test(agent_rejoin)
 erc_integration_test(monitor_replay)
+# Real processes with real signals and live faults at time scale 1: they need the cores' time.
+erc_integration_test(process_faults_realtime)
+set_tests_properties(integration.process_faults_realtime PROPERTIES RUN_SERIAL TRUE)
+erc_integration_test(live_faults)
+set_tests_properties(integration.live_faults PROPERTIES RUN_SERIAL TRUE)

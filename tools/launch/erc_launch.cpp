@@ -273,7 +273,8 @@ int main(int argc, char** argv) {
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid < 0) break;  // no child left, restarted ones included
+    if (pid < 0 && errno == ECHILD) break;  // no child left, restarted ones included
+    if (pid < 0) continue;                  // interrupted by a signal: handled above
     if (pid > 0 && !children.count(pid)) {  // a restarted agent, adopted
       if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && !world_done && !forwarded) {
         spdlog::error("a restarted agent (pid {}) {}", pid, describe(status));
