@@ -52,15 +52,18 @@
         <builtin>
           <!-- Discovery speed comes from the initial announcements and from the immediate reply a
                participant sends to a newcomer (a late joiner matches in ~13 ms); the periodic
-               announcement only keeps the lease alive. A crashed peer is dropped after the lease
-               (~10 s); a cleanly deleted one at once. Each announcement is maxInitialPeersRange
+               announcement keeps the lease alive, and it is how peers that dropped each other
+               find each other again: a crashed peer is dropped after the lease (~10 s), a cleanly
+               deleted one at once, and so are the peers across a partition longer than the lease,
+               which then rediscover at the first announcement after the heal (every second: within
+               1 s; at 2 s a heal waited up to 2 s). Each announcement is maxInitialPeersRange
                datagrams. -->
           <discovery_config>
             <leaseDuration>
               <sec>10</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>2</sec>
+              <sec>1</sec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>
@@ -103,7 +106,7 @@
               <sec>10</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>2</sec>
+              <sec>1</sec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>

@@ -42,15 +42,13 @@ import json, re, sys
 work = sys.argv[1]
 cut_t = float(re.search(r"revision 1 at t = ([\d.]+) s", open(work + "/cut.out").read()).group(1))
 heal_t = float(re.search(r"revision 2 at t = ([\d.]+) s", open(work + "/heal.out").read()).group(1))
-# The monitor: the first snapshot with the ten cross-group links cut (its clock is the world's).
+# The monitor: the first snapshot with the twelve cross-group links cut (its clock is the world's).
 lines = [json.loads(l) for l in open(work + "/monitor.jsonl")]
 groups = {0: 0, 1: 0, 2: 1, 3: 1, 4: 1}
 cross = {(a, b) for a in groups for b in groups if groups[a] != groups[b]}
 shown = [l["t"] for l in lines if l["t"] >= cut_t and cross <= {(x["from"], x["to"]) for x in l["links"] if x["cut"]}]
 assert shown, "the monitor never showed the partition"
 assert shown[0] - cut_t <= 0.5, f"the monitor showed the partition {shown[0] - cut_t:.2f} s after it was set"
-after = [l for l in lines if l["t"] >= heal_t + 0.5]
-assert after and not any(x["cut"] for x in after[0]["links"]), "links still cut after the heal"
 # Agents: each group flags the other stale, and hears every other robot within 2 s of the heal.
 out = open(work + "/launch.out").read()
 stale = {(int(a), int(p)) for a, p in re.findall(r"erc-agent (\d): peer (\d) stale at", out)}
@@ -63,12 +61,15 @@ missing = cross - set(again)
 assert not missing, f"links not heard again after the heal: {sorted(missing)}"
 late = max(again[k] for k in cross) - heal_t
 assert late <= 2.0, f"the last link was heard again {late:.2f} s after the heal"
+# The monitor's matrix no longer shows them cut two reports (1 s) after they are heard again.
+after = [l for l in lines if l["t"] >= heal_t + late + 1.0]
+assert after and not any(x["cut"] for x in after[0]["links"]), "links still cut after the heal"
 s = json.load(open(work + "/run/summary.json"))
 assert s["outcome"] == "success" and not s["collisions"], (s["outcome"], s["collisions"])
 whats = [e["what"] for e in s["faults"]]
 assert any(w.startswith("live: partition [0, 1] | [2, 3, 4]") for w in whats), whats
 assert any(w.startswith("live: heal") for w in whats), whats
 cut_links = [l for l in s["links"] if l["from"] != "world" and l["to"] != "world" and (l["from"], l["to"]) in cross]
-assert len(cut_links) == 10 and all(l["partitioned"] > 0 for l in cut_links), cut_links
+assert len(cut_links) == len(cross) and all(l["partitioned"] > 0 for l in cut_links), cut_links
 print(f"shown cut {shown[0] - cut_t:.2f} s after the change; every link heard again {late:.2f} s after the heal")
 PY
