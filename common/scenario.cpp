@@ -868,6 +868,9 @@ const std::vector<Key>& description() {
                  number("time_scale", run(&RunSpec::time_scale), kPositive, "realtime: sim seconds per wall second"),
                  number("command_timeout_s", run(&RunSpec::command_timeout_s), kPositive,
                         "sim seconds: a robot whose newest command is older brakes to rest (its watchdog); above time.step_s"),
+                 choice<StaleCommand>("stale_command", run(&RunSpec::stale_command),
+                                      {StaleCommand::kHold, StaleCommand::kBrake},
+                                      "a command older than the step's own, until command_timeout_s: hold it, or brake at u_max at once"),
                  number("agent_timeout_s", run(&RunSpec::agent_timeout_s), kPositive,
                         "wall seconds without a command: the robot is lost (braked, an obstacle); all lost: agent_lost"),
                  number("startup_timeout_s", run(&RunSpec::startup_timeout_s), kPositive,
@@ -1130,6 +1133,16 @@ const char* to_string(UpdateOrder order) {
       return "simultaneous";
     case UpdateOrder::kSequential:
       return "sequential";
+  }
+  return "?";
+}
+
+const char* to_string(StaleCommand policy) {
+  switch (policy) {
+    case StaleCommand::kHold:
+      return "hold";
+    case StaleCommand::kBrake:
+      return "brake";
   }
   return "?";
 }

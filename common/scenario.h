@@ -137,6 +137,12 @@ struct ControllerParams {
 
 enum class ClockMode { kLockstep, kRealtime };
 enum class UpdateOrder { kSimultaneous, kSequential };
+// What the watchdog does with a robot's newest command once it is older than the step's own,
+// until run.command_timeout_s: keep applying it (a motor controller's zero-order hold), or brake
+// at u_max at once. A controller's command is chosen to be safe for one step followed by a
+// brake (the speed cap's straight stop); held for longer it can drive a robot whose agent has
+// stopped into a neighbour that counted on that brake.
+enum class StaleCommand { kHold, kBrake };
 
 struct RunSpec {
   ClockMode clock = ClockMode::kLockstep;
@@ -147,6 +153,7 @@ struct RunSpec {
   // paper's tau: a late realtime tick or two passes, while a robot at v_max goes at most 0.5 m
   // on a stale command. Lockstep commands are never late; only a lost robot's stop.
   double command_timeout_s = 0.25;
+  StaleCommand stale_command = StaleCommand::kHold;
   // No command for this long (wall time): the robot is lost and stays braked in place; the run
   // ends (agent_lost) only once every robot is lost.
   double agent_timeout_s = 5.0;
@@ -246,6 +253,7 @@ std::string scenario_keys_markdown();
 
 const char* to_string(ClockMode mode);
 const char* to_string(UpdateOrder order);
+const char* to_string(StaleCommand policy);
 const char* to_string(WidthRange range);
 const char* to_string(TaskShape shape);
 

@@ -27,7 +27,8 @@ World::World(const Scenario& scenario)
                         ? std::numeric_limits<double>::infinity()
                         : scenario.sensing_range_m),
       metrics_(scenario.robot_count(), scenario.step_s),
-      lost_(scenario.robots.size(), false) {
+      lost_(scenario.robots.size(), false),
+      timed_out_(scenario.robots.size(), false) {
   for (const RobotSpec& r : scenario.robots) {
     bodies_.push_back(BodyState{r.start, Vec3::Zero()});
     StepRow row;
@@ -46,11 +47,12 @@ SensorScan World::scan(int index) const {
   SensorScan scan;
   const Vec3& p = bodies_.at(index).position;
   for (const ObstaclePoint& o : scene_.nearest_points(p, scan_range_m_)) scan.obstacle_points.push_back(o.point);
-  // A robot its agent no longer drives (braked by the watchdog, or lost) has most likely stopped
-  // telling the others where it is: their sensors see its body like any obstacle's surface, whose
-  // contact distance r from a robot's centre is then 2r centre to centre.
+  // A robot its agent no longer drives (braked by the watchdog after its timeout, or lost) has
+  // most likely stopped telling the others where it is: their sensors see its body like any
+  // obstacle's surface, whose contact distance r from a robot's centre is then 2r centre to
+  // centre. A command late by less than the timeout is a late tick, not yet a silent agent.
   for (std::size_t j = 0; j < bodies_.size(); ++j) {
-    if (static_cast<int>(j) == index || !(lost_[j] || rows_[j].braking)) continue;
+    if (static_cast<int>(j) == index || !(lost_[j] || timed_out_[j])) continue;
     const Vec3 toward_self = p - bodies_[j].position;
     const double d = toward_self.norm();
     if (!(d > 0.0) || d - scenario_.radius_m > scan_range_m_) continue;
@@ -86,8 +88,10 @@ Outcome World::advance(const std::vector<ControlInput>& commands) {
   std::vector<Vec3> velocities, accelerations;
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     const ControlInput& c = commands[i];
-    // The robot's own watchdog: without a fresh command it stops rather than hold the last one.
-    const bool braking = lost_[i] || c.age_s > scenario_.run.command_timeout_s;
+    // The robot's own watchdog: without a fresh command it stops rather than hold the last one,
+    // after the timeout, or at once (run.stale_command: brake) without the step's own command.
+    timed_out_[i] = lost_[i] || c.age_s > scenario_.run.command_timeout_s;
+    const bool braking = timed_out_[i] || (scenario_.run.stale_command == StaleCommand::kBrake && c.age_s > 0.0);
     const Vec3 commanded =
         braking ? watchdog_acceleration(bodies_[i].velocity, scenario_.step_s, limits_.u_max_mps2) : c.acceleration;
     const Vec3 applied = integrate(bodies_[i], commanded, scenario_.step_s, limits_);

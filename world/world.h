@@ -60,14 +60,16 @@ class World {
   double scan_range_m() const { return scan_range_m_; }
   // Robot `index`'s scan. Obstacle points: the nearest point of every obstacle within
   // scan_range_m(), by obstacle index, then the nearest point of the body of every other robot
-  // that is lost or that the watchdog braked at the last step, within that range, in robot order.
+  // that is lost or that the watchdog's timeout braked at the last step, within that range, in
+  // robot order.
   // Robot points (sensing.detect_robots): the nearest point of the body (a sphere of radius r)
   // of every other robot within the sensing range, nearest first (ties by robot index).
   SensorScan scan(int index) const;
 
   // Applies one command per robot (in robot order), integrates to the next step, checks
   // collisions, the goal and the time limit. A robot that is lost, or whose command is older
-  // than run.command_timeout_s, brakes instead (watchdog_acceleration). Returns the outcome so
+  // than run.command_timeout_s (with run.stale_command: brake, older than the step's own),
+  // brakes instead (watchdog_acceleration); the row reads braking. Returns the outcome so
   // far (kRunning to go on): success once every robot not lost is past the goal.
   Outcome advance(const std::vector<ControlInput>& commands);
   // Ends the run from outside (an interrupt, agents that never joined: `lost`, from this step).
@@ -116,6 +118,7 @@ class World {
   Outcome outcome_ = Outcome::kRunning;
   std::string reason_;
   std::vector<bool> lost_;  // by robot index, now
+  std::vector<bool> timed_out_;  // by robot index: the watchdog's timeout braked it at the last step
   std::vector<LossEvent> losses_;
   std::set<int> left_arena_;  // ids
 };

@@ -281,6 +281,8 @@ TEST(Scenario, ToStringNamesMatchTheYamlWords) {
   EXPECT_STREQ(to_string(ClockMode::kRealtime), "realtime");
   EXPECT_STREQ(to_string(UpdateOrder::kSimultaneous), "simultaneous");
   EXPECT_STREQ(to_string(UpdateOrder::kSequential), "sequential");
+  EXPECT_STREQ(to_string(StaleCommand::kHold), "hold");
+  EXPECT_STREQ(to_string(StaleCommand::kBrake), "brake");
   EXPECT_STREQ(to_string(WidthRange::kSensing), "sensing");
   EXPECT_STREQ(to_string(WidthRange::kUnlimited), "unlimited");
 }
@@ -393,6 +395,8 @@ const std::vector<ErrorCase>& error_cases() {
        "test.yaml:4: run.clock: expected one of lockstep, realtime, found \"fast\""},
       {"unknown_update", kBase + "run: {update: parallel}\n", {},
        "test.yaml:3: run.update: expected one of simultaneous, sequential, found \"parallel\""},
+      {"unknown_stale_command", kBase + "run: {stale_command: coast}\n", {},
+       "test.yaml:3: run.stale_command: expected one of hold, brake, found \"coast\""},
       // Out of range.
       {"lambda_not_above_2", kBase + "controller:\n  lambda: 2\n", {},
        "test.yaml:4: controller.lambda: expected a number > 2, found 2"},
@@ -927,6 +931,7 @@ run:
   update: sequential
   time_scale: 3
   command_timeout_s: 0.125
+  stale_command: brake
   agent_timeout_s: 0.5
   startup_timeout_s: 7
 )";

@@ -288,6 +288,44 @@ TEST(WorldWatchdog, ABrakedRobotIsInTheOthersScans) {
   EXPECT_EQ(w.scan(0).obstacle_points.size(), 1u);
 }
 
+// run.stale_command: brake. A command older than the step's own is not held: the robot brakes
+// at u_max from the first step its agent misses, and the row says so; only after the timeout do
+// the others' scans see its body (a late tick is not yet a silent agent).
+TEST(WorldWatchdog, BrakeAtOnceDoesNotHoldAStaleCommand) {
+  World w(two_robots("run: {stale_command: brake}\n"));
+  for (int k = 0; k < 3; ++k) w.advance({aged(Vec3(2, 0, 0), 0.0), {}});
+  ASSERT_NEAR(w.body(0).velocity.x(), 0.6, 1e-12);
+  EXPECT_FALSE(w.rows()[0].braking);
+  // One step late, well within the 0.25 s timeout: braked, not held.
+  w.advance({aged(Vec3(2, 0, 0), 0.1), {}});
+  EXPECT_TRUE(w.rows()[0].braking);
+  EXPECT_NEAR(w.rows()[0].u.x(), -2.0, 1e-12);
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.4, 1e-12);
+  EXPECT_EQ(w.rows()[0].mode, Mode::kNone);
+  EXPECT_EQ(w.scan(1).obstacle_points.size(), 1u);  // the floor only: not timed out yet
+  w.advance({aged(Vec3(2, 0, 0), 0.2), {}});
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.2, 1e-12);
+  EXPECT_EQ(w.scan(1).obstacle_points.size(), 1u);
+  w.advance({aged(Vec3(2, 0, 0), 0.3), {}});  // past the timeout: at rest, and an obstacle
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.0, 1e-12);
+  EXPECT_EQ(w.scan(1).obstacle_points.size(), 2u);
+  // The step's own command drives it again.
+  w.advance({aged(Vec3(2, 0, 0), 0.0), {}});
+  EXPECT_FALSE(w.rows()[0].braking);
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.2, 1e-12);
+  EXPECT_EQ(w.scan(1).obstacle_points.size(), 1u);
+}
+
+// The default holds the same stale command until the timeout, as before.
+TEST(WorldWatchdog, HoldIsTheDefault) {
+  World held(two_robots());
+  EXPECT_EQ(held.scenario().run.stale_command, StaleCommand::kHold);
+  held.advance({aged(Vec3(2, 0, 0), 0.0), {}});
+  held.advance({aged(Vec3(2, 0, 0), 0.1), {}});
+  EXPECT_FALSE(held.rows()[0].braking);
+  EXPECT_NEAR(held.body(0).velocity.x(), 0.4, 1e-12);
+}
+
 TEST(WorldWatchdog, AFreshCommandTakesOverAgain) {
   World w(two_robots());
   w.advance({aged(Vec3(0, 2, 0), 0.0), {}});
