@@ -28,6 +28,12 @@ published-sequential:
 # them (controller.avoid_sensed_robots), so that a robot whose states do not arrive is still
 # never touched; while every state arrives in lockstep this changes no run (each sensed body is
 # a known peer where its state says).
+# The world's watchdog brakes a robot at once when its agent misses a step
+# (run.stale_command=brake) instead of holding the last command for run.command_timeout_s: a
+# command is chosen to be safe for one step followed by a brake, which is what every neighbour's
+# speed cap counts on; held for 0.25 s, a dead agent's last acceleration carried its robot into a
+# neighbour (README, Faults). Only a missing command changes anything: runs in which every agent
+# answers every step are the same.
 safe:
   description: the project's default preset, the paper's algorithm with ERC's safety additions on
   set:
@@ -39,6 +45,7 @@ safe:
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
+    - run.stale_command=brake
 safe-no-speed-cap:
   description: ablation, safe without the braking-envelope speed cap
   set:
@@ -49,6 +56,7 @@ safe-no-speed-cap:
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
+    - run.stale_command=brake
 safe-no-approach-only:
   description: ablation, safe with the paper's full + v_j term
   set:
@@ -59,6 +67,7 @@ safe-no-approach-only:
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
+    - run.stale_command=brake
 safe-no-brake-alert:
   description: ablation, safe without the braking-aware alert radius
   set:
@@ -69,6 +78,7 @@ safe-no-brake-alert:
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
+    - run.stale_command=brake
 safe-no-sensed-robots:
   description: ablation, safe whose ERC ignores the robot bodies its sensor returns
   set:
@@ -79,6 +89,7 @@ safe-no-sensed-robots:
     - controller.remember_peers=true
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
+    - run.stale_command=brake
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)
   set:
@@ -91,6 +102,7 @@ safe-slots:
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
+    - run.stale_command=brake
 safe-at-1mps:
   description: safe at the published implementation's v_ref = 1.0 m/s
   set:
@@ -101,6 +113,7 @@ safe-at-1mps:
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
+    - run.stale_command=brake
 safe-no-remember-peers:
   description: ablation, safe forgetting a peer unheard for 10 periods (matters only with faults)
   set:
@@ -111,6 +124,7 @@ safe-no-remember-peers:
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
+    - run.stale_command=brake
 safe-no-extrapolation:
   description: ablation, safe steering by peers' states as received, however late (matters only with faults)
   set:
@@ -121,3 +135,4 @@ safe-no-extrapolation:
     - controller.remember_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
+    - run.stale_command=brake

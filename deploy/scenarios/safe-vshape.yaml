@@ -56,3 +56,4 @@ time: {step_s: 0.05, limit_s: 60.0}
 run:
   clock: lockstep
   update: simultaneous
+  stale_command: brake               # the watchdog brakes at once when a step's command is missing

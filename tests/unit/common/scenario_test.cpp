@@ -794,6 +794,7 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     EXPECT_TRUE(safe.controller.extrapolate_peers);
     EXPECT_TRUE(safe.detect_robots);
     EXPECT_TRUE(safe.controller.avoid_sensed_robots);
+    EXPECT_EQ(safe.run.stale_command, StaleCommand::kBrake);
     Scenario same = paper;
     same.name = safe.name;
     same.controller.v_ref_mps = 1.3;
@@ -804,6 +805,7 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     same.controller.extrapolate_peers = true;
     same.detect_robots = true;
     same.controller.avoid_sensed_robots = true;
+    same.run.stale_command = StaleCommand::kBrake;
     expect_same(safe, same);
   }
 }

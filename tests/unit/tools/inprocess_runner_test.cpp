@@ -265,8 +265,8 @@ TEST(InprocessProcessFaults, ADeadAgentsRobotBrakesIsLostAndARestartTakesItBack)
   EXPECT_NEAR(r.losses[0].rejoined_t_s, 18.0, 0.051);
   ASSERT_EQ(r.faults.size(), 2u);
   EXPECT_EQ(r.faults[1].what, "robot 2's agent restarted");
-  // Robot 2's rows: driven before 12 s, braking once its last command is older than the
-  // watchdog's timeout, driven again after the restart.
+  // Robot 2's rows: driven before 12 s, braking from the first step its agent misses (the safe
+  // scenarios' run.stale_command: brake), driven again after the restart.
   std::ifstream steps(dir + "/steps.csv");
   std::string line;
   std::map<long, std::string> mode_of_step;
@@ -277,10 +277,37 @@ TEST(InprocessProcessFaults, ADeadAgentsRobotBrakesIsLostAndARestartTakesItBack)
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
     mode_of_step[std::stol(cells[1])] = cells[12];
   }
-  EXPECT_NE(mode_of_step.at(239), "braking");
+  EXPECT_NE(mode_of_step.at(240), "braking");  // the command of step 239, its last one
+  EXPECT_EQ(mode_of_step.at(241), "braking");  // step 240's is missing: no hold
   EXPECT_EQ(mode_of_step.at(250), "braking");
   EXPECT_EQ(mode_of_step.at(350), "braking");
   EXPECT_NE(mode_of_step.at(362), "braking");
+}
+
+// A start (seed 1's trial 4 of the V-shape at +-0.3 m jitter) where robot 2's agent dies at 12 s
+// while its last command accelerates it at u_max toward robot 0, which stands squeezed between
+// a tree and robot 3. Held for the watchdog's 0.25 s that command reached robot 0 at 12.4 s
+// (0.598 m); braked at once, robot 2 stops within what robot 0's speed cap counted on.
+Scenario dying_mid_turn(const std::string& stale_command) {
+  return load_scenario(std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/safe-vshape.yaml",
+                       {"robots.starts=[[-18.18294131623038, 2.8821586457312662, 0], "
+                        "[-18.01523468683054, 5.196777464555627, 0], [-18.277700836576106, 4.252537087086048, 0], "
+                        "[-18.48309178526494, 1.7110599913131321, 0], [-18.46210383080374, 0.792034161873421, 0]]",
+                        "seed=1000007", "faults.processes[0]={robot: 2, action: kill, at_s: 12}",
+                        "run.stale_command=" + stale_command});
+}
+
+TEST(InprocessProcessFaults, ARobotWhoseAgentDiesBrakesAtOnceAndTouchesNoNeighbour) {
+  const RunSummary braked = run_inprocess(dying_mid_turn("brake"));
+  EXPECT_TRUE(braked.collisions.empty());
+  EXPECT_GE(braked.min_robot_distance_m, 0.6);
+  // What the speed cap of robot 0 did not count on: the same start with the command held.
+  const RunSummary held = run_inprocess(dying_mid_turn("hold"));
+  ASSERT_EQ(held.collisions.size(), 1u);
+  EXPECT_EQ(held.collisions[0].robot, 0);
+  EXPECT_EQ(held.collisions[0].other, 2);
+  EXPECT_GT(held.collisions[0].t_s, 12.0);
+  EXPECT_LE(held.collisions[0].t_s, 12.5);
 }
 
 TEST(InprocessProcessFaults, APausedAgentResumesAsTheSameAndKillingTheWorldInterrupts) {
