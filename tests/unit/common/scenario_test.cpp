@@ -281,6 +281,8 @@ TEST(Scenario, ToStringNamesMatchTheYamlWords) {
   EXPECT_STREQ(to_string(ClockMode::kRealtime), "realtime");
   EXPECT_STREQ(to_string(UpdateOrder::kSimultaneous), "simultaneous");
   EXPECT_STREQ(to_string(UpdateOrder::kSequential), "sequential");
+  EXPECT_STREQ(to_string(StaleCommand::kHold), "hold");
+  EXPECT_STREQ(to_string(StaleCommand::kBrake), "brake");
   EXPECT_STREQ(to_string(WidthRange::kSensing), "sensing");
   EXPECT_STREQ(to_string(WidthRange::kUnlimited), "unlimited");
 }
@@ -393,6 +395,8 @@ const std::vector<ErrorCase>& error_cases() {
        "test.yaml:4: run.clock: expected one of lockstep, realtime, found \"fast\""},
       {"unknown_update", kBase + "run: {update: parallel}\n", {},
        "test.yaml:3: run.update: expected one of simultaneous, sequential, found \"parallel\""},
+      {"unknown_stale_command", kBase + "run: {stale_command: coast}\n", {},
+       "test.yaml:3: run.stale_command: expected one of hold, brake, found \"coast\""},
       // Out of range.
       {"lambda_not_above_2", kBase + "controller:\n  lambda: 2\n", {},
        "test.yaml:4: controller.lambda: expected a number > 2, found 2"},
@@ -790,6 +794,7 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     EXPECT_TRUE(safe.controller.extrapolate_peers);
     EXPECT_TRUE(safe.detect_robots);
     EXPECT_TRUE(safe.controller.avoid_sensed_robots);
+    EXPECT_EQ(safe.run.stale_command, StaleCommand::kBrake);
     Scenario same = paper;
     same.name = safe.name;
     same.controller.v_ref_mps = 1.3;
@@ -800,6 +805,7 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     same.controller.extrapolate_peers = true;
     same.detect_robots = true;
     same.controller.avoid_sensed_robots = true;
+    same.run.stale_command = StaleCommand::kBrake;
     expect_same(safe, same);
   }
 }
@@ -927,6 +933,7 @@ run:
   update: sequential
   time_scale: 3
   command_timeout_s: 0.125
+  stale_command: brake
   agent_timeout_s: 0.5
   startup_timeout_s: 7
 )";
