@@ -40,3 +40,16 @@ grep -qx "erc-launch: error: --agent-bin $WORK/apf-only: expected a program that
   "$WORK/out5" || fail "--agent-bin message"
 assert_no_leftovers
 echo PASS
+# erc-fault: bad ids and actions are refused before it looks for a swarm; no swarm is exit 1.
+FAULT=$ERC_BUILD/tools/erc-fault
+set +e
+"$FAULT" --domain "$ERC_DOMAIN" partition 0,1 2,x > "$WORK/f1" 2>&1; rf1=$?
+"$FAULT" --domain "$ERC_DOMAIN" pause w --for 2 > "$WORK/f2" 2>&1; rf2=$?
+"$FAULT" --domain "$ERC_DOMAIN" --timeout 1 list > "$WORK/f3" 2>&1; rf3=$?
+set -e
+cat "$WORK/f1" "$WORK/f2" "$WORK/f3"
+[ $rf1 -eq 2 ] && [ $rf2 -eq 2 ] && [ $rf3 -eq 1 ] || fail "erc-fault exit codes $rf1 $rf2 $rf3, expected 2 2 1"
+grep -qx 'erc-fault: error: expected robot ids or world separated by commas (e.g. 0,1,world), found "2,x"' "$WORK/f1" \
+  || fail "erc-fault group message"
+grep -qx "erc-fault: error: the world can only be killed, not paused or restarted" "$WORK/f2" || fail "erc-fault world message"
+grep -qx "erc-fault: error: no swarm on domain $ERC_DOMAIN: no world status within 1 s" "$WORK/f3" || fail "erc-fault no-swarm message"
