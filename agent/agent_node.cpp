@@ -38,7 +38,7 @@ std::vector<int> swarm_ids(const Scenario& s) {
 // simulated time (PeerInbox), so their participants stay plain.
 std::shared_ptr<dds::LinkFaults> realtime_link_faults(const Scenario& s, int robot_id,
                                                       std::shared_ptr<std::atomic<double>> sim_time_s) {
-  if (s.run.clock != ClockMode::kRealtime) return nullptr;
+  if (!dds::wants_fault_transport(s)) return nullptr;
   return std::make_shared<dds::LinkFaults>(
       s.faults.network, robot_id, dds::endpoint_by_participant_id(s),
       [sim_time_s] { return sim_time_s->load(); }, s.run.time_scale);

@@ -59,8 +59,8 @@ class WorldNode {
         odometry_stamper_(incarnation_),
         scan_stamper_(incarnation_),
         status_stamper_(incarnation_),
-        // Realtime: always, so that erc-fault can set faults on the running swarm.
-        link_faults_(scenario.run.clock == ClockMode::kRealtime
+        // Realtime: also without planned faults, so that erc-fault can set them on the running swarm.
+        link_faults_(dds::wants_fault_transport(scenario)
                          ? std::make_shared<dds::LinkFaults>(
                                scenario.faults.network, faults::kWorld, dds::endpoint_by_participant_id(scenario),
                                [this] { return sim_time_s_.load(); }, scenario.run.time_scale)

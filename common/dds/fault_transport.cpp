@@ -226,4 +226,9 @@ std::function<std::optional<int>(std::uint32_t)> endpoint_by_participant_id(cons
   };
 }
 
+bool wants_fault_transport(const Scenario& scenario) {
+  if (scenario.run.clock != ClockMode::kRealtime) return false;
+  return !scenario.faults.network.empty() || scenario.robot_count() + 1 < kFixedParticipantIds;
+}
+
 }  // namespace erc::dds

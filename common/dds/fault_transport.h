@@ -65,6 +65,10 @@ class LinkFaults {
 // Throws std::invalid_argument when the swarm is too large for ids fixed by role.
 constexpr int kFixedParticipantIds = 64;  // the agents fix ids below this (agent/agent_node.cpp)
 std::function<std::optional<int>(std::uint32_t participant_id)> endpoint_by_participant_id(const Scenario& scenario);
+// Whether a realtime participant of `scenario` gets the fault transport: always with network
+// faults in the scenario (too many robots is then endpoint_by_participant_id's error), and
+// otherwise, for live faults, when the swarm fits the ids fixed by role.
+bool wants_fault_transport(const Scenario& scenario);
 
 // The participant id in an RTPS message's header, or nullopt if `data` is no RTPS message.
 std::optional<std::uint32_t> rtps_sender_participant_id(const std::uint8_t* data, std::size_t size);

@@ -249,5 +249,19 @@ TEST(FaultTransport, PartitionCutsDataUntilItHeals) {
   EXPECT_GT(pair.link->counts().at({0, 1}).partitioned, 48u);
 }
 
+TEST(FaultTransport, WantedInRealtimeRunsThatFitTheFixedIds) {
+  Scenario s;
+  for (int id = 0; id < 5; ++id) s.robots.push_back(RobotSpec{id});
+  EXPECT_FALSE(wants_fault_transport(s));  // lockstep: faults in simulated time
+  s.run.clock = ClockMode::kRealtime;
+  EXPECT_TRUE(wants_fault_transport(s));   // for live faults too
+  s.robots.clear();
+  for (int id = 0; id < kFixedParticipantIds; ++id) s.robots.push_back(RobotSpec{id});
+  EXPECT_FALSE(wants_fault_transport(s));  // too many for ids by role: no live faults
+  s.faults.network.links.push_back({});
+  EXPECT_TRUE(wants_fault_transport(s));   // planned: endpoint_by_participant_id says why not
+  EXPECT_THROW(endpoint_by_participant_id(s), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace erc::dds
