@@ -8,6 +8,8 @@
 #                        fault-partitions-neither.md)
 #   fault-ablations.md   every fault-related safety addition removed alone, 20 % loss and 100 ms
 #   fault-processes.md   robot 2's agent killed, restarted, paused
+#   fault-isolated.md    robot 2 cut off from every peer for 10 s, with each safety addition
+#                        removed alone and with both (fault-isolated-neither.md)
 # About 2 minutes on 2 cores. Usage: tools/results/fault_sweep.sh [RUNS_DIR]   (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -38,3 +40,10 @@ partition() { echo "{groups: [[0, 1], [2, 3, 4]], at_s: $1, until_s: $(( $1 + 10
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe --trials 100 --jitter 0.3 --inprocess \
   --sweep 'faults.processes[0]={robot: 2, action: kill, at_s: 12},{robot: 2, action: restart, at_s: 12, for_s: 3},{robot: 2, action: pause, at_s: 12, for_s: 2}' \
   --out "$out/fault-processes" --quiet > "$res/fault-processes.md"
+# Robot 2 alone in a partition from 12 s to 22 s: the fail-safes of a robot that hears no peer.
+isolated='faults.partitions[0]={groups: [[2], [0, 1, 3, 4, world]], at_s: 12, until_s: 22}'
+"$exp" --scenario "${shapes[@]}" --controller erc --preset safe safe-no-remember-peers safe-no-sensed-robots \
+  --trials 100 --jitter 0.3 --inprocess --sweep "$isolated" --out "$out/fault-isolated" --quiet > "$res/fault-isolated.md"
+"$exp" --scenario "${shapes[@]}" --controller erc --preset safe-no-remember-peers --trials 100 --jitter 0.3 --inprocess \
+  --set controller.avoid_sensed_robots=false --sweep "$isolated" \
+  --out "$out/fault-isolated-neither" --quiet > "$res/fault-isolated-neither.md"
