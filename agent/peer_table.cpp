@@ -28,9 +28,11 @@ PeerVerdict PeerTable::update(const PeerSample& s, double now_s) {
     if (s.incarnation == entry->sample.incarnation) {
       if (s.seq <= entry->sample.seq) return PeerVerdict::kStaleSeq;
     } else {
-      // A different incarnation binds the id only if it was written after the bound one's
-      // newest sample: a late packet from before a restart must not win.
-      if (s.stamp_ns <= entry->sample.stamp_ns) return PeerVerdict::kStaleIncarnation;
+      // A different incarnation binds the id only if its state is of a later step than the
+      // bound one's newest: a late packet from before a restart must not win. Steps are the
+      // run's simulated time, the same on every host; wall-clock stamps are not (a restarted
+      // agent on a host whose clock is behind would be ignored for good).
+      if (s.step <= entry->sample.step) return PeerVerdict::kStaleIncarnation;
       verdict = PeerVerdict::kNewIncarnation;
     }
   } else {

@@ -31,7 +31,7 @@ enum class PeerVerdict {
   kUnknownId,         // rejected: not in the scenario
   kNonFinite,         // rejected: NaN or infinity in a value
   kStaleSeq,          // rejected: seq not above the last accepted one of this incarnation
-  kStaleIncarnation,  // rejected: from an incarnation older than the bound one
+  kStaleIncarnation,  // rejected: another incarnation's state, not of a later step than the bound one's
 };
 inline bool accepted(PeerVerdict v) {
   return v == PeerVerdict::kAccepted || v == PeerVerdict::kNewIncarnation;

@@ -40,15 +40,35 @@ TEST(PeerTable, RejectsSelfUnknownAndNonFinite) {
   EXPECT_EQ(t.latest(1), nullptr);
 }
 
+PeerSample at_step(PeerSample s, std::int64_t step) {
+  s.step = step;
+  return s;
+}
+
 TEST(PeerTable, BindsNewestIncarnation) {
   PeerTable t(0, {0, 1});
-  t.update(sample(1, 7, 50, 1000), 0);
-  // A restart: new incarnation, seq starts again, written later.
-  EXPECT_EQ(t.update(sample(1, 9, 1, 2000), 1), PeerVerdict::kNewIncarnation);
+  t.update(at_step(sample(1, 7, 50, 1000), 100), 0);
+  // A restart: new incarnation, seq starts again, a later step.
+  EXPECT_EQ(t.update(at_step(sample(1, 9, 1, 2000), 160), 1), PeerVerdict::kNewIncarnation);
   // A late packet of the old incarnation does not win back the id.
-  EXPECT_EQ(t.update(sample(1, 7, 51, 1500), 1), PeerVerdict::kStaleIncarnation);
+  EXPECT_EQ(t.update(at_step(sample(1, 7, 51, 1500), 101), 1), PeerVerdict::kStaleIncarnation);
   EXPECT_EQ(t.latest(1)->incarnation, 9u);
-  EXPECT_EQ(t.update(sample(1, 9, 2, 2100), 1), PeerVerdict::kAccepted);
+  EXPECT_EQ(t.update(at_step(sample(1, 9, 2, 2100), 161), 1), PeerVerdict::kAccepted);
+}
+
+TEST(PeerTable, ARestartOnAHostWhoseClockIsBehindStillBinds) {
+  PeerTable t(0, {0, 1});
+  const std::int64_t old_clock = 1'700'000'000'000'000'000;
+  t.update(at_step(sample(1, 7, 50, old_clock), 240), 0);
+  // The new process's wall clock is 10 s behind the old one's: its stamps are older, its steps
+  // (the run's simulated time) are not.
+  const std::int64_t behind = old_clock + 3'000'000'000 - 10'000'000'000;
+  EXPECT_EQ(t.update(at_step(sample(1, 9, 1, behind), 300), 1), PeerVerdict::kNewIncarnation);
+  EXPECT_EQ(t.latest(1)->incarnation, 9u);
+  // Nor does a stamp far in the future bind an id without a later step.
+  EXPECT_EQ(t.update(at_step(sample(1, 11, 1, std::numeric_limits<std::int64_t>::max()), 300), 1),
+            PeerVerdict::kStaleIncarnation);
+  EXPECT_EQ(t.latest(1)->incarnation, 9u);
 }
 
 TEST(PeerTable, KnownPeersSortedByIdAgedInStepsAndForgottenPastTheLimit) {
