@@ -39,8 +39,8 @@ PeerSample state_sample(int id, std::int64_t step, const BodyState& body) {
   s.incarnation = 1;
   s.seq = static_cast<std::uint64_t>(step) + 1;
   s.step = step;
-  // The step as the sender's clock: a restarted sender's first state is then newer than the
-  // old incarnation's last, as a wall clock stamp would be (PeerTable binds the newest).
+  // The step as the sender's clock, for a stamp that grows like a wall clock's (PeerTable orders
+  // incarnations by step).
   s.stamp_ns = step;
   s.position = body.position;
   s.velocity = body.velocity;

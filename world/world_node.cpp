@@ -179,7 +179,8 @@ class WorldNode {
           if (world_.lost(i)) continue;
           const dds::LinkReportMessage* newest = nullptr;
           for (const auto& [key, report] : link_reports_) {
-            if (key.first == r.id && (!newest || report.header.stamp_ns > newest->header.stamp_ns)) newest = &report;
+            // The newest incarnation's: the latest step (hosts' wall clocks are not comparable).
+            if (key.first == r.id && (!newest || report.header.step > newest->header.step)) newest = &report;
           }
           if (!newest || !newest->final) return false;
         }
