@@ -30,6 +30,9 @@ int agent_main(int argc, char** argv) {
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  double clock_offset_s = 0.0;
+  app.add_option("--clock-offset-s", clock_offset_s,
+                 "shift this agent's wall clock stamps by this many seconds (tests: a host whose clock is off)");
   // Runs while parsing, before the required options are checked, like --help.
   app.add_flag_callback(
       "--list-controllers",
@@ -43,6 +46,7 @@ int agent_main(int argc, char** argv) {
   if (const auto rc = log::parse_command_line(app, argc, argv)) return *rc;
   log::setup("erc-agent " + std::to_string(robot_id), log_level);
 
+  dds::set_wall_clock_offset_s(clock_offset_s);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

@@ -100,7 +100,12 @@ class AgentNode {
                             s.body.velocity,    s.mode,               s.kappa,
                             s.leader};
     std::lock_guard<std::mutex> lock(mutex_);
-    if (accepted(peers_.update(sample, now_s()))) changed_.notify_all();
+    const bool known = peers_.latest(s.robot_id) != nullptr;
+    const PeerVerdict verdict = peers_.update(sample, now_s());
+    if (verdict == PeerVerdict::kNewIncarnation && known) {
+      spdlog::info("peer {} restarted: a new incarnation from step {}", s.robot_id, s.header.step);
+    }
+    if (accepted(verdict)) changed_.notify_all();
   }
   void on_odometry(const msg::Odometry& m) {
     const dds::OdometryMessage o = dds::from_wire(m);

@@ -1,5 +1,7 @@
 #include "common/dds/dds_node.h"
 
+#include <atomic>
+
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -29,10 +31,17 @@ std::uint64_t new_incarnation() {
   return v;
 }
 
+namespace {
+std::atomic<std::int64_t> g_clock_offset_ns{0};
+}  // namespace
+
+void set_wall_clock_offset_s(double offset_s) { g_clock_offset_ns = static_cast<std::int64_t>(offset_s * 1e9); }
+
 std::int64_t wall_clock_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::system_clock::now().time_since_epoch())
-      .count();
+             .count() +
+         g_clock_offset_ns.load();
 }
 
 namespace {

@@ -52,6 +52,8 @@ std::string default_profiles_path();
 std::uint64_t new_incarnation();
 // CLOCK_REALTIME in nanoseconds, for message stamps.
 std::int64_t wall_clock_ns();
+// Shifts this process's wall_clock_ns() (tests: a host whose clock is off).
+void set_wall_clock_offset_s(double offset_s);
 
 class Participant {
  public:

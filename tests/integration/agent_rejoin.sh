@@ -2,7 +2,7 @@
 # Lockstep: kill -9 of one agent mid-run; the world waits for its command once, for
 # run.agent_timeout_s (1 s here), declares the robot lost and goes on braking it, without the
 # other agents waiting for it either. The same agent started again (a new process, a new
-# incarnation, the same robot id) takes its robot over: the world waits for it again, the summary
+# incarnation, the same robot id, its wall clock 10 s behind) takes its robot over: the world waits for it again, the summary
 # says it rejoined, and the run succeeds only once that robot is past the goal too. The plot reads
 # the recording with its braking rows. Nothing is left running.
 source "$(dirname "$0")/lib.sh"
@@ -19,8 +19,9 @@ kill -9 "${line%% *}"
 for _ in $(seq 100); do grep -q "robot 2 lost at" "$WORK/out" && break; sleep 0.05; done
 grep -q "robot 2 lost at" "$WORK/out" || fail "the world did not declare robot 2 lost"
 sleep 0.5
-# The launcher's own command line for that agent, run again.
-${line#* } > "$WORK/agent2" 2>&1 &
+# The launcher's own command line for that agent, run again, on a clock 10 s behind the
+# others': its peers must take the new incarnation by its steps, not by its stamps.
+${line#* } --clock-offset-s -10 > "$WORK/agent2" 2>&1 &
 agent=$!
 set +e
 wait $launcher
@@ -35,6 +36,18 @@ cat "$WORK/out" "$WORK/agent2"
 [ "$(json "$WORK/rec/summary.json" outcome)" = success ] || fail "outcome $(json "$WORK/rec/summary.json" outcome)"
 [ "$(json "$WORK/rec/summary.json" lost_robots)" = "[2]" ] || fail "lost robots $(json "$WORK/rec/summary.json" lost_robots)"
 grep -q "robot 2 rejoined at" "$WORK/out" || fail "the world did not say robot 2 rejoined"
+# Every peer takes the new incarnation by the step the world takes its command (2 steps of slack),
+# though its stamps are 10 s behind the old incarnation's (ordered by stamps, the peers waited for
+# the new stamps to pass the old ones: 17 steps, each stalled by the peers' timeout).
+"$PY" - "$WORK/out" <<'PYEOF' || fail "the peers did not take robot 2's new incarnation at once"
+import re, sys
+out = open(sys.argv[1]).read()
+rejoin = float(re.search(r"erc-world: robot 2 rejoined at t=([\d.]+) s", out).group(1)) / 0.05
+taken = {int(a): int(s) for a, s in re.findall(r"erc-agent (\d): peer 2 restarted: a new incarnation from step (\d+)", out)}
+assert sorted(taken) == [0, 1, 3, 4], taken
+assert all(s - rejoin <= 2 for s in taken.values()), (rejoin, taken)
+print(f"rejoin at step {rejoin:.0f}; peers took the new incarnation from steps {sorted(taken.values())}")
+PYEOF
 grep -q "robot 2, rejoined at t=" "$WORK/out" || fail "the result does not say robot 2 rejoined"
 "$PY" - "$WORK/rec" <<'PYEOF' || fail "the recording does not show the loss and the rejoin"
 import csv, json, sys, yaml
