@@ -666,7 +666,8 @@ TEST(ScenarioFile, LoadsFromAFileWithOverrides) {
 // The shipped scenarios
 
 const char* const kShipped[] = {"paper-pentagon", "paper-vshape", "published-pentagon",
-                                "published-vshape", "safe-pentagon", "safe-vshape"};
+                                "published-vshape", "safe-pentagon", "safe-vshape",
+                                "safe-pentagon-lossy", "safe-vshape-partition", "safe-vshape-restart"};
 
 TEST(ShippedScenarios, AllLoad) {
   for (const char* name : kShipped) {

@@ -55,6 +55,19 @@ INSTANTIATE_TEST_SUITE_P(InprocessRunner, PublishedRerun,
                            return name;
                          });
 
+// The shipped fault scenarios: the safe preset gets through each of them without contact.
+TEST(InprocessRunner, ShippedFaultScenariosSucceedWithoutContact) {
+  for (const char* file : {"safe-pentagon-lossy.yaml", "safe-vshape-partition.yaml", "safe-vshape-restart.yaml"}) {
+    SCOPED_TRACE(file);
+    const Scenario scenario = load_scenario(scenario_file(file));
+    EXPECT_FALSE(scenario.faults.empty());
+    const RunSummary s = run_inprocess(scenario);
+    EXPECT_EQ(s.outcome, Outcome::kSuccess) << s.reason;
+    EXPECT_TRUE(s.collisions.empty());
+    EXPECT_FALSE(s.faults.empty());
+  }
+}
+
 TEST(InprocessRunner, SameScenarioSameRun) {
   const Scenario s = load_scenario(scenario_file("safe-pentagon.yaml"), {"robots.starts[1]=[-18.3,4.6]"});
   RunSummary a = run_inprocess(s), b = run_inprocess(s);

@@ -1,0 +1,61 @@
+# safe-vshape with the swarm partitioned into {0, 1} and {2, 3, 4} in the passage, from 12 s to
+# 22 s, then healed (README, Fault injection).
+name: safe-vshape-partition
+seed: 1
+robots:
+  radius_m: 0.3
+  starts: [[-18.0, 3.0, 0.0], [-18.1, 5.0, 0.0], [-18.2, 4.0, 0.0], [-18.3, 2.0, 0.0], [-18.4, 1.0, 0.0]]
+task:
+  shape: vshape
+  spacing_m: 1.0
+controller:
+  name: erc
+  v_ref_mps: 1.3                     # the safe preset's cruise speed (deploy/presets.yaml says why)
+  u_ref: [1, 0, 0]
+  d_ref_m: 1.0
+  lambda: 8.0
+  alert_radius_m: 0.9
+  k_f: 1.0
+  k_t: 1.0
+  k_o: 8.0
+  k_i: 8.0
+  obstacle_term_scale: 0.5
+  inter_agent_term_scale: 2.0
+  random_gain: 0.02
+  # Paper: true, sensing, true. Published implementation: false, unlimited, false.
+  apply_kappa: true
+  width_range: sensing
+  inter_agent_peer_velocity: true
+  # Safety additions (all false in paper-*.yaml, the defaults).
+  speed_cap: true                    # braking-envelope cap toward every obstacle point and peer
+  speed_cap_margin_m: 0.1
+  speed_cap_decel_fraction: 0.9      # of u_max
+  peer_velocity_approach_only: true  # "+ v_j" keeps only the part of v_j pointing at the robot
+  brake_aware_alert: true            # r_a grown with the closing speed's braking distance
+  remember_peers: true               # a peer no longer heard stays in view, its possible positions growing
+  extrapolate_peers: true            # late states moved on by velocity x age before steering by them
+  avoid_sensed_robots: true          # robot bodies the sensor returns are threats too
+sensing:
+  range_m: 3.0
+  detect_robots: true                # the sensor returns other robots' bodies, apart from obstacles
+limits:
+  v_max_mps: 2.0
+  u_max_mps2: 2.0
+map:
+  arena: {x: [-20, 25], y: [0, 6.5]}
+  obstacles:
+    - {name: forest-1, polygon: [[-5, 3], [-5.5, 3.5], [-4.5, 4], [-4, 3]], z: [-1, 3]}
+    - {name: forest-2, polygon: [[-10, 0.7], [-9.5, 1.5], [-8.5, 1.9], [-9, 0.7]], z: [-1, 3]}
+    - {name: forest-3, polygon: [[-12, 5], [-11.5, 4.5], [-10.5, 4.7], [-11.5, 5.5]], z: [-1, 3]}
+    - {name: forest-4, polygon: [[-3, 0.5], [-2.5, 1], [-1.5, 1.2], [-2, 0.1]], z: [-1, 3]}
+    - {name: passage-lower, polygon: [[0, 0], [5, 3], [15, 3], [20, 0]], z: [-1, 3]}
+    - {name: passage-upper, polygon: [[0, 6.5], [10, 4], [15, 4], [20, 6.5]], z: [-1, 3]}
+goal: {x: 22.0}
+time: {step_s: 0.05, limit_s: 60.0}
+run:
+  clock: lockstep
+  update: simultaneous
+  stale_command: brake               # the watchdog brakes at once when a step's command is missing
+faults:
+  partitions:
+    - {groups: [[0, 1], [2, 3, 4]], at_s: 12, until_s: 22}
