@@ -870,7 +870,7 @@ const std::vector<Key>& description() {
                         "sim seconds: a robot whose newest command is older brakes to rest (its watchdog); above time.step_s"),
                  choice<StaleCommand>("stale_command", run(&RunSpec::stale_command),
                                       {StaleCommand::kHold, StaleCommand::kBrake},
-                                      "a command older than the step's own, until command_timeout_s: hold it, or brake at u_max at once"),
+                                      "a command older than the step's own, until command_timeout_s: hold it, or brake at u_max once it is two steps old"),
                  number("agent_timeout_s", run(&RunSpec::agent_timeout_s), kPositive,
                         "wall seconds without a command: the robot is lost (braked, an obstacle); all lost: agent_lost"),
                  number("startup_timeout_s", run(&RunSpec::startup_timeout_s), kPositive,

@@ -91,7 +91,9 @@ Outcome World::advance(const std::vector<ControlInput>& commands) {
     // The robot's own watchdog: without a fresh command it stops rather than hold the last one,
     // after the timeout, or at once (run.stale_command: brake) without the step's own command.
     timed_out_[i] = lost_[i] || c.age_s > scenario_.run.command_timeout_s;
-    const bool braking = timed_out_[i] || (scenario_.run.stale_command == StaleCommand::kBrake && c.age_s > 0.0);
+    // One late tick is held (a realtime command that missed the tick by a little); the next brakes.
+    const bool braking =
+        timed_out_[i] || (scenario_.run.stale_command == StaleCommand::kBrake && c.age_s > scenario_.step_s);
     const Vec3 commanded =
         braking ? watchdog_acceleration(bodies_[i].velocity, scenario_.step_s, limits_.u_max_mps2) : c.acceleration;
     const Vec3 applied = integrate(bodies_[i], commanded, scenario_.step_s, limits_);

@@ -291,24 +291,28 @@ TEST(WorldWatchdog, ABrakedRobotIsInTheOthersScans) {
 // run.stale_command: brake. A command older than the step's own is not held: the robot brakes
 // at u_max from the first step its agent misses, and the row says so; only after the timeout do
 // the others' scans see its body (a late tick is not yet a silent agent).
-TEST(WorldWatchdog, BrakeAtOnceDoesNotHoldAStaleCommand) {
+TEST(WorldWatchdog, BrakeHoldsOneLateTickThenBrakesAtOnce) {
   World w(two_robots("run: {stale_command: brake}\n"));
   for (int k = 0; k < 3; ++k) w.advance({aged(Vec3(2, 0, 0), 0.0), {}});
   ASSERT_NEAR(w.body(0).velocity.x(), 0.6, 1e-12);
   EXPECT_FALSE(w.rows()[0].braking);
-  // One step late, well within the 0.25 s timeout: braked, not held.
+  // One step late (a realtime command that just missed its tick): held.
   w.advance({aged(Vec3(2, 0, 0), 0.1), {}});
+  EXPECT_FALSE(w.rows()[0].braking);
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.8, 1e-12);
+  // Two steps late, well within the 0.25 s timeout: braked, not held.
+  w.advance({aged(Vec3(2, 0, 0), 0.2), {}});
   EXPECT_TRUE(w.rows()[0].braking);
   EXPECT_NEAR(w.rows()[0].u.x(), -2.0, 1e-12);
-  EXPECT_NEAR(w.body(0).velocity.x(), 0.4, 1e-12);
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.6, 1e-12);
   EXPECT_EQ(w.rows()[0].mode, Mode::kNone);
   EXPECT_EQ(w.scan(1).obstacle_points.size(), 1u);  // the floor only: not timed out yet
-  w.advance({aged(Vec3(2, 0, 0), 0.2), {}});
-  EXPECT_NEAR(w.body(0).velocity.x(), 0.2, 1e-12);
-  EXPECT_EQ(w.scan(1).obstacle_points.size(), 1u);
-  w.advance({aged(Vec3(2, 0, 0), 0.3), {}});  // past the timeout: at rest, and an obstacle
-  EXPECT_NEAR(w.body(0).velocity.x(), 0.0, 1e-12);
+  w.advance({aged(Vec3(2, 0, 0), 0.3), {}});  // past the timeout: an obstacle
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.4, 1e-12);
   EXPECT_EQ(w.scan(1).obstacle_points.size(), 2u);
+  w.advance({aged(Vec3(2, 0, 0), 0.4), {}});
+  w.advance({aged(Vec3(2, 0, 0), 0.5), {}});
+  EXPECT_NEAR(w.body(0).velocity.x(), 0.0, 1e-12);  // at rest
   // The step's own command drives it again.
   w.advance({aged(Vec3(2, 0, 0), 0.0), {}});
   EXPECT_FALSE(w.rows()[0].braking);
