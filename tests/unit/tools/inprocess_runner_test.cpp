@@ -278,8 +278,9 @@ TEST(InprocessProcessFaults, ADeadAgentsRobotBrakesIsLostAndARestartTakesItBack)
   EXPECT_NEAR(r.losses[0].rejoined_t_s, 18.0, 0.051);
   ASSERT_EQ(r.faults.size(), 2u);
   EXPECT_EQ(r.faults[1].what, "robot 2's agent restarted");
-  // Robot 2's rows: driven before 12 s, braking from the first step its agent misses (the safe
-  // scenarios' run.stale_command: brake), driven again after the restart.
+  // Robot 2's rows: driven before 12 s, the last command held for the first step its agent
+  // misses and braking from the second (the safe scenarios' run.stale_command: brake), driven
+  // again after the restart.
   std::ifstream steps(dir + "/steps.csv");
   std::string line;
   std::map<long, std::string> mode_of_step;
@@ -291,7 +292,8 @@ TEST(InprocessProcessFaults, ADeadAgentsRobotBrakesIsLostAndARestartTakesItBack)
     mode_of_step[std::stol(cells[1])] = cells[12];
   }
   EXPECT_NE(mode_of_step.at(240), "braking");  // the command of step 239, its last one
-  EXPECT_EQ(mode_of_step.at(241), "braking");  // step 240's is missing: no hold
+  EXPECT_NE(mode_of_step.at(241), "braking");  // step 240's is missing: held one step
+  EXPECT_EQ(mode_of_step.at(242), "braking");  // and 241's: braking, not held to the timeout
   EXPECT_EQ(mode_of_step.at(250), "braking");
   EXPECT_EQ(mode_of_step.at(350), "braking");
   EXPECT_NE(mode_of_step.at(362), "braking");
