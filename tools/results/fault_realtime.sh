@@ -3,13 +3,16 @@
 # safe preset, 20 % loss and 100 +- 20 ms on every robot-robot link, as real processes over DDS,
 # one run at a time (a realtime run needs the cores' time). Writes tools/results/fault-realtime.md
 # and prints the share of robot-robot datagrams dropped. About 15 minutes.
-# Usage: tools/results/fault_realtime.sh [RUNS_DIR]   (build first)
+# Usage: tools/results/fault_realtime.sh [RUNS_DIR]   (build first; with ERC_BIN_DIR set, the
+# programs are taken from there, e.g. a copy that a rebuild meanwhile does not change)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
+experiment=$build/tools/erc-experiment
+[ -n "${ERC_BIN_DIR:-}" ] && experiment=$ERC_BIN_DIR/erc-experiment
 out=${1:-$top/runs/results}
 robots='[0, 1, 2, 3, 4]'
-"$build/tools/erc-experiment" --scenario "$top/deploy/scenarios/paper-pentagon.yaml" "$top/deploy/scenarios/paper-vshape.yaml" \
+"$experiment" --scenario "$top/deploy/scenarios/paper-pentagon.yaml" "$top/deploy/scenarios/paper-vshape.yaml" \
   --controller erc --preset safe --trials 10 --jitter 0.3 --jobs 1 --set run.clock=realtime \
   --set "faults.network[0].from=$robots" --set "faults.network[0].to=$robots" --set 'faults.network[0].loss=0.2' \
   --set 'faults.network[0].delay_ms=100' --set 'faults.network[0].jitter_ms=20' \
