@@ -17,6 +17,7 @@
 #include "common/dds/fault_transport.h"
 #include "common/dds/live_faults.h"
 #include "common/dynamics.h"
+#include "common/hosts.h"
 #include "common/dds/wire.h"
 #include "common/lockstep.h"
 #include "common/process_signals.h"
@@ -27,12 +28,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::vector<int> swarm_ids(const Scenario& s) {
-  std::vector<int> ids;
-  for (const RobotSpec& r : s.robots) ids.push_back(r.id);
-  return ids;
-}
-
 // Realtime runs apply network faults to real datagrams, planned or set live by erc-fault, so
 // every realtime participant has the fault transport; lockstep ones apply the scenario's in
 // simulated time (PeerInbox), so their participants stay plain.
@@ -40,7 +35,7 @@ std::shared_ptr<dds::LinkFaults> realtime_link_faults(const Scenario& s, int rob
                                                       std::shared_ptr<std::atomic<double>> sim_time_s) {
   if (!dds::wants_fault_transport(s)) return nullptr;
   return std::make_shared<dds::LinkFaults>(
-      s.faults.network, robot_id, dds::endpoint_by_participant_id(s),
+      s.faults.network, robot_id, dds::endpoint_by_identity(s),
       [sim_time_s] { return sim_time_s->load(); }, s.run.time_scale);
 }
 
@@ -53,21 +48,17 @@ class AgentNode {
         lockstep_(scenario.run.clock == ClockMode::kLockstep),
         schedule_(scenario),
         controller_(make_controller(make_context(scenario, options.robot_id))),
-        peers_(options.robot_id, swarm_ids(scenario)),
+        peers_(options.robot_id, scenario.robot_ids()),
         inbox_(options.robot_id, scenario.faults.network),
-        heard_(options.robot_id, swarm_ids(scenario)),
+        heard_(options.robot_id, scenario.robot_ids()),
         forget_after_s_(forget_peer_after_s(scenario.controller, scenario.step_s)),
         link_faults_(realtime_link_faults(scenario, options.robot_id, sim_time_s_)),
         incarnation_(dds::new_incarnation()),
         state_stamper_(incarnation_),
         command_stamper_(incarnation_),
         epoch_(Clock::now()),
-        // Participant ids by role (world 0, robot at index k: k + 1) while they fit the
-        // initial peers' range; beyond it Fast DDS picks.
-        participant_(options.domain_id, options.profiles_file,
-                     "erc-agent-" + std::to_string(options.robot_id),
-                     scenario.index_of(options.robot_id) + 1 < dds::kFixedParticipantIds ? scenario.index_of(options.robot_id) + 1 : -1,
-                     "erc_loopback", link_faults_),
+        participant_(options.domain_id, options.profiles_file, "erc-agent-" + std::to_string(options.robot_id),
+                     swarm_place(scenario, options.hosts_file, options.robot_id), "erc_loopback", link_faults_),
         state_writer_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         command_writer_(participant_, dds::kCommandTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
@@ -355,7 +346,7 @@ class AgentNode {
       if (s == nullptr) continue;
       const std::int64_t behind = step - s->step;
       const bool stale = behind > kStaleSteps;
-      if (stale == stale_peers_.count(peer) > 0) continue;
+      if (stale == (stale_peers_.count(peer) > 0)) continue;
       if (stale) {
         stale_peers_.insert(peer);
         spdlog::info("peer {} stale at t = {:.2f} s: its newest state is {:.2f} s old", peer,
@@ -515,7 +506,7 @@ class AgentNode {
 void check_robot_id(const Scenario& scenario, int robot_id) {
   if (scenario.index_of(robot_id) >= 0) return;
   std::string ids;
-  for (int id : swarm_ids(scenario)) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+  for (int id : scenario.robot_ids()) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
   throw std::invalid_argument("--id: expected one of the robot ids of scenario " + scenario.name + " (" + ids +
                               "), found " + std::to_string(robot_id));
 }

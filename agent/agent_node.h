@@ -15,6 +15,7 @@ struct AgentNodeOptions {
   std::string profiles_file;
   int robot_id = 0;
   std::vector<std::string> restart_argv;  // to start this agent again (a restart fault)
+  std::string hosts_file;                 // empty: the swarm runs on this host alone
 };
 
 // Throws std::invalid_argument, naming the scenario's ids, if `robot_id` is not among them.

@@ -10,6 +10,8 @@ add_library(erc_core STATIC
   fault_model.cpp
   process_faults.cpp
   process_signals.cpp
+  participant_ids.cpp
+  hosts.cpp
   log.cpp)
 add_library(erc::core ALIAS erc_core)
 target_include_directories(erc_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

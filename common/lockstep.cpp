@@ -10,11 +10,7 @@ LockstepSchedule::LockstepSchedule(UpdateOrder update, std::vector<int> robot_id
 }
 
 LockstepSchedule::LockstepSchedule(const Scenario& scenario)
-    : LockstepSchedule(scenario.run.update, [&] {
-        std::vector<int> ids;
-        for (const RobotSpec& r : scenario.robots) ids.push_back(r.id);
-        return ids;
-      }()) {}
+    : LockstepSchedule(scenario.run.update, scenario.robot_ids()) {}
 
 std::int64_t LockstepSchedule::peer_step_seen(int self, int peer, std::int64_t k) const {
   return update_ == UpdateOrder::kSequential && peer < self ? k + 1 : k;

@@ -1045,6 +1045,12 @@ int Scenario::index_of(int id) const {
   return -1;
 }
 
+std::vector<int> Scenario::robot_ids() const {
+  std::vector<int> ids;
+  for (const RobotSpec& r : robots) ids.push_back(r.id);
+  return ids;
+}
+
 int Scenario::steps_limit() const { return static_cast<int>(std::lround(time_limit_s / step_s)); }
 
 bool Scenario::operator==(const Scenario& other) const { return scenario_differences(*this, other).empty(); }

@@ -213,6 +213,8 @@ struct Scenario {
   bool operator==(const Scenario& other) const;
   // Index of robot `id` in `robots`, or -1.
   int index_of(int id) const;
+  // The robots' ids, in order.
+  std::vector<int> robot_ids() const;
   int steps_limit() const;
 };
 

@@ -51,3 +51,9 @@ erc_integration_test(process_faults_realtime)
 set_tests_properties(integration.process_faults_realtime PROPERTIES RUN_SERIAL TRUE)
 erc_integration_test(live_faults)
 set_tests_properties(integration.live_faults PROPERTIES RUN_SERIAL TRUE)
+# Three network namespaces on a bridge of their own: one swarm on three hosts (needs root).
+erc_integration_test(hosts_netns)
+set_tests_properties(integration.hosts_netns PROPERTIES SKIP_RETURN_CODE 77)
+# The systemd unit templates: verified, and their command lines run as a swarm.
+erc_integration_test(systemd_units)
+set_tests_properties(integration.systemd_units PROPERTIES SKIP_RETURN_CODE 77)

@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
   app.add_option("--summary", summary_path, "write the summary JSON here");
+  std::string hosts_file;
+  app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts: the world's participant binds its host's address")
+      ->check(CLI::ExistingFile);
   app.add_flag("--quiet", quiet, "no progress line");
   erc::log::add_level_option(app, log_level);
   if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
@@ -39,7 +42,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
-    erc::world::WorldNodeOptions options{domain, profiles, record_dir, summary_path, quiet};
+    erc::world::WorldNodeOptions options{domain, profiles, record_dir, summary_path, quiet, hosts_file};
     const erc::RunSummary summary = erc::world::run_world_node(scenario, options, g_stop);
     std::cout << erc::format_result_table(summary) << std::flush;
     switch (summary.outcome) {

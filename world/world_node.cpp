@@ -15,6 +15,7 @@
 #include "common/dds/dds_node.h"
 #include "common/dds/fault_transport.h"
 #include "common/dds/live_faults.h"
+#include "common/hosts.h"
 #include "common/process_faults.h"
 #include "common/process_signals.h"
 #include "common/dds/wire.h"
@@ -62,10 +63,10 @@ class WorldNode {
         // Realtime: also without planned faults, so that erc-fault can set them on the running swarm.
         link_faults_(dds::wants_fault_transport(scenario)
                          ? std::make_shared<dds::LinkFaults>(
-                               scenario.faults.network, faults::kWorld, dds::endpoint_by_participant_id(scenario),
+                               scenario.faults.network, faults::kWorld, dds::endpoint_by_identity(scenario),
                                [this] { return sim_time_s_.load(); }, scenario.run.time_scale)
                          : nullptr),
-        participant_(options.domain_id, options.profiles_file, "erc-world", /*participant_id=*/0, "erc_loopback",
+        participant_(options.domain_id, options.profiles_file, "erc-world", swarm_place(scenario, options.hosts_file, std::nullopt), "erc_loopback",
                      link_faults_),
         status_(participant_, dds::kWorldStatusTopic, "lockstep_writer"),
         commands_(participant_, dds::kCommandTopic, reader_profile(),

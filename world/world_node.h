@@ -16,6 +16,7 @@ struct WorldNodeOptions {
   std::string record_dir;    // empty: no recording
   std::string summary_path;  // empty: none
   bool quiet = false;        // no progress line
+  std::string hosts_file;    // empty: the swarm runs on this host alone
 };
 
 // Runs the whole run; returns its summary. `stop` set from a signal handler interrupts it.

@@ -1,13 +1,19 @@
 #include "common/dds/dds_node.h"
 
-#include <atomic>
+#include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <random>
 #include <set>
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <spdlog/spdlog.h>
 
 #include "common/dds/fault_transport.h"
 
@@ -58,11 +64,97 @@ void load_profiles_once(const std::string& file) {
   loaded.insert(file);
 }
 
+// Fast DDS's layout of a GUID prefix (vendor, host, process, participant), with the identity
+// where Fast DDS puts the participant id. Bytes 4-7 are the process id's low 16 bits and 16
+// random bits per participant, as Fast DDS does per process: a restarted robot (same identity)
+// is a new participant.
+eprosima::fastrtps::rtps::GuidPrefix_t guid_prefix(std::uint32_t identity) {
+  eprosima::fastrtps::rtps::GuidPrefix_t prefix;
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  const std::size_t host_hash = std::hash<std::string>{}(host);
+  const auto pid = static_cast<std::uint32_t>(::getpid());
+  std::random_device random;
+  const auto nonce = static_cast<std::uint16_t>(random());
+  const std::uint8_t bytes[12] = {0x01, 0x0f,  // eProsima's vendor id
+                                  static_cast<std::uint8_t>(host_hash), static_cast<std::uint8_t>(host_hash >> 8),
+                                  static_cast<std::uint8_t>(pid), static_cast<std::uint8_t>(pid >> 8),
+                                  static_cast<std::uint8_t>(nonce), static_cast<std::uint8_t>(nonce >> 8),
+                                  static_cast<std::uint8_t>(identity), static_cast<std::uint8_t>(identity >> 8),
+                                  static_cast<std::uint8_t>(identity >> 16), static_cast<std::uint8_t>(identity >> 24)};
+  std::copy(std::begin(bytes), std::end(bytes), prefix.value);
+  return prefix;
+}
+
+template <class Locators>
+void set_address(Locators& list, const std::string& address) {
+  for (auto& locator : list) {
+    if (locator.kind == LOCATOR_KIND_UDPv4) eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
+  }
+}
+
+// The UDPv4 transports of the profile get the place's initial peers' range (peers expand to
+// port slots 0..range-1 of each address) and, on several hosts, the place's address in place of
+// the profile's: the one interface bound, both unicast locators, and every host's address as an
+// initial peer. The transport descriptors are copied (the profile's own stay as loaded).
+void seat(fdds::DomainParticipantQos& qos, const ids::Place& place) {
+  for (auto& descriptor : qos.transport().user_transports) {
+    if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(descriptor)) {
+      auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+      copy->maxInitialPeersRange = static_cast<std::uint32_t>(place.peers_range);
+      if (!place.address.empty()) copy->interfaceWhiteList = {place.address};
+      descriptor = copy;
+    }
+  }
+  if (place.address.empty()) return;
+  auto& builtin = qos.wire_protocol().builtin;
+  set_address(builtin.metatrafficUnicastLocatorList, place.address);
+  set_address(qos.wire_protocol().default_unicast_locator_list, place.address);
+  builtin.initialPeersList.clear();
+  for (const std::string& peer : place.peer_addresses) {
+    eprosima::fastrtps::rtps::Locator_t locator;
+    locator.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, peer);
+    builtin.initialPeersList.push_back(locator);
+  }
+}
+
 }  // namespace
 
+int free_tool_slot(int domain_id) {
+  try {
+    ids::check_domain(domain_id);
+  } catch (const std::invalid_argument& e) {
+    throw DdsError(e.what());
+  }
+  for (int slot : ids::tool_slots()) {
+    if (ids::port_slot_free(domain_id, slot)) return slot;
+  }
+  const std::vector<int> slots = ids::tool_slots();
+  throw DdsError("every tool port slot of DDS domain " + std::to_string(domain_id) + " on this host is taken (" +
+                 std::to_string(slots.size()) + " monitors or tools already run, ports " +
+                 std::to_string(ids::discovery_port(domain_id, slots.back())) + "-" +
+                 std::to_string(ids::discovery_port(domain_id, slots.front()) + 1) + "): stop one");
+}
+
 Participant::Participant(int domain_id, const std::string& profiles_file, const std::string& name,
-                         int participant_id, const std::string& participant_profile,
+                         const ids::Place& place, const std::string& participant_profile,
                          std::shared_ptr<LinkFaults> faults) {
+  try {
+    ids::check_domain(domain_id);
+  } catch (const std::invalid_argument& e) {
+    throw DdsError(e.what());
+  }
+  // Taken ports are not fatal: Fast DDS then moves the participant to the next free ones, and its
+  // peers still find it (it announces itself to them). In a domain whose ports lie in the
+  // ephemeral range, any program's outgoing socket may hold one for a while.
+  if (!ids::port_slot_free(domain_id, place.port_slot)) {
+    const int port = ids::discovery_port(domain_id, place.port_slot);
+    spdlog::warn("{}: its UDP ports {}-{} on DDS domain {} are taken{}; Fast DDS moves it to the next free ones", name, port,
+                 port + 1, domain_id,
+                 ids::in_ephemeral_range(port) ? " (they lie in the ephemeral range: domains 0-100 keep clear of it)"
+                                               : " (another swarm on this domain and host?)");
+  }
   load_profiles_once(profiles_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Never fall back to the library's default QoS: it multicasts on every interface.
@@ -70,7 +162,9 @@ Participant::Participant(int domain_id, const std::string& profiles_file, const 
   if (factory->get_participant_qos_from_profile(participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
     throw DdsError("no DDS participant profile " + participant_profile + " in " + profiles_file);
   }
-  if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
+  qos.wire_protocol().participant_id = place.port_slot;
+  qos.wire_protocol().prefix = guid_prefix(place.identity);
+  seat(qos, place);
   if (faults) install_fault_transport(qos, std::move(faults));
   qos.name(name);
   participant_ = factory->create_participant(domain_id, qos);

@@ -21,6 +21,8 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "common/participant_ids.h"
+
 namespace erc::dds {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -55,17 +57,19 @@ std::int64_t wall_clock_ns();
 // Shifts this process's wall_clock_ns() (tests: a host whose clock is off).
 void set_wall_clock_offset_s(double offset_s);
 
+// The first tool slot (common/participant_ids.h) whose ports on `domain_id` are free on this
+// host (monitors, erc-fault). Throws DdsError when all are taken.
+int free_tool_slot(int domain_id);
+
 class Participant {
  public:
   // Loads `profiles_file` (once per process) and creates a participant from
-  // `participant_profile` on `domain_id`. Throws DdsError with the reason.
-  // `participant_id` >= 0 fixes the participant's id (its ports) instead of letting Fast DDS pick
-  // the first free one: processes of one swarm that start at the same instant then never race
-  // for the same id.
+  // `participant_profile` on `domain_id` in `place` (common/participant_ids.h): its ports, its
+  // identity, its initial peers' range. Throws DdsError with the reason, also when the place's
+  // ports are taken (another swarm on the domain).
   // With `faults`, every datagram it receives passes the fault transport (fault_transport.h).
-  Participant(int domain_id, const std::string& profiles_file, const std::string& name,
-              int participant_id = -1, const std::string& participant_profile = "erc_loopback",
-              std::shared_ptr<LinkFaults> faults = nullptr);
+  Participant(int domain_id, const std::string& profiles_file, const std::string& name, const ids::Place& place,
+              const std::string& participant_profile = "erc_loopback", std::shared_ptr<LinkFaults> faults = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

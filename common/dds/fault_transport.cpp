@@ -1,5 +1,7 @@
 #include "common/dds/fault_transport.h"
 
+#include "common/participant_ids.h"
+
 #include <fastdds/rtps/transport/ChainingTransport.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
@@ -28,8 +30,8 @@ LinkFaults::LinkFaults(faults::NetworkFaults faults, int self,
       time_scale_(time_scale),
       model_(std::move(faults)) {}
 
-std::optional<faults::Fate> LinkFaults::on_datagram(std::uint32_t sender_participant_id, std::size_t bytes) {
-  const std::optional<int> from = endpoint_of_(sender_participant_id);
+std::optional<faults::Fate> LinkFaults::on_datagram(std::uint32_t sender, std::size_t bytes) {
+  const std::optional<int> from = endpoint_of_(sender);
   if (!from || *from == self_) return std::nullopt;
   const double now_s = sim_now_s_();
   std::lock_guard<std::mutex> lock(mutex_);
@@ -52,9 +54,9 @@ std::map<std::pair<int, int>, faults::LinkCounts> LinkFaults::counts() const {
   return all;
 }
 
-std::optional<std::uint32_t> rtps_sender_participant_id(const std::uint8_t* data, std::size_t size) {
-  // Header: "RTPS", version (2), vendor id (2), GUID prefix (12); Fast DDS writes the
-  // participant id little-endian into the prefix's bytes 8-11.
+std::optional<std::uint32_t> rtps_sender_identity(const std::uint8_t* data, std::size_t size) {
+  // Header: "RTPS", version (2), vendor id (2), GUID prefix (12); bytes 8-11 of the prefix are
+  // little-endian, as Fast DDS writes its participant id there (dds_node.cpp writes the identity).
   if (size < 20 || std::memcmp(data, "RTPS", 4) != 0) return std::nullopt;
   const std::uint8_t* id = data + 8 + 8;
   return static_cast<std::uint32_t>(id[0]) | static_cast<std::uint32_t>(id[1]) << 8 |
@@ -92,7 +94,7 @@ class FaultTransport : public rtps::ChainingTransport {
 
   void receive(rtps::TransportReceiverInterface* next, const octet* buffer, uint32_t size,
                const Locator_t& local, const Locator_t& remote) override {
-    const std::optional<std::uint32_t> sender = rtps_sender_participant_id(buffer, size);
+    const std::optional<std::uint32_t> sender = rtps_sender_identity(buffer, size);
     const std::optional<faults::Fate> fate = sender ? faults_->on_datagram(*sender, size) : std::nullopt;
     if (!fate) {
       next->OnDataReceived(buffer, size, local, remote);
@@ -211,24 +213,18 @@ void install_fault_transport(eprosima::fastdds::dds::DomainParticipantQos& qos, 
   if (wrapped == 0) throw std::invalid_argument("network faults need a participant profile with a UDPv4 transport");
 }
 
-std::function<std::optional<int>(std::uint32_t)> endpoint_by_participant_id(const Scenario& scenario) {
-  if (scenario.robot_count() + 1 >= kFixedParticipantIds) {
-    throw std::invalid_argument("network faults on real packets need every participant's id fixed by its role: at most " +
-                                std::to_string(kFixedParticipantIds - 2) + " robots, found " +
-                                std::to_string(scenario.robot_count()));
-  }
-  std::vector<int> ids;
-  for (const RobotSpec& r : scenario.robots) ids.push_back(r.id);
-  return [ids](std::uint32_t participant_id) -> std::optional<int> {
-    if (participant_id == 0) return faults::kWorld;
-    if (participant_id <= ids.size()) return ids[participant_id - 1];
+std::function<std::optional<int>(std::uint32_t)> endpoint_by_identity(const Scenario& scenario) {
+  std::set<int> robots;
+  for (const RobotSpec& r : scenario.robots) robots.insert(r.id);
+  return [robots](std::uint32_t code) -> std::optional<int> {
+    const std::optional<ids::Identity> who = ids::decode(code);
+    if (!who) return std::nullopt;
+    if (who->role == ids::Role::kWorld) return faults::kWorld;
+    if (who->role == ids::Role::kRobot && robots.count(who->robot_id)) return who->robot_id;
     return std::nullopt;
   };
 }
 
-bool wants_fault_transport(const Scenario& scenario) {
-  if (scenario.run.clock != ClockMode::kRealtime) return false;
-  return !scenario.faults.network.empty() || scenario.robot_count() + 1 < kFixedParticipantIds;
-}
+bool wants_fault_transport(const Scenario& scenario) { return scenario.run.clock == ClockMode::kRealtime; }
 
 }  // namespace erc::dds

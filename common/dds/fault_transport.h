@@ -4,7 +4,7 @@
 //
 // Faults are applied where a datagram arrives, because only there are both ends of the link
 // known: the receiver is this participant, the sender is named in the RTPS header (its GUID
-// prefix, whose bytes 8-11 carry the sender's participant id in Fast DDS 2.9.1). A delayed
+// prefix, whose bytes 8-11 carry the sender's identity: common/participant_ids.h). A delayed
 // datagram is kept and handed to Fast DDS later by one delivery thread per transport.
 // Datagrams from participants that are no endpoint of the model (monitors, the fault tool)
 // pass untouched. Shared memory and data sharing bypass every transport: faulted participants
@@ -32,17 +32,17 @@ namespace erc::dds {
 class LinkFaults {
  public:
   // self: this participant's endpoint (faults::kWorld or a robot id). endpoint_of: the endpoint
-  // of a sender's participant id, or nullopt for one that is not on the model's links.
+  // of a sender's identity code, or nullopt for one that is not on the model's links.
   // sim_now_s: the run's simulated time now (the model's windows are in simulated time).
   // time_scale: simulated seconds per wall second (a delay of d simulated seconds waits
   // d / time_scale on the wall clock).
   LinkFaults(faults::NetworkFaults faults, int self,
-             std::function<std::optional<int>(std::uint32_t participant_id)> endpoint_of,
+             std::function<std::optional<int>(std::uint32_t identity)> endpoint_of,
              std::function<double()> sim_now_s, double time_scale);
 
-  // The fate of a datagram of `bytes` from the participant `sender_participant_id`, counted;
-  // nullopt when the sender is not on the model's links. The delays are in wall seconds.
-  std::optional<faults::Fate> on_datagram(std::uint32_t sender_participant_id, std::size_t bytes);
+  // The fate of a datagram of `bytes` from the participant whose identity code is `sender`,
+  // counted; nullopt when the sender is not on the model's links. The delays are in wall seconds.
+  std::optional<faults::Fate> on_datagram(std::uint32_t sender, std::size_t bytes);
 
   // Replaces the faults from now on (live control); the link streams start again from the seed.
   void replace(faults::NetworkFaults faults);
@@ -59,19 +59,16 @@ class LinkFaults {
   std::map<std::pair<int, int>, faults::LinkCounts> earlier_counts_;  // of replaced models
 };
 
-// Who a participant of a swarm is, by its participant id: the world has 0, the robot at index k
-// of the scenario k + 1 (agent/agent_node.cpp, world/world_node.cpp fix them so); anything else
-// (monitors, tools) is no endpoint.
-// Throws std::invalid_argument when the swarm is too large for ids fixed by role.
-constexpr int kFixedParticipantIds = 64;  // the agents fix ids below this (agent/agent_node.cpp)
-std::function<std::optional<int>(std::uint32_t participant_id)> endpoint_by_participant_id(const Scenario& scenario);
-// Whether a realtime participant of `scenario` gets the fault transport: always with network
-// faults in the scenario (too many robots is then endpoint_by_participant_id's error), and
-// otherwise, for live faults, when the swarm fits the ids fixed by role.
+// The fault model's endpoint of a sender's identity code: faults::kWorld for the world, the id of
+// one of the scenario's robots; nullopt for anything else (monitors, tools, foreign participants).
+std::function<std::optional<int>(std::uint32_t identity)> endpoint_by_identity(const Scenario& scenario);
+// Whether a participant of `scenario` gets the fault transport: in realtime runs, always (planned
+// faults, and live ones erc-fault may set); lockstep runs apply faults in simulated time.
 bool wants_fault_transport(const Scenario& scenario);
 
-// The participant id in an RTPS message's header, or nullopt if `data` is no RTPS message.
-std::optional<std::uint32_t> rtps_sender_participant_id(const std::uint8_t* data, std::size_t size);
+// The sender's identity code in an RTPS message's header (its GUID prefix's bytes 8-11), or
+// nullopt if `data` is no RTPS message.
+std::optional<std::uint32_t> rtps_sender_identity(const std::uint8_t* data, std::size_t size);
 
 // Put in DomainParticipantQos::transport().user_transports in place of the UDPv4 descriptor it
 // wraps (Fast DDS 2.9.1's XML cannot name a chaining transport).

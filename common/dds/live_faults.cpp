@@ -27,12 +27,7 @@ void LiveFaultReceiver::on_control(const FaultControlMessage& m) {
     if (m.revision <= revision_) return;  // an older sample (a late joiner gets several)
     try {
       change.live = read_faults_yaml(scenario_, m.network_yaml, "live faults revision " + std::to_string(m.revision)).network;
-      if (link_faults_) {
-        link_faults_->replace(faults::with_live(scenario_.faults.network, change.live));
-      } else if (!change.live.empty()) {
-        spdlog::warn("live network faults not applied: this swarm is too large for the fault transport "
-                     "(at most {} robots)", kFixedParticipantIds - 2);
-      }
+      if (link_faults_) link_faults_->replace(faults::with_live(scenario_.faults.network, change.live));
     } catch (const std::exception& e) {
       // erc-fault checks before it sends: this is a tool of another version or a forged sample.
       spdlog::error("live faults refused: {}", e.what());

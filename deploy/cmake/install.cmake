@@ -28,6 +28,7 @@ install(FILES ${PROJECT_BINARY_DIR}/idl/generated/idl/erc_msgs.h
 
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/dds/erc_profiles.xml DESTINATION ${ERC_INSTALL_DATADIR}/dds)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/scenarios/ DESTINATION ${ERC_INSTALL_DATADIR}/scenarios)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/systemd/ DESTINATION ${ERC_INSTALL_DATADIR}/systemd)
 
 install(EXPORT ercTargets NAMESPACE erc:: DESTINATION ${ERC_INSTALL_CMAKEDIR})
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/ercConfig.cmake.in

@@ -20,10 +20,10 @@
           <address>127.0.0.1</address>
         </interfaceWhiteList>
         <!-- Initial peers 127.0.0.1 expand to the metatraffic unicast ports of participant ids
-             0..N-1 of the domain (7410 + 250*domain + 2*id). N must be >= the number of participants
-             of one domain on this host: two participants whose ids are both >= N never meet.
-             100 keeps every port of domain d below the ports of domain d+1; domain ids 0..231. -->
-        <maxInitialPeersRange>100</maxInitialPeersRange>
+             0..N-1 of the domain (7410 + 250*domain + 2*id). The runtime's programs set N in code
+             (the swarm's port slots; a tool's all 120: README.md beside this file); 120 is for
+             other programs, and keeps every port of domain d below the ports of domain d+1. -->
+        <maxInitialPeersRange>120</maxInitialPeersRange>
         <!-- Bursts (60 robots answering one step) overflow the 208 KiB default; the kernel caps this
              at net.core.rmem_max for non-root processes. -->
         <receiveBufferSize>4194304</receiveBufferSize>

@@ -38,8 +38,6 @@ cat "$WORK/out5"
 [ $rc -eq 2 ] || fail "--agent-bin: exit code $rc, expected 2"
 grep -qx "erc-launch: error: --agent-bin $WORK/apf-only: expected a program that runs controller erc, found one that lists apf" \
   "$WORK/out5" || fail "--agent-bin message"
-assert_no_leftovers
-echo PASS
 # erc-fault: bad ids and actions are refused before it looks for a swarm; no swarm is exit 1.
 FAULT=$ERC_BUILD/tools/erc-fault
 set +e
@@ -53,3 +51,36 @@ grep -qx 'erc-fault: error: expected robot ids or world separated by commas (e.g
   || fail "erc-fault group message"
 grep -qx "erc-fault: error: the world can only be killed, not paused or restarted" "$WORK/f2" || fail "erc-fault world message"
 grep -qx "erc-fault: error: no swarm on domain $ERC_DOMAIN: no world status within 1 s" "$WORK/f3" || fail "erc-fault no-swarm message"
+# Hosts files: file:line errors, checked against the scenario, before anything starts.
+printf 'hosts:\n  - {name: a, address: 10.0.0.300}\nworld: a\n' > "$WORK/h1.yaml"
+printf 'hosts:\n  - {name: a, address: 10.0.0.1}\nworld: a\nrobots: {0: a}\n' > "$WORK/h2.yaml"
+printf 'robots: {count: 112}\n' > "$WORK/big.yaml"
+set +e
+"$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/h1.yaml" --domain "$ERC_DOMAIN" > "$WORK/h1" 2>&1; rh1=$?
+"$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/h2.yaml" --domain "$ERC_DOMAIN" > "$WORK/h2" 2>&1; rh2=$?
+"$LAUNCH" "$WORK/big.yaml" --domain "$ERC_DOMAIN" > "$WORK/h3" 2>&1; rh3=$?
+"$ERC_BUILD/tools/erc-monitor" --host a --once --timeout 1 --domain "$ERC_DOMAIN" > "$WORK/h4" 2>&1; rh4=$?
+set -e
+cat "$WORK/h1" "$WORK/h2" "$WORK/h3" "$WORK/h4"
+[ $rh1 -eq 2 ] && [ $rh2 -eq 2 ] && [ $rh3 -eq 2 ] && [ $rh4 -eq 2 ] || fail "hosts: exit codes $rh1 $rh2 $rh3 $rh4, expected 2 2 2 2"
+grep -qx "erc-launch: error: $WORK/h1.yaml:2: hosts\[0\].address: expected a unicast IPv4 address, found \"10.0.0.300\"" "$WORK/h1" \
+  || fail "hosts address message"
+grep -qx "erc-launch: error: $WORK/h2.yaml:4: robots: expected a host for every robot of scenario paper-pentagon, found none for robot 1" \
+  "$WORK/h2" || fail "hosts placement message"
+grep -q "big.yaml: 112 robots on one address: a DDS domain has room for 120 participants per address" "$WORK/h3" || fail "too many robots message"
+grep -qx "erc-monitor: error: --host a needs --hosts FILE" "$WORK/h4" || fail "monitor --host message"
+# A second swarm on a domain whose ports are taken: refused, naming the ports.
+port=$((7400 + 250 * ERC_DOMAIN + 10 + 2 * 3))  # robot 2's (slot 3)
+"$PY" -c 'import socket,sys,time; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", int(sys.argv[1]))); time.sleep(30)' "$port" &
+holder=$!
+sleep 0.5
+set +e
+"$LAUNCH" "$SCEN/paper-pentagon.yaml" --domain "$ERC_DOMAIN" > "$WORK/p1" 2>&1; rp=$?
+set -e
+kill $holder
+cat "$WORK/p1"
+[ $rp -eq 2 ] || fail "taken ports: exit code $rp, expected 2"
+grep -qx "erc-launch: error: DDS domain $ERC_DOMAIN: the UDP ports of robot 2 ($port-$((port + 1))) are taken on this host: does another swarm run on this domain? choose another --domain" \
+  "$WORK/p1" || fail "taken ports message"
+assert_no_leftovers
+echo PASS

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    erc::dds::Participant p(domain, profiles, "erc-fake-swarm", /*participant_id=*/80);
+    erc::dds::Participant p(domain, profiles, "erc-fake-swarm", erc::ids::tool_place(erc::dds::free_tool_slot(domain)));
     erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(p, erc::dds::kStateTopic, "realtime_writer");
     erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(p, erc::dds::kWorldStatusTopic, "realtime_writer");
     erc::dds::HeaderStamper stamper(erc::dds::new_incarnation());

@@ -14,6 +14,7 @@
 
 #include "common/dds/dds_node.h"
 #include "common/dds/wire.h"
+#include "common/hosts.h"
 #include "common/log.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -65,6 +66,9 @@ int main(int argc, char** argv) {
   double timeout_s = 5.0;
   app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, 231));
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  std::string hosts_file, host_name;
+  app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts (with --host)")->check(CLI::ExistingFile);
+  app.add_option("--host", host_name, "the host of the hosts file this program runs on");
   app.add_option("--scenario", scenario_path, "the swarm's scenario (robot ids); default: the robots heard");
   app.add_option("--set", overrides, "an override the swarm was started with (with --scenario)");
   app.add_option("--timeout", timeout_s, "give up (exit 1) if the swarm is not seen this long")->check(CLI::PositiveNumber);
@@ -122,14 +126,15 @@ int main(int argc, char** argv) {
       }
     }
     if (!scenario_path.empty()) scenario = erc::load_scenario(scenario_path, overrides);
+    erc::tool_place_on(hosts_file, host_name, erc::ids::tool_slots().front());  // the file and host, checked now
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
   }
 
   try {
-    // An id out of the swarm's range (world 0, robots 1..): never an endpoint of the fault model.
-    erc::dds::Participant participant(domain, profiles, "erc-fault", 80 + static_cast<int>(getpid() % 10));
+    erc::dds::Participant participant(domain, profiles, "erc-fault",
+                                      erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)));
     std::mutex mutex;
     std::optional<erc::dds::StatusMessage> status;
     std::map<int, std::uint64_t> incarnations;  // by robot id, from their states

@@ -23,7 +23,9 @@
 #include <thread>
 #include <vector>
 
+#include "common/hosts.h"
 #include "common/log.h"
+#include "common/participant_ids.h"
 #include "common/run_record.h"
 #include "common/scenario.h"
 #include "tools/launch/launch_args.h"
@@ -66,12 +68,41 @@ pid_t spawn(const std::vector<std::string>& argv, pid_t pgid, const std::string&
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
-    execv(args[0], args.data());
+    execvp(args[0], args.data());  // "ip" and "ssh" (a host's command) from PATH
     spdlog::error("cannot start {}: {}", args[0], std::strerror(errno));
     _exit(127);
   }
   if (pgid >= 0) setpgid(pid, pgid == 0 ? pid : pgid);  // also from the parent: no race
   return pid;
+}
+
+// Runs `argv` to its end, its stdin from `input` (or nothing), its output discarded; the exit
+// status, or -1 when it took longer than `timeout_s` (then it is killed).
+int run_briefly(const std::vector<std::string>& argv, double timeout_s, const std::string& input = "") {
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    const int in = open(input.empty() ? "/dev/null" : input.c_str(), O_RDONLY);
+    const int null = open("/dev/null", O_WRONLY);
+    if (in >= 0) dup2(in, STDIN_FILENO);
+    if (null >= 0) dup2(null, STDOUT_FILENO), dup2(null, STDERR_FILENO);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > until) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return status;
 }
 
 std::string describe(int status) {
@@ -106,7 +137,8 @@ std::vector<std::string> agent_controllers(const std::string& agent_bin) {
 
 int main(int argc, char** argv) {
   CLI::App app{"erc-launch: runs a scenario as a decentralized swarm: one erc-world process and one\n"
-               "erc-agent process per robot, talking over DDS on this host's loopback.\n"
+               "erc-agent process per robot, talking over DDS on this host's loopback, or on\n"
+               "several hosts (--hosts).\n"
                "Exit code: 0 success, 1 collision, timeout or agent lost, 2 bad input or failed\n"
                "start, 130 interrupted."};
   std::string scenario_path, summary_path, record_dir, profiles;
@@ -128,6 +160,10 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary_path, "write the run's summary JSON to this file");
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml to this directory");
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file (default: the loopback profiles)");
+  std::string hosts_path;
+  app.add_option("--hosts", hosts_path,
+                 "hosts file: run the world and the agents on several hosts (local, network namespaces, ssh)")
+      ->check(CLI::ExistingFile);
   app.add_option("--agent-bin", agent_bin, "the agent program to start for every robot (default: the built erc-agent)");
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--monitor", monitor, "show the live dashboard (erc-monitor) on this terminal while the swarm runs");
@@ -155,6 +191,46 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
+  }
+  // Several hosts: where every process runs, checked against the scenario.
+  std::optional<erc::HostsFile> hosts;
+  erc::Placement placement;
+  try {
+    if (!hosts_path.empty()) {
+      hosts = erc::load_hosts(hosts_path);
+      placement = erc::place_swarm(*hosts, scenario);
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  // On this host alone, the swarm's participants take fixed port slots (common/participant_ids.h):
+  // it must fit one address, and no other swarm may hold them on this domain. (On several hosts,
+  // place_swarm checked each host, and each participant checks its own ports where it runs.)
+  if (!hosts) {
+    try {
+      erc::ids::world_place(scenario.robot_ids());
+    } catch (const std::exception& e) {
+      spdlog::error("{}: {}", scenario_path, e.what());
+      return 2;
+    }
+    for (int slot = 0; slot <= scenario.robot_count(); ++slot) {
+      if (erc::ids::port_slot_free(domain, slot)) continue;
+      const int port = erc::ids::discovery_port(domain, slot);
+      const std::string who = slot == 0 ? "the world" : "robot " + std::to_string(scenario.robots[slot - 1].id);
+      // Below the ephemeral range only a listening program holds a port; in it, any outgoing
+      // socket may, for a while (Fast DDS then moves the participant to the next free ports).
+      if (erc::ids::in_ephemeral_range(port)) {
+        spdlog::warn("DDS domain {}: the UDP ports of {} ({}-{}) are taken for now; they lie in this host's ephemeral "
+                     "range, where any program's outgoing socket may hold one (domains 0-100 keep clear of it)",
+                     domain, who, port, port + 1);
+        continue;
+      }
+      spdlog::error("DDS domain {}: the UDP ports of {} ({}-{}) are taken on this host: does another swarm run on this "
+                    "domain? choose another --domain",
+                    domain, who, port, port + 1);
+      return 2;
+    }
   }
   if (!scenario.faults.processes.empty() && scenario.run.clock == erc::ClockMode::kLockstep) {
     spdlog::warn("faults.processes: {} process fault(s) not carried out: a lockstep swarm waits for every "
@@ -194,9 +270,50 @@ int main(int argc, char** argv) {
   }
   const std::string tmp_dir = tmpl;
   const std::string resolved = tmp_dir + "/scenario.yaml";
+  const std::string hosts_copy = tmp_dir + "/hosts.yaml";
+  // Where a process runs: its host's command around it.
+  auto on_host = [&](int h, std::vector<std::string> argv) {
+    return hosts ? erc::launch::command_on(hosts->hosts[static_cast<std::size_t>(h)], argv) : argv;
+  };
+  // The temporary directory, here and on every ssh host that got a copy.
+  auto remove_tmp = [&] {
+    std::filesystem::remove_all(tmp_dir);
+    for (std::size_t h = 0; hosts && h < hosts->hosts.size(); ++h) {
+      if (hosts->hosts[h].run.kind == erc::HostAccess::Kind::kSsh) run_briefly(on_host(static_cast<int>(h), {"rm", "-rf", tmp_dir}), 20.0);
+    }
+  };
   try {
     erc::write_file_atomically(resolved, erc::to_yaml(scenario));
+    if (hosts) std::filesystem::copy_file(hosts_path, hosts_copy);
+    // Every host in use must answer and have its program, before anything starts; an ssh host
+    // gets the two files at the same paths.
+    for (std::size_t h = 0; hosts && h < hosts->hosts.size(); ++h) {
+      const erc::Host& host = hosts->hosts[h];
+      const bool world_here = placement.world_host == static_cast<int>(h);
+      const bool robots_here = !erc::robots_on(placement, scenario, static_cast<int>(h)).empty();
+      if (!world_here && !robots_here) continue;
+      const std::string how = host.run.kind == erc::HostAccess::Kind::kNetns ? " (network namespace " + host.run.target + ")"
+                              : host.run.kind == erc::HostAccess::Kind::kSsh ? " (ssh " + host.run.target + ")"
+                                                                             : "";
+      const int answer = run_briefly(on_host(static_cast<int>(h), {"true"}), 20.0);
+      if (answer < 0) throw std::runtime_error("host " + host.name + how + " does not answer (20 s)");
+      if (answer != 0) throw std::runtime_error("host " + host.name + how + ": cannot run a command there (" + describe(answer) + ")");
+      if (host.run.kind == erc::HostAccess::Kind::kSsh) {
+        for (const std::string& file : {resolved, hosts_copy}) {
+          const int rc = run_briefly(on_host(static_cast<int>(h), {"sh", "-c", "mkdir -p '" + tmp_dir + "' && cat > '" + file + "'"}), 20.0, file);
+          if (rc != 0) throw std::runtime_error("host " + host.name + how + ": cannot copy " + file + " there: " + (rc < 0 ? "no answer in 20 s" : describe(rc)));
+        }
+      }
+      for (const std::string& bin : {world_here ? world_bin : std::string(), robots_here ? agent_bin : std::string()}) {
+        if (bin.empty()) continue;
+        const int rc = run_briefly(on_host(static_cast<int>(h), {"test", "-x", bin}), 20.0);
+        if (rc != 0) {
+          throw std::runtime_error("host " + host.name + how + ": " + bin + " is not an executable program there (" + describe(rc) + ")");
+        }
+      }
+    }
   } catch (const std::exception& e) {
+    remove_tmp();
     spdlog::error("{}", e.what());
     return 2;
   }
@@ -218,6 +335,8 @@ int main(int argc, char** argv) {
     common.insert(common.end(), {"--log-level", std::string(erc::log::level_name(log_level))});
   }
 
+  if (hosts) common.insert(common.end(), {"--hosts", hosts_copy});
+
   std::vector<std::string> world_args = {world_bin, resolved};
   world_args.insert(world_args.end(), common.begin(), common.end());
   if (!summary_path.empty()) world_args.insert(world_args.end(), {"--summary", summary_path});
@@ -233,18 +352,22 @@ int main(int argc, char** argv) {
   int world_status = -1;
   pid_t world_pid = -1, monitor_pid = -1;
   try {
-    world_pid = spawn(world_args, 0, world_out, world_err);
+    world_pid = spawn(on_host(placement.world_host, world_args), 0, world_out, world_err);
     group = world_pid;
     children[world_pid] = "erc-world";
-    for (const erc::RobotSpec& r : scenario.robots) {
-      std::vector<std::string> a = {agent_bin, resolved, "--id", std::to_string(r.id)};
+    for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
+      const int id = scenario.robots[i].id;
+      std::vector<std::string> a = {agent_bin, resolved, "--id", std::to_string(id)};
       a.insert(a.end(), common.begin(), common.end());
-      children[spawn(a, group, agents_err, agents_err)] = "erc-agent " + std::to_string(r.id);
+      const int host = hosts ? placement.robot_host[i] : 0;
+      children[spawn(on_host(host, a), group, agents_err, agents_err)] = "erc-agent " + std::to_string(id);
     }
     if (monitor) {
       std::vector<std::string> m = {monitor_bin, "--scenario", resolved, "--exit-after-end", "3"};
       m.insert(m.end(), common.begin(), common.end());
-      monitor_pid = spawn(m, -1);
+      // On several hosts, the dashboard joins from the world's host.
+      if (hosts) m.insert(m.end(), {"--host", hosts->hosts[static_cast<std::size_t>(placement.world_host)].name});
+      monitor_pid = spawn(on_host(placement.world_host, m), -1);
       children[monitor_pid] = "erc-monitor";
       erc::log::hold();  // the dashboard owns the terminal until it closes
     }
@@ -253,7 +376,7 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     if (group > 0) kill(-group, SIGKILL);
     while (waitpid(-1, nullptr, 0) > 0) {}
-    std::filesystem::remove_all(tmp_dir);
+    remove_tmp();
     return 2;
   }
 
@@ -328,7 +451,7 @@ int main(int argc, char** argv) {
     }
     std::cout << std::flush;
   }
-  std::filesystem::remove_all(tmp_dir);
+  remove_tmp();
 
   if (failed_start || world_status < 0) return 2;
   if (WIFEXITED(world_status)) return WEXITSTATUS(world_status);

@@ -17,6 +17,7 @@
 
 #include "common/dds/dds_node.h"
 #include "common/fault_model.h"
+#include "common/hosts.h"
 #include "common/log.h"
 #include "common/process_faults.h"
 #include "common/scenario.h"
@@ -107,6 +108,9 @@ int main(int argc, char** argv) {
   CLI::Option* scenario_option =
       app.add_option("--scenario", scenario_path, "the swarm's scenario: map, expected robots, task offsets, faults");
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  std::string hosts_file, host_name;
+  app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts (with --host)")->check(CLI::ExistingFile);
+  app.add_option("--host", host_name, "the host of the hosts file this program runs on");
   app.add_flag("--json", json, "print one JSON object per interval to stdout, no dashboard; ends with the run");
   app.add_option("--interval", interval_s, "seconds between refreshes / JSON lines (default 0.1 dashboard, 1.0 JSON)")
       ->check(CLI::Range(0.01, 3600.0));
@@ -174,6 +178,7 @@ int main(int argc, char** argv) {
     } else {
       for (int id = 0; id < 256; ++id) robots.robots.push_back(erc::RobotSpec{id});
     }
+    erc::tool_place_on(hosts_file, host_name, erc::ids::tool_slots().front());  // the file and host, checked now
     if (!csv_path.empty()) {
       csv.open(csv_path, std::ios::trunc);
       if (!csv) throw std::runtime_error(csv_path + ": cannot write");
@@ -221,7 +226,6 @@ int main(int argc, char** argv) {
     if (!snap.events.empty()) events_printed = snap.events.back().number;
   };
   try {
-    // Ids 90-99: out of the way of a swarm's world (0) and agents (1..), which fix theirs.
     std::unique_ptr<erc::dds::Participant> participant;
     std::unique_ptr<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>> states;
     std::unique_ptr<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>> status;
@@ -229,7 +233,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>> fault_control;
     if (!recording) {
       participant = std::make_unique<erc::dds::Participant>(domain, profiles, "erc-monitor",
-                                                            90 + static_cast<int>(getpid() % 10));
+          erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)));
       states = std::make_unique<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>>(
           *participant, erc::dds::kStateTopic, "monitor_reader",
           [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {

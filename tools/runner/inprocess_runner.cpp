@@ -35,8 +35,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
 
   // What each robot hears of the others: every state its peers publish passes the network fault
   // model of its link into the robot's inbox, as in a lockstep agent (agent/agent_node.cpp).
-  std::vector<int> ids;
-  for (const RobotSpec& r : scenario.robots) ids.push_back(r.id);
+  const std::vector<int> ids = scenario.robot_ids();
   std::vector<agent::PeerInbox> inboxes;
   std::vector<agent::PeerTable> heard;
   for (int id : ids) {

@@ -63,21 +63,21 @@ class Receiver : public fdds::DataReaderListener {
 };
 
 struct Pair {
-  // Participant 1 (robot 0) writes; participant 2 (robot 1) reads through `faults`.
+  // Robot 0's participant writes; robot 1's reads through `faults`. The reader knows the sender
+  // from the identity in the datagrams' headers, as in a swarm.
   Pair(int domain, faults::NetworkFaults spec, std::function<double()> sim_now_s) {
     eprosima::fastrtps::LibrarySettingsAttributes lib;
     lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;  // both live in this process
     eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
-    auto* factory = fdds::DomainParticipantFactory::get_instance();
-    EXPECT_EQ(factory->load_XML_profiles_file(default_profiles_path()), ReturnCode_t::RETCODE_OK);
-    link = std::make_shared<LinkFaults>(
-        std::move(spec), 1, [](std::uint32_t id) -> std::optional<int> {
-          if (id == 1 || id == 2) return static_cast<int>(id) - 1;
-          return std::nullopt;
-        },
-        std::move(sim_now_s), 1.0);
-    writer_p = make(domain, 1, nullptr);
-    reader_p = make(domain, 2, link);
+    Scenario two;
+    two.robots = {RobotSpec{0}, RobotSpec{1}};
+    link = std::make_shared<LinkFaults>(std::move(spec), 1, endpoint_by_identity(two), std::move(sim_now_s), 1.0);
+    writer_node = std::make_unique<Participant>(domain, default_profiles_path(), "robot-0",
+                                                ids::robot_place(two.robot_ids(), 0));
+    reader_node = std::make_unique<Participant>(domain, default_profiles_path(), "robot-1",
+                                                ids::robot_place(two.robot_ids(), 1), "erc_loopback", link);
+    writer_p = writer_node->get();
+    reader_p = reader_node->get();
     type = fdds::TypeSupport(new erc::msg::RobotStatePubSubType());
     type.register_type(writer_p);
     type.register_type(reader_p);
@@ -93,20 +93,6 @@ struct Pair {
     rq.data_sharing().off();
     writer = writer_p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT)->create_datawriter(wt, wq);
     reader = reader_p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)->create_datareader(rt, rq, &receiver);
-  }
-  ~Pair() {
-    for (auto* p : {writer_p, reader_p}) {
-      p->delete_contained_entities();
-      fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
-    }
-  }
-  fdds::DomainParticipant* make(int domain, int id, std::shared_ptr<LinkFaults> faults) {
-    fdds::DomainParticipantQos qos;
-    EXPECT_EQ(fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile("erc_loopback", qos),
-              ReturnCode_t::RETCODE_OK);
-    qos.wire_protocol().participant_id = id;
-    if (faults) install_fault_transport(qos, faults);
-    return fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
   }
   // Both sides matched: the writer knows the reader and the reader the writer.
   bool matched(std::chrono::seconds limit) {
@@ -130,6 +116,7 @@ struct Pair {
   }
 
   std::shared_ptr<LinkFaults> link;
+  std::unique_ptr<Participant> writer_node, reader_node;  // delete what was made on them
   fdds::DomainParticipant* writer_p = nullptr;
   fdds::DomainParticipant* reader_p = nullptr;
   fdds::TypeSupport type;
@@ -151,12 +138,12 @@ faults::NetworkFaults robot_links(double loss, double delay_ms, double jitter_ms
   return f;
 }
 
-TEST(FaultTransport, SenderParticipantIdFromTheHeader) {
+TEST(FaultTransport, SenderIdentityFromTheHeader) {
   std::uint8_t m[20] = {'R', 'T', 'P', 'S', 2, 3, 1, 15, 1, 15, 7, 7, 1, 2, 3, 4, 0x2a, 0x01, 0, 0};
-  EXPECT_EQ(rtps_sender_participant_id(m, sizeof m), 0x12au);
-  EXPECT_FALSE(rtps_sender_participant_id(m, 19));
+  EXPECT_EQ(rtps_sender_identity(m, sizeof m), 0x12au);
+  EXPECT_FALSE(rtps_sender_identity(m, 19));
   m[0] = 'X';
-  EXPECT_FALSE(rtps_sender_participant_id(m, sizeof m));
+  EXPECT_FALSE(rtps_sender_identity(m, sizeof m));
 }
 
 std::vector<double> latencies(const std::vector<Receiver::Arrival>& a) {
@@ -249,18 +236,25 @@ TEST(FaultTransport, PartitionCutsDataUntilItHeals) {
   EXPECT_GT(pair.link->counts().at({0, 1}).partitioned, 48u);
 }
 
-TEST(FaultTransport, WantedInRealtimeRunsThatFitTheFixedIds) {
+TEST(FaultTransport, WantedInEveryRealtimeRun) {
   Scenario s;
-  for (int id = 0; id < 5; ++id) s.robots.push_back(RobotSpec{id});
+  for (int id = 0; id < 100; ++id) s.robots.push_back(RobotSpec{id});
   EXPECT_FALSE(wants_fault_transport(s));  // lockstep: faults in simulated time
   s.run.clock = ClockMode::kRealtime;
-  EXPECT_TRUE(wants_fault_transport(s));   // for live faults too
-  s.robots.clear();
-  for (int id = 0; id < kFixedParticipantIds; ++id) s.robots.push_back(RobotSpec{id});
-  EXPECT_FALSE(wants_fault_transport(s));  // too many for ids by role: no live faults
-  s.faults.network.links.push_back({});
-  EXPECT_TRUE(wants_fault_transport(s));   // planned: endpoint_by_participant_id says why not
-  EXPECT_THROW(endpoint_by_participant_id(s), std::invalid_argument);
+  EXPECT_TRUE(wants_fault_transport(s));   // for live faults too, at any swarm size
+}
+
+TEST(FaultTransport, EndpointsAreTheWorldAndTheScenariosRobots) {
+  Scenario s;
+  s.robots = {RobotSpec{3}, RobotSpec{70}, RobotSpec{500}};
+  const auto endpoint = endpoint_by_identity(s);
+  EXPECT_EQ(endpoint(ids::encode({ids::Role::kWorld})), faults::kWorld);
+  EXPECT_EQ(endpoint(ids::encode({ids::Role::kRobot, 500})), 500);
+  EXPECT_EQ(endpoint(ids::encode({ids::Role::kRobot, 70})), 70);
+  EXPECT_FALSE(endpoint(ids::encode({ids::Role::kRobot, 4})));  // not in this swarm
+  EXPECT_FALSE(endpoint(ids::encode({ids::Role::kTool})));
+  EXPECT_FALSE(endpoint(0));  // a foreign participant, Fast DDS's first id
+  EXPECT_FALSE(endpoint(1));
 }
 
 }  // namespace

@@ -1,0 +1,79 @@
+// Who a DDS participant of a swarm is and which ports it takes: the allocation of participant
+// ids for every role, on one address. Pure: no DDS types (common/dds/dds_node.cpp applies it).
+//
+// Two numbers, kept apart because they answer different questions:
+// - The identity (world, robot k, a tool) is written into the last four bytes of the
+//   participant's GUID prefix. It is the same on every host, so a receiver knows who sent a
+//   datagram from its RTPS header alone (the fault transport's links).
+// - The port slot is Fast DDS's participant id: its ports on its address are
+//   7400 + 250 domain + 10 + 2 slot (discovery) and the next one (data). Slots of one domain stay
+//   below the next domain's ports while slot < 120, so one address has room for 120 participants
+//   of a domain. Every swarm process fixes its slot by role: processes that start at the same
+//   instant never race for one (a race was the cause of failed start-ups).
+//
+// Slots on one address: 0 the world, 1..n the robots placed there in scenario order, the top
+// eight (112-119) monitors, erc-fault and other tools, which take the first free one from the
+// top. A swarm participant's initial peers cover the swarm's slots 0..n only (fewer discovery
+// datagrams than the whole range); a tool announces itself to the whole range, and every
+// participant answers a newcomer at once, so tools are found all the same.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace erc::ids {
+
+inline constexpr int kPortSlots = 120;
+inline constexpr int kToolSlots = 8;
+inline constexpr int kMaxRobotsPerAddress = kPortSlots - 1 - kToolSlots;  // 111
+inline constexpr int kMaxDomainId = 231;  // the last whose ports all stay below 65536
+
+enum class Role { kWorld, kRobot, kTool };
+
+struct Identity {
+  Role role = Role::kWorld;
+  int robot_id = -1;  // robots only
+  bool operator==(const Identity&) const = default;
+};
+
+// The identity's four bytes (a number) and back; nullopt for a number no swarm process uses
+// (a foreign participant's).
+std::uint32_t encode(const Identity& identity);
+std::optional<Identity> decode(std::uint32_t code);
+std::string describe(const Identity& identity);  // "the world", "robot 3", "a tool"
+
+// Where a participant sits: its port slot, its identity, how many port slots of each peer
+// address its initial peers cover, and (several hosts) the address it binds and its peers'
+// addresses; empty: the profile's (one host, 127.0.0.1).
+struct Place {
+  int port_slot = 0;
+  std::uint32_t identity = 0;
+  int peers_range = kPortSlots;
+  std::string address;
+  std::vector<std::string> peer_addresses;
+};
+
+// `robots_here`: the ids of the robots on this address, in scenario order.
+// Throws std::invalid_argument when they do not fit one address (more than kMaxRobotsPerAddress)
+// or when `robot_id` is not among them.
+Place world_place(const std::vector<int>& robots_here);
+Place robot_place(const std::vector<int>& robots_here, int robot_id);
+// A tool in `slot` (one of tool_slots()).
+Place tool_place(int slot);
+// The tools' slots, in the order a tool tries them (from the top).
+std::vector<int> tool_slots();
+
+// The discovery (metatraffic unicast) port of `slot` on `domain`; the data port is the next one.
+int discovery_port(int domain, int slot);
+// Throws std::invalid_argument for a domain id whose ports do not fit (0..kMaxDomainId).
+void check_domain(int domain);
+// Whether both ports of `slot` on `domain` can be bound now, on any address of this host.
+bool port_slot_free(int domain, int slot);
+// Whether `port` lies in this host's ephemeral range (/proc/sys/net/ipv4/ip_local_port_range,
+// 32768-60999 by default): any program's outgoing socket may hold it for a while. Domains 0-100
+// keep every slot below it.
+bool in_ephemeral_range(int port);
+
+}  // namespace erc::ids

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# A swarm on three hosts: three network namespaces of this test's own, joined by a bridge in a
+# fourth one that has no other link (nothing can leave the machine). erc-launch --hosts runs the
+# world on one and spreads the five agents over the other two; the lockstep recording equals the
+# single-host one byte for byte, the agents' traffic crossed the bridge, and nothing is left
+# running in any namespace. Needs root (ip netns); skipped without it.
+source "$(dirname "$0")/lib.sh"
+if [ "$(id -u)" -ne 0 ] || ! command -v ip > /dev/null; then echo "SKIP: needs root and iproute2"; exit 77; fi
+tag=erc$$
+bridge_ns=${tag}br
+hosts=("${tag}h0" "${tag}h1" "${tag}h2")
+cleanup() {
+  for ns in "${hosts[@]}" "$bridge_ns"; do
+    pids=$(ip netns pids "$ns" 2> /dev/null || true)
+    [ -z "$pids" ] || kill -9 $pids 2> /dev/null || true
+    ip netns del "$ns" 2> /dev/null || true
+  done
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+ip netns add "$bridge_ns"
+ip netns exec "$bridge_ns" ip link add br0 type bridge
+ip netns exec "$bridge_ns" ip link set br0 up
+for i in 0 1 2; do
+  ns=${hosts[$i]}
+  ip netns add "$ns"
+  ip link add "${tag}v$i" type veth peer name "${tag}p$i"
+  ip link set "${tag}v$i" netns "$ns"
+  ip link set "${tag}p$i" netns "$bridge_ns"
+  ip netns exec "$bridge_ns" ip link set "${tag}p$i" master br0
+  ip netns exec "$bridge_ns" ip link set "${tag}p$i" up
+  ip netns exec "$ns" sysctl -qw net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1
+  ip netns exec "$ns" ip link set lo up
+  ip netns exec "$ns" ip addr add "10.252.0.$((i + 1))/24" dev "${tag}v$i"
+  ip netns exec "$ns" ip link set "${tag}v$i" up
+done
+
+cat > "$WORK/hosts.yaml" << EOF
+hosts:
+  - {name: base, address: 10.252.0.1, run: {netns: ${hosts[0]}}}
+  - {name: left, address: 10.252.0.2, run: {netns: ${hosts[1]}}}
+  - {name: right, address: 10.252.0.3, run: {netns: ${hosts[2]}}}
+world: base
+robots: {spread: [left, right]}
+EOF
+rx() { ip netns exec "${hosts[$1]}" cat "/sys/class/net/${tag}v$1/statistics/rx_packets"; }
+before=("$(rx 0)" "$(rx 1)" "$(rx 2)")
+# The single-host run, on the loopback of one namespace.
+ip netns exec "${hosts[0]}" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --domain "$ERC_DOMAIN" --record "$WORK/one" --quiet > "$WORK/one.out" 2>&1 ||
+  [ $? -eq 1 ] || { cat "$WORK/one.out"; fail "the single-host run exited badly"; }
+rc=$(status_of "$WORK/multi.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/hosts.yaml" --domain "$ERC_DOMAIN" --record "$WORK/multi" --quiet)
+[ "$rc" -eq 0 ] || [ "$rc" -eq 1 ] || fail "the three-host run exited with $rc"
+after=("$(rx 0)" "$(rx 1)" "$(rx 2)")
+rows=$(wc -l < "$WORK/one/steps.csv")
+[ "$rows" -gt 100 ] || fail "only $rows rows recorded"
+cmp "$WORK/one/steps.csv" "$WORK/multi/steps.csv" || fail "the three-host recording differs from the single-host one"
+cmp "$WORK/one/metrics.csv" "$WORK/multi/metrics.csv" || fail "the three-host metrics differ from the single-host ones"
+for i in 0 1 2; do
+  got=$((after[i] - before[i]))
+  echo "host $i received $got packets over the bridge"
+  [ "$got" -gt 1000 ] || fail "host $i received only $got packets: its processes did not talk across hosts"
+done
+sleep 0.3
+for ns in "${hosts[@]}"; do
+  left=$(ip netns pids "$ns")
+  [ -z "$left" ] || fail "processes left in $ns: $(ps -o pid=,args= -p $left)"
+done
+echo "three hosts: $rows step rows identical to the single-host run"
+# A host that cannot be reached is an error before anything starts.
+sed "s/run: {netns: ${hosts[2]}}/run: {netns: ${tag}gone}/" "$WORK/hosts.yaml" > "$WORK/bad-hosts.yaml"
+rc=$(status_of "$WORK/bad.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/bad-hosts.yaml" --domain "$ERC_DOMAIN" --quiet)
+[ "$rc" -eq 2 ] || fail "an unreachable host gave exit code $rc, expected 2"
+grep -q "host right (network namespace ${tag}gone): cannot run a command there" "$WORK/bad.out" ||
+  fail "the error does not name the unreachable host"
+for ns in "${hosts[@]}"; do [ -z "$(ip netns pids "$ns")" ] || fail "something started in $ns for an unreachable host"; done
+echo PASS

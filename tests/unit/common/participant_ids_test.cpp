@@ -1,0 +1,84 @@
+// The participant id allocation: a table of roles on one address, identities that survive the
+// trip through a GUID prefix, and the limits of one address and of the domain ids.
+#include "common/participant_ids.h"
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+#include <set>
+#include <stdexcept>
+
+namespace erc::ids {
+namespace {
+
+std::vector<int> robots(int n, int first_id = 0) {
+  std::vector<int> v(static_cast<std::size_t>(n));
+  std::iota(v.begin(), v.end(), first_id);
+  return v;
+}
+
+TEST(ParticipantIds, EveryRoleHasItsOwnSlotOnAnAddress) {
+  for (int n : {1, 5, 25, 100, kMaxRobotsPerAddress}) {
+    const std::vector<int> here = robots(n, 10);  // ids need not start at 0
+    std::set<int> slots{world_place(here).port_slot};
+    for (int id : here) slots.insert(robot_place(here, id).port_slot);
+    for (int s : tool_slots()) slots.insert(tool_place(s).port_slot);
+    EXPECT_EQ(slots.size(), static_cast<std::size_t>(1 + n + kToolSlots)) << n << " robots";
+    EXPECT_EQ(*slots.begin(), 0);
+    EXPECT_LT(*slots.rbegin(), kPortSlots);
+  }
+}
+
+TEST(ParticipantIds, TheTable) {
+  const std::vector<int> here = {4, 2, 9};
+  EXPECT_EQ(world_place(here).port_slot, 0);
+  EXPECT_EQ(robot_place(here, 4).port_slot, 1);  // scenario order, not id order
+  EXPECT_EQ(robot_place(here, 2).port_slot, 2);
+  EXPECT_EQ(robot_place(here, 9).port_slot, 3);
+  EXPECT_EQ(tool_slots().front(), 119);
+  EXPECT_EQ(tool_slots().back(), 112);
+  // The swarm's initial peers reach the swarm's slots; a tool's reach every slot.
+  EXPECT_EQ(world_place(here).peers_range, 4);
+  EXPECT_EQ(robot_place(here, 9).peers_range, 4);
+  EXPECT_EQ(tool_place(119).peers_range, kPortSlots);
+}
+
+TEST(ParticipantIds, IdentitiesAreDistinctAndDecode) {
+  std::set<std::uint32_t> codes;
+  for (const Identity& who : {Identity{Role::kWorld}, Identity{Role::kTool}, Identity{Role::kRobot, 0},
+                              Identity{Role::kRobot, 1}, Identity{Role::kRobot, 99999}}) {
+    const std::uint32_t code = encode(who);
+    EXPECT_TRUE(codes.insert(code).second) << describe(who);
+    ASSERT_TRUE(decode(code)) << describe(who);
+    EXPECT_EQ(*decode(code), who);
+  }
+  // Fast DDS's own participant ids (a participant of another program on the domain) are no one.
+  for (std::uint32_t fast_dds_id : {0u, 1u, 5u, 119u, 1000u}) EXPECT_FALSE(decode(fast_dds_id)) << fast_dds_id;
+  EXPECT_THROW(encode(Identity{Role::kRobot, -1}), std::invalid_argument);
+  EXPECT_THROW(encode(Identity{Role::kRobot, 1 << 24}), std::invalid_argument);
+}
+
+TEST(ParticipantIds, ClearErrorsPastTheLimits) {
+  EXPECT_NO_THROW(world_place(robots(kMaxRobotsPerAddress)));
+  try {
+    robot_place(robots(kMaxRobotsPerAddress + 1), 0);
+    ADD_FAILURE() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("112 robots on one address"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("more hosts"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(world_place(robots(200)), std::invalid_argument);
+  EXPECT_THROW(robot_place(robots(5), 7), std::invalid_argument);  // not on this address
+  EXPECT_THROW(tool_place(5), std::invalid_argument);               // a robot's slot
+  EXPECT_NO_THROW(check_domain(0));
+  EXPECT_NO_THROW(check_domain(kMaxDomainId));
+  EXPECT_THROW(check_domain(kMaxDomainId + 1), std::invalid_argument);
+  EXPECT_THROW(check_domain(-1), std::invalid_argument);
+  // The last slot of the last domain still has a port.
+  EXPECT_LE(discovery_port(kMaxDomainId, kPortSlots - 1) + 1, 65535);
+  // A domain's last slot stays below the next domain's first port (its multicast one, 7400 + 250 d).
+  EXPECT_LT(discovery_port(3, kPortSlots - 1) + 1, 7400 + 250 * 4);
+}
+
+}  // namespace
+}  // namespace erc::ids
