@@ -66,6 +66,29 @@ for ns in "${hosts[@]}"; do
   [ -z "$left" ] || fail "processes left in $ns: $(ps -o pid=,args= -p $left)"
 done
 echo "three hosts: $rows step rows identical to the single-host run"
+# The ssh access, through a stand-in for ssh that takes the same arguments (options, the
+# destination, "--", the remote shell command) and runs the command in host right's namespace:
+# the quoting, the copies of the scenario and hosts file, and their clean-up.
+mkdir -p "$WORK/bin"
+cat > "$WORK/bin/ssh" << EOF
+#!/usr/bin/env bash
+while [ "\$1" = -o ]; do shift 2; done
+echo "\$1" >> "$WORK/ssh-destinations"
+echo "\$3" >> "$WORK/ssh-commands"
+[ "\$2" = -- ] || exit 255
+exec ip netns exec ${hosts[2]} sh -c "\$3"
+EOF
+chmod +x "$WORK/bin/ssh"
+sed "s/run: {netns: ${hosts[2]}}/run: {ssh: robot@10.252.0.3}/" "$WORK/hosts.yaml" > "$WORK/ssh-hosts.yaml"
+rc=$(PATH="$WORK/bin:$PATH" status_of "$WORK/ssh.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/ssh-hosts.yaml" --domain "$ERC_DOMAIN" --record "$WORK/ssh" --quiet)
+[ "$rc" -eq 0 ] || [ "$rc" -eq 1 ] || fail "the run with an ssh host exited with $rc"
+cmp "$WORK/one/steps.csv" "$WORK/ssh/steps.csv" || fail "the run with an ssh host differs from the single-host one"
+grep -qx "robot@10.252.0.3" "$WORK/ssh-destinations" || fail "ssh was not asked for the host's destination"
+copied_to=$(grep "mkdir -p" "$WORK/ssh-commands" | grep -o "/tmp/erc-launch-[A-Za-z0-9]*" | head -1)
+[ -n "$copied_to" ] || fail "the scenario was not copied to the ssh host"
+grep -qx "exec 'rm' '-rf' '$copied_to'" "$WORK/ssh-commands" || fail "the copies on the ssh host were not removed"
+[ ! -e "$copied_to" ] || fail "$copied_to was left behind"
+echo "an ssh host (through the stand-in): the same recording"
 # A host that cannot be reached is an error before anything starts.
 sed "s/run: {netns: ${hosts[2]}}/run: {netns: ${tag}gone}/" "$WORK/hosts.yaml" > "$WORK/bad-hosts.yaml"
 rc=$(status_of "$WORK/bad.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/bad-hosts.yaml" --domain "$ERC_DOMAIN" --quiet)

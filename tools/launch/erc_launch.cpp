@@ -300,7 +300,10 @@ int main(int argc, char** argv) {
       if (answer != 0) throw std::runtime_error("host " + host.name + how + ": cannot run a command there (" + describe(answer) + ")");
       if (host.run.kind == erc::HostAccess::Kind::kSsh) {
         for (const std::string& file : {resolved, hosts_copy}) {
-          const int rc = run_briefly(on_host(static_cast<int>(h), {"sh", "-c", "mkdir -p '" + tmp_dir + "' && cat > '" + file + "'"}), 20.0, file);
+          // Through a temporary name: a host that shares this file system (ssh to this machine)
+          // would otherwise truncate the file it is reading.
+          const std::string copy = "mkdir -p '" + tmp_dir + "' && cat > '" + file + ".part' && mv '" + file + ".part' '" + file + "'";
+          const int rc = run_briefly(on_host(static_cast<int>(h), {"sh", "-c", copy}), 20.0, file);
           if (rc != 0) throw std::runtime_error("host " + host.name + how + ": cannot copy " + file + " there: " + (rc < 0 ? "no answer in 20 s" : describe(rc)));
         }
       }

@@ -24,7 +24,7 @@ rm -rf "$out"
 for trial in "$out"/plan/trials/*/; do
   name=$(basename "$trial")
   mkdir -p "$out/runs/$name"
-  "$launch" "$trial/scenario.yaml" --clock realtime --domain 161 --summary "$out/runs/$name/summary.json" --quiet \
+  "$launch" "$trial/scenario.yaml" --clock realtime --domain 91 --summary "$out/runs/$name/summary.json" --quiet \
     > "$out/runs/$name/log" 2>&1 || true
   echo "$name: $(grep -o 'outcome *[a-z_]*' "$out/runs/$name/log" | head -1)" >&2
 done

@@ -25,7 +25,7 @@ for action in restart pause; do
     --controller erc --preset safe --trials 10 --jitter 0.3 --jobs 1 --set run.clock=realtime \
     --set 'faults.processes[0].robot=2' --set "faults.processes[0].action=$action" \
     --set 'faults.processes[0].at_s=12' --set "faults.processes[0].for_s=$for_s" \
-    --domain-base 160 --out "$out/process-realtime-$action" --quiet >> "$md"
+    --domain-base 92 --out "$out/process-realtime-$action" --quiet >> "$md"
   /usr/bin/python3 - "$out/process-realtime-$action/trials" "$action" >> "$md" <<'PY'
 import glob, json, os, sys
 runs = sorted(glob.glob(os.path.join(sys.argv[1], "*", "summary.json")))
