@@ -274,18 +274,18 @@ TEST(MonitorModel, TheHighestFaultControlRevisionCounts) {
   MonitorModel m(two_robots());
   EXPECT_FALSE(m.snapshot(0.0).has_faults);
   m.on_status(running_at(5.0), 0.0);
-  m.on_fault_control({2, "loss 0.5 on 1 -> 0", {{"loss 0.5 1 -> 0", 4.0, -1.0}, {"partition [0]|[1]", 6.0, 8.0}}}, 0.0);
+  m.on_fault_control({2, "loss 0.5 on 1 -> 0", {{"loss 0.5 1 -> 0", 4.0, -1.0}, {"partition [0]|[1]", 6.0, 8.0}}, {}}, 0.0);
   Snapshot s = m.snapshot(0.0);
   EXPECT_TRUE(s.has_faults);
   EXPECT_EQ(s.faults_active, (std::vector<std::string>{"loss 0.5 1 -> 0"}));
   EXPECT_EQ(s.events.back().text, "erc-fault: loss 0.5 on 1 -> 0");
   EXPECT_EQ(s.events.back().sim_s, 5.0);
-  m.on_fault_control({1, "older", {}}, 0.1);  // an older revision: ignored
+  m.on_fault_control({1, "older", {}, {}}, 0.1);  // an older revision: ignored
   m.on_status(running_at(6.5), 0.2);
   s = m.snapshot(0.2);
   EXPECT_FALSE(has_event(s, "erc-fault: older"));
   EXPECT_EQ(s.faults_active, (std::vector<std::string>{"loss 0.5 1 -> 0", "partition [0]|[1]"}));
-  m.on_fault_control({3, "cleared", {}}, 0.3);
+  m.on_fault_control({3, "cleared", {}, {}}, 0.3);
   s = m.snapshot(0.3);
   EXPECT_TRUE(s.faults_active.empty());
   EXPECT_EQ(s.events.back().text, "erc-fault: cleared");
