@@ -3,7 +3,8 @@
 # fourth one that has no other link (nothing can leave the machine). erc-launch --hosts runs the
 # world on one and spreads the five agents over the other two; the lockstep recording equals the
 # single-host one byte for byte, the agents' traffic crossed the bridge, and nothing is left
-# running in any namespace. Needs root (ip netns); skipped without it.
+# running in any namespace; a monitor attaches from one of the hosts; an ssh host (through a
+# stand-in) and an unreachable host. Needs root (ip netns); skipped without it.
 source "$(dirname "$0")/lib.sh"
 if [ "$(id -u)" -ne 0 ] || ! command -v ip > /dev/null; then echo "SKIP: needs root and iproute2"; exit 77; fi
 tag=erc$$
@@ -18,6 +19,15 @@ cleanup() {
   rm -rf "$WORK"
 }
 trap cleanup EXIT
+# assert_hosts_empty WHEN: no process is left in any host's namespace.
+assert_hosts_empty() {
+  sleep 0.3
+  local ns left
+  for ns in "${hosts[@]}"; do
+    left=$(ip netns pids "$ns")
+    [ -z "$left" ] || fail "processes left in $ns $1: $(ps -o pid=,args= -p $left)"
+  done
+}
 ip netns add "$bridge_ns"
 ip netns exec "$bridge_ns" ip link add br0 type bridge
 ip netns exec "$bridge_ns" ip link set br0 up
@@ -60,11 +70,7 @@ for i in 0 1 2; do
   echo "host $i received $got packets over the bridge"
   [ "$got" -gt 1000 ] || fail "host $i received only $got packets: its processes did not talk across hosts"
 done
-sleep 0.3
-for ns in "${hosts[@]}"; do
-  left=$(ip netns pids "$ns")
-  [ -z "$left" ] || fail "processes left in $ns: $(ps -o pid=,args= -p $left)"
-done
+assert_hosts_empty "after the run"
 echo "three hosts: $rows step rows identical to the single-host run"
 # The ssh access, through a stand-in for ssh that takes the same arguments (options, the
 # destination, "--", the remote shell command) and runs the command in host right's namespace:
@@ -89,6 +95,20 @@ copied_to=$(grep "mkdir -p" "$WORK/ssh-commands" | grep -o "/tmp/erc-launch-[A-Z
 grep -qx "exec 'rm' '-rf' '$copied_to'" "$WORK/ssh-commands" || fail "the copies on the ssh host were not removed"
 [ ! -e "$copied_to" ] || fail "$copied_to was left behind"
 echo "an ssh host (through the stand-in): the same recording"
+# A monitor attaches from one of the hosts (a tool's port slot on that host's address), sees all
+# five robots, and Ctrl-C to the launcher stops everything on every host.
+"$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/hosts.yaml" --domain "$ERC_DOMAIN" --pace 1 --quiet > "$WORK/paced.out" 2>&1 &
+launcher=$!
+ip netns exec "${hosts[2]}" "$ERC_BUILD/tools/erc-monitor" --hosts "$WORK/hosts.yaml" --host right --domain "$ERC_DOMAIN" \
+  --once --timeout 20 > "$WORK/once.json" || fail "the monitor on host right exited $?"
+kill -INT $launcher
+rc=0
+wait $launcher || rc=$?
+[ "$rc" -eq 130 ] || { cat "$WORK/paced.out"; fail "the interrupted three-host run exited with $rc, expected 130"; }
+"$PY" -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["robots_alive"] == 5, s["robots_alive"]' "$WORK/once.json" ||
+  fail "the monitor on host right did not see the five robots"
+assert_hosts_empty "after Ctrl-C"
+echo "a monitor on host right saw the five robots; Ctrl-C stopped every host's processes"
 # A host that cannot be reached is an error before anything starts.
 sed "s/run: {netns: ${hosts[2]}}/run: {netns: ${tag}gone}/" "$WORK/hosts.yaml" > "$WORK/bad-hosts.yaml"
 rc=$(status_of "$WORK/bad.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/bad-hosts.yaml" --domain "$ERC_DOMAIN" --quiet)
