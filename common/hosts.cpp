@@ -242,4 +242,61 @@ ids::Place tool_place_on(const std::string& hosts_file, const std::string& host,
   return tool_place(f, host_index(f, host), slot);
 }
 
+namespace {
+
+std::string quote_for_shell(const std::string& word) {
+  std::string q = "'";
+  for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv) {
+  switch (host.run.kind) {
+    case HostAccess::Kind::kLocal:
+      return argv;
+    case HostAccess::Kind::kNetns: {
+      std::vector<std::string> c = {"ip", "netns", "exec", host.run.target};
+      c.insert(c.end(), argv.begin(), argv.end());
+      return c;
+    }
+    case HostAccess::Kind::kSsh: {
+      std::string remote = "exec";
+      for (const std::string& w : argv) remote += " " + quote_for_shell(w);
+      return {"ssh", "-o", "BatchMode=yes", "-o", "ConnectTimeout=5", host.run.target, "--", remote};
+    }
+  }
+  return argv;
+}
+
+namespace {
+
+constexpr const char* kCutTable = "inet erc_cut";
+
+void check_can_cut(const Host& host) {
+  if (host.run.kind != HostAccess::Kind::kNetns) {
+    throw std::invalid_argument("host " + host.name + ": only a network-namespace host can be cut off (" +
+                                (host.run.kind == HostAccess::Kind::kLocal ? "the rules would cut this machine off"
+                                                                           : "the rules would cut the ssh connection that must heal it") +
+                                ")");
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> cut_off_command(const Host& host) {
+  check_can_cut(host);
+  const std::string t = kCutTable;
+  return command_on(host, {"nft", "add table " + t + " ; add chain " + t +
+                                      " input { type filter hook input priority 0 ; policy accept ; } ; add chain " + t +
+                                      " output { type filter hook output priority 0 ; policy accept ; } ; add rule " + t +
+                                      " input iifname != \"lo\" drop ; add rule " + t + " output oifname != \"lo\" drop"});
+}
+
+std::vector<std::string> heal_command(const Host& host) {
+  check_can_cut(host);
+  return command_on(host, {"nft", std::string("delete table ") + kCutTable});
+}
+
 }  // namespace erc

@@ -77,6 +77,18 @@ ids::Place world_place(const HostsFile& hosts, const Placement& placement, const
 ids::Place robot_place(const HostsFile& hosts, const Placement& placement, const Scenario& scenario, int robot_id);
 ids::Place tool_place(const HostsFile& hosts, int host, int slot);
 
+// The command that runs `argv` on `host`: as is when local, under `ip netns exec NAME`, or
+// through ssh (batch mode, every word quoted for the remote shell).
+std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv);
+
+// Cutting a host off the others: nftables rules in the host's own network namespace that drop
+// every packet in and out but on loopback (its processes still talk among themselves), and
+// their removal. Only for network-namespace hosts: on a local host the rules would cut this
+// machine off, on an ssh host the very connection that must heal it. Throws
+// std::invalid_argument naming why not.
+std::vector<std::string> cut_off_command(const Host& host);
+std::vector<std::string> heal_command(const Host& host);
+
 // A program's view (its --hosts FILE, empty for a swarm on this one host): where the world's
 // participant (`robot_id` nullopt) or a robot's sits. Throws with the file's errors.
 ids::Place swarm_place(const Scenario& scenario, const std::string& hosts_file, std::optional<int> robot_id);

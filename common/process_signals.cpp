@@ -3,12 +3,16 @@
 #include <signal.h>
 #include <sys/wait.h>
 #include <time.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <string>
+#include <thread>
 
 namespace erc {
 namespace {
@@ -74,5 +78,33 @@ std::vector<ProcessFault> faults_due(const std::vector<ProcessFault>& faults, in
   }
   return due;
 }
+
+int run_to_end(const std::vector<std::string>& argv, double timeout_s, const std::string& input) {
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    const int in = open(input.empty() ? "/dev/null" : input.c_str(), O_RDONLY);
+    const int null = open("/dev/null", O_WRONLY);
+    if (in >= 0) dup2(in, STDIN_FILENO);
+    if (null >= 0) dup2(null, STDOUT_FILENO), dup2(null, STDERR_FILENO);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > until) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return status;
+}
+
 
 }  // namespace erc

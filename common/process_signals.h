@@ -27,4 +27,9 @@ void carry_out_on_self(ProcessAction action, double wall_s, const std::vector<st
 // time) never carries it out.
 std::vector<ProcessFault> faults_due(const std::vector<ProcessFault>& faults, int target, double before_s, double now_s);
 
+// Runs `argv` (argv[0] looked up in PATH) to its end, its stdin from the file `input` (or
+// nothing), its output discarded; returns its wait status, or -1 when it took longer than
+// `timeout_s` (it is then killed).
+int run_to_end(const std::vector<std::string>& argv, double timeout_s, const std::string& input = "");
+
 }  // namespace erc

@@ -27,6 +27,9 @@ erc_integration_test(reproduce_published)
 erc_integration_test(determinism)
 erc_integration_test(realtime)
 erc_integration_test(agent_loss)
+# Realtime at time scale 4, and it asserts that only the killed robot brakes: a command is late
+# only when the cores are busy elsewhere (in parallel with lockstep tests, robot 0 braked).
+set_tests_properties(integration.agent_loss PROPERTIES RUN_SERIAL TRUE)
 erc_integration_test(loopback_only)
 set_tests_properties(integration.loopback_only PROPERTIES SKIP_RETURN_CODE 77)
 # A realtime run needs its deadlines: nothing else may load the two cores meanwhile.
@@ -57,3 +60,6 @@ set_tests_properties(integration.hosts_netns PROPERTIES SKIP_RETURN_CODE 77)
 # The systemd unit templates: verified, and their command lines run as a swarm.
 erc_integration_test(systemd_units)
 set_tests_properties(integration.systemd_units PROPERTIES SKIP_RETURN_CODE 77)
+# A host cut off mid-run with nftables in its namespace (needs root and nft), realtime: serial.
+erc_integration_test(hosts_cut)
+set_tests_properties(integration.hosts_cut PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

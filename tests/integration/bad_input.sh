@@ -69,6 +69,15 @@ grep -qx "erc-launch: error: $WORK/h2.yaml:4: robots: expected a host for every 
   "$WORK/h2" || fail "hosts placement message"
 grep -q "big.yaml: 112 robots on one address: a DDS domain has room for 120 participants per address" "$WORK/h3" || fail "too many robots message"
 grep -qx "erc-monitor: error: --host a needs --hosts FILE" "$WORK/h4" || fail "monitor --host message"
+# Cutting off a host that is not a network namespace would cut this machine off: refused.
+printf 'hosts:\n  - {name: a, address: 10.0.0.1}\n  - {name: b, address: 10.0.0.2}\nworld: a\n' > "$WORK/h5.yaml"
+set +e
+"$FAULT" --hosts "$WORK/h5.yaml" --host a --domain "$ERC_DOMAIN" cut-host b > "$WORK/h5" 2>&1; rh5=$?
+set -e
+cat "$WORK/h5"
+[ $rh5 -eq 2 ] || fail "cut-host of a local host: exit code $rh5, expected 2"
+grep -qx "erc-fault: error: host b: only a network-namespace host can be cut off (the rules would cut this machine off)" "$WORK/h5" \
+  || fail "cut-host local host message"
 # A second swarm on a domain whose ports are taken: refused, naming the ports.
 port=$((7400 + 250 * ERC_DOMAIN + 10 + 2 * 3))  # robot 2's (slot 3)
 "$PY" -c 'import socket,sys,time; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", int(sys.argv[1]))); time.sleep(30)' "$port" &

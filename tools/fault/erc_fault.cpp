@@ -16,6 +16,7 @@
 #include "common/dds/wire.h"
 #include "common/hosts.h"
 #include "common/log.h"
+#include "common/process_signals.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "tools/fault/live_edit.h"
@@ -102,12 +103,18 @@ int main(int argc, char** argv) {
   CLI::App* restart = app.add_subcommand("restart", "SIGKILL a robot's agent and start a new one --for s later");
   restart->add_option("robot", target_text, "robot id")->required();
   restart->add_option("--for", for_s, "simulated seconds")->required()->check(CLI::PositiveNumber);
+  std::string cut_name;
+  CLI::App* cut_host = app.add_subcommand("cut-host", "cut a host of --hosts off the others (nftables in its network namespace)");
+  cut_host->add_option("host", cut_name, "the host's name in the hosts file")->required();
+  CLI::App* heal_host = app.add_subcommand("heal-host", "end a host's cut-off");
+  heal_host->add_option("host", cut_name, "the host's name in the hosts file")->required();
   erc::log::Level log_level = erc::log::Level::warn;
   erc::log::add_level_option(app, log_level);
   if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-fault", log_level);
 
   // Everything that can be checked without the swarm is checked first.
+  std::optional<erc::HostsFile> hosts;
   std::vector<std::vector<int>> group_ids;
   std::optional<int> target;
   std::optional<erc::Scenario> scenario;
@@ -127,6 +134,15 @@ int main(int argc, char** argv) {
     }
     if (!scenario_path.empty()) scenario = erc::load_scenario(scenario_path, overrides);
     erc::tool_place_on(hosts_file, host_name, erc::ids::tool_slots().front());  // the file and host, checked now
+    if (cut_host->parsed() || heal_host->parsed()) {
+      if (hosts_file.empty()) throw std::invalid_argument("cut-host and heal-host need --hosts FILE and --host NAME");
+      hosts = erc::load_hosts(hosts_file);
+      const erc::Host& h = hosts->hosts[static_cast<std::size_t>(erc::host_index(*hosts, cut_name))];
+      erc::cut_off_command(h);  // a host that cannot be cut off is refused here
+      if (cut_host->parsed() && cut_name == host_name) {
+        throw std::invalid_argument("host " + cut_name + " is the one erc-fault runs on: cut it off from another host");
+      }
+    }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
@@ -205,7 +221,31 @@ int main(int argc, char** argv) {
     }
 
     std::string change;
-    if (partition->parsed()) {
+    // A host's cut-off is carried out here (nftables in its namespace) and announced to the swarm
+    // as a change of the live faults (its network faults stay as they are), so that the world
+    // records when it happened and to which robots: announced before the cut, after the heal.
+    std::vector<std::string> after_ack;
+    if (cut_host->parsed() || heal_host->parsed()) {
+      const int h = erc::host_index(*hosts, cut_name);
+      const erc::Placement placement = erc::place_swarm(*hosts, *scenario);
+      std::string ids;
+      for (int id : erc::robots_on(placement, *scenario, h)) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+      const erc::Host& host = hosts->hosts[static_cast<std::size_t>(h)];
+      const std::string what = (h == placement.world_host ? std::string("the world") + (ids.empty() ? "" : ", ") : "") +
+                               (ids.empty() ? "" : "robots " + ids);
+      if (cut_host->parsed()) {
+        change = "cut off host " + cut_name + " (" + (what.empty() ? "nothing of the swarm" : what) + ")";
+        after_ack = erc::cut_off_command(host);
+      } else {
+        const int rc = erc::run_to_end(erc::heal_command(host), 10.0);
+        if (rc != 0) {
+          spdlog::error("host {}: the cut-off could not be removed (nft {}): was it cut off?", cut_name,
+                        rc < 0 ? "did not answer in 10 s" : "failed");
+          return 1;
+        }
+        change = "healed host " + cut_name + " (" + (what.empty() ? "nothing of the swarm" : what) + ")";
+      }
+    } else if (partition->parsed()) {
       change = ft::add_partition(live, group_ids, now_s, for_s);
     } else if (heal->parsed()) {
       change = ft::heal(live, now_s);
@@ -238,6 +278,14 @@ int main(int argc, char** argv) {
     if (!delivered) {
       spdlog::error("revision {} was not acknowledged by every reader within {} s", live.revision, timeout_s);
       return 1;
+    }
+    if (!after_ack.empty()) {
+      const int rc = erc::run_to_end(after_ack, 10.0);
+      if (rc != 0) {
+        spdlog::error("host {}: could not be cut off (nft {}; is nftables installed?)", cut_name,
+                      rc < 0 ? "did not answer in 10 s" : "failed");
+        return 1;
+      }
     }
     std::cout << fmt::format("revision {} at t = {:.2f} s: {} ({} readers)\n", live.revision, now_s, change, writer.matched());
     return 0;

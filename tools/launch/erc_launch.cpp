@@ -26,6 +26,7 @@
 #include "common/hosts.h"
 #include "common/log.h"
 #include "common/participant_ids.h"
+#include "common/process_signals.h"
 #include "common/run_record.h"
 #include "common/scenario.h"
 #include "tools/launch/launch_args.h"
@@ -74,35 +75,6 @@ pid_t spawn(const std::vector<std::string>& argv, pid_t pgid, const std::string&
   }
   if (pgid >= 0) setpgid(pid, pgid == 0 ? pid : pgid);  // also from the parent: no race
   return pid;
-}
-
-// Runs `argv` to its end, its stdin from `input` (or nothing), its output discarded; the exit
-// status, or -1 when it took longer than `timeout_s` (then it is killed).
-int run_briefly(const std::vector<std::string>& argv, double timeout_s, const std::string& input = "") {
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    const int in = open(input.empty() ? "/dev/null" : input.c_str(), O_RDONLY);
-    const int null = open("/dev/null", O_WRONLY);
-    if (in >= 0) dup2(in, STDIN_FILENO);
-    if (null >= 0) dup2(null, STDOUT_FILENO), dup2(null, STDERR_FILENO);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    _exit(127);
-  }
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > until) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return status;
 }
 
 std::string describe(int status) {
@@ -273,13 +245,13 @@ int main(int argc, char** argv) {
   const std::string hosts_copy = tmp_dir + "/hosts.yaml";
   // Where a process runs: its host's command around it.
   auto on_host = [&](int h, std::vector<std::string> argv) {
-    return hosts ? erc::launch::command_on(hosts->hosts[static_cast<std::size_t>(h)], argv) : argv;
+    return hosts ? erc::command_on(hosts->hosts[static_cast<std::size_t>(h)], argv) : argv;
   };
   // The temporary directory, here and on every ssh host that got a copy.
   auto remove_tmp = [&] {
     std::filesystem::remove_all(tmp_dir);
     for (std::size_t h = 0; hosts && h < hosts->hosts.size(); ++h) {
-      if (hosts->hosts[h].run.kind == erc::HostAccess::Kind::kSsh) run_briefly(on_host(static_cast<int>(h), {"rm", "-rf", tmp_dir}), 20.0);
+      if (hosts->hosts[h].run.kind == erc::HostAccess::Kind::kSsh) erc::run_to_end(on_host(static_cast<int>(h), {"rm", "-rf", tmp_dir}), 20.0);
     }
   };
   try {
@@ -295,7 +267,7 @@ int main(int argc, char** argv) {
       const std::string how = host.run.kind == erc::HostAccess::Kind::kNetns ? " (network namespace " + host.run.target + ")"
                               : host.run.kind == erc::HostAccess::Kind::kSsh ? " (ssh " + host.run.target + ")"
                                                                              : "";
-      const int answer = run_briefly(on_host(static_cast<int>(h), {"true"}), 20.0);
+      const int answer = erc::run_to_end(on_host(static_cast<int>(h), {"true"}), 20.0);
       if (answer < 0) throw std::runtime_error("host " + host.name + how + " does not answer (20 s)");
       if (answer != 0) throw std::runtime_error("host " + host.name + how + ": cannot run a command there (" + describe(answer) + ")");
       if (host.run.kind == erc::HostAccess::Kind::kSsh) {
@@ -303,13 +275,13 @@ int main(int argc, char** argv) {
           // Through a temporary name: a host that shares this file system (ssh to this machine)
           // would otherwise truncate the file it is reading.
           const std::string copy = "mkdir -p '" + tmp_dir + "' && cat > '" + file + ".part' && mv '" + file + ".part' '" + file + "'";
-          const int rc = run_briefly(on_host(static_cast<int>(h), {"sh", "-c", copy}), 20.0, file);
+          const int rc = erc::run_to_end(on_host(static_cast<int>(h), {"sh", "-c", copy}), 20.0, file);
           if (rc != 0) throw std::runtime_error("host " + host.name + how + ": cannot copy " + file + " there: " + (rc < 0 ? "no answer in 20 s" : describe(rc)));
         }
       }
       for (const std::string& bin : {world_here ? world_bin : std::string(), robots_here ? agent_bin : std::string()}) {
         if (bin.empty()) continue;
-        const int rc = run_briefly(on_host(static_cast<int>(h), {"test", "-x", bin}), 20.0);
+        const int rc = erc::run_to_end(on_host(static_cast<int>(h), {"test", "-x", bin}), 20.0);
         if (rc != 0) {
           throw std::runtime_error("host " + host.name + how + ": " + bin + " is not an executable program there (" + describe(rc) + ")");
         }

@@ -5,8 +5,6 @@
 #include <string>
 #include <vector>
 
-#include "common/hosts.h"
-
 namespace erc::launch {
 
 struct RunFlags {
@@ -20,9 +18,5 @@ struct RunFlags {
 // flags that were given, in that order; numbers as the shortest text that reads back to exactly
 // the same double (erc::yaml::format_double: 2, 0.1, 1e-07).
 std::vector<std::string> run_overrides(const RunFlags& flags);
-
-// The command that runs `argv` on `host`: as is when local, under `ip netns exec NAME`, or
-// through ssh (batch mode, every word quoted for the remote shell).
-std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv);
 
 }  // namespace erc::launch

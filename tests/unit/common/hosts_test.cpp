@@ -129,5 +129,18 @@ TEST(Hosts, EachParticipantSitsOnItsHostsAddress) {
   EXPECT_THROW(robot_place(f, p, s, 9), std::invalid_argument);
 }
 
+TEST(Hosts, CommandsOnAHost) {
+  const HostsFile f = read_hosts(kThree, "h.yaml");
+  const std::vector<std::string> argv = {"/opt/erc/bin/erc-agent", "--scenario", "it's.yaml"};
+  EXPECT_EQ(command_on(f.hosts[0], argv), argv);
+  EXPECT_EQ(command_on(f.hosts[1], argv),
+            (std::vector<std::string>{"ip", "netns", "exec", "erc-left", "/opt/erc/bin/erc-agent", "--scenario", "it's.yaml"}));
+  const std::vector<std::string> ssh = command_on(f.hosts[2], argv);
+  ASSERT_FALSE(ssh.empty());
+  EXPECT_EQ(ssh.front(), "ssh");
+  EXPECT_EQ(ssh[ssh.size() - 2], "--");
+  EXPECT_EQ(ssh.back(), "exec '/opt/erc/bin/erc-agent' '--scenario' 'it'\\''s.yaml'");
+}
+
 }  // namespace
 }  // namespace erc

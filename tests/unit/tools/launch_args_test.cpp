@@ -57,25 +57,5 @@ TEST(LaunchArgs, TinyTimeScaleAndPaceReachTheScenarioUnchanged) {
   EXPECT_EQ(again.run.lockstep_pace, 3e-7);
 }
 
-const char* kHosts = R"(hosts:
-  - {name: base, address: 10.0.0.1, run: local}
-  - {name: left, address: 10.0.0.2, run: {netns: erc-left}}
-  - {name: right, address: 10.0.0.3, run: {ssh: robot@10.0.0.3}}
-world: base
-)";
-
-TEST(LaunchArgs, CommandsOnAHost) {
-  const HostsFile f = read_hosts(kHosts, "h.yaml");
-  const std::vector<std::string> argv = {"/opt/erc/bin/erc-agent", "--scenario", "it's.yaml"};
-  EXPECT_EQ(command_on(f.hosts[0], argv), argv);
-  EXPECT_EQ(command_on(f.hosts[1], argv),
-            (std::vector<std::string>{"ip", "netns", "exec", "erc-left", "/opt/erc/bin/erc-agent", "--scenario", "it's.yaml"}));
-  const std::vector<std::string> ssh = command_on(f.hosts[2], argv);
-  ASSERT_FALSE(ssh.empty());
-  EXPECT_EQ(ssh.front(), "ssh");
-  EXPECT_EQ(ssh[ssh.size() - 2], "--");
-  EXPECT_EQ(ssh.back(), "exec '/opt/erc/bin/erc-agent' '--scenario' 'it'\\''s.yaml'");
-}
-
 }  // namespace
 }  // namespace erc::launch

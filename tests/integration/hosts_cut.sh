@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# A host cut off mid-run, then healed: a realtime swarm on three hosts (network namespaces), and
+# erc-fault on host base cuts host right off (nftables in right's namespace drop every packet but
+# loopback's) for longer than run.agent_timeout_s, then heals it. The world's summary records the
+# cut-off and the heal with the robots of that host, and loses exactly those robots during the
+# cut (which, when) and takes them back after it; nothing is left running on any host. Needs root
+# and nftables; skipped without them.
+source "$(dirname "$0")/lib.sh"
+command -v nft > /dev/null || { echo "SKIP: needs nftables (nft)"; exit 77; }
+source "$(dirname "$0")/three_hosts.sh"
+FAULT=$ERC_BUILD/tools/erc-fault
+fault() { ip netns exec "${hosts[0]}" "$FAULT" --hosts "$WORK/hosts.yaml" --host base --domain "$ERC_DOMAIN" \
+  --scenario "$SCEN/safe-pentagon.yaml" --timeout 20 "$@"; }
+"$LAUNCH" "$SCEN/safe-pentagon.yaml" --hosts "$WORK/hosts.yaml" --clock realtime --time-scale 2 --domain "$ERC_DOMAIN" \
+  --summary "$WORK/s.json" --quiet > "$WORK/run.out" 2>&1 &
+launcher=$!
+fault cut-host right > "$WORK/cut.out" 2>&1 || { cat "$WORK/cut.out"; fail "cut-host exited $?"; }
+cat "$WORK/cut.out"
+grep -q "cut off host right (robots 3, 4)" "$WORK/cut.out" || fail "cut-host did not name host right's robots"
+sleep 6  # wall seconds: longer than run.agent_timeout_s (5), shorter than twice it (the agents cut off give up)
+fault heal-host right > "$WORK/heal.out" 2>&1 || { cat "$WORK/heal.out"; fail "heal-host exited $?"; }
+cat "$WORK/heal.out"
+rc=0
+wait $launcher || rc=$?
+cat "$WORK/run.out"
+echo "the run exited with $rc"
+[ -s "$WORK/s.json" ] || fail "no summary"
+"$PY" - "$WORK/s.json" << 'PYEOF' || fail "the summary does not report the cut-off as it happened"
+import json, sys
+s = json.load(open(sys.argv[1]))
+events = {e["what"]: e["t_s"] for e in s["faults"]}
+cut = events["live: cut off host right (robots 3, 4)"]
+heal = events["live: healed host right (robots 3, 4)"]
+lost = {l["robot"]: l for l in s["losses"]}
+print(f"cut off at t = {cut:.2f} s, healed at t = {heal:.2f} s; lost: " +
+      ", ".join(f"robot {r} at {l['t_s']:.2f} s" + (f", back at {l['rejoined_t_s']:.2f} s" if l["rejoined"] else "")
+                for r, l in sorted(lost.items())))
+assert sorted(lost) == [3, 4], f"robots lost: {sorted(lost)}, expected 3 and 4"
+for r, l in lost.items():
+    assert cut < l["t_s"] < heal, f"robot {r} lost at {l['t_s']}, not between the cut ({cut}) and the heal ({heal})"
+    assert l["rejoined"] and l["rejoined_t_s"] >= heal, f"robot {r} did not come back with the heal"
+PYEOF
+assert_hosts_empty "after the run"
+ip netns exec "${hosts[2]}" nft list tables | grep -q erc_cut && fail "the cut-off rules were left in host right's namespace"
+echo PASS
