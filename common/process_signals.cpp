@@ -1,9 +1,9 @@
 #include "common/process_signals.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <time.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -80,16 +80,19 @@ std::vector<ProcessFault> faults_due(const std::vector<ProcessFault>& faults, in
 }
 
 int run_to_end(const std::vector<std::string>& argv, double timeout_s, const std::string& input) {
+  // Everything the child needs is made before the fork: a DDS program has other threads, and
+  // between fork and exec the child may only make async-signal-safe calls (no allocation).
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const char* in_path = input.empty() ? "/dev/null" : input.c_str();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
-    const int in = open(input.empty() ? "/dev/null" : input.c_str(), O_RDONLY);
+    const int in = open(in_path, O_RDONLY);
     const int null = open("/dev/null", O_WRONLY);
     if (in >= 0) dup2(in, STDIN_FILENO);
     if (null >= 0) dup2(null, STDOUT_FILENO), dup2(null, STDERR_FILENO);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
     execvp(args[0], args.data());
     _exit(127);
   }
@@ -105,6 +108,5 @@ int run_to_end(const std::vector<std::string>& argv, double timeout_s, const std
   }
   return status;
 }
-
 
 }  // namespace erc
