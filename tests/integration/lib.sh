@@ -15,6 +15,7 @@ trap 'rm -rf "$WORK"' EXIT
 isolate() {
   if [ -z "${ERC_ISOLATED:-}" ] && command -v unshare > /dev/null && unshare -n true 2> /dev/null; then
     export ERC_ISOLATED=1
+    rm -rf "$WORK"  # the run inside makes its own; exec skips this one's trap
     exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" "$@"
   fi
 }
