@@ -505,10 +505,8 @@ class AgentNode {
 
 void check_robot_id(const Scenario& scenario, int robot_id) {
   if (scenario.index_of(robot_id) >= 0) return;
-  std::string ids;
-  for (int id : scenario.robot_ids()) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
-  throw std::invalid_argument("--id: expected one of the robot ids of scenario " + scenario.name + " (" + ids +
-                              "), found " + std::to_string(robot_id));
+  throw std::invalid_argument("--id: expected one of the robot ids of scenario " + scenario.name + " (" +
+                              yaml::join(scenario.robot_ids()) + "), found " + std::to_string(robot_id));
 }
 
 int run_agent_node(const Scenario& scenario, const AgentNodeOptions& options,

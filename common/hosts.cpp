@@ -49,9 +49,31 @@ HostAccess read_access(const Node& n, const std::string& path) {
   return HostAccess{HostAccess::Kind::kSsh, target};
 }
 
-}  // namespace
+std::string quote_for_shell(const std::string& word) {
+  std::string q = "'";
+  for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
 
-static HostsFile read_hosts_document(const Node& root, const std::string& origin) {
+constexpr const char* kCutTable = "inet erc_cut";
+
+void check_can_cut(const Host& host) {
+  if (host.run.kind != HostAccess::Kind::kNetns) {
+    throw std::invalid_argument("host " + host.name + ": only a network-namespace host can be cut off (" +
+                                (host.run.kind == HostAccess::Kind::kLocal ? "the rules would cut this machine off"
+                                                                           : "the rules would cut the ssh connection that must heal it") +
+                                ")");
+  }
+}
+
+ids::Place on_host(ids::Place place, const HostsFile& f, int host, int range) {
+  place.peers_range = range;
+  place.address = f.hosts[static_cast<std::size_t>(host)].address;
+  for (const Host& h : f.hosts) place.peer_addresses.push_back(h.address);
+  return place;
+}
+
+HostsFile read_hosts_document(const Node& root, const std::string& origin) {
   HostsFile f;
   f.origin = origin;
   const MapView top(root, "", {"hosts", "world", "robots"});
@@ -129,6 +151,8 @@ static HostsFile read_hosts_document(const Node& root, const std::string& origin
   return f;
 }
 
+}  // namespace
+
 HostsFile read_hosts(const std::string& text, const std::string& origin) {
   return read_hosts_document(yaml::parse_document(text, origin), origin);
 }
@@ -136,9 +160,8 @@ HostsFile read_hosts(const std::string& text, const std::string& origin) {
 HostsFile load_hosts(const std::string& path) { return read_hosts_document(yaml::parse_file(path), path); }
 
 Placement place_swarm(const HostsFile& f, const Scenario& scenario) {
-  const auto index_of_host = [&](const std::string& name) { return host_index(f, name); };  // names checked
   Placement p;
-  p.world_host = index_of_host(f.world_host);
+  p.world_host = host_index(f, f.world_host);
   const int n = scenario.robot_count();
   p.robot_host.assign(static_cast<std::size_t>(n), -1);
   if (f.spread) {
@@ -146,7 +169,7 @@ Placement place_swarm(const HostsFile& f, const Scenario& scenario) {
     int next = 0;
     for (int h = 0; h < k; ++h) {
       const int block = n / k + (h < n % k ? 1 : 0);
-      for (int j = 0; j < block; ++j) p.robot_host[static_cast<std::size_t>(next++)] = index_of_host(f.spread_over[static_cast<std::size_t>(h)]);
+      for (int j = 0; j < block; ++j) p.robot_host[static_cast<std::size_t>(next++)] = host_index(f, f.spread_over[static_cast<std::size_t>(h)]);
     }
   } else {
     for (const auto& [id, host] : f.robot_host) {
@@ -155,7 +178,7 @@ Placement place_swarm(const HostsFile& f, const Scenario& scenario) {
         yaml::fail(f.robot_loc.at(id), "robots." + std::to_string(id),
                    "a robot of scenario " + scenario.name + " (" + std::to_string(n) + " robots)", "robot " + std::to_string(id));
       }
-      p.robot_host[static_cast<std::size_t>(i)] = index_of_host(host);
+      p.robot_host[static_cast<std::size_t>(i)] = host_index(f, host);
     }
     for (int i = 0; i < n; ++i) {
       if (p.robot_host[static_cast<std::size_t>(i)] < 0) {
@@ -197,17 +220,6 @@ int host_index(const HostsFile& f, const std::string& name) {
   throw std::invalid_argument(f.origin + ": no host " + name + " (hosts: " + yaml::join(known) + ")");
 }
 
-namespace {
-
-ids::Place on_host(ids::Place place, const HostsFile& f, int host, int range) {
-  place.peers_range = range;
-  place.address = f.hosts[static_cast<std::size_t>(host)].address;
-  for (const Host& h : f.hosts) place.peer_addresses.push_back(h.address);
-  return place;
-}
-
-}  // namespace
-
 ids::Place world_place(const HostsFile& f, const Placement& p, const Scenario& s) {
   return on_host(ids::world_place(robots_on(p, s, p.world_host)), f, p.world_host, peers_range(p, s));
 }
@@ -242,16 +254,6 @@ ids::Place tool_place_on(const std::string& hosts_file, const std::string& host,
   return tool_place(f, host_index(f, host), slot);
 }
 
-namespace {
-
-std::string quote_for_shell(const std::string& word) {
-  std::string q = "'";
-  for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-}  // namespace
-
 std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv) {
   switch (host.run.kind) {
     case HostAccess::Kind::kLocal:
@@ -269,21 +271,6 @@ std::vector<std::string> command_on(const Host& host, const std::vector<std::str
   }
   return argv;
 }
-
-namespace {
-
-constexpr const char* kCutTable = "inet erc_cut";
-
-void check_can_cut(const Host& host) {
-  if (host.run.kind != HostAccess::Kind::kNetns) {
-    throw std::invalid_argument("host " + host.name + ": only a network-namespace host can be cut off (" +
-                                (host.run.kind == HostAccess::Kind::kLocal ? "the rules would cut this machine off"
-                                                                           : "the rules would cut the ssh connection that must heal it") +
-                                ")");
-  }
-}
-
-}  // namespace
 
 std::vector<std::string> cut_off_command(const Host& host) {
   check_can_cut(host);

@@ -122,11 +122,7 @@ const std::vector<ItemKey> kProcessFaultKeys = {
     {"for_s", "number", "> 0 for pause, restart", "pause: stopped this long; restart: dead this long"},
 };
 
-std::string robot_ids_text(const Scenario& s) {
-  std::string ids;
-  for (const RobotSpec& r : s.robots) ids += (ids.empty() ? "" : ", ") + std::to_string(r.id);
-  return ids;
-}
+std::string robot_ids_text(const Scenario& s) { return yaml::join(s.robot_ids()); }
 
 // A robot id of the scenario, or world.
 int read_endpoint(const Node& n, const std::string& path, const Scenario& s) {

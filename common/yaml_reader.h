@@ -67,6 +67,7 @@ std::string format_double(double v);  // shortest text that reads back to the sa
 std::string escape(std::string_view text);
 std::string quote(std::string_view text);  // a double-quoted YAML string
 std::string join(const std::vector<std::string_view>& words);  // "a, b, c"
+std::string join(const std::vector<int>& numbers);              // "0, 1, 2"
 std::string child_path(const std::string& parent, std::string_view key);
 std::string index_path(const std::string& parent, std::size_t i);
 // Compact flow rendering, cut short past 60 characters: [1, 2], {a: 1}.

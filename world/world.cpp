@@ -89,9 +89,9 @@ Outcome World::advance(const std::vector<ControlInput>& commands) {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     const ControlInput& c = commands[i];
     // The robot's own watchdog: without a fresh command it stops rather than hold the last one,
-    // after the timeout, or at once (run.stale_command: brake) without the step's own command.
+    // after the timeout, or (run.stale_command: brake) once its command is two steps old: one
+    // late tick is held (a realtime command that missed the tick by a little), the next brakes.
     timed_out_[i] = lost_[i] || c.age_s > scenario_.run.command_timeout_s;
-    // One late tick is held (a realtime command that missed the tick by a little); the next brakes.
     const bool braking =
         timed_out_[i] || (scenario_.run.stale_command == StaleCommand::kBrake && c.age_s > scenario_.step_s);
     const Vec3 commanded =

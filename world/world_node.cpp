@@ -295,8 +295,7 @@ class WorldNode {
 
   // Agents that never sent their first command: the start failed.
   void end_startup(const std::vector<int>& missing) {
-    std::string ids;
-    for (int id : missing) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+    const std::string ids = yaml::join(missing);
     char buf[160];
     std::snprintf(buf, sizeof buf, "robot%s %s sent no command for step %ld within %.1f s (start-up)",
                   missing.size() > 1 ? "s" : "", ids.c_str(), static_cast<long>(world_.step()),

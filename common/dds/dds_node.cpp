@@ -119,14 +119,18 @@ void seat(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   }
 }
 
-}  // namespace
-
-int free_tool_slot(int domain_id) {
+void check_domain(int domain_id) {
   try {
     ids::check_domain(domain_id);
   } catch (const std::invalid_argument& e) {
     throw DdsError(e.what());
   }
+}
+
+}  // namespace
+
+int free_tool_slot(int domain_id) {
+  check_domain(domain_id);
   for (int slot : ids::tool_slots()) {
     if (ids::port_slot_free(domain_id, slot)) return slot;
   }
@@ -140,11 +144,7 @@ int free_tool_slot(int domain_id) {
 Participant::Participant(int domain_id, const std::string& profiles_file, const std::string& name,
                          const ids::Place& place, const std::string& participant_profile,
                          std::shared_ptr<LinkFaults> faults) {
-  try {
-    ids::check_domain(domain_id);
-  } catch (const std::invalid_argument& e) {
-    throw DdsError(e.what());
-  }
+  check_domain(domain_id);
   // Taken ports are not fatal: Fast DDS then moves the participant to the next free ones, and its
   // peers still find it (it announces itself to them). In a domain whose ports lie in the
   // ephemeral range, any program's outgoing socket may hold one for a while.

@@ -225,25 +225,26 @@ int main(int argc, char** argv) {
     // as a change of the live faults (its network faults stay as they are), so that the world
     // records when it happened and to which robots: announced before the cut, after the heal.
     std::vector<std::string> after_ack;
+    // nft in the host's namespace; false (said why) when it fails.
+    auto run_nft = [&](const std::vector<std::string>& command, const char* what) {
+      const int rc = erc::run_to_end(command, 10.0);
+      if (rc != 0) spdlog::error("host {}: {} (nft {})", cut_name, what, rc < 0 ? "did not answer in 10 s" : "failed");
+      return rc == 0;
+    };
     if (cut_host->parsed() || heal_host->parsed()) {
       const int h = erc::host_index(*hosts, cut_name);
       const erc::Placement placement = erc::place_swarm(*hosts, *scenario);
-      std::string ids;
-      for (int id : erc::robots_on(placement, *scenario, h)) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+      const std::vector<int> robots = erc::robots_on(placement, *scenario, h);
+      std::string what = h == placement.world_host ? "the world" : "";
+      if (!robots.empty()) what += (what.empty() ? "robots " : ", robots ") + erc::yaml::join(robots);
+      if (what.empty()) what = "nothing of the swarm";
       const erc::Host& host = hosts->hosts[static_cast<std::size_t>(h)];
-      const std::string what = (h == placement.world_host ? std::string("the world") + (ids.empty() ? "" : ", ") : "") +
-                               (ids.empty() ? "" : "robots " + ids);
       if (cut_host->parsed()) {
-        change = "cut off host " + cut_name + " (" + (what.empty() ? "nothing of the swarm" : what) + ")";
+        change = "cut off host " + cut_name + " (" + what + ")";
         after_ack = erc::cut_off_command(host);
       } else {
-        const int rc = erc::run_to_end(erc::heal_command(host), 10.0);
-        if (rc != 0) {
-          spdlog::error("host {}: the cut-off could not be removed (nft {}): was it cut off?", cut_name,
-                        rc < 0 ? "did not answer in 10 s" : "failed");
-          return 1;
-        }
-        change = "healed host " + cut_name + " (" + (what.empty() ? "nothing of the swarm" : what) + ")";
+        if (!run_nft(erc::heal_command(host), "the cut-off could not be removed: was it cut off?")) return 1;
+        change = "healed host " + cut_name + " (" + what + ")";
       }
     } else if (partition->parsed()) {
       change = ft::add_partition(live, group_ids, now_s, for_s);
@@ -279,14 +280,7 @@ int main(int argc, char** argv) {
       spdlog::error("revision {} was not acknowledged by every reader within {} s", live.revision, timeout_s);
       return 1;
     }
-    if (!after_ack.empty()) {
-      const int rc = erc::run_to_end(after_ack, 10.0);
-      if (rc != 0) {
-        spdlog::error("host {}: could not be cut off (nft {}; is nftables installed?)", cut_name,
-                      rc < 0 ? "did not answer in 10 s" : "failed");
-        return 1;
-      }
-    }
+    if (!after_ack.empty() && !run_nft(after_ack, "could not be cut off: is nftables installed?")) return 1;
     std::cout << fmt::format("revision {} at t = {:.2f} s: {} ({} readers)\n", live.revision, now_s, change, writer.matched());
     return 0;
   } catch (const erc::ScenarioError& e) {

@@ -83,6 +83,43 @@ std::string describe(int status) {
   return "stopped";
 }
 
+// Every host in use must answer and have its program, before anything starts; an ssh host gets
+// `files` (in `tmp_dir`) at the same paths. Throws std::runtime_error naming the host and how it
+// was reached.
+void prepare_hosts(const erc::HostsFile& hosts, const erc::Placement& placement, const erc::Scenario& scenario,
+                   const std::string& tmp_dir, const std::vector<std::string>& files, const std::string& world_bin,
+                   const std::string& agent_bin) {
+  for (std::size_t h = 0; h < hosts.hosts.size(); ++h) {
+    const erc::Host& host = hosts.hosts[h];
+    const bool world_here = placement.world_host == static_cast<int>(h);
+    const bool robots_here = !erc::robots_on(placement, scenario, static_cast<int>(h)).empty();
+    if (!world_here && !robots_here) continue;
+    const std::string name = "host " + host.name +
+                             (host.run.kind == erc::HostAccess::Kind::kNetns ? " (network namespace " + host.run.target + ")"
+                              : host.run.kind == erc::HostAccess::Kind::kSsh ? " (ssh " + host.run.target + ")"
+                                                                             : "");
+    auto run = [&](const std::vector<std::string>& argv, const std::string& input = "") {
+      return erc::run_to_end(erc::command_on(host, argv), 20.0, input);
+    };
+    const int answer = run({"true"});
+    if (answer < 0) throw std::runtime_error(name + " does not answer (20 s)");
+    if (answer != 0) throw std::runtime_error(name + ": cannot run a command there (" + describe(answer) + ")");
+    if (host.run.kind == erc::HostAccess::Kind::kSsh) {
+      for (const std::string& file : files) {
+        // Through a temporary name: a host that shares this file system (ssh to this machine)
+        // would otherwise truncate the file it is reading.
+        const int rc = run({"sh", "-c", "mkdir -p '" + tmp_dir + "' && cat > '" + file + ".part' && mv '" + file + ".part' '" + file + "'"}, file);
+        if (rc != 0) throw std::runtime_error(name + ": cannot copy " + file + " there: " + (rc < 0 ? "no answer in 20 s" : describe(rc)));
+      }
+    }
+    for (const std::string& bin : {world_here ? world_bin : std::string(), robots_here ? agent_bin : std::string()}) {
+      if (bin.empty()) continue;
+      const int rc = run({"test", "-x", bin});
+      if (rc != 0) throw std::runtime_error(name + ": " + bin + " is not an executable program there (" + describe(rc) + ")");
+    }
+  }
+}
+
 // The controller names `agent_bin --list-controllers` prints, one per line. A program that does
 // not answer within 10 s is an error, not a launcher that hangs.
 std::vector<std::string> agent_controllers(const std::string& agent_bin) {
@@ -257,36 +294,7 @@ int main(int argc, char** argv) {
   try {
     erc::write_file_atomically(resolved, erc::to_yaml(scenario));
     if (hosts) std::filesystem::copy_file(hosts_path, hosts_copy);
-    // Every host in use must answer and have its program, before anything starts; an ssh host
-    // gets the two files at the same paths.
-    for (std::size_t h = 0; hosts && h < hosts->hosts.size(); ++h) {
-      const erc::Host& host = hosts->hosts[h];
-      const bool world_here = placement.world_host == static_cast<int>(h);
-      const bool robots_here = !erc::robots_on(placement, scenario, static_cast<int>(h)).empty();
-      if (!world_here && !robots_here) continue;
-      const std::string how = host.run.kind == erc::HostAccess::Kind::kNetns ? " (network namespace " + host.run.target + ")"
-                              : host.run.kind == erc::HostAccess::Kind::kSsh ? " (ssh " + host.run.target + ")"
-                                                                             : "";
-      const int answer = erc::run_to_end(on_host(static_cast<int>(h), {"true"}), 20.0);
-      if (answer < 0) throw std::runtime_error("host " + host.name + how + " does not answer (20 s)");
-      if (answer != 0) throw std::runtime_error("host " + host.name + how + ": cannot run a command there (" + describe(answer) + ")");
-      if (host.run.kind == erc::HostAccess::Kind::kSsh) {
-        for (const std::string& file : {resolved, hosts_copy}) {
-          // Through a temporary name: a host that shares this file system (ssh to this machine)
-          // would otherwise truncate the file it is reading.
-          const std::string copy = "mkdir -p '" + tmp_dir + "' && cat > '" + file + ".part' && mv '" + file + ".part' '" + file + "'";
-          const int rc = erc::run_to_end(on_host(static_cast<int>(h), {"sh", "-c", copy}), 20.0, file);
-          if (rc != 0) throw std::runtime_error("host " + host.name + how + ": cannot copy " + file + " there: " + (rc < 0 ? "no answer in 20 s" : describe(rc)));
-        }
-      }
-      for (const std::string& bin : {world_here ? world_bin : std::string(), robots_here ? agent_bin : std::string()}) {
-        if (bin.empty()) continue;
-        const int rc = erc::run_to_end(on_host(static_cast<int>(h), {"test", "-x", bin}), 20.0);
-        if (rc != 0) {
-          throw std::runtime_error("host " + host.name + how + ": " + bin + " is not an executable program there (" + describe(rc) + ")");
-        }
-      }
-    }
+    if (hosts) prepare_hosts(*hosts, placement, scenario, tmp_dir, {resolved, hosts_copy}, world_bin, agent_bin);
   } catch (const std::exception& e) {
     remove_tmp();
     spdlog::error("{}", e.what());
