@@ -6,6 +6,7 @@ command -v tmux > /dev/null || { echo "SKIP: no tmux"; exit 77; }
 isolate "$@"
 MON=$ERC_BUILD/tools/erc-monitor
 export TMUX_TMPDIR=$WORK   # a tmux server of this test's own
+unset TMUX                 # also when the suite runs inside tmux: else kill-server ends the user's
 session=erc-mon-$ERC_DOMAIN
 scenario=$SCEN/forest-pentagon.yaml
 "$LAUNCH" "$scenario" --clock realtime --domain "$ERC_DOMAIN" --quiet > "$WORK/launch.out" 2>&1 &
