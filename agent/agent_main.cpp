@@ -33,6 +33,8 @@ int agent_main(int argc, char** argv) {
   std::string hosts_file;
   app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts: this robot's participant binds its host's address")
       ->check(CLI::ExistingFile);
+  std::string discovery = "simple";
+  app.add_option("--discovery", discovery, ids::kDiscoveryHelp)->check(CLI::IsMember({"simple", "server"}));
   double clock_offset_s = 0.0;
   app.add_option("--clock-offset-s", clock_offset_s,
                  "shift this agent's wall clock stamps by this many seconds (tests: a host whose clock is off)");
@@ -59,7 +61,7 @@ int agent_main(int argc, char** argv) {
     std::error_code ec;
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
     if (!ec) restart_argv[0] = self.string();
-    return run_agent_node(scenario, {domain, profiles, robot_id, restart_argv, hosts_file}, g_stop);
+    return run_agent_node(scenario, {domain, profiles, robot_id, restart_argv, hosts_file, ids::parse_discovery(discovery)}, g_stop);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/participant_ids.h"
 #include "common/scenario.h"
 
 namespace erc::agent {
@@ -16,6 +17,7 @@ struct AgentNodeOptions {
   int robot_id = 0;
   std::vector<std::string> restart_argv;  // to start this agent again (a restart fault)
   std::string hosts_file;                 // empty: the swarm runs on this host alone
+  ids::Discovery discovery = ids::Discovery::kSimple;
 };
 
 // Throws std::invalid_argument, naming the scenario's ids, if `robot_id` is not among them.

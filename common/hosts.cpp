@@ -254,6 +254,33 @@ ids::Place tool_place_on(const std::string& hosts_file, const std::string& host,
   return tool_place(f, host_index(f, host), slot);
 }
 
+int server_host(const HostsFile& f, int index) {
+  const int world = host_index(f, f.world_host);
+  if (index == 0) return world;
+  for (int h = 0; h < static_cast<int>(f.hosts.size()); ++h) {
+    if (h != world) return h;
+  }
+  return world;
+}
+
+std::vector<ids::ServerLocation> server_locations(const HostsFile& f, int domain) {
+  return ids::server_locations(domain, f.hosts[static_cast<std::size_t>(server_host(f, 0))].address,
+                               f.hosts[static_cast<std::size_t>(server_host(f, 1))].address);
+}
+
+ids::Place with_discovery(ids::Place place, ids::Discovery discovery, const std::string& hosts_file, int domain) {
+  if (discovery == ids::Discovery::kSimple) return place;
+  place.servers = hosts_file.empty() ? ids::server_locations(domain) : server_locations(load_hosts(hosts_file), domain);
+  return place;
+}
+
+ids::Place server_place_on(const std::string& hosts_file, int domain, int index) {
+  if (hosts_file.empty()) return ids::server_place(index, ids::server_locations(domain), "");
+  const HostsFile f = load_hosts(hosts_file);
+  const int host = server_host(f, index);
+  return ids::server_place(index, server_locations(f, domain), f.hosts[static_cast<std::size_t>(host)].address);
+}
+
 std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv) {
   switch (host.run.kind) {
     case HostAccess::Kind::kLocal:

@@ -95,4 +95,14 @@ ids::Place swarm_place(const Scenario& scenario, const std::string& hosts_file, 
 // Where a tool in `slot` sits on host `host` of `hosts_file` (both empty: this one host).
 ids::Place tool_place_on(const std::string& hosts_file, const std::string& host, int slot);
 
+// The discovery servers of a swarm (--discovery server): server 0 on the world's host, its
+// backup 1 on the first other host of the file (on the world's when it is the only one).
+int server_host(const HostsFile& hosts, int index);
+std::vector<ids::ServerLocation> server_locations(const HostsFile& hosts, int domain);
+// A program's view (`hosts_file` empty: this one host): `place` made a client of the swarm's
+// servers on `domain` with server discovery, as it is with simple discovery.
+ids::Place with_discovery(ids::Place place, ids::Discovery discovery, const std::string& hosts_file, int domain);
+// Where discovery server `index` of the swarm sits (`host` names its host in `hosts_file`).
+ids::Place server_place_on(const std::string& hosts_file, int domain, int index);
+
 }  // namespace erc

@@ -16,6 +16,7 @@ namespace {
 constexpr std::uint32_t kWorldCode = 0x45524300u;  // "ERC\0" read as big-endian bytes
 constexpr std::uint32_t kRobotTag = 0x01000000u;
 constexpr std::uint32_t kToolCode = 0x02000000u;
+constexpr std::uint32_t kServerTag = 0x03000000u;
 constexpr std::uint32_t kLow24 = 0x00FFFFFFu;
 
 void check_fits(const std::vector<int>& robots_here) {
@@ -23,8 +24,8 @@ void check_fits(const std::vector<int>& robots_here) {
     throw std::invalid_argument(
         std::to_string(robots_here.size()) + " robots on one address: a DDS domain has room for " +
         std::to_string(kPortSlots) + " participants per address (the world, at most " +
-        std::to_string(kMaxRobotsPerAddress) + " robots and " + std::to_string(kToolSlots) +
-        " monitors or tools); place the robots on more hosts");
+        std::to_string(kMaxRobotsPerAddress) + " robots, " + std::to_string(kToolSlots) +
+        " monitors or tools and " + std::to_string(kServerSlots) + " discovery servers); place the robots on more hosts");
   }
 }
 
@@ -56,6 +57,11 @@ std::uint32_t encode(const Identity& identity) {
       return kRobotTag | static_cast<std::uint32_t>(identity.robot_id);
     case Role::kTool:
       return kToolCode;
+    case Role::kServer:
+      if (identity.robot_id < 0 || identity.robot_id >= kServerSlots) {
+        throw std::invalid_argument("discovery server " + std::to_string(identity.robot_id) + ": expected 0 or 1");
+      }
+      return kServerTag | static_cast<std::uint32_t>(identity.robot_id);
   }
   return kToolCode;
 }
@@ -64,6 +70,9 @@ std::optional<Identity> decode(std::uint32_t code) {
   if (code == kWorldCode) return Identity{Role::kWorld};
   if (code == kToolCode) return Identity{Role::kTool};
   if ((code & ~kLow24) == kRobotTag) return Identity{Role::kRobot, static_cast<int>(code & kLow24)};
+  if ((code & ~kLow24) == kServerTag && (code & kLow24) < static_cast<std::uint32_t>(kServerSlots)) {
+    return Identity{Role::kServer, static_cast<int>(code & kLow24)};
+  }
   return std::nullopt;
 }
 
@@ -75,13 +84,23 @@ std::string describe(const Identity& identity) {
       return "robot " + std::to_string(identity.robot_id);
     case Role::kTool:
       return "a tool";
+    case Role::kServer:
+      return "discovery server " + std::to_string(identity.robot_id);
   }
   return "a tool";
 }
 
+Discovery parse_discovery(const std::string& text) {
+  if (text == "simple") return Discovery::kSimple;
+  if (text == "server") return Discovery::kServer;
+  throw std::invalid_argument("discovery: expected simple or server, found " + text);
+}
+
+const char* to_string(Discovery discovery) { return discovery == Discovery::kServer ? "server" : "simple"; }
+
 Place world_place(const std::vector<int>& robots_here) {
   check_fits(robots_here);
-  return Place{0, encode(Identity{Role::kWorld}), swarm_peers_range(robots_here), {}, {}};
+  return Place{0, encode(Identity{Role::kWorld}), swarm_peers_range(robots_here), {}, {}, {}, -1};
 }
 
 Place robot_place(const std::vector<int>& robots_here, int robot_id) {
@@ -91,7 +110,7 @@ Place robot_place(const std::vector<int>& robots_here, int robot_id) {
     throw std::invalid_argument("robot " + std::to_string(robot_id) + " is not one of this address's robots");
   }
   return Place{1 + static_cast<int>(it - robots_here.begin()), encode(Identity{Role::kRobot, robot_id}),
-               swarm_peers_range(robots_here), {}, {}};
+               swarm_peers_range(robots_here), {}, {}, {}, -1};
 }
 
 Place tool_place(int slot) {
@@ -100,13 +119,34 @@ Place tool_place(int slot) {
     throw std::invalid_argument("port slot " + std::to_string(slot) + " is not a tool's (" + std::to_string(slots.back()) +
                                 "-" + std::to_string(slots.front()) + ")");
   }
-  return Place{slot, encode(Identity{Role::kTool}), kPortSlots, {}, {}};
+  return Place{slot, encode(Identity{Role::kTool}), kPortSlots, {}, {}, {}, -1};
 }
 
 std::vector<int> tool_slots() {
   std::vector<int> slots;
-  for (int s = kPortSlots - 1; s >= kPortSlots - kToolSlots; --s) slots.push_back(s);
+  const int top = kPortSlots - kServerSlots - 1;
+  for (int s = top; s > top - kToolSlots; --s) slots.push_back(s);
   return slots;
+}
+
+int server_slot(int index) {
+  if (index < 0 || index >= kServerSlots) {
+    throw std::invalid_argument("discovery server " + std::to_string(index) + ": expected 0 or 1");
+  }
+  return kPortSlots - kServerSlots + index;
+}
+
+ServerLocation server_location(int domain, int index, const std::string& address) {
+  return ServerLocation{address.empty() ? "127.0.0.1" : address, discovery_port(domain, server_slot(index)),
+                        encode(Identity{Role::kServer, index})};
+}
+
+std::vector<ServerLocation> server_locations(int domain, const std::string& address0, const std::string& address1) {
+  return {server_location(domain, 0, address0), server_location(domain, 1, address1)};
+}
+
+Place server_place(int index, const std::vector<ServerLocation>& servers, const std::string& address) {
+  return Place{server_slot(index), encode(Identity{Role::kServer, index}), kPortSlots, address, {}, servers, index};
 }
 
 int discovery_port(int domain, int slot) { return 7400 + 250 * domain + 10 + 2 * slot; }

@@ -11,11 +11,13 @@
 //   of a domain. Every swarm process fixes its slot by role: processes that start at the same
 //   instant never race for one (a race was the cause of failed start-ups).
 //
-// Slots on one address: 0 the world, 1..n the robots placed there in scenario order, the top
-// eight (112-119) monitors, erc-fault and other tools, which take the first free one from the
-// top. A swarm participant's initial peers cover the swarm's slots 0..n only (fewer discovery
-// datagrams than the whole range); a tool announces itself to the whole range, and every
-// participant answers a newcomer at once, so tools are found all the same.
+// Slots on one address: 0 the world, 1..n the robots placed there in scenario order, 112-117
+// monitors, erc-fault and other tools, which take the first free one from the top, and 118-119
+// the two discovery servers (erc-discovery 0 and 1) of a swarm that uses them. With simple
+// discovery a swarm participant's initial peers cover the swarm's slots 0..n only (fewer
+// discovery datagrams than the whole range); a tool announces itself to the whole range, and
+// every participant answers a newcomer at once, so tools are found all the same. With the
+// servers every participant is their client and announces itself to them alone.
 #pragma once
 
 #include <cstdint>
@@ -26,15 +28,16 @@
 namespace erc::ids {
 
 inline constexpr int kPortSlots = 120;
-inline constexpr int kToolSlots = 8;
-inline constexpr int kMaxRobotsPerAddress = kPortSlots - 1 - kToolSlots;  // 111
+inline constexpr int kServerSlots = 2;  // the discovery server and its backup
+inline constexpr int kToolSlots = 6;
+inline constexpr int kMaxRobotsPerAddress = kPortSlots - 1 - kToolSlots - kServerSlots;  // 111
 inline constexpr int kMaxDomainId = 231;  // the last whose ports all stay below 65536
 
-enum class Role { kWorld, kRobot, kTool };
+enum class Role { kWorld, kRobot, kTool, kServer };
 
 struct Identity {
   Role role = Role::kWorld;
-  int robot_id = -1;  // robots only
+  int robot_id = -1;  // robots only; a server's index (0, 1)
   bool operator==(const Identity&) const = default;
 };
 
@@ -42,7 +45,25 @@ struct Identity {
 // (a foreign participant's).
 std::uint32_t encode(const Identity& identity);
 std::optional<Identity> decode(std::uint32_t code);
-std::string describe(const Identity& identity);  // "the world", "robot 3", "a tool"
+std::string describe(const Identity& identity);  // "the world", "robot 3", "a tool", "discovery server 0"
+
+// How a swarm's participants find each other: each announcing itself to every port slot of
+// every peer address (simple, the default), or through two discovery servers (server).
+enum class Discovery { kSimple, kServer };
+Discovery parse_discovery(const std::string& text);  // throws std::invalid_argument
+inline constexpr const char* kDiscoveryHelp =
+    "how the swarm's participants find each other: simple (each announces itself to every peer), or server "
+    "(through the swarm's discovery servers, erc-discovery 0 and 1)";
+const char* to_string(Discovery discovery);
+
+// A discovery server as its clients reach it: the address and port it listens on and its
+// identity (its GUID prefix is fixed by the identity alone, so that clients know it beforehand).
+struct ServerLocation {
+  std::string address;
+  int port = 0;
+  std::uint32_t identity = 0;
+  bool operator==(const ServerLocation&) const = default;
+};
 
 // Where a participant sits: its port slot, its identity, how many port slots of each peer
 // address its initial peers cover, and (several hosts) the address it binds and its peers'
@@ -53,6 +74,11 @@ struct Place {
   int peers_range = kPortSlots;
   std::string address;
   std::vector<std::string> peer_addresses;
+  // Server discovery: the servers this participant is a client of, or, for a server, every
+  // server (itself, where it listens, and the others, which it shares what it learns with);
+  // empty: simple discovery.
+  std::vector<ServerLocation> servers;
+  int serves = -1;  // a discovery server's index, -1 for every other participant
 };
 
 // `robots_here`: the ids of the robots on this address, in scenario order.
@@ -64,6 +90,15 @@ Place robot_place(const std::vector<int>& robots_here, int robot_id);
 Place tool_place(int slot);
 // The tools' slots, in the order a tool tries them (from the top).
 std::vector<int> tool_slots();
+// The port slot of discovery server `index` (0 or 1); throws std::invalid_argument otherwise.
+int server_slot(int index);
+// Discovery server `index` at `address` (the one it binds; empty: 127.0.0.1) of `domain`, and
+// where its clients reach it. `servers` are both servers' locations.
+Place server_place(int index, const std::vector<ServerLocation>& servers, const std::string& address);
+ServerLocation server_location(int domain, int index, const std::string& address);
+// The swarm's servers on one host (127.0.0.1), or at the two addresses given.
+std::vector<ServerLocation> server_locations(int domain, const std::string& address0 = "127.0.0.1",
+                                             const std::string& address1 = "127.0.0.1");
 
 // The discovery (metatraffic unicast) port of `slot` on `domain`; the data port is the next one.
 int discovery_port(int domain, int slot);

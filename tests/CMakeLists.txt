@@ -56,6 +56,7 @@ erc_integration_test(live_faults)
 set_tests_properties(integration.live_faults PROPERTIES RUN_SERIAL TRUE)
 # Three network namespaces on a bridge of their own: one swarm on three hosts (needs root).
 erc_integration_test(hosts_netns)
+erc_integration_test(discovery_server)
 set_tests_properties(integration.hosts_netns PROPERTIES SKIP_RETURN_CODE 77)
 # The systemd unit templates: verified, and their command lines run as a swarm.
 erc_integration_test(systemd_units)

@@ -6,6 +6,10 @@ target_link_libraries(erc_runner PUBLIC erc::world_core erc::agent_core)
 add_executable(erc-sim runner/erc_sim.cpp)
 target_link_libraries(erc-sim PRIVATE erc::runner CLI11::CLI11)
 
+# erc-discovery: a swarm's discovery server or its backup (--discovery server).
+add_executable(erc-discovery discovery/erc_discovery.cpp)
+target_link_libraries(erc-discovery PRIVATE erc::dds CLI11::CLI11)
+
 # erc::launch_core: what the launcher's flags become for its children (tested alone).
 add_library(erc_launch_core STATIC launch/launch_args.cpp)
 add_library(erc::launch_core ALIAS erc_launch_core)
@@ -14,8 +18,8 @@ add_executable(erc-launch launch/erc_launch.cpp)
 target_link_libraries(erc-launch PRIVATE erc::launch_core CLI11::CLI11)
 target_compile_definitions(erc-launch PRIVATE
   ERC_WORLD_BIN="$<TARGET_FILE:erc-world>" ERC_AGENT_BIN="$<TARGET_FILE:erc-agent>"
-  ERC_MONITOR_BIN="$<TARGET_FILE:erc-monitor>")
-add_dependencies(erc-launch erc-world erc-agent erc-monitor)
+  ERC_MONITOR_BIN="$<TARGET_FILE:erc-monitor>" ERC_DISCOVERY_BIN="$<TARGET_FILE:erc-discovery>")
+add_dependencies(erc-launch erc-world erc-agent erc-monitor erc-discovery)
 
 # erc-monitor: the live dashboard (pure model + ncurses view + DDS edge).
 find_package(Curses REQUIRED)

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   std::string hosts_file;
   app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts: the world's participant binds its host's address")
       ->check(CLI::ExistingFile);
+  std::string discovery = "simple";
+  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember({"simple", "server"}));
   app.add_flag("--quiet", quiet, "no progress line");
   erc::log::add_level_option(app, log_level);
   if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
@@ -42,7 +44,8 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
-    erc::world::WorldNodeOptions options{domain, profiles, record_dir, summary_path, quiet, hosts_file};
+    erc::world::WorldNodeOptions options{domain, profiles, record_dir, summary_path, quiet, hosts_file,
+                                         erc::ids::parse_discovery(discovery)};
     const erc::RunSummary summary = erc::world::run_world_node(scenario, options, g_stop);
     std::cout << erc::format_result_table(summary) << std::flush;
     switch (summary.outcome) {

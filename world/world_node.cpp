@@ -66,7 +66,8 @@ class WorldNode {
                                scenario.faults.network, faults::kWorld, dds::endpoint_by_identity(scenario),
                                [this] { return sim_time_s_.load(); }, scenario.run.time_scale)
                          : nullptr),
-        participant_(options.domain_id, options.profiles_file, "erc-world", swarm_place(scenario, options.hosts_file, std::nullopt), "erc_loopback",
+        participant_(options.domain_id, options.profiles_file, "erc-world", with_discovery(swarm_place(scenario, options.hosts_file, std::nullopt), options.discovery,
+                                                  options.hosts_file, options.domain_id), "erc_loopback",
                      link_faults_),
         status_(participant_, dds::kWorldStatusTopic, "lockstep_writer"),
         commands_(participant_, dds::kCommandTopic, reader_profile(),

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <string>
 
+#include "common/participant_ids.h"
 #include "common/run_record.h"
 #include "common/scenario.h"
 
@@ -17,6 +18,7 @@ struct WorldNodeOptions {
   std::string summary_path;  // empty: none
   bool quiet = false;        // no progress line
   std::string hosts_file;    // empty: the swarm runs on this host alone
+  ids::Discovery discovery = ids::Discovery::kSimple;
 };
 
 // Runs the whole run; returns its summary. `stop` set from a signal handler interrupts it.

@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
@@ -68,7 +69,19 @@ void load_profiles_once(const std::string& file) {
 // where Fast DDS puts the participant id. Bytes 4-7 are the process id's low 16 bits and 16
 // random bits per participant, as Fast DDS does per process: a restarted robot (same identity)
 // is a new participant.
+// A discovery server's prefix is fixed by its identity alone (its clients must know it before
+// they hear from it): "ERCDS" after the vendor id, then the identity.
+eprosima::fastrtps::rtps::GuidPrefix_t server_prefix(std::uint32_t identity) {
+  eprosima::fastrtps::rtps::GuidPrefix_t prefix;
+  const std::uint8_t bytes[12] = {0x01, 0x0f, 'E', 'R', 'C', 'D', 'S', 0x00,
+                                  static_cast<std::uint8_t>(identity), static_cast<std::uint8_t>(identity >> 8),
+                                  static_cast<std::uint8_t>(identity >> 16), static_cast<std::uint8_t>(identity >> 24)};
+  std::copy(std::begin(bytes), std::end(bytes), prefix.value);
+  return prefix;
+}
+
 eprosima::fastrtps::rtps::GuidPrefix_t guid_prefix(std::uint32_t identity) {
+  if (const auto who = ids::decode(identity); who && who->role == ids::Role::kServer) return server_prefix(identity);
   eprosima::fastrtps::rtps::GuidPrefix_t prefix;
   char host[256] = {};
   ::gethostname(host, sizeof host - 1);
@@ -97,7 +110,35 @@ void set_address(Locators& list, const std::string& address) {
 // port slots 0..range-1 of each address) and, on several hosts, the place's address in place of
 // the profile's: the one interface bound, both unicast locators, and every host's address as an
 // initial peer. The transport descriptors are copied (the profile's own stay as loaded).
+// Server discovery: a client lists the servers, a server the other server, and is a SERVER.
+void seat_discovery(fdds::DomainParticipantQos& qos, const ids::Place& place) {
+  using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+  if (place.servers.empty() && place.serves < 0) return;
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = place.serves >= 0 ? DiscoveryProtocol_t::SERVER : DiscoveryProtocol_t::CLIENT;
+  discovery.m_DiscoveryServers.clear();
+  for (const ids::ServerLocation& server : place.servers) {
+    eprosima::fastrtps::rtps::Locator_t locator;
+    locator.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, server.address);
+    locator.port = static_cast<std::uint32_t>(server.port);
+    if (server.identity == place.identity) {
+      // A server must listen on its port exactly (Fast DDS refuses one moved to a free port).
+      qos.wire_protocol().builtin.metatrafficUnicastLocatorList.clear();
+      qos.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(locator);
+      continue;
+    }
+    eprosima::fastdds::rtps::RemoteServerAttributes remote;
+    remote.guidPrefix = server_prefix(server.identity);
+    remote.metatrafficUnicastLocatorList.push_back(locator);
+    discovery.m_DiscoveryServers.push_back(remote);
+  }
+  // Clients and servers announce to the servers only, never to the initial peers' ranges.
+  qos.wire_protocol().builtin.initialPeersList.clear();
+}
+
 void seat(fdds::DomainParticipantQos& qos, const ids::Place& place) {
+  seat_discovery(qos, place);
   for (auto& descriptor : qos.transport().user_transports) {
     if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(descriptor)) {
       auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
@@ -111,6 +152,7 @@ void seat(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   set_address(builtin.metatrafficUnicastLocatorList, place.address);
   set_address(qos.wire_protocol().default_unicast_locator_list, place.address);
   builtin.initialPeersList.clear();
+  if (!place.servers.empty() || place.serves >= 0) return;
   for (const std::string& peer : place.peer_addresses) {
     eprosima::fastrtps::rtps::Locator_t locator;
     locator.kind = LOCATOR_KIND_UDPv4;

@@ -145,15 +145,18 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Loss repair, not the loss-free path: a lost sample in a lockstep exchange waits for the next
-           periodic heartbeat (the default 3 s). 10 ms keeps a repair near 10 ms; heartbeats are
-           only sent while a sample is unacknowledged. -->
+      <!-- Loss repair, not the loss-free path (each sample carries its own heartbeat, answered at
+           once): a lost sample in a lockstep exchange waits for the next periodic heartbeat (the
+           default 3 s); 100 ms keeps a repair near 100 ms. The period must also exceed the time a
+           loaded swarm needs to acknowledge a step: a writer repeats it to every reader that has not
+           acknowledged yet, each answers, and at 10 ms a 50-robot lockstep step took 0.88 s instead
+           of 0.19 s (open-50, 60 steps; 5 robots ran as fast at 10, 50 and 200 ms). -->
       <times>
         <initialHeartbeatDelay>
           <nanosec>1000000</nanosec>
         </initialHeartbeatDelay>
         <heartbeatPeriod>
-          <nanosec>10000000</nanosec>
+          <nanosec>100000000</nanosec>
         </heartbeatPeriod>
         <nackResponseDelay>
           <sec>0</sec>

@@ -26,6 +26,14 @@ for i in 0 1 2; do
 done
 assert_hosts_empty "after the run"
 echo "three hosts: $rows step rows identical to the single-host run"
+# With the discovery servers (server 0 on the world's host, its backup on host left).
+rc=$(status_of "$WORK/server.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/hosts.yaml" --discovery server --domain "$ERC_DOMAIN" --record "$WORK/server" --quiet)
+[ "$rc" -eq 0 ] || [ "$rc" -eq 1 ] || fail "the three-host run with the discovery servers exited with $rc"
+grep -q "discovery server 0 of DDS domain $ERC_DOMAIN listening on 10.252.0.1:" "$WORK/server.out" || fail "server 0 not on the world's host"
+grep -q "discovery server 1 of DDS domain $ERC_DOMAIN listening on 10.252.0.2:" "$WORK/server.out" || fail "server 1 not on host left"
+cmp "$WORK/one/steps.csv" "$WORK/server/steps.csv" || fail "the three-host recording with the discovery servers differs"
+assert_hosts_empty "after the run with the discovery servers"
+echo "three hosts, discovery servers: identical again"
 # The ssh access, through a stand-in for ssh that takes the same arguments (options, the
 # destination, "--", the remote shell command) and runs the command in host right's namespace:
 # the quoting, the copies of the scenario and hosts file, and their clean-up.

@@ -12,6 +12,7 @@ declare -A help_of=(
   [erc-experiment]="$ERC_BUILD/tools/erc-experiment --help"
   [erc-sim]="$ERC_BUILD/tools/erc-sim --help"
   [erc-fake-swarm]="$ERC_BUILD/tools/erc-fake-swarm --help"
+  [erc-discovery]="$ERC_BUILD/tools/erc-discovery --help"
   [tools/plot/erc_plot.py]="$PY $ERC_TOP/tools/plot/erc_plot.py --help"
 )
 missing=()

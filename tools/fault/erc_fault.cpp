@@ -70,6 +70,8 @@ int main(int argc, char** argv) {
   std::string hosts_file, host_name;
   app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts (with --host)")->check(CLI::ExistingFile);
   app.add_option("--host", host_name, "the host of the hosts file this program runs on");
+  std::string discovery = "simple";
+  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember({"simple", "server"}));
   app.add_option("--scenario", scenario_path, "the swarm's scenario (robot ids); default: the robots heard");
   app.add_option("--set", overrides, "an override the swarm was started with (with --scenario)");
   app.add_option("--timeout", timeout_s, "give up (exit 1) if the swarm is not seen this long")->check(CLI::PositiveNumber);
@@ -150,7 +152,8 @@ int main(int argc, char** argv) {
 
   try {
     erc::dds::Participant participant(domain, profiles, "erc-fault",
-                                      erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)));
+                                      erc::with_discovery(erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)),
+                                                          erc::ids::parse_discovery(discovery), hosts_file, domain));
     std::mutex mutex;
     std::optional<erc::dds::StatusMessage> status;
     std::map<int, std::uint64_t> incarnations;  // by robot id, from their states

@@ -19,6 +19,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -88,12 +89,14 @@ std::string describe(int status) {
 // was reached.
 void prepare_hosts(const erc::HostsFile& hosts, const erc::Placement& placement, const erc::Scenario& scenario,
                    const std::string& tmp_dir, const std::vector<std::string>& files, const std::string& world_bin,
-                   const std::string& agent_bin) {
+                   const std::string& agent_bin, const std::string& discovery_bin) {
   for (std::size_t h = 0; h < hosts.hosts.size(); ++h) {
     const erc::Host& host = hosts.hosts[h];
     const bool world_here = placement.world_host == static_cast<int>(h);
     const bool robots_here = !erc::robots_on(placement, scenario, static_cast<int>(h)).empty();
-    if (!world_here && !robots_here) continue;
+    const bool server_here = !discovery_bin.empty() && (erc::server_host(hosts, 0) == static_cast<int>(h) ||
+                                                        erc::server_host(hosts, 1) == static_cast<int>(h));
+    if (!world_here && !robots_here && !server_here) continue;
     const std::string name = "host " + host.name +
                              (host.run.kind == erc::HostAccess::Kind::kNetns ? " (network namespace " + host.run.target + ")"
                               : host.run.kind == erc::HostAccess::Kind::kSsh ? " (ssh " + host.run.target + ")"
@@ -112,7 +115,8 @@ void prepare_hosts(const erc::HostsFile& hosts, const erc::Placement& placement,
         if (rc != 0) throw std::runtime_error(name + ": cannot copy " + file + " there: " + (rc < 0 ? "no answer in 20 s" : describe(rc)));
       }
     }
-    for (const std::string& bin : {world_here ? world_bin : std::string(), robots_here ? agent_bin : std::string()}) {
+    for (const std::string& bin : {world_here ? world_bin : std::string(), robots_here ? agent_bin : std::string(),
+                                   server_here ? discovery_bin : std::string()}) {
       if (bin.empty()) continue;
       const int rc = run({"test", "-x", bin});
       if (rc != 0) throw std::runtime_error(name + ": " + bin + " is not an executable program there (" + describe(rc) + ")");
@@ -173,6 +177,11 @@ int main(int argc, char** argv) {
   app.add_option("--hosts", hosts_path,
                  "hosts file: run the world and the agents on several hosts (local, network namespaces, ssh)")
       ->check(CLI::ExistingFile);
+  std::string discovery = "simple";
+  app.add_option("--discovery", discovery,
+                 "simple (default), or server: start the swarm's discovery servers (erc-discovery 0 and its backup 1) "
+                 "first, and every process is their client")
+      ->check(CLI::IsMember({"simple", "server"}));
   app.add_option("--agent-bin", agent_bin, "the agent program to start for every robot (default: the built erc-agent)");
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--monitor", monitor, "show the live dashboard (erc-monitor) on this terminal while the swarm runs");
@@ -213,6 +222,7 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   }
+  const bool with_servers = discovery == "server";
   // On this host alone, the swarm's participants take fixed port slots (common/participant_ids.h):
   // it must fit one address, and no other swarm may hold them on this domain. (On several hosts,
   // place_swarm checked each host, and each participant checks its own ports where it runs.)
@@ -223,10 +233,16 @@ int main(int argc, char** argv) {
       spdlog::error("{}: {}", scenario_path, e.what());
       return 2;
     }
+    std::vector<std::pair<int, std::string>> slots;  // and whose
     for (int slot = 0; slot <= scenario.robot_count(); ++slot) {
+      slots.emplace_back(slot, slot == 0 ? "the world" : "robot " + std::to_string(scenario.robots[slot - 1].id));
+    }
+    if (with_servers) {
+      for (int i = 0; i < erc::ids::kServerSlots; ++i) slots.emplace_back(erc::ids::server_slot(i), "discovery server " + std::to_string(i));
+    }
+    for (const auto& [slot, who] : slots) {
       if (erc::ids::port_slot_free(domain, slot)) continue;
       const int port = erc::ids::discovery_port(domain, slot);
-      const std::string who = slot == 0 ? "the world" : "robot " + std::to_string(scenario.robots[slot - 1].id);
       // Below the ephemeral range only a listening program holds a port; in it, any outgoing
       // socket may, for a while (Fast DDS then moves the participant to the next free ports).
       if (erc::ids::in_ephemeral_range(port)) {
@@ -248,8 +264,10 @@ int main(int argc, char** argv) {
   }
   const std::string world_bin = program_path(ERC_WORLD_BIN);
   const std::string monitor_bin = program_path(ERC_MONITOR_BIN);
+  const std::string discovery_bin = with_servers ? program_path(ERC_DISCOVERY_BIN) : "";
   std::vector<std::string> bins = {world_bin, agent_bin};
   if (monitor) bins.push_back(monitor_bin);
+  if (with_servers) bins.push_back(discovery_bin);
   for (const std::string& bin : bins) {
     if (access(bin.c_str(), X_OK) != 0) {
       spdlog::error("{}: not an executable program: {}", bin, std::strerror(errno));
@@ -294,7 +312,7 @@ int main(int argc, char** argv) {
   try {
     erc::write_file_atomically(resolved, erc::to_yaml(scenario));
     if (hosts) std::filesystem::copy_file(hosts_path, hosts_copy);
-    if (hosts) prepare_hosts(*hosts, placement, scenario, tmp_dir, {resolved, hosts_copy}, world_bin, agent_bin);
+    if (hosts) prepare_hosts(*hosts, placement, scenario, tmp_dir, {resolved, hosts_copy}, world_bin, agent_bin, discovery_bin);
   } catch (const std::exception& e) {
     remove_tmp();
     spdlog::error("{}", e.what());
@@ -319,6 +337,7 @@ int main(int argc, char** argv) {
   }
 
   if (hosts) common.insert(common.end(), {"--hosts", hosts_copy});
+  if (with_servers) common.insert(common.end(), {"--discovery", "server"});
 
   std::vector<std::string> world_args = {world_bin, resolved};
   world_args.insert(world_args.end(), common.begin(), common.end());
@@ -334,7 +353,18 @@ int main(int argc, char** argv) {
   pid_t group = 0;
   int world_status = -1;
   pid_t world_pid = -1, monitor_pid = -1;
+  std::set<pid_t> server_pids;  // stopped once everything else has left
   try {
+    // The servers first, each in a process group of its own: a Ctrl-C forwarded to the swarm
+    // must not end them while the others still say goodbye.
+    for (int i = 0; with_servers && i < erc::ids::kServerSlots; ++i) {
+      std::vector<std::string> s = {discovery_bin, "--domain", std::to_string(domain), "--index", std::to_string(i)};
+      if (!profiles.empty()) s.insert(s.end(), {"--dds-profiles", profiles});
+      if (hosts) s.insert(s.end(), {"--hosts", hosts_copy});
+      const pid_t pid = spawn(on_host(hosts ? erc::server_host(*hosts, i) : 0, s), 0, agents_err, agents_err);
+      server_pids.insert(pid);
+      children[pid] = "erc-discovery " + std::to_string(i);
+    }
     world_pid = spawn(on_host(placement.world_host, world_args), 0, world_out, world_err);
     group = world_pid;
     children[world_pid] = "erc-world";
@@ -358,6 +388,7 @@ int main(int argc, char** argv) {
     erc::log::release();
     spdlog::error("{}", e.what());
     if (group > 0) kill(-group, SIGKILL);
+    for (pid_t pid : server_pids) kill(-pid, SIGKILL);
     while (waitpid(-1, nullptr, 0) > 0) {}
     remove_tmp();
     return 2;
@@ -365,7 +396,7 @@ int main(int argc, char** argv) {
 
   using Clock = std::chrono::steady_clock;
   std::optional<Clock::time_point> world_done;
-  bool forwarded = false, terminated = false, killed = false, failed_start = false;
+  bool forwarded = false, terminated = false, killed = false, failed_start = false, servers_stopped = false;
   auto planned_fault = [&](const std::string& name) {
     for (const erc::ProcessFault& f : scenario.faults.processes) {
       if (name == "erc-agent " + std::to_string(f.target) && f.action != erc::ProcessAction::kPause) return true;
@@ -376,6 +407,14 @@ int main(int argc, char** argv) {
     if (g_signal != 0 && !forwarded) {
       forwarded = true;
       kill(-group, SIGINT);  // the world writes its summary and ends the run for everyone
+    }
+    // The discovery servers go last, when nothing else of the swarm is left.
+    if (!server_pids.empty() && !servers_stopped &&
+        std::all_of(children.begin(), children.end(), [&](const auto& c) { return server_pids.count(c.first) > 0; })) {
+      servers_stopped = true;
+      for (pid_t p : server_pids) {
+        if (children.count(p)) kill(-p, SIGTERM);
+      }
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -390,7 +429,16 @@ int main(int argc, char** argv) {
     if (pid > 0) {
       const std::string name = children[pid];
       children.erase(pid);
-      if (pid == monitor_pid) {
+      if (server_pids.count(pid)) {
+        // A server that cannot start fails the start; one that dies later leaves its backup.
+        if (!servers_stopped && !world_done && !forwarded) {
+          spdlog::error("{} {}", name, describe(status));
+          if (WIFEXITED(status) && WEXITSTATUS(status) == 2) {
+            failed_start = true;
+            kill(-group, SIGTERM);
+          }
+        }
+      } else if (pid == monitor_pid) {
         erc::log::release();
         if (!world_done) spdlog::info("monitor closed; the run goes on");
       } else if (pid == world_pid) {

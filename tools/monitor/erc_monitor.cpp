@@ -111,6 +111,8 @@ int main(int argc, char** argv) {
   std::string hosts_file, host_name;
   app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts (with --host)")->check(CLI::ExistingFile);
   app.add_option("--host", host_name, "the host of the hosts file this program runs on");
+  std::string discovery = "simple";
+  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember({"simple", "server"}));
   app.add_flag("--json", json, "print one JSON object per interval to stdout, no dashboard; ends with the run");
   app.add_option("--interval", interval_s, "seconds between refreshes / JSON lines (default 0.1 dashboard, 1.0 JSON)")
       ->check(CLI::Range(0.01, 3600.0));
@@ -233,7 +235,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>> fault_control;
     if (!recording) {
       participant = std::make_unique<erc::dds::Participant>(domain, profiles, "erc-monitor",
-          erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)));
+          erc::with_discovery(erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)),
+                              erc::ids::parse_discovery(discovery), hosts_file, domain));
       states = std::make_unique<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>>(
           *participant, erc::dds::kStateTopic, "monitor_reader",
           [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {

@@ -129,6 +129,30 @@ TEST(Hosts, EachParticipantSitsOnItsHostsAddress) {
   EXPECT_THROW(robot_place(f, p, s, 9), std::invalid_argument);
 }
 
+TEST(Hosts, DiscoveryServersOnTheWorldsHostAndTheNext) {
+  const HostsFile f = read_hosts(kThree, "h.yaml");  // the world on base, the first host
+  EXPECT_EQ(server_host(f, 0), 0);
+  EXPECT_EQ(server_host(f, 1), 1);
+  const std::vector<ids::ServerLocation> servers = server_locations(f, 3);
+  EXPECT_EQ(servers[0].address, "10.0.0.1");
+  EXPECT_EQ(servers[1].address, "10.0.0.2");
+  EXPECT_EQ(servers[1].port, ids::discovery_port(3, ids::server_slot(1)));
+  // The world on the last host: the backup goes to the first other one.
+  const HostsFile g = read_hosts(
+      "hosts:\n  - {name: a, address: 10.0.0.1, run: local}\n  - {name: b, address: 10.0.0.2, run: local}\nworld: b\n", "g.yaml");
+  EXPECT_EQ(server_host(g, 0), 1);
+  EXPECT_EQ(server_host(g, 1), 0);
+  // One host: both servers there.
+  const HostsFile one = read_hosts("hosts:\n  - {name: a, address: 10.0.0.1, run: local}\nworld: a\n", "one.yaml");
+  EXPECT_EQ(server_host(one, 1), 0);
+  // Simple discovery leaves a place as it is; server discovery makes it both servers' client.
+  const ids::Place plain = ids::world_place({0, 1});
+  EXPECT_TRUE(with_discovery(plain, ids::Discovery::kSimple, "", 3).servers.empty());
+  const ids::Place client = with_discovery(plain, ids::Discovery::kServer, "", 3);
+  EXPECT_EQ(client.servers, ids::server_locations(3));
+  EXPECT_EQ(client.serves, -1);
+}
+
 TEST(Hosts, CommandsOnAHost) {
   const HostsFile f = read_hosts(kThree, "h.yaml");
   const std::vector<std::string> argv = {"/opt/erc/bin/erc-agent", "--scenario", "it's.yaml"};

@@ -23,7 +23,8 @@ TEST(ParticipantIds, EveryRoleHasItsOwnSlotOnAnAddress) {
     std::set<int> slots{world_place(here).port_slot};
     for (int id : here) slots.insert(robot_place(here, id).port_slot);
     for (int s : tool_slots()) slots.insert(tool_place(s).port_slot);
-    EXPECT_EQ(slots.size(), static_cast<std::size_t>(1 + n + kToolSlots)) << n << " robots";
+    for (int i = 0; i < kServerSlots; ++i) slots.insert(server_place(i, server_locations(0), "").port_slot);
+    EXPECT_EQ(slots.size(), static_cast<std::size_t>(1 + n + kToolSlots + kServerSlots)) << n << " robots";
     EXPECT_EQ(*slots.begin(), 0);
     EXPECT_LT(*slots.rbegin(), kPortSlots);
   }
@@ -35,18 +36,46 @@ TEST(ParticipantIds, TheTable) {
   EXPECT_EQ(robot_place(here, 4).port_slot, 1);  // scenario order, not id order
   EXPECT_EQ(robot_place(here, 2).port_slot, 2);
   EXPECT_EQ(robot_place(here, 9).port_slot, 3);
-  EXPECT_EQ(tool_slots().front(), 119);
+  EXPECT_EQ(tool_slots().front(), 117);
   EXPECT_EQ(tool_slots().back(), 112);
+  EXPECT_EQ(server_slot(0), 118);
+  EXPECT_EQ(server_slot(1), 119);
+  EXPECT_THROW(server_slot(2), std::invalid_argument);
   // The swarm's initial peers reach the swarm's slots; a tool's reach every slot.
   EXPECT_EQ(world_place(here).peers_range, 4);
   EXPECT_EQ(robot_place(here, 9).peers_range, 4);
-  EXPECT_EQ(tool_place(119).peers_range, kPortSlots);
+  EXPECT_EQ(tool_place(117).peers_range, kPortSlots);
+  EXPECT_THROW(tool_place(118), std::invalid_argument);  // a discovery server's
+}
+
+TEST(ParticipantIds, DiscoveryServersListenOnTheirSlotsPorts) {
+  const std::vector<ServerLocation> two = server_locations(7, "10.0.0.1", "10.0.0.2");
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].address, "10.0.0.1");
+  EXPECT_EQ(two[0].port, 7400 + 250 * 7 + 10 + 2 * 118);
+  EXPECT_EQ(two[1].address, "10.0.0.2");
+  EXPECT_EQ(two[1].port, 7400 + 250 * 7 + 10 + 2 * 119);
+  EXPECT_EQ(decode(two[1].identity), (Identity{Role::kServer, 1}));
+  EXPECT_EQ(describe(*decode(two[0].identity)), "discovery server 0");
+  EXPECT_EQ(server_locations(7)[1].address, "127.0.0.1");
+  // A server knows both (itself, to listen, and the other); it is no client and no robot.
+  const Place backup = server_place(1, two, "10.0.0.2");
+  EXPECT_EQ(backup.port_slot, 119);
+  EXPECT_EQ(backup.serves, 1);
+  EXPECT_EQ(backup.servers, two);
+  EXPECT_EQ(backup.address, "10.0.0.2");
+  EXPECT_EQ(world_place({0, 1}).serves, -1);
+  EXPECT_TRUE(world_place({0, 1}).servers.empty());  // simple discovery unless made a client
+  EXPECT_EQ(parse_discovery("server"), Discovery::kServer);
+  EXPECT_EQ(std::string(to_string(parse_discovery("simple"))), "simple");
+  EXPECT_THROW(parse_discovery("Server"), std::invalid_argument);
 }
 
 TEST(ParticipantIds, IdentitiesAreDistinctAndDecode) {
   std::set<std::uint32_t> codes;
   for (const Identity& who : {Identity{Role::kWorld}, Identity{Role::kTool}, Identity{Role::kRobot, 0},
-                              Identity{Role::kRobot, 1}, Identity{Role::kRobot, 99999}}) {
+                              Identity{Role::kRobot, 1}, Identity{Role::kRobot, 99999}, Identity{Role::kServer, 0},
+                              Identity{Role::kServer, 1}}) {
     const std::uint32_t code = encode(who);
     EXPECT_TRUE(codes.insert(code).second) << describe(who);
     ASSERT_TRUE(decode(code)) << describe(who);
@@ -56,6 +85,7 @@ TEST(ParticipantIds, IdentitiesAreDistinctAndDecode) {
   for (std::uint32_t fast_dds_id : {0u, 1u, 5u, 119u, 1000u}) EXPECT_FALSE(decode(fast_dds_id)) << fast_dds_id;
   EXPECT_THROW(encode(Identity{Role::kRobot, -1}), std::invalid_argument);
   EXPECT_THROW(encode(Identity{Role::kRobot, 1 << 24}), std::invalid_argument);
+  EXPECT_THROW(encode(Identity{Role::kServer, 2}), std::invalid_argument);
 }
 
 TEST(ParticipantIds, ClearErrorsPastTheLimits) {

@@ -1,0 +1,62 @@
+// erc-discovery: one of a swarm's two discovery servers (--discovery server). A Fast DDS
+// participant in SERVER mode on the swarm's domain: every other participant of the swarm is its
+// client and learns from it the endpoints it has to match, instead of announcing itself to
+// every port of every address. Server 0 runs on the world's host, its backup 1 on another host
+// (the same one on a single host); each knows the other, and a client uses both, so discovery
+// goes on while one of them is down. Runs until SIGINT or SIGTERM.
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "common/dds/dds_node.h"
+#include "common/hosts.h"
+#include "common/log.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "erc-discovery: a discovery server of a swarm run with --discovery server (server 0, or its backup 1).\n"
+      "Start both before the swarm; every process of the swarm is their client."};
+  int domain = 0, index = 0;
+  std::string hosts_file, profiles = erc::dds::default_profiles_path();
+  erc::log::Level log_level = erc::log::Level::info;
+  app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, erc::ids::kMaxDomainId));
+  app.add_option("--index", index, "0: the server, 1: its backup")->check(CLI::Range(0, erc::ids::kServerSlots - 1));
+  app.add_option("--hosts", hosts_file, "the swarm's hosts file: the server binds its host's address "
+                                        "(0: the world's host, 1: the first other host)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  erc::log::add_level_option(app, log_level);
+  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::log::setup("erc-discovery " + std::to_string(index), log_level);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const erc::ids::Place place = erc::server_place_on(hosts_file, domain, index);
+    if (!erc::ids::port_slot_free(domain, place.port_slot)) {
+      const int port = erc::ids::discovery_port(domain, place.port_slot);
+      spdlog::error("DDS domain {}: the ports of discovery server {} ({}-{}) are taken on this host: "
+                    "does another server run on this domain?",
+                    domain, index, port, port + 1);
+      return 2;
+    }
+    erc::dds::Participant server(domain, profiles, "erc-discovery-" + std::to_string(index), place);
+    const erc::ids::ServerLocation at = erc::ids::server_location(domain, index, place.address);
+    spdlog::info("discovery server {} of DDS domain {} listening on {}:{}", index, domain, at.address, at.port);
+    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  return 0;
+}
