@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# Benchmark (not a test): the open-field swarms of deploy/scenarios/open-N.yaml as real processes
+# on this host, 1 erc-world + N erc-agent. For each N: lockstep (discovery time, steps per second,
+# times real time, launch to exit) and realtime at 10 Hz (outcome); for both, the CPU the whole
+# swarm used (share of all cores, launch to exit) and the memory per agent (PSS, median of the
+# agents, sampled while they run). Runs inside a private network namespace with only loopback
+# when the machine allows. Each run is bounded: lockstep by --steps, realtime by --seconds, and
+# by the scenario's start-up timeout.
+# Usage: tools/bench/scale_bench.sh [--counts "10 25 50 100"] [--discovery simple|server]
+#          [--steps 200] [--seconds 20] [--domain 170] [--startup-timeout 60]   (build first)
+set -euo pipefail
+top=$(cd "$(dirname "$0")/../.." && pwd)
+build=${ERC_BUILD_DIR:-$top/build}
+counts="10 25 50 100" discovery=simple steps=200 seconds=20 domain=170 startup=60
+while [ $# -gt 0 ]; do
+  case $1 in
+    --counts) counts=$2; shift 2 ;;
+    --discovery) discovery=$2; shift 2 ;;
+    --steps) steps=$2; shift 2 ;;
+    --seconds) seconds=$2; shift 2 ;;
+    --domain) domain=$2; shift 2 ;;
+    --startup-timeout) startup=$2; shift 2 ;;
+    -h | --help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "scale_bench.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
+  esac
+done
+case $discovery in simple | server) ;; *) echo "scale_bench.sh: --discovery: expected simple or server, found $discovery" >&2; exit 2 ;; esac
+for n in $counts; do
+  [ -f "$top/deploy/scenarios/open-$n.yaml" ] || { echo "scale_bench.sh: no deploy/scenarios/open-$n.yaml (tools/bench/open_field.py $n writes it)" >&2; exit 2; }
+done
+if [ -z "${ERC_ISOLATED:-}" ] && unshare -n true 2> /dev/null; then
+  export ERC_ISOLATED=1
+  exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" --counts "$counts" --discovery "$discovery" \
+    --steps "$steps" --seconds "$seconds" --domain "$domain" --startup-timeout "$startup"
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+py=/usr/bin/python3
+cores=$(nproc)
+
+# pss_sampler FILE: every second, the PSS (kB) of each agent of this domain, one line per sample.
+pss_sampler() {
+  while true; do
+    local line=""
+    for pid in $(pgrep -f "erc-agent .*--domain $domain( |\$)" || true); do
+      local kb
+      kb=$(awk '/^Pss:/ {print $2}' "/proc/$pid/smaps_rollup" 2> /dev/null || true)
+      [ -n "$kb" ] && line="$line $kb"
+    done
+    [ -n "$line" ] && echo "$line" >> "$1"
+    sleep 1
+  done
+}
+
+# run MODE N: one run; prints "wall_s cpu_s" and leaves summary and PSS samples in $work.
+run() {
+  local mode=$1 n=$2 args=()
+  if [ "$mode" = lockstep ]; then
+    args=(--set "time.limit_s=$(awk -v s="$steps" 'BEGIN {print s * 0.05}')")
+  else
+    args=(--clock realtime --set time.step_s=0.1 --set "time.limit_s=$seconds")
+  fi
+  rm -f "$work/summary.json" "$work/pss"
+  pss_sampler "$work/pss" &
+  local sampler=$!
+  local start end
+  start=$(date +%s.%N)
+  /usr/bin/time -f "%U %S" -o "$work/time" "$build/tools/erc-launch" "$top/deploy/scenarios/open-$n.yaml" \
+    --domain "$domain" --discovery "$discovery" --set "run.startup_timeout_s=$startup" "${args[@]}" \
+    --summary "$work/summary.json" --quiet > "$work/out-$mode-$n" 2>&1 || true
+  end=$(date +%s.%N)
+  kill $sampler 2> /dev/null || true
+  wait $sampler 2> /dev/null || true
+  echo "$(awk -v a="$end" -v b="$start" 'BEGIN {print a - b}') $(awk '{print $1 + $2}' "$work/time")"
+}
+
+echo "open-field swarms as real processes, $discovery discovery, $cores cores; lockstep $steps steps, realtime 10 Hz for $seconds s"
+printf '%-6s %-9s %-22s %10s %9s %8s %9s %12s %7s %9s\n' robots mode outcome discovery_s steps steps/s x_real launch_exit_s cpu_% pss_MB
+for n in $counts; do
+  for mode in lockstep realtime; do
+    read -r wall cpu < <(run "$mode" "$n")
+    "$py" - "$work/summary.json" "$work/pss" "$n" "$mode" "$wall" "$cpu" "$cores" << 'PYEOF'
+import json, statistics, sys
+path, pss_path, n, mode, wall, cpu, cores = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], float(sys.argv[5]), float(sys.argv[6]), int(sys.argv[7])
+try:
+    s = json.load(open(path))
+except (OSError, ValueError):
+    s = {"outcome": "no summary", "steps": 0, "wall_time_s": 0.0, "startup_wall_s": 0.0, "travel_time_s": 0.0}
+samples = []
+try:
+    for line in open(pss_path):
+        values = [int(v) for v in line.split()]
+        if len(values) >= n: samples = values  # the last sample with every agent in it
+except OSError:
+    pass
+pss = statistics.median(samples) / 1024 if samples else float("nan")
+steps = s.get("steps", 0)
+run_s = max(s.get("wall_time_s", 0.0) - s.get("startup_wall_s", 0.0), 1e-9)
+outcome = s["outcome"] + (" (start-up)" if s["outcome"] == "agent_lost" and steps == 0 else "")
+started = steps > 0
+sim_s = steps * 0.05 if mode == "lockstep" else steps * 0.1
+print(f"{n:<6} {mode:<9} {outcome:<22} {s.get('startup_wall_s', 0.0) if started else float('nan'):>10.2f} {steps:>9} "
+      f"{steps / run_s if started else 0:>8.1f} {sim_s / run_s if started else 0:>9.2f} {wall:>12.1f} {100 * cpu / wall / cores:>7.0f} {pss:>9.1f}")
+PYEOF
+  done
+done
