@@ -71,7 +71,7 @@ run() {
   end=$(date +%s.%N)
   kill $sampler 2> /dev/null || true
   wait $sampler 2> /dev/null || true
-  echo "$(awk -v a="$end" -v b="$start" 'BEGIN {print a - b}') $(awk '{print $1 + $2}' "$work/time")"
+  echo "$(awk -v a="$end" -v b="$start" 'BEGIN {print a - b}') $(awk 'END {print $1 + $2}' "$work/time")"
 }
 
 echo "open-field swarms as real processes, $discovery discovery, $cores cores; lockstep $steps steps, realtime 10 Hz for $seconds s"
