@@ -486,7 +486,7 @@ class AgentNode {
       scenario_.faults.network.empty() && lockstep_
           ? nullptr
           : std::make_unique<dds::Writer<msg::LinkReport, msg::LinkReportPubSubType>>(participant_, dds::kLinksTopic,
-                                                                                      "lockstep_writer");
+                                                                                      "control_writer");
   dds::HeaderStamper links_stamper_{incarnation_};
   Clock::time_point last_report_{};
   std::int64_t report_step_ = 0;

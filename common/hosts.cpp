@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <stdexcept>
 
@@ -299,13 +300,20 @@ std::vector<std::string> command_on(const Host& host, const std::vector<std::str
   return argv;
 }
 
-std::vector<std::string> cut_off_command(const Host& host) {
+std::vector<std::string> cut_off_command(const Host& host, double loss) {
   check_can_cut(host);
+  if (!(loss > 0.0 && loss <= 1.0)) {
+    throw std::invalid_argument("host " + host.name + ": loss " + yaml::format_double(loss) + " out of range: expected 0 < loss <= 1");
+  }
+  const long per_mille = std::lround(loss * 1000.0);
+  // Every packet, or per_mille of each thousand at random.
+  const std::string which = per_mille >= 1000 ? "" : " numgen random mod 1000 < " + std::to_string(std::max(1L, per_mille));
   const std::string t = kCutTable;
   return command_on(host, {"nft", "add table " + t + " ; add chain " + t +
                                       " input { type filter hook input priority 0 ; policy accept ; } ; add chain " + t +
                                       " output { type filter hook output priority 0 ; policy accept ; } ; add rule " + t +
-                                      " input iifname != \"lo\" drop ; add rule " + t + " output oifname != \"lo\" drop"});
+                                      " input iifname != \"lo\"" + which + " drop ; add rule " + t + " output oifname != \"lo\"" +
+                                      which + " drop"});
 }
 
 std::vector<std::string> heal_command(const Host& host) {

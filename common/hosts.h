@@ -82,11 +82,12 @@ ids::Place tool_place(const HostsFile& hosts, int host, int slot);
 std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv);
 
 // Cutting a host off the others: nftables rules in the host's own network namespace that drop
-// every packet in and out but on loopback (its processes still talk among themselves), and
-// their removal. Only for network-namespace hosts: on a local host the rules would cut this
-// machine off, on an ssh host the very connection that must heal it. Throws
-// std::invalid_argument naming why not.
-std::vector<std::string> cut_off_command(const Host& host);
+// every packet in and out but on loopback (its processes still talk among themselves), or with
+// `loss` < 1 that share of them, each packet on its own (nftables' numgen random, in steps of
+// 0.001), and their removal. Only for network-namespace hosts: on a local host the rules would
+// cut this machine off, on an ssh host the very connection that must heal it. Throws
+// std::invalid_argument naming why not, and for a loss outside (0, 1].
+std::vector<std::string> cut_off_command(const Host& host, double loss = 1.0);
 std::vector<std::string> heal_command(const Host& host);
 
 // A program's view (its --hosts FILE, empty for a swarm on this one host): where the world's

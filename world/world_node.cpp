@@ -69,7 +69,7 @@ class WorldNode {
         participant_(options.domain_id, options.profiles_file, "erc-world", with_discovery(swarm_place(scenario, options.hosts_file, std::nullopt), options.discovery,
                                                   options.hosts_file, options.domain_id), "erc_loopback",
                      link_faults_),
-        status_(participant_, dds::kWorldStatusTopic, "lockstep_writer"),
+        status_(participant_, dds::kWorldStatusTopic, "control_writer"),
         commands_(participant_, dds::kCommandTopic, reader_profile(),
                   [this](const Command& c, const dds::fdds::SampleInfo&) { on_command(c); }) {
     lost_at_.resize(world_.robot_count());
@@ -514,7 +514,7 @@ class WorldNode {
       scenario_.run.clock == ClockMode::kLockstep
           ? nullptr
           : std::make_unique<dds::Writer<msg::FaultControl, msg::FaultControlPubSubType>>(
-                participant_, dds::kFaultControlTopic, "lockstep_writer");
+                participant_, dds::kFaultControlTopic, "control_writer");
   dds::HeaderStamper echo_stamper_{incarnation_};
   std::unique_ptr<dds::LiveFaultReceiver> live_faults_ =
       scenario_.run.clock == ClockMode::kLockstep

@@ -5,6 +5,7 @@
   erc_loopback (default profile): one host, UDPv4 on 127.0.0.1 only, no multicast, no SHM.
   erc_shm: shared-memory transport only (comparison; same host only).
   lockstep_writer / lockstep_reader: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8.
+  control_writer: as lockstep_writer, with a faster repair (world status, live faults, link reports).
   realtime_writer / realtime_reader, monitor_reader: BEST_EFFORT, VOLATILE, KEEP_LAST 1.
   Every endpoint profile turns data sharing OFF: with the default (AUTOMATIC) 2.9 shares memory
   through /dev/shm/fast_datasharing_* files for plain types, and a crashed process leaves them behind.
@@ -157,6 +158,51 @@
         </initialHeartbeatDelay>
         <heartbeatPeriod>
           <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+        <nackResponseDelay>
+          <sec>0</sec>
+        </nackResponseDelay>
+        <nackSupressionDuration>
+          <sec>0</sec>
+        </nackSupressionDuration>
+      </times>
+    </data_writer>
+
+    <data_writer profile_name="control_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <!-- One instance per robot: Fast DDS keeps only 10 instances by default, so a
+             reader of a keyed topic would drop robots beyond the tenth. -->
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+      <!-- The low-rate control topics (world status, live faults, link reports): as lockstep_writer,
+           but a lost or early sample (one sent before the reader had matched this writer) is
+           repaired within 10 ms; their few samples cost no load. -->
+      <times>
+        <initialHeartbeatDelay>
+          <nanosec>1000000</nanosec>
+        </initialHeartbeatDelay>
+        <heartbeatPeriod>
+          <nanosec>10000000</nanosec>
         </heartbeatPeriod>
         <nackResponseDelay>
           <sec>0</sec>

@@ -3,8 +3,9 @@
 # erc-fault on host base cuts host right off (nftables in right's namespace drop every packet but
 # loopback's) for longer than run.agent_timeout_s, then heals it. The world's summary records the
 # cut-off and the heal with the robots of that host, and loses exactly those robots during the
-# cut (which, when) and takes them back after it; nothing is left running on any host. Needs root
-# and nftables; skipped without them.
+# cut (which, when) and takes them back after it. Then 30 % loss on host right's links
+# (cut-host --loss): 2000 datagrams from base to right arrive at that rate, and the run goes on;
+# nothing is left running on any host. Needs root and nftables; skipped without them.
 source "$(dirname "$0")/lib.sh"
 command -v nft > /dev/null || { echo "SKIP: needs nftables (nft)"; exit 77; }
 source "$(dirname "$0")/three_hosts.sh"
@@ -20,6 +21,32 @@ grep -q "cut off host right (robots 3, 4)" "$WORK/cut.out" || fail "cut-host did
 sleep 6  # wall seconds: longer than run.agent_timeout_s (5), shorter than twice it (the agents cut off give up)
 fault heal-host right > "$WORK/heal.out" 2>&1 || { cat "$WORK/heal.out"; fail "heal-host exited $?"; }
 cat "$WORK/heal.out"
+# Loss between hosts: 30 % of host right's packets dropped, each on its own.
+fault cut-host right --loss 0.3 > "$WORK/loss.out" 2>&1 || { cat "$WORK/loss.out"; fail "cut-host --loss exited $?"; }
+cat "$WORK/loss.out"
+grep -q "loss 0.3 on host right's links (robots 3, 4)" "$WORK/loss.out" || fail "cut-host --loss did not say what it does"
+ip netns exec "${hosts[2]}" "$PY" -c '
+import socket
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("10.252.0.3", 47000)); s.settimeout(1.0)
+n = 0
+try:
+    while True: s.recv(64); n += 1
+except socket.timeout: pass
+print(n)' > "$WORK/received" &
+receiver=$!
+sleep 0.3
+ip netns exec "${hosts[0]}" "$PY" -c '
+import socket, time
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+for i in range(2000):
+    s.sendto(b"x", ("10.252.0.3", 47000))
+    if i % 100 == 0: time.sleep(0.005)'
+wait $receiver
+got=$(cat "$WORK/received")
+echo "30 % loss on host right: $got of 2000 datagrams arrived"
+# 1400 expected; 3.5 standard deviations (20.5) either side.
+[ "$got" -ge 1328 ] && [ "$got" -le 1472 ] || fail "$got of 2000 datagrams arrived through 30 % loss"
+fault heal-host right > "$WORK/heal2.out" 2>&1 || { cat "$WORK/heal2.out"; fail "heal-host after the loss exited $?"; }
 rc=0
 wait $launcher || rc=$?
 cat "$WORK/run.out"
@@ -28,7 +55,9 @@ echo "the run exited with $rc"
 "$PY" - "$WORK/s.json" << 'PYEOF' || fail "the summary does not report the cut-off as it happened"
 import json, sys
 s = json.load(open(sys.argv[1]))
-events = {e["what"]: e["t_s"] for e in s["faults"]}
+events = {}
+for e in s["faults"]:
+    events.setdefault(e["what"], e["t_s"])  # the first of each (host right is healed twice)
 cut = events["live: cut off host right (robots 3, 4)"]
 heal = events["live: healed host right (robots 3, 4)"]
 lost = {l["robot"]: l for l in s["losses"]}
@@ -36,6 +65,7 @@ print(f"cut off at t = {cut:.2f} s, healed at t = {heal:.2f} s; lost: " +
       ", ".join(f"robot {r} at {l['t_s']:.2f} s" + (f", back at {l['rejoined_t_s']:.2f} s" if l["rejoined"] else "")
                 for r, l in sorted(lost.items())))
 assert sorted(lost) == [3, 4], f"robots lost: {sorted(lost)}, expected 3 and 4"
+assert "live: loss 0.3 on host right's links (robots 3, 4)" in events, "no event for the loss between hosts"
 for r, l in lost.items():
     assert cut < l["t_s"] < heal, f"robot {r} lost at {l['t_s']}, not between the cut ({cut}) and the heal ({heal})"
     assert l["rejoined"] and l["rejoined_t_s"] >= heal, f"robot {r} did not come back with the heal"

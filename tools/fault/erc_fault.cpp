@@ -108,6 +108,10 @@ int main(int argc, char** argv) {
   std::string cut_name;
   CLI::App* cut_host = app.add_subcommand("cut-host", "cut a host of --hosts off the others (nftables in its network namespace)");
   cut_host->add_option("host", cut_name, "the host's name in the hosts file")->required();
+  double cut_loss = 1.0;
+  cut_host->add_option("--loss", cut_loss, "drop this share of the host's packets to and from the others, each on its own "
+                                           "(default 1: all of them)")
+      ->check(CLI::Range(0.001, 1.0));
   CLI::App* heal_host = app.add_subcommand("heal-host", "end a host's cut-off");
   heal_host->add_option("host", cut_name, "the host's name in the hosts file")->required();
   erc::log::Level log_level = erc::log::Level::warn;
@@ -140,7 +144,7 @@ int main(int argc, char** argv) {
       if (hosts_file.empty()) throw std::invalid_argument("cut-host and heal-host need --hosts FILE and --host NAME");
       hosts = erc::load_hosts(hosts_file);
       const erc::Host& h = hosts->hosts[static_cast<std::size_t>(erc::host_index(*hosts, cut_name))];
-      erc::cut_off_command(h);  // a host that cannot be cut off is refused here
+      erc::cut_off_command(h, cut_loss);  // a host that cannot be cut off is refused here
       if (cut_host->parsed() && cut_name == host_name) {
         throw std::invalid_argument("host " + cut_name + " is the one erc-fault runs on: cut it off from another host");
       }
@@ -177,7 +181,7 @@ int main(int argc, char** argv) {
           if (!current || m.revision() > current->revision) current = erc::dds::from_wire(m);
         });
     erc::dds::Writer<erc::msg::FaultControl, erc::msg::FaultControlPubSubType> writer(
-        participant, erc::dds::kFaultControlTopic, "lockstep_writer");
+        participant, erc::dds::kFaultControlTopic, "control_writer");
 
     // The swarm is there when its world's status is, every robot has been heard, and the world's
     // copy of the live faults has matched (its history then follows).
@@ -243,8 +247,9 @@ int main(int argc, char** argv) {
       if (what.empty()) what = "nothing of the swarm";
       const erc::Host& host = hosts->hosts[static_cast<std::size_t>(h)];
       if (cut_host->parsed()) {
-        change = "cut off host " + cut_name + " (" + what + ")";
-        after_ack = erc::cut_off_command(host);
+        change = cut_loss >= 1.0 ? "cut off host " + cut_name + " (" + what + ")"
+                                 : "loss " + erc::yaml::format_double(cut_loss) + " on host " + cut_name + "'s links (" + what + ")";
+        after_ack = erc::cut_off_command(host, cut_loss);
       } else {
         if (!run_nft(erc::heal_command(host), "the cut-off could not be removed: was it cut off?")) return 1;
         change = "healed host " + cut_name + " (" + what + ")";

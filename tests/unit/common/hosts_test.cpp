@@ -166,5 +166,26 @@ TEST(Hosts, CommandsOnAHost) {
   EXPECT_EQ(ssh.back(), "exec '/opt/erc/bin/erc-agent' '--scenario' 'it'\\''s.yaml'");
 }
 
+TEST(Hosts, CutOffCommands) {
+  const HostsFile f = read_hosts(kThree, "h.yaml");
+  const Host& left = f.hosts[1];  // a network namespace
+  const std::vector<std::string> cut = cut_off_command(left);
+  ASSERT_EQ(cut.size(), 6u);
+  EXPECT_EQ((std::vector<std::string>(cut.begin(), cut.begin() + 5)),
+            (std::vector<std::string>{"ip", "netns", "exec", "erc-left", "nft"}));
+  EXPECT_NE(cut[5].find("input iifname != \"lo\" drop"), std::string::npos) << cut[5];
+  EXPECT_NE(cut[5].find("output oifname != \"lo\" drop"), std::string::npos) << cut[5];
+  // A share of the packets, each on its own, both ways.
+  const std::string lossy = cut_off_command(left, 0.3)[5];
+  EXPECT_NE(lossy.find("input iifname != \"lo\" numgen random mod 1000 < 300 drop"), std::string::npos) << lossy;
+  EXPECT_NE(lossy.find("output oifname != \"lo\" numgen random mod 1000 < 300 drop"), std::string::npos) << lossy;
+  EXPECT_EQ(cut_off_command(left, 1.0), cut);
+  EXPECT_THROW(cut_off_command(left, 0.0), std::invalid_argument);
+  EXPECT_THROW(cut_off_command(left, 1.5), std::invalid_argument);
+  EXPECT_THROW(cut_off_command(f.hosts[0]), std::invalid_argument);  // local: this machine
+  EXPECT_THROW(cut_off_command(f.hosts[2]), std::invalid_argument);  // ssh: the connection
+  EXPECT_EQ(heal_command(left).back(), "delete table inet erc_cut");
+}
+
 }  // namespace
 }  // namespace erc
