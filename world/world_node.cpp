@@ -134,10 +134,14 @@ class WorldNode {
     return scenario_.run.clock == ClockMode::kLockstep ? lockstep : realtime;
   }
 
-  // erc-fault's changes are fault events at the world's time; a kill meant for the world is
-  // carried out (the agents then find the world lost).
+  // erc-fault's changes are fault events at the world's time when erc-fault acted (the step of
+  // the last world status it had, stamped on the change), not when the change arrived: a heal is
+  // announced after its nftables rules are gone, and the healed robots may be heard first. A
+  // kill meant for the world is carried out (the agents then find the world lost).
   void on_live_faults(const dds::LiveFaultChange& c) {
-    const double t = sim_time_s_.load();
+    const double now = sim_time_s_.load();
+    const double stamped = static_cast<double>(c.message.header.step) * scenario_.step_s;
+    const double t = c.message.header.step >= 0 && stamped < now ? stamped : now;
     spdlog::info("live faults, revision {} at t = {:.2f} s: {}", c.revision, t, c.change);
     {
       std::lock_guard<std::mutex> lock(inbox_.mutex);
