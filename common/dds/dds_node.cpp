@@ -65,10 +65,6 @@ void load_profiles_once(const std::string& file) {
   loaded.insert(file);
 }
 
-// Fast DDS's layout of a GUID prefix (vendor, host, process, participant), with the identity
-// where Fast DDS puts the participant id. Bytes 4-7 are the process id's low 16 bits and 16
-// random bits per participant, as Fast DDS does per process: a restarted robot (same identity)
-// is a new participant.
 // A discovery server's prefix is fixed by its identity alone (its clients must know it before
 // they hear from it): "ERCDS" after the vendor id, then the identity.
 eprosima::fastrtps::rtps::GuidPrefix_t server_prefix(std::uint32_t identity) {
@@ -80,6 +76,10 @@ eprosima::fastrtps::rtps::GuidPrefix_t server_prefix(std::uint32_t identity) {
   return prefix;
 }
 
+// Fast DDS's layout of a GUID prefix (vendor, host, process, participant), with the identity
+// where Fast DDS puts the participant id. Bytes 4-7 are the process id's low 16 bits and 16
+// random bits per participant, as Fast DDS does per process: a restarted robot (same identity)
+// is a new participant.
 eprosima::fastrtps::rtps::GuidPrefix_t guid_prefix(std::uint32_t identity) {
   if (const auto who = ids::decode(identity); who && who->role == ids::Role::kServer) return server_prefix(identity);
   eprosima::fastrtps::rtps::GuidPrefix_t prefix;
@@ -106,10 +106,6 @@ void set_address(Locators& list, const std::string& address) {
   }
 }
 
-// The UDPv4 transports of the profile get the place's initial peers' range (peers expand to
-// port slots 0..range-1 of each address) and, on several hosts, the place's address in place of
-// the profile's: the one interface bound, both unicast locators, and every host's address as an
-// initial peer. The transport descriptors are copied (the profile's own stay as loaded).
 // Server discovery: a client lists the servers, a server the other server, and is a SERVER.
 void seat_discovery(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
@@ -137,6 +133,10 @@ void seat_discovery(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   qos.wire_protocol().builtin.initialPeersList.clear();
 }
 
+// The UDPv4 transports of the profile get the place's initial peers' range (peers expand to
+// port slots 0..range-1 of each address) and, on several hosts, the place's address in place of
+// the profile's: the one interface bound, both unicast locators, and every host's address as an
+// initial peer. The transport descriptors are copied (the profile's own stay as loaded).
 void seat(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   seat_discovery(qos, place);
   for (auto& descriptor : qos.transport().user_transports) {
