@@ -200,7 +200,7 @@ class AgentNode {
         seen = heard_.known_peers(step, scenario_.step_s, forget_after_s_);
       }
       const Decision d = controller_->compute(
-          make_observation(step, body, std::move(points), std::move(robot_points), std::move(seen)));
+          make_observation(step, body, std::move(points), std::move(robot_points), std::move(seen), scenario_.comm_range_m));
       last_ = d;
       publish_command(step, d);
       report_step_ = step;
@@ -331,7 +331,7 @@ class AgentNode {
       note_stale_peers(step);
       // A late peer's state is older than our own by whole steps: the controller's age.
       obs = make_observation(step, loop.body, scan_->points, scan_->robot_points,
-                             peers_.known_peers(step, scenario_.step_s, forget_after_s_));
+                             peers_.known_peers(step, scenario_.step_s, forget_after_s_), scenario_.comm_range_m);
     }
     last_ = controller_->compute(obs);
     publish_command(step, last_);

@@ -43,9 +43,10 @@ struct Observation {
 };
 
 // The one way an observation is put together (the agent node and the in-process runner): the
-// robot's own body and scan, and its peers sorted by id.
+// robot's own body and scan, and its peers sorted by id; with `comm_range_m` > 0 only the peers
+// within it (sensing.comm_range_m).
 Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
-                             std::vector<Vec3> robot_points, std::vector<PeerState> peers);
+                             std::vector<Vec3> robot_points, std::vector<PeerState> peers, double comm_range_m = 0.0);
 
 struct Decision {
   Vec3 acceleration = Vec3::Zero();     // command, already within u_max

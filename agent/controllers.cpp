@@ -29,7 +29,10 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
 }
 
 Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
-                             std::vector<Vec3> robot_points, std::vector<PeerState> peers) {
+                             std::vector<Vec3> robot_points, std::vector<PeerState> peers, double comm_range_m) {
+  if (comm_range_m > 0.0) {
+    std::erase_if(peers, [&](const PeerState& p) { return (p.position - body.position).norm() > comm_range_m; });
+  }
   std::sort(peers.begin(), peers.end(), [](const PeerState& a, const PeerState& b) { return a.id < b.id; });
   Observation obs;
   obs.step = step;

@@ -751,6 +751,9 @@ const std::vector<Key>& description() {
                             "safety: ERC avoids the robot bodies its sensor returns (sensing.detect_robots), "
                             "taking one no peer state explains to approach at up to v_max");
     avoid_sensed.omit = [](const Scenario& s) { return !s.controller.avoid_sensed_robots; };
+    Key comm_range = number("comm_range_m", at(&Scenario::comm_range_m), kNonNegative,
+                            "a robot hears only the peers within this distance (their newest state); 0: every peer");
+    comm_range.omit = [](const Scenario& s) { return s.comm_range_m == 0.0; };
     Key detect_robots = flag("detect_robots", at(&Scenario::detect_robots),
                              "the sensor also returns the nearest point of every other robot's body within "
                              "range_m, apart from the obstacle points");
@@ -848,7 +851,7 @@ const std::vector<Key>& description() {
         task_section,
         controller,
         section("sensing", {number("range_m", at(&Scenario::sensing_range_m), kPositive, "range of every robot's sensor"),
-                            detect_robots}),
+                            detect_robots, comm_range}),
         section("limits", {number("v_max_mps", at(&Scenario::v_max_mps), kPositive, "speed limit"),
                            number("u_max_mps2", at(&Scenario::u_max_mps2), kPositive, "acceleration limit")}),
         map_section,

@@ -199,6 +199,9 @@ struct Scenario {
   // The range sensor also returns the nearest point of every other robot's body within
   // sensing_range_m, apart from the obstacle points (World::scan).
   bool detect_robots = false;
+  // A robot hears only the peers whose newest state puts them within this distance (a radio's
+  // range); 0: every peer, wherever it is.
+  double comm_range_m = 0.0;
   double v_max_mps = 2.0;
   double u_max_mps2 = 2.0;
   MapSpec map;

@@ -72,5 +72,18 @@ TEST(MakeObservation, SortsPeersById) {
   EXPECT_EQ(obs.robot_points[1], Vec3(1, 0, 0));
 }
 
+TEST(MakeObservation, HearsOnlyPeersWithinTheCommunicationRange) {
+  const BodyState self{Vec3(0, 0, 0), Vec3::Zero()};
+  const std::vector<PeerState> peers = {{1, Vec3(3, 4, 0), Vec3::Zero(), 0.0},    // 5 m away
+                                        {2, Vec3(5.01, 0, 0), Vec3::Zero(), 0.0},  // just beyond
+                                        {3, Vec3(0, -1, 0), Vec3::Zero(), 0.0}};
+  EXPECT_EQ(make_observation(0, self, {}, {}, peers).peers.size(), 3u);  // 0: every peer
+  const Observation near = make_observation(0, self, {}, {}, peers, 5.0);
+  ASSERT_EQ(near.peers.size(), 2u);
+  EXPECT_EQ(near.peers[0].id, 1);  // exactly at the range: heard
+  EXPECT_EQ(near.peers[1].id, 3);
+  EXPECT_TRUE(make_observation(0, self, {}, {}, peers, 0.5).peers.empty());
+}
+
 }  // namespace
 }  // namespace erc::agent
