@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Starts the 5-robot realtime swarm N times in a row and counts the start-ups that fail (a world
 # or agent that never hears the others: outcome agent_lost "(start-up)", or no summary at all).
-# Each run is cut short after a second of simulated time: only the start matters. Runs inside a
-# private network namespace with only loopback when the machine allows.
+# Each run is cut short after a second of simulated time: only the start matters. Also counts
+# the runs in which a process crashed (killed by a signal it did not ask for, or a failed
+# assertion, as Debian's Fast DDS keeps its asserts). Runs inside a private network namespace
+# with only loopback when the machine allows.
 # Usage: tools/bench/startup_stress.sh [RUNS=200] [SCENARIO] [DOMAIN=150]   (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -17,6 +19,7 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failed=0
+crashed=0
 slowest=0
 for i in $(seq 1 "$runs"); do
   rm -f "$work/summary.json"
@@ -34,6 +37,11 @@ print("%s %.3f %s" % ("fail" if bad else "ok", s.get("startup_wall_s", 0.0), s.g
 PYEOF
 )
   set -- $verdict
+  if grep -q "killed by signal\|Assertion\|Aborted" "$work/out"; then
+    crashed=$((crashed + 1))
+    echo "run $i: a process crashed:"
+    grep "killed by signal\|Assertion\|Aborted" "$work/out" | sed 's/^/    /' | head -5
+  fi
   if [ "$1" = fail ]; then
     failed=$((failed + 1))
     echo "run $i: start-up failed: ${verdict#fail }"
@@ -44,5 +52,5 @@ PYEOF
   printf '\r%d/%d runs, %d failed' "$i" "$runs" "$failed" >&2
 done
 echo >&2
-echo "$runs realtime start-ups of $(basename "$scenario"): $failed failed; slowest start-up $slowest s"
-[ "$failed" -eq 0 ]
+echo "$runs realtime start-ups of $(basename "$scenario"): $failed failed, $crashed with a crashed process; slowest start-up $slowest s"
+[ "$failed" -eq 0 ] && [ "$crashed" -eq 0 ]
