@@ -103,7 +103,7 @@ std::vector<ids::ServerLocation> server_locations(const HostsFile& hosts, int do
 // A program's view (`hosts_file` empty: this one host): `place` made a client of the swarm's
 // servers on `domain` with server discovery, as it is with simple discovery.
 ids::Place with_discovery(ids::Place place, ids::Discovery discovery, const std::string& hosts_file, int domain);
-// Where discovery server `index` of the swarm sits (`host` names its host in `hosts_file`).
+// Where discovery server `index` of the swarm sits (on server_host of `hosts_file`; empty: this one host).
 ids::Place server_place_on(const std::string& hosts_file, int domain, int index);
 
 }  // namespace erc

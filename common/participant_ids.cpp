@@ -96,8 +96,6 @@ Discovery parse_discovery(const std::string& text) {
   throw std::invalid_argument("discovery: expected simple or server, found " + text);
 }
 
-const char* to_string(Discovery discovery) { return discovery == Discovery::kServer ? "server" : "simple"; }
-
 Place world_place(const std::vector<int>& robots_here) {
   check_fits(robots_here);
   return Place{0, encode(Identity{Role::kWorld}), swarm_peers_range(robots_here), {}, {}, {}, -1};

@@ -54,7 +54,6 @@ Discovery parse_discovery(const std::string& text);  // throws std::invalid_argu
 inline constexpr const char* kDiscoveryHelp =
     "how the swarm's participants find each other: simple (each announces itself to every peer), or server "
     "(through the swarm's discovery servers, erc-discovery 0 and 1)";
-const char* to_string(Discovery discovery);
 
 // A discovery server as its clients reach it: the address and port it listens on and its
 // identity (its GUID prefix is fixed by the identity alone, so that clients know it beforehand).

@@ -107,9 +107,10 @@ void set_address(Locators& list, const std::string& address) {
 }
 
 // Server discovery: a client lists the servers, a server the other server, and is a SERVER.
-void seat_discovery(fdds::DomainParticipantQos& qos, const ids::Place& place) {
+// Returns whether the place uses the servers (false: simple discovery, nothing changed).
+bool seat_discovery(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
-  if (place.servers.empty() && place.serves < 0) return;
+  if (place.servers.empty() && place.serves < 0) return false;
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.discoveryProtocol = place.serves >= 0 ? DiscoveryProtocol_t::SERVER : DiscoveryProtocol_t::CLIENT;
   discovery.m_DiscoveryServers.clear();
@@ -131,6 +132,7 @@ void seat_discovery(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   }
   // Clients and servers announce to the servers only, never to the initial peers' ranges.
   qos.wire_protocol().builtin.initialPeersList.clear();
+  return true;
 }
 
 // The UDPv4 transports of the profile get the place's initial peers' range (peers expand to
@@ -138,7 +140,7 @@ void seat_discovery(fdds::DomainParticipantQos& qos, const ids::Place& place) {
 // the profile's: the one interface bound, both unicast locators, and every host's address as an
 // initial peer. The transport descriptors are copied (the profile's own stay as loaded).
 void seat(fdds::DomainParticipantQos& qos, const ids::Place& place) {
-  seat_discovery(qos, place);
+  const bool servers = seat_discovery(qos, place);
   for (auto& descriptor : qos.transport().user_transports) {
     if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(descriptor)) {
       auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
@@ -152,7 +154,7 @@ void seat(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   set_address(builtin.metatrafficUnicastLocatorList, place.address);
   set_address(qos.wire_protocol().default_unicast_locator_list, place.address);
   builtin.initialPeersList.clear();
-  if (!place.servers.empty() || place.serves >= 0) return;
+  if (servers) return;
   for (const std::string& peer : place.peer_addresses) {
     eprosima::fastrtps::rtps::Locator_t locator;
     locator.kind = LOCATOR_KIND_UDPv4;

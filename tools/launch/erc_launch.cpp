@@ -222,7 +222,7 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  const bool with_servers = discovery == "server";
+  const bool with_servers = erc::ids::parse_discovery(discovery) == erc::ids::Discovery::kServer;
   // On this host alone, the swarm's participants take fixed port slots (common/participant_ids.h):
   // it must fit one address, and no other swarm may hold them on this domain. (On several hosts,
   // place_swarm checked each host, and each participant checks its own ports where it runs.)

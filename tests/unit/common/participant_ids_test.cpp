@@ -67,7 +67,7 @@ TEST(ParticipantIds, DiscoveryServersListenOnTheirSlotsPorts) {
   EXPECT_EQ(world_place({0, 1}).serves, -1);
   EXPECT_TRUE(world_place({0, 1}).servers.empty());  // simple discovery unless made a client
   EXPECT_EQ(parse_discovery("server"), Discovery::kServer);
-  EXPECT_EQ(std::string(to_string(parse_discovery("simple"))), "simple");
+  EXPECT_EQ(parse_discovery("simple"), Discovery::kSimple);
   EXPECT_THROW(parse_discovery("Server"), std::invalid_argument);
 }
 
