@@ -16,6 +16,7 @@
 #include "common/dds/dds_node.h"
 #include "common/dds/fault_transport.h"
 #include "common/dds/live_faults.h"
+#include "common/dds/rejected_reports.h"
 #include "common/dynamics.h"
 #include "common/hosts.h"
 #include "common/dds/wire.h"
@@ -37,6 +38,21 @@ std::shared_ptr<dds::LinkFaults> realtime_link_faults(const Scenario& s, int rob
   return std::make_shared<dds::LinkFaults>(
       s.faults.network, robot_id, dds::endpoint_by_identity(s),
       [sim_time_s] { return sim_time_s->load(); }, s.run.time_scale);
+}
+
+checks::Reason refusal_reason(PeerVerdict verdict) {
+  switch (verdict) {
+    case PeerVerdict::kUnknownId:
+      return checks::Reason::kUnknownRobot;
+    case PeerVerdict::kNonFinite:
+      return checks::Reason::kNonFinite;
+    case PeerVerdict::kStaleSeq:
+      return checks::Reason::kOldSequence;
+    case PeerVerdict::kStaleIncarnation:
+      return checks::Reason::kStaleIncarnation;
+    default:
+      return checks::Reason::kWrongSender;  // kSelf: another participant speaking for this robot
+  }
 }
 
 class AgentNode {
@@ -63,13 +79,15 @@ class AgentNode {
         state_writer_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         command_writer_(participant_, dds::kCommandTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
-                      [this](const msg::RobotState& m, const dds::fdds::SampleInfo&) { on_state(m); }),
+                      [this](const msg::RobotState& m, const dds::fdds::SampleInfo& i) {
+                        if (!participant_.wrote(i)) on_state(m, dds::sender_of(i));  // not our own
+                      }),
         odometry_reader_(participant_, dds::robot_topic(dds::kOdometryTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
-                         [this](const msg::Odometry& m, const dds::fdds::SampleInfo&) { on_odometry(m); }),
+                         [this](const msg::Odometry& m, const dds::fdds::SampleInfo& i) { on_odometry(m, dds::sender_of(i)); }),
         scan_reader_(participant_, dds::robot_topic(dds::kScanTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
-                     [this](const msg::RangeScan& m, const dds::fdds::SampleInfo&) { on_scan(m); }),
+                     [this](const msg::RangeScan& m, const dds::fdds::SampleInfo& i) { on_scan(m, dds::sender_of(i)); }),
         status_reader_(participant_, dds::kWorldStatusTopic, "lockstep_reader",
-                       [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo&) { on_status(m); }) {
+                       [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo& i) { on_status(m, dds::sender_of(i)); }) {
   }
 
   int run(const std::atomic<bool>& stop) {
@@ -78,50 +96,89 @@ class AgentNode {
       report_links(true);  // the world waits for it before its summary
       if (!links_writer_->wait_for_acknowledgments(1.0)) spdlog::warn("the world did not acknowledge the final link report");
     }
+    rejected_.final_report(report_step_);
     return rc;
   }
 
  private:
   double now_s() const { return std::chrono::duration<double>(Clock::now() - epoch_).count(); }
 
-  void on_state(const msg::RobotState& m) {
+  // Every sample is checked before anything uses it (common/sample_check.h): its content, then
+  // its sender (a robot's state from that robot's participant, sensors and status from the
+  // world's), then against what this robot knows and holds. What fails is dropped and counted.
+  void on_state(const msg::RobotState& m, const checks::Sender& sender) {
     const dds::StateMessage s = dds::from_wire(m);
-    if (s.robot_id == id_) return;  // our own samples come back to us
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::optional<checks::Reason> refused =
+        checks::check_state(envelope_, s.robot_id, s.header.step, s.body.position, s.body.velocity, s.kappa, s.leader);
+    if (!refused && !sender.is_robot(s.robot_id)) refused = checks::Reason::kWrongSender;
+    if (!refused) {
+      refused = checks::check_step(
+          checks::peer_state_window(world_step_, lockstep_, scenario_.step_s, forget_after_s_), s.header.step);
+    }
+    if (refused) {
+      rejected_.refuse(sender, *refused, "state");
+      return;
+    }
     const PeerSample sample{s.robot_id,         s.header.incarnation, s.header.seq,
                             s.header.step,      s.header.stamp_ns,    s.body.position,
                             s.body.velocity,    s.mode,               s.kappa,
                             s.leader};
-    std::lock_guard<std::mutex> lock(mutex_);
     const bool known = peers_.latest(s.robot_id) != nullptr;
     const PeerVerdict verdict = peers_.update(sample, now_s());
     if (verdict == PeerVerdict::kNewIncarnation && known) {
       spdlog::info("peer {} restarted: a new incarnation from step {}", s.robot_id, s.header.step);
     }
-    if (accepted(verdict)) changed_.notify_all();
+    if (accepted(verdict)) {
+      changed_.notify_all();
+    } else {
+      rejected_.refuse(sender, refusal_reason(verdict), "state");
+    }
   }
-  void on_odometry(const msg::Odometry& m) {
+  void on_odometry(const msg::Odometry& m, const checks::Sender& sender) {
     const dds::OdometryMessage o = dds::from_wire(m);
-    if (o.robot_id != id_ || !dds::finite(o.body)) return;
+    std::optional<checks::Reason> refused =
+        checks::check_odometry(envelope_, o.robot_id, o.header.step, o.body.position, o.body.velocity);
+    if (!refused && o.robot_id != id_) refused = checks::Reason::kUnknownRobot;  // not for this robot
+    if (!refused && !sender.is_world()) refused = checks::Reason::kWrongSender;
     std::lock_guard<std::mutex> lock(mutex_);
-    if (odometry_ && o.header.step < odometry_->step) return;
+    if (!refused && odometry_ && o.header.step < odometry_->step) refused = checks::Reason::kPastStep;
+    if (refused) {
+      rejected_.refuse(sender, *refused, "odometry");
+      return;
+    }
     odometry_ = Odometry{o.header.step, o.body};
+    world_step_ = std::max(world_step_, o.header.step);
     sim_time_s_->store(static_cast<double>(o.header.step) * scenario_.step_s);
     ++odometry_count_;
     changed_.notify_all();
   }
-  void on_scan(const msg::RangeScan& m) {
+  void on_scan(const msg::RangeScan& m, const checks::Sender& sender) {
     dds::ScanMessage s = dds::from_wire(m);
-    if (s.robot_id != id_) return;
+    std::optional<checks::Reason> refused = checks::check_scan(envelope_, s.robot_id, s.header.step, s.range_m);
+    if (!refused && s.robot_id != id_) refused = checks::Reason::kUnknownRobot;
+    if (!refused && !sender.is_world()) refused = checks::Reason::kWrongSender;
     std::lock_guard<std::mutex> lock(mutex_);
-    if (scan_ && s.header.step < scan_->step) return;
+    if (!refused && scan_ && s.header.step < scan_->step) refused = checks::Reason::kPastStep;
+    if (refused) {
+      rejected_.refuse(sender, *refused, "scan");
+      return;
+    }
     scan_ = Scan{s.header.step, std::move(s.points), std::move(s.robot_points)};
     changed_.notify_all();
   }
-  void on_status(const msg::WorldStatus& m) {
+  void on_status(const msg::WorldStatus& m, const checks::Sender& sender) {
     const dds::StatusMessage s = dds::from_wire(m);
+    std::optional<checks::Reason> refused = checks::check_status(envelope_, s.header.step);
+    if (!refused && !sender.is_world()) refused = checks::Reason::kWrongSender;
+    if (refused) {
+      rejected_.refuse(sender, *refused, "world status");
+      return;
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     if (s.phase == dds::WorldPhase::kEnded) ended_ = true;
     world_lost_ = s.lost_robots;
+    world_step_ = std::max(world_step_, s.header.step);
     changed_.notify_all();
   }
 
@@ -204,7 +261,7 @@ class AgentNode {
       last_ = d;
       publish_command(step, d);
       report_step_ = step;
-      maybe_report_links();
+      maybe_report();
       if (schedule_.predicts_next_state()) {
         // Robots after us wait for our step k+1 state: the world will integrate exactly this.
         integrate(body, d.acceleration, scenario_.step_s, limits);
@@ -271,7 +328,7 @@ class AgentNode {
         if (!may_command()) return state;
         command(loop);
         report_step_ = loop.body_step;
-        maybe_report_links();
+        maybe_report();
         return RealtimeState::kRunning;
       }
       case RealtimeEvent::kRepeatedStep:
@@ -286,7 +343,7 @@ class AgentNode {
     }
     if (loop.have_state) publish_state(loop.body_step, loop.body);  // keep peers and monitors informed
     report_step_ = loop.body_step;
-    maybe_report_links();
+    maybe_report();
     return world_silent(loop) ? RealtimeState::kWorldLost : state;
   }
 
@@ -392,7 +449,9 @@ class AgentNode {
 
   // Under network faults: what this robot's incoming links delivered and how old its newest
   // state of each peer is, twice a second (erc/links), for the world's summary and the monitor.
-  void maybe_report_links() {
+  // And the samples it refused, when that changed (erc/rejected).
+  void maybe_report() {
+    rejected_.maybe_report(report_step_);
     if (!reporting_links() || Clock::now() - last_report_ < std::chrono::milliseconds(500)) return;
     report_links(false);
   }
@@ -462,9 +521,11 @@ class AgentNode {
   // has passed it.
   PeerInbox inbox_;
   PeerTable heard_;
-  std::map<int, std::int64_t> fed_step_;
-  std::set<int> stale_peers_;  // realtime: peers whose newest state is well behind  // by peer: the step of the last state put in the inbox
+  std::map<int, std::int64_t> fed_step_;  // by peer: the step of the last state put in the inbox
+  std::set<int> stale_peers_;  // realtime: peers whose newest state is well behind
   double forget_after_s_;
+  checks::Envelope envelope_ = checks::Envelope::of(scenario_);
+  std::int64_t world_step_ = 0;  // the newest step the world has told this robot of (odometry, status)
   // Realtime with network faults: the fault transport's model of this robot's incoming links,
   // on the run's simulated time (the newest odometry's).
   std::shared_ptr<std::atomic<double>> sim_time_s_ = std::make_shared<std::atomic<double>>(0.0);
@@ -490,6 +551,7 @@ class AgentNode {
   dds::HeaderStamper links_stamper_{incarnation_};
   Clock::time_point last_report_{};
   std::int64_t report_step_ = 0;
+  dds::RejectedReporter rejected_{participant_, id_, incarnation_};
   // Readers last: their callbacks use everything above.
   dds::Reader<msg::RobotState, msg::RobotStatePubSubType> state_reader_;
   dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_reader_;
@@ -498,7 +560,7 @@ class AgentNode {
   std::unique_ptr<dds::LiveFaultReceiver> live_faults_ =
       lockstep_ ? nullptr
                 : std::make_unique<dds::LiveFaultReceiver>(
-                      participant_, scenario_, id_, incarnation_, link_faults_,
+                      participant_, scenario_, id_, incarnation_, link_faults_, rejected_,
                       [this](const dds::LiveFaultChange& c) { on_live_faults(c); });
 };
 

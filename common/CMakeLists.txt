@@ -11,6 +11,7 @@ add_library(erc_core STATIC
   process_faults.cpp
   process_signals.cpp
   participant_ids.cpp
+  sample_check.cpp
   hosts.cpp
   log.cpp)
 add_library(erc::core ALIAS erc_core)

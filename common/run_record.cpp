@@ -135,6 +135,15 @@ Json to_value(const RunSummary& s) {
     e["partitioned"] = l.counts.partitioned;
     j["links"].push_back(e);
   }
+  if (!s.rejected.empty()) j["rejected"] = Json::array();
+  for (const RejectedSummary& r : s.rejected) {
+    Json e;
+    e["receiver"] = endpoint_value(r.receiver);
+    e["sender"] = r.sender;
+    e["reason"] = r.reason;
+    e["count"] = r.count;
+    j["rejected"].push_back(e);
+  }
   return j;
 }
 
@@ -396,6 +405,14 @@ RunSummary from_json(const std::string& text, const std::string& source) {
       s.links.push_back(l);
     }
   }
+  if (f.has("rejected")) {
+    const nlohmann::json& rejected = f.at("rejected", "a list of refused samples");
+    if (!rejected.is_array()) f.fail("rejected", "a list of refused samples", rejected);
+    for (std::size_t i = 0; i < rejected.size(); ++i) {
+      const Fields e = f.object("rejected", i);
+      s.rejected.push_back({e.endpoint("receiver"), e.text("sender"), e.text("reason"), e.unsigned_integer("count")});
+    }
+  }
   return s;
 }
 
@@ -446,6 +463,17 @@ std::string format_result_table(const RunSummary& s) {
     };
     if (robots.sent > 0) row("robot-robot messages", line(robots));
     if (world.sent > 0) row("world-robot messages", line(world));
+  }
+  if (!s.rejected.empty()) {
+    std::uint64_t n = 0;
+    std::map<std::string, std::uint64_t> by_reason;
+    for (const RejectedSummary& r : s.rejected) {
+      n += r.count;
+      by_reason[r.reason] += r.count;
+    }
+    std::string reasons;
+    for (const auto& [reason, count] : by_reason) reasons += (reasons.empty() ? "" : ", ") + reason + " " + std::to_string(count);
+    row("refused samples", std::to_string(n) + " (" + reasons + ")");
   }
   if (!s.faults.empty()) row("fault events", std::to_string(s.faults.size()) + " (faults.csv)");
   row("collisions", std::to_string(s.collisions.size()));

@@ -81,6 +81,16 @@ struct LinkSummary {
   faults::LinkCounts counts;
 };
 
+// Samples one receiver (a robot id, or faults::kWorld) refused from one sender, for one reason
+// (common/sample_check.h names the reasons).
+struct RejectedSummary {
+  int receiver = 0;
+  std::string sender;
+  std::string reason;
+  std::uint64_t count = 0;
+  bool operator==(const RejectedSummary&) const = default;
+};
+
 // Per-link counts (common/fault_model.h, keyed by (from, to)) as summary rows, sorted by link.
 std::vector<LinkSummary> link_summaries(const std::map<std::pair<int, int>, faults::LinkCounts>& counts);
 
@@ -129,6 +139,9 @@ struct RunSummary {
   // Per directed link with traffic under a fault model, sorted by (from, to); empty in a run
   // without network faults.
   std::vector<LinkSummary> links;
+  // What the world and the agents refused before it reached them, sorted by receiver, sender and
+  // reason (summary.json has `rejected` only when it is not empty).
+  std::vector<RejectedSummary> rejected;
 };
 
 // steps.csv: robot,step,t,px,py,pz,vx,vy,vz,ux,uy,uz,mode,kappa,leader (mode: formation,

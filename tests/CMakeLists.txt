@@ -5,7 +5,7 @@ include(GoogleTest)
 # tested by the integration tests).
 file(GLOB_RECURSE UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(unit_tests ${UNIT_TEST_SOURCES})
-target_link_libraries(unit_tests PRIVATE erc::runner erc::monitor_core erc::experiment_core erc::launch_core erc::fault_core erc::dds
+target_link_libraries(unit_tests PRIVATE erc::runner erc::rogue_core erc::monitor_core erc::experiment_core erc::launch_core erc::fault_core erc::dds
                       GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE ERC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
@@ -67,3 +67,5 @@ set_tests_properties(integration.hosts_cut PROPERTIES SKIP_RETURN_CODE 77 RUN_SE
 # 26 processes on the machine's cores: alone.
 erc_integration_test(scale_25)
 set_tests_properties(integration.scale_25 PROPERTIES RUN_SERIAL TRUE)
+# Two rogue participants against a paced lockstep swarm (about 20 s, light on the cores).
+erc_integration_test(rogue)

@@ -57,3 +57,10 @@ add_library(erc::fault_core ALIAS erc_fault_core)
 target_link_libraries(erc_fault_core PUBLIC erc::core)
 add_executable(erc-fault fault/erc_fault.cpp)
 target_link_libraries(erc-fault PRIVATE erc::fault_core erc::dds CLI11::CLI11)
+
+# erc-rogue: forged and broken samples into a running swarm, for the receivers' checks (a test tool).
+add_library(erc_rogue_core STATIC rogue/attacks.cpp)
+add_library(erc::rogue_core ALIAS erc_rogue_core)
+target_link_libraries(erc_rogue_core PUBLIC erc::core)
+add_executable(erc-rogue rogue/erc_rogue.cpp)
+target_link_libraries(erc-rogue PRIVATE erc::rogue_core erc::dds CLI11::CLI11)

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <tuple>
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -15,6 +16,7 @@
 #include "common/dds/dds_node.h"
 #include "common/dds/fault_transport.h"
 #include "common/dds/live_faults.h"
+#include "common/dds/rejected_reports.h"
 #include "common/hosts.h"
 #include "common/process_faults.h"
 #include "common/process_signals.h"
@@ -44,6 +46,7 @@ struct CommandInbox {
     Clock::time_point received;
     std::int64_t received_at_step = 0;  // the world's step then
     std::uint64_t incarnation = 0;      // of the agent that sent it
+    std::uint64_t seq = 0;
   };
   std::map<int, Latest> latest;  // by robot id
   std::int64_t world_step = 0;   // the world's current step, for received_at_step
@@ -69,9 +72,7 @@ class WorldNode {
         participant_(options.domain_id, options.profiles_file, "erc-world", with_discovery(swarm_place(scenario, options.hosts_file, std::nullopt), options.discovery,
                                                   options.hosts_file, options.domain_id), "erc_loopback",
                      link_faults_),
-        status_(participant_, dds::kWorldStatusTopic, "control_writer"),
-        commands_(participant_, dds::kCommandTopic, reader_profile(),
-                  [this](const Command& c, const dds::fdds::SampleInfo&) { on_command(c); }) {
+        status_(participant_, dds::kWorldStatusTopic, "control_writer") {
     lost_at_.resize(world_.robot_count());
     for (int i = 0; i < world_.robot_count(); ++i) {
       index_of_id_[scenario.robots[i].id] = i;
@@ -113,6 +114,8 @@ class WorldNode {
     }
     std::stable_sort(summary.faults.begin(), summary.faults.end(),
                      [](const faults::FaultEvent& a, const faults::FaultEvent& b) { return a.t_s < b.t_s; });
+    summary.rejected = collect_rejected();
+    rejected_.final_report(world_.step());
     if (recorder) recorder->finish(summary);
     if (!options_.summary_path.empty()) write_file_atomically(options_.summary_path, to_json(summary));
     // Say it again while the agents and best-effort monitors read it, before the participant
@@ -164,12 +167,60 @@ class WorldNode {
     carry_out_on_self(ProcessAction::kKill, 0.0, {});
   }
 
-  void on_links(const msg::LinkReport& wire) {
+  // An agent's report (erc/links, erc/rejected) comes from the robot it is about; what fails is
+  // counted, and false is returned.
+  bool report_passes(int receiver, std::int64_t step, const checks::Sender& sender, const char* what) {
+    std::optional<checks::Reason> refused =
+        envelope_.has_robot(receiver) ? checks::check_status(envelope_, step) : checks::Reason::kUnknownRobot;
+    if (!refused && !sender.is_robot(receiver)) refused = checks::Reason::kWrongSender;
+    if (refused) rejected_.refuse(sender, *refused, what);
+    return !refused;
+  }
+
+  void on_links(const msg::LinkReport& wire, const checks::Sender& sender) {
     const dds::LinkReportMessage r = dds::from_wire(wire);
-    if (!index_of_id_.count(r.receiver)) return;
+    if (!report_passes(r.receiver, r.header.step, sender, "link report")) return;
     std::lock_guard<std::mutex> lock(inbox_.mutex);
     link_reports_[{r.receiver, r.header.incarnation}] = r;
     inbox_.changed.notify_all();
+  }
+
+  void on_rejected(const msg::RejectedReport& wire, const checks::Sender& sender) {
+    const dds::RejectedReportMessage r = dds::from_wire(wire);
+    if (r.receiver == faults::kWorld && sender.is_world()) return;  // its own, on the same topic
+    if (!report_passes(r.receiver, r.header.step, sender, "report of refused samples")) return;
+    std::lock_guard<std::mutex> lock(inbox_.mutex);
+    rejected_reports_[{r.receiver, r.header.incarnation}] = r;
+    inbox_.changed.notify_all();
+  }
+
+  // What every participant refused: the world's own counts and each agent incarnation's last
+  // report. An agent that has refused anything sends a final report when it sees the run end;
+  // the world waits a second for those.
+  std::vector<RejectedSummary> collect_rejected() {
+    std::map<std::tuple<int, std::string, checks::Reason>, std::uint64_t> sum;
+    for (const checks::Rejections::Row& row : rejected_.counts().rows()) sum[{faults::kWorld, row.sender, row.reason}] += row.count;
+    {
+      std::unique_lock<std::mutex> lock(inbox_.mutex);
+      const auto all_final = [&] {
+        for (const auto& [key, report] : rejected_reports_) {
+          const int i = scenario_.index_of(key.first);
+          if (!report.final && !world_.lost(i)) return false;
+        }
+        return true;
+      };
+      if (!inbox_.changed.wait_for(lock, std::chrono::seconds(1), all_final)) {
+        spdlog::warn("not every agent's final report of refused samples came within 1 s: the summary's counts are short");
+      }
+      for (const auto& [key, report] : rejected_reports_) {
+        for (const dds::RejectedCountEntry& e : report.counts) sum[{report.receiver, e.sender, e.reason}] += e.count;
+      }
+    }
+    std::vector<RejectedSummary> out;
+    for (const auto& [key, count] : sum) {
+      out.push_back({std::get<0>(key), std::get<1>(key), checks::reason_name(std::get<2>(key)), count});
+    }
+    return out;
   }
 
   // Every link's counts: each agent's last report of each of its incarnations (a restarted agent
@@ -205,18 +256,32 @@ class WorldNode {
     return link_summaries(sum);
   }
 
-  void on_command(const Command& wire) {
+  // A command is checked before the world keeps it (common/sample_check.h): its content, its
+  // sender (robot k's command from robot k's participant), a step whose sensors are out, then
+  // against the robot's newest command. What fails is dropped and counted.
+  void on_command(const Command& wire, const checks::Sender& sender) {
     const dds::CommandMessage c = dds::from_wire(wire);
-    if (!index_of_id_.count(c.robot_id) || !c.acceleration.allFinite()) return;
-    std::lock_guard<std::mutex> lock(inbox_.mutex);
+    std::optional<checks::Reason> refused =
+        checks::check_command(envelope_, c.robot_id, c.header.step, c.acceleration, c.kappa, c.leader);
+    if (!refused && !sender.is_robot(c.robot_id)) refused = checks::Reason::kWrongSender;
+    if (!refused && c.header.step > sensors_step_.load()) refused = checks::Reason::kFutureStep;
+    std::unique_lock<std::mutex> lock(inbox_.mutex);
     CommandInbox::Latest& l = inbox_.latest[c.robot_id];
-    if (c.header.step < l.step) return;  // a late duplicate
+    if (!refused && c.header.step < l.step) refused = checks::Reason::kPastStep;  // late, or an old agent's
+    if (!refused && c.header.incarnation == l.incarnation && c.header.seq <= l.seq) refused = checks::Reason::kOldSequence;
+    if (refused) {
+      if (l.step < 0) inbox_.latest.erase(c.robot_id);  // nothing was ever taken from this robot
+      lock.unlock();
+      rejected_.refuse(sender, *refused, "command");
+      return;
+    }
     if (l.incarnation != 0 && c.header.incarnation != l.incarnation) {
       const double t = sim_time_s_.load();
       spdlog::info("robot {} has a new agent at t = {:.2f} s (incarnation {:016x})", c.robot_id, t, c.header.incarnation);
       node_events_.push_back({t, "robot " + std::to_string(c.robot_id) + " has a new agent (a new incarnation)"});
     }
     l.incarnation = c.header.incarnation;
+    l.seq = c.header.seq;
     l.step = c.header.step;
     l.input = ControlInput{c.acceleration, c.mode, c.kappa, c.leader};
     l.received = Clock::now();
@@ -226,6 +291,7 @@ class WorldNode {
 
   void publish_sensors() {
     const std::int64_t step = world_.step();
+    sensors_step_.store(step);  // before the sensors go out: an agent may answer at once
     for (int i = 0; i < world_.robot_count(); ++i) {
       const int id = scenario_.robots[i].id;
       SensorScan sensed = world_.scan(i);
@@ -276,6 +342,7 @@ class WorldNode {
   }
 
   void progress(bool final = false) {
+    rejected_.maybe_report(world_.step());
     if (options_.quiet) return;
     static const bool tty = isatty(STDERR_FILENO) != 0;
     const auto now = Clock::now();
@@ -299,13 +366,14 @@ class WorldNode {
   }
 
   // Agents that never sent their first command: the start failed.
+  // The reason names every missing robot (a fixed buffer once cut "(start-up)" off a long list,
+  // and scripts look for it); start-up time is then the time waited.
   void end_startup(const std::vector<int>& missing) {
-    const std::string ids = yaml::join(missing);
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "robot%s %s sent no command for step %ld within %.1f s (start-up)",
-                  missing.size() > 1 ? "s" : "", ids.c_str(), static_cast<long>(world_.step()),
-                  scenario_.run.startup_timeout_s);
-    world_.finish(Outcome::kAgentLost, buf, missing);
+    started_ = Clock::now();
+    char tail[96];
+    std::snprintf(tail, sizeof tail, " sent no command for step %ld within %.1f s (start-up)",
+                  static_cast<long>(world_.step()), scenario_.run.startup_timeout_s);
+    world_.finish(Outcome::kAgentLost, (missing.size() > 1 ? "robots " : "robot ") + yaml::join(missing) + tail, missing);
   }
 
   // Loss and return as this node sees them: lost when nothing came for run.agent_timeout_s of
@@ -504,13 +572,17 @@ class WorldNode {
   CommandInbox inbox_;
   std::map<int, int> index_of_id_;
   std::map<std::pair<int, std::uint64_t>, dds::LinkReportMessage> link_reports_;  // by (robot, incarnation)
-  dds::Reader<Command, CommandPubSubType> commands_;  // last: callbacks use the members above
+  checks::Envelope envelope_ = checks::Envelope::of(scenario_);
+  std::atomic<std::int64_t> sensors_step_{0};  // the newest step whose sensors went out
+  dds::RejectedReporter rejected_{participant_, faults::kWorld, incarnation_};
+  // Every robot's refused samples as it last reported them, by (robot, incarnation).
+  std::map<std::pair<int, std::uint64_t>, dds::RejectedReportMessage> rejected_reports_;
   std::unique_ptr<dds::Reader<msg::LinkReport, msg::LinkReportPubSubType>> links_ =
       scenario_.faults.network.empty() && scenario_.run.clock == ClockMode::kLockstep
           ? nullptr
           : std::make_unique<dds::Reader<msg::LinkReport, msg::LinkReportPubSubType>>(
                 participant_, dds::kLinksTopic, "lockstep_reader",
-                [this](const msg::LinkReport& m, const dds::fdds::SampleInfo&) { on_links(m); });
+                [this](const msg::LinkReport& m, const dds::fdds::SampleInfo& i) { on_links(m, dds::sender_of(i)); });
   // Realtime: erc-fault's changes and agents that came back as new incarnations, at the world's
   // time (under inbox_.mutex).
   std::vector<faults::FaultEvent> node_events_;
@@ -523,7 +595,7 @@ class WorldNode {
   std::unique_ptr<dds::LiveFaultReceiver> live_faults_ =
       scenario_.run.clock == ClockMode::kLockstep
           ? nullptr
-          : std::make_unique<dds::LiveFaultReceiver>(participant_, scenario_, faults::kWorld, incarnation_, link_faults_,
+          : std::make_unique<dds::LiveFaultReceiver>(participant_, scenario_, faults::kWorld, incarnation_, link_faults_, rejected_,
                                                      [this](const dds::LiveFaultChange& c) { on_live_faults(c); });
   std::vector<Clock::time_point> lost_at_;  // by robot index: when the node declared it lost
   Clock::time_point last_progress_{};
@@ -531,6 +603,13 @@ class WorldNode {
   Clock::time_point last_status_{};
   std::size_t collisions_published_ = 0;  // every agent's first command in
   long commands_applied_ = 0, commands_late_ = 0, ticks_overrun_ = 0, robots_braked_ = 0;  // realtime statistics
+  // Readers last: their callbacks use everything above.
+  dds::Reader<Command, CommandPubSubType> commands_{
+      participant_, dds::kCommandTopic, reader_profile(),
+      [this](const Command& c, const dds::fdds::SampleInfo& i) { on_command(c, dds::sender_of(i)); }};
+  dds::Reader<msg::RejectedReport, msg::RejectedReportPubSubType> rejected_reader_{
+      participant_, dds::kRejectedTopic, "lockstep_reader",
+      [this](const msg::RejectedReport& m, const dds::fdds::SampleInfo& i) { on_rejected(m, dds::sender_of(i)); }};
 };
 
 }  // namespace

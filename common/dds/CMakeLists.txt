@@ -4,6 +4,7 @@ add_library(erc_dds STATIC
   dds_node.cpp
   wire.cpp
   fault_transport.cpp
-  live_faults.cpp)
+  live_faults.cpp
+  rejected_reports.cpp)
 add_library(erc::dds ALIAS erc_dds)
 target_link_libraries(erc_dds PUBLIC erc::core erc::msgs fastrtps)

@@ -83,6 +83,10 @@ class Participant {
   fdds::Publisher* publisher() const { return publisher_; }
   fdds::Subscriber* subscriber() const { return subscriber_; }
   fdds::DomainParticipant* get() const { return participant_; }
+  // Whether this participant wrote a received sample (its own come back to its readers).
+  bool wrote(const fdds::SampleInfo& info) const {
+    return info.sample_identity.writer_guid().guidPrefix == participant_->guid().guidPrefix;
+  }
 
  private:
   fdds::Topic* topic_impl(const std::string& name, fdds::TypeSupport& type);

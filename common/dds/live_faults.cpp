@@ -6,14 +6,21 @@ namespace erc::dds {
 
 LiveFaultReceiver::LiveFaultReceiver(Participant& participant, const Scenario& scenario, int self,
                                      std::uint64_t incarnation, std::shared_ptr<LinkFaults> link_faults,
-                                     std::function<void(const LiveFaultChange&)> on_change)
+                                     RejectedReporter& rejected, std::function<void(const LiveFaultChange&)> on_change)
     : scenario_(scenario),
       self_(self),
       incarnation_(incarnation),
       link_faults_(std::move(link_faults)),
+      rejected_(rejected),
       on_change_(std::move(on_change)),
-      reader_(participant, kFaultControlTopic, "lockstep_reader",
-              [this](const msg::FaultControl& m, const fdds::SampleInfo&) { on_control(from_wire(m)); }) {}
+      reader_(participant, kFaultControlTopic, "lockstep_reader", [this](const msg::FaultControl& m, const fdds::SampleInfo& i) {
+        const checks::Sender sender = sender_of(i);
+        if (sender.is_world() || (sender.identity && sender.identity->role == ids::Role::kTool)) {
+          on_control(from_wire(m));
+        } else {
+          rejected_.refuse(sender, checks::Reason::kWrongSender, "live fault change");
+        }
+      }) {}
 
 bool LiveFaultReceiver::changed() const {
   std::lock_guard<std::mutex> lock(mutex_);

@@ -11,6 +11,7 @@
 
 #include "common/dds/dds_node.h"
 #include "common/dds/fault_transport.h"
+#include "common/dds/rejected_reports.h"
 #include "common/dds/wire.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -29,9 +30,12 @@ struct LiveFaultChange {
 class LiveFaultReceiver {
  public:
   // self: faults::kWorld or a robot id; link_faults: this participant's fault transport model.
-  // on_change runs on a DDS thread after the network faults are applied.
+  // on_change runs on a DDS thread after the network faults are applied. Live faults are taken
+  // only from erc-fault (a tool) or the world, which repeats them; others are counted in
+  // `rejected`.
   LiveFaultReceiver(Participant& participant, const Scenario& scenario, int self, std::uint64_t incarnation,
-                    std::shared_ptr<LinkFaults> link_faults, std::function<void(const LiveFaultChange&)> on_change);
+                    std::shared_ptr<LinkFaults> link_faults, RejectedReporter& rejected,
+                    std::function<void(const LiveFaultChange&)> on_change);
 
   // Whether any revision has been applied (then the run reports its links).
   bool changed() const;
@@ -43,6 +47,7 @@ class LiveFaultReceiver {
   const int self_;
   const std::uint64_t incarnation_;
   const std::shared_ptr<LinkFaults> link_faults_;
+  RejectedReporter& rejected_;
   const std::function<void(const LiveFaultChange&)> on_change_;
   mutable std::mutex mutex_;
   std::uint32_t revision_ = 0;

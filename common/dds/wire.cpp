@@ -279,6 +279,38 @@ LinkReportMessage from_wire(const msg::LinkReport& m) {
   return out;
 }
 
+msg::RejectedReport to_wire(const RejectedReportMessage& m) {
+  msg::RejectedReport out;
+  out.receiver(m.receiver);
+  out.header(header_to_wire(m.header));
+  out.final_report(m.final);
+  for (const RejectedCountEntry& e : m.counts) {
+    if (out.counts().size() == 64) break;
+    msg::RejectedCount c;
+    c.sender(e.sender.substr(0, 64));
+    c.reason(static_cast<std::uint8_t>(e.reason));
+    c.count(e.count);
+    out.counts().push_back(c);
+  }
+  return out;
+}
+
+RejectedReportMessage from_wire(const msg::RejectedReport& m) {
+  RejectedReportMessage out;
+  out.receiver = m.receiver();
+  out.header = header_from_wire(m.header());
+  out.final = m.final_report();
+  for (const msg::RejectedCount& c : m.counts()) {
+    if (c.reason() >= checks::kReasonCount) continue;
+    RejectedCountEntry e;
+    e.sender = c.sender();
+    e.reason = static_cast<checks::Reason>(c.reason());
+    e.count = c.count();
+    out.counts.push_back(e);
+  }
+  return out;
+}
+
 msg::FaultControl to_wire(const FaultControlMessage& m) {
   msg::FaultControl out;
   out.header(header_to_wire(m.header));

@@ -11,6 +11,7 @@
 #include "common/geometry.h"
 #include "common/run_record.h"
 #include "common/process_faults.h"
+#include "common/sample_check.h"
 #include "common/scenario.h"
 #include "idl/erc_msgs.h"
 
@@ -99,6 +100,21 @@ struct LinkReportMessage {
   std::vector<LinkEntry> links;  // at most 256 go on the wire
 };
 
+// erc/rejected
+inline constexpr const char* kRejectedTopic = "erc/rejected";
+struct RejectedCountEntry {
+  std::string sender;  // cut to 64 characters on the wire
+  checks::Reason reason = checks::Reason::kUnknownRobot;
+  std::uint64_t count = 0;
+  bool operator==(const RejectedCountEntry&) const = default;
+};
+struct RejectedReportMessage {
+  int receiver = 0;  // robot id or faults::kWorld
+  Header header;
+  bool final = false;
+  std::vector<RejectedCountEntry> counts;  // at most 64 go on the wire
+};
+
 // erc/fault_control (erc-fault's live faults, as a whole; the highest revision counts)
 inline constexpr const char* kFaultControlTopic = "erc/fault_control";
 using LiveProcessCommand = ProcessCommand;
@@ -127,6 +143,7 @@ msg::RangeScan to_wire(const ScanMessage& m);
 msg::Command to_wire(const CommandMessage& m);
 msg::WorldStatus to_wire(const StatusMessage& m);
 msg::LinkReport to_wire(const LinkReportMessage& m);
+msg::RejectedReport to_wire(const RejectedReportMessage& m);
 // Throws std::length_error when network_yaml does not fit the wire.
 msg::FaultControl to_wire(const FaultControlMessage& m);
 
@@ -137,6 +154,8 @@ ScanMessage from_wire(const msg::RangeScan& m);
 CommandMessage from_wire(const msg::Command& m);
 StatusMessage from_wire(const msg::WorldStatus& m);
 LinkReportMessage from_wire(const msg::LinkReport& m);
+// Counts of a reason this build does not know are dropped.
+RejectedReportMessage from_wire(const msg::RejectedReport& m);
 // Unknown process actions are dropped.
 FaultControlMessage from_wire(const msg::FaultControl& m);
 

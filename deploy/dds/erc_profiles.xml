@@ -213,6 +213,51 @@
       </times>
     </data_writer>
 
+    <!-- erc-rogue (a test tool): every forged sample must reach every reader, so that the
+         receivers' counts of refused samples can be compared with what was sent. Keeps all
+         until acknowledged, repaired within 10 ms; TRANSIENT_LOCAL, as the lockstep readers
+         match no writer that offers less. -->
+    <data_writer profile_name="rogue_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <!-- Fast DDS wants max_samples >= max_instances * max_samples_per_instance: a rogue
+             speaks for at most 8 robot ids per topic. -->
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>8</max_instances>
+          <max_samples_per_instance>512</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time>
+            <sec>5</sec>
+          </max_blocking_time>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <nanosec>10000000</nanosec>
+        </heartbeatPeriod>
+        <nackResponseDelay>
+          <sec>0</sec>
+        </nackResponseDelay>
+        <nackSupressionDuration>
+          <sec>0</sec>
+        </nackSupressionDuration>
+      </times>
+    </data_writer>
+
     <data_reader profile_name="lockstep_reader">
       <topic>
         <historyQos>

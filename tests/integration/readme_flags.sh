@@ -13,6 +13,7 @@ declare -A help_of=(
   [erc-sim]="$ERC_BUILD/tools/erc-sim --help"
   [erc-fake-swarm]="$ERC_BUILD/tools/erc-fake-swarm --help"
   [erc-discovery]="$ERC_BUILD/tools/erc-discovery --help"
+  [erc-rogue]="$ERC_BUILD/tools/erc-rogue --help"
   [tools/plot/erc_plot.py]="$PY $ERC_TOP/tools/plot/erc_plot.py --help"
 )
 missing=()

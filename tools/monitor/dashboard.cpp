@@ -132,6 +132,18 @@ void Dashboard::render(const Snapshot& s) {
     if (any) attroff(COLOR_PAIR(kTailgatingC) | A_BOLD);
     ++y;
   }
+  // Samples the checks refused (only once there are any): someone sends what must not be used.
+  if (s.refused > 0) {
+    std::vector<std::string> parts;
+    for (const auto& [reason, count] : s.refused_by_reason) parts.push_back(reason + " " + std::to_string(count));
+    std::string text = " refused: " + std::to_string(s.refused) + " samples (" + join_to_width(parts, 200) + ") from ";
+    const std::size_t width = static_cast<std::size_t>(std::max(0, cols - static_cast<int>(text.size())));
+    text += join_to_width(s.refused_senders, width);
+    attron(COLOR_PAIR(kAlarmC) | A_BOLD);
+    mvaddnstr(y, 0, text.c_str(), cols);
+    attroff(COLOR_PAIR(kAlarmC) | A_BOLD);
+    ++y;
+  }
   // Swarm.
   {
     mvprintw(y, 0, " order  polar %.3f  pairwise %.3f  run %.3f  ", s.order_polarization,

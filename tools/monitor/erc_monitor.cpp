@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include <thread>
 
 #include "common/dds/dds_node.h"
+#include "common/dds/rejected_reports.h"
 #include "common/fault_model.h"
 #include "common/hosts.h"
 #include "common/log.h"
@@ -77,6 +79,60 @@ erc::monitor::FaultControlSample to_monitor(const erc::dds::FaultControlMessage&
   return c;
 }
 
+erc::monitor::RefusedSample to_monitor(const erc::dds::RejectedReportMessage& m) {
+  erc::monitor::RefusedSample r{m.receiver, m.header.incarnation, m.header.seq, {}};
+  for (const erc::dds::RejectedCountEntry& e : m.counts) r.counts.push_back({e.sender, erc::checks::reason_name(e.reason), e.count});
+  return r;
+}
+
+// The monitor's checks of what it reads (common/sample_check.h): with a scenario all of them,
+// without one the numbers and the senders; --accept-any-sender leaves the senders out (for
+// erc-fake-swarm, which speaks for every robot and the world from one participant).
+struct MonitorChecks {
+  std::optional<erc::checks::Envelope> envelope;
+  bool any_sender = false;
+  erc::checks::Rejections refused;
+  std::uint64_t reports = 0;  // of the refused counts to the model
+
+  std::optional<erc::checks::Reason> state(const erc::dds::StateMessage& m, const erc::checks::Sender& from) const {
+    if (envelope) {
+      if (auto r = erc::checks::check_state(*envelope, m.robot_id, m.header.step, m.body.position, m.body.velocity,
+                                            m.kappa, m.leader)) {
+        return r;
+      }
+    } else if (!erc::dds::finite(m.body) || !std::isfinite(m.kappa)) {
+      return erc::checks::Reason::kNonFinite;
+    }
+    if (!any_sender && !from.is_robot(m.robot_id)) return erc::checks::Reason::kWrongSender;
+    return std::nullopt;
+  }
+  std::optional<erc::checks::Reason> status(const erc::dds::StatusMessage& m, const erc::checks::Sender& from) const {
+    if (envelope) {
+      if (auto r = erc::checks::check_status(*envelope, m.header.step)) return r;
+    }
+    if (!any_sender && !from.is_world()) return erc::checks::Reason::kWrongSender;
+    return std::nullopt;
+  }
+  // A report (erc/links, erc/rejected) comes from the participant it is about.
+  std::optional<erc::checks::Reason> report(int receiver, const erc::checks::Sender& from) const {
+    if (envelope && receiver != erc::faults::kWorld && !envelope->has_robot(receiver)) return erc::checks::Reason::kUnknownRobot;
+    const bool own = receiver == erc::faults::kWorld ? from.is_world() : from.is_robot(receiver);
+    if (!any_sender && !own) return erc::checks::Reason::kWrongSender;
+    return std::nullopt;
+  }
+  // Live faults come from erc-fault (a tool) or the world, which repeats them for late joiners.
+  std::optional<erc::checks::Reason> fault_control(const erc::checks::Sender& from) const {
+    const bool tool = from.identity && from.identity->role == erc::ids::Role::kTool;
+    if (!any_sender && !tool && !from.is_world()) return erc::checks::Reason::kWrongSender;
+    return std::nullopt;
+  }
+  // Counts a refusal; whether the sample may pass.
+  bool pass(std::optional<erc::checks::Reason> reason, const erc::checks::Sender& from) {
+    if (reason) refused.count(from, *reason);
+    return !reason;
+  }
+};
+
 // What the scenario tells the monitor: the robots to expect, the formation, the fault windows.
 void configure(erc::monitor::MonitorConfig& config, const erc::Scenario& scenario) {
   config.radius_m = scenario.radius_m;
@@ -127,6 +183,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--exit-after-end", exit_after_end_s, "dashboard: leave this many seconds after the run ends");
   app.add_option("--lost-after", lost_after_s, "a robot silent this long is shown as lost")->check(CLI::PositiveNumber);
+  bool accept_any_sender = false;
+  app.add_flag("--accept-any-sender", accept_any_sender,
+               "take states and status from any participant, not only from the one they speak for (for load tests "
+               "with erc-fake-swarm); the numbers are still checked");
   app.add_option("--stale-after", stale_after_s, "a robot silent this long (not yet lost) is shown as stale (default 0.25)")
       ->check(CLI::PositiveNumber);
   CLI::Option* replay_option =
@@ -197,6 +257,9 @@ int main(int argc, char** argv) {
   auto now_s = [&] { return std::chrono::duration<double>(Clock::now() - epoch).count(); };
   std::mutex mutex;
   erc::monitor::MonitorModel model(config);
+  MonitorChecks checks;
+  checks.any_sender = accept_any_sender;
+  if (scenario && !recording) checks.envelope = erc::checks::Envelope::of(*scenario);
   int rc = 0;
   // Live: the monitor's clock, the DDS readers feed the model. Replay: the model's clock is the
   // recording's (simulated s), so ages, rates and staleness read as they did in the run; the
@@ -233,21 +296,28 @@ int main(int argc, char** argv) {
     std::unique_ptr<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>> status;
     std::unique_ptr<erc::dds::Reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>> links;
     std::unique_ptr<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>> fault_control;
+    std::unique_ptr<erc::dds::Reader<erc::msg::RejectedReport, erc::msg::RejectedReportPubSubType>> refused;
     if (!recording) {
       participant = std::make_unique<erc::dds::Participant>(domain, profiles, "erc-monitor",
           erc::with_discovery(erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)),
                               erc::ids::parse_discovery(discovery), hosts_file, domain));
       states = std::make_unique<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>>(
           *participant, erc::dds::kStateTopic, "monitor_reader",
-          [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {
-            const erc::monitor::StateSample s = to_monitor(erc::dds::from_wire(m));
+          [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo& info) {
+            const erc::dds::StateMessage state = erc::dds::from_wire(m);
+            const erc::checks::Sender from = erc::dds::sender_of(info);
+            if (!checks.pass(checks.state(state, from), from)) return;
+            const erc::monitor::StateSample s = to_monitor(state);
             std::lock_guard<std::mutex> lock(mutex);
             model.on_state(s, now_s());
           });
       status = std::make_unique<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>>(
           *participant, erc::dds::kWorldStatusTopic, "monitor_reader",
-          [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo&) {
-            const erc::monitor::StatusSample s = to_monitor(erc::dds::from_wire(m));
+          [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& info) {
+            erc::dds::StatusMessage status_message = erc::dds::from_wire(m);
+            const erc::checks::Sender from = erc::dds::sender_of(info);
+            if (!checks.pass(checks.status(status_message, from), from)) return;
+            const erc::monitor::StatusSample s = to_monitor(std::move(status_message));
             std::lock_guard<std::mutex> lock(mutex);
             model.on_status(s, now_s());
           });
@@ -255,17 +325,32 @@ int main(int argc, char** argv) {
       // gets the newest ones (the profile the world reads erc/links with).
       links = std::make_unique<erc::dds::Reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>>(
           *participant, erc::dds::kLinksTopic, "lockstep_reader",
-          [&](const erc::msg::LinkReport& m, const erc::dds::fdds::SampleInfo&) {
-            const erc::monitor::LinkReportSample r = to_monitor(erc::dds::from_wire(m));
+          [&](const erc::msg::LinkReport& m, const erc::dds::fdds::SampleInfo& info) {
+            const erc::dds::LinkReportMessage report = erc::dds::from_wire(m);
+            const erc::checks::Sender from = erc::dds::sender_of(info);
+            if (!checks.pass(checks.report(report.receiver, from), from)) return;
+            const erc::monitor::LinkReportSample r = to_monitor(report);
             std::lock_guard<std::mutex> lock(mutex);
             model.on_links(r, now_s());
           });
       fault_control = std::make_unique<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>>(
           *participant, erc::dds::kFaultControlTopic, "lockstep_reader",
-          [&](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo&) {
+          [&](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo& info) {
+            const erc::checks::Sender from = erc::dds::sender_of(info);
+            if (!checks.pass(checks.fault_control(from), from)) return;
             const erc::monitor::FaultControlSample c = to_monitor(erc::dds::from_wire(m), robots);
             std::lock_guard<std::mutex> lock(mutex);
             model.on_fault_control(c, now_s());
+          });
+      refused = std::make_unique<erc::dds::Reader<erc::msg::RejectedReport, erc::msg::RejectedReportPubSubType>>(
+          *participant, erc::dds::kRejectedTopic, "lockstep_reader",
+          [&](const erc::msg::RejectedReport& m, const erc::dds::fdds::SampleInfo& info) {
+            const erc::dds::RejectedReportMessage report = erc::dds::from_wire(m);
+            const erc::checks::Sender from = erc::dds::sender_of(info);
+            if (!checks.pass(checks.report(report.receiver, from), from)) return;
+            const erc::monitor::RefusedSample r = to_monitor(report);
+            std::lock_guard<std::mutex> lock(mutex);
+            model.on_refused(r, now_s());
           });
     }
 
@@ -284,6 +369,13 @@ int main(int argc, char** argv) {
       {
         std::lock_guard<std::mutex> lock(mutex);
         advance();
+        if (checks.refused.changed_since_last_look()) {
+          erc::monitor::RefusedSample own{erc::monitor::kThisMonitor, 0, ++checks.reports, {}};
+          for (const erc::checks::Rejections::Row& row : checks.refused.rows()) {
+            own.counts.push_back({row.sender, erc::checks::reason_name(row.reason), row.count});
+          }
+          model.on_refused(own, model_now_s);
+        }
         model.tick(model_now_s);
         snap = model.snapshot(model_now_s);
         seen = model.has_data();

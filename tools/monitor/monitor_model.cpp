@@ -202,6 +202,19 @@ void MonitorModel::on_fault_control(const FaultControlSample& c, double now_s) {
   if (!c.change.empty()) event(now_s, "erc-fault: " + c.change);
 }
 
+// The first refusal of a sender's samples is an event: someone is sending what the checks drop.
+void MonitorModel::on_refused(const RefusedSample& r, double now_s) {
+  RefusedSample& held = refused_[{r.receiver, r.incarnation}];
+  if (held.seq != 0 && r.seq <= held.seq) return;  // older than what is known
+  held = r;
+  for (const RefusedCount& c : r.counts) {
+    if (std::find(refused_senders_.begin(), refused_senders_.end(), c.sender) != refused_senders_.end()) continue;
+    refused_senders_.push_back(c.sender);
+    const std::string by = r.receiver == kThisMonitor ? "this monitor" : faults::endpoint_name(r.receiver);
+    event(now_s, "samples from " + c.sender + " refused (" + by + ": " + c.reason + ")");
+  }
+}
+
 void MonitorModel::tick(double now_s) {
   for (auto& [id, r] : robots_) {
     if (!r.seen) continue;
@@ -295,6 +308,13 @@ Snapshot MonitorModel::snapshot(double now_s) const {
   }
   for (const auto& h : history_) s.order_history.push_back(h.second);
   s.events.assign(events_.begin(), events_.end());
+  for (const auto& [key, r] : refused_) {
+    for (const RefusedCount& c : r.counts) {
+      s.refused += c.count;
+      s.refused_by_reason[c.reason] += c.count;
+    }
+  }
+  s.refused_senders = refused_senders_;
   s.has_faults = !config_.fault_windows.empty() || !config_.fault_events.empty() || live_revision_.has_value();
   s.faults_active = faults_open_at(config_.fault_windows, live_faults_, s.sim_time_s);
   for (const auto& [to, l] : links_) {
@@ -390,7 +410,13 @@ std::string to_json_line(const Snapshot& s, std::uint64_t events_after) {
       << ", \"cut\": " << (l.cut ? "true" : "false") << "}";
     first = false;
   }
-  o << "], \"events\": [";
+  o << "], \"refused\": " << s.refused << ", \"refused_by_reason\": {";
+  first = true;
+  for (const auto& [reason, count] : s.refused_by_reason) {
+    o << (first ? "" : ", ") << json_text(reason) << ": " << count;
+    first = false;
+  }
+  o << "}, \"events\": [";
   first = true;
   for (const Event& e : s.events) {
     if (e.number <= events_after) continue;

@@ -101,6 +101,20 @@ struct FaultControlSample {
   std::vector<faults::Partition> partitions;  // the live ones, as erc-fault set them
 };
 
+// One participant's refused samples as a whole (erc/rejected, or the monitor's own): what its
+// checks dropped before use, by sender and reason (common/sample_check.h).
+inline constexpr int kThisMonitor = -2;  // the receiver of the monitor's own refusals
+struct RefusedCount {
+  std::string sender;
+  std::string reason;
+  std::uint64_t count = 0;
+};
+struct RefusedSample {
+  int receiver = 0;  // robot id, faults::kWorld, or kThisMonitor
+  std::uint64_t incarnation = 0, seq = 0;
+  std::vector<RefusedCount> counts;
+};
+
 struct Snapshot {
   double wall_s = 0.0;
   std::optional<StatusSample> status;
@@ -125,6 +139,11 @@ struct Snapshot {
   bool has_faults = false;
   std::vector<std::string> faults_active;
   std::vector<LinkView> links;        // by (to, from); the world's end is faults::kWorld
+  // Samples refused by every receiver heard from (each incarnation's newest report), in all,
+  // by reason, and the senders refused, in the order first seen.
+  std::uint64_t refused = 0;
+  std::map<std::string, std::uint64_t> refused_by_reason;
+  std::vector<std::string> refused_senders;
 };
 
 class MonitorModel {
@@ -136,6 +155,7 @@ class MonitorModel {
   void on_status(const StatusSample& s, double now_s);
   void on_links(const LinkReportSample& r, double now_s);
   void on_fault_control(const FaultControlSample& c, double now_s);
+  void on_refused(const RefusedSample& r, double now_s);
   // Ages robots out (events for lost ones); call before a snapshot.
   void tick(double now_s);
   Snapshot snapshot(double now_s) const;
@@ -181,6 +201,8 @@ class MonitorModel {
   std::uint64_t events_logged_ = 0;
   std::size_t fault_events_logged_ = 0;
   std::map<int, Links> links_;  // by receiver
+  std::map<std::pair<int, std::uint64_t>, RefusedSample> refused_;  // by (receiver, incarnation)
+  std::vector<std::string> refused_senders_;
   std::optional<std::uint32_t> live_revision_;
   std::vector<LiveFault> live_faults_;
   std::vector<faults::Partition> live_partitions_;

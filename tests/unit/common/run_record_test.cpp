@@ -253,6 +253,24 @@ TEST(RunRecord, FaultEventsAndLinksRoundTripAndAreLeftOutWhenEmpty) {
   EXPECT_TRUE(from_json(plain).links.empty());
 }
 
+TEST(RunRecord, RefusedSamplesRoundTripAndAreLeftOutWhenNone) {
+  RunSummary s = sample_summary();
+  s.rejected = {{faults::kWorld, "participant 01.0f.00.00.00.00.00.00.07.00.00.00", "wrong_sender", 500},
+                {3, "robot 4", "future_step", 2}};
+  const std::string text = to_json(s);
+  EXPECT_NE(text.find("{\"receiver\": 3, \"sender\": \"robot 4\", \"reason\": \"future_step\", \"count\": 2}"),
+            std::string::npos)
+      << text;
+  const RunSummary back = from_json(text);
+  EXPECT_EQ(back.rejected, s.rejected);
+  EXPECT_EQ(to_json(back), text);
+  EXPECT_NE(format_result_table(s).find("refused samples              502 (future_step 2, wrong_sender 500)"),
+            std::string::npos)
+      << format_result_table(s);
+  EXPECT_EQ(to_json(sample_summary()).find("\"rejected\""), std::string::npos);
+  EXPECT_EQ(format_result_table(sample_summary()).find("refused"), std::string::npos);
+}
+
 TEST(RunRecord, BadLinkEndpointNamesTheField) {
   RunSummary s = sample_summary();
   s.links = {{0, 1, {}}};

@@ -348,3 +348,30 @@ TEST(MonitorModel, AnOpenPartitionCutsItsLinksBeforeAnyReportShowsIt) {
 
 }  // namespace
 }  // namespace erc::monitor
+
+namespace erc::monitor {
+namespace {
+
+TEST(MonitorModel, RefusedSamplesSumEachReceiversNewestReport) {
+  MonitorModel m(two_robots());
+  m.on_refused({0, 9, 1, {{"participant 01.0f", "wrong_sender", 10}}}, 0.0);
+  m.on_refused({0, 9, 2, {{"participant 01.0f", "wrong_sender", 30}, {"robot 1", "non_finite", 2}}}, 0.5);
+  m.on_refused({0, 9, 1, {{"participant 01.0f", "wrong_sender", 99}}}, 0.6);  // older: ignored
+  m.on_refused({kThisMonitor, 0, 1, {{"participant 01.0f", "future_step", 4}}}, 0.7);
+  const Snapshot s = m.snapshot(1.0);
+  EXPECT_EQ(s.refused, 36u);
+  EXPECT_EQ(s.refused_by_reason.at("wrong_sender"), 30u);
+  EXPECT_EQ(s.refused_by_reason.at("non_finite"), 2u);
+  EXPECT_EQ(s.refused_by_reason.at("future_step"), 4u);
+  EXPECT_EQ(s.refused_senders, (std::vector<std::string>{"participant 01.0f", "robot 1"}));
+  // One event per sender, when it is first refused.
+  int events = 0;
+  for (const Event& e : s.events) events += e.text.find("refused") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(events, 2);
+  EXPECT_NE(to_json_line(s).find("\"refused\": 36, \"refused_by_reason\": {\"future_step\": 4, \"non_finite\": 2, "
+                                 "\"wrong_sender\": 30}"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace erc::monitor

@@ -42,6 +42,26 @@ TEST(Wire, StateControllerNameIsCutToTheWireBound) {
   EXPECT_EQ(from_wire(to_wire(in)).controller, "external:a-very-");
 }
 
+TEST(Wire, RejectedReportRoundTripDropsUnknownReasons) {
+  RejectedReportMessage in;
+  in.receiver = 3;
+  in.header = kHeader;
+  in.final = true;
+  in.counts = {{"robot 4", checks::Reason::kOldSequence, 12}, {std::string(80, 'x'), checks::Reason::kWrongSender, 1}};
+  msg::RejectedReport wire = to_wire(in);
+  EXPECT_EQ(wire.counts()[1].sender().size(), 64u);  // cut to the wire's bound
+  msg::RejectedCount unknown;
+  unknown.reason(200);
+  wire.counts().push_back(unknown);
+  const RejectedReportMessage out = from_wire(wire);
+  EXPECT_EQ(out.receiver, 3);
+  expect_header(out.header);
+  EXPECT_TRUE(out.final);
+  ASSERT_EQ(out.counts.size(), 2u);
+  EXPECT_EQ(out.counts[0], in.counts[0]);
+  EXPECT_EQ(out.counts[1].sender, std::string(64, 'x'));
+}
+
 TEST(Wire, ModeCodes) {
   EXPECT_EQ(mode_to_wire(Mode::kFormation), msg::MODE_FORMATION);
   EXPECT_EQ(mode_to_wire(Mode::kTailgating), msg::MODE_TAILGATING);

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Two rogue participants attack a plain lockstep swarm while it runs: one with an identity of its
+# own sends 10,000 forged and broken samples of every kind (states, commands, a world status,
+# odometry and scans), one with robot 2's identity sends 2,000 broken ones. Every receiver
+# refuses and counts every one of them by reason (the world's summary has the counts), no process
+# crashes, and the attacked run's recording is byte-identical to the unattacked one.
+source "$(dirname "$0")/lib.sh"
+isolate "$@"
+ROGUE=$ERC_BUILD/tools/erc-rogue
+scenario=$SCEN/safe-pentagon.yaml
+"$SIM" "$scenario" --record "$WORK/plain" --quiet > /dev/null || fail "the unattacked run failed"
+# Paced to about 19 s of wall time, so that both rogues are done before the run ends.
+"$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --set run.lockstep_pace=2 --record "$WORK/attacked" \
+  --summary "$WORK/summary.json" --quiet > "$WORK/launch.out" 2>&1 &
+launch=$!
+"$ERC_BUILD/tools/erc-monitor" --domain "$ERC_DOMAIN" --scenario "$scenario" --json --interval 0.5 --timeout 30 \
+  > "$WORK/monitor.jsonl" 2> "$WORK/monitor.err" &
+monitor=$!
+"$ROGUE" --domain "$ERC_DOMAIN" --scenario "$scenario" --samples 10000 > "$WORK/foreign.json" 2> "$WORK/foreign.err" &
+foreign=$!
+"$ROGUE" --domain "$ERC_DOMAIN" --scenario "$scenario" --samples 2000 --as-robot 2 > "$WORK/robot2.json" 2> "$WORK/robot2.err" || {
+  cat "$WORK/robot2.err" >&2
+  fail "the rogue with robot 2's identity failed"
+}
+wait $foreign || { cat "$WORK/foreign.err" >&2; fail "the foreign rogue failed"; }
+kill -0 $launch 2> /dev/null || fail "the run ended before the rogues were done: the counts would be short"
+rc=0
+wait $launch || rc=$?
+cat "$WORK/launch.out" >&2
+[ $rc -eq 0 ] || fail "the attacked run exited with $rc"
+wait $monitor || fail "the monitor exited badly"
+grep -q "killed by signal\|Assertion\|Aborted" "$WORK/launch.out" && fail "a process crashed"
+cmp "$WORK/plain/steps.csv" "$WORK/attacked/steps.csv" || fail "the attacked run's trajectory differs"
+cmp "$WORK/plain/metrics.csv" "$WORK/attacked/metrics.csv" || fail "the attacked run's metrics differ"
+"$PY" - "$WORK/summary.json" "$WORK/foreign.json" "$WORK/robot2.json" "$WORK/monitor.jsonl" <<'PYEOF'
+import json, sys
+summary = json.load(open(sys.argv[1]))
+foreign, robot2 = json.load(open(sys.argv[2])), json.load(open(sys.argv[3]))
+assert summary["outcome"] == "success" and not summary["collisions"], (summary["outcome"], summary["collisions"])
+counts = {}
+for r in summary["rejected"]:
+    counts.setdefault((r["sender"], r["receiver"]), {})[r["reason"]] = r["count"]
+def of(sender, receiver):
+    return counts.get((sender["sender"], receiver), {})
+assert foreign["sent"] == 10000 and robot2["sent"] == 2000 and robot2["sender"] == "robot 2"
+t, k = foreign["by_topic"], foreign["by_kind"]
+# The world reads the commands: each refused for the first check it fails.
+world = of(foreign, "world")
+assert world == {"non_finite": k["command_nan"], "future_step": k["command_future_step"], "wrong_sender": k["command"]}, world
+for robot in range(5):
+    got = of(foreign, robot)
+    # Each agent reads every state, the status and its own odometry and scans.
+    want_total = t["state"] + t["status"] + foreign["odometry"][str(robot)] + foreign["scan"][str(robot)]
+    assert sum(got.values()) == want_total, (robot, got, want_total)
+    assert got["non_finite"] == k["nan"] + k["infinity"], got
+    assert got["out_of_bounds"] == k["huge_position"] + k["huge_velocity"], got
+    assert got["unknown_robot"] == k["unknown_id"], got
+    assert got["future_step"] == k["far_future_step"], got
+    # A plausible sample, or one only a few steps ahead, fails at its sender first.
+    assert got["wrong_sender"] == (k["ahead_step"] + k["replay"] + k["other_incarnation"] + k["future_stamp"]
+                                   + k["status_ended"] + foreign["odometry"][str(robot)] + foreign["scan"][str(robot)]), got
+    # The impersonator's broken states, robot 2's own agent included.
+    assert sum(of(robot2, robot).values()) == robot2["by_topic"]["state"], (robot, of(robot2, robot))
+assert sum(of(robot2, "world").values()) == robot2["by_topic"]["command"], of(robot2, "world")
+total = sum(sum(v.values()) for v in counts.values())
+# The monitor saw the refusals: as the world's and agents' reports say, and its own.
+lines = [json.loads(l) for l in open(sys.argv[4]) if l.strip()]
+events = [e["text"] for l in lines for e in l["events"]]
+assert any(foreign["sender"] in e and "refused" in e for e in events), events[-5:]
+assert max(l["refused"] for l in lines) > 0
+foreign_total = sum(sum(v.values()) for (s, r), v in counts.items() if s == foreign["sender"])
+print("the foreign rogue's 10000 samples reached their readers %d times, all refused, each for its reason; "
+      "%d refused in all; the monitor showed up to %d" % (foreign_total, total, max(l["refused"] for l in lines)))
+PYEOF
+assert_no_leftovers
+echo PASS
