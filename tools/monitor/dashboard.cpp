@@ -133,12 +133,16 @@ void Dashboard::render(const Snapshot& s) {
     ++y;
   }
   // Samples the checks refused (only once there are any): someone sends what must not be used.
+  // Who first, then the reasons, most frequent first.
   if (s.refused > 0) {
-    std::vector<std::string> parts;
-    for (const auto& [reason, count] : s.refused_by_reason) parts.push_back(reason + " " + std::to_string(count));
-    std::string text = " refused: " + std::to_string(s.refused) + " samples (" + join_to_width(parts, 200) + ") from ";
-    const std::size_t width = static_cast<std::size_t>(std::max(0, cols - static_cast<int>(text.size())));
-    text += join_to_width(s.refused_senders, width);
+    std::vector<std::pair<std::uint64_t, std::string>> by_count;
+    for (const auto& [reason, count] : s.refused_by_reason) by_count.emplace_back(count, reason);
+    std::sort(by_count.rbegin(), by_count.rend());
+    std::string reasons;
+    for (const auto& [count, reason] : by_count) reasons += (reasons.empty() ? "" : ", ") + reason + " " + std::to_string(count);
+    std::string senders;
+    for (const std::string& sender : s.refused_senders) senders += (senders.empty() ? "" : ", ") + sender;
+    const std::string text = " refused " + std::to_string(s.refused) + " samples from " + senders + " (" + reasons + ")";
     attron(COLOR_PAIR(kAlarmC) | A_BOLD);
     mvaddnstr(y, 0, text.c_str(), cols);
     attroff(COLOR_PAIR(kAlarmC) | A_BOLD);
