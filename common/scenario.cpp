@@ -44,7 +44,13 @@ using yaml::kAny;
 using yaml::kNonNegative;
 using yaml::kPositive;
 
-constexpr int kMaxRobotCount = 10000;
+// Bounds of a scenario's sizes: the in-process runner's memory grows with the square of the
+// robot count (1000 robots took 0.6 GB here, 3000 5.5 GB), and every scan looks at every
+// obstacle.
+constexpr int kMaxRobotCount = 1000;
+constexpr std::size_t kMaxObstacles = 10000;
+constexpr std::size_t kMaxPolygonPoints = 1000;
+constexpr int kMaxSteps = 100000000;  // of a run: well inside an int
 
 std::string point_text(const Vec2& p) {
   return "[" + format_double(p.x()) + ", " + format_double(p.y()) + "]";
@@ -81,16 +87,16 @@ const std::vector<ItemKey> kObstacleKeys = {
 };
 const std::vector<ItemKey> kBoxKeys = {
     {"center", "[x, y, z]", "", "the box's centre"},
-    {"size", "[sx, sy, sz]", "each > 0", "full edge lengths"},
+    {"size", "[sx, sy, sz]", "each in (0, 10000]", "full edge lengths"},
 };
 const std::vector<ItemKey> kCylinderKeys = {
     {"center", "[x, y, z]", "", "the middle of the axis"},
-    {"radius_m", "number", "> 0", "radius"},
-    {"height_m", "number", "> 0", "length along z"},
+    {"radius_m", "number", "(0, 10000]", "radius"},
+    {"height_m", "number", "(0, 10000]", "length along z"},
 };
 const std::vector<ItemKey> kSphereKeys = {
     {"center", "[x, y, z]", "", "the sphere's centre"},
-    {"radius_m", "number", "> 0", "radius"},
+    {"radius_m", "number", "(0, 10000]", "radius"},
 };
 const std::vector<ItemKey> kRobotListKeys = {
     {"id", "integer", ">= 0", "the robot's id, unique"},
@@ -102,11 +108,11 @@ const std::vector<ItemKey> kLinkFaultKeys = {
     {"from", "\"*\", an id, world or a list", "", "the senders the rule applies to (default \"*\")"},
     {"to", "\"*\", an id, world or a list", "", "the receivers the rule applies to (default \"*\")"},
     {"loss", "number", "[0, 1]", "long-run fraction of messages lost"},
-    {"burst_len", "number", "1, or >= 1 / (1 - loss)", "mean losses in a row; above 1: Gilbert-Elliott bursts"},
-    {"delay_ms", "number", ">= 0", "added to every message that arrives (simulated ms)"},
-    {"jitter_ms", "number", ">= 0", "the delay is uniform in delay_ms +- jitter_ms: messages may overtake"},
+    {"burst_len", "number", "1, or 1 / (1 - loss) to 1000000000", "mean losses in a row; above 1: Gilbert-Elliott bursts"},
+    {"delay_ms", "number", "[0, 10000000]", "added to every message that arrives (simulated ms)"},
+    {"jitter_ms", "number", "[0, 10000000]", "the delay is uniform in delay_ms +- jitter_ms: messages may overtake"},
     {"duplicate", "number", "[0, 1]", "probability that a message arrives twice"},
-    {"bandwidth_kbps", "number", ">= 0", "link capacity, messages queue behind each other; 0: unlimited"},
+    {"bandwidth_kbps", "number", "[0, 1000000000]", "link capacity, messages queue behind each other; 0: unlimited"},
     {"at_s", "number", ">= 0", "simulated time the rule starts (default 0)"},
     {"until_s", "number or null", "> at_s", "when it ends; null (default): at the end of the run"},
 };
@@ -119,7 +125,7 @@ const std::vector<ItemKey> kProcessFaultKeys = {
     {"robot", "an id or world", "", "whose process: a robot's agent, or the world (kill only)"},
     {"action", "kill | pause | restart", "", "SIGKILL; SIGSTOP for for_s; SIGKILL and a new agent for_s later"},
     {"at_s", "number", ">= 0", "simulated time of the fault"},
-    {"for_s", "number", "> 0 for pause, restart", "pause: stopped this long; restart: dead this long"},
+    {"for_s", "number", "(0, 10000000] for pause, restart", "pause: stopped this long; restart: dead this long"},
 };
 
 std::string robot_ids_text(const Scenario& s) { return yaml::join(s.robot_ids()); }
@@ -182,11 +188,11 @@ void read_link_faults(const Node& n, const std::string& path, Scenario& s) {
       if (const Node* v = m.find(key)) out = as_number(*v, m.key_path(key), range);
     };
     number_of("loss", r.loss, yaml::within(0.0, 1.0));
-    number_of("delay_ms", r.delay_ms, kNonNegative);
-    number_of("jitter_ms", r.jitter_ms, kNonNegative);
+    number_of("delay_ms", r.delay_ms, yaml::within(0.0, 1e7));
+    number_of("jitter_ms", r.jitter_ms, yaml::within(0.0, 1e7));
     number_of("duplicate", r.duplicate, yaml::within(0.0, 1.0));
-    number_of("bandwidth_kbps", r.bandwidth_kbps, kNonNegative);
-    number_of("burst_len", r.burst_len, yaml::at_least(1.0));
+    number_of("bandwidth_kbps", r.bandwidth_kbps, yaml::within(0.0, 1e9));
+    number_of("burst_len", r.burst_len, yaml::within(1.0, 1e9));
     if (r.burst_len > 1.0 && r.loss < 1.0 && r.burst_len < 1.0 / (1.0 - r.loss)) {
       // The bad state alone already loses more than `loss` in the long run.
       const Node& v = *m.find("burst_len");
@@ -259,7 +265,7 @@ void read_process_faults(const Node& n, const std::string& path, Scenario& s) {
     f.at_s = as_number(m.need("at_s", kNonNegative.expected()), m.key_path("at_s"), kNonNegative);
     const bool timed = f.action != ProcessAction::kKill;
     if (const Node* v = m.find("for_s")) {
-      f.for_s = as_number(*v, m.key_path("for_s"), timed ? kPositive : kNonNegative);
+      f.for_s = as_number(*v, m.key_path("for_s"), timed ? yaml::kDuration : yaml::within(0.0, 1e7));
     } else if (timed) {
       fail(items[i].loc, m.key_path("for_s"), std::string("how long, for ") + to_string(f.action), "none");
     }
@@ -341,6 +347,10 @@ Obstacle read_obstacle(const Node& node, const std::string& path) {
     o.kind = ObstacleKind::kPolygon;
     const std::string ppath = m.key_path("polygon");
     const auto& items = as_sequence(*n, ppath, "a convex polygon [[x, y], ...]");
+    if (items.size() > kMaxPolygonPoints) {
+      fail(n->loc, ppath, "a polygon of at most " + std::to_string(kMaxPolygonPoints) + " points",
+           std::to_string(items.size()) + " points");
+    }
     for (std::size_t i = 0; i < items.size(); ++i) {
       o.polygon.push_back(as_point2(items[i], index_path(ppath, i)));
     }
@@ -359,19 +369,19 @@ Obstacle read_obstacle(const Node& node, const std::string& path) {
     const auto& items = as_sequence(size, b.key_path("size"), expected);
     if (items.size() != 3) fail(size.loc, b.key_path("size"), expected, describe(size));
     for (std::size_t i = 0; i < 3; ++i) {
-      o.size_m[static_cast<int>(i)] = as_number(items[i], index_path(b.key_path("size"), i), kPositive);
+      o.size_m[static_cast<int>(i)] = as_number(items[i], index_path(b.key_path("size"), i), yaml::kLength);
     }
   } else if (const Node* n = m.find("cylinder")) {
     o.kind = ObstacleKind::kCylinder;
     const MapView c(*n, m.key_path("cylinder"), key_names(kCylinderKeys));
     o.center = as_point3(c.need("center", "a point [x, y] or [x, y, z]"), c.key_path("center"));
-    o.radius_m = as_number(c.need("radius_m", kPositive.expected()), c.key_path("radius_m"), kPositive);
-    o.height_m = as_number(c.need("height_m", kPositive.expected()), c.key_path("height_m"), kPositive);
+    o.radius_m = as_number(c.need("radius_m", yaml::kLength.expected()), c.key_path("radius_m"), yaml::kLength);
+    o.height_m = as_number(c.need("height_m", yaml::kLength.expected()), c.key_path("height_m"), yaml::kLength);
   } else if (const Node* n = m.find("sphere")) {
     o.kind = ObstacleKind::kSphere;
     const MapView s(*n, m.key_path("sphere"), key_names(kSphereKeys));
     o.center = as_point3(s.need("center", "a point [x, y] or [x, y, z]"), s.key_path("center"));
-    o.radius_m = as_number(s.need("radius_m", kPositive.expected()), s.key_path("radius_m"), kPositive);
+    o.radius_m = as_number(s.need("radius_m", yaml::kLength.expected()), s.key_path("radius_m"), yaml::kLength);
   }
   return o;
 }
@@ -379,6 +389,9 @@ Obstacle read_obstacle(const Node& node, const std::string& path) {
 void read_obstacles(const Node& n, const std::string& path, Scenario& s) {
   if (n.kind == Node::Kind::kNull) return;
   const auto& items = as_sequence(n, path, "a list of obstacles");
+  if (items.size() > kMaxObstacles) {
+    fail(n.loc, path, "at most " + std::to_string(kMaxObstacles) + " obstacles", std::to_string(items.size()));
+  }
   for (std::size_t i = 0; i < items.size(); ++i) s.map.obstacles.push_back(read_obstacle(items[i], index_path(path, i)));
 }
 
@@ -422,12 +435,18 @@ void read_robots(const MapView* section, const Loc& top_loc, Scenario& s) {
   if (starts) {
     const auto& items = as_sequence(*starts, "robots.starts", "a list of start points");
     if (items.empty()) fail(starts->loc, "robots.starts", "at least one robot", "an empty sequence");
+    if (items.size() > kMaxRobotCount) {
+      fail(starts->loc, "robots.starts", "at most " + std::to_string(kMaxRobotCount) + " robots", std::to_string(items.size()));
+    }
     for (std::size_t i = 0; i < items.size(); ++i) {
       s.robots.push_back({static_cast<int>(i), as_point3(items[i], index_path("robots.starts", i))});
     }
   } else if (list) {
     const auto& items = as_sequence(*list, "robots.list", "a list of {id, start}");
     if (items.empty()) fail(list->loc, "robots.list", "at least one robot", "an empty sequence");
+    if (items.size() > kMaxRobotCount) {
+      fail(list->loc, "robots.list", "at most " + std::to_string(kMaxRobotCount) + " robots", std::to_string(items.size()));
+    }
     std::map<int, std::size_t> seen;  // id -> list index
     for (std::size_t i = 0; i < items.size(); ++i) {
       const std::string path = index_path("robots.list", i);
@@ -716,7 +735,7 @@ const std::vector<Key>& description() {
     list.omit = [](const Scenario& s) { return sequential_ids(s); };
     list.items = {{"[]", &kRobotListKeys}};
     for (Key* k : {&count, &starts, &list}) k->has_default = false;
-    Key robots = section("robots", {number("radius_m", at(&Scenario::radius_m), kPositive, "r, every robot's radius"),
+    Key robots = section("robots", {number("radius_m", at(&Scenario::radius_m), yaml::kLength, "r, every robot's radius"),
                                     count, starts, list});
     robots.finish = [](const MapView* m, const Loc& top, Scenario& s) { read_robots(m, top, s); };
 
@@ -740,8 +759,8 @@ const std::vector<Key>& description() {
         "task", {choice<TaskShape>("shape", task(&TaskSpec::shape),
                                    {TaskShape::kPolygon, TaskShape::kVshape, TaskShape::kLine, TaskShape::kOffsets},
                                    "the task formation"),
-                 number("radius_m", task(&TaskSpec::radius_m), kPositive, "polygon: circumradius"),
-                 number("spacing_m", task(&TaskSpec::spacing_m), kPositive, "vshape, line: distance between neighbours"),
+                 number("radius_m", task(&TaskSpec::radius_m), yaml::kLength, "polygon: circumradius"),
+                 number("spacing_m", task(&TaskSpec::spacing_m), yaml::kLength, "vshape, line: distance between neighbours"),
                  offsets});
     // After the robots: the offsets are resolved for them.
     task_section.finish = [](const MapView* m, const Loc& top, Scenario& s) { resolve_offsets(m, top, s); };
@@ -751,7 +770,7 @@ const std::vector<Key>& description() {
                             "safety: ERC avoids the robot bodies its sensor returns (sensing.detect_robots), "
                             "taking one no peer state explains to approach at up to v_max");
     avoid_sensed.omit = [](const Scenario& s) { return !s.controller.avoid_sensed_robots; };
-    Key comm_range = number("comm_range_m", at(&Scenario::comm_range_m), kNonNegative,
+    Key comm_range = number("comm_range_m", at(&Scenario::comm_range_m), yaml::within(0.0, 1e4),
                             "a robot hears only the peers within this distance (their newest state); 0: every peer");
     comm_range.omit = [](const Scenario& s) { return s.comm_range_m == 0.0; };
     Key detect_robots = flag("detect_robots", at(&Scenario::detect_robots),
@@ -762,21 +781,21 @@ const std::vector<Key>& description() {
     Key controller = section(
         "controller",
         {controller_name_key(),
-         number("v_ref_mps", c(&ControllerParams::v_ref_mps), kPositive, "migration speed v_ref"),
+         number("v_ref_mps", c(&ControllerParams::v_ref_mps), yaml::above_at_most(0.0, 1e3), "migration speed v_ref"),
          u_ref_key(),
-         number("d_ref_m", c(&ControllerParams::d_ref_m), kPositive, "tailgating distance to the leader"),
-         number("lambda", c(&ControllerParams::lambda), yaml::greater(2.0),
+         number("d_ref_m", c(&ControllerParams::d_ref_m), yaml::kLength, "tailgating distance to the leader"),
+         number("lambda", c(&ControllerParams::lambda), yaml::above_at_most(2.0, 1e4),
                 "tailgating when the estimated width w_e <= lambda * r"),
-         number("alert_radius_m", c(&ControllerParams::alert_radius_m), kPositive, "r_a: avoidance acts within it"),
-         number("k_f", c(&ControllerParams::k_f), kNonNegative, "formation gain"),
-         number("k_t", c(&ControllerParams::k_t), kNonNegative, "tailgating gain"),
-         number("k_o", c(&ControllerParams::k_o), kNonNegative, "obstacle avoidance gain"),
-         number("k_i", c(&ControllerParams::k_i), kNonNegative, "inter-agent avoidance gain"),
-         number("obstacle_term_scale", c(&ControllerParams::obstacle_term_scale), kNonNegative,
+         number("alert_radius_m", c(&ControllerParams::alert_radius_m), yaml::kLength, "r_a: avoidance acts within it"),
+         number("k_f", c(&ControllerParams::k_f), yaml::kGain, "formation gain"),
+         number("k_t", c(&ControllerParams::k_t), yaml::kGain, "tailgating gain"),
+         number("k_o", c(&ControllerParams::k_o), yaml::kGain, "obstacle avoidance gain"),
+         number("k_i", c(&ControllerParams::k_i), yaml::kGain, "inter-agent avoidance gain"),
+         number("obstacle_term_scale", c(&ControllerParams::obstacle_term_scale), yaml::kGain,
                 "the published implementation's factor on v^o"),
-         number("inter_agent_term_scale", c(&ControllerParams::inter_agent_term_scale), kNonNegative,
+         number("inter_agent_term_scale", c(&ControllerParams::inter_agent_term_scale), yaml::kGain,
                 "the published implementation's factor on v^i"),
-         number("random_gain", c(&ControllerParams::random_gain), kNonNegative,
+         number("random_gain", c(&ControllerParams::random_gain), yaml::kGain,
                 "apf, iapf: random term gain * U[0,1)^2"),
          flag("apply_kappa", c(&ControllerParams::apply_kappa), "paper; false: published implementation (note 1)"),
          choice<WidthRange>("width_range", c(&ControllerParams::width_range),
@@ -788,7 +807,7 @@ const std::vector<Key>& description() {
               "safety: each threat's alert radius grows with its closing speed"),
          flag("speed_cap", c(&ControllerParams::speed_cap),
               "safety: braking-envelope caps on the velocity toward every obstacle point and peer"),
-         number("speed_cap_margin_m", c(&ControllerParams::speed_cap_margin_m), kNonNegative,
+         number("speed_cap_margin_m", c(&ControllerParams::speed_cap_margin_m), yaml::within(0.0, 1e4),
                 "speed cap: kept on top of the contact distance (r, 2r)"),
          number("speed_cap_decel_fraction", c(&ControllerParams::speed_cap_decel_fraction),
                 yaml::above_at_most(0.0, 1.0), "speed cap: the deceleration planned with, as a fraction of u_max"),
@@ -850,33 +869,33 @@ const std::vector<Key>& description() {
         robots,
         task_section,
         controller,
-        section("sensing", {number("range_m", at(&Scenario::sensing_range_m), kPositive, "range of every robot's sensor"),
+        section("sensing", {number("range_m", at(&Scenario::sensing_range_m), yaml::kLength, "range of every robot's sensor"),
                             detect_robots, comm_range}),
-        section("limits", {number("v_max_mps", at(&Scenario::v_max_mps), kPositive, "speed limit"),
-                           number("u_max_mps2", at(&Scenario::u_max_mps2), kPositive, "acceleration limit")}),
+        section("limits", {number("v_max_mps", at(&Scenario::v_max_mps), yaml::above_at_most(0.0, 1e3), "speed limit"),
+                           number("u_max_mps2", at(&Scenario::u_max_mps2), yaml::above_at_most(0.0, 1e4), "acceleration limit")}),
         map_section,
-        section("goal", {number("x", at(&Scenario::goal_x_m), kAny, "success: every robot past this x")}),
-        section("time", {number("step_s", at(&Scenario::step_s), kPositive, "tau, the control period"),
-                         number("limit_s", at(&Scenario::time_limit_s), kPositive, "timeout")}),
+        section("goal", {number("x", at(&Scenario::goal_x_m), yaml::kCoordinate, "success: every robot past this x")}),
+        section("time", {number("step_s", at(&Scenario::step_s), yaml::above_at_most(0.0, 10.0), "tau, the control period"),
+                         number("limit_s", at(&Scenario::time_limit_s), yaml::kDuration, "timeout")}),
         run_section(
                 {choice<ClockMode>("clock", run(&RunSpec::clock), {ClockMode::kLockstep, ClockMode::kRealtime},
                                    "lockstep: deterministic steps; realtime: a wall-clock timer"),
                  choice<UpdateOrder>("update", run(&RunSpec::update),
                                      {UpdateOrder::kSimultaneous, UpdateOrder::kSequential},
                                      "sequential: robot i sees robots j < i at step k+1 (published)"),
-                 number("time_scale", run(&RunSpec::time_scale), kPositive, "realtime: sim seconds per wall second"),
-                 number("command_timeout_s", run(&RunSpec::command_timeout_s), kPositive,
+                 number("time_scale", run(&RunSpec::time_scale), yaml::above_at_most(0.0, 1e6), "realtime: sim seconds per wall second"),
+                 number("command_timeout_s", run(&RunSpec::command_timeout_s), yaml::kDuration,
                         "sim seconds: a robot whose newest command is older brakes to rest (its watchdog); above time.step_s"),
                  choice<StaleCommand>("stale_command", run(&RunSpec::stale_command),
                                       {StaleCommand::kHold, StaleCommand::kBrake},
                                       "a command older than the step's own, until command_timeout_s: hold it, or brake at u_max once it is two steps old"),
-                 number("agent_timeout_s", run(&RunSpec::agent_timeout_s), kPositive,
+                 number("agent_timeout_s", run(&RunSpec::agent_timeout_s), yaml::kDuration,
                         "wall seconds without a command: the robot is lost (braked, an obstacle); all lost: agent_lost"),
-                 number("startup_timeout_s", run(&RunSpec::startup_timeout_s), kPositive,
+                 number("startup_timeout_s", run(&RunSpec::startup_timeout_s), yaml::kDuration,
                         "all agents must join within this"),
-                 number("start_delay_s", run(&RunSpec::start_delay_s), kNonNegative,
+                 number("start_delay_s", run(&RunSpec::start_delay_s), yaml::within(0.0, 1e7),
                         "lockstep: wall seconds before the start, for monitors to attach"),
-                 number("lockstep_pace", run(&RunSpec::lockstep_pace), kNonNegative,
+                 number("lockstep_pace", run(&RunSpec::lockstep_pace), yaml::within(0.0, 1e9),
                         "lockstep: at most this many sim seconds per wall second; 0: unpaced")}),
         faults_section,
     };
@@ -910,6 +929,17 @@ Scenario build(const Node& root, const std::string& default_name) {
     for (const Key& k : description()) {
       if (k.early == early) read_key(k, top, s);
     }
+  }
+  // Steps are counted in an int: a longer run is an error, not a count that wraps.
+  if (s.time_limit_s / s.step_s > kMaxSteps) {
+    const Node* time = top.find("time");
+    fail(time ? time->loc : root.loc, "time.limit_s",
+         "at most " + std::to_string(kMaxSteps) + " steps of time.step_s = " + yaml::format_double(s.step_s) + " s",
+         [&] {
+           char steps[64];
+           std::snprintf(steps, sizeof steps, " s (%.3g steps)", s.time_limit_s / s.step_s);
+           return yaml::format_double(s.time_limit_s) + steps;
+         }());
   }
   return s;
 }

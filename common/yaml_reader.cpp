@@ -16,11 +16,46 @@ namespace erc::yaml {
 
 void fail(const Loc& loc, const std::string& key, const std::string& expected, const std::string& found) {
   std::string where = loc.line > 0 ? loc.origin + ":" + std::to_string(loc.line) : loc.origin;
-  std::string message = where + ": " + key + ": expected " + expected + ", found " + found;
-  // One line, whatever the inputs held.
-  std::replace(message.begin(), message.end(), '\n', ' ');
-  std::replace(message.begin(), message.end(), '\r', ' ');
-  throw ScenarioError(message);
+  throw ScenarioError(printable(where + ": " + key + ": expected " + expected + ", found " + found));
+}
+
+// One line a terminal shows as it is, whatever the inputs held: line breaks become spaces; other
+// control bytes (an escape sequence could move the cursor or retitle the window), bytes that are
+// no UTF-8 and the C1 controls become \xNN.
+std::string printable(std::string_view text) {
+  std::string out;
+  char hex[8];
+  const auto escape_byte = [&](unsigned char c) {
+    std::snprintf(hex, sizeof hex, "\\x%02x", c);
+    out += hex;
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n' || c == '\r') {
+      out += ' ';
+      ++i;
+    } else if (c < 0x20 || c == 0x7f) {
+      escape_byte(c);
+      ++i;
+    } else if (c < 0x80) {
+      out += static_cast<char>(c);
+      ++i;
+    } else {
+      // A UTF-8 sequence: its length from the lead byte, continuation bytes 10xxxxxx.
+      const std::size_t n = c >= 0xf0 && c < 0xf5 ? 4 : c >= 0xe0 ? 3 : c >= 0xc2 && c < 0xe0 ? 2 : 0;
+      bool ok = n > 0 && i + n <= text.size() && c < 0xf5;
+      for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
+      if (ok && c == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0) ok = false;  // U+0080..U+009F
+      if (ok) {
+        out.append(text.substr(i, n));
+        i += n;
+      } else {
+        escape_byte(c);
+        ++i;
+      }
+    }
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -144,10 +179,20 @@ std::string describe(const Node& n) {
 
 namespace {
 
-// Copies a yaml-cpp node. With `lines` false every node gets line 0 (override values).
+// At most this many values in one document, aliases expanded: a few kilobytes of nested aliases
+// expand to gigabytes (a "billion laughs" document), and no input of this project comes near.
+constexpr std::size_t kMaxNodes = 1000000;
+
+// Copies a yaml-cpp node. With `lines` false every node gets line 0 (override values). `budget`
+// counts down the values still allowed.
 Node convert(const YAML::Node& y, const std::string& origin, bool lines, int fallback_line,
-             const std::string& path) {
+             const std::string& path, std::size_t& budget) {
   Node n;
+  if (budget == 0) {
+    fail(Loc{origin, lines && !y.Mark().is_null() ? y.Mark().line + 1 : 0}, path.empty() ? "yaml" : path,
+         "at most " + std::to_string(kMaxNodes) + " values in a document (aliases expanded)", "more");
+  }
+  --budget;
   n.loc.origin = origin;
   if (lines) {
     const YAML::Mark mark = y.Mark();
@@ -167,7 +212,7 @@ Node convert(const YAML::Node& y, const std::string& origin, bool lines, int fal
       n.kind = Node::Kind::kSequence;
       std::size_t i = 0;
       for (const YAML::Node& item : y) {
-        n.items.push_back(convert(item, origin, lines, n.loc.line, index_path(path, i)));
+        n.items.push_back(convert(item, origin, lines, n.loc.line, index_path(path, i), budget));
         ++i;
       }
       break;
@@ -175,14 +220,14 @@ Node convert(const YAML::Node& y, const std::string& origin, bool lines, int fal
     case YAML::NodeType::Map:
       n.kind = Node::Kind::kMap;
       for (auto it = y.begin(); it != y.end(); ++it) {
-        Node key = convert(it->first, origin, lines, n.loc.line, path);
+        Node key = convert(it->first, origin, lines, n.loc.line, path, budget);
         if (key.kind != Node::Kind::kScalar) {
           fail(key.loc, path.empty() ? "(top level)" : path, "a key name", describe(key));
         }
         Entry e;
         e.key = key.text;
         e.key_loc = key.loc;
-        e.value = convert(it->second, origin, lines, key.loc.line, child_path(path, e.key));
+        e.value = convert(it->second, origin, lines, key.loc.line, child_path(path, e.key), budget);
         // yaml-cpp marks an empty value at the next token, often on the next line: an empty
         // value belongs to its key's line.
         if (e.value.kind == Node::Kind::kNull && lines) e.value.loc.line = key.loc.line;
@@ -232,7 +277,8 @@ Node parse_document(const std::string& text, const std::string& origin) {
   if (docs.empty()) {
     root.loc = Loc{origin, 1};
   } else {
-    root = convert(docs[0], origin, true, 1, "");
+    std::size_t budget = kMaxNodes;
+    root = convert(docs[0], origin, true, 1, "", budget);
   }
   if (root.kind == Node::Kind::kNull) {
     root.kind = Node::Kind::kMap;
@@ -240,6 +286,9 @@ Node parse_document(const std::string& text, const std::string& origin) {
   }
   return root;
 }
+
+// No input of this project comes near: a larger file is a mistake (or an attack), not a map.
+constexpr std::size_t kMaxFileBytes = 16u * 1024 * 1024;
 
 Node parse_file(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
@@ -250,6 +299,11 @@ Node parse_file(const std::string& path) {
     const std::size_t got = std::fread(buf, 1, sizeof buf, f);
     text.append(buf, got);
     if (got < sizeof buf) break;
+    if (text.size() > kMaxFileBytes) {
+      std::fclose(f);
+      throw ScenarioError(path + ": expected a file of at most " + std::to_string(kMaxFileBytes / (1024 * 1024)) +
+                          " MiB, found a larger one");
+    }
   }
   const bool bad = std::ferror(f) != 0;
   const int err = errno;
@@ -321,7 +375,8 @@ void apply_override(Node& root, const std::string& text) {
   } catch (const YAML::Exception& e) {
     fail(loc, key, "a YAML value", "a syntax error (" + e.msg + ")");
   }
-  Node replacement = convert(parsed, loc.origin, false, 0, key);
+  std::size_t budget = kMaxNodes;
+  Node replacement = convert(parsed, loc.origin, false, 0, key, budget);
 
   Node* cur = &root;
   std::string path;
@@ -438,6 +493,15 @@ bool Range::admits(double v) const {
 }
 
 std::string Range::text() const {
+  // Whole bounds as integers ("10000000", not "1e+07"), as a reader writes them.
+  const auto format_double = [](double v) {
+    char buf[32];
+    if (v == std::floor(v) && std::abs(v) < 1e15) {
+      std::snprintf(buf, sizeof buf, "%.0f", v);
+      return std::string(buf);
+    }
+    return yaml::format_double(v);
+  };
   switch (kind) {
     case Kind::kAny:
       return "";
@@ -547,7 +611,7 @@ Vec3 as_point3(const Node& n, const std::string& path, const std::string& what) 
   const auto& items = as_sequence(n, path, expected);
   if (items.size() != 2 && items.size() != 3) fail(n.loc, path, expected, describe(n));
   Vec3 p = Vec3::Zero();
-  for (std::size_t i = 0; i < items.size(); ++i) p[static_cast<int>(i)] = as_number(items[i], index_path(path, i));
+  for (std::size_t i = 0; i < items.size(); ++i) p[static_cast<int>(i)] = as_number(items[i], index_path(path, i), kCoordinate);
   return p;
 }
 
@@ -555,15 +619,15 @@ Vec2 as_point2(const Node& n, const std::string& path) {
   const std::string expected = "a point [x, y]";
   const auto& items = as_sequence(n, path, expected);
   if (items.size() != 2) fail(n.loc, path, expected, describe(n));
-  return Vec2(as_number(items[0], index_path(path, 0)), as_number(items[1], index_path(path, 1)));
+  return Vec2(as_number(items[0], index_path(path, 0), kCoordinate), as_number(items[1], index_path(path, 1), kCoordinate));
 }
 
 std::pair<double, double> as_interval(const Node& n, const std::string& path) {
   const std::string expected = "[min, max] with min < max";
   const auto& items = as_sequence(n, path, expected);
   if (items.size() != 2) fail(n.loc, path, expected, describe(n));
-  const double lo = as_number(items[0], index_path(path, 0));
-  const double hi = as_number(items[1], index_path(path, 1));
+  const double lo = as_number(items[0], index_path(path, 0), kCoordinate);
+  const double hi = as_number(items[1], index_path(path, 1), kCoordinate);
   if (!(lo < hi)) fail(n.loc, path, expected, render(n));
   return {lo, hi};
 }

@@ -63,6 +63,9 @@ Node parse_file(const std::string& path);
 void apply_override(Node& root, const std::string& text);
 
 // Text helpers for messages and for writing YAML.
+// `text` on one line, safe to print to a terminal: line breaks as spaces, control bytes, C1
+// controls and bytes that are no UTF-8 as \xNN (every error message goes through it).
+std::string printable(std::string_view text);
 std::string format_double(double v);  // shortest text that reads back to the same double
 std::string escape(std::string_view text);
 std::string quote(std::string_view text);  // a double-quoted YAML string
@@ -117,6 +120,13 @@ constexpr Range greater(double b) { return Range{Range::Kind::kGreater, b}; }
 constexpr Range at_least(double b) { return Range{Range::Kind::kAtLeast, b}; }
 constexpr Range above_at_most(double lo, double hi) { return Range{Range::Kind::kAboveAtMost, lo, hi}; }
 constexpr Range within(double lo, double hi) { return Range{Range::Kind::kWithin, lo, hi}; }
+
+// The physical envelope of every quantity an input file can give: far beyond any arena, robot or
+// run, near enough that no arithmetic on them overflows and no loop runs for ever.
+constexpr Range kCoordinate = within(-1e6, 1e6);    // m: points, arena edges, the goal
+constexpr Range kLength = above_at_most(0.0, 1e4);  // m: radii, sizes, distances, ranges
+constexpr Range kGain = within(0.0, 1e6);           // controller gains and scales
+constexpr Range kDuration = above_at_most(0.0, 1e7);  // s: time limits, timeouts
 
 bool parse_double(std::string_view text, double& out);
 

@@ -15,7 +15,7 @@ set +e
 set -e
 cat "$WORK/out2" "$WORK/out3"
 [ $rc -eq 2 ] && [ $rc3 -eq 2 ] || fail "exit codes $rc $rc3"
-grep -q "controller.lambda: expected a number > 2, found 1" "$WORK/out2" || fail "override message"
+grep -q "controller.lambda: expected a number in (2, 10000\], found 1" "$WORK/out2" || fail "override message"
 grep -q "missing.yaml: cannot read" "$WORK/out3" || fail "missing file message"
 # An unknown robot id is refused before any DDS participant exists: with a profiles file that
 # does not exist, a participant would fail on it, so only the id check can speak here.

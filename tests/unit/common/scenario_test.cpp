@@ -399,15 +399,15 @@ const std::vector<ErrorCase>& error_cases() {
        "test.yaml:3: run.stale_command: expected one of hold, brake, found \"coast\""},
       // Out of range.
       {"lambda_not_above_2", kBase + "controller:\n  lambda: 2\n", {},
-       "test.yaml:4: controller.lambda: expected a number > 2, found 2"},
+       "test.yaml:4: controller.lambda: expected a number in (2, 10000], found 2"},
       {"range_zero", kBase + "sensing: {range_m: 0}\n", {},
-       "test.yaml:3: sensing.range_m: expected a number > 0, found 0"},
+       "test.yaml:3: sensing.range_m: expected a number in (0, 10000], found 0"},
       {"gain_negative", kBase + "controller: {k_o: -0.5}\n", {},
-       "test.yaml:3: controller.k_o: expected a number >= 0, found -0.5"},
+       "test.yaml:3: controller.k_o: expected a number in [0, 1000000], found -0.5"},
       {"robot_radius_negative", "robots:\n  radius_m: -0.3\n  count: 2\n", {},
-       "test.yaml:2: robots.radius_m: expected a number > 0, found -0.3"},
+       "test.yaml:2: robots.radius_m: expected a number in (0, 10000], found -0.3"},
       {"step_zero", kBase + "time:\n  step_s: 0\n", {},
-       "test.yaml:4: time.step_s: expected a number > 0, found 0"},
+       "test.yaml:4: time.step_s: expected a number in (0, 10], found 0"},
       {"z_reversed", one_obstacle("{polygon: [[0, 0], [1, 0], [0, 1]], z: [3, -1]}"), {},
        "test.yaml:4: map.obstacles[0].z: expected [min, max] with min < max, found [3, -1]"},
       {"z_empty_range", one_obstacle("{polygon: [[0, 0], [1, 0], [0, 1]], z: [1, 1]}"), {},
@@ -415,7 +415,7 @@ const std::vector<ErrorCase>& error_cases() {
       {"arena_reversed", "robots: {count: 1}\nmap:\n  arena: {x: [5, 1]}\n", {},
        "test.yaml:3: map.arena.x: expected [min, max] with min < max, found [5, 1]"},
       {"box_edge_zero", one_obstacle("{box: {center: [0, 0, 0], size: [1, 0, 1]}}"), {},
-       "test.yaml:4: map.obstacles[0].box.size[1]: expected a number > 0, found 0"},
+       "test.yaml:4: map.obstacles[0].box.size[1]: expected a number in (0, 10000], found 0"},
       {"uref_zero", kBase + "controller:\n  u_ref: [0, 0, 0]\n", {},
        "test.yaml:4: controller.u_ref: expected a non-zero direction, found [0, 0, 0]"},
       {"uref_vertical", kBase + "controller:\n  u_ref: [0, 0, 1]\n", {},
@@ -429,9 +429,9 @@ const std::vector<ErrorCase>& error_cases() {
       {"starts_empty", "robots:\n  starts: []\n", {},
        "test.yaml:2: robots.starts: expected at least one robot, found an empty sequence"},
       {"count_zero", "robots: {count: 0}\n", {},
-       "test.yaml:1: robots.count: expected a robot count from 1 to 10000, found 0"},
+       "test.yaml:1: robots.count: expected a robot count from 1 to 1000, found 0"},
       {"count_not_integer", "robots: {count: 2.5}\n", {},
-       "test.yaml:1: robots.count: expected a robot count from 1 to 10000, found 2.5"},
+       "test.yaml:1: robots.count: expected a robot count from 1 to 1000, found 2.5"},
       {"count_disagrees_with_starts", "robots:\n  count: 3\n  starts: [[0, 0], [1, 1]]\n", {},
        "test.yaml:2: robots.count: expected 2 (the number of robots.starts), found 3"},
       {"count_disagrees_with_list", "robots:\n  list: [{id: 0, start: [0, 0]}]\n  count: 2\n", {},
@@ -502,7 +502,7 @@ const std::vector<ErrorCase>& error_cases() {
       {"z_with_box", one_obstacle("{box: {center: [0, 0, 0], size: [1, 1, 1]}, z: [0, 1]}"), {},
        "test.yaml:4: map.obstacles[0].z: expected z only with polygon, found box"},
       {"sphere_without_radius", one_obstacle("{sphere: {center: [0, 0, 1]}}"), {},
-       "test.yaml:4: map.obstacles[0].sphere.radius_m: expected a number > 0, found nothing"},
+       "test.yaml:4: map.obstacles[0].sphere.radius_m: expected a number in (0, 10000], found nothing"},
       {"cylinder_without_center", one_obstacle("{cylinder: {radius_m: 1, height_m: 1}}"), {},
        "test.yaml:4: map.obstacles[0].cylinder.center: expected a point [x, y] or [x, y, z], found "
        "nothing"},
@@ -520,7 +520,7 @@ const std::vector<ErrorCase>& error_cases() {
       {"override_bad_number", kBase, {"controller.lambda=abc"},
        "--set controller.lambda=abc: controller.lambda: expected a number, found \"abc\""},
       {"override_out_of_range", kBase + "controller: {lambda: 8}\n", {"controller.lambda=1.5"},
-       "--set controller.lambda=1.5: controller.lambda: expected a number > 2, found 1.5"},
+       "--set controller.lambda=1.5: controller.lambda: expected a number in (2, 10000], found 1.5"},
       {"override_bad_bool", kBase, {"controller.apply_kappa=maybe"},
        "--set controller.apply_kappa=maybe: controller.apply_kappa: expected true or false, found "
        "\"maybe\""},
@@ -552,7 +552,7 @@ const std::vector<ErrorCase>& error_cases() {
       {"override_error_after_good_one", kBase, {"controller.lambda=9", "run.clock=wall"},
        "--set run.clock=wall: run.clock: expected one of lockstep, realtime, found \"wall\""},
       {"file_error_still_names_file_line", kBase + "controller:\n  k_f: -1\n", {"controller.k_t=2"},
-       "test.yaml:4: controller.k_f: expected a number >= 0, found -1"},
+       "test.yaml:4: controller.k_f: expected a number in [0, 1000000], found -1"},
   };
   return cases;
 }
@@ -579,43 +579,47 @@ struct RangeCase {
   const char* bad;
   const char* expected;
   const char* boundary_ok;  // a value just inside the range
+  const char* absurd;       // far above it: refused too, not run
 };
 
 class ScenarioRangeTest : public ::testing::TestWithParam<RangeCase> {};
 
 TEST_P(ScenarioRangeTest, RejectsOutsideAcceptsInside) {
   const RangeCase& c = GetParam();
-  const std::string bad = std::string(c.key) + "=" + c.bad;
-  EXPECT_EQ(error_of(kBase, {bad}),
-            "--set " + bad + ": " + c.key + ": expected " + c.expected + ", found " + c.bad);
+  for (const char* value : {c.bad, c.absurd}) {
+    const std::string bad = std::string(c.key) + "=" + value;
+    EXPECT_EQ(error_of(kBase, {bad}), "--set " + bad + ": " + c.key + ": expected " + c.expected + ", found " + value);
+  }
   EXPECT_NO_THROW(load(kBase, {std::string(c.key) + "=" + c.boundary_ok}));
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Scenario, ScenarioRangeTest,
-    ::testing::Values(RangeCase{"robots.radius_m", "0", "a number > 0", "0.01"},
-                      RangeCase{"time.step_s", "0", "a number > 0", "0.001"},
-                      RangeCase{"time.limit_s", "-1", "a number > 0", "1"},
-                      RangeCase{"controller.lambda", "2", "a number > 2", "2.001"},
-                      RangeCase{"controller.v_ref_mps", "0", "a number > 0", "0.1"},
-                      RangeCase{"controller.d_ref_m", "0", "a number > 0", "0.1"},
-                      RangeCase{"controller.alert_radius_m", "0", "a number > 0", "0.1"},
-                      RangeCase{"controller.k_f", "-1", "a number >= 0", "0"},
-                      RangeCase{"controller.k_t", "-0.1", "a number >= 0", "0"},
-                      RangeCase{"controller.k_o", "-8", "a number >= 0", "0"},
-                      RangeCase{"controller.k_i", "-8", "a number >= 0", "0"},
-                      RangeCase{"controller.obstacle_term_scale", "-1", "a number >= 0", "0"},
-                      RangeCase{"controller.inter_agent_term_scale", "-1", "a number >= 0", "0"},
-                      RangeCase{"controller.random_gain", "-0.02", "a number >= 0", "0"},
-                      RangeCase{"sensing.range_m", "0", "a number > 0", "0.5"},
-                      RangeCase{"limits.v_max_mps", "0", "a number > 0", "0.5"},
-                      RangeCase{"limits.u_max_mps2", "-2", "a number > 0", "0.5"},
-                      RangeCase{"run.time_scale", "0", "a number > 0", "10"},
-                      RangeCase{"run.command_timeout_s", "0", "a number > 0", "0.06"},
-                      RangeCase{"run.agent_timeout_s", "0", "a number > 0", "0.5"},
-                      RangeCase{"run.startup_timeout_s", "-30", "a number > 0", "0.5"},
-                      RangeCase{"run.start_delay_s", "-1", "a number >= 0", "0"},
-                      RangeCase{"run.lockstep_pace", "-2", "a number >= 0", "0"}),
+    ::testing::Values(RangeCase{"robots.radius_m", "0", "a number in (0, 10000]", "0.01", "1e308"},
+                      RangeCase{"time.step_s", "0", "a number in (0, 10]", "0.001", "1e308"},
+                      RangeCase{"time.limit_s", "-1", "a number in (0, 10000000]", "1", "1e12"},
+                      RangeCase{"controller.lambda", "2", "a number in (2, 10000]", "2.001", "1e308"},
+                      RangeCase{"controller.v_ref_mps", "0", "a number in (0, 1000]", "0.1", "1e308"},
+                      RangeCase{"controller.d_ref_m", "0", "a number in (0, 10000]", "0.1", "1e308"},
+                      RangeCase{"controller.alert_radius_m", "0", "a number in (0, 10000]", "0.1", "1e308"},
+                      RangeCase{"controller.k_f", "-1", "a number in [0, 1000000]", "0", "1e308"},
+                      RangeCase{"controller.k_t", "-0.1", "a number in [0, 1000000]", "0", "1e308"},
+                      RangeCase{"controller.k_o", "-8", "a number in [0, 1000000]", "0", "1e308"},
+                      RangeCase{"controller.k_i", "-8", "a number in [0, 1000000]", "0", "1e308"},
+                      RangeCase{"controller.obstacle_term_scale", "-1", "a number in [0, 1000000]", "0", "1e308"},
+                      RangeCase{"controller.inter_agent_term_scale", "-1", "a number in [0, 1000000]", "0", "1e308"},
+                      RangeCase{"controller.random_gain", "-0.02", "a number in [0, 1000000]", "0", "1e308"},
+                      RangeCase{"sensing.range_m", "0", "a number in (0, 10000]", "0.5", "1e308"},
+                      RangeCase{"sensing.comm_range_m", "-1", "a number in [0, 10000]", "0", "1e308"},
+                      RangeCase{"limits.v_max_mps", "0", "a number in (0, 1000]", "0.5", "1e308"},
+                      RangeCase{"limits.u_max_mps2", "-2", "a number in (0, 10000]", "0.5", "1e308"},
+                      RangeCase{"goal.x", "-2e6", "a number in [-1000000, 1000000]", "-1000000", "9.2e18"},
+                      RangeCase{"run.time_scale", "0", "a number in (0, 1000000]", "10", "1e308"},
+                      RangeCase{"run.command_timeout_s", "0", "a number in (0, 10000000]", "0.06", "1e308"},
+                      RangeCase{"run.agent_timeout_s", "0", "a number in (0, 10000000]", "0.5", "1e308"},
+                      RangeCase{"run.startup_timeout_s", "-30", "a number in (0, 10000000]", "0.5", "1e308"},
+                      RangeCase{"run.start_delay_s", "-1", "a number in [0, 10000000]", "0", "1e308"},
+                      RangeCase{"run.lockstep_pace", "-2", "a number in [0, 1000000000]", "0", "1e308"}),
     [](const auto& info) {
       std::string name = info.param.key;
       for (char& ch : name) {
@@ -650,7 +654,7 @@ TEST(ScenarioFile, UnreadableFileSaysWhy) {
 TEST(ScenarioFile, ErrorsNameTheFilePath) {
   const TempDir dir;
   const std::string path = dir.write("broken.yaml", "robots:\n  count: 2\ntime: {step_s: -1}\n");
-  EXPECT_EQ(error_of_file(path), path + ":3: time.step_s: expected a number > 0, found -1");
+  EXPECT_EQ(error_of_file(path), path + ":3: time.step_s: expected a number in (0, 10], found -1");
 }
 
 TEST(ScenarioFile, LoadsFromAFileWithOverrides) {
@@ -1261,6 +1265,50 @@ INSTANTIATE_TEST_SUITE_P(
                        "test.yaml:5: faults.processes[0].action: expected one of kill, pause, restart, found "
                        "\"freeze\""}),
     [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace erc
+
+namespace erc {
+namespace {
+
+// Values and sizes no robot, arena or run has are errors naming the key, not runs that take the
+// machine's memory or time, or end wrong (each case was once run).
+TEST(ScenarioLimits, AbsurdValuesAndSizesAreRefused) {
+  EXPECT_EQ(error_of("robots:\n  starts: [[0, 9.2e18, 0]]\n"),
+            "test.yaml:2: robots.starts[0][1]: expected a number in [-1000000, 1000000], found 9.2e18");
+  EXPECT_EQ(error_of("robots: {count: 10000}\n"), "test.yaml:1: robots.count: expected a robot count from 1 to 1000, found 10000");
+  EXPECT_EQ(error_of(kBase, {"time.limit_s=1e12"}),
+            "--set time.limit_s=1e12: time.limit_s: expected a number in (0, 10000000], found 1e12");
+  // Within both ranges, but more steps than a run counts: once the count wrapped and the run
+  // ended as a timeout after one step.
+  EXPECT_EQ(error_of("robots: {count: 2}\ntime: {step_s: 0.00001, limit_s: 10000000}\n"),
+            "test.yaml:2: time.limit_s: expected at most 100000000 steps of time.step_s = 1e-05 s, found 1e+07 s "
+            "(1e+12 steps)");
+  std::string starts = "robots:\n  starts: [";
+  for (int i = 0; i < 1001; ++i) starts += (i ? ", [" : "[") + std::to_string(i) + ", 1]";
+  EXPECT_EQ(error_of(starts + "]\n"), "test.yaml:2: robots.starts: expected at most 1000 robots, found 1001");
+  std::string obstacles = "robots: {count: 1}\nmap:\n  obstacles:\n";
+  for (int i = 0; i < 10001; ++i) obstacles += "    - {name: o, sphere: {center: [0, 0, 0], radius_m: 1}}\n";
+  EXPECT_EQ(error_of(obstacles), "test.yaml:4: map.obstacles: expected at most 10000 obstacles, found 10001");
+  std::string polygon = "{name: p, polygon: [";
+  for (int i = 0; i < 1001; ++i) {
+    const double a = 2 * M_PI * i / 1001;
+    polygon += (i ? ", [" : "[") + yaml::format_double(std::cos(a)) + ", " + yaml::format_double(std::sin(a)) + "]";
+  }
+  EXPECT_EQ(error_of(one_obstacle(polygon + "]}")),
+            "test.yaml:4: map.obstacles[0].polygon: expected a polygon of at most 1000 points, found 1001 points");
+}
+
+TEST(ScenarioLimits, AFileLargerThan16MiBIsRefusedUnread) {
+  const std::string path = ::testing::TempDir() + "/huge.yaml";
+  {
+    std::ofstream out(path);
+    out << "robots: {count: 1}\n# " << std::string(17 * 1024 * 1024, 'x') << "\n";
+  }
+  EXPECT_EQ(error_of_file(path), path + ": expected a file of at most 16 MiB, found a larger one");
+  std::remove(path.c_str());
+}
 
 }  // namespace
 }  // namespace erc

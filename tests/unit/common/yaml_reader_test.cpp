@@ -158,3 +158,33 @@ TEST(YamlReader, RangeTextForTables) {
 
 }  // namespace
 }  // namespace erc::yaml
+
+namespace erc::yaml {
+namespace {
+
+TEST(YamlLimits, ErrorLinesShowControlBytesEscaped) {
+  // A key holding a terminal escape sequence (clear screen) and a C1 control, and a value that
+  // is no UTF-8: the message shows them as text, so printing it cannot drive the terminal.
+  const std::string msg = error_of([] { parse_document("\"k\x1b[2J\xc2\x9b\": [1\n", "t.yaml"); });
+  EXPECT_EQ(msg.find('\x1b'), std::string::npos) << msg;
+  EXPECT_EQ(printable("a\x1b[2Jb\xc2\x9b" "c\xff" "d\nde\xc3\xa9"), "a\\x1b[2Jb\\xc2\\x9bc\\xffd de\xc3\xa9");
+  EXPECT_EQ(printable("plain text, caf\xc3\xa9 \xe2\x82\xac"), "plain text, caf\xc3\xa9 \xe2\x82\xac");
+  const std::string found = error_of([] { as_number(value_of("\"\\e]0;owned\\a\""), "k"); });
+  EXPECT_EQ(found, "t.yaml:1: k: expected a number, found \"\\x1b]0;owned\\x07\"") << found;
+}
+
+TEST(YamlLimits, AliasBombIsRefusedBeforeItExpands) {
+  // Each level doubles the last: 2^30 values once expanded, from a few hundred bytes.
+  std::string anchored = "a0: &r0 [x, x]\n";
+  for (int i = 1; i <= 30; ++i) {
+    const std::string prev = "*r" + std::to_string(i - 1);
+    anchored += "a" + std::to_string(i) + ": &r" + std::to_string(i) + " [" + prev + ", " + prev + "]\n";
+  }
+  EXPECT_LT(anchored.size(), 1200u);
+  const std::string msg = error_of([&] { parse_document(anchored, "bomb.yaml"); });
+  EXPECT_NE(msg.find("expected at most 1000000 values in a document (aliases expanded), found more"), std::string::npos)
+      << msg;
+}
+
+}  // namespace
+}  // namespace erc::yaml
