@@ -10,6 +10,19 @@ endif()
 # Never -march=native: the packaged FCL was built without it (Eigen alignment mismatch).
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# A second build of the tests (deploy/run-tests.sh makes it in build-sanitize/, with clang): the
+# unit tests under AddressSanitizer and UBSan, and the libFuzzer harnesses of tests/fuzz/. vptr
+# checks stay off: Fast DDS's classes come from a library built without them.
+option(ERC_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ERC_FUZZ "build the libFuzzer harnesses of tests/fuzz (needs clang)" OFF)
+if(ERC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+if(ERC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -29,4 +42,7 @@ add_subdirectory(agent)
 add_subdirectory(world)
 add_subdirectory(tools)
 add_subdirectory(tests)
+if(ERC_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 include(deploy/cmake/install.cmake)

@@ -2,6 +2,7 @@
 // typed reads that turn its nodes into values or one-line errors.
 #include "common/yaml_reader.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <sstream>
 #include <system_error>
 
 namespace erc::yaml {
@@ -255,12 +257,43 @@ bool parse_integer(std::string_view text, Int& out) {
   return res.ec == std::errc() && res.ptr == last;
 }
 
+// Counts the documents of a text and marks where the second starts. yaml-cpp 0.7's LoadAll never
+// returns on some inputs (",atlufs": every HandleNextDocument reports one more document without
+// reading on, each a new node; found by fuzz_scenario), so the count stops at kMaxDocuments.
+constexpr int kMaxDocuments = 16;
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  int count = 0;
+  YAML::Mark second = YAML::Mark::null_mark();  // the second document's first node
+  void OnDocumentStart(const YAML::Mark&) override { ++count; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { at(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { at(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { at(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    at(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { at(m); }
+  void OnMapEnd() override {}
+
+ private:
+  void at(const YAML::Mark& m) {
+    if (count == 2 && second.is_null()) second = m;
+  }
+};
+
 }  // namespace
 
 Node parse_document(const std::string& text, const std::string& origin) {
   std::vector<YAML::Node> docs;
+  DocumentCounter counter;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (counter.count < kMaxDocuments && parser.HandleNextDocument(counter)) {
+    }
+    if (counter.count == 1) docs.push_back(YAML::Load(text));
   } catch (const YAML::Exception& e) {
     Loc loc{origin, e.mark.is_null() || e.mark.line < 0 ? 0 : e.mark.line + 1};
     fail(loc, "yaml", "valid YAML",
@@ -268,10 +301,11 @@ Node parse_document(const std::string& text, const std::string& origin) {
              (e.mark.is_null() ? std::string() : ", column " + std::to_string(e.mark.column + 1)) +
              ")");
   }
-  if (docs.size() > 1) {
-    const YAML::Mark mark = docs[1].Mark();
+  if (counter.count > 1) {
+    const YAML::Mark mark = counter.second;
     fail(Loc{origin, mark.is_null() ? 0 : mark.line + 1}, "yaml", "one YAML document",
-         std::to_string(docs.size()) + " documents");
+         counter.count < kMaxDocuments ? std::to_string(counter.count) + " documents"
+                                       : "at least " + std::to_string(kMaxDocuments) + " documents");
   }
   Node root;
   if (docs.empty()) {

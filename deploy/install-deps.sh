@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib python3-yaml
   tmux iproute2 procps systemd nftables
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -8,7 +8,14 @@ add_executable(unit_tests ${UNIT_TEST_SOURCES})
 target_link_libraries(unit_tests PRIVATE erc::runner erc::rogue_core erc::monitor_core erc::experiment_core erc::launch_core erc::fault_core erc::dds
                       GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE ERC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
-gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+if(ERC_SANITIZE)
+  # Fast DDS 2.9.1 deletes its statistics readers' StatisticsReaderAncillary through a
+  # unique_ptr to its base, which has no virtual destructor (src/cpp/statistics/rtps/
+  # StatisticsBase.hpp): AddressSanitizer's new-delete-type-mismatch in the library, not here.
+  gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
+else()
+  gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+endif()
 
 # Integration tests: real processes over DDS, each on a DDS domain of its own (so they run in
 # parallel) and, where the machine allows, in a network namespace with only loopback.

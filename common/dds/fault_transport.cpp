@@ -157,8 +157,12 @@ class FaultTransport : public rtps::ChainingTransport {
         wake_.wait(lock);
         continue;
       }
-      if (Clock::now() < pending_.top().due) {
-        wake_.wait_until(lock, pending_.top().due);
+      // A copy: wait_until reads its deadline again after waking, and a datagram received
+      // meanwhile may have moved the queue's storage (AddressSanitizer found the reference read
+      // after it was freed).
+      const Clock::time_point due = pending_.top().due;
+      if (Clock::now() < due) {
+        wake_.wait_until(lock, due);
         continue;
       }
       Pending p = pending_.top();

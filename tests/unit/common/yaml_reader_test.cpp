@@ -173,6 +173,13 @@ TEST(YamlLimits, ErrorLinesShowControlBytesEscaped) {
   EXPECT_EQ(found, "t.yaml:1: k: expected a number, found \"\\x1b]0;owned\\x07\"") << found;
 }
 
+// yaml-cpp 0.7's LoadAll never returned on this input, taking memory without end (found by
+// fuzz_scenario): the reader counts the documents itself and stops.
+TEST(YamlLimits, AnInputThatMadeTheYamlLibraryLoopForEverIsRefused) {
+  EXPECT_EQ(error_of([] { parse_document(",atlufs", "t.yaml"); }),
+            "t.yaml:1: yaml: expected one YAML document, found at least 16 documents");
+}
+
 TEST(YamlLimits, AliasBombIsRefusedBeforeItExpands) {
   // Each level doubles the last: 2^30 values once expanded, from a few hundred bytes.
   std::string anchored = "a0: &r0 [x, x]\n";
