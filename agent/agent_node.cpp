@@ -73,9 +73,11 @@ class AgentNode {
         state_stamper_(incarnation_),
         command_stamper_(incarnation_),
         epoch_(Clock::now()),
+        secure_(security::join_swarm(scenario, security::robot_member(options.robot_id))),
         participant_(options.domain_id, options.profiles_file, "erc-agent-" + std::to_string(options.robot_id),
                      with_discovery(swarm_place(scenario, options.hosts_file, options.robot_id), options.discovery,
-                                    options.hosts_file, options.domain_id), "erc_loopback", link_faults_),
+                                    options.hosts_file, options.domain_id), "erc_loopback", link_faults_,
+                     security::secure_or_null(secure_)),
         state_writer_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         command_writer_(participant_, dds::kCommandTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
@@ -539,6 +541,7 @@ class AgentNode {
   std::uint64_t incarnation_;
   dds::HeaderStamper state_stamper_, command_stamper_;  // seq is per writer
   Clock::time_point epoch_;
+  std::optional<security::Files> secure_;  // a secure swarm's: this robot's certificate
   dds::Participant participant_;
   dds::Writer<msg::RobotState, msg::RobotStatePubSubType> state_writer_;
   dds::Writer<msg::Command, msg::CommandPubSubType> command_writer_;

@@ -21,5 +21,7 @@ target_link_libraries(erc_core PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog CLI1
 # Only in the build tree: an installed program finds its data next to itself (common/dds/dds_node.h).
 target_compile_definitions(erc_core PUBLIC $<BUILD_INTERFACE:ERC_SOURCE_DIR="${ERC_SOURCE_DIR}">)
 
+# erc::security: a secure swarm's files and certificates (common/security/).
+add_subdirectory(security)
 # erc::dds: the DDS edge (common/dds/).
 add_subdirectory(dds)

@@ -90,6 +90,30 @@ std::string describe(const Identity& identity) {
   return "a tool";
 }
 
+namespace {
+// Written once before the process's first participant, read by its receive threads after.
+std::map<SubjectKey, std::uint32_t>& certificate_book() {
+  static std::map<SubjectKey, std::uint32_t> book;
+  return book;
+}
+}  // namespace
+
+void use_certificate_prefixes(std::map<SubjectKey, std::uint32_t> book) { certificate_book() = std::move(book); }
+bool certificate_prefixes() { return !certificate_book().empty(); }
+
+std::optional<std::uint32_t> identity_in_prefix(const std::uint8_t* prefix) {
+  const auto& book = certificate_book();
+  if (book.empty()) {
+    return static_cast<std::uint32_t>(prefix[8]) | static_cast<std::uint32_t>(prefix[9]) << 8 |
+           static_cast<std::uint32_t>(prefix[10]) << 16 | static_cast<std::uint32_t>(prefix[11]) << 24;
+  }
+  SubjectKey key;
+  std::copy(prefix, prefix + key.size(), key.begin());
+  const auto it = book.find(key);
+  if (it == book.end()) return std::nullopt;
+  return it->second;
+}
+
 Discovery parse_discovery(const std::string& text) {
   if (text == "simple") return Discovery::kSimple;
   if (text == "server") return Discovery::kServer;

@@ -20,7 +20,9 @@
 // servers every participant is their client and announces itself to them alone.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +48,18 @@ struct Identity {
 std::uint32_t encode(const Identity& identity);
 std::optional<Identity> decode(std::uint32_t code);
 std::string describe(const Identity& identity);  // "the world", "robot 3", "a tool", "discovery server 0"
+
+// The identity a participant's 12-byte GUID prefix carries. A plain swarm writes it into bytes
+// 8-11 (little-endian). In a secure swarm DDS Security gives every participant a prefix of its
+// own making: bytes 0-5 are a 1 bit and the first 47 bits of the SHA-256 of its certificate's
+// subject name, which every peer checks during authentication, and bytes 6-11 a hash. There the
+// identity is found by the subject's six bytes in the book of the swarm's certificates
+// (common/security), installed once per process before its first participant.
+using SubjectKey = std::array<std::uint8_t, 6>;
+void use_certificate_prefixes(std::map<SubjectKey, std::uint32_t> book);
+bool certificate_prefixes();  // whether a book is installed
+// The identity code in `prefix`: bytes 8-11 (plain), or the book's entry (nullopt: none).
+std::optional<std::uint32_t> identity_in_prefix(const std::uint8_t* prefix);
 
 // How a swarm's participants find each other: each announcing itself to every port slot of
 // every peer address (simple, the default), or through two discovery servers (server).

@@ -46,22 +46,21 @@ std::optional<Reason> reason_from_name(const std::string& name) {
 }
 
 Sender Sender::of(const std::uint8_t (&prefix)[12]) {
-  // The identity's four bytes are little-endian at the end of the prefix (common/dds/dds_node.cpp).
-  const std::uint32_t code = static_cast<std::uint32_t>(prefix[8]) | static_cast<std::uint32_t>(prefix[9]) << 8 |
-                             static_cast<std::uint32_t>(prefix[10]) << 16 | static_cast<std::uint32_t>(prefix[11]) << 24;
   Sender s;
-  s.identity = ids::decode(code);
-  if (s.identity) {
-    s.label = ids::describe(*s.identity);
-    return s;
-  }
-  s.label = "participant ";
-  char byte[4];
-  for (int i = 0; i < 12; ++i) {
-    std::snprintf(byte, sizeof byte, i ? ".%02x" : "%02x", prefix[i]);
-    s.label += byte;
-  }
+  std::copy(std::begin(prefix), std::end(prefix), s.prefix.begin());
+  if (const std::optional<std::uint32_t> code = ids::identity_in_prefix(prefix)) s.identity = ids::decode(*code);
   return s;
+}
+
+std::string Sender::label() const {
+  if (identity) return ids::describe(*identity);
+  std::string text = "participant ";
+  char byte[4];
+  for (std::size_t i = 0; i < prefix.size(); ++i) {
+    std::snprintf(byte, sizeof byte, i ? ".%02x" : "%02x", prefix[i]);
+    text += byte;
+  }
+  return text;
 }
 
 bool Sender::is_world() const { return identity && identity->role == ids::Role::kWorld; }
@@ -142,7 +141,7 @@ StepWindow peer_state_window(std::int64_t own_step, bool lockstep, double step_s
 
 void Rejections::count(const Sender& sender, Reason reason) {
   std::lock_guard<std::mutex> lock(mutex_);
-  ++counts_[{sender.label, reason}];
+  ++counts_[{sender.label(), reason}];
   ++total_;
 }
 

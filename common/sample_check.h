@@ -12,6 +12,7 @@
 // sender's wall clock) are never checked: no receiver uses them, and hosts' clocks differ.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -46,16 +47,18 @@ inline constexpr int kReasonCount = 8;
 const char* reason_name(Reason reason);
 std::optional<Reason> reason_from_name(const std::string& name);
 
-// Who wrote a sample: the identity its participant's GUID prefix carries, or none for a
-// participant no swarm process runs. `label` names it either way: "robot 3", "the world",
-// "a tool", or "participant 01.0f.12.34.56.78.9a.bc.de.f0.00.00" for a foreign one.
+// Who wrote a sample: the identity its participant's GUID prefix carries
+// (ids::identity_in_prefix), or none for a participant no swarm process runs. label() names it
+// either way: "robot 3", "the world", "a tool", or "participant 01.0f.12.34.56.78.9a.bc.de.f0.00.00"
+// for a foreign one (made only when asked: every received sample has a Sender, few a label).
 struct Sender {
   std::optional<ids::Identity> identity;
-  std::string label;
+  std::array<std::uint8_t, 12> prefix{};
 
   static Sender of(const std::uint8_t (&guid_prefix)[12]);
   bool is_world() const;
   bool is_robot(int robot_id) const;
+  std::string label() const;
 };
 
 // What bodies of one scenario can do: the limits a sample's numbers must keep.

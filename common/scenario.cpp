@@ -678,6 +678,23 @@ Key interval_key(std::string key, Ref<double> lo, Ref<double> hi, std::string do
       std::move(doc));
 }
 
+// run.security: a directory's path, written only when set (a plain run's scenario.yaml stays as
+// it was).
+Key security_key() {
+  Key k = value(
+      "security", "path", "a directory",
+      [](const Node& n, const std::string& path, Scenario& s) {
+        s.run.security = as_string(n, path);
+        if (s.run.security.empty()) fail(n.loc, path, "a directory's path", describe(n));
+      },
+      [](const Scenario& s) { return quote(s.run.security); },
+      "a secure swarm's directory (deploy/security/make-certs.sh): authenticated, access-controlled, encrypted; "
+      "default: none, a plain swarm");
+  k.has_default = false;
+  k.omit = [](const Scenario& s) { return s.run.security.empty(); };
+  return k;
+}
+
 // The run section, checked against time.step_s (read before it): a realtime command arrives once
 // a step, so a watchdog timeout of a step or less would brake every robot between two commands.
 Key run_section(std::vector<Key> keys) {
@@ -896,7 +913,8 @@ const std::vector<Key>& description() {
                  number("start_delay_s", run(&RunSpec::start_delay_s), yaml::within(0.0, 1e7),
                         "lockstep: wall seconds before the start, for monitors to attach"),
                  number("lockstep_pace", run(&RunSpec::lockstep_pace), yaml::within(0.0, 1e9),
-                        "lockstep: at most this many sim seconds per wall second; 0: unpaced")}),
+                        "lockstep: at most this many sim seconds per wall second; 0: unpaced"),
+                 security_key()}),
         faults_section,
     };
   }();

@@ -162,6 +162,9 @@ struct RunSpec {
                                // so that monitors and tools can attach to a fast run
   double lockstep_pace = 0.0;  // lockstep: at most this many sim seconds per wall second, to
                                // watch a run; 0: as fast as the machine allows
+  // A secure swarm's directory (certificates, governance, permissions: common/security); empty:
+  // a plain swarm. The in-process runner (erc-sim) has no network and ignores it.
+  std::string security;
 };
 
 // Process faults: what happens to one robot's agent (or the world) at a simulated time.

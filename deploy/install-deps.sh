@@ -12,6 +12,7 @@ packages=(
   python3 python3-matplotlib python3-yaml
   tmux iproute2 procps systemd nftables
   clang libclang-rt-14-dev
+  openssl libssl-dev
 )
 
 missing=()

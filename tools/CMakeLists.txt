@@ -15,7 +15,7 @@ add_library(erc_launch_core STATIC launch/launch_args.cpp)
 add_library(erc::launch_core ALIAS erc_launch_core)
 target_link_libraries(erc_launch_core PUBLIC erc::core)
 add_executable(erc-launch launch/erc_launch.cpp)
-target_link_libraries(erc-launch PRIVATE erc::launch_core CLI11::CLI11)
+target_link_libraries(erc-launch PRIVATE erc::launch_core erc::security CLI11::CLI11)
 target_compile_definitions(erc-launch PRIVATE
   ERC_WORLD_BIN="$<TARGET_FILE:erc-world>" ERC_AGENT_BIN="$<TARGET_FILE:erc-agent>"
   ERC_MONITOR_BIN="$<TARGET_FILE:erc-monitor>" ERC_DISCOVERY_BIN="$<TARGET_FILE:erc-discovery>")

@@ -69,9 +69,10 @@ class WorldNode {
                                scenario.faults.network, faults::kWorld, dds::endpoint_by_identity(scenario),
                                [this] { return sim_time_s_.load(); }, scenario.run.time_scale)
                          : nullptr),
+        secure_(security::join_swarm(scenario, security::kWorldMember)),
         participant_(options.domain_id, options.profiles_file, "erc-world", with_discovery(swarm_place(scenario, options.hosts_file, std::nullopt), options.discovery,
                                                   options.hosts_file, options.domain_id), "erc_loopback",
-                     link_faults_),
+                     link_faults_, security::secure_or_null(secure_)),
         status_(participant_, dds::kWorldStatusTopic, "control_writer") {
     lost_at_.resize(world_.robot_count());
     for (int i = 0; i < world_.robot_count(); ++i) {
@@ -563,6 +564,7 @@ class WorldNode {
   // run's simulated time.
   std::atomic<double> sim_time_s_{0.0};
   std::shared_ptr<dds::LinkFaults> link_faults_;
+  std::optional<security::Files> secure_;  // a secure swarm's: the world's certificate
   dds::Participant participant_;
   using OdometryWriter = dds::Writer<msg::Odometry, msg::OdometryPubSubType>;
   using ScanWriter = dds::Writer<msg::RangeScan, msg::RangeScanPubSubType>;

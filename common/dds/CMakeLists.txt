@@ -7,4 +7,4 @@ add_library(erc_dds STATIC
   live_faults.cpp
   rejected_reports.cpp)
 add_library(erc::dds ALIAS erc_dds)
-target_link_libraries(erc_dds PUBLIC erc::core erc::msgs fastrtps)
+target_link_libraries(erc_dds PUBLIC erc::core erc::security erc::msgs fastrtps)

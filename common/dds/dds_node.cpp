@@ -10,6 +10,8 @@
 #include <random>
 #include <set>
 
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -53,10 +55,19 @@ std::int64_t wall_clock_ns() {
 
 namespace {
 
+// Fast DDS's own warnings and errors go to stderr, as every program's log does (its default
+// consumer writes them to stdout, into the JSON some programs print there).
+void log_to_stderr() {
+  namespace log = eprosima::fastdds::dds;
+  log::Log::ClearConsumers();
+  log::Log::RegisterConsumer(std::make_unique<log::StdoutErrConsumer>());
+}
+
 void load_profiles_once(const std::string& file) {
   static std::mutex mutex;
   static std::set<std::string> loaded;
   std::lock_guard<std::mutex> lock(mutex);
+  if (loaded.empty()) log_to_stderr();
   if (loaded.count(file)) return;
   if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) !=
       ReturnCode_t::RETCODE_OK) {
@@ -163,6 +174,23 @@ void seat(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   }
 }
 
+// Fast DDS's built-in DDS Security plugins: PKI-DH authentication, permissions, AES-GCM-GMAC.
+void enable_security(fdds::DomainParticipantQos& qos, const security::Files& files) {
+  auto& properties = qos.properties().properties();
+  const auto set = [&](const std::string& key, const std::string& value) { properties.emplace_back(key, value); };
+  // Fast DDS takes file:// URIs only.
+  const auto file = [](const std::string& path) { return "file://" + std::filesystem::absolute(path).string(); };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", file(files.identity_ca));
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(files.certificate));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", file(files.private_key));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(files.permissions_ca));
+  set("dds.sec.access.builtin.Access-Permissions.governance", file(files.governance));
+  set("dds.sec.access.builtin.Access-Permissions.permissions", file(files.permissions));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 void check_domain(int domain_id) {
   try {
     ids::check_domain(domain_id);
@@ -187,7 +215,7 @@ int free_tool_slot(int domain_id) {
 
 Participant::Participant(int domain_id, const std::string& profiles_file, const std::string& name,
                          const ids::Place& place, const std::string& participant_profile,
-                         std::shared_ptr<LinkFaults> faults) {
+                         std::shared_ptr<LinkFaults> faults, const security::Files* secure) {
   check_domain(domain_id);
   // Taken ports are not fatal: Fast DDS then moves the participant to the next free ones, and its
   // peers still find it (it announces itself to them). In a domain whose ports lie in the
@@ -210,6 +238,7 @@ Participant::Participant(int domain_id, const std::string& profiles_file, const 
   qos.wire_protocol().prefix = guid_prefix(place.identity);
   seat(qos, place);
   if (faults) install_fault_transport(qos, std::move(faults));
+  if (secure) enable_security(qos, *secure);
   qos.name(name);
   participant_ = factory->create_participant(domain_id, qos);
   if (participant_ == nullptr) {

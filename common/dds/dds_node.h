@@ -22,6 +22,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "common/participant_ids.h"
+#include "common/security/security.h"
 
 namespace erc::dds {
 
@@ -68,8 +69,11 @@ class Participant {
   // identity, its initial peers' range. Throws DdsError with the reason, also when the place's
   // ports are taken (another swarm on the domain).
   // With `faults`, every datagram it receives passes the fault transport (fault_transport.h).
+  // With `secure`, it authenticates with the member's certificate and enforces the swarm's
+  // governance and permissions (common/security/security.h); security::join first.
   Participant(int domain_id, const std::string& profiles_file, const std::string& name, const ids::Place& place,
-              const std::string& participant_profile = "erc_loopback", std::shared_ptr<LinkFaults> faults = nullptr);
+              const std::string& participant_profile = "erc_loopback", std::shared_ptr<LinkFaults> faults = nullptr,
+              const security::Files* secure = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

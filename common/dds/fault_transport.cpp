@@ -55,12 +55,10 @@ std::map<std::pair<int, int>, faults::LinkCounts> LinkFaults::counts() const {
 }
 
 std::optional<std::uint32_t> rtps_sender_identity(const std::uint8_t* data, std::size_t size) {
-  // Header: "RTPS", version (2), vendor id (2), GUID prefix (12); bytes 8-11 of the prefix are
-  // little-endian, as Fast DDS writes its participant id there (dds_node.cpp writes the identity).
+  // Header: "RTPS", version (2), vendor id (2), GUID prefix (12), which carries the identity
+  // (common/participant_ids.h: plain or a secure swarm's certificate prefix).
   if (size < 20 || std::memcmp(data, "RTPS", 4) != 0) return std::nullopt;
-  const std::uint8_t* id = data + 8 + 8;
-  return static_cast<std::uint32_t>(id[0]) | static_cast<std::uint32_t>(id[1]) << 8 |
-         static_cast<std::uint32_t>(id[2]) << 16 | static_cast<std::uint32_t>(id[3]) << 24;
+  return ids::identity_in_prefix(data + 8);
 }
 
 namespace {

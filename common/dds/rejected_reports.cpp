@@ -14,8 +14,8 @@ RejectedReporter::RejectedReporter(Participant& participant, int receiver, std::
 void RejectedReporter::refuse(const checks::Sender& sender, checks::Reason reason, const char* what) {
   counts_.count(sender, reason);
   std::lock_guard<std::mutex> lock(logged_mutex_);
-  if (logged_.insert({sender.label, reason}).second) {
-    spdlog::warn("refused a {} from {}: {} (further ones are counted, not logged)", what, sender.label,
+  if (logged_.insert({sender.label(), reason}).second) {
+    spdlog::warn("refused a {} from {}: {} (further ones are counted, not logged)", what, sender.label(),
                  checks::reason_name(reason));
   }
 }

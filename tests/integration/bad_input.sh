@@ -91,5 +91,25 @@ cat "$WORK/p1"
 [ $rp -eq 2 ] || fail "taken ports: exit code $rp, expected 2"
 grep -qx "erc-launch: error: DDS domain $ERC_DOMAIN: the UDP ports of robot 2 ($port-$((port + 1))) are taken on this host: does another swarm run on this domain? choose another --domain" \
   "$WORK/p1" || fail "taken ports message"
+# A secure swarm's directory that lacks files, lacks a robot's certificate, or goes with the
+# discovery servers: one line each, before anything starts.
+mkdir -p "$WORK/no-certs"
+ERC_SIM=$SIM "$ERC_TOP/deploy/security/make-certs.sh" "$SCEN/safe-pentagon.yaml" "$WORK/certs" > /dev/null ||
+  fail "make-certs.sh failed"
+set +e
+"$LAUNCH" "$SCEN/safe-pentagon.yaml" --secure "$WORK/no-certs" --domain "$ERC_DOMAIN" > "$WORK/s1" 2>&1; s1=$?
+"$LAUNCH" "$SCEN/open-10.yaml" --secure "$WORK/certs" --domain "$ERC_DOMAIN" > "$WORK/s2" 2>&1; s2=$?
+"$LAUNCH" "$SCEN/safe-pentagon.yaml" --secure "$WORK/certs" --discovery server --domain "$ERC_DOMAIN" > "$WORK/s3" 2>&1; s3=$?
+ERC_SIM=$SIM "$ERC_TOP/deploy/security/make-certs.sh" "$SCEN/safe-pentagon.yaml" "$WORK/certs" > "$WORK/s4" 2>&1; s4=$?
+set -e
+cat "$WORK/s1" "$WORK/s2" "$WORK/s3" "$WORK/s4"
+[ "$s1 $s2 $s3 $s4" = "2 2 2 2" ] || fail "secure: exit codes $s1 $s2 $s3 $s4, expected 2 2 2 2"
+grep -qx "erc-launch: error: $WORK/no-certs/ca.pem: no such file (the certificate authority); make the swarm's files with deploy/security/make-certs.sh" \
+  "$WORK/s1" || fail "secure: missing files message"
+grep -qx "erc-launch: error: $WORK/certs/members/robot_5.pem: no such file (robot_5's certificate); make the swarm's files with deploy/security/make-certs.sh" \
+  "$WORK/s2" || fail "secure: missing robot message"
+grep -q "a secure swarm runs with simple discovery only" "$WORK/s3" || fail "secure: discovery servers message"
+# make-certs.sh does not overwrite a swarm's CA unasked.
+grep -q "already holds a swarm's certificate authority; --force replaces every file" "$WORK/s4" || fail "make-certs.sh overwrite message"
 assert_no_leftovers
 echo PASS

@@ -3,7 +3,9 @@
 # own sends 10,000 forged and broken samples of every kind (states, commands, a world status,
 # odometry and scans), one with robot 2's identity sends 2,000 broken ones. Every receiver
 # refuses and counts every one of them by reason (the world's summary has the counts), no process
-# crashes, and the attacked run's recording is byte-identical to the unattacked one.
+# crashes, and the attacked run's recording is byte-identical to the unattacked one. A listener
+# (erc-rogue --listen) discovers the swarm's topics and reads its samples, as anyone can on a
+# plain domain (tests/integration/secure.sh: not on a secure one).
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
 ROGUE=$ERC_BUILD/tools/erc-rogue
@@ -16,6 +18,8 @@ launch=$!
 "$ERC_BUILD/tools/erc-monitor" --domain "$ERC_DOMAIN" --scenario "$scenario" --json --interval 0.5 --timeout 30 \
   > "$WORK/monitor.jsonl" 2> "$WORK/monitor.err" &
 monitor=$!
+"$ROGUE" --domain "$ERC_DOMAIN" --scenario "$scenario" --listen 8 > "$WORK/listener.json" 2> "$WORK/listener.err" &
+listener=$!
 "$ROGUE" --domain "$ERC_DOMAIN" --scenario "$scenario" --samples 10000 > "$WORK/foreign.json" 2> "$WORK/foreign.err" &
 foreign=$!
 "$ROGUE" --domain "$ERC_DOMAIN" --scenario "$scenario" --samples 2000 --as-robot 2 > "$WORK/robot2.json" 2> "$WORK/robot2.err" || {
@@ -23,6 +27,7 @@ foreign=$!
   fail "the rogue with robot 2's identity failed"
 }
 wait $foreign || { cat "$WORK/foreign.err" >&2; fail "the foreign rogue failed"; }
+wait $listener || { cat "$WORK/listener.err" >&2; fail "the listener failed"; }
 kill -0 $launch 2> /dev/null || fail "the run ended before the rogues were done: the counts would be short"
 rc=0
 wait $launch || rc=$?
@@ -32,8 +37,12 @@ wait $monitor || fail "the monitor exited badly"
 grep -q "killed by signal\|Assertion\|Aborted" "$WORK/launch.out" && fail "a process crashed"
 cmp "$WORK/plain/steps.csv" "$WORK/attacked/steps.csv" || fail "the attacked run's trajectory differs"
 cmp "$WORK/plain/metrics.csv" "$WORK/attacked/metrics.csv" || fail "the attacked run's metrics differ"
-"$PY" - "$WORK/summary.json" "$WORK/foreign.json" "$WORK/robot2.json" "$WORK/monitor.jsonl" <<'PYEOF'
+"$PY" - "$WORK/summary.json" "$WORK/foreign.json" "$WORK/robot2.json" "$WORK/monitor.jsonl" "$WORK/listener.json" <<'PYEOF'
 import json, sys
+listener = json.load(open(sys.argv[5]))
+for topic in ("erc/state", "erc/command", "erc/world_status", "erc/odometry/3"):
+    assert topic in listener["topics"], (topic, listener)
+assert listener["read"] > 0 and listener["publications"] > 0 and listener["subscriptions"] > 0, listener
 summary = json.load(open(sys.argv[1]))
 foreign, robot2 = json.load(open(sys.argv[2])), json.load(open(sys.argv[3]))
 assert summary["outcome"] == "success" and not summary["collisions"], (summary["outcome"], summary["collisions"])

@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
   app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember({"simple", "server"}));
   app.add_option("--scenario", scenario_path, "the swarm's scenario (robot ids); default: the robots heard");
   app.add_option("--set", overrides, "an override the swarm was started with (with --scenario)");
+  std::string secure_dir;
+  app.add_option("--secure", secure_dir, "join a secure swarm with the certificates in this directory (deploy/security/make-certs.sh); the same as --set run.security=DIR; needs --scenario");
   app.add_option("--timeout", timeout_s, "give up (exit 1) if the swarm is not seen this long")->check(CLI::PositiveNumber);
 
   CLI::App* list = app.add_subcommand("list", "print the live faults");
@@ -138,6 +140,8 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("the world can only be killed, not paused or restarted");
       }
     }
+    if (!secure_dir.empty() && scenario_path.empty()) throw std::invalid_argument("--secure needs --scenario (the swarm's robots)");
+    if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
     if (!scenario_path.empty()) scenario = erc::load_scenario(scenario_path, overrides);
     erc::tool_place_on(hosts_file, host_name, erc::ids::tool_slots().front());  // the file and host, checked now
     if (cut_host->parsed() || heal_host->parsed()) {
@@ -155,9 +159,12 @@ int main(int argc, char** argv) {
   }
 
   try {
+    const std::optional<erc::security::Files> secure =
+        scenario ? erc::security::join_swarm(*scenario, erc::security::kToolMember) : std::nullopt;
     erc::dds::Participant participant(domain, profiles, "erc-fault",
                                       erc::with_discovery(erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)),
-                                                          erc::ids::parse_discovery(discovery), hosts_file, domain));
+                                                          erc::ids::parse_discovery(discovery), hosts_file, domain),
+                                      "erc_loopback", nullptr, erc::security::secure_or_null(secure));
     std::mutex mutex;
     std::optional<erc::dds::StatusMessage> status;
     std::map<int, std::uint64_t> incarnations;  // by robot id, from their states

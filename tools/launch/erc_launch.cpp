@@ -30,6 +30,7 @@
 #include "common/process_signals.h"
 #include "common/run_record.h"
 #include "common/scenario.h"
+#include "common/security/security.h"
 #include "tools/launch/launch_args.h"
 
 namespace {
@@ -182,6 +183,12 @@ int main(int argc, char** argv) {
                  "simple (default), or server: start the swarm's discovery servers (erc-discovery 0 and its backup 1) "
                  "first, and every process is their client")
       ->check(CLI::IsMember({"simple", "server"}));
+  std::string secure_dir;
+  app.add_option("--secure", secure_dir,
+                 "run a secure swarm with the certificates, governance and permissions in this directory "
+                 "(deploy/security/make-certs.sh): every participant authenticated, every topic access-controlled "
+                 "and encrypted; the same as --set run.security=DIR")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--agent-bin", agent_bin, "the agent program to start for every robot (default: the built erc-agent)");
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--monitor", monitor, "show the live dashboard (erc-monitor) on this terminal while the swarm runs");
@@ -202,10 +209,20 @@ int main(int argc, char** argv) {
     overrides.insert(overrides.begin(), "run.start_delay_s=2");
   }
 
+  if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
   // Validate everything before anything starts.
   erc::Scenario scenario;
   try {
     scenario = erc::load_scenario(scenario_path, overrides);
+    if (!scenario.run.security.empty()) {
+      // Every child finds the directory wherever it starts; every member's certificate is there.
+      scenario.run.security = std::filesystem::absolute(scenario.run.security).lexically_normal().string();
+      erc::security::certificate_book(scenario.run.security, scenario.robot_ids());
+      if (discovery == "server") {
+        throw std::invalid_argument("--discovery server: a secure swarm runs with simple discovery only (the discovery "
+                                    "servers would need certificates and permissions of their own)");
+      }
+    }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -183,6 +183,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--exit-after-end", exit_after_end_s, "dashboard: leave this many seconds after the run ends");
   app.add_option("--lost-after", lost_after_s, "a robot silent this long is shown as lost")->check(CLI::PositiveNumber);
+  std::string secure_dir;
+  app.add_option("--secure", secure_dir, "join a secure swarm with the certificates in this directory (deploy/security/make-certs.sh); the same as --set run.security=DIR; needs --scenario")
+      ->needs(scenario_option);
   bool accept_any_sender = false;
   app.add_flag("--accept-any-sender", accept_any_sender,
                "take states and status from any participant, not only from the one they speak for (for load tests "
@@ -222,6 +225,7 @@ int main(int argc, char** argv) {
       configure(config, *scenario);
       config.fault_events = recording->fault_events;  // scheduled and live, as the run had them
     } else if (!scenario_path.empty()) {
+      if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
       scenario = erc::load_scenario(scenario_path, overrides);
       configure(config, *scenario);
       // Live runs carry out the scenario's network faults, and realtime ones its process faults.
@@ -298,9 +302,13 @@ int main(int argc, char** argv) {
     std::unique_ptr<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>> fault_control;
     std::unique_ptr<erc::dds::Reader<erc::msg::RejectedReport, erc::msg::RejectedReportPubSubType>> refused;
     if (!recording) {
+      // A secure swarm's monitor authenticates as "monitor", whose permissions only read.
+      const std::optional<erc::security::Files> secure =
+          scenario ? erc::security::join_swarm(*scenario, erc::security::kMonitorMember) : std::nullopt;
       participant = std::make_unique<erc::dds::Participant>(domain, profiles, "erc-monitor",
           erc::with_discovery(erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)),
-                              erc::ids::parse_discovery(discovery), hosts_file, domain));
+                              erc::ids::parse_discovery(discovery), hosts_file, domain),
+          "erc_loopback", nullptr, erc::security::secure_or_null(secure));
       states = std::make_unique<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>>(
           *participant, erc::dds::kStateTopic, "monitor_reader",
           [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo& info) {

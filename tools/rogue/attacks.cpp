@@ -65,14 +65,21 @@ std::vector<Kind> kinds(bool impersonating) {
   return out;
 }
 
-Attack make_attack(const Scenario& scenario, const Sight& sight, std::uint64_t i, std::optional<int> as_robot,
-                   std::uint64_t rogue_incarnation, std::map<Topic, std::uint64_t>& seq) {
-  const std::vector<Kind> all = kinds(as_robot.has_value());
+std::vector<Kind> kinds_on(const std::vector<Topic>& topics) {
+  std::vector<Kind> out;
+  for (const KindInfo& k : kKinds) {
+    if (std::find(topics.begin(), topics.end(), k.topic) != topics.end()) out.push_back(k.kind);
+  }
+  return out;
+}
+
+Attack make_attack(const Scenario& scenario, const Sight& sight, std::uint64_t i, const std::vector<Kind>& rotation,
+                   std::optional<int> about, std::uint64_t rogue_incarnation, std::map<Topic, std::uint64_t>& seq) {
   const std::vector<int> ids = scenario.robot_ids();
   Attack a;
-  a.kind = all[i % all.size()];
+  a.kind = rotation[i % rotation.size()];
   a.topic = info(a.kind).topic;
-  a.robot_id = as_robot ? *as_robot : ids[(i / all.size()) % ids.size()];
+  a.robot_id = about ? *about : ids[(i / rotation.size()) % ids.size()];
   SeenState seen;
   if (const auto it = sight.states.find(a.robot_id); it != sight.states.end()) {
     seen = it->second;

@@ -42,6 +42,8 @@ const char* kind_name(Kind kind);  // "nan", "infinity", ...
 // The kinds a rogue sends in turn: all of them, or (impersonating a robot, whose identity the
 // receivers then see) the broken ones only, as a robot with a bug would.
 std::vector<Kind> kinds(bool impersonating);
+// Every kind sent on one of `topics` (a secure swarm's member may write only its own topics).
+std::vector<Kind> kinds_on(const std::vector<Topic>& topics);
 
 // What the rogue has seen of the swarm (it reads the states and the status, as anyone can on a
 // plain domain).
@@ -66,10 +68,10 @@ struct Attack {
   int leader = -1;
 };
 
-// The i-th attack: kind i of `kinds(impersonating)`, about robot `as_robot` when impersonating,
-// else the robots in turn. `rogue_incarnation` marks the rogue's own samples, numbered per topic
-// in `seq` (replays and forged stamps carry the robot's own numbers instead).
-Attack make_attack(const Scenario& scenario, const Sight& sight, std::uint64_t i, std::optional<int> as_robot,
-                   std::uint64_t rogue_incarnation, std::map<Topic, std::uint64_t>& seq);
+// The i-th attack: kind i of `rotation` (in turn), about robot `about`, or the robots in turn
+// (each for a whole rotation). `rogue_incarnation` marks the rogue's own samples, numbered per
+// topic in `seq` (replays and forged stamps carry the robot's own numbers instead).
+Attack make_attack(const Scenario& scenario, const Sight& sight, std::uint64_t i, const std::vector<Kind>& rotation,
+                   std::optional<int> about, std::uint64_t rogue_incarnation, std::map<Topic, std::uint64_t>& seq);
 
 }  // namespace erc::rogue

@@ -1,8 +1,9 @@
 // erc-rogue: a participant that is not one of the swarm's, sending forged and broken samples
-// into a running plain swarm, to test that every receiver refuses them (common/sample_check.h).
+// into a running swarm, to test that every receiver refuses them (common/sample_check.h).
 // It waits until the swarm runs, sends N samples (tools/rogue/attacks.h), each acknowledged by
-// every reader, and prints what it sent as one JSON object. A test tool: never point it at a
-// swarm that drives real robots.
+// every reader, and prints what it sent as one JSON object. With --listen it only looks: what a
+// participant without the swarm's certificates discovers, reads and gets in. A test tool: never
+// point it at a swarm that drives real robots.
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -12,9 +13,11 @@
 #include <map>
 #include <mutex>
 #include <random>
+#include <set>
 #include <thread>
 #include <type_traits>
 
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <spdlog/spdlog.h>
 
 #include "common/dds/dds_node.h"
@@ -42,13 +45,114 @@ bool wait_matched(const W& writer, int n, Clock::time_point deadline) {
   return writer.matched() >= n;
 }
 
+// --listen: what a participant sees and gets in on the swarm's domain, counted (its own
+// endpoints, which Fast DDS reports too, left out).
+class Discoveries : public erc::dds::fdds::DomainParticipantListener {
+ public:
+  explicit Discoveries(const eprosima::fastrtps::rtps::GuidPrefix_t& own) : own_(own) {}
+  void on_participant_discovery(erc::dds::fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status == eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) ++participants;
+  }
+  void on_publisher_discovery(erc::dds::fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER || info.info.guid().guidPrefix == own_) return;
+    ++publications;
+    std::lock_guard<std::mutex> lock(mutex);
+    topics.insert(info.info.topicName().to_string());
+  }
+  void on_subscriber_discovery(erc::dds::fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERED_READER || info.info.guid().guidPrefix == own_) return;
+    ++subscriptions;
+    std::lock_guard<std::mutex> lock(mutex);
+    topics.insert(info.info.topicName().to_string());
+  }
+  std::atomic<int> participants{0}, publications{0}, subscriptions{0};
+  std::mutex mutex;
+  std::set<std::string> topics;
+
+ private:
+  eprosima::fastrtps::rtps::GuidPrefix_t own_;
+};
+
+int listen(int domain, const std::string& profiles, const erc::ids::Place& place, const erc::Scenario& scenario,
+           double seconds, const erc::security::Files* secure) {
+  std::atomic<std::uint64_t> read{0};
+  erc::dds::Participant participant(domain, profiles, "erc-rogue", place, "erc_loopback", nullptr, secure);
+  Discoveries seen(participant.get()->guid().guidPrefix);
+  // No status in the mask: the readers keep their own data callbacks (a participant listener
+  // with data_on_readers would take them over); discovery is reported whatever the mask.
+  participant.get()->set_listener(&seen, erc::dds::fdds::StatusMask::none());
+  // Samples of others (its own writers' come back to its own readers).
+  const auto count = [&](const auto&, const erc::dds::fdds::SampleInfo& info) {
+    if (!participant.wrote(info)) ++read;
+  };
+  // Every endpoint its permissions allow (with a certificate, access control may deny some).
+  std::vector<std::string> denied;
+  const auto endpoint = [&](auto make) -> decltype(make()) {
+    try {
+      return make();
+    } catch (const erc::dds::DdsError& e) {
+      denied.push_back(e.what());
+      return nullptr;
+    }
+  };
+  using StateReader = erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>;
+  using CommandReader = erc::dds::Reader<erc::msg::Command, erc::msg::CommandPubSubType>;
+  using StatusReader = erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>;
+  using OdometryReader = erc::dds::Reader<erc::msg::Odometry, erc::msg::OdometryPubSubType>;
+  using StateWriter = erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType>;
+  using CommandWriter = erc::dds::Writer<erc::msg::Command, erc::msg::CommandPubSubType>;
+  auto states = endpoint([&] { return std::make_unique<StateReader>(participant, erc::dds::kStateTopic, "monitor_reader", count); });
+  auto commands = endpoint([&] { return std::make_unique<CommandReader>(participant, erc::dds::kCommandTopic, "monitor_reader", count); });
+  auto status = endpoint([&] { return std::make_unique<StatusReader>(participant, erc::dds::kWorldStatusTopic, "monitor_reader", count); });
+  std::vector<std::unique_ptr<OdometryReader>> odometry;
+  for (int id : scenario.robot_ids()) {
+    odometry.push_back(endpoint([&] {
+      return std::make_unique<OdometryReader>(participant, erc::dds::robot_topic(erc::dds::kOdometryTopic, id), "monitor_reader", count);
+    }));
+  }
+  auto state_writer = endpoint([&] { return std::make_unique<StateWriter>(participant, erc::dds::kStateTopic, "realtime_writer"); });
+  auto command_writer = endpoint([&] { return std::make_unique<CommandWriter>(participant, erc::dds::kCommandTopic, "realtime_writer"); });
+  for (const std::string& d : denied) spdlog::info("{} (denied by the permissions)", d);
+  // Plausible states and commands (robots at their starts, a small push), ten a second per robot.
+  std::uint64_t written = 0, seq = 0;
+  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  while (Clock::now() < end && !g_stop) {
+    ++seq;
+    for (const erc::RobotSpec& robot : scenario.robots) {
+      const erc::dds::Header header{kForeignIdentity, seq, 1, erc::dds::wall_clock_ns()};
+      erc::msg::RobotState state = erc::dds::to_wire(erc::dds::StateMessage{
+          robot.id, header, {robot.start, erc::Vec3::Zero()}, erc::Mode::kFormation, 1.0, -1, "erc"});
+      erc::msg::Command command = erc::dds::to_wire(
+          erc::dds::CommandMessage{robot.id, header, erc::Vec3(0.0, 1.0, 0.0), erc::Mode::kFormation, 1.0, -1});
+      written += state_writer && state_writer->write(state) ? 1 : 0;
+      written += command_writer && command_writer->write(command) ? 1 : 0;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  participant.get()->set_listener(nullptr);
+  std::string topics;
+  {
+    std::lock_guard<std::mutex> lock(seen.mutex);
+    for (const std::string& t : seen.topics) topics += (topics.empty() ? "\"" : ", \"") + t + "\"";
+  }
+  std::cout << "{\"participants\": " << seen.participants << ", \"publications\": " << seen.publications
+            << ", \"subscriptions\": " << seen.subscriptions << ", \"topics\": [" << topics << "], \"read\": " << read
+            << ", \"written\": " << written << ", \"denied_endpoints\": " << denied.size()
+            << "}" << std::endl;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
       "erc-rogue: sends forged and broken samples (NaN, infinities, huge values, unknown ids, far and future steps,\n"
       "replays, other incarnations, future stamps, commands, an ended status, odometry, scans) into a running plain\n"
-      "swarm, to test the receivers' checks. Prints what it sent as JSON. A test tool."};
+      "swarm, to test the receivers' checks. Prints what it sent as JSON. A test tool.\n"
+      "With --secure DIR --member NAME it joins a secure swarm with that member's certificate (an insider);\n"
+      "with --listen S it only counts, for S seconds, the topics it discovers and the samples it reads, and\n"
+      "writes states and commands whether or not anyone matched (what an outsider gets in)."};
   std::string scenario_path, profiles = erc::dds::default_profiles_path();
   erc::Overrides overrides;
   int domain = 0, as_robot = -1;
@@ -65,6 +169,21 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--timeout", timeout_s, "give up (exit 1) when the swarm does not run within this many seconds")
       ->check(CLI::PositiveNumber);
+  int about = -1;
+  app.add_option("--about", about, "every sample is about this robot (default: the robots in turn)")->check(CLI::NonNegativeNumber);
+  std::string secure_dir, member;
+  CLI::Option* secure_option = app.add_option(
+      "--secure", secure_dir, "join the secure swarm of this directory (deploy/security/make-certs.sh), with --member");
+  app.add_option("--member", member,
+                 "the member whose certificate to take (robot_2, tool, ...); it may write only what that member "
+                 "may: as a robot, states and commands of every kind")
+      ->needs(secure_option);
+  secure_option->needs("--member");
+  double listen_s = 0.0;
+  app.add_option("--listen", listen_s,
+                 "for this many seconds only count what it discovers and reads, and write states and commands to no "
+                 "one in particular; print the counts as JSON")
+      ->check(CLI::PositiveNumber);
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
   erc::log::add_level_option(app, log_level);
   if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
@@ -72,16 +191,28 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
+    if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
     const std::optional<int> impersonate = as_robot >= 0 ? std::optional<int>(as_robot) : std::nullopt;
-    if (impersonate && scenario.index_of(*impersonate) < 0) {
-      throw std::invalid_argument("--as-robot: expected one of the robot ids " + erc::yaml::join(scenario.robot_ids()) +
-                                  ", found " + std::to_string(*impersonate));
+    for (const auto& [flag, id] : {std::pair<const char*, int>{"--as-robot", as_robot}, {"--about", about}}) {
+      if (id >= 0 && scenario.index_of(id) < 0) {
+        throw std::invalid_argument(std::string(flag) + ": expected one of the robot ids " +
+                                    erc::yaml::join(scenario.robot_ids()) + ", found " + std::to_string(id));
+      }
     }
+    if (impersonate && !secure_dir.empty()) throw std::invalid_argument("--as-robot is for a plain swarm; --member takes a certificate");
+    const std::optional<erc::security::Files> secure = erc::security::join_swarm(scenario, member);
     erc::ids::Place place = erc::ids::tool_place(erc::dds::free_tool_slot(domain));
     place.identity = impersonate ? erc::ids::encode({erc::ids::Role::kRobot, *impersonate}) : kForeignIdentity;
-    erc::dds::Participant participant(domain, profiles, "erc-rogue", place);
-    const std::string label = erc::checks::Sender::of(participant.get()->guid().guidPrefix.value).label;
+    if (listen_s > 0) return listen(domain, profiles, place, scenario, listen_s, erc::security::secure_or_null(secure));
+    erc::dds::Participant participant(domain, profiles, "erc-rogue", place, "erc_loopback", nullptr,
+                                      erc::security::secure_or_null(secure));
+    const std::string label = erc::checks::Sender::of(participant.get()->guid().guidPrefix.value).label();
+    // Plain: every kind, or a buggy robot's broken ones. A secure member: the topics a robot may write.
+    const std::vector<erc::rogue::Kind> rotation =
+        secure ? erc::rogue::kinds_on({erc::rogue::Topic::kState, erc::rogue::Topic::kCommand})
+               : erc::rogue::kinds(impersonate.has_value());
+    const std::optional<int> subject = impersonate ? impersonate : about >= 0 ? std::optional<int>(about) : std::nullopt;
 
     const erc::checks::Envelope envelope = erc::checks::Envelope::of(scenario);
     std::mutex mutex;
@@ -114,11 +245,12 @@ int main(int argc, char** argv) {
     // with what was sent.
     erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType> state_writer(participant, erc::dds::kStateTopic, "rogue_writer");
     erc::dds::Writer<erc::msg::Command, erc::msg::CommandPubSubType> command_writer(participant, erc::dds::kCommandTopic, "rogue_writer");
-    erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status_writer(participant, erc::dds::kWorldStatusTopic,
-                                                                            "rogue_writer");
+    using StatusWriter = erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>;
+    std::unique_ptr<StatusWriter> status_writer;
     std::map<int, std::unique_ptr<erc::dds::Writer<erc::msg::Odometry, erc::msg::OdometryPubSubType>>> odometry_writers;
     std::map<int, std::unique_ptr<erc::dds::Writer<erc::msg::RangeScan, erc::msg::RangeScanPubSubType>>> scan_writers;
-    if (!impersonate) {
+    if (!secure) status_writer = std::make_unique<StatusWriter>(participant, erc::dds::kWorldStatusTopic, "rogue_writer");
+    if (!impersonate && !secure) {
       for (int id : scenario.robot_ids()) {
         odometry_writers[id] = std::make_unique<erc::dds::Writer<erc::msg::Odometry, erc::msg::OdometryPubSubType>>(
             participant, erc::dds::robot_topic(erc::dds::kOdometryTopic, id), "rogue_writer");
@@ -130,7 +262,7 @@ int main(int argc, char** argv) {
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
     const int n = scenario.robot_count();
     bool matched = wait_matched(state_writer, n, deadline) && wait_matched(command_writer, 1, deadline) &&
-                   wait_matched(status_writer, n, deadline);
+                   (!status_writer || wait_matched(*status_writer, n, deadline));
     for (const auto& [id, w] : odometry_writers) matched = matched && wait_matched(*w, 1, deadline);
     for (const auto& [id, w] : scan_writers) matched = matched && wait_matched(*w, 1, deadline);
     while (matched && !g_stop && Clock::now() < deadline) {
@@ -158,7 +290,7 @@ int main(int argc, char** argv) {
     constexpr int kBatch = 512;  // then wait for the acknowledgments (the writers keep 4096 at most)
     const auto wait_acks = [&] {
       bool ok = state_writer.wait_for_acknowledgments(5.0) && command_writer.wait_for_acknowledgments(5.0) &&
-                status_writer.wait_for_acknowledgments(5.0);
+                (!status_writer || status_writer->wait_for_acknowledgments(5.0));
       for (auto& [id, w] : odometry_writers) ok = w->wait_for_acknowledgments(5.0) && ok;
       for (auto& [id, w] : scan_writers) ok = w->wait_for_acknowledgments(5.0) && ok;
       return ok;
@@ -167,7 +299,7 @@ int main(int argc, char** argv) {
       erc::rogue::Attack a;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        a = erc::rogue::make_attack(scenario, sight, i, impersonate, incarnation, seq);
+        a = erc::rogue::make_attack(scenario, sight, i, rotation, subject, incarnation, seq);
       }
       const erc::dds::Header header{a.incarnation, a.seq, a.step, a.stamp_ns};
       bool written = false;
@@ -194,7 +326,7 @@ int main(int argc, char** argv) {
           s.outcome = erc::Outcome::kSuccess;
           s.robots_expected = s.robots_alive = n;
           erc::msg::WorldStatus m = erc::dds::to_wire(s);
-          written = status_writer.write(m);
+          written = status_writer->write(m);
           break;
         }
         case erc::rogue::Topic::kOdometry: {

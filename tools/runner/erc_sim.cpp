@@ -14,11 +14,13 @@ int main(int argc, char** argv) {
                "distributed lockstep run). Exit code: 0 success, 1 collision or timeout, 2 bad input."};
   std::string scenario_path, update, summary_path, record_dir;
   std::vector<std::string> overrides;
-  bool quiet = false, describe_keys = false;
+  bool quiet = false, describe_keys = false, robot_ids = false;
   erc::log::Level log_level = erc::log::Level::info;
   app.add_option("scenario", scenario_path, "scenario YAML file");
   app.add_flag("--describe-keys", describe_keys,
                "print every scenario key (type, default, bounds, doc) as a Markdown table and exit");
+  app.add_flag("--robot-ids", robot_ids,
+               "print the scenario's robot ids (after --set), one per line, and exit (deploy/security/make-certs.sh)");
   app.add_option("--update", update, "simultaneous (default) or sequential")
       ->check(CLI::IsMember({"simultaneous", "sequential"}));
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
@@ -39,6 +41,11 @@ int main(int argc, char** argv) {
   if (!update.empty()) overrides.push_back("run.update=" + update);
   try {
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    if (robot_ids) {
+      for (int id : scenario.robot_ids()) std::cout << id << '\n';
+      std::cout << std::flush;
+      return 0;
+    }
     const erc::RunSummary summary = erc::runner::run_inprocess(scenario, {record_dir, nullptr});
     if (!summary_path.empty()) erc::write_file_atomically(summary_path, erc::to_json(summary));
     if (!quiet) std::cout << erc::format_result_table(summary) << std::flush;

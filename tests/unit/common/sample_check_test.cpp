@@ -88,7 +88,7 @@ TEST(SampleCheck, SenderFromGuidPrefix) {
   EXPECT_TRUE(a.is_robot(3));
   EXPECT_FALSE(a.is_robot(2));
   EXPECT_FALSE(a.is_world());
-  EXPECT_EQ(a.label, "robot 3");
+  EXPECT_EQ(a.label(), "robot 3");
   const std::uint32_t world = ids::encode(ids::Identity{ids::Role::kWorld});
   const std::uint8_t world_prefix[12] = {0x01, 0x0f, 1, 2, 3, 4, 5, 6, static_cast<std::uint8_t>(world),
                                          static_cast<std::uint8_t>(world >> 8), static_cast<std::uint8_t>(world >> 16),
@@ -99,7 +99,7 @@ TEST(SampleCheck, SenderFromGuidPrefix) {
   const Sender f = Sender::of(foreign);
   EXPECT_FALSE(f.identity.has_value());
   EXPECT_FALSE(f.is_world());
-  EXPECT_EQ(f.label, "participant 01.0f.ab.cd.10.20.30.40.00.00.00.00");
+  EXPECT_EQ(f.label(), "participant 01.0f.ab.cd.10.20.30.40.00.00.00.00");
 }
 
 TEST(SampleCheck, RejectionsCountBySenderAndReason) {
@@ -114,7 +114,7 @@ TEST(SampleCheck, RejectionsCountBySenderAndReason) {
   EXPECT_EQ(r.total(), 4u);
   EXPECT_TRUE(r.changed_since_last_look());
   EXPECT_FALSE(r.changed_since_last_look());
-  const std::string f = Sender::of(foreign).label;
+  const std::string f = Sender::of(foreign).label();
   EXPECT_EQ(r.of(f, Reason::kWrongSender), 2u);
   EXPECT_EQ(r.of("robot 4", Reason::kNonFinite), 1u);
   EXPECT_EQ(r.of("robot 4", Reason::kWrongSender), 0u);

@@ -644,6 +644,18 @@ TEST(ScenarioRun, CommandTimeoutMustExceedTheStep) {
   EXPECT_EQ(load(kBase + "time: {step_s: 0.3}\n", {"run.command_timeout_s=0.31"}).run.command_timeout_s, 0.31);
 }
 
+// run.security names a secure swarm's directory; a plain run's scenario.yaml has no such line.
+TEST(ScenarioRun, SecurityIsAPathWrittenOnlyWhenSet) {
+  EXPECT_EQ(load(kBase).run.security, "");
+  EXPECT_EQ(to_yaml(load(kBase)).find("security"), std::string::npos);
+  const Scenario secure = load(kBase, {"run.security=/srv/swarm certs"});
+  EXPECT_EQ(secure.run.security, "/srv/swarm certs");
+  const std::string yaml = to_yaml(secure);
+  EXPECT_NE(yaml.find("security: \"/srv/swarm certs\""), std::string::npos) << yaml;
+  EXPECT_EQ(load_scenario_text(yaml, "again.yaml").run.security, "/srv/swarm certs");
+  EXPECT_EQ(error_of(kBase + "run: {security: \"\"}\n"), "test.yaml:3: run.security: expected a directory's path, found \"\"");
+}
+
 TEST(ScenarioFile, UnreadableFileSaysWhy) {
   EXPECT_EQ(error_of_file("/nonexistent-dir/missing.yaml"),
             "/nonexistent-dir/missing.yaml: cannot read: No such file or directory");
@@ -1040,6 +1052,7 @@ TEST(ScenarioDescription, EqualityDetectsAChangeOfEveryKey) {
       {"faults.network", [](Scenario& s) { s.faults.network.links.push_back({}); }},
       {"faults.partitions", [](Scenario& s) { s.faults.network.partitions.push_back({{{0}, {1}}, {}}); }},
       {"faults.processes", [](Scenario& s) { s.faults.processes.push_back({}); }},
+      {"run.security", [](Scenario& s) { s.run.security = "certs"; }},
   };
   int checked = 0;
   for (const ScenarioKey& k : scenario_keys()) {

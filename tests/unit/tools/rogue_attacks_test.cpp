@@ -25,14 +25,14 @@ TEST(RogueAttacks, EveryKindInTurnThenTheNextRobot) {
   EXPECT_EQ(all.size(), 16u);
   std::map<Topic, std::uint64_t> seq;
   for (std::uint64_t i = 0; i < all.size(); ++i) {
-    const Attack a = make_attack(sc, sight_at(40), i, std::nullopt, 9, seq);
+    const Attack a = make_attack(sc, sight_at(40), i, all, std::nullopt, 9, seq);
     EXPECT_EQ(a.kind, all[i]);
     EXPECT_TRUE(a.robot_id == 0 || a.kind == Kind::kUnknownId) << kind_name(a.kind);
   }
-  EXPECT_EQ(make_attack(sc, sight_at(40), all.size(), std::nullopt, 9, seq).robot_id, 1);
+  EXPECT_EQ(make_attack(sc, sight_at(40), all.size(), all, std::nullopt, 9, seq).robot_id, 1);
   // The rogue numbers its own samples per topic; replays carry the robot's own numbers.
   std::map<Topic, std::uint64_t> fresh;
-  const Attack replay = make_attack(sc, sight_at(40), 9, std::nullopt, 9, fresh);
+  const Attack replay = make_attack(sc, sight_at(40), 9, all, std::nullopt, 9, fresh);
   ASSERT_EQ(replay.kind, Kind::kReplay);
   EXPECT_EQ(replay.incarnation, 77u);
   EXPECT_EQ(replay.seq, 100u);
@@ -44,10 +44,10 @@ TEST(RogueAttacks, EveryKindInTurnThenTheNextRobot) {
 TEST(RogueAttacks, BrokenKindsFailTheContentChecksPlausibleOnesPassThem) {
   const Scenario sc = pentagon();
   const checks::Envelope e = checks::Envelope::of(sc);
-  const std::vector<Kind> broken = kinds(true);
+  const std::vector<Kind> all = kinds(false), broken = kinds(true);
   std::map<Topic, std::uint64_t> seq;
-  for (std::uint64_t i = 0; i < kinds(false).size(); ++i) {
-    const Attack a = make_attack(sc, sight_at(40), i, std::nullopt, 9, seq);
+  for (std::uint64_t i = 0; i < all.size(); ++i) {
+    const Attack a = make_attack(sc, sight_at(40), i, all, std::nullopt, 9, seq);
     std::optional<checks::Reason> r;
     if (a.topic == Topic::kState) {
       r = checks::check_state(e, a.robot_id, a.step, a.position, a.velocity, a.kappa, a.leader);
@@ -62,11 +62,24 @@ TEST(RogueAttacks, BrokenKindsFailTheContentChecksPlausibleOnesPassThem) {
 
 TEST(RogueAttacks, AnImpersonatorSendsOnlyBrokenSamplesAboutItsRobot) {
   const Scenario sc = pentagon();
+  const std::vector<Kind> broken = kinds(true);
   std::map<Topic, std::uint64_t> seq;
   for (std::uint64_t i = 0; i < 40; ++i) {
-    const Attack a = make_attack(sc, sight_at(40), i, 2, 9, seq);
+    const Attack a = make_attack(sc, sight_at(40), i, broken, 2, 9, seq);
     EXPECT_TRUE(a.robot_id == 2 || a.kind == Kind::kUnknownId);
     EXPECT_TRUE(a.topic == Topic::kState || a.topic == Topic::kCommand);
+  }
+}
+
+// A secure swarm's member may write its own topics only: states and commands, every kind of them.
+TEST(RogueAttacks, KindsOnTopicsKeepEveryKindOfThoseTopics) {
+  const std::vector<Kind> on = kinds_on({Topic::kState, Topic::kCommand});
+  EXPECT_EQ(on.size(), 13u);  // 10 on states, 3 on commands
+  std::map<Topic, std::uint64_t> seq;
+  for (std::uint64_t i = 0; i < on.size(); ++i) {
+    const Attack a = make_attack(pentagon(), sight_at(40), i, on, 3, 9, seq);
+    EXPECT_TRUE(a.topic == Topic::kState || a.topic == Topic::kCommand) << kind_name(a.kind);
+    EXPECT_TRUE(a.robot_id == 3 || a.kind == Kind::kUnknownId) << kind_name(a.kind);
   }
 }
 
