@@ -29,7 +29,7 @@ int agent_main(int argc, char** argv) {
   app.add_option("--id", robot_id, "this robot's id in the scenario")->required();
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
   std::string hosts_file;
   app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts: this robot's participant binds its host's address")
       ->check(CLI::ExistingFile);

@@ -502,39 +502,55 @@ namespace erc {
 
 void write_file_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
+  const auto fail = [&](const std::string& why) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw RecordError(path + ": cannot write: " + why);
+  };
   {
     std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    if (!out) fail(std::strerror(errno));
     out << text;
-    if (!out.flush()) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    if (!out.flush()) fail(std::strerror(errno));
   }
-  std::filesystem::rename(tmp, path);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) fail(ec.message());
 }
 
 RunRecorder::RunRecorder(const std::string& dir, const std::string& resolved_scenario_yaml)
     : dir_(dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir + ": cannot create directory: " + ec.message());
+  if (ec) throw RecordError(dir + ": cannot create directory: " + ec.message());
   write_file_atomically(dir + "/scenario.yaml", resolved_scenario_yaml);
   csv_ = std::make_unique<std::ofstream>(dir + "/steps.csv", std::ios::trunc);
-  if (!*csv_) throw std::runtime_error(dir + "/steps.csv: cannot write: " + std::strerror(errno));
+  if (!*csv_) throw RecordError(dir + "/steps.csv: cannot write: " + std::strerror(errno));
   write_csv_header(*csv_);
   metrics_ = std::make_unique<std::ofstream>(dir + "/metrics.csv", std::ios::trunc);
-  if (!*metrics_) throw std::runtime_error(dir + "/metrics.csv: cannot write: " + std::strerror(errno));
+  if (!*metrics_) throw RecordError(dir + "/metrics.csv: cannot write: " + std::strerror(errno));
   write_metrics_header(*metrics_);
+}
+
+void RunRecorder::check(std::ofstream& out, const char* file) const {
+  // A stream fails when its buffer cannot be written out: errno still says why.
+  if (!out) throw RecordError(dir_ + "/" + file + ": cannot write: " + std::strerror(errno));
 }
 
 RunRecorder::~RunRecorder() = default;
 
 void RunRecorder::add(const std::vector<StepRow>& rows, const StepMetrics& metrics) {
   for (const StepRow& row : rows) write_csv_row(*csv_, row);
+  check(*csv_, "steps.csv");
   write_metrics_row(*metrics_, metrics);
+  check(*metrics_, "metrics.csv");
 }
 
 void RunRecorder::finish(const RunSummary& summary) {
   csv_->flush();
+  check(*csv_, "steps.csv");
   metrics_->flush();
+  check(*metrics_, "metrics.csv");
   if (!summary.faults.empty()) {
     std::string events = "t_s,what\n";
     for (const faults::FaultEvent& e : summary.faults) events += num(e.t_s) + "," + csv_text(e.what) + "\n";

@@ -180,9 +180,16 @@ namespace erc {
 
 // Writes a run directory: scenario.yaml first, steps.csv and metrics.csv as the run goes, then
 // summary.json.
+// A recording that cannot go on (a full disk, a removed directory): names the file and why.
+class RecordError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class RunRecorder {
  public:
-  // Creates `dir` (and parents). Throws std::runtime_error naming the path on failure.
+  // Creates `dir` (and parents). Throws RecordError naming the path on failure; add() and
+  // finish() too, at the first write that fails.
   RunRecorder(const std::string& dir, const std::string& resolved_scenario_yaml);
   ~RunRecorder();
   RunRecorder(const RunRecorder&) = delete;
@@ -193,12 +200,15 @@ class RunRecorder {
   void finish(const RunSummary& summary);
 
  private:
+  void check(std::ofstream& out, const char* file) const;
+
   std::string dir_;
   std::unique_ptr<std::ofstream> csv_;
   std::unique_ptr<std::ofstream> metrics_;
 };
 
 // Writes `text` to `path` through a temporary file and a rename, so readers never see half.
+// Throws RecordError naming `path`; the temporary file is removed.
 void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace erc

@@ -78,3 +78,6 @@ set_tests_properties(integration.scale_25 PROPERTIES RUN_SERIAL TRUE)
 erc_integration_test(rogue)
 # A secure paced lockstep swarm, an outsider, an insider with robot 2's certificate, a monitor.
 erc_integration_test(secure)
+# A disk that fills up while recording: a 48 KB tmpfs in a mount namespace (needs root).
+erc_integration_test(full_disk)
+set_tests_properties(integration.full_disk PROPERTIES SKIP_RETURN_CODE 77)

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
   app.add_option("--summary", summary_path, "write the summary JSON here");
   std::string hosts_file;

@@ -92,10 +92,16 @@ class WorldNode {
       recorder.emplace(options_.record_dir, to_yaml(scenario_));
       recorder->add(world_.rows(), world_.step_metrics());
     }
-    if (scenario_.run.clock == ClockMode::kLockstep) {
-      run_lockstep(stop, recorder);
-    } else {
-      run_realtime(stop, recorder);
+    try {
+      if (scenario_.run.clock == ClockMode::kLockstep) {
+        run_lockstep(stop, recorder);
+      } else {
+        run_realtime(stop, recorder);
+      }
+    } catch (const RecordError&) {
+      // The recording cannot go on (a full disk): the run ends for everyone, then the error.
+      announce_end();
+      throw;
     }
     RunSummary summary = world_.summary();
     summary.wall_time_s = seconds_since(wall_start);
@@ -119,16 +125,20 @@ class WorldNode {
     rejected_.final_report(world_.step());
     if (recorder) recorder->finish(summary);
     if (!options_.summary_path.empty()) write_file_atomically(options_.summary_path, to_json(summary));
-    // Say it again while the agents and best-effort monitors read it, before the participant
-    // goes away.
-    for (int i = 0; i < 3; ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(70));
-      publish_status(dds::WorldPhase::kEnded);
-    }
+    announce_end();
     return summary;
   }
 
  private:
+  // The run has ended: said a few times while the agents and best-effort monitors read it,
+  // before the participant goes away.
+  void announce_end() {
+    for (int i = 0; i < 3; ++i) {
+      publish_status(dds::WorldPhase::kEnded);
+      std::this_thread::sleep_for(std::chrono::milliseconds(70));
+    }
+  }
+
   const std::string& writer_profile() const {
     static const std::string lockstep = "lockstep_writer", realtime = "realtime_writer";
     return scenario_.run.clock == ClockMode::kLockstep ? lockstep : realtime;

@@ -18,10 +18,11 @@ cat "$WORK/out2" "$WORK/out3"
 grep -q "controller.lambda: expected a number in (2, 10000\], found 1" "$WORK/out2" || fail "override message"
 grep -q "missing.yaml: cannot read" "$WORK/out3" || fail "missing file message"
 # An unknown robot id is refused before any DDS participant exists: with a profiles file that
-# does not exist, a participant would fail on it, so only the id check can speak here.
+# is no XML, a participant would fail on it, so only the id check can speak here.
+echo "not XML" > "$WORK/broken-profiles.xml"
 set +e
 "$ERC_BUILD/agent/erc-agent" "$SCEN/paper-pentagon.yaml" --id 7 --domain "$ERC_DOMAIN" \
-  --dds-profiles "$WORK/no-such-profiles.xml" > "$WORK/out4" 2>&1; rc=$?
+  --dds-profiles "$WORK/broken-profiles.xml" > "$WORK/out4" 2>&1; rc=$?
 set -e
 cat "$WORK/out4"
 [ $rc -eq 2 ] || fail "unknown --id: exit code $rc, expected 2"
@@ -91,6 +92,23 @@ cat "$WORK/p1"
 [ $rp -eq 2 ] || fail "taken ports: exit code $rp, expected 2"
 grep -qx "erc-launch: error: DDS domain $ERC_DOMAIN: the UDP ports of robot 2 ($port-$((port + 1))) are taken on this host: does another swarm run on this domain? choose another --domain" \
   "$WORK/p1" || fail "taken ports message"
+# A record directory that cannot be made, a summary where nothing can be written, a profiles
+# file that does not exist: one line each, before anything starts.
+touch "$WORK/a-file"
+set +e
+"$LAUNCH" "$SCEN/safe-pentagon.yaml" --record "$WORK/a-file/run" --domain "$ERC_DOMAIN" > "$WORK/e1" 2>&1; e1=$?
+"$LAUNCH" "$SCEN/safe-pentagon.yaml" --summary "$WORK/a-file/s.json" --domain "$ERC_DOMAIN" > "$WORK/e2" 2>&1; e2=$?
+"$LAUNCH" "$SCEN/safe-pentagon.yaml" --dds-profiles "$WORK/none.xml" --domain "$ERC_DOMAIN" > "$WORK/e3" 2>&1; e3=$?
+"$ERC_BUILD/agent/erc-agent" "$SCEN/safe-pentagon.yaml" --id 1 --dds-profiles "$WORK/none.xml" --domain "$ERC_DOMAIN" > "$WORK/e4" 2>&1; e4=$?
+set -e
+cat "$WORK/e1" "$WORK/e2" "$WORK/e3" "$WORK/e4"
+[ "$e1 $e2 $e3 $e4" = "2 2 2 2" ] || fail "environment: exit codes $e1 $e2 $e3 $e4, expected 2 2 2 2"
+grep -qx "erc-launch: error: --record $WORK/a-file/run: cannot create the directory: Not a directory" "$WORK/e1" ||
+  fail "unwritable record directory message"
+grep -qx "erc-launch: error: --summary $WORK/a-file: cannot create the directory: Not a directory" "$WORK/e2" ||
+  fail "unwritable summary message"
+grep -q -- "--dds-profiles: File does not exist: $WORK/none.xml" "$WORK/e3" || fail "missing profiles message (launcher)"
+grep -q -- "--dds-profiles: File does not exist: $WORK/none.xml" "$WORK/e4" || fail "missing profiles message (agent)"
 # A secure swarm's directory that lacks files, lacks a robot's certificate, or goes with the
 # discovery servers: one line each, before anything starts.
 mkdir -p "$WORK/no-certs"

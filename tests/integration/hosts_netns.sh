@@ -3,7 +3,7 @@
 # fourth one that has no other link (nothing can leave the machine). erc-launch --hosts runs the
 # world on one and spreads the five agents over the other two; the lockstep recording equals the
 # single-host one byte for byte, the agents' traffic crossed the bridge, and nothing is left
-# running in any namespace; a monitor attaches from one of the hosts; an ssh host (through a
+# running in any namespace; so does a secure swarm's; a monitor attaches from one of the hosts; an ssh host (through a
 # stand-in) and an unreachable host. Needs root (ip netns); skipped without it.
 source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/three_hosts.sh"
@@ -34,6 +34,13 @@ grep -q "discovery server 1 of DDS domain $ERC_DOMAIN listening on 10.252.0.2:" 
 cmp "$WORK/one/steps.csv" "$WORK/server/steps.csv" || fail "the three-host recording with the discovery servers differs"
 assert_hosts_empty "after the run with the discovery servers"
 echo "three hosts, discovery servers: identical again"
+# A secure swarm on the three hosts (the namespaces share the certificates' directory).
+ERC_SIM=$SIM "$ERC_TOP/deploy/security/make-certs.sh" "$SCEN/paper-pentagon.yaml" "$WORK/certs" > /dev/null || fail "make-certs.sh failed"
+rc=$(status_of "$WORK/secure.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/hosts.yaml" --secure "$WORK/certs" --domain "$ERC_DOMAIN" --record "$WORK/secure" --quiet)
+[ "$rc" -eq 0 ] || [ "$rc" -eq 1 ] || fail "the secure three-host run exited with $rc"
+cmp "$WORK/one/steps.csv" "$WORK/secure/steps.csv" || fail "the secure three-host recording differs"
+assert_hosts_empty "after the secure run"
+echo "three hosts, secure: identical again"
 # The ssh access, through a stand-in for ssh that takes the same arguments (options, the
 # destination, "--", the remote shell command) and runs the command in host right's namespace:
 # the quoting, the copies of the scenario and hosts file, and their clean-up.

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--robots", robots, "number of robots")->check(CLI::Range(1, 1000));
   app.add_option("--rate", rate_hz, "states per robot per second")->check(CLI::Range(0.1, 1000.0));
   app.add_option("--duration", duration_s, "seconds to run")->check(CLI::PositiveNumber);
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
   erc::log::add_level_option(app, log_level);
   if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-fake-swarm", log_level);

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   app.add_option("--hosts", hosts_file, "the swarm's hosts file: the server binds its host's address "
                                         "(0: the world's host, 1: the first other host)")
       ->check(CLI::ExistingFile);
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
   erc::log::add_level_option(app, log_level);
   if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-discovery " + std::to_string(index), log_level);

@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   int domain = 0;
   double timeout_s = 5.0;
   app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, 231));
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
   std::string hosts_file, host_name;
   app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts (with --host)")->check(CLI::ExistingFile);
   app.add_option("--host", host_name, "the host of the hosts file this program runs on");

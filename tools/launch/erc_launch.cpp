@@ -173,7 +173,8 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id (distinct per concurrent run)")->check(CLI::Range(0, 231));
   app.add_option("--summary", summary_path, "write the run's summary JSON to this file");
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml to this directory");
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file (default: the loopback profiles)");
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file (default: the loopback profiles)")
+      ->check(CLI::ExistingFile);
   std::string hosts_path;
   app.add_option("--hosts", hosts_path,
                  "hosts file: run the world and the agents on several hosts (local, network namespaces, ssh)")
@@ -305,6 +306,27 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
+  }
+  // Where the results go must take them before anything starts: the world would find out only
+  // when it writes (an ssh host's world writes on its own host, which is not checked here).
+  if (!hosts || hosts->hosts[static_cast<std::size_t>(placement.world_host)].run.kind != erc::HostAccess::Kind::kSsh) {
+    const auto writable_dir = [](const std::string& dir, const std::string& what) {
+      std::error_code ec;
+      std::filesystem::create_directories(dir, ec);
+      if (ec) return what + " " + dir + ": cannot create the directory: " + ec.message();
+      if (access(dir.c_str(), W_OK) != 0) return what + " " + dir + ": cannot write there: " + std::strerror(errno);
+      return std::string();
+    };
+    std::string problem;
+    if (!record_dir.empty()) problem = writable_dir(record_dir, "--record");
+    if (problem.empty() && !summary_path.empty()) {
+      const std::filesystem::path parent = std::filesystem::path(summary_path).parent_path();
+      problem = writable_dir(parent.empty() ? "." : parent.string(), "--summary");
+    }
+    if (!problem.empty()) {
+      spdlog::error("{}", problem);
+      return 2;
+    }
   }
   // Children read the resolved scenario, so all of them run exactly what was validated here.
   char tmpl[] = "/tmp/erc-launch-XXXXXX";

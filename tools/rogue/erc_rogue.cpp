@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
                  "for this many seconds only count what it discovers and reads, and write states and commands to no "
                  "one in particular; print the counts as JSON")
       ->check(CLI::PositiveNumber);
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file");
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
   erc::log::add_level_option(app, log_level);
   if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-rogue", log_level);

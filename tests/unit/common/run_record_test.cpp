@@ -376,4 +376,21 @@ TEST(RunRecorder, WritesEveryFileOfARun) {
 }
 
 }  // namespace
+// A file that cannot be written names itself and why, and leaves no temporary file behind.
+TEST(RunRecorder, WriteFailuresNameTheFileAndLeaveNoTemporaryFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "erc-record-failure-test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "summary.json.tmp");  // the temporary file cannot be made
+  try {
+    write_file_atomically((dir / "summary.json").string(), "{}");
+    FAIL() << "no error";
+  } catch (const RecordError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "summary.json").string() + ": cannot write: Is a directory");
+  }
+  std::filesystem::remove_all(dir / "summary.json.tmp");
+  std::ofstream(dir / "a-file") << "x";
+  EXPECT_THROW(RunRecorder((dir / "a-file" / "run").string(), "name: x\n"), RecordError);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace erc
