@@ -87,7 +87,7 @@ cat > "$work/governance.xml" <<EOF
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">
   <domain_access_rules>
     <domain_rule>
-      <domains><id_range><min>0</min><max>232</max></id_range></domains>
+      <domains><id_range><min>0</min><max>231</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -125,7 +125,7 @@ grant() {  # NAME, then "publish" topics, "--", "subscribe" topics
       <subject_name>CN=$name,O=$organisation</subject_name>
       <validity><not_before>$not_before</not_before><not_after>$not_after</not_after></validity>
       <allow_rule>
-        <domains><id_range><min>0</min><max>232</max></id_range></domains>
+        <domains><id_range><min>0</min><max>231</max></id_range></domains>
 EOF
   if [ ${#pub[@]} -gt 0 ]; then
     printf '        <publish>\n          <topics>\n'

@@ -7,6 +7,7 @@
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
 goal=-4
+before=$(cpu_ticks)
 "$LAUNCH" "$SCEN/safe-pentagon.yaml" --clock realtime --time-scale 4 --set run.agent_timeout_s=1 \
   --set goal.x=$goal --domain "$ERC_DOMAIN" --record "$WORK/rec" --quiet > "$WORK/out" 2>&1 &
 launcher=$!
@@ -20,6 +21,7 @@ wait $launcher
 rc=$?
 set -e
 cat "$WORK/out"
+echo "CPU steal during the run $(steal_percent "$before" "$(cpu_ticks)") %"
 [ $rc -eq 0 ] || fail "exit code $rc, expected 0"
 [ "$(json "$WORK/rec/summary.json" outcome)" = success ] || fail "outcome $(json "$WORK/rec/summary.json" outcome)"
 [ "$(json "$WORK/rec/summary.json" lost_robots)" = "[2]" ] || fail "lost robots $(json "$WORK/rec/summary.json" lost_robots)"

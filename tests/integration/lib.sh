@@ -22,6 +22,12 @@ isolate() {
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
+# The CPU time the hypervisor took from this machine (steal) between two readings of
+# cpu_ticks, in per cent: a realtime run misses deadlines when it is high, so the timing tests
+# print it beside their result, to tell a slow machine from a slow program.
+cpu_ticks() { awk '/^cpu /{ t = 0; for (i = 2; i <= 9; i++) t += $i; print t, $9 }' /proc/stat; }
+steal_percent() { echo "$1 $2" | awk '{ d = $3 - $1; printf "%.0f", (d > 0 ? 100 * ($4 - $2) / d : 0) }'; }
+
 # json FILE KEY: a top-level value of a summary.
 json() { "$PY" -c 'import json,sys; v=json.load(open(sys.argv[1]))[sys.argv[2]]; print(v if not isinstance(v,(list,dict)) else json.dumps(v))' "$1" "$2"; }
 

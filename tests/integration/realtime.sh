@@ -10,8 +10,10 @@ for run in forest-pentagon:4 paper-pentagon:2; do
   name=${run%%:*} scale=${run##*:}
   scenario=$SCEN/$name.yaml
   "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --summary "$WORK/lock.json" --quiet > /dev/null || true
+  before=$(cpu_ticks)
   "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --clock realtime --time-scale "$scale" --summary "$WORK/rt.json" --quiet > "$WORK/out" 2>&1 || true
   cat "$WORK/out"
+  echo "$name: CPU steal during the realtime run $(steal_percent "$before" "$(cpu_ticks)") %"
   lo=$(json "$WORK/lock.json" outcome); ro=$(json "$WORK/rt.json" outcome)
   [ "$lo" = "$ro" ] || fail "$name outcome: lockstep $lo, realtime $ro"
   "$PY" - "$WORK/lock.json" "$WORK/rt.json" "$name" <<'PYEOF' || fail "$name: travel time differs"
