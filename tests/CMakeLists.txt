@@ -5,7 +5,7 @@ include(GoogleTest)
 # tested by the integration tests).
 file(GLOB_RECURSE UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(unit_tests ${UNIT_TEST_SOURCES})
-target_link_libraries(unit_tests PRIVATE erc::runner erc::rogue_core erc::monitor_core erc::experiment_core erc::launch_core erc::fault_core erc::security erc::dds
+target_link_libraries(unit_tests PRIVATE erc::runner erc::rogue_core erc::mapgen_core erc::monitor_core erc::experiment_core erc::launch_core erc::fault_core erc::security erc::dds
                       GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE ERC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 if(ERC_SANITIZE)

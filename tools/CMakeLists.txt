@@ -64,3 +64,10 @@ add_library(erc::rogue_core ALIAS erc_rogue_core)
 target_link_libraries(erc_rogue_core PUBLIC erc::core)
 add_executable(erc-rogue rogue/erc_rogue.cpp)
 target_link_libraries(erc-rogue PRIVATE erc::rogue_core erc::dds CLI11::CLI11)
+
+# erc-mapgen: random narrow-space maps as scenario files, checked passable (tools/mapgen/).
+add_library(erc_mapgen_core STATIC mapgen/mapgen.cpp)
+add_library(erc::mapgen_core ALIAS erc_mapgen_core)
+target_link_libraries(erc_mapgen_core PUBLIC erc::core)
+add_executable(erc-mapgen mapgen/erc_mapgen.cpp)
+target_link_libraries(erc-mapgen PRIVATE erc::mapgen_core CLI11::CLI11)

@@ -14,6 +14,7 @@ declare -A help_of=(
   [erc-fake-swarm]="$ERC_BUILD/tools/erc-fake-swarm --help"
   [erc-discovery]="$ERC_BUILD/tools/erc-discovery --help"
   [erc-rogue]="$ERC_BUILD/tools/erc-rogue --help"
+  [erc-mapgen]="$ERC_BUILD/tools/erc-mapgen --help"
   [tools/plot/erc_plot.py]="$PY $ERC_TOP/tools/plot/erc_plot.py --help"
 )
 missing=()

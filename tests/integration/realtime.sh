@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # A realtime run completes with the outcome and travel time of the lockstep run within a few
 # percent: on the forest pentagon (a success) at --time-scale 4, and on the paper's pentagon (where
-# the paper's ERC reaches contact) at --time-scale 2. The paper's run is chaotic: at 4 (12.5 ms a
-# tick) a handful of commands that miss their tick on two cores were once enough to bring the
-# contact forward from 27.75 s to 18.3 s (1 of 11 runs here); at 2 no command was late in 5 runs.
+# the paper's ERC reaches contact) at --time-scale 1. The paper's run is chaotic: a handful of
+# commands that miss their tick on two cores bring the contact forward from 27.75 s to 18.3 s.
+# At 4 (12.5 ms a tick) that happened in 1 of 11 runs here; at 2 (25 ms) in 2 of 3 full suite
+# runs on a day the machine's CPU steal was 3-14 % (and in none of 7 runs alone at 0-1 %); at 1
+# every tick has 50 ms.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-for run in forest-pentagon:4 paper-pentagon:2; do
+for run in forest-pentagon:4 paper-pentagon:1; do
   name=${run%%:*} scale=${run##*:}
   scenario=$SCEN/$name.yaml
   "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --summary "$WORK/lock.json" --quiet > /dev/null || true
