@@ -99,7 +99,6 @@ std::map<SubjectKey, std::uint32_t>& certificate_book() {
 }  // namespace
 
 void use_certificate_prefixes(std::map<SubjectKey, std::uint32_t> book) { certificate_book() = std::move(book); }
-bool certificate_prefixes() { return !certificate_book().empty(); }
 
 std::optional<std::uint32_t> identity_in_prefix(const std::uint8_t* prefix) {
   const auto& book = certificate_book();

@@ -57,7 +57,6 @@ std::string describe(const Identity& identity);  // "the world", "robot 3", "a t
 // (common/security), installed once per process before its first participant.
 using SubjectKey = std::array<std::uint8_t, 6>;
 void use_certificate_prefixes(std::map<SubjectKey, std::uint32_t> book);
-bool certificate_prefixes();  // whether a book is installed
 // The identity code in `prefix`: bytes 8-11 (plain), or the book's entry (nullopt: none).
 std::optional<std::uint32_t> identity_in_prefix(const std::uint8_t* prefix);
 

@@ -270,33 +270,37 @@ bool passable(const Map& m, double clearance_m, double cell_m) {
     return std::pair<int, int>(std::clamp(static_cast<int>((p.x() - a.x_min_m) / cell_m), 0, nx - 1),
                                std::clamp(static_cast<int>((p.y() - a.y_min_m) / cell_m), 0, ny - 1));
   };
-  // One search from all starts at once: each must be free and reached from the same region as
-  // the goal, so search from every start and require the goal reached from each.
-  for (const Vec3& start : m.starts) {
-    std::vector<char> seen(free.size());
-    std::deque<std::pair<int, int>> queue;
-    const auto [si, sj] = cell_of(start);
-    if (!free[static_cast<std::size_t>(si) * ny + sj]) return false;
-    queue.emplace_back(si, sj);
-    seen[static_cast<std::size_t>(si) * ny + sj] = 1;
-    bool reached = false;
-    while (!queue.empty() && !reached) {
-      const auto [i, j] = queue.front();
-      queue.pop_front();
-      if (centre(i, j).x() >= m.goal_x_m) reached = true;
-      for (const auto& [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-        const int u = i + di, v = j + dj;
-        if (u < 0 || v < 0 || u >= nx || v >= ny) continue;
-        const std::size_t k = static_cast<std::size_t>(u) * ny + v;
-        if (free[k] && !seen[k]) {
-          seen[k] = 1;
-          queue.emplace_back(u, v);
-        }
+  // One search from every free cell past the goal (the grid's paths go both ways): each start
+  // must be among the cells it reaches.
+  std::vector<char> seen(free.size());
+  std::deque<std::pair<int, int>> queue;
+  for (int i = 0; i < nx; ++i) {
+    if (centre(i, 0).x() < m.goal_x_m) continue;
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t k = static_cast<std::size_t>(i) * ny + j;
+      if (free[k]) {
+        seen[k] = 1;
+        queue.emplace_back(i, j);
       }
     }
-    if (!reached) return false;
   }
-  return true;
+  while (!queue.empty()) {
+    const auto [i, j] = queue.front();
+    queue.pop_front();
+    for (const auto& [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+      const int u = i + di, v = j + dj;
+      if (u < 0 || v < 0 || u >= nx || v >= ny) continue;
+      const std::size_t k = static_cast<std::size_t>(u) * ny + v;
+      if (free[k] && !seen[k]) {
+        seen[k] = 1;
+        queue.emplace_back(u, v);
+      }
+    }
+  }
+  return std::all_of(m.starts.begin(), m.starts.end(), [&](const Vec3& start) {
+    const auto [i, j] = cell_of(start);
+    return seen[static_cast<std::size_t>(i) * ny + j] != 0;
+  });
 }
 
 std::string scenario_yaml(const Map& map, const Scenario& base, const std::string& name, double time_limit_s) {

@@ -94,11 +94,9 @@ TEST(ParticipantIds, IdentityInPrefixPlainAndByCertificate) {
   std::uint8_t prefix[12] = {0x01, 0x0f, 1, 2, 3, 4, 5, 6, 0, 0, 0, 0};
   const std::uint32_t robot3 = encode({Role::kRobot, 3});
   for (int i = 0; i < 4; ++i) prefix[8 + i] = static_cast<std::uint8_t>(robot3 >> (8 * i));
-  EXPECT_FALSE(certificate_prefixes());
   EXPECT_EQ(identity_in_prefix(prefix), robot3);
   std::uint8_t secure[12] = {0x93, 0x11, 0x22, 0x33, 0x44, 0x55, 0xaa, 0xbb, 0xcc, 0xdd, 0xee, 0xff};
   use_certificate_prefixes({{SubjectKey{0x93, 0x11, 0x22, 0x33, 0x44, 0x55}, encode({Role::kWorld})}});
-  EXPECT_TRUE(certificate_prefixes());
   EXPECT_EQ(identity_in_prefix(secure), encode({Role::kWorld}));
   secure[5] ^= 1;
   EXPECT_EQ(identity_in_prefix(secure), std::nullopt);

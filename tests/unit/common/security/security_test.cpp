@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -82,7 +83,11 @@ TEST_F(SecurityFiles, JoinInstallsTheBookOfEveryMember) {
   const Files files = join(dir_.string(), "robot_2", {1, 2});
   EXPECT_EQ(files.certificate, (dir_ / "members" / "robot_2.pem").string());
   EXPECT_EQ(files.private_key, (dir_ / "members" / "robot_2.key").string());
-  EXPECT_TRUE(ids::certificate_prefixes());
+  // A participant with robot 2's certificate is known as robot 2 by its prefix's first six bytes.
+  const ids::SubjectKey key = subject_key(files.certificate);
+  std::uint8_t prefix[12] = {};
+  std::copy(key.begin(), key.end(), prefix);
+  EXPECT_EQ(ids::identity_in_prefix(prefix), ids::encode({ids::Role::kRobot, 2}));
   const auto book = certificate_book(dir_.string(), {1, 2});
   EXPECT_EQ(book.size(), 5u);
   EXPECT_EQ(book.at(subject_key(files.certificate)), ids::encode({ids::Role::kRobot, 2}));
