@@ -4,7 +4,8 @@ add_library(erc_agent_core STATIC
   controllers.cpp
   peer_table.cpp
   peer_inbox.cpp
-  slot_assignment.cpp)
+  slot_assignment.cpp
+  stall_escape.cpp)
 add_library(erc::agent_core ALIAS erc_agent_core)
 target_link_libraries(erc_agent_core PUBLIC erc::core)
 

@@ -102,6 +102,17 @@ WidthEstimate estimate_width(const Vec3& position, const std::vector<Vec3>& poin
   return est;
 }
 
+double smallest_kappa(const ControllerContext& ctx) {
+  if (!(ctx.formation_spacing_m > 0.0)) return 0.0;
+  return (2.0 * ctx.radius_m + ctx.params.speed_cap_margin_m) / ctx.formation_spacing_m;
+}
+
+double tailgating_width(const ControllerContext& ctx) {
+  const double paper = ctx.params.lambda * ctx.radius_m;
+  if (!ctx.params.fit_trigger) return paper;
+  return std::max(paper, 2.0 * ctx.radius_m + smallest_kappa(ctx) * ctx.formation_width_m);
+}
+
 ModeChoice choose_mode(const Vec3& position, const std::vector<Vec3>& points,
                        const ControllerContext& ctx) {
   ModeChoice choice;
@@ -109,7 +120,7 @@ ModeChoice choose_mode(const Vec3& position, const std::vector<Vec3>& points,
   if (!est.left || !est.right) return choice;  // open on one side: formation, kappa 1
   choice.width_m = est.width_m;
   const double r = ctx.radius_m;
-  if (est.width_m <= ctx.params.lambda * r) {
+  if (est.width_m <= tailgating_width(ctx)) {
     choice.mode = Mode::kTailgating;
     choice.kappa = 0.0;
   } else if (est.width_m - 2.0 * r <= ctx.formation_width_m && ctx.formation_width_m > 0.0) {

@@ -42,8 +42,16 @@ struct ModeChoice {
   double kappa = 1.0;
   double width_m = -1.0;  // < 0: not estimated
 };
-// Algorithm 1 with eq. 13: tailgating (kappa 0) when w_e <= lambda r, formation otherwise with
-// kappa = (w_e - 2r) / w_f when the formation does not fit, else 1.
+// The smallest formation scale at which the task's two nearest robots (d_min apart at kappa 1)
+// keep the contact distance and the speed cap's margin: kappa_min = (2r + m) / d_min; 0 without
+// two offsets.
+double smallest_kappa(const ControllerContext& ctx);
+// The estimated width at or below which the robot tailgates: lambda r (the paper); with
+// params.fit_trigger at least 2r + kappa_min w_f, the width the formation needs at kappa_min
+// (below it eq. 13 would squeeze the robots closer than 2r + m).
+double tailgating_width(const ControllerContext& ctx);
+// Algorithm 1 with eq. 13: tailgating (kappa 0) when w_e <= tailgating_width, formation otherwise
+// with kappa = (w_e - 2r) / w_f when the formation does not fit, else 1.
 ModeChoice choose_mode(const Vec3& position, const std::vector<Vec3>& points,
                        const ControllerContext& ctx);
 

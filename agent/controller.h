@@ -62,6 +62,7 @@ struct ControllerContext {
   std::map<int, Vec3> task_offsets;  // delta*_j by robot id
   std::vector<Vec3> slots;           // the same offsets in scenario order, for slot agreement
   double formation_width_m = 0.0;    // w_f
+  double formation_spacing_m = 0.0;  // d_min: the smallest distance between two task offsets
   double radius_m = 0.3;
   double step_s = 0.05;
   double u_max_mps2 = 2.0;

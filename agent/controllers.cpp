@@ -7,6 +7,7 @@
 
 #include "agent/behaviors.h"
 #include "agent/slot_assignment.h"
+#include "agent/stall_escape.h"
 #include "common/formation.h"
 
 namespace erc::agent {
@@ -19,6 +20,7 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   }
   ctx.slots = scenario.task.offsets;
   ctx.formation_width_m = formation_width(scenario.task.offsets, scenario.controller.u_ref);
+  ctx.formation_spacing_m = formation_spacing(scenario.task.offsets);
   ctx.radius_m = scenario.radius_m;
   ctx.step_s = scenario.step_s;
   ctx.u_max_mps2 = scenario.u_max_mps2;
@@ -75,14 +77,19 @@ class ErcController final : public Controller {
     d.mode = choice.mode;
     d.kappa = choice.kappa;
     Vec3 v = migration(p.v_ref_mps, p.u_ref);
-    if (choice.mode == Mode::kFormation) {
+    const std::optional<EscapeStep> escape = escape_.update(obs, ctx_);
+    if (escape) {
+      v = escape->velocity;
+    } else if (choice.mode == Mode::kFormation) {
       v += formation(obs, ctx_, p.apply_kappa ? choice.kappa : 1.0);
     } else {
       d.leader = select_leader(obs, p.u_ref);
       v += tailgating(obs, ctx_, d.leader);
     }
     // Summed left to right, ((v^m + v^f|t) + v^o) + v^i, as the published implementation does.
-    v += obstacle_avoidance(obs, ctx_);
+    Vec3 obstacle_term = obstacle_avoidance(obs, ctx_);
+    if (escape && escape->through_opening) obstacle_term -= obstacle_term.dot(p.u_ref) * p.u_ref;
+    v += obstacle_term;
     v += inter_agent_avoidance(obs, ctx_);
     d.desired_velocity = v;
     if (p.speed_cap) {
@@ -97,6 +104,7 @@ class ErcController final : public Controller {
  private:
   ControllerContext ctx_;
   bool slots_settled_ = false;
+  StallEscape escape_;
 };
 
 // Random term of the baselines: 0.02 * (U[0,1), U[0,1), 0), one generator per robot and seed.

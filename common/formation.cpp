@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace erc {
@@ -57,6 +58,15 @@ double formation_width(const std::vector<Vec3>& offsets, const Vec3& u_ref) {
     hi = std::max(hi, c);
   }
   return hi - lo;
+}
+
+double formation_spacing(const std::vector<Vec3>& offsets) {
+  if (offsets.size() < 2) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    for (std::size_t j = i + 1; j < offsets.size(); ++j) best = std::min(best, (offsets[i] - offsets[j]).norm());
+  }
+  return best;
 }
 
 }  // namespace erc

@@ -24,4 +24,7 @@ std::vector<Vec3> line_offsets(int n, double spacing_m);
 // x or y component.
 double formation_width(const std::vector<Vec3>& offsets, const Vec3& u_ref);
 
+// The smallest distance between two offsets; 0 for fewer than two.
+double formation_spacing(const std::vector<Vec3>& offsets);
+
 }  // namespace erc

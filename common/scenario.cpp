@@ -787,6 +787,24 @@ const std::vector<Key>& description() {
                             "safety: ERC avoids the robot bodies its sensor returns (sensing.detect_robots), "
                             "taking one no peer state explains to approach at up to v_max");
     avoid_sensed.omit = [](const Scenario& s) { return !s.controller.avoid_sensed_robots; };
+    Key fit_trigger = flag("fit_trigger", c(&ControllerParams::fit_trigger),
+                           "liveness: tailgating also when w_e cannot hold the formation scaled down to the "
+                           "smallest kappa that keeps its nearest two robots 2r + speed_cap_margin_m apart");
+    fit_trigger.omit = [](const Scenario& s) { return !s.controller.fit_trigger; };
+    // The escape's keys are written only when it is on.
+    const auto escape_off = [](const Scenario& s) { return !s.controller.stall_escape; };
+    Key stall_escape = flag("stall_escape", c(&ControllerParams::stall_escape),
+                            "liveness: a robot that stops progressing along u_ref follows the boundary of the "
+                            "obstacle in front of it until it is past where it stopped");
+    Key stall_window = number("stall_window_s", c(&ControllerParams::stall_window_s), yaml::above_at_most(0.0, 1e4),
+                              "stall escape: the window progress is measured over");
+    Key stall_progress = number("stall_progress_m", c(&ControllerParams::stall_progress_m),
+                                yaml::above_at_most(0.0, 1e4),
+                                "stall escape: less progress along u_ref than this in the window is a stall "
+                                "(and less motion across it while escaping, a dead end)");
+    Key escape_exit = number("escape_exit_m", c(&ControllerParams::escape_exit_m), yaml::above_at_most(0.0, 1e4),
+                             "stall escape: ends this far past the furthest point reached before the stall");
+    for (Key* k : {&stall_escape, &stall_window, &stall_progress, &escape_exit}) k->omit = escape_off;
     Key comm_range = number("comm_range_m", at(&Scenario::comm_range_m), yaml::within(0.0, 1e4),
                             "a robot hears only the peers within this distance (their newest state); 0: every peer");
     comm_range.omit = [](const Scenario& s) { return s.comm_range_m == 0.0; };
@@ -837,7 +855,7 @@ const std::vector<Key>& description() {
               "false: left out after 10 periods"),
          flag("extrapolate_peers", c(&ControllerParams::extrapolate_peers),
               "faults: behaviours use each peer's state moved on by velocity x age"),
-         avoid_sensed});
+         avoid_sensed, fit_trigger, stall_escape, stall_window, stall_progress, escape_exit});
 
     Key walls = flag("walls", map(&MapSpec::arena_walls), "the arena's edges are sensed, solid slabs");
     walls.omit = [](const Scenario& s) { return !s.map.arena_walls; };

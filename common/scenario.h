@@ -133,6 +133,19 @@ struct ControllerParams {
   // (Observation::robot_points, with sensing.detect_robots), so that a robot it hears nothing
   // from is still never touched. See agent/behaviors.h, sensed_robots() and speed_limits().
   bool avoid_sensed_robots = false;
+  // Liveness additions to ERC (not in the paper; all off reproduces it), measured alone like the
+  // safety additions. See agent/behaviors.h.
+  // Tailgating also when the free width cannot hold the formation at the smallest scale at which
+  // its two nearest robots still keep 2r + speed_cap_margin_m apart: the trigger lambda r was
+  // tuned for five robots, while w_f grows with the robot count.
+  bool fit_trigger = false;
+  // A robot that has made less than stall_progress_m of progress along u_ref in stall_window_s
+  // follows the boundary of the obstacle in front of it until it is escape_exit_m past the
+  // furthest point it had reached (agent/stall_escape.h).
+  bool stall_escape = false;
+  double stall_window_s = 4.0;
+  double stall_progress_m = 0.5;
+  double escape_exit_m = 1.0;
 };
 
 enum class ClockMode { kLockstep, kRealtime };

@@ -34,8 +34,12 @@ published-sequential:
 # speed cap counts on; held for 0.25 s, a dead agent's last acceleration carried its robot into a
 # neighbour (README, Faults). Only a missing command changes anything: runs in which every agent
 # answers every step are the same.
+# The liveness additions (controller.fit_trigger, controller.stall_escape) keep swarms of any
+# size moving through narrow spaces: on the map suite (tools/results/map_suite.sh) they took the
+# safe preset from 63 to 200 of 200 maps; on the paper's map they change no jittered run's
+# outcome and end the few random-start timeouts (README, Liveness).
 safe:
-  description: the project's default preset, the paper's algorithm with ERC's safety additions on
+  description: the project's default preset, the paper's algorithm with ERC's safety and liveness additions on
   set:
     - controller.v_ref_mps=1.3
     - controller.speed_cap=true
@@ -46,6 +50,8 @@ safe:
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
     - run.stale_command=brake
+    - controller.fit_trigger=true
+    - controller.stall_escape=true
 safe-no-speed-cap:
   description: ablation, safe without the braking-envelope speed cap
   set:
@@ -57,6 +63,8 @@ safe-no-speed-cap:
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
     - run.stale_command=brake
+    - controller.fit_trigger=true
+    - controller.stall_escape=true
 safe-no-approach-only:
   description: ablation, safe with the paper's full + v_j term
   set:
@@ -68,6 +76,8 @@ safe-no-approach-only:
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
     - run.stale_command=brake
+    - controller.fit_trigger=true
+    - controller.stall_escape=true
 safe-no-brake-alert:
   description: ablation, safe without the braking-aware alert radius
   set:
@@ -79,6 +89,8 @@ safe-no-brake-alert:
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
     - run.stale_command=brake
+    - controller.fit_trigger=true
+    - controller.stall_escape=true
 safe-no-sensed-robots:
   description: ablation, safe whose ERC ignores the robot bodies its sensor returns
   set:
@@ -90,6 +102,8 @@ safe-no-sensed-robots:
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - run.stale_command=brake
+    - controller.fit_trigger=true
+    - controller.stall_escape=true
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)
   set:
@@ -103,6 +117,8 @@ safe-slots:
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
     - run.stale_command=brake
+    - controller.fit_trigger=true
+    - controller.stall_escape=true
 safe-at-1mps:
   description: safe at the published implementation's v_ref = 1.0 m/s
   set:
@@ -114,6 +130,8 @@ safe-at-1mps:
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
     - run.stale_command=brake
+    - controller.fit_trigger=true
+    - controller.stall_escape=true
 safe-no-remember-peers:
   description: ablation, safe forgetting a peer unheard for 10 periods (matters only with faults)
   set:
@@ -125,6 +143,8 @@ safe-no-remember-peers:
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
     - run.stale_command=brake
+    - controller.fit_trigger=true
+    - controller.stall_escape=true
 safe-no-extrapolation:
   description: ablation, safe steering by peers' states as received, however late (matters only with faults)
   set:
@@ -133,6 +153,46 @@ safe-no-extrapolation:
     - controller.peer_velocity_approach_only=true
     - controller.brake_aware_alert=true
     - controller.remember_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
+    - run.stale_command=brake
+    - controller.fit_trigger=true
+    - controller.stall_escape=true
+safe-no-fit-trigger:
+  description: ablation, safe tailgating only when w_e <= lambda r (the paper's trigger)
+  set:
+    - controller.v_ref_mps=1.3
+    - controller.speed_cap=true
+    - controller.peer_velocity_approach_only=true
+    - controller.brake_aware_alert=true
+    - controller.remember_peers=true
+    - controller.extrapolate_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
+    - run.stale_command=brake
+    - controller.stall_escape=true
+safe-no-stall-escape:
+  description: ablation, safe without the stall escape
+  set:
+    - controller.v_ref_mps=1.3
+    - controller.speed_cap=true
+    - controller.peer_velocity_approach_only=true
+    - controller.brake_aware_alert=true
+    - controller.remember_peers=true
+    - controller.extrapolate_peers=true
+    - sensing.detect_robots=true
+    - controller.avoid_sensed_robots=true
+    - run.stale_command=brake
+    - controller.fit_trigger=true
+safe-no-liveness:
+  description: ablation, safe with neither liveness addition (the safe preset before them)
+  set:
+    - controller.v_ref_mps=1.3
+    - controller.speed_cap=true
+    - controller.peer_velocity_approach_only=true
+    - controller.brake_aware_alert=true
+    - controller.remember_peers=true
+    - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
     - run.stale_command=brake

@@ -35,6 +35,9 @@ controller:
   remember_peers: true               # a peer no longer heard stays in view, its possible positions growing
   extrapolate_peers: true            # late states moved on by velocity x age before steering by them
   avoid_sensed_robots: true          # robot bodies the sensor returns are threats too
+  # Liveness additions (all false in paper-*.yaml, the defaults).
+  fit_trigger: true                  # tailgate where the scaled-down formation cannot fit
+  stall_escape: true                 # a robot that stops progressing follows the obstacle boundary
 sensing:
   range_m: 3.0
   detect_robots: true                # the sensor returns other robots' bodies, apart from obstacles

@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include "common/formation.h"
+
 namespace erc::mapgen {
 
 namespace {
@@ -98,6 +100,9 @@ double build_funnel(Map& m, double x0, double mouth, double len, double w, doubl
 double passage_centre(Stream& s, double width, double w) {
   return s.uniform(w / 2 + kWallMargin, width - w / 2 - kWallMargin);
 }
+
+// A polygon's circumradius for neighbours kSpacing apart (at least 1 m).
+double task_radius(int robots) { return std::max(1.0, kSpacing / (2 * std::sin(std::numbers::pi / std::max(3, robots)))); }
 
 void place_robots(Map& m, Stream& s, const Ranges& r) {
   m.robots = s.integer(r.robots_min, r.robots_max);
@@ -208,11 +213,18 @@ Map generate(Family family, std::uint64_t seed, const Ranges& r) {
       break;
     }
   }
-  // Room after the last obstacle for the whole swarm to pass the goal.
-  length = std::max(length, end + 8.0);
-  m.arena.x_max_m = length;
-  m.goal_x_m = length - 3.0;
   place_robots(m, s, r);
+  // Room after the last obstacle for the whole swarm to pass the goal in its formation: the
+  // goal 5 m or more past the last obstacle, and the formation's depth plus 3 m between the goal
+  // and the far wall (a 12-robot V is 6.6 m deep; the far wall stops its tip).
+  const std::vector<Vec3> offsets = m.shape == TaskShape::kPolygon ? polygon_offsets(m.robots, task_radius(m.robots))
+                                                                   : vshape_offsets(m.robots, kSpacing);
+  double front = -std::numeric_limits<double>::infinity(), back = -front;
+  for (const Vec3& o : offsets) front = std::max(front, o.x()), back = std::min(back, o.x());
+  const double room = (front - back) + 3.0;
+  length = std::max(length, end + 5.0 + room);
+  m.arena.x_max_m = length;
+  m.goal_x_m = length - room;
   return m;
 }
 
@@ -312,7 +324,7 @@ std::string scenario_yaml(const Map& map, const Scenario& base, const std::strin
   s.task.shape = map.shape;
   s.task.offsets.clear();
   // Neighbours kSpacing apart: a polygon's side, a V's spacing.
-  s.task.radius_m = std::max(1.0, kSpacing / (2 * std::sin(std::numbers::pi / std::max(3, map.robots))));
+  s.task.radius_m = task_radius(map.robots);
   s.task.spacing_m = kSpacing;
   s.goal_x_m = map.goal_x_m;
   s.time_limit_s = time_limit_s;

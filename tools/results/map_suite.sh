@@ -1,53 +1,76 @@
 #!/usr/bin/env bash
-# The narrow-space map suite (issue: ERC that never stalls): 40 maps of each erc-mapgen family,
-# seeds from 1 (200 maps, 3-12 robots), run in-process with a preset's base scenario; a table per
-# family and per robot count (reached, stalled, contact, travel time, order) in
-# tools/results/map-suite.md. The maps are drawn again each time (the same seeds give the same
-# files), so only this script is kept. About 30 s on 2 cores.
-# Usage: tools/results/map_suite.sh [BASE_SCENARIO] [MAPS_PER_FAMILY] [RUNS_DIR]   (build first)
+# The narrow-space map suite (README, Liveness): 40 maps of each erc-mapgen family from seed 1
+# (200 maps, 3-12 robots, the paper's scenario as the base), each run in-process once per preset:
+# the safe preset and its liveness ablations. Writes tools/results/map-suite.md (tables by
+# preset, family and robot count) and prints it. The maps are drawn again each time; the same
+# seeds give the same files, and a unit test pins them (tests/unit/tools/mapgen_test.cpp), so
+# the suite stays fixed. About 2 minutes on 2 cores.
+# Usage: tools/results/map_suite.sh [--count N] [--seed S] [--out DIR] [--table FILE] [PRESET ...]
+#   (build first; default presets: safe safe-no-fit-trigger safe-no-stall-escape safe-no-liveness)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
-base=${1:-$top/deploy/scenarios/safe-pentagon.yaml}
-count=${2:-40}
-out=${3:-$top/runs/results/map-suite}
+count=40 seed=1 out=$top/runs/results/map-suite table=$top/tools/results/map-suite.md
+presets=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    --count) count=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --table) table=$2; shift 2 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -*) echo "map_suite.sh: unknown option $1" >&2; exit 2 ;;
+    *) presets+=("$1"); shift ;;
+  esac
+done
+[ ${#presets[@]} -gt 0 ] || presets=(safe safe-no-fit-trigger safe-no-stall-escape safe-no-liveness)
 rm -rf "$out"
-mkdir -p "$out/summaries"
-"$build/tools/erc-mapgen" --out "$out/maps" --base "$base" --count "$count" --seed 1
-# Two at a time: one per core.
-find "$out/maps" -name '*.yaml' -print0 | sort -z |
-  xargs -0 -P 2 -I{} sh -c '"$0" "$1" --summary "$2/summaries/$(basename "$1" .yaml).json" --quiet > /dev/null 2>&1; [ $? -le 1 ]' \
-    "$build/tools/erc-sim" {} "$out"
-/usr/bin/python3 - "$out" "$(basename "$base")" "$count" > "$top/tools/results/map-suite.md" <<'PYEOF'
+mkdir -p "$out"
+"$build/tools/erc-mapgen" --out "$out/maps" --base "$top/deploy/scenarios/paper-pentagon.yaml" --count "$count" --seed "$seed"
+"$build/tools/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${presets[@]}" --trials 1 --inprocess \
+  --jobs "$(nproc)" --out "$out/runs" --quiet > /dev/null
+/usr/bin/python3 - "$out" "$count" "$seed" "${presets[@]}" > "$table" <<'PYEOF'
 import csv, json, statistics, sys
-out, base, count = sys.argv[1], sys.argv[2], sys.argv[3]
-maps = list(csv.DictReader(open(out + "/maps/maps.csv")))
-rows = []
-for m in maps:
-    s = json.load(open("%s/summaries/%s.json" % (out, m["file"][:-5])))
-    rows.append((m, s))
-def table(title, key, keys):
-    print("| %s | maps | reached | stalled (timeout) | contact | travel time (s), reached | order (pairwise), reached |" % title)
-    print("|---|---|---|---|---|---|---|")
-    for k in keys:
-        group = [(m, s) for m, s in rows if key(m) == k]
-        if not group:
-            continue
-        reached = [s for m, s in group if s["outcome"] == "success"]
-        stalled = sum(1 for m, s in group if s["outcome"] == "timeout")
-        contact = sum(1 for m, s in group if s["collisions"])
-        tt = "%.1f" % statistics.mean(s["travel_time_s"] for s in reached) if reached else "-"
-        order = "%.3f" % statistics.mean(s["order_pairwise"] for s in reached) if reached else "-"
-        print("| %s | %d | %d | %d | %d | %s | %s |" % (k, len(group), len(reached), stalled, contact, tt, order))
-    print()
-print("Narrow-space map suite: %s maps per family from seed 1 (`erc-mapgen`), base `%s`, in-process "
-      "(`tools/results/map_suite.sh`). A stall is a run that timed out (180 s) without contact.\n" % (count, base))
+out, count, seed, presets = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+maps = {m["file"][:-5]: m for m in csv.DictReader(open(out + "/maps/maps.csv"))}
+rows = []  # (map, preset, summary)
+for r in csv.DictReader(open(out + "/runs/table.csv")):
+    s = json.load(open("%s/runs/trials/%s__erc__%s__000/summary.json" % (out, r["scenario"], r["preset"])))
+    rows.append((maps[r["scenario"]], r["preset"], s))
+def cells(group):
+    reached = [s for m, p, s in group if s["outcome"] == "success"]
+    stalled = sum(1 for m, p, s in group if s["outcome"] == "timeout")
+    contact = sum(1 for m, p, s in group if s["collisions"])
+    tt = "%.1f" % statistics.mean(s["travel_time_s"] for s in reached) if reached else "-"
+    order = "%.3f" % statistics.mean(s["order_pairwise"] for s in reached) if reached else "-"
+    return "%d | %d | %d | %d | %s | %s" % (len(group), len(reached), stalled, contact, tt, order)
+head = " | maps | reached | stalled (timeout) | contact | travel time (s), reached | order (pairwise), reached |"
+rule = "|---|---|---|---|---|---|---|"
+print("Narrow-space map suite: %s maps per family from seed %s (`erc-mapgen`, base `paper-pentagon.yaml`), "
+      "each run once in-process per preset (`tools/results/map_suite.sh`). A stall is a run that timed out "
+      "(180 s) without contact.\n" % (count, seed))
+print("| preset" + head); print(rule)
+for p in presets:
+    print("| %s | %s |" % (p, cells([x for x in rows if x[1] == p])))
+print()
 families = ["forest", "funnel", "angled", "chain", "forest_funnel"]
-table("family", lambda m: m["family"], families)
-total = len(rows)
-print("All: %d maps, %d reached, %d stalled, %d with contact.\n" % (
-    total, sum(1 for m, s in rows if s["outcome"] == "success"), sum(1 for m, s in rows if s["outcome"] == "timeout"),
-    sum(1 for m, s in rows if s["collisions"])))
-table("robots", lambda m: int(m["robots"]), range(1, 31))
+for p in presets[:1] + presets[-1:] if len(presets) > 1 else presets:
+    print("Preset `%s` by family and by robot count:\n" % p)
+    print("| family" + head); print(rule)
+    for f in families:
+        group = [x for x in rows if x[1] == p and x[0]["family"] == f]
+        if group:
+            print("| %s | %s |" % (f, cells(group)))
+    print()
+    print("| robots" + head); print(rule)
+    for n in range(1, 31):
+        group = [x for x in rows if x[1] == p and int(x[0]["robots"]) == n]
+        if group:
+            print("| %d | %s |" % (n, cells(group)))
+    print()
+left = [(m, p) for m, p, s in rows if s["outcome"] != "success" and p == presets[0]]
+if left:
+    print("Not reached with `%s`: %s.\n" % (presets[0], ", ".join("%s (%s robots, gap %.2f m)" % (
+        m["file"][:-5], m["robots"], float(m["gap_m"])) for m, p in left)))
 PYEOF
-cat "$top/tools/results/map-suite.md"
+cat "$table"

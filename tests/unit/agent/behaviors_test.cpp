@@ -529,6 +529,55 @@ TEST(ChooseMode, Algorithm1) {
   EXPECT_EQ(one_wall.kappa, 1.0);
 }
 
+// ---- Liveness: the fit trigger (controller.fit_trigger)
+
+TEST(FitTrigger, SmallestKappaKeepsTheNearestTwoAtContactPlusMargin) {
+  ControllerContext ctx = context();
+  ctx.formation_spacing_m = 1.2;  // r 0.3, margin 0.1: (0.6 + 0.1) / 1.2
+  EXPECT_NEAR(smallest_kappa(ctx), 0.7 / 1.2, 1e-12);
+  ctx.params.speed_cap_margin_m = 0.0;
+  EXPECT_NEAR(smallest_kappa(ctx), 0.5, 1e-12);
+  ctx.formation_spacing_m = 0.0;  // one robot: no pair to squeeze
+  EXPECT_EQ(smallest_kappa(ctx), 0.0);
+}
+
+TEST(FitTrigger, PaperFormationsKeepLambdaR) {
+  // The paper's pentagon (radius 1: d_min 2 sin 36 deg = 1.1756, w_f 1.9021) needs
+  // 0.6 + 0.7 / 1.1756 * 1.9021 = 1.7326 m, and its V (spacing 1: d_min 1, w_f 2) 0.6 + 0.7 * 2 =
+  // 2.0 m: both below lambda r = 2.4 m, so the trigger changes nothing on the paper's map.
+  ControllerContext ctx = context();
+  ctx.params.fit_trigger = true;
+  ctx.formation_spacing_m = 2.0 * std::sin(M_PI / 5.0);
+  ctx.formation_width_m = 2.0 * std::sin(2.0 * M_PI / 5.0);
+  EXPECT_NEAR(0.6 + 0.7 / ctx.formation_spacing_m * ctx.formation_width_m, 1.7326, 1e-4);
+  EXPECT_DOUBLE_EQ(tailgating_width(ctx), 2.4);
+  ctx.formation_spacing_m = 1.0;
+  ctx.formation_width_m = 2.0;
+  EXPECT_DOUBLE_EQ(tailgating_width(ctx), 2.4);
+}
+
+TEST(FitTrigger, ElevenRobotVTailgatesWhereItCannotFit) {
+  // An 11-robot V, spacing 1.2: w_f = 5 arm points * 0.6 * 2 = 6 m, d_min 1.2 m, so it needs
+  // 0.6 + 0.7 / 1.2 * 6 = 4.1 m. At 4.0 m the paper's rule squeezes it to kappa 0.567 (its
+  // nearest two 0.68 m apart, 8 cm from contact); the fit trigger makes it tailgate.
+  ControllerContext ctx = context();
+  ctx.formation_spacing_m = 1.2;
+  ctx.formation_width_m = 6.0;
+  const std::vector<Vec3> walls = {Vec3(1, 3 + 2.0, 0), Vec3(1, 3 - 2.0, 0)};
+  const ModeChoice paper = choose_mode(Vec3(0, 3, 0), walls, ctx);
+  EXPECT_EQ(paper.mode, Mode::kFormation);
+  EXPECT_NEAR(paper.kappa, (4.0 - 0.6) / 6.0, 1e-12);
+  ctx.params.fit_trigger = true;
+  EXPECT_NEAR(tailgating_width(ctx), 4.1, 1e-12);
+  const ModeChoice fit = choose_mode(Vec3(0, 3, 0), walls, ctx);
+  EXPECT_EQ(fit.mode, Mode::kTailgating);
+  EXPECT_EQ(fit.kappa, 0.0);
+  // Just wider than it needs: formation, at a kappa no smaller than kappa_min.
+  const ModeChoice wider = choose_mode(Vec3(0, 3, 0), {Vec3(1, 3 + 2.06, 0), Vec3(1, 3 - 2.06, 0)}, ctx);
+  EXPECT_EQ(wider.mode, Mode::kFormation);
+  EXPECT_GE(wider.kappa, smallest_kappa(ctx));
+}
+
 TEST(AccelerationToward, BoundedByUmax) {
   expect_vec(acceleration_toward(Vec3(0.05, 0, 0), Vec3::Zero(), 0.05, 2.0), Vec3(1, 0, 0));
   expect_vec(acceleration_toward(Vec3(3, 4, 0), Vec3::Zero(), 0.05, 2.0), Vec3(1.2, 1.6, 0));

@@ -144,5 +144,15 @@ TEST_P(WidthTest, IsTheExtentAcrossUref) {
 INSTANTIATE_TEST_SUITE_P(Formation, WidthTest, ::testing::ValuesIn(width_cases()),
                          [](const auto& info) { return std::string(info.param.name); });
 
+TEST(FormationSpacing, IsTheSmallestDistanceBetweenTwoOffsets) {
+  EXPECT_NEAR(formation_spacing(polygon_offsets(5, 1.0)), 2.0 * std::sin(M_PI / 5.0), 1e-12);  // a side
+  // A V's arms at the same step are spacing apart across; along an arm, spacing * sqrt(1.25).
+  EXPECT_NEAR(formation_spacing(vshape_offsets(7, 1.2)), 1.2, 1e-12);
+  EXPECT_NEAR(formation_spacing(vshape_offsets(2, 1.0)), std::sqrt(1.25), 1e-12);
+  EXPECT_NEAR(formation_spacing({Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(3, 0.5, 0)}), 0.5, 1e-12);
+  EXPECT_EQ(formation_spacing({Vec3(1, 2, 3)}), 0.0);
+  EXPECT_EQ(formation_spacing({}), 0.0);
+}
+
 }  // namespace
 }  // namespace erc

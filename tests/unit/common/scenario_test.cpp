@@ -796,7 +796,7 @@ TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
   }
 }
 
-TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCruiseSpeed) {
+TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAndLivenessAdditionsOnAtTheirCruiseSpeed) {
   for (const char* shape : {"pentagon", "vshape"}) {
     SCOPED_TRACE(shape);
     const Scenario paper = load_scenario(kScenarioDir + "paper-" + shape + ".yaml");
@@ -812,6 +812,10 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     EXPECT_TRUE(safe.detect_robots);
     EXPECT_TRUE(safe.controller.avoid_sensed_robots);
     EXPECT_EQ(safe.run.stale_command, StaleCommand::kBrake);
+    EXPECT_TRUE(safe.controller.fit_trigger);
+    EXPECT_TRUE(safe.controller.stall_escape);
+    EXPECT_FALSE(paper.controller.fit_trigger);
+    EXPECT_FALSE(paper.controller.stall_escape);
     Scenario same = paper;
     same.name = safe.name;
     same.controller.v_ref_mps = 1.3;
@@ -823,6 +827,8 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAdditionsOnAtTheirCru
     same.detect_robots = true;
     same.controller.avoid_sensed_robots = true;
     same.run.stale_command = StaleCommand::kBrake;
+    same.controller.fit_trigger = true;
+    same.controller.stall_escape = true;
     expect_same(safe, same);
   }
 }

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
 
 namespace erc::mapgen {
 namespace {
@@ -106,6 +109,42 @@ TEST(MapgenGenerate, MapsAreValidScenariosWithinTheRanges) {
     }
     EXPECT_GE(passed, 9) << family_name(f);
   }
+}
+
+
+// The map suite (tools/results/map_suite.sh: seeds 1-40 of every family) is fixed: its results in
+// the README hold for these maps only. A change to the generator that moves any of them fails
+// here; then re-run the suite, update tools/results/map-suite.md and the README, and this digest.
+std::string map_text(const Map& m) {
+  std::string s;
+  const auto num = [&](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g ", v);
+    s += buf;
+  };
+  s += std::string(family_name(m.family)) + " " + std::to_string(m.seed) + " " + std::to_string(m.robots) + " " +
+       std::to_string(static_cast<int>(m.shape)) + " ";
+  for (double v : {m.gap_m, m.goal_x_m, m.arena.x_min_m, m.arena.x_max_m, m.arena.y_min_m, m.arena.y_max_m}) num(v);
+  for (const Obstacle& o : m.arena.obstacles) {
+    s += o.name + " " + std::to_string(static_cast<int>(o.kind)) + " ";
+    for (const Vec2& v : o.polygon) num(v.x()), num(v.y());
+    for (double v : {o.center.x(), o.center.y(), o.center.z(), o.size_m.x(), o.size_m.y(), o.size_m.z(), o.radius_m,
+                     o.height_m, o.z_min_m, o.z_max_m}) {
+      num(v);
+    }
+  }
+  for (const Vec3& p : m.starts) num(p.x()), num(p.y()), num(p.z());
+  return s + "\n";
+}
+
+TEST(MapgenGenerate, TheSuitesMapsAreTheOnesItsResultsAreFor) {
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bits
+  for (Family f : all_families()) {
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+      for (unsigned char c : map_text(generate(f, seed))) h = (h ^ c) * 1099511628211ull;
+    }
+  }
+  EXPECT_EQ(h, 0x92ed8d9bd48c99a7ull) << std::hex << "digest 0x" << h;
 }
 
 }  // namespace

@@ -1,0 +1,77 @@
+// Liveness addition to ERC (controller.stall_escape): a robot that has stopped making progress
+// along u_ref escapes by following the boundary of the obstacle in front of it, as a bug
+// algorithm does, until it is past the place where it stopped. Every robot decides alone from
+// its own odometry and scan; the peers take no part but through their own escapes and the usual
+// avoidance terms.
+//
+// The trap it gets out of: in front of a wall or an obstacle whose opening lies to one side, the
+// migration term, the obstacle term and the formation term cancel, and the paper's controller
+// (a potential field there) stays put for good.
+#pragma once
+
+#include <deque>
+#include <limits>
+#include <optional>
+
+#include "agent/controller.h"
+
+namespace erc::agent {
+
+// Which way the escape goes along the obstacle: toward the left of u_ref (+1) or its right (-1).
+// Toward the side whose nearest obstacle point ahead is farther away (the opening is more likely
+// there); away from the only side that has one; left when neither has.
+int escape_side(const Observation& obs, const ControllerContext& ctx);
+
+// The escape's direction of travel: the tangent of the boundary at the nearest obstacle point
+// that goes toward `side`, turning forward (along u_ref) where the tangent is square to that
+// side; `side` times the left of u_ref when no obstacle is in range. Unit.
+Vec3 boundary_tangent(const Observation& obs, const ControllerContext& ctx, int side);
+
+// How far ahead an escaping robot looks for an opening.
+constexpr double kEscapeLookaheadM = 2.0;
+// Once the way ahead was clear, the escaping robot holds that lane (steering back to it at this
+// gain, 1/s) for this long since it was last clear, then sweeps the boundary again.
+constexpr double kOpeningHoldS = 2.0;
+constexpr double kOpeningGain = 2.0;
+// No sensed obstacle point ahead within kEscapeLookaheadM in the lane of the robot's body and the
+// speed cap's margin (|offset across u_ref| < r + m): an escaping robot goes straight on there.
+bool clear_ahead(const Observation& obs, const ControllerContext& ctx);
+
+struct EscapeStep {
+  Vec3 velocity = Vec3::Zero();  // replaces migration and formation/tailgating
+  // Straight on through an opening (clear_ahead): the obstacle term keeps only its part across
+  // u_ref. The two sides of a narrow opening within r_a push the robot back harder than v_ref
+  // pushes it on (the trap before a gap), while the speed cap alone keeps contact impossible.
+  bool through_opening = false;
+};
+
+class StallEscape {
+ public:
+  // Feed one observation. Returns what the robot does instead of migration and formation or
+  // tailgating while it escapes (the avoidance terms and the speed cap stay), nothing otherwise.
+  //   stalled: over the last stall_window_s, less than stall_progress_m of progress along u_ref;
+  //   escape: v_ref along u_ref where clear_ahead (an opening, the bug algorithms' leave
+  //           condition), holding that lane for kOpeningHoldS after it was last clear; else
+  //           v_ref along boundary_tangent plus v_ref / 2 along u_ref;
+  //   dead end: while escaping, less than stall_progress_m of motion across u_ref over a window:
+  //           the other side;
+  //   done:   escape_exit_m past the furthest point along u_ref reached before the stall.
+  std::optional<EscapeStep> update(const Observation& obs, const ControllerContext& ctx);
+  bool escaping() const { return escaping_; }
+  int side() const { return side_; }
+
+ private:
+  struct Sample {
+    double t_s, along_m, across_m;
+  };
+  std::deque<Sample> history_;  // the last stall_window_s, oldest first
+  struct Opening {
+    double seen_s, across_m;  // when and where across u_ref the way ahead was last clear
+  };
+  bool escaping_ = false;
+  int side_ = 1;
+  double best_along_m_ = -std::numeric_limits<double>::infinity();  // before the stall: the furthest point along u_ref
+  std::optional<Opening> opening_;
+};
+
+}  // namespace erc::agent
