@@ -292,6 +292,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   }
   // Each peer's own cap (+infinity: none), for the sensed bodies it explains.
   std::vector<double> peer_cap(obs.peers.size(), std::numeric_limits<double>::infinity());
+  std::vector<Vec3> peer_normal(obs.peers.size(), Vec3::Zero());
   for (std::size_t j = 0; j < obs.peers.size(); ++j) {
     const PeerState& peer = obs.peers[j];
     const Vec3 to = peer.position - obs.position;
@@ -317,6 +318,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     }
     l.max_mps = straight_stop_cap(l.gap_m + stop_of(worst_approach(w_seen, age)), reach, a, ctx.step_s);
     peer_cap[j] = l.max_mps;
+    peer_normal[j] = l.normal;
     limits.push_back(l);
     if (p.remember_peers && lost && !(l.gap_m > 0.0)) {
       // A lost peer (not a late one) may by now be anywhere in a disc that reaches this robot:
@@ -349,8 +351,15 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
       body_stop = stop_of(worst_approach(peer.velocity.dot(l.normal), std::max(0.0, peer.age_s)));
     }
     l.max_mps = straight_stop_cap(l.gap_m + body_stop, reach, a, ctx.step_s);
-    // Where the peer's own cap is as tight (to rounding), this one would only repeat it.
-    if (body.peer >= 0 && l.max_mps >= peer_cap[body.peer] - 1e-9) continue;
+    // Where the peer's own cap is as tight (to rounding) along the same normal, this one would
+    // only repeat it. Along another normal it is another constraint, however loose its bound: a
+    // late state places the peer off its body's bearing, and with both caps at 0 the body's was
+    // dropped, letting the robot close on the body at 0.2-0.4 m/s (contacts at the start of
+    // 12-robot map-suite runs under 20 % loss and 100 ms delay).
+    if (body.peer >= 0 && l.max_mps >= peer_cap[body.peer] - 1e-9 &&
+        l.normal.dot(peer_normal[body.peer]) >= 1.0 - 1e-9) {
+      continue;
+    }
     limits.push_back(l);
   }
   return limits;

@@ -144,10 +144,11 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
 // near at all).
 // With params.avoid_sensed_robots, one cap per sensed body (sensed_robots), on the gap to its
 // surface as sensed now: v_i . n <= C(d - r - m + s_b). A body a peer explains moves as that
-// peer's state says (s_b = s_j with w from the state, less u_max t); its cap is kept only where
-// it is tighter than the peer's own (a state that places the peer too far), so the worse of the
-// two binds and nothing is counted twice. A body no peer explains may be approaching at up to
-// v_max, and a robot that runs this same rule stops within one step and a brake at a:
+// peer's state says (s_b = s_j with w from the state, less u_max t); its cap is left out only
+// where it would repeat the peer's own (the same normal, no tighter), so the worse of the two
+// binds; a late state that places the peer off its body's bearing leaves two constraints. A
+// body no peer explains may be approaching at up to v_max, and a robot that runs this same rule
+// stops within one step and a brake at a:
 // s_b = -(v_max tau + v_max^2 / (2 a)). Two robots that only sense each other then never close
 // the gap: with E(v) = v tau + v^2 / (2 a) the extent of a stop from approach speed v, each cap
 // keeps E(v_i) <= g - E(v_max) <= g - E(v_j), so E(v_i) + E(v_j) <= g, the gap g after the step

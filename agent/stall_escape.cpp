@@ -47,13 +47,6 @@ bool clear_ahead(const Observation& obs, const ControllerContext& ctx) {
   return true;
 }
 
-bool late_neighbour(const Observation& obs, const ControllerContext& ctx) {
-  const double late_s = kEscapeLateSteps * ctx.step_s + 1e-9;
-  return std::any_of(obs.peers.begin(), obs.peers.end(), [&](const PeerState& peer) {
-    return peer.age_s > late_s && (peer.position - obs.position).norm() < kEscapeNeighbourM;
-  });
-}
-
 std::optional<EscapeStep> StallEscape::update(const Observation& obs, const ControllerContext& ctx) {
   const ControllerParams& p = ctx.params;
   if (!p.stall_escape) return std::nullopt;
@@ -83,7 +76,6 @@ std::optional<EscapeStep> StallEscape::update(const Observation& obs, const Cont
     side_ = -side_;
     restart();
   }
-  if (late_neighbour(obs, ctx)) return std::nullopt;
   if (clear_ahead(obs, ctx)) opening_ = Opening{now.t_s, now.across_m};
   if (opening_ && now.t_s - opening_->seen_s <= kOpeningHoldS) {
     // Hold the lane where the way was clear: a robot sweeping along the boundary is past a

@@ -45,18 +45,6 @@ struct EscapeStep {
   bool through_opening = false;
 };
 
-// An escape moves the robot in ways its neighbours' controllers do not expect; while a peer
-// within kEscapeNeighbourM is heard late (its state older than kEscapeLateSteps control periods,
-// in the controller's view: not yet lost, agent/controller.h), the robot does not escape and
-// runs plain ERC until the peer is heard on time again. The speed cap steers by that late
-// state, and its guarantees are thinner there (README, Faults): in the fault sweep the escape
-// at 200-300 ms delays brought robots into contact that would otherwise have stood still. A
-// lost peer does not hold the escape back: the speed cap takes it at its worst (or its sensed
-// body, unexplained, at v_max).
-constexpr int kEscapeLateSteps = 2;
-constexpr double kEscapeNeighbourM = 3.0;
-bool late_neighbour(const Observation& obs, const ControllerContext& ctx);
-
 class StallEscape {
  public:
   // Feed one observation. Returns what the robot does instead of migration and formation or

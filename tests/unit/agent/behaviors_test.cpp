@@ -443,6 +443,28 @@ TEST(SensedRobots, BodyAPeerExplainsAddsOnlyATighterCap) {
   ASSERT_EQ(speed_limits(sensing(Vec3::Zero(), {stale}, {Vec3(2.7, 0, 0)}), ctx).size(), 1u);
 }
 
+TEST(SensedRobots, BodyOffTheLateStatesBearingKeepsItsCapEvenWhenNotTighter) {
+  // A late state puts the peer 0.65 m straight ahead (+y), its body is sensed 17 degrees to the
+  // right (its centre 0.2 m from the state's place: the peer explains it), both within contact +
+  // margin: both caps are 0, along different normals. The body's is another constraint, not a repeat of the peer's: dropping it (as a
+  // first version did, comparing the bounds only) let a robot move at (1, 0) straight into the
+  // body while keeping v . n = 0 toward the late state.
+  ControllerContext ctx = context();
+  ctx.params.avoid_sensed_robots = true;
+  const PeerState late{1, Vec3(0, 0.65, 0), Vec3::Zero(), 0.15};
+  const Vec3 bearing(0.3, std::sqrt(1.0 - 0.09), 0);
+  const Observation obs = sensing(Vec3::Zero(), {late}, {0.32 * bearing});
+  ASSERT_EQ(sensed_robots(obs, ctx).at(0).peer, 0);
+  const std::vector<SpeedLimit> limits = speed_limits(obs, ctx);
+  ASSERT_EQ(limits.size(), 2u);
+  EXPECT_EQ(limits[0].max_mps, 0.0);
+  EXPECT_EQ(limits[1].max_mps, 0.0);
+  expect_vec(limits[1].normal, bearing, 1e-12);
+  const Vec3 v = Vec3(1, 0, 0);
+  EXPECT_LE(v.dot(limits[0].normal), limits[0].max_mps);  // the late state's cap alone allows it
+  EXPECT_GT(v.dot(limits[1].normal), limits[1].max_mps);  // the body's does not
+}
+
 TEST(SensedRobots, UnknownBodyRepelsLikeAPeerAtRestAndAKnownOneNotTwice) {
   ControllerContext ctx = context();
   ctx.params.peer_velocity_approach_only = true;
