@@ -37,7 +37,7 @@ published-sequential:
 # The liveness additions (controller.fit_trigger, controller.stall_escape) keep swarms of any
 # size moving through narrow spaces: on the map suite (tools/results/map_suite.sh) they took the
 # safe preset from 63 to 200 of 200 maps; on the paper's map they change no jittered run's
-# outcome and end the few random-start timeouts (README, Liveness).
+# outcome and end the few random-start timeouts (README, Results, Liveness in narrow spaces).
 safe:
   description: the project's default preset, the paper's algorithm with ERC's safety and liveness additions on
   set:

@@ -4,7 +4,8 @@
 # the safe preset and its liveness ablations. Writes tools/results/map-suite.md (tables by
 # preset, family and robot count) and prints it. The maps are drawn again each time; the same
 # seeds give the same files, and a unit test pins them (tests/unit/tools/mapgen_test.cpp), so
-# the suite stays fixed. About 2 minutes on 2 cores.
+# the suite stays fixed. The first and the last preset run again with 20 % loss and 100 +- 20 ms
+# delay on every link. About 3 minutes on 2 cores.
 # Usage: tools/results/map_suite.sh [--count N] [--seed S] [--out DIR] [--table FILE] [PRESET ...]
 #   (build first; default presets: safe safe-no-fit-trigger safe-no-stall-escape safe-no-liveness)
 set -euo pipefail
@@ -29,14 +30,21 @@ mkdir -p "$out"
 "$build/tools/erc-mapgen" --out "$out/maps" --base "$top/deploy/scenarios/paper-pentagon.yaml" --count "$count" --seed "$seed"
 "$build/tools/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${presets[@]}" --trials 1 --inprocess \
   --jobs "$(nproc)" --out "$out/runs" --quiet > /dev/null
+# The first and last presets again with every link losing 20 % and 100 +- 20 ms late.
+faults=(--set 'faults.network[0].loss=0.2' 'faults.network[0].delay_ms=100' 'faults.network[0].jitter_ms=20')
+"$build/tools/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${presets[0]}" "${presets[-1]}" --trials 1 \
+  --inprocess "${faults[@]}" --jobs "$(nproc)" --out "$out/runs-faults" --quiet > /dev/null
 /usr/bin/python3 - "$out" "$count" "$seed" "${presets[@]}" > "$table" <<'PYEOF'
 import csv, json, statistics, sys
 out, count, seed, presets = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
 maps = {m["file"][:-5]: m for m in csv.DictReader(open(out + "/maps/maps.csv"))}
-rows = []  # (map, preset, summary)
-for r in csv.DictReader(open(out + "/runs/table.csv")):
-    s = json.load(open("%s/runs/trials/%s__erc__%s__000/summary.json" % (out, r["scenario"], r["preset"])))
-    rows.append((maps[r["scenario"]], r["preset"], s))
+def read(runs):
+    rows = []  # (map, preset, summary)
+    for r in csv.DictReader(open("%s/%s/table.csv" % (out, runs))):
+        s = json.load(open("%s/%s/trials/%s__erc__%s__000/summary.json" % (out, runs, r["scenario"], r["preset"])))
+        rows.append((maps[r["scenario"]], r["preset"], s))
+    return rows
+rows, faulty = read("runs"), read("runs-faults")
 def cells(group):
     reached = [s for m, p, s in group if s["outcome"] == "success"]
     stalled = sum(1 for m, p, s in group if s["outcome"] == "timeout")
@@ -52,6 +60,8 @@ print("Narrow-space map suite: %s maps per family from seed %s (`erc-mapgen`, ba
 print("| preset" + head); print(rule)
 for p in presets:
     print("| %s | %s |" % (p, cells([x for x in rows if x[1] == p])))
+for p in dict.fromkeys([presets[0], presets[-1]]):
+    print("| %s, 20 %% loss, 100 ± 20 ms | %s |" % (p, cells([x for x in faulty if x[1] == p])))
 print()
 families = ["forest", "funnel", "angled", "chain", "forest_funnel"]
 for p in presets[:1] + presets[-1:] if len(presets) > 1 else presets:
@@ -73,4 +83,19 @@ if left:
     print("Not reached with `%s`: %s.\n" % (presets[0], ", ".join("%s (%s robots, gap %.2f m)" % (
         m["file"][:-5], m["robots"], float(m["gap_m"])) for m, p in left)))
 PYEOF
+# Pictures of a few maps (the default suite only): each with the safe preset, two of them also
+# with the first preset's ablation of both additions, as they stalled.
+if [ "$count" = 40 ] && [ "$seed" = 1 ] && [ -z "${MAP_SUITE_NO_FIGURES:-}" ]; then
+  figures=$top/tools/results/figures/map-suite
+  rm -rf "$figures" && mkdir -p "$figures"
+  picture() {  # MAP PRESET
+    local trial=$out/runs/trials/$1__erc__$2__000
+    [ -d "$trial" ] || return 0
+    "$build/tools/erc-sim" "$trial/scenario.yaml" --record "$out/pictures/$1-$2" --quiet || true
+    "$top/tools/plot/erc_plot.py" "$out/pictures/$1-$2" --only paths --dpi 70 --out "$out/pictures/$1-$2" > /dev/null
+    cp "$out/pictures/$1-$2/paths.png" "$figures/$1-$2.png"
+  }
+  for m in funnel-1 angled-2 chain-38 forest-4; do picture "$m" "${presets[0]}"; done
+  for m in funnel-1 angled-2; do picture "$m" "${presets[-1]}"; done
+fi
 cat "$table"
