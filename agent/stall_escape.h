@@ -64,13 +64,14 @@ class StallEscape {
   struct Sample {
     double t_s, along_m, across_m;
   };
-  std::deque<Sample> history_;  // the last stall_window_s, oldest first
   struct Opening {
     double seen_s, across_m;  // when and where across u_ref the way ahead was last clear
   };
+  std::deque<Sample> history_;  // the last stall_window_s, oldest first
   bool escaping_ = false;
   int side_ = 1;
-  double best_along_m_ = -std::numeric_limits<double>::infinity();  // before the stall: the furthest point along u_ref
+  // Before the stall: the furthest point along u_ref the robot had reached.
+  double best_along_m_ = -std::numeric_limits<double>::infinity();
   std::optional<Opening> opening_;
 };
 
