@@ -75,7 +75,10 @@ void plant_forest(Map& m, Stream& s, const Ranges& r, double x_from, double x_to
     const bool square = s.coin();
     const double size = s.uniform(r.tree_radius_min_m, r.tree_radius_max_m);
     const double reach = square ? size * std::numbers::sqrt2 : size;
-    const Vec2 c(s.uniform(x_from + reach, x_to - reach), s.uniform(reach + gap, width - reach - gap));
+    // Every draw in a statement of its own: the order of a call's arguments is the compiler's
+    // choice (g++ and clang++ differ), and the maps must not depend on it.
+    const double cy = s.uniform(reach + gap, width - reach - gap);
+    const Vec2 c(s.uniform(x_from + reach, x_to - reach), cy);
     if (c.y() - reach < gap || width - c.y() - reach < gap) continue;
     const bool clear = std::all_of(placed.begin(), placed.end(), [&](const auto& p) {
       return (p.first - c).norm() - p.second - reach >= gap;
@@ -163,14 +166,16 @@ Map generate(Family family, std::uint64_t seed, const Ranges& r) {
     case Family::kFunnel: {
       m.gap_m = s.uniform(r.gap_min_m, r.gap_max_m);
       const double x0 = s.uniform(kFirstObstacleX + 2.0, kFirstObstacleX + 8.0);
-      end = build_funnel(m, x0, s.uniform(r.funnel_length_min_m, r.funnel_length_max_m),
-                         s.uniform(r.passage_length_min_m, r.passage_length_max_m), m.gap_m,
-                         passage_centre(s, width, m.gap_m), "funnel");
+      const double centre = passage_centre(s, width, m.gap_m);
+      const double passage = s.uniform(r.passage_length_min_m, r.passage_length_max_m);
+      end = build_funnel(m, x0, s.uniform(r.funnel_length_min_m, r.funnel_length_max_m), passage, m.gap_m, centre,
+                         "funnel");
       break;
     }
     case Family::kAngled: {
       const double w = m.gap_m = s.uniform(r.gap_min_m, r.gap_max_m);
-      const double angle = s.uniform(r.angle_min_deg, r.angle_max_deg) * std::numbers::pi / 180.0 * (s.coin() ? 1 : -1);
+      const double turn = s.uniform(r.angle_min_deg, r.angle_max_deg) * std::numbers::pi / 180.0;
+      const double angle = turn * (s.coin() ? 1 : -1);
       const Vec2 dir(std::cos(angle), std::sin(angle)), normal(-dir.y(), dir.x());
       // The rise must leave the passage kWallMargin of wall on either side at both ends.
       const double room = width - w / std::cos(angle) - 2 * kWallMargin;
@@ -178,7 +183,8 @@ Map generate(Family family, std::uint64_t seed, const Ranges& r) {
       const double rise = len * dir.y();
       const double half = w / (2 * std::cos(angle));  // the passage's half height along y
       const double lo = kWallMargin + half + std::max(0.0, -rise), hi = width - kWallMargin - half - std::max(0.0, rise);
-      const Vec2 p0(s.uniform(kFirstObstacleX + 2.0, kFirstObstacleX + 8.0), s.uniform(lo, std::max(lo, hi)));
+      const double y0 = s.uniform(lo, std::max(lo, hi));
+      const Vec2 p0(s.uniform(kFirstObstacleX + 2.0, kFirstObstacleX + 8.0), y0);
       const Vec2 p1 = p0 + len * dir;
       const Vec2 a = p0 + normal * (w / 2), b = p1 + normal * (w / 2), c = p0 - normal * (w / 2), d = p1 - normal * (w / 2);
       m.arena.obstacles.push_back(polygon("angled_upper", {a, b, {b.x(), width}, {a.x(), width}}));
@@ -207,9 +213,10 @@ Map generate(Family family, std::uint64_t seed, const Ranges& r) {
       const double forest_end = kFirstObstacleX + s.uniform(6.0, 12.0);
       // The forest's gaps at least as wide as the passage: the passage is the narrowest place.
       plant_forest(m, s, r, kFirstObstacleX, forest_end, s.uniform(m.gap_m, std::max(m.gap_m, r.gap_max_m)));
-      end = build_funnel(m, forest_end + s.uniform(2.0, 4.0), s.uniform(r.funnel_length_min_m, r.funnel_length_max_m),
-                         s.uniform(r.passage_length_min_m, r.passage_length_max_m), m.gap_m,
-                         passage_centre(s, width, m.gap_m), "funnel");
+      const double centre = passage_centre(s, width, m.gap_m);
+      const double passage = s.uniform(r.passage_length_min_m, r.passage_length_max_m);
+      const double funnel = s.uniform(r.funnel_length_min_m, r.funnel_length_max_m);
+      end = build_funnel(m, forest_end + s.uniform(2.0, 4.0), funnel, passage, m.gap_m, centre, "funnel");
       break;
     }
   }
