@@ -355,7 +355,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     // only repeat it. Along another normal it is another constraint, however loose its bound: a
     // late state places the peer off its body's bearing, and with both caps at 0 the body's was
     // dropped, letting the robot close on the body at 0.2-0.4 m/s (contacts at the start of
-    // 12-robot map-suite runs under 20 % loss and 100 ms delay).
+    // 11-robot map-suite runs under 20 % loss and 100 ms delay).
     if (body.peer >= 0 && l.max_mps >= peer_cap[body.peer] - 1e-9 &&
         l.normal.dot(peer_normal[body.peer]) >= 1.0 - 1e-9) {
       continue;
