@@ -40,7 +40,8 @@ add_library(erc::experiment_core ALIAS erc_experiment_core)
 target_link_libraries(erc_experiment_core PUBLIC erc::core yaml-cpp)
 add_executable(erc-experiment experiment/erc_experiment.cpp)
 target_link_libraries(erc-experiment PRIVATE erc::experiment_core erc::runner CLI11::CLI11)
-target_compile_definitions(erc-experiment PRIVATE ERC_LAUNCH_BIN="$<TARGET_FILE:erc-launch>")
+target_compile_definitions(erc-experiment PRIVATE ERC_LAUNCH_BIN="$<TARGET_FILE:erc-launch>"
+  ERC_WORLD_BIN="$<TARGET_FILE:erc-world>" ERC_AGENT_BIN="$<TARGET_FILE:erc-agent>")
 add_dependencies(erc-experiment erc-launch)
 
 # Cost of the obstacle scene's queries (google-benchmark; not built by default, not a test):

@@ -12,8 +12,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
 #include <mutex>
 #include <thread>
 
@@ -30,9 +32,40 @@ namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 
-std::string launcher_path() {
-  if (const char* dir = std::getenv("ERC_BIN_DIR"); dir != nullptr && *dir != '\0') return std::string(dir) + "/erc-launch";
-  return ERC_LAUNCH_BIN;
+// A program from ERC_BIN_DIR when set (another build), else as built.
+std::string program(const char* built) {
+  if (const char* dir = std::getenv("ERC_BIN_DIR"); dir != nullptr && *dir != '\0') {
+    return std::string(dir) + "/" + fs::path(built).filename().string();
+  }
+  return built;
+}
+
+std::string launcher_path() { return program(ERC_LAUNCH_BIN); }
+
+// Which build runs the trials: size and modification time of every program they run (this one,
+// whose in-process runner links the controllers and the world; with real processes also the
+// launcher, the world and the agent). A trial is taken over only from the same build: a
+// rebuilt controller must not pass the earlier build's results for its own.
+std::string build_stamp(bool inprocess) {
+  std::error_code self_ec;
+  std::vector<std::string> programs = {fs::read_symlink("/proc/self/exe", self_ec).string()};
+  if (!inprocess) programs.insert(programs.end(), {launcher_path(), program(ERC_WORLD_BIN), program(ERC_AGENT_BIN)});
+  std::string stamp;
+  for (const std::string& path : programs) {
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    const auto time = fs::last_write_time(path, ec);
+    stamp += path + " " + (ec ? std::string("missing") : std::to_string(size) + " " +
+                                                         std::to_string(time.time_since_epoch().count())) + "\n";
+  }
+  return stamp;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return in ? text.str() : std::string();
 }
 
 // Runs erc-launch for one trial; returns its exit status (-1 if it could not start).
@@ -73,7 +106,8 @@ int main(int argc, char** argv) {
       "erc-experiment: runs scenarios x controllers x presets x trials and writes the paper's\n"
       "Table 1 for them (table.md, table.csv, one summary per trial). Trials run in parallel as real\n"
       "multi-process lockstep runs on distinct DDS domains, or in one process with --inprocess.\n"
-      "An interrupted experiment resumes where it stopped when run again with the same --out.\n"
+      "An interrupted experiment resumes where it stopped when run again with the same --out\n"
+      "(trials the same build ran with the same scenario are taken over).\n"
       "Exit code: 0 every trial ran, 1 interrupted or some trial could not run, 2 bad input."};
   std::string plan_file, out_dir, presets_file = std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml";
   std::vector<std::string> scenarios, controllers, presets, overrides;
@@ -137,15 +171,14 @@ int main(int argc, char** argv) {
 
   std::vector<ex::TrialResult> results(all.size());
   std::vector<std::size_t> todo;
+  const std::string stamp = build_stamp(inprocess);
   for (std::size_t i = 0; i < all.size(); ++i) {
     results[i].trial = all[i];
     const fs::path dir = fs::path(out_dir) / "trials" / all[i].id();
     const auto done = ex::read_summary_json((dir / "summary.json").string());
-    // A trial is only taken over if it ran exactly the scenario this plan gives it now.
-    std::ifstream ran((dir / "scenario.yaml").string());
-    std::stringstream ran_text;
-    ran_text << ran.rdbuf();
-    const bool same = ran && ran_text.str() == erc::to_yaml(ex::trial_scenario(plan, preset_table, all[i]));
+    // A trial is only taken over if this build ran exactly the scenario this plan gives it now.
+    const bool same = read_text(dir / "build.txt") == stamp &&
+                      read_text(dir / "scenario.yaml") == erc::to_yaml(ex::trial_scenario(plan, preset_table, all[i]));
     if (same && done && done->outcome != erc::Outcome::kInterrupted && done->outcome != erc::Outcome::kRunning) {
       results[i].summary = *done;
       results[i].ok = true;
@@ -169,6 +202,7 @@ int main(int argc, char** argv) {
         const erc::Scenario s = ex::trial_scenario(plan, preset_table, r.trial);
         const std::string summary = (dir / "summary.json").string();
         fs::remove(summary);
+        erc::write_file_atomically((dir / "build.txt").string(), stamp);
         if (inprocess) {
           erc::runner::InprocessOptions o;
           if (record) o.record_dir = dir.string();

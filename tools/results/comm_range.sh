@@ -8,9 +8,6 @@ top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
 out=${1:-$top/runs/results}
 res=$top/tools/results
-# erc-experiment takes over a trial whose scenario is unchanged whatever the build ran it, so
-# every table here starts from nothing: results of an earlier build would pass for this one's.
-rm -rf "$out/comm-range"
 mkdir -p "$out"
 "$build/tools/erc-experiment" --scenario "$top/deploy/scenarios/paper-pentagon.yaml" "$top/deploy/scenarios/paper-vshape.yaml" \
   --controller erc --preset safe --trials 100 --jitter 0.3 --inprocess --sweep 'sensing.comm_range_m=0,1.5,2,3,5' \

@@ -12,9 +12,6 @@ experiment=$build/tools/erc-experiment
 [ -n "${ERC_BIN_DIR:-}" ] && experiment=$ERC_BIN_DIR/erc-experiment
 out=${1:-$top/runs/results}
 robots='[0, 1, 2, 3, 4]'
-# erc-experiment takes over a trial whose scenario is unchanged whatever the build ran it, so
-# every table here starts from nothing: results of an earlier build would pass for this one's.
-rm -rf "$out/fault-realtime"
 "$experiment" --scenario "$top/deploy/scenarios/paper-pentagon.yaml" "$top/deploy/scenarios/paper-vshape.yaml" \
   --controller erc --preset safe --trials 10 --jitter 0.3 --jobs 1 --set run.clock=realtime \
   --set "faults.network[0].from=$robots" --set "faults.network[0].to=$robots" --set 'faults.network[0].loss=0.2' \

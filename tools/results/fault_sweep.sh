@@ -18,9 +18,6 @@ out=${1:-$top/runs/results}
 res=$top/tools/results
 exp=$build/tools/erc-experiment
 shapes=("$top/deploy/scenarios/paper-pentagon.yaml" "$top/deploy/scenarios/paper-vshape.yaml")
-# erc-experiment takes over a trial whose scenario is unchanged whatever the build ran it, so
-# every table here starts from nothing: results of an earlier build would pass for this one's.
-rm -rf "$out/fault-ablations" "$out/fault-isolated" "$out/fault-isolated-neither" "$out/fault-partitions" "$out/fault-partitions-neither" "$out/fault-processes" "$out/fault-sweep"
 mkdir -p "$out"
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe --trials 100 --jitter 0.3 --inprocess \
   --set 'faults.network[0].jitter_ms=20' \

@@ -12,9 +12,6 @@ res=$top/tools/results
 exp=$build/tools/erc-experiment
 scen=$top/deploy/scenarios
 shapes=("$scen/paper-pentagon.yaml" "$scen/paper-vshape.yaml")
-# erc-experiment takes over a trial whose scenario is unchanged whatever the build ran it, so
-# every table here starts from nothing: results of an earlier build would pass for this one's.
-rm -rf "$out/baselines-jitter" "$out/erc-jitter" "$out/erc-random" "$out/published" "$out/safe-check-jitter" "$out/safe-check-random" "$out/safe-multiprocess" "$out/walls-jitter" "$out/walls-random"
 mkdir -p "$out" "$res"
 
 echo "1/10 published implementation, fixed starts, multi-process"

@@ -32,7 +32,9 @@ mkdir -p "$out"
   --jobs "$(nproc)" --out "$out/runs" --quiet > /dev/null
 # The first and last presets again with every link losing 20 % and 100 +- 20 ms late.
 faults=(--set 'faults.network[0].loss=0.2' 'faults.network[0].delay_ms=100' 'faults.network[0].jitter_ms=20')
-"$build/tools/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${presets[0]}" "${presets[-1]}" --trials 1 \
+ends=("${presets[0]}")
+[ ${#presets[@]} -gt 1 ] && ends+=("${presets[-1]}")
+"$build/tools/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${ends[@]}" --trials 1 \
   --inprocess "${faults[@]}" --jobs "$(nproc)" --out "$out/runs-faults" --quiet > /dev/null
 /usr/bin/python3 - "$out" "$count" "$seed" "${presets[@]}" > "$table" <<'PYEOF'
 import csv, json, statistics, sys

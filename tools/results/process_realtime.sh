@@ -15,9 +15,6 @@ experiment=$build/tools/erc-experiment
 out=${1:-$top/runs/results}
 md=$top/tools/results/process-realtime.md
 shm_before=$(ls /dev/shm | sort)
-# erc-experiment takes over a trial whose scenario is unchanged whatever the build ran it, so
-# every table here starts from nothing: results of an earlier build would pass for this one's.
-rm -rf "$out"/process-realtime-*
 : > "$md"
 for action in restart pause; do
   for_s=3

@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include "agent/behaviors.h"
 #include "common/scenario.h"
 #include "tools/runner/inprocess_runner.h"
 
