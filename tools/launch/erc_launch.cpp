@@ -367,6 +367,9 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGHUP, &sa, nullptr);
+  // Output into a pipe whose reader has gone (`erc-launch ... | head`): stop the swarm as on
+  // Ctrl-C. By default SIGPIPE ended this launcher alone, and the swarm ran on without it.
+  sigaction(SIGPIPE, &sa, nullptr);
 
   std::vector<std::string> common = {"--domain", std::to_string(domain)};
   if (!profiles.empty()) common.insert(common.end(), {"--dds-profiles", profiles});
