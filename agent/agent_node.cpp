@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
-#include <spdlog/spdlog.h>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <string>
 #include <thread>
+
+#include <spdlog/spdlog.h>
 
 #include "agent/controller.h"
 #include "agent/peer_inbox.h"
@@ -22,6 +22,7 @@
 #include "common/dds/wire.h"
 #include "common/lockstep.h"
 #include "common/process_signals.h"
+#include "common/wake_condition.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
 namespace erc::agent {
@@ -132,7 +133,7 @@ class AgentNode {
       spdlog::info("peer {} restarted: a new incarnation from step {}", s.robot_id, s.header.step);
     }
     if (accepted(verdict)) {
-      changed_.notify_all();
+      changed_.notify();
     } else {
       rejected_.refuse(sender, refusal_reason(verdict), "state");
     }
@@ -153,7 +154,7 @@ class AgentNode {
     world_step_ = std::max(world_step_, o.header.step);
     sim_time_s_->store(static_cast<double>(o.header.step) * scenario_.step_s);
     ++odometry_count_;
-    changed_.notify_all();
+    changed_.notify();
   }
   void on_scan(const msg::RangeScan& m, const checks::Sender& sender) {
     dds::ScanMessage s = dds::from_wire(m);
@@ -167,7 +168,7 @@ class AgentNode {
       return;
     }
     scan_ = Scan{s.header.step, std::move(s.points), std::move(s.robot_points)};
-    changed_.notify_all();
+    changed_.notify();
   }
   void on_status(const msg::WorldStatus& m, const checks::Sender& sender) {
     const dds::StatusMessage s = dds::from_wire(m);
@@ -181,7 +182,7 @@ class AgentNode {
     if (s.phase == dds::WorldPhase::kEnded) ended_ = true;
     world_lost_ = s.lost_robots;
     world_step_ = std::max(world_step_, s.header.step);
-    changed_.notify_all();
+    changed_.notify();
   }
 
   void publish_state(std::int64_t step, const BodyState& body) {
@@ -517,7 +518,7 @@ class AgentNode {
   LockstepSchedule schedule_;
   std::unique_ptr<Controller> controller_;
   std::mutex mutex_;
-  std::condition_variable changed_;
+  WakeCondition changed_;  // under mutex_
   PeerTable peers_;  // what DDS delivers
   // Lockstep: the network fault model between DDS and the controller (simulated time), and what
   // has passed it.

@@ -12,9 +12,8 @@
 namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
-}  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"erc-world: simulates the robots' bodies and range sensors of a scenario and\n"
                "publishes them over DDS; ends the run on success, collision, timeout or a lost agent.\n"
                "Exit code: 0 success, 1 collision/timeout/agent lost, 2 bad input or failed start,\n"
@@ -60,3 +59,6 @@ int main(int argc, char** argv) {
     return 2;
   }
 }
+}  // namespace
+
+int main(int argc, char** argv) { erc::dds::exit_process(run(argc, argv)); }

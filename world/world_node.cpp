@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -22,6 +21,7 @@
 #include "common/process_signals.h"
 #include "common/dds/wire.h"
 #include "common/lockstep.h"
+#include "common/wake_condition.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "world/world.h"
 
@@ -39,7 +39,7 @@ double seconds_since(Clock::time_point t) {
 // Commands as they arrive, on Fast DDS's thread; the run loop waits on `changed`.
 struct CommandInbox {
   std::mutex mutex;
-  std::condition_variable changed;
+  WakeCondition changed;
   struct Latest {
     std::int64_t step = -1;
     ControlInput input;
@@ -130,12 +130,15 @@ class WorldNode {
   }
 
  private:
-  // The run has ended: said a few times while the agents and best-effort monitors read it,
-  // before the participant goes away.
+  // The run has ended: said until every reliable reader (the agents) has it, and twice more for
+  // best-effort monitors, before the participant goes away. (A fixed 3 x 70 ms was a seventh of
+  // a lockstep paper run's launch to exit.)
   void announce_end() {
-    for (int i = 0; i < 3; ++i) {
+    publish_status(dds::WorldPhase::kEnded);
+    status_.wait_for_acknowledgments(1.0);
+    for (int i = 0; i < 2; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
       publish_status(dds::WorldPhase::kEnded);
-      std::this_thread::sleep_for(std::chrono::milliseconds(70));
     }
   }
 
@@ -193,7 +196,7 @@ class WorldNode {
     if (!report_passes(r.receiver, r.header.step, sender, "link report")) return;
     std::lock_guard<std::mutex> lock(inbox_.mutex);
     link_reports_[{r.receiver, r.header.incarnation}] = r;
-    inbox_.changed.notify_all();
+    inbox_.changed.notify();
   }
 
   void on_rejected(const msg::RejectedReport& wire, const checks::Sender& sender) {
@@ -202,7 +205,7 @@ class WorldNode {
     if (!report_passes(r.receiver, r.header.step, sender, "report of refused samples")) return;
     std::lock_guard<std::mutex> lock(inbox_.mutex);
     rejected_reports_[{r.receiver, r.header.incarnation}] = r;
-    inbox_.changed.notify_all();
+    inbox_.changed.notify();
   }
 
   // What every participant refused: the world's own counts and each agent incarnation's last
@@ -297,7 +300,7 @@ class WorldNode {
     l.input = ControlInput{c.acceleration, c.mode, c.kappa, c.leader};
     l.received = Clock::now();
     l.received_at_step = inbox_.world_step;
-    inbox_.changed.notify_all();
+    inbox_.changed.notify();
   }
 
   void publish_sensors() {
@@ -441,12 +444,11 @@ class WorldNode {
           }
           return missing.empty();
         };
-        while (!all_in() && !stop) {
-          if (inbox_.changed.wait_until(lock, std::min<Clock::time_point>(deadline, Clock::now() + std::chrono::milliseconds(100))) ==
-                  std::cv_status::timeout &&
-              Clock::now() >= deadline) {
-            break;
-          }
+        // Woken when the last command is in; every 100 ms it looks at the stop flag.
+        const auto done = [&] { return all_in() || stop; };
+        while (!done()) {
+          const Clock::time_point slice_end = std::min<Clock::time_point>(deadline, Clock::now() + std::chrono::milliseconds(100));
+          if (!inbox_.changed.wait_until(lock, slice_end, done) && Clock::now() >= deadline) break;
         }
         for (int i = 0; i < world_.robot_count(); ++i) {
           const CommandInbox::Latest& l = inbox_.latest[scenario_.robots[i].id];

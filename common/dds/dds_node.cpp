@@ -4,8 +4,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <mutex>
 #include <random>
 #include <set>
@@ -51,6 +53,15 @@ std::int64_t wall_clock_ns() {
              std::chrono::system_clock::now().time_since_epoch())
              .count() +
          g_clock_offset_ns.load();
+}
+
+void exit_process(int code) {
+  eprosima::fastdds::dds::Log::Flush();
+  spdlog::apply_all([](const std::shared_ptr<spdlog::logger>& logger) { logger->flush(); });
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  std::_Exit(code);
 }
 
 namespace {

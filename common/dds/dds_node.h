@@ -58,6 +58,12 @@ std::int64_t wall_clock_ns();
 // Shifts this process's wall_clock_ns() (tests: a host whose clock is off).
 void set_wall_clock_offset_s(double offset_s);
 
+// Ends the process with `code` once its participants are gone: flushes Fast DDS's log, spdlog
+// and the standard streams, then skips the static destructors, where Fast DDS 2.9.1's
+// DomainParticipantFactory sleeps 100 ms before it stops its log thread (every process of a
+// lockstep run paid it at exit). Call it from main with what main would return.
+[[noreturn]] void exit_process(int code);
+
 // The first tool slot (common/participant_ids.h) whose ports on `domain_id` are free on this
 // host (monitors, erc-fault). Throws DdsError when all are taken.
 int free_tool_slot(int domain_id);

@@ -1,40 +1,43 @@
 #!/usr/bin/env bash
-# Benchmark (not a test): wall time and steps per second of the distributed lockstep run
-# (1 erc-world + N erc-agent processes over DDS on loopback) against the in-process runner,
-# on the same scenario in the same session. Usage:
+# Benchmark (not a test): the distributed lockstep run (1 erc-world + N erc-agent processes over
+# DDS on loopback) against the in-process runner, on the same scenario in the same session.
+# Times what the user waits for, launch to exit, beside the world's own run time (start-up,
+# then the steps). Usage:
 #   tools/bench/lockstep_bench.sh [SCENARIO] [REPEATS]     (build first: deploy/build.sh)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
-scenario=${1:-$top/deploy/scenarios/published-vshape.yaml}
-repeats=${2:-3}
+scenario=${1:-$top/deploy/scenarios/published-pentagon.yaml}
+repeats=${2:-5}
 domain=${ERC_DOMAIN:-90}
 work=$(mktemp -d /tmp/erc-bench-XXXXXX)
 trap 'rm -rf "$work"' EXIT
 py=/usr/bin/python3
 
-run() {  # mode index
-  local s=$work/$1-$2.json
+run() {  # mode index: writes the summary and the launch-to-exit seconds
+  local s=$work/$1-$2.json start end
+  start=$(date +%s%N)
   if [ "$1" = inprocess ]; then
-    "$build/tools/erc-sim" "$scenario" --summary "$s" --quiet || [ $? -eq 1 ]
+    "$build/tools/erc-sim" "$scenario" --summary "$s" --quiet > /dev/null || [ $? -eq 1 ]
   else
     "$build/tools/erc-launch" "$scenario" --domain "$domain" --summary "$s" --quiet > /dev/null || [ $? -eq 1 ]
   fi
+  end=$(date +%s%N)
+  echo $(((end - start) / 1000)) > "$work/$1-$2.us"
 }
 for i in $(seq "$repeats"); do run inprocess "$i"; run lockstep "$i"; done
 
 "$py" - "$work" "$repeats" "$(basename "$scenario")" "$(nproc)" <<'PYEOF'
 import json, statistics, sys
 work, repeats, name, cores = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
-print(f"scenario {name}, {repeats} runs each, {cores} cores")
-print(f"{'mode':<22}{'steps':>7}{'sim s':>8}{'wall s (median)':>17}{'steps/s':>10}{'x real time':>13}")
-rows = {}
+print(f"scenario {name}, {repeats} runs each, {cores} cores, medians")
+print(f"{'mode':<22}{'steps':>7}{'sim s':>8}{'launch to exit':>16}{'x real time':>13}{'start-up':>10}{'per step':>10}")
 for mode in ("inprocess", "lockstep"):
     runs = [json.load(open(f"{work}/{mode}-{i}.json")) for i in range(1, repeats + 1)]
+    total = statistics.median(int(open(f"{work}/{mode}-{i}.us").read()) / 1e6 for i in range(1, repeats + 1))
     steps = runs[0]["steps"]; sim = runs[0]["travel_time_s"]
-    wall = statistics.median(r["wall_time_s"] for r in runs)
-    rows[mode] = wall
+    startup = statistics.median(r.get("startup_wall_s", 0.0) for r in runs)
+    per_step = statistics.median((r["wall_time_s"] - r.get("startup_wall_s", 0.0)) / steps for r in runs)
     label = "in-process runner" if mode == "inprocess" else "distributed lockstep"
-    print(f"{label:<22}{steps:>7}{sim:>8.2f}{wall:>17.3f}{steps / wall:>10.0f}{sim / wall:>13.1f}")
-print(f"distributed / in-process wall time: {rows['lockstep'] / rows['inprocess']:.0f}x")
+    print(f"{label:<22}{steps:>7}{sim:>8.2f}{total:>14.3f} s{sim / total:>13.1f}{startup:>8.3f} s{per_step * 1e3:>7.2f} ms")
 PYEOF

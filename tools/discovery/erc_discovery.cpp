@@ -23,7 +23,7 @@ std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{
       "erc-discovery: a discovery server of a swarm run with --discovery server (server 0, or its backup 1).\n"
       "Start both before the swarm; every process of the swarm is their client."};
@@ -60,3 +60,6 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+// Past the participants' end, without Fast DDS's 100 ms at static teardown (dds_node.h).
+int main(int argc, char** argv) { erc::dds::exit_process(run(argc, argv)); }

@@ -54,7 +54,7 @@ std::string window_text(double at_s, double until_s) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"erc-fault: changes the faults of a running realtime swarm (erc-launch --clock realtime)\n"
                "from another terminal: partitions, lossy or late links, a robot's agent killed,\n"
                "paused or restarted. Times are the run's simulated time; --for S ends a fault S\n"
@@ -306,3 +306,6 @@ int main(int argc, char** argv) {
     return 1;
   }
 }
+
+// Past the participants' end, without Fast DDS's 100 ms at static teardown (dds_node.h).
+int main(int argc, char** argv) { erc::dds::exit_process(run(argc, argv)); }

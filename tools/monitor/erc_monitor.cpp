@@ -146,7 +146,7 @@ void configure(erc::monitor::MonitorConfig& config, const erc::Scenario& scenari
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{
       "erc-monitor: attaches read-only to a running swarm and shows, live, what the paper plots\n"
       "after the fact: order, distances against 2r and r, modes, kappa, each robot's health.\n"
@@ -429,3 +429,6 @@ int main(int argc, char** argv) {
   }
   return rc;
 }
+
+// Past the participants' end, without Fast DDS's 100 ms at static teardown (dds_node.h).
+int main(int argc, char** argv) { erc::dds::exit_process(run(argc, argv)); }
