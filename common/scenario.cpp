@@ -127,6 +127,12 @@ const std::vector<ItemKey> kProcessFaultKeys = {
     {"at_s", "number", ">= 0", "simulated time of the fault"},
     {"for_s", "number", "(0, 10000000] for pause, restart", "pause: stopped this long; restart: dead this long"},
 };
+const std::vector<ItemKey> kHostFaultKeys = {
+    {"host", "text", "a host of the hosts file", "the host cut off (a network-namespace host of erc-launch --hosts)"},
+    {"loss", "number", "[0.001, 1]", "share of its packets to and from the other hosts dropped; 1 (default): all"},
+    {"at_s", "number", ">= 0", "simulated time the cut-off starts (default 0)"},
+    {"until_s", "number or null", "> at_s", "when it heals; null (default): at the end of the run"},
+};
 
 std::string robot_ids_text(const Scenario& s) { return yaml::join(s.robot_ids()); }
 
@@ -274,6 +280,25 @@ void read_process_faults(const Node& n, const std::string& path, Scenario& s) {
     }
     s.faults.processes.push_back(f);
   }
+}
+
+void read_host_faults(const Node& n, const std::string& path, Scenario& s) {
+  if (n.kind == Node::Kind::kNull) return;
+  const auto& items = as_sequence(n, path, "a list of host faults");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const MapView m(items[i], index_path(path, i), key_names(kHostFaultKeys));
+    HostFault f;
+    const Node& host = m.need("host", "a host's name");
+    if (host.kind != Node::Kind::kScalar || host.text.empty()) fail(host.loc, m.key_path("host"), "a host's name", host.text);
+    f.host = host.text;
+    if (const Node* v = m.find("loss")) f.loss = as_number(*v, m.key_path("loss"), yaml::within(0.001, 1.0));
+    f.window = read_window(m);
+    s.faults.hosts.push_back(std::move(f));
+  }
+}
+
+std::string host_fault_text(const HostFault& f) {
+  return "{host: " + f.host + ", loss: " + format_double(f.loss) + ", " + window_text(f.window) + "}";
 }
 
 std::string process_fault_text(const ProcessFault& f) {
@@ -887,6 +912,10 @@ const std::vector<Key>& description() {
                           [](const Scenario& s) { return block_list(s.faults.processes, process_fault_text); },
                           "agents killed, paused or restarted, and the world killed");
     processes.items = {{"[]", &kProcessFaultKeys}};
+    Key hosts = value("hosts", "[{host, loss, at_s, until_s}, ...]", "", read_host_faults,
+                      [](const Scenario& s) { return block_list(s.faults.hosts, host_fault_text); },
+                      "hosts of erc-launch --hosts cut off, or lossy, for a time window (realtime runs)");
+    hosts.items = {{"[]", &kHostFaultKeys}};
     Key faults_section = section(
         "faults",
         {value(
@@ -894,7 +923,7 @@ const std::vector<Key>& description() {
              [](const Node& n, const std::string& path, Scenario& s) { s.faults.network.seed = as_uint64(n, path); },
              [](const Scenario& s) { return std::to_string(s.faults.network.seed); },
              "seeds every link's random stream (loss, jitter, duplication)"),
-         network, partitions, processes});
+         network, partitions, processes, hosts});
     // A run without faults writes no faults section: its scenario.yaml stays as it was.
     faults_section.omit = [](const Scenario& s) { return s.faults.empty() && s.faults.network.seed == 1; };
 

@@ -195,12 +195,23 @@ struct ProcessFault {
   double for_s = 0.0;  // pause: how long stopped; restart: how long dead
 };
 
-// The scenario's `faults:` section: network faults (common/fault_model.h) and process faults.
+// A host of the swarm's hosts file cut off from the other hosts (loss 1), or that share of its
+// packets to and from them dropped at random, for a time window of the run. erc-launch --hosts
+// carries it out in realtime runs (erc-fault cut-host and heal-host at those simulated times).
+struct HostFault {
+  std::string host;  // its name in the hosts file
+  double loss = 1.0;
+  faults::TimeWindow window;
+};
+
+// The scenario's `faults:` section: network faults (common/fault_model.h), process faults and
+// host faults.
 struct FaultSpec {
   faults::NetworkFaults network;  // network.seed is faults.seed
   std::vector<ProcessFault> processes;
+  std::vector<HostFault> hosts;
 
-  bool empty() const { return network.empty() && processes.empty(); }
+  bool empty() const { return network.empty() && processes.empty() && hosts.empty(); }
 };
 
 struct Scenario {

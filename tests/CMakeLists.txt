@@ -72,6 +72,8 @@ set_tests_properties(integration.systemd_units PROPERTIES SKIP_RETURN_CODE 77)
 # A host cut off mid-run with nftables in its namespace (needs root and nft), realtime: serial.
 erc_integration_test(hosts_cut)
 set_tests_properties(integration.hosts_cut PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+erc_integration_test(hosts_cut_scheduled)
+set_tests_properties(integration.hosts_cut_scheduled PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 # 26 processes on the machine's cores: alone.
 erc_integration_test(scale_25)
 set_tests_properties(integration.scale_25 PROPERTIES RUN_SERIAL TRUE)

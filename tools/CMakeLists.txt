@@ -11,15 +11,16 @@ add_executable(erc-discovery discovery/erc_discovery.cpp)
 target_link_libraries(erc-discovery PRIVATE erc::dds CLI11::CLI11)
 
 # erc::launch_core: what the launcher's flags become for its children (tested alone).
-add_library(erc_launch_core STATIC launch/launch_args.cpp)
+add_library(erc_launch_core STATIC launch/launch_args.cpp launch/host_faults.cpp)
 add_library(erc::launch_core ALIAS erc_launch_core)
 target_link_libraries(erc_launch_core PUBLIC erc::core)
 add_executable(erc-launch launch/erc_launch.cpp)
 target_link_libraries(erc-launch PRIVATE erc::launch_core erc::security CLI11::CLI11)
 target_compile_definitions(erc-launch PRIVATE
   ERC_WORLD_BIN="$<TARGET_FILE:erc-world>" ERC_AGENT_BIN="$<TARGET_FILE:erc-agent>"
-  ERC_MONITOR_BIN="$<TARGET_FILE:erc-monitor>" ERC_DISCOVERY_BIN="$<TARGET_FILE:erc-discovery>")
-add_dependencies(erc-launch erc-world erc-agent erc-monitor erc-discovery)
+  ERC_MONITOR_BIN="$<TARGET_FILE:erc-monitor>" ERC_DISCOVERY_BIN="$<TARGET_FILE:erc-discovery>"
+  ERC_FAULT_BIN="$<TARGET_FILE:erc-fault>")
+add_dependencies(erc-launch erc-world erc-agent erc-monitor erc-discovery erc-fault)
 
 # erc-monitor: the live dashboard (pure model + ncurses view + DDS edge).
 find_package(Curses REQUIRED)

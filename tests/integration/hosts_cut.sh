@@ -52,24 +52,8 @@ wait $launcher || rc=$?
 cat "$WORK/run.out"
 echo "the run exited with $rc"
 [ -s "$WORK/s.json" ] || fail "no summary"
-"$PY" - "$WORK/s.json" << 'PYEOF' || fail "the summary does not report the cut-off as it happened"
-import json, sys
-s = json.load(open(sys.argv[1]))
-events = {}
-for e in s["faults"]:
-    events.setdefault(e["what"], e["t_s"])  # the first of each (host right is healed twice)
-cut = events["live: cut off host right (robots 3, 4)"]
-heal = events["live: healed host right (robots 3, 4)"]
-lost = {l["robot"]: l for l in s["losses"]}
-print(f"cut off at t = {cut:.2f} s, healed at t = {heal:.2f} s; lost: " +
-      ", ".join(f"robot {r} at {l['t_s']:.2f} s" + (f", back at {l['rejoined_t_s']:.2f} s" if l["rejoined"] else "")
-                for r, l in sorted(lost.items())))
-assert sorted(lost) == [3, 4], f"robots lost: {sorted(lost)}, expected 3 and 4"
-assert "live: loss 0.3 on host right's links (robots 3, 4)" in events, "no event for the loss between hosts"
-for r, l in lost.items():
-    assert cut < l["t_s"] < heal, f"robot {r} lost at {l['t_s']}, not between the cut ({cut}) and the heal ({heal})"
-    assert l["rejoined"] and l["rejoined_t_s"] >= heal, f"robot {r} did not come back with the heal"
-PYEOF
+"$PY" "$(dirname "$0")/cut_report.py" "$WORK/s.json" --event "live: loss 0.3 on host right's links (robots 3, 4)" ||
+  fail "the summary does not report the cut-off and the loss as they happened"
 assert_hosts_empty "after the run"
 ip netns exec "${hosts[2]}" nft list tables | grep -q erc_cut && fail "the cut-off rules were left in host right's namespace"
 echo PASS

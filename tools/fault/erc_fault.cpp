@@ -77,6 +77,9 @@ static int run(int argc, char** argv) {
   std::string secure_dir;
   app.add_option("--secure", secure_dir, "join a secure swarm with the certificates in this directory (deploy/security/make-certs.sh); the same as --set run.security=DIR; needs --scenario");
   app.add_option("--timeout", timeout_s, "give up (exit 1) if the swarm is not seen this long")->check(CLI::PositiveNumber);
+  std::optional<double> at_s;
+  app.add_option("--at-s", at_s, "act when the run's simulated time reaches this (waits for it; default: now)")
+      ->check(CLI::NonNegativeNumber);
 
   CLI::App* list = app.add_subcommand("list", "print the live faults");
   std::vector<std::string> groups;
@@ -167,6 +170,7 @@ static int run(int argc, char** argv) {
                                       "erc_loopback", nullptr, erc::security::secure_or_null(secure));
     std::mutex mutex;
     std::optional<erc::dds::StatusMessage> status;
+    Clock::time_point status_received;
     std::map<int, std::uint64_t> incarnations;  // by robot id, from their states
     std::optional<erc::dds::FaultControlMessage> current;
     erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status_reader(
@@ -174,6 +178,7 @@ static int run(int argc, char** argv) {
         [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo&) {
           std::lock_guard<std::mutex> lock(mutex);
           status = erc::dds::from_wire(m);
+          status_received = Clock::now();
         });
     erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(
         participant, erc::dds::kStateTopic, "monitor_reader",
@@ -200,6 +205,19 @@ static int run(int argc, char** argv) {
     };
     while (!ready() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    // --at-s: the world's status (50 a second) says when; a world silent for the timeout is gone.
+    while (at_s) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!status || status->phase == erc::dds::WorldPhase::kEnded || status->sim_time_s >= *at_s) break;
+        if (Clock::now() - status_received > std::chrono::duration<double>(timeout_s)) {
+          spdlog::error("the world on domain {} fell silent at t = {:.2f} s, before t = {:.2f} s", domain, status->sim_time_s,
+                        *at_s);
+          return 1;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
     // Copies: the callbacks must not wait for this thread while it waits for acknowledgments.
     std::unique_lock<std::mutex> lock(mutex);
     const std::optional<erc::dds::StatusMessage> status_seen = status;

@@ -32,6 +32,7 @@
 #include "common/scenario.h"
 #include "common/security/security.h"
 #include "tools/launch/launch_args.h"
+#include "tools/launch/host_faults.h"
 
 namespace {
 
@@ -280,12 +281,33 @@ int main(int argc, char** argv) {
                  "agent at every step; run it with --clock realtime, or simulated (erc-sim)",
                  scenario.faults.processes.size());
   }
+  // faults.hosts: erc-fault runs, one per cut-off and heal, each waiting for its time (host_faults.h).
+  erc::launch::HostFaultPlan host_plan;
+  if (!scenario.faults.hosts.empty()) {
+    if (scenario.run.clock == erc::ClockMode::kLockstep) {
+      spdlog::warn("faults.hosts: {} host fault(s) not carried out: a lockstep swarm waits for every agent at every "
+                   "step; run it with --clock realtime",
+                   scenario.faults.hosts.size());
+    } else if (!hosts) {
+      spdlog::error("{}: faults.hosts cuts hosts of a swarm on several hosts: give --hosts FILE", scenario_path);
+      return 2;
+    } else {
+      try {
+        host_plan = erc::launch::plan_host_faults(*hosts, scenario.faults.hosts);
+      } catch (const std::invalid_argument& e) {
+        spdlog::error("{}: {}", scenario_path, e.what());
+        return 2;
+      }
+    }
+  }
   const std::string world_bin = program_path(ERC_WORLD_BIN);
+  const std::string fault_bin = program_path(ERC_FAULT_BIN);
   const std::string monitor_bin = program_path(ERC_MONITOR_BIN);
   const std::string discovery_bin = with_servers ? program_path(ERC_DISCOVERY_BIN) : "";
   std::vector<std::string> bins = {world_bin, agent_bin};
   if (monitor) bins.push_back(monitor_bin);
   if (with_servers) bins.push_back(discovery_bin);
+  if (!host_plan.steps.empty()) bins.push_back(fault_bin);
   for (const std::string& bin : bins) {
     if (access(bin.c_str(), X_OK) != 0) {
       spdlog::error("{}: not an executable program: {}", bin, std::strerror(errno));
@@ -396,6 +418,8 @@ int main(int argc, char** argv) {
   int world_status = -1;
   pid_t world_pid = -1, monitor_pid = -1;
   std::set<pid_t> server_pids;  // stopped once everything else has left
+  std::map<pid_t, std::size_t> host_fault_pids;  // the step of host_plan each carries out
+  std::set<int> maybe_cut;  // hosts a cut-off step was started for and no heal has ended since
   try {
     // The servers first, each in a process group of its own: a Ctrl-C forwarded to the swarm
     // must not end them while the others still say goodbye.
@@ -416,6 +440,20 @@ int main(int argc, char** argv) {
       a.insert(a.end(), common.begin(), common.end());
       const int host = hosts ? placement.robot_host[i] : 0;
       children[spawn(on_host(host, a), group, agents_err, agents_err)] = "erc-agent " + std::to_string(id);
+    }
+    for (std::size_t k = 0; k < host_plan.steps.size(); ++k) {
+      const erc::launch::HostFaultStep& step = host_plan.steps[k];
+      std::vector<std::string> f = {fault_bin, "--domain", std::to_string(domain), "--hosts", hosts_copy,
+                                    "--host", hosts->hosts[static_cast<std::size_t>(host_plan.acting_host)].name,
+                                    "--scenario", resolved, "--timeout", "60", "--at-s", erc::yaml::format_double(step.t_s)};
+      if (!profiles.empty()) f.insert(f.end(), {"--dds-profiles", profiles});
+      if (with_servers) f.insert(f.end(), {"--discovery", "server"});
+      const std::vector<std::string> command = erc::launch::host_fault_command(*hosts, step);
+      f.insert(f.end(), command.begin(), command.end());
+      const pid_t pid = spawn(on_host(host_plan.acting_host, f), group, agents_err, agents_err);
+      if (step.cut) maybe_cut.insert(step.host);
+      children[pid] = "erc-fault " + command[0] + " " + command[1] + " (faults.hosts[" + std::to_string(step.fault) + "])";
+      host_fault_pids[pid] = k;
     }
     if (monitor) {
       std::vector<std::string> m = {monitor_bin, "--scenario", resolved, "--exit-after-end", "3"};
@@ -480,6 +518,17 @@ int main(int argc, char** argv) {
             kill(-group, SIGTERM);
           }
         }
+      } else if (const auto step = host_fault_pids.find(pid); step != host_fault_pids.end()) {
+        const erc::launch::HostFaultStep& st = host_plan.steps[step->second];
+        const bool done = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+        if (done && !st.cut) maybe_cut.erase(st.host);
+        if (!done) {
+          if (world_done || forwarded) {
+            spdlog::info("{}: not carried out, the run ended first", name);
+          } else {
+            spdlog::error("{} {}", name, describe(status));
+          }
+        }
       } else if (pid == monitor_pid) {
         erc::log::release();
         if (!world_done) spdlog::info("monitor closed; the run goes on");
@@ -516,6 +565,13 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   erc::log::release();
+  // No host stays cut off after the run: a cut-off without a heal, or one whose heal failed.
+  for (const int h : maybe_cut) {
+    const erc::Host& host = hosts->hosts[static_cast<std::size_t>(h)];
+    if (erc::run_to_end(erc::heal_command(host), 10.0) == 0) {
+      spdlog::info("host {}: its cut-off (faults.hosts) removed at the end of the run", host.name);
+    }
+  }
   if (monitor) {  // what the swarm said while the dashboard had the terminal
     for (const std::string& f : {agents_err, world_err, world_out}) {
       std::ifstream in(f);

@@ -41,6 +41,11 @@ int main(int argc, char** argv) {
   if (!update.empty()) overrides.push_back("run.update=" + update);
   try {
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    if (!scenario.faults.hosts.empty()) {
+      spdlog::warn("faults.hosts: {} host fault(s) not carried out: they cut hosts of a swarm on several hosts "
+                   "(erc-launch --hosts, realtime)",
+                   scenario.faults.hosts.size());
+    }
     if (robot_ids) {
       for (int id : scenario.robot_ids()) std::cout << id << '\n';
       std::cout << std::flush;

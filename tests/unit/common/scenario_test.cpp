@@ -1058,6 +1058,7 @@ TEST(ScenarioDescription, EqualityDetectsAChangeOfEveryKey) {
       {"faults.network", [](Scenario& s) { s.faults.network.links.push_back({}); }},
       {"faults.partitions", [](Scenario& s) { s.faults.network.partitions.push_back({{{0}, {1}}, {}}); }},
       {"faults.processes", [](Scenario& s) { s.faults.processes.push_back({}); }},
+      {"faults.hosts", [](Scenario& s) { s.faults.hosts.push_back({}); }},
       {"run.security", [](Scenario& s) { s.run.security = "certs"; }},
   };
   int checked = 0;
