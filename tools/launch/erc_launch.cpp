@@ -31,8 +31,8 @@
 #include "common/run_record.h"
 #include "common/scenario.h"
 #include "common/security/security.h"
-#include "tools/launch/launch_args.h"
 #include "tools/launch/host_faults.h"
+#include "tools/launch/launch_args.h"
 
 namespace {
 
@@ -419,7 +419,7 @@ int main(int argc, char** argv) {
   pid_t world_pid = -1, monitor_pid = -1;
   std::set<pid_t> server_pids;  // stopped once everything else has left
   std::map<pid_t, std::size_t> host_fault_pids;  // the step of host_plan each carries out
-  std::set<int> maybe_cut;  // hosts a cut-off step was started for and no heal has ended since
+  std::set<int> maybe_cut;  // hosts whose last step to end was a cut-off, or a heal that failed
   try {
     // The servers first, each in a process group of its own: a Ctrl-C forwarded to the swarm
     // must not end them while the others still say goodbye.
@@ -451,7 +451,6 @@ int main(int argc, char** argv) {
       const std::vector<std::string> command = erc::launch::host_fault_command(*hosts, step);
       f.insert(f.end(), command.begin(), command.end());
       const pid_t pid = spawn(on_host(host_plan.acting_host, f), group, agents_err, agents_err);
-      if (step.cut) maybe_cut.insert(step.host);
       children[pid] = "erc-fault " + command[0] + " " + command[1] + " (faults.hosts[" + std::to_string(step.fault) + "])";
       host_fault_pids[pid] = k;
     }
@@ -521,6 +520,8 @@ int main(int argc, char** argv) {
       } else if (const auto step = host_fault_pids.find(pid); step != host_fault_pids.end()) {
         const erc::launch::HostFaultStep& st = host_plan.steps[step->second];
         const bool done = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+        // One host's steps end in time order. A cut-off step that ended in any way may have cut.
+        if (st.cut) maybe_cut.insert(st.host);
         if (done && !st.cut) maybe_cut.erase(st.host);
         if (!done) {
           if (world_done || forwarded) {
