@@ -151,7 +151,13 @@
            default 3 s); 100 ms keeps a repair near 100 ms. The period must also exceed the time a
            loaded swarm needs to acknowledge a step: a writer repeats it to every reader that has not
            acknowledged yet, each answers, and at 10 ms a 50-robot lockstep step took 0.88 s instead
-           of 0.19 s (open-50, 60 steps; 5 robots ran as fast at 10, 50 and 200 ms). -->
+           of 0.19 s (open-50, 60 steps; 5 robots ran as fast at 10, 50 and 200 ms).
+           NACK suppression 50 ms: Fast DDS 2.9.1 restarts a reader's suppression timer for every
+           sample it sends that reader, and an idle timer's restart wakes the participant's event
+           thread; at 0 it fired at once, so every sample to every reader woke that thread. At 50 ms
+           a step of the paper's 5-robot run has a third fewer context switches (about 70 instead
+           of 103) and is about 10 % faster; a NACK for a sample sent within the window waits for
+           the next heartbeat (a repair then takes up to about 150 ms). -->
       <times>
         <initialHeartbeatDelay>
           <nanosec>1000000</nanosec>
@@ -163,7 +169,7 @@
           <sec>0</sec>
         </nackResponseDelay>
         <nackSupressionDuration>
-          <sec>0</sec>
+          <nanosec>50000000</nanosec>
         </nackSupressionDuration>
       </times>
     </data_writer>
