@@ -10,7 +10,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libncurses-dev
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib python3-yaml
-  tmux iproute2 procps systemd nftables
+  tmux iproute2 procps systemd nftables tcpdump
   clang libclang-rt-14-dev
   openssl libssl-dev
 )
