@@ -7,6 +7,11 @@
   lockstep_writer / lockstep_reader: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8.
   control_writer: as lockstep_writer, with a faster repair (world status, live faults, link reports).
   realtime_writer / realtime_reader, monitor_reader: BEST_EFFORT, VOLATILE, KEEP_LAST 1.
+  Every endpoint profile but rogue_writer keeps its samples' payloads in DYNAMIC_REUSABLE memory:
+  allocated as samples come, at their size, and reused. Fast DDS's default preallocates
+  allocated_samples (64) payloads of the type's largest size per endpoint: 2 MB for the live
+  faults reader (up to 32 KB a sample) and 1.6 MB for a scan reader; an agent took 12.1 MB PSS in
+  realtime and 8.3 MB in lockstep, now 7.2 and 6.1 MB (safe-pentagon, medians of 5 agents).
   Every endpoint profile turns data sharing OFF: with the default (AUTOMATIC) 2.9 shares memory
   through /dev/shm/fast_datasharing_* files for plain types, and a crashed process leaves them behind.
 -->
@@ -172,6 +177,7 @@
           <nanosec>50000000</nanosec>
         </nackSupressionDuration>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_writer profile_name="control_writer">
@@ -217,6 +223,7 @@
           <sec>0</sec>
         </nackSupressionDuration>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <!-- erc-rogue (a test tool): every forged sample must reach every reader, so that the
@@ -298,6 +305,7 @@
           <sec>0</sec>
         </heartbeatResponseDelay>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <data_writer profile_name="realtime_writer">
@@ -326,6 +334,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_reader profile_name="realtime_reader">
@@ -354,6 +363,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <data_reader profile_name="monitor_reader">
@@ -382,6 +392,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
   </profiles>
 </dds>
