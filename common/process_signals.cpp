@@ -9,7 +9,9 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -107,6 +109,15 @@ int run_to_end(const std::vector<std::string>& argv, double timeout_s, const std
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return status;
+}
+
+std::string program_path(const char* built) {
+  const std::string name = std::filesystem::path(built).filename().string();
+  if (const char* dir = std::getenv("ERC_BIN_DIR"); dir != nullptr && *dir != '\0') return std::string(dir) + "/" + name;
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && access((self.parent_path() / name).c_str(), X_OK) == 0) return (self.parent_path() / name).string();
+  return built;
 }
 
 }  // namespace erc

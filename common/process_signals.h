@@ -32,4 +32,9 @@ std::vector<ProcessFault> faults_due(const std::vector<ProcessFault>& faults, in
 // `timeout_s` (it is then killed).
 int run_to_end(const std::vector<std::string>& argv, double timeout_s, const std::string& input = "");
 
+// Where one of the project's programs is, `built` being its path in the build tree: in
+// $ERC_BIN_DIR when set (another build); else next to the running program, if there (an installed
+// copy); else `built`.
+std::string program_path(const char* built);
+
 }  // namespace erc

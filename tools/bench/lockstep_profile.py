@@ -67,19 +67,14 @@ def main():
     for _, sender, slot, writer in datagrams(path, domain):
         receivers.setdefault(writer, set()).add(slot)
     step = None  # the step being read: its times
-    previous_start = None
     for t, sender, slot, writer in datagrams(path, domain):
         if sender == "w" and len(receivers[writer]) > 1:
             continue  # the world's status
         if sender == "w" and slot > 0:
-            if step is None or step["commands"]:
-                # A new step: close the previous one.
-                if step and step["commands"]:
+            if step is None or step["commands"]:  # a new step: the previous one is complete
+                if step:
                     finish(step, t, phases)
-                    if previous_start is not None:
-                        phases["whole step"].append(t - step["start"])
                 step = {"start": t, "last_world": t, "sensors": {}, "state_out": {}, "last_peer_in": {}, "commands": {}}
-                previous_start = t
             step["last_world"] = t
             step["sensors"].setdefault(slot, t)
         elif step is not None and sender != "w" and slot > 0:  # a peer state
@@ -105,11 +100,11 @@ def finish(step, next_start, phases):
     slots = sorted(step["sensors"])
     robots = sorted(step["state_out"])
     for slot, robot in zip(slots, robots):
-        if robot in step["state_out"]:
-            phases["sensors in -> robot's state out"].append(step["state_out"][robot] - step["sensors"][slot])
+        phases["sensors in -> robot's state out"].append(step["state_out"][robot] - step["sensors"][slot])
         if robot in step["commands"] and slot in step["last_peer_in"]:
             phases["last peer state in -> robot's command out"].append(step["commands"][robot] - step["last_peer_in"][slot])
     phases["last command in -> world's next step out"].append(next_start - max(step["commands"].values()))
+    phases["whole step"].append(next_start - step["start"])
 
 
 if __name__ == "__main__":

@@ -13,13 +13,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 #include <string>
-#include <vector>
-#include <mutex>
 #include <thread>
+#include <vector>
 
 #include "common/log.h"
+#include "common/process_signals.h"
 #include "common/run_record.h"
 #include "tools/experiment/experiment.h"
 #include "tools/runner/inprocess_runner.h"
@@ -32,15 +33,7 @@ namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 
-// A program from ERC_BIN_DIR when set (another build), else as built.
-std::string program(const char* built) {
-  if (const char* dir = std::getenv("ERC_BIN_DIR"); dir != nullptr && *dir != '\0') {
-    return std::string(dir) + "/" + fs::path(built).filename().string();
-  }
-  return built;
-}
-
-std::string launcher_path() { return program(ERC_LAUNCH_BIN); }
+std::string launcher_path() { return erc::program_path(ERC_LAUNCH_BIN); }
 
 // Which build runs the trials: size and modification time of every program they run (this one,
 // whose in-process runner links the controllers and the world; with real processes also the
@@ -49,7 +42,7 @@ std::string launcher_path() { return program(ERC_LAUNCH_BIN); }
 std::string build_stamp(bool inprocess) {
   std::error_code self_ec;
   std::vector<std::string> programs = {fs::read_symlink("/proc/self/exe", self_ec).string()};
-  if (!inprocess) programs.insert(programs.end(), {launcher_path(), program(ERC_WORLD_BIN), program(ERC_AGENT_BIN)});
+  if (!inprocess) programs.insert(programs.end(), {launcher_path(), erc::program_path(ERC_WORLD_BIN), erc::program_path(ERC_AGENT_BIN)});
   std::string stamp;
   for (const std::string& path : programs) {
     std::error_code ec;

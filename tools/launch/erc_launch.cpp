@@ -39,19 +39,6 @@ namespace {
 volatile sig_atomic_t g_signal = 0;
 void on_signal(int sig) { g_signal = sig; }
 
-// The program from ERC_BIN_DIR when set (another build); else next to this one, if there (an
-// installed copy); else as built.
-std::string program_path(const char* built) {
-  const std::string name = std::filesystem::path(built).filename().string();
-  if (const char* dir = std::getenv("ERC_BIN_DIR"); dir != nullptr && *dir != '\0') {
-    return std::string(dir) + "/" + name;
-  }
-  std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec && access((self.parent_path() / name).c_str(), X_OK) == 0) return (self.parent_path() / name).string();
-  return built;
-}
-
 // Starts `argv` in process group `pgid` (0: a new group led by the child; -1: ours, for a child
 // that needs the terminal). With `out`/`err`, its output goes to those files. Returns its pid.
 pid_t spawn(const std::vector<std::string>& argv, pid_t pgid, const std::string& out = "",
@@ -157,7 +144,7 @@ int main(int argc, char** argv) {
                "Exit code: 0 success, 1 collision, timeout or agent lost, 2 bad input or failed\n"
                "start, 130 interrupted."};
   std::string scenario_path, summary_path, record_dir, profiles;
-  std::string agent_bin = program_path(ERC_AGENT_BIN);
+  std::string agent_bin = erc::program_path(ERC_AGENT_BIN);
   erc::launch::RunFlags run_flags;
   std::vector<std::string> overrides;
   int domain = 0;
@@ -300,10 +287,10 @@ int main(int argc, char** argv) {
       }
     }
   }
-  const std::string world_bin = program_path(ERC_WORLD_BIN);
-  const std::string fault_bin = program_path(ERC_FAULT_BIN);
-  const std::string monitor_bin = program_path(ERC_MONITOR_BIN);
-  const std::string discovery_bin = with_servers ? program_path(ERC_DISCOVERY_BIN) : "";
+  const std::string world_bin = erc::program_path(ERC_WORLD_BIN);
+  const std::string fault_bin = erc::program_path(ERC_FAULT_BIN);
+  const std::string monitor_bin = erc::program_path(ERC_MONITOR_BIN);
+  const std::string discovery_bin = with_servers ? erc::program_path(ERC_DISCOVERY_BIN) : "";
   std::vector<std::string> bins = {world_bin, agent_bin};
   if (monitor) bins.push_back(monitor_bin);
   if (with_servers) bins.push_back(discovery_bin);
