@@ -381,13 +381,10 @@ class AgentNode {
     Observation obs;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      changed_.wait_for(lock, std::chrono::duration<double>(0.5 * period_s()), [&] {
-        for (int peer : peers_.peer_ids()) {
-          const PeerSample* s = peers_.latest(peer);
-          if (s == nullptr || s->step < step) return ended_;
-        }
-        return true;
-      });
+      // Not for a stale peer: a stopped robot would delay every other robot's command by half a
+      // period at every step, and under load some of them past the world's tick.
+      changed_.wait_for(lock, std::chrono::duration<double>(0.5 * period_s()),
+                        [&] { return ended_ || !peers_.awaits_state_of(step, kStalePeerSteps); });
       note_stale_peers(step);
       // A late peer's state is older than our own by whole steps: the controller's age.
       obs = make_observation(step, loop.body, scan_->points, scan_->robot_points,
@@ -401,12 +398,11 @@ class AgentNode {
   // age (the controller then extrapolates it; at the lost age it counts as lost), and when it is
   // heard again: the robot's own view of a peer that hangs or is cut off. Under mutex_.
   void note_stale_peers(std::int64_t step) {
-    constexpr int kStaleSteps = kLostPeerSteps / 2;
     for (int peer : peers_.peer_ids()) {
       const PeerSample* s = peers_.latest(peer);
       if (s == nullptr) continue;
       const std::int64_t behind = step - s->step;
-      const bool stale = behind > kStaleSteps;
+      const bool stale = behind > kStalePeerSteps;
       if (stale == (stale_peers_.count(peer) > 0)) continue;
       if (stale) {
         stale_peers_.insert(peer);

@@ -70,4 +70,13 @@ bool PeerTable::heard_from_all() const {
   return true;
 }
 
+bool PeerTable::awaits_state_of(std::int64_t step, int patience_steps) const {
+  for (const auto& [id, entry] : entries_) {
+    if (!entry) continue;
+    const std::int64_t behind = step - entry->sample.step;
+    if (behind > 0 && behind <= patience_steps) return true;
+  }
+  return false;
+}
+
 }  // namespace erc::agent

@@ -42,6 +42,11 @@ inline bool accepted(PeerVerdict v) {
 // else kLostPeerSteps control periods.
 double forget_peer_after_s(const ControllerParams& params, double step_s);
 
+// A peer whose newest state is more than this many steps behind a robot's own is stale: the
+// robot says so, and a realtime robot no longer waits for it (half the lost age, so a stale peer
+// is reported well before the controller gives it up).
+constexpr int kStalePeerSteps = kLostPeerSteps / 2;
+
 class PeerTable {
  public:
   PeerTable(int self_id, const std::vector<int>& swarm_ids);
@@ -56,6 +61,11 @@ class PeerTable {
   std::vector<PeerState> known_peers(std::int64_t step, double step_s, double forget_after_s) const;
   // Whether every peer of the swarm has sent at least one valid sample.
   bool heard_from_all() const;
+  // Whether a state of `step` may still come from a peer worth waiting for: one whose newest
+  // state is behind `step`, but by no more than `patience_steps`. A peer silent for longer (or
+  // never heard) is not waited for: it has stopped or is cut off, and waiting for it at every
+  // step would make every other robot's command late.
+  bool awaits_state_of(std::int64_t step, int patience_steps) const;
 
   const std::vector<int>& peer_ids() const { return peer_ids_; }
 

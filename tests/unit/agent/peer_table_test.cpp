@@ -112,5 +112,30 @@ TEST(PeerTable, HeardFromAllOnlyOnceEveryPeerSentAValidSample) {
   EXPECT_TRUE(t.heard_from_all());
 }
 
+TEST(PeerTable, AwaitsOnlyPeersThatAreBehindButNotStale) {
+  PeerTable t(0, {0, 1, 2, 3});
+  auto at_step = [](int id, std::uint64_t seq, std::int64_t step) {
+    PeerSample s = sample(id, 1, seq, 0);
+    s.step = step;
+    return s;
+  };
+  t.update(at_step(1, 1, 20), 0.0);
+  t.update(at_step(2, 1, 20), 0.0);  // peer 3 never heard: not awaited
+  EXPECT_FALSE(t.awaits_state_of(20, 5));  // both have step 20 already
+  EXPECT_TRUE(t.awaits_state_of(21, 5));   // both one behind
+  t.update(at_step(1, 2, 21), 0.0);
+  EXPECT_TRUE(t.awaits_state_of(21, 5));  // peer 2 still one behind
+  t.update(at_step(2, 2, 21), 0.0);
+  EXPECT_FALSE(t.awaits_state_of(21, 5));
+  // Peer 2 stops at step 21: waited for up to 5 steps behind, then no longer.
+  t.update(at_step(1, 3, 26), 0.0);
+  EXPECT_TRUE(t.awaits_state_of(26, 5));
+  t.update(at_step(1, 4, 27), 0.0);
+  EXPECT_FALSE(t.awaits_state_of(27, 5));
+  // Heard again: awaited again once it falls behind.
+  t.update(at_step(2, 3, 27), 0.0);
+  EXPECT_TRUE(t.awaits_state_of(28, 5));
+}
+
 }  // namespace
 }  // namespace erc::agent
