@@ -295,6 +295,9 @@ class AgentNode {
     bool have_state = false;
     bool reported_startup = false;
     std::optional<double> time_seen;  // simulated time of the newest odometry this process saw
+    // Peer states of the step before each new one, counted at its odometry: how many were due
+    // (peers the world does not report lost) and how many had come, i.e. within a period.
+    std::uint64_t states_due = 0, states_on_time = 0;
   };
 
   int run_realtime(const std::atomic<bool>& stop) {
@@ -307,6 +310,10 @@ class AgentNode {
         loop.reported_startup = true;
       }
       state = transition(state, next_event(loop, stop), loop);
+    }
+    if (loop.states_due > 0) {
+      spdlog::info("peer states within one period: {} of {} ({:.2f} %)", loop.states_on_time, loop.states_due,
+                   100.0 * static_cast<double>(loop.states_on_time) / static_cast<double>(loop.states_due));
     }
     return state == RealtimeState::kWorldLost ? 1 : 0;
   }
@@ -327,6 +334,7 @@ class AgentNode {
         }
         loop.time_seen = t;
         loop.last_odometry = Clock::now();
+        if (state == RealtimeState::kRunning) count_delivery(loop);
         publish_state(loop.body_step, loop.body);
         if (!may_command()) return state;
         command(loop);
@@ -365,6 +373,14 @@ class AgentNode {
     loop.body_step = odometry_->step;
     loop.have_state = true;
     return RealtimeEvent::kNewStep;
+  }
+
+  // At the odometry of a new step: which peers' states of the step before have come.
+  void count_delivery(RealtimeLoop& loop) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const PeerTable::Delivery d = peers_.delivery_of(loop.body_step - 1, world_lost_);
+    loop.states_due += static_cast<std::uint64_t>(d.peers);
+    loop.states_on_time += static_cast<std::uint64_t>(d.delivered);
   }
 
   // The swarm starts together: no command until every peer has been heard (the world keeps

@@ -79,4 +79,14 @@ bool PeerTable::awaits_state_of(std::int64_t step, int patience_steps) const {
   return false;
 }
 
+PeerTable::Delivery PeerTable::delivery_of(std::int64_t step, const std::vector<int>& skip) const {
+  Delivery d;
+  for (const auto& [id, entry] : entries_) {
+    if (std::find(skip.begin(), skip.end(), id) != skip.end()) continue;
+    ++d.peers;
+    if (entry && entry->sample.step >= step) ++d.delivered;
+  }
+  return d;
+}
+
 }  // namespace erc::agent

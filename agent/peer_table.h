@@ -66,6 +66,13 @@ class PeerTable {
   // never heard) is not waited for: it has stopped or is cut off, and waiting for it at every
   // step would make every other robot's command late.
   bool awaits_state_of(std::int64_t step, int patience_steps) const;
+  // Of the peers not in `skip`: how many there are, and how many have sent a state of `step` or
+  // later (a realtime robot asks at its next step: were the peers' states one period on time?).
+  struct Delivery {
+    int peers = 0;
+    int delivered = 0;
+  };
+  Delivery delivery_of(std::int64_t step, const std::vector<int>& skip) const;
 
   const std::vector<int>& peer_ids() const { return peer_ids_; }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Benchmark (not a test): the open-field swarms of deploy/scenarios/open-N.yaml as real processes
 # on this host, 1 erc-world + N erc-agent. For each N: lockstep (discovery time, steps per second,
-# times real time, launch to exit) and realtime at 10 Hz (outcome); for both, the CPU the whole
+# times real time, launch to exit) and realtime at 10 Hz (outcome, and the share of peer states
+# each agent had within one period, summed over the agents); for both, the CPU the whole
 # swarm used (share of all cores, launch to exit) and the memory per agent (PSS, median of the
 # agents, sampled while they run). Runs inside a private network namespace with only loopback
 # when the machine allows. Each run is bounded: lockstep by --steps, realtime by --seconds, and
@@ -75,13 +76,19 @@ run() {
 }
 
 echo "open-field swarms as real processes, $discovery discovery, $cores cores; lockstep $steps steps, realtime 10 Hz for $seconds s"
-printf '%-6s %-9s %-22s %10s %9s %8s %9s %12s %7s %9s\n' robots mode outcome discovery_s steps steps/s x_real launch_exit_s cpu_% pss_MB
+printf '%-6s %-9s %-22s %10s %9s %8s %9s %12s %7s %9s %10s\n' robots mode outcome discovery_s steps steps/s x_real launch_exit_s cpu_% pss_MB on_time_%
 for n in $counts; do
   for mode in lockstep realtime; do
     read -r wall cpu < <(run "$mode" "$n")
-    "$py" - "$work/summary.json" "$work/pss" "$n" "$mode" "$wall" "$cpu" "$cores" << 'PYEOF'
-import json, statistics, sys
+    "$py" - "$work/summary.json" "$work/pss" "$n" "$mode" "$wall" "$cpu" "$cores" "$work/out-$mode-$n" << 'PYEOF'
+import json, re, statistics, sys
 path, pss_path, n, mode, wall, cpu, cores = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], float(sys.argv[5]), float(sys.argv[6]), int(sys.argv[7])
+# Each realtime agent says at its end how many peer states of the step before it had at each
+# new step's odometry: "peer states within one period: X of Y".
+on_time = due = 0
+for m in re.finditer(r"peer states within one period: (\d+) of (\d+)", open(sys.argv[8], errors="replace").read()):
+    on_time, due = on_time + int(m.group(1)), due + int(m.group(2))
+delivered = f"{100 * on_time / due:.2f}" if due else "-"
 try:
     s = json.load(open(path))
 except (OSError, ValueError):
@@ -100,7 +107,7 @@ outcome = s["outcome"] + (" (start-up)" if s["outcome"] == "agent_lost" and step
 started = steps > 0
 sim_s = steps * 0.05 if mode == "lockstep" else steps * 0.1
 print(f"{n:<6} {mode:<9} {outcome:<22} {s.get('startup_wall_s', 0.0) if started else float('nan'):>10.2f} {steps:>9} "
-      f"{steps / run_s if started else 0:>8.1f} {sim_s / run_s if started else 0:>9.2f} {wall:>12.1f} {100 * cpu / wall / cores:>7.0f} {pss:>9.1f}")
+      f"{steps / run_s if started else 0:>8.1f} {sim_s / run_s if started else 0:>9.2f} {wall:>12.1f} {100 * cpu / wall / cores:>7.0f} {pss:>9.1f} {delivered:>10}")
 PYEOF
   done
 done

@@ -137,5 +137,21 @@ TEST(PeerTable, AwaitsOnlyPeersThatAreBehindButNotStale) {
   EXPECT_TRUE(t.awaits_state_of(28, 5));
 }
 
+TEST(PeerTable, DeliveryCountsThePeersNotSkippedAndThoseWithTheStep) {
+  PeerTable t(0, {0, 1, 2, 3});
+  PeerSample s = sample(1, 1, 1, 0);
+  s.step = 9;
+  t.update(s, 0.0);
+  s = sample(2, 1, 1, 0);
+  s.step = 8;
+  t.update(s, 0.0);  // peer 3 never heard
+  PeerTable::Delivery d = t.delivery_of(9, {});
+  EXPECT_EQ(d.peers, 3);
+  EXPECT_EQ(d.delivered, 1);
+  d = t.delivery_of(8, {3});
+  EXPECT_EQ(d.peers, 2);
+  EXPECT_EQ(d.delivered, 2);
+}
+
 }  // namespace
 }  // namespace erc::agent
