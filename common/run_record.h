@@ -131,7 +131,7 @@ struct RunSummary {
   std::uint64_t seed = 0;
   std::string clock;
   std::string update;
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;     // the world process's, from its start (the in-process runner's: its run)
   double startup_wall_s = 0.0;  // of wall_time_s: until every agent had sent its first command
   // Every fault that started or ended, scheduled or live, in time order (also faults.csv).
   // summary.json has `faults` and `links` only when they are not empty.

@@ -1,5 +1,6 @@
 // erc-world: the simulator process of a swarm run.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -14,6 +15,7 @@ std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 
 int run(int argc, char** argv) {
+  const auto launched = std::chrono::steady_clock::now();
   CLI::App app{"erc-world: simulates the robots' bodies and range sensors of a scenario and\n"
                "publishes them over DDS; ends the run on success, collision, timeout or a lost agent.\n"
                "Exit code: 0 success, 1 collision/timeout/agent lost, 2 bad input or failed start,\n"
@@ -44,7 +46,7 @@ int run(int argc, char** argv) {
   try {
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
     erc::world::WorldNodeOptions options{domain, profiles, record_dir, summary_path, quiet, hosts_file,
-                                         erc::ids::parse_discovery(discovery)};
+                                         erc::ids::parse_discovery(discovery), launched};
     const erc::RunSummary summary = erc::world::run_world_node(scenario, options, g_stop);
     std::cout << erc::format_result_table(summary) << std::flush;
     switch (summary.outcome) {

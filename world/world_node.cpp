@@ -86,7 +86,7 @@ class WorldNode {
   }
 
   RunSummary run(const std::atomic<bool>& stop) {
-    const auto wall_start = Clock::now();
+    const auto wall_start = options_.launched;
     std::optional<RunRecorder> recorder;
     if (!options_.record_dir.empty()) {
       recorder.emplace(options_.record_dir, to_yaml(scenario_));

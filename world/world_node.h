@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <string>
 
 #include "common/participant_ids.h"
@@ -19,6 +20,9 @@ struct WorldNodeOptions {
   bool quiet = false;        // no progress line
   std::string hosts_file;    // empty: the swarm runs on this host alone
   ids::Discovery discovery = ids::Discovery::kSimple;
+  // When the process started: the summary's wall time and start-up count from here, so that
+  // they include creating the participant and its endpoints (set by erc-world's main).
+  std::chrono::steady_clock::time_point launched = std::chrono::steady_clock::now();
 };
 
 // Runs the whole run; returns its summary. `stop` set from a signal handler interrupts it.

@@ -7,11 +7,14 @@
   lockstep_writer / lockstep_reader: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8.
   control_writer: as lockstep_writer, with a faster repair (world status, live faults, link reports).
   realtime_writer / realtime_reader, monitor_reader: BEST_EFFORT, VOLATILE, KEEP_LAST 1.
-  Every endpoint profile but rogue_writer keeps its samples' payloads in DYNAMIC_REUSABLE memory:
-  allocated as samples come, at their size, and reused. Fast DDS's default preallocates
-  allocated_samples (64) payloads of the type's largest size per endpoint: 2 MB for the live
-  faults reader (up to 32 KB a sample) and 1.6 MB for a scan reader; an agent took 12.1 MB PSS in
-  realtime and 8.3 MB in lockstep, now 7.2 and 6.1 MB (safe-pentagon, medians of 5 agents).
+  The reader profiles keep their samples' payloads in DYNAMIC_REUSABLE memory: allocated as
+  samples come, at their size, and reused. Fast DDS's default preallocates allocated_samples (64)
+  payloads of the type's largest size per endpoint: 2 MB for the live faults reader (up to 32 KB a
+  sample) and 1.6 MB for a scan reader. The writers keep the default: in DYNAMIC_REUSABLE memory
+  (as with allocated_samples lowered to the history depth) the start of open-25 took 2.07 s
+  instead of 1.31 s (world start to every agent's first command, medians of 8 interleaved runs;
+  the cause inside Fast DDS is not found), readers alone 1.48 s. open-10 agents: 5.6 MB PSS in
+  lockstep and 7.6 MB in realtime, against 6.9 and 10.6 MB with every endpoint preallocated.
   Every endpoint profile turns data sharing OFF: with the default (AUTOMATIC) 2.9 shares memory
   through /dev/shm/fast_datasharing_* files for plain types, and a crashed process leaves them behind.
 -->
@@ -177,7 +180,6 @@
           <nanosec>50000000</nanosec>
         </nackSupressionDuration>
       </times>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_writer profile_name="control_writer">
@@ -223,7 +225,6 @@
           <sec>0</sec>
         </nackSupressionDuration>
       </times>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <!-- erc-rogue (a test tool): every forged sample must reach every reader, so that the
@@ -334,7 +335,6 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_reader profile_name="realtime_reader">
