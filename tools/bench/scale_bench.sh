@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Benchmark (not a test): the open-field swarms of deploy/scenarios/open-N.yaml as real processes
-# on this host, 1 erc-world + N erc-agent. For each N: lockstep (discovery time, steps per second,
-# times real time, launch to exit) and realtime at 10 Hz (outcome, and the share of peer states
-# each agent had within one period, summed over the agents); for both, the CPU the whole
-# swarm used (share of all cores, launch to exit) and the memory per agent (PSS, median of the
-# agents, sampled while they run). Runs inside a private network namespace with only loopback
-# when the machine allows. Each run is bounded: lockstep by --steps, realtime by --seconds, and
-# by the scenario's start-up timeout.
+# on this host, 1 erc-world + N erc-agent. For each N: lockstep (start-up, from the world's process
+# start to every agent's first command; steps per second, times real time, launch to exit) and
+# realtime at 10 Hz (outcome, start-up, and the share of peer states each agent had within one
+# period, summed over the agents); for both, the CPU the whole swarm used (share of all cores,
+# launch to exit) and the memory per agent (PSS, median of the agents, sampled while they run).
+# Runs inside a private network namespace with only loopback when the machine allows. Each run is
+# bounded: lockstep by --steps, realtime by --seconds, and by the scenario's start-up timeout.
 # Usage: tools/bench/scale_bench.sh [--counts "10 25 50 100"] [--discovery simple|server]
 #          [--steps 200] [--seconds 20] [--domain 170] [--startup-timeout 60]   (build first)
 set -euo pipefail
@@ -21,7 +21,7 @@ while [ $# -gt 0 ]; do
     --seconds) seconds=$2; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
     --startup-timeout) startup=$2; shift 2 ;;
-    -h | --help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "scale_bench.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -76,7 +76,7 @@ run() {
 }
 
 echo "open-field swarms as real processes, $discovery discovery, $cores cores; lockstep $steps steps, realtime 10 Hz for $seconds s"
-printf '%-6s %-9s %-22s %10s %9s %8s %9s %12s %7s %9s %10s\n' robots mode outcome discovery_s steps steps/s x_real launch_exit_s cpu_% pss_MB on_time_%
+printf '%-6s %-9s %-22s %10s %9s %8s %9s %12s %7s %9s %10s\n' robots mode outcome startup_s steps steps/s x_real launch_exit_s cpu_% pss_MB on_time_%
 for n in $counts; do
   for mode in lockstep realtime; do
     read -r wall cpu < <(run "$mode" "$n")
