@@ -7,14 +7,9 @@
   lockstep_writer / lockstep_reader: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8.
   control_writer: as lockstep_writer, with a faster repair (world status, live faults, link reports).
   realtime_writer / realtime_reader, monitor_reader: BEST_EFFORT, VOLATILE, KEEP_LAST 1.
-  The reader profiles keep their samples' payloads in DYNAMIC_REUSABLE memory: allocated as
-  samples come, at their size, and reused. Fast DDS's default preallocates allocated_samples (64)
-  payloads of the type's largest size per endpoint: 2 MB for the live faults reader (up to 32 KB a
-  sample) and 1.6 MB for a scan reader. The writers keep the default: in DYNAMIC_REUSABLE memory
-  (as with allocated_samples lowered to the history depth) the start of open-25 took 2.07 s
-  instead of 1.31 s (world start to every agent's first command, medians of 8 interleaved runs;
-  the cause inside Fast DDS is not found), readers alone 1.48 s. open-10 agents: 5.6 MB PSS in
-  lockstep and 7.6 MB in realtime, against 6.9 and 10.6 MB with every endpoint preallocated.
+  The reader profiles keep their samples' payloads in DYNAMIC_REUSABLE memory (allocated as samples
+  come, at their size); the writers keep the default, which started a swarm sooner. Measured in
+  README.md beside this file.
   Every endpoint profile turns data sharing OFF: with the default (AUTOMATIC) 2.9 shares memory
   through /dev/shm/fast_datasharing_* files for plain types, and a crashed process leaves them behind.
 -->

@@ -63,11 +63,12 @@ def main():
                               "last peer state in -> robot's command out", "last command in -> world's next step out",
                               "whole step")}
     # The world's sensor writers each send to one robot; its status writer sends to all of them.
+    packets = list(datagrams(path, domain))  # the capture is read once
     receivers = {}
-    for _, sender, slot, writer in datagrams(path, domain):
+    for _, sender, slot, writer in packets:
         receivers.setdefault(writer, set()).add(slot)
     step = None  # the step being read: its times
-    for t, sender, slot, writer in datagrams(path, domain):
+    for t, sender, slot, writer in packets:
         if sender == "w" and len(receivers[writer]) > 1:
             continue  # the world's status
         if sender == "w" and slot > 0:
