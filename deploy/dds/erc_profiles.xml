@@ -54,6 +54,13 @@
           </locator>
         </defaultUnicastLocatorList>
         <builtin>
+          <!-- No writer liveliness protocol: nothing here uses DDS liveliness (a lost peer is found
+               by its missing states and by the participant lease), and its two reliable endpoints
+               per participant are matched with every other participant. At start-up a reader
+               matched before the writer's side has matched it repeats its first ACKNACK until it
+               hears a heartbeat; with the Discovery Server at 100 robots those were 8,600 datagrams
+               a second (tools/bench/discovery_capture.sh). -->
+          <use_WriterLivelinessProtocol>false</use_WriterLivelinessProtocol>
           <!-- Discovery speed comes from the initial announcements and from the immediate reply a
                participant sends to a newcomer (a late joiner matches in ~13 ms); the periodic
                announcement keeps the lease alive, and it is how peers that dropped each other
@@ -105,6 +112,7 @@
           <transport_id>erc_shm_transport</transport_id>
         </userTransports>
         <builtin>
+          <use_WriterLivelinessProtocol>false</use_WriterLivelinessProtocol>
           <discovery_config>
             <leaseDuration>
               <sec>10</sec>
@@ -293,9 +301,16 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <!-- Initial ACKNACK after 50 ms. Fast DDS 2.9.1 repeats a reader's first ACKNACK to a writer
+           at this interval until it hears a heartbeat from that writer (WriterProxy's initial
+           acknack event), and the writer answers only once it has matched the reader itself. In a
+           large swarm's start many pairs wait like that for seconds: at 1 ms, 50 robots with the
+           Discovery Server spent their start-up sending these (8.9-10.3 s to start; 2.5-3.5 s at
+           50 ms). A writer sends its heartbeat itself when it matches a reader, so a small swarm
+           does not wait for this (the 5-robot run is as fast at 50 ms as at 1 ms). -->
       <times>
         <initialAcknackDelay>
-          <nanosec>1000000</nanosec>
+          <nanosec>50000000</nanosec>
         </initialAcknackDelay>
         <heartbeatResponseDelay>
           <sec>0</sec>

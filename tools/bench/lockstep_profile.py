@@ -12,6 +12,8 @@ import statistics
 import struct
 import sys
 
+import rtps_pcap
+
 WORLD = 0x45524300  # common/participant_ids.cpp
 ROBOT_TAG = 0x01000000
 DATA = 0x15
@@ -20,41 +22,21 @@ DATA = 0x15
 def datagrams(path, domain):
     """(time s, sender: 'w' or robot id, receiver port slot, writer) of every user datagram with a DATA."""
     base = 7400 + 250 * domain
-    with open(path, "rb") as f:
-        header = f.read(24)
-        link = struct.unpack("<I", header[20:24])[0]
-        offset = {1: 14, 113: 16, 0: 4}.get(link, 14)
-        while True:
-            record = f.read(16)
-            if len(record) < 16:
-                return
-            sec, usec, length, _ = struct.unpack("<IIII", record)
-            packet = f.read(length)
-            ip = packet[offset:]
-            udp = ip[(ip[0] & 15) * 4:]
-            port = struct.unpack(">H", udp[2:4])[0]
-            payload = udp[8:]
-            if payload[:4] != b"RTPS" or (port - base - 11) % 2 != 0:
-                continue  # discovery (metatraffic) or not RTPS
-            identity = struct.unpack("<I", payload[16:20])[0]
-            i, writer = 20, None
-            while i + 4 <= len(payload):
-                kind, flags = payload[i], payload[i + 1]
-                size = struct.unpack("<H" if flags & 1 else ">H", payload[i + 2:i + 4])[0]
-                if kind == DATA and writer is None:
-                    writer = payload[i + 12:i + 16]  # after extraFlags, octetsToInlineQos, readerId
-                if size == 0:
-                    break
-                i += 4 + size
-            if writer is None:
-                continue
-            if identity == WORLD:
-                sender = "w"
-            elif identity & 0xFF000000 == ROBOT_TAG:
-                sender = identity & 0x00FFFFFF
-            else:
-                continue  # a tool
-            yield sec + usec / 1e6, sender, (port - base - 11) // 2, (sender, writer)
+    for t, port, payload in rtps_pcap.datagrams(path):
+        if (port - base - 11) % 2 != 0:
+            continue  # discovery (metatraffic)
+        identity = struct.unpack("<I", payload[16:20])[0]
+        # The writer of the first DATA: after extraFlags, octetsToInlineQos and readerId.
+        writer = next((body[8:12] for kind, body in rtps_pcap.submessages(payload) if kind == DATA), None)
+        if writer is None:
+            continue
+        if identity == WORLD:
+            sender = "w"
+        elif identity & 0xFF000000 == ROBOT_TAG:
+            sender = identity & 0x00FFFFFF
+        else:
+            continue  # a tool
+        yield t, sender, (port - base - 11) // 2, (sender, writer)
 
 
 def main():
