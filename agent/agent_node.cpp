@@ -63,6 +63,7 @@ class AgentNode {
         id_(options.robot_id),
         restart_argv_(options.restart_argv),
         lockstep_(scenario.run.clock == ClockMode::kLockstep),
+        ranged_(scenario.comm_range_m > 0.0),
         schedule_(scenario),
         controller_(make_controller(make_context(scenario, options.robot_id))),
         peers_(options.robot_id, scenario.robot_ids()),
@@ -79,18 +80,23 @@ class AgentNode {
                      with_discovery(swarm_place(scenario, options.hosts_file, options.robot_id), options.discovery,
                                     options.hosts_file, options.domain_id), "erc_loopback", link_faults_,
                      security::secure_or_null(secure_)),
-        state_writer_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
+        state_writer_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_writer" : "realtime_writer", state_publisher_),
         command_writer_(participant_, dds::kCommandTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
         state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
                       [this](const msg::RobotState& m, const dds::fdds::SampleInfo& i) {
                         if (!participant_.wrote(i)) on_state(m, dds::sender_of(i));  // not our own
-                      }),
+                      },
+                      state_subscriber_),
         odometry_reader_(participant_, dds::robot_topic(dds::kOdometryTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
                          [this](const msg::Odometry& m, const dds::fdds::SampleInfo& i) { on_odometry(m, dds::sender_of(i)); }),
         scan_reader_(participant_, dds::robot_topic(dds::kScanTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
                      [this](const msg::RangeScan& m, const dds::fdds::SampleInfo& i) { on_scan(m, dds::sender_of(i)); }),
         status_reader_(participant_, dds::kWorldStatusTopic, "lockstep_reader",
                        [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo& i) { on_status(m, dds::sender_of(i)); }) {
+    if (ranged_) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      peers_.set_audible({});  // in range of nobody until the world's first odometry says
+    }
   }
 
   int run(const std::atomic<bool>& stop) {
@@ -112,6 +118,10 @@ class AgentNode {
   void on_state(const msg::RobotState& m, const checks::Sender& sender) {
     const dds::StateMessage s = dds::from_wire(m);
     std::lock_guard<std::mutex> lock(mutex_);
+    // Realtime, with a communication range: only what the world's radio lets through now reaches
+    // the robot. (Lockstep filters per step instead, in run_lockstep: a peer's state of a step may
+    // come before this robot's odometry says who is in range at that step.)
+    if (ranged_ && !lockstep_ && !peers_.audible(s.robot_id)) return;
     std::optional<checks::Reason> refused =
         checks::check_state(envelope_, s.robot_id, s.header.step, s.body.position, s.body.velocity, s.kappa, s.leader);
     if (!refused && !sender.is_robot(s.robot_id)) refused = checks::Reason::kWrongSender;
@@ -139,7 +149,7 @@ class AgentNode {
     }
   }
   void on_odometry(const msg::Odometry& m, const checks::Sender& sender) {
-    const dds::OdometryMessage o = dds::from_wire(m);
+    dds::OdometryMessage o = dds::from_wire(m);
     std::optional<checks::Reason> refused =
         checks::check_odometry(envelope_, o.robot_id, o.header.step, o.body.position, o.body.velocity);
     if (!refused && o.robot_id != id_) refused = checks::Reason::kUnknownRobot;  // not for this robot
@@ -150,7 +160,7 @@ class AgentNode {
       rejected_.refuse(sender, *refused, "odometry");
       return;
     }
-    odometry_ = Odometry{o.header.step, o.body};
+    odometry_ = Odometry{o.header.step, o.body, std::move(o.in_range), std::move(o.nearby)};
     world_step_ = std::max(world_step_, o.header.step);
     sim_time_s_->store(static_cast<double>(o.header.step) * scenario_.step_s);
     ++odometry_count_;
@@ -208,6 +218,7 @@ class AgentNode {
       const double timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
       BodyState body;
       std::vector<Vec3> points, robot_points;
+      std::vector<int> in_range, nearby;  // the radio's lists of this step
       {
         std::unique_lock<std::mutex> lock(mutex_);
         const bool ok = changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
@@ -220,9 +231,13 @@ class AgentNode {
         }
         step = odometry_->step;
         body = odometry_->body;
+        if (ranged_) peers_.set_audible(odometry_->in_range);
+        in_range = odometry_->in_range;
+        nearby = odometry_->nearby;
         points = scan_->points;
         robot_points = scan_->robot_points;
       }
+      follow_radio(step, in_range, nearby);
       if (!schedule_.predicts_next_state() || !published_initial) publish_state(step, body);
       published_initial = true;
 
@@ -236,7 +251,7 @@ class AgentNode {
         const double peer_timeout_s = step == 0 ? timeout_s : 0.5 * scenario_.run.agent_timeout_s;
         changed_.wait_for(lock, std::chrono::duration<double>(peer_timeout_s), [&] {
           if (ended_ || stop) return true;
-          for (int peer : peers_.peer_ids()) {
+          for (int peer : peers_.audible_ids()) {
             if (std::find(world_lost_.begin(), world_lost_.end(), peer) != world_lost_.end()) continue;
             const PeerSample* s = peers_.latest(peer);
             if (s == nullptr || s->step < needed_step(peer)) return false;
@@ -244,11 +259,11 @@ class AgentNode {
           return true;
         });
         if (ended_ || stop) return 0;
-        // Every state a peer published for the step passes the fault model of its link, once;
-        // what has arrived by now is what the robot knows (a perfect network: all of it). Whoever
-        // did not report in time is known by an older state, or not at all.
+        // Every state a peer in range published for the step passes the fault model of its link,
+        // once; what has arrived by now is what the robot knows (a perfect network: all of it).
+        // Whoever did not report in time is known by an older state, or not at all.
         const double now = static_cast<double>(step) * scenario_.step_s;
-        for (int peer : peers_.peer_ids()) {
+        for (int peer : peers_.audible_ids()) {
           const PeerSample* s = peers_.latest(peer);
           std::int64_t& fed = fed_step_.try_emplace(peer, -1).first->second;
           if (s != nullptr && s->step == needed_step(peer) && s->step > fed) {
@@ -292,6 +307,12 @@ class AgentNode {
     std::int64_t body_step = 0;   // of `body`
     std::uint64_t odometry_seen = 0;
     BodyState body;
+    std::vector<int> in_range, nearby;  // the radio's lists of body_step
+    // Of in_range, the peers that came into range at most a step ago: their first state this
+    // robot takes is of the step after (one of the step they came in may have arrived before this
+    // robot's odometry said so, and been dropped), so they are neither counted nor called stale yet.
+    std::vector<int> came_in_range;
+    std::map<int, std::int64_t> in_range_from;  // peer in range: the first step of its time in range
     bool have_state = false;
     bool reported_startup = false;
     std::optional<double> time_seen;  // simulated time of the newest odometry this process saw
@@ -334,6 +355,7 @@ class AgentNode {
         }
         loop.time_seen = t;
         loop.last_odometry = Clock::now();
+        follow_radio(loop.body_step, loop.in_range, loop.nearby);
         if (state == RealtimeState::kRunning) count_delivery(loop);
         publish_state(loop.body_step, loop.body);
         if (!may_command()) return state;
@@ -371,6 +393,18 @@ class AgentNode {
     if (odometry_->step == loop.last_step) return RealtimeEvent::kRepeatedStep;
     loop.body = odometry_->body;
     loop.body_step = odometry_->step;
+    if (ranged_) peers_.set_audible(odometry_->in_range);
+    std::map<int, std::int64_t> from;
+    loop.came_in_range.clear();
+    for (int peer : odometry_->in_range) {
+      const auto it = loop.in_range_from.find(peer);
+      const std::int64_t first = it != loop.in_range_from.end() ? it->second : odometry_->step;
+      from[peer] = first;
+      if (odometry_->step - first < 2) loop.came_in_range.push_back(peer);
+    }
+    loop.in_range_from = std::move(from);
+    loop.in_range = odometry_->in_range;
+    loop.nearby = odometry_->nearby;
     loop.have_state = true;
     return RealtimeEvent::kNewStep;
   }
@@ -378,7 +412,9 @@ class AgentNode {
   // At the odometry of a new step: which peers' states of the step before have come.
   void count_delivery(RealtimeLoop& loop) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const PeerTable::Delivery d = peers_.delivery_of(loop.body_step - 1, world_lost_);
+    std::vector<int> skip = world_lost_;
+    skip.insert(skip.end(), loop.came_in_range.begin(), loop.came_in_range.end());
+    const PeerTable::Delivery d = peers_.delivery_of(loop.body_step - 1, skip);
     loop.states_due += static_cast<std::uint64_t>(d.peers);
     loop.states_on_time += static_cast<std::uint64_t>(d.delivered);
   }
@@ -401,7 +437,7 @@ class AgentNode {
       // period at every step, and under load some of them past the world's tick.
       changed_.wait_for(lock, std::chrono::duration<double>(0.5 * period_s()),
                         [&] { return ended_ || !peers_.awaits_state_of(step, kStalePeerSteps); });
-      note_stale_peers(step);
+      note_stale_peers(step, loop.came_in_range);
       // A late peer's state is older than our own by whole steps: the controller's age.
       obs = make_observation(step, loop.body, scan_->points, scan_->robot_points,
                              peers_.known_peers(step, scenario_.step_s, forget_after_s_), scenario_.comm_range_m);
@@ -413,8 +449,9 @@ class AgentNode {
   // Says when a peer's newest state falls behind this robot's step by more than half the lost
   // age (the controller then extrapolates it; at the lost age it counts as lost), and when it is
   // heard again: the robot's own view of a peer that hangs or is cut off. Under mutex_.
-  void note_stale_peers(std::int64_t step) {
-    for (int peer : peers_.peer_ids()) {
+  void note_stale_peers(std::int64_t step, const std::vector<int>& came_in_range) {
+    for (int peer : peers_.audible_ids()) {
+      if (std::find(came_in_range.begin(), came_in_range.end(), peer) != came_in_range.end()) continue;
       const PeerSample* s = peers_.latest(peer);
       if (s == nullptr) continue;
       const std::int64_t behind = step - s->step;
@@ -440,6 +477,48 @@ class AgentNode {
   }
 
   double period_s() const { return scenario_.step_s / scenario_.run.time_scale; }
+
+  // The robots whose states an agent subscribes to at first: those that start within the range
+  // and its margin (the world's lists take over at its first odometry).
+  std::vector<std::string> start_partitions() {
+    const double reach = scenario_.comm_range_m + scenario_.comm_margin_m;
+    const Vec3 self = scenario_.robots.at(static_cast<std::size_t>(scenario_.index_of(id_))).start;
+    for (const RobotSpec& r : scenario_.robots) {
+      if (r.id != id_ && (r.start - self).norm() <= reach) subscribed_[r.id] = 0;
+    }
+    return partitions_of_subscribed();
+  }
+  std::vector<std::string> partitions_of_subscribed() const {
+    std::vector<std::string> names;
+    for (const auto& [peer, step] : subscribed_) names.push_back(dds::state_partition(peer));
+    if (names.empty()) names.push_back(dds::kNoPartition);
+    return names;
+  }
+  // Keeps the state reader's partitions on the robots in range or near (the world's lists of
+  // `step`). One that left is dropped kKeepSubscribedSteps later, so that a robot moving along the
+  // margin's edge does not rematch at every step. Not under mutex_: Fast DDS calls on_state with
+  // its reader's lock held, and a reader's new partitions need that lock.
+  static constexpr std::int64_t kKeepSubscribedSteps = 20;
+  void follow_radio(std::int64_t step, const std::vector<int>& in_range, const std::vector<int>& nearby) {
+    if (!partitioned_) return;
+    bool changed = false;
+    for (const std::vector<int>* list : {&in_range, &nearby}) {
+      for (int peer : *list) {
+        const auto [it, added] = subscribed_.try_emplace(peer, step);
+        it->second = step;
+        changed = changed || added;
+      }
+    }
+    for (auto it = subscribed_.begin(); it != subscribed_.end();) {
+      if (step - it->second > kKeepSubscribedSteps) {
+        it = subscribed_.erase(it);
+        changed = true;
+      } else {
+        ++it;
+      }
+    }
+    if (changed) dds::set_partitions(state_subscriber_, partitions_of_subscribed());
+  }
 
   bool reporting_links() const {
     return links_writer_ && (!scenario_.faults.network.empty() || (live_faults_ && live_faults_->changed()));
@@ -503,7 +582,7 @@ class AgentNode {
     std::string missing;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      for (int peer : peers_.peer_ids()) {
+      for (int peer : peers_.audible_ids()) {
         if (peers_.latest(peer) == nullptr) missing += " " + std::to_string(peer);
       }
       spdlog::warn("still starting after {:.1f} s: odometry {}, scan {}, peers not heard:{}; "
@@ -517,6 +596,8 @@ class AgentNode {
   struct Odometry {
     std::int64_t step;
     BodyState body;
+    std::vector<int> in_range;  // with a communication range: whose states reach this robot
+    std::vector<int> nearby;    // and who is just beyond it
   };
   struct Scan {
     std::int64_t step;
@@ -527,6 +608,7 @@ class AgentNode {
   int id_;
   std::vector<std::string> restart_argv_;
   bool lockstep_;
+  bool ranged_;  // sensing.comm_range_m > 0: the world's odometry says whose states reach this robot
   LockstepSchedule schedule_;
   std::unique_ptr<Controller> controller_;
   std::mutex mutex_;
@@ -556,6 +638,14 @@ class AgentNode {
   Clock::time_point epoch_;
   std::optional<security::Files> secure_;  // a secure swarm's: this robot's certificate
   dds::Participant participant_;
+  // With a communication range, DDS delivers a state only near its robot: the state writer in
+  // this robot's partition, the reader in those of the robots near it (follow_radio). Not in a
+  // secure swarm: its permissions grant the topics in the default partition only.
+  bool partitioned_ = ranged_ && !secure_;
+  std::map<int, std::int64_t> subscribed_;  // peers whose partitions the reader lists: the last step they were near
+  dds::fdds::Publisher* state_publisher_ =
+      partitioned_ ? participant_.publisher_in({dds::state_partition(id_)}) : nullptr;
+  dds::fdds::Subscriber* state_subscriber_ = partitioned_ ? participant_.subscriber_in(start_partitions()) : nullptr;
   dds::Writer<msg::RobotState, msg::RobotStatePubSubType> state_writer_;
   dds::Writer<msg::Command, msg::CommandPubSubType> command_writer_;
   // Under network faults, planned or (realtime) live: erc/links.

@@ -13,6 +13,16 @@ PeerTable::PeerTable(int self_id, const std::vector<int>& swarm_ids) : self_id_(
     entries_[id] = std::nullopt;
   }
   std::sort(peer_ids_.begin(), peer_ids_.end());
+  audible_ = peer_ids_;
+}
+
+void PeerTable::set_audible(const std::vector<int>& ids) {
+  audible_.clear();
+  for (int id : ids) {
+    if (entries_.count(id) > 0) audible_.push_back(id);
+  }
+  std::sort(audible_.begin(), audible_.end());
+  audible_.erase(std::unique(audible_.begin(), audible_.end()), audible_.end());
 }
 
 PeerVerdict PeerTable::update(const PeerSample& s, double now_s) {
@@ -64,14 +74,15 @@ double forget_peer_after_s(const ControllerParams& params, double step_s) {
 }
 
 bool PeerTable::heard_from_all() const {
-  for (const auto& [id, entry] : entries_) {
-    if (!entry) return false;
+  for (int id : audible_) {
+    if (!entries_.at(id)) return false;
   }
   return true;
 }
 
 bool PeerTable::awaits_state_of(std::int64_t step, int patience_steps) const {
-  for (const auto& [id, entry] : entries_) {
+  for (int id : audible_) {
+    const std::optional<Entry>& entry = entries_.at(id);
     if (!entry) continue;
     const std::int64_t behind = step - entry->sample.step;
     if (behind > 0 && behind <= patience_steps) return true;
@@ -81,8 +92,9 @@ bool PeerTable::awaits_state_of(std::int64_t step, int patience_steps) const {
 
 PeerTable::Delivery PeerTable::delivery_of(std::int64_t step, const std::vector<int>& skip) const {
   Delivery d;
-  for (const auto& [id, entry] : entries_) {
+  for (int id : audible_) {
     if (std::find(skip.begin(), skip.end(), id) != skip.end()) continue;
+    const std::optional<Entry>& entry = entries_.at(id);
     ++d.peers;
     if (entry && entry->sample.step >= step) ++d.delivered;
   }

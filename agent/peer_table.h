@@ -2,6 +2,7 @@
 // network delivers before the controller sees it.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -54,19 +55,26 @@ class PeerTable {
   // `now_s` is the receiver's clock (any monotonic origin).
   PeerVerdict update(const PeerSample& sample, double now_s);
 
+  // The radio (sensing.comm_range_m): the peers whose states reach this robot now, as the world
+  // says at each step; ids not of the swarm are left out. Until set, every peer. Only these count
+  // for heard_from_all, awaits_state_of and delivery_of: the others are out of range, not silent.
+  void set_audible(const std::vector<int>& ids);
+  bool audible(int id) const { return std::binary_search(audible_.begin(), audible_.end(), id); }
+  const std::vector<int>& audible_ids() const { return audible_; }
+
   const PeerSample* latest(int id) const;
   // Every peer heard from, sorted by id, as the controller wants them, each aged by how many
   // steps its newest state is behind `step` (0 when it is not behind); peers older than
   // forget_after_s are left out.
   std::vector<PeerState> known_peers(std::int64_t step, double step_s, double forget_after_s) const;
-  // Whether every peer of the swarm has sent at least one valid sample.
+  // Whether every audible peer has sent at least one valid sample.
   bool heard_from_all() const;
   // Whether a state of `step` may still come from a peer worth waiting for: one whose newest
   // state is behind `step`, but by no more than `patience_steps`. A peer silent for longer (or
   // never heard) is not waited for: it has stopped or is cut off, and waiting for it at every
   // step would make every other robot's command late.
   bool awaits_state_of(std::int64_t step, int patience_steps) const;
-  // Of the peers not in `skip`: how many there are, and how many have sent a state of `step` or
+  // Of the audible peers not in `skip`: how many there are, and how many have sent a state of `step` or
   // later (a realtime robot asks at its next step: were the peers' states one period on time?).
   struct Delivery {
     int peers = 0;
@@ -83,6 +91,7 @@ class PeerTable {
   };
   int self_id_;
   std::vector<int> peer_ids_;
+  std::vector<int> audible_;  // sorted
   std::map<int, std::optional<Entry>> entries_;
 };
 

@@ -831,8 +831,14 @@ const std::vector<Key>& description() {
                              "stall escape: ends this far past the furthest point reached before the stall");
     for (Key* k : {&stall_escape, &stall_window, &stall_progress, &escape_exit}) k->omit = escape_off;
     Key comm_range = number("comm_range_m", at(&Scenario::comm_range_m), yaml::within(0.0, 1e4),
-                            "a robot hears only the peers within this distance (their newest state); 0: every peer");
+                            "the radio: a robot receives the states of the peers within this distance (true positions, "
+                            "each step) and its controller uses those whose newest state is within it; 0: every peer");
     comm_range.omit = [](const Scenario& s) { return s.comm_range_m == 0.0; };
+    Key comm_margin = number("comm_margin_m", at(&Scenario::comm_margin_m), yaml::within(0.0, 1e4),
+                             "with comm_range_m: an agent also subscribes to the states of the peers up to this much "
+                             "farther, so that one coming into range is already matched (DDS only; no effect on what "
+                             "a robot hears)");
+    comm_margin.omit = [](const Scenario& s) { return s.comm_margin_m == Scenario{}.comm_margin_m; };
     Key detect_robots = flag("detect_robots", at(&Scenario::detect_robots),
                              "the sensor also returns the nearest point of every other robot's body within "
                              "range_m, apart from the obstacle points");
@@ -934,7 +940,7 @@ const std::vector<Key>& description() {
         task_section,
         controller,
         section("sensing", {number("range_m", at(&Scenario::sensing_range_m), yaml::kLength, "range of every robot's sensor"),
-                            detect_robots, comm_range}),
+                            detect_robots, comm_range, comm_margin}),
         section("limits", {number("v_max_mps", at(&Scenario::v_max_mps), yaml::above_at_most(0.0, 1e3), "speed limit"),
                            number("u_max_mps2", at(&Scenario::u_max_mps2), yaml::above_at_most(0.0, 1e4), "acceleration limit")}),
         map_section,

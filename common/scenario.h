@@ -226,9 +226,13 @@ struct Scenario {
   // The range sensor also returns the nearest point of every other robot's body within
   // sensing_range_m, apart from the obstacle points (World::scan).
   bool detect_robots = false;
-  // A robot hears only the peers whose newest state puts them within this distance (a radio's
-  // range); 0: every peer, wherever it is.
+  // The radio's range: a robot receives the states of the peers within this distance of it (true
+  // positions, World::heard_by) and its controller uses those whose newest state puts them within
+  // it; 0: every peer, wherever it is.
   double comm_range_m = 0.0;
+  // With a range, how much farther an agent's DDS subscriptions to peers' states reach, so that
+  // a peer coming into range is already matched (agent/agent_node.cpp).
+  double comm_margin_m = 1.0;
   double v_max_mps = 2.0;
   double u_max_mps2 = 2.0;
   MapSpec map;

@@ -81,6 +81,27 @@ SensorScan World::scan(int index) const {
   return scan;
 }
 
+bool World::in_comm_range(int from, int to) const {
+  const double range = scenario_.comm_range_m;
+  return range <= 0.0 || (bodies_.at(from).position - bodies_.at(to).position).norm() <= range;
+}
+
+std::vector<int> World::heard_by(int index) const {
+  return robots_within(index, scenario_.comm_range_m > 0.0 ? scenario_.comm_range_m
+                                                           : std::numeric_limits<double>::infinity());
+}
+
+std::vector<int> World::robots_within(int index, double distance_m) const {
+  std::vector<int> ids;
+  for (int j = 0; j < robot_count(); ++j) {
+    if (j != index && (bodies_.at(j).position - bodies_.at(index).position).norm() <= distance_m) {
+      ids.push_back(scenario_.robots[j].id);
+    }
+  }
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
 Outcome World::advance(const std::vector<ControlInput>& commands) {
   if (outcome_ != Outcome::kRunning) throw std::logic_error("World::advance after the run ended");
   if (commands.size() != bodies_.size()) throw std::invalid_argument("one command per robot");

@@ -65,6 +65,14 @@ class World {
   // Robot points (sensing.detect_robots): the nearest point of the body (a sphere of radius r)
   // of every other robot within the sensing range, nearest first (ties by robot index).
   SensorScan scan(int index) const;
+  // The radio: whether what robot `from` sends at this step reaches robot `to` (indices), by
+  // their true positions: within sensing.comm_range_m, or always when that is 0.
+  bool in_comm_range(int from, int to) const;
+  // The ids of the other robots whose messages reach robot `index` at this step, by id; with
+  // sensing.comm_range_m 0 every other robot.
+  std::vector<int> heard_by(int index) const;
+  // The ids of the other robots within `distance_m` of robot `index` (true positions), by id.
+  std::vector<int> robots_within(int index, double distance_m) const;
 
   // Applies one command per robot (in robot order), integrates to the next step, checks
   // collisions, the goal and the time limit. A robot that is lost, or whose command is older

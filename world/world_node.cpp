@@ -312,7 +312,16 @@ class WorldNode {
       msg::RangeScan scan = dds::to_wire(dds::ScanMessage{id, scan_stamper_.next(step), world_.scan_range_m(),
                                                           std::move(sensed.obstacle_points),
                                                           std::move(sensed.robot_points)});
-      msg::Odometry odo = dds::to_wire(dds::OdometryMessage{id, odometry_stamper_.next(step), world_.body(i)});
+      // With a communication range the robot learns whose states reach it (the radio) and who is
+      // about to come into range (for its subscriptions), else nothing.
+      dds::OdometryMessage o{id, odometry_stamper_.next(step), world_.body(i), {}, {}};
+      if (scenario_.comm_range_m > 0.0) {
+        o.in_range = world_.heard_by(i);
+        for (int near : world_.robots_within(i, scenario_.comm_range_m + scenario_.comm_margin_m)) {
+          if (!std::binary_search(o.in_range.begin(), o.in_range.end(), near)) o.nearby.push_back(near);
+        }
+      }
+      msg::Odometry odo = dds::to_wire(o);
       // Scan first: an agent starts its step when the odometry arrives, with the scan in hand.
       scan_[i]->write(scan);
       odometry_[i]->write(odo);

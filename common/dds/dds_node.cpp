@@ -257,6 +257,7 @@ Participant::Participant(int domain_id, const std::string& profiles_file, const 
                    std::to_string(domain_id) + " with profile " + participant_profile + " from " +
                    profiles_file);
   }
+  secure_ = secure != nullptr;
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
@@ -268,6 +269,42 @@ Participant::Participant(int domain_id, const std::string& profiles_file, const 
 Participant::~Participant() {
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+namespace {
+template <class Qos>
+void set_partition_names(Qos& qos, const std::vector<std::string>& names) {
+  qos.partition().clear();
+  for (const std::string& name : names) qos.partition().push_back(name.c_str());
+}
+}  // namespace
+
+fdds::Publisher* Participant::publisher_in(const std::vector<std::string>& names) {
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  set_partition_names(qos, names);
+  fdds::Publisher* p = participant_->create_publisher(qos);
+  if (p == nullptr) throw DdsError("cannot create a DDS publisher in partitions");
+  return p;
+}
+
+fdds::Subscriber* Participant::subscriber_in(const std::vector<std::string>& names) {
+  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  set_partition_names(qos, names);
+  fdds::Subscriber* s = participant_->create_subscriber(qos);
+  if (s == nullptr) throw DdsError("cannot create a DDS subscriber in partitions");
+  return s;
+}
+
+fdds::Subscriber* Participant::any_partition_subscriber() {
+  if (secure_) return subscriber_;
+  if (any_subscriber_ == nullptr) any_subscriber_ = subscriber_in(kAnyPartitions);
+  return any_subscriber_;
+}
+
+void set_partitions(fdds::Subscriber* subscriber, const std::vector<std::string>& names) {
+  fdds::SubscriberQos qos = subscriber->get_qos();
+  set_partition_names(qos, names);
+  if (subscriber->set_qos(qos) != ReturnCode_t::RETCODE_OK) throw DdsError("Fast DDS refused a subscriber's new partitions");
 }
 
 fdds::Topic* Participant::topic_impl(const std::string& name, fdds::TypeSupport& type) {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -37,6 +38,14 @@ class DdsError : public std::runtime_error {
 
 // Topic names of the wire contract (idl/README.md).
 inline constexpr const char* kStateTopic = "erc/state";
+// With a communication range (sensing.comm_range_m), a robot's states go in a DDS partition of
+// their own, and an agent's state reader lists the partitions of the robots near it: a state
+// reaches only those. Readers that want every robot (monitors, tools) list kAnyPartitions.
+inline std::string state_partition(int robot_id) { return "r" + std::to_string(robot_id); }
+inline const std::vector<std::string> kAnyPartitions = {"", "*"};  // "": writers in no partition
+// A subscriber with no robot near lists this one, which no writer uses (an empty list would be
+// the default partition).
+inline constexpr const char* kNoPartition = "-";
 // Odometry and scans go on one topic per robot, "erc/odometry/<id>": each agent then receives
 // only its own. (A content filter on one shared topic was measured 3x slower in lockstep, a
 // shared topic read by everyone 1.3x slower.)
@@ -92,6 +101,16 @@ class Participant {
   }
   fdds::Publisher* publisher() const { return publisher_; }
   fdds::Subscriber* subscriber() const { return subscriber_; }
+  // A publisher or subscriber of its own in the DDS partitions `names` (the default ones are in
+  // none): a writer in partitions reaches only the readers of a subscriber that lists one of them
+  // ("*" matches any name, "" the writers in none). Owned by the participant.
+  fdds::Publisher* publisher_in(const std::vector<std::string>& names);
+  fdds::Subscriber* subscriber_in(const std::vector<std::string>& names);
+  // For readers of every robot's states (monitors, tools): a subscriber in kAnyPartitions, made
+  // once; in a secure swarm the default one (its permissions grant the default partition only,
+  // and its agents keep their states there).
+  fdds::Subscriber* any_partition_subscriber();
+  bool secure() const { return secure_; }
   fdds::DomainParticipant* get() const { return participant_; }
   // Whether this participant wrote a received sample (its own come back to its readers).
   bool wrote(const fdds::SampleInfo& info) const {
@@ -104,7 +123,13 @@ class Participant {
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
+  fdds::Subscriber* any_subscriber_ = nullptr;
+  bool secure_ = false;
 };
+
+// Moves `subscriber`'s readers to the partitions `names`: Fast DDS matches them anew with the
+// writers of those (and unmatches the others). Throws DdsError when Fast DDS refuses.
+void set_partitions(fdds::Subscriber* subscriber, const std::vector<std::string>& names);
 
 // Counts matched peers of an endpoint.
 class MatchCounter : public fdds::DataWriterListener, public fdds::DataReaderListener {
@@ -122,18 +147,18 @@ class MatchCounter : public fdds::DataWriterListener, public fdds::DataReaderLis
 template <class Msg, class PubSubType>
 class Writer {
  public:
-  Writer(Participant& p, const std::string& topic_name, const std::string& profile)
-      : participant_(p) {
+  // In `publisher` (one of p's), or in p's default one.
+  Writer(Participant& p, const std::string& topic_name, const std::string& profile, fdds::Publisher* publisher = nullptr)
+      : publisher_(publisher != nullptr ? publisher : p.publisher()) {
     fdds::Topic* t = p.template topic<PubSubType>(topic_name);
-    writer_ = p.publisher()->create_datawriter_with_profile(t, profile, &listener_,
-                                                            fdds::StatusMask::publication_matched());
+    writer_ = publisher_->create_datawriter_with_profile(t, profile, &listener_, fdds::StatusMask::publication_matched());
     if (writer_ == nullptr) {
       throw DdsError("cannot create writer on " + topic_name + " with profile " + profile);
     }
   }
   ~Writer() {
     writer_->set_listener(nullptr);
-    participant_.publisher()->delete_datawriter(writer_);
+    publisher_->delete_datawriter(writer_);
   }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -150,7 +175,7 @@ class Writer {
   int matched() const { return listener_.matched(); }
 
  private:
-  Participant& participant_;
+  fdds::Publisher* publisher_;
   MatchCounter listener_;
   fdds::DataWriter* writer_ = nullptr;
 };
@@ -161,10 +186,12 @@ class Reader : public MatchCounter {
  public:
   using Callback = std::function<void(const Msg&, const fdds::SampleInfo&)>;
 
-  Reader(Participant& p, const std::string& topic_name, const std::string& profile, Callback cb)
-      : participant_(p), callback_(std::move(cb)) {
+  // In `subscriber` (one of p's), or in p's default one.
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile, Callback cb,
+         fdds::Subscriber* subscriber = nullptr)
+      : subscriber_(subscriber != nullptr ? subscriber : p.subscriber()), callback_(std::move(cb)) {
     fdds::Topic* t = p.template topic<PubSubType>(topic_name);
-    reader_ = p.subscriber()->create_datareader_with_profile(
+    reader_ = subscriber_->create_datareader_with_profile(
         t, profile, this,
         fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
     if (reader_ == nullptr) {
@@ -173,7 +200,7 @@ class Reader : public MatchCounter {
   }
   ~Reader() override {
     reader_->set_listener(nullptr);
-    participant_.subscriber()->delete_datareader(reader_);
+    subscriber_->delete_datareader(reader_);
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -188,7 +215,7 @@ class Reader : public MatchCounter {
   }
 
  private:
-  Participant& participant_;
+  fdds::Subscriber* subscriber_;
   Callback callback_;
   fdds::DataReader* reader_ = nullptr;
 };

@@ -109,12 +109,20 @@ StateMessage from_wire(const msg::RobotState& m) {
 }
 
 msg::Odometry to_wire(const OdometryMessage& m) {
-  return body_to_wire<msg::Odometry>(m.robot_id, m.header, m.body);
+  msg::Odometry out = body_to_wire<msg::Odometry>(m.robot_id, m.header, m.body);
+  // A scenario has at most 1000 robots, so the lists always fit the wire's 1024.
+  if (m.in_range.size() > 1024 || m.nearby.size() > 1024) throw std::length_error("odometry: more than 1024 robots listed");
+  for (int id : m.in_range) out.in_range().push_back(static_cast<std::uint32_t>(id));
+  for (int id : m.nearby) out.nearby().push_back(static_cast<std::uint32_t>(id));
+  return out;
 }
 
 OdometryMessage from_wire(const msg::Odometry& m) {
-  return OdometryMessage{static_cast<int>(m.robot_id()), header_from_wire(m.header()),
-                         BodyState{from_wire(m.position()), from_wire(m.velocity())}};
+  OdometryMessage out{static_cast<int>(m.robot_id()), header_from_wire(m.header()),
+                      BodyState{from_wire(m.position()), from_wire(m.velocity())}, {}, {}};
+  for (auto id : m.in_range()) out.in_range.push_back(static_cast<int>(id));
+  for (auto id : m.nearby()) out.nearby.push_back(static_cast<int>(id));
+  return out;
 }
 
 msg::RangeScan to_wire(const ScanMessage& m) {

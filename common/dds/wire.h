@@ -40,6 +40,10 @@ struct OdometryMessage {
   int robot_id = 0;
   Header header;
   BodyState body;
+  // With sensing.comm_range_m > 0: the robots whose states reach this one at this step, and those
+  // beyond the range by at most sensing.comm_margin_m (subscribed to ahead), by id.
+  std::vector<int> in_range;
+  std::vector<int> nearby;
 };
 
 // erc/scan/<id>

@@ -6,11 +6,12 @@
 # (tools/bench/discovery_capture.py). The run is bounded by its start-up timeout (60 s) and a
 # 10 s limit once started. Needs root (the namespace) and tcpdump.
 # Usage: tools/bench/discovery_capture.sh [--robots 50] [--discovery simple|server]
-#          [--clock lockstep|realtime] [--after 5] [--window 3] [--domain 92]   (build first)
+#          [--clock lockstep|realtime] [--after 5] [--window 3] [--domain 92] [--set KEY=VALUE ...]
+#          (build first; --set goes to erc-launch)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
-robots=50 discovery=simple clock=lockstep after=5 window=3 domain=92
+robots=50 discovery=simple clock=lockstep after=5 window=3 domain=92 sets=()
 while [ $# -gt 0 ]; do
   case $1 in
     --robots) robots=$2; shift 2 ;;
@@ -19,7 +20,8 @@ while [ $# -gt 0 ]; do
     --after) after=$2; shift 2 ;;
     --window) window=$2; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
-    -h | --help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
+    -h | --help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "discovery_capture.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -32,14 +34,14 @@ command -v tcpdump > /dev/null || { echo "discovery_capture.sh: needs tcpdump" >
 if [ -z "${ERC_CAPTURE_ISOLATED:-}" ]; then
   export ERC_CAPTURE_ISOLATED=1
   exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" --robots "$robots" --discovery "$discovery" \
-    --clock "$clock" --after "$after" --window "$window" --domain "$domain"
+    --clock "$clock" --after "$after" --window "$window" --domain "$domain" ${sets[@]+"${sets[@]}"}
 fi
 work=$(mktemp -d /tmp/erc-capture-XXXXXX)
 trap 'kill "${launch:-}" 2> /dev/null || true; wait 2> /dev/null || true; rm -rf "$work"' EXIT
 args=(--set time.limit_s=10)
 [ "$clock" = realtime ] && args=(--clock realtime --set time.step_s=0.1 --set time.limit_s=10)
 "$build/tools/erc-launch" "$scenario" --domain "$domain" --discovery "$discovery" --set run.startup_timeout_s=60 \
-  "${args[@]}" --summary "$work/s.json" --quiet > "$work/launch.out" 2>&1 &
+  "${args[@]}" ${sets[@]+"${sets[@]}"} --summary "$work/s.json" --quiet > "$work/launch.out" 2>&1 &
 launch=$!
 sleep "$after"
 base=$((7400 + 250 * domain))

@@ -8,11 +8,12 @@
 # Runs inside a private network namespace with only loopback when the machine allows. Each run is
 # bounded: lockstep by --steps, realtime by --seconds, and by the scenario's start-up timeout.
 # Usage: tools/bench/scale_bench.sh [--counts "10 25 50 100"] [--discovery simple|server]
-#          [--steps 200] [--seconds 20] [--domain 170] [--startup-timeout 60]   (build first)
+#          [--steps 200] [--seconds 20] [--domain 170] [--startup-timeout 60] [--set KEY=VALUE ...]
+#          (build first; --set goes to every run, e.g. --set sensing.comm_range_m=3)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
-counts="10 25 50 100" discovery=simple steps=200 seconds=20 domain=170 startup=60
+counts="10 25 50 100" discovery=simple steps=200 seconds=20 domain=170 startup=60 sets=()
 while [ $# -gt 0 ]; do
   case $1 in
     --counts) counts=$2; shift 2 ;;
@@ -21,7 +22,8 @@ while [ $# -gt 0 ]; do
     --seconds) seconds=$2; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
     --startup-timeout) startup=$2; shift 2 ;;
-    -h | --help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
+    -h | --help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "scale_bench.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -32,7 +34,7 @@ done
 if [ -z "${ERC_ISOLATED:-}" ] && unshare -n true 2> /dev/null; then
   export ERC_ISOLATED=1
   exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" --counts "$counts" --discovery "$discovery" \
-    --steps "$steps" --seconds "$seconds" --domain "$domain" --startup-timeout "$startup"
+    --steps "$steps" --seconds "$seconds" --domain "$domain" --startup-timeout "$startup" ${sets[@]+"${sets[@]}"}
 fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -67,7 +69,7 @@ run() {
   local start end
   start=$(date +%s.%N)
   /usr/bin/time -f "%U %S" -o "$work/time" "$build/tools/erc-launch" "$top/deploy/scenarios/open-$n.yaml" \
-    --domain "$domain" --discovery "$discovery" --set "run.startup_timeout_s=$startup" "${args[@]}" \
+    --domain "$domain" --discovery "$discovery" --set "run.startup_timeout_s=$startup" "${args[@]}" ${sets[@]+"${sets[@]}"} \
     --summary "$work/summary.json" --quiet > "$work/out-$mode-$n" 2>&1 || true
   end=$(date +%s.%N)
   kill $sampler 2> /dev/null || true
@@ -75,7 +77,7 @@ run() {
   echo "$(awk -v a="$end" -v b="$start" 'BEGIN {print a - b}') $(awk 'END {print $1 + $2}' "$work/time")"
 }
 
-echo "open-field swarms as real processes, $discovery discovery, $cores cores; lockstep $steps steps, realtime 10 Hz for $seconds s"
+echo "open-field swarms as real processes, $discovery discovery, $cores cores; lockstep $steps steps, realtime 10 Hz for $seconds s${sets[*]+; ${sets[*]}}"
 printf '%-6s %-9s %-22s %10s %9s %8s %9s %12s %7s %9s %10s\n' robots mode outcome startup_s steps steps/s x_real launch_exit_s cpu_% pss_MB on_time_%
 for n in $counts; do
   for mode in lockstep realtime; do

@@ -185,7 +185,8 @@ static int run(int argc, char** argv) {
         [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {
           std::lock_guard<std::mutex> lock(mutex);
           incarnations[static_cast<int>(m.robot_id())] = m.header().incarnation();
-        });
+        },
+        participant.any_partition_subscriber());
     erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType> control(
         participant, erc::dds::kFaultControlTopic, "lockstep_reader",
         [&](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo&) {

@@ -318,7 +318,8 @@ static int run(int argc, char** argv) {
             const erc::monitor::StateSample s = to_monitor(state);
             std::lock_guard<std::mutex> lock(mutex);
             model.on_state(s, now_s());
-          });
+          },
+          participant->any_partition_subscriber());  // every robot's, in whatever partition
       status = std::make_unique<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>>(
           *participant, erc::dds::kWorldStatusTopic, "monitor_reader",
           [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& info) {

@@ -102,7 +102,8 @@ int listen(int domain, const std::string& profiles, const erc::ids::Place& place
   using OdometryReader = erc::dds::Reader<erc::msg::Odometry, erc::msg::OdometryPubSubType>;
   using StateWriter = erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType>;
   using CommandWriter = erc::dds::Writer<erc::msg::Command, erc::msg::CommandPubSubType>;
-  auto states = endpoint([&] { return std::make_unique<StateReader>(participant, erc::dds::kStateTopic, "monitor_reader", count); });
+  auto states = endpoint([&] { return std::make_unique<StateReader>(participant, erc::dds::kStateTopic, "monitor_reader", count,
+                                                              participant.any_partition_subscriber()); });
   auto commands = endpoint([&] { return std::make_unique<CommandReader>(participant, erc::dds::kCommandTopic, "monitor_reader", count); });
   auto status = endpoint([&] { return std::make_unique<StatusReader>(participant, erc::dds::kWorldStatusTopic, "monitor_reader", count); });
   std::vector<std::unique_ptr<OdometryReader>> odometry;
@@ -231,7 +232,8 @@ int main(int argc, char** argv) {
           std::lock_guard<std::mutex> lock(mutex);
           sight.states[s.robot_id] = {s.header.incarnation, s.header.seq, s.header.step, s.header.stamp_ns,
                                       s.body.position, s.body.velocity};
-        });
+        },
+        participant.any_partition_subscriber());
     erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(
         participant, erc::dds::kWorldStatusTopic, "monitor_reader", [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& i) {
           if (!erc::dds::sender_of(i).is_world()) return;
@@ -330,7 +332,7 @@ int main(int argc, char** argv) {
           break;
         }
         case erc::rogue::Topic::kOdometry: {
-          erc::msg::Odometry m = erc::dds::to_wire(erc::dds::OdometryMessage{a.robot_id, header, {a.position, a.velocity}});
+          erc::msg::Odometry m = erc::dds::to_wire(erc::dds::OdometryMessage{a.robot_id, header, {a.position, a.velocity}, {}, {}});
           written = odometry_writers.at(a.robot_id)->write(m);
           ++odometry_sent[a.robot_id];
           break;

@@ -33,8 +33,9 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
   std::vector<int> decision_order;  // robot indices
   for (int id : schedule.decision_order()) decision_order.push_back(scenario.index_of(id));
 
-  // What each robot hears of the others: every state its peers publish passes the network fault
-  // model of its link into the robot's inbox, as in a lockstep agent (agent/agent_node.cpp).
+  // What each robot hears of the others: every state its peers in communication range publish
+  // passes the network fault model of its link into the robot's inbox, as in a lockstep agent
+  // (agent/agent_node.cpp).
   const std::vector<int> ids = scenario.robot_ids();
   std::vector<agent::PeerInbox> inboxes;
   std::vector<agent::PeerTable> heard;
@@ -70,7 +71,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
     for (int i : decision_order) {
       const int self = ids[i];
       for (int j : decision_order) {
-        if (j == i || !running(j)) continue;
+        if (j == i || !running(j) || !world.in_comm_range(j, i)) continue;  // the radio, as the world's odometry says
         const std::int64_t seen_step = schedule.peer_step_seen(self, ids[j], k);
         const BodyState& seen = seen_step == k ? world.body(j) : predicted[j];
         agent::PeerSample sample = agent::state_sample(ids[j], seen_step, seen);

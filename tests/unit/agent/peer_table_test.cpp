@@ -153,5 +153,36 @@ TEST(PeerTable, DeliveryCountsThePeersNotSkippedAndThoseWithTheStep) {
   EXPECT_EQ(d.delivered, 2);
 }
 
+TEST(PeerTable, OnlyAudiblePeersAreAwaitedCountedAndNeededForTheStart) {
+  PeerTable t(0, {0, 1, 2, 3});
+  EXPECT_EQ(t.audible_ids(), (std::vector<int>{1, 2, 3}));  // every peer until the radio says
+  t.set_audible({3, 1, 7, 0, 1});  // unknown ids and self left out, sorted, once each
+  EXPECT_EQ(t.audible_ids(), (std::vector<int>{1, 3}));
+  EXPECT_TRUE(t.audible(3));
+  EXPECT_FALSE(t.audible(2));
+  auto at_step = [](int id, std::uint64_t seq, std::int64_t step) {
+    PeerSample s = sample(id, 1, seq, 0);
+    s.step = step;
+    return s;
+  };
+  t.update(at_step(1, 1, 4), 0.0);
+  EXPECT_FALSE(t.heard_from_all());  // peer 3 not yet
+  t.update(at_step(2, 1, 4), 0.0);   // out of range: stored, but it does not count
+  EXPECT_FALSE(t.heard_from_all());
+  t.update(at_step(3, 1, 3), 0.0);
+  EXPECT_TRUE(t.heard_from_all());  // peer 2 not needed
+  EXPECT_TRUE(t.awaits_state_of(4, 5));  // peer 3 is one behind
+  t.set_audible({1, 2});
+  EXPECT_FALSE(t.awaits_state_of(4, 5));  // peer 2 has step 4, peer 3 no longer in range
+  const PeerTable::Delivery d = t.delivery_of(4, {});
+  EXPECT_EQ(d.peers, 2);
+  EXPECT_EQ(d.delivered, 2);
+  t.set_audible({});
+  EXPECT_TRUE(t.heard_from_all());  // nobody in range: nobody to wait for
+  EXPECT_EQ(t.delivery_of(4, {}).peers, 0);
+  // What was heard stays known (the controller's view is known_peers, not the radio's).
+  EXPECT_EQ(t.known_peers(4, 0.1, 10.0).size(), 3u);
+}
+
 }  // namespace
 }  // namespace erc::agent

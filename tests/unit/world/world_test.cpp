@@ -83,6 +83,23 @@ TEST(World, ScanReturnsTheNearestPointOfEveryRobotBodyInRangeNearestFirst) {
   EXPECT_NEAR((s1.robot_points[1] - (Vec3(1, 0, 0) + 0.25 * toward_1)).norm(), 0.0, 1e-15);
 }
 
+TEST(World, TheRadioReachesTheRobotsWithinTheCommunicationRange) {
+  const World w(crowd("sensing: {range_m: 3.0, comm_range_m: 3.25}\n"));
+  EXPECT_EQ(w.heard_by(0), (std::vector<int>{1, 2, 3}));  // robot 3 at 3.25 m: in; robot 4 at 3.5 m: out
+  EXPECT_TRUE(w.in_comm_range(3, 0));
+  EXPECT_TRUE(w.in_comm_range(0, 3));
+  EXPECT_FALSE(w.in_comm_range(4, 0));
+  EXPECT_TRUE(w.heard_by(4).empty());  // 3.5 m and more from every robot
+  EXPECT_EQ(w.heard_by(2), (std::vector<int>{0, 1, 3}));  // robot 1 at 2.24 m, robot 3 at 2.25 m
+  EXPECT_EQ(w.robots_within(0, 3.4), (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(w.robots_within(0, 3.5), (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_TRUE(w.robots_within(0, 0.5).empty());
+  // Without a range every robot hears every other.
+  const World all(crowd());
+  EXPECT_EQ(all.heard_by(0), (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_TRUE(all.in_comm_range(4, 0));
+}
+
 TEST(World, ScanWithoutDetectRobotsHasNoRobotPoints) {
   const World w(crowd());
   for (int i = 0; i < w.robot_count(); ++i) EXPECT_TRUE(w.scan(i).robot_points.empty()) << i;

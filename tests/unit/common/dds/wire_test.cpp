@@ -73,9 +73,11 @@ TEST(Wire, ModeCodes) {
 }
 
 TEST(Wire, OdometryRoundTripAndFiniteCheck) {
-  const OdometryMessage in{2, kHeader, BodyState{Vec3(5, 6, 7), Vec3(-1, -2, -3)}};
+  const OdometryMessage in{2, kHeader, BodyState{Vec3(5, 6, 7), Vec3(-1, -2, -3)}, {0, 3, 17}, {4}};
   const OdometryMessage out = from_wire(to_wire(in));
   EXPECT_EQ(out.robot_id, 2);
+  EXPECT_EQ(out.in_range, (std::vector<int>{0, 3, 17}));
+  EXPECT_EQ(out.nearby, (std::vector<int>{4}));
   expect_header(out.header);
   EXPECT_EQ(out.body.position, in.body.position);
   EXPECT_EQ(out.body.velocity, in.body.velocity);
