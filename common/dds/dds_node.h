@@ -110,7 +110,6 @@ class Participant {
   // once; in a secure swarm the default one (its permissions grant the default partition only,
   // and its agents keep their states there).
   fdds::Subscriber* any_partition_subscriber();
-  bool secure() const { return secure_; }
   fdds::DomainParticipant* get() const { return participant_; }
   // Whether this participant wrote a received sample (its own come back to its readers).
   bool wrote(const fdds::SampleInfo& info) const {
