@@ -34,7 +34,7 @@ erc_integration_test(reproduce_published)
 erc_integration_test(determinism)
 erc_integration_test(realtime)
 erc_integration_test(agent_loss)
-# Realtime at time scale 4, and it asserts that only the killed robot brakes: a command is late
+# Realtime at time scale 2, and it asserts that only the killed robot brakes: a command is late
 # only when the cores are busy elsewhere (in parallel with lockstep tests, robot 0 braked).
 set_tests_properties(integration.agent_loss PROPERTIES RUN_SERIAL TRUE)
 erc_integration_test(loopback_only)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# kill -9 of one agent mid-run (realtime, time scale 4): its robot brakes, and after
+# kill -9 of one agent mid-run (realtime, time scale 2): its robot brakes, and after
 # run.agent_timeout_s (1 s here) without a command it is lost and stays where it stopped; the run
 # goes on and ends on the other robots alone (success once they are past the goal, exit 0), with
 # robot 2 reported lost and not back, its recorded rows braking from the loss on; nothing is left
@@ -8,11 +8,18 @@ source "$(dirname "$0")/lib.sh"
 isolate "$@"
 goal=-4
 before=$(cpu_ticks)
-"$LAUNCH" "$SCEN/safe-pentagon.yaml" --clock realtime --time-scale 4 --set run.agent_timeout_s=1 \
-  --set goal.x=$goal --domain "$ERC_DOMAIN" --record "$WORK/rec" --quiet > "$WORK/out" 2>&1 &
+# Only the lost robot may brake, so the others' watchdogs hold a late command up to
+# run.command_timeout_s (0.25 simulated s, 125 ms here) instead of braking once it is a step old
+# (the scenario's choice): the hypervisor of a shared machine may stop this one for tens of ms
+# (27 % steal once: robot 0 braked a step, its command two ticks old), which is not what this
+# test is about (integration.realtime is).
+"$LAUNCH" "$SCEN/safe-pentagon.yaml" --clock realtime --time-scale 2 --set run.agent_timeout_s=1 --set run.stale_command=hold \
+  --set goal.x=$goal --domain "$ERC_DOMAIN" --record "$WORK/rec" > "$WORK/out" 2>&1 &
 launcher=$!
-# Wait until robot 2's agent runs and the swarm has moved for a few simulated seconds.
-for _ in $(seq 100); do pgrep -f "erc-agent .* --id 2 --domain $ERC_DOMAIN( |\$)" > /dev/null && break; sleep 0.1; done
+# Once the run is under way (the world's first progress line), a few simulated seconds more: a
+# kill before the agent is matched is a start-up failure instead.
+for _ in $(seq 300); do grep -q "erc-world: step 1/" "$WORK/out" && break; sleep 0.05; done
+grep -q "erc-world: step 1/" "$WORK/out" || { cat "$WORK/out"; fail "the run did not start"; }
 sleep 1
 victim=$(pgrep -f "erc-agent .* --id 2 --domain $ERC_DOMAIN( |\$)") || fail "agent 2 not running"
 kill -9 "$victim"

@@ -10,14 +10,17 @@ isolate "$@"
 agent=
 trap 'if [ -n "$agent" ]; then kill "$agent" 2> /dev/null || true; fi; rm -rf "$WORK"' EXIT
 "$LAUNCH" "$SCEN/safe-pentagon.yaml" --pace 8 --set run.agent_timeout_s=1 --domain "$ERC_DOMAIN" \
-  --record "$WORK/rec" --quiet > "$WORK/out" 2>&1 &
+  --record "$WORK/rec" > "$WORK/out" 2>&1 &
 launcher=$!
-for _ in $(seq 100); do pgrep -f "erc-agent .* --id 2 --domain $ERC_DOMAIN( |\$)" > /dev/null && break; sleep 0.1; done
-sleep 0.5
+# Once the run is under way (the world's first progress line; a kill before the agent is matched
+# is a start-up failure instead, as it was once on a loaded machine), a few simulated seconds more.
+for _ in $(seq 300); do grep -q "erc-world: step 1/" "$WORK/out" && break; sleep 0.05; done
+grep -q "erc-world: step 1/" "$WORK/out" || { cat "$WORK/out"; fail "the run did not start"; }
+sleep 0.3
 line=$(pgrep -af "erc-agent .* --id 2 --domain $ERC_DOMAIN( |\$)") || fail "agent 2 not running"
 kill -9 "${line%% *}"
 for _ in $(seq 100); do grep -q "robot 2 lost at" "$WORK/out" && break; sleep 0.05; done
-grep -q "robot 2 lost at" "$WORK/out" || fail "the world did not declare robot 2 lost"
+grep -q "robot 2 lost at" "$WORK/out" || { cat "$WORK/out"; fail "the world did not declare robot 2 lost"; }
 sleep 0.5
 # The launcher's own command line for that agent, run again, on a clock 10 s behind the
 # others': its peers must take the new incarnation by its steps, not by its stamps.
