@@ -1,30 +1,62 @@
 #!/usr/bin/env bash
-# Starts the 5-robot realtime swarm N times in a row and counts the start-ups that fail (a world
-# or agent that never hears the others: outcome agent_lost "(start-up)", or no summary at all).
-# Each run is cut short after a second of simulated time: only the start matters. Also counts
-# the runs in which a process crashed (killed by a signal it did not ask for, or a failed
-# assertion, as Debian's Fast DDS keeps its asserts). Runs inside a private network namespace
-# with only loopback when the machine allows.
-# Usage: tools/bench/startup_stress.sh [RUNS=200] [SCENARIO] [DOMAIN=150]   (build first)
+# Starts a swarm N times in a row and counts the start-ups that fail (a world or agent that
+# never hears the others: outcome agent_lost "(start-up)", or no summary at all). Each run is cut
+# short after a second of simulated time: only the start matters. Also counts the runs in which
+# a process crashed (killed by a signal it did not ask for, or a failed assertion, as Debian's
+# Fast DDS keeps its asserts), and the datagrams the kernel dropped because a receiving socket's
+# buffer was full (UDP RcvbufErrors of the run's own network namespace). Runs inside a private
+# network namespace with only loopback when the machine allows (the drops are counted only then).
+# Usage: tools/bench/startup_stress.sh [RUNS=200] [SCENARIO=safe-pentagon] [DOMAIN=150]
+#          [--clock realtime|lockstep] [--discovery simple|server] [--startup-timeout S]
+#          [--dds-profiles FILE] [--set KEY=VALUE ...]   (build first; realtime runs at time scale 4)
+# e.g. tools/bench/startup_stress.sh 20 deploy/scenarios/open-100.yaml --clock lockstep \
+#        --discovery server --startup-timeout 60 --set sensing.comm_range_m=3
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
-runs=${1:-200}
-scenario=${2:-$top/deploy/scenarios/safe-pentagon.yaml}
-domain=${3:-150}
+all_args=("$@")
+positional=() clock=realtime discovery=simple startup_timeout="" profiles="" sets=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    --clock) clock=$2; shift 2 ;;
+    --discovery) discovery=$2; shift 2 ;;
+    --startup-timeout) startup_timeout=$2; shift 2 ;;
+    --dds-profiles) profiles=$2; shift 2 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
+    -h | --help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) echo "startup_stress.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
+    *) positional+=("$1"); shift ;;
+  esac
+done
+runs=${positional[0]:-200}
+scenario=${positional[1]:-$top/deploy/scenarios/safe-pentagon.yaml}
+domain=${positional[2]:-150}
+case $clock in realtime | lockstep) ;; *) echo "startup_stress.sh: --clock: expected realtime or lockstep, found $clock" >&2; exit 2 ;; esac
+case $discovery in simple | server) ;; *) echo "startup_stress.sh: --discovery: expected simple or server, found $discovery" >&2; exit 2 ;; esac
+[ -f "$scenario" ] || { echo "startup_stress.sh: $scenario: no such scenario" >&2; exit 2; }
+[ -z "$profiles" ] || [ -f "$profiles" ] || { echo "startup_stress.sh: --dds-profiles: $profiles: no such file" >&2; exit 2; }
 if [ -z "${ERC_ISOLATED:-}" ] && unshare -n true 2> /dev/null; then
-  export ERC_ISOLATED=1
-  exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" "$@"
+  export ERC_ISOLATED=1 ERC_STRESS_OWN_NETNS=1
+  exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" ${all_args[@]+"${all_args[@]}"}
 fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+args=(--set time.limit_s=1 --domain "$domain" --discovery "$discovery")
+[ "$clock" = realtime ] && args+=(--clock realtime --time-scale 4)
+[ -n "$startup_timeout" ] && args+=(--set "run.startup_timeout_s=$startup_timeout")
+[ -n "$profiles" ] && args+=(--dds-profiles "$profiles")
+# The kernel's count of datagrams dropped at a full receive buffer, in this namespace.
+rcvbuf_drops() { awk '/^Udp: [0-9]/ { print $6 }' /proc/net/snmp; }
 failed=0
 crashed=0
-slowest=0
+dropped_runs=0
+: > "$work/times"
 for i in $(seq 1 "$runs"); do
   rm -f "$work/summary.json"
-  "$build/tools/erc-launch" "$scenario" --clock realtime --time-scale 4 --set time.limit_s=1 \
-    --domain "$domain" --summary "$work/summary.json" --quiet > "$work/out" 2>&1 || true
+  drops_before=$(rcvbuf_drops)
+  "$build/tools/erc-launch" "$scenario" "${args[@]}" ${sets[@]+"${sets[@]}"} \
+    --summary "$work/summary.json" --quiet > "$work/out" 2>&1 || true
+  drops=$(($(rcvbuf_drops) - drops_before))
   verdict=$(python3 - "$work/summary.json" <<'PYEOF'
 import json, sys
 try:
@@ -42,15 +74,29 @@ PYEOF
     echo "run $i: a process crashed:"
     grep "killed by signal\|Assertion\|Aborted" "$work/out" | sed 's/^/    /' | head -5
   fi
+  [ "$drops" -gt 0 ] && dropped_runs=$((dropped_runs + 1))
   if [ "$1" = fail ]; then
     failed=$((failed + 1))
     echo "run $i: start-up failed: ${verdict#fail }"
     sed 's/^/    /' "$work/out" | tail -20
   else
-    slowest=$(python3 -c "print(max($slowest, $2))")
+    echo "$2 $drops" >> "$work/times"
   fi
   printf '\r%d/%d runs, %d failed' "$i" "$runs" "$failed" >&2
 done
 echo >&2
-echo "$runs realtime start-ups of $(basename "$scenario"): $failed failed, $crashed with a crashed process; slowest start-up $slowest s"
+times=$(python3 - "$work/times" <<'PYEOF'
+import statistics, sys
+rows = [line.split() for line in open(sys.argv[1]) if line.strip()]
+if not rows:
+    print("no start-up succeeded")
+    sys.exit()
+t = sorted(float(r[0]) for r in rows)
+d = sorted(int(r[1]) for r in rows)
+print(f"start-up median {statistics.median(t):.3f} s, fastest {t[0]:.3f} s, slowest {t[-1]:.3f} s; "
+      f"datagrams dropped at full receive buffers per run: median {statistics.median(d):.0f}, most {d[-1]}")
+PYEOF
+)
+[ -n "${ERC_STRESS_OWN_NETNS:-}" ] || times="$times (drops counted for the whole host: no namespace of its own)"
+echo "$runs $clock start-ups of $(basename "$scenario") ($discovery discovery): $failed failed, $crashed with a crashed process, $dropped_runs with dropped datagrams; $times"
 [ "$failed" -eq 0 ] && [ "$crashed" -eq 0 ]
