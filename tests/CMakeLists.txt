@@ -84,3 +84,6 @@ erc_integration_test(secure)
 # A disk that fills up while recording: a 48 KB tmpfs in a mount namespace (needs root).
 erc_integration_test(full_disk)
 set_tests_properties(integration.full_disk PROPERTIES SKIP_RETURN_CODE 77)
+# The realtime world stopped three times mid-run (SIGSTOP): realtime, time scale 2, serial.
+erc_integration_test(world_stall)
+set_tests_properties(integration.world_stall PROPERTIES RUN_SERIAL TRUE)

@@ -23,6 +23,7 @@
 #include "common/lockstep.h"
 #include "common/wake_condition.h"
 #include "idl/erc_msgsPubSubTypes.h"
+#include "world/realtime_cadence.h"
 #include "world/world.h"
 
 namespace erc::world {
@@ -521,7 +522,7 @@ class WorldNode {
       return;
     }
     started_ = Clock::now();
-    auto next = Clock::now();
+    RealtimeCadence cadence(started_, std::chrono::duration_cast<Clock::duration>(period));
     while (world_.outcome() == Outcome::kRunning) {
       if (stop) {
         world_.finish(Outcome::kInterrupted, "stopped by a signal");
@@ -564,14 +565,14 @@ class WorldNode {
       publish_sensors();
       maybe_publish_status();
       progress();
-      next += std::chrono::duration_cast<Clock::duration>(period);
-      if (Clock::now() > next + std::chrono::duration_cast<Clock::duration>(period)) ++ticks_overrun_;
-      std::this_thread::sleep_until(next);
+      std::this_thread::sleep_until(cadence.next_due(Clock::now()));
     }
     progress(true);
-    if (!options_.quiet || commands_late_ > 0 || robots_braked_ > 0) {
-      spdlog::info("realtime: {} of {} commands were not for the current step; {} ticks overran; {} robot steps braked",
-                   commands_late_, commands_applied_, ticks_overrun_, robots_braked_);
+    if (!options_.quiet || commands_late_ > 0 || robots_braked_ > 0 || cadence.stalls() > 0) {
+      spdlog::info("realtime: {} of {} commands were not for the current step; {} robot steps braked; "
+                   "the world stalled {} times (simulated time {:.3f} s of wall time behind)",
+                   commands_late_, commands_applied_, robots_braked_, cadence.stalls(),
+                   std::chrono::duration<double>(cadence.behind()).count());
     }
   }
 
@@ -625,7 +626,7 @@ class WorldNode {
   Clock::time_point started_{};
   Clock::time_point last_status_{};
   std::size_t collisions_published_ = 0;  // every agent's first command in
-  long commands_applied_ = 0, commands_late_ = 0, ticks_overrun_ = 0, robots_braked_ = 0;  // realtime statistics
+  long commands_applied_ = 0, commands_late_ = 0, robots_braked_ = 0;  // realtime statistics
   // Readers last: their callbacks use everything above.
   dds::Reader<Command, CommandPubSubType> commands_{
       participant_, dds::kCommandTopic, reader_profile(),

@@ -18,18 +18,11 @@ before=$(cpu_ticks)
 launcher=$!
 # Once the run is under way (the world's first progress line), a few simulated seconds more: a
 # kill before the agent is matched is a start-up failure instead.
-for _ in $(seq 300); do grep -q "erc-world: step 1/" "$WORK/out" && break; sleep 0.05; done
-grep -q "erc-world: step 1/" "$WORK/out" || { cat "$WORK/out"; fail "the run did not start"; }
+wait_for_run_start
 sleep 1
 victim=$(pgrep -f "erc-agent .* --id 2 --domain $ERC_DOMAIN( |\$)") || fail "agent 2 not running"
 kill -9 "$victim"
-set +e
-wait $launcher
-rc=$?
-set -e
-cat "$WORK/out"
-echo "CPU steal during the run $(steal_percent "$before" "$(cpu_ticks)") %"
-[ $rc -eq 0 ] || fail "exit code $rc, expected 0"
+finish_run $launcher "$before"
 [ "$(json "$WORK/rec/summary.json" outcome)" = success ] || fail "outcome $(json "$WORK/rec/summary.json" outcome)"
 [ "$(json "$WORK/rec/summary.json" lost_robots)" = "[2]" ] || fail "lost robots $(json "$WORK/rec/summary.json" lost_robots)"
 grep -q "robot 2 lost at" "$WORK/out" || fail "the world did not say robot 2 was lost"

@@ -14,8 +14,7 @@ trap 'if [ -n "$agent" ]; then kill "$agent" 2> /dev/null || true; fi; rm -rf "$
 launcher=$!
 # Once the run is under way (the world's first progress line; a kill before the agent is matched
 # is a start-up failure instead, as it was once on a loaded machine), a few simulated seconds more.
-for _ in $(seq 300); do grep -q "erc-world: step 1/" "$WORK/out" && break; sleep 0.05; done
-grep -q "erc-world: step 1/" "$WORK/out" || { cat "$WORK/out"; fail "the run did not start"; }
+wait_for_run_start
 sleep 0.3
 line=$(pgrep -af "erc-agent .* --id 2 --domain $ERC_DOMAIN( |\$)") || fail "agent 2 not running"
 kill -9 "${line%% *}"

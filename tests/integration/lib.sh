@@ -48,3 +48,22 @@ status_of() {
   cat "$out" >&2
   echo $rc
 }
+
+# Waits until the world of the launcher writing $WORK/out has begun its run (its first progress
+# line, so not with --quiet): a process killed or stopped before the world matched it makes a
+# failed start, not a fault of the run.
+wait_for_run_start() {
+  for _ in $(seq 300); do grep -q "erc-world: step 1/" "$WORK/out" && return 0; sleep 0.05; done
+  cat "$WORK/out"
+  fail "the run did not start"
+}
+
+# finish_run LAUNCHER_PID CPU_TICKS_BEFORE: waits for the launcher, shows its output and the CPU
+# steal meanwhile, and fails unless it exited 0.
+finish_run() {
+  local rc=0
+  wait "$1" || rc=$?
+  cat "$WORK/out"
+  echo "CPU steal during the run $(steal_percent "$2" "$(cpu_ticks)") %"
+  [ $rc -eq 0 ] || fail "exit code $rc, expected 0"
+}
