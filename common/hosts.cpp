@@ -300,6 +300,25 @@ std::vector<std::string> command_on(const Host& host, const std::vector<std::str
   return argv;
 }
 
+std::vector<std::string> supervised_command_on(const Host& host, const std::vector<std::string>& argv) {
+  if (host.run.kind != HostAccess::Kind::kSsh) return command_on(host, argv);
+  // sh -c SCRIPT NAME ARGV...: a reader of the connection's input in the background (builtins
+  // only, so that killing it leaves nothing behind), then the program in the shell's place (its
+  // pid, its exit code, SIGINT as on entry: an asynchronous command of a shell would ignore it).
+  // The reader signals its parent only while it is that parent's child; a SIGINT before the
+  // program has started ends the shell with 130.
+  static const std::string script =
+      "trap 'exit 130' INT; exec 3<&0 < /dev/null; "
+      "{ while read -r _; do :; done; "
+      "alive() { read -r _ _ _ parent _ < /proc/self/stat && [ \"$parent\" = $$ ]; }; "
+      "alive && kill -INT $$; i=0; "
+      "while alive && [ $i -lt 50 ]; do sleep 0.1; i=$((i + 1)); done; alive && kill -KILL $$; "
+      "} <&3 > /dev/null 2>&1 3<&- & exec \"$@\" 3<&-";
+  std::vector<std::string> wrapped = {"sh", "-c", script, "erc-remote"};
+  wrapped.insert(wrapped.end(), argv.begin(), argv.end());
+  return command_on(host, wrapped);
+}
+
 std::vector<std::string> cut_off_command(const Host& host, double loss) {
   check_can_cut(host);
   if (!(loss > 0.0 && loss <= 1.0)) {

@@ -81,6 +81,15 @@ ids::Place tool_place(const HostsFile& hosts, int host, int slot);
 // through ssh (batch mode, every word quoted for the remote shell).
 std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv);
 
+// The same for a process the launcher supervises until it ends (the world, an agent, a server,
+// a tool). ssh forwards no signal: a remote program outlives the connection, and a Ctrl-C to
+// the local ssh ends only ssh. So on an ssh host the program runs under a small shell that
+// waits for the end of its standard input: give the local ssh a pipe as input, with SIGINT
+// ignored (ssh then leaves it alone), and close the pipe to interrupt the program: it gets
+// SIGINT, and SIGKILL if still there 5 s later, also when the connection or this process dies.
+// ssh then ends with the program's exit code. Local and network namespace hosts: command_on.
+std::vector<std::string> supervised_command_on(const Host& host, const std::vector<std::string>& argv);
+
 // Cutting a host off the others: nftables rules in the host's own network namespace that drop
 // every packet in and out but on loopback (its processes still talk among themselves), or with
 // `loss` < 1 that share of them, each packet on its own (nftables' numgen random, in steps of

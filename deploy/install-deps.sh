@@ -13,6 +13,7 @@ packages=(
   tmux iproute2 procps systemd nftables tcpdump
   clang libclang-rt-14-dev
   openssl libssl-dev
+  openssh-client dropbear-bin
 )
 
 missing=()

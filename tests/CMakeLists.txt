@@ -87,3 +87,6 @@ set_tests_properties(integration.full_disk PROPERTIES SKIP_RETURN_CODE 77)
 # The realtime world stopped three times mid-run (SIGSTOP): realtime, time scale 2, serial.
 erc_integration_test(world_stall)
 set_tests_properties(integration.world_stall PROPERTIES RUN_SERIAL TRUE)
+# One host reached through a real ssh server (dropbear in its namespace): needs root.
+erc_integration_test(ssh_host)
+set_tests_properties(integration.ssh_host PROPERTIES SKIP_RETURN_CODE 77)

@@ -40,13 +40,16 @@ volatile sig_atomic_t g_signal = 0;
 void on_signal(int sig) { g_signal = sig; }
 
 // Starts `argv` in process group `pgid` (0: a new group led by the child; -1: ours, for a child
-// that needs the terminal). With `out`/`err`, its output goes to those files. Returns its pid.
+// that needs the terminal). With `out`/`err`, its output goes to those files. With `input` (an
+// ssh child, erc::supervised_command_on), its input is the read end of that pipe and it ignores
+// SIGINT. Returns its pid.
 pid_t spawn(const std::vector<std::string>& argv, pid_t pgid, const std::string& out = "",
-            const std::string& err = "") {
+            const std::string& err = "", const int* input = nullptr) {
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     if (pgid >= 0) setpgid(0, pgid);
+    if (input != nullptr) dup2(input[0], STDIN_FILENO);  // both ends close on exec; 0 stays
     auto redirect = [](const std::string& path, int fd) {
       if (path.empty()) return;
       const int f = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
@@ -54,7 +57,7 @@ pid_t spawn(const std::vector<std::string>& argv, pid_t pgid, const std::string&
     };
     redirect(out, STDOUT_FILENO);
     redirect(err, STDERR_FILENO);
-    signal(SIGINT, SIG_DFL);
+    signal(SIGINT, input != nullptr ? SIG_IGN : SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -350,6 +353,28 @@ int main(int argc, char** argv) {
   auto on_host = [&](int h, std::vector<std::string> argv) {
     return hosts ? erc::command_on(hosts->hosts[static_cast<std::size_t>(h)], argv) : argv;
   };
+  // A process of the swarm on host h, supervised until it ends. An ssh child's input is a pipe
+  // whose write end only this launcher holds: closing it (or this launcher's death) interrupts
+  // the remote program, which a signal to the local ssh cannot.
+  std::map<pid_t, int> remote_inputs;  // ssh child -> the write end of its input
+  auto start_on_host = [&](int h, const std::vector<std::string>& argv, pid_t pgid, const std::string& out,
+                           const std::string& err) {
+    if (!hosts || hosts->hosts[static_cast<std::size_t>(h)].run.kind != erc::HostAccess::Kind::kSsh) {
+      return spawn(on_host(h, argv), pgid, out, err);
+    }
+    int input[2];
+    if (pipe2(input, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    const pid_t pid = spawn(erc::supervised_command_on(hosts->hosts[static_cast<std::size_t>(h)], argv), pgid, out, err, input);
+    close(input[0]);
+    remote_inputs[pid] = input[1];
+    return pid;
+  };
+  auto interrupt_remote = [&](pid_t pid) {
+    const auto it = remote_inputs.find(pid);
+    if (it == remote_inputs.end()) return;
+    close(it->second);
+    remote_inputs.erase(it);
+  };
   // The temporary directory, here and on every ssh host that got a copy.
   auto remove_tmp = [&] {
     std::filesystem::remove_all(tmp_dir);
@@ -414,11 +439,11 @@ int main(int argc, char** argv) {
       std::vector<std::string> s = {discovery_bin, "--domain", std::to_string(domain), "--index", std::to_string(i)};
       if (!profiles.empty()) s.insert(s.end(), {"--dds-profiles", profiles});
       if (hosts) s.insert(s.end(), {"--hosts", hosts_copy});
-      const pid_t pid = spawn(on_host(hosts ? erc::server_host(*hosts, i) : 0, s), 0, agents_err, agents_err);
+      const pid_t pid = start_on_host(hosts ? erc::server_host(*hosts, i) : 0, s, 0, agents_err, agents_err);
       server_pids.insert(pid);
       children[pid] = "erc-discovery " + std::to_string(i);
     }
-    world_pid = spawn(on_host(placement.world_host, world_args), 0, world_out, world_err);
+    world_pid = start_on_host(placement.world_host, world_args, 0, world_out, world_err);
     group = world_pid;
     children[world_pid] = "erc-world";
     for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
@@ -426,7 +451,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> a = {agent_bin, resolved, "--id", std::to_string(id)};
       a.insert(a.end(), common.begin(), common.end());
       const int host = hosts ? placement.robot_host[i] : 0;
-      children[spawn(on_host(host, a), group, agents_err, agents_err)] = "erc-agent " + std::to_string(id);
+      children[start_on_host(host, a, group, agents_err, agents_err)] = "erc-agent " + std::to_string(id);
     }
     for (std::size_t k = 0; k < host_plan.steps.size(); ++k) {
       const erc::launch::HostFaultStep& step = host_plan.steps[k];
@@ -437,7 +462,7 @@ int main(int argc, char** argv) {
       if (with_servers) f.insert(f.end(), {"--discovery", "server"});
       const std::vector<std::string> command = erc::launch::host_fault_command(*hosts, step);
       f.insert(f.end(), command.begin(), command.end());
-      const pid_t pid = spawn(on_host(host_plan.acting_host, f), group, agents_err, agents_err);
+      const pid_t pid = start_on_host(host_plan.acting_host, f, group, agents_err, agents_err);
       children[pid] = "erc-fault " + command[0] + " " + command[1] + " (faults.hosts[" + std::to_string(step.fault) + "])";
       host_fault_pids[pid] = k;
     }
@@ -473,6 +498,11 @@ int main(int argc, char** argv) {
     if (g_signal != 0 && !forwarded) {
       forwarded = true;
       kill(-group, SIGINT);  // the world writes its summary and ends the run for everyone
+      std::vector<pid_t> remote;  // the servers go last, below
+      for (const auto& input : remote_inputs) {
+        if (!server_pids.count(input.first)) remote.push_back(input.first);
+      }
+      for (pid_t p : remote) interrupt_remote(p);
     }
     // The discovery servers go last, when nothing else of the swarm is left.
     if (!server_pids.empty() && !servers_stopped &&
@@ -480,6 +510,7 @@ int main(int argc, char** argv) {
       servers_stopped = true;
       for (pid_t p : server_pids) {
         if (children.count(p)) kill(-p, SIGTERM);
+        interrupt_remote(p);
       }
     }
     int status = 0;
@@ -495,6 +526,7 @@ int main(int argc, char** argv) {
     if (pid > 0) {
       const std::string name = children[pid];
       children.erase(pid);
+      interrupt_remote(pid);  // (gone: only its pipe is left)
       if (server_pids.count(pid)) {
         // A server that cannot start fails the start; one that dies later leaves its backup.
         if (!servers_stopped && !world_done && !forwarded) {

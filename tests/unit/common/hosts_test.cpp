@@ -3,6 +3,12 @@
 #include "common/hosts.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <chrono>
+
+#include "common/process_signals.h"
 
 
 namespace erc {
@@ -164,6 +170,33 @@ TEST(Hosts, CommandsOnAHost) {
   EXPECT_EQ(ssh.front(), "ssh");
   EXPECT_EQ(ssh[ssh.size() - 2], "--");
   EXPECT_EQ(ssh.back(), "exec '/opt/erc/bin/erc-agent' '--scenario' 'it'\\''s.yaml'");
+}
+
+// What the remote shell of an ssh host runs for a supervised program, run here by sh with its
+// input from a pipe that ends after 0.5 s: the end interrupts the program with SIGINT, and its
+// exit code comes back; one that ignores SIGINT is killed 5 s later.
+int remote_shell_status(const std::vector<std::string>& program) {
+  const HostsFile f = read_hosts(kThree, "h.yaml");
+  EXPECT_EQ(supervised_command_on(f.hosts[0], program), program);
+  EXPECT_EQ(supervised_command_on(f.hosts[1], program), command_on(f.hosts[1], program));
+  const std::vector<std::string> ssh = supervised_command_on(f.hosts[2], program);
+  const std::vector<std::string> plain = command_on(f.hosts[2], program);
+  EXPECT_EQ(std::vector<std::string>(ssh.begin(), ssh.end() - 1), std::vector<std::string>(plain.begin(), plain.end() - 1));
+  return run_to_end({"sh", "-c", "sleep 0.5 | " + ssh.back()}, 20.0);
+}
+
+TEST(Hosts, ASupervisedSshProgramEndsWithItsInput) {
+  const auto start = std::chrono::steady_clock::now();
+  const int status = remote_shell_status({"sh", "-c", "trap 'exit 7' INT; while :; do sleep 0.1; done"});
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 7);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(4));
+}
+
+TEST(Hosts, ASupervisedSshProgramThatIgnoresSigintIsKilled) {
+  const int status = remote_shell_status({"sh", "-c", "trap '' INT; exec sleep 30"});
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGKILL);  // (sh's code for its last command killed)
 }
 
 TEST(Hosts, CutOffCommands) {
