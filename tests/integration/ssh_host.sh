@@ -4,9 +4,9 @@
 # namespace of its own (root's home overlaid, so nothing is written to the machine's). The
 # launcher runs on host base. The lockstep recording equals the single-host one, also with the
 # world and a discovery server on the ssh host (which writes it: the hosts share this file
-# system); Ctrl-C to the launcher, with the world on base or on the ssh host, and a kill -9 of
-# the launcher each leave nothing running on the ssh host. Needs root, iproute2, dropbear and
-# ssh: skipped without them.
+# system); Ctrl-C to the launcher, with the world on base or on the ssh host, leaves nothing
+# running on the ssh host, and a kill -9 of the launcher nothing on any host. Needs root,
+# iproute2, dropbear and ssh: skipped without them.
 source "$(dirname "$0")/lib.sh"
 for tool in dropbear dropbearkey ssh ssh-keygen unshare; do
   command -v "$tool" > /dev/null || { echo "SKIP: needs $tool"; exit 77; }
@@ -83,5 +83,9 @@ echo "Ctrl-C: nothing left on the ssh host"
 interrupted "$WORK/ssh-world.yaml" INT 130
 echo "Ctrl-C with the world on the ssh host: nothing left there"
 interrupted "$WORK/ssh-hosts.yaml" KILL 137
-echo "kill -9 of the launcher: nothing left on the ssh host"
+for ns in "${hosts[0]}" "${hosts[1]}"; do
+  left=$(ip netns pids "$ns")
+  [ -z "$left" ] || fail "processes left in $ns after kill -9 of the launcher: $(ps -o pid=,args= -p $left)"
+done
+echo "kill -9 of the launcher: nothing left on any host"
 echo PASS

@@ -45,9 +45,14 @@ void on_signal(int sig) { g_signal = sig; }
 // SIGINT. Returns its pid.
 pid_t spawn(const std::vector<std::string>& argv, pid_t pgid, const std::string& out = "",
             const std::string& err = "", const int* input = nullptr) {
+  const pid_t self = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
+    // This launcher killed (kill -9): the swarm ends as on Ctrl-C (the local ssh of an ssh host,
+    // which ignores SIGINT, by SIGTERM: its program sees the connection end).
+    prctl(PR_SET_PDEATHSIG, input != nullptr ? SIGTERM : SIGINT);
+    if (getppid() != self) _exit(1);  // it died before the line above
     if (pgid >= 0) setpgid(0, pgid);
     if (input != nullptr) dup2(input[0], STDIN_FILENO);  // both ends close on exec; 0 stays
     auto redirect = [](const std::string& path, int fd) {
