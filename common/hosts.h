@@ -86,8 +86,9 @@ std::vector<std::string> command_on(const Host& host, const std::vector<std::str
 // the local ssh ends only ssh. So on an ssh host the program runs under a small shell that
 // waits for the end of its standard input: give the local ssh a pipe as input, with SIGINT
 // ignored (ssh then leaves it alone), and close the pipe to interrupt the program: it gets
-// SIGINT, and SIGKILL if still there 5 s later, also when the connection or this process dies.
-// ssh then ends with the program's exit code. Local and network namespace hosts: command_on.
+// SIGINT (each second), and SIGKILL if still there 5 s later, also when the connection or this
+// process dies. ssh then ends with the program's exit code (255 if a signal killed it). Local and
+// network namespace hosts: command_on.
 std::vector<std::string> supervised_command_on(const Host& host, const std::vector<std::string>& argv);
 
 // Cutting a host off the others: nftables rules in the host's own network namespace that drop

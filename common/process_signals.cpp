@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -62,8 +63,13 @@ void carry_out_on_self(ProcessAction action, double wall_s, const std::vector<st
       const pid_t next = fork();
       if (next < 0) throw std::runtime_error(std::string("restart: fork: ") + std::strerror(errno));
       if (next == 0) {
+        const pid_t predecessor = getppid();
         close_inherited_descriptors();
         sleep_wall(wall_s);
+        // Once its predecessor is gone, its parent is the launcher (a subreaper): the launcher's
+        // end, even by kill -9, ends this agent too, as every other process of the swarm.
+        while (getppid() == predecessor) sleep_wall(0.001);
+        prctl(PR_SET_PDEATHSIG, SIGINT);
         execv(args[0], args.data());
         _exit(127);
       }

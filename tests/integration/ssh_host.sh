@@ -24,24 +24,34 @@ home=$(getent passwd "$user" | cut -d: -f6)
 mkdir -p "$WORK/home-upper" "$WORK/home-work"
 mount -t overlay overlay -o "lowerdir=$home,upperdir=$WORK/home-upper,workdir=$WORK/home-work" "$home"
 mkdir -p -m 700 "$home/.ssh"
-ssh-keygen -q -t ed25519 -N '' -f "$home/.ssh/id_ed25519"
-cp "$home/.ssh/id_ed25519.pub" "$home/.ssh/authorized_keys"
-printf 'StrictHostKeyChecking no\nUserKnownHostsFile /dev/null\nLogLevel ERROR\n' > "$home/.ssh/config"
+ssh-keygen -q -t ed25519 -N '' -f "$WORK/id_ed25519"
+cp "$WORK/id_ed25519.pub" "$home/.ssh/authorized_keys"
+printf 'IdentityFile %s\nIdentitiesOnly yes\nStrictHostKeyChecking no\nUserKnownHostsFile /dev/null\nLogLevel ERROR\n' \
+  "$WORK/id_ed25519" > "$home/.ssh/config"
 dropbearkey -t ed25519 -f "$WORK/host_key" > /dev/null 2>&1
 ip netns exec "${hosts[2]}" dropbear -F -E -s -r "$WORK/host_key" -p 10.252.0.3:22 -P "$WORK/dropbear.pid" 2> "$WORK/dropbear.log" &
 for _ in $(seq 50); do ip netns exec "${hosts[1]}" ssh -o BatchMode=yes "$user@10.252.0.3" true 2> /dev/null && break; sleep 0.1; done
 ip netns exec "${hosts[1]}" ssh -o BatchMode=yes "$user@10.252.0.3" true || { cat "$WORK/dropbear.log"; fail "the ssh server does not answer"; }
 server=$(cat "$WORK/dropbear.pid")
-# left_on_ssh_host WHEN: nothing but the ssh server (and its sessions' own processes, while they
-# end) is left in host right's namespace.
-left_on_ssh_host() {
-  local pid left=
-  sleep 0.5
-  for pid in $(ip netns pids "${hosts[2]}"); do
-    [ "$pid" = "$server" ] || [ "$(cat "/proc/$pid/comm" 2> /dev/null)" = dropbear ] || left="$left $pid"
+# left_in NAMESPACE: its processes but the ssh server and its sessions' own.
+left_in() {
+  local pid
+  for pid in $(ip netns pids "$1"); do
+    [ "$pid" = "$server" ] || [ "$(cat "/proc/$pid/comm" 2> /dev/null)" = dropbear ] || echo "$pid"
   done
-  [ -z "$left" ] || fail "processes left on the ssh host $1: $(ps -o pid=,args= -p $left)"
 }
+# nothing_left_on WHEN NAMESPACE...: within 10 s (processes that were told to go, leaving).
+nothing_left_on() {
+  local when=$1 ns left
+  shift
+  for _ in $(seq 100); do
+    left=$(for ns in "$@"; do left_in "$ns"; done)
+    [ -z "$left" ] && return 0
+    sleep 0.1
+  done
+  fail "processes left $when: $(ps -o pid=,args= -p "$(echo $left | tr ' ' ,)")"
+}
+left_on_ssh_host() { nothing_left_on "on the ssh host $1" "${hosts[2]}"; }
 cat > "$WORK/ssh-hosts.yaml" << HOSTS
 hosts:
   - {name: base, address: 10.252.0.1, run: local}
@@ -82,10 +92,9 @@ interrupted "$WORK/ssh-hosts.yaml" INT 130
 echo "Ctrl-C: nothing left on the ssh host"
 interrupted "$WORK/ssh-world.yaml" INT 130
 echo "Ctrl-C with the world on the ssh host: nothing left there"
-interrupted "$WORK/ssh-hosts.yaml" KILL 137
-for ns in "${hosts[0]}" "${hosts[1]}"; do
-  left=$(ip netns pids "$ns")
-  [ -z "$left" ] || fail "processes left in $ns after kill -9 of the launcher: $(ps -o pid=,args= -p $left)"
+for hosts_file in ssh-hosts ssh-world; do
+  interrupted "$WORK/$hosts_file.yaml" KILL 137
+  nothing_left_on "after kill -9 of the launcher ($hosts_file.yaml)" "${hosts[@]}"
 done
-echo "kill -9 of the launcher: nothing left on any host"
+echo "kill -9 of the launcher, with the world on base or on the ssh host: nothing left on any host"
 echo PASS

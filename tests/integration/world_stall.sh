@@ -15,6 +15,7 @@ before=$(cpu_ticks)
 launcher=$!
 wait_for_run_start
 world=$(pgrep -f "erc-world .*--domain $ERC_DOMAIN( |\$)") || fail "the world is not running"
+trap 'kill -CONT "$world" 2> /dev/null || true; rm -rf "$WORK"' EXIT  # never left stopped
 for _ in 1 2 3; do
   sleep 1
   kill -STOP "$world"; sleep 0.3; kill -CONT "$world"

@@ -49,9 +49,9 @@ pid_t spawn(const std::vector<std::string>& argv, pid_t pgid, const std::string&
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
-    // This launcher killed (kill -9): the swarm ends as on Ctrl-C (the local ssh of an ssh host,
-    // which ignores SIGINT, by SIGTERM: its program sees the connection end).
-    prctl(PR_SET_PDEATHSIG, input != nullptr ? SIGTERM : SIGINT);
+    // This launcher killed (kill -9): the swarm ends as on Ctrl-C. (An ssh child needs no signal:
+    // the end of its input, whose other end only this launcher holds, interrupts its program.)
+    if (input == nullptr) prctl(PR_SET_PDEATHSIG, SIGINT);
     if (getppid() != self) _exit(1);  // it died before the line above
     if (pgid >= 0) setpgid(0, pgid);
     if (input != nullptr) dup2(input[0], STDIN_FILENO);  // both ends close on exec; 0 stays
@@ -380,6 +380,18 @@ int main(int argc, char** argv) {
     close(it->second);
     remote_inputs.erase(it);
   };
+  // A signal to the swarm's process group: its ssh children are interrupted first, through their
+  // input (the signal then ends the local ssh, not the remote program's shutdown). The servers,
+  // in groups of their own, go last.
+  std::set<pid_t> server_pids;  // stopped once everything else has left
+  auto signal_swarm = [&](pid_t group, int sig) {
+    std::vector<pid_t> remote;
+    for (const auto& input : remote_inputs) {
+      if (!server_pids.count(input.first)) remote.push_back(input.first);
+    }
+    for (pid_t p : remote) interrupt_remote(p);
+    if (group > 0) kill(-group, sig);
+  };
   // The temporary directory, here and on every ssh host that got a copy.
   auto remove_tmp = [&] {
     std::filesystem::remove_all(tmp_dir);
@@ -395,6 +407,13 @@ int main(int argc, char** argv) {
     remove_tmp();
     spdlog::error("{}", e.what());
     return 2;
+  }
+
+  // Standard input, output and error open (on /dev/null if this launcher got them closed): an ssh
+  // child's input pipe must not become descriptor 0 here, where the child's dup2 would keep its
+  // close-on-exec flag and ssh would start without input, an end that interrupts its program.
+  for (int fd = STDIN_FILENO; fd <= STDERR_FILENO; ++fd) {
+    if (fcntl(fd, F_GETFD) < 0 && errno == EBADF && open("/dev/null", O_RDWR) != fd) break;
   }
 
   // A restarted agent (a process fault) is started by a process its dying predecessor forked:
@@ -434,7 +453,6 @@ int main(int argc, char** argv) {
   pid_t group = 0;
   int world_status = -1;
   pid_t world_pid = -1, monitor_pid = -1;
-  std::set<pid_t> server_pids;  // stopped once everything else has left
   std::map<pid_t, std::size_t> host_fault_pids;  // the step of host_plan each carries out
   std::set<int> maybe_cut;  // hosts whose last step to end was a cut-off, or a heal that failed
   try {
@@ -483,8 +501,11 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     erc::log::release();
     spdlog::error("{}", e.what());
-    if (group > 0) kill(-group, SIGKILL);
-    for (pid_t pid : server_pids) kill(-pid, SIGKILL);
+    signal_swarm(group, SIGKILL);
+    for (pid_t pid : server_pids) {
+      interrupt_remote(pid);
+      kill(-pid, SIGKILL);
+    }
     while (waitpid(-1, nullptr, 0) > 0) {}
     remove_tmp();
     return 2;
@@ -502,20 +523,19 @@ int main(int argc, char** argv) {
   while (true) {
     if (g_signal != 0 && !forwarded) {
       forwarded = true;
-      kill(-group, SIGINT);  // the world writes its summary and ends the run for everyone
-      std::vector<pid_t> remote;  // the servers go last, below
-      for (const auto& input : remote_inputs) {
-        if (!server_pids.count(input.first)) remote.push_back(input.first);
-      }
-      for (pid_t p : remote) interrupt_remote(p);
+      signal_swarm(group, SIGINT);  // the world writes its summary and ends the run for everyone
     }
     // The discovery servers go last, when nothing else of the swarm is left.
     if (!server_pids.empty() && !servers_stopped &&
         std::all_of(children.begin(), children.end(), [&](const auto& c) { return server_pids.count(c.first) > 0; })) {
       servers_stopped = true;
       for (pid_t p : server_pids) {
-        if (children.count(p)) kill(-p, SIGTERM);
-        interrupt_remote(p);
+        if (!children.count(p)) continue;
+        if (remote_inputs.count(p)) {
+          interrupt_remote(p);
+        } else {
+          kill(-p, SIGTERM);
+        }
       }
     }
     int status = 0;
@@ -538,7 +558,7 @@ int main(int argc, char** argv) {
           spdlog::error("{} {}", name, describe(status));
           if (WIFEXITED(status) && WEXITSTATUS(status) == 2) {
             failed_start = true;
-            kill(-group, SIGTERM);
+            signal_swarm(group, SIGTERM);
           }
         }
       } else if (const auto step = host_fault_pids.find(pid); step != host_fault_pids.end()) {
@@ -569,7 +589,7 @@ int main(int argc, char** argv) {
         // mid-run is for the world to notice, as it would be on real robots: agent_lost.
         if (WIFEXITED(status) && WEXITSTATUS(status) == 2) {
           failed_start = true;
-          kill(-group, SIGTERM);
+          signal_swarm(group, SIGTERM);
         }
       }
       continue;
@@ -579,10 +599,10 @@ int main(int argc, char** argv) {
       const double since = std::chrono::duration<double>(Clock::now() - *world_done).count();
       if (since > 3.0 && !terminated) {
         terminated = true;
-        kill(-group, SIGTERM);
+        signal_swarm(group, SIGTERM);
       } else if (since > 5.0 && !killed) {
         killed = true;
-        kill(-group, SIGKILL);
+        signal_swarm(group, SIGKILL);
       }
       // The dashboard leaves by itself 3 s after the end; if it missed the end, it goes now.
       if (since > 8.0 && children.count(monitor_pid)) kill(monitor_pid, SIGTERM);

@@ -175,14 +175,14 @@ TEST(Hosts, CommandsOnAHost) {
 // What the remote shell of an ssh host runs for a supervised program, run here by sh with its
 // input from a pipe that ends after 0.5 s: the end interrupts the program with SIGINT, and its
 // exit code comes back; one that ignores SIGINT is killed 5 s later.
-int remote_shell_status(const std::vector<std::string>& program) {
+int remote_shell_status(const std::vector<std::string>& program, const std::string& input_for = "0.5") {
   const HostsFile f = read_hosts(kThree, "h.yaml");
   EXPECT_EQ(supervised_command_on(f.hosts[0], program), program);
   EXPECT_EQ(supervised_command_on(f.hosts[1], program), command_on(f.hosts[1], program));
   const std::vector<std::string> ssh = supervised_command_on(f.hosts[2], program);
   const std::vector<std::string> plain = command_on(f.hosts[2], program);
   EXPECT_EQ(std::vector<std::string>(ssh.begin(), ssh.end() - 1), std::vector<std::string>(plain.begin(), plain.end() - 1));
-  return run_to_end({"sh", "-c", "sleep 0.5 | " + ssh.back()}, 20.0);
+  return run_to_end({"sh", "-c", "sleep " + input_for + " | " + ssh.back()}, 20.0);
 }
 
 TEST(Hosts, ASupervisedSshProgramEndsWithItsInput) {
@@ -196,7 +196,15 @@ TEST(Hosts, ASupervisedSshProgramEndsWithItsInput) {
 TEST(Hosts, ASupervisedSshProgramThatIgnoresSigintIsKilled) {
   const int status = remote_shell_status({"sh", "-c", "trap '' INT; exec sleep 30"});
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGKILL);  // (sh's code for its last command killed)
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGKILL);  // sh's code for a command killed (ssh says 255)
+}
+
+// A program that ends by itself while its input is still open: its own exit code, and the
+// reader, no longer its parent's child when the input ends, signals nobody.
+TEST(Hosts, ASupervisedSshProgramThatEndsKeepsItsExitCode) {
+  const int status = remote_shell_status({"sh", "-c", "exit 3"}, "1");
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3);
 }
 
 TEST(Hosts, CutOffCommands) {
