@@ -32,12 +32,11 @@ dropbearkey -t ed25519 -f "$WORK/host_key" > /dev/null 2>&1
 ip netns exec "${hosts[2]}" dropbear -F -E -s -r "$WORK/host_key" -p 10.252.0.3:22 -P "$WORK/dropbear.pid" 2> "$WORK/dropbear.log" &
 for _ in $(seq 50); do ip netns exec "${hosts[1]}" ssh -o BatchMode=yes "$user@10.252.0.3" true 2> /dev/null && break; sleep 0.1; done
 ip netns exec "${hosts[1]}" ssh -o BatchMode=yes "$user@10.252.0.3" true || { cat "$WORK/dropbear.log"; fail "the ssh server does not answer"; }
-server=$(cat "$WORK/dropbear.pid")
-# left_in NAMESPACE: its processes but the ssh server and its sessions' own.
+# left_in NAMESPACE: its processes but the ssh server and its sessions' own (all named dropbear).
 left_in() {
   local pid
   for pid in $(ip netns pids "$1"); do
-    [ "$pid" = "$server" ] || [ "$(cat "/proc/$pid/comm" 2> /dev/null)" = dropbear ] || echo "$pid"
+    [ "$(cat "/proc/$pid/comm" 2> /dev/null)" = dropbear ] || echo "$pid"
   done
 }
 # nothing_left_on WHEN NAMESPACE...: within 10 s (processes that were told to go, leaving).
