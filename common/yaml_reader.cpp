@@ -184,15 +184,24 @@ namespace {
 // At most this many values in one document, aliases expanded: a few kilobytes of nested aliases
 // expand to gigabytes (a "billion laughs" document), and no input of this project comes near.
 constexpr std::size_t kMaxNodes = 1000000;
+// At most this deep, aliases expanded: an alias inside the node it names makes yaml-cpp build a
+// cycle (found by fuzz_faults), which the copy below would follow until the stack overflows,
+// long before the values run out; this project's documents are a few levels deep.
+constexpr int kMaxDepth = 64;
 
 // Copies a yaml-cpp node. With `lines` false every node gets line 0 (override values). `budget`
-// counts down the values still allowed.
+// counts down the values still allowed; `depth` is the node's own.
 Node convert(const YAML::Node& y, const std::string& origin, bool lines, int fallback_line,
-             const std::string& path, std::size_t& budget) {
+             const std::string& path, std::size_t& budget, int depth = 0) {
   Node n;
+  const auto here = [&] { return Loc{origin, lines && !y.Mark().is_null() ? y.Mark().line + 1 : 0}; };
   if (budget == 0) {
-    fail(Loc{origin, lines && !y.Mark().is_null() ? y.Mark().line + 1 : 0}, path.empty() ? "yaml" : path,
+    fail(here(), path.empty() ? "yaml" : path,
          "at most " + std::to_string(kMaxNodes) + " values in a document (aliases expanded)", "more");
+  }
+  if (depth > kMaxDepth) {
+    fail(here(), path.empty() ? "yaml" : path,
+         "at most " + std::to_string(kMaxDepth) + " levels of nesting (aliases expanded)", "more");
   }
   --budget;
   n.loc.origin = origin;
@@ -214,7 +223,7 @@ Node convert(const YAML::Node& y, const std::string& origin, bool lines, int fal
       n.kind = Node::Kind::kSequence;
       std::size_t i = 0;
       for (const YAML::Node& item : y) {
-        n.items.push_back(convert(item, origin, lines, n.loc.line, index_path(path, i), budget));
+        n.items.push_back(convert(item, origin, lines, n.loc.line, index_path(path, i), budget, depth + 1));
         ++i;
       }
       break;
@@ -222,14 +231,14 @@ Node convert(const YAML::Node& y, const std::string& origin, bool lines, int fal
     case YAML::NodeType::Map:
       n.kind = Node::Kind::kMap;
       for (auto it = y.begin(); it != y.end(); ++it) {
-        Node key = convert(it->first, origin, lines, n.loc.line, path, budget);
+        Node key = convert(it->first, origin, lines, n.loc.line, path, budget, depth + 1);
         if (key.kind != Node::Kind::kScalar) {
           fail(key.loc, path.empty() ? "(top level)" : path, "a key name", describe(key));
         }
         Entry e;
         e.key = key.text;
         e.key_loc = key.loc;
-        e.value = convert(it->second, origin, lines, key.loc.line, child_path(path, e.key), budget);
+        e.value = convert(it->second, origin, lines, key.loc.line, child_path(path, e.key), budget, depth + 1);
         // yaml-cpp marks an empty value at the next token, often on the next line: an empty
         // value belongs to its key's line.
         if (e.value.kind == Node::Kind::kNull && lines) e.value.loc.line = key.loc.line;

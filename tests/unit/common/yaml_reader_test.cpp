@@ -193,5 +193,24 @@ TEST(YamlLimits, AliasBombIsRefusedBeforeItExpands) {
       << msg;
 }
 
+// An alias inside the node it names: yaml-cpp builds a cycle, which the copy followed until the
+// stack overflowed (found by fuzz_faults, from the input below).
+TEST(YamlLimits, ASelfReferringAliasIsRefused) {
+  const std::string msg = error_of([] { parse_document("&a\n  k: *a\n", "cycle.yaml"); });
+  EXPECT_NE(msg.find("expected at most 64 levels of nesting (aliases expanded), found more"), std::string::npos) << msg;
+  const std::string fuzzed = "&&&&\n  se&&&&&&&&&&&&&&&: *&&&\n  e&&?&&}&&&&&&&&&&&: &&&&\n  seed: 7\n  &&&&&&&&&f";
+  const std::string fuzzed_msg = error_of([&] { parse_document(fuzzed, "fuzzed.yaml"); });
+  EXPECT_NE(fuzzed_msg.find("fuzzed.yaml"), std::string::npos) << fuzzed_msg;
+}
+
+// Nesting that deep is still read.
+TEST(YamlLimits, SixtyFourLevelsAreRead) {
+  std::string doc;
+  for (int i = 0; i < 64; ++i) doc += "[";
+  doc += "x";
+  for (int i = 0; i < 64; ++i) doc += "]";
+  EXPECT_NO_THROW(parse_document(doc, "deep.yaml"));
+}
+
 }  // namespace
 }  // namespace erc::yaml
