@@ -60,10 +60,12 @@ void carry_out_on_self(ProcessAction action, double wall_s, const std::vector<st
       std::vector<char*> args;
       for (const std::string& a : restart_argv) args.push_back(const_cast<char*>(a.c_str()));
       args.push_back(nullptr);
+      // Taken before fork: read in the child, it would be the reaper's pid when the
+      // predecessor's SIGKILL came first, and the wait below would never end.
+      const pid_t predecessor = getpid();
       const pid_t next = fork();
       if (next < 0) throw std::runtime_error(std::string("restart: fork: ") + std::strerror(errno));
       if (next == 0) {
-        const pid_t predecessor = getppid();
         close_inherited_descriptors();
         sleep_wall(wall_s);
         // Once its predecessor is gone, its parent is the launcher (a subreaper): the launcher's
