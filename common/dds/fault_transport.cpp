@@ -67,7 +67,6 @@ class FaultTransport : public rtps::ChainingTransport {
  public:
   FaultTransport(const FaultTransportDescriptor& descriptor)
       : rtps::ChainingTransport(descriptor),
-        descriptor_(descriptor),
         faults_(descriptor.faults),
         delivery_([this] { deliver_loop(); }) {}
 
@@ -80,8 +79,10 @@ class FaultTransport : public rtps::ChainingTransport {
     delivery_.join();
   }
 
-  // Fast DDS sizes its send buffers from this.
-  rtps::TransportDescriptorInterface* get_configuration() override { return &descriptor_; }
+  // The UDP transport's own: it holds the socket buffers' actual sizes (set at its init), and
+  // every reliable writer sends a heartbeat whenever it has sent more than the smallest send
+  // buffer. A copy of the descriptor said 0: a heartbeat, and an ACKNACK back, with every sample.
+  rtps::TransportDescriptorInterface* get_configuration() override { return low_level_transport_->get_configuration(); }
 
   // Faults are applied on the receiving side only: outgoing datagrams pass unchanged.
   bool send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource, const octet* buffer, uint32_t size,
@@ -176,7 +177,6 @@ class FaultTransport : public rtps::ChainingTransport {
     }
   }
 
-  FaultTransportDescriptor descriptor_;
   std::shared_ptr<LinkFaults> faults_;
   std::mutex mutex_;
   std::condition_variable wake_, idle_;
