@@ -1,9 +1,10 @@
 # erc::dds: participants from the XML profiles, typed endpoints, every wire conversion, and the
-# fault transport.
+# fault transport and the start gate.
 add_library(erc_dds STATIC
   dds_node.cpp
   wire.cpp
   fault_transport.cpp
+  start_gate.cpp
   live_faults.cpp
   rejected_reports.cpp
   thread_id_cache.cpp)

@@ -21,6 +21,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/dds/fault_transport.h"
+#include "common/dds/start_gate.h"
 
 namespace erc::dds {
 
@@ -251,7 +252,15 @@ Participant::Participant(int domain_id, const std::string& profiles_file, const 
   if (faults) install_fault_transport(qos, std::move(faults));
   if (secure) enable_security(qos, *secure);
   qos.name(name);
+  // What peers answer while Fast DDS is still enabling the participant waits at the gate
+  // (common/dds/start_gate.h) instead of being dropped.
+  StartGate gate;
+  install_start_gate(qos, gate);
   participant_ = factory->create_participant(domain_id, qos);
+  if (participant_ != nullptr) {
+    gate.open();
+    spdlog::debug("{}: {} datagrams held while the participant was created", name, gate.held_count());
+  }
   if (participant_ == nullptr) {
     throw DdsError("cannot create DDS participant '" + name + "' on domain " +
                    std::to_string(domain_id) + " with profile " + participant_profile + " from " +
