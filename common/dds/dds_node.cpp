@@ -131,9 +131,11 @@ void set_address(Locators& list, const std::string& address) {
 
 // Server discovery: a client lists the servers, a server the other server, and is a SERVER.
 // Returns whether the place uses the servers (false: simple discovery, nothing changed).
+bool uses_servers(const ids::Place& place) { return !place.servers.empty() || place.serves >= 0; }
+
 bool seat_discovery(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
-  if (place.servers.empty() && place.serves < 0) return false;
+  if (!uses_servers(place)) return false;
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.discoveryProtocol = place.serves >= 0 ? DiscoveryProtocol_t::SERVER : DiscoveryProtocol_t::CLIENT;
   discovery.m_DiscoveryServers.clear();
@@ -253,9 +255,10 @@ Participant::Participant(int domain_id, const std::string& profiles_file, const 
   if (secure) enable_security(qos, *secure);
   qos.name(name);
   // What peers answer while Fast DDS is still enabling the participant waits at the gate
-  // (common/dds/start_gate.h) instead of being dropped.
+  // (common/dds/start_gate.h) instead of being dropped. Not with the discovery servers: there it
+  // sped up no start (5 robots: 0.94 s either way) and slowed the 100-robot one (5 of 6 pairs).
   StartGate gate;
-  install_start_gate(qos, gate);
+  if (!uses_servers(place)) install_start_gate(qos, gate);
   participant_ = factory->create_participant(domain_id, qos);
   if (participant_ != nullptr) {
     gate.open();
