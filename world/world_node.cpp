@@ -133,10 +133,13 @@ class WorldNode {
  private:
   // The run has ended: said until every reliable reader (the agents) has it, and twice more for
   // best-effort monitors, before the participant goes away. (A fixed 3 x 70 ms was a seventh of
-  // a lockstep paper run's launch to exit.)
+  // a lockstep paper run's launch to exit.) The repeats only when the status has more readers
+  // than the swarm has robots: Fast DDS 2.9.1 tells a writer how many readers it matched, not
+  // of which kind, and without a monitor they were 40 ms of a 0.7 s lockstep run.
   void announce_end() {
     publish_status(dds::WorldPhase::kEnded);
     status_.wait_for_acknowledgments(1.0);
+    if (status_.matched() <= world_.robot_count()) return;
     for (int i = 0; i < 2; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       publish_status(dds::WorldPhase::kEnded);

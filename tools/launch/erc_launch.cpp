@@ -607,7 +607,8 @@ int main(int argc, char** argv) {
       // The dashboard leaves by itself 3 s after the end; if it missed the end, it goes now.
       if (since > 8.0 && children.count(monitor_pid)) kill(monitor_pid, SIGTERM);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // Once the world has ended, the user waits for the last process to leave: look more often.
+    std::this_thread::sleep_for(std::chrono::milliseconds(world_done ? 2 : 20));
   }
   erc::log::release();
   // No host stays cut off after the run: a cut-off without a heal, or one whose heal failed.
