@@ -82,12 +82,10 @@
                 <nanosec>100000000</nanosec>
               </period>
             </initialAnnouncements>
-            <!-- Discovery servers only (set in code, --discovery server): how often a client
-                 announces itself again to servers that have not answered, and a server pings the
-                 other and runs its relaying while it has work left (Fast DDS's default 450 ms).
-                 The 5-robot start took 0.93 s at 450 ms and 0.19 s at 50; the 100-robot one
-                 (3 m range) 13.2 s and 10.2 s (medians of 8 interleaved pairs); at 20 ms 2 of 4
-                 did not start in 60 s. Idle once the swarm has started. -->
+            <!-- Discovery server clients only (set in code, --discovery server): how often a
+                 client announces itself again to servers that have not answered (Fast DDS's
+                 default 450 ms; the servers keep it, common/dds/dds_node.cpp says why). The
+                 5-robot start took 0.93 s at 450 ms and 0.19 s at 50. Idle once answered. -->
             <clientAnnouncementPeriod>
               <nanosec>50000000</nanosec>
             </clientAnnouncementPeriod>
