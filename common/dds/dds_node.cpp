@@ -129,10 +129,10 @@ void set_address(Locators& list, const std::string& address) {
   }
 }
 
-// Server discovery: a client lists the servers, a server the other server, and is a SERVER.
-// Returns whether the place uses the servers (false: simple discovery, nothing changed).
 bool uses_servers(const ids::Place& place) { return !place.servers.empty() || place.serves >= 0; }
 
+// Server discovery: a client lists the servers, a server the other server, and is a SERVER.
+// Returns whether the place uses the servers (false: simple discovery, nothing changed).
 bool seat_discovery(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
   if (!uses_servers(place)) return false;
@@ -265,15 +265,13 @@ Participant::Participant(int domain_id, const std::string& profiles_file, const 
   StartGate gate;
   if (!uses_servers(place)) install_start_gate(qos, gate);
   participant_ = factory->create_participant(domain_id, qos);
-  if (participant_ != nullptr) {
-    gate.open();
-    spdlog::debug("{}: {} datagrams held while the participant was created", name, gate.held_count());
-  }
   if (participant_ == nullptr) {
     throw DdsError("cannot create DDS participant '" + name + "' on domain " +
                    std::to_string(domain_id) + " with profile " + participant_profile + " from " +
                    profiles_file);
   }
+  gate.open();
+  spdlog::debug("{}: {} datagrams held while the participant was created", name, gate.held_count());
   secure_ = secure != nullptr;
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -23,6 +23,7 @@ struct StartGate::State {
   std::atomic<bool> open{false};
   std::mutex mutex;
   std::deque<Held> held;
+  std::size_t held_bytes = 0;
   std::uint64_t held_count = 0;
 
   // false: kept (or dropped, the queue full); the caller hands nothing on.
@@ -31,8 +32,9 @@ struct StartGate::State {
     if (open.load(std::memory_order_acquire)) return true;
     std::lock_guard<std::mutex> lock(mutex);
     if (open.load(std::memory_order_relaxed)) return true;
-    if (held.size() < kHeld) {
+    if (held_bytes + size <= kHeldBytes) {
       held.push_back({next, local, remote, std::vector<octet>(data, data + size)});
+      held_bytes += size;
       ++held_count;
     }
     return false;
@@ -45,6 +47,7 @@ struct StartGate::State {
     while (!held.empty()) {
       Held h = std::move(held.front());
       held.pop_front();
+      held_bytes -= h.data.size();
       lock.unlock();
       h.next->OnDataReceived(h.data.data(), static_cast<uint32_t>(h.data.size()), h.local, h.remote);
       lock.lock();
@@ -55,7 +58,11 @@ struct StartGate::State {
   // The channel's receiver is about to go: nothing kept may reach it.
   void forget(const Locator_t& local) {
     std::lock_guard<std::mutex> lock(mutex);
-    std::erase_if(held, [&](const Held& h) { return h.local == local; });
+    std::erase_if(held, [&](const Held& h) {
+      if (!(h.local == local)) return false;
+      held_bytes -= h.data.size();
+      return true;
+    });
   }
 };
 

@@ -19,11 +19,12 @@
 
 namespace erc::dds {
 
-// Shared by a participant and its gated transports. Closed until open(): datagrams are kept (at
-// most kHeld, further ones dropped as a full socket would), in arrival order.
+// Shared by a participant and its gated transports. Closed until open(): datagrams are kept in
+// arrival order, at most kHeldBytes of them (as much as the profiles' socket receive buffer;
+// further ones are dropped, as a full socket would).
 class StartGate {
  public:
-  static constexpr std::size_t kHeld = 4096;
+  static constexpr std::size_t kHeldBytes = 4 * 1024 * 1024;
   StartGate();
   ~StartGate();
   StartGate(const StartGate&) = delete;

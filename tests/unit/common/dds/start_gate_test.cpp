@@ -88,10 +88,16 @@ TEST(StartGate, KeepsAtMostItsLimit) {
   StartGate gate;
   auto t = gated_transport(gate);
   Recorder r;
-  for (std::size_t i = 0; i < StartGate::kHeld + 10; ++i) feed(*t, r, static_cast<octet>(i % 200));
+  std::vector<octet> datagram(1024);
+  const std::size_t fit = StartGate::kHeldBytes / datagram.size();
+  for (std::size_t i = 0; i < fit + 10; ++i) {
+    datagram[0] = static_cast<octet>(i % 200);
+    t->receive(&r, datagram.data(), static_cast<uint32_t>(datagram.size()), Locator_t(), Locator_t());
+  }
   gate.open();
-  EXPECT_EQ(r.seen.size(), StartGate::kHeld);
+  EXPECT_EQ(r.seen.size(), fit);  // the first ones, the rest dropped
   EXPECT_EQ(r.seen.front(), 0);
+  EXPECT_EQ(r.seen.back(), static_cast<int>((fit - 1) % 200));
 }
 
 TEST(StartGate, AClosedChannelGetsNothingThatWasHeld) {
