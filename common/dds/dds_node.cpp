@@ -138,11 +138,13 @@ bool seat_discovery(fdds::DomainParticipantQos& qos, const ids::Place& place) {
   if (!uses_servers(place)) return false;
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.discoveryProtocol = place.serves >= 0 ? DiscoveryProtocol_t::SERVER : DiscoveryProtocol_t::CLIENT;
-  // A server keeps Fast DDS's 450 ms whatever the profile says for clients: its first ping of the
+  // A server keeps Fast DDS's default (450 ms) whatever the profile says for clients: its first ping of the
   // other server comes one period after it starts, and Fast DDS 2.9.1 asserts in it
   // (DiscoveryDataBase::server_acked_by_my_servers) when the server's own announcement is not in
   // its database yet. With 50 ms, 9 of 20 starts of 100 robots aborted a server that way.
-  if (place.serves >= 0) discovery.discoveryServer_client_syncperiod = eprosima::fastrtps::Duration_t(0, 450000000);
+  if (place.serves >= 0) {
+    discovery.discoveryServer_client_syncperiod = eprosima::fastrtps::rtps::DiscoverySettings().discoveryServer_client_syncperiod;
+  }
   discovery.m_DiscoveryServers.clear();
   for (const ids::ServerLocation& server : place.servers) {
     eprosima::fastrtps::rtps::Locator_t locator;

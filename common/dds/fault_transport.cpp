@@ -1,8 +1,8 @@
 #include "common/dds/fault_transport.h"
 
+#include "common/dds/chained_transport.h"
 #include "common/participant_ids.h"
 
-#include <fastdds/rtps/transport/ChainingTransport.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include <chrono>
@@ -63,10 +63,10 @@ std::optional<std::uint32_t> rtps_sender_identity(const std::uint8_t* data, std:
 
 namespace {
 
-class FaultTransport : public rtps::ChainingTransport {
+class FaultTransport : public ChainedTransport {
  public:
   FaultTransport(const FaultTransportDescriptor& descriptor)
-      : rtps::ChainingTransport(descriptor),
+      : ChainedTransport(descriptor),
         faults_(descriptor.faults),
         delivery_([this] { deliver_loop(); }) {}
 
@@ -79,18 +79,7 @@ class FaultTransport : public rtps::ChainingTransport {
     delivery_.join();
   }
 
-  // The UDP transport's own: it holds the socket buffers' actual sizes (set at its init), and
-  // every reliable writer sends a heartbeat whenever it has sent more than the smallest send
-  // buffer. A copy of the descriptor said 0: a heartbeat, and an ACKNACK back, with every sample.
-  rtps::TransportDescriptorInterface* get_configuration() override { return low_level_transport_->get_configuration(); }
-
-  // Faults are applied on the receiving side only: outgoing datagrams pass unchanged.
-  bool send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource, const octet* buffer, uint32_t size,
-            eprosima::fastrtps::rtps::LocatorsIterator* begin, eprosima::fastrtps::rtps::LocatorsIterator* end,
-            const Clock::time_point& timeout) override {
-    return low_sender_resource->send(buffer, size, begin, end, timeout);
-  }
-
+  // Faults are applied on the receiving side only (outgoing datagrams: ChainedTransport).
   void receive(rtps::TransportReceiverInterface* next, const octet* buffer, uint32_t size,
                const Locator_t& local, const Locator_t& remote) override {
     const std::optional<std::uint32_t> sender = rtps_sender_identity(buffer, size);
@@ -132,7 +121,7 @@ class FaultTransport : public rtps::ChainingTransport {
       pending_ = std::move(kept);
       idle_.wait(lock, [&] { return !delivering_ || !(delivering_local_ == locator); });
     }
-    return rtps::ChainingTransport::CloseInputChannel(locator);
+    return ChainedTransport::CloseInputChannel(locator);
   }
 
  private:

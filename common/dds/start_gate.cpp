@@ -1,6 +1,7 @@
 #include "common/dds/start_gate.h"
 
-#include <fastdds/rtps/transport/ChainingTransport.h>
+#include "common/dds/chained_transport.h"
+
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include <atomic>
@@ -77,19 +78,10 @@ std::uint64_t StartGate::held_count() const {
 
 namespace {
 
-class StartGateTransport : public rtps::ChainingTransport {
+class StartGateTransport : public ChainedTransport {
  public:
   explicit StartGateTransport(const StartGateDescriptor& descriptor)
-      : rtps::ChainingTransport(descriptor), gate_(descriptor.gate) {}
-
-  // The wrapped transport's, as the fault transport's (fault_transport.cpp says why).
-  rtps::TransportDescriptorInterface* get_configuration() override { return low_level_transport_->get_configuration(); }
-
-  bool send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource, const octet* buffer, uint32_t size,
-            eprosima::fastrtps::rtps::LocatorsIterator* begin, eprosima::fastrtps::rtps::LocatorsIterator* end,
-            const std::chrono::steady_clock::time_point& timeout) override {
-    return low_sender_resource->send(buffer, size, begin, end, timeout);
-  }
+      : ChainedTransport(descriptor), gate_(descriptor.gate) {}
 
   void receive(rtps::TransportReceiverInterface* next, const octet* buffer, uint32_t size, const Locator_t& local,
                const Locator_t& remote) override {
@@ -98,7 +90,7 @@ class StartGateTransport : public rtps::ChainingTransport {
 
   bool CloseInputChannel(const Locator_t& locator) override {
     gate_->forget(locator);
-    return rtps::ChainingTransport::CloseInputChannel(locator);
+    return ChainedTransport::CloseInputChannel(locator);
   }
 
  private:

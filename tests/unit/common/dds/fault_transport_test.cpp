@@ -20,12 +20,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 #include "common/dds/dds_node.h"
+#include "tests/unit/common/dds/unit_dds_domain.h"
 #include "idl/erc_msgs.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
@@ -35,11 +35,6 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
-// Each test on a domain of its own, away from the integration tests' 40-99.
-int test_domain(int offset) {
-  const char* base = std::getenv("ERC_UNIT_DDS_DOMAIN");
-  return (base ? std::atoi(base) : 200) + offset;
-}
 
 class Receiver : public fdds::DataReaderListener {
  public:
@@ -170,7 +165,7 @@ std::vector<Receiver::Arrival> send_states(Pair& pair, int n) {
 }
 
 TEST(FaultTransport, LossAndDelayOnRealDatagrams) {
-  Pair pair(test_domain(0), robot_links(0.2, 30.0, 0.0), [] { return 1.0; });
+  Pair pair(unit_dds_domain(0), robot_links(0.2, 30.0, 0.0), [] { return 1.0; });
   const int n = 1000;
   const std::vector<Receiver::Arrival> a = send_states(pair, n);
   // 20 % of the data datagrams lost: 800 +- 5 sd (sd = 12.6).
@@ -192,7 +187,7 @@ TEST(FaultTransport, LossAndDelayOnRealDatagrams) {
 // is newer than every sample it has seen from that writer (WriterProxy::received_change_set
 // marks the ones in between lost): on a best-effort topic, reordering turns into loss.
 TEST(FaultTransport, JitterReordersAndBestEffortDropsTheOvertaken) {
-  Pair pair(test_domain(1), robot_links(0.0, 30.0, 10.0), [] { return 1.0; });
+  Pair pair(unit_dds_domain(1), robot_links(0.0, 30.0, 10.0), [] { return 1.0; });
   const int n = 1000;
   const std::vector<Receiver::Arrival> a = send_states(pair, n);
   ASSERT_GT(a.size(), 50u);
@@ -213,7 +208,7 @@ TEST(FaultTransport, PartitionCutsDataUntilItHeals) {
   p.groups = {{0}, {1}};
   p.window = {1.0, 2.0};
   f.partitions.push_back(p);
-  Pair pair(test_domain(2), f, [&] { return sim_s.load(); });
+  Pair pair(unit_dds_domain(2), f, [&] { return sim_s.load(); });
   ASSERT_TRUE(pair.matched(std::chrono::seconds(5)));
   const auto received = [&] {
     std::lock_guard<std::mutex> lock(pair.receiver.mutex);

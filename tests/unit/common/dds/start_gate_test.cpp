@@ -19,7 +19,6 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <thread>
@@ -29,6 +28,7 @@
 #include "common/participant_ids.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
+#include "tests/unit/common/dds/unit_dds_domain.h"
 
 namespace erc::dds {
 namespace {
@@ -110,11 +110,6 @@ TEST(StartGate, AClosedChannelGetsNothingThatWasHeld) {
   EXPECT_TRUE(r.seen.empty());
 }
 
-int test_domain(int offset) {
-  const char* base = std::getenv("ERC_UNIT_DDS_DOMAIN");
-  return (base ? std::atoi(base) : 200) + 20 + offset;
-}
-
 // A peer that announces itself once at its start and then only every 5 s: a participant that
 // misses its answer would find it only at that next announcement.
 fdds::DomainParticipant* quiet_peer(int domain, const ids::Place& place) {
@@ -133,7 +128,7 @@ TEST(StartGate, ANewParticipantFindsARunningPeerAtOnce) {
   eprosima::fastrtps::LibrarySettingsAttributes lib;
   lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;  // both live in this process
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
-  const int domain = test_domain(0);
+  const int domain = unit_dds_domain(20);
   Scenario two;
   two.robots = {RobotSpec{0}, RobotSpec{1}};
   ASSERT_EQ(fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(default_profiles_path()),
