@@ -277,14 +277,14 @@ class AgentNode {
       const Decision d = controller_->compute(
           make_observation(step, body, std::move(points), std::move(robot_points), std::move(seen), scenario_.comm_range_m));
       last_ = d;
+      const bool predicts = schedule_.predicts_next_state();
+      // Robots after us wait for our step k+1 state: the world will integrate exactly this.
+      if (predicts) integrate(body, d.acceleration, scenario_.step_s, limits);
+      if (schedule_.state_before_command(id_)) publish_state(step + 1, body);
       publish_command(step, d);
+      if (predicts && !schedule_.state_before_command(id_)) publish_state(step + 1, body);
       report_step_ = step;
       maybe_report();
-      if (schedule_.predicts_next_state()) {
-        // Robots after us wait for our step k+1 state: the world will integrate exactly this.
-        integrate(body, d.acceleration, scenario_.step_s, limits);
-        publish_state(step + 1, body);
-      }
       ++step;
     }
   }
@@ -478,13 +478,14 @@ class AgentNode {
 
   double period_s() const { return scenario_.step_s / scenario_.run.time_scale; }
 
-  // The robots whose states an agent subscribes to at first: those that start within the range
-  // and its margin (the world's lists take over at its first odometry).
+  // The robots whose states an agent subscribes to at first: every other robot, or with a
+  // communication range those that start within it and its margin (the world's lists take over
+  // at its first odometry).
   std::vector<std::string> start_partitions() {
     const double reach = scenario_.comm_range_m + scenario_.comm_margin_m;
     const Vec3 self = scenario_.robots.at(static_cast<std::size_t>(scenario_.index_of(id_))).start;
     for (const RobotSpec& r : scenario_.robots) {
-      if (r.id != id_ && (r.start - self).norm() <= reach) subscribed_[r.id] = 0;
+      if (r.id != id_ && (!ranged_ || (r.start - self).norm() <= reach)) subscribed_[r.id] = 0;
     }
     return partitions_of_subscribed();
   }
@@ -500,7 +501,7 @@ class AgentNode {
   // its reader's lock held, and a reader's new partitions need that lock.
   static constexpr std::int64_t kKeepSubscribedSteps = 20;
   void follow_radio(std::int64_t step, const std::vector<int>& in_range, const std::vector<int>& nearby) {
-    if (!partitioned_) return;
+    if (!partitioned_ || !ranged_) return;
     bool changed = false;
     for (const std::vector<int>* list : {&in_range, &nearby}) {
       for (int peer : *list) {
@@ -638,10 +639,14 @@ class AgentNode {
   Clock::time_point epoch_;
   std::optional<security::Files> secure_;  // a secure swarm's: this robot's certificate
   dds::Participant participant_;
-  // With a communication range, DDS delivers a state only near its robot: the state writer in
-  // this robot's partition, the reader in those of the robots near it (follow_radio). Not in a
-  // secure swarm: its permissions grant the topics in the default partition only.
-  bool partitioned_ = ranged_ && !secure_;
+  // The state writer is in this robot's partition, the reader in those of the other robots: in
+  // the same partition the writer would match this agent's own reader, and Fast DDS delivers to
+  // such a local reader first, in the writing thread, before any peer's datagram goes out (2.9.1
+  // StatefulWriter::deliver_sample_nts), only for the agent to drop its own state. With a
+  // communication range the reader lists only the robots near (follow_radio), so that DDS
+  // delivers a state only near its robot. Not in a secure swarm: its permissions grant the topics
+  // in the default partition only.
+  bool partitioned_ = !secure_;
   std::map<int, std::int64_t> subscribed_;  // peers whose partitions the reader lists: the last step they were near
   dds::fdds::Publisher* state_publisher_ =
       partitioned_ ? participant_.publisher_in({dds::state_partition(id_)}) : nullptr;

@@ -27,6 +27,11 @@ class LockstepSchedule {
   // predicted with the world's dynamics; only its first state comes from odometry. Simultaneous:
   // every state comes from odometry, published before the robot computes.
   bool predicts_next_state() const { return update_ == UpdateOrder::kSequential; }
+  // Whether robot `self` publishes its predicted state before its command. A step's critical path
+  // runs through every robot in decision order: the later robots wait for this one's state, the
+  // world only for the last command. The last robot's state is needed in the next step only,
+  // after the world's integration: its command goes first.
+  bool state_before_command(int self) const { return predicts_next_state() && self != order_.back(); }
   // The world integrates from step k once every robot's command for this step is in.
   std::int64_t command_step_awaited(std::int64_t k) const { return k; }
 

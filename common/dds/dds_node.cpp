@@ -318,6 +318,12 @@ fdds::Subscriber* Participant::any_partition_subscriber() {
   return any_subscriber_;
 }
 
+fdds::Publisher* Participant::any_partition_publisher() {
+  if (secure_) return publisher_;
+  if (any_publisher_ == nullptr) any_publisher_ = publisher_in(kAnyPartitions);
+  return any_publisher_;
+}
+
 void set_partitions(fdds::Subscriber* subscriber, const std::vector<std::string>& names) {
   fdds::SubscriberQos qos = subscriber->get_qos();
   set_partition_names(qos, names);

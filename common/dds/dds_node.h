@@ -110,6 +110,9 @@ class Participant {
   // once; in a secure swarm the default one (its permissions grant the default partition only,
   // and its agents keep their states there).
   fdds::Subscriber* any_partition_subscriber();
+  // For writers that must reach every reader of a topic, whatever partitions it lists (the rogue
+  // tool: an attacker is not held to a partition); in a secure swarm the default publisher.
+  fdds::Publisher* any_partition_publisher();
   fdds::DomainParticipant* get() const { return participant_; }
   // Whether this participant wrote a received sample (its own come back to its readers).
   bool wrote(const fdds::SampleInfo& info) const {
@@ -123,6 +126,7 @@ class Participant {
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   fdds::Subscriber* any_subscriber_ = nullptr;
+  fdds::Publisher* any_publisher_ = nullptr;
   bool secure_ = false;
 };
 

@@ -112,7 +112,9 @@ int listen(int domain, const std::string& profiles, const erc::ids::Place& place
       return std::make_unique<OdometryReader>(participant, erc::dds::robot_topic(erc::dds::kOdometryTopic, id), "monitor_reader", count);
     }));
   }
-  auto state_writer = endpoint([&] { return std::make_unique<StateWriter>(participant, erc::dds::kStateTopic, "realtime_writer"); });
+  auto state_writer = endpoint([&] {
+    return std::make_unique<StateWriter>(participant, erc::dds::kStateTopic, "realtime_writer", participant.any_partition_publisher());
+  });
   auto command_writer = endpoint([&] { return std::make_unique<CommandWriter>(participant, erc::dds::kCommandTopic, "realtime_writer"); });
   for (const std::string& d : denied) spdlog::info("{} (denied by the permissions)", d);
   // Plausible states and commands (robots at their starts, a small push), ten a second per robot.
@@ -244,8 +246,9 @@ int main(int argc, char** argv) {
         });
     // Reliable writers that keep every sample until every reader has acknowledged it (profile
     // rogue_writer): each reaches every receiver, so that the receivers' counts can be compared
-    // with what was sent.
-    erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType> state_writer(participant, erc::dds::kStateTopic, "rogue_writer");
+    // with what was sent. The states go in every partition, where the agents' readers listen.
+    erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType> state_writer(
+        participant, erc::dds::kStateTopic, "rogue_writer", participant.any_partition_publisher());
     erc::dds::Writer<erc::msg::Command, erc::msg::CommandPubSubType> command_writer(participant, erc::dds::kCommandTopic, "rogue_writer");
     using StatusWriter = erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>;
     std::unique_ptr<StatusWriter> status_writer;

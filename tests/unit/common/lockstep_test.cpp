@@ -11,6 +11,7 @@ TEST(LockstepSchedule, SimultaneousEveryoneSeesStepK) {
   EXPECT_EQ(s.peer_step_seen(2, 1, 10), 10);
   EXPECT_EQ(s.peer_step_seen(2, 3, 10), 10);
   EXPECT_FALSE(s.predicts_next_state());
+  EXPECT_FALSE(s.state_before_command(1));  // every state came from odometry, before the command
   EXPECT_EQ(s.command_step_awaited(10), 10);
 }
 
@@ -21,6 +22,10 @@ TEST(LockstepSchedule, SequentialEarlierIdsAreSeenAtTheNextStep) {
   EXPECT_EQ(s.peer_step_seen(1, 3, 0), 0);
   EXPECT_TRUE(s.predicts_next_state());
   EXPECT_EQ(s.command_step_awaited(10), 10);
+  // Later robots wait for the state; the world waits for the last robot's command.
+  EXPECT_TRUE(s.state_before_command(1));
+  EXPECT_TRUE(s.state_before_command(2));
+  EXPECT_FALSE(s.state_before_command(3));
 }
 
 }  // namespace
