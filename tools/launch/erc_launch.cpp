@@ -310,19 +310,24 @@ int main(int argc, char** argv) {
     }
   }
   // The agent program must know the scenario's controller, or every robot would fail to start.
-  try {
-    const std::vector<std::string> names = agent_controllers(agent_bin);
-    const std::string wanted = scenario.controller.name.text();
-    if (std::find(names.begin(), names.end(), wanted) == names.end()) {
-      std::string listed;
-      for (const std::string& n : names) listed += (listed.empty() ? "" : ", ") + n;
-      spdlog::error("--agent-bin {}: expected a program that runs controller {}, found one that lists {}", agent_bin,
-                    wanted, listed.empty() ? "none" : listed);
+  // The built erc-agent runs every built-in controller; another program (--agent-bin), or an
+  // external controller, is asked (a run of the program: 40 ms of every launch otherwise).
+  const bool ask_agent = app.count("--agent-bin") > 0 || scenario.controller.name.kind == erc::ControllerKind::kExternal;
+  if (ask_agent) {
+    try {
+      const std::vector<std::string> names = agent_controllers(agent_bin);
+      const std::string wanted = scenario.controller.name.text();
+      if (std::find(names.begin(), names.end(), wanted) == names.end()) {
+        std::string listed;
+        for (const std::string& n : names) listed += (listed.empty() ? "" : ", ") + n;
+        spdlog::error("--agent-bin {}: expected a program that runs controller {}, found one that lists {}", agent_bin,
+                      wanted, listed.empty() ? "none" : listed);
+        return 2;
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
       return 2;
     }
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 2;
   }
   // Where the results go must take them before anything starts: the world would find out only
   // when it writes (an ssh host's world writes on its own host, which is not checked here).
