@@ -4,7 +4,7 @@
 
   erc_loopback (default profile): one host, UDPv4 on 127.0.0.1 only, no multicast, no SHM.
   erc_shm: shared-memory transport only (comparison; same host only).
-  lockstep_writer / lockstep_reader: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8.
+  lockstep_writer / lockstep_reader: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 32 (writer) and 8 (reader).
   control_writer: as lockstep_writer, with a faster repair (world status, live faults, link reports).
   realtime_writer / realtime_reader, monitor_reader: BEST_EFFORT, VOLATILE, KEEP_LAST 1.
   The reader profiles keep their samples' payloads in DYNAMIC_REUSABLE memory (allocated as samples
@@ -140,16 +140,22 @@
 
     <data_writer profile_name="lockstep_writer">
       <topic>
+        <!-- 32, not 8: a reliable reader acknowledges only when it hears a heartbeat, and
+             Fast DDS 2.9.1 adds a heartbeat to a sample once its writer's history has dropped
+             a sample that not every reader acknowledged (StatefulWriter::
+             send_heartbeat_piggyback_nts_), so a writer of one sample a step sent a heartbeat
+             every 8 steps, each answered by every reader. At 32: 971 heartbeats and 964
+             ACKNACKs in a published-pentagon run instead of 3,005 and 2,996. -->
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>8</depth>
+          <depth>32</depth>
         </historyQos>
         <!-- One instance per robot: Fast DDS keeps only 10 instances by default, so a
              reader of a keyed topic would drop robots beyond the tenth. -->
         <resourceLimitsQos>
-          <max_samples>8192</max_samples>
+          <max_samples>32768</max_samples>
           <max_instances>1024</max_instances>
-          <max_samples_per_instance>8</max_samples_per_instance>
+          <max_samples_per_instance>32</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
