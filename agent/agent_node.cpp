@@ -85,14 +85,24 @@ class AgentNode {
         state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
                       [this](const msg::RobotState& m, const dds::fdds::SampleInfo& i) {
                         if (!participant_.wrote(i)) on_state(m, dds::sender_of(i));  // not our own
+                        sample_taken();
                       },
                       state_subscriber_),
         odometry_reader_(participant_, dds::robot_topic(dds::kOdometryTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
-                         [this](const msg::Odometry& m, const dds::fdds::SampleInfo& i) { on_odometry(m, dds::sender_of(i)); }),
+                         [this](const msg::Odometry& m, const dds::fdds::SampleInfo& i) {
+                           on_odometry(m, dds::sender_of(i));
+                           sample_taken();
+                         }),
         scan_reader_(participant_, dds::robot_topic(dds::kScanTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
-                     [this](const msg::RangeScan& m, const dds::fdds::SampleInfo& i) { on_scan(m, dds::sender_of(i)); }),
+                     [this](const msg::RangeScan& m, const dds::fdds::SampleInfo& i) {
+                       on_scan(m, dds::sender_of(i));
+                       sample_taken();
+                     }),
         status_reader_(participant_, dds::kWorldStatusTopic, "lockstep_reader",
-                       [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo& i) { on_status(m, dds::sender_of(i)); }) {
+                       [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo& i) {
+                         on_status(m, dds::sender_of(i));
+                         sample_taken();  // a peer the world reports lost is not waited for
+                       }) {
     if (ranged_) {
       std::lock_guard<std::mutex> lock(mutex_);
       peers_.set_audible({});  // in range of nobody until the world's first odometry says
@@ -207,73 +217,138 @@ class AgentNode {
   }
 
   // Lockstep: odometry and scan of step k in hand, publish the state for k (simultaneous), wait
-  // for every peer's state of the step it must see, compute, command.
+  // for every peer's state of the step it must see, compute, command. drive() does the work of
+  // a step as far as what has arrived allows; this thread keeps the time: a step's inputs that
+  // do not come in time end the run (no sensors: the world is lost) or are given up on (a
+  // silent peer). When the agent is listener-driven, the DDS listener that brings a step's last
+  // missing sample drives, and this thread only wakes for the end and its deadlines.
   int run_lockstep(const std::atomic<bool>& stop) {
-    const BodyLimits limits{scenario_.v_max_mps, scenario_.u_max_mps2};
-    std::int64_t step = 0;
-    bool published_initial = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      cursor_ = LockstepCursor{};
+      cursor_.since = Clock::now();
+    }
+    listener_driven_ = listener_may_drive();
+    drive(false);  // what arrived before
     while (true) {
-      // The start may take the whole start-up timeout; later a step waits twice the agent
-      // timeout, so that the world, not this robot, is the one that declares a loss.
-      const double timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
-      BodyState body;
-      std::vector<Vec3> points, robot_points;
-      std::vector<int> in_range, nearby;  // the radio's lists of this step
+      bool give_up_on_peers = false;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        const bool ok = changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
-          return ended_ || stop || (odometry_ && odometry_->step >= step && scan_ && scan_->step >= step);
+        // The start may take the whole start-up timeout; later a step waits twice the agent
+        // timeout for its sensors, so that the world, not this robot, is the one that declares
+        // a loss. A silent peer is given up on at half the agent timeout, so that this robot's
+        // command still reaches the world in time and only the silent one is declared lost.
+        const std::int64_t step = cursor_.step;
+        const bool have_sensors = cursor_.have_sensors;
+        const double sensors_timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
+        const double timeout_s = !have_sensors || step == 0 ? sensors_timeout_s : 0.5 * scenario_.run.agent_timeout_s;
+        const auto deadline = cursor_.since + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+        // Listener-driven, this thread is not told of progress (that would cost the wake-up a
+        // listener saves): it looks again every kDriveCheck for a step that is late.
+        const auto wake_at = listener_driven_ ? std::min(deadline, Clock::now() + kDriveCheck) : deadline;
+        const bool ready = changed_.wait_until(lock, wake_at, [&] {
+          return ended_ || stop || (!listener_driven_ && inputs_ready());
         });
-        if (ended_ || stop) return 0;
-        if (!ok) {
+        if (ended_ || stop) return close_drive(lock, 0);
+        const bool late = !ready && Clock::now() >= deadline && cursor_.step == step && cursor_.have_sensors == have_sensors;
+        if (late && !have_sensors) {
           spdlog::error("no odometry for step {} within {:.1f} s: world lost", step, timeout_s);
-          return 1;
+          return close_drive(lock, 1);
         }
-        step = odometry_->step;
-        body = odometry_->body;
+        if (!late && (listener_driven_ || !ready)) continue;
+        give_up_on_peers = late;
+      }
+      drive(give_up_on_peers);
+    }
+  }
+  static constexpr auto kDriveCheck = std::chrono::milliseconds(50);
+  // A step's progress: `step`, and whether its sensors are in hand (then its peers' states are
+  // awaited), since when.
+  struct LockstepCursor {
+    std::int64_t step = 0;
+    bool have_sensors = false;
+    bool published_initial = false;  // sequential: the first state, from odometry
+    Clock::time_point since{};
+    BodyState body;
+    std::vector<Vec3> points, robot_points;
+  };
+  // Whether the inputs the cursor's step waits for now are in. Under mutex_.
+  bool inputs_ready() const {
+    const std::int64_t step = cursor_.step;
+    if (!cursor_.have_sensors) return odometry_ && odometry_->step >= step && scan_ && scan_->step >= step;
+    for (int peer : peers_.audible_ids()) {
+      // One the world reports lost is not waited for at all.
+      if (std::find(world_lost_.begin(), world_lost_.end(), peer) != world_lost_.end()) continue;
+      const PeerSample* s = peers_.latest(peer);
+      if (s == nullptr || s->step < schedule_.peer_step_seen(id_, peer, step)) return false;
+    }
+    return true;
+  }
+  // A listener may drive a step when what a step publishes cannot come back to this agent's own
+  // readers: Fast DDS would deliver it there in the writing thread, which in a listener holds a
+  // reader's lock. In per-robot partitions (a plain swarm) the state writer matches only the
+  // peers' readers. With a communication range the step changes the reader's partitions
+  // (follow_radio), which needs the reader's lock too: this thread drives.
+  bool listener_may_drive() const { return partitioned_ && !ranged_; }
+  // After a DDS listener has taken a sample.
+  void sample_taken() {
+    if (listener_driven_) drive(false);
+  }
+  // Does what the cursor's step can do with what has arrived: with its sensors in, publishes the
+  // state (simultaneous update, or the first one), then, with its peers' states in (or given up
+  // on), decides, publishes and moves on to the next step, and so on while the inputs are there.
+  // One thread drives at a time: one that finds another driving leaves it to that one, which
+  // looks at the inputs again, under the mutex, before it stops.
+  void drive(bool give_up_on_peers) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (driving_ || drive_closed_) return;
+    driving_ = true;
+    const BodyLimits limits{scenario_.v_max_mps, scenario_.u_max_mps2};
+    while (!ended_ && !drive_closed_) {
+      LockstepCursor& c = cursor_;
+      if (!c.have_sensors) {
+        if (!inputs_ready()) break;
+        c.step = odometry_->step;
+        c.body = odometry_->body;
         if (ranged_) peers_.set_audible(odometry_->in_range);
-        in_range = odometry_->in_range;
-        nearby = odometry_->nearby;
-        points = scan_->points;
-        robot_points = scan_->robot_points;
+        const std::vector<int> in_range = odometry_->in_range, nearby = odometry_->nearby;  // the radio's lists
+        c.points = scan_->points;
+        c.robot_points = scan_->robot_points;
+        c.have_sensors = true;
+        c.since = Clock::now();
+        const bool publish = !schedule_.predicts_next_state() || !c.published_initial;
+        c.published_initial = true;
+        const std::int64_t step = c.step;
+        const BodyState body = c.body;
+        lock.unlock();
+        follow_radio(step, in_range, nearby);
+        if (publish) publish_state(step, body);
+        lock.lock();
+        continue;
       }
-      follow_radio(step, in_range, nearby);
-      if (!schedule_.predicts_next_state() || !published_initial) publish_state(step, body);
-      published_initial = true;
-
-      std::vector<PeerState> seen;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        auto needed_step = [&](int peer) { return schedule_.peer_step_seen(id_, peer, step); };
-        // A silent peer is given up on at half the agent timeout, so that this robot's command
-        // still reaches the world in time and only the silent one is declared lost; one the
-        // world reports lost is not waited for at all.
-        const double peer_timeout_s = step == 0 ? timeout_s : 0.5 * scenario_.run.agent_timeout_s;
-        changed_.wait_for(lock, std::chrono::duration<double>(peer_timeout_s), [&] {
-          if (ended_ || stop) return true;
-          for (int peer : peers_.audible_ids()) {
-            if (std::find(world_lost_.begin(), world_lost_.end(), peer) != world_lost_.end()) continue;
-            const PeerSample* s = peers_.latest(peer);
-            if (s == nullptr || s->step < needed_step(peer)) return false;
-          }
-          return true;
-        });
-        if (ended_ || stop) return 0;
-        // Every state a peer in range published for the step passes the fault model of its link,
-        // once; what has arrived by now is what the robot knows (a perfect network: all of it).
-        // Whoever did not report in time is known by an older state, or not at all.
-        const double now = static_cast<double>(step) * scenario_.step_s;
-        for (int peer : peers_.audible_ids()) {
-          const PeerSample* s = peers_.latest(peer);
-          std::int64_t& fed = fed_step_.try_emplace(peer, -1).first->second;
-          if (s != nullptr && s->step == needed_step(peer) && s->step > fed) {
-            inbox_.send(*s, now, kStateSampleBytes);
-            fed = s->step;
-          }
+      if (!give_up_on_peers && !inputs_ready()) break;
+      give_up_on_peers = false;
+      // Every state a peer in range published for the step passes the fault model of its link,
+      // once; what has arrived by now is what the robot knows (a perfect network: all of it).
+      // Whoever did not report in time is known by an older state, or not at all.
+      const std::int64_t step = c.step;
+      const double now = static_cast<double>(step) * scenario_.step_s;
+      for (int peer : peers_.audible_ids()) {
+        const PeerSample* s = peers_.latest(peer);
+        std::int64_t& fed = fed_step_.try_emplace(peer, -1).first->second;
+        if (s != nullptr && s->step == schedule_.peer_step_seen(id_, peer, step) && s->step > fed) {
+          inbox_.send(*s, now, kStateSampleBytes);
+          fed = s->step;
         }
-        for (const PeerSample& s : inbox_.take_arrived(now)) heard_.update(s, now);
-        seen = heard_.known_peers(step, scenario_.step_s, forget_after_s_);
       }
+      for (const PeerSample& s : inbox_.take_arrived(now)) heard_.update(s, now);
+      std::vector<PeerState> seen = heard_.known_peers(step, scenario_.step_s, forget_after_s_);
+      BodyState body = c.body;
+      std::vector<Vec3> points = std::move(c.points), robot_points = std::move(c.robot_points);
+      c.step = step + 1;
+      c.have_sensors = false;
+      c.since = Clock::now();
+      lock.unlock();
       const Decision d = controller_->compute(
           make_observation(step, body, std::move(points), std::move(robot_points), std::move(seen), scenario_.comm_range_m));
       last_ = d;
@@ -285,8 +360,16 @@ class AgentNode {
       if (predicts && !schedule_.state_before_command(id_)) publish_state(step + 1, body);
       report_step_ = step;
       maybe_report();
-      ++step;
+      lock.lock();
     }
+    driving_ = false;
+    changed_.notify();  // close_drive may wait for this
+  }
+  // No step is driven any more, by any thread, once this returns `rc`.
+  int close_drive(std::unique_lock<std::mutex>& lock, int rc) {
+    drive_closed_ = true;
+    while (driving_) changed_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !driving_; });
+    return rc;
   }
 
   // Realtime: the control loop runs when the robot's odometry arrives (as on a robot whose state
@@ -614,6 +697,11 @@ class AgentNode {
   std::unique_ptr<Controller> controller_;
   std::mutex mutex_;
   WakeCondition changed_;  // under mutex_
+  // Lockstep (run_lockstep, drive): the step in progress, under mutex_, and who drives it.
+  LockstepCursor cursor_;
+  bool driving_ = false;       // a thread is in drive(); under mutex_
+  bool drive_closed_ = false;  // the run is over: nobody drives; under mutex_
+  std::atomic<bool> listener_driven_{false};
   PeerTable peers_;  // what DDS delivers
   // Lockstep: the network fault model between DDS and the controller (simulated time), and what
   // has passed it.

@@ -37,6 +37,7 @@ erc_integration_test(agent_loss)
 # Realtime at time scale 2, and it asserts that only the killed robot brakes: a command is late
 # only when the cores are busy elsewhere (in parallel with lockstep tests, robot 0 braked).
 set_tests_properties(integration.agent_loss PROPERTIES RUN_SERIAL TRUE)
+erc_integration_test(agent_loss_lockstep)
 erc_integration_test(loopback_only)
 set_tests_properties(integration.loopback_only PROPERTIES SKIP_RETURN_CODE 77)
 # A realtime run needs its deadlines: nothing else may load the two cores meanwhile.

@@ -16,12 +16,7 @@ before=$(cpu_ticks)
 "$LAUNCH" "$SCEN/safe-pentagon.yaml" --clock realtime --time-scale 2 --set run.agent_timeout_s=1 --set run.stale_command=hold \
   --set goal.x=$goal --domain "$ERC_DOMAIN" --record "$WORK/rec" > "$WORK/out" 2>&1 &
 launcher=$!
-# Once the run is under way (the world's first progress line), a few simulated seconds more: a
-# kill before the agent is matched is a start-up failure instead.
-wait_for_run_start
-sleep 1
-victim=$(pgrep -f "erc-agent .* --id 2 --domain $ERC_DOMAIN( |\$)") || fail "agent 2 not running"
-kill -9 "$victim"
+kill_agent_mid_run 2
 finish_run $launcher "$before"
 [ "$(json "$WORK/rec/summary.json" outcome)" = success ] || fail "outcome $(json "$WORK/rec/summary.json" outcome)"
 [ "$(json "$WORK/rec/summary.json" lost_robots)" = "[2]" ] || fail "lost robots $(json "$WORK/rec/summary.json" lost_robots)"

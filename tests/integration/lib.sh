@@ -58,6 +58,17 @@ wait_for_run_start() {
   fail "the run did not start"
 }
 
+# kill_agent_mid_run ID: kill -9 of robot ID's agent once the run is under way (the world's first
+# progress line; a kill before the agent is matched is a start-up failure instead) and a second
+# more.
+kill_agent_mid_run() {
+  wait_for_run_start
+  sleep 1
+  local victim
+  victim=$(pgrep -f "erc-agent .* --id $1 --domain $ERC_DOMAIN( |\$)") || fail "agent $1 not running"
+  kill -9 "$victim"
+}
+
 # finish_run LAUNCHER_PID CPU_TICKS_BEFORE: waits for the launcher, shows its output and the CPU
 # steal meanwhile, and fails unless it exited 0.
 finish_run() {
