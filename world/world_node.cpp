@@ -305,11 +305,17 @@ class WorldNode {
     l.received = Clock::now();
     l.received_at_step = inbox_.world_step;
     inbox_.changed.notify();
+    lock.unlock();
+    if (scenario_.run.clock == ClockMode::kLockstep) step_from_listener();
   }
 
   void publish_sensors() {
     const std::int64_t step = world_.step();
     sensors_step_.store(step);  // before the sensors go out: an agent may answer at once
+    {
+      std::lock_guard<std::mutex> lock(inbox_.mutex);
+      listener_steps_.sensors_out = Clock::now();  // a step's commands are awaited from here
+    }
     for (int i = 0; i < world_.robot_count(); ++i) {
       const int id = scenario_.robots[i].id;
       SensorScan sensed = world_.scan(i);
@@ -424,6 +430,12 @@ class WorldNode {
     return inbox_.latest[scenario_.robots[index].id].received > lost_at_[index];
   }
 
+  // Lockstep: the sensors of step k out, every robot's command for k in, integrate, and on. From
+  // the second step on, unpaced and with no robot lost, the command listener that brings a
+  // step's last command integrates and sends the next sensors itself (step_from_listener), so a
+  // step does not wait for this thread to wake; this thread keeps the time (a robot whose
+  // command does not come is lost) and does everything else: the start, losses and returns,
+  // pacing, the end.
   void run_lockstep(const std::atomic<bool>& stop, std::optional<RunRecorder>& recorder) {
     std::vector<ControlInput> commands(world_.robot_count());
     // Before the start goes out, so that observers find every participant meanwhile.
@@ -433,16 +445,18 @@ class WorldNode {
       publish_status(dds::WorldPhase::kWaiting);
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
+    {
+      std::lock_guard<std::mutex> lock(inbox_.mutex);
+      listener_steps_.stop = &stop;
+      listener_steps_.recorder = &recorder;
+    }
+    publish_sensors();
+    maybe_publish_status();
     while (world_.outcome() == Outcome::kRunning) {
-      publish_sensors();
-      maybe_publish_status();
-      const std::int64_t step = world_.step();
-      const bool startup = step == 0;
-      const double timeout_s = startup ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s;
-      const Clock::time_point deadline =
-          Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
       std::vector<int> missing;       // indices of robots not lost without this step's command
       std::vector<int> back;          // indices of lost robots heard again
+      std::int64_t step = 0;
+      bool startup = false;
       {
         std::unique_lock<std::mutex> lock(inbox_.mutex);
         // A lost robot is not waited for: it was once, for the whole agent timeout.
@@ -457,12 +471,30 @@ class WorldNode {
           }
           return missing.empty();
         };
-        // Woken when the last command is in; every 100 ms it looks at the stop flag.
-        const auto done = [&] { return all_in() || stop; };
-        while (!done()) {
-          const Clock::time_point slice_end = std::min<Clock::time_point>(deadline, Clock::now() + std::chrono::milliseconds(100));
-          if (!inbox_.changed.wait_until(lock, slice_end, done) && Clock::now() >= deadline) break;
+        // Woken when the last command is in and no listener takes the step, or when a listener's
+        // step ended the run; every 100 ms it looks at the stop flag and at the listeners' steps
+        // (being told of each would cost the wake-up a listener's step saves).
+        const auto listener_ended = [&] { return listener_steps_.error || listener_steps_.ended; };
+        const auto done = [&] { return stop || listener_ended() || (all_in() && !listener_may_step()); };
+        while (true) {
+          while (listener_steps_.driving) inbox_.changed.wait_for(lock, std::chrono::milliseconds(100), [&] { return !listener_steps_.driving; });
+          const std::uint64_t driven = listener_steps_.driven;
+          step = world_.step();
+          startup = step == 0;
+          const double timeout_s = startup ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s;
+          const Clock::time_point deadline = listener_steps_.sensors_out +
+              std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+          while (!done() && listener_steps_.driven == driven && !(Clock::now() >= deadline && !listener_steps_.driving)) {
+            const Clock::time_point slice_end = std::min<Clock::time_point>(deadline, Clock::now() + std::chrono::milliseconds(100));
+            inbox_.changed.wait_until(lock, slice_end, done);
+          }
+          if (listener_steps_.driving || listener_steps_.driven != driven) continue;  // a listener took the step
+          listener_steps_.open = false;  // this thread takes it (no listener is in a step now)
+          break;
         }
+        if (listener_steps_.error) std::rethrow_exception(listener_steps_.error);
+        if (listener_steps_.ended) break;  // a listener's step ended the run
+        all_in();  // `missing`, at last
         for (int i = 0; i < world_.robot_count(); ++i) {
           const CommandInbox::Latest& l = inbox_.latest[scenario_.robots[i].id];
           commands[i] = l.input;
@@ -496,9 +528,73 @@ class WorldNode {
       world_.advance(commands);
       if (recorder) recorder->add(world_.rows(), world_.step_metrics());
       progress();
+      if (world_.outcome() != Outcome::kRunning) break;
+      publish_sensors();
+      maybe_publish_status();
+      {
+        std::lock_guard<std::mutex> lock(inbox_.mutex);
+        listener_steps_.open = scenario_.run.lockstep_pace <= 0.0;  // paced steps wait in this thread
+      }
+      // Commands that came while the listeners could not step: their step, now.
+      step_from_listener();
     }
+    std::unique_lock<std::mutex> lock(inbox_.mutex);
+    listener_steps_.open = false;
+    while (listener_steps_.driving) inbox_.changed.wait_for(lock, std::chrono::milliseconds(100), [&] { return !listener_steps_.driving; });
+    lock.unlock();
     progress(true);
   }
+  // Whether the command listener takes a step whose commands are all in: when this thread
+  // allows it (after the start, unpaced) and no robot is lost (losses and returns are this
+  // thread's). Under inbox_.mutex.
+  bool listener_may_step() const {
+    if (!listener_steps_.open || (listener_steps_.stop && *listener_steps_.stop)) return false;
+    for (int i = 0; i < world_.robot_count(); ++i) {
+      if (world_.lost(i)) return false;
+    }
+    return true;
+  }
+  // After a command was kept: with every robot's command of the step in, the listener integrates
+  // and sends the next step's sensors, as run_lockstep would. One listener at a time (the flag);
+  // the world is this thread's alone meanwhile, since run_lockstep touches it only while no
+  // listener steps.
+  void step_from_listener() {
+    std::unique_lock<std::mutex> lock(inbox_.mutex);
+    if (listener_steps_.driving) return;
+    // Step after step while the commands are in: those that came meanwhile found it driving.
+    while (listener_may_step()) {
+      const std::int64_t step = world_.step();
+      std::vector<ControlInput> commands(world_.robot_count());
+      for (int i = 0; i < world_.robot_count(); ++i) {
+        auto it = inbox_.latest.find(scenario_.robots[i].id);
+        if (it == inbox_.latest.end() || it->second.step < schedule_.command_step_awaited(step)) return;
+        commands[i] = it->second.input;
+        commands[i].age_s = 0.0;  // every command is the step's own
+      }
+      listener_steps_.driving = true;
+      lock.unlock();
+      std::exception_ptr error;
+      try {
+        world_.advance(commands);
+        if (*listener_steps_.recorder) (*listener_steps_.recorder)->add(world_.rows(), world_.step_metrics());
+        progress();
+        if (world_.outcome() == Outcome::kRunning) {
+          publish_sensors();
+          maybe_publish_status();
+        }
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      listener_steps_.driving = false;
+      ++listener_steps_.driven;
+      listener_steps_.error = error;
+      listener_steps_.ended = world_.outcome() != Outcome::kRunning;
+      inbox_.changed.notify();
+      if (error || listener_steps_.ended) return;
+    }
+  }
+
 
   void run_realtime(const std::atomic<bool>& stop, std::optional<RunRecorder>& recorder) {
     const auto period = std::chrono::duration<double>(scenario_.step_s / scenario_.run.time_scale);
@@ -625,6 +721,18 @@ class WorldNode {
           : std::make_unique<dds::LiveFaultReceiver>(participant_, scenario_, faults::kWorld, incarnation_, link_faults_, rejected_,
                                                      [this](const dds::LiveFaultChange& c) { on_live_faults(c); });
   std::vector<Clock::time_point> lost_at_;  // by robot index: when the node declared it lost
+  // Lockstep steps taken by the command listener (run_lockstep, step_from_listener); under
+  // inbox_.mutex.
+  struct ListenerSteps {
+    bool open = false;     // run_lockstep allows them now
+    bool driving = false;  // a listener is in a step
+    std::uint64_t driven = 0;
+    bool ended = false;    // a listener's step ended the run
+    std::exception_ptr error;  // what a listener's step threw (a recording that cannot go on)
+    Clock::time_point sensors_out{};  // when the current step's sensors went out
+    const std::atomic<bool>* stop = nullptr;
+    std::optional<RunRecorder>* recorder = nullptr;
+  } listener_steps_;
   Clock::time_point last_progress_{};
   Clock::time_point started_{};
   Clock::time_point last_status_{};
