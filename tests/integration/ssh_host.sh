@@ -79,13 +79,18 @@ echo "the world and a discovery server on the ssh host: the same recording, noth
 interrupted() {
   # Not through on_base: $! must be the launcher (ip netns exec becomes it), not a subshell.
   ip netns exec "${hosts[0]}" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$1" --domain "$ERC_DOMAIN" --pace 1 > "$WORK/out" 2>&1 &
-  local launcher=$! rc=0
+  local launcher=$! rc=0 tmp
   wait_for_run_start
+  # The launcher's temporary directory, where its children read the scenario.
+  tmp=$(pgrep -af "erc-agent .* --domain $ERC_DOMAIN( |\$)" | grep -o "/tmp/erc-launch-[A-Za-z0-9]*" | head -1)
+  [ -n "$tmp" ] || fail "no agent reads its scenario from the launcher's temporary directory"
   sleep 1
   kill "-$2" $launcher
   wait $launcher || rc=$?
   [ "$rc" -eq "$3" ] || { cat "$WORK/out"; fail "$(basename "$1"), SIG$2: the launcher exited with $rc, expected $3"; }
   left_on_ssh_host "after SIG$2 to the launcher ($(basename "$1"))"
+  # A launcher that is interrupted removes it; one killed cannot, so the test does.
+  if [ "$2" = KILL ]; then rm -rf "$tmp"; elif [ -e "$tmp" ]; then fail "SIG$2: the launcher left $tmp"; fi
 }
 interrupted "$WORK/ssh-hosts.yaml" INT 130
 echo "Ctrl-C: nothing left on the ssh host"
