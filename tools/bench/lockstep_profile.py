@@ -6,7 +6,11 @@ by what is on the wire: the world sending its sensor samples, each robot's first
 its sensors arrived, each robot's command after its last peer state, and the world's next step
 after the last command. Prints the median and 90th percentile of each phase in microseconds.
 Senders are known by the identity in their GUID prefix (bytes 8-11), receivers by the port.
-Usage: lockstep_profile.py CAPTURE.pcap DOMAIN
+With --chain (the sequential update, where a step is a chain through every robot in decision
+order), each link of the chain instead: the world's sensors to the first robot, each robot from its
+last input in to its first datagram out and from there to its datagram to the next robot, the last
+robot's command, and the world's next step.
+Usage: lockstep_profile.py CAPTURE.pcap DOMAIN [--chain]
 """
 import statistics
 import struct
@@ -41,6 +45,9 @@ def datagrams(path, domain):
 
 def main():
     path, domain = sys.argv[1], int(sys.argv[2])
+    if "--chain" in sys.argv[3:]:
+        chain(path, domain)
+        return
     phases = {k: [] for k in ("world sends its sensor samples", "sensors in -> robot's state out",
                               "last peer state in -> robot's command out", "last command in -> world's next step out",
                               "whole step")}
@@ -65,16 +72,18 @@ def main():
             step["last_peer_in"][slot] = t
         elif step is not None and sender != "w" and slot == 0:  # a command
             step["commands"].setdefault(sender, t)
-    def row(name, values):
+    print_phases(phases)
+
+
+def print_phases(phases, width=44):
+    print(f"{'phase (microseconds)':<{width}}{'median':>9}{'p90':>9}{'count':>8}")
+    for name, values in phases.items():
         if not values:
-            print(f"{name:<44} (none)")
-            return
+            print(f"{name:<{width}} (none)")
+            continue
         values = sorted(v * 1e6 for v in values)
         p90 = values[int(0.9 * (len(values) - 1))]
-        print(f"{name:<44}{statistics.median(values):>9.0f}{p90:>9.0f}{len(values):>8}")
-    print(f"{'phase (microseconds)':<44}{'median':>9}{'p90':>9}{'count':>8}")
-    for name, values in phases.items():
-        row(name, values)
+        print(f"{name:<{width}}{statistics.median(values):>9.0f}{p90:>9.0f}{len(values):>8}")
 
 
 def finish(step, next_start, phases):
@@ -89,6 +98,66 @@ def finish(step, next_start, phases):
     phases["last command in -> world's next step out"].append(next_start - max(step["commands"].values()))
     phases["whole step"].append(next_start - step["start"])
 
+
+def chain(path, domain):
+    """The sequential update's chain, link by link (see the module's text)."""
+    packets = list(datagrams(path, domain))
+    receivers = {}
+    for _, sender, slot, writer in packets:
+        receivers.setdefault(writer, set()).add(slot)
+    steps, step = [], None  # each step: its start and its robots' datagrams (time, sender, slot)
+    for t, sender, slot, writer in packets:
+        if sender == "w" and len(receivers[writer]) > 1:
+            continue  # the world's status
+        if sender == "w" and slot > 0:
+            if step is None or step["commands"]:
+                step = {"start": t, "last_sensor": {}, "sent": [], "commands": {}}
+                steps.append(step)
+            step["last_sensor"][slot] = t
+        elif step is not None and sender != "w":
+            step["sent"].append((t, sender, slot))
+            if slot == 0:
+                step["commands"].setdefault(sender, t)
+    phases = {}
+    swarm = set().union(*(s["commands"] for s in steps)) if steps else set()
+    for this, after in zip(steps, steps[1:]):
+        # A step cut in two by a datagram of the world's in its midst (a repair) is left out.
+        links = chain_links(this, after) if set(this["commands"]) == swarm else None
+        for name, value in links or []:
+            phases.setdefault(name, []).append(value)
+    print_phases(phases, width=54)
+
+
+def chain_links(this, after):
+    """The links of one step's chain, or None when it is incomplete (the start, a loss)."""
+    robots = sorted(this["commands"])  # decision order; robot k of that order has slot k + 1
+    if len(robots) < 2:
+        return None
+    def first(after_t, sender, slot=None):
+        return next((t for t, s, sl in this["sent"] if t >= after_t and s == sender and (slot is None or sl == slot)), None)
+    if 1 not in this["last_sensor"]:
+        return None
+    ready = this["last_sensor"][1]
+    links = [(f"world: first sensor sample -> robot {robots[0]}'s last", ready - this["start"])]
+    for k, robot in enumerate(robots):
+        out = first(ready, robot)
+        if out is None:
+            return None
+        links.append((f"robot {robot}: last input in -> first datagram out", out - ready))
+        if k + 1 == len(robots):
+            command = first(ready, robot, 0)
+            if command is None:
+                return None
+            links.append((f"robot {robot}: first datagram out -> its command", command - out))
+            links.append(("world: last command in -> next step out", after["start"] - max(this["commands"].values())))
+            links.append(("whole step", after["start"] - this["start"]))
+            return links
+        to_next = first(ready, robot, k + 2)
+        if to_next is None:
+            return None
+        links.append((f"robot {robot}: first datagram out -> its one to robot {robots[k + 1]}", to_next - out))
+        ready = max(to_next, this["last_sensor"].get(k + 2, to_next))
+    return links
 
 if __name__ == "__main__":
     main()

@@ -4,12 +4,20 @@
 # its DDS datagrams with tcpdump and splits every step into the world's sending, each robot's
 # answer to its sensors, each robot's command after its last peer state, and the world's next
 # step (tools/bench/lockstep_profile.py). Needs root (the namespace) and tcpdump.
-# Usage: tools/bench/lockstep_profile.sh [SCENARIO]   (build first; default: safe-pentagon, the
-#        simultaneous update; with the sequential one the phases overlap)
+# Usage: tools/bench/lockstep_profile.sh [SCENARIO] [--chain]   (build first; default:
+#        safe-pentagon, the simultaneous update; with the sequential one the phases overlap, and
+#        --chain splits a step into the links of its chain through the robots instead)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
-scenario=${1:-$top/deploy/scenarios/safe-pentagon.yaml}
+scenario=$top/deploy/scenarios/safe-pentagon.yaml chain=()
+for arg in "$@"; do
+  case $arg in
+    --chain) chain=(--chain) ;;
+    -h | --help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) scenario=$arg ;;
+  esac
+done
 domain=${ERC_DOMAIN:-91}
 command -v tcpdump > /dev/null || { echo "lockstep_profile.sh: needs tcpdump" >&2; exit 2; }
 [ "$(id -u)" -eq 0 ] || { echo "lockstep_profile.sh: needs root (a network namespace of its own)" >&2; exit 2; }
@@ -32,4 +40,4 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 print(f"{sys.argv[2]}: {s['steps']} steps, {s['wall_time_s']:.3f} s in the world ({s['wall_time_s'] / s['steps'] * 1e3:.2f} ms a step)")
 PYEOF
-/usr/bin/python3 "$top/tools/bench/lockstep_profile.py" "$work/run.pcap" "$domain"
+/usr/bin/python3 "$top/tools/bench/lockstep_profile.py" "$work/run.pcap" "$domain" ${chain[@]+"${chain[@]}"}
