@@ -38,9 +38,10 @@ class DdsError : public std::runtime_error {
 
 // Topic names of the wire contract (idl/README.md).
 inline constexpr const char* kStateTopic = "erc/state";
-// With a communication range (sensing.comm_range_m), a robot's states go in a DDS partition of
-// their own, and an agent's state reader lists the partitions of the robots near it: a state
-// reaches only those. Readers that want every robot (monitors, tools) list kAnyPartitions.
+// In a plain swarm a robot's states go in a DDS partition of their own, and an agent's state
+// reader lists the partitions of the other robots (with a communication range,
+// sensing.comm_range_m, of those near it: a state reaches only those). Readers that want every
+// robot (monitors, tools) list kAnyPartitions.
 inline std::string state_partition(int robot_id) { return "r" + std::to_string(robot_id); }
 inline const std::vector<std::string> kAnyPartitions = {"", "*"};  // "": writers in no partition
 // A subscriber with no robot near lists this one, which no writer uses (an empty list would be

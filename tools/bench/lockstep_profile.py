@@ -105,12 +105,15 @@ def chain(path, domain):
     receivers = {}
     for _, sender, slot, writer in packets:
         receivers.setdefault(writer, set()).add(slot)
+    # The world's sensors of a step may still go out after the first robots' commands: a step
+    # ends with the command of every robot.
+    swarm = {sender for _, sender, slot, _ in packets if sender != "w" and slot == 0}
     steps, step = [], None  # each step: its start and its robots' datagrams (time, sender, slot)
     for t, sender, slot, writer in packets:
         if sender == "w" and len(receivers[writer]) > 1:
             continue  # the world's status
         if sender == "w" and slot > 0:
-            if step is None or step["commands"]:
+            if step is None or set(step["commands"]) == swarm:
                 step = {"start": t, "last_sensor": {}, "sent": [], "commands": {}}
                 steps.append(step)
             step["last_sensor"][slot] = t
@@ -119,9 +122,7 @@ def chain(path, domain):
             if slot == 0:
                 step["commands"].setdefault(sender, t)
     phases = {}
-    swarm = set().union(*(s["commands"] for s in steps)) if steps else set()
     for this, after in zip(steps, steps[1:]):
-        # A step cut in two by a datagram of the world's in its midst (a repair) is left out.
         links = chain_links(this, after) if set(this["commands"]) == swarm else None
         for name, value in links or []:
             phases.setdefault(name, []).append(value)
