@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -247,8 +248,12 @@ class AgentNode {
         // listener saves): it looks again every kDriveCheck for a step that is late.
         const auto wake_at = listener_driven_ ? std::min(deadline, Clock::now() + kDriveCheck) : deadline;
         const bool ready = changed_.wait_until(lock, wake_at, [&] {
-          return ended_ || stop || (!listener_driven_ && inputs_ready());
+          return ended_ || stop || drive_error_ || (!listener_driven_ && inputs_ready());
         });
+        if (drive_error_) {
+          close_drive(lock, 1);
+          std::rethrow_exception(drive_error_);
+        }
         if (ended_ || stop) return close_drive(lock, 0);
         const bool late = !ready && Clock::now() >= deadline && cursor_.step == step && cursor_.have_sensors == have_sensors;
         if (late && !have_sensors) {
@@ -321,9 +326,12 @@ class AgentNode {
         const std::int64_t step = c.step;
         const BodyState body = c.body;
         lock.unlock();
-        follow_radio(step, in_range, nearby);
-        if (publish) publish_state(step, body);
+        const bool ok = hand_errors_on([&] {
+          follow_radio(step, in_range, nearby);
+          if (publish) publish_state(step, body);
+        });
         lock.lock();
+        if (!ok) break;
         continue;
       }
       if (!give_up_on_peers && !inputs_ready()) break;
@@ -349,21 +357,39 @@ class AgentNode {
       c.have_sensors = false;
       c.since = Clock::now();
       lock.unlock();
-      const Decision d = controller_->compute(
-          make_observation(step, body, std::move(points), std::move(robot_points), std::move(seen), scenario_.comm_range_m));
-      last_ = d;
-      const bool predicts = schedule_.predicts_next_state();
-      // Robots after us wait for our step k+1 state: the world will integrate exactly this.
-      if (predicts) integrate(body, d.acceleration, scenario_.step_s, limits);
-      if (schedule_.state_before_command(id_)) publish_state(step + 1, body);
-      publish_command(step, d);
-      if (predicts && !schedule_.state_before_command(id_)) publish_state(step + 1, body);
-      report_step_ = step;
-      maybe_report();
+      const bool ok = hand_errors_on([&] {
+        const Decision d = controller_->compute(make_observation(step, body, std::move(points), std::move(robot_points),
+                                                                 std::move(seen), scenario_.comm_range_m));
+        last_ = d;
+        const bool predicts = schedule_.predicts_next_state();
+        // Robots after us wait for our step k+1 state: the world will integrate exactly this.
+        if (predicts) integrate(body, d.acceleration, scenario_.step_s, limits);
+        if (schedule_.state_before_command(id_)) publish_state(step + 1, body);
+        publish_command(step, d);
+        if (predicts && !schedule_.state_before_command(id_)) publish_state(step + 1, body);
+        report_step_ = step;
+        maybe_report();
+      });
       lock.lock();
+      if (!ok) break;
     }
     driving_ = false;
     changed_.notify();  // close_drive may wait for this
+  }
+  // Runs `work` (without mutex_); what it throws is kept for run_lockstep, which throws it again
+  // in its own thread (a DDS listener's thread must not end in an exception), and no step is
+  // driven any more.
+  template <class Work>
+  bool hand_errors_on(Work work) {
+    try {
+      work();
+      return true;
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      drive_error_ = std::current_exception();
+      drive_closed_ = true;
+      return false;
+    }
   }
   // No step is driven any more, by any thread, once this returns `rc`.
   int close_drive(std::unique_lock<std::mutex>& lock, int rc) {
@@ -701,6 +727,7 @@ class AgentNode {
   LockstepCursor cursor_;
   bool driving_ = false;       // a thread is in drive(); under mutex_
   bool drive_closed_ = false;  // the run is over: nobody drives; under mutex_
+  std::exception_ptr drive_error_;  // what a step threw; under mutex_
   std::atomic<bool> listener_driven_{false};
   PeerTable peers_;  // what DDS delivers
   // Lockstep: the network fault model between DDS and the controller (simulated time), and what
