@@ -311,7 +311,7 @@ int main(int argc, char** argv) {
   }
   // The agent program must know the scenario's controller, or every robot would fail to start.
   // The built erc-agent runs every built-in controller; another program (--agent-bin), or an
-  // external controller, is asked (a run of the program: 40 ms of every launch otherwise).
+  // external controller, is asked (a run of the program, which added about 8 ms to every launch).
   const bool ask_agent = app.count("--agent-bin") > 0 || scenario.controller.name.kind == erc::ControllerKind::kExternal;
   if (ask_agent) {
     try {
