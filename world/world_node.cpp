@@ -464,11 +464,7 @@ class WorldNode {
         auto all_in = [&] {
           missing.clear();
           for (int i = 0; i < world_.robot_count(); ++i) {
-            if (world_.lost(i)) continue;
-            auto it = inbox_.latest.find(scenario_.robots[i].id);
-            if (it == inbox_.latest.end() || it->second.step < schedule_.command_step_awaited(step)) {
-              missing.push_back(i);
-            }
+            if (!world_.lost(i) && !command_in(i, step)) missing.push_back(i);
           }
           return missing.empty();
         };
@@ -478,7 +474,7 @@ class WorldNode {
         const auto listener_ended = [&] { return listener_steps_.error || listener_steps_.ended; };
         const auto done = [&] { return stop || listener_ended() || (all_in() && !listener_may_step()); };
         while (true) {
-          while (listener_steps_.driving) inbox_.changed.wait_for(lock, std::chrono::milliseconds(100), [&] { return !listener_steps_.driving; });
+          wait_for_no_listener_step(lock);
           const std::uint64_t driven = listener_steps_.driven;
           step = world_.step();
           startup = step == 0;
@@ -526,12 +522,7 @@ class WorldNode {
         std::this_thread::sleep_until(started_ + std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double>(world_.time_s() / scenario_.run.lockstep_pace)));
       }
-      world_.advance(commands);
-      if (recorder) recorder->add(world_.rows(), world_.step_metrics());
-      progress();
-      if (world_.outcome() != Outcome::kRunning) break;
-      publish_sensors();
-      maybe_publish_status();
+      if (!integrate_and_publish(commands, recorder)) break;
       {
         std::lock_guard<std::mutex> lock(inbox_.mutex);
         listener_steps_.open = scenario_.run.lockstep_pace <= 0.0;  // paced steps wait in this thread
@@ -541,9 +532,29 @@ class WorldNode {
     }
     std::unique_lock<std::mutex> lock(inbox_.mutex);
     listener_steps_.open = false;
-    while (listener_steps_.driving) inbox_.changed.wait_for(lock, std::chrono::milliseconds(100), [&] { return !listener_steps_.driving; });
+    wait_for_no_listener_step(lock);
     lock.unlock();
     progress(true);
+  }
+  // One lockstep step with these commands, recorded, and the next step's sensors out while the run
+  // goes on (which it returns).
+  bool integrate_and_publish(const std::vector<ControlInput>& commands, std::optional<RunRecorder>& recorder) {
+    world_.advance(commands);
+    if (recorder) recorder->add(world_.rows(), world_.step_metrics());
+    progress();
+    if (world_.outcome() != Outcome::kRunning) return false;
+    publish_sensors();
+    maybe_publish_status();
+    return true;
+  }
+  // Whether robot `index`'s command for `step` is in. Under inbox_.mutex.
+  bool command_in(int index, std::int64_t step) const {
+    auto it = inbox_.latest.find(scenario_.robots[index].id);
+    return it != inbox_.latest.end() && it->second.step >= schedule_.command_step_awaited(step);
+  }
+  // Returns once no command listener is in a step (`lock` holds inbox_.mutex).
+  void wait_for_no_listener_step(std::unique_lock<std::mutex>& lock) {
+    while (listener_steps_.driving) inbox_.changed.wait_for(lock, std::chrono::milliseconds(100), [&] { return !listener_steps_.driving; });
   }
   // Whether the command listener takes a step whose commands are all in: when this thread
   // allows it (after the start, unpaced) and no robot is lost (losses and returns are this
@@ -567,22 +578,15 @@ class WorldNode {
       const std::int64_t step = world_.step();
       std::vector<ControlInput> commands(world_.robot_count());
       for (int i = 0; i < world_.robot_count(); ++i) {
-        auto it = inbox_.latest.find(scenario_.robots[i].id);
-        if (it == inbox_.latest.end() || it->second.step < schedule_.command_step_awaited(step)) return;
-        commands[i] = it->second.input;
+        if (!command_in(i, step)) return;
+        commands[i] = inbox_.latest[scenario_.robots[i].id].input;
         commands[i].age_s = 0.0;  // every command is the step's own
       }
       listener_steps_.driving = true;
       lock.unlock();
       std::exception_ptr error;
       try {
-        world_.advance(commands);
-        if (*listener_steps_.recorder) (*listener_steps_.recorder)->add(world_.rows(), world_.step_metrics());
-        progress();
-        if (world_.outcome() == Outcome::kRunning) {
-          publish_sensors();
-          maybe_publish_status();
-        }
+        integrate_and_publish(commands, *listener_steps_.recorder);
       } catch (...) {
         error = std::current_exception();
       }
@@ -595,7 +599,6 @@ class WorldNode {
       if (error || listener_steps_.ended) return;
     }
   }
-
 
   void run_realtime(const std::atomic<bool>& stop, std::optional<RunRecorder>& recorder) {
     const auto period = std::chrono::duration<double>(scenario_.step_s / scenario_.run.time_scale);

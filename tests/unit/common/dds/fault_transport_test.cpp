@@ -35,7 +35,6 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
-
 class Receiver : public fdds::DataReaderListener {
  public:
   void on_data_available(fdds::DataReader* reader) override {
