@@ -235,13 +235,14 @@ class AgentNode {
       bool give_up_on_peers = false;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        // The start may take the whole start-up timeout; later a step waits twice the agent
+        // The start may take the whole start-up timeout, and so may step 1's sensors: the world
+        // waits that long for the last robot's first command. Later a step waits twice the agent
         // timeout for its sensors, so that the world, not this robot, is the one that declares
         // a loss. A silent peer is given up on at half the agent timeout, so that this robot's
         // command still reaches the world in time and only the silent one is declared lost.
         const std::int64_t step = cursor_.step;
         const bool have_sensors = cursor_.have_sensors;
-        const double sensors_timeout_s = step == 0 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
+        const double sensors_timeout_s = step <= 1 ? scenario_.run.startup_timeout_s : scenario_.run.agent_timeout_s * 2;
         const double timeout_s = !have_sensors || step == 0 ? sensors_timeout_s : 0.5 * scenario_.run.agent_timeout_s;
         const auto deadline = cursor_.since + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
         // Listener-driven, this thread is not told of progress (that would cost the wake-up a

@@ -147,7 +147,9 @@ Outcome World::advance(const std::vector<ControlInput>& commands) {
     outcome_ = Outcome::kSuccess;
   } else if (step_ >= scenario_.steps_limit()) {
     outcome_ = Outcome::kTimeout;
-    reason_ = "time limit of " + std::to_string(scenario_.time_limit_s) + " s reached";
+    char limit[32];
+    std::snprintf(limit, sizeof limit, "%g", scenario_.time_limit_s);  // 60, not 60.000000
+    reason_ = std::string("time limit of ") + limit + " s reached";
   }
   return outcome_;
 }
