@@ -343,14 +343,20 @@ fdds::Topic* Participant::topic_impl(const std::string& name, fdds::TypeSupport&
   return t;
 }
 
-void MatchCounter::on_publication_matched(fdds::DataWriter*,
+// At debug level each match and unmatch is a line with its time of day: who found whom, when,
+// in a start that takes long.
+void MatchCounter::on_publication_matched(fdds::DataWriter* w,
                                           const fdds::PublicationMatchedStatus& s) {
   matched_ = s.current_count;
+  spdlog::debug("writer on {} matched {} reader(s) ({:+d})", w->get_topic()->get_name(), s.current_count,
+                s.current_count_change);
 }
 
-void MatchCounter::on_subscription_matched(fdds::DataReader*,
+void MatchCounter::on_subscription_matched(fdds::DataReader* r,
                                            const fdds::SubscriptionMatchedStatus& s) {
   matched_ = s.current_count;
+  spdlog::debug("reader on {} matched {} writer(s) ({:+d})", r->get_topicdescription()->get_name(), s.current_count,
+                s.current_count_change);
 }
 
 }  // namespace erc::dds
