@@ -34,7 +34,7 @@ int agent_main(int argc, char** argv) {
   app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts: this robot's participant binds its host's address")
       ->check(CLI::ExistingFile);
   std::string discovery = "simple";
-  app.add_option("--discovery", discovery, ids::kDiscoveryHelp)->check(CLI::IsMember({"simple", "server"}));
+  app.add_option("--discovery", discovery, ids::kDiscoveryHelp)->check(CLI::IsMember(ids::kDiscoveryNames));
   double clock_offset_s = 0.0;
   app.add_option("--clock-offset-s", clock_offset_s,
                  "shift this agent's wall clock stamps by this many seconds (tests: a host whose clock is off)");

@@ -272,14 +272,21 @@ std::vector<ids::ServerLocation> server_locations(const HostsFile& f, int domain
 ids::Place with_discovery(ids::Place place, ids::Discovery discovery, const std::string& hosts_file, int domain) {
   if (discovery == ids::Discovery::kSimple) return place;
   place.servers = hosts_file.empty() ? ids::server_locations(domain) : server_locations(load_hosts(hosts_file), domain);
+  place.servers.resize(static_cast<std::size_t>(ids::server_count(discovery)));
   return place;
 }
 
-ids::Place server_place_on(const std::string& hosts_file, int domain, int index) {
-  if (hosts_file.empty()) return ids::server_place(index, ids::server_locations(domain), "");
+ids::Place server_place_on(const std::string& hosts_file, int domain, int index, ids::Discovery discovery) {
+  if (index >= ids::server_count(discovery)) {
+    throw std::invalid_argument("discovery server " + std::to_string(index) + ": a swarm with single-server "
+                                "discovery has server 0 only");
+  }
+  std::vector<ids::ServerLocation> servers =
+      hosts_file.empty() ? ids::server_locations(domain) : server_locations(load_hosts(hosts_file), domain);
+  servers.resize(static_cast<std::size_t>(ids::server_count(discovery)));
+  if (hosts_file.empty()) return ids::server_place(index, servers, "");
   const HostsFile f = load_hosts(hosts_file);
-  const int host = server_host(f, index);
-  return ids::server_place(index, server_locations(f, domain), f.hosts[static_cast<std::size_t>(host)].address);
+  return ids::server_place(index, servers, f.hosts[static_cast<std::size_t>(server_host(f, index))].address);
 }
 
 std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv) {

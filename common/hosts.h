@@ -111,9 +111,12 @@ ids::Place tool_place_on(const std::string& hosts_file, const std::string& host,
 int server_host(const HostsFile& hosts, int index);
 std::vector<ids::ServerLocation> server_locations(const HostsFile& hosts, int domain);
 // A program's view (`hosts_file` empty: this one host): `place` made a client of the swarm's
-// servers on `domain` with server discovery, as it is with simple discovery.
+// servers on `domain` with server discovery (both, or server 0 alone), as it is with simple
+// discovery.
 ids::Place with_discovery(ids::Place place, ids::Discovery discovery, const std::string& hosts_file, int domain);
-// Where discovery server `index` of the swarm sits (on server_host of `hosts_file`; empty: this one host).
-ids::Place server_place_on(const std::string& hosts_file, int domain, int index);
+// Where discovery server `index` of the swarm sits (on server_host of `hosts_file`; empty: this
+// one host), knowing the other server (server) or none (single-server: index 0 only).
+ids::Place server_place_on(const std::string& hosts_file, int domain, int index,
+                           ids::Discovery discovery = ids::Discovery::kServer);
 
 }  // namespace erc

@@ -116,7 +116,20 @@ std::optional<std::uint32_t> identity_in_prefix(const std::uint8_t* prefix) {
 Discovery parse_discovery(const std::string& text) {
   if (text == "simple") return Discovery::kSimple;
   if (text == "server") return Discovery::kServer;
-  throw std::invalid_argument("discovery: expected simple or server, found " + text);
+  if (text == "single-server") return Discovery::kSingleServer;
+  throw std::invalid_argument("discovery: expected simple, server or single-server, found " + text);
+}
+
+int server_count(Discovery discovery) {
+  switch (discovery) {
+    case Discovery::kSimple:
+      return 0;
+    case Discovery::kServer:
+      return kServerSlots;
+    case Discovery::kSingleServer:
+      return 1;
+  }
+  return 0;
 }
 
 Place world_place(const std::vector<int>& robots_here) {

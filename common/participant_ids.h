@@ -61,12 +61,19 @@ void use_certificate_prefixes(std::map<SubjectKey, std::uint32_t> book);
 std::optional<std::uint32_t> identity_in_prefix(const std::uint8_t* prefix);
 
 // How a swarm's participants find each other: each announcing itself to every port slot of
-// every peer address (simple, the default), or through two discovery servers (server).
-enum class Discovery { kSimple, kServer };
+// every peer address (simple, the default), through discovery server 0 and its backup 1
+// (server), or through server 0 alone (single-server). A client sends what it announces to, and
+// hears every relay from, each server it lists: one server is half the discovery traffic of two,
+// but once it is gone nobody new is found (the matched keep working).
+enum class Discovery { kSimple, kServer, kSingleServer };
 Discovery parse_discovery(const std::string& text);  // throws std::invalid_argument
+inline const std::vector<std::string> kDiscoveryNames = {"simple", "server", "single-server"};
 inline constexpr const char* kDiscoveryHelp =
-    "how the swarm's participants find each other: simple (each announces itself to every peer), or server "
-    "(through the swarm's discovery servers, erc-discovery 0 and 1)";
+    "how the swarm's participants find each other: simple (each announces itself to every peer), server "
+    "(through the swarm's discovery server, erc-discovery 0, and its backup 1), or single-server (through "
+    "erc-discovery 0 alone: half the discovery traffic, no backup)";
+// How many discovery servers a swarm runs: 0, 2 or 1.
+int server_count(Discovery discovery);
 
 // A discovery server as its clients reach it: the address and port it listens on and its
 // identity (its GUID prefix is fixed by the identity alone, so that clients know it beforehand).

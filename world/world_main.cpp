@@ -35,7 +35,7 @@ int run(int argc, char** argv) {
   app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts: the world's participant binds its host's address")
       ->check(CLI::ExistingFile);
   std::string discovery = "simple";
-  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember({"simple", "server"}));
+  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember(erc::ids::kDiscoveryNames));
   app.add_flag("--quiet", quiet, "no progress line");
   erc::log::add_level_option(app, log_level);
   if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;

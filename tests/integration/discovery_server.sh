@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Server discovery on one host: erc-launch --discovery server starts the two discovery servers
 # first and stops them last; the lockstep recording equals the one with simple discovery byte
-# for byte; a monitor attaches to a realtime swarm as the servers' client; the servers' ports
-# held by another program fail the start with one clear line, before anything starts.
+# for byte, and so does the one with --discovery single-server (server 0 alone); a monitor
+# attaches to a realtime swarm as the servers' client; the servers' ports held by another
+# program fail the start with one clear line, before anything starts.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
 MON=$ERC_BUILD/tools/erc-monitor
@@ -20,6 +21,16 @@ sleep 0.3
 left=$(pgrep -af "erc-(discovery|world|agent).*--domain $ERC_DOMAIN( |\$)" || true)
 [ -z "$left" ] || fail "left running after the run: $left"
 echo "server discovery: $rows step rows identical to simple discovery"
+
+# Single-server discovery: server 0 alone (no backup), the same recording, nothing left.
+rc=$(status_of "$WORK/single.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --discovery single-server --domain "$ERC_DOMAIN" --record "$WORK/single" --quiet)
+[ "$rc" -eq 0 ] || [ "$rc" -eq 1 ] || fail "the run with single-server discovery exited with $rc"
+grep -q "discovery server 0 of DDS domain $ERC_DOMAIN listening on 127.0.0.1:" "$WORK/single.out" || fail "server 0 did not say where it listens"
+grep -q "discovery server 1 of" "$WORK/single.out" && fail "single-server discovery started server 1"
+cmp "$WORK/simple/steps.csv" "$WORK/single/steps.csv" || fail "the recording with a single discovery server differs"
+sleep 0.3
+left=$(pgrep -af "erc-(discovery|world|agent).*--domain $ERC_DOMAIN( |\$)" || true)
+[ -z "$left" ] || fail "left running after the single-server run: $left"
 
 # A monitor as the servers' client sees the five robots of a realtime swarm.
 "$LAUNCH" "$SCEN/forest-pentagon.yaml" --clock realtime --discovery server --domain "$ERC_DOMAIN" --quiet > "$WORK/rt.out" 2>&1 &

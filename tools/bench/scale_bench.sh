@@ -4,10 +4,12 @@
 # start to every agent's first command; steps per second, times real time, launch to exit) and
 # realtime at 10 Hz (outcome, start-up, and the share of peer states each agent had within one
 # period, summed over the agents); for both, the CPU the whole swarm used (share of all cores,
-# launch to exit) and the memory per agent (PSS, median of the agents, sampled while they run).
+# launch to exit), the same while the run goes on after its start-up (the run's first and last
+# second left out: what a swarm at work costs, without its discovery) and the memory per agent (PSS,
+# median of the agents, sampled while they run).
 # Runs inside a private network namespace with only loopback when the machine allows. Each run is
 # bounded: lockstep by --steps, realtime by --seconds, and by the scenario's start-up timeout.
-# Usage: tools/bench/scale_bench.sh [--counts "10 25 50 100"] [--discovery simple|server]
+# Usage: tools/bench/scale_bench.sh [--counts "10 25 50 100"] [--discovery simple|server|single-server]
 #          [--steps 200] [--seconds 20] [--domain 170] [--startup-timeout 60] [--set KEY=VALUE ...]
 #          (build first; --set goes to every run, e.g. --set sensing.comm_range_m=3)
 set -euo pipefail
@@ -27,7 +29,7 @@ while [ $# -gt 0 ]; do
     *) echo "scale_bench.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
-case $discovery in simple | server) ;; *) echo "scale_bench.sh: --discovery: expected simple or server, found $discovery" >&2; exit 2 ;; esac
+case $discovery in simple | server | single-server) ;; *) echo "scale_bench.sh: --discovery: expected simple, server or single-server, found $discovery" >&2; exit 2 ;; esac
 for n in $counts; do
   [ -f "$top/deploy/scenarios/open-$n.yaml" ] || { echo "scale_bench.sh: no deploy/scenarios/open-$n.yaml (tools/bench/open_field.py $n writes it)" >&2; exit 2; }
 done
@@ -55,7 +57,21 @@ pss_sampler() {
   done
 }
 
-# run MODE N: one run; prints "wall_s cpu_s" and leaves summary and PSS samples in $work.
+# cpu_sampler FILE: twice a second, the time and the CPU ticks (user + system) the processes of
+# this domain (the launcher, the servers, the world, the agents) have used so far.
+cpu_sampler() {
+  while true; do
+    local ticks=0
+    for pid in $(pgrep -f -- "--domain $domain( |\$)" || true); do
+      ticks=$((ticks + $(awk '{print $14 + $15}' "/proc/$pid/stat" 2> /dev/null || echo 0)))
+    done
+    echo "$(date +%s.%N) $ticks" >> "$1"
+    sleep 0.5
+  done
+}
+
+# run MODE N: one run; prints "wall_s cpu_s end_time" and leaves summary, PSS and CPU samples in
+# $work.
 run() {
   local mode=$1 n=$2 args=()
   if [ "$mode" = lockstep ]; then
@@ -63,28 +79,31 @@ run() {
   else
     args=(--clock realtime --set time.step_s=0.1 --set "time.limit_s=$seconds")
   fi
-  rm -f "$work/summary.json" "$work/pss"
+  rm -f "$work/summary.json" "$work/pss" "$work/cpu"
   pss_sampler "$work/pss" &
   local sampler=$!
+  cpu_sampler "$work/cpu" &
+  local cpu_sampler_pid=$!
   local start end
   start=$(date +%s.%N)
   /usr/bin/time -f "%U %S" -o "$work/time" "$build/tools/erc-launch" "$top/deploy/scenarios/open-$n.yaml" \
     --domain "$domain" --discovery "$discovery" --set "run.startup_timeout_s=$startup" "${args[@]}" ${sets[@]+"${sets[@]}"} \
     --summary "$work/summary.json" --quiet > "$work/out-$mode-$n" 2>&1 || true
   end=$(date +%s.%N)
-  kill $sampler 2> /dev/null || true
-  wait $sampler 2> /dev/null || true
-  echo "$(awk -v a="$end" -v b="$start" 'BEGIN {print a - b}') $(awk 'END {print $1 + $2}' "$work/time")"
+  kill $sampler $cpu_sampler_pid 2> /dev/null || true
+  wait $sampler $cpu_sampler_pid 2> /dev/null || true
+  echo "$(awk -v a="$end" -v b="$start" 'BEGIN {print a - b}') $(awk 'END {print $1 + $2}' "$work/time") $end"
 }
 
 echo "open-field swarms as real processes, $discovery discovery, $cores cores; lockstep $steps steps, realtime 10 Hz for $seconds s${sets[*]+; ${sets[*]}}"
-printf '%-6s %-9s %-22s %10s %9s %8s %9s %12s %7s %9s %10s\n' robots mode outcome startup_s steps steps/s x_real launch_exit_s cpu_% pss_MB on_time_%
+printf '%-6s %-9s %-22s %10s %9s %8s %9s %12s %7s %9s %9s %10s\n' robots mode outcome startup_s steps steps/s x_real launch_exit_s cpu_% run_cpu_% pss_MB on_time_%
 for n in $counts; do
   for mode in lockstep realtime; do
-    read -r wall cpu < <(run "$mode" "$n")
-    "$py" - "$work/summary.json" "$work/pss" "$n" "$mode" "$wall" "$cpu" "$cores" "$work/out-$mode-$n" << 'PYEOF'
+    read -r wall cpu end < <(run "$mode" "$n")
+    "$py" - "$work/summary.json" "$work/pss" "$n" "$mode" "$wall" "$cpu" "$cores" "$work/out-$mode-$n" "$work/cpu" "$end" "$(getconf CLK_TCK)" << 'PYEOF'
 import json, re, statistics, sys
 path, pss_path, n, mode, wall, cpu, cores = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], float(sys.argv[5]), float(sys.argv[6]), int(sys.argv[7])
+cpu_path, end, tick_hz = sys.argv[9], float(sys.argv[10]), int(sys.argv[11])
 # Each realtime agent says at its end how many peer states of the step before it had at each
 # new step's odometry: "peer states within one period: X of Y".
 on_time = due = 0
@@ -108,8 +127,20 @@ run_s = max(s.get("wall_time_s", 0.0) - s.get("startup_wall_s", 0.0), 1e-9)
 outcome = s["outcome"] + (" (start-up)" if s["outcome"] == "agent_lost" and steps == 0 else "")
 started = steps > 0
 sim_s = steps * 0.05 if mode == "lockstep" else steps * 0.1
+# The run after its start-up: it ended about when the launcher did (which then only stops the
+# processes), and began its world's run time before that; a second at each end is left out.
+used = []
+try:
+    for line in open(cpu_path):
+        t, ticks = line.split()
+        used.append((float(t), int(ticks)))
+except (OSError, ValueError):
+    pass
+window = [u for u in used if end - run_s + 1 <= u[0] <= end - 1] if started else []
+run_cpu = (f"{100 * (window[-1][1] - window[0][1]) / tick_hz / (window[-1][0] - window[0][0]) / cores:.0f}"
+           if len(window) >= 2 and window[-1][0] > window[0][0] else "-")
 print(f"{n:<6} {mode:<9} {outcome:<22} {s.get('startup_wall_s', 0.0) if started else float('nan'):>10.2f} {steps:>9} "
-      f"{steps / run_s if started else 0:>8.1f} {sim_s / run_s if started else 0:>9.2f} {wall:>12.1f} {100 * cpu / wall / cores:>7.0f} {pss:>9.1f} {delivered:>10}")
+      f"{steps / run_s if started else 0:>8.1f} {sim_s / run_s if started else 0:>9.2f} {wall:>12.1f} {100 * cpu / wall / cores:>7.0f} {run_cpu:>9} {pss:>9.1f} {delivered:>10}")
 PYEOF
   done
 done

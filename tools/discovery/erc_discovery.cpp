@@ -71,10 +71,11 @@ std::vector<std::string> swarm_addresses(erc::dds::Participant& server, const st
 
 static int run(int argc, char** argv) {
   CLI::App app{
-      "erc-discovery: a discovery server of a swarm run with --discovery server (server 0, or its backup 1).\n"
-      "Start both before the swarm; every process of the swarm is their client."};
+      "erc-discovery: a discovery server of a swarm run with --discovery server (server 0, or its backup 1)\n"
+      "or --discovery single-server (server 0 alone). Start them before the swarm; every process of the swarm\n"
+      "is their client."};
   int domain = 0, index = 0;
-  std::string hosts_file, profiles = erc::dds::default_profiles_path();
+  std::string hosts_file, profiles = erc::dds::default_profiles_path(), discovery = "server";
   erc::log::Level log_level = erc::log::Level::info;
   app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, erc::ids::kMaxDomainId));
   app.add_option("--index", index, "0: the server, 1: its backup")->check(CLI::Range(0, erc::ids::kServerSlots - 1));
@@ -82,13 +83,16 @@ static int run(int argc, char** argv) {
                                         "(0: the world's host, 1: the first other host)")
       ->check(CLI::ExistingFile);
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
+  app.add_option("--discovery", discovery, "the swarm's discovery: server (this server and the other, default) or "
+                                           "single-server (server 0 alone, knowing no other)")
+      ->check(CLI::IsMember({"server", "single-server"}));
   erc::log::add_level_option(app, log_level);
   if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-discovery " + std::to_string(index), log_level);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const erc::ids::Place place = erc::server_place_on(hosts_file, domain, index);
+    const erc::ids::Place place = erc::server_place_on(hosts_file, domain, index, erc::ids::parse_discovery(discovery));
     if (!erc::ids::port_slot_free(domain, place.port_slot)) {
       const int port = erc::ids::discovery_port(domain, place.port_slot);
       spdlog::error("DDS domain {}: the ports of discovery server {} ({}-{}) are taken on this host: "

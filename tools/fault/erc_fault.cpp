@@ -71,7 +71,7 @@ static int run(int argc, char** argv) {
   app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts (with --host)")->check(CLI::ExistingFile);
   app.add_option("--host", host_name, "the host of the hosts file this program runs on");
   std::string discovery = "simple";
-  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember({"simple", "server"}));
+  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember(erc::ids::kDiscoveryNames));
   app.add_option("--scenario", scenario_path, "the swarm's scenario (robot ids); default: the robots heard");
   app.add_option("--set", overrides, "an override the swarm was started with (with --scenario)");
   std::string secure_dir;

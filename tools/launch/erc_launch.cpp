@@ -86,13 +86,13 @@ std::string describe(int status) {
 // was reached.
 void prepare_hosts(const erc::HostsFile& hosts, const erc::Placement& placement, const erc::Scenario& scenario,
                    const std::string& tmp_dir, const std::vector<std::string>& files, const std::string& world_bin,
-                   const std::string& agent_bin, const std::string& discovery_bin) {
+                   const std::string& agent_bin, const std::string& discovery_bin, int server_count) {
   for (std::size_t h = 0; h < hosts.hosts.size(); ++h) {
     const erc::Host& host = hosts.hosts[h];
     const bool world_here = placement.world_host == static_cast<int>(h);
     const bool robots_here = !erc::robots_on(placement, scenario, static_cast<int>(h)).empty();
-    const bool server_here = !discovery_bin.empty() && (erc::server_host(hosts, 0) == static_cast<int>(h) ||
-                                                        erc::server_host(hosts, 1) == static_cast<int>(h));
+    bool server_here = false;
+    for (int i = 0; i < server_count; ++i) server_here = server_here || erc::server_host(hosts, i) == static_cast<int>(h);
     if (!world_here && !robots_here && !server_here) continue;
     const std::string name = "host " + host.name +
                              (host.run.kind == erc::HostAccess::Kind::kNetns ? " (network namespace " + host.run.target + ")"
@@ -177,9 +177,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   std::string discovery = "simple";
   app.add_option("--discovery", discovery,
-                 "simple (default), or server: start the swarm's discovery servers (erc-discovery 0 and its backup 1) "
-                 "first, and every process is their client")
-      ->check(CLI::IsMember({"simple", "server"}));
+                 "simple (default); server: start the swarm's discovery servers (erc-discovery 0 and its backup 1) "
+                 "first, and every process is their client; single-server: erc-discovery 0 alone (half the discovery "
+                 "traffic, no backup)")
+      ->check(CLI::IsMember(erc::ids::kDiscoveryNames));
   std::string secure_dir;
   app.add_option("--secure", secure_dir,
                  "run a secure swarm with the certificates, governance and permissions in this directory "
@@ -215,8 +216,8 @@ int main(int argc, char** argv) {
       // Every child finds the directory wherever it starts; every member's certificate is there.
       scenario.run.security = std::filesystem::absolute(scenario.run.security).lexically_normal().string();
       erc::security::certificate_book(scenario.run.security, scenario.robot_ids());
-      if (discovery == "server") {
-        throw std::invalid_argument("--discovery server: a secure swarm runs with simple discovery only (the discovery "
+      if (discovery != "simple") {
+        throw std::invalid_argument("--discovery " + discovery + ": a secure swarm runs with simple discovery only (the discovery "
                                     "servers would need certificates and permissions of their own)");
       }
     }
@@ -236,7 +237,8 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  const bool with_servers = erc::ids::parse_discovery(discovery) == erc::ids::Discovery::kServer;
+  const int server_count = erc::ids::server_count(erc::ids::parse_discovery(discovery));
+  const bool with_servers = server_count > 0;
   // On this host alone, the swarm's participants take fixed port slots (common/participant_ids.h):
   // it must fit one address, and no other swarm may hold them on this domain. (On several hosts,
   // place_swarm checked each host, and each participant checks its own ports where it runs.)
@@ -252,7 +254,7 @@ int main(int argc, char** argv) {
       slots.emplace_back(slot, slot == 0 ? "the world" : "robot " + std::to_string(scenario.robots[slot - 1].id));
     }
     if (with_servers) {
-      for (int i = 0; i < erc::ids::kServerSlots; ++i) slots.emplace_back(erc::ids::server_slot(i), "discovery server " + std::to_string(i));
+      for (int i = 0; i < server_count; ++i) slots.emplace_back(erc::ids::server_slot(i), "discovery server " + std::to_string(i));
     }
     for (const auto& [slot, who] : slots) {
       if (erc::ids::port_slot_free(domain, slot)) continue;
@@ -407,7 +409,8 @@ int main(int argc, char** argv) {
   try {
     erc::write_file_atomically(resolved, erc::to_yaml(scenario));
     if (hosts) std::filesystem::copy_file(hosts_path, hosts_copy);
-    if (hosts) prepare_hosts(*hosts, placement, scenario, tmp_dir, {resolved, hosts_copy}, world_bin, agent_bin, discovery_bin);
+    if (hosts) prepare_hosts(*hosts, placement, scenario, tmp_dir, {resolved, hosts_copy}, world_bin, agent_bin, discovery_bin,
+                             server_count);
   } catch (const std::exception& e) {
     remove_tmp();
     spdlog::error("{}", e.what());
@@ -442,7 +445,7 @@ int main(int argc, char** argv) {
   }
 
   if (hosts) common.insert(common.end(), {"--hosts", hosts_copy});
-  if (with_servers) common.insert(common.end(), {"--discovery", "server"});
+  if (with_servers) common.insert(common.end(), {"--discovery", discovery});
 
   std::vector<std::string> world_args = {world_bin, resolved};
   world_args.insert(world_args.end(), common.begin(), common.end());
@@ -463,8 +466,9 @@ int main(int argc, char** argv) {
   try {
     // The servers first, each in a process group of its own: a Ctrl-C forwarded to the swarm
     // must not end them while the others still say goodbye.
-    for (int i = 0; with_servers && i < erc::ids::kServerSlots; ++i) {
-      std::vector<std::string> s = {discovery_bin, "--domain", std::to_string(domain), "--index", std::to_string(i)};
+    for (int i = 0; i < server_count; ++i) {
+      std::vector<std::string> s = {discovery_bin, "--domain", std::to_string(domain), "--index", std::to_string(i),
+                                    "--discovery", discovery};
       if (!profiles.empty()) s.insert(s.end(), {"--dds-profiles", profiles});
       if (hosts) s.insert(s.end(), {"--hosts", hosts_copy});
       const pid_t pid = start_on_host(hosts ? erc::server_host(*hosts, i) : 0, s, 0, agents_err, agents_err);
@@ -487,7 +491,7 @@ int main(int argc, char** argv) {
                                     "--host", hosts->hosts[static_cast<std::size_t>(host_plan.acting_host)].name,
                                     "--scenario", resolved, "--timeout", "60", "--at-s", erc::yaml::format_double(step.t_s)};
       if (!profiles.empty()) f.insert(f.end(), {"--dds-profiles", profiles});
-      if (with_servers) f.insert(f.end(), {"--discovery", "server"});
+      if (with_servers) f.insert(f.end(), {"--discovery", discovery});
       const std::vector<std::string> command = erc::launch::host_fault_command(*hosts, step);
       f.insert(f.end(), command.begin(), command.end());
       const pid_t pid = start_on_host(host_plan.acting_host, f, group, agents_err, agents_err);

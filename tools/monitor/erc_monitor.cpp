@@ -168,7 +168,7 @@ static int run(int argc, char** argv) {
   app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts (with --host)")->check(CLI::ExistingFile);
   app.add_option("--host", host_name, "the host of the hosts file this program runs on");
   std::string discovery = "simple";
-  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember({"simple", "server"}));
+  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember(erc::ids::kDiscoveryNames));
   app.add_flag("--json", json, "print one JSON object per interval to stdout, no dashboard; ends with the run");
   app.add_option("--interval", interval_s, "seconds between refreshes / JSON lines (default 0.1 dashboard, 1.0 JSON)")
       ->check(CLI::Range(0.01, 3600.0));

@@ -157,6 +157,14 @@ TEST(Hosts, DiscoveryServersOnTheWorldsHostAndTheNext) {
   const ids::Place client = with_discovery(plain, ids::Discovery::kServer, "", 3);
   EXPECT_EQ(client.servers, ids::server_locations(3));
   EXPECT_EQ(client.serves, -1);
+  // Single-server discovery: server 0 alone, for its clients and for itself; there is no server 1.
+  const ids::Place lone_client = with_discovery(plain, ids::Discovery::kSingleServer, "", 3);
+  EXPECT_EQ(lone_client.servers, std::vector<ids::ServerLocation>{ids::server_location(3, 0, "")});
+  const ids::Place lone = server_place_on("", 3, 0, ids::Discovery::kSingleServer);
+  EXPECT_EQ(lone.servers, lone_client.servers);
+  EXPECT_EQ(lone.serves, 0);
+  EXPECT_EQ(server_place_on("", 3, 1).servers, ids::server_locations(3));
+  EXPECT_THROW(server_place_on("", 3, 1, ids::Discovery::kSingleServer), std::invalid_argument);
 }
 
 TEST(Hosts, CommandsOnAHost) {

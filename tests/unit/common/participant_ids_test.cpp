@@ -68,7 +68,12 @@ TEST(ParticipantIds, DiscoveryServersListenOnTheirSlotsPorts) {
   EXPECT_TRUE(world_place({0, 1}).servers.empty());  // simple discovery unless made a client
   EXPECT_EQ(parse_discovery("server"), Discovery::kServer);
   EXPECT_EQ(parse_discovery("simple"), Discovery::kSimple);
+  EXPECT_EQ(parse_discovery("single-server"), Discovery::kSingleServer);
   EXPECT_THROW(parse_discovery("Server"), std::invalid_argument);
+  for (const std::string& name : kDiscoveryNames) EXPECT_NO_THROW(parse_discovery(name)) << name;
+  EXPECT_EQ(server_count(Discovery::kSimple), 0);
+  EXPECT_EQ(server_count(Discovery::kServer), 2);
+  EXPECT_EQ(server_count(Discovery::kSingleServer), 1);
 }
 
 TEST(ParticipantIds, IdentitiesAreDistinctAndDecode) {
