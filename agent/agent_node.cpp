@@ -99,7 +99,7 @@ class AgentNode {
                        on_scan(m, dds::sender_of(i));
                        sample_taken();
                      }),
-        status_reader_(participant_, dds::kWorldStatusTopic, "lockstep_reader",
+        status_reader_(participant_, dds::kWorldEventsTopic, "lockstep_reader",
                        [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo& i) {
                          on_status(m, dds::sender_of(i));
                          sample_taken();  // a peer the world reports lost is not waited for

@@ -75,7 +75,8 @@ class WorldNode {
         participant_(options.domain_id, options.profiles_file, "erc-world", with_discovery(swarm_place(scenario, options.hosts_file, std::nullopt), options.discovery,
                                                   options.hosts_file, options.domain_id), "erc_loopback",
                      link_faults_, security::secure_or_null(secure_)),
-        status_(participant_, dds::kWorldStatusTopic, "control_writer") {
+        status_(participant_, dds::kWorldStatusTopic, "control_writer"),
+        events_(participant_, dds::kWorldEventsTopic, "control_writer") {
     lost_at_.resize(world_.robot_count());
     for (int i = 0; i < world_.robot_count(); ++i) {
       index_of_id_[scenario.robots[i].id] = i;
@@ -132,15 +133,16 @@ class WorldNode {
   }
 
  private:
-  // The run has ended: said until every reliable reader (the agents) has it, and twice more for
-  // best-effort monitors, before the participant goes away. (A fixed 3 x 70 ms was a seventh of
-  // a lockstep paper run's launch to exit.) The repeats only when the status has more readers
-  // than the swarm has robots: Fast DDS 2.9.1 tells a writer how many readers it matched, not
-  // of which kind, and without a monitor they were 40 ms of a 0.7 s lockstep run.
+  // The run has ended: said until every reliable reader (the agents, tools) has it, and twice
+  // more for best-effort monitors, before the participant goes away. (A fixed 3 x 70 ms was a
+  // seventh of a lockstep paper run's launch to exit.) The repeats only when the status has
+  // readers at all (the agents read the events): without a monitor they were 40 ms of a 0.7 s
+  // lockstep run.
   void announce_end() {
     publish_status(dds::WorldPhase::kEnded);
+    events_.wait_for_acknowledgments(1.0);
     status_.wait_for_acknowledgments(1.0);
-    if (status_.matched() <= world_.robot_count()) return;
+    if (status_.matched() == 0) return;
     for (int i = 0; i < 2; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       publish_status(dds::WorldPhase::kEnded);
@@ -362,14 +364,25 @@ class WorldNode {
     s.collisions = world_.collisions();
     msg::WorldStatus m = dds::to_wire(s);
     status_.write(m);
+    if (!events_written_ || s.phase != last_event_.phase || s.outcome != last_event_.outcome ||
+        s.lost_robots != last_event_.lost_robots) {
+      events_.write(m);
+      events_written_ = true;
+      last_event_ = s;
+    }
   }
+  // Whether the agents' events are behind what the world holds now (a robot lost or back).
+  bool event_due() const { return !events_written_ || world_.lost_robots() != last_event_.lost_robots; }
 
   // On a terminal one line redrawn twice a second; in a log a line every 5 s.
   // Status while running: at 50 Hz of wall time at most, and at every collision, so that the
   // status does not cost the lockstep loop a sample per agent per step.
   void maybe_publish_status() {
     const auto now = Clock::now();
-    if (now - last_status_ < std::chrono::milliseconds(20) && world_.collisions().size() == collisions_published_) return;
+    if (now - last_status_ < std::chrono::milliseconds(20) && world_.collisions().size() == collisions_published_ &&
+        !event_due()) {
+      return;
+    }
     last_status_ = now;
     collisions_published_ = world_.collisions().size();
     publish_status(dds::WorldPhase::kRunning);
@@ -696,6 +709,9 @@ class WorldNode {
   std::vector<std::unique_ptr<OdometryWriter>> odometry_;  // by robot index
   std::vector<std::unique_ptr<ScanWriter>> scan_;
   dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> status_;
+  dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> events_;  // for the agents
+  bool events_written_ = false;
+  dds::StatusMessage last_event_;  // the last one written to events_
   CommandInbox inbox_;
   std::map<int, int> index_of_id_;
   std::map<std::pair<int, std::uint64_t>, dds::LinkReportMessage> link_reports_;  // by (robot, incarnation)

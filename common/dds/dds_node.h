@@ -57,6 +57,10 @@ inline std::string robot_topic(const char* base, int robot_id) {
 }
 inline constexpr const char* kCommandTopic = "erc/command";
 inline constexpr const char* kWorldStatusTopic = "erc/world_status";
+// The world's status again, but only when what the agents act on changes: the phase (the end),
+// the outcome, the robots lost. Agents read this one: the status of every step, sent to every
+// agent, was a seventh of a 100-robot lockstep step (datagram, heartbeat, acknowledgement).
+inline constexpr const char* kWorldEventsTopic = "erc/world_events";
 
 // The profiles file, the first of: $ERC_DDS_PROFILES; ../share/erc/dds/erc_profiles.xml next to
 // the running program (an installed copy); the source tree's deploy/dds/erc_profiles.xml.

@@ -147,16 +147,16 @@ EOF
   echo '<?xml version="1.0" encoding="UTF-8"?>'
   echo '<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">'
   echo '  <permissions>'
-  # The world: every robot's sensors, the run's status and its own refusals; it reads commands,
-  # the robots' link and refusal reports and the live faults.
-  world_pub=(erc/world_status erc/rejected erc/fault_control)
+  # The world: every robot's sensors, the run's status and events and its own refusals; it reads
+  # commands, the robots' link and refusal reports and the live faults.
+  world_pub=(erc/world_status erc/world_events erc/rejected erc/fault_control)
   for id in $ids; do world_pub+=("erc/odometry/$id" "erc/scan/$id"); done
   grant world "${world_pub[@]}" -- erc/command erc/state erc/links erc/rejected erc/fault_control
   # A robot: its state (robots read each other's) and command, its link and refusal reports; it
-  # reads the states, the status, the live faults and its own sensors only.
+  # reads the states, the run's events, the live faults and its own sensors only.
   for id in $ids; do
     grant "robot_$id" erc/state erc/command erc/links erc/rejected -- \
-      erc/state erc/world_status erc/fault_control "erc/odometry/$id" "erc/scan/$id"
+      erc/state erc/world_events erc/fault_control "erc/odometry/$id" "erc/scan/$id"
   done
   # A monitor reads; a tool (erc-fault) also publishes the live faults.
   grant monitor -- erc/state erc/world_status erc/links erc/rejected erc/fault_control

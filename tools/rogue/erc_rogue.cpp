@@ -234,10 +234,13 @@ int main(int argc, char** argv) {
           std::lock_guard<std::mutex> lock(mutex);
           sight.states[s.robot_id] = {s.header.incarnation, s.header.seq, s.header.step, s.header.stamp_ns,
                                       s.body.position, s.body.velocity};
+          sight.step = std::max(sight.step, s.header.step);  // the run's step, as near as the robots say
         },
         participant.any_partition_subscriber());
+    // The run's phase from the world's events, as an agent reads it (all robot 2's certificate
+    // may read of the world's).
     erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(
-        participant, erc::dds::kWorldStatusTopic, "monitor_reader", [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& i) {
+        participant, erc::dds::kWorldEventsTopic, "lockstep_reader", [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& i) {
           if (!erc::dds::sender_of(i).is_world()) return;
           const erc::dds::StatusMessage s = erc::dds::from_wire(m);
           std::lock_guard<std::mutex> lock(mutex);
@@ -254,7 +257,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<StatusWriter> status_writer;
     std::map<int, std::unique_ptr<erc::dds::Writer<erc::msg::Odometry, erc::msg::OdometryPubSubType>>> odometry_writers;
     std::map<int, std::unique_ptr<erc::dds::Writer<erc::msg::RangeScan, erc::msg::RangeScanPubSubType>>> scan_writers;
-    if (!secure) status_writer = std::make_unique<StatusWriter>(participant, erc::dds::kWorldStatusTopic, "rogue_writer");
+    // The forged statuses go where the agents read the world's: its events.
+    if (!secure) status_writer = std::make_unique<StatusWriter>(participant, erc::dds::kWorldEventsTopic, "rogue_writer");
     if (!impersonate && !secure) {
       for (int id : scenario.robot_ids()) {
         odometry_writers[id] = std::make_unique<erc::dds::Writer<erc::msg::Odometry, erc::msg::OdometryPubSubType>>(
