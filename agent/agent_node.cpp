@@ -249,13 +249,20 @@ class AgentNode {
         // listener saves): it looks again every kDriveCheck for a step that is late.
         const auto wake_at = listener_driven_ ? std::min(deadline, Clock::now() + kDriveCheck) : deadline;
         const bool ready = changed_.wait_until(lock, wake_at, [&] {
-          return ended_ || stop || drive_error_ || (!listener_driven_ && inputs_ready());
+          return ended_ || stop || drive_error_ || partitions_due_ || (!listener_driven_ && inputs_ready());
         });
         if (drive_error_) {
           close_drive(lock, 1);
           std::rethrow_exception(drive_error_);
         }
         if (ended_ || stop) return close_drive(lock, 0);
+        if (partitions_due_) {
+          const std::vector<std::string> partitions = std::move(*partitions_due_);
+          partitions_due_.reset();
+          lock.unlock();
+          hand_errors_on([&] { dds::set_partitions(state_subscriber_, partitions); });
+          continue;
+        }
         const bool late = !ready && Clock::now() >= deadline && cursor_.step == step && cursor_.have_sensors == have_sensors;
         if (late && !have_sensors) {
           spdlog::error("no odometry for step {} within {:.1f} s: world lost", step, timeout_s);
@@ -293,9 +300,9 @@ class AgentNode {
   // A listener may drive a step when what a step publishes cannot come back to this agent's own
   // readers: Fast DDS would deliver it there in the writing thread, which in a listener holds a
   // reader's lock. In per-robot partitions (a plain swarm) the state writer matches only the
-  // peers' readers. With a communication range the step changes the reader's partitions
-  // (follow_radio), which needs the reader's lock too: this thread drives.
-  bool listener_may_drive() const { return partitioned_ && !ranged_; }
+  // peers' readers. (With a communication range a step may change the state reader's partitions:
+  // drive leaves that to this thread, partitions_due_.)
+  bool listener_may_drive() const { return partitioned_; }
   // After a DDS listener has taken a sample.
   void sample_taken() {
     if (listener_driven_) drive(false);
@@ -328,7 +335,11 @@ class AgentNode {
         const BodyState body = c.body;
         lock.unlock();
         const bool ok = hand_errors_on([&] {
-          follow_radio(step, in_range, nearby);
+          if (std::optional<std::vector<std::string>> partitions = radio_partitions(step, in_range, nearby)) {
+            std::lock_guard<std::mutex> guard(mutex_);
+            partitions_due_ = std::move(partitions);
+            changed_.notify();
+          }
           if (publish) publish_state(step, body);
         });
         lock.lock();
@@ -607,11 +618,21 @@ class AgentNode {
   }
   // Keeps the state reader's partitions on the robots in range or near (the world's lists of
   // `step`). One that left is dropped kKeepSubscribedSteps later, so that a robot moving along the
-  // margin's edge does not rematch at every step. Not under mutex_: Fast DDS calls on_state with
-  // its reader's lock held, and a reader's new partitions need that lock.
+  // margin's edge does not rematch at every step. Not under mutex_ and not in a DDS listener: Fast
+  // DDS calls on_state with its reader's lock held, a reader's new partitions need that lock, and
+  // Fast DDS's discovery takes the same locks in the other order (in lockstep the main thread sets
+  // what drive found, partitions_due_).
   static constexpr std::int64_t kKeepSubscribedSteps = 20;
   void follow_radio(std::int64_t step, const std::vector<int>& in_range, const std::vector<int>& nearby) {
-    if (!partitioned_ || !ranged_) return;
+    if (std::optional<std::vector<std::string>> partitions = radio_partitions(step, in_range, nearby)) {
+      dds::set_partitions(state_subscriber_, *partitions);
+    }
+  }
+  // The state reader's partitions after the radio's lists of `step`, when they change. Only the
+  // thread that drives the steps calls it.
+  std::optional<std::vector<std::string>> radio_partitions(std::int64_t step, const std::vector<int>& in_range,
+                                                           const std::vector<int>& nearby) {
+    if (!partitioned_ || !ranged_) return std::nullopt;
     bool changed = false;
     for (const std::vector<int>* list : {&in_range, &nearby}) {
       for (int peer : *list) {
@@ -628,7 +649,8 @@ class AgentNode {
         ++it;
       }
     }
-    if (changed) dds::set_partitions(state_subscriber_, partitions_of_subscribed());
+    if (!changed) return std::nullopt;
+    return partitions_of_subscribed();
   }
 
   bool reporting_links() const {
@@ -729,6 +751,8 @@ class AgentNode {
   bool driving_ = false;       // a thread is in drive(); under mutex_
   bool drive_closed_ = false;  // the run is over: nobody drives; under mutex_
   std::exception_ptr drive_error_;  // what a step threw; under mutex_
+  // The state reader's partitions a step found, for the main thread to set; under mutex_.
+  std::optional<std::vector<std::string>> partitions_due_;
   std::atomic<bool> listener_driven_{false};
   PeerTable peers_;  // what DDS delivers
   // Lockstep: the network fault model between DDS and the controller (simulated time), and what

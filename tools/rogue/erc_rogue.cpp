@@ -234,13 +234,10 @@ int main(int argc, char** argv) {
           std::lock_guard<std::mutex> lock(mutex);
           sight.states[s.robot_id] = {s.header.incarnation, s.header.seq, s.header.step, s.header.stamp_ns,
                                       s.body.position, s.body.velocity};
-          sight.step = std::max(sight.step, s.header.step);  // the run's step, as near as the robots say
         },
         participant.any_partition_subscriber());
-    // The run's phase from the world's events, as an agent reads it (all robot 2's certificate
-    // may read of the world's).
     erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(
-        participant, erc::dds::kWorldEventsTopic, "lockstep_reader", [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& i) {
+        participant, erc::dds::kWorldStatusTopic, "monitor_reader", [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& i) {
           if (!erc::dds::sender_of(i).is_world()) return;
           const erc::dds::StatusMessage s = erc::dds::from_wire(m);
           std::lock_guard<std::mutex> lock(mutex);
