@@ -170,12 +170,15 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Loss repair, not the loss-free path (each sample carries its own heartbeat, answered at
-           once): a lost sample in a lockstep exchange waits for the next periodic heartbeat (the
-           default 3 s); 100 ms keeps a repair near 100 ms. The period must also exceed the time a
-           loaded swarm needs to acknowledge a step: a writer repeats it to every reader that has not
-           acknowledged yet, each answers, and at 10 ms a 50-robot lockstep step took 0.88 s instead
-           of 0.19 s (open-50, 60 steps; 5 robots ran as fast at 10, 50 and 200 ms).
+      <!-- Loss repair, not the loss-free path: a lost sample in a lockstep exchange waits for the
+           next periodic heartbeat (the default 3 s); 250 ms keeps a repair within a quarter of a
+           second. Readers acknowledge only when they hear a heartbeat, so every writer with new
+           samples sends one each period to each reader and each answers: in a 100-robot step of
+           about 50 ms, at 100 ms that was a heartbeat and an acknowledgement every other step on
+           every reliable pair. At 250 ms whole open-100 runs (one server, 3 m range) took 32-45 ms
+           a step instead of 40-60 ms (6 interleaved pairs, faster in 5), and the 5-robot paper run
+           was as fast (0.59-0.67 s against 0.66-0.70 s, 3 pairs of 5). At 10 ms a 50-robot
+           lockstep step took 0.88 s instead of 0.19 s at 100 ms (open-50, 60 steps).
            NACK suppression 50 ms: Fast DDS 2.9.1 restarts a reader's suppression timer for every
            sample it sends that reader, and an idle timer's restart wakes the participant's event
            thread; at 0 it fired at once, so every sample to every reader woke that thread. At 50 ms
@@ -187,7 +190,7 @@
           <nanosec>1000000</nanosec>
         </initialHeartbeatDelay>
         <heartbeatPeriod>
-          <nanosec>100000000</nanosec>
+          <nanosec>250000000</nanosec>
         </heartbeatPeriod>
         <nackResponseDelay>
           <sec>0</sec>
