@@ -61,11 +61,13 @@ pss_sampler() {
 # this domain (the launcher, the servers, the world, the agents) have used so far.
 cpu_sampler() {
   while true; do
-    local ticks=0
+    local ticks=0 before
+    before=$(date +%s.%N)
     for pid in $(pgrep -f -- "--domain $domain( |\$)" || true); do
       ticks=$((ticks + $(awk '{print $14 + $15}' "/proc/$pid/stat" 2> /dev/null || echo 0)))
     done
-    echo "$(date +%s.%N) $ticks" >> "$1"
+    # Reading a hundred processes takes a while on a busy machine: the middle of it.
+    echo "$(awk -v a="$before" -v b="$(date +%s.%N)" 'BEGIN {printf "%.3f", (a + b) / 2}') $ticks" >> "$1"
     sleep 0.5
   done
 }
