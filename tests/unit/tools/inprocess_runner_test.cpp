@@ -267,7 +267,11 @@ Scenario safe_pentagon_with(const Overrides& o) {
 }
 
 TEST(InprocessProcessFaults, ADeadAgentsRobotBrakesIsLostAndARestartTakesItBack) {
-  const std::string dir = testing::TempDir() + "erc-process-faults";
+  const std::string dir = testing::TempDir() + "erc-process-faults-" + std::to_string(::getpid());
+  struct RemoveAtEnd {
+    std::string path;
+    ~RemoveAtEnd() { std::filesystem::remove_all(path); }
+  } remove_at_end{dir};  // the recording, whichever way the test ends
   const Scenario s = safe_pentagon_with({"faults.processes[0]={robot: 2, action: restart, at_s: 12, for_s: 6}"});
   const RunSummary r = run_inprocess(s, {dir, {}});
   EXPECT_EQ(r.outcome, Outcome::kSuccess);
