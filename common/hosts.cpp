@@ -269,10 +269,22 @@ std::vector<ids::ServerLocation> server_locations(const HostsFile& f, int domain
                                f.hosts[static_cast<std::size_t>(server_host(f, 1))].address);
 }
 
+namespace {
+// The servers a swarm with `discovery` runs (`hosts`: none, this one host).
+std::vector<ids::ServerLocation> servers_of(const std::optional<HostsFile>& hosts, int domain, ids::Discovery discovery) {
+  std::vector<ids::ServerLocation> servers = hosts ? server_locations(*hosts, domain) : ids::server_locations(domain);
+  servers.resize(static_cast<std::size_t>(ids::server_count(discovery)));
+  return servers;
+}
+std::optional<HostsFile> load_if_named(const std::string& hosts_file) {
+  if (hosts_file.empty()) return std::nullopt;
+  return load_hosts(hosts_file);
+}
+}  // namespace
+
 ids::Place with_discovery(ids::Place place, ids::Discovery discovery, const std::string& hosts_file, int domain) {
   if (discovery == ids::Discovery::kSimple) return place;
-  place.servers = hosts_file.empty() ? ids::server_locations(domain) : server_locations(load_hosts(hosts_file), domain);
-  place.servers.resize(static_cast<std::size_t>(ids::server_count(discovery)));
+  place.servers = servers_of(load_if_named(hosts_file), domain, discovery);
   return place;
 }
 
@@ -281,12 +293,9 @@ ids::Place server_place_on(const std::string& hosts_file, int domain, int index,
     throw std::invalid_argument("discovery server " + std::to_string(index) + ": a swarm with single-server "
                                 "discovery has server 0 only");
   }
-  std::vector<ids::ServerLocation> servers =
-      hosts_file.empty() ? ids::server_locations(domain) : server_locations(load_hosts(hosts_file), domain);
-  servers.resize(static_cast<std::size_t>(ids::server_count(discovery)));
-  if (hosts_file.empty()) return ids::server_place(index, servers, "");
-  const HostsFile f = load_hosts(hosts_file);
-  return ids::server_place(index, servers, f.hosts[static_cast<std::size_t>(server_host(f, index))].address);
+  const std::optional<HostsFile> f = load_if_named(hosts_file);
+  const std::string address = f ? f->hosts[static_cast<std::size_t>(server_host(*f, index))].address : "";
+  return ids::server_place(index, servers_of(f, domain, discovery), address);
 }
 
 std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv) {

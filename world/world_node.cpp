@@ -364,19 +364,19 @@ class WorldNode {
     s.collisions = world_.collisions();
     msg::WorldStatus m = dds::to_wire(s);
     status_.write(m);
-    if (!events_written_ || s.phase != last_event_.phase || s.outcome != last_event_.outcome ||
-        s.lost_robots != last_event_.lost_robots) {
+    if (s.phase != last_event_.phase || s.outcome != last_event_.outcome || s.lost_robots != last_event_.lost_robots) {
       events_.write(m);
-      events_written_ = true;
       last_event_ = s;
     }
   }
-  // Whether the agents' events are behind what the world holds now (a robot lost or back).
-  bool event_due() const { return !events_written_ || world_.lost_robots() != last_event_.lost_robots; }
+  // Whether the agents' events are behind what the world holds now (none yet, a robot lost or back).
+  bool event_due() const {
+    return last_event_.phase == dds::WorldPhase::kUnknown || world_.lost_robots() != last_event_.lost_robots;
+  }
 
   // On a terminal one line redrawn twice a second; in a log a line every 5 s.
-  // Status while running: at 50 Hz of wall time at most, and at every collision, so that the
-  // status does not cost the lockstep loop a sample per agent per step.
+  // Status while running: at 50 Hz of wall time at most, and at every collision and every
+  // change the agents' events must carry, so that the status costs the lockstep loop little.
   void maybe_publish_status() {
     const auto now = Clock::now();
     if (now - last_status_ < std::chrono::milliseconds(20) && world_.collisions().size() == collisions_published_ &&
@@ -710,8 +710,7 @@ class WorldNode {
   std::vector<std::unique_ptr<ScanWriter>> scan_;
   dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> status_;
   dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> events_;  // for the agents
-  bool events_written_ = false;
-  dds::StatusMessage last_event_;  // the last one written to events_
+  dds::StatusMessage last_event_;  // the last one written to events_ (phase kUnknown: none yet)
   CommandInbox inbox_;
   std::map<int, int> index_of_id_;
   std::map<std::pair<int, std::uint64_t>, dds::LinkReportMessage> link_reports_;  // by (robot, incarnation)
