@@ -8,22 +8,24 @@
 # network namespace with only loopback when the machine allows (the drops are counted only then).
 # Usage: tools/bench/startup_stress.sh [RUNS=200] [SCENARIO=safe-pentagon] [DOMAIN=150]
 #          [--clock realtime|lockstep] [--discovery simple|server|single-server] [--startup-timeout S]
-#          [--dds-profiles FILE] [--set KEY=VALUE ...]   (build first; realtime runs at time scale 4)
+#          [--time-scale X] [--dds-profiles FILE] [--set KEY=VALUE ...]
+#        (build first; realtime runs at time scale 4 unless --time-scale says otherwise)
 # e.g. tools/bench/startup_stress.sh 20 deploy/scenarios/open-100.yaml --clock lockstep \
 #        --discovery server --startup-timeout 60 --set sensing.comm_range_m=3
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${ERC_BUILD_DIR:-$top/build}
 all_args=("$@")
-positional=() clock=realtime discovery=simple startup_timeout="" profiles="" sets=()
+positional=() clock=realtime discovery=simple startup_timeout="" time_scale=4 profiles="" sets=()
 while [ $# -gt 0 ]; do
   case $1 in
     --clock) clock=$2; shift 2 ;;
     --discovery) discovery=$2; shift 2 ;;
     --startup-timeout) startup_timeout=$2; shift 2 ;;
+    --time-scale) time_scale=$2; shift 2 ;;
     --dds-profiles) profiles=$2; shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
-    -h | --help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "startup_stress.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) positional+=("$1"); shift ;;
   esac
@@ -42,7 +44,7 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 args=(--set time.limit_s=1 --domain "$domain" --discovery "$discovery")
-[ "$clock" = realtime ] && args+=(--clock realtime --time-scale 4)
+[ "$clock" = realtime ] && args+=(--clock realtime --time-scale "$time_scale")
 [ -n "$startup_timeout" ] && args+=(--set "run.startup_timeout_s=$startup_timeout")
 [ -n "$profiles" ] && args+=(--dds-profiles "$profiles")
 # The kernel's count of datagrams dropped at a full receive buffer, in this namespace.
