@@ -273,6 +273,15 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // Measured on two cores (README, "Scale on one host"): simple discovery started 50 robots, never
+  // 100 (every newcomer makes every participant announce itself to every other again).
+  constexpr int kSimpleDiscoveryRobots = 50;
+  if (discovery == "simple" && scenario.robot_count() > kSimpleDiscoveryRobots) {
+    spdlog::warn("{} robots with simple discovery: past about {} its start floods the network and may never finish "
+                 "(--discovery single-server and a communication range, sensing.comm_range_m, started 100 robots in "
+                 "about 10 s on two cores: README, \"Scale on one host\")",
+                 scenario.robot_count(), kSimpleDiscoveryRobots);
+  }
   if (!scenario.faults.processes.empty() && scenario.run.clock == erc::ClockMode::kLockstep) {
     spdlog::warn("faults.processes: {} process fault(s) not carried out: a lockstep swarm waits for every "
                  "agent at every step; run it with --clock realtime, or simulated (erc-sim)",
