@@ -89,16 +89,11 @@ class AgentNode {
                         sample_taken();
                       },
                       state_subscriber_),
-        odometry_reader_(participant_, dds::robot_topic(dds::kOdometryTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
-                         [this](const msg::Odometry& m, const dds::fdds::SampleInfo& i) {
-                           on_odometry(m, dds::sender_of(i));
-                           sample_taken();
-                         }),
-        scan_reader_(participant_, dds::robot_topic(dds::kScanTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
-                     [this](const msg::RangeScan& m, const dds::fdds::SampleInfo& i) {
-                       on_scan(m, dds::sender_of(i));
-                       sample_taken();
-                     }),
+        sensors_reader_(participant_, dds::robot_topic(dds::kSensorsTopic, options.robot_id), lockstep_ ? "lockstep_reader" : "realtime_reader",
+                        [this](const msg::Sensors& m, const dds::fdds::SampleInfo& i) {
+                          on_sensors(m, dds::sender_of(i));
+                          sample_taken();
+                        }),
         status_reader_(participant_, dds::kWorldEventsTopic, "lockstep_reader",
                        [this](const msg::WorldStatus& m, const dds::fdds::SampleInfo& i) {
                          on_status(m, dds::sender_of(i));
@@ -106,7 +101,7 @@ class AgentNode {
                        }) {
     if (ranged_) {
       std::lock_guard<std::mutex> lock(mutex_);
-      peers_.set_audible({});  // in range of nobody until the world's first odometry says
+      peers_.set_audible({});  // in range of nobody until the world's first sensors say
     }
   }
 
@@ -131,7 +126,7 @@ class AgentNode {
     std::lock_guard<std::mutex> lock(mutex_);
     // Realtime, with a communication range: only what the world's radio lets through now reaches
     // the robot. (Lockstep filters per step instead, in run_lockstep: a peer's state of a step may
-    // come before this robot's odometry says who is in range at that step.)
+    // come before this robot's sensors say who is in range at that step.)
     if (ranged_ && !lockstep_ && !peers_.audible(s.robot_id)) return;
     std::optional<checks::Reason> refused =
         checks::check_state(envelope_, s.robot_id, s.header.step, s.body.position, s.body.velocity, s.kappa, s.leader);
@@ -159,36 +154,23 @@ class AgentNode {
       rejected_.refuse(sender, refusal_reason(verdict), "state");
     }
   }
-  void on_odometry(const msg::Odometry& m, const checks::Sender& sender) {
-    dds::OdometryMessage o = dds::from_wire(m);
+  void on_sensors(const msg::Sensors& m, const checks::Sender& sender) {
+    dds::SensorsMessage o = dds::from_wire(m);
     std::optional<checks::Reason> refused =
-        checks::check_odometry(envelope_, o.robot_id, o.header.step, o.body.position, o.body.velocity);
+        checks::check_sensors(envelope_, o.robot_id, o.header.step, o.body.position, o.body.velocity, o.range_m);
     if (!refused && o.robot_id != id_) refused = checks::Reason::kUnknownRobot;  // not for this robot
     if (!refused && !sender.is_world()) refused = checks::Reason::kWrongSender;
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!refused && odometry_ && o.header.step < odometry_->step) refused = checks::Reason::kPastStep;
+    if (!refused && sensors_ && o.header.step < sensors_->step) refused = checks::Reason::kPastStep;
     if (refused) {
-      rejected_.refuse(sender, *refused, "odometry");
+      rejected_.refuse(sender, *refused, "sensors");
       return;
     }
-    odometry_ = Odometry{o.header.step, o.body, std::move(o.in_range), std::move(o.nearby)};
+    sensors_ = Sensors{o.header.step,         o.body, std::move(o.in_range), std::move(o.nearby), std::move(o.points),
+                       std::move(o.robot_points)};
     world_step_ = std::max(world_step_, o.header.step);
     sim_time_s_->store(static_cast<double>(o.header.step) * scenario_.step_s);
-    ++odometry_count_;
-    changed_.notify();
-  }
-  void on_scan(const msg::RangeScan& m, const checks::Sender& sender) {
-    dds::ScanMessage s = dds::from_wire(m);
-    std::optional<checks::Reason> refused = checks::check_scan(envelope_, s.robot_id, s.header.step, s.range_m);
-    if (!refused && s.robot_id != id_) refused = checks::Reason::kUnknownRobot;
-    if (!refused && !sender.is_world()) refused = checks::Reason::kWrongSender;
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!refused && scan_ && s.header.step < scan_->step) refused = checks::Reason::kPastStep;
-    if (refused) {
-      rejected_.refuse(sender, *refused, "scan");
-      return;
-    }
-    scan_ = Scan{s.header.step, std::move(s.points), std::move(s.robot_points)};
+    ++sensors_count_;
     changed_.notify();
   }
   void on_status(const msg::WorldStatus& m, const checks::Sender& sender) {
@@ -288,7 +270,7 @@ class AgentNode {
   // Whether the inputs the cursor's step waits for now are in. Under mutex_.
   bool inputs_ready() const {
     const std::int64_t step = cursor_.step;
-    if (!cursor_.have_sensors) return odometry_ && odometry_->step >= step && scan_ && scan_->step >= step;
+    if (!cursor_.have_sensors) return sensors_ && sensors_->step >= step;
     for (int peer : peers_.audible_ids()) {
       // One the world reports lost is not waited for at all.
       if (std::find(world_lost_.begin(), world_lost_.end(), peer) != world_lost_.end()) continue;
@@ -321,12 +303,12 @@ class AgentNode {
       LockstepCursor& c = cursor_;
       if (!c.have_sensors) {
         if (!inputs_ready()) break;
-        c.step = odometry_->step;
-        c.body = odometry_->body;
-        if (ranged_) peers_.set_audible(odometry_->in_range);
-        const std::vector<int> in_range = odometry_->in_range, nearby = odometry_->nearby;  // the radio's lists
-        c.points = scan_->points;
-        c.robot_points = scan_->robot_points;
+        c.step = sensors_->step;
+        c.body = sensors_->body;
+        if (ranged_) peers_.set_audible(sensors_->in_range);
+        const std::vector<int> in_range = sensors_->in_range, nearby = sensors_->nearby;  // the radio's lists
+        c.points = sensors_->points;
+        c.robot_points = sensors_->robot_points;
         c.have_sensors = true;
         c.since = Clock::now();
         const bool publish = !schedule_.predicts_next_state() || !c.published_initial;
@@ -426,7 +408,7 @@ class AgentNode {
     Clock::time_point last_odometry = Clock::now();
     std::int64_t last_step = -1;  // of the last command
     std::int64_t body_step = 0;   // of `body`
-    std::uint64_t odometry_seen = 0;
+    std::uint64_t sensors_seen = 0;
     BodyState body;
     std::vector<int> in_range, nearby;  // the radio's lists of body_step
     // Of in_range, the peers that came into range at most a step ago: their first state this
@@ -501,31 +483,31 @@ class AgentNode {
     return world_silent(loop) ? RealtimeState::kWorldLost : state;
   }
 
-  // Waits at most a period for odometry (with a scan in hand).
+  // Waits at most a period for sensors.
   RealtimeEvent next_event(RealtimeLoop& loop, const std::atomic<bool>& stop) {
     std::unique_lock<std::mutex> lock(mutex_);
     changed_.wait_for(lock, std::chrono::duration<double>(period_s()), [&] {
-      return ended_ || stop || (scan_ && odometry_count_ > loop.odometry_seen);
+      return ended_ || stop || sensors_count_ > loop.sensors_seen;
     });
     if (ended_ || stop) return RealtimeEvent::kEnded;
-    const bool fresh = scan_ && odometry_count_ > loop.odometry_seen;
-    loop.odometry_seen = odometry_count_;
+    const bool fresh = sensors_count_ > loop.sensors_seen;
+    loop.sensors_seen = sensors_count_;
     if (!fresh) return RealtimeEvent::kQuiet;
-    if (odometry_->step == loop.last_step) return RealtimeEvent::kRepeatedStep;
-    loop.body = odometry_->body;
-    loop.body_step = odometry_->step;
-    if (ranged_) peers_.set_audible(odometry_->in_range);
+    if (sensors_->step == loop.last_step) return RealtimeEvent::kRepeatedStep;
+    loop.body = sensors_->body;
+    loop.body_step = sensors_->step;
+    if (ranged_) peers_.set_audible(sensors_->in_range);
     std::map<int, std::int64_t> from;
     loop.came_in_range.clear();
-    for (int peer : odometry_->in_range) {
+    for (int peer : sensors_->in_range) {
       const auto it = loop.in_range_from.find(peer);
-      const std::int64_t first = it != loop.in_range_from.end() ? it->second : odometry_->step;
+      const std::int64_t first = it != loop.in_range_from.end() ? it->second : sensors_->step;
       from[peer] = first;
-      if (odometry_->step - first < 2) loop.came_in_range.push_back(peer);
+      if (sensors_->step - first < 2) loop.came_in_range.push_back(peer);
     }
     loop.in_range_from = std::move(from);
-    loop.in_range = odometry_->in_range;
-    loop.nearby = odometry_->nearby;
+    loop.in_range = sensors_->in_range;
+    loop.nearby = sensors_->nearby;
     loop.have_state = true;
     return RealtimeEvent::kNewStep;
   }
@@ -560,7 +542,7 @@ class AgentNode {
                         [&] { return ended_ || !peers_.awaits_state_of(step, kStalePeerSteps); });
       note_stale_peers(step, loop.came_in_range);
       // A late peer's state is older than our own by whole steps: the controller's age.
-      obs = make_observation(step, loop.body, scan_->points, scan_->robot_points,
+      obs = make_observation(step, loop.body, sensors_->points, sensors_->robot_points,
                              peers_.known_peers(step, scenario_.step_s, forget_after_s_), scenario_.comm_range_m);
     }
     last_ = controller_->compute(obs);
@@ -718,22 +700,19 @@ class AgentNode {
       for (int peer : peers_.audible_ids()) {
         if (peers_.latest(peer) == nullptr) missing += " " + std::to_string(peer);
       }
-      spdlog::warn("still starting after {:.1f} s: odometry {}, scan {}, peers not heard:{}; "
-                   "matched: state readers {}, state writers {}, command readers {}, odometry {}, scan {}",
-                   now_s(), odometry_ ? "yes" : "no", scan_ ? "yes" : "no", missing.empty() ? " none" : missing,
+      spdlog::warn("still starting after {:.1f} s: sensors {}, peers not heard:{}; "
+                   "matched: state readers {}, state writers {}, command readers {}, sensors {}",
+                   now_s(), sensors_ ? "yes" : "no", missing.empty() ? " none" : missing,
                    state_writer_.matched(), state_reader_.matched(), command_writer_.matched(),
-                   odometry_reader_.matched(), scan_reader_.matched());
+                   sensors_reader_.matched());
     }
   }
 
-  struct Odometry {
+  struct Sensors {
     std::int64_t step;
     BodyState body;
     std::vector<int> in_range;  // with a communication range: whose states reach this robot
     std::vector<int> nearby;    // and who is just beyond it
-  };
-  struct Scan {
-    std::int64_t step;
     std::vector<Vec3> points, robot_points;
   };
 
@@ -768,9 +747,8 @@ class AgentNode {
   // on the run's simulated time (the newest odometry's).
   std::shared_ptr<std::atomic<double>> sim_time_s_ = std::make_shared<std::atomic<double>>(0.0);
   std::shared_ptr<dds::LinkFaults> link_faults_;
-  std::optional<Odometry> odometry_;
-  std::uint64_t odometry_count_ = 0;  // samples received, repeats of a step included
-  std::optional<Scan> scan_;
+  std::optional<Sensors> sensors_;
+  std::uint64_t sensors_count_ = 0;  // samples received, repeats of a step included
   bool ended_ = false;
   std::vector<int> world_lost_;  // the robots the world's status reports lost now
   Decision last_;
@@ -805,8 +783,7 @@ class AgentNode {
   dds::RejectedReporter rejected_{participant_, id_, incarnation_};
   // Readers last: their callbacks use everything above.
   dds::Reader<msg::RobotState, msg::RobotStatePubSubType> state_reader_;
-  dds::Reader<msg::Odometry, msg::OdometryPubSubType> odometry_reader_;
-  dds::Reader<msg::RangeScan, msg::RangeScanPubSubType> scan_reader_;
+  dds::Reader<msg::Sensors, msg::SensorsPubSubType> sensors_reader_;
   dds::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> status_reader_;
   std::unique_ptr<dds::LiveFaultReceiver> live_faults_ =
       lockstep_ ? nullptr

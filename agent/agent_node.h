@@ -1,5 +1,5 @@
 // erc-agent's DDS edge: one robot's onboard loop around its controller. It reads its own
-// odometry and scan and its peers' states, and publishes its state and its command.
+// sensors (odometry and scan, one sample a step) and its peers' states, and publishes its state and command.
 #pragma once
 
 #include <atomic>

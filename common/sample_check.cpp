@@ -95,18 +95,11 @@ std::optional<Reason> check_state(const Envelope& e, int robot_id, std::int64_t 
   return std::nullopt;
 }
 
-std::optional<Reason> check_odometry(const Envelope& e, int robot_id, std::int64_t step, const Vec3& position,
-                                     const Vec3& velocity) {
+std::optional<Reason> check_sensors(const Envelope& e, int robot_id, std::int64_t step, const Vec3& position,
+                                    const Vec3& velocity, double range_m) {
   if (auto r = check_id_and_step(e, robot_id, step)) return r;
-  if (!finite(position) || !finite(velocity)) return Reason::kNonFinite;
-  if (!reachable(e, position) || velocity.norm() > e.max_speed_mps) return Reason::kOutOfBounds;
-  return std::nullopt;
-}
-
-std::optional<Reason> check_scan(const Envelope& e, int robot_id, std::int64_t step, double range_m) {
-  if (auto r = check_id_and_step(e, robot_id, step)) return r;
-  if (std::isnan(range_m)) return Reason::kNonFinite;  // +infinity: unlimited
-  if (range_m <= 0.0) return Reason::kOutOfBounds;
+  if (!finite(position) || !finite(velocity) || std::isnan(range_m)) return Reason::kNonFinite;  // range +inf: unlimited
+  if (!reachable(e, position) || velocity.norm() > e.max_speed_mps || range_m <= 0.0) return Reason::kOutOfBounds;
   return std::nullopt;
 }
 

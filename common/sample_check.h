@@ -82,11 +82,10 @@ inline constexpr double kCommandAccelFactor = 1000.0;
 // sender and history checks. A state's leader is -1 or a robot of the scenario.
 std::optional<Reason> check_state(const Envelope& envelope, int robot_id, std::int64_t step, const Vec3& position,
                                   const Vec3& velocity, double kappa, int leader);
-std::optional<Reason> check_odometry(const Envelope& envelope, int robot_id, std::int64_t step, const Vec3& position,
-                                     const Vec3& velocity);
-// A scan's points are checked by the wire decoding (non-finite points are dropped); its range and
-// step are checked here.
-std::optional<Reason> check_scan(const Envelope& envelope, int robot_id, std::int64_t step, double range_m);
+// A robot's sensors: its body and the scan's range (the scan's points are checked by the wire
+// decoding, which drops non-finite ones).
+std::optional<Reason> check_sensors(const Envelope& envelope, int robot_id, std::int64_t step, const Vec3& position,
+                                    const Vec3& velocity, double range_m);
 std::optional<Reason> check_command(const Envelope& envelope, int robot_id, std::int64_t step,
                                     const Vec3& acceleration, double kappa, int leader);
 std::optional<Reason> check_status(const Envelope& envelope, std::int64_t step);

@@ -62,8 +62,7 @@ class WorldNode {
         world_(scenario),
         schedule_(scenario),
         incarnation_(dds::new_incarnation()),
-        odometry_stamper_(incarnation_),
-        scan_stamper_(incarnation_),
+        sensors_stamper_(incarnation_),
         status_stamper_(incarnation_),
         // Realtime: also without planned faults, so that erc-fault can set them on the running swarm.
         link_faults_(dds::wants_fault_transport(scenario)
@@ -81,10 +80,8 @@ class WorldNode {
     for (int i = 0; i < world_.robot_count(); ++i) {
       index_of_id_[scenario.robots[i].id] = i;
       const int id = scenario.robots[i].id;
-      odometry_.push_back(std::make_unique<OdometryWriter>(
-          participant_, dds::robot_topic(dds::kOdometryTopic, id), writer_profile()));
-      scan_.push_back(std::make_unique<ScanWriter>(participant_, dds::robot_topic(dds::kScanTopic, id),
-                                                   writer_profile()));
+      sensors_.push_back(std::make_unique<SensorsWriter>(
+          participant_, dds::robot_topic(dds::kSensorsTopic, id), writer_profile()));
     }
   }
 
@@ -322,22 +319,18 @@ class WorldNode {
     for (int i = 0; i < world_.robot_count(); ++i) {
       const int id = scenario_.robots[i].id;
       SensorScan sensed = world_.scan(i);
-      msg::RangeScan scan = dds::to_wire(dds::ScanMessage{id, scan_stamper_.next(step), world_.scan_range_m(),
-                                                          std::move(sensed.obstacle_points),
-                                                          std::move(sensed.robot_points)});
+      dds::SensorsMessage m{id, sensors_stamper_.next(step), world_.body(i), {}, {}, world_.scan_range_m(),
+                            std::move(sensed.obstacle_points), std::move(sensed.robot_points)};
       // With a communication range the robot learns whose states reach it (the radio) and who is
       // about to come into range (for its subscriptions), else nothing.
-      dds::OdometryMessage o{id, odometry_stamper_.next(step), world_.body(i), {}, {}};
       if (scenario_.comm_range_m > 0.0) {
-        o.in_range = world_.heard_by(i);
+        m.in_range = world_.heard_by(i);
         for (int near : world_.robots_within(i, scenario_.comm_range_m + scenario_.comm_margin_m)) {
-          if (!std::binary_search(o.in_range.begin(), o.in_range.end(), near)) o.nearby.push_back(near);
+          if (!std::binary_search(m.in_range.begin(), m.in_range.end(), near)) m.nearby.push_back(near);
         }
       }
-      msg::Odometry odo = dds::to_wire(o);
-      // Scan first: an agent starts its step when the odometry arrives, with the scan in hand.
-      scan_[i]->write(scan);
-      odometry_[i]->write(odo);
+      msg::Sensors wire = dds::to_wire(m);
+      sensors_[i]->write(wire);
     }
   }
 
@@ -405,10 +398,9 @@ class WorldNode {
   void report_matches() {
     std::string per_robot;
     for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
-      per_robot += " " + std::to_string(scenario_.robots[i].id) + ":" + std::to_string(odometry_[i]->matched()) +
-                   "/" + std::to_string(scan_[i]->matched());
+      per_robot += " " + std::to_string(scenario_.robots[i].id) + ":" + std::to_string(sensors_[i]->matched());
     }
-    spdlog::error("start-up failed; matched command writers {}, odometry/scan readers per robot:{}",
+    spdlog::error("start-up failed; matched command writers {}, sensor readers per robot:{}",
                   commands_.matched(), per_robot);
   }
 
@@ -697,17 +689,15 @@ class WorldNode {
   World world_;
   LockstepSchedule schedule_;
   std::uint64_t incarnation_;
-  dds::HeaderStamper odometry_stamper_, scan_stamper_, status_stamper_;  // seq is per writer
+  dds::HeaderStamper sensors_stamper_, status_stamper_;  // seq is per writer
   // Realtime with network faults: the model of the world's incoming links (commands), on the
   // run's simulated time.
   std::atomic<double> sim_time_s_{0.0};
   std::shared_ptr<dds::LinkFaults> link_faults_;
   std::optional<security::Files> secure_;  // a secure swarm's: the world's certificate
   dds::Participant participant_;
-  using OdometryWriter = dds::Writer<msg::Odometry, msg::OdometryPubSubType>;
-  using ScanWriter = dds::Writer<msg::RangeScan, msg::RangeScanPubSubType>;
-  std::vector<std::unique_ptr<OdometryWriter>> odometry_;  // by robot index
-  std::vector<std::unique_ptr<ScanWriter>> scan_;
+  using SensorsWriter = dds::Writer<msg::Sensors, msg::SensorsPubSubType>;
+  std::vector<std::unique_ptr<SensorsWriter>> sensors_;  // by robot index
   dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> status_;
   dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> events_;  // for the agents
   dds::StatusMessage last_event_;  // the last one written to events_ (phase kUnknown: none yet)

@@ -47,11 +47,11 @@ inline const std::vector<std::string> kAnyPartitions = {"", "*"};  // "": writer
 // A subscriber with no robot near lists this one, which no writer uses (an empty list would be
 // the default partition).
 inline constexpr const char* kNoPartition = "-";
-// Odometry and scans go on one topic per robot, "erc/odometry/<id>": each agent then receives
-// only its own. (A content filter on one shared topic was measured 3x slower in lockstep, a
-// shared topic read by everyone 1.3x slower.)
-inline constexpr const char* kOdometryTopic = "erc/odometry";
-inline constexpr const char* kScanTopic = "erc/scan";
+// A robot's sensors (odometry, scan, radio) go in one sample a step on a topic of its own,
+// "erc/sensors/<id>": each agent then receives only its own. (A content filter on one shared topic
+// was measured 3x slower in lockstep, a shared topic read by everyone 1.3x slower; odometry and
+// scan as two samples cost a sample, its datagram and its share of heartbeats per robot and step.)
+inline constexpr const char* kSensorsTopic = "erc/sensors";
 inline std::string robot_topic(const char* base, int robot_id) {
   return std::string(base) + "/" + std::to_string(robot_id);
 }

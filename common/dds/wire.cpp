@@ -41,7 +41,7 @@ WorldPhase phase_from_wire(std::uint8_t code) {
   }
 }
 
-// RobotState and Odometry carry a body the same way: robot_id, header, position, velocity.
+// RobotState and Sensors carry a body the same way: robot_id, header, position, velocity.
 template <class Wire>
 Wire body_to_wire(int robot_id, const Header& header, const BodyState& body) {
   Wire out;
@@ -108,27 +108,12 @@ StateMessage from_wire(const msg::RobotState& m) {
   return out;
 }
 
-msg::Odometry to_wire(const OdometryMessage& m) {
-  msg::Odometry out = body_to_wire<msg::Odometry>(m.robot_id, m.header, m.body);
+msg::Sensors to_wire(const SensorsMessage& m) {
+  msg::Sensors out = body_to_wire<msg::Sensors>(m.robot_id, m.header, m.body);
   // A scenario has at most 1000 robots, so the lists always fit the wire's 1024.
-  if (m.in_range.size() > 1024 || m.nearby.size() > 1024) throw std::length_error("odometry: more than 1024 robots listed");
+  if (m.in_range.size() > 1024 || m.nearby.size() > 1024) throw std::length_error("sensors: more than 1024 robots listed");
   for (int id : m.in_range) out.in_range().push_back(static_cast<std::uint32_t>(id));
   for (int id : m.nearby) out.nearby().push_back(static_cast<std::uint32_t>(id));
-  return out;
-}
-
-OdometryMessage from_wire(const msg::Odometry& m) {
-  OdometryMessage out{static_cast<int>(m.robot_id()), header_from_wire(m.header()),
-                      BodyState{from_wire(m.position()), from_wire(m.velocity())}, {}, {}};
-  for (auto id : m.in_range()) out.in_range.push_back(static_cast<int>(id));
-  for (auto id : m.nearby()) out.nearby.push_back(static_cast<int>(id));
-  return out;
-}
-
-msg::RangeScan to_wire(const ScanMessage& m) {
-  msg::RangeScan out;
-  out.robot_id(static_cast<std::uint32_t>(m.robot_id));
-  out.header(header_to_wire(m.header));
   out.range_m(std::isfinite(m.range_m) ? m.range_m : -1.0);
   for (const Vec3& p : m.points) out.points().push_back(to_wire(p));
   // The sequence's bound; nearest first, so a cut keeps the bodies that matter.
@@ -140,10 +125,13 @@ msg::RangeScan to_wire(const ScanMessage& m) {
   return out;
 }
 
-ScanMessage from_wire(const msg::RangeScan& m) {
-  ScanMessage out;
+SensorsMessage from_wire(const msg::Sensors& m) {
+  SensorsMessage out;
   out.robot_id = static_cast<int>(m.robot_id());
   out.header = header_from_wire(m.header());
+  out.body = BodyState{from_wire(m.position()), from_wire(m.velocity())};
+  for (auto id : m.in_range()) out.in_range.push_back(static_cast<int>(id));
+  for (auto id : m.nearby()) out.nearby.push_back(static_cast<int>(id));
   out.range_m = m.range_m() < 0 ? std::numeric_limits<double>::infinity() : m.range_m();
   const auto finite_points = [](const std::vector<msg::Vector3>& wire, std::vector<Vec3>& points) {
     for (const msg::Vector3& p : wire) {

@@ -35,22 +35,16 @@ struct StateMessage {
   std::string controller;  // cut to 16 characters on the wire
 };
 
-// erc/odometry/<id>
-struct OdometryMessage {
+// erc/sensors/<id>: one sample per robot and step
+struct SensorsMessage {
   int robot_id = 0;
   Header header;
-  BodyState body;
+  BodyState body;  // odometry
   // With sensing.comm_range_m > 0: the robots whose states reach this one at this step, and those
   // beyond the range by at most sensing.comm_margin_m (subscribed to ahead), by id.
   std::vector<int> in_range;
   std::vector<int> nearby;
-};
-
-// erc/scan/<id>
-struct ScanMessage {
-  int robot_id = 0;
-  Header header;
-  double range_m = 0.0;  // +infinity: unlimited (-1 on the wire)
+  double range_m = 0.0;  // of the scan; +infinity: unlimited (-1 on the wire)
   std::vector<Vec3> points;        // obstacles
   std::vector<Vec3> robot_points;  // other robots' bodies, nearest first; the first 512 go on the wire
 };
@@ -142,8 +136,7 @@ Mode mode_from_wire(std::uint8_t code);  // unknown codes: Mode::kNone
 std::uint8_t mode_to_wire(Mode mode);
 
 msg::RobotState to_wire(const StateMessage& m);
-msg::Odometry to_wire(const OdometryMessage& m);
-msg::RangeScan to_wire(const ScanMessage& m);
+msg::Sensors to_wire(const SensorsMessage& m);
 msg::Command to_wire(const CommandMessage& m);
 msg::WorldStatus to_wire(const StatusMessage& m);
 msg::LinkReport to_wire(const LinkReportMessage& m);
@@ -152,9 +145,8 @@ msg::RejectedReport to_wire(const RejectedReportMessage& m);
 msg::FaultControl to_wire(const FaultControlMessage& m);
 
 StateMessage from_wire(const msg::RobotState& m);
-OdometryMessage from_wire(const msg::Odometry& m);
 // Non-finite points (obstacle or robot) are dropped: a sensor glitch must not reach the controller.
-ScanMessage from_wire(const msg::RangeScan& m);
+SensorsMessage from_wire(const msg::Sensors& m);
 CommandMessage from_wire(const msg::Command& m);
 StatusMessage from_wire(const msg::WorldStatus& m);
 LinkReportMessage from_wire(const msg::LinkReport& m);

@@ -150,14 +150,14 @@ EOF
   # The world: every robot's sensors, the run's status and events and its own refusals; it reads
   # commands, the robots' link and refusal reports and the live faults.
   world_pub=(erc/world_status erc/world_events erc/rejected erc/fault_control)
-  for id in $ids; do world_pub+=("erc/odometry/$id" "erc/scan/$id"); done
+  for id in $ids; do world_pub+=("erc/sensors/$id"); done
   grant world "${world_pub[@]}" -- erc/command erc/state erc/links erc/rejected erc/fault_control
   # A robot: its state (robots read each other's) and command, its link and refusal reports; it
   # reads the states, the run's status and events (an agent reads the events only), the live
   # faults and its own sensors only.
   for id in $ids; do
     grant "robot_$id" erc/state erc/command erc/links erc/rejected -- \
-      erc/state erc/world_status erc/world_events erc/fault_control "erc/odometry/$id" "erc/scan/$id"
+      erc/state erc/world_status erc/world_events erc/fault_control "erc/sensors/$id"
   done
   # A monitor reads; a tool (erc-fault) also publishes the live faults.
   grant monitor -- erc/state erc/world_status erc/links erc/rejected erc/fault_control

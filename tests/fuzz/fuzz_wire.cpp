@@ -34,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const erc::Scenario scenario = erc::load_scenario_text("robots: {count: 5}\n", "five.yaml");
   static const erc::checks::Envelope envelope = erc::checks::Envelope::of(scenario);
   if (size < 1 || size > 1 << 16) return 0;
-  const std::uint8_t which = data[0] % 8;
+  const std::uint8_t which = data[0] % 7;
   ++data;
   --size;
   namespace msg = erc::msg;
@@ -49,38 +49,31 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     }
     case 1: {
-      msg::Odometry m;
-      if (!decode<msg::Odometry, msg::OdometryPubSubType>(data, size, m)) break;
-      const dds::OdometryMessage o = dds::from_wire(m);
-      checks::check_odometry(envelope, o.robot_id, o.header.step, o.body.position, o.body.velocity);
+      msg::Sensors m;
+      if (!decode<msg::Sensors, msg::SensorsPubSubType>(data, size, m)) break;
+      const dds::SensorsMessage o = dds::from_wire(m);
+      checks::check_sensors(envelope, o.robot_id, o.header.step, o.body.position, o.body.velocity, o.range_m);
       break;
     }
     case 2: {
-      msg::RangeScan m;
-      if (!decode<msg::RangeScan, msg::RangeScanPubSubType>(data, size, m)) break;
-      const dds::ScanMessage s = dds::from_wire(m);
-      checks::check_scan(envelope, s.robot_id, s.header.step, s.range_m);
-      break;
-    }
-    case 3: {
       msg::Command m;
       if (!decode<msg::Command, msg::CommandPubSubType>(data, size, m)) break;
       const dds::CommandMessage c = dds::from_wire(m);
       checks::check_command(envelope, c.robot_id, c.header.step, c.acceleration, c.kappa, c.leader);
       break;
     }
-    case 4: {
+    case 3: {
       msg::WorldStatus m;
       if (!decode<msg::WorldStatus, msg::WorldStatusPubSubType>(data, size, m)) break;
       checks::check_status(envelope, dds::from_wire(m).header.step);
       break;
     }
-    case 5: {
+    case 4: {
       msg::LinkReport m;
       if (decode<msg::LinkReport, msg::LinkReportPubSubType>(data, size, m)) dds::from_wire(m);
       break;
     }
-    case 6: {
+    case 5: {
       msg::FaultControl m;
       if (!decode<msg::FaultControl, msg::FaultControlPubSubType>(data, size, m)) break;
       const dds::FaultControlMessage c = dds::from_wire(m);
@@ -90,7 +83,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       break;
     }
-    case 7: {
+    case 6: {
       msg::RejectedReport m;
       if (decode<msg::RejectedReport, msg::RejectedReportPubSubType>(data, size, m)) dds::from_wire(m);
       break;

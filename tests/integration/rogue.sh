@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Two rogue participants attack a plain lockstep swarm while it runs: one with an identity of its
 # own sends 10,000 forged and broken samples of every kind (states, commands, a world status,
-# odometry and scans), one with robot 2's identity sends 2,000 broken ones. Every receiver
+# sensors with the body 1 m off or no obstacle), one with robot 2's identity sends 2,000 broken ones. Every receiver
 # refuses and counts every one of them by reason (the world's summary has the counts), no process
 # crashes, and the attacked run's recording is byte-identical to the unattacked one. A listener
 # (erc-rogue --listen) discovers the swarm's topics and reads its samples, as anyone can on a
@@ -40,7 +40,7 @@ cmp "$WORK/plain/metrics.csv" "$WORK/attacked/metrics.csv" || fail "the attacked
 "$PY" - "$WORK/summary.json" "$WORK/foreign.json" "$WORK/robot2.json" "$WORK/monitor.jsonl" "$WORK/listener.json" <<'PYEOF'
 import json, sys
 listener = json.load(open(sys.argv[5]))
-for topic in ("erc/state", "erc/command", "erc/world_status", "erc/odometry/3"):
+for topic in ("erc/state", "erc/command", "erc/world_status", "erc/sensors/3"):
     assert topic in listener["topics"], (topic, listener)
 assert listener["read"] > 0 and listener["publications"] > 0 and listener["subscriptions"] > 0, listener
 summary = json.load(open(sys.argv[1]))
@@ -58,8 +58,8 @@ world = of(foreign, "world")
 assert world == {"non_finite": k["command_nan"], "future_step": k["command_future_step"], "wrong_sender": k["command"]}, world
 for robot in range(5):
     got = of(foreign, robot)
-    # Each agent reads every state, the status and its own odometry and scans.
-    want_total = t["state"] + t["status"] + foreign["odometry"][str(robot)] + foreign["scan"][str(robot)]
+    # Each agent reads every state, the status and its own sensors.
+    want_total = t["state"] + t["status"] + foreign["sensors"][str(robot)]
     assert sum(got.values()) == want_total, (robot, got, want_total)
     assert got["non_finite"] == k["nan"] + k["infinity"], got
     assert got["out_of_bounds"] == k["huge_position"] + k["huge_velocity"], got
@@ -67,7 +67,7 @@ for robot in range(5):
     assert got["future_step"] == k["far_future_step"], got
     # A plausible sample, or one only a few steps ahead, fails at its sender first.
     assert got["wrong_sender"] == (k["ahead_step"] + k["replay"] + k["other_incarnation"] + k["future_stamp"]
-                                   + k["status_ended"] + foreign["odometry"][str(robot)] + foreign["scan"][str(robot)]), got
+                                   + k["status_ended"] + foreign["sensors"][str(robot)]), got
     # The impersonator's broken states, robot 2's own agent included.
     assert sum(of(robot2, robot).values()) == robot2["by_topic"]["state"], (robot, of(robot2, robot))
 assert sum(of(robot2, "world").values()) == robot2["by_topic"]["command"], of(robot2, "world")

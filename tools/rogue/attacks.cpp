@@ -31,8 +31,8 @@ constexpr KindInfo kKinds[] = {
     {Kind::kFutureStamp, "future_stamp", Topic::kState, false},
     {Kind::kCommand, "command", Topic::kCommand, false},
     {Kind::kStatusEnded, "status_ended", Topic::kStatus, false},
-    {Kind::kOdometry, "odometry", Topic::kOdometry, false},
-    {Kind::kScan, "scan", Topic::kScan, false},
+    {Kind::kOdometry, "odometry", Topic::kSensors, false},
+    {Kind::kScan, "scan", Topic::kSensors, false},
 };
 
 const KindInfo& info(Kind kind) {
@@ -49,8 +49,7 @@ const char* topic_name(Topic topic) {
     case Topic::kState: return "state";
     case Topic::kCommand: return "command";
     case Topic::kStatus: return "status";
-    case Topic::kOdometry: return "odometry";
-    case Topic::kScan: return "scan";
+    case Topic::kSensors: return "sensors";
   }
   return "?";
 }

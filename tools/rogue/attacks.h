@@ -14,7 +14,7 @@
 
 namespace erc::rogue {
 
-enum class Topic { kState, kCommand, kStatus, kOdometry, kScan };
+enum class Topic { kState, kCommand, kStatus, kSensors };
 const char* topic_name(Topic topic);  // "state", "command", ...
 
 enum class Kind {
@@ -35,8 +35,8 @@ enum class Kind {
   kFutureStamp,      // the robot's state, newer seq, stamp INT64_MAX
   kCommand,          // a command for the robot, full acceleration sideways
   kStatusEnded,      // a world status saying the run ended
-  kOdometry,         // the robot's odometry, 1 m off
-  kScan,             // the robot's scan, without any obstacle
+  kOdometry,         // the robot's sensors with its body 1 m off
+  kScan,             // the robot's sensors without any obstacle
 };
 const char* kind_name(Kind kind);  // "nan", "infinity", ...
 // The kinds a rogue sends in turn: all of them, or (impersonating a robot, whose identity the

@@ -99,17 +99,17 @@ int listen(int domain, const std::string& profiles, const erc::ids::Place& place
   using StateReader = erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>;
   using CommandReader = erc::dds::Reader<erc::msg::Command, erc::msg::CommandPubSubType>;
   using StatusReader = erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>;
-  using OdometryReader = erc::dds::Reader<erc::msg::Odometry, erc::msg::OdometryPubSubType>;
+  using SensorsReader = erc::dds::Reader<erc::msg::Sensors, erc::msg::SensorsPubSubType>;
   using StateWriter = erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType>;
   using CommandWriter = erc::dds::Writer<erc::msg::Command, erc::msg::CommandPubSubType>;
   auto states = endpoint([&] { return std::make_unique<StateReader>(participant, erc::dds::kStateTopic, "monitor_reader", count,
                                                               participant.any_partition_subscriber()); });
   auto commands = endpoint([&] { return std::make_unique<CommandReader>(participant, erc::dds::kCommandTopic, "monitor_reader", count); });
   auto status = endpoint([&] { return std::make_unique<StatusReader>(participant, erc::dds::kWorldStatusTopic, "monitor_reader", count); });
-  std::vector<std::unique_ptr<OdometryReader>> odometry;
+  std::vector<std::unique_ptr<SensorsReader>> sensors;
   for (int id : scenario.robot_ids()) {
-    odometry.push_back(endpoint([&] {
-      return std::make_unique<OdometryReader>(participant, erc::dds::robot_topic(erc::dds::kOdometryTopic, id), "monitor_reader", count);
+    sensors.push_back(endpoint([&] {
+      return std::make_unique<SensorsReader>(participant, erc::dds::robot_topic(erc::dds::kSensorsTopic, id), "monitor_reader", count);
     }));
   }
   auto state_writer = endpoint([&] {
@@ -151,8 +151,8 @@ int listen(int domain, const std::string& profiles, const erc::ids::Place& place
 int main(int argc, char** argv) {
   CLI::App app{
       "erc-rogue: sends forged and broken samples (NaN, infinities, huge values, unknown ids, far and future steps,\n"
-      "replays, other incarnations, future stamps, commands, an ended status, odometry, scans) into a running plain\n"
-      "swarm, to test the receivers' checks. Prints what it sent as JSON. A test tool.\n"
+      "replays, other incarnations, future stamps, commands, an ended status, sensors 1 m off or without obstacles)\n"
+      "into a running plain swarm, to test the receivers' checks. Prints what it sent as JSON. A test tool.\n"
       "With --secure DIR --member NAME it joins a secure swarm with that member's certificate (an insider);\n"
       "with --listen S it only counts, for S seconds, the topics it discovers and the samples it reads, and\n"
       "writes states and commands whether or not anyone matched (what an outsider gets in)."};
@@ -252,16 +252,13 @@ int main(int argc, char** argv) {
     erc::dds::Writer<erc::msg::Command, erc::msg::CommandPubSubType> command_writer(participant, erc::dds::kCommandTopic, "rogue_writer");
     using StatusWriter = erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>;
     std::unique_ptr<StatusWriter> status_writer;
-    std::map<int, std::unique_ptr<erc::dds::Writer<erc::msg::Odometry, erc::msg::OdometryPubSubType>>> odometry_writers;
-    std::map<int, std::unique_ptr<erc::dds::Writer<erc::msg::RangeScan, erc::msg::RangeScanPubSubType>>> scan_writers;
+    std::map<int, std::unique_ptr<erc::dds::Writer<erc::msg::Sensors, erc::msg::SensorsPubSubType>>> sensors_writers;
     // The forged statuses go where the agents read the world's: its events.
     if (!secure) status_writer = std::make_unique<StatusWriter>(participant, erc::dds::kWorldEventsTopic, "rogue_writer");
     if (!impersonate && !secure) {
       for (int id : scenario.robot_ids()) {
-        odometry_writers[id] = std::make_unique<erc::dds::Writer<erc::msg::Odometry, erc::msg::OdometryPubSubType>>(
-            participant, erc::dds::robot_topic(erc::dds::kOdometryTopic, id), "rogue_writer");
-        scan_writers[id] = std::make_unique<erc::dds::Writer<erc::msg::RangeScan, erc::msg::RangeScanPubSubType>>(
-            participant, erc::dds::robot_topic(erc::dds::kScanTopic, id), "rogue_writer");
+        sensors_writers[id] = std::make_unique<erc::dds::Writer<erc::msg::Sensors, erc::msg::SensorsPubSubType>>(
+            participant, erc::dds::robot_topic(erc::dds::kSensorsTopic, id), "rogue_writer");
       }
     }
 
@@ -269,8 +266,7 @@ int main(int argc, char** argv) {
     const int n = scenario.robot_count();
     bool matched = wait_matched(state_writer, n, deadline) && wait_matched(command_writer, 1, deadline) &&
                    (!status_writer || wait_matched(*status_writer, n, deadline));
-    for (const auto& [id, w] : odometry_writers) matched = matched && wait_matched(*w, 1, deadline);
-    for (const auto& [id, w] : scan_writers) matched = matched && wait_matched(*w, 1, deadline);
+    for (const auto& [id, w] : sensors_writers) matched = matched && wait_matched(*w, 1, deadline);
     while (matched && !g_stop && Clock::now() < deadline) {
       {
         std::lock_guard<std::mutex> lock(mutex);
@@ -291,14 +287,13 @@ int main(int argc, char** argv) {
     const std::uint64_t incarnation = erc::dds::new_incarnation();
     std::map<erc::rogue::Topic, std::uint64_t> seq;
     std::map<std::string, std::uint64_t> by_kind, by_topic;
-    std::map<int, std::uint64_t> odometry_sent, scan_sent;
+    std::map<int, std::uint64_t> sensors_sent;
     std::uint64_t sent = 0;
     constexpr int kBatch = 512;  // then wait for the acknowledgments (the writers keep 4096 at most)
     const auto wait_acks = [&] {
       bool ok = state_writer.wait_for_acknowledgments(5.0) && command_writer.wait_for_acknowledgments(5.0) &&
                 (!status_writer || status_writer->wait_for_acknowledgments(5.0));
-      for (auto& [id, w] : odometry_writers) ok = w->wait_for_acknowledgments(5.0) && ok;
-      for (auto& [id, w] : scan_writers) ok = w->wait_for_acknowledgments(5.0) && ok;
+      for (auto& [id, w] : sensors_writers) ok = w->wait_for_acknowledgments(5.0) && ok;
       return ok;
     };
     for (std::uint64_t i = 0; i < samples && !g_stop; ++i) {
@@ -335,16 +330,11 @@ int main(int argc, char** argv) {
           written = status_writer->write(m);
           break;
         }
-        case erc::rogue::Topic::kOdometry: {
-          erc::msg::Odometry m = erc::dds::to_wire(erc::dds::OdometryMessage{a.robot_id, header, {a.position, a.velocity}, {}, {}});
-          written = odometry_writers.at(a.robot_id)->write(m);
-          ++odometry_sent[a.robot_id];
-          break;
-        }
-        case erc::rogue::Topic::kScan: {
-          erc::msg::RangeScan m = erc::dds::to_wire(erc::dds::ScanMessage{a.robot_id, header, scenario.sensing_range_m, {}, {}});
-          written = scan_writers.at(a.robot_id)->write(m);
-          ++scan_sent[a.robot_id];
+        case erc::rogue::Topic::kSensors: {  // no obstacle in sight, the body where the attack puts it
+          erc::msg::Sensors m = erc::dds::to_wire(erc::dds::SensorsMessage{
+              a.robot_id, header, {a.position, a.velocity}, {}, {}, scenario.sensing_range_m, {}, {}});
+          written = sensors_writers.at(a.robot_id)->write(m);
+          ++sensors_sent[a.robot_id];
           break;
         }
       }
@@ -372,8 +362,8 @@ int main(int argc, char** argv) {
       return out + "}";
     };
     std::cout << "{\"sender\": \"" << label << "\", \"sent\": " << sent << ", \"by_topic\": " << json_counts(by_topic)
-              << ", \"by_kind\": " << json_counts(by_kind) << ", \"odometry\": " << json_counts(odometry_sent)
-              << ", \"scan\": " << json_counts(scan_sent) << "}" << std::endl;
+              << ", \"by_kind\": " << json_counts(by_kind) << ", \"sensors\": " << json_counts(sensors_sent) << "}"
+              << std::endl;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -52,13 +52,12 @@ TEST(SampleCheck, StateChecksInOrder) {
 
 TEST(SampleCheck, OtherMessages) {
   const Envelope e = Envelope::of(pentagon());
-  EXPECT_EQ(check_odometry(e, 0, 5, Vec3(-18, 3, 0), Vec3::Zero()), std::nullopt);
-  EXPECT_EQ(check_odometry(e, 0, 5, Vec3(-18, 3, 0), Vec3(0, 0, kNaN)), Reason::kNonFinite);
-  EXPECT_EQ(check_odometry(e, 5, 5, Vec3(-18, 3, 0), Vec3::Zero()), Reason::kUnknownRobot);
-  EXPECT_EQ(check_scan(e, 0, 5, 3.0), std::nullopt);
-  EXPECT_EQ(check_scan(e, 0, 5, kInf), std::nullopt);  // unlimited range
-  EXPECT_EQ(check_scan(e, 0, 5, kNaN), Reason::kNonFinite);
-  EXPECT_EQ(check_scan(e, 0, 5, -2.0), Reason::kOutOfBounds);
+  EXPECT_EQ(check_sensors(e, 0, 5, Vec3(-18, 3, 0), Vec3::Zero(), 3.0), std::nullopt);
+  EXPECT_EQ(check_sensors(e, 0, 5, Vec3(-18, 3, 0), Vec3(0, 0, kNaN), 3.0), Reason::kNonFinite);
+  EXPECT_EQ(check_sensors(e, 5, 5, Vec3(-18, 3, 0), Vec3::Zero(), 3.0), Reason::kUnknownRobot);
+  EXPECT_EQ(check_sensors(e, 0, 5, Vec3(-18, 3, 0), Vec3::Zero(), kInf), std::nullopt);  // unlimited range
+  EXPECT_EQ(check_sensors(e, 0, 5, Vec3(-18, 3, 0), Vec3::Zero(), kNaN), Reason::kNonFinite);
+  EXPECT_EQ(check_sensors(e, 0, 5, Vec3(-18, 3, 0), Vec3::Zero(), -2.0), Reason::kOutOfBounds);
   EXPECT_EQ(check_command(e, 1, 5, Vec3(3, 0, 0), 1.0, -1), std::nullopt);  // the world clips it to u_max
   EXPECT_EQ(check_command(e, 1, 5, Vec3(1e308, 0, 0), 1.0, -1), Reason::kOutOfBounds);
   EXPECT_EQ(check_command(e, 1, 5, Vec3(kInf, 0, 0), 1.0, -1), Reason::kNonFinite);

@@ -72,34 +72,43 @@ TEST(Wire, ModeCodes) {
   EXPECT_EQ(mode_from_wire(200), Mode::kNone);
 }
 
-TEST(Wire, OdometryRoundTripAndFiniteCheck) {
-  const OdometryMessage in{2, kHeader, BodyState{Vec3(5, 6, 7), Vec3(-1, -2, -3)}, {0, 3, 17}, {4}};
-  const OdometryMessage out = from_wire(to_wire(in));
+// A robot's sensors with only a scan's range and points (the body at rest at the origin).
+SensorsMessage scan(double range_m, std::vector<Vec3> points, std::vector<Vec3> robot_points) {
+  return SensorsMessage{1, kHeader, BodyState{}, {}, {}, range_m, std::move(points), std::move(robot_points)};
+}
+
+TEST(Wire, SensorsRoundTripAndFiniteCheck) {
+  const SensorsMessage in{2, kHeader, BodyState{Vec3(5, 6, 7), Vec3(-1, -2, -3)}, {0, 3, 17}, {4}, 3.0,
+                          {Vec3(1, 2, 0)}, {Vec3(0.5, 0.25, 0)}};
+  const SensorsMessage out = from_wire(to_wire(in));
   EXPECT_EQ(out.robot_id, 2);
   EXPECT_EQ(out.in_range, (std::vector<int>{0, 3, 17}));
   EXPECT_EQ(out.nearby, (std::vector<int>{4}));
   expect_header(out.header);
   EXPECT_EQ(out.body.position, in.body.position);
   EXPECT_EQ(out.body.velocity, in.body.velocity);
+  EXPECT_EQ(out.range_m, 3.0);
+  EXPECT_EQ(out.points, in.points);
+  EXPECT_EQ(out.robot_points, in.robot_points);
   EXPECT_TRUE(finite(out.body));
   EXPECT_FALSE(finite(BodyState{Vec3(kNaN, 0, 0), Vec3::Zero()}));
   EXPECT_FALSE(finite(BodyState{Vec3::Zero(), Vec3(0, kInf, 0)}));
 }
 
 TEST(Wire, ScanUnlimitedRangeIsMinusOneOnTheWire) {
-  const ScanMessage in{1, kHeader, kInf, {Vec3(1, 2, 0), Vec3(3, 4, 0)}, {}};
-  const msg::RangeScan wire = to_wire(in);
+  const SensorsMessage in = scan(kInf, {Vec3(1, 2, 0), Vec3(3, 4, 0)}, {});
+  const msg::Sensors wire = to_wire(in);
   EXPECT_EQ(wire.range_m(), -1.0);
-  const ScanMessage out = from_wire(wire);
+  const SensorsMessage out = from_wire(wire);
   EXPECT_EQ(out.range_m, kInf);
   ASSERT_EQ(out.points.size(), 2u);
   EXPECT_EQ(out.points[1], Vec3(3, 4, 0));
-  EXPECT_EQ(from_wire(to_wire(ScanMessage{1, kHeader, 3.0, {}, {}})).range_m, 3.0);
+  EXPECT_EQ(from_wire(to_wire(scan(3.0, {}, {}))).range_m, 3.0);
 }
 
 TEST(Wire, ScanDropsNonFinitePoints) {
-  const ScanMessage out = from_wire(to_wire(ScanMessage{1, kHeader, 3.0, {Vec3(kNaN, 0, 0), Vec3(1, 1, 0), Vec3(0, 0, kInf)},
-                                                        {Vec3(2, 2, 0), Vec3(kNaN, 1, 0)}}));
+  const SensorsMessage out = from_wire(to_wire(scan(3.0, {Vec3(kNaN, 0, 0), Vec3(1, 1, 0), Vec3(0, 0, kInf)},
+                                                     {Vec3(2, 2, 0), Vec3(kNaN, 1, 0)})));
   ASSERT_EQ(out.points.size(), 1u);
   EXPECT_EQ(out.points[0], Vec3(1, 1, 0));
   ASSERT_EQ(out.robot_points.size(), 1u);
@@ -107,20 +116,20 @@ TEST(Wire, ScanDropsNonFinitePoints) {
 }
 
 TEST(Wire, ScanCarriesRobotPointsApartFromObstaclePoints) {
-  const ScanMessage in{1, kHeader, 3.0, {Vec3(1, 2, 0)}, {Vec3(0.5, 0.25, 0), Vec3(-1, 2, 0.125)}};
-  const msg::RangeScan wire = to_wire(in);
+  const SensorsMessage in = scan(3.0, {Vec3(1, 2, 0)}, {Vec3(0.5, 0.25, 0), Vec3(-1, 2, 0.125)});
+  const msg::Sensors wire = to_wire(in);
   ASSERT_EQ(wire.points().size(), 1u);
   ASSERT_EQ(wire.robot_points().size(), 2u);
-  const ScanMessage out = from_wire(wire);
+  const SensorsMessage out = from_wire(wire);
   EXPECT_EQ(out.points, in.points);
   EXPECT_EQ(out.robot_points, in.robot_points);
-  EXPECT_TRUE(from_wire(to_wire(ScanMessage{1, kHeader, 3.0, {Vec3(1, 2, 0)}, {}})).robot_points.empty());
+  EXPECT_TRUE(from_wire(to_wire(scan(3.0, {Vec3(1, 2, 0)}, {}))).robot_points.empty());
 }
 
 TEST(Wire, ScanKeepsTheNearestRobotPointsTheSequenceHolds) {
-  ScanMessage in{1, kHeader, 3.0, {}, {}};
+  SensorsMessage in = scan(3.0, {}, {});
   for (int i = 0; i < 600; ++i) in.robot_points.push_back(Vec3(i, 0, 0));  // nearest first
-  const ScanMessage out = from_wire(to_wire(in));
+  const SensorsMessage out = from_wire(to_wire(in));
   ASSERT_EQ(out.robot_points.size(), 512u);
   EXPECT_EQ(out.robot_points.front(), Vec3(0, 0, 0));
   EXPECT_EQ(out.robot_points.back(), Vec3(511, 0, 0));
