@@ -166,7 +166,7 @@ class AgentNode {
       rejected_.refuse(sender, *refused, "sensors");
       return;
     }
-    sensors_ = Sensors{o.header.step,         o.body, std::move(o.in_range), std::move(o.nearby), std::move(o.points),
+    sensors_ = Sensors{o.header.step, o.body, std::move(o.in_range), std::move(o.nearby), std::move(o.points),
                        std::move(o.robot_points)};
     world_step_ = std::max(world_step_, o.header.step);
     sim_time_s_->store(static_cast<double>(o.header.step) * scenario_.step_s);
