@@ -357,14 +357,15 @@ class WorldNode {
     s.collisions = world_.collisions();
     msg::WorldStatus m = dds::to_wire(s);
     status_.write(m);
-    if (s.phase != last_event_.phase || s.outcome != last_event_.outcome || s.lost_robots != last_event_.lost_robots) {
+    if (is_news(s.phase, s.outcome, s.lost_robots)) {
       events_.write(m);
       last_event_ = s;
     }
   }
-  // Whether the agents' events are behind what the world holds now (none yet, a robot lost or back).
-  bool event_due() const {
-    return last_event_.phase == dds::WorldPhase::kUnknown || world_.lost_robots() != last_event_.lost_robots;
+  // Whether a status says what the agents' events have not said yet: another phase (the first
+  // one included), outcome or set of lost robots than the last event.
+  bool is_news(dds::WorldPhase phase, Outcome outcome, const std::vector<int>& lost_robots) const {
+    return phase != last_event_.phase || outcome != last_event_.outcome || lost_robots != last_event_.lost_robots;
   }
 
   // On a terminal one line redrawn twice a second; in a log a line every 5 s.
@@ -373,7 +374,7 @@ class WorldNode {
   void maybe_publish_status() {
     const auto now = Clock::now();
     if (now - last_status_ < std::chrono::milliseconds(20) && world_.collisions().size() == collisions_published_ &&
-        !event_due()) {
+        !is_news(dds::WorldPhase::kRunning, world_.outcome(), world_.lost_robots())) {
       return;
     }
     last_status_ = now;
