@@ -32,8 +32,14 @@ find_package(fastrtps REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 
-# Where the programs find the shipped DDS profiles and scenarios when run from the build tree.
-set(ERC_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+# The build tree is laid out as an installed prefix: every program in bin/, the data they read
+# (DDS profiles, presets, scenarios, systemd units) in share/erc/, here links to deploy/. A
+# program finds its siblings and its data next to itself (common/os/paths.h), wherever it runs.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/erc)
+foreach(item dds presets.yaml scenarios systemd)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/deploy/${item} ${PROJECT_BINARY_DIR}/share/erc/${item} SYMBOLIC)
+endforeach()
 
 enable_testing()
 add_subdirectory(idl)

@@ -15,7 +15,7 @@ add_library(erc_agent_node STATIC
   agent_main.cpp
   agent_node.cpp)
 add_library(erc::agent_node ALIAS erc_agent_node)
-target_link_libraries(erc_agent_node PUBLIC erc::agent_core erc::dds PRIVATE CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(erc_agent_node PUBLIC erc::agent_core erc::dds PRIVATE erc::os erc::cli spdlog::spdlog)
 
 # erc-agent: one robot's process.
 add_executable(erc-agent erc_agent.cpp)

@@ -9,6 +9,8 @@
 #include "agent/agent_node.h"
 #include "agent/controller.h"
 #include "common/dds/dds_node.h"
+#include "common/os/paths.h"
+#include "common/cli/command_line.h"
 #include "common/log.h"
 #include "common/scenario.h"
 
@@ -22,7 +24,7 @@ int agent_main(int argc, char** argv) {
   CLI::App app{"erc-agent: one robot of a swarm. Reads its own odometry and range scan and its\n"
                "peers' states over DDS, runs its controller, publishes its state and command.\n"
                "Exit code: 0 the run ended, 1 the world was lost, 2 bad input or failed start."};
-  std::string scenario_path, profiles = dds::default_profiles_path();
+  std::string scenario_path, profiles = default_dds_profiles();
   std::vector<std::string> overrides;
   int domain = 0, robot_id = -1;
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
@@ -47,8 +49,8 @@ int agent_main(int argc, char** argv) {
       },
       "print the controller names this program runs (built-in and registered), one per line");
   log::Level log_level = log::Level::info;
-  log::add_level_option(app, log_level);
-  if (const auto rc = log::parse_command_line(app, argc, argv)) return *rc;
+  cli::add_log_level_option(app, log_level);
+  if (const auto rc = cli::parse_command_line(app, argc, argv)) return *rc;
   log::setup("erc-agent " + std::to_string(robot_id), log_level);
 
   dds::set_wall_clock_offset_s(clock_offset_s);

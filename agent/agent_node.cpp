@@ -22,7 +22,8 @@
 #include "common/hosts.h"
 #include "common/dds/wire.h"
 #include "common/lockstep.h"
-#include "common/process_signals.h"
+#include "common/os/process_signals.h"
+#include "common/process_faults.h"
 #include "common/wake_condition.h"
 #include "idl/erc_msgsPubSubTypes.h"
 

@@ -49,7 +49,7 @@ namespace {
 
 // scale (1/d - 1/r_a) / d^2 * p_hat for a threat at relative position rel (threat to robot).
 // Evaluated in the published implementation's order, ((s (1/d - 1/r_a)) / d^2) rel / d: the
-// published figures depend on it to the last bit (tools/results/paper-reference.md, note 7).
+// published figures depend on it to the last bit (docs/paper-reference.md, note 7).
 Vec3 repulsion(const Vec3& rel, double d, double alert_radius_m, double scale) {
   const double magnitude = scale * (1.0 / d - 1.0 / alert_radius_m) / (d * d);
   return Vec3(magnitude * rel) / d;

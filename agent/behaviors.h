@@ -20,7 +20,7 @@ Vec3 formation(const Observation& obs, const ControllerContext& ctx, double kapp
 // Ties go to the lowest id.
 int select_leader(const Observation& obs, const Vec3& u_ref);
 
-// Eq. 9. A leader at rest has no heading: fall back to u_ref (tools/results/paper-reference.md, note 4).
+// Eq. 9. A leader at rest has no heading: fall back to u_ref (docs/paper-reference.md, note 4).
 Vec3 tailgating(const Observation& obs, const ControllerContext& ctx, int leader);
 
 // Eq. 11 summed over the points within r_a, times k_o and the published scale.

@@ -1,5 +1,5 @@
 // The controllers selectable by name. ERC follows the paper; APF and IAPF are the baselines as
-// in tools/results/paper-reference.md (formation + migration + avoidance, no modes, a random term).
+// in docs/paper-reference.md (formation + migration + avoidance, no modes, a random term).
 #include <algorithm>
 #include <cmath>
 #include <random>

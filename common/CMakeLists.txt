@@ -1,4 +1,6 @@
-# erc::core: geometry, scenarios, formations, metrics, run records, the log format. No DDS here.
+# erc::core: the pure model: geometry, scenarios, formations, dynamics, metrics, run records, the
+# fault model, hosts files and participant ids, the checks of received samples, the log format.
+# No DDS and no OS plumbing here (common/os, common/cli).
 add_library(erc_core STATIC
   yaml_reader.cpp
   scenario.cpp
@@ -9,19 +11,20 @@ add_library(erc_core STATIC
   lockstep.cpp
   fault_model.cpp
   process_faults.cpp
-  process_signals.cpp
   participant_ids.cpp
   sample_check.cpp
   hosts.cpp
   log.cpp)
 add_library(erc::core ALIAS erc_core)
 target_include_directories(erc_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(erc_core PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog CLI11::CLI11
+target_link_libraries(erc_core PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog
                       PRIVATE nlohmann_json::nlohmann_json)
-# Only in the build tree: an installed program finds its data next to itself (common/dds/dds_node.h).
-target_compile_definitions(erc_core PUBLIC $<BUILD_INTERFACE:ERC_SOURCE_DIR="${ERC_SOURCE_DIR}">)
 
-# erc::security: a secure swarm's files and certificates (common/security/).
+# erc::os: processes, signals, the commands that reach a host, where programs and data are.
+add_subdirectory(os)
+# erc::cli: what every program's command line has in common.
+add_subdirectory(cli)
+# erc::security: a secure swarm's files and certificates.
 add_subdirectory(security)
-# erc::dds: the DDS edge (common/dds/).
+# erc::dds: the DDS edge.
 add_subdirectory(dds)

@@ -1,7 +1,7 @@
 // The hosts file of a swarm spread over several machines (erc-launch --hosts, and every program's
 // --hosts): the hosts, how a command is run on each, where the world and each robot run, and so
 // where each participant sits (common/participant_ids.h) on which address. Pure: reading,
-// validating and placing; the programs act on it.
+// validating and placing; the commands that reach a host are common/os/host_commands.h.
 //
 //   hosts:
 //     - {name: base,  address: 10.0.0.1, run: local}
@@ -76,29 +76,6 @@ int host_index(const HostsFile& hosts, const std::string& name);
 ids::Place world_place(const HostsFile& hosts, const Placement& placement, const Scenario& scenario);
 ids::Place robot_place(const HostsFile& hosts, const Placement& placement, const Scenario& scenario, int robot_id);
 ids::Place tool_place(const HostsFile& hosts, int host, int slot);
-
-// The command that runs `argv` on `host`: as is when local, under `ip netns exec NAME`, or
-// through ssh (batch mode, every word quoted for the remote shell).
-std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv);
-
-// The same for a process the launcher supervises until it ends (the world, an agent, a server,
-// a tool). ssh forwards no signal: a remote program outlives the connection, and a Ctrl-C to
-// the local ssh ends only ssh. So on an ssh host the program runs under a small shell that
-// waits for the end of its standard input: give the local ssh a pipe as input, with SIGINT
-// ignored (ssh then leaves it alone), and close the pipe to interrupt the program: it gets
-// SIGINT (each second), and SIGKILL if still there 5 s later, also when the connection or this
-// process dies. ssh then ends with the program's exit code (255 if a signal killed it). Local and
-// network namespace hosts: command_on.
-std::vector<std::string> supervised_command_on(const Host& host, const std::vector<std::string>& argv);
-
-// Cutting a host off the others: nftables rules in the host's own network namespace that drop
-// every packet in and out but on loopback (its processes still talk among themselves), or with
-// `loss` < 1 that share of them, each packet on its own (nftables' numgen random, in steps of
-// 0.001), and their removal. Only for network-namespace hosts: on a local host the rules would
-// cut this machine off, on an ssh host the very connection that must heal it. Throws
-// std::invalid_argument naming why not, and for a loss outside (0, 1].
-std::vector<std::string> cut_off_command(const Host& host, double loss = 1.0);
-std::vector<std::string> heal_command(const Host& host);
 
 // A program's view (its --hosts FILE, empty for a swarm on this one host): where the world's
 // participant (`robot_id` nullopt) or a robot's sits. Throws with the file's errors.

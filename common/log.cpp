@@ -2,7 +2,6 @@
 
 #include <spdlog/sinks/base_sink.h>
 
-#include <CLI/CLI.hpp>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -17,9 +16,6 @@ namespace {
 
 constexpr std::array<std::string_view, 7> kLevelNames = {"trace", "debug", "info", "warn",
                                                          "error", "critical", "off"};
-// The levels --log-level offers (critical is error's alias only).
-constexpr std::array<Level, 6> kSettable = {Level::trace, Level::debug, Level::info,
-                                            Level::warn, Level::err, Level::off};
 
 // The word a line shows for its level; none for info.
 std::string_view line_word(Level level) {
@@ -103,30 +99,11 @@ std::string_view level_name(Level level) {
 }
 
 Level parse_level(std::string_view name) {
-  for (Level l : kSettable) {
+  for (Level l : kSettableLevels) {
     if (name == level_name(l)) return l;
   }
   throw std::invalid_argument("log level '" + std::string(name) +
                               "': expected one of trace, debug, info, warn, error, off");
-}
-
-CLI::Option* add_level_option(CLI::App& app, Level& level) {
-  std::vector<std::string> names;
-  for (Level l : kSettable) names.emplace_back(level_name(l));
-  return app
-      .add_option_function<std::string>(
-          "--log-level", [&level](const std::string& name) { level = parse_level(name); },
-          "which diagnostics to show on stderr (default info)")
-      ->check(CLI::IsMember(names));
-}
-
-std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const* argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  return std::nullopt;
 }
 
 void hold() {

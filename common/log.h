@@ -8,14 +8,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
-
-namespace CLI {
-class App;
-class Option;
-}  // namespace CLI
 
 namespace erc::log {
 
@@ -26,18 +22,14 @@ using Level = spdlog::level::level_enum;
 // replaces the name and level.
 void setup(std::string_view program_name, Level level = Level::info);
 
+// The levels --log-level offers (critical is error's alias only).
+inline constexpr std::array<Level, 6> kSettableLevels = {Level::trace, Level::debug, Level::info,
+                                                         Level::warn,  Level::err,   Level::off};
+
 // "trace", "debug", "info", "warn", "error", "off": the --log-level spelling.
 std::string_view level_name(Level level);
 // The inverse of level_name; throws std::invalid_argument naming the accepted words.
 Level parse_level(std::string_view name);
-
-// Adds "--log-level trace|debug|info|warn|error|off" (default info) to `app`, into `level`.
-CLI::Option* add_level_option(CLI::App& app, Level& level);
-
-// Parses the command line into `app`. Returns the exit code to leave with when the program
-// must not go on: 0 after --help, 2 for a bad command line (CLI11's message on stderr), as
-// for any other bad input; nullopt to go on.
-std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const* argv);
 
 // While a full-screen view owns the terminal: keep every line in memory instead of writing it.
 void hold();

@@ -1,5 +1,5 @@
 // The paper's Table 1 metrics, computed incrementally from the per-step rows
-// (definitions: tools/results/paper-reference.md, "Metrics").
+// (definitions: docs/paper-reference.md, "Metrics").
 #pragma once
 
 #include <vector>

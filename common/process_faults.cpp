@@ -79,4 +79,12 @@ std::vector<faults::FaultEvent> process_fault_events(const std::vector<ProcessFa
   return out;
 }
 
+std::vector<ProcessFault> faults_due(const std::vector<ProcessFault>& faults, int target, double before_s, double now_s) {
+  std::vector<ProcessFault> due;
+  for (const ProcessFault& f : faults) {
+    if (f.target == target && before_s < f.at_s && f.at_s <= now_s) due.push_back(f);
+  }
+  return due;
+}
+
 }  // namespace erc

@@ -38,4 +38,10 @@ double world_kill_time_s(const std::vector<ProcessFault>& faults);
 // time order, for the summary and faults.csv.
 std::vector<faults::FaultEvent> process_fault_events(const std::vector<ProcessFault>& faults);
 
+// The scheduled process faults of `target` (a robot id or faults::kWorld) that a process seeing
+// its simulated time go from `before_s` to `now_s` must carry out: those with before_s < at_s <=
+// now_s. A process that starts after a fault's time (a restarted one: before_s is then its first
+// time) never carries it out.
+std::vector<ProcessFault> faults_due(const std::vector<ProcessFault>& faults, int target, double before_s, double now_s);
+
 }  // namespace erc

@@ -102,7 +102,7 @@ struct ControllerParams {
   double obstacle_term_scale = 0.5;  // published implementation multiplies v^o by 0.5 ...
   double inter_agent_term_scale = 2.0;  // ... and v^i by 2
   double random_gain = 0.02;         // apf, iapf: random term 0.02 * U[0,1)^2
-  // Fidelity options (tools/results/paper-reference.md, notes 1, 2, 5). Paper: true, kSensing, true.
+  // Fidelity options (docs/paper-reference.md, notes 1, 2, 5). Paper: true, kSensing, true.
   bool apply_kappa = true;
   WidthRange width_range = WidthRange::kSensing;
   bool inter_agent_peer_velocity = true;  // the paper's "+ v_j" in v_ij

@@ -35,7 +35,7 @@ published-sequential:
 # neighbour (README, Faults). Only a missing command changes anything: runs in which every agent
 # answers every step are the same.
 # The liveness additions (controller.fit_trigger, controller.stall_escape) keep swarms of any
-# size moving through narrow spaces: on the map suite (tools/results/map_suite.sh) they took the
+# size moving through narrow spaces: on the map suite (tools/research/results/map_suite.sh) they took the
 # safe preset from 63 to 200 of 200 maps; on the paper's map they change no jittered run's
 # outcome and end the few random-start timeouts (README, Results, Liveness in narrow spaces).
 safe:

@@ -43,7 +43,7 @@ monitor=()
 if [ -t 0 ] && [ -t 1 ]; then monitor=(--monitor --pace 3); fi
 echo "Running $name as 1 world + 1 agent process per robot; recording to $out"
 set +e
-"$build/tools/erc-launch" "$scenario" --record "$out" "${monitor[@]}" "${launch_args[@]}"
+"$build/bin/erc-launch" "$scenario" --record "$out" "${monitor[@]}" "${launch_args[@]}"
 rc=$?
 set -e
 # Only after a run that produced a result (not a bad input, failed start or Ctrl-C).
@@ -51,7 +51,7 @@ if [ -n "$other" ] && { [ $rc -eq 0 ] || [ $rc -eq 1 ]; } && [ -f "$out/summary.
   cmp_json=$(mktemp)
   trap 'rm -f "$cmp_json"' EXIT
   set +e
-  "$build/tools/erc-sim" "$other" --quiet --summary "$cmp_json" "${sim_args[@]}"
+  "$build/bin/erc-sim" "$other" --quiet --summary "$cmp_json" "${sim_args[@]}"
   sim_rc=$?
   set -e
   if [ $sim_rc -le 1 ] && [ -s "$cmp_json" ]; then

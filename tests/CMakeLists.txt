@@ -1,13 +1,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+add_subdirectory(programs)
+
 # *_test.cpp files, mirroring the source folders (not every header has one: the DDS edges are
 # tested by the integration tests).
 file(GLOB_RECURSE UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(unit_tests ${UNIT_TEST_SOURCES})
-target_link_libraries(unit_tests PRIVATE erc::runner erc::rogue_core erc::mapgen_core erc::monitor_core erc::experiment_core erc::launch_core erc::fault_core erc::security erc::dds
-                      GTest::gtest_main)
-target_compile_definitions(unit_tests PRIVATE ERC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+# A test program, not one of the programs in bin/.
+set_target_properties(unit_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(unit_tests PRIVATE erc::sim erc::rogue_core erc::mapgen_core erc::monitor_core erc::experiment_core
+                      erc::launch_core erc::fault_core erc::security erc::dds erc::os erc::cli GTest::gtest_main)
+# The tests read the shipped scenarios, presets and docs from the source tree.
+target_compile_definitions(unit_tests PRIVATE ERC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           ERC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 if(ERC_SANITIZE)
   # Fast DDS 2.9.1 deletes its statistics readers' StatisticsReaderAncillary through a
   # unique_ptr to its base, which has no virtual destructor (src/cpp/statistics/rtps/

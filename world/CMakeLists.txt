@@ -7,4 +7,4 @@ target_link_libraries(erc_world_core PUBLIC erc::core fcl)
 
 # erc-world: the simulator process, a DDS edge around the world core.
 add_executable(erc-world world_main.cpp world_node.cpp)
-target_link_libraries(erc-world PRIVATE erc::world_core erc::dds CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(erc-world PRIVATE erc::world_core erc::dds erc::os erc::cli spdlog::spdlog)

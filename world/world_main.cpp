@@ -6,6 +6,8 @@
 #include <iostream>
 
 #include "common/dds/dds_node.h"
+#include "common/os/paths.h"
+#include "common/cli/command_line.h"
 #include "common/log.h"
 #include "common/scenario.h"
 #include "world/world_node.h"
@@ -20,7 +22,7 @@ int run(int argc, char** argv) {
                "publishes them over DDS; ends the run on success, collision, timeout or a lost agent.\n"
                "Exit code: 0 success, 1 collision/timeout/agent lost, 2 bad input or failed start,\n"
                "130 interrupted."};
-  std::string scenario_path, record_dir, summary_path, profiles = erc::dds::default_profiles_path();
+  std::string scenario_path, record_dir, summary_path, profiles = erc::default_dds_profiles();
   std::vector<std::string> overrides;
   int domain = 0;
   bool quiet = false;
@@ -37,8 +39,8 @@ int run(int argc, char** argv) {
   std::string discovery = "simple";
   app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember(erc::ids::kDiscoveryNames));
   app.add_flag("--quiet", quiet, "no progress line");
-  erc::log::add_level_option(app, log_level);
-  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::cli::add_log_level_option(app, log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-world", log_level);
 
   std::signal(SIGINT, on_signal);

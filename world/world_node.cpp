@@ -19,7 +19,7 @@
 #include "common/dds/rejected_reports.h"
 #include "common/hosts.h"
 #include "common/process_faults.h"
-#include "common/process_signals.h"
+#include "common/os/process_signals.h"
 #include "common/dds/wire.h"
 #include "common/lockstep.h"
 #include "common/wake_condition.h"

@@ -25,17 +25,6 @@
 
 namespace erc::dds {
 
-std::string default_profiles_path() {
-  if (const char* env = std::getenv("ERC_DDS_PROFILES"); env != nullptr && *env != '\0') return env;
-  std::error_code ec;
-  const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const std::filesystem::path installed = program.parent_path() / "../share/erc/dds/erc_profiles.xml";
-    if (std::filesystem::exists(installed, ec)) return installed.lexically_normal().string();
-  }
-  return std::string(ERC_SOURCE_DIR) + "/deploy/dds/erc_profiles.xml";
-}
-
 std::uint64_t new_incarnation() {
   std::random_device rd;
   std::uint64_t v = 0;

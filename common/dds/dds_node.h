@@ -62,9 +62,6 @@ inline constexpr const char* kWorldStatusTopic = "erc/world_status";
 // agent, was a seventh of a 100-robot lockstep step (datagram, heartbeat, acknowledgement).
 inline constexpr const char* kWorldEventsTopic = "erc/world_events";
 
-// The profiles file, the first of: $ERC_DDS_PROFILES; ../share/erc/dds/erc_profiles.xml next to
-// the running program (an installed copy); the source tree's deploy/dds/erc_profiles.xml.
-std::string default_profiles_path();
 // Random per process start; never 0.
 std::uint64_t new_incarnation();
 // CLOCK_REALTIME in nanoseconds, for message stamps.

@@ -1,5 +1,5 @@
 # `cmake --install build --prefix P`: the libraries with their headers, the erc-* programs, the
-# DDS profiles and scenarios (P/share/erc), and a package config for find_package(erc).
+# DDS profiles, presets, scenarios and systemd units (P/share/erc), and a package config for find_package(erc).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -7,7 +7,7 @@ set(ERC_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/erc)
 set(ERC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/erc)
 set(ERC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/erc)
 
-set(erc_libraries erc_core erc_security erc_agent_core erc_world_core erc_msgs erc_dds erc_agent_node)
+set(erc_libraries erc_core erc_os erc_cli erc_security erc_agent_core erc_world_core erc_msgs erc_dds erc_agent_node)
 foreach(lib ${erc_libraries})
   string(REGEX REPLACE "^erc_" "" export_name ${lib})
   set_target_properties(${lib} PROPERTIES EXPORT_NAME ${export_name})
@@ -26,7 +26,9 @@ install(FILES ${PROJECT_BINARY_DIR}/idl/generated/idl/erc_msgs.h
               ${PROJECT_BINARY_DIR}/idl/generated/idl/erc_msgsPubSubTypes.h
         DESTINATION ${ERC_INSTALL_INCLUDEDIR}/idl)
 
+# The same layout as the build tree's share/erc (CMakeLists.txt): the programs find it beside them.
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/dds/erc_profiles.xml DESTINATION ${ERC_INSTALL_DATADIR}/dds)
+install(FILES ${PROJECT_SOURCE_DIR}/deploy/presets.yaml DESTINATION ${ERC_INSTALL_DATADIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/scenarios/ DESTINATION ${ERC_INSTALL_DATADIR}/scenarios)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/systemd/ DESTINATION ${ERC_INSTALL_DATADIR}/systemd)
 

@@ -42,7 +42,7 @@ command -v openssl > /dev/null || { echo "make-certs.sh: openssl is missing (dep
 # The robots, as the runtime reads the scenario.
 sim=${ERC_SIM:-}
 if [ -z "$sim" ]; then
-  for candidate in "${ERC_BUILD_DIR:-$top/build}/tools/erc-sim" "$(dirname "$0")/../../bin/erc-sim" "$(command -v erc-sim || true)"; do
+  for candidate in "${ERC_BUILD_DIR:-$top/build}/bin/erc-sim" "$(dirname "$0")/../../bin/erc-sim" "$(command -v erc-sim || true)"; do
     if [ -n "$candidate" ] && [ -x "$candidate" ]; then sim=$candidate; break; fi
   done
 fi

@@ -1,7 +1,7 @@
 # libFuzzer harnesses (clang, -DERC_FUZZ=ON; deploy/run-tests.sh builds them in build-sanitize/
 # with ASan and UBSan). Each is a ctest test that fuzzes for a bounded time from the corpus in
 # tests/fuzz/corpus/<name> (and the shipped scenarios for the scenario harness); the longer run
-# is tools/fuzz/fuzz.sh.
+# is tests/fuzz/fuzz.sh.
 set(ERC_FUZZ_SECONDS 20 CACHE STRING "seconds each harness fuzzes in the test suite")
 function(erc_fuzz_target name)
   add_executable(fuzz_${name} fuzz_${name}.cpp)

@@ -75,7 +75,7 @@ assert float(rows[-1]["px"]) > goal, "robot 2 short of the goal"
 assert s["wall_time_s"] < 20, f"took {s['wall_time_s']:.1f} s"
 print(f"robot 2 lost at {loss['t_s']:.2f} s, rejoined at {loss['rejoined_t_s']:.2f} s, past the goal at {s['travel_time_s']:.2f} s")
 PYEOF
-"$PY" "$ERC_TOP/tools/plot/erc_plot.py" "$WORK/rec" --only modes,paths --out "$WORK/fig" > /dev/null || fail "erc-plot could not read the recording"
+"$PY" "$ERC_TOP/tools/research/plot/erc_plot.py" "$WORK/rec" --only modes,paths --out "$WORK/fig" > /dev/null || fail "erc-plot could not read the recording"
 [ -s "$WORK/fig/modes.png" ] || fail "no modes.png"
 assert_no_leftovers
 echo PASS

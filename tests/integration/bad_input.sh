@@ -21,7 +21,7 @@ grep -q "missing.yaml: cannot read" "$WORK/out3" || fail "missing file message"
 # is no XML, a participant would fail on it, so only the id check can speak here.
 echo "not XML" > "$WORK/broken-profiles.xml"
 set +e
-"$ERC_BUILD/agent/erc-agent" "$SCEN/paper-pentagon.yaml" --id 7 --domain "$ERC_DOMAIN" \
+"$ERC_BUILD/bin/erc-agent" "$SCEN/paper-pentagon.yaml" --id 7 --domain "$ERC_DOMAIN" \
   --dds-profiles "$WORK/broken-profiles.xml" > "$WORK/out4" 2>&1; rc=$?
 set -e
 cat "$WORK/out4"
@@ -40,7 +40,7 @@ cat "$WORK/out5"
 grep -qx "erc-launch: error: --agent-bin $WORK/apf-only: expected a program that runs controller erc, found one that lists apf" \
   "$WORK/out5" || fail "--agent-bin message"
 # erc-fault: bad ids and actions are refused before it looks for a swarm; no swarm is exit 1.
-FAULT=$ERC_BUILD/tools/erc-fault
+FAULT=$ERC_BUILD/bin/erc-fault
 set +e
 "$FAULT" --domain "$ERC_DOMAIN" partition 0,1 2,x > "$WORK/f1" 2>&1; rf1=$?
 "$FAULT" --domain "$ERC_DOMAIN" pause w --for 2 > "$WORK/f2" 2>&1; rf2=$?
@@ -60,7 +60,7 @@ set +e
 "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/h1.yaml" --domain "$ERC_DOMAIN" > "$WORK/h1" 2>&1; rh1=$?
 "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/h2.yaml" --domain "$ERC_DOMAIN" > "$WORK/h2" 2>&1; rh2=$?
 "$LAUNCH" "$WORK/big.yaml" --domain "$ERC_DOMAIN" > "$WORK/h3" 2>&1; rh3=$?
-"$ERC_BUILD/tools/erc-monitor" --host a --once --timeout 1 --domain "$ERC_DOMAIN" > "$WORK/h4" 2>&1; rh4=$?
+"$ERC_BUILD/bin/erc-monitor" --host a --once --timeout 1 --domain "$ERC_DOMAIN" > "$WORK/h4" 2>&1; rh4=$?
 set -e
 cat "$WORK/h1" "$WORK/h2" "$WORK/h3" "$WORK/h4"
 [ $rh1 -eq 2 ] && [ $rh2 -eq 2 ] && [ $rh3 -eq 2 ] && [ $rh4 -eq 2 ] || fail "hosts: exit codes $rh1 $rh2 $rh3 $rh4, expected 2 2 2 2"
@@ -99,7 +99,7 @@ set +e
 "$LAUNCH" "$SCEN/safe-pentagon.yaml" --record "$WORK/a-file/run" --domain "$ERC_DOMAIN" > "$WORK/e1" 2>&1; e1=$?
 "$LAUNCH" "$SCEN/safe-pentagon.yaml" --summary "$WORK/a-file/s.json" --domain "$ERC_DOMAIN" > "$WORK/e2" 2>&1; e2=$?
 "$LAUNCH" "$SCEN/safe-pentagon.yaml" --dds-profiles "$WORK/none.xml" --domain "$ERC_DOMAIN" > "$WORK/e3" 2>&1; e3=$?
-"$ERC_BUILD/agent/erc-agent" "$SCEN/safe-pentagon.yaml" --id 1 --dds-profiles "$WORK/none.xml" --domain "$ERC_DOMAIN" > "$WORK/e4" 2>&1; e4=$?
+"$ERC_BUILD/bin/erc-agent" "$SCEN/safe-pentagon.yaml" --id 1 --dds-profiles "$WORK/none.xml" --domain "$ERC_DOMAIN" > "$WORK/e4" 2>&1; e4=$?
 set -e
 cat "$WORK/e1" "$WORK/e2" "$WORK/e3" "$WORK/e4"
 [ "$e1 $e2 $e3 $e4" = "2 2 2 2" ] || fail "environment: exit codes $e1 $e2 $e3 $e4, expected 2 2 2 2"

@@ -6,7 +6,7 @@
 # program fail the start with one clear line, before anything starts.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-MON=$ERC_BUILD/tools/erc-monitor
+MON=$ERC_BUILD/bin/erc-monitor
 "$LAUNCH" "$SCEN/paper-pentagon.yaml" --domain "$ERC_DOMAIN" --record "$WORK/simple" --quiet > "$WORK/simple.out" 2>&1 ||
   [ $? -eq 1 ] || { cat "$WORK/simple.out"; fail "the run with simple discovery exited badly"; }
 rc=$(status_of "$WORK/server.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --discovery server --domain "$ERC_DOMAIN" --record "$WORK/server" --quiet)

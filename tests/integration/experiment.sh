@@ -4,7 +4,7 @@
 # published implementation's ERC rows on fixed starts; bad input exits 2.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-EXP=$ERC_BUILD/tools/erc-experiment
+EXP=$ERC_BUILD/bin/erc-experiment
 common=(--scenario "$SCEN/paper-pentagon.yaml" --controller erc iapf --preset paper published --trials 3 --jitter 0.3 --seed 7)
 "$EXP" "${common[@]}" --jobs 2 --domain-base "$ERC_DOMAIN" --out "$WORK/mp" --quiet > "$WORK/mp.md" || fail "multi-process experiment exited $?"
 "$EXP" "${common[@]}" --inprocess --out "$WORK/ip" --quiet > /dev/null || fail "in-process experiment exited $?"

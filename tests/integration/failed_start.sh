@@ -4,7 +4,7 @@
 # left running.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-WORLD=$ERC_BUILD/world/erc-world
+WORLD=$ERC_BUILD/bin/erc-world
 for clock in lockstep realtime; do
   rc=$(status_of "$WORK/out" "$WORLD" "$SCEN/paper-pentagon.yaml" --set run.startup_timeout_s=1 \
     --set run.clock=$clock --domain "$ERC_DOMAIN" --summary "$WORK/s.json" --quiet)

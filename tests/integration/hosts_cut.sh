@@ -9,7 +9,7 @@
 source "$(dirname "$0")/lib.sh"
 command -v nft > /dev/null || { echo "SKIP: needs nftables (nft)"; exit 77; }
 source "$(dirname "$0")/three_hosts.sh"
-FAULT=$ERC_BUILD/tools/erc-fault
+FAULT=$ERC_BUILD/bin/erc-fault
 fault() { ip netns exec "${hosts[0]}" "$FAULT" --hosts "$WORK/hosts.yaml" --host base --domain "$ERC_DOMAIN" \
   --scenario "$SCEN/safe-pentagon.yaml" --timeout 20 "$@"; }
 "$LAUNCH" "$SCEN/safe-pentagon.yaml" --hosts "$WORK/hosts.yaml" --clock realtime --time-scale 2 --domain "$ERC_DOMAIN" \

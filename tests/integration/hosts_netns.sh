@@ -68,7 +68,7 @@ echo "an ssh host (through the stand-in): the same recording"
 # five robots, and Ctrl-C to the launcher stops everything on every host.
 "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/hosts.yaml" --domain "$ERC_DOMAIN" --pace 1 --quiet > "$WORK/paced.out" 2>&1 &
 launcher=$!
-ip netns exec "${hosts[2]}" "$ERC_BUILD/tools/erc-monitor" --hosts "$WORK/hosts.yaml" --host right --domain "$ERC_DOMAIN" \
+ip netns exec "${hosts[2]}" "$ERC_BUILD/bin/erc-monitor" --hosts "$WORK/hosts.yaml" --host right --domain "$ERC_DOMAIN" \
   --once --timeout 20 > "$WORK/once.json" || fail "the monitor on host right exited $?"
 kill -INT $launcher
 rc=0

@@ -10,11 +10,11 @@
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
 mkdir -p "$WORK/bin"
-ln -s "$ERC_BUILD/world/erc-world" "$WORK/bin/erc-world"
+ln -s "$ERC_BUILD/bin/erc-world" "$WORK/bin/erc-world"
 cat > "$WORK/bin/erc-agent" <<SH
 #!/usr/bin/env bash
 case " \$* " in *" --id 4 "*) sleep 4 ;; esac
-exec "$ERC_BUILD/agent/erc-agent" "\$@"
+exec "$ERC_BUILD/bin/erc-agent" "\$@"
 SH
 chmod +x "$WORK/bin/erc-agent"
 start=$(date +%s.%N)

@@ -4,8 +4,8 @@
 set -euo pipefail
 
 : "${ERC_BUILD:?set by ctest}" "${ERC_TOP:?set by ctest}" "${ERC_DOMAIN:?set by ctest}"
-LAUNCH=$ERC_BUILD/tools/erc-launch
-SIM=$ERC_BUILD/tools/erc-sim
+LAUNCH=$ERC_BUILD/bin/erc-launch
+SIM=$ERC_BUILD/bin/erc-sim
 PY=/usr/bin/python3
 SCEN=$ERC_TOP/deploy/scenarios
 WORK=$(mktemp -d /tmp/erc-test-XXXXXX)

@@ -7,9 +7,9 @@
 # without contact and its summary records both changes and the partitioned datagrams.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-FAULT=$ERC_BUILD/tools/erc-fault
+FAULT=$ERC_BUILD/bin/erc-fault
 scenario=$SCEN/safe-pentagon.yaml
-"$ERC_BUILD/tools/erc-monitor" --domain "$ERC_DOMAIN" --scenario "$scenario" --json --interval 0.05 --timeout 30 \
+"$ERC_BUILD/bin/erc-monitor" --domain "$ERC_DOMAIN" --scenario "$scenario" --json --interval 0.05 --timeout 30 \
   > "$WORK/monitor.jsonl" 2> "$WORK/monitor.err" &
 monitor=$!
 "$LAUNCH" "$scenario" --clock realtime --domain "$ERC_DOMAIN" --record "$WORK/run" --quiet > "$WORK/launch.out" 2>&1 &

@@ -4,7 +4,7 @@
 source "$(dirname "$0")/lib.sh"
 command -v tmux > /dev/null || { echo "SKIP: no tmux"; exit 77; }
 isolate "$@"
-MON=$ERC_BUILD/tools/erc-monitor
+MON=$ERC_BUILD/bin/erc-monitor
 export TMUX_TMPDIR=$WORK   # a tmux server of this test's own
 unset TMUX                 # also when the suite runs inside tmux: else kill-server ends the user's
 session=erc-mon-$ERC_DOMAIN

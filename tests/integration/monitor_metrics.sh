@@ -3,7 +3,7 @@
 # and its --json output is valid JSON lines with the documented fields; --once prints one.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-MON=$ERC_BUILD/tools/erc-monitor
+MON=$ERC_BUILD/bin/erc-monitor
 scenario=$SCEN/published-vshape.yaml
 "$MON" --domain "$ERC_DOMAIN" --scenario "$scenario" --json --interval 0.2 --timeout 60 > "$WORK/mon.jsonl" &
 mon=$!

@@ -3,7 +3,7 @@
 # the recorded speed gives the recording's fault events at their times and its outcome; a
 # missing directory or a malformed file is bad input (exit 2) naming the file and line.
 source "$(dirname "$0")/lib.sh"
-MON=$ERC_BUILD/tools/erc-monitor
+MON=$ERC_BUILD/bin/erc-monitor
 run=$WORK/run
 "$SIM" "$SCEN/safe-pentagon.yaml" --record "$run" --set faults.network[0].loss=0.2 \
   --set 'faults.partitions[0].groups=[[0,1],[2,3,4]]' --set faults.partitions[0].at_s=3 \

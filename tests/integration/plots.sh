@@ -7,8 +7,8 @@
 set -euo pipefail
 
 : "${ERC_BUILD:?set by ctest}" "${ERC_TOP:?set by ctest}"
-SIM=$ERC_BUILD/tools/erc-sim
-PLOT=$ERC_TOP/tools/plot/erc_plot.py
+SIM=$ERC_BUILD/bin/erc-sim
+PLOT=$ERC_TOP/tools/research/plot/erc_plot.py
 PY=/usr/bin/python3
 WORK=$(mktemp -d /tmp/erc-plots-XXXXXX)
 trap 'rm -rf "$WORK"' EXIT

@@ -13,7 +13,7 @@ faults:
     - {robot: 3, action: pause, at_s: 16, for_s: 2}
 YAML
 shm_before=$(ls /dev/shm | sort)
-"$ERC_BUILD/tools/erc-monitor" --domain "$ERC_DOMAIN" --scenario "$WORK/faulted.yaml" --json --interval 0.05 \
+"$ERC_BUILD/bin/erc-monitor" --domain "$ERC_DOMAIN" --scenario "$WORK/faulted.yaml" --json --interval 0.05 \
   --timeout 30 > "$WORK/monitor.jsonl" 2> "$WORK/monitor.err" &
 monitor=$!
 rc=$(status_of "$WORK/launch.out" "$LAUNCH" "$WORK/faulted.yaml" --set run.clock=realtime --set run.time_scale=1 \

@@ -5,17 +5,17 @@
 source "$(dirname "$0")/lib.sh"
 README=$ERC_TOP/README.md
 declare -A help_of=(
-  [erc-launch]="$ERC_BUILD/tools/erc-launch --help"
-  [erc-world]="$ERC_BUILD/world/erc-world --help"
-  [erc-agent]="$ERC_BUILD/agent/erc-agent --help"
-  [erc-monitor]="$ERC_BUILD/tools/erc-monitor --help"
-  [erc-experiment]="$ERC_BUILD/tools/erc-experiment --help"
-  [erc-sim]="$ERC_BUILD/tools/erc-sim --help"
-  [erc-fake-swarm]="$ERC_BUILD/tools/erc-fake-swarm --help"
-  [erc-discovery]="$ERC_BUILD/tools/erc-discovery --help"
-  [erc-rogue]="$ERC_BUILD/tools/erc-rogue --help"
-  [erc-mapgen]="$ERC_BUILD/tools/erc-mapgen --help"
-  [tools/plot/erc_plot.py]="$PY $ERC_TOP/tools/plot/erc_plot.py --help"
+  [erc-launch]="$ERC_BUILD/bin/erc-launch --help"
+  [erc-world]="$ERC_BUILD/bin/erc-world --help"
+  [erc-agent]="$ERC_BUILD/bin/erc-agent --help"
+  [erc-monitor]="$ERC_BUILD/bin/erc-monitor --help"
+  [erc-experiment]="$ERC_BUILD/bin/erc-experiment --help"
+  [erc-sim]="$ERC_BUILD/bin/erc-sim --help"
+  [erc-fake-swarm]="$ERC_BUILD/bin/erc-fake-swarm --help"
+  [erc-discovery]="$ERC_BUILD/bin/erc-discovery --help"
+  [erc-rogue]="$ERC_BUILD/bin/erc-rogue --help"
+  [erc-mapgen]="$ERC_BUILD/bin/erc-mapgen --help"
+  [tools/research/plot/erc_plot.py]="$PY $ERC_TOP/tools/research/plot/erc_plot.py --help"
 )
 missing=()
 for program in "${!help_of[@]}"; do

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The distributed lockstep run with the published-implementation options reproduces the
-# published implementation's ERC figures (tools/results/paper-reference.md, the published re-run).
+# published implementation's ERC figures (docs/paper-reference.md, the published re-run).
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
 check() {  # scenario steps order energy

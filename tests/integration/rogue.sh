@@ -8,14 +8,14 @@
 # plain domain (tests/integration/secure.sh: not on a secure one).
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-ROGUE=$ERC_BUILD/tools/erc-rogue
+ROGUE=$ERC_BUILD/bin/erc-rogue
 scenario=$SCEN/safe-pentagon.yaml
 "$SIM" "$scenario" --record "$WORK/plain" --quiet > /dev/null || fail "the unattacked run failed"
 # Paced to about 19 s of wall time, so that both rogues are done before the run ends.
 "$LAUNCH" "$scenario" --domain "$ERC_DOMAIN" --set run.lockstep_pace=2 --record "$WORK/attacked" \
   --summary "$WORK/summary.json" --quiet > "$WORK/launch.out" 2>&1 &
 launch=$!
-"$ERC_BUILD/tools/erc-monitor" --domain "$ERC_DOMAIN" --scenario "$scenario" --json --interval 0.5 --timeout 30 \
+"$ERC_BUILD/bin/erc-monitor" --domain "$ERC_DOMAIN" --scenario "$scenario" --json --interval 0.5 --timeout 30 \
   > "$WORK/monitor.jsonl" 2> "$WORK/monitor.err" &
 monitor=$!
 "$ROGUE" --domain "$ERC_DOMAIN" --scenario "$scenario" --listen 8 > "$WORK/listener.json" 2> "$WORK/listener.err" &

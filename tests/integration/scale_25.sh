@@ -3,7 +3,7 @@
 # reaches the goal, and the recording equals the in-process runner's byte for byte.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-MON=$ERC_BUILD/tools/erc-monitor
+MON=$ERC_BUILD/bin/erc-monitor
 rc=$(status_of "$WORK/out" "$LAUNCH" "$SCEN/open-25.yaml" --domain "$ERC_DOMAIN" --record "$WORK/multi" --summary "$WORK/summary.json" --quiet)
 [ "$rc" -eq 0 ] || fail "the 25-robot run exited with $rc"
 [ "$(json "$WORK/summary.json" outcome)" = success ] || fail "outcome $(json "$WORK/summary.json" outcome)"

@@ -9,7 +9,7 @@
 # run's, byte for byte.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
-ROGUE=$ERC_BUILD/tools/erc-rogue
+ROGUE=$ERC_BUILD/bin/erc-rogue
 scenario=$SCEN/safe-pentagon.yaml
 certs=$WORK/certs
 ERC_SIM=$SIM "$ERC_TOP/deploy/security/make-certs.sh" "$scenario" "$certs" > "$WORK/certs.out" ||
@@ -21,7 +21,7 @@ ERC_SIM=$SIM "$ERC_TOP/deploy/security/make-certs.sh" "$scenario" "$WORK/foreign
 "$LAUNCH" "$scenario" --secure "$certs" --domain "$ERC_DOMAIN" --set run.lockstep_pace=2 --record "$WORK/secure" \
   --summary "$WORK/summary.json" --quiet > "$WORK/launch.out" 2>&1 &
 launch=$!
-"$ERC_BUILD/tools/erc-monitor" --domain "$ERC_DOMAIN" --scenario "$scenario" --secure "$certs" --json --interval 0.5 \
+"$ERC_BUILD/bin/erc-monitor" --domain "$ERC_DOMAIN" --scenario "$scenario" --secure "$certs" --json --interval 0.5 \
   --timeout 30 > "$WORK/monitor.jsonl" 2> "$WORK/monitor.err" &
 monitor=$!
 # The outsider listens for 8 s, from the swarm's start-up into its run.

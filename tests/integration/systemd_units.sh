@@ -9,8 +9,8 @@ command -v systemd-analyze > /dev/null || { echo "SKIP: no systemd-analyze"; exi
 units=$ERC_TOP/deploy/systemd
 # The programs as built instead of installed.
 to_build() {
-  sed -e "s#/usr/local/bin/erc-agent#$ERC_BUILD/agent/erc-agent#" -e "s#/usr/local/bin/erc-world#$ERC_BUILD/world/erc-world#" \
-    -e "s#/usr/local/bin/erc-discovery#$ERC_BUILD/tools/erc-discovery#" "$1"
+  sed -e "s#/usr/local/bin/erc-agent#$ERC_BUILD/bin/erc-agent#" -e "s#/usr/local/bin/erc-world#$ERC_BUILD/bin/erc-world#" \
+    -e "s#/usr/local/bin/erc-discovery#$ERC_BUILD/bin/erc-discovery#" "$1"
 }
 to_build "$units/erc-agent@.service" > "$WORK/erc-agent@2.service"
 to_build "$units/erc-world.service" > "$WORK/erc-world.service"

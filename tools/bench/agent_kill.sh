@@ -24,7 +24,7 @@ for i in $(seq 0 $((runs - 1))); do
   robot=$((i % 5))
   at=$(python3 -c "print(1.5 + 1.1 * ($i % 6))")
   rm -f "$work/summary.json"
-  "$build/tools/erc-launch" "$top/deploy/scenarios/safe-pentagon.yaml" --clock realtime --time-scale "$scale" \
+  "$build/bin/erc-launch" "$top/deploy/scenarios/safe-pentagon.yaml" --clock realtime --time-scale "$scale" \
     --domain "$domain" --summary "$work/summary.json" --quiet "$@" > "$work/out" 2>&1 &
   launcher=$!
   pattern="erc-agent .* --id $robot --domain $domain( |\$)"

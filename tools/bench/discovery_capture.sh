@@ -40,7 +40,7 @@ work=$(mktemp -d /tmp/erc-capture-XXXXXX)
 trap 'kill "${launch:-}" 2> /dev/null || true; wait 2> /dev/null || true; rm -rf "$work"' EXIT
 args=(--set time.limit_s=10)
 [ "$clock" = realtime ] && args=(--clock realtime --set time.step_s=0.1 --set time.limit_s=10)
-"$build/tools/erc-launch" "$scenario" --domain "$domain" --discovery "$discovery" --set run.startup_timeout_s=60 \
+"$build/bin/erc-launch" "$scenario" --domain "$domain" --discovery "$discovery" --set run.startup_timeout_s=60 \
   "${args[@]}" ${sets[@]+"${sets[@]}"} --summary "$work/s.json" --quiet > "$work/launch.out" 2>&1 &
 launch=$!
 sleep "$after"

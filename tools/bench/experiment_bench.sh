@@ -10,5 +10,5 @@ work=$(mktemp -d /tmp/erc-bench-XXXXXX)
 trap 'rm -rf "$work"' EXIT
 plan=(--scenario "$top/deploy/scenarios/published-vshape.yaml" --controller erc --preset published --jitter 0.3 --quiet)
 echo "plan: published-vshape, erc, start jitter 0.3 m, $(nproc) cores, --jobs $(nproc)"
-"$build/tools/erc-experiment" "${plan[@]}" --trials "$mp" --out "$work/mp" --domain-base "${ERC_DOMAIN:-150}" 2>&1 > /dev/null | grep "trials run"
-"$build/tools/erc-experiment" "${plan[@]}" --trials "$ip" --inprocess --out "$work/ip" 2>&1 > /dev/null | grep "trials run"
+"$build/bin/erc-experiment" "${plan[@]}" --trials "$mp" --out "$work/mp" --domain-base "${ERC_DOMAIN:-150}" 2>&1 > /dev/null | grep "trials run"
+"$build/bin/erc-experiment" "${plan[@]}" --trials "$ip" --inprocess --out "$work/ip" 2>&1 > /dev/null | grep "trials run"

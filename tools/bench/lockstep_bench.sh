@@ -18,9 +18,9 @@ run() {  # mode index: writes the summary and the launch-to-exit seconds
   local s=$work/$1-$2.json start end
   start=$(date +%s%N)
   if [ "$1" = inprocess ]; then
-    "$build/tools/erc-sim" "$scenario" --summary "$s" --quiet > /dev/null || [ $? -eq 1 ]
+    "$build/bin/erc-sim" "$scenario" --summary "$s" --quiet > /dev/null || [ $? -eq 1 ]
   else
-    "$build/tools/erc-launch" "$scenario" --domain "$domain" --summary "$s" --quiet > /dev/null || [ $? -eq 1 ]
+    "$build/bin/erc-launch" "$scenario" --domain "$domain" --summary "$s" --quiet > /dev/null || [ $? -eq 1 ]
   fi
   end=$(date +%s%N)
   echo $(((end - start) / 1000)) > "$work/$1-$2.us"

@@ -31,7 +31,7 @@ base=$((7400 + 250 * domain))
 tcpdump -i lo -w "$work/run.pcap" -U "udp portrange $base-$((base + 249))" 2> "$work/tcpdump.err" &
 capture=$!
 sleep 0.5
-"$build/tools/erc-launch" "$scenario" --domain "$domain" --summary "$work/s.json" --quiet > /dev/null || [ $? -eq 1 ]
+"$build/bin/erc-launch" "$scenario" --domain "$domain" --summary "$work/s.json" --quiet > /dev/null || [ $? -eq 1 ]
 sleep 0.3
 kill -INT "$capture"
 wait "$capture" || true

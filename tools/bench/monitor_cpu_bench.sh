@@ -24,15 +24,15 @@ measure() {  # label pid
 }
 
 echo "$robots robots publishing at $rate Hz ($((robots * rate)) states/s), $(nproc) cores"
-"$build/tools/erc-fake-swarm" --domain "$domain" --robots "$robots" --rate "$rate" --duration $((2 * secs + 10)) &
+"$build/bin/erc-fake-swarm" --domain "$domain" --robots "$robots" --rate "$rate" --duration $((2 * secs + 10)) &
 swarm=$!
-tmux new-session -d -s bench -x 120 -y 40 "$build/tools/erc-monitor --domain $domain --accept-any-sender"
+tmux new-session -d -s bench -x 120 -y 40 "$build/bin/erc-monitor --domain $domain --accept-any-sender"
 sleep 0.5
 mon=$(pgrep -x erc-monitor | head -1)
 measure "dashboard (tmux)" "$mon"
 tmux capture-pane -p -t bench | head -3
 tmux kill-session -t bench
-"$build/tools/erc-monitor" --domain "$domain" --accept-any-sender --json --interval 0.2 > /dev/null &
+"$build/bin/erc-monitor" --domain "$domain" --accept-any-sender --json --interval 0.2 > /dev/null &
 mon=$!
 measure "--json every 0.2 s" "$mon"
 kill $mon $swarm 2> /dev/null || true

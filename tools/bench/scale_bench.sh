@@ -88,7 +88,7 @@ run() {
   local cpu_sampler_pid=$!
   local start end
   start=$(date +%s.%N)
-  /usr/bin/time -f "%U %S" -o "$work/time" "$build/tools/erc-launch" "$top/deploy/scenarios/open-$n.yaml" \
+  /usr/bin/time -f "%U %S" -o "$work/time" "$build/bin/erc-launch" "$top/deploy/scenarios/open-$n.yaml" \
     --domain "$domain" --discovery "$discovery" --set "run.startup_timeout_s=$startup" "${args[@]}" ${sets[@]+"${sets[@]}"} \
     --summary "$work/summary.json" --quiet > "$work/out-$mode-$n" 2>&1 || true
   end=$(date +%s.%N)

@@ -13,14 +13,14 @@ domain=${ERC_DOMAIN:-91}
 work=$(mktemp -d /tmp/erc-bench-XXXXXX)
 trap 'rm -rf "$work"' EXIT
 py=/usr/bin/python3
-ERC_SIM=$build/tools/erc-sim "$top/deploy/security/make-certs.sh" "$scenario" "$work/certs" > /dev/null
+ERC_SIM=$build/bin/erc-sim "$top/deploy/security/make-certs.sh" "$scenario" "$work/certs" > /dev/null
 
 run() {  # mode index
   local extra=()
   [ "$1" = secure ] && extra=(--secure "$work/certs")
   local start end
   start=$(date +%s.%N)
-  "$build/tools/erc-launch" "$scenario" --domain "$domain" --summary "$work/$1-$2.json" --record "$work/$1-$2" \
+  "$build/bin/erc-launch" "$scenario" --domain "$domain" --summary "$work/$1-$2.json" --record "$work/$1-$2" \
     --quiet "${extra[@]}" > /dev/null || [ $? -eq 1 ]
   end=$(date +%s.%N)
   echo "$start $end" > "$work/$1-$2.time"

@@ -56,7 +56,7 @@ dropped_runs=0
 for i in $(seq 1 "$runs"); do
   rm -f "$work/summary.json"
   drops_before=$(rcvbuf_drops)
-  "$build/tools/erc-launch" "$scenario" "${args[@]}" ${sets[@]+"${sets[@]}"} \
+  "$build/bin/erc-launch" "$scenario" "${args[@]}" ${sets[@]+"${sets[@]}"} \
     --summary "$work/summary.json" --quiet > "$work/out" 2>&1 || true
   drops=$(($(rcvbuf_drops) - drops_before))
   verdict=$(python3 - "$work/summary.json" <<'PYEOF'

@@ -18,7 +18,9 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "common/dds/dds_node.h"
+#include "common/os/paths.h"
 #include "common/hosts.h"
+#include "common/cli/command_line.h"
 #include "common/log.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
@@ -75,7 +77,7 @@ static int run(int argc, char** argv) {
       "or --discovery single-server (server 0 alone). Start them before the swarm; every process of the swarm\n"
       "is their client."};
   int domain = 0, index = 0;
-  std::string hosts_file, profiles = erc::dds::default_profiles_path(), discovery = "server";
+  std::string hosts_file, profiles = erc::default_dds_profiles(), discovery = "server";
   erc::log::Level log_level = erc::log::Level::info;
   app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, erc::ids::kMaxDomainId));
   app.add_option("--index", index, "0: the server, 1: its backup")->check(CLI::Range(0, erc::ids::kServerSlots - 1));
@@ -86,8 +88,8 @@ static int run(int argc, char** argv) {
   app.add_option("--discovery", discovery, "the swarm's discovery: server (this server and the other, default) or "
                                            "single-server (server 0 alone, knowing no other)")
       ->check(CLI::IsMember({"server", "single-server"}));
-  erc::log::add_level_option(app, log_level);
-  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::cli::add_log_level_option(app, log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-discovery " + std::to_string(index), log_level);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

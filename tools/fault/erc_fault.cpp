@@ -13,10 +13,13 @@
 #include <thread>
 
 #include "common/dds/dds_node.h"
+#include "common/os/paths.h"
 #include "common/dds/wire.h"
 #include "common/hosts.h"
+#include "common/cli/command_line.h"
 #include "common/log.h"
-#include "common/process_signals.h"
+#include "common/os/host_commands.h"
+#include "common/os/process_signals.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "tools/fault/live_edit.h"
@@ -61,7 +64,7 @@ static int run(int argc, char** argv) {
                "simulated seconds after it starts (default: until cleared).\n"
                "Exit code: 0 done, 1 no swarm or the swarm did not confirm, 2 bad input."};
   app.require_subcommand(1);
-  std::string profiles = erc::dds::default_profiles_path(), scenario_path;
+  std::string profiles = erc::default_dds_profiles(), scenario_path;
   std::vector<std::string> overrides;
   int domain = 0;
   double timeout_s = 5.0;
@@ -120,8 +123,8 @@ static int run(int argc, char** argv) {
   CLI::App* heal_host = app.add_subcommand("heal-host", "end a host's cut-off");
   heal_host->add_option("host", cut_name, "the host's name in the hosts file")->required();
   erc::log::Level log_level = erc::log::Level::warn;
-  erc::log::add_level_option(app, log_level);
-  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::cli::add_log_level_option(app, log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-fault", log_level);
 
   // Everything that can be checked without the swarm is checked first.

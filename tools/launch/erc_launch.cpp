@@ -25,9 +25,12 @@
 #include <vector>
 
 #include "common/hosts.h"
+#include "common/cli/command_line.h"
 #include "common/log.h"
 #include "common/participant_ids.h"
-#include "common/process_signals.h"
+#include "common/os/host_commands.h"
+#include "common/os/paths.h"
+#include "common/os/process_signals.h"
 #include "common/run_record.h"
 #include "common/scenario.h"
 #include "common/security/security.h"
@@ -151,8 +154,8 @@ int main(int argc, char** argv) {
                "several hosts (--hosts).\n"
                "Exit code: 0 success, 1 collision, timeout or agent lost, 2 bad input or failed\n"
                "start, 130 interrupted."};
-  std::string scenario_path, summary_path, record_dir, profiles;
-  std::string agent_bin = erc::program_path(ERC_AGENT_BIN);
+  std::string scenario_path, summary_path, record_dir, profiles = erc::default_dds_profiles();
+  std::string agent_bin = erc::program_path("erc-agent");
   erc::launch::RunFlags run_flags;
   std::vector<std::string> overrides;
   int domain = 0;
@@ -190,8 +193,8 @@ int main(int argc, char** argv) {
   app.add_option("--agent-bin", agent_bin, "the agent program to start for every robot (default: the built erc-agent)");
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--monitor", monitor, "show the live dashboard (erc-monitor) on this terminal while the swarm runs");
-  erc::log::add_level_option(app, log_level);
-  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::cli::add_log_level_option(app, log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-launch", log_level);
   if (monitor && !(isatty(STDIN_FILENO) && isatty(STDOUT_FILENO))) {
     spdlog::warn("--monitor needs a terminal; going on without it");
@@ -306,10 +309,10 @@ int main(int argc, char** argv) {
       }
     }
   }
-  const std::string world_bin = erc::program_path(ERC_WORLD_BIN);
-  const std::string fault_bin = erc::program_path(ERC_FAULT_BIN);
-  const std::string monitor_bin = erc::program_path(ERC_MONITOR_BIN);
-  const std::string discovery_bin = with_servers ? erc::program_path(ERC_DISCOVERY_BIN) : "";
+  const std::string world_bin = erc::program_path("erc-world");
+  const std::string fault_bin = erc::program_path("erc-fault");
+  const std::string monitor_bin = erc::program_path("erc-monitor");
+  const std::string discovery_bin = with_servers ? erc::program_path("erc-discovery") : "";
   std::vector<std::string> bins = {world_bin, agent_bin};
   if (monitor) bins.push_back(monitor_bin);
   if (with_servers) bins.push_back(discovery_bin);
@@ -446,8 +449,9 @@ int main(int argc, char** argv) {
   // Ctrl-C. By default SIGPIPE ended this launcher alone, and the swarm ran on without it.
   sigaction(SIGPIPE, &sa, nullptr);
 
-  std::vector<std::string> common = {"--domain", std::to_string(domain)};
-  if (!profiles.empty()) common.insert(common.end(), {"--dds-profiles", profiles});
+  // One profiles file for the whole swarm, also for an agent program built elsewhere
+  // (--agent-bin), which has no shipped data beside it.
+  std::vector<std::string> common = {"--domain", std::to_string(domain), "--dds-profiles", profiles};
   // Passed on only when not the default, which every child has anyway.
   if (log_level != erc::log::Level::info) {
     common.insert(common.end(), {"--log-level", std::string(erc::log::level_name(log_level))});
@@ -478,7 +482,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < server_count; ++i) {
       std::vector<std::string> s = {discovery_bin, "--domain", std::to_string(domain), "--index", std::to_string(i),
                                     "--discovery", discovery};
-      if (!profiles.empty()) s.insert(s.end(), {"--dds-profiles", profiles});
+      s.insert(s.end(), {"--dds-profiles", profiles});
       if (hosts) s.insert(s.end(), {"--hosts", hosts_copy});
       const pid_t pid = start_on_host(hosts ? erc::server_host(*hosts, i) : 0, s, 0, agents_err, agents_err);
       server_pids.insert(pid);
@@ -499,7 +503,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> f = {fault_bin, "--domain", std::to_string(domain), "--hosts", hosts_copy,
                                     "--host", hosts->hosts[static_cast<std::size_t>(host_plan.acting_host)].name,
                                     "--scenario", resolved, "--timeout", "60", "--at-s", erc::yaml::format_double(step.t_s)};
-      if (!profiles.empty()) f.insert(f.end(), {"--dds-profiles", profiles});
+      f.insert(f.end(), {"--dds-profiles", profiles});
       if (with_servers) f.insert(f.end(), {"--discovery", discovery});
       const std::vector<std::string> command = erc::launch::host_fault_command(*hosts, step);
       f.insert(f.end(), command.begin(), command.end());

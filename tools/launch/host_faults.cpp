@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/os/host_commands.h"
 #include "common/yaml_reader.h"
 
 namespace erc::launch {

@@ -17,9 +17,11 @@
 #include <thread>
 
 #include "common/dds/dds_node.h"
+#include "common/os/paths.h"
 #include "common/dds/rejected_reports.h"
 #include "common/fault_model.h"
 #include "common/hosts.h"
+#include "common/cli/command_line.h"
 #include "common/log.h"
 #include "common/process_faults.h"
 #include "common/scenario.h"
@@ -154,7 +156,7 @@ static int run(int argc, char** argv) {
       "--replay DIR plays a recorded run (erc-sim / erc-launch --record DIR) the same way, no DDS.\n"
       "Exit code: 0 normal end (q, end of run with --json, snapshot printed with --once),\n"
       "1 no swarm seen within --timeout (with --once or --json), 2 bad input."};
-  std::string scenario_path, csv_path, replay_dir, profiles = erc::dds::default_profiles_path();
+  std::string scenario_path, csv_path, replay_dir, profiles = erc::default_dds_profiles();
   int domain = 0;
   bool json = false, once = false;
   double interval_s = -1.0, timeout_s = 10.0, exit_after_end_s = -1.0, lost_after_s = 1.0;
@@ -200,8 +202,8 @@ static int run(int argc, char** argv) {
   app.add_option("--speed", speed, "--replay: this many times the recorded speed (default 1)")
       ->check(CLI::Range(1e-3, 1e6))
       ->needs(replay_option);
-  erc::log::add_level_option(app, log_level);
-  if (const auto rc = erc::log::parse_command_line(app, argc, argv)) return *rc;
+  erc::cli::add_log_level_option(app, log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-monitor", log_level);
   if (interval_s < 0) interval_s = (json || once) ? 1.0 : 0.1;
   const bool dashboard = !json && !once;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "common/scenario.h"
-#include "tools/runner/inprocess_runner.h"
+#include "tools/sim/inprocess_runner.h"
 
 namespace erc::agent {
 namespace {

@@ -58,5 +58,19 @@ TEST(ProcessFaults, WorldKillTimeAndEventsInTimeOrder) {
   EXPECT_EQ(e[4].what, "the world killed");
 }
 
+TEST(FaultsDue, FireOnlyWhenTheirTimeIsCrossed) {
+  const std::vector<ProcessFault> faults = {{2, ProcessAction::kPause, 12.0, 2.0},
+                                            {3, ProcessAction::kKill, 12.0, 0.0},
+                                            {2, ProcessAction::kRestart, 20.0, 3.0}};
+  EXPECT_TRUE(faults_due(faults, 2, 11.90, 11.95).empty());
+  ASSERT_EQ(faults_due(faults, 2, 11.95, 12.00).size(), 1u);  // at_s itself is reached
+  EXPECT_EQ(faults_due(faults, 2, 11.95, 12.00)[0].action, ProcessAction::kPause);
+  EXPECT_TRUE(faults_due(faults, 2, 12.00, 12.05).empty());    // once
+  EXPECT_EQ(faults_due(faults, 2, 0.0, 30.0).size(), 2u);      // a jump crosses both
+  EXPECT_TRUE(faults_due(faults, 4, 0.0, 30.0).empty());
+  // A restarted process starts after the restart's time: its first interval begins there.
+  EXPECT_TRUE(faults_due(faults, 2, 23.0, 23.05).empty());
+}
+
 }  // namespace
 }  // namespace erc

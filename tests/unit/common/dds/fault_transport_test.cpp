@@ -66,9 +66,9 @@ struct Pair {
     Scenario two;
     two.robots = {RobotSpec{0}, RobotSpec{1}};
     link = std::make_shared<LinkFaults>(std::move(spec), 1, endpoint_by_identity(two), std::move(sim_now_s), 1.0);
-    writer_node = std::make_unique<Participant>(domain, default_profiles_path(), "robot-0",
+    writer_node = std::make_unique<Participant>(domain, unit_dds_profiles(), "robot-0",
                                                 ids::robot_place(two.robot_ids(), 0));
-    reader_node = std::make_unique<Participant>(domain, default_profiles_path(), "robot-1",
+    reader_node = std::make_unique<Participant>(domain, unit_dds_profiles(), "robot-1",
                                                 ids::robot_place(two.robot_ids(), 1), "erc_loopback", link);
     writer_p = writer_node->get();
     reader_p = reader_node->get();

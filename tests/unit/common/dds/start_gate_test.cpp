@@ -131,7 +131,7 @@ TEST(StartGate, ANewParticipantFindsARunningPeerAtOnce) {
   const int domain = unit_dds_domain(20);
   Scenario two;
   two.robots = {RobotSpec{0}, RobotSpec{1}};
-  ASSERT_EQ(fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(default_profiles_path()),
+  ASSERT_EQ(fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(unit_dds_profiles()),
             ReturnCode_t::RETCODE_OK);
   fdds::DomainParticipant* peer = quiet_peer(domain, ids::robot_place(two.robot_ids(), 0));
   ASSERT_NE(peer, nullptr);
@@ -147,7 +147,7 @@ TEST(StartGate, ANewParticipantFindsARunningPeerAtOnce) {
   const auto start = Clock::now();
   double matched_after_s = -1.0;
   {
-    Participant fresh(domain, default_profiles_path(), "robot-1", ids::robot_place(two.robot_ids(), 1));
+    Participant fresh(domain, unit_dds_profiles(), "robot-1", ids::robot_place(two.robot_ids(), 1));
     type.register_type(fresh.get());
     auto* topic = fresh.get()->create_topic("erc/gate_test", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdlib>
+#include <string>
 
 namespace erc::dds {
 
@@ -11,5 +12,8 @@ inline int unit_dds_domain(int offset) {
   const char* base = std::getenv("ERC_UNIT_DDS_DOMAIN");
   return (base ? std::atoi(base) : 200) + offset;
 }
+
+// The shipped loopback-only profiles, from the source tree (the tests do not run from bin/).
+inline std::string unit_dds_profiles() { return std::string(ERC_SOURCE_DIR) + "/deploy/dds/erc_profiles.xml"; }
 
 }  // namespace erc::dds

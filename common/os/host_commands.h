@@ -1,0 +1,36 @@
+// The commands that reach a host of the swarm's hosts file (common/hosts.h): a program run there
+// (as is, in its network namespace, or over ssh), and the nftables rules that cut it off. They
+// only build argument vectors; the launcher and erc-fault run them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/hosts.h"
+
+namespace erc {
+
+// The command that runs `argv` on `host`: as is when local, under `ip netns exec NAME`, or
+// through ssh (batch mode, every word quoted for the remote shell).
+std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv);
+
+// The same for a process the launcher supervises until it ends (the world, an agent, a server,
+// a tool). ssh forwards no signal: a remote program outlives the connection, and a Ctrl-C to
+// the local ssh ends only ssh. So on an ssh host the program runs under a small shell that
+// waits for the end of its standard input: give the local ssh a pipe as input, with SIGINT
+// ignored (ssh then leaves it alone), and close the pipe to interrupt the program: it gets
+// SIGINT (each second), and SIGKILL if still there 5 s later, also when the connection or this
+// process dies. ssh then ends with the program's exit code (255 if a signal killed it). Local and
+// network namespace hosts: command_on.
+std::vector<std::string> supervised_command_on(const Host& host, const std::vector<std::string>& argv);
+
+// Cutting a host off the others: nftables rules in the host's own network namespace that drop
+// every packet in and out but on loopback (its processes still talk among themselves), or with
+// `loss` < 1 that share of them, each packet on its own (nftables' numgen random, in steps of
+// 0.001), and their removal. Only for network-namespace hosts: on a local host the rules would
+// cut this machine off, on an ssh host the very connection that must heal it. Throws
+// std::invalid_argument naming why not, and for a loss outside (0, 1].
+std::vector<std::string> cut_off_command(const Host& host, double loss = 1.0);
+std::vector<std::string> heal_command(const Host& host);
+
+}  // namespace erc

@@ -1,0 +1,374 @@
+// erc-rogue: a participant that is not one of the swarm's, sending forged and broken samples
+// into a running swarm, to test that every receiver refuses them (common/sample_check.h).
+// It waits until the swarm runs, sends N samples (tests/programs/rogue/attacks.h), each acknowledged by
+// every reader, and prints what it sent as one JSON object. With --listen it only looks: what a
+// participant without the swarm's certificates discovers, reads and gets in. A test tool: never
+// point it at a swarm that drives real robots.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <thread>
+#include <type_traits>
+
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <spdlog/spdlog.h>
+
+#include "common/dds/dds_node.h"
+#include "common/os/paths.h"
+#include "common/dds/rejected_reports.h"
+#include "common/dds/wire.h"
+#include "common/cli/command_line.h"
+#include "common/log.h"
+#include "common/scenario.h"
+#include "common/yaml_reader.h"
+#include "idl/erc_msgsPubSubTypes.h"
+#include "tests/programs/rogue/attacks.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+using Clock = std::chrono::steady_clock;
+
+// An identity no swarm process has: receivers name the rogue by its GUID prefix.
+constexpr std::uint32_t kForeignIdentity = 0x52474f55u;
+
+template <class W>
+bool wait_matched(const W& writer, int n, Clock::time_point deadline) {
+  while (writer.matched() < n && Clock::now() < deadline && !g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return writer.matched() >= n;
+}
+
+// --listen: what a participant sees and gets in on the swarm's domain, counted (its own
+// endpoints, which Fast DDS reports too, left out).
+class Discoveries : public erc::dds::fdds::DomainParticipantListener {
+ public:
+  explicit Discoveries(const eprosima::fastrtps::rtps::GuidPrefix_t& own) : own_(own) {}
+  void on_participant_discovery(erc::dds::fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status == eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) ++participants;
+  }
+  void on_publisher_discovery(erc::dds::fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER || info.info.guid().guidPrefix == own_) return;
+    ++publications;
+    std::lock_guard<std::mutex> lock(mutex);
+    topics.insert(info.info.topicName().to_string());
+  }
+  void on_subscriber_discovery(erc::dds::fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERED_READER || info.info.guid().guidPrefix == own_) return;
+    ++subscriptions;
+    std::lock_guard<std::mutex> lock(mutex);
+    topics.insert(info.info.topicName().to_string());
+  }
+  std::atomic<int> participants{0}, publications{0}, subscriptions{0};
+  std::mutex mutex;
+  std::set<std::string> topics;
+
+ private:
+  eprosima::fastrtps::rtps::GuidPrefix_t own_;
+};
+
+int listen(int domain, const std::string& profiles, const erc::ids::Place& place, const erc::Scenario& scenario,
+           double seconds, const erc::security::Files* secure) {
+  std::atomic<std::uint64_t> read{0};
+  erc::dds::Participant participant(domain, profiles, "erc-rogue", place, "erc_loopback", nullptr, secure);
+  Discoveries seen(participant.get()->guid().guidPrefix);
+  // No status in the mask: the readers keep their own data callbacks (a participant listener
+  // with data_on_readers would take them over); discovery is reported whatever the mask.
+  participant.get()->set_listener(&seen, erc::dds::fdds::StatusMask::none());
+  // Samples of others (its own writers' come back to its own readers).
+  const auto count = [&](const auto&, const erc::dds::fdds::SampleInfo& info) {
+    if (!participant.wrote(info)) ++read;
+  };
+  // Every endpoint its permissions allow (with a certificate, access control may deny some).
+  std::vector<std::string> denied;
+  const auto endpoint = [&](auto make) -> decltype(make()) {
+    try {
+      return make();
+    } catch (const erc::dds::DdsError& e) {
+      denied.push_back(e.what());
+      return nullptr;
+    }
+  };
+  using StateReader = erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>;
+  using CommandReader = erc::dds::Reader<erc::msg::Command, erc::msg::CommandPubSubType>;
+  using StatusReader = erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>;
+  using SensorsReader = erc::dds::Reader<erc::msg::Sensors, erc::msg::SensorsPubSubType>;
+  using StateWriter = erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType>;
+  using CommandWriter = erc::dds::Writer<erc::msg::Command, erc::msg::CommandPubSubType>;
+  auto states = endpoint([&] { return std::make_unique<StateReader>(participant, erc::dds::kStateTopic, "monitor_reader", count,
+                                                              participant.any_partition_subscriber()); });
+  auto commands = endpoint([&] { return std::make_unique<CommandReader>(participant, erc::dds::kCommandTopic, "monitor_reader", count); });
+  auto status = endpoint([&] { return std::make_unique<StatusReader>(participant, erc::dds::kWorldStatusTopic, "monitor_reader", count); });
+  std::vector<std::unique_ptr<SensorsReader>> sensors;
+  for (int id : scenario.robot_ids()) {
+    sensors.push_back(endpoint([&] {
+      return std::make_unique<SensorsReader>(participant, erc::dds::robot_topic(erc::dds::kSensorsTopic, id), "monitor_reader", count);
+    }));
+  }
+  auto state_writer = endpoint([&] {
+    return std::make_unique<StateWriter>(participant, erc::dds::kStateTopic, "realtime_writer", participant.any_partition_publisher());
+  });
+  auto command_writer = endpoint([&] { return std::make_unique<CommandWriter>(participant, erc::dds::kCommandTopic, "realtime_writer"); });
+  for (const std::string& d : denied) spdlog::info("{} (denied by the permissions)", d);
+  // Plausible states and commands (robots at their starts, a small push), ten a second per robot.
+  std::uint64_t written = 0, seq = 0;
+  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  while (Clock::now() < end && !g_stop) {
+    ++seq;
+    for (const erc::RobotSpec& robot : scenario.robots) {
+      const erc::dds::Header header{kForeignIdentity, seq, 1, erc::dds::wall_clock_ns()};
+      erc::msg::RobotState state = erc::dds::to_wire(erc::dds::StateMessage{
+          robot.id, header, {robot.start, erc::Vec3::Zero()}, erc::Mode::kFormation, 1.0, -1, "erc"});
+      erc::msg::Command command = erc::dds::to_wire(
+          erc::dds::CommandMessage{robot.id, header, erc::Vec3(0.0, 1.0, 0.0), erc::Mode::kFormation, 1.0, -1});
+      written += state_writer && state_writer->write(state) ? 1 : 0;
+      written += command_writer && command_writer->write(command) ? 1 : 0;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  participant.get()->set_listener(nullptr);
+  std::string topics;
+  {
+    std::lock_guard<std::mutex> lock(seen.mutex);
+    for (const std::string& t : seen.topics) topics += (topics.empty() ? "\"" : ", \"") + t + "\"";
+  }
+  std::cout << "{\"participants\": " << seen.participants << ", \"publications\": " << seen.publications
+            << ", \"subscriptions\": " << seen.subscriptions << ", \"topics\": [" << topics << "], \"read\": " << read
+            << ", \"written\": " << written << ", \"denied_endpoints\": " << denied.size()
+            << "}" << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "erc-rogue: sends forged and broken samples (NaN, infinities, huge values, unknown ids, far and future steps,\n"
+      "replays, other incarnations, future stamps, commands, an ended status, sensors 1 m off or without obstacles)\n"
+      "into a running plain swarm, to test the receivers' checks. Prints what it sent as JSON. A test tool.\n"
+      "With --secure DIR --member NAME it joins a secure swarm with that member's certificate (an insider);\n"
+      "with --listen S it only counts, for S seconds, the topics it discovers and the samples it reads, and\n"
+      "writes states and commands whether or not anyone matched (what an outsider gets in)."};
+  std::string scenario_path, profiles = erc::default_dds_profiles();
+  erc::Overrides overrides;
+  int domain = 0, as_robot = -1;
+  std::uint64_t samples = 10000;
+  double timeout_s = 30.0;
+  erc::log::Level log_level = erc::log::Level::info;
+  app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, erc::ids::kMaxDomainId));
+  app.add_option("--scenario", scenario_path, "the swarm's scenario (its robots)")->required()->check(CLI::ExistingFile);
+  app.add_option("--set", overrides, "override a scenario key as the swarm was started with; repeatable");
+  app.add_option("--samples", samples, "how many samples to send (default 10000)")->check(CLI::Range(1, 10000000));
+  app.add_option("--as-robot", as_robot,
+                 "take this robot's identity (as a robot with a bug would have) and send only broken samples; "
+                 "default: an identity of its own, and every kind")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--timeout", timeout_s, "give up (exit 1) when the swarm does not run within this many seconds")
+      ->check(CLI::PositiveNumber);
+  int about = -1;
+  app.add_option("--about", about, "every sample is about this robot (default: the robots in turn)")->check(CLI::NonNegativeNumber);
+  std::string secure_dir, member;
+  CLI::Option* secure_option = app.add_option(
+      "--secure", secure_dir, "join the secure swarm of this directory (deploy/security/make-certs.sh), with --member");
+  app.add_option("--member", member,
+                 "the member whose certificate to take (robot_2, tool, ...); it may write only what that member "
+                 "may: as a robot, states and commands of every kind")
+      ->needs(secure_option);
+  secure_option->needs("--member");
+  double listen_s = 0.0;
+  app.add_option("--listen", listen_s,
+                 "for this many seconds only count what it discovers and reads, and write states and commands to no "
+                 "one in particular; print the counts as JSON")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
+  erc::cli::add_log_level_option(app, log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
+  erc::log::setup("erc-rogue", log_level);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
+    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    const std::optional<int> impersonate = as_robot >= 0 ? std::optional<int>(as_robot) : std::nullopt;
+    for (const auto& [flag, id] : {std::pair<const char*, int>{"--as-robot", as_robot}, {"--about", about}}) {
+      if (id >= 0 && scenario.index_of(id) < 0) {
+        throw std::invalid_argument(std::string(flag) + ": expected one of the robot ids " +
+                                    erc::yaml::join(scenario.robot_ids()) + ", found " + std::to_string(id));
+      }
+    }
+    if (impersonate && !secure_dir.empty()) throw std::invalid_argument("--as-robot is for a plain swarm; --member takes a certificate");
+    const std::optional<erc::security::Files> secure = erc::security::join_swarm(scenario, member);
+    erc::ids::Place place = erc::ids::tool_place(erc::dds::free_tool_slot(domain));
+    place.identity = impersonate ? erc::ids::encode({erc::ids::Role::kRobot, *impersonate}) : kForeignIdentity;
+    if (listen_s > 0) return listen(domain, profiles, place, scenario, listen_s, erc::security::secure_or_null(secure));
+    erc::dds::Participant participant(domain, profiles, "erc-rogue", place, "erc_loopback", nullptr,
+                                      erc::security::secure_or_null(secure));
+    const std::string label = erc::checks::Sender::of(participant.get()->guid().guidPrefix.value).label();
+    // Plain: every kind, or a buggy robot's broken ones. A secure member: the topics a robot may write.
+    const std::vector<erc::rogue::Kind> rotation =
+        secure ? erc::rogue::kinds_on({erc::rogue::Topic::kState, erc::rogue::Topic::kCommand})
+               : erc::rogue::kinds(impersonate.has_value());
+    const std::optional<int> subject = impersonate ? impersonate : about >= 0 ? std::optional<int>(about) : std::nullopt;
+
+    const erc::checks::Envelope envelope = erc::checks::Envelope::of(scenario);
+    std::mutex mutex;
+    erc::rogue::Sight sight;
+    bool running = false;
+    erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(
+        participant, erc::dds::kStateTopic, "monitor_reader", [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo& i) {
+          const erc::checks::Sender from = erc::dds::sender_of(i);
+          const erc::dds::StateMessage s = erc::dds::from_wire(m);
+          // Only the real robots' states (another rogue may speak for one of them too).
+          if (!from.is_robot(s.robot_id) || participant.wrote(i) ||
+              erc::checks::check_state(envelope, s.robot_id, s.header.step, s.body.position, s.body.velocity, s.kappa,
+                                       s.leader)) {
+            return;
+          }
+          std::lock_guard<std::mutex> lock(mutex);
+          sight.states[s.robot_id] = {s.header.incarnation, s.header.seq, s.header.step, s.header.stamp_ns,
+                                      s.body.position, s.body.velocity};
+        },
+        participant.any_partition_subscriber());
+    erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(
+        participant, erc::dds::kWorldStatusTopic, "monitor_reader", [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& i) {
+          if (!erc::dds::sender_of(i).is_world()) return;
+          const erc::dds::StatusMessage s = erc::dds::from_wire(m);
+          std::lock_guard<std::mutex> lock(mutex);
+          sight.step = std::max(sight.step, s.header.step);
+          running = s.phase == erc::dds::WorldPhase::kRunning;
+        });
+    // Reliable writers that keep every sample until every reader has acknowledged it (profile
+    // rogue_writer): each reaches every receiver, so that the receivers' counts can be compared
+    // with what was sent. The states go in every partition, where the agents' readers listen.
+    erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType> state_writer(
+        participant, erc::dds::kStateTopic, "rogue_writer", participant.any_partition_publisher());
+    erc::dds::Writer<erc::msg::Command, erc::msg::CommandPubSubType> command_writer(participant, erc::dds::kCommandTopic, "rogue_writer");
+    using StatusWriter = erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>;
+    std::unique_ptr<StatusWriter> status_writer;
+    std::map<int, std::unique_ptr<erc::dds::Writer<erc::msg::Sensors, erc::msg::SensorsPubSubType>>> sensors_writers;
+    // The forged statuses go where the agents read the world's: its events.
+    if (!secure) status_writer = std::make_unique<StatusWriter>(participant, erc::dds::kWorldEventsTopic, "rogue_writer");
+    if (!impersonate && !secure) {
+      for (int id : scenario.robot_ids()) {
+        sensors_writers[id] = std::make_unique<erc::dds::Writer<erc::msg::Sensors, erc::msg::SensorsPubSubType>>(
+            participant, erc::dds::robot_topic(erc::dds::kSensorsTopic, id), "rogue_writer");
+      }
+    }
+
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    const int n = scenario.robot_count();
+    bool matched = wait_matched(state_writer, n, deadline) && wait_matched(command_writer, 1, deadline) &&
+                   (!status_writer || wait_matched(*status_writer, n, deadline));
+    for (const auto& [id, w] : sensors_writers) matched = matched && wait_matched(*w, 1, deadline);
+    while (matched && !g_stop && Clock::now() < deadline) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (running && static_cast<int>(sight.states.size()) == n) break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!matched || !running || static_cast<int>(sight.states.size()) < n) {
+        spdlog::error("the swarm on domain {} did not run within {} s (matched every reader: {}, running: {}, robots seen: {} of {})",
+                      domain, timeout_s, matched ? "yes" : "no", running ? "yes" : "no", sight.states.size(), n);
+        return 1;
+      }
+    }
+    spdlog::info("sending {} samples as {}", samples, label);
+
+    const std::uint64_t incarnation = erc::dds::new_incarnation();
+    std::map<erc::rogue::Topic, std::uint64_t> seq;
+    std::map<std::string, std::uint64_t> by_kind, by_topic;
+    std::map<int, std::uint64_t> sensors_sent;
+    std::uint64_t sent = 0;
+    constexpr int kBatch = 512;  // then wait for the acknowledgments (the writers keep 4096 at most)
+    const auto wait_acks = [&] {
+      bool ok = state_writer.wait_for_acknowledgments(5.0) && command_writer.wait_for_acknowledgments(5.0) &&
+                (!status_writer || status_writer->wait_for_acknowledgments(5.0));
+      for (auto& [id, w] : sensors_writers) ok = w->wait_for_acknowledgments(5.0) && ok;
+      return ok;
+    };
+    for (std::uint64_t i = 0; i < samples && !g_stop; ++i) {
+      erc::rogue::Attack a;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        a = erc::rogue::make_attack(scenario, sight, i, rotation, subject, incarnation, seq);
+      }
+      const erc::dds::Header header{a.incarnation, a.seq, a.step, a.stamp_ns};
+      bool written = false;
+      switch (a.topic) {
+        case erc::rogue::Topic::kState: {
+          erc::msg::RobotState m = erc::dds::to_wire(erc::dds::StateMessage{a.robot_id, header, {a.position, a.velocity},
+                                                             erc::Mode::kFormation, a.kappa, a.leader, "erc"});
+          written = state_writer.write(m);
+          break;
+        }
+        case erc::rogue::Topic::kCommand: {
+          erc::msg::Command m = erc::dds::to_wire(
+              erc::dds::CommandMessage{a.robot_id, header, a.acceleration, erc::Mode::kFormation, a.kappa, a.leader});
+          written = command_writer.write(m);
+          break;
+        }
+        case erc::rogue::Topic::kStatus: {
+          erc::dds::StatusMessage s;
+          s.header = header;
+          s.scenario = scenario.name;
+          s.step_s = scenario.step_s;
+          s.sim_time_s = static_cast<double>(a.step) * scenario.step_s;
+          s.phase = erc::dds::WorldPhase::kEnded;
+          s.outcome = erc::Outcome::kSuccess;
+          s.robots_expected = s.robots_alive = n;
+          erc::msg::WorldStatus m = erc::dds::to_wire(s);
+          written = status_writer->write(m);
+          break;
+        }
+        case erc::rogue::Topic::kSensors: {  // no obstacle in sight, the body where the attack puts it
+          erc::msg::Sensors m = erc::dds::to_wire(erc::dds::SensorsMessage{
+              a.robot_id, header, {a.position, a.velocity}, {}, {}, scenario.sensing_range_m, {}, {}});
+          written = sensors_writers.at(a.robot_id)->write(m);
+          ++sensors_sent[a.robot_id];
+          break;
+        }
+      }
+      if (!written) {
+        spdlog::error("a {} sample could not be written within 5 s (after {} samples)", erc::rogue::topic_name(a.topic), sent);
+        return 1;
+      }
+      ++sent;
+      ++by_kind[erc::rogue::kind_name(a.kind)];
+      ++by_topic[erc::rogue::topic_name(a.topic)];
+      if (sent % kBatch == 0 && !wait_acks()) {
+        spdlog::error("a reader did not acknowledge the rogue's samples within 5 s (after {} samples)", sent);
+        return 1;
+      }
+    }
+    if (!wait_acks()) spdlog::warn("a reader did not acknowledge the last samples within 5 s");
+    const auto json_counts = [](const auto& counts) {
+      std::string out = "{";
+      for (const auto& [key, count] : counts) {
+        std::string name;
+        if constexpr (std::is_same_v<std::decay_t<decltype(key)>, int>) name = std::to_string(key);
+        else name = key;
+        out += (out.size() > 1 ? ", \"" : "\"") + name + "\": " + std::to_string(count);
+      }
+      return out + "}";
+    };
+    std::cout << "{\"sender\": \"" << label << "\", \"sent\": " << sent << ", \"by_topic\": " << json_counts(by_topic)
+              << ", \"by_kind\": " << json_counts(by_kind) << ", \"sensors\": " << json_counts(sensors_sent) << "}"
+              << std::endl;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  return 0;
+}

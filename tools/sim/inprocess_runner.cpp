@@ -1,0 +1,126 @@
+#include "tools/sim/inprocess_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "agent/controller.h"
+#include "agent/peer_inbox.h"
+#include "agent/peer_table.h"
+#include "common/dynamics.h"
+#include "common/lockstep.h"
+#include "common/process_faults.h"
+#include "world/world.h"
+
+namespace erc::runner {
+
+RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  world::World world(scenario);
+  const int n = world.robot_count();
+  std::vector<std::unique_ptr<agent::Controller>> controllers;
+  for (const RobotSpec& r : scenario.robots) {
+    controllers.push_back(agent::make_controller(agent::make_context(scenario, r.id)));
+  }
+  std::optional<RunRecorder> recorder;
+  if (!options.record_dir.empty()) {
+    recorder.emplace(options.record_dir, to_yaml(scenario));
+    recorder->add(world.rows(), world.step_metrics());
+  }
+  const LockstepSchedule schedule(scenario);
+  const BodyLimits limits{scenario.v_max_mps, scenario.u_max_mps2};
+  std::vector<int> decision_order;  // robot indices
+  for (int id : schedule.decision_order()) decision_order.push_back(scenario.index_of(id));
+
+  // What each robot hears of the others: every state its peers in communication range publish
+  // passes the network fault model of its link into the robot's inbox, as in a lockstep agent
+  // (agent/agent_node.cpp).
+  const std::vector<int> ids = scenario.robot_ids();
+  std::vector<agent::PeerInbox> inboxes;
+  std::vector<agent::PeerTable> heard;
+  for (int id : ids) {
+    inboxes.emplace_back(id, scenario.faults.network);
+    heard.emplace_back(id, ids);
+  }
+  const double forget_after_s = agent::forget_peer_after_s(scenario.controller, scenario.step_s);
+
+  // Process faults in simulated time: a dead or paused agent neither publishes nor commands (the
+  // world's watchdog brakes its robot, which is lost after run.agent_timeout_s); a restarted one
+  // is a new controller and a new incarnation to its peers.
+  const std::vector<ProcessFault>& process_faults = scenario.faults.processes;
+  const double world_killed_s = world_kill_time_s(process_faults);
+  std::vector<AgentStatus> agents(n);
+  std::vector<std::int64_t> commanded_step(n, 0);  // of each robot's newest command
+
+  std::vector<BodyState> predicted(n);  // each robot's next state, as its agent predicts it
+  std::vector<world::ControlInput> commands(n);
+  while (world.outcome() == Outcome::kRunning) {
+    const std::int64_t k = world.step();
+    const double now_s = world.time_s();
+    if (now_s >= world_killed_s) {
+      world.finish(Outcome::kInterrupted, "the world was killed (faults.processes)");
+      break;
+    }
+    for (int i = 0; i < n && !process_faults.empty(); ++i) {
+      const AgentStatus st = agent_status(process_faults, ids[i], now_s);
+      if (st.restarts > agents[i].restarts) controllers[i] = agent::make_controller(agent::make_context(scenario, ids[i]));
+      agents[i] = st;
+    }
+    const auto running = [&](int i) { return agents[i].condition == AgentCondition::kRunning; };
+    for (int i : decision_order) {
+      const int self = ids[i];
+      for (int j : decision_order) {
+        if (j == i || !running(j) || !world.in_comm_range(j, i)) continue;  // the radio, as the world's odometry says
+        const std::int64_t seen_step = schedule.peer_step_seen(self, ids[j], k);
+        const BodyState& seen = seen_step == k ? world.body(j) : predicted[j];
+        agent::PeerSample sample = agent::state_sample(ids[j], seen_step, seen);
+        sample.incarnation += static_cast<std::uint64_t>(agents[j].restarts);
+        inboxes[i].send(sample, now_s, agent::kStateSampleBytes);
+      }
+      if (!running(i)) {
+        for (const agent::PeerSample& s : inboxes[i].take_arrived(now_s)) heard[i].update(s, now_s);
+        commands[i].age_s = static_cast<double>(k - commanded_step[i]) * scenario.step_s;
+        if (commands[i].age_s > scenario.run.agent_timeout_s && !world.lost(i)) world.set_lost(i, true);
+        continue;
+      }
+      if (world.lost(i)) world.set_lost(i, false);
+      commanded_step[i] = k;
+      for (const agent::PeerSample& s : inboxes[i].take_arrived(now_s)) heard[i].update(s, now_s);
+      world::SensorScan scan = world.scan(i);
+      const agent::Decision d = controllers[i]->compute(
+          agent::make_observation(k, world.body(i), std::move(scan.obstacle_points), std::move(scan.robot_points),
+                                  heard[i].known_peers(k, scenario.step_s, forget_after_s), scenario.comm_range_m));
+      commands[i] = {d.acceleration, d.mode, d.kappa, d.leader, /*age_s=*/0.0};  // every command is the step's own
+      if (schedule.predicts_next_state()) {
+        predicted[i] = world.body(i);
+        integrate(predicted[i], d.acceleration, scenario.step_s, limits);
+      }
+    }
+    if (world.outcome() != Outcome::kRunning) break;  // every robot lost
+    world.advance(commands);
+    if (recorder) recorder->add(world.rows(), world.step_metrics());
+    if (options.on_step && !options.on_step(world.step(), scenario.steps_limit()) &&
+        world.outcome() == Outcome::kRunning) {
+      world.finish(Outcome::kInterrupted, "interrupted");
+    }
+  }
+  RunSummary summary = world.summary();
+  if (!scenario.faults.network.empty()) {
+    summary.faults = faults::FaultModel(scenario.faults.network).schedule();
+    summary.links = agent::link_summaries(inboxes);
+  }
+  if (!process_faults.empty()) {
+    for (const faults::FaultEvent& e : process_fault_events(process_faults)) {
+      if (e.t_s <= world.time_s()) summary.faults.push_back(e);
+    }
+    std::stable_sort(summary.faults.begin(), summary.faults.end(),
+                     [](const faults::FaultEvent& a, const faults::FaultEvent& b) { return a.t_s < b.t_s; });
+  }
+  summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (recorder) recorder->finish(summary);
+  return summary;
+}
+
+}  // namespace erc::runner
