@@ -1,39 +1,79 @@
 #!/usr/bin/env bash
-# Installs, from Debian 12's packages, whatever the build, the tests and the tools need and
-# the machine does not have yet. Idempotent: a second run installs nothing.
+# Installs, from Debian 12's packages, what a group of the project's commands needs and the
+# machine does not have yet. Idempotent: a second run installs nothing, and needs no root.
+#
+#   deploy/install-deps.sh [--check] [GROUP...]     (default group: build)
+#
+# Groups (docs/dependencies.md says what each package is for):
+#   build     compile the libraries and programs (deploy/build.sh, a plain cmake build)
+#   run       the main job's extras (deploy/run-paper.sh's comparison line)
+#   test      the test suite (deploy/run-tests.sh): GoogleTest, the sanitizer and fuzzing build,
+#             the namespaces, firewall rules, ssh servers and terminals the tests use
+#   plot      the figures (tools/research/plot/erc_plot.py, the results' scripts)
+#   bench     the benchmarks (tools/bench/)
+#   security  a secure swarm's certificates (deploy/security/make-certs.sh)
+#   hosts     running a swarm on several hosts (network namespaces, ssh, nftables cut-offs)
+#   all       every group
+# --check: only say what is missing (exit 1 if anything is), install nothing.
 set -euo pipefail
 
-packages=(
-  build-essential cmake pkg-config
-  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-  libeigen3-dev libfcl-dev libccd-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libncurses-dev
-  libgtest-dev libbenchmark-dev
-  python3 python3-matplotlib python3-yaml
-  tmux iproute2 procps systemd nftables tcpdump
-  clang libclang-rt-14-dev
-  openssl libssl-dev
-  openssh-client dropbear-bin
+declare -A group=(
+  [build]="build-essential cmake pkg-config
+           libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+           libeigen3-dev libfcl-dev libccd-dev
+           libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libncurses-dev libssl-dev"
+  [run]="python3"
+  [test]="libgtest-dev python3 python3-matplotlib python3-yaml
+          tmux iproute2 procps systemd nftables openssl openssh-client dropbear-bin
+          clang libclang-rt-14-dev"
+  [plot]="python3 python3-matplotlib python3-yaml"
+  [bench]="libbenchmark-dev python3 python3-matplotlib tcpdump tmux iproute2 procps"
+  [security]="openssl"
+  [hosts]="iproute2 nftables openssh-client"
 )
 
+check_only=0
+wanted=()
+for a in "$@"; do
+  case $a in
+    --check) check_only=1 ;;
+    -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
+    all) wanted+=("${!group[@]}") ;;
+    *)
+      [ -n "${group[$a]+x}" ] || { echo "install-deps: unknown group '$a': expected one of ${!group[*]} or all" >&2; exit 2; }
+      wanted+=("$a") ;;
+  esac
+done
+[ ${#wanted[@]} -gt 0 ] || wanted=(build)
+
+packages=()
+for g in "${wanted[@]}"; do
+  for p in ${group[$g]}; do packages+=("$p"); done
+done
+
 missing=()
-for p in "${packages[@]}"; do
+for p in $(printf '%s\n' "${packages[@]}" | sort -u); do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
     missing+=("$p")
   fi
 done
 
+what=$(printf '%s\n' "${wanted[@]}" | sort -u | paste -sd, -)
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: everything is installed"
+  echo "install-deps: everything for $what is installed"
   exit 0
 fi
-
+if [ $check_only -eq 1 ]; then
+  echo "install-deps: missing for $what: ${missing[*]}"
+  exit 1
+fi
 if [ "$(id -u)" -ne 0 ]; then
-  echo "install-deps: missing packages: ${missing[*]}; run this script as root (or with sudo)" >&2
+  echo "install-deps: missing for $what: ${missing[*]}; run this script as root (or with sudo)," \
+       "or install them: apt-get install ${missing[*]}" >&2
   exit 2
 fi
 
-echo "install-deps: installing ${missing[*]}"
+echo "install-deps: installing for $what: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${missing[@]}"

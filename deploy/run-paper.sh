@@ -25,7 +25,7 @@ while [ $# -gt 0 ]; do
     *) launch_args+=("$1"); shift ;;
   esac
 done
-bash "$top/deploy/build.sh"
+bash "$top/deploy/build.sh" run
 name=$(basename "$scenario" .yaml)
 out=${ERC_RUN_DIR:-$top/runs/$name}
 

@@ -1,8 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_subdirectory(programs)
-
 # *_test.cpp files, mirroring the source folders (not every header has one: the DDS edges are
 # tested by the integration tests).
 file(GLOB_RECURSE UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
@@ -55,6 +53,9 @@ erc_integration_test(experiment)
 erc_integration_test(plots)
 # Installs into a temporary prefix and builds the example controller against it.
 erc_integration_test(package)
+# The installed programs run on the installed data with the source and build trees hidden (root).
+erc_integration_test(installed)
+set_tests_properties(integration.installed PROPERTIES SKIP_RETURN_CODE 77)
 erc_integration_test(readme_flags)
 erc_integration_test(failed_start)
 erc_integration_test(late_agent)

@@ -37,7 +37,7 @@ scenario=${args[0]}
 out=${args[1]}
 case $days in '' | *[!0-9]*) echo "make-certs.sh: --days: expected a whole number of days, found '$days'" >&2; exit 2 ;; esac
 [ "$days" -ge 1 ] && [ "$days" -le 36500 ] || { echo "make-certs.sh: --days: expected 1 to 36500, found $days" >&2; exit 2; }
-command -v openssl > /dev/null || { echo "make-certs.sh: openssl is missing (deploy/install-deps.sh installs it)" >&2; exit 2; }
+bash "$top/deploy/install-deps.sh" security >&2  # openssl
 
 # The robots, as the runtime reads the scenario.
 sim=${ERC_SIM:-}

@@ -8,6 +8,7 @@
 # Usage: tools/bench/agent_kill.sh [RUNS=6] [TIME_SCALE=2] [DOMAIN=156] [erc-launch options...]
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
+bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
 build=${ERC_BUILD_DIR:-$top/build}
 runs=${1:-6}
 scale=${2:-2}

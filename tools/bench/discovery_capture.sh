@@ -10,6 +10,7 @@
 #          (build first; --set goes to erc-launch)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
+bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
 build=${ERC_BUILD_DIR:-$top/build}
 robots=50 discovery=simple clock=lockstep after=5 window=3 domain=92 sets=()
 while [ $# -gt 0 ]; do

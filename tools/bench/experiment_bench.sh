@@ -4,6 +4,7 @@
 #   tools/bench/experiment_bench.sh [TRIALS_MULTIPROCESS] [TRIALS_INPROCESS]    (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
+bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
 build=${ERC_BUILD_DIR:-$top/build}
 mp=${1:-20} ip=${2:-500}
 work=$(mktemp -d /tmp/erc-bench-XXXXXX)

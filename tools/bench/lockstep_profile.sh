@@ -9,6 +9,7 @@
 #        --chain splits a step into the links of its chain through the robots instead)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
+bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
 build=${ERC_BUILD_DIR:-$top/build}
 scenario=$top/deploy/scenarios/safe-pentagon.yaml chain=()
 for arg in "$@"; do

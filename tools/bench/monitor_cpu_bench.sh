@@ -4,6 +4,7 @@
 #   tools/bench/monitor_cpu_bench.sh [ROBOTS] [RATE_HZ] [SECONDS]      (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
+bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
 build=${ERC_BUILD_DIR:-$top/build}
 robots=${1:-20} rate=${2:-20} secs=${3:-20}
 domain=${ERC_DOMAIN:-91}

@@ -14,6 +14,7 @@
 #          (build first; --set goes to every run, e.g. --set sensing.comm_range_m=3)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
+bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
 build=${ERC_BUILD_DIR:-$top/build}
 counts="10 25 50 100" discovery=simple steps=200 seconds=20 domain=170 startup=60 sets=()
 while [ $# -gt 0 ]; do

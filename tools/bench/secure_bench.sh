@@ -6,6 +6,7 @@
 #   tools/bench/secure_bench.sh [SCENARIO] [REPEATS]     (build first: deploy/build.sh)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
+bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
 build=${ERC_BUILD_DIR:-$top/build}
 scenario=${1:-$top/deploy/scenarios/published-pentagon.yaml}
 repeats=${2:-5}

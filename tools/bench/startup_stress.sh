@@ -14,6 +14,7 @@
 #        --discovery server --startup-timeout 60 --set sensing.comm_range_m=3
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
+bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
 build=${ERC_BUILD_DIR:-$top/build}
 all_args=("$@")
 positional=() clock=realtime discovery=simple startup_timeout="" time_scale=4 profiles="" sets=()

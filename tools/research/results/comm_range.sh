@@ -5,6 +5,7 @@
 # About a minute on 2 cores. Usage: tools/research/results/comm_range.sh [RUNS_DIR]   (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../../.." && pwd)
+bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
 build=${ERC_BUILD_DIR:-$top/build}
 out=${1:-$top/runs/results}
 res=$top/docs/results

@@ -13,6 +13,7 @@
 # About 2 minutes on 2 cores. Usage: tools/research/results/fault_sweep.sh [RUNS_DIR]   (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../../.." && pwd)
+bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
 build=${ERC_BUILD_DIR:-$top/build}
 out=${1:-$top/runs/results}
 res=$top/docs/results

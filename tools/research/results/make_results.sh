@@ -6,6 +6,7 @@
 # About 12 minutes on 2 cores. Usage: tools/research/results/make_results.sh   (build first)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../../.." && pwd)
+bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
 build=${ERC_BUILD_DIR:-$top/build}
 out=$top/runs/results
 res=$top/docs/results

@@ -10,6 +10,7 @@
 #   (build first; default presets: safe safe-no-fit-trigger safe-no-stall-escape safe-no-liveness)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../../.." && pwd)
+bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
 build=${ERC_BUILD_DIR:-$top/build}
 count=40 seed=1 out=$top/runs/results/map-suite table=$top/docs/results/map-suite.md
 presets=()

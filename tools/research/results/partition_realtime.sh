@@ -9,6 +9,7 @@
 # process_realtime.sh)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../../.." && pwd)
+bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
 build=${ERC_BUILD_DIR:-$top/build}
 bin=${ERC_BIN_DIR:-}
 experiment=${bin:+$bin/erc-experiment}

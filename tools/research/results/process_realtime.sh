@@ -9,6 +9,7 @@
 # programs are taken from there, e.g. a copy that a rebuild meanwhile does not change)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../../.." && pwd)
+bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
 build=${ERC_BUILD_DIR:-$top/build}
 experiment=$build/bin/erc-experiment
 [ -n "${ERC_BIN_DIR:-}" ] && experiment=$ERC_BIN_DIR/erc-experiment
