@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -62,90 +64,6 @@ const char* to_string(CollisionKind kind) {
 
 // A link's end in summary.json: the robot id, or "world".
 Json endpoint_value(int endpoint) { return endpoint == faults::kWorld ? Json("world") : Json(endpoint); }
-
-Json to_value(const RunSummary& s) {
-  Json j;
-  j["outcome"] = to_string(s.outcome);
-  j["reason"] = s.reason;
-  j["steps"] = s.steps;
-  j["travel_time_s"] = s.travel_time_s;
-  j["order_polarization"] = s.order_polarization;
-  j["order_pairwise"] = s.order_pairwise;
-  j["mean_speed_paper"] = s.mean_speed_paper;
-  j["mean_speed"] = s.mean_speed;
-  j["energy_paper"] = s.energy_paper;
-  j["min_robot_distance_m"] = s.min_robot_distance_m;
-  j["min_obstacle_clearance_m"] = s.min_obstacle_clearance_m;
-  j["collisions"] = Json::array();
-  for (const CollisionEvent& c : s.collisions) {
-    Json e;
-    e["t_s"] = c.t_s;
-    e["step"] = c.step;
-    e["kind"] = to_string(c.kind);
-    e["robots"] = Json::array({c.robot});
-    if (c.kind == CollisionKind::kRobotRobot) {
-      e["robots"].push_back(c.other);
-    } else {
-      e["obstacle"] = c.other;
-      e["obstacle_name"] = c.other_name;
-    }
-    e["distance_m"] = c.distance_m;
-    j["collisions"].push_back(e);
-  }
-  j["lost_robots"] = s.lost_robots;
-  j["losses"] = Json::array();
-  for (const LossEvent& l : s.losses) {
-    Json e;
-    e["robot"] = l.robot;
-    e["step"] = l.step;
-    e["t_s"] = l.t_s;
-    e["rejoined"] = l.rejoined;
-    if (l.rejoined) {
-      e["rejoined_step"] = l.rejoined_step;
-      e["rejoined_t_s"] = l.rejoined_t_s;
-    }
-    j["losses"].push_back(e);
-  }
-  j["left_arena"] = s.left_arena;
-  j["controller"] = s.controller;
-  j["scenario"] = s.scenario;
-  j["seed"] = s.seed;
-  j["clock"] = s.clock;
-  j["update"] = s.update;
-  j["wall_time_s"] = s.wall_time_s;
-  j["startup_wall_s"] = s.startup_wall_s;
-  // Only a run with faults has these: a run without keeps the summary it always had.
-  if (!s.faults.empty()) j["faults"] = Json::array();
-  for (const faults::FaultEvent& e : s.faults) {
-    Json f;
-    f["t_s"] = e.t_s;
-    f["what"] = e.what;
-    j["faults"].push_back(f);
-  }
-  if (!s.links.empty()) j["links"] = Json::array();
-  for (const LinkSummary& l : s.links) {
-    Json e;
-    e["from"] = endpoint_value(l.from);
-    e["to"] = endpoint_value(l.to);
-    e["sent"] = l.counts.sent;
-    e["delivered"] = l.counts.delivered;
-    e["dropped"] = l.counts.dropped;
-    e["delayed"] = l.counts.delayed;
-    e["duplicated"] = l.counts.duplicated;
-    e["partitioned"] = l.counts.partitioned;
-    j["links"].push_back(e);
-  }
-  if (!s.rejected.empty()) j["rejected"] = Json::array();
-  for (const RejectedSummary& r : s.rejected) {
-    Json e;
-    e["receiver"] = endpoint_value(r.receiver);
-    e["sender"] = r.sender;
-    e["reason"] = r.reason;
-    e["count"] = r.count;
-    j["rejected"].push_back(e);
-  }
-  return j;
-}
 
 // summary.json's layout: the top-level object one field a line, a list of objects one object a
 // line, anything deeper inline; doubles through json_number (17 significant digits, null when
@@ -253,49 +171,213 @@ class Fields {
   std::string path_;
 };
 
-Outcome outcome_of(const Fields& f) {
-  const std::string name = f.text("outcome");
-  for (Outcome o : {Outcome::kRunning, Outcome::kSuccess, Outcome::kCollision, Outcome::kTimeout,
-                    Outcome::kAgentLost, Outcome::kInterrupted}) {
-    if (name == to_string(o)) return o;
-  }
-  f.fail("outcome", "one of running, success, collision, timeout, agent_lost, interrupted", name);
-}
+// One key of a summary record, described once: how it is written to summary.json and read back
+// with the reader's checks. A record's keys are a list of these in file order, which is the
+// order they are written in (ordered_json) and checked in when read.
+template <class R>
+struct Field {
+  std::function<void(const R&, Json&)> write;
+  std::function<void(const Fields&, R&)> read;
+};
 
-CollisionEvent collision_of(const Fields& f) {
-  CollisionEvent c;
-  c.t_s = f.number("t_s");
-  c.step = f.integer("step");
-  const std::string kind = f.text("kind");
-  if (kind != "robot_robot" && kind != "robot_obstacle") f.fail(f.key_path("kind"), "robot_robot or robot_obstacle", kind);
-  c.kind = kind == "robot_robot" ? CollisionKind::kRobotRobot : CollisionKind::kRobotObstacle;
-  const std::vector<int> robots = f.ids("robots");
-  const std::size_t expected = c.kind == CollisionKind::kRobotRobot ? 2 : 1;
-  if (robots.size() != expected) {
-    f.fail(f.key_path("robots"), expected == 2 ? "two robot ids" : "one robot id", robots);
-  }
-  c.robot = robots[0];
-  if (c.kind == CollisionKind::kRobotRobot) {
-    c.other = robots[1];
+template <class T>
+T read_as(const Fields& f, const std::string& key) {
+  if constexpr (std::is_same_v<T, double>) {
+    return f.number(key);
+  } else if constexpr (std::is_same_v<T, std::int64_t>) {
+    return f.integer(key);
+  } else if constexpr (std::is_same_v<T, int>) {
+    return static_cast<int>(f.integer(key));
+  } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+    return f.unsigned_integer(key);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return f.flag(key);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return f.text(key);
   } else {
-    c.other = static_cast<int>(f.integer("obstacle"));
-    c.other_name = f.text("obstacle_name");
+    static_assert(std::is_same_v<T, std::vector<int>>);
+    return f.ids(key);
   }
-  c.distance_m = f.number("distance_m");
-  return c;
 }
 
-LossEvent loss_of(const Fields& f) {
-  LossEvent l;
-  l.robot = static_cast<int>(f.integer("robot"));
-  l.step = f.integer("step");
-  l.t_s = f.number("t_s");
-  l.rejoined = f.flag("rejoined");
-  if (l.rejoined) {
-    l.rejoined_step = f.integer("rejoined_step");
-    l.rejoined_t_s = f.number("rejoined_t_s");
+// A key holding one member as it is.
+template <class R, class T>
+Field<R> plain(std::string key, T R::*member) {
+  return {[=](const R& r, Json& j) { j[key] = r.*member; },
+          [=](const Fields& f, R& r) { r.*member = read_as<T>(f, key); }};
+}
+
+// A link's end: a robot id, or "world".
+template <class R>
+Field<R> endpoint(std::string key, int R::*member) {
+  return {[=](const R& r, Json& j) { j[key] = endpoint_value(r.*member); },
+          [=](const Fields& f, R& r) { r.*member = f.endpoint(key); }};
+}
+
+// The keys of a member record, in the same object as the record's own.
+template <class R, class M>
+std::vector<Field<R>> within(M R::*member, const std::vector<Field<M>>& fields) {
+  std::vector<Field<R>> out;
+  for (const Field<M>& field : fields) {
+    out.push_back({[=](const R& r, Json& j) { field.write(r.*member, j); },
+                   [=](const Fields& f, R& r) { field.read(f, r.*member); }});
   }
-  return l;
+  return out;
+}
+
+// A list of records, one object each; `what` names it in errors. An optional list is written
+// only when it has items (a summary without faults keeps the keys it always had).
+template <class R, class Item>
+Field<R> list(std::string key, std::vector<Item> R::*member, const std::vector<Field<Item>>& item_fields, std::string what,
+              bool optional = false) {
+  return {[=](const R& r, Json& j) {
+            if (optional && (r.*member).empty()) return;
+            j[key] = Json::array();
+            for (const Item& item : r.*member) {
+              Json e;
+              for (const Field<Item>& field : item_fields) field.write(item, e);
+              j[key].push_back(e);
+            }
+          },
+          [=](const Fields& f, R& r) {
+            if (optional && !f.has(key)) return;
+            const nlohmann::json& items = f.at(key, what);
+            if (!items.is_array()) f.fail(key, what, items);
+            for (std::size_t i = 0; i < items.size(); ++i) {
+              const Fields e = f.object(key, i);
+              Item item;
+              for (const Field<Item>& field : item_fields) field.read(e, item);
+              (r.*member).push_back(std::move(item));
+            }
+          }};
+}
+
+const std::vector<Field<CollisionEvent>>& collision_fields() {
+  static const std::vector<Field<CollisionEvent>> fields = {
+      plain("t_s", &CollisionEvent::t_s),
+      plain("step", &CollisionEvent::step),
+      {[](const CollisionEvent& c, Json& j) { j["kind"] = to_string(c.kind); },
+       [](const Fields& f, CollisionEvent& c) {
+         const std::string kind = f.text("kind");
+         if (kind != "robot_robot" && kind != "robot_obstacle") f.fail(f.key_path("kind"), "robot_robot or robot_obstacle", kind);
+         c.kind = kind == "robot_robot" ? CollisionKind::kRobotRobot : CollisionKind::kRobotObstacle;
+       }},
+      // The robots touching: both of a robot-robot contact; else the robot, with the obstacle
+      // under keys of its own.
+      {[](const CollisionEvent& c, Json& j) {
+         j["robots"] = Json::array({c.robot});
+         if (c.kind == CollisionKind::kRobotRobot) {
+           j["robots"].push_back(c.other);
+         } else {
+           j["obstacle"] = c.other;
+           j["obstacle_name"] = c.other_name;
+         }
+       },
+       [](const Fields& f, CollisionEvent& c) {
+         const std::vector<int> robots = f.ids("robots");
+         const std::size_t expected = c.kind == CollisionKind::kRobotRobot ? 2 : 1;
+         if (robots.size() != expected) f.fail(f.key_path("robots"), expected == 2 ? "two robot ids" : "one robot id", robots);
+         c.robot = robots[0];
+         if (c.kind == CollisionKind::kRobotRobot) {
+           c.other = robots[1];
+         } else {
+           c.other = static_cast<int>(f.integer("obstacle"));
+           c.other_name = f.text("obstacle_name");
+         }
+       }},
+      plain("distance_m", &CollisionEvent::distance_m),
+  };
+  return fields;
+}
+
+const std::vector<Field<LossEvent>>& loss_fields() {
+  static const std::vector<Field<LossEvent>> fields = {
+      plain("robot", &LossEvent::robot),
+      plain("step", &LossEvent::step),
+      plain("t_s", &LossEvent::t_s),
+      // When it came back, only if it did.
+      {[](const LossEvent& l, Json& j) {
+         j["rejoined"] = l.rejoined;
+         if (!l.rejoined) return;
+         j["rejoined_step"] = l.rejoined_step;
+         j["rejoined_t_s"] = l.rejoined_t_s;
+       },
+       [](const Fields& f, LossEvent& l) {
+         l.rejoined = f.flag("rejoined");
+         if (!l.rejoined) return;
+         l.rejoined_step = f.integer("rejoined_step");
+         l.rejoined_t_s = f.number("rejoined_t_s");
+       }},
+  };
+  return fields;
+}
+
+const std::vector<Field<faults::LinkCounts>>& link_count_fields() {
+  using C = faults::LinkCounts;
+  static const std::vector<Field<C>> fields = {
+      plain("sent", &C::sent),           plain("delivered", &C::delivered),   plain("dropped", &C::dropped),
+      plain("delayed", &C::delayed),     plain("duplicated", &C::duplicated), plain("partitioned", &C::partitioned),
+  };
+  return fields;
+}
+
+const std::vector<Field<LinkSummary>>& link_fields() {
+  static const std::vector<Field<LinkSummary>> fields = [] {
+    std::vector<Field<LinkSummary>> f = {endpoint("from", &LinkSummary::from), endpoint("to", &LinkSummary::to)};
+    for (Field<LinkSummary>& c : within(&LinkSummary::counts, link_count_fields())) f.push_back(std::move(c));
+    return f;
+  }();
+  return fields;
+}
+
+const std::vector<Field<RunSummary>>& summary_fields() {
+  using S = RunSummary;
+  using faults::FaultEvent;
+  static const std::vector<Field<FaultEvent>> fault_fields = {plain("t_s", &FaultEvent::t_s), plain("what", &FaultEvent::what)};
+  static const std::vector<Field<RejectedSummary>> rejected_fields = {
+      endpoint("receiver", &RejectedSummary::receiver), plain("sender", &RejectedSummary::sender),
+      plain("reason", &RejectedSummary::reason), plain("count", &RejectedSummary::count)};
+  static const std::vector<Field<S>> fields = {
+      {[](const S& s, Json& j) { j["outcome"] = to_string(s.outcome); },
+       [](const Fields& f, S& s) {
+         const std::string name = f.text("outcome");
+         for (Outcome o : {Outcome::kRunning, Outcome::kSuccess, Outcome::kCollision, Outcome::kTimeout,
+                           Outcome::kAgentLost, Outcome::kInterrupted}) {
+           if (name == to_string(o)) {
+             s.outcome = o;
+             return;
+           }
+         }
+         f.fail("outcome", "one of running, success, collision, timeout, agent_lost, interrupted", name);
+       }},
+      plain("reason", &S::reason),
+      plain("steps", &S::steps),
+      plain("travel_time_s", &S::travel_time_s),
+      plain("order_polarization", &S::order_polarization),
+      plain("order_pairwise", &S::order_pairwise),
+      plain("mean_speed_paper", &S::mean_speed_paper),
+      plain("mean_speed", &S::mean_speed),
+      plain("energy_paper", &S::energy_paper),
+      plain("min_robot_distance_m", &S::min_robot_distance_m),
+      plain("min_obstacle_clearance_m", &S::min_obstacle_clearance_m),
+      list("collisions", &S::collisions, collision_fields(), "a list of collisions"),
+      plain("lost_robots", &S::lost_robots),
+      list("losses", &S::losses, loss_fields(), "a list of losses"),
+      plain("left_arena", &S::left_arena),
+      plain("controller", &S::controller),
+      plain("scenario", &S::scenario),
+      plain("seed", &S::seed),
+      plain("clock", &S::clock),
+      plain("update", &S::update),
+      plain("wall_time_s", &S::wall_time_s),
+      plain("startup_wall_s", &S::startup_wall_s),
+      // A run without faults (and every recording made before fault injection existed) has
+      // none of these.
+      list("faults", &S::faults, fault_fields, "a list of fault events", true),
+      list("links", &S::links, link_fields(), "a list of links", true),
+      list("rejected", &S::rejected, rejected_fields, "a list of refused samples", true),
+  };
+  return fields;
 }
 
 }  // namespace
@@ -333,8 +415,10 @@ void write_metrics_row(std::ostream& out, const StepMetrics& m) {
 }
 
 std::string to_json(const RunSummary& s) {
+  Json j;
+  for (const Field<RunSummary>& field : summary_fields()) field.write(s, j);
   std::string out;
-  append(out, to_value(s), 0);
+  append(out, j, 0);
   return out;
 }
 
@@ -353,66 +437,7 @@ RunSummary from_json(const std::string& text, const std::string& source) {
   }
   const Fields f(j, source, "");
   RunSummary s;
-  s.outcome = outcome_of(f);
-  s.reason = f.text("reason");
-  s.steps = f.integer("steps");
-  s.travel_time_s = f.number("travel_time_s");
-  s.order_polarization = f.number("order_polarization");
-  s.order_pairwise = f.number("order_pairwise");
-  s.mean_speed_paper = f.number("mean_speed_paper");
-  s.mean_speed = f.number("mean_speed");
-  s.energy_paper = f.number("energy_paper");
-  s.min_robot_distance_m = f.number("min_robot_distance_m");
-  s.min_obstacle_clearance_m = f.number("min_obstacle_clearance_m");
-  const nlohmann::json& collisions = f.at("collisions", "a list of collisions");
-  if (!collisions.is_array()) f.fail("collisions", "a list of collisions", collisions);
-  for (std::size_t i = 0; i < collisions.size(); ++i) s.collisions.push_back(collision_of(f.object("collisions", i)));
-  s.lost_robots = f.ids("lost_robots");
-  const nlohmann::json& losses = f.at("losses", "a list of losses");
-  if (!losses.is_array()) f.fail("losses", "a list of losses", losses);
-  for (std::size_t i = 0; i < losses.size(); ++i) s.losses.push_back(loss_of(f.object("losses", i)));
-  s.left_arena = f.ids("left_arena");
-  s.controller = f.text("controller");
-  s.scenario = f.text("scenario");
-  s.seed = f.unsigned_integer("seed");
-  s.clock = f.text("clock");
-  s.update = f.text("update");
-  s.wall_time_s = f.number("wall_time_s");
-  s.startup_wall_s = f.number("startup_wall_s");
-  // A run without faults (and every recording made before fault injection existed) has neither.
-  if (f.has("faults")) {
-    const nlohmann::json& events = f.at("faults", "a list of fault events");
-    if (!events.is_array()) f.fail("faults", "a list of fault events", events);
-    for (std::size_t i = 0; i < events.size(); ++i) {
-      const Fields e = f.object("faults", i);
-      s.faults.push_back({e.number("t_s"), e.text("what")});
-    }
-  }
-  if (f.has("links")) {
-    const nlohmann::json& links = f.at("links", "a list of links");
-    if (!links.is_array()) f.fail("links", "a list of links", links);
-    for (std::size_t i = 0; i < links.size(); ++i) {
-      const Fields e = f.object("links", i);
-      LinkSummary l;
-      l.from = e.endpoint("from");
-      l.to = e.endpoint("to");
-      l.counts.sent = e.unsigned_integer("sent");
-      l.counts.delivered = e.unsigned_integer("delivered");
-      l.counts.dropped = e.unsigned_integer("dropped");
-      l.counts.delayed = e.unsigned_integer("delayed");
-      l.counts.duplicated = e.unsigned_integer("duplicated");
-      l.counts.partitioned = e.unsigned_integer("partitioned");
-      s.links.push_back(l);
-    }
-  }
-  if (f.has("rejected")) {
-    const nlohmann::json& rejected = f.at("rejected", "a list of refused samples");
-    if (!rejected.is_array()) f.fail("rejected", "a list of refused samples", rejected);
-    for (std::size_t i = 0; i < rejected.size(); ++i) {
-      const Fields e = f.object("rejected", i);
-      s.rejected.push_back({e.endpoint("receiver"), e.text("sender"), e.text("reason"), e.unsigned_integer("count")});
-    }
-  }
+  for (const Field<RunSummary>& field : summary_fields()) field.read(f, s);
   return s;
 }
 
