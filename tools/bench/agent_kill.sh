@@ -6,10 +6,7 @@
 # until the robot is lost (the world before its watchdog). Runs inside a private network
 # namespace with only loopback when the machine allows.
 # Usage: tools/bench/agent_kill.sh [RUNS=6] [TIME_SCALE=2] [DOMAIN=156] [erc-launch options...]
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../.." && pwd)
-bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 runs=${1:-6}
 scale=${2:-2}
 domain=${3:-156}
@@ -23,7 +20,7 @@ trap 'rm -rf "$work"' EXIT
 contact=0
 for i in $(seq 0 $((runs - 1))); do
   robot=$((i % 5))
-  at=$(python3 -c "print(1.5 + 1.1 * ($i % 6))")
+  at=$("$py" -c "print(1.5 + 1.1 * ($i % 6))")
   rm -f "$work/summary.json"
   "$build/bin/erc-launch" "$top/deploy/scenarios/safe-pentagon.yaml" --clock realtime --time-scale "$scale" \
     --domain "$domain" --summary "$work/summary.json" --quiet "$@" > "$work/out" 2>&1 &
@@ -33,7 +30,7 @@ for i in $(seq 0 $((runs - 1))); do
   sleep "$at"
   victim=$(pgrep -f "$pattern") && kill -9 "$victim"
   wait $launcher || true
-  line=$(python3 - "$work/summary.json" "$i" "$robot" "$at" <<'PYEOF'
+  line=$("$py" - "$work/summary.json" "$i" "$robot" "$at" <<'PYEOF'
 import json, sys
 s = json.load(open(sys.argv[1]))
 loss = s["losses"][0]["t_s"] if s["losses"] else None

@@ -8,10 +8,7 @@
 # Usage: tools/bench/discovery_capture.sh [--robots 50] [--discovery simple|server|single-server]
 #          [--clock lockstep|realtime] [--after 5] [--window 3] [--domain 92] [--set KEY=VALUE ...]
 #          (build first; --set goes to erc-launch)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../.." && pwd)
-bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 robots=50 discovery=simple clock=lockstep after=5 window=3 domain=92 sets=()
 while [ $# -gt 0 ]; do
   case $1 in
@@ -49,10 +46,10 @@ base=$((7400 + 250 * domain))
 # Only the headers are kept (-s 200): the counts need the submessage headers of each datagram.
 timeout "$window" tcpdump -i lo -s 200 -w "$work/start.pcap" "udp portrange $base-$((base + 249))" 2> "$work/tcpdump.err" || true
 echo "open-$robots, $discovery discovery, $clock: ${window} s captured from ${after} s after the launch"
-/usr/bin/python3 "$top/tools/bench/discovery_capture.py" "$work/start.pcap" "$domain"
+"$py" "$top/tools/bench/discovery_capture.py" "$work/start.pcap" "$domain"
 wait "$launch" || true
 launch=""
-/usr/bin/python3 - "$work/s.json" << 'PYEOF'
+"$py" - "$work/s.json" << 'PYEOF'
 import json, sys
 try:
     s = json.load(open(sys.argv[1]))

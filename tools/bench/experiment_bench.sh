@@ -2,10 +2,7 @@
 # Benchmark (not a test): erc-experiment's trials per minute, multi-process (every trial a real
 # 1 world + 5 agents run over DDS) against in-process, on the same plan. Usage:
 #   tools/bench/experiment_bench.sh [TRIALS_MULTIPROCESS] [TRIALS_INPROCESS]    (build first)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../.." && pwd)
-bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 mp=${1:-20} ip=${2:-500}
 work=$(mktemp -d /tmp/erc-bench-XXXXXX)
 trap 'rm -rf "$work"' EXIT

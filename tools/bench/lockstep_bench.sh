@@ -4,16 +4,12 @@
 # Times what the user waits for, launch to exit, beside the world's own run time (start-up,
 # then the steps). Usage:
 #   tools/bench/lockstep_bench.sh [SCENARIO] [REPEATS]     (build first: deploy/build.sh)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../.." && pwd)
-bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 scenario=${1:-$top/deploy/scenarios/published-pentagon.yaml}
 repeats=${2:-5}
 domain=${ERC_DOMAIN:-90}
 work=$(mktemp -d /tmp/erc-bench-XXXXXX)
 trap 'rm -rf "$work"' EXIT
-py=/usr/bin/python3
 
 run() {  # mode index: writes the summary and the launch-to-exit seconds
   local s=$work/$1-$2.json start end

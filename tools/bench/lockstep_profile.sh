@@ -7,10 +7,7 @@
 # Usage: tools/bench/lockstep_profile.sh [SCENARIO] [--chain]   (build first; default:
 #        safe-pentagon, the simultaneous update; with the sequential one the phases overlap, and
 #        --chain splits a step into the links of its chain through the robots instead)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../.." && pwd)
-bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 scenario=$top/deploy/scenarios/safe-pentagon.yaml chain=()
 for arg in "$@"; do
   case $arg in
@@ -36,9 +33,9 @@ sleep 0.5
 sleep 0.3
 kill -INT "$capture"
 wait "$capture" || true
-/usr/bin/python3 - "$work/s.json" "$(basename "$scenario")" << 'PYEOF'
+"$py" - "$work/s.json" "$(basename "$scenario")" << 'PYEOF'
 import json, sys
 s = json.load(open(sys.argv[1]))
 print(f"{sys.argv[2]}: {s['steps']} steps, {s['wall_time_s']:.3f} s in the world ({s['wall_time_s'] / s['steps'] * 1e3:.2f} ms a step)")
 PYEOF
-/usr/bin/python3 "$top/tools/bench/lockstep_profile.py" "$work/run.pcap" "$domain" ${chain[@]+"${chain[@]}"}
+"$py" "$top/tools/bench/lockstep_profile.py" "$work/run.pcap" "$domain" ${chain[@]+"${chain[@]}"}

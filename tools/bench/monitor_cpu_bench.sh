@@ -2,10 +2,7 @@
 # Benchmark (not a test): erc-monitor's CPU while N simulated robots publish at R Hz, for the
 # dashboard (in a tmux terminal of 120x40) and for --json. Usage:
 #   tools/bench/monitor_cpu_bench.sh [ROBOTS] [RATE_HZ] [SECONDS]      (build first)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../.." && pwd)
-bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 robots=${1:-20} rate=${2:-20} secs=${3:-20}
 domain=${ERC_DOMAIN:-91}
 work=$(mktemp -d /tmp/erc-bench-XXXXXX)
@@ -20,7 +17,7 @@ measure() {  # label pid
   a=$(cpu_ticks "$2")
   sleep "$secs"
   b=$(cpu_ticks "$2")
-  /usr/bin/python3 -c "import sys; print('%-22s %6.2f %% of one core over %s s' % (sys.argv[1], 100.0 * (int(sys.argv[3]) - int(sys.argv[2])) / int(sys.argv[4]) / float(sys.argv[5]), sys.argv[5]))" \
+  "$py" -c "import sys; print('%-22s %6.2f %% of one core over %s s' % (sys.argv[1], 100.0 * (int(sys.argv[3]) - int(sys.argv[2])) / int(sys.argv[4]) / float(sys.argv[5]), sys.argv[5]))" \
     "$1" "$a" "$b" "$ticks" "$secs"
 }
 

@@ -12,10 +12,7 @@
 # Usage: tools/bench/scale_bench.sh [--counts "10 25 50 100"] [--discovery simple|server|single-server]
 #          [--steps 200] [--seconds 20] [--domain 170] [--startup-timeout 60] [--set KEY=VALUE ...]
 #          (build first; --set goes to every run, e.g. --set sensing.comm_range_m=3)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../.." && pwd)
-bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 counts="10 25 50 100" discovery=simple steps=200 seconds=20 domain=170 startup=60 sets=()
 while [ $# -gt 0 ]; do
   case $1 in
@@ -41,7 +38,6 @@ if [ -z "${ERC_ISOLATED:-}" ] && unshare -n true 2> /dev/null; then
 fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-py=/usr/bin/python3
 cores=$(nproc)
 
 # pss_sampler FILE: every second, the PSS (kB) of each agent of this domain, one line per sample.

@@ -4,16 +4,12 @@
 # REPEATS times each, and prints the medians of launch to exit, the start-up (discovery and, when
 # secure, authentication) and the run after it, and steps per second. Usage:
 #   tools/bench/secure_bench.sh [SCENARIO] [REPEATS]     (build first: deploy/build.sh)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../.." && pwd)
-bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 scenario=${1:-$top/deploy/scenarios/published-pentagon.yaml}
 repeats=${2:-5}
 domain=${ERC_DOMAIN:-91}
 work=$(mktemp -d /tmp/erc-bench-XXXXXX)
 trap 'rm -rf "$work"' EXIT
-py=/usr/bin/python3
 ERC_SIM=$build/bin/erc-sim "$top/deploy/security/make-certs.sh" "$scenario" "$work/certs" > /dev/null
 
 run() {  # mode index

@@ -12,10 +12,7 @@
 #        (build first; realtime runs at time scale 4 unless --time-scale says otherwise)
 # e.g. tools/bench/startup_stress.sh 20 deploy/scenarios/open-100.yaml --clock lockstep \
 #        --discovery server --startup-timeout 60 --set sensing.comm_range_m=3
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../.." && pwd)
-bash "$top/deploy/install-deps.sh" build bench >&2  # what the benchmarks need
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 all_args=("$@")
 positional=() clock=realtime discovery=simple startup_timeout="" time_scale=4 profiles="" sets=()
 while [ $# -gt 0 ]; do
@@ -60,7 +57,7 @@ for i in $(seq 1 "$runs"); do
   "$build/bin/erc-launch" "$scenario" "${args[@]}" ${sets[@]+"${sets[@]}"} \
     --summary "$work/summary.json" --quiet > "$work/out" 2>&1 || true
   drops=$(($(rcvbuf_drops) - drops_before))
-  verdict=$(python3 - "$work/summary.json" <<'PYEOF'
+  verdict=$("$py" - "$work/summary.json" <<'PYEOF'
 import json, sys
 try:
     s = json.load(open(sys.argv[1]))
@@ -88,7 +85,7 @@ PYEOF
   printf '\r%d/%d runs, %d failed' "$i" "$runs" "$failed" >&2
 done
 echo >&2
-times=$(python3 - "$work/times" <<'PYEOF'
+times=$("$py" - "$work/times" <<'PYEOF'
 import statistics, sys
 rows = [line.split() for line in open(sys.argv[1]) if line.strip()]
 if not rows:

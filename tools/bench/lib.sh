@@ -1,0 +1,8 @@
+# Shared by the benchmarks; source it first: source "$(dirname "$0")/lib.sh". Where the project
+# (top) and its build (build, or $ERC_BUILD_DIR) are, python3 (py), and what the benchmarks need,
+# installed when missing (deploy/install-deps.sh build bench).
+set -euo pipefail
+top=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+bash "$top/deploy/install-deps.sh" build bench >&2
+build=${ERC_BUILD_DIR:-$top/build}
+py=/usr/bin/python3
