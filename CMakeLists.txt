@@ -31,6 +31,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(zstd REQUIRED)
 
 # The build tree is laid out as an installed prefix: every program in bin/, the data they read
 # (DDS profiles, presets, scenarios, systemd units) in share/erc/, here links to deploy/. A

@@ -24,6 +24,8 @@ target_link_libraries(erc_core PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog
 add_subdirectory(os)
 # erc::cli: what every program's command line has in common.
 add_subdirectory(cli)
+# erc::mcap: MCAP recordings.
+add_subdirectory(mcap)
 # erc::security: a secure swarm's files and certificates.
 add_subdirectory(security)
 # erc::dds: the DDS edge.

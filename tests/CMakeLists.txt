@@ -8,7 +8,8 @@ add_executable(unit_tests ${UNIT_TEST_SOURCES})
 # A test program, not one of the programs in bin/.
 set_target_properties(unit_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(unit_tests PRIVATE erc::sim erc::rogue_core erc::mapgen_core erc::monitor_core erc::experiment_core
-                      erc::launch_core erc::fault_core erc::security erc::dds erc::os erc::cli GTest::gtest_main)
+                      erc::launch_core erc::fault_core erc::security erc::dds erc::os erc::cli erc::mcap zstd::libzstd_shared
+                      GTest::gtest_main)
 # The tests read the shipped scenarios, presets and docs from the source tree.
 target_compile_definitions(unit_tests PRIVATE ERC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            ERC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
