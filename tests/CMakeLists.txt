@@ -55,7 +55,9 @@ erc_integration_test(experiment)
 erc_integration_test(plots)
 # Installs into a temporary prefix and builds the example controller against it.
 erc_integration_test(package)
-erc_integration_test(readme_flags)
+erc_integration_test(docs_flags)
+# Every relative link and anchor of the README, the changelog and the manual resolves.
+erc_integration_test(doc_links)
 erc_integration_test(failed_start)
 erc_integration_test(late_agent)
 erc_integration_test(launch_children)

@@ -1110,16 +1110,17 @@ TEST(ScenarioDescription, DifferencesNameKeyAndBothValues) {
                                       "[{id: 0, start: [0, 0, 0]}, {id: 1, start: [3, 1, 0]}]"}));
 }
 
-TEST(ScenarioDescription, ReadmeKeyTableIsTheGeneratedOne) {
-  std::ifstream in(std::string(ERC_SOURCE_DIR) + "/README.md");
-  ASSERT_TRUE(in) << "README.md not found";
-  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+// The manual's table of every key (docs/scenarios.md, between its keys markers) is the generated one.
+TEST(ScenarioDescription, DocsKeyTableIsTheGeneratedOne) {
+  std::ifstream in(std::string(ERC_SOURCE_DIR) + "/docs/scenarios.md");
+  ASSERT_TRUE(in) << "docs/scenarios.md not found";
+  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string open = "<!-- keys -->\n", close = "<!-- /keys -->";
-  const std::size_t begin = readme.find(open);
+  const std::size_t begin = page.find(open);
   ASSERT_NE(begin, std::string::npos);
-  const std::size_t end = readme.find(close, begin);
+  const std::size_t end = page.find(close, begin);
   ASSERT_NE(end, std::string::npos);
-  EXPECT_EQ(readme.substr(begin + open.size(), end - begin - open.size()), scenario_keys_markdown())
+  EXPECT_EQ(page.substr(begin + open.size(), end - begin - open.size()), scenario_keys_markdown())
       << "regenerate it: erc-sim --describe-keys";
 }
 

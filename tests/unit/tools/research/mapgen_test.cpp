@@ -113,8 +113,9 @@ TEST(MapgenGenerate, MapsAreValidScenariosWithinTheRanges) {
 
 
 // The map suite (tools/research/results/map_suite.sh: seeds 1-40 of every family) is fixed: its results in
-// the README hold for these maps only. A change to the generator that moves any of them fails
-// here; then re-run the suite, update docs/results/map-suite.md and the README, and this digest.
+// docs/results.md hold for these maps only. A change to the generator that moves any of them fails
+// here; then re-run the suite (tools/research/results/make_results.sh writes docs/results/map-suite.md
+// and the table of docs/results.md), check the text around it, and update this digest.
 std::string map_text(const Map& m) {
   std::string s;
   const auto num = [&](double v) {
