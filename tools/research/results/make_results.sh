@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Regenerates the README's results: tables and figures in tools/research/results/ (and the tables in the
-# README between its <!-- results:NAME --> markers), runs in runs/results/.
+# Regenerates the documented results: tables in docs/results/ (and copied into the manual's pages,
+# docs/results.md and docs/faults.md, between their <!-- results:NAME --> markers), figures in
+# docs/results/figures/, runs in runs/results/.
 # In-process trials for the large sweeps (the in-process runner equals the distributed lockstep
 # run bit for bit; the experiment test checks it), real multi-process runs for the safe rows.
 # About 12 minutes on 2 cores. Usage: tools/research/results/make_results.sh   (build first)
@@ -41,15 +42,17 @@ echo "10/10 figures"
 "$build/bin/erc-sim" "$scen/paper-pentagon.yaml" --record "$out/paper-pentagon-run" --quiet || true
 "$top/tools/research/plot/erc_plot.py" "$out/erc-jitter" "$out/baselines-jitter" "$out/safe-pentagon-run" "$out/paper-pentagon-run" --out "$res/figures" > /dev/null
 "$top/tools/research/plot/erc_plot.py" "$out/fault-sweep" --only sweep --out "$res/figures/fault-sweep" > /dev/null
-# Each <!-- results:NAME --> ... <!-- /results --> block of the README gets docs/results/NAME.md.
-python3 - "$top/README.md" "$res" <<'PYEOF'
+# Each <!-- results:NAME --> ... <!-- /results --> block of a page of the manual gets docs/results/NAME.md.
+python3 - "$top/docs" "$res" <<'PYEOF'
 import pathlib, re, sys
-readme, res = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+docs, res = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
 def table(m):
     name = m.group(1)
     return "<!-- results:%s -->\n%s<!-- /results -->" % (name, (res / (name + ".md")).read_text())
-text, n = re.subn(r"<!-- results:([\w-]+) -->\n.*?<!-- /results -->", table, readme.read_text(), flags=re.S)
-readme.write_text(text)
-print("README: %d tables" % n)
+for page in sorted(docs.glob("*.md")):
+    text, n = re.subn(r"<!-- results:([\w-]+) -->\n.*?<!-- /results -->", table, page.read_text(), flags=re.S)
+    if n:
+        page.write_text(text)
+        print("docs/%s: %d tables" % (page.name, n))
 PYEOF
 ls "$res"/*.md "$res"/figures/*/*.png

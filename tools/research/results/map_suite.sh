@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The narrow-space map suite (README, Liveness): 40 maps of each erc-mapgen family from seed 1
+# The narrow-space map suite (docs/results.md, Liveness in narrow spaces): 40 maps of each erc-mapgen family from seed 1
 # (200 maps, 3-12 robots, the paper's scenario as the base), each run in-process once per preset:
 # the safe preset and its liveness ablations. Writes docs/results/map-suite.md (tables by
 # preset, family and robot count) and prints it. The maps are drawn again each time; the same
