@@ -57,7 +57,9 @@ erc_integration_test(package)
 # The installed programs run on the installed data with the source and build trees hidden (root).
 erc_integration_test(installed)
 set_tests_properties(integration.installed PROPERTIES SKIP_RETURN_CODE 77)
-erc_integration_test(readme_flags)
+erc_integration_test(docs_flags)
+# Every relative link and anchor of the README, the changelog and the manual resolves.
+erc_integration_test(doc_links)
 erc_integration_test(failed_start)
 erc_integration_test(late_agent)
 erc_integration_test(launch_children)
