@@ -5,20 +5,16 @@
 # and prints the share of robot-robot datagrams dropped. About 15 minutes.
 # Usage: tools/research/results/fault_realtime.sh [RUNS_DIR]   (build first; with ERC_BIN_DIR set, the
 # programs are taken from there, e.g. a copy that a rebuild meanwhile does not change)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../../.." && pwd)
-bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
-build=${ERC_BUILD_DIR:-$top/build}
-experiment=$build/bin/erc-experiment
-[ -n "${ERC_BIN_DIR:-}" ] && experiment=$ERC_BIN_DIR/erc-experiment
+source "$(dirname "$0")/lib.sh"
+experiment=$bin/erc-experiment
 out=${1:-$top/runs/results}
 robots='[0, 1, 2, 3, 4]'
 "$experiment" --scenario "$top/deploy/scenarios/paper-pentagon.yaml" "$top/deploy/scenarios/paper-vshape.yaml" \
   --controller erc --preset safe --trials 10 --jitter 0.3 --jobs 1 --set run.clock=realtime \
   --set "faults.network[0].from=$robots" --set "faults.network[0].to=$robots" --set 'faults.network[0].loss=0.2' \
   --set 'faults.network[0].delay_ms=100' --set 'faults.network[0].jitter_ms=20' \
-  --out "$out/fault-realtime" --quiet > "$top/docs/results/fault-realtime.md"
-/usr/bin/python3 - "$out/fault-realtime/trials" <<'PY'
+  --out "$out/fault-realtime" --quiet > "$res/fault-realtime.md"
+"$py" - "$out/fault-realtime/trials" <<'PY'
 import glob, json, os, sys
 sent = dropped = 0
 for path in glob.glob(os.path.join(sys.argv[1], "*", "summary.json")):

@@ -11,13 +11,9 @@
 #   fault-isolated.md    robot 2 cut off from every peer for 10 s, with each safety addition
 #                        removed alone and with both (fault-isolated-neither.md)
 # About 2 minutes on 2 cores. Usage: tools/research/results/fault_sweep.sh [RUNS_DIR]   (build first)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../../.." && pwd)
-bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 out=${1:-$top/runs/results}
-res=$top/docs/results
-exp=$build/bin/erc-experiment
+exp=$bin/erc-experiment
 shapes=("$top/deploy/scenarios/paper-pentagon.yaml" "$top/deploy/scenarios/paper-vshape.yaml")
 mkdir -p "$out"
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe --trials 100 --jitter 0.3 --inprocess \

@@ -5,13 +5,9 @@
 # In-process trials for the large sweeps (the in-process runner equals the distributed lockstep
 # run bit for bit; the experiment test checks it), real multi-process runs for the safe rows.
 # About 12 minutes on 2 cores. Usage: tools/research/results/make_results.sh   (build first)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../../.." && pwd)
-bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
-build=${ERC_BUILD_DIR:-$top/build}
+source "$(dirname "$0")/lib.sh"
 out=$top/runs/results
-res=$top/docs/results
-exp=$build/bin/erc-experiment
+exp=$bin/erc-experiment
 scen=$top/deploy/scenarios
 shapes=("$scen/paper-pentagon.yaml" "$scen/paper-vshape.yaml")
 mkdir -p "$out" "$res"
@@ -39,8 +35,8 @@ echo "9/10 the narrow-space map suite, seed 1 and seed 1001 (map_suite.sh), in-p
 "$top/tools/research/results/map_suite.sh" --out "$out/map-suite" > /dev/null
 "$top/tools/research/results/map_suite.sh" --seed 1001 --out "$out/map-suite-1001" --table "$res/map-suite-seed1001.md" safe safe-no-liveness > /dev/null
 echo "10/10 figures"
-"$build/bin/erc-sim" "$scen/safe-pentagon.yaml" --record "$out/safe-pentagon-run" --quiet
-"$build/bin/erc-sim" "$scen/paper-pentagon.yaml" --record "$out/paper-pentagon-run" --quiet || true
+"$bin/erc-sim" "$scen/safe-pentagon.yaml" --record "$out/safe-pentagon-run" --quiet
+"$bin/erc-sim" "$scen/paper-pentagon.yaml" --record "$out/paper-pentagon-run" --quiet || true
 "$top/tools/research/plot/erc_plot.py" "$out/erc-jitter" "$out/baselines-jitter" "$out/safe-pentagon-run" "$out/paper-pentagon-run" --out "$res/figures" > /dev/null
 "$top/tools/research/plot/erc_plot.py" "$out/fault-sweep" --only sweep --out "$res/figures/fault-sweep" > /dev/null
 # Each <!-- results:NAME --> ... <!-- /results --> block of a page of the manual gets docs/results/NAME.md.

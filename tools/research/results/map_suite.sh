@@ -8,11 +8,8 @@
 # delay on every link. About 3 minutes on 2 cores.
 # Usage: tools/research/results/map_suite.sh [--count N] [--seed S] [--out DIR] [--table FILE] [PRESET ...]
 #   (build first; default presets: safe safe-no-fit-trigger safe-no-stall-escape safe-no-liveness)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../../.." && pwd)
-bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
-build=${ERC_BUILD_DIR:-$top/build}
-count=40 seed=1 out=$top/runs/results/map-suite table=$top/docs/results/map-suite.md
+source "$(dirname "$0")/lib.sh"
+count=40 seed=1 out=$top/runs/results/map-suite table=$res/map-suite.md
 presets=()
 while [ $# -gt 0 ]; do
   case $1 in
@@ -28,16 +25,16 @@ done
 [ ${#presets[@]} -gt 0 ] || presets=(safe safe-no-fit-trigger safe-no-stall-escape safe-no-liveness)
 rm -rf "$out"
 mkdir -p "$out"
-"$build/bin/erc-mapgen" --out "$out/maps" --base "$top/deploy/scenarios/paper-pentagon.yaml" --count "$count" --seed "$seed"
-"$build/bin/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${presets[@]}" --trials 1 --inprocess \
+"$bin/erc-mapgen" --out "$out/maps" --base "$top/deploy/scenarios/paper-pentagon.yaml" --count "$count" --seed "$seed"
+"$bin/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${presets[@]}" --trials 1 --inprocess \
   --jobs "$(nproc)" --out "$out/runs" --quiet > /dev/null
 # The first and last presets again with every link losing 20 % and 100 +- 20 ms late.
 faults=(--set 'faults.network[0].loss=0.2' 'faults.network[0].delay_ms=100' 'faults.network[0].jitter_ms=20')
 ends=("${presets[0]}")
 [ ${#presets[@]} -gt 1 ] && ends+=("${presets[-1]}")
-"$build/bin/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${ends[@]}" --trials 1 \
+"$bin/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${ends[@]}" --trials 1 \
   --inprocess "${faults[@]}" --jobs "$(nproc)" --out "$out/runs-faults" --quiet > /dev/null
-/usr/bin/python3 - "$out" "$count" "$seed" "${presets[@]}" > "$table" <<'PYEOF'
+"$py" - "$out" "$count" "$seed" "${presets[@]}" > "$table" <<'PYEOF'
 import csv, json, statistics, sys
 out, count, seed, presets = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
 maps = {m["file"][:-5]: m for m in csv.DictReader(open(out + "/maps/maps.csv"))}
@@ -89,12 +86,12 @@ PYEOF
 # Pictures of a few maps (the default suite only): each with the safe preset, two of them also
 # with the first preset's ablation of both additions, as they stalled.
 if [ "$count" = 40 ] && [ "$seed" = 1 ] && [ -z "${MAP_SUITE_NO_FIGURES:-}" ]; then
-  figures=$top/docs/results/figures/map-suite
+  figures=$res/figures/map-suite
   rm -rf "$figures" && mkdir -p "$figures"
   picture() {  # MAP PRESET
     local trial=$out/runs/trials/$1__erc__$2__000
     [ -d "$trial" ] || return 0
-    "$build/bin/erc-sim" "$trial/scenario.yaml" --record "$out/pictures/$1-$2" --quiet || true
+    "$bin/erc-sim" "$trial/scenario.yaml" --record "$out/pictures/$1-$2" --quiet || true
     "$top/tools/research/plot/erc_plot.py" "$out/pictures/$1-$2" --only paths --dpi 70 --out "$out/pictures/$1-$2" > /dev/null
     cp "$out/pictures/$1-$2/paths.png" "$figures/$1-$2.png"
   }

@@ -7,15 +7,9 @@
 # docs/results/partition-realtime.md. About 15 minutes.
 # Usage: tools/research/results/partition_realtime.sh [RUNS_DIR]   (build first; ERC_BIN_DIR as in
 # process_realtime.sh)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../../.." && pwd)
-bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
-build=${ERC_BUILD_DIR:-$top/build}
-bin=${ERC_BIN_DIR:-}
-experiment=${bin:+$bin/erc-experiment}
-experiment=${experiment:-$build/bin/erc-experiment}
-launch=${bin:+$bin/erc-launch}
-launch=${launch:-$build/bin/erc-launch}
+source "$(dirname "$0")/lib.sh"
+experiment=$bin/erc-experiment
+launch=$bin/erc-launch
 out=${1:-$top/runs/results}/partition-realtime
 rm -rf "$out"
 "$experiment" --scenario "$top/deploy/scenarios/paper-pentagon.yaml" "$top/deploy/scenarios/paper-vshape.yaml" \
@@ -29,7 +23,7 @@ for trial in "$out"/plan/trials/*/; do
     > "$out/runs/$name/log" 2>&1 || true
   echo "$name: $(grep -o 'outcome *[a-z_]*' "$out/runs/$name/log" | head -1)" >&2
 done
-/usr/bin/python3 - "$out/runs" > "$top/docs/results/partition-realtime.md" <<'PY'
+"$py" - "$out/runs" > "$res/partition-realtime.md" <<'PY'
 import json, os, re, sys
 runs = sys.argv[1]
 groups = {0: 0, 1: 0, 2: 1, 3: 1, 4: 1}
@@ -57,4 +51,4 @@ for name in names:
     print(f"| {name} | {s['outcome']} | {s['min_robot_distance_m']:.3f} | {last} |")
 print(f"\n{ok} of {len(names)} runs succeeded without contact; the slowest cut link was heard again {worst:.2f} s after the heal.")
 PY
-cat "$top/docs/results/partition-realtime.md"
+cat "$res/partition-realtime.md"

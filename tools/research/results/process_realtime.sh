@@ -7,14 +7,10 @@
 # (pause: the run is judged the same way). Writes docs/results/process-realtime.md. About 30 minutes.
 # Usage: tools/research/results/process_realtime.sh [RUNS_DIR]   (build first; with ERC_BIN_DIR set, the
 # programs are taken from there, e.g. a copy that a rebuild meanwhile does not change)
-set -euo pipefail
-top=$(cd "$(dirname "$0")/../../.." && pwd)
-bash "$top/deploy/install-deps.sh" build plot >&2  # python3 with matplotlib, for the tables and figures
-build=${ERC_BUILD_DIR:-$top/build}
-experiment=$build/bin/erc-experiment
-[ -n "${ERC_BIN_DIR:-}" ] && experiment=$ERC_BIN_DIR/erc-experiment
+source "$(dirname "$0")/lib.sh"
+experiment=$bin/erc-experiment
 out=${1:-$top/runs/results}
-md=$top/docs/results/process-realtime.md
+md=$res/process-realtime.md
 shm_before=$(ls /dev/shm | sort)
 : > "$md"
 for action in restart pause; do
@@ -27,7 +23,7 @@ for action in restart pause; do
     --set 'faults.processes[0].robot=2' --set "faults.processes[0].action=$action" \
     --set 'faults.processes[0].at_s=12' --set "faults.processes[0].for_s=$for_s" \
     --domain-base 92 --out "$out/process-realtime-$action" --quiet >> "$md"
-  /usr/bin/python3 - "$out/process-realtime-$action/trials" "$action" >> "$md" <<'PY'
+  "$py" - "$out/process-realtime-$action/trials" "$action" >> "$md" <<'PY'
 import glob, json, os, sys
 runs = sorted(glob.glob(os.path.join(sys.argv[1], "*", "summary.json")))
 rejoined = sum(any("robot 2 has a new agent" in e["what"] for e in json.load(open(p)).get("faults", [])) for p in runs)
