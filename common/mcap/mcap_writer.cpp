@@ -39,8 +39,16 @@ void text(std::string& b, std::string_view s) {
   u32(b, static_cast<std::uint32_t>(s.size()));
   b.append(s);
 }
-// A map or an array: its entries, after their byte length.
-void sized(std::string& b, const std::string& entries) { text(b, entries); }
+// A Map<K, V>, or an Array of pairs: its entries, after their byte length.
+template <class Pairs, class Key, class Value>
+void pairs(std::string& b, const Pairs& entries, Key key, Value value) {
+  std::string body;
+  for (const auto& [k, v] : entries) {
+    key(body, k);
+    value(body, v);
+  }
+  text(b, body);
+}
 
 std::string record(Op op, const std::string& content) {
   std::string r;
@@ -60,16 +68,12 @@ std::string schema_record(std::uint16_t id, const Schema& s) {
 }
 
 std::string channel_record(std::uint16_t id, const Channel& ch) {
-  std::string c, metadata;
+  std::string c;
   u16(c, id);
   u16(c, ch.schema_id);
   text(c, ch.topic);
   text(c, ch.message_encoding);
-  for (const auto& [key, value] : ch.metadata) {
-    text(metadata, key);
-    text(metadata, value);
-  }
-  sized(c, metadata);
+  pairs(c, ch.metadata, text, text);
   return record(kChannel, c);
 }
 
@@ -189,13 +193,9 @@ void Writer::flush_chunk() {
   // One message index per channel of the chunk, by channel id.
   const std::uint64_t indexes_start = offset_;
   for (const auto& [channel, entries] : chunk_index_) {
-    std::string index, pairs;
+    std::string index;
     u16(index, channel);
-    for (const auto& [time, at] : entries) {
-      u64(pairs, time);
-      u64(pairs, at);
-    }
-    sized(index, pairs);
+    pairs(index, entries, u64, u64);
     e.message_index_offsets[channel] = offset_;
     put(record(kMessageIndex, index));
   }
@@ -226,7 +226,7 @@ void Writer::close() {
   };
   group(kSchema, schema_records_);
   group(kChannel, channel_records_);
-  std::string stats, counts;
+  std::string stats;
   u64(stats, message_count_);
   u16(stats, static_cast<std::uint16_t>(schema_records_.size()));
   u32(stats, static_cast<std::uint32_t>(channel_records_.size()));
@@ -235,24 +235,16 @@ void Writer::close() {
   u32(stats, static_cast<std::uint32_t>(chunks_.size()));
   u64(stats, message_count_ > 0 ? start_time_ : 0);
   u64(stats, message_count_ > 0 ? end_time_ : 0);
-  for (const auto& [channel, n] : channel_counts_) {
-    u16(counts, channel);
-    u64(counts, n);
-  }
-  sized(stats, counts);
+  pairs(stats, channel_counts_, u16, u64);
   group(kStatistics, {record(kStatistics, stats)});
   std::vector<std::string> indexes;
   for (const ChunkIndexEntry& e : chunks_) {
-    std::string c, offsets;
+    std::string c;
     u64(c, e.start_time);
     u64(c, e.end_time);
     u64(c, e.offset);
     u64(c, e.length);
-    for (const auto& [channel, at] : e.message_index_offsets) {
-      u16(offsets, channel);
-      u64(offsets, at);
-    }
-    sized(c, offsets);
+    pairs(c, e.message_index_offsets, u16, u64);
     u64(c, e.message_index_length);
     text(c, options_.compression == Compression::kZstd ? "zstd" : "");
     u64(c, e.compressed_size);

@@ -15,8 +15,7 @@ if [ -z "${ERC_ISOLATED:-}" ] && unshare -n true 2> /dev/null; then
   export ERC_ISOLATED=1
   exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" "$runs" "$scale" "$domain" "$@"
 fi
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work_dir
 contact=0
 for i in $(seq 0 $((runs - 1))); do
   robot=$((i % 5))

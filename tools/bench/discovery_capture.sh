@@ -34,8 +34,7 @@ if [ -z "${ERC_CAPTURE_ISOLATED:-}" ]; then
   exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" --robots "$robots" --discovery "$discovery" \
     --clock "$clock" --after "$after" --window "$window" --domain "$domain" ${sets[@]+"${sets[@]}"}
 fi
-work=$(mktemp -d /tmp/erc-capture-XXXXXX)
-trap 'kill "${launch:-}" 2> /dev/null || true; wait 2> /dev/null || true; rm -rf "$work"' EXIT
+work_dir 'kill "${launch:-}" 2> /dev/null || true; wait 2> /dev/null || true'
 args=(--set time.limit_s=10)
 [ "$clock" = realtime ] && args=(--clock realtime --set time.step_s=0.1 --set time.limit_s=10)
 "$build/bin/erc-launch" "$scenario" --domain "$domain" --discovery "$discovery" --set run.startup_timeout_s=60 \

@@ -4,8 +4,7 @@
 #   tools/bench/experiment_bench.sh [TRIALS_MULTIPROCESS] [TRIALS_INPROCESS]    (build first)
 source "$(dirname "$0")/lib.sh"
 mp=${1:-20} ip=${2:-500}
-work=$(mktemp -d /tmp/erc-bench-XXXXXX)
-trap 'rm -rf "$work"' EXIT
+work_dir
 plan=(--scenario "$top/deploy/scenarios/published-vshape.yaml" --controller erc --preset published --jitter 0.3 --quiet)
 echo "plan: published-vshape, erc, start jitter 0.3 m, $(nproc) cores, --jobs $(nproc)"
 "$build/bin/erc-experiment" "${plan[@]}" --trials "$mp" --out "$work/mp" --domain-base "${ERC_DOMAIN:-150}" 2>&1 > /dev/null | grep "trials run"

@@ -6,3 +6,10 @@ top=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 bash "$top/deploy/install-deps.sh" build bench >&2
 build=${ERC_BUILD_DIR:-$top/build}
 py=/usr/bin/python3
+
+# work_dir [COMMAND]: a scratch folder, $work, removed at exit, after COMMAND (e.g. the end of a
+# capture) has run.
+work_dir() {
+  work=$(mktemp -d /tmp/erc-bench-XXXXXX)
+  trap "${1:+$1; }"'rm -rf "$work"' EXIT
+}

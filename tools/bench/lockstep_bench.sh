@@ -8,8 +8,7 @@ source "$(dirname "$0")/lib.sh"
 scenario=${1:-$top/deploy/scenarios/published-pentagon.yaml}
 repeats=${2:-5}
 domain=${ERC_DOMAIN:-90}
-work=$(mktemp -d /tmp/erc-bench-XXXXXX)
-trap 'rm -rf "$work"' EXIT
+work_dir
 
 run() {  # mode index: writes the summary and the launch-to-exit seconds
   local s=$work/$1-$2.json start end

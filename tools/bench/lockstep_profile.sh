@@ -23,8 +23,7 @@ if [ -z "${ERC_PROFILE_ISOLATED:-}" ]; then
   export ERC_PROFILE_ISOLATED=1
   exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" "$@"
 fi
-work=$(mktemp -d /tmp/erc-profile-XXXXXX)
-trap 'kill "${capture:-}" 2> /dev/null || true; rm -rf "$work"' EXIT
+work_dir 'kill "${capture:-}" 2> /dev/null || true'
 base=$((7400 + 250 * domain))
 tcpdump -i lo -w "$work/run.pcap" -U "udp portrange $base-$((base + 249))" 2> "$work/tcpdump.err" &
 capture=$!

@@ -5,9 +5,8 @@
 source "$(dirname "$0")/lib.sh"
 robots=${1:-20} rate=${2:-20} secs=${3:-20}
 domain=${ERC_DOMAIN:-91}
-work=$(mktemp -d /tmp/erc-bench-XXXXXX)
+work_dir 'tmux kill-server 2> /dev/null || true'
 export TMUX_TMPDIR=$work
-trap 'tmux kill-server 2> /dev/null || true; rm -rf "$work"' EXIT
 ticks=$(getconf CLK_TCK)
 cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
 

@@ -36,8 +36,7 @@ if [ -z "${ERC_ISOLATED:-}" ] && unshare -n true 2> /dev/null; then
   exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" --counts "$counts" --discovery "$discovery" \
     --steps "$steps" --seconds "$seconds" --domain "$domain" --startup-timeout "$startup" ${sets[@]+"${sets[@]}"}
 fi
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work_dir
 cores=$(nproc)
 
 # pss_sampler FILE: every second, the PSS (kB) of each agent of this domain, one line per sample.

@@ -8,8 +8,7 @@ source "$(dirname "$0")/lib.sh"
 scenario=${1:-$top/deploy/scenarios/published-pentagon.yaml}
 repeats=${2:-5}
 domain=${ERC_DOMAIN:-91}
-work=$(mktemp -d /tmp/erc-bench-XXXXXX)
-trap 'rm -rf "$work"' EXIT
+work_dir
 ERC_SIM=$build/bin/erc-sim "$top/deploy/security/make-certs.sh" "$scenario" "$work/certs" > /dev/null
 
 run() {  # mode index

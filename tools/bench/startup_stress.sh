@@ -39,8 +39,7 @@ if [ -z "${ERC_ISOLATED:-}" ] && unshare -n true 2> /dev/null; then
   export ERC_ISOLATED=1 ERC_STRESS_OWN_NETNS=1
   exec unshare -n bash -c 'ip link set lo up && exec bash "$0" "$@"' "$0" ${all_args[@]+"${all_args[@]}"}
 fi
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work_dir
 args=(--set time.limit_s=1 --domain "$domain" --discovery "$discovery")
 [ "$clock" = realtime ] && args+=(--clock realtime --time-scale "$time_scale")
 [ -n "$startup_timeout" ] && args+=(--set "run.startup_timeout_s=$startup_timeout")
