@@ -25,56 +25,60 @@ enum Op : std::uint8_t {
   kDataEnd = 0x0F,
 };
 
-// The specification's serialization: little-endian integers, strings and byte fields with a
-// length prefix, maps and arrays with their byte length first.
-void u8(std::string& b, std::uint8_t v) { b.push_back(static_cast<char>(v)); }
-template <class T>
-void le(std::string& b, T v) {
-  for (std::size_t i = 0; i < sizeof(T); ++i) b.push_back(static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF));
-}
-void u16(std::string& b, std::uint16_t v) { le(b, v); }
-void u32(std::string& b, std::uint32_t v) { le(b, v); }
-void u64(std::string& b, std::uint64_t v) { le(b, v); }
-void text(std::string& b, std::string_view s) {
-  u32(b, static_cast<std::uint32_t>(s.size()));
-  b.append(s);
-}
-// A Map<K, V>, or an Array of pairs: its entries, after their byte length.
-template <class Pairs, class Key, class Value>
-void pairs(std::string& b, const Pairs& entries, Key key, Value value) {
-  std::string body;
-  for (const auto& [k, v] : entries) {
-    key(body, k);
-    value(body, v);
+// The specification's serialization, as a builder: little-endian integers, strings and byte
+// fields after their length, maps and arrays of pairs after their byte length.
+class Bytes {
+ public:
+  Bytes& u8(std::uint8_t v) {
+    bytes_.push_back(static_cast<char>(v));
+    return *this;
   }
-  text(b, body);
-}
+  Bytes& u16(std::uint16_t v) { return le(v); }
+  Bytes& u32(std::uint32_t v) { return le(v); }
+  Bytes& u64(std::uint64_t v) { return le(v); }
+  Bytes& text(std::string_view s) {
+    u32(static_cast<std::uint32_t>(s.size()));
+    return raw(s);
+  }
+  Bytes& raw(std::string_view s) {
+    bytes_.append(s);
+    return *this;
+  }
+  // A Map<K, V>, or an Array of pairs, each half written by `key` and `value` (e.g. &Bytes::u16).
+  template <class Pairs, class Key, class Value>
+  Bytes& pairs(const Pairs& entries, Key key, Value value) {
+    Bytes body;
+    for (const auto& [k, v] : entries) {
+      (body.*key)(k);
+      (body.*value)(v);
+    }
+    return text(body.bytes_);
+  }
+  // These bytes as the content of a record: its opcode and length first.
+  std::string record(Op op) const { return Bytes().u8(op).u64(bytes_.size()).raw(bytes_).bytes_; }
+  const std::string& str() const { return bytes_; }
 
-std::string record(Op op, const std::string& content) {
-  std::string r;
-  u8(r, op);
-  u64(r, content.size());
-  r += content;
-  return r;
-}
+ private:
+  template <class T>
+  Bytes& le(T v) {
+    for (std::size_t i = 0; i < sizeof(T); ++i) u8(static_cast<std::uint8_t>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF));
+    return *this;
+  }
+  std::string bytes_;
+};
 
 std::string schema_record(std::uint16_t id, const Schema& s) {
-  std::string c;
-  u16(c, id);
-  text(c, s.name);
-  text(c, s.encoding);
-  text(c, s.data);
-  return record(kSchema, c);
+  return Bytes().u16(id).text(s.name).text(s.encoding).text(s.data).record(kSchema);
 }
 
 std::string channel_record(std::uint16_t id, const Channel& ch) {
-  std::string c;
-  u16(c, id);
-  u16(c, ch.schema_id);
-  text(c, ch.topic);
-  text(c, ch.message_encoding);
-  pairs(c, ch.metadata, text, text);
-  return record(kChannel, c);
+  return Bytes()
+      .u16(id)
+      .u16(ch.schema_id)
+      .text(ch.topic)
+      .text(ch.message_encoding)
+      .pairs(ch.metadata, &Bytes::text, &Bytes::text)
+      .record(kChannel);
 }
 
 const std::array<std::uint32_t, 256>& crc_table() {
@@ -101,10 +105,7 @@ std::uint32_t crc32(std::string_view data, std::uint32_t crc) {
 
 Writer::Writer(std::ostream& out, WriterOptions options) : out_(out), options_(std::move(options)) {
   put(kMagic);
-  std::string c;
-  text(c, options_.profile);
-  text(c, options_.library);
-  put(record(kHeader, c));
+  put(Bytes().text(options_.profile).text(options_.library).record(kHeader));
 }
 
 Writer::~Writer() {
@@ -138,13 +139,7 @@ void Writer::write(const Message& m) {
     throw std::invalid_argument("mcap: no channel " + std::to_string(m.channel_id));
   }
   chunk_index_[m.channel_id].emplace_back(m.log_time_ns, chunk_.size());
-  std::string c;
-  u16(c, m.channel_id);
-  u32(c, m.sequence);
-  u64(c, m.log_time_ns);
-  u64(c, m.publish_time_ns);
-  c.append(m.data);
-  chunk_ += record(kMessage, c);
+  chunk_ += Bytes().u16(m.channel_id).u32(m.sequence).u64(m.log_time_ns).u64(m.publish_time_ns).raw(m.data).record(kMessage);
   chunk_start_ = chunk_has_messages_ ? std::min(chunk_start_, m.log_time_ns) : m.log_time_ns;
   chunk_end_ = chunk_has_messages_ ? std::max(chunk_end_, m.log_time_ns) : m.log_time_ns;
   start_time_ = message_count_ > 0 ? std::min(start_time_, m.log_time_ns) : m.log_time_ns;
@@ -178,26 +173,23 @@ void Writer::flush_chunk() {
   e.end_time = chunk_has_messages_ ? chunk_end_ : 0;
   e.compressed_size = records.size();
   e.uncompressed_size = chunk_.size();
-  std::string c;
-  u64(c, e.start_time);
-  u64(c, e.end_time);
-  u64(c, chunk_.size());
-  u32(c, crc32(chunk_));
-  text(c, zstd ? "zstd" : "");
-  u64(c, records.size());
-  c += records;
   e.offset = offset_;
-  const std::string chunk = record(kChunk, c);
+  const std::string chunk = Bytes()
+                                .u64(e.start_time)
+                                .u64(e.end_time)
+                                .u64(chunk_.size())
+                                .u32(crc32(chunk_))
+                                .text(zstd ? "zstd" : "")
+                                .u64(records.size())
+                                .raw(records)
+                                .record(kChunk);
   e.length = chunk.size();
   put(chunk);
   // One message index per channel of the chunk, by channel id.
   const std::uint64_t indexes_start = offset_;
   for (const auto& [channel, entries] : chunk_index_) {
-    std::string index;
-    u16(index, channel);
-    pairs(index, entries, u64, u64);
     e.message_index_offsets[channel] = offset_;
-    put(record(kMessageIndex, index));
+    put(Bytes().u16(channel).pairs(entries, &Bytes::u64, &Bytes::u64).record(kMessageIndex));
   }
   e.message_index_length = offset_ - indexes_start;
   chunks_.push_back(std::move(e));
@@ -210,9 +202,7 @@ void Writer::close() {
   if (closed_) return;
   closed_ = true;
   flush_chunk();
-  std::string end;
-  u32(end, data_crc_);
-  put(record(kDataEnd, end));
+  put(Bytes().u32(data_crc_).record(kDataEnd));
 
   // The summary: each group of records of one opcode, and where each group starts.
   const std::uint64_t summary_start = offset_;
@@ -226,50 +216,42 @@ void Writer::close() {
   };
   group(kSchema, schema_records_);
   group(kChannel, channel_records_);
-  std::string stats;
-  u64(stats, message_count_);
-  u16(stats, static_cast<std::uint16_t>(schema_records_.size()));
-  u32(stats, static_cast<std::uint32_t>(channel_records_.size()));
-  u32(stats, 0);  // attachments
-  u32(stats, 0);  // metadata
-  u32(stats, static_cast<std::uint32_t>(chunks_.size()));
-  u64(stats, message_count_ > 0 ? start_time_ : 0);
-  u64(stats, message_count_ > 0 ? end_time_ : 0);
-  pairs(stats, channel_counts_, u16, u64);
-  group(kStatistics, {record(kStatistics, stats)});
+  group(kStatistics, {Bytes()
+                          .u64(message_count_)
+                          .u16(static_cast<std::uint16_t>(schema_records_.size()))
+                          .u32(static_cast<std::uint32_t>(channel_records_.size()))
+                          .u32(0)  // attachments
+                          .u32(0)  // metadata
+                          .u32(static_cast<std::uint32_t>(chunks_.size()))
+                          .u64(message_count_ > 0 ? start_time_ : 0)
+                          .u64(message_count_ > 0 ? end_time_ : 0)
+                          .pairs(channel_counts_, &Bytes::u16, &Bytes::u64)
+                          .record(kStatistics)});
   std::vector<std::string> indexes;
   for (const ChunkIndexEntry& e : chunks_) {
-    std::string c;
-    u64(c, e.start_time);
-    u64(c, e.end_time);
-    u64(c, e.offset);
-    u64(c, e.length);
-    pairs(c, e.message_index_offsets, u16, u64);
-    u64(c, e.message_index_length);
-    text(c, options_.compression == Compression::kZstd ? "zstd" : "");
-    u64(c, e.compressed_size);
-    u64(c, e.uncompressed_size);
-    indexes.push_back(record(kChunkIndex, c));
+    indexes.push_back(Bytes()
+                          .u64(e.start_time)
+                          .u64(e.end_time)
+                          .u64(e.offset)
+                          .u64(e.length)
+                          .pairs(e.message_index_offsets, &Bytes::u16, &Bytes::u64)
+                          .u64(e.message_index_length)
+                          .text(options_.compression == Compression::kZstd ? "zstd" : "")
+                          .u64(e.compressed_size)
+                          .u64(e.uncompressed_size)
+                          .record(kChunkIndex));
   }
   group(kChunkIndex, indexes);
   const std::uint64_t offsets_start = summary_start + summary.size();
   for (const auto& [op, where] : groups) {
-    std::string c;
-    u8(c, op);
-    u64(c, where.first);
-    u64(c, where.second);
-    summary += record(kSummaryOffset, c);
+    summary += Bytes().u8(op).u64(where.first).u64(where.second).record(kSummaryOffset);
   }
   // The footer; its CRC covers the summary, the summary offsets and the footer up to itself.
-  std::string footer;
-  u8(footer, kFooter);
-  u64(footer, 8 + 8 + 4);
-  u64(footer, summary_start);
-  u64(footer, offsets_start);
-  const std::uint32_t summary_crc = crc32(footer, crc32(summary));
-  u32(footer, summary_crc);
+  Bytes footer;
+  footer.u8(kFooter).u64(8 + 8 + 4).u64(summary_start).u64(offsets_start);
+  footer.u32(crc32(footer.str(), crc32(summary)));
   put(summary);
-  put(footer);
+  put(footer.str());
   put(kMagic);
   out_.flush();
   if (!out_) throw std::runtime_error("mcap: cannot write");
