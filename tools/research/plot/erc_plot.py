@@ -178,30 +178,34 @@ def load_metrics(path, steps):
     return out
 
 
-def load_summary(path):
+def _load_document(path, parse, error_type, describe, expected_type, expected):
+    """A whole file parsed by `parse`; a parse error becomes InputError(*describe(error)), a
+    document of another type than `expected_type` InputError(path, expected)."""
     text = _read_text(path)
     try:
-        s = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise InputError(path, f"line {e.lineno}: not valid JSON ({e.msg})")
-    if not isinstance(s, dict):
-        raise InputError(path, "expected a JSON object")
-    return s
+        doc = parse(text)
+    except error_type as e:
+        raise InputError(*describe(e))
+    if not isinstance(doc, expected_type):
+        raise InputError(path, expected)
+    return doc
+
+
+def load_summary(path):
+    return _load_document(path, json.loads, json.JSONDecodeError,
+                          lambda e: (path, f"line {e.lineno}: not valid JSON ({e.msg})"), dict, "expected a JSON object")
 
 
 def load_scenario(path):
     """The resolved scenario the run recorded (every key present), as PyYAML reads it."""
     import yaml
-    text = _read_text(path)
-    try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as e:
+
+    def describe(e):
         mark = getattr(e, "problem_mark", None)
         where = f"{path}:{mark.line + 1}" if mark is not None else path
-        raise InputError(where, f"not valid YAML ({getattr(e, 'problem', None) or e})")
-    if not isinstance(doc, dict):
-        raise InputError(path, "expected a YAML mapping at the top")
-    return doc
+        return where, f"not valid YAML ({getattr(e, 'problem', None) or e})"
+
+    return _load_document(path, yaml.safe_load, yaml.YAMLError, describe, dict, "expected a YAML mapping at the top")
 
 
 def _scenario_view(path, doc):
