@@ -209,18 +209,10 @@ std::vector<ReplayStep> replay_steps(const Scenario& scenario, const RunSummary&
     for (; i < rows.size() && rows[i].step == s.step; ++i) {
       const StepRow& r = rows[i];
       if (r.braking) continue;
-      StateSample st;
-      st.id = r.robot;
-      // Each restart the scenario's process faults made by now is a new agent.
-      st.incarnation = 1 + static_cast<std::uint64_t>(agent_status(scenario.faults.processes, r.robot, r.t_s).restarts);
-      st.seq = static_cast<std::uint64_t>(r.step) + 1;  // a step without a state is a gap
-      st.step = r.step;
-      st.position = r.p;
-      st.velocity = r.v;
-      st.mode = r.mode;
-      st.kappa = r.kappa;
-      st.leader = r.leader;
-      s.states.push_back(st);
+      // Each restart the scenario's process faults made by now is a new agent; a step without a
+      // state is a gap in the sequence.
+      const auto incarnation = 1 + static_cast<std::uint64_t>(agent_status(scenario.faults.processes, r.robot, r.t_s).restarts);
+      s.states.push_back({r.robot, incarnation, static_cast<std::uint64_t>(r.step) + 1, r.step, r.p, r.v, r.mode, r.kappa, r.leader});
     }
     const auto m = by_step.find(s.step);
     if (m == by_step.end()) {
