@@ -1,9 +1,14 @@
-# erc::agent_core: controllers and the peer table, pure (no DDS).
+# erc::agent_core: controllers, the peer table and the agent's loops, pure (no DDS, no threads).
 add_library(erc_agent_core STATIC
+  agent_inputs.cpp
+  agent_reports.cpp
   behaviors.cpp
   controllers.cpp
+  lockstep_drive.cpp
   peer_table.cpp
   peer_inbox.cpp
+  radio_subscriptions.cpp
+  realtime_loop.cpp
   slot_assignment.cpp
   stall_escape.cpp)
 add_library(erc::agent_core ALIAS erc_agent_core)
