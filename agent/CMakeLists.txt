@@ -1,10 +1,12 @@
-# erc::agent_core: controllers, the peer table and the agent's loops, pure (no DDS, no threads).
+# erc::agent_core: controllers, the peer table and the agent's loops, without DDS: pure but for
+# the lockstep runner, which holds the node's mutex for the threads that drive the steps.
 add_library(erc_agent_core STATIC
   agent_inputs.cpp
   agent_reports.cpp
   behaviors.cpp
   controllers.cpp
   lockstep_drive.cpp
+  lockstep_runner.cpp
   peer_table.cpp
   peer_inbox.cpp
   radio_subscriptions.cpp

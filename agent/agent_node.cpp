@@ -1,20 +1,18 @@
 #include "agent/agent_node.h"
 
-#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
-#include <variant>
 
 #include <spdlog/spdlog.h>
 
 #include "agent/agent_inputs.h"
 #include "agent/agent_reports.h"
 #include "agent/controller.h"
-#include "agent/lockstep_drive.h"
+#include "agent/lockstep_runner.h"
 #include "agent/radio_subscriptions.h"
 #include "agent/realtime_loop.h"
 #include "common/dds/dds_node.h"
@@ -24,7 +22,6 @@
 #include "common/dds/wire.h"
 #include "common/hosts.h"
 #include "common/os/process_signals.h"
-#include "common/process_faults.h"
 #include "common/wake_condition.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
@@ -53,9 +50,9 @@ std::vector<std::string> partitions_of(const std::vector<int>& peers) {
   return names;
 }
 
-// One robot's DDS edge: the readers and writers, the locks, and the threads that drive the
-// pure parts (the lockstep drive, the realtime loop, the peer table, the radio subscriptions).
-class AgentNode : private RealtimeActions {
+// One robot's DDS edge: its participant, readers and writers, wired under one mutex to what
+// decides (agent/agent_inputs.h, lockstep_runner.h, realtime_loop.h, radio_subscriptions.h).
+class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
  public:
   AgentNode(const Scenario& scenario, const AgentNodeOptions& options)
       : scenario_(scenario),
@@ -64,7 +61,6 @@ class AgentNode : private RealtimeActions {
         lockstep_(scenario.run.clock == ClockMode::kLockstep),
         controller_(make_controller(make_context(scenario, options.robot_id))),
         inputs_(scenario, options.robot_id),
-        drive_(scenario, options.robot_id),
         link_faults_(realtime_link_faults(scenario, options.robot_id, sim_time_s_)),
         incarnation_(dds::new_incarnation()),
         state_stamper_(incarnation_),
@@ -158,131 +154,39 @@ class AgentNode : private RealtimeActions {
     command_writer_.write(m);
   }
 
-  // Lockstep (agent/lockstep_drive.h): drive() does the work of a step as far as what has
-  // arrived allows; this thread keeps the time, and ends the run or gives up on the peers when
-  // a step's inputs do not come in time. When the agent is listener-driven, the DDS listener
-  // that brings a step's last missing sample drives, and this thread only wakes for the end and
-  // its deadlines.
-  int run_lockstep(const std::atomic<bool>& stop) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      drive_.start(Clock::now());
-    }
-    listener_driven_ = listener_may_drive();
-    drive(false);  // what arrived before
-    while (true) {
-      bool give_up_on_peers = false;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        const LockstepDrive::Progress waited_on = drive_.progress();
-        const Clock::time_point deadline = drive_.deadline();
-        // Listener-driven, this thread is not told of progress (that would cost the wake-up a
-        // listener saves): it looks again every kDriveCheck for a step that is late.
-        const auto wake_at = listener_driven_ ? std::min(deadline, Clock::now() + kDriveCheck) : deadline;
-        const bool ready = changed_.wait_until(lock, wake_at, [&] {
-          return inputs_.ended() || stop || drive_error_ || partitions_due_ ||
-                 (!listener_driven_ && drive_.inputs_ready(inputs_));
-        });
-        if (drive_error_) {
-          close_drive(lock, 1);
-          std::rethrow_exception(drive_error_);
-        }
-        if (inputs_.ended() || stop) return close_drive(lock, 0);
-        if (partitions_due_) {
-          const std::vector<std::string> partitions = std::move(*partitions_due_);
-          partitions_due_.reset();
-          lock.unlock();
-          hand_errors_on([&] { dds::set_partitions(state_subscriber_, partitions); });
-          continue;
-        }
-        const LockstepDrive::Wake wake = drive_.wake(waited_on, ready, listener_driven_, Clock::now());
-        if (wake == LockstepDrive::Wake::kWorldLost) {
-          spdlog::error("no odometry for step {} within {:.1f} s: world lost", waited_on.step, drive_.timeout_s());
-          return close_drive(lock, 1);
-        }
-        if (wake == LockstepDrive::Wake::kWait) continue;
-        give_up_on_peers = wake == LockstepDrive::Wake::kGiveUpOnPeers;
-      }
-      drive(give_up_on_peers);
-    }
-  }
-  static constexpr auto kDriveCheck = std::chrono::milliseconds(50);
+  // Lockstep (agent/lockstep_runner.h): the runner's threads drive the steps, and call these.
   // A listener may drive a step when what a step publishes cannot come back to this agent's own
   // readers: Fast DDS would deliver it there in the writing thread, which in a listener holds a
   // reader's lock. In per-robot partitions (a plain swarm) the state writer matches only the
   // peers' readers. (With a communication range a step may change the state reader's partitions:
-  // drive leaves that to this thread, partitions_due_.)
+  // begin leaves that to run's thread, subscribe.)
   bool listener_may_drive() const { return partitioned_; }
+  int run_lockstep(const std::atomic<bool>& stop) {
+    const LockstepRunner::End end = runner_.run(stop, listener_may_drive());
+    if (end.world_lost) spdlog::error("no odometry for step {} within {:.1f} s: world lost", end.step, end.waited_s);
+    return end.world_lost ? 1 : 0;
+  }
   // After a DDS listener has taken a sample.
-  void sample_taken() {
-    if (listener_driven_) drive(false);
-  }
-  // Does what the step can do with what has arrived: with its sensors in, publishes the state
-  // (simultaneous update, or the first one), then, with its peers' states in (or given up on),
-  // decides, publishes and moves on to the next step, and so on while the inputs are there.
-  // One thread drives at a time: one that finds another driving leaves it to that one, which
-  // looks at the inputs again, under the mutex, before it stops.
-  void drive(bool give_up_on_peers) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (driving_ || drive_closed_) return;
-    driving_ = true;
-    while (!inputs_.ended() && !drive_closed_) {
-      LockstepDrive::Work work = drive_.next(inputs_, give_up_on_peers, Clock::now());
-      if (std::holds_alternative<std::monostate>(work)) break;
-      lock.unlock();
-      const bool ok = hand_errors_on([&] {
-        if (const auto* start = std::get_if<LockstepDrive::StepStart>(&work)) return begin_step(*start);
-        decide(std::get<LockstepDrive::StepInputs>(std::move(work)));
-      });
-      lock.lock();
-      if (!ok) break;
-    }
-    driving_ = false;
-    changed_.notify();  // close_drive may wait for this
-  }
-  // A lockstep step's sensors are in. Without mutex_ (see follow_radio): only the thread that
-  // drives uses the radio subscriptions.
-  void begin_step(const LockstepDrive::StepStart& start) {
-    if (partitioned_ && radio_.follow(start.step, start.in_range, start.nearby)) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      partitions_due_ = partitions_of(radio_.peers());
-      changed_.notify();
-    }
+  void sample_taken() { runner_.sample_taken(); }
+  // A lockstep step's sensors are in. Only the thread that drives uses the radio subscriptions.
+  void begin(const LockstepDrive::StepStart& start) override {
+    if (partitioned_ && radio_.follow(start.step, start.in_range, start.nearby)) runner_.subscribe_later(radio_.peers());
     if (start.publish_state) publish_state(start.step, start.body);
   }
-  // A lockstep step's decision and what it publishes. Without mutex_: next_state reads only the
-  // schedule, and the inbox the link report reads changes only in the thread that drives.
-  void decide(LockstepDrive::StepInputs in) {
+  // A lockstep step's decision and what it publishes (next_state reads only the schedule: no lock).
+  void decide(LockstepDrive::StepInputs in) override {
     const Decision d = controller_->compute(make_observation(in.step, in.body, std::move(in.points),
                                                              std::move(in.robot_points), std::move(in.peers),
                                                              scenario_.comm_range_m));
     last_ = d;
-    const std::optional<LockstepDrive::NextState> next = drive_.next_state(in.body, d.acceleration);
+    const std::optional<LockstepDrive::NextState> next = runner_.drive().next_state(in.body, d.acceleration);
     if (next && next->before_command) publish_state(in.step + 1, next->body);
     publish_command(in.step, d);
     if (next && !next->before_command) publish_state(in.step + 1, next->body);
     report(in.step);
   }
-  // Runs `work` (without mutex_); what it throws is kept for run_lockstep, which throws it again
-  // in its own thread (a DDS listener's thread must not end in an exception), and no step is
-  // driven any more.
-  template <class Work>
-  bool hand_errors_on(Work work) {
-    try {
-      work();
-      return true;
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      drive_error_ = std::current_exception();
-      drive_closed_ = true;
-      return false;
-    }
-  }
-  // No step is driven any more, by any thread, once this returns `rc`.
-  int close_drive(std::unique_lock<std::mutex>& lock, int rc) {
-    drive_closed_ = true;
-    while (driving_) changed_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !driving_; });
-    return rc;
+  void subscribe(const std::vector<int>& peers) override {  // see follow_radio
+    dds::set_partitions(state_subscriber_, partitions_of(peers));
   }
 
   // Realtime (agent/realtime_loop.h): this thread runs the loop; it waits at most a period for
@@ -315,7 +219,7 @@ class AgentNode : private RealtimeActions {
   // Keeps the state reader's partitions on the robots in range or near. Not under mutex_ and not
   // in a DDS listener: Fast DDS calls on_state with its reader's lock held, a reader's new
   // partitions need that lock, and Fast DDS's discovery takes the same locks in the other order
-  // (in lockstep the main thread sets what drive found, partitions_due_).
+  // (in lockstep run's thread sets what a step found, subscribe).
   void follow_radio(std::int64_t step, const std::vector<int>& in_range, const std::vector<int>& nearby) override {
     if (partitioned_ && radio_.follow(step, in_range, nearby)) {
       dds::set_partitions(state_subscriber_, partitions_of(radio_.peers()));
@@ -339,9 +243,12 @@ class AgentNode : private RealtimeActions {
                         [&] { return inputs_.ended() || !inputs_.peers().awaits_state_of(step, kStalePeerSteps); });
       const double t = static_cast<double>(step) * scenario_.step_s;
       for (const StalePeers::Change& c : stale_peers_.update(inputs_.peers(), step, came_in_range)) {
-        if (!c.stale) spdlog::info("peer {} heard again at t = {:.2f} s", c.peer, t);
-        if (c.stale) spdlog::info("peer {} stale at t = {:.2f} s: its newest state is {:.2f} s old", c.peer, t,
-                                  static_cast<double>(c.behind_steps) * scenario_.step_s);
+        if (c.stale) {
+          spdlog::info("peer {} stale at t = {:.2f} s: its newest state is {:.2f} s old", c.peer, t,
+                       static_cast<double>(c.behind_steps) * scenario_.step_s);
+        } else {
+          spdlog::info("peer {} heard again at t = {:.2f} s", c.peer, t);
+        }
       }
       // A late peer's state is older than our own by whole steps: the controller's age.
       obs = make_observation(step, body, inputs_.sensors()->points, inputs_.sensors()->robot_points,
@@ -390,10 +297,10 @@ class AgentNode : private RealtimeActions {
     r.receiver = id_;
     r.final = final;
     std::map<std::pair<int, int>, faults::LinkCounts> counts =
-        lockstep_ ? drive_.inbox().model().counts() : link_faults_->counts();
+        lockstep_ ? runner_.drive().inbox().model().counts() : link_faults_->counts();
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      const PeerTable& known = lockstep_ ? drive_.heard() : inputs_.peers();
+      const PeerTable& known = lockstep_ ? runner_.drive().heard() : inputs_.peers();
       for (const IncomingLink& l : incoming_links(id_, std::move(counts), known, report_step_, scenario_.step_s)) {
         r.links.push_back(dds::LinkEntry{l.from, l.counts, l.age_s});
       }
@@ -421,14 +328,7 @@ class AgentNode : private RealtimeActions {
   std::mutex mutex_;
   WakeCondition changed_;  // under mutex_
   AgentInputs inputs_;     // under mutex_
-  // Lockstep (run_lockstep, drive): the step in progress, under mutex_, and who drives it.
-  LockstepDrive drive_;
-  bool driving_ = false;       // a thread is in drive(); under mutex_
-  bool drive_closed_ = false;  // the run is over: nobody drives; under mutex_
-  std::exception_ptr drive_error_;  // what a step threw; under mutex_
-  // The state reader's partitions a step found, for the main thread to set; under mutex_.
-  std::optional<std::vector<std::string>> partitions_due_;
-  std::atomic<bool> listener_driven_{false};
+  LockstepRunner runner_{scenario_, id_, mutex_, changed_, inputs_, *this};
   StalePeers stale_peers_;  // realtime; under mutex_
   // Realtime with network faults: the fault transport's model of this robot's incoming links,
   // on the run's simulated time (the newest odometry's).
