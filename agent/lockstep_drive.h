@@ -1,7 +1,7 @@
-// A lockstep agent's steps, as far as they are neither DDS nor threads (the node holds the locks
-// and the writers, agent/agent_node.cpp). Odometry and scan of step k in hand, the robot
-// publishes its state for k (simultaneous update), waits for every peer's state of the step it
-// must see (common/lockstep.h), decides and commands. A step's inputs that do not come in time
+// A lockstep agent's steps, as far as they are neither DDS nor threads (the threads are
+// agent/lockstep_runner.h's, the writers the node's). Odometry and scan of step k in hand, the
+// robot publishes its state for k (simultaneous update), waits for every peer's state of the
+// step it must see (common/lockstep.h), decides and commands. A step's inputs that do not come in time
 // end the run (no sensors: the world is lost) or are given up on (a silent peer).
 //
 // Every state a peer in range published for the step passes the network fault model of its link
@@ -9,7 +9,8 @@
 // what the robot knows, and whoever did not report in time is known by an older state, or not
 // at all.
 //
-// Not thread-safe: the caller serialises every call.
+// Not thread-safe: the caller serialises every call (but next_state's, which reads only what
+// the constructor set).
 #pragma once
 
 #include <chrono>
