@@ -11,6 +11,7 @@ add_library(erc_core STATIC
   lockstep.cpp
   fault_model.cpp
   process_faults.cpp
+  fault_timeline.cpp
   participant_ids.cpp
   sample_check.cpp
   hosts.cpp

@@ -21,6 +21,7 @@
 #include "common/process_faults.h"
 #include "common/os/process_signals.h"
 #include "common/dds/wire.h"
+#include "common/fault_timeline.h"
 #include "common/lockstep.h"
 #include "common/wake_condition.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -108,19 +109,15 @@ class WorldNode {
     summary.startup_wall_s = std::chrono::duration<double>(started_ - wall_start).count();
     publish_status(dds::WorldPhase::kEnded);
     const bool live = live_faults_ && live_faults_->changed();
-    if (!scenario_.faults.network.empty() || live) {
-      summary.faults = faults::FaultModel(scenario_.faults.network).schedule();
-      summary.links = collect_links();
-    }
-    if (scenario_.run.clock == ClockMode::kRealtime) {  // where agents carry out process faults
-      for (const faults::FaultEvent& e : process_fault_events(scenario_.faults.processes)) {
-        if (e.t_s <= world_.time_s()) summary.faults.push_back(e);
-      }
+    if (!scenario_.faults.network.empty() || live) summary.links = collect_links();
+    FaultTimelineParts timeline;
+    timeline.processes = scenario_.run.clock == ClockMode::kRealtime;  // where agents carry out process faults
+    timeline.ended_s = world_.time_s();
+    if (timeline.processes) {
       std::lock_guard<std::mutex> lock(inbox_.mutex);
-      summary.faults.insert(summary.faults.end(), node_events_.begin(), node_events_.end());
+      timeline.observed = node_events_;
     }
-    std::stable_sort(summary.faults.begin(), summary.faults.end(),
-                     [](const faults::FaultEvent& a, const faults::FaultEvent& b) { return a.t_s < b.t_s; });
+    summary.faults = fault_timeline(scenario_.faults, timeline);
     summary.rejected = collect_rejected();
     rejected_.final_report(world_.step());
     if (recorder) recorder->finish(summary);

@@ -20,10 +20,10 @@
 #include "common/os/paths.h"
 #include "common/dds/rejected_reports.h"
 #include "common/fault_model.h"
+#include "common/fault_timeline.h"
 #include "common/hosts.h"
 #include "common/cli/command_line.h"
 #include "common/log.h"
-#include "common/process_faults.h"
 #include "common/scenario.h"
 #include "common/dds/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -231,14 +231,9 @@ static int run(int argc, char** argv) {
       scenario = erc::load_scenario(scenario_path, overrides);
       configure(config, *scenario);
       // Live runs carry out the scenario's network faults, and realtime ones its process faults.
-      config.fault_events = erc::faults::FaultModel(scenario->faults.network).schedule();
-      if (scenario->run.clock == erc::ClockMode::kRealtime) {
-        for (const erc::faults::FaultEvent& e : erc::process_fault_events(scenario->faults.processes)) {
-          config.fault_events.push_back(e);
-        }
-        std::stable_sort(config.fault_events.begin(), config.fault_events.end(),
-                         [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
-      }
+      erc::FaultTimelineParts timeline;
+      timeline.processes = scenario->run.clock == erc::ClockMode::kRealtime;
+      config.fault_events = erc::fault_timeline(scenario->faults, timeline);
     }
     // The robots live faults name are checked against (without a scenario: any id).
     if (scenario) {

@@ -1,6 +1,5 @@
 #include "tools/sim/inprocess_runner.h"
 
-#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -9,6 +8,7 @@
 #include "agent/peer_inbox.h"
 #include "agent/peer_table.h"
 #include "common/dynamics.h"
+#include "common/fault_timeline.h"
 #include "common/lockstep.h"
 #include "common/process_faults.h"
 #include "world/world.h"
@@ -106,17 +106,10 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
     }
   }
   RunSummary summary = world.summary();
-  if (!scenario.faults.network.empty()) {
-    summary.faults = faults::FaultModel(scenario.faults.network).schedule();
-    summary.links = agent::link_summaries(inboxes);
-  }
-  if (!process_faults.empty()) {
-    for (const faults::FaultEvent& e : process_fault_events(process_faults)) {
-      if (e.t_s <= world.time_s()) summary.faults.push_back(e);
-    }
-    std::stable_sort(summary.faults.begin(), summary.faults.end(),
-                     [](const faults::FaultEvent& a, const faults::FaultEvent& b) { return a.t_s < b.t_s; });
-  }
+  if (!scenario.faults.network.empty()) summary.links = agent::link_summaries(inboxes);
+  FaultTimelineParts timeline;
+  timeline.ended_s = world.time_s();
+  summary.faults = fault_timeline(scenario.faults, timeline);
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (recorder) recorder->finish(summary);
