@@ -1,6 +1,8 @@
 # erc::world_core: dynamics, FCL scene, sensor synthesis, ground truth. No DDS.
 add_library(erc_world_core STATIC
+  command_inbox.cpp
   obstacle_scene.cpp
+  run_reports.cpp
   world.cpp)
 add_library(erc::world_core ALIAS erc_world_core)
 target_link_libraries(erc_world_core PUBLIC erc::core fcl)

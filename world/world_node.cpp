@@ -25,7 +25,10 @@
 #include "common/lockstep.h"
 #include "common/wake_condition.h"
 #include "idl/erc_msgsPubSubTypes.h"
+#include "world/command_inbox.h"
 #include "world/realtime_cadence.h"
+#include "world/run_reports.h"
+#include "world/status_news.h"
 #include "world/world.h"
 
 namespace erc::world {
@@ -39,29 +42,12 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// Commands as they arrive, on Fast DDS's thread; the run loop waits on `changed`.
-struct CommandInbox {
-  std::mutex mutex;
-  WakeCondition changed;
-  struct Latest {
-    std::int64_t step = -1;
-    ControlInput input;
-    Clock::time_point received;
-    std::int64_t received_at_step = 0;  // the world's step then
-    std::uint64_t incarnation = 0;      // of the agent that sent it
-    std::uint64_t seq = 0;
-  };
-  std::map<int, Latest> latest;  // by robot id
-  std::int64_t world_step = 0;   // the world's current step, for received_at_step
-};
-
 class WorldNode {
  public:
   WorldNode(const Scenario& scenario, const WorldNodeOptions& options)
       : scenario_(scenario),
         options_(options),
         world_(scenario),
-        schedule_(scenario),
         incarnation_(dds::new_incarnation()),
         sensors_stamper_(incarnation_),
         status_stamper_(incarnation_),
@@ -77,9 +63,7 @@ class WorldNode {
                      link_faults_, security::secure_or_null(secure_)),
         status_(participant_, dds::kWorldStatusTopic, "control_writer"),
         events_(participant_, dds::kWorldEventsTopic, "control_writer") {
-    lost_at_.resize(world_.robot_count());
     for (int i = 0; i < world_.robot_count(); ++i) {
-      index_of_id_[scenario.robots[i].id] = i;
       const int id = scenario.robots[i].id;
       sensors_.push_back(std::make_unique<SensorsWriter>(
           participant_, dds::robot_topic(dds::kSensorsTopic, id), writer_profile()));
@@ -114,7 +98,7 @@ class WorldNode {
     timeline.processes = scenario_.run.clock == ClockMode::kRealtime;  // where agents carry out process faults
     timeline.ended_s = world_.time_s();
     if (timeline.processes) {
-      std::lock_guard<std::mutex> lock(inbox_.mutex);
+      std::lock_guard<std::mutex> lock(mutex_);
       timeline.observed = node_events_;
     }
     summary.faults = fault_timeline(scenario_.faults, timeline);
@@ -162,7 +146,7 @@ class WorldNode {
     const double t = c.message.header.step >= 0 && stamped < now ? stamped : now;
     spdlog::info("live faults, revision {} at t = {:.2f} s: {}", c.revision, t, c.change);
     {
-      std::lock_guard<std::mutex> lock(inbox_.mutex);
+      std::lock_guard<std::mutex> lock(mutex_);
       node_events_.push_back({t, "live: " + c.change});
     }
     // erc-fault leaves once its change is delivered: the world keeps the live faults published
@@ -195,80 +179,49 @@ class WorldNode {
   void on_links(const msg::LinkReport& wire, const checks::Sender& sender) {
     const dds::LinkReportMessage r = dds::from_wire(wire);
     if (!report_passes(r.receiver, r.header.step, sender, "link report")) return;
-    std::lock_guard<std::mutex> lock(inbox_.mutex);
-    link_reports_[{r.receiver, r.header.incarnation}] = r;
-    inbox_.changed.notify();
+    LinkReport report{r.receiver, r.header.incarnation, r.header.step, r.final, {}};
+    for (const dds::LinkEntry& e : r.links) report.links.emplace_back(e.from, e.counts);
+    std::lock_guard<std::mutex> lock(mutex_);
+    reports_.add(std::move(report));
+    changed_.notify();
   }
 
   void on_rejected(const msg::RejectedReport& wire, const checks::Sender& sender) {
     const dds::RejectedReportMessage r = dds::from_wire(wire);
     if (r.receiver == faults::kWorld && sender.is_world()) return;  // its own, on the same topic
     if (!report_passes(r.receiver, r.header.step, sender, "report of refused samples")) return;
-    std::lock_guard<std::mutex> lock(inbox_.mutex);
-    rejected_reports_[{r.receiver, r.header.incarnation}] = r;
-    inbox_.changed.notify();
+    RejectedReport report{r.receiver, r.header.incarnation, r.final, {}};
+    for (const dds::RejectedCountEntry& e : r.counts) report.counts.push_back({e.sender, e.reason, e.count});
+    std::lock_guard<std::mutex> lock(mutex_);
+    reports_.add(std::move(report));
+    changed_.notify();
   }
 
   // What every participant refused: the world's own counts and each agent incarnation's last
   // report. An agent that has refused anything sends a final report when it sees the run end;
   // the world waits a second for those.
   std::vector<RejectedSummary> collect_rejected() {
-    std::map<std::tuple<int, std::string, checks::Reason>, std::uint64_t> sum;
-    for (const checks::Rejections::Row& row : rejected_.counts().rows()) sum[{faults::kWorld, row.sender, row.reason}] += row.count;
-    {
-      std::unique_lock<std::mutex> lock(inbox_.mutex);
-      const auto all_final = [&] {
-        for (const auto& [key, report] : rejected_reports_) {
-          const int i = scenario_.index_of(key.first);
-          if (!report.final && !world_.lost(i)) return false;
-        }
-        return true;
-      };
-      if (!inbox_.changed.wait_for(lock, std::chrono::seconds(1), all_final)) {
-        spdlog::warn("not every agent's final report of refused samples came within 1 s: the summary's counts are short");
-      }
-      for (const auto& [key, report] : rejected_reports_) {
-        for (const dds::RejectedCountEntry& e : report.counts) sum[{report.receiver, e.sender, e.reason}] += e.count;
-      }
+    const std::vector<checks::Rejections::Row> own = rejected_.counts().rows();
+    const std::vector<int> lost = world_.lost_robots();
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!changed_.wait_for(lock, std::chrono::seconds(1), [&] { return reports_.rejections_final(lost); })) {
+      spdlog::warn("not every agent's final report of refused samples came within 1 s: the summary's counts are short");
     }
-    std::vector<RejectedSummary> out;
-    for (const auto& [key, count] : sum) {
-      out.push_back({std::get<0>(key), std::get<1>(key), checks::reason_name(std::get<2>(key)), count});
-    }
-    return out;
+    return reports_.rejected(own);
   }
 
-  // Every link's counts: each agent's last report of each of its incarnations (a restarted agent
-  // counts from zero again), and the world's own incoming links. Waits a little for the agents'
-  // final reports, which they send when they see the run end.
+  // Every link's counts: the agents' reports and the world's own incoming links. Waits a little
+  // for the agents' final reports, which they send when they see the run end.
   std::vector<LinkSummary> collect_links() {
-    std::map<std::pair<int, int>, faults::LinkCounts> sum;
-    {
-      std::unique_lock<std::mutex> lock(inbox_.mutex);
-      const auto all_final = [&] {
-        for (int i = 0; i < world_.robot_count(); ++i) {
-          const RobotSpec& r = scenario_.robots[i];
-          if (world_.lost(i)) continue;
-          const dds::LinkReportMessage* newest = nullptr;
-          for (const auto& [key, report] : link_reports_) {
-            // The newest incarnation's: the latest step (hosts' wall clocks are not comparable).
-            if (key.first == r.id && (!newest || report.header.step > newest->header.step)) newest = &report;
-          }
-          if (!newest || !newest->final) return false;
-        }
-        return true;
-      };
-      if (!inbox_.changed.wait_for(lock, std::chrono::seconds(2), all_final)) {
+    const std::vector<int> lost = world_.lost_robots();
+    RunReports reports = [&] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!changed_.wait_for(lock, std::chrono::seconds(2), [&] { return reports_.links_final(lost); })) {
         spdlog::warn("not every agent's final link report came within 2 s: the summary's link counts are short");
       }
-      for (const auto& [key, report] : link_reports_) {
-        for (const dds::LinkEntry& e : report.links) sum[{e.from, report.receiver}] += e.counts;
-      }
-    }
-    if (link_faults_) {
-      for (const auto& [link, counts] : link_faults_->counts()) sum[link] += counts;
-    }
-    return link_summaries(sum);
+      return reports_;
+    }();
+    return reports.links(link_faults_ ? link_faults_->counts() : std::map<std::pair<int, int>, faults::LinkCounts>{});
   }
 
   // A command is checked before the world keeps it (common/sample_check.h): its content, its
@@ -280,29 +233,23 @@ class WorldNode {
         checks::check_command(envelope_, c.robot_id, c.header.step, c.acceleration, c.kappa, c.leader);
     if (!refused && !sender.is_robot(c.robot_id)) refused = checks::Reason::kWrongSender;
     if (!refused && c.header.step > sensors_step_.load()) refused = checks::Reason::kFutureStep;
-    std::unique_lock<std::mutex> lock(inbox_.mutex);
-    CommandInbox::Latest& l = inbox_.latest[c.robot_id];
-    if (!refused && c.header.step < l.step) refused = checks::Reason::kPastStep;  // late, or an old agent's
-    if (!refused && c.header.incarnation == l.incarnation && c.header.seq <= l.seq) refused = checks::Reason::kOldSequence;
+    if (!refused) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const CommandInbox::Taken taken = inbox_.take(
+          {c.robot_id, c.header.step, c.header.incarnation, c.header.seq, ControlInput{c.acceleration, c.mode, c.kappa, c.leader}},
+          Clock::now());
+      refused = taken.refused;
+      if (taken.new_agent) {
+        const double t = sim_time_s_.load();
+        spdlog::info("robot {} has a new agent at t = {:.2f} s (incarnation {:016x})", c.robot_id, t, c.header.incarnation);
+        node_events_.push_back({t, "robot " + std::to_string(c.robot_id) + " has a new agent (a new incarnation)"});
+      }
+      if (!refused) changed_.notify();
+    }
     if (refused) {
-      if (l.step < 0) inbox_.latest.erase(c.robot_id);  // nothing was ever taken from this robot
-      lock.unlock();
       rejected_.refuse(sender, *refused, "command");
       return;
     }
-    if (l.incarnation != 0 && c.header.incarnation != l.incarnation) {
-      const double t = sim_time_s_.load();
-      spdlog::info("robot {} has a new agent at t = {:.2f} s (incarnation {:016x})", c.robot_id, t, c.header.incarnation);
-      node_events_.push_back({t, "robot " + std::to_string(c.robot_id) + " has a new agent (a new incarnation)"});
-    }
-    l.incarnation = c.header.incarnation;
-    l.seq = c.header.seq;
-    l.step = c.header.step;
-    l.input = ControlInput{c.acceleration, c.mode, c.kappa, c.leader};
-    l.received = Clock::now();
-    l.received_at_step = inbox_.world_step;
-    inbox_.changed.notify();
-    lock.unlock();
     if (scenario_.run.clock == ClockMode::kLockstep) step_from_listener();
   }
 
@@ -310,7 +257,7 @@ class WorldNode {
     const std::int64_t step = world_.step();
     sensors_step_.store(step);  // before the sensors go out: an agent may answer at once
     {
-      std::lock_guard<std::mutex> lock(inbox_.mutex);
+      std::lock_guard<std::mutex> lock(mutex_);
       listener_steps_.sensors_out = Clock::now();  // a step's commands are awaited from here
     }
     for (int i = 0; i < world_.robot_count(); ++i) {
@@ -354,30 +301,19 @@ class WorldNode {
     s.collisions = world_.collisions();
     msg::WorldStatus m = dds::to_wire(s);
     status_.write(m);
-    if (is_news(s.phase, s.outcome, s.lost_robots)) {
+    if (news_.is_news(s.phase, s.outcome, s.lost_robots)) {
       events_.write(m);
-      last_event_ = s;
+      news_.told(s.phase, s.outcome, s.lost_robots);
     }
   }
-  // Whether a status says what the agents' events have not said yet: another phase (the first
-  // one included), outcome or set of lost robots than the last event.
-  bool is_news(dds::WorldPhase phase, Outcome outcome, const std::vector<int>& lost_robots) const {
-    return phase != last_event_.phase || outcome != last_event_.outcome || lost_robots != last_event_.lost_robots;
+  void maybe_publish_status() {
+    if (news_.running_status_due(Clock::now(), world_.collisions().size(), dds::WorldPhase::kRunning, world_.outcome(),
+                                 world_.lost_robots())) {
+      publish_status(dds::WorldPhase::kRunning);
+    }
   }
 
   // On a terminal one line redrawn twice a second; in a log a line every 5 s.
-  // Status while running: at 50 Hz of wall time at most, and at every collision and every
-  // change the agents' events must carry, so that the status costs the lockstep loop little.
-  void maybe_publish_status() {
-    const auto now = Clock::now();
-    if (now - last_status_ < std::chrono::milliseconds(20) && world_.collisions().size() == collisions_published_ &&
-        !is_news(dds::WorldPhase::kRunning, world_.outcome(), world_.lost_robots())) {
-      return;
-    }
-    last_status_ = now;
-    collisions_published_ = world_.collisions().size();
-    publish_status(dds::WorldPhase::kRunning);
-  }
 
   void progress(bool final = false) {
     rejected_.maybe_report(world_.step());
@@ -420,18 +356,17 @@ class WorldNode {
   void set_lost(int index, bool lost) {
     const int id = scenario_.robots[index].id;
     world_.set_lost(index, lost);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      inbox_.set_lost(index, lost, Clock::now());
+    }
     if (lost) {
-      lost_at_[index] = Clock::now();
       spdlog::info("robot {} lost at t={:.2f} s: no command for {:.1f} s; it stays braked in place", id,
                    world_.time_s(), scenario_.run.agent_timeout_s);
     } else {
       spdlog::info("robot {} rejoined at t={:.2f} s", id, world_.time_s());
     }
     publish_status(dds::WorldPhase::kRunning);
-  }
-  // Under inbox_.mutex.
-  bool heard_since_lost(int index) {
-    return inbox_.latest[scenario_.robots[index].id].received > lost_at_[index];
   }
 
   // Lockstep: the sensors of step k out, every robot's command for k in, integrate, and on. From
@@ -450,7 +385,7 @@ class WorldNode {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     {
-      std::lock_guard<std::mutex> lock(inbox_.mutex);
+      std::lock_guard<std::mutex> lock(mutex_);
       listener_steps_.stop = &stop;
       listener_steps_.recorder = &recorder;
     }
@@ -462,13 +397,9 @@ class WorldNode {
       std::int64_t step = 0;
       bool startup = false;
       {
-        std::unique_lock<std::mutex> lock(inbox_.mutex);
-        // A lost robot is not waited for: it was once, for the whole agent timeout.
+        std::unique_lock<std::mutex> lock(mutex_);
         auto all_in = [&] {
-          missing.clear();
-          for (int i = 0; i < world_.robot_count(); ++i) {
-            if (!world_.lost(i) && !command_in(i, step)) missing.push_back(i);
-          }
+          missing = inbox_.missing(step);
           return missing.empty();
         };
         // Woken when the last command is in and no listener takes the step, or when a listener's
@@ -486,7 +417,7 @@ class WorldNode {
               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
           while (!done() && listener_steps_.driven == driven && !(Clock::now() >= deadline && !listener_steps_.driving)) {
             const Clock::time_point slice_end = std::min<Clock::time_point>(deadline, Clock::now() + std::chrono::milliseconds(100));
-            inbox_.changed.wait_until(lock, slice_end, done);
+            changed_.wait_until(lock, slice_end, done);
           }
           if (listener_steps_.driving || listener_steps_.driven != driven) continue;  // a listener took the step
           listener_steps_.open = false;  // this thread takes it (no listener is in a step now)
@@ -495,13 +426,8 @@ class WorldNode {
         if (listener_steps_.error) std::rethrow_exception(listener_steps_.error);
         if (listener_steps_.ended) break;  // a listener's step ended the run
         all_in();  // `missing`, at last
-        for (int i = 0; i < world_.robot_count(); ++i) {
-          const CommandInbox::Latest& l = inbox_.latest[scenario_.robots[i].id];
-          commands[i] = l.input;
-          // The step's own command is 0 s old; anything older is the lost robots' or the missing.
-          commands[i].age_s = static_cast<double>(std::max<std::int64_t>(0, step - l.step)) * scenario_.step_s;
-          if (world_.lost(i) && heard_since_lost(i)) back.push_back(i);
-        }
+        commands = inbox_.lockstep_commands(step);
+        back = inbox_.back();
       }
       if (stop) {
         world_.finish(Outcome::kInterrupted, "stopped by a signal");
@@ -527,13 +453,13 @@ class WorldNode {
       }
       if (!integrate_and_publish(commands, recorder)) break;
       {
-        std::lock_guard<std::mutex> lock(inbox_.mutex);
+        std::lock_guard<std::mutex> lock(mutex_);
         listener_steps_.open = scenario_.run.lockstep_pace <= 0.0;  // paced steps wait in this thread
       }
       // Commands that came while the listeners could not step: their step, now.
       step_from_listener();
     }
-    std::unique_lock<std::mutex> lock(inbox_.mutex);
+    std::unique_lock<std::mutex> lock(mutex_);
     listener_steps_.open = false;
     wait_for_no_listener_step(lock);
     lock.unlock();
@@ -550,41 +476,28 @@ class WorldNode {
     maybe_publish_status();
     return true;
   }
-  // Whether robot `index`'s command for `step` is in. Under inbox_.mutex.
-  bool command_in(int index, std::int64_t step) const {
-    auto it = inbox_.latest.find(scenario_.robots[index].id);
-    return it != inbox_.latest.end() && it->second.step >= schedule_.command_step_awaited(step);
-  }
-  // Returns once no command listener is in a step (`lock` holds inbox_.mutex).
+  // Returns once no command listener is in a step (`lock` holds mutex_).
   void wait_for_no_listener_step(std::unique_lock<std::mutex>& lock) {
-    while (listener_steps_.driving) inbox_.changed.wait_for(lock, std::chrono::milliseconds(100), [&] { return !listener_steps_.driving; });
+    while (listener_steps_.driving) changed_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !listener_steps_.driving; });
   }
   // Whether the command listener takes a step whose commands are all in: when this thread
   // allows it (after the start, unpaced) and no robot is lost (losses and returns are this
-  // thread's). Under inbox_.mutex.
+  // thread's). Under mutex_.
   bool listener_may_step() const {
-    if (!listener_steps_.open || (listener_steps_.stop && *listener_steps_.stop)) return false;
-    for (int i = 0; i < world_.robot_count(); ++i) {
-      if (world_.lost(i)) return false;
-    }
-    return true;
+    return listener_steps_.open && !(listener_steps_.stop && *listener_steps_.stop) && !inbox_.any_lost();
   }
   // After a command was kept: with every robot's command of the step in, the listener integrates
   // and sends the next step's sensors, as run_lockstep would. One listener at a time (the flag);
   // the world is this thread's alone meanwhile, since run_lockstep touches it only while no
   // listener steps.
   void step_from_listener() {
-    std::unique_lock<std::mutex> lock(inbox_.mutex);
+    std::unique_lock<std::mutex> lock(mutex_);
     if (listener_steps_.driving) return;
     // Step after step while the commands are in: those that came meanwhile found it driving.
     while (listener_may_step()) {
       const std::int64_t step = world_.step();
-      std::vector<ControlInput> commands(world_.robot_count());
-      for (int i = 0; i < world_.robot_count(); ++i) {
-        if (!command_in(i, step)) return;
-        commands[i] = inbox_.latest[scenario_.robots[i].id].input;
-        commands[i].age_s = 0.0;  // every command is the step's own
-      }
+      if (!inbox_.missing(step).empty()) return;
+      const std::vector<ControlInput> commands = inbox_.lockstep_commands(step);  // each the step's own: 0 s old
       listener_steps_.driving = true;
       lock.unlock();
       std::exception_ptr error;
@@ -598,7 +511,7 @@ class WorldNode {
       ++listener_steps_.driven;
       listener_steps_.error = error;
       listener_steps_.ended = world_.outcome() != Outcome::kRunning;
-      inbox_.changed.notify();
+      changed_.notify();
       if (error || listener_steps_.ended) return;
     }
   }
@@ -606,18 +519,14 @@ class WorldNode {
   void run_realtime(const std::atomic<bool>& stop, std::optional<RunRecorder>& recorder) {
     const auto period = std::chrono::duration<double>(scenario_.step_s / scenario_.run.time_scale);
     const auto start = Clock::now();
-    std::vector<ControlInput> commands(world_.robot_count());
     // Start-up: publish the start until every agent has sent a command, or give up.
     std::vector<int> missing;
     while (!stop) {
       publish_sensors();
       publish_status(dds::WorldPhase::kWaiting);
       {
-        std::unique_lock<std::mutex> lock(inbox_.mutex);
-        missing.clear();
-        for (const RobotSpec& r : scenario_.robots) {
-          if (!inbox_.latest.count(r.id)) missing.push_back(r.id);
-        }
+        std::lock_guard<std::mutex> lock(mutex_);
+        missing = inbox_.never_heard();
       }
       if (missing.empty() || seconds_since(start) > scenario_.run.startup_timeout_s) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -634,38 +543,25 @@ class WorldNode {
         world_.finish(Outcome::kInterrupted, "stopped by a signal");
         break;
       }
-      // Each robot's newest command, held until the watchdog's timeout; a robot silent for the
-      // agent timeout is lost, and back when heard again.
-      std::vector<int> silent, back;  // indices
+      CommandInbox::Tick tick;
       {
-        std::lock_guard<std::mutex> lock(inbox_.mutex);
-        const auto now = Clock::now();
-        for (int i = 0; i < world_.robot_count(); ++i) {
-          const auto& l = inbox_.latest[scenario_.robots[i].id];
-          const double age_wall_s = std::chrono::duration<double>(now - l.received).count();
-          commands[i] = l.input;
-          commands[i].age_s = realtime_command_age_s(world_.step() - l.received_at_step, age_wall_s, scenario_);
-          if (world_.lost(i)) {
-            if (heard_since_lost(i)) back.push_back(i);
-            continue;
-          }
-          ++commands_applied_;
-          if (l.step != world_.step()) ++commands_late_;
-          if (age_wall_s > scenario_.run.agent_timeout_s) silent.push_back(i);
-        }
+        std::lock_guard<std::mutex> lock(mutex_);
+        tick = inbox_.realtime_tick(Clock::now());
       }
-      for (int i : back) set_lost(i, false);
-      for (int i : silent) set_lost(i, true);
+      commands_applied_ += tick.applied;
+      commands_late_ += tick.late;
+      for (int i : tick.back) set_lost(i, false);
+      for (int i : tick.silent) set_lost(i, true);
       if (world_.outcome() != Outcome::kRunning) break;  // every robot lost
-      world_.advance(commands);
+      world_.advance(tick.commands);
       for (const ProcessFault& f : faults_due(scenario_.faults.processes, faults::kWorld, sim_time_s_.load(), world_.time_s())) {
         kill_self("faults.processes", f.action);
       }
       sim_time_s_.store(world_.time_s());
       for (const StepRow& row : world_.rows()) robots_braked_ += row.braking ? 1 : 0;
       {
-        std::lock_guard<std::mutex> lock(inbox_.mutex);
-        inbox_.world_step = world_.step();
+        std::lock_guard<std::mutex> lock(mutex_);
+        inbox_.set_world_step(world_.step());
       }
       if (recorder) recorder->add(world_.rows(), world_.step_metrics());
       publish_sensors();
@@ -685,7 +581,6 @@ class WorldNode {
   const Scenario& scenario_;
   WorldNodeOptions options_;
   World world_;
-  LockstepSchedule schedule_;
   std::uint64_t incarnation_;
   dds::HeaderStamper sensors_stamper_, status_stamper_;  // seq is per writer
   // Realtime with network faults: the model of the world's incoming links (commands), on the
@@ -698,15 +593,15 @@ class WorldNode {
   std::vector<std::unique_ptr<SensorsWriter>> sensors_;  // by robot index
   dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> status_;
   dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType> events_;  // for the agents
-  dds::StatusMessage last_event_;  // the last one written to events_ (phase kUnknown: none yet)
-  CommandInbox inbox_;
-  std::map<int, int> index_of_id_;
-  std::map<std::pair<int, std::uint64_t>, dds::LinkReportMessage> link_reports_;  // by (robot, incarnation)
+  StatusNews<dds::WorldPhase> news_;
+  // Commands and reports as they arrive, on Fast DDS's threads; the run loop waits on changed_.
+  std::mutex mutex_;
+  WakeCondition changed_;
+  CommandInbox inbox_{scenario_};                  // under mutex_
+  RunReports reports_{scenario_.robot_ids()};      // under mutex_
   checks::Envelope envelope_ = checks::Envelope::of(scenario_);
   std::atomic<std::int64_t> sensors_step_{0};  // the newest step whose sensors went out
   dds::RejectedReporter rejected_{participant_, faults::kWorld, incarnation_};
-  // Every robot's refused samples as it last reported them, by (robot, incarnation).
-  std::map<std::pair<int, std::uint64_t>, dds::RejectedReportMessage> rejected_reports_;
   std::unique_ptr<dds::Reader<msg::LinkReport, msg::LinkReportPubSubType>> links_ =
       scenario_.faults.network.empty() && scenario_.run.clock == ClockMode::kLockstep
           ? nullptr
@@ -714,7 +609,7 @@ class WorldNode {
                 participant_, dds::kLinksTopic, "lockstep_reader",
                 [this](const msg::LinkReport& m, const dds::fdds::SampleInfo& i) { on_links(m, dds::sender_of(i)); });
   // Realtime: erc-fault's changes and agents that came back as new incarnations, at the world's
-  // time (under inbox_.mutex).
+  // time (under mutex_).
   std::vector<faults::FaultEvent> node_events_;
   std::unique_ptr<dds::Writer<msg::FaultControl, msg::FaultControlPubSubType>> live_echo_ =
       scenario_.run.clock == ClockMode::kLockstep
@@ -727,9 +622,8 @@ class WorldNode {
           ? nullptr
           : std::make_unique<dds::LiveFaultReceiver>(participant_, scenario_, faults::kWorld, incarnation_, link_faults_, rejected_,
                                                      [this](const dds::LiveFaultChange& c) { on_live_faults(c); });
-  std::vector<Clock::time_point> lost_at_;  // by robot index: when the node declared it lost
   // Lockstep steps taken by the command listener (run_lockstep, step_from_listener); under
-  // inbox_.mutex.
+  // mutex_.
   struct ListenerSteps {
     bool open = false;     // run_lockstep allows them now
     bool driving = false;  // a listener is in a step
@@ -742,8 +636,6 @@ class WorldNode {
   } listener_steps_;
   Clock::time_point last_progress_{};
   Clock::time_point started_{};
-  Clock::time_point last_status_{};
-  std::size_t collisions_published_ = 0;  // every agent's first command in
   long commands_applied_ = 0, commands_late_ = 0, robots_braked_ = 0;  // realtime statistics
   // Readers last: their callbacks use everything above.
   dds::Reader<Command, CommandPubSubType> commands_{
