@@ -19,4 +19,9 @@ std::vector<faults::FaultEvent> fault_timeline(const FaultSpec& faults, const Fa
   return out;
 }
 
+double live_change_time_s(std::int64_t stamped_step, double step_s, double now_s) {
+  const double stamped_s = static_cast<double>(stamped_step) * step_s;
+  return stamped_step >= 0 && stamped_s < now_s ? stamped_s : now_s;
+}
+
 }  // namespace erc

@@ -3,6 +3,7 @@
 // monitor, so that a run's events read the same wherever they were gathered.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -26,5 +27,12 @@ struct FaultTimelineParts {
 // The scheduled network faults, then the process faults' events, then the observed ones, sorted
 // by time; events of equal time keep that order.
 std::vector<faults::FaultEvent> fault_timeline(const FaultSpec& faults, const FaultTimelineParts& parts = {});
+
+// When a live change (erc-fault's) happened on the run's timeline, seen by a process whose
+// simulated time was `now_s` when the change arrived: at the time erc-fault acted, the step of
+// the last world status it had (`stamped_step`, < 0: none), not when the change arrived (a heal
+// is announced after its nftables rules are gone, and the healed robots may be heard first);
+// never later than now_s.
+double live_change_time_s(std::int64_t stamped_step, double step_s, double now_s);
 
 }  // namespace erc

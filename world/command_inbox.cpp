@@ -5,12 +5,20 @@
 namespace erc::world {
 
 CommandInbox::CommandInbox(const Scenario& scenario)
-    : scenario_(scenario), schedule_(scenario), lost_since_(scenario.robots.size()) {}
+    : scenario_(scenario),
+      envelope_(checks::Envelope::of(scenario)),
+      schedule_(scenario),
+      lost_since_(scenario.robots.size()) {}
 
-CommandInbox::Taken CommandInbox::take(const Command& c, Clock::time_point now) {
-  const auto [it, added] = latest_.try_emplace(c.robot_id);
-  Latest& l = it->second;
+CommandInbox::Taken CommandInbox::take(const Command& c, bool from_its_robot, std::int64_t sensors_step,
+                                       Clock::time_point now) {
   Taken taken;
+  taken.refused = checks::check_command(envelope_, c.robot_id, c.step, c.input.acceleration, c.input.kappa, c.input.leader);
+  if (!taken.refused && !from_its_robot) taken.refused = checks::Reason::kWrongSender;
+  if (!taken.refused && c.step > sensors_step) taken.refused = checks::Reason::kFutureStep;
+  if (taken.refused) return taken;
+  const auto it = latest_.try_emplace(c.robot_id).first;
+  Latest& l = it->second;
   if (c.step < l.step) {
     taken.refused = checks::Reason::kPastStep;
   } else if (c.incarnation == l.incarnation && c.seq <= l.seq) {

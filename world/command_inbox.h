@@ -22,7 +22,7 @@ class CommandInbox {
  public:
   using Clock = std::chrono::steady_clock;
 
-  // A command whose content, sender and step the world has checked (common/sample_check.h).
+  // A command as it came.
   struct Command {
     int robot_id = 0;
     std::int64_t step = 0;
@@ -32,15 +32,18 @@ class CommandInbox {
   };
   // What take() did with a command.
   struct Taken {
-    std::optional<checks::Reason> refused;  // kPastStep or kOldSequence: dropped
+    std::optional<checks::Reason> refused;  // dropped, for this reason
     bool new_agent = false;  // kept, from another agent (incarnation) than the robot's last command
   };
 
   explicit CommandInbox(const Scenario& scenario);
 
-  // Keeps `command`, which arrived at `now`, unless it is of a step before the robot's newest
-  // command's (late, or an old agent's) or, from the same agent, no newer (seq) than that one.
-  Taken take(const Command& command, Clock::time_point now);
+  // Checks `command` and keeps it. It arrived at `now`, from its robot's participant or not
+  // (`from_its_robot`), while the sensors of `sensors_step` were the newest out. Checked are its
+  // content (common/sample_check.h), its sender, a step whose sensors are out, then against the
+  // robot's newest command: not of an earlier step (late, or an old agent's) and, from the same
+  // agent, newer (seq).
+  Taken take(const Command& command, bool from_its_robot, std::int64_t sensors_step, Clock::time_point now);
   // The world's step from now on: a command kept from here on arrived at it.
   void set_world_step(std::int64_t step) { world_step_ = step; }
 
@@ -88,6 +91,7 @@ class CommandInbox {
   bool heard_since_lost(int index) const;
 
   Scenario scenario_;
+  checks::Envelope envelope_;
   LockstepSchedule schedule_;
   std::map<int, Latest> latest_;  // by robot id
   std::int64_t world_step_ = 0;

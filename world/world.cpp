@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "common/yaml_reader.h"
+
 namespace erc::world {
 
 double realtime_command_age_s(std::int64_t steps_since_arrival, double wall_since_arrival_s, const Scenario& scenario) {
@@ -158,6 +160,13 @@ void World::finish(Outcome outcome, const std::string& reason, const std::vector
   for (int id : lost) set_lost(scenario_.index_of(id), true);
   outcome_ = outcome;
   reason_ = reason;
+}
+
+void World::fail_start(const std::vector<int>& missing) {
+  char tail[96];
+  std::snprintf(tail, sizeof tail, " sent no command for step %ld within %.1f s (start-up)", static_cast<long>(step_),
+                scenario_.run.startup_timeout_s);
+  finish(Outcome::kAgentLost, (missing.size() > 1 ? "robots " : "robot ") + yaml::join(missing) + tail, missing);
 }
 
 void World::set_lost(int index, bool lost) {

@@ -82,6 +82,10 @@ class World {
   Outcome advance(const std::vector<ControlInput>& commands);
   // Ends the run from outside (an interrupt, agents that never joined: `lost`, from this step).
   void finish(Outcome outcome, const std::string& reason, const std::vector<int>& lost = {});
+  // Agents that never sent their first command (ids) within run.startup_timeout_s: the start
+  // failed, and they are lost. The reason names every one (a fixed buffer once cut "(start-up)"
+  // off a long list, and scripts look for it).
+  void fail_start(const std::vector<int>& missing);
 
   // Agents: the node decides when one is lost (nothing heard for run.agent_timeout_s of wall
   // time) and when it is back (heard again, e.g. a restarted agent). From the current step a

@@ -64,5 +64,15 @@ TEST(FaultTimeline, NoFaultsNoEvents) {
   EXPECT_TRUE(fault_timeline(FaultSpec{}).empty());
 }
 
+// A live change is on the timeline when erc-fault acted (the world's step it had seen), unless
+// it carries no step or one the receiver has not reached.
+TEST(FaultTimeline, ALiveChangeIsAtTheStepErcFaultHadSeen) {
+  EXPECT_DOUBLE_EQ(live_change_time_s(40, 0.1, 4.5), 4.0);
+  EXPECT_DOUBLE_EQ(live_change_time_s(-1, 0.1, 4.5), 4.5);
+  EXPECT_DOUBLE_EQ(live_change_time_s(45, 0.1, 4.5), 4.5);
+  EXPECT_DOUBLE_EQ(live_change_time_s(60, 0.1, 4.5), 4.5);
+  EXPECT_DOUBLE_EQ(live_change_time_s(0, 0.1, 4.5), 0.0);
+}
+
 }  // namespace
 }  // namespace erc

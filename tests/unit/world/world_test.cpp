@@ -454,7 +454,7 @@ TEST(WorldLoss, TheRunEndsAsAgentLostOnlyWhenEveryRobotIsLost) {
 
 TEST(WorldLoss, AgentsThatNeverJoinedAreLostAtTheStart) {
   World w(two_robots());
-  w.finish(Outcome::kAgentLost, "robot 1 sent no command for step 0 within 30.0 s (start-up)", {1});
+  w.fail_start({1});
   const RunSummary s = w.summary();
   EXPECT_EQ(s.outcome, Outcome::kAgentLost);
   EXPECT_EQ(s.reason, "robot 1 sent no command for step 0 within 30.0 s (start-up)");
@@ -462,6 +462,30 @@ TEST(WorldLoss, AgentsThatNeverJoinedAreLostAtTheStart) {
   EXPECT_EQ(s.lost_robots, std::vector<int>({1}));
   ASSERT_EQ(s.losses.size(), 1u);
   EXPECT_EQ(s.losses[0].step, 0);
+}
+
+// Every missing robot is named, however many, and the reason still ends as scripts expect.
+TEST(WorldLoss, AFailedStartNamesEveryMissingRobot) {
+  std::string starts;
+  std::vector<int> missing;
+  for (int i = 0; i < 40; ++i) {
+    starts += (i ? ", " : "") + std::string("[0, ") + std::to_string(2 + i) + ", 0]";
+    if (i >= 2) missing.push_back(i);
+  }
+  World w(load_scenario_text("robots:\n  radius_m: 0.3\n  starts: [" + starts + "]\n"
+                             "task: {shape: line, spacing_m: 1.0}\n"
+                             "map: {arena: {x: [-1, 5], y: [0, 50]}}\n"
+                             "goal: {x: 1.0}\n"
+                             "run: {startup_timeout_s: 2.5}\n",
+                             "test.yaml"));
+  w.fail_start(missing);
+  EXPECT_EQ(w.outcome(), Outcome::kAgentLost);
+  const std::string reason = w.summary().reason;
+  EXPECT_EQ(reason.rfind("robots 2, 3, 4, ", 0), 0u) << reason;
+  const std::string tail = ", 38, 39 sent no command for step 0 within 2.5 s (start-up)";
+  ASSERT_GT(reason.size(), tail.size());
+  EXPECT_EQ(reason.substr(reason.size() - tail.size()), tail);
+  EXPECT_EQ(w.lost_robots(), missing);
 }
 
 }  // namespace
