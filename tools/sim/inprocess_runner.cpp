@@ -35,7 +35,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
 
   // What each robot hears of the others: every state its peers in communication range publish
   // passes the network fault model of its link into the robot's inbox, as in a lockstep agent
-  // (agent/agent_node.cpp).
+  // (agent/lockstep_drive.h).
   const std::vector<int> ids = scenario.robot_ids();
   std::vector<agent::PeerInbox> inboxes;
   std::vector<agent::PeerTable> heard;
