@@ -9,8 +9,8 @@
 #include "agent/agent_node.h"
 #include "agent/controller.h"
 #include "common/dds/dds_node.h"
-#include "common/os/paths.h"
 #include "common/cli/command_line.h"
+#include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "common/scenario.h"
 
@@ -24,19 +24,10 @@ int agent_main(int argc, char** argv) {
   CLI::App app{"erc-agent: one robot of a swarm. Reads its own odometry and range scan and its\n"
                "peers' states over DDS, runs its controller, publishes its state and command.\n"
                "Exit code: 0 the run ended, 1 the world was lost, 2 bad input or failed start."};
-  std::string scenario_path, profiles = default_dds_profiles();
-  std::vector<std::string> overrides;
-  int domain = 0, robot_id = -1;
-  app.add_option("scenario", scenario_path, "scenario YAML file")->required();
+  cli::SwarmFlags swarm;
+  int robot_id = -1;
+  cli::add_swarm_options(app, swarm, cli::kScenarioFile | cli::kSet | cli::kHosts | cli::kDiscovery);
   app.add_option("--id", robot_id, "this robot's id in the scenario")->required();
-  app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
-  std::string hosts_file;
-  app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts: this robot's participant binds its host's address")
-      ->check(CLI::ExistingFile);
-  std::string discovery = "simple";
-  app.add_option("--discovery", discovery, ids::kDiscoveryHelp)->check(CLI::IsMember(ids::kDiscoveryNames));
   double clock_offset_s = 0.0;
   app.add_option("--clock-offset-s", clock_offset_s,
                  "shift this agent's wall clock stamps by this many seconds (tests: a host whose clock is off)");
@@ -57,13 +48,14 @@ int agent_main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const Scenario scenario = load_scenario(scenario_path, overrides);
+    const Scenario scenario = load_scenario(swarm.scenario, swarm.scenario_overrides());
     // A restart (a process fault) runs this program again with the same arguments.
     std::vector<std::string> restart_argv(argv, argv + argc);
     std::error_code ec;
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
     if (!ec) restart_argv[0] = self.string();
-    return run_agent_node(scenario, {domain, profiles, robot_id, restart_argv, hosts_file, ids::parse_discovery(discovery)}, g_stop);
+    return run_agent_node(scenario, {swarm.domain, swarm.dds_profiles, robot_id, restart_argv, swarm.hosts_file, swarm.discovery_mode()},
+                          g_stop);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

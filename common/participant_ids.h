@@ -68,10 +68,6 @@ std::optional<std::uint32_t> identity_in_prefix(const std::uint8_t* prefix);
 enum class Discovery { kSimple, kServer, kSingleServer };
 Discovery parse_discovery(const std::string& text);  // throws std::invalid_argument
 inline const std::vector<std::string> kDiscoveryNames = {"simple", "server", "single-server"};
-inline constexpr const char* kDiscoveryHelp =
-    "how the swarm's participants find each other: simple (each announces itself to every peer), server "
-    "(through the swarm's discovery server, erc-discovery 0, and its backup 1), or single-server (through "
-    "erc-discovery 0 alone: half the discovery traffic, no backup)";
 // How many discovery servers a swarm runs: 0, 2 or 1.
 int server_count(Discovery discovery);
 

@@ -6,8 +6,8 @@
 #include <iostream>
 
 #include "common/dds/dds_node.h"
-#include "common/os/paths.h"
 #include "common/cli/command_line.h"
+#include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "common/scenario.h"
 #include "world/world_node.h"
@@ -22,22 +22,13 @@ int run(int argc, char** argv) {
                "publishes them over DDS; ends the run on success, collision, timeout or a lost agent.\n"
                "Exit code: 0 success, 1 collision/timeout/agent lost, 2 bad input or failed start,\n"
                "130 interrupted."};
-  std::string scenario_path, record_dir, summary_path, profiles = erc::default_dds_profiles();
-  std::vector<std::string> overrides;
-  int domain = 0;
+  erc::cli::SwarmFlags swarm;
+  std::string record_dir, summary_path;
   bool quiet = false;
   erc::log::Level log_level = erc::log::Level::info;
-  app.add_option("scenario", scenario_path, "scenario YAML file")->required();
-  app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
+  erc::cli::add_swarm_options(app, swarm, erc::cli::kScenarioFile | erc::cli::kSet | erc::cli::kHosts | erc::cli::kDiscovery);
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
   app.add_option("--summary", summary_path, "write the summary JSON here");
-  std::string hosts_file;
-  app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts: the world's participant binds its host's address")
-      ->check(CLI::ExistingFile);
-  std::string discovery = "simple";
-  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember(erc::ids::kDiscoveryNames));
   app.add_flag("--quiet", quiet, "no progress line");
   erc::cli::add_log_level_option(app, log_level);
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
@@ -46,9 +37,9 @@ int run(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
-    erc::world::WorldNodeOptions options{domain, profiles, record_dir, summary_path, quiet, hosts_file,
-                                         erc::ids::parse_discovery(discovery), launched};
+    const erc::Scenario scenario = erc::load_scenario(swarm.scenario, swarm.scenario_overrides());
+    erc::world::WorldNodeOptions options{swarm.domain, swarm.dds_profiles, record_dir, summary_path, quiet, swarm.hosts_file,
+                                         swarm.discovery_mode(), launched};
     const erc::RunSummary summary = erc::world::run_world_node(scenario, options, g_stop);
     std::cout << erc::format_result_table(summary) << std::flush;
     switch (summary.outcome) {

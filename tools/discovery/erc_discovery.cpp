@@ -18,9 +18,9 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "common/dds/dds_node.h"
-#include "common/os/paths.h"
 #include "common/hosts.h"
 #include "common/cli/command_line.h"
+#include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
@@ -76,25 +76,20 @@ static int run(int argc, char** argv) {
       "erc-discovery: a discovery server of a swarm run with --discovery server (server 0, or its backup 1)\n"
       "or --discovery single-server (server 0 alone). Start them before the swarm; every process of the swarm\n"
       "is their client."};
-  int domain = 0, index = 0;
-  std::string hosts_file, profiles = erc::default_dds_profiles(), discovery = "server";
+  erc::cli::SwarmFlags swarm;
+  int index = 0;
   erc::log::Level log_level = erc::log::Level::info;
-  app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, erc::ids::kMaxDomainId));
-  app.add_option("--index", index, "0: the server, 1: its backup")->check(CLI::Range(0, erc::ids::kServerSlots - 1));
-  app.add_option("--hosts", hosts_file, "the swarm's hosts file: the server binds its host's address "
-                                        "(0: the world's host, 1: the first other host)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
-  app.add_option("--discovery", discovery, "the swarm's discovery: server (this server and the other, default) or "
-                                           "single-server (server 0 alone, knowing no other)")
-      ->check(CLI::IsMember({"server", "single-server"}));
+  erc::cli::add_swarm_options(app, swarm, erc::cli::kHosts | erc::cli::kServerDiscovery);
+  app.add_option("--index", index, "0: the server, 1: its backup (0: on the world's host, 1: on the first other host)")
+      ->check(CLI::Range(0, erc::ids::kServerSlots - 1));
   erc::cli::add_log_level_option(app, log_level);
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-discovery " + std::to_string(index), log_level);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const erc::ids::Place place = erc::server_place_on(hosts_file, domain, index, erc::ids::parse_discovery(discovery));
+    const int domain = swarm.domain;
+    const erc::ids::Place place = erc::server_place_on(swarm.hosts_file, domain, index, swarm.discovery_mode());
     if (!erc::ids::port_slot_free(domain, place.port_slot)) {
       const int port = erc::ids::discovery_port(domain, place.port_slot);
       spdlog::error("DDS domain {}: the ports of discovery server {} ({}-{}) are taken on this host: "
@@ -102,8 +97,8 @@ static int run(int argc, char** argv) {
                     domain, index, port, port + 1);
       return 2;
     }
-    erc::dds::Participant server(domain, profiles, "erc-discovery-" + std::to_string(index), place);
-    open_channels_to_clients(server, domain, swarm_addresses(server, hosts_file));
+    erc::dds::Participant server(domain, swarm.dds_profiles, "erc-discovery-" + std::to_string(index), place);
+    open_channels_to_clients(server, domain, swarm_addresses(server, swarm.hosts_file));
     const erc::ids::ServerLocation at = erc::ids::server_location(domain, index, place.address);
     spdlog::info("discovery server {} of DDS domain {} listening on {}:{}", index, domain, at.address, at.port);
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -13,10 +13,10 @@
 #include <thread>
 
 #include "common/dds/dds_node.h"
-#include "common/os/paths.h"
 #include "common/dds/wire.h"
 #include "common/hosts.h"
 #include "common/cli/command_line.h"
+#include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "common/os/host_commands.h"
 #include "common/os/process_signals.h"
@@ -64,21 +64,11 @@ static int run(int argc, char** argv) {
                "simulated seconds after it starts (default: until cleared).\n"
                "Exit code: 0 done, 1 no swarm or the swarm did not confirm, 2 bad input."};
   app.require_subcommand(1);
-  std::string profiles = erc::default_dds_profiles(), scenario_path;
-  std::vector<std::string> overrides;
-  int domain = 0;
+  erc::cli::SwarmFlags swarm;
   double timeout_s = 5.0;
-  app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, 231));
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
-  std::string hosts_file, host_name;
-  app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts (with --host)")->check(CLI::ExistingFile);
-  app.add_option("--host", host_name, "the host of the hosts file this program runs on");
-  std::string discovery = "simple";
-  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember(erc::ids::kDiscoveryNames));
-  app.add_option("--scenario", scenario_path, "the swarm's scenario (robot ids); default: the robots heard");
-  app.add_option("--set", overrides, "an override the swarm was started with (with --scenario)");
-  std::string secure_dir;
-  app.add_option("--secure", secure_dir, "join a secure swarm with the certificates in this directory (deploy/security/make-certs.sh); the same as --set run.security=DIR; needs --scenario");
+  erc::cli::add_swarm_options(
+      app, swarm,
+      erc::cli::kScenario | erc::cli::kSet | erc::cli::kSecure | erc::cli::kHosts | erc::cli::kHost | erc::cli::kDiscovery);
   app.add_option("--timeout", timeout_s, "give up (exit 1) if the swarm is not seen this long")->check(CLI::PositiveNumber);
   std::optional<double> at_s;
   app.add_option("--at-s", at_s, "act when the run's simulated time reaches this (waits for it; default: now)")
@@ -146,16 +136,14 @@ static int run(int argc, char** argv) {
         throw std::invalid_argument("the world can only be killed, not paused or restarted");
       }
     }
-    if (!secure_dir.empty() && scenario_path.empty()) throw std::invalid_argument("--secure needs --scenario (the swarm's robots)");
-    if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
-    if (!scenario_path.empty()) scenario = erc::load_scenario(scenario_path, overrides);
-    erc::tool_place_on(hosts_file, host_name, erc::ids::tool_slots().front());  // the file and host, checked now
+    if (!swarm.scenario.empty()) scenario = erc::load_scenario(swarm.scenario, swarm.scenario_overrides());
+    erc::tool_place_on(swarm.hosts_file, swarm.host, erc::ids::tool_slots().front());  // the file and host, checked now
     if (cut_host->parsed() || heal_host->parsed()) {
-      if (hosts_file.empty()) throw std::invalid_argument("cut-host and heal-host need --hosts FILE and --host NAME");
-      hosts = erc::load_hosts(hosts_file);
+      if (swarm.hosts_file.empty()) throw std::invalid_argument("cut-host and heal-host need --hosts FILE and --host NAME");
+      hosts = erc::load_hosts(swarm.hosts_file);
       const erc::Host& h = hosts->hosts[static_cast<std::size_t>(erc::host_index(*hosts, cut_name))];
       erc::cut_off_command(h, cut_loss);  // a host that cannot be cut off is refused here
-      if (cut_host->parsed() && cut_name == host_name) {
+      if (cut_host->parsed() && cut_name == swarm.host) {
         throw std::invalid_argument("host " + cut_name + " is the one erc-fault runs on: cut it off from another host");
       }
     }
@@ -167,9 +155,10 @@ static int run(int argc, char** argv) {
   try {
     const std::optional<erc::security::Files> secure =
         scenario ? erc::security::join_swarm(*scenario, erc::security::kToolMember) : std::nullopt;
-    erc::dds::Participant participant(domain, profiles, "erc-fault",
-                                      erc::with_discovery(erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)),
-                                                          erc::ids::parse_discovery(discovery), hosts_file, domain),
+    const int domain = swarm.domain;
+    erc::dds::Participant participant(domain, swarm.dds_profiles, "erc-fault",
+                                      erc::with_discovery(erc::tool_place_on(swarm.hosts_file, swarm.host, erc::dds::free_tool_slot(domain)),
+                                                          swarm.discovery_mode(), swarm.hosts_file, domain),
                                       "erc_loopback", nullptr, erc::security::secure_or_null(secure));
     std::mutex mutex;
     std::optional<erc::dds::StatusMessage> status;

@@ -26,6 +26,7 @@
 
 #include "common/hosts.h"
 #include "common/cli/command_line.h"
+#include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "common/participant_ids.h"
 #include "common/os/host_commands.h"
@@ -154,42 +155,27 @@ int main(int argc, char** argv) {
                "several hosts (--hosts).\n"
                "Exit code: 0 success, 1 collision, timeout or agent lost, 2 bad input or failed\n"
                "start, 130 interrupted."};
-  std::string scenario_path, summary_path, record_dir, profiles = erc::default_dds_profiles();
+  erc::cli::SwarmFlags swarm;
+  std::string summary_path, record_dir;
   std::string agent_bin = erc::program_path("erc-agent");
   erc::launch::RunFlags run_flags;
-  std::vector<std::string> overrides;
-  int domain = 0;
   bool quiet = false, monitor = false;
   erc::log::Level log_level = erc::log::Level::info;
-  app.add_option("scenario", scenario_path, "scenario YAML file")->required();
+  erc::cli::add_swarm_options(app, swarm,
+                              erc::cli::kScenarioFile | erc::cli::kSet | erc::cli::kSecure | erc::cli::kHosts | erc::cli::kDiscovery);
   app.add_option("--clock", run_flags.clock, "lockstep (default) or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--update", run_flags.update, "simultaneous (default) or sequential (lockstep only)")
       ->check(CLI::IsMember({"simultaneous", "sequential"}));
   app.add_option("--time-scale", run_flags.time_scale, "realtime: simulated seconds per wall second")->check(CLI::PositiveNumber);
   app.add_option("--pace", run_flags.pace, "lockstep: at most this many simulated seconds per wall second (to watch; same trajectory)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8 (repeatable)");
-  app.add_option("--domain", domain, "DDS domain id (distinct per concurrent run)")->check(CLI::Range(0, 231));
   app.add_option("--summary", summary_path, "write the run's summary JSON to this file");
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml to this directory");
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file (default: the loopback profiles)")
-      ->check(CLI::ExistingFile);
-  std::string hosts_path;
-  app.add_option("--hosts", hosts_path,
-                 "hosts file: run the world and the agents on several hosts (local, network namespaces, ssh)")
-      ->check(CLI::ExistingFile);
-  std::string discovery = "simple";
-  app.add_option("--discovery", discovery,
-                 "simple (default); server: start the swarm's discovery servers (erc-discovery 0 and its backup 1) "
-                 "first, and every process is their client; single-server: erc-discovery 0 alone (half the discovery "
-                 "traffic, no backup)")
-      ->check(CLI::IsMember(erc::ids::kDiscoveryNames));
-  std::string secure_dir;
-  app.add_option("--secure", secure_dir,
-                 "run a secure swarm with the certificates, governance and permissions in this directory "
-                 "(deploy/security/make-certs.sh): every participant authenticated, every topic access-controlled "
-                 "and encrypted; the same as --set run.security=DIR")
-      ->check(CLI::ExistingDirectory);
+  const std::string& scenario_path = swarm.scenario;
+  const std::string& profiles = swarm.dds_profiles;
+  const std::string& hosts_path = swarm.hosts_file;
+  const std::string& discovery = swarm.discovery;
+  const int& domain = swarm.domain;
   app.add_option("--agent-bin", agent_bin, "the agent program to start for every robot (default: the built erc-agent)");
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--monitor", monitor, "show the live dashboard (erc-monitor) on this terminal while the swarm runs");
@@ -202,7 +188,7 @@ int main(int argc, char** argv) {
   }
 
   // Numbers go on as the exact text of the double given (std::to_string kept 6 decimals).
-  for (const std::string& o : erc::launch::run_overrides(run_flags)) overrides.push_back(o);
+  std::vector<std::string> overrides = swarm.scenario_overrides(erc::launch::run_overrides(run_flags));
   // The dashboard needs a moment to find every agent before a lockstep run gets going.
   if (monitor && std::none_of(overrides.begin(), overrides.end(), [](const std::string& o) {
         return o.rfind("run.start_delay_s=", 0) == 0;
@@ -210,7 +196,6 @@ int main(int argc, char** argv) {
     overrides.insert(overrides.begin(), "run.start_delay_s=2");
   }
 
-  if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
   // Validate everything before anything starts.
   erc::Scenario scenario;
   try {

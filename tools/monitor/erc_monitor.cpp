@@ -17,11 +17,11 @@
 #include <thread>
 
 #include "common/dds/dds_node.h"
-#include "common/os/paths.h"
 #include "common/dds/rejected_reports.h"
 #include "common/fault_model.h"
 #include "common/hosts.h"
 #include "common/cli/command_line.h"
+#include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "common/process_faults.h"
 #include "common/scenario.h"
@@ -156,38 +156,25 @@ static int run(int argc, char** argv) {
       "--replay DIR plays a recorded run (erc-sim / erc-launch --record DIR) the same way, no DDS.\n"
       "Exit code: 0 normal end (q, end of run with --json, snapshot printed with --once),\n"
       "1 no swarm seen within --timeout (with --once or --json), 2 bad input."};
-  std::string scenario_path, csv_path, replay_dir, profiles = erc::default_dds_profiles();
-  int domain = 0;
+  erc::cli::SwarmFlags swarm;
+  std::string csv_path, replay_dir;
   bool json = false, once = false;
   double interval_s = -1.0, timeout_s = 10.0, exit_after_end_s = -1.0, lost_after_s = 1.0;
   double stale_after_s = 0.25, speed = 1.0;
   erc::log::Level log_level = erc::log::Level::info;
-  app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, 231));
-  CLI::Option* scenario_option =
-      app.add_option("--scenario", scenario_path, "the swarm's scenario: map, expected robots, task offsets, faults");
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
-  std::string hosts_file, host_name;
-  app.add_option("--hosts", hosts_file, "hosts file of a swarm on several hosts (with --host)")->check(CLI::ExistingFile);
-  app.add_option("--host", host_name, "the host of the hosts file this program runs on");
-  std::string discovery = "simple";
-  app.add_option("--discovery", discovery, erc::ids::kDiscoveryHelp)->check(CLI::IsMember(erc::ids::kDiscoveryNames));
+  const erc::cli::SwarmOptions joined = erc::cli::add_swarm_options(
+      app, swarm,
+      erc::cli::kScenario | erc::cli::kSet | erc::cli::kSecure | erc::cli::kHosts | erc::cli::kHost | erc::cli::kDiscovery);
   app.add_flag("--json", json, "print one JSON object per interval to stdout, no dashboard; ends with the run");
   app.add_option("--interval", interval_s, "seconds between refreshes / JSON lines (default 0.1 dashboard, 1.0 JSON)")
       ->check(CLI::Range(0.01, 3600.0));
   app.add_option("--csv", csv_path, "also record what the monitor saw, one row per robot per interval");
-  erc::Overrides overrides;
-  CLI::Option* set_option =
-      app.add_option("--set", overrides, "with --scenario: override a scenario key as the swarm was started with; repeatable")
-          ->needs(scenario_option);
   CLI::Option* once_option =
       app.add_flag("--once", once, "print one JSON snapshot as soon as the swarm is seen, and exit");
   app.add_option("--timeout", timeout_s, "--once / --json: give up (exit 1) if no swarm is seen this long")
       ->check(CLI::PositiveNumber);
   app.add_option("--exit-after-end", exit_after_end_s, "dashboard: leave this many seconds after the run ends");
   app.add_option("--lost-after", lost_after_s, "a robot silent this long is shown as lost")->check(CLI::PositiveNumber);
-  std::string secure_dir;
-  app.add_option("--secure", secure_dir, "join a secure swarm with the certificates in this directory (deploy/security/make-certs.sh); the same as --set run.security=DIR; needs --scenario")
-      ->needs(scenario_option);
   bool accept_any_sender = false;
   app.add_flag("--accept-any-sender", accept_any_sender,
                "take states and status from any participant, not only from the one they speak for (for load tests "
@@ -196,8 +183,8 @@ static int run(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   CLI::Option* replay_option =
       app.add_option("--replay", replay_dir, "play this recorded run directory instead of attaching over DDS")
-          ->excludes(scenario_option)
-          ->excludes(set_option)
+          ->excludes(joined.scenario)
+          ->excludes(joined.set)
           ->excludes(once_option);
   app.add_option("--speed", speed, "--replay: this many times the recorded speed (default 1)")
       ->check(CLI::Range(1e-3, 1e6))
@@ -226,9 +213,8 @@ static int run(int argc, char** argv) {
       scenario = recording->scenario;
       configure(config, *scenario);
       config.fault_events = recording->fault_events;  // scheduled and live, as the run had them
-    } else if (!scenario_path.empty()) {
-      if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
-      scenario = erc::load_scenario(scenario_path, overrides);
+    } else if (!swarm.scenario.empty()) {
+      scenario = erc::load_scenario(swarm.scenario, swarm.scenario_overrides());
       configure(config, *scenario);
       // Live runs carry out the scenario's network faults, and realtime ones its process faults.
       config.fault_events = erc::faults::FaultModel(scenario->faults.network).schedule();
@@ -246,7 +232,7 @@ static int run(int argc, char** argv) {
     } else {
       for (int id = 0; id < 256; ++id) robots.robots.push_back(erc::RobotSpec{id});
     }
-    erc::tool_place_on(hosts_file, host_name, erc::ids::tool_slots().front());  // the file and host, checked now
+    erc::tool_place_on(swarm.hosts_file, swarm.host, erc::ids::tool_slots().front());  // the file and host, checked now
     if (!csv_path.empty()) {
       csv.open(csv_path, std::ios::trunc);
       if (!csv) throw std::runtime_error(csv_path + ": cannot write");
@@ -307,9 +293,9 @@ static int run(int argc, char** argv) {
       // A secure swarm's monitor authenticates as "monitor", whose permissions only read.
       const std::optional<erc::security::Files> secure =
           scenario ? erc::security::join_swarm(*scenario, erc::security::kMonitorMember) : std::nullopt;
-      participant = std::make_unique<erc::dds::Participant>(domain, profiles, "erc-monitor",
-          erc::with_discovery(erc::tool_place_on(hosts_file, host_name, erc::dds::free_tool_slot(domain)),
-                              erc::ids::parse_discovery(discovery), hosts_file, domain),
+      participant = std::make_unique<erc::dds::Participant>(swarm.domain, swarm.dds_profiles, "erc-monitor",
+          erc::with_discovery(erc::tool_place_on(swarm.hosts_file, swarm.host, erc::dds::free_tool_slot(swarm.domain)),
+                              swarm.discovery_mode(), swarm.hosts_file, swarm.domain),
           "erc_loopback", nullptr, erc::security::secure_or_null(secure));
       states = std::make_unique<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>>(
           *participant, erc::dds::kStateTopic, "monitor_reader",
@@ -411,7 +397,7 @@ static int run(int argc, char** argv) {
       }
       if (ui && seen && csv) csv << erc::monitor::to_csv_rows(snap);
       if (!ui && !seen && now_s() > timeout_s) {
-        spdlog::error("no swarm seen on domain {} within {} s", domain, timeout_s);
+        spdlog::error("no swarm seen on domain {} within {} s", swarm.domain, timeout_s);
         rc = 1;
         break;
       }

@@ -10,9 +10,9 @@
 #include <thread>
 
 #include "common/dds/dds_node.h"
-#include "common/os/paths.h"
 #include "common/dds/wire.h"
 #include "common/cli/command_line.h"
+#include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
@@ -23,22 +23,22 @@ void on_signal(int) { g_stop = true; }
 
 int main(int argc, char** argv) {
   CLI::App app{"erc-fake-swarm: N robots' states at R Hz on a DDS domain, for load tests."};
-  int domain = 0, robots = 20;
+  erc::cli::SwarmFlags swarm;
+  int robots = 20;
   double rate_hz = 20.0, duration_s = 10.0;
-  std::string profiles = erc::default_dds_profiles();
   erc::log::Level log_level = erc::log::Level::info;
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
+  erc::cli::add_swarm_options(app, swarm, 0);
   app.add_option("--robots", robots, "number of robots")->check(CLI::Range(1, 1000));
   app.add_option("--rate", rate_hz, "states per robot per second")->check(CLI::Range(0.1, 1000.0));
   app.add_option("--duration", duration_s, "seconds to run")->check(CLI::PositiveNumber);
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
   erc::cli::add_log_level_option(app, log_level);
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-fake-swarm", log_level);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    erc::dds::Participant p(domain, profiles, "erc-fake-swarm", erc::ids::tool_place(erc::dds::free_tool_slot(domain)));
+    erc::dds::Participant p(swarm.domain, swarm.dds_profiles, "erc-fake-swarm",
+                            erc::ids::tool_place(erc::dds::free_tool_slot(swarm.domain)));
     erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(p, erc::dds::kStateTopic, "realtime_writer");
     erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(p, erc::dds::kWorldStatusTopic, "realtime_writer");
     erc::dds::HeaderStamper stamper(erc::dds::new_incarnation());

@@ -21,10 +21,10 @@
 #include <spdlog/spdlog.h>
 
 #include "common/dds/dds_node.h"
-#include "common/os/paths.h"
 #include "common/dds/rejected_reports.h"
 #include "common/dds/wire.h"
 #include "common/cli/command_line.h"
+#include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "common/scenario.h"
 #include "common/yaml_reader.h"
@@ -158,15 +158,14 @@ int main(int argc, char** argv) {
       "With --secure DIR --member NAME it joins a secure swarm with that member's certificate (an insider);\n"
       "with --listen S it only counts, for S seconds, the topics it discovers and the samples it reads, and\n"
       "writes states and commands whether or not anyone matched (what an outsider gets in)."};
-  std::string scenario_path, profiles = erc::default_dds_profiles();
-  erc::Overrides overrides;
-  int domain = 0, as_robot = -1;
+  erc::cli::SwarmFlags swarm;
+  int as_robot = -1;
   std::uint64_t samples = 10000;
   double timeout_s = 30.0;
   erc::log::Level log_level = erc::log::Level::info;
-  app.add_option("--domain", domain, "DDS domain id of the swarm")->check(CLI::Range(0, erc::ids::kMaxDomainId));
-  app.add_option("--scenario", scenario_path, "the swarm's scenario (its robots)")->required()->check(CLI::ExistingFile);
-  app.add_option("--set", overrides, "override a scenario key as the swarm was started with; repeatable");
+  const erc::cli::SwarmOptions joined =
+      erc::cli::add_swarm_options(app, swarm, erc::cli::kScenario | erc::cli::kSet | erc::cli::kSecure);
+  joined.scenario->required();
   app.add_option("--samples", samples, "how many samples to send (default 10000)")->check(CLI::Range(1, 10000000));
   app.add_option("--as-robot", as_robot,
                  "take this robot's identity (as a robot with a bug would have) and send only broken samples; "
@@ -176,28 +175,26 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   int about = -1;
   app.add_option("--about", about, "every sample is about this robot (default: the robots in turn)")->check(CLI::NonNegativeNumber);
-  std::string secure_dir, member;
-  CLI::Option* secure_option = app.add_option(
-      "--secure", secure_dir, "join the secure swarm of this directory (deploy/security/make-certs.sh), with --member");
+  std::string member;
   app.add_option("--member", member,
                  "the member whose certificate to take (robot_2, tool, ...); it may write only what that member "
                  "may: as a robot, states and commands of every kind")
-      ->needs(secure_option);
-  secure_option->needs("--member");
+      ->needs(joined.secure);
+  joined.secure->needs("--member");
   double listen_s = 0.0;
   app.add_option("--listen", listen_s,
                  "for this many seconds only count what it discovers and reads, and write states and commands to no "
                  "one in particular; print the counts as JSON")
       ->check(CLI::PositiveNumber);
-  app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
   erc::cli::add_log_level_option(app, log_level);
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-rogue", log_level);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
-    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    const int domain = swarm.domain;
+    const std::string& profiles = swarm.dds_profiles;
+    const erc::Scenario scenario = erc::load_scenario(swarm.scenario, swarm.scenario_overrides());
     const std::optional<int> impersonate = as_robot >= 0 ? std::optional<int>(as_robot) : std::nullopt;
     for (const auto& [flag, id] : {std::pair<const char*, int>{"--as-robot", as_robot}, {"--about", about}}) {
       if (id >= 0 && scenario.index_of(id) < 0) {
@@ -205,7 +202,7 @@ int main(int argc, char** argv) {
                                     erc::yaml::join(scenario.robot_ids()) + ", found " + std::to_string(id));
       }
     }
-    if (impersonate && !secure_dir.empty()) throw std::invalid_argument("--as-robot is for a plain swarm; --member takes a certificate");
+    if (impersonate && !swarm.secure_dir.empty()) throw std::invalid_argument("--as-robot is for a plain swarm; --member takes a certificate");
     const std::optional<erc::security::Files> secure = erc::security::join_swarm(scenario, member);
     erc::ids::Place place = erc::ids::tool_place(erc::dds::free_tool_slot(domain));
     place.identity = impersonate ? erc::ids::encode({erc::ids::Role::kRobot, *impersonate}) : kForeignIdentity;
