@@ -1,5 +1,6 @@
 // What erc-launch's own flags become for the processes it starts: scenario overrides whose
-// numbers read back to exactly the double the user gave (no rounding on the way).
+// numbers read back to exactly the double the user gave (no rounding on the way), and the
+// dashboard's start delay.
 #pragma once
 
 #include <string>
@@ -18,5 +19,9 @@ struct RunFlags {
 // flags that were given, in that order; numbers as the shortest text that reads back to exactly
 // the same double (erc::yaml::format_double: 2, 0.1, 1e-07).
 std::vector<std::string> run_overrides(const RunFlags& flags);
+
+// With the dashboard: "run.start_delay_s=2" first, unless `overrides` set a delay already (the
+// dashboard needs a moment to find every agent before a lockstep run gets going).
+std::vector<std::string> with_dashboard_delay(std::vector<std::string> overrides);
 
 }  // namespace erc::launch

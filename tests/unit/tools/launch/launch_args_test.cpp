@@ -57,5 +57,11 @@ TEST(LaunchArgs, TinyTimeScaleAndPaceReachTheScenarioUnchanged) {
   EXPECT_EQ(again.run.lockstep_pace, 3e-7);
 }
 
+TEST(LaunchArgs, TheDashboardsStartDelayFirstUnlessOneIsSet) {
+  EXPECT_EQ(with_dashboard_delay({"run.clock=realtime"}), (std::vector<std::string>{"run.start_delay_s=2", "run.clock=realtime"}));
+  EXPECT_EQ(with_dashboard_delay({"run.clock=realtime", "run.start_delay_s=0"}),
+            (std::vector<std::string>{"run.clock=realtime", "run.start_delay_s=0"}));
+}
+
 }  // namespace
 }  // namespace erc::launch

@@ -1,0 +1,37 @@
+// erc-launch's checks before anything starts: the scenario with every override, a secure swarm's
+// certificates, where every process runs, the DDS ports on this host, the programs, the agent
+// program's controllers, where the results go; and the warnings. A problem is one line and exit
+// code 2, before any process of the swarm exists.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/cli/swarm_options.h"
+#include "common/log.h"
+#include "tools/launch/launch_args.h"
+#include "tools/launch/swarm_processes.h"
+
+namespace erc::launch {
+
+// erc-launch's command line.
+struct LaunchRequest {
+  cli::SwarmFlags swarm;
+  RunFlags run;
+  std::string summary_path, record_dir;
+  std::string agent_bin;         // the agent program
+  bool agent_bin_given = false;  // --agent-bin: ask it which controllers it runs
+  bool quiet = false, monitor = false;
+  log::Level log_level = log::Level::info;
+};
+
+// The checks that need no file of the run; logs the warnings. Throws std::exception (the
+// scenario's or hosts file's own errors among them) naming the first problem.
+SwarmSetup preflight(LaunchRequest request);
+
+// The checks that need the run's files, once they are in `dir`: every host in use answers and
+// has its program; an ssh host gets `files` at the same paths. Throws std::runtime_error naming
+// the host and how it was reached.
+void prepare_hosts(const SwarmSetup& setup, const std::string& dir, const std::vector<std::string>& files);
+
+}  // namespace erc::launch
