@@ -12,11 +12,11 @@
 #include <optional>
 #include <thread>
 
+#include "common/cli/command_line.h"
+#include "common/cli/swarm_options.h"
 #include "common/dds/dds_node.h"
 #include "common/dds/wire.h"
 #include "common/hosts.h"
-#include "common/cli/command_line.h"
-#include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "common/os/host_commands.h"
 #include "common/os/process_signals.h"
@@ -51,8 +51,296 @@ erc::dds::FaultControlMessage to_message(const ft::LiveFaults& live, const std::
   return m;
 }
 
-std::string window_text(double at_s, double until_s) {
-  return fmt::format("from {:.2f} s {}", at_s, until_s < 0 ? std::string("until cleared") : fmt::format("to {:.2f} s", until_s));
+// The command line: the options that join the swarm, and one command with its own options.
+struct FaultCommand {
+  erc::cli::SwarmFlags swarm;
+  double timeout_s = 5.0;
+  std::optional<double> at_s;
+  erc::log::Level log_level = erc::log::Level::warn;
+  CLI::App *list = nullptr, *partition = nullptr, *heal = nullptr, *link = nullptr, *clear = nullptr, *kill = nullptr,
+           *pause = nullptr, *restart = nullptr, *cut_host = nullptr, *heal_host = nullptr;
+  std::vector<std::string> groups;  // partition
+  double for_s = 0.0;
+  erc::faults::LinkRule rule;  // link
+  std::string from = "*", to = "*";
+  std::string target_text;  // kill, pause, restart
+  std::string cut_name;     // cut-host, heal-host
+  double cut_loss = 1.0;
+
+  bool on_host() const { return cut_host->parsed() || heal_host->parsed(); }
+};
+
+// `link` and its fault rule's options, all in one place.
+void declare_link(CLI::App& app, FaultCommand& c) {
+  c.link = app.add_subcommand("link", "loss, delay, duplication or a bandwidth limit on links from -> to");
+  c.link->add_option("--from", c.from, "senders: *, or ids comma-separated (world: w)");
+  c.link->add_option("--to", c.to, "receivers: *, or ids comma-separated (world: w)");
+  c.link->add_option("--loss", c.rule.loss, "fraction lost")->check(CLI::Range(0.0, 1.0));
+  c.link->add_option("--burst-len", c.rule.burst_len, "mean losses in a row (Gilbert-Elliott); 1: independent")->check(CLI::Range(1.0, 1e6));
+  c.link->add_option("--delay-ms", c.rule.delay_ms, "added delay")->check(CLI::NonNegativeNumber);
+  c.link->add_option("--jitter-ms", c.rule.jitter_ms, "delay drawn in delay +- jitter")->check(CLI::NonNegativeNumber);
+  c.link->add_option("--duplicate", c.rule.duplicate, "probability of a second copy")->check(CLI::Range(0.0, 1.0));
+  c.link->add_option("--bandwidth-kbps", c.rule.bandwidth_kbps, "link capacity; 0: unlimited")->check(CLI::NonNegativeNumber);
+  c.link->add_option("--for", c.for_s, "simulated seconds; default: until cleared")->check(CLI::PositiveNumber);
+}
+
+void declare(CLI::App& app, FaultCommand& c) {
+  app.require_subcommand(1);
+  erc::cli::add_swarm_options(
+      app, c.swarm,
+      erc::cli::kScenario | erc::cli::kSet | erc::cli::kSecure | erc::cli::kHosts | erc::cli::kHost | erc::cli::kDiscovery);
+  app.add_option("--timeout", c.timeout_s, "give up (exit 1) if the swarm is not seen this long")->check(CLI::PositiveNumber);
+  app.add_option("--at-s", c.at_s, "act when the run's simulated time reaches this (waits for it; default: now)")
+      ->check(CLI::NonNegativeNumber);
+
+  c.list = app.add_subcommand("list", "print the live faults");
+  c.partition = app.add_subcommand("partition", "cut the swarm into groups, e.g. partition 0,1 2,3,4");
+  c.partition->add_option("groups", c.groups, "robot ids per group, comma-separated (world: w)")->required()->expected(2, 64);
+  c.partition->add_option("--for", c.for_s, "simulated seconds; default: until healed")->check(CLI::PositiveNumber);
+  c.heal = app.add_subcommand("heal", "end every live partition");
+  declare_link(app, c);
+  c.clear = app.add_subcommand("clear", "end every live network fault (not the scenario's own)");
+  c.kill = app.add_subcommand("kill", "SIGKILL a robot's agent (or the world: w)");
+  c.kill->add_option("target", c.target_text, "robot id, or w for the world")->required();
+  c.pause = app.add_subcommand("pause", "SIGSTOP a robot's agent for --for simulated seconds");
+  c.pause->add_option("robot", c.target_text, "robot id")->required();
+  c.pause->add_option("--for", c.for_s, "simulated seconds")->required()->check(CLI::PositiveNumber);
+  c.restart = app.add_subcommand("restart", "SIGKILL a robot's agent and start a new one --for s later");
+  c.restart->add_option("robot", c.target_text, "robot id")->required();
+  c.restart->add_option("--for", c.for_s, "simulated seconds")->required()->check(CLI::PositiveNumber);
+  c.cut_host = app.add_subcommand("cut-host", "cut a host of --hosts off the others (nftables in its network namespace)");
+  c.cut_host->add_option("host", c.cut_name, "the host's name in the hosts file")->required();
+  c.cut_host->add_option("--loss", c.cut_loss, "drop this share of the host's packets to and from the others, each on its own "
+                                               "(default 1: all of them)")
+      ->check(CLI::Range(0.001, 1.0));
+  c.heal_host = app.add_subcommand("heal-host", "end a host's cut-off");
+  c.heal_host->add_option("host", c.cut_name, "the host's name in the hosts file")->required();
+  erc::cli::add_log_level_option(app, c.log_level);
+}
+
+// What can be checked without the swarm, checked first.
+struct Checked {
+  std::optional<erc::HostsFile> hosts;  // cut-host, heal-host
+  std::vector<std::vector<int>> group_ids;
+  std::optional<int> target;
+  std::optional<erc::Scenario> scenario;
+};
+
+Checked check(FaultCommand& c) {
+  Checked k;
+  for (const std::string& g : c.groups) k.group_ids.push_back(ft::parse_ids(g));
+  if (c.link->parsed()) {
+    c.rule.from = ft::parse_endpoints(c.from);
+    c.rule.to = ft::parse_endpoints(c.to);
+  }
+  if (!c.target_text.empty()) {
+    const std::vector<int> ids = ft::parse_ids(c.target_text);
+    if (ids.size() != 1) throw std::invalid_argument("expected one robot id or w, found \"" + c.target_text + "\"");
+    k.target = ids[0];
+    if (*k.target == erc::faults::kWorld && !c.kill->parsed()) {
+      throw std::invalid_argument("the world can only be killed, not paused or restarted");
+    }
+  }
+  if (!c.swarm.scenario.empty()) k.scenario = erc::load_scenario(c.swarm.scenario, c.swarm.scenario_overrides());
+  erc::tool_place_on(c.swarm.hosts_file, c.swarm.host, erc::ids::tool_slots().front());  // the file and host, checked now
+  if (c.on_host()) {
+    if (c.swarm.hosts_file.empty()) throw std::invalid_argument("cut-host and heal-host need --hosts FILE and --host NAME");
+    k.hosts = erc::load_hosts(c.swarm.hosts_file);
+    const erc::Host& h = k.hosts->hosts[static_cast<std::size_t>(erc::host_index(*k.hosts, c.cut_name))];
+    erc::cut_off_command(h, c.cut_loss);  // a host that cannot be cut off is refused here
+    if (c.cut_host->parsed() && c.cut_name == c.swarm.host) {
+      throw std::invalid_argument("host " + c.cut_name + " is the one erc-fault runs on: cut it off from another host");
+    }
+  }
+  return k;
+}
+
+// What erc-fault has seen of the swarm when it acts.
+struct Seen {
+  std::optional<erc::dds::StatusMessage> status;
+  std::map<int, std::uint64_t> incarnations;  // by robot id, from their states
+  std::optional<erc::dds::FaultControlMessage> current;
+};
+
+// erc-fault's participant in the swarm: it reads the world's status, the robots' states and the
+// live faults, and writes the next revision of them.
+class SwarmLink {
+ public:
+  SwarmLink(const FaultCommand& c, const std::optional<erc::Scenario>& scenario)
+      : secure_(scenario ? erc::security::join_swarm(*scenario, erc::security::kToolMember) : std::nullopt),
+        participant_(c.swarm.domain, c.swarm.dds_profiles, "erc-fault",
+                     erc::with_discovery(erc::tool_place_on(c.swarm.hosts_file, c.swarm.host, erc::dds::free_tool_slot(c.swarm.domain)),
+                                         c.swarm.discovery_mode(), c.swarm.hosts_file, c.swarm.domain),
+                     "erc_loopback", nullptr, erc::security::secure_or_null(secure_)),
+        status_reader_(participant_, erc::dds::kWorldStatusTopic, "lockstep_reader",
+                       [this](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo&) {
+                         std::lock_guard<std::mutex> lock(mutex_);
+                         seen_.status = erc::dds::from_wire(m);
+                         status_received_ = Clock::now();
+                       }),
+        states_(participant_, erc::dds::kStateTopic, "monitor_reader",
+                [this](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  seen_.incarnations[static_cast<int>(m.robot_id())] = m.header().incarnation();
+                },
+                participant_.any_partition_subscriber()),
+        control_(participant_, erc::dds::kFaultControlTopic, "lockstep_reader",
+                 [this](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo&) {
+                   std::lock_guard<std::mutex> lock(mutex_);
+                   if (!seen_.current || m.revision() > seen_.current->revision) seen_.current = erc::dds::from_wire(m);
+                 }),
+        writer_(participant_, erc::dds::kFaultControlTopic, "control_writer") {}
+
+  // The swarm is there when its world's status is, every robot has been heard, and the world's
+  // copy of the live faults has matched (its history then follows); or the timeout has passed.
+  void wait_for_swarm(double timeout_s) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+    auto ready = [&] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      return seen_.status && static_cast<int>(seen_.incarnations.size()) >= seen_.status->robots_alive && control_.matched() > 0 &&
+             writer_.matched() >= seen_.status->robots_alive + 1;
+    };
+    while (!ready() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+
+  // --at-s: the world's status (50 a second) says when; false (said why) when the world fell
+  // silent for the timeout first.
+  bool wait_for_time(double at_s, double timeout_s, int domain) {
+    while (true) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!seen_.status || seen_.status->phase == erc::dds::WorldPhase::kEnded || seen_.status->sim_time_s >= at_s) return true;
+        if (Clock::now() - status_received_ > std::chrono::duration<double>(timeout_s)) {
+          spdlog::error("the world on domain {} fell silent at t = {:.2f} s, before t = {:.2f} s", domain,
+                        seen_.status->sim_time_s, at_s);
+          return false;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+
+  // A copy: the callbacks must not wait for this thread while it waits for acknowledgments.
+  Seen seen() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return seen_;
+  }
+
+  // Every participant of the swarm reads the topic: the world, and one agent per live robot.
+  bool publish(const erc::dds::FaultControlMessage& m, double timeout_s) {
+    erc::msg::FaultControl wire = erc::dds::to_wire(m);
+    writer_.write(wire);
+    return writer_.wait_for_acknowledgments(timeout_s);
+  }
+  int readers() const { return writer_.matched(); }
+
+ private:
+  std::optional<erc::security::Files> secure_;
+  erc::dds::Participant participant_;
+  std::mutex mutex_;
+  Seen seen_;
+  Clock::time_point status_received_;
+  erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status_reader_;
+  erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states_;
+  erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType> control_;
+  erc::dds::Writer<erc::msg::FaultControl, erc::msg::FaultControlPubSubType> writer_;
+};
+
+// nft in the host's namespace; false (said why) when it fails.
+bool run_nft(const std::string& host, const std::vector<std::string>& command, const char* what) {
+  const int rc = erc::run_to_end(command, 10.0);
+  if (rc != 0) spdlog::error("host {}: {} (nft {})", host, what, rc < 0 ? "did not answer in 10 s" : "failed");
+  return rc == 0;
+}
+
+// The change of the live faults `c` makes, made to `live`: its text, or nullopt (said why) with
+// `rc` the exit code. A host's cut-off is carried out here (nftables in its namespace) and
+// announced to the swarm as a change of the live faults (its network faults stay as they are),
+// so that the world records when it happened and to which robots: announced before the cut
+// (`after_ack`, the command to run once the swarm has the change), after the heal.
+std::optional<std::string> make_change(const FaultCommand& c, const Checked& k, const Seen& seen, ft::LiveFaults& live,
+                                       std::vector<std::string>& after_ack, int& rc) {
+  const double now_s = seen.status->sim_time_s;
+  if (c.on_host()) {
+    const int h = erc::host_index(*k.hosts, c.cut_name);
+    const erc::Placement placement = erc::place_swarm(*k.hosts, *k.scenario);
+    const std::string holds = ft::host_holds(h == placement.world_host, erc::robots_on(placement, *k.scenario, h));
+    const erc::Host& host = k.hosts->hosts[static_cast<std::size_t>(h)];
+    if (c.cut_host->parsed()) {
+      after_ack = erc::cut_off_command(host, c.cut_loss);
+      return ft::cut_host_change(c.cut_name, c.cut_loss, holds);
+    }
+    if (!run_nft(c.cut_name, erc::heal_command(host), "the cut-off could not be removed: was it cut off?")) {
+      rc = 1;
+      return std::nullopt;
+    }
+    return ft::heal_host_change(c.cut_name, holds);
+  }
+  if (c.partition->parsed()) return ft::add_partition(live, k.group_ids, now_s, c.for_s);
+  if (c.heal->parsed()) return ft::heal(live, now_s);
+  if (c.link->parsed()) return ft::add_link_rule(live, c.rule, now_s, c.for_s);
+  if (c.clear->parsed()) return ft::clear(live, now_s);
+  const erc::ProcessAction action = c.kill->parsed()    ? erc::ProcessAction::kKill
+                                    : c.pause->parsed() ? erc::ProcessAction::kPause
+                                                        : erc::ProcessAction::kRestart;
+  std::uint64_t incarnation = 0;
+  if (*k.target == erc::faults::kWorld) {
+    incarnation = seen.status->header.incarnation;
+  } else if (auto it = seen.incarnations.find(*k.target); it != seen.incarnations.end()) {
+    incarnation = it->second;
+  } else {
+    spdlog::error("robot {}: no agent of it heard on domain {}", *k.target, c.swarm.domain);
+    rc = 2;
+    return std::nullopt;
+  }
+  return ft::add_process_command(live, *k.target, incarnation, action, c.for_s);
+}
+
+// Joins the swarm, waits for it (and for --at-s), and lists or makes the change.
+int act(const FaultCommand& c, Checked& k) {
+  const int domain = c.swarm.domain;
+  SwarmLink swarm(c, k.scenario);
+  swarm.wait_for_swarm(c.timeout_s);
+  if (c.at_s && !swarm.wait_for_time(*c.at_s, c.timeout_s, domain)) return 1;
+  const Seen seen = swarm.seen();
+  if (!seen.status) {
+    spdlog::error("no swarm on domain {}: no world status within {} s", domain, c.timeout_s);
+    return 1;
+  }
+  if (!seen.status->realtime) {
+    spdlog::error("the swarm on domain {} runs in lockstep: live faults need a realtime run "
+                  "(a lockstep run is deterministic; put its faults in the scenario's faults section)", domain);
+    return 2;
+  }
+  if (seen.status->phase == erc::dds::WorldPhase::kEnded) {
+    spdlog::error("the run on domain {} has ended", domain);
+    return 1;
+  }
+  if (!k.scenario) {  // the robots heard stand for the scenario's
+    k.scenario.emplace();
+    for (const auto& [id, incarnation] : seen.incarnations) k.scenario->robots.push_back(erc::RobotSpec{id});
+  }
+  const double now_s = seen.status->sim_time_s;
+  ft::LiveFaults live = seen.current ? to_live(*seen.current, *k.scenario) : ft::LiveFaults{};
+  if (c.list->parsed()) {
+    std::cout << ft::list_report(live, now_s);
+    return 0;
+  }
+  std::vector<std::string> after_ack;
+  int rc = 0;
+  const std::optional<std::string> change = make_change(c, k, seen, live, after_ack, rc);
+  if (!change) return rc;
+  ++live.revision;
+  erc::dds::FaultControlMessage m = to_message(live, *change, *k.scenario, now_s);
+  m.header = erc::dds::HeaderStamper(erc::dds::new_incarnation()).next(seen.status->header.step);
+  if (!swarm.publish(m, c.timeout_s)) {
+    spdlog::error("revision {} was not acknowledged by every reader within {} s", live.revision, c.timeout_s);
+    return 1;
+  }
+  if (!after_ack.empty() && !run_nft(c.cut_name, after_ack, "could not be cut off: is nftables installed?")) return 1;
+  std::cout << fmt::format("revision {} at t = {:.2f} s: {} ({} readers)\n", live.revision, now_s, *change, swarm.readers());
+  return 0;
 }
 
 }  // namespace
@@ -63,252 +351,19 @@ static int run(int argc, char** argv) {
                "paused or restarted. Times are the run's simulated time; --for S ends a fault S\n"
                "simulated seconds after it starts (default: until cleared).\n"
                "Exit code: 0 done, 1 no swarm or the swarm did not confirm, 2 bad input."};
-  app.require_subcommand(1);
-  erc::cli::SwarmFlags swarm;
-  double timeout_s = 5.0;
-  erc::cli::add_swarm_options(
-      app, swarm,
-      erc::cli::kScenario | erc::cli::kSet | erc::cli::kSecure | erc::cli::kHosts | erc::cli::kHost | erc::cli::kDiscovery);
-  app.add_option("--timeout", timeout_s, "give up (exit 1) if the swarm is not seen this long")->check(CLI::PositiveNumber);
-  std::optional<double> at_s;
-  app.add_option("--at-s", at_s, "act when the run's simulated time reaches this (waits for it; default: now)")
-      ->check(CLI::NonNegativeNumber);
-
-  CLI::App* list = app.add_subcommand("list", "print the live faults");
-  std::vector<std::string> groups;
-  double for_s = 0.0;
-  CLI::App* partition = app.add_subcommand("partition", "cut the swarm into groups, e.g. partition 0,1 2,3,4");
-  partition->add_option("groups", groups, "robot ids per group, comma-separated (world: w)")->required()->expected(2, 64);
-  partition->add_option("--for", for_s, "simulated seconds; default: until healed")->check(CLI::PositiveNumber);
-  CLI::App* heal = app.add_subcommand("heal", "end every live partition");
-  erc::faults::LinkRule rule;
-  std::string from = "*", to = "*";
-  CLI::App* link = app.add_subcommand("link", "loss, delay, duplication or a bandwidth limit on links from -> to");
-  link->add_option("--from", from, "senders: *, or ids comma-separated (world: w)");
-  link->add_option("--to", to, "receivers: *, or ids comma-separated (world: w)");
-  link->add_option("--loss", rule.loss, "fraction lost")->check(CLI::Range(0.0, 1.0));
-  link->add_option("--burst-len", rule.burst_len, "mean losses in a row (Gilbert-Elliott); 1: independent")->check(CLI::Range(1.0, 1e6));
-  link->add_option("--delay-ms", rule.delay_ms, "added delay")->check(CLI::NonNegativeNumber);
-  link->add_option("--jitter-ms", rule.jitter_ms, "delay drawn in delay +- jitter")->check(CLI::NonNegativeNumber);
-  link->add_option("--duplicate", rule.duplicate, "probability of a second copy")->check(CLI::Range(0.0, 1.0));
-  link->add_option("--bandwidth-kbps", rule.bandwidth_kbps, "link capacity; 0: unlimited")->check(CLI::NonNegativeNumber);
-  link->add_option("--for", for_s, "simulated seconds; default: until cleared")->check(CLI::PositiveNumber);
-  CLI::App* clear = app.add_subcommand("clear", "end every live network fault (not the scenario's own)");
-  std::string target_text;
-  CLI::App* kill = app.add_subcommand("kill", "SIGKILL a robot's agent (or the world: w)");
-  kill->add_option("target", target_text, "robot id, or w for the world")->required();
-  CLI::App* pause = app.add_subcommand("pause", "SIGSTOP a robot's agent for --for simulated seconds");
-  pause->add_option("robot", target_text, "robot id")->required();
-  pause->add_option("--for", for_s, "simulated seconds")->required()->check(CLI::PositiveNumber);
-  CLI::App* restart = app.add_subcommand("restart", "SIGKILL a robot's agent and start a new one --for s later");
-  restart->add_option("robot", target_text, "robot id")->required();
-  restart->add_option("--for", for_s, "simulated seconds")->required()->check(CLI::PositiveNumber);
-  std::string cut_name;
-  CLI::App* cut_host = app.add_subcommand("cut-host", "cut a host of --hosts off the others (nftables in its network namespace)");
-  cut_host->add_option("host", cut_name, "the host's name in the hosts file")->required();
-  double cut_loss = 1.0;
-  cut_host->add_option("--loss", cut_loss, "drop this share of the host's packets to and from the others, each on its own "
-                                           "(default 1: all of them)")
-      ->check(CLI::Range(0.001, 1.0));
-  CLI::App* heal_host = app.add_subcommand("heal-host", "end a host's cut-off");
-  heal_host->add_option("host", cut_name, "the host's name in the hosts file")->required();
-  erc::log::Level log_level = erc::log::Level::warn;
-  erc::cli::add_log_level_option(app, log_level);
+  FaultCommand command;
+  declare(app, command);
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-fault", log_level);
-
-  // Everything that can be checked without the swarm is checked first.
-  std::optional<erc::HostsFile> hosts;
-  std::vector<std::vector<int>> group_ids;
-  std::optional<int> target;
-  std::optional<erc::Scenario> scenario;
+  erc::log::setup("erc-fault", command.log_level);
+  Checked checked;
   try {
-    for (const std::string& g : groups) group_ids.push_back(ft::parse_ids(g));
-    if (link->parsed()) {
-      rule.from = ft::parse_endpoints(from);
-      rule.to = ft::parse_endpoints(to);
-    }
-    if (!target_text.empty()) {
-      const std::vector<int> ids = ft::parse_ids(target_text);
-      if (ids.size() != 1) throw std::invalid_argument("expected one robot id or w, found \"" + target_text + "\"");
-      target = ids[0];
-      if (*target == erc::faults::kWorld && !kill->parsed()) {
-        throw std::invalid_argument("the world can only be killed, not paused or restarted");
-      }
-    }
-    if (!swarm.scenario.empty()) scenario = erc::load_scenario(swarm.scenario, swarm.scenario_overrides());
-    erc::tool_place_on(swarm.hosts_file, swarm.host, erc::ids::tool_slots().front());  // the file and host, checked now
-    if (cut_host->parsed() || heal_host->parsed()) {
-      if (swarm.hosts_file.empty()) throw std::invalid_argument("cut-host and heal-host need --hosts FILE and --host NAME");
-      hosts = erc::load_hosts(swarm.hosts_file);
-      const erc::Host& h = hosts->hosts[static_cast<std::size_t>(erc::host_index(*hosts, cut_name))];
-      erc::cut_off_command(h, cut_loss);  // a host that cannot be cut off is refused here
-      if (cut_host->parsed() && cut_name == swarm.host) {
-        throw std::invalid_argument("host " + cut_name + " is the one erc-fault runs on: cut it off from another host");
-      }
-    }
+    checked = check(command);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
   }
-
   try {
-    const std::optional<erc::security::Files> secure =
-        scenario ? erc::security::join_swarm(*scenario, erc::security::kToolMember) : std::nullopt;
-    const int domain = swarm.domain;
-    erc::dds::Participant participant(domain, swarm.dds_profiles, "erc-fault",
-                                      erc::with_discovery(erc::tool_place_on(swarm.hosts_file, swarm.host, erc::dds::free_tool_slot(domain)),
-                                                          swarm.discovery_mode(), swarm.hosts_file, domain),
-                                      "erc_loopback", nullptr, erc::security::secure_or_null(secure));
-    std::mutex mutex;
-    std::optional<erc::dds::StatusMessage> status;
-    Clock::time_point status_received;
-    std::map<int, std::uint64_t> incarnations;  // by robot id, from their states
-    std::optional<erc::dds::FaultControlMessage> current;
-    erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status_reader(
-        participant, erc::dds::kWorldStatusTopic, "lockstep_reader",
-        [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo&) {
-          std::lock_guard<std::mutex> lock(mutex);
-          status = erc::dds::from_wire(m);
-          status_received = Clock::now();
-        });
-    erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(
-        participant, erc::dds::kStateTopic, "monitor_reader",
-        [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo&) {
-          std::lock_guard<std::mutex> lock(mutex);
-          incarnations[static_cast<int>(m.robot_id())] = m.header().incarnation();
-        },
-        participant.any_partition_subscriber());
-    erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType> control(
-        participant, erc::dds::kFaultControlTopic, "lockstep_reader",
-        [&](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo&) {
-          std::lock_guard<std::mutex> lock(mutex);
-          if (!current || m.revision() > current->revision) current = erc::dds::from_wire(m);
-        });
-    erc::dds::Writer<erc::msg::FaultControl, erc::msg::FaultControlPubSubType> writer(
-        participant, erc::dds::kFaultControlTopic, "control_writer");
-
-    // The swarm is there when its world's status is, every robot has been heard, and the world's
-    // copy of the live faults has matched (its history then follows).
-    const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
-    auto ready = [&] {
-      std::lock_guard<std::mutex> lock(mutex);
-      return status && static_cast<int>(incarnations.size()) >= status->robots_alive && control.matched() > 0 &&
-             writer.matched() >= status->robots_alive + 1;
-    };
-    while (!ready() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    // --at-s: the world's status (50 a second) says when; a world silent for the timeout is gone.
-    while (at_s) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!status || status->phase == erc::dds::WorldPhase::kEnded || status->sim_time_s >= *at_s) break;
-        if (Clock::now() - status_received > std::chrono::duration<double>(timeout_s)) {
-          spdlog::error("the world on domain {} fell silent at t = {:.2f} s, before t = {:.2f} s", domain, status->sim_time_s,
-                        *at_s);
-          return 1;
-        }
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    // Copies: the callbacks must not wait for this thread while it waits for acknowledgments.
-    std::unique_lock<std::mutex> lock(mutex);
-    const std::optional<erc::dds::StatusMessage> status_seen = status;
-    const std::map<int, std::uint64_t> heard = incarnations;
-    const std::optional<erc::dds::FaultControlMessage> current_seen = current;
-    lock.unlock();
-    if (!status_seen) {
-      spdlog::error("no swarm on domain {}: no world status within {} s", domain, timeout_s);
-      return 1;
-    }
-    if (!status_seen->realtime) {
-      spdlog::error("the swarm on domain {} runs in lockstep: live faults need a realtime run "
-                    "(a lockstep run is deterministic; put its faults in the scenario's faults section)", domain);
-      return 2;
-    }
-    if (status_seen->phase == erc::dds::WorldPhase::kEnded) {
-      spdlog::error("the run on domain {} has ended", domain);
-      return 1;
-    }
-    if (!scenario) {  // the robots heard stand for the scenario's
-      scenario.emplace();
-      for (const auto& [id, incarnation] : heard) scenario->robots.push_back(erc::RobotSpec{id});
-    }
-    const double now_s = status_seen->sim_time_s;
-    ft::LiveFaults live = current_seen ? to_live(*current_seen, *scenario) : ft::LiveFaults{};
-
-    if (list->parsed()) {
-      const std::vector<ft::ActiveLine> lines = ft::active_lines(live, now_s);
-      std::cout << fmt::format("live faults at t = {:.2f} s (revision {}): {}\n", now_s, live.revision,
-                               lines.empty() ? "none" : std::to_string(lines.size()));
-      for (const ft::ActiveLine& l : lines) std::cout << "  " << l.what << ", " << window_text(l.at_s, l.until_s) << "\n";
-      return 0;
-    }
-
-    std::string change;
-    // A host's cut-off is carried out here (nftables in its namespace) and announced to the swarm
-    // as a change of the live faults (its network faults stay as they are), so that the world
-    // records when it happened and to which robots: announced before the cut, after the heal.
-    std::vector<std::string> after_ack;
-    // nft in the host's namespace; false (said why) when it fails.
-    auto run_nft = [&](const std::vector<std::string>& command, const char* what) {
-      const int rc = erc::run_to_end(command, 10.0);
-      if (rc != 0) spdlog::error("host {}: {} (nft {})", cut_name, what, rc < 0 ? "did not answer in 10 s" : "failed");
-      return rc == 0;
-    };
-    if (cut_host->parsed() || heal_host->parsed()) {
-      const int h = erc::host_index(*hosts, cut_name);
-      const erc::Placement placement = erc::place_swarm(*hosts, *scenario);
-      const std::vector<int> robots = erc::robots_on(placement, *scenario, h);
-      std::string what = h == placement.world_host ? "the world" : "";
-      if (!robots.empty()) what += (what.empty() ? "robots " : ", robots ") + erc::yaml::join(robots);
-      if (what.empty()) what = "nothing of the swarm";
-      const erc::Host& host = hosts->hosts[static_cast<std::size_t>(h)];
-      if (cut_host->parsed()) {
-        change = cut_loss >= 1.0 ? "cut off host " + cut_name + " (" + what + ")"
-                                 : "loss " + erc::yaml::format_double(cut_loss) + " on host " + cut_name + "'s links (" + what + ")";
-        after_ack = erc::cut_off_command(host, cut_loss);
-      } else {
-        if (!run_nft(erc::heal_command(host), "the cut-off could not be removed: was it cut off?")) return 1;
-        change = "healed host " + cut_name + " (" + what + ")";
-      }
-    } else if (partition->parsed()) {
-      change = ft::add_partition(live, group_ids, now_s, for_s);
-    } else if (heal->parsed()) {
-      change = ft::heal(live, now_s);
-    } else if (link->parsed()) {
-      change = ft::add_link_rule(live, rule, now_s, for_s);
-    } else if (clear->parsed()) {
-      change = ft::clear(live, now_s);
-    } else {
-      const erc::ProcessAction action = kill->parsed()    ? erc::ProcessAction::kKill
-                                        : pause->parsed() ? erc::ProcessAction::kPause
-                                                          : erc::ProcessAction::kRestart;
-      std::uint64_t incarnation = 0;
-      if (*target == erc::faults::kWorld) {
-        incarnation = status_seen->header.incarnation;
-      } else if (auto it = heard.find(*target); it != heard.end()) {
-        incarnation = it->second;
-      } else {
-        spdlog::error("robot {}: no agent of it heard on domain {}", *target, domain);
-        return 2;
-      }
-      change = ft::add_process_command(live, *target, incarnation, action, for_s);
-    }
-    ++live.revision;
-    erc::dds::FaultControlMessage m = to_message(live, change, *scenario, now_s);
-    m.header = erc::dds::HeaderStamper(erc::dds::new_incarnation()).next(status_seen->header.step);
-    erc::msg::FaultControl wire = erc::dds::to_wire(m);
-    writer.write(wire);
-    // Every participant of the swarm reads the topic: the world, and one agent per live robot.
-    const bool delivered = writer.wait_for_acknowledgments(timeout_s);
-    if (!delivered) {
-      spdlog::error("revision {} was not acknowledged by every reader within {} s", live.revision, timeout_s);
-      return 1;
-    }
-    if (!after_ack.empty() && !run_nft(after_ack, "could not be cut off: is nftables installed?")) return 1;
-    std::cout << fmt::format("revision {} at t = {:.2f} s: {} ({} readers)\n", live.revision, now_s, change, writer.matched());
-    return 0;
+    return act(command, checked);
   } catch (const erc::ScenarioError& e) {
     spdlog::error("{}", e.what());
     return 2;

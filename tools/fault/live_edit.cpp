@@ -5,6 +5,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <spdlog/fmt/fmt.h>
+
+#include "common/yaml_reader.h"
+
 namespace erc::fault_tool {
 namespace {
 
@@ -120,6 +124,32 @@ std::vector<ActiveLine> active_lines(const LiveFaults& live, double now_s) {
     if (p.window.until_s > now_s) lines.push_back({"partition " + faults::describe(p), p.window.at_s, until(p.window)});
   }
   return lines;
+}
+
+std::string list_report(const LiveFaults& live, double now_s) {
+  const std::vector<ActiveLine> lines = active_lines(live, now_s);
+  std::string out = fmt::format("live faults at t = {:.2f} s (revision {}): {}\n", now_s, live.revision,
+                                lines.empty() ? "none" : std::to_string(lines.size()));
+  for (const ActiveLine& l : lines) {
+    const std::string until = l.until_s < 0 ? std::string("until cleared") : fmt::format("to {:.2f} s", l.until_s);
+    out += fmt::format("  {}, from {:.2f} s {}\n", l.what, l.at_s, until);
+  }
+  return out;
+}
+
+std::string host_holds(bool world, const std::vector<int>& robots) {
+  std::string what = world ? "the world" : "";
+  if (!robots.empty()) what += (what.empty() ? "robots " : ", robots ") + yaml::join(robots);
+  return what.empty() ? "nothing of the swarm" : what;
+}
+
+std::string cut_host_change(const std::string& host, double loss, const std::string& holds) {
+  if (loss >= 1.0) return "cut off host " + host + " (" + holds + ")";
+  return "loss " + yaml::format_double(loss) + " on host " + host + "'s links (" + holds + ")";
+}
+
+std::string heal_host_change(const std::string& host, const std::string& holds) {
+  return "healed host " + host + " (" + holds + ")";
 }
 
 }  // namespace erc::fault_tool

@@ -40,5 +40,14 @@ struct ActiveLine {
 };
 // The live rules and partitions open at now_s or later, one line each.
 std::vector<ActiveLine> active_lines(const LiveFaults& live, double now_s);
+// erc-fault list's report: a head line with the time, the revision and how many, then one
+// indented line per active fault with its window.
+std::string list_report(const LiveFaults& live, double now_s);
+
+// A host's cut-off as a change of the live faults (cut-host, heal-host): its text names the host
+// and what it holds of the swarm, `holds` ("the world, robots 0, 1"; host_holds).
+std::string host_holds(bool world, const std::vector<int>& robots);
+std::string cut_host_change(const std::string& host, double loss, const std::string& holds);
+std::string heal_host_change(const std::string& host, const std::string& holds);
 
 }  // namespace erc::fault_tool

@@ -79,5 +79,29 @@ TEST(LiveEdit, TheLiveFaultsGoOnTheWireInTheScenarioSyntax) {
   EXPECT_TRUE(std::isinf(back.network.links[0].window.until_s));
 }
 
+TEST(LiveEdit, ListReport) {
+  LiveFaults live;
+  live.revision = 3;
+  EXPECT_EQ(list_report(live, 5.0), "live faults at t = 5.00 s (revision 3): none\n");
+  add_partition(live, {{0, 1}, {2}}, 5.0, 0.0);
+  faults::LinkRule rule;
+  rule.loss = 0.5;
+  add_link_rule(live, rule, 6.0, 2.5);
+  EXPECT_EQ(list_report(live, 7.0),
+            "live faults at t = 7.00 s (revision 3): 2\n"
+            "  link * -> * loss 0.5, from 6.00 s to 8.50 s\n"
+            "  partition [0, 1] | [2], from 5.00 s until cleared\n");
+}
+
+TEST(LiveEdit, HostChangesNameWhatTheHostHolds) {
+  EXPECT_EQ(host_holds(true, {}), "the world");
+  EXPECT_EQ(host_holds(true, {0, 1}), "the world, robots 0, 1");
+  EXPECT_EQ(host_holds(false, {3}), "robots 3");
+  EXPECT_EQ(host_holds(false, {}), "nothing of the swarm");
+  EXPECT_EQ(cut_host_change("right", 1.0, "robots 3, 4"), "cut off host right (robots 3, 4)");
+  EXPECT_EQ(cut_host_change("right", 0.25, "robots 3, 4"), "loss 0.25 on host right's links (robots 3, 4)");
+  EXPECT_EQ(heal_host_change("right", "robots 3, 4"), "healed host right (robots 3, 4)");
+}
+
 }  // namespace
 }  // namespace erc::fault_tool
