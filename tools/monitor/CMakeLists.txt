@@ -1,6 +1,6 @@
 # erc-monitor: the live dashboard (pure model, erc::monitor_core; ncurses view; DDS edge).
 find_package(Curses REQUIRED)
-add_library(erc_monitor_core STATIC monitor_model.cpp network_view.cpp replay.cpp)
+add_library(erc_monitor_core STATIC monitor_model.cpp network_view.cpp replay.cpp session.cpp)
 add_library(erc::monitor_core ALIAS erc_monitor_core)
 target_link_libraries(erc_monitor_core PUBLIC erc::core)
 

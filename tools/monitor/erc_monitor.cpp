@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -31,6 +32,7 @@
 #include "tools/monitor/monitor_model.h"
 #include "tools/monitor/network_view.h"
 #include "tools/monitor/replay.h"
+#include "tools/monitor/session.h"
 
 namespace {
 
@@ -133,6 +135,15 @@ struct MonitorChecks {
     if (reason) refused.count(from, *reason);
     return !reason;
   }
+  // The monitor's own refusals as a report for the model, when they changed since the last one.
+  std::optional<erc::monitor::RefusedSample> own_report() {
+    if (!refused.changed_since_last_look()) return std::nullopt;
+    erc::monitor::RefusedSample own{erc::monitor::kThisMonitor, 0, ++reports, {}};
+    for (const erc::checks::Rejections::Row& row : refused.rows()) {
+      own.counts.push_back({row.sender, erc::checks::reason_name(row.reason), row.count});
+    }
+    return own;
+  }
 };
 
 // What the scenario tells the monitor: the robots to expect, the formation, the fault windows.
@@ -146,67 +157,70 @@ void configure(erc::monitor::MonitorConfig& config, const erc::Scenario& scenari
   config.partitions = scenario.faults.network.partitions;
 }
 
-}  // namespace
-
-static int run(int argc, char** argv) {
-  CLI::App app{
-      "erc-monitor: attaches read-only to a running swarm and shows, live, what the paper plots\n"
-      "after the fact: order, distances against 2r and r, modes, kappa, each robot's health.\n"
-      "Keys: q quit, p pause (a replay too), m map on/off, l link matrix on/off, ? help.\n"
-      "--replay DIR plays a recorded run (erc-sim / erc-launch --record DIR) the same way, no DDS.\n"
-      "Exit code: 0 normal end (q, end of run with --json, snapshot printed with --once),\n"
-      "1 no swarm seen within --timeout (with --once or --json), 2 bad input."};
+// erc-monitor's command line.
+struct MonitorOptions {
   erc::cli::SwarmFlags swarm;
   std::string csv_path, replay_dir;
-  bool json = false, once = false;
+  bool json = false, once = false, accept_any_sender = false;
   double interval_s = -1.0, timeout_s = 10.0, exit_after_end_s = -1.0, lost_after_s = 1.0;
   double stale_after_s = 0.25, speed = 1.0;
   erc::log::Level log_level = erc::log::Level::info;
+
+  bool dashboard() const { return !json && !once; }
+};
+
+void declare(CLI::App& app, MonitorOptions& o) {
   const erc::cli::SwarmOptions joined = erc::cli::add_swarm_options(
-      app, swarm,
+      app, o.swarm,
       erc::cli::kScenario | erc::cli::kSet | erc::cli::kSecure | erc::cli::kHosts | erc::cli::kHost | erc::cli::kDiscovery);
-  app.add_flag("--json", json, "print one JSON object per interval to stdout, no dashboard; ends with the run");
-  app.add_option("--interval", interval_s, "seconds between refreshes / JSON lines (default 0.1 dashboard, 1.0 JSON)")
+  app.add_flag("--json", o.json, "print one JSON object per interval to stdout, no dashboard; ends with the run");
+  app.add_option("--interval", o.interval_s, "seconds between refreshes / JSON lines (default 0.1 dashboard, 1.0 JSON)")
       ->check(CLI::Range(0.01, 3600.0));
-  app.add_option("--csv", csv_path, "also record what the monitor saw, one row per robot per interval");
+  app.add_option("--csv", o.csv_path, "also record what the monitor saw, one row per robot per interval");
   CLI::Option* once_option =
-      app.add_flag("--once", once, "print one JSON snapshot as soon as the swarm is seen, and exit");
-  app.add_option("--timeout", timeout_s, "--once / --json: give up (exit 1) if no swarm is seen this long")
+      app.add_flag("--once", o.once, "print one JSON snapshot as soon as the swarm is seen, and exit");
+  app.add_option("--timeout", o.timeout_s, "--once / --json: give up (exit 1) if no swarm is seen this long")
       ->check(CLI::PositiveNumber);
-  app.add_option("--exit-after-end", exit_after_end_s, "dashboard: leave this many seconds after the run ends");
-  app.add_option("--lost-after", lost_after_s, "a robot silent this long is shown as lost")->check(CLI::PositiveNumber);
-  bool accept_any_sender = false;
-  app.add_flag("--accept-any-sender", accept_any_sender,
+  app.add_option("--exit-after-end", o.exit_after_end_s, "dashboard: leave this many seconds after the run ends");
+  app.add_option("--lost-after", o.lost_after_s, "a robot silent this long is shown as lost")->check(CLI::PositiveNumber);
+  app.add_flag("--accept-any-sender", o.accept_any_sender,
                "take states and status from any participant, not only from the one they speak for (for load tests "
                "with erc-fake-swarm); the numbers are still checked");
-  app.add_option("--stale-after", stale_after_s, "a robot silent this long (not yet lost) is shown as stale (default 0.25)")
+  app.add_option("--stale-after", o.stale_after_s, "a robot silent this long (not yet lost) is shown as stale (default 0.25)")
       ->check(CLI::PositiveNumber);
   CLI::Option* replay_option =
-      app.add_option("--replay", replay_dir, "play this recorded run directory instead of attaching over DDS")
+      app.add_option("--replay", o.replay_dir, "play this recorded run directory instead of attaching over DDS")
           ->excludes(joined.scenario)
           ->excludes(joined.set)
           ->excludes(once_option);
-  app.add_option("--speed", speed, "--replay: this many times the recorded speed (default 1)")
+  app.add_option("--speed", o.speed, "--replay: this many times the recorded speed (default 1)")
       ->check(CLI::Range(1e-3, 1e6))
       ->needs(replay_option);
-  erc::cli::add_log_level_option(app, log_level);
-  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-monitor", log_level);
-  if (interval_s < 0) interval_s = (json || once) ? 1.0 : 0.1;
-  const bool dashboard = !json && !once;
-  if (dashboard && (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO))) {
-    spdlog::error("the dashboard needs a terminal; use --json or --once");
-    return 2;
-  }
+  erc::cli::add_log_level_option(app, o.log_level);
+}
 
+// What the monitor reads before it looks at anything.
+struct Inputs {
   erc::monitor::MonitorConfig config;
-  config.lost_after_s = lost_after_s;
-  config.stale_after_s = stale_after_s;
   std::optional<erc::Scenario> scenario;
-  erc::Scenario robots;
+  erc::Scenario robots;  // the robots live faults are checked against
   std::optional<erc::monitor::Recording> recording;
-  std::unique_ptr<erc::monitor::Dashboard> ui;
   std::ofstream csv;
+};
+
+// The recording or the scenario, the fault events to log, the robots, the hosts file, the CSV
+// file; false (said why) on bad input.
+bool prepare(const MonitorOptions& options, Inputs& inputs) {
+  const erc::cli::SwarmFlags& swarm = options.swarm;
+  const std::string& replay_dir = options.replay_dir;
+  const std::string& csv_path = options.csv_path;
+  erc::monitor::MonitorConfig& config = inputs.config;
+  std::optional<erc::Scenario>& scenario = inputs.scenario;
+  erc::Scenario& robots = inputs.robots;
+  std::optional<erc::monitor::Recording>& recording = inputs.recording;
+  std::ofstream& csv = inputs.csv;
+  config.lost_after_s = options.lost_after_s;
+  config.stale_after_s = options.stale_after_s;
   try {
     if (!replay_dir.empty()) {
       recording = erc::monitor::read_recording(replay_dir);
@@ -240,168 +254,157 @@ static int run(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return false;
+  }
+  return true;
+}
+
+// A live swarm's samples, checked and fed to the model as they come (on DDS's threads, under
+// `mutex`, at `now_s` of the monitor's clock).
+class LiveFeed {
+ public:
+  LiveFeed(const MonitorOptions& o, const Inputs& in, erc::monitor::MonitorModel& model, std::mutex& mutex,
+           MonitorChecks& checks, std::function<double()> now_s)
+      : model_(model), mutex_(mutex), checks_(checks), robots_(in.robots), now_s_(std::move(now_s)) {
+    const erc::cli::SwarmFlags& swarm = o.swarm;
+    // A secure swarm's monitor authenticates as "monitor", whose permissions only read.
+    const std::optional<erc::security::Files> secure =
+        in.scenario ? erc::security::join_swarm(*in.scenario, erc::security::kMonitorMember) : std::nullopt;
+    participant_ = std::make_unique<erc::dds::Participant>(swarm.domain, swarm.dds_profiles, "erc-monitor",
+        erc::with_discovery(erc::tool_place_on(swarm.hosts_file, swarm.host, erc::dds::free_tool_slot(swarm.domain)),
+                            swarm.discovery_mode(), swarm.hosts_file, swarm.domain),
+        "erc_loopback", nullptr, erc::security::secure_or_null(secure));
+    erc::dds::Participant& participant = *participant_;
+    states_ = std::make_unique<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>>(
+        participant, erc::dds::kStateTopic, "monitor_reader",
+        [this](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo& info) {
+          const erc::dds::StateMessage state = erc::dds::from_wire(m);
+          const erc::checks::Sender from = erc::dds::sender_of(info);
+          if (!checks_.pass(checks_.state(state, from), from)) return;
+          const erc::monitor::StateSample s = to_monitor(state);
+          std::lock_guard<std::mutex> lock(mutex_);
+          model_.on_state(s, now_s_());
+        },
+        participant.any_partition_subscriber());  // every robot's, in whatever partition
+    status_ = std::make_unique<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>>(
+        participant, erc::dds::kWorldStatusTopic, "monitor_reader",
+        [this](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& info) {
+          erc::dds::StatusMessage status_message = erc::dds::from_wire(m);
+          const erc::checks::Sender from = erc::dds::sender_of(info);
+          if (!checks_.pass(checks_.status(status_message, from), from)) return;
+          const erc::monitor::StatusSample s = to_monitor(std::move(status_message));
+          std::lock_guard<std::mutex> lock(mutex_);
+          model_.on_status(s, now_s_());
+        });
+    // Link reports and fault control are few and cumulative: reliable, and a late monitor
+    // gets the newest ones (the profile the world reads erc/links with).
+    links_ = std::make_unique<erc::dds::Reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>>(
+        participant, erc::dds::kLinksTopic, "lockstep_reader",
+        [this](const erc::msg::LinkReport& m, const erc::dds::fdds::SampleInfo& info) {
+          const erc::dds::LinkReportMessage report = erc::dds::from_wire(m);
+          const erc::checks::Sender from = erc::dds::sender_of(info);
+          if (!checks_.pass(checks_.report(report.receiver, from), from)) return;
+          const erc::monitor::LinkReportSample r = to_monitor(report);
+          std::lock_guard<std::mutex> lock(mutex_);
+          model_.on_links(r, now_s_());
+        });
+    fault_control_ = std::make_unique<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>>(
+        participant, erc::dds::kFaultControlTopic, "lockstep_reader",
+        [this](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo& info) {
+          const erc::checks::Sender from = erc::dds::sender_of(info);
+          if (!checks_.pass(checks_.fault_control(from), from)) return;
+          const erc::monitor::FaultControlSample c = to_monitor(erc::dds::from_wire(m), robots_);
+          std::lock_guard<std::mutex> lock(mutex_);
+          model_.on_fault_control(c, now_s_());
+        });
+    refused_ = std::make_unique<erc::dds::Reader<erc::msg::RejectedReport, erc::msg::RejectedReportPubSubType>>(
+        participant, erc::dds::kRejectedTopic, "lockstep_reader",
+        [this](const erc::msg::RejectedReport& m, const erc::dds::fdds::SampleInfo& info) {
+          const erc::dds::RejectedReportMessage report = erc::dds::from_wire(m);
+          const erc::checks::Sender from = erc::dds::sender_of(info);
+          if (!checks_.pass(checks_.report(report.receiver, from), from)) return;
+          const erc::monitor::RefusedSample r = to_monitor(report);
+          std::lock_guard<std::mutex> lock(mutex_);
+          model_.on_refused(r, now_s_());
+        });
   }
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  const auto epoch = Clock::now();
-  auto now_s = [&] { return std::chrono::duration<double>(Clock::now() - epoch).count(); };
-  std::mutex mutex;
-  erc::monitor::MonitorModel model(config);
-  MonitorChecks checks;
-  checks.any_sender = accept_any_sender;
-  if (scenario && !recording) checks.envelope = erc::checks::Envelope::of(*scenario);
-  int rc = 0;
-  // Live: the monitor's clock, the DDS readers feed the model. Replay: the model's clock is the
-  // recording's (simulated s), so ages, rates and staleness read as they did in the run; the
-  // steps due by the replay position are fed at their own times.
-  double replay_position_s = recording ? recording->steps.front().t_s : 0.0, model_now_s = replay_position_s;
-  std::size_t replay_next = 0;
-  auto replay_last = Clock::now();
-  auto advance = [&] {
-    if (!recording) {
-      model_now_s = now_s();
-      return;
-    }
-    const auto wall = Clock::now();
-    if (!(ui && ui->paused())) replay_position_s += std::chrono::duration<double>(wall - replay_last).count() * speed;
-    replay_last = wall;
-    for (; replay_next < recording->steps.size() && recording->steps[replay_next].t_s <= replay_position_s; ++replay_next) {
-      const erc::monitor::ReplayStep& step = recording->steps[replay_next];
-      // The world's status first, so that events of the step carry its sim time.
-      model.tick(step.t_s);
-      model.on_status(step.status, step.t_s);
-      for (const erc::monitor::StateSample& st : step.states) model.on_state(st, step.t_s);
-      for (const erc::monitor::LinkReportSample& r : step.link_reports) model.on_links(r, step.t_s);
-      model_now_s = step.t_s;
-    }
-  };
-  std::uint64_t events_printed = 0;
-  auto print_json = [&](const erc::monitor::Snapshot& snap) {
-    std::cout << erc::monitor::to_json_line(snap, events_printed) << std::endl;
-    if (!snap.events.empty()) events_printed = snap.events.back().number;
-  };
-  try {
-    std::unique_ptr<erc::dds::Participant> participant;
-    std::unique_ptr<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>> states;
-    std::unique_ptr<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>> status;
-    std::unique_ptr<erc::dds::Reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>> links;
-    std::unique_ptr<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>> fault_control;
-    std::unique_ptr<erc::dds::Reader<erc::msg::RejectedReport, erc::msg::RejectedReportPubSubType>> refused;
-    if (!recording) {
-      // A secure swarm's monitor authenticates as "monitor", whose permissions only read.
-      const std::optional<erc::security::Files> secure =
-          scenario ? erc::security::join_swarm(*scenario, erc::security::kMonitorMember) : std::nullopt;
-      participant = std::make_unique<erc::dds::Participant>(swarm.domain, swarm.dds_profiles, "erc-monitor",
-          erc::with_discovery(erc::tool_place_on(swarm.hosts_file, swarm.host, erc::dds::free_tool_slot(swarm.domain)),
-                              swarm.discovery_mode(), swarm.hosts_file, swarm.domain),
-          "erc_loopback", nullptr, erc::security::secure_or_null(secure));
-      states = std::make_unique<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>>(
-          *participant, erc::dds::kStateTopic, "monitor_reader",
-          [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo& info) {
-            const erc::dds::StateMessage state = erc::dds::from_wire(m);
-            const erc::checks::Sender from = erc::dds::sender_of(info);
-            if (!checks.pass(checks.state(state, from), from)) return;
-            const erc::monitor::StateSample s = to_monitor(state);
-            std::lock_guard<std::mutex> lock(mutex);
-            model.on_state(s, now_s());
-          },
-          participant->any_partition_subscriber());  // every robot's, in whatever partition
-      status = std::make_unique<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>>(
-          *participant, erc::dds::kWorldStatusTopic, "monitor_reader",
-          [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& info) {
-            erc::dds::StatusMessage status_message = erc::dds::from_wire(m);
-            const erc::checks::Sender from = erc::dds::sender_of(info);
-            if (!checks.pass(checks.status(status_message, from), from)) return;
-            const erc::monitor::StatusSample s = to_monitor(std::move(status_message));
-            std::lock_guard<std::mutex> lock(mutex);
-            model.on_status(s, now_s());
-          });
-      // Link reports and fault control are few and cumulative: reliable, and a late monitor
-      // gets the newest ones (the profile the world reads erc/links with).
-      links = std::make_unique<erc::dds::Reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>>(
-          *participant, erc::dds::kLinksTopic, "lockstep_reader",
-          [&](const erc::msg::LinkReport& m, const erc::dds::fdds::SampleInfo& info) {
-            const erc::dds::LinkReportMessage report = erc::dds::from_wire(m);
-            const erc::checks::Sender from = erc::dds::sender_of(info);
-            if (!checks.pass(checks.report(report.receiver, from), from)) return;
-            const erc::monitor::LinkReportSample r = to_monitor(report);
-            std::lock_guard<std::mutex> lock(mutex);
-            model.on_links(r, now_s());
-          });
-      fault_control = std::make_unique<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>>(
-          *participant, erc::dds::kFaultControlTopic, "lockstep_reader",
-          [&](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo& info) {
-            const erc::checks::Sender from = erc::dds::sender_of(info);
-            if (!checks.pass(checks.fault_control(from), from)) return;
-            const erc::monitor::FaultControlSample c = to_monitor(erc::dds::from_wire(m), robots);
-            std::lock_guard<std::mutex> lock(mutex);
-            model.on_fault_control(c, now_s());
-          });
-      refused = std::make_unique<erc::dds::Reader<erc::msg::RejectedReport, erc::msg::RejectedReportPubSubType>>(
-          *participant, erc::dds::kRejectedTopic, "lockstep_reader",
-          [&](const erc::msg::RejectedReport& m, const erc::dds::fdds::SampleInfo& info) {
-            const erc::dds::RejectedReportMessage report = erc::dds::from_wire(m);
-            const erc::checks::Sender from = erc::dds::sender_of(info);
-            if (!checks.pass(checks.report(report.receiver, from), from)) return;
-            const erc::monitor::RefusedSample r = to_monitor(report);
-            std::lock_guard<std::mutex> lock(mutex);
-            model.on_refused(r, now_s());
-          });
-    }
+ private:
+  erc::monitor::MonitorModel& model_;
+  std::mutex& mutex_;
+  MonitorChecks& checks_;
+  const erc::Scenario& robots_;
+  const std::function<double()> now_s_;
+  std::unique_ptr<erc::dds::Participant> participant_;
+  std::unique_ptr<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>> states_;
+  std::unique_ptr<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>> status_;
+  std::unique_ptr<erc::dds::Reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>> links_;
+  std::unique_ptr<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>> fault_control_;
+  std::unique_ptr<erc::dds::Reader<erc::msg::RejectedReport, erc::msg::RejectedReportPubSubType>> refused_;
+};
 
-    if (dashboard) {
+// Shows, prints and records what the monitor sees until it leaves (Session); the exit code.
+int watch(const MonitorOptions& o, Inputs& in) {
+  const auto epoch = Clock::now();
+  const std::function<double()> now_s = [epoch] { return std::chrono::duration<double>(Clock::now() - epoch).count(); };
+  std::mutex mutex;
+  erc::monitor::MonitorModel model(in.config);
+  MonitorChecks checks;
+  checks.any_sender = o.accept_any_sender;
+  if (in.scenario && !in.recording) checks.envelope = erc::checks::Envelope::of(*in.scenario);
+  // Live: the monitor's clock, the DDS readers feed the model. Replay: the recording's clock
+  // and steps (ReplayCursor).
+  std::optional<erc::monitor::ReplayCursor> replay;
+  if (in.recording) replay.emplace(*in.recording, o.speed);
+  auto replay_last = Clock::now();
+  std::unique_ptr<erc::monitor::Dashboard> ui;
+  try {
+    std::unique_ptr<LiveFeed> live;
+    if (!replay) live = std::make_unique<LiveFeed>(o, in, model, mutex, checks, now_s);
+    if (o.dashboard()) {
       // The dashboard owns the terminal: lines logged meanwhile are written once it closes.
       erc::log::hold();
       char source[64] = "";
-      if (recording) std::snprintf(source, sizeof source, "REPLAY x%g", speed);
-      ui = std::make_unique<erc::monitor::Dashboard>(scenario ? &*scenario : nullptr, source);
+      if (replay) std::snprintf(source, sizeof source, "REPLAY x%g", o.speed);
+      ui = std::make_unique<erc::monitor::Dashboard>(in.scenario ? &*in.scenario : nullptr, source);
     }
-    std::optional<double> ended_at, first_seen;
+    erc::monitor::Session session({o.dashboard() ? erc::monitor::Output::kDashboard
+                                   : o.once      ? erc::monitor::Output::kOnce
+                                                 : erc::monitor::Output::kJson,
+                                   o.interval_s, o.timeout_s, o.exit_after_end_s});
+    std::uint64_t events_printed = 0;
+    int rc = 0;
     auto next = Clock::now();
     while (!g_stop) {
       erc::monitor::Snapshot snap;
       bool seen = false, ended = false;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        advance();
-        if (checks.refused.changed_since_last_look()) {
-          erc::monitor::RefusedSample own{erc::monitor::kThisMonitor, 0, ++checks.reports, {}};
-          for (const erc::checks::Rejections::Row& row : checks.refused.rows()) {
-            own.counts.push_back({row.sender, erc::checks::reason_name(row.reason), row.count});
-          }
-          model.on_refused(own, model_now_s);
+        double model_now_s = now_s();
+        if (replay) {
+          const auto wall = Clock::now();
+          model_now_s = replay->advance(std::chrono::duration<double>(wall - replay_last).count(), ui && ui->paused(), model);
+          replay_last = wall;
         }
+        if (const auto own = checks.own_report()) model.on_refused(*own, model_now_s);
         model.tick(model_now_s);
         snap = model.snapshot(model_now_s);
         seen = model.has_data();
         ended = model.ended();
       }
-      if (seen && !first_seen) first_seen = now_s();
-      if (ended && !ended_at) ended_at = now_s();
-      if (ui) {
-        if (!ui->draw(snap)) break;  // q
-        if (ended_at && exit_after_end_s >= 0 && now_s() - *ended_at >= exit_after_end_s) break;
-      } else if (once) {
-        // Let a first round of states come in after the first sample.
-        if (first_seen && now_s() - *first_seen >= std::min(1.0, interval_s)) {
-          print_json(snap);
-          if (csv) csv << erc::monitor::to_csv_rows(snap);
-          break;
-        }
-      } else if (seen) {
-        print_json(snap);
-        if (csv) csv << erc::monitor::to_csv_rows(snap);
-        if (ended) break;
+      if (ui && !ui->draw(snap)) break;  // q
+      const erc::monitor::Session::Refresh refresh = session.refresh(now_s(), seen, ended);
+      if (refresh.print_json) {
+        std::cout << erc::monitor::to_json_line(snap, events_printed) << std::endl;
+        if (!snap.events.empty()) events_printed = snap.events.back().number;
       }
-      if (ui && seen && csv) csv << erc::monitor::to_csv_rows(snap);
-      if (!ui && !seen && now_s() > timeout_s) {
-        spdlog::error("no swarm seen on domain {} within {} s", swarm.domain, timeout_s);
+      if (refresh.write_csv && in.csv) in.csv << erc::monitor::to_csv_rows(snap);
+      if (refresh.no_swarm) {
+        spdlog::error("no swarm seen on domain {} within {} s", o.swarm.domain, o.timeout_s);
         rc = 1;
-        break;
       }
-      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ui ? std::min(interval_s, 0.1) : interval_s));
+      if (refresh.leave) break;
+      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(session.period_s()));
       if (ui) {
         ui->wait_key_until(next);
       } else {
@@ -410,13 +413,39 @@ static int run(int argc, char** argv) {
     }
     ui.reset();
     erc::log::release();
+    return rc;
   } catch (const std::exception& e) {
     ui.reset();
     erc::log::release();
     spdlog::error("{}", e.what());
     return 2;
   }
-  return rc;
+}
+
+}  // namespace
+
+static int run(int argc, char** argv) {
+  CLI::App app{
+      "erc-monitor: attaches read-only to a running swarm and shows, live, what the paper plots\n"
+      "after the fact: order, distances against 2r and r, modes, kappa, each robot's health.\n"
+      "Keys: q quit, p pause (a replay too), m map on/off, l link matrix on/off, ? help.\n"
+      "--replay DIR plays a recorded run (erc-sim / erc-launch --record DIR) the same way, no DDS.\n"
+      "Exit code: 0 normal end (q, end of run with --json, snapshot printed with --once),\n"
+      "1 no swarm seen within --timeout (with --once or --json), 2 bad input."};
+  MonitorOptions options;
+  declare(app, options);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
+  erc::log::setup("erc-monitor", options.log_level);
+  if (options.interval_s < 0) options.interval_s = (options.json || options.once) ? 1.0 : 0.1;
+  if (options.dashboard() && (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO))) {
+    spdlog::error("the dashboard needs a terminal; use --json or --once");
+    return 2;
+  }
+  Inputs inputs;
+  if (!prepare(options, inputs)) return 2;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return watch(options, inputs);
 }
 
 // Past the participants' end, without Fast DDS's 100 ms at static teardown (dds_node.h).

@@ -313,4 +313,21 @@ Recording read_recording(const std::string& dir) {
   return rec;
 }
 
+ReplayCursor::ReplayCursor(const Recording& recording, double speed)
+    : recording_(recording), speed_(speed), position_s_(recording.steps.front().t_s), model_now_s_(position_s_) {}
+
+double ReplayCursor::advance(double wall_s, bool paused, MonitorModel& model) {
+  if (!paused) position_s_ += wall_s * speed_;
+  for (; next_ < recording_.steps.size() && recording_.steps[next_].t_s <= position_s_; ++next_) {
+    const ReplayStep& step = recording_.steps[next_];
+    // The world's status first, so that events of the step carry its sim time.
+    model.tick(step.t_s);
+    model.on_status(step.status, step.t_s);
+    for (const StateSample& st : step.states) model.on_state(st, step.t_s);
+    for (const LinkReportSample& r : step.link_reports) model.on_links(r, step.t_s);
+    model_now_s_ = step.t_s;
+  }
+  return model_now_s_;
+}
+
 }  // namespace erc::monitor

@@ -57,4 +57,21 @@ std::vector<ReplayStep> replay_steps(const Scenario& scenario, const RunSummary&
 // present. Throws ReplayError.
 Recording read_recording(const std::string& dir);
 
+// A recording played into a model at `speed` times the recorded pace: the replay position moves
+// with wall time (not while paused), and the steps it has reached are fed at their own times
+// (the model's clock is the recording's, in simulated s), so that ages, rates and staleness read
+// as they did in the run. `recording` (with at least one step) must outlive it.
+class ReplayCursor {
+ public:
+  ReplayCursor(const Recording& recording, double speed);
+  // `wall_s` of wall time since the last call; returns the model's clock: the time of the last
+  // step fed (the first step's before any).
+  double advance(double wall_s, bool paused, MonitorModel& model);
+
+ private:
+  const Recording& recording_;
+  double speed_ = 1.0, position_s_ = 0.0, model_now_s_ = 0.0;
+  std::size_t next_ = 0;
+};
+
 }  // namespace erc::monitor

@@ -195,6 +195,23 @@ TEST_F(MonitorRecordedRun, FedToTheModelGivesTheEventsAndOutcome) {
   EXPECT_EQ(s.collisions, 1);
 }
 
+TEST_F(MonitorRecordedRun, ACursorFeedsTheStepsItsPositionReached) {
+  record();
+  const Recording rec = read_recording(dir_);
+  MonitorModel m{MonitorConfig{}};
+  ReplayCursor cursor(rec, 2.0);
+  const double step_s = scenario_.step_s;
+  EXPECT_EQ(cursor.advance(0.0, false, m), rec.steps[0].t_s);  // the first step at once
+  EXPECT_TRUE(m.has_data());
+  EXPECT_EQ(cursor.advance(step_s, true, m), rec.steps[0].t_s);  // paused: the position stays
+  // Twice the recorded speed: 0.6 of a step's wall time moves 1.2 steps on.
+  EXPECT_EQ(cursor.advance(0.6 * step_s, false, m), rec.steps[1].t_s);
+  EXPECT_FALSE(m.ended());
+  EXPECT_EQ(cursor.advance(0.6 * step_s, false, m), rec.steps[2].t_s);
+  EXPECT_TRUE(m.ended());
+  EXPECT_EQ(cursor.advance(10.0, false, m), rec.steps[2].t_s);  // past the end: the last step's time
+}
+
 TEST_F(MonitorRecordedRun, MissingOrBrokenFilesAreNamed) {
   EXPECT_EQ(error_of([&] { read_recording(dir_); }),
             dir_ + ": expected a run directory (written with --record), found nothing");
