@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+#include "common/yaml_reader.h"
 
 namespace erc::rogue {
 
@@ -126,6 +131,46 @@ Attack make_attack(const Scenario& scenario, const Sight& sight, std::uint64_t i
     case Kind::kScan: break;
   }
   return a;
+}
+
+void check_robot_flags(const Scenario& scenario, int as_robot, int about) {
+  for (const auto& [flag, id] : {std::pair<const char*, int>{"--as-robot", as_robot}, {"--about", about}}) {
+    if (id >= 0 && scenario.index_of(id) < 0) {
+      throw std::invalid_argument(std::string(flag) + ": expected one of the robot ids " + yaml::join(scenario.robot_ids()) +
+                                  ", found " + std::to_string(id));
+    }
+  }
+}
+
+void Tally::count(const Attack& a) {
+  ++sent;
+  ++by_kind[kind_name(a.kind)];
+  ++by_topic[topic_name(a.topic)];
+  if (a.topic == Topic::kSensors) ++sensors[a.robot_id];
+}
+
+namespace {
+
+template <class Key>
+std::string json_counts(const std::map<Key, std::uint64_t>& counts) {
+  std::string out = "{";
+  for (const auto& [key, count] : counts) {
+    std::string name;
+    if constexpr (std::is_same_v<Key, int>) {
+      name = std::to_string(key);
+    } else {
+      name = key;
+    }
+    out += (out.size() > 1 ? ", \"" : "\"") + name + "\": " + std::to_string(count);
+  }
+  return out + "}";
+}
+
+}  // namespace
+
+std::string Tally::json(const std::string& sender) const {
+  return "{\"sender\": \"" + sender + "\", \"sent\": " + std::to_string(sent) + ", \"by_topic\": " + json_counts(by_topic) +
+         ", \"by_kind\": " + json_counts(by_kind) + ", \"sensors\": " + json_counts(sensors) + "}";
 }
 
 }  // namespace erc::rogue

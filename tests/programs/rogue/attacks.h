@@ -74,4 +74,19 @@ struct Attack {
 Attack make_attack(const Scenario& scenario, const Sight& sight, std::uint64_t i, const std::vector<Kind>& rotation,
                    std::optional<int> about, std::uint64_t rogue_incarnation, std::map<Topic, std::uint64_t>& seq);
 
+// --as-robot and --about (-1: not given) name robots of the scenario. Throws
+// std::invalid_argument naming the flag, the scenario's ids and the one found.
+void check_robot_flags(const Scenario& scenario, int as_robot, int about);
+
+// The samples sent, as erc-rogue reports them: in all, by topic, by kind, per robot's sensors.
+struct Tally {
+  std::uint64_t sent = 0;
+  std::map<std::string, std::uint64_t> by_topic, by_kind;
+  std::map<int, std::uint64_t> sensors;  // by robot id
+
+  void count(const Attack& a);
+  // One JSON object: {"sender": ..., "sent": N, "by_topic": {...}, "by_kind": {...}, "sensors": {...}}.
+  std::string json(const std::string& sender) const;
+};
+
 }  // namespace erc::rogue

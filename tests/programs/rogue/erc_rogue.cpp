@@ -148,6 +148,217 @@ int listen(int domain, const std::string& profiles, const erc::ids::Place& place
   return 0;
 }
 
+// erc-rogue's command line.
+struct RogueOptions {
+  erc::cli::SwarmFlags swarm;
+  int as_robot = -1, about = -1;
+  std::uint64_t samples = 10000;
+  double timeout_s = 30.0, listen_s = 0.0;
+  std::string member;
+  erc::log::Level log_level = erc::log::Level::info;
+};
+
+void declare(CLI::App& app, RogueOptions& o) {
+  const erc::cli::SwarmOptions joined =
+      erc::cli::add_swarm_options(app, o.swarm, erc::cli::kScenario | erc::cli::kSet | erc::cli::kSecure);
+  joined.scenario->required();
+  app.add_option("--samples", o.samples, "how many samples to send (default 10000)")->check(CLI::Range(1, 10000000));
+  app.add_option("--as-robot", o.as_robot,
+                 "take this robot's identity (as a robot with a bug would have) and send only broken samples; "
+                 "default: an identity of its own, and every kind")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--timeout", o.timeout_s, "give up (exit 1) when the swarm does not run within this many seconds")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--about", o.about, "every sample is about this robot (default: the robots in turn)")->check(CLI::NonNegativeNumber);
+  app.add_option("--member", o.member,
+                 "the member whose certificate to take (robot_2, tool, ...); it may write only what that member "
+                 "may: as a robot, states and commands of every kind")
+      ->needs(joined.secure);
+  joined.secure->needs("--member");
+  app.add_option("--listen", o.listen_s,
+                 "for this many seconds only count what it discovers and reads, and write states and commands to no "
+                 "one in particular; print the counts as JSON")
+      ->check(CLI::PositiveNumber);
+  erc::cli::add_log_level_option(app, o.log_level);
+}
+
+// The rogue's participant in the swarm: what it sees of the swarm, and a reliable writer per topic
+// it forges samples on.
+class RogueLink {
+ public:
+  // `impersonating`: with a robot's identity (no sensors then); `secure`: a member's certificate
+  // (only the topics a robot may write).
+  RogueLink(const RogueOptions& o, const erc::Scenario& scenario, const erc::ids::Place& place,
+            const erc::security::Files* secure, bool impersonating)
+      : domain_(o.swarm.domain),
+        scenario_(scenario),
+        envelope_(erc::checks::Envelope::of(scenario)),
+        participant_(o.swarm.domain, o.swarm.dds_profiles, "erc-rogue", place, "erc_loopback", nullptr, secure),
+        states_(participant_, erc::dds::kStateTopic, "monitor_reader",
+                [this](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo& i) { on_state(m, i); },
+                participant_.any_partition_subscriber()),
+        status_(participant_, erc::dds::kWorldStatusTopic, "monitor_reader",
+                [this](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& i) {
+                  if (!erc::dds::sender_of(i).is_world()) return;
+                  const erc::dds::StatusMessage s = erc::dds::from_wire(m);
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  sight_.step = std::max(sight_.step, s.header.step);
+                  running_ = s.phase == erc::dds::WorldPhase::kRunning;
+                }),
+        // Reliable writers that keep every sample until every reader has acknowledged it (profile
+        // rogue_writer): each reaches every receiver, so that the receivers' counts can be compared
+        // with what was sent. The states go in every partition, where the agents' readers listen.
+        state_writer_(participant_, erc::dds::kStateTopic, "rogue_writer", participant_.any_partition_publisher()),
+        command_writer_(participant_, erc::dds::kCommandTopic, "rogue_writer") {
+    // The forged statuses go where the agents read the world's: its events.
+    if (secure == nullptr) status_writer_ = std::make_unique<StatusWriter>(participant_, erc::dds::kWorldEventsTopic, "rogue_writer");
+    if (!impersonating && secure == nullptr) {
+      for (int id : scenario.robot_ids()) {
+        sensors_writers_[id] = std::make_unique<SensorsWriter>(participant_, erc::dds::robot_topic(erc::dds::kSensorsTopic, id),
+                                                               "rogue_writer");
+      }
+    }
+  }
+
+  std::string label() const { return erc::checks::Sender::of(participant_.get()->guid().guidPrefix.value).label(); }
+
+  // Until every reader matched, the world runs and every robot has been heard; false (said why)
+  // when that did not come within the timeout.
+  bool wait_until_running(double timeout_s) {
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    const int n = scenario_.robot_count();
+    bool matched = wait_matched(state_writer_, n, deadline) && wait_matched(command_writer_, 1, deadline) &&
+                   (!status_writer_ || wait_matched(*status_writer_, n, deadline));
+    for (const auto& [id, w] : sensors_writers_) matched = matched && wait_matched(*w, 1, deadline);
+    while (matched && !g_stop && Clock::now() < deadline) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (running_ && static_cast<int>(sight_.states.size()) == n) break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (matched && running_ && static_cast<int>(sight_.states.size()) >= n) return true;
+    spdlog::error("the swarm on domain {} did not run within {} s (matched every reader: {}, running: {}, robots seen: {} of {})",
+                  domain_, timeout_s, matched ? "yes" : "no", running_ ? "yes" : "no",
+                  sight_.states.size(), n);
+    return false;
+  }
+
+  erc::rogue::Attack make_attack(std::uint64_t i, const std::vector<erc::rogue::Kind>& rotation, std::optional<int> subject,
+                                 std::uint64_t incarnation, std::map<erc::rogue::Topic, std::uint64_t>& seq) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return erc::rogue::make_attack(scenario_, sight_, i, rotation, subject, incarnation, seq);
+  }
+
+  // False when the sample could not be written within 5 s.
+  bool send(const erc::rogue::Attack& a) {
+    const erc::dds::Header header{a.incarnation, a.seq, a.step, a.stamp_ns};
+    switch (a.topic) {
+      case erc::rogue::Topic::kState: {
+        erc::msg::RobotState m = erc::dds::to_wire(
+            erc::dds::StateMessage{a.robot_id, header, {a.position, a.velocity}, erc::Mode::kFormation, a.kappa, a.leader, "erc"});
+        return state_writer_.write(m);
+      }
+      case erc::rogue::Topic::kCommand: {
+        erc::msg::Command m = erc::dds::to_wire(
+            erc::dds::CommandMessage{a.robot_id, header, a.acceleration, erc::Mode::kFormation, a.kappa, a.leader});
+        return command_writer_.write(m);
+      }
+      case erc::rogue::Topic::kStatus: {
+        erc::dds::StatusMessage s;
+        s.header = header;
+        s.scenario = scenario_.name;
+        s.step_s = scenario_.step_s;
+        s.sim_time_s = static_cast<double>(a.step) * scenario_.step_s;
+        s.phase = erc::dds::WorldPhase::kEnded;
+        s.outcome = erc::Outcome::kSuccess;
+        s.robots_expected = s.robots_alive = scenario_.robot_count();
+        erc::msg::WorldStatus m = erc::dds::to_wire(s);
+        return status_writer_->write(m);
+      }
+      case erc::rogue::Topic::kSensors: {  // no obstacle in sight, the body where the attack puts it
+        erc::msg::Sensors m = erc::dds::to_wire(erc::dds::SensorsMessage{
+            a.robot_id, header, {a.position, a.velocity}, {}, {}, scenario_.sensing_range_m, {}, {}});
+        return sensors_writers_.at(a.robot_id)->write(m);
+      }
+    }
+    return false;
+  }
+
+  bool wait_acks() {
+    bool ok = state_writer_.wait_for_acknowledgments(5.0) && command_writer_.wait_for_acknowledgments(5.0) &&
+              (!status_writer_ || status_writer_->wait_for_acknowledgments(5.0));
+    for (auto& [id, w] : sensors_writers_) ok = w->wait_for_acknowledgments(5.0) && ok;
+    return ok;
+  }
+
+ private:
+  using StatusWriter = erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>;
+  using SensorsWriter = erc::dds::Writer<erc::msg::Sensors, erc::msg::SensorsPubSubType>;
+
+  void on_state(const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo& i) {
+    const erc::checks::Sender from = erc::dds::sender_of(i);
+    const erc::dds::StateMessage s = erc::dds::from_wire(m);
+    // Only the real robots' states (another rogue may speak for one of them too).
+    if (!from.is_robot(s.robot_id) || participant_.wrote(i) ||
+        erc::checks::check_state(envelope_, s.robot_id, s.header.step, s.body.position, s.body.velocity, s.kappa, s.leader)) {
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    sight_.states[s.robot_id] = {s.header.incarnation, s.header.seq, s.header.step, s.header.stamp_ns, s.body.position,
+                                 s.body.velocity};
+  }
+
+  const int domain_;
+  const erc::Scenario& scenario_;
+  const erc::checks::Envelope envelope_;
+  std::mutex mutex_;
+  erc::rogue::Sight sight_;
+  bool running_ = false;
+  erc::dds::Participant participant_;
+  erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states_;
+  erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status_;
+  erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType> state_writer_;
+  erc::dds::Writer<erc::msg::Command, erc::msg::CommandPubSubType> command_writer_;
+  std::unique_ptr<StatusWriter> status_writer_;
+  std::map<int, std::unique_ptr<SensorsWriter>> sensors_writers_;
+};
+
+// Waits until the swarm runs, sends the samples (each batch acknowledged), prints the tally.
+int attack(const RogueOptions& o, const erc::Scenario& scenario, const erc::ids::Place& place, const erc::security::Files* secure,
+           std::optional<int> impersonate) {
+  RogueLink link(o, scenario, place, secure, impersonate.has_value());
+  const std::string label = link.label();
+  // Plain: every kind, or a buggy robot's broken ones. A secure member: the topics a robot may write.
+  const std::vector<erc::rogue::Kind> rotation =
+      secure != nullptr ? erc::rogue::kinds_on({erc::rogue::Topic::kState, erc::rogue::Topic::kCommand})
+                        : erc::rogue::kinds(impersonate.has_value());
+  const std::optional<int> subject = impersonate ? impersonate : o.about >= 0 ? std::optional<int>(o.about) : std::nullopt;
+  if (!link.wait_until_running(o.timeout_s)) return 1;
+  spdlog::info("sending {} samples as {}", o.samples, label);
+
+  const std::uint64_t incarnation = erc::dds::new_incarnation();
+  std::map<erc::rogue::Topic, std::uint64_t> seq;
+  erc::rogue::Tally tally;
+  constexpr int kBatch = 512;  // then wait for the acknowledgments (the writers keep 4096 at most)
+  for (std::uint64_t i = 0; i < o.samples && !g_stop; ++i) {
+    const erc::rogue::Attack a = link.make_attack(i, rotation, subject, incarnation, seq);
+    if (!link.send(a)) {
+      spdlog::error("a {} sample could not be written within 5 s (after {} samples)", erc::rogue::topic_name(a.topic), tally.sent);
+      return 1;
+    }
+    tally.count(a);
+    if (tally.sent % kBatch == 0 && !link.wait_acks()) {
+      spdlog::error("a reader did not acknowledge the rogue's samples within 5 s (after {} samples)", tally.sent);
+      return 1;
+    }
+  }
+  if (!link.wait_acks()) spdlog::warn("a reader did not acknowledge the last samples within 5 s");
+  std::cout << tally.json(label) << std::endl;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -158,214 +369,26 @@ int main(int argc, char** argv) {
       "With --secure DIR --member NAME it joins a secure swarm with that member's certificate (an insider);\n"
       "with --listen S it only counts, for S seconds, the topics it discovers and the samples it reads, and\n"
       "writes states and commands whether or not anyone matched (what an outsider gets in)."};
-  erc::cli::SwarmFlags swarm;
-  int as_robot = -1;
-  std::uint64_t samples = 10000;
-  double timeout_s = 30.0;
-  erc::log::Level log_level = erc::log::Level::info;
-  const erc::cli::SwarmOptions joined =
-      erc::cli::add_swarm_options(app, swarm, erc::cli::kScenario | erc::cli::kSet | erc::cli::kSecure);
-  joined.scenario->required();
-  app.add_option("--samples", samples, "how many samples to send (default 10000)")->check(CLI::Range(1, 10000000));
-  app.add_option("--as-robot", as_robot,
-                 "take this robot's identity (as a robot with a bug would have) and send only broken samples; "
-                 "default: an identity of its own, and every kind")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--timeout", timeout_s, "give up (exit 1) when the swarm does not run within this many seconds")
-      ->check(CLI::PositiveNumber);
-  int about = -1;
-  app.add_option("--about", about, "every sample is about this robot (default: the robots in turn)")->check(CLI::NonNegativeNumber);
-  std::string member;
-  app.add_option("--member", member,
-                 "the member whose certificate to take (robot_2, tool, ...); it may write only what that member "
-                 "may: as a robot, states and commands of every kind")
-      ->needs(joined.secure);
-  joined.secure->needs("--member");
-  double listen_s = 0.0;
-  app.add_option("--listen", listen_s,
-                 "for this many seconds only count what it discovers and reads, and write states and commands to no "
-                 "one in particular; print the counts as JSON")
-      ->check(CLI::PositiveNumber);
-  erc::cli::add_log_level_option(app, log_level);
+  RogueOptions o;
+  declare(app, o);
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-rogue", log_level);
+  erc::log::setup("erc-rogue", o.log_level);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const int domain = swarm.domain;
-    const std::string& profiles = swarm.dds_profiles;
-    const erc::Scenario scenario = erc::load_scenario(swarm.scenario, swarm.scenario_overrides());
-    const std::optional<int> impersonate = as_robot >= 0 ? std::optional<int>(as_robot) : std::nullopt;
-    for (const auto& [flag, id] : {std::pair<const char*, int>{"--as-robot", as_robot}, {"--about", about}}) {
-      if (id >= 0 && scenario.index_of(id) < 0) {
-        throw std::invalid_argument(std::string(flag) + ": expected one of the robot ids " +
-                                    erc::yaml::join(scenario.robot_ids()) + ", found " + std::to_string(id));
-      }
-    }
-    if (impersonate && !swarm.secure_dir.empty()) throw std::invalid_argument("--as-robot is for a plain swarm; --member takes a certificate");
-    const std::optional<erc::security::Files> secure = erc::security::join_swarm(scenario, member);
-    erc::ids::Place place = erc::ids::tool_place(erc::dds::free_tool_slot(domain));
+    const erc::Scenario scenario = erc::load_scenario(o.swarm.scenario, o.swarm.scenario_overrides());
+    const std::optional<int> impersonate = o.as_robot >= 0 ? std::optional<int>(o.as_robot) : std::nullopt;
+    erc::rogue::check_robot_flags(scenario, o.as_robot, o.about);
+    if (impersonate && !o.swarm.secure_dir.empty()) throw std::invalid_argument("--as-robot is for a plain swarm; --member takes a certificate");
+    const std::optional<erc::security::Files> secure = erc::security::join_swarm(scenario, o.member);
+    erc::ids::Place place = erc::ids::tool_place(erc::dds::free_tool_slot(o.swarm.domain));
     place.identity = impersonate ? erc::ids::encode({erc::ids::Role::kRobot, *impersonate}) : kForeignIdentity;
-    if (listen_s > 0) return listen(domain, profiles, place, scenario, listen_s, erc::security::secure_or_null(secure));
-    erc::dds::Participant participant(domain, profiles, "erc-rogue", place, "erc_loopback", nullptr,
-                                      erc::security::secure_or_null(secure));
-    const std::string label = erc::checks::Sender::of(participant.get()->guid().guidPrefix.value).label();
-    // Plain: every kind, or a buggy robot's broken ones. A secure member: the topics a robot may write.
-    const std::vector<erc::rogue::Kind> rotation =
-        secure ? erc::rogue::kinds_on({erc::rogue::Topic::kState, erc::rogue::Topic::kCommand})
-               : erc::rogue::kinds(impersonate.has_value());
-    const std::optional<int> subject = impersonate ? impersonate : about >= 0 ? std::optional<int>(about) : std::nullopt;
-
-    const erc::checks::Envelope envelope = erc::checks::Envelope::of(scenario);
-    std::mutex mutex;
-    erc::rogue::Sight sight;
-    bool running = false;
-    erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType> states(
-        participant, erc::dds::kStateTopic, "monitor_reader", [&](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo& i) {
-          const erc::checks::Sender from = erc::dds::sender_of(i);
-          const erc::dds::StateMessage s = erc::dds::from_wire(m);
-          // Only the real robots' states (another rogue may speak for one of them too).
-          if (!from.is_robot(s.robot_id) || participant.wrote(i) ||
-              erc::checks::check_state(envelope, s.robot_id, s.header.step, s.body.position, s.body.velocity, s.kappa,
-                                       s.leader)) {
-            return;
-          }
-          std::lock_guard<std::mutex> lock(mutex);
-          sight.states[s.robot_id] = {s.header.incarnation, s.header.seq, s.header.step, s.header.stamp_ns,
-                                      s.body.position, s.body.velocity};
-        },
-        participant.any_partition_subscriber());
-    erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType> status(
-        participant, erc::dds::kWorldStatusTopic, "monitor_reader", [&](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& i) {
-          if (!erc::dds::sender_of(i).is_world()) return;
-          const erc::dds::StatusMessage s = erc::dds::from_wire(m);
-          std::lock_guard<std::mutex> lock(mutex);
-          sight.step = std::max(sight.step, s.header.step);
-          running = s.phase == erc::dds::WorldPhase::kRunning;
-        });
-    // Reliable writers that keep every sample until every reader has acknowledged it (profile
-    // rogue_writer): each reaches every receiver, so that the receivers' counts can be compared
-    // with what was sent. The states go in every partition, where the agents' readers listen.
-    erc::dds::Writer<erc::msg::RobotState, erc::msg::RobotStatePubSubType> state_writer(
-        participant, erc::dds::kStateTopic, "rogue_writer", participant.any_partition_publisher());
-    erc::dds::Writer<erc::msg::Command, erc::msg::CommandPubSubType> command_writer(participant, erc::dds::kCommandTopic, "rogue_writer");
-    using StatusWriter = erc::dds::Writer<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>;
-    std::unique_ptr<StatusWriter> status_writer;
-    std::map<int, std::unique_ptr<erc::dds::Writer<erc::msg::Sensors, erc::msg::SensorsPubSubType>>> sensors_writers;
-    // The forged statuses go where the agents read the world's: its events.
-    if (!secure) status_writer = std::make_unique<StatusWriter>(participant, erc::dds::kWorldEventsTopic, "rogue_writer");
-    if (!impersonate && !secure) {
-      for (int id : scenario.robot_ids()) {
-        sensors_writers[id] = std::make_unique<erc::dds::Writer<erc::msg::Sensors, erc::msg::SensorsPubSubType>>(
-            participant, erc::dds::robot_topic(erc::dds::kSensorsTopic, id), "rogue_writer");
-      }
+    if (o.listen_s > 0) {
+      return listen(o.swarm.domain, o.swarm.dds_profiles, place, scenario, o.listen_s, erc::security::secure_or_null(secure));
     }
-
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
-    const int n = scenario.robot_count();
-    bool matched = wait_matched(state_writer, n, deadline) && wait_matched(command_writer, 1, deadline) &&
-                   (!status_writer || wait_matched(*status_writer, n, deadline));
-    for (const auto& [id, w] : sensors_writers) matched = matched && wait_matched(*w, 1, deadline);
-    while (matched && !g_stop && Clock::now() < deadline) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (running && static_cast<int>(sight.states.size()) == n) break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!matched || !running || static_cast<int>(sight.states.size()) < n) {
-        spdlog::error("the swarm on domain {} did not run within {} s (matched every reader: {}, running: {}, robots seen: {} of {})",
-                      domain, timeout_s, matched ? "yes" : "no", running ? "yes" : "no", sight.states.size(), n);
-        return 1;
-      }
-    }
-    spdlog::info("sending {} samples as {}", samples, label);
-
-    const std::uint64_t incarnation = erc::dds::new_incarnation();
-    std::map<erc::rogue::Topic, std::uint64_t> seq;
-    std::map<std::string, std::uint64_t> by_kind, by_topic;
-    std::map<int, std::uint64_t> sensors_sent;
-    std::uint64_t sent = 0;
-    constexpr int kBatch = 512;  // then wait for the acknowledgments (the writers keep 4096 at most)
-    const auto wait_acks = [&] {
-      bool ok = state_writer.wait_for_acknowledgments(5.0) && command_writer.wait_for_acknowledgments(5.0) &&
-                (!status_writer || status_writer->wait_for_acknowledgments(5.0));
-      for (auto& [id, w] : sensors_writers) ok = w->wait_for_acknowledgments(5.0) && ok;
-      return ok;
-    };
-    for (std::uint64_t i = 0; i < samples && !g_stop; ++i) {
-      erc::rogue::Attack a;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        a = erc::rogue::make_attack(scenario, sight, i, rotation, subject, incarnation, seq);
-      }
-      const erc::dds::Header header{a.incarnation, a.seq, a.step, a.stamp_ns};
-      bool written = false;
-      switch (a.topic) {
-        case erc::rogue::Topic::kState: {
-          erc::msg::RobotState m = erc::dds::to_wire(erc::dds::StateMessage{a.robot_id, header, {a.position, a.velocity},
-                                                             erc::Mode::kFormation, a.kappa, a.leader, "erc"});
-          written = state_writer.write(m);
-          break;
-        }
-        case erc::rogue::Topic::kCommand: {
-          erc::msg::Command m = erc::dds::to_wire(
-              erc::dds::CommandMessage{a.robot_id, header, a.acceleration, erc::Mode::kFormation, a.kappa, a.leader});
-          written = command_writer.write(m);
-          break;
-        }
-        case erc::rogue::Topic::kStatus: {
-          erc::dds::StatusMessage s;
-          s.header = header;
-          s.scenario = scenario.name;
-          s.step_s = scenario.step_s;
-          s.sim_time_s = static_cast<double>(a.step) * scenario.step_s;
-          s.phase = erc::dds::WorldPhase::kEnded;
-          s.outcome = erc::Outcome::kSuccess;
-          s.robots_expected = s.robots_alive = n;
-          erc::msg::WorldStatus m = erc::dds::to_wire(s);
-          written = status_writer->write(m);
-          break;
-        }
-        case erc::rogue::Topic::kSensors: {  // no obstacle in sight, the body where the attack puts it
-          erc::msg::Sensors m = erc::dds::to_wire(erc::dds::SensorsMessage{
-              a.robot_id, header, {a.position, a.velocity}, {}, {}, scenario.sensing_range_m, {}, {}});
-          written = sensors_writers.at(a.robot_id)->write(m);
-          ++sensors_sent[a.robot_id];
-          break;
-        }
-      }
-      if (!written) {
-        spdlog::error("a {} sample could not be written within 5 s (after {} samples)", erc::rogue::topic_name(a.topic), sent);
-        return 1;
-      }
-      ++sent;
-      ++by_kind[erc::rogue::kind_name(a.kind)];
-      ++by_topic[erc::rogue::topic_name(a.topic)];
-      if (sent % kBatch == 0 && !wait_acks()) {
-        spdlog::error("a reader did not acknowledge the rogue's samples within 5 s (after {} samples)", sent);
-        return 1;
-      }
-    }
-    if (!wait_acks()) spdlog::warn("a reader did not acknowledge the last samples within 5 s");
-    const auto json_counts = [](const auto& counts) {
-      std::string out = "{";
-      for (const auto& [key, count] : counts) {
-        std::string name;
-        if constexpr (std::is_same_v<std::decay_t<decltype(key)>, int>) name = std::to_string(key);
-        else name = key;
-        out += (out.size() > 1 ? ", \"" : "\"") + name + "\": " + std::to_string(count);
-      }
-      return out + "}";
-    };
-    std::cout << "{\"sender\": \"" << label << "\", \"sent\": " << sent << ", \"by_topic\": " << json_counts(by_topic)
-              << ", \"by_kind\": " << json_counts(by_kind) << ", \"sensors\": " << json_counts(sensors_sent) << "}"
-              << std::endl;
+    return attack(o, scenario, place, erc::security::secure_or_null(secure), impersonate);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  return 0;
 }

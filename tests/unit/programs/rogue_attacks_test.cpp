@@ -83,5 +83,40 @@ TEST(RogueAttacks, KindsOnTopicsKeepEveryKindOfThoseTopics) {
   }
 }
 
+TEST(RogueAttacks, RobotFlagsNameRobotsOfTheScenario) {
+  const Scenario s = pentagon();
+  EXPECT_NO_THROW(check_robot_flags(s, -1, -1));
+  EXPECT_NO_THROW(check_robot_flags(s, 4, 0));
+  try {
+    check_robot_flags(s, 1, 9);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "--about: expected one of the robot ids 0, 1, 2, 3, 4, found 9");
+  }
+  try {
+    check_robot_flags(s, 5, -1);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "--as-robot: expected one of the robot ids 0, 1, 2, 3, 4, found 5");
+  }
+}
+
+TEST(RogueAttacks, TallyAsJson) {
+  Tally t;
+  EXPECT_EQ(t.json("rogue"), "{\"sender\": \"rogue\", \"sent\": 0, \"by_topic\": {}, \"by_kind\": {}, \"sensors\": {}}");
+  Attack a;
+  a.kind = Kind::kNaN;
+  t.count(a);
+  t.count(a);
+  a.kind = Kind::kOdometry;
+  a.topic = Topic::kSensors;
+  a.robot_id = 3;
+  t.count(a);
+  EXPECT_EQ(t.sent, 3u);
+  EXPECT_EQ(t.json("robot 2"),
+            "{\"sender\": \"robot 2\", \"sent\": 3, \"by_topic\": {\"sensors\": 1, \"state\": 2}, "
+            "\"by_kind\": {\"nan\": 2, \"odometry\": 1}, \"sensors\": {\"3\": 1}}");
+}
+
 }  // namespace
 }  // namespace erc::rogue
