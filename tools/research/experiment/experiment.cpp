@@ -419,4 +419,46 @@ std::string table_md(const std::vector<GroupStats>& groups, const Plan& plan) {
   return o.str();
 }
 
+Plan with_flags(Plan plan, const PlanFlags& flags) {
+  if (!flags.scenarios.empty()) plan.scenarios = flags.scenarios;
+  if (!flags.controllers.empty()) plan.controllers = flags.controllers;
+  if (!flags.presets.empty()) plan.presets = flags.presets;
+  if (flags.trials > 0) plan.trials = flags.trials;
+  if (flags.seed) plan.seed = *flags.seed;
+  if (flags.jitter_m >= 0) plan.start = {StartPerturbation::Kind::kJitter, flags.jitter_m};
+  if (flags.random_starts) plan.start.kind = StartPerturbation::Kind::kRandom;
+  plan.set.insert(plan.set.end(), flags.set.begin(), flags.set.end());
+  for (const std::string& sw : flags.sweeps) plan.sweeps.push_back(parse_sweep(sw));
+  if (plan.scenarios.empty()) throw ScenarioError("no scenario: give a plan file or --scenario FILE");
+  return plan;
+}
+
+namespace {
+
+std::string eta(double seconds) {
+  char b[32];
+  const long s = static_cast<long>(seconds);
+  std::snprintf(b, sizeof b, "%ld:%02ld", s / 60, s % 60);
+  return b;
+}
+
+}  // namespace
+
+std::string progress_line(std::size_t done, std::size_t todo, std::size_t resumed, std::size_t total, double elapsed_s,
+                          bool tty) {
+  const double rate = done > 0 ? done / elapsed_s : 0;
+  const int width = 30, filled = todo == 0 ? width : static_cast<int>(width * done / todo);
+  char line[256];
+  std::snprintf(line, sizeof line, "%s[%s%s] %zu/%zu trials  %.1f/min  ETA %s%s", tty ? "\r" : "",
+                std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done + resumed, total, 60 * rate,
+                rate > 0 ? eta((todo - done) / rate).c_str() : "?", tty ? "  " : "\n");
+  return line;
+}
+
+std::string progress_end(std::size_t done, std::size_t total, bool tty) {
+  char line[128];
+  std::snprintf(line, sizeof line, "%s[%s] %zu/%zu trials\n", tty ? "\r" : "", std::string(30, '#').c_str(), done, total);
+  return line;
+}
+
 }  // namespace erc::experiment

@@ -2,6 +2,7 @@
 // perturbation of each trial, and the aggregation into Table 1's layout. No processes here.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -49,6 +50,20 @@ struct Plan {
   std::vector<Sweep> sweeps;             // after `set`
 };
 
+// What erc-experiment's command line puts over a plan file's (unset: the plan's).
+struct PlanFlags {
+  std::vector<std::string> scenarios, controllers, presets;
+  int trials = 0;                     // <= 0: the plan's
+  std::optional<std::uint64_t> seed;
+  double jitter_m = -1.0;             // < 0: the plan's start
+  bool random_starts = false;
+  Overrides set;                      // added to the plan's
+  std::vector<std::string> sweeps;    // "KEY=V1,V2,...", added to the plan's
+};
+// `plan` with the flags over it: each flag given replaces the plan's value, --set and --sweep
+// add to its own. Throws ScenarioError for a bad --sweep, and when there is no scenario at all.
+Plan with_flags(Plan plan, const PlanFlags& flags);
+
 // Presets file (deploy/presets.yaml). Throws ScenarioError naming file, line and key.
 std::map<std::string, Preset> load_presets(const std::string& path);
 // Plan file. Throws ScenarioError.
@@ -81,6 +96,13 @@ struct TrialResult {
   std::string error;
 };
 std::optional<RunSummary> read_summary_json(const std::string& path);
+
+// The progress bar on stderr: "[####......] 12/40 trials  3.1/min  ETA 9:02", `done` of the
+// `todo` trials run in `elapsed_s` (after `resumed` taken over, of `total`); on a terminal one
+// line redrawn in place (\r), else a line each time. progress_end: the bar full, with a newline.
+std::string progress_line(std::size_t done, std::size_t todo, std::size_t resumed, std::size_t total, double elapsed_s,
+                          bool tty);
+std::string progress_end(std::size_t done, std::size_t total, bool tty);
 
 struct Interval {
   double low = 0, high = 0;

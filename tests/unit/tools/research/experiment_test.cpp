@@ -326,5 +326,56 @@ TEST(Sweep, EveryGroupRunsOncePerCellWithItsOwnRowAndFolder) {
   EXPECT_EQ(expand(plan)[0].id().find("__c"), std::string::npos);
 }
 
+TEST(PlanFlags, TheCommandLineOverThePlan) {
+  Plan plan;
+  plan.scenarios = {"a.yaml"};
+  plan.controllers = {"erc"};
+  plan.trials = 4;
+  plan.seed = 9;
+  plan.set = {"run.update=sequential"};
+  // Nothing given: the plan as it is.
+  const Plan same = with_flags(plan, {});
+  EXPECT_EQ(same.scenarios, plan.scenarios);
+  EXPECT_EQ(same.trials, 4);
+  EXPECT_EQ(same.seed, 9u);
+  EXPECT_EQ(same.start.kind, StartPerturbation::Kind::kNone);
+  PlanFlags f;
+  f.scenarios = {"b.yaml", "c.yaml"};
+  f.presets = {"fast"};
+  f.trials = 2;
+  f.seed = 0;
+  f.jitter_m = 0.25;
+  f.set = {"controller.lambda=8"};
+  f.sweeps = {"faults.network[0].loss=0,0.5"};
+  const Plan p = with_flags(plan, f);
+  EXPECT_EQ(p.scenarios, f.scenarios);
+  EXPECT_EQ(p.controllers, plan.controllers);
+  EXPECT_EQ(p.presets, f.presets);
+  EXPECT_EQ(p.trials, 2);
+  EXPECT_EQ(p.seed, 0u);
+  EXPECT_EQ(p.start.kind, StartPerturbation::Kind::kJitter);
+  EXPECT_EQ(p.start.jitter_m, 0.25);
+  EXPECT_EQ(p.set, (Overrides{"run.update=sequential", "controller.lambda=8"}));
+  ASSERT_EQ(p.sweeps.size(), 1u);
+  EXPECT_EQ(p.sweeps[0].values, (std::vector<std::string>{"0", "0.5"}));
+  f.random_starts = true;
+  EXPECT_EQ(with_flags(plan, f).start.kind, StartPerturbation::Kind::kRandom);
+  try {
+    with_flags(Plan{}, {});
+    FAIL() << "no throw";
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(e.what(), "no scenario: give a plan file or --scenario FILE");
+  }
+}
+
+TEST(Progress, BarCountsRateAndEta) {
+  EXPECT_EQ(progress_line(0, 40, 0, 40, 5.0, true), "\r[..............................] 0/40 trials  0.0/min  ETA ?  ");
+  // 10 of 40 in 60 s: 10/min, 30 left, 3 min to go; 2 taken over before.
+  EXPECT_EQ(progress_line(10, 40, 2, 42, 60.0, false), "[#######.......................] 12/42 trials  10.0/min  ETA 3:00\n");
+  EXPECT_EQ(progress_line(0, 0, 5, 5, 1.0, false), "[##############################] 5/5 trials  0.0/min  ETA ?\n");
+  EXPECT_EQ(progress_end(42, 42, true), "\r[##############################] 42/42 trials\n");
+  EXPECT_EQ(progress_end(3, 42, false), "[##############################] 3/42 trials\n");
+}
+
 }  // namespace
 }  // namespace erc::experiment
