@@ -274,62 +274,56 @@ class LiveFeed {
         erc::with_discovery(erc::tool_place_on(swarm.hosts_file, swarm.host, erc::dds::free_tool_slot(swarm.domain)),
                             swarm.discovery_mode(), swarm.hosts_file, swarm.domain),
         "erc_loopback", nullptr, erc::security::secure_or_null(secure));
-    erc::dds::Participant& participant = *participant_;
-    states_ = std::make_unique<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>>(
-        participant, erc::dds::kStateTopic, "monitor_reader",
-        [this](const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo& info) {
-          const erc::dds::StateMessage state = erc::dds::from_wire(m);
-          const erc::checks::Sender from = erc::dds::sender_of(info);
-          if (!checks_.pass(checks_.state(state, from), from)) return;
-          const erc::monitor::StateSample s = to_monitor(state);
-          std::lock_guard<std::mutex> lock(mutex_);
-          model_.on_state(s, now_s_());
-        },
-        participant.any_partition_subscriber());  // every robot's, in whatever partition
-    status_ = std::make_unique<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>>(
-        participant, erc::dds::kWorldStatusTopic, "monitor_reader",
-        [this](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& info) {
-          erc::dds::StatusMessage status_message = erc::dds::from_wire(m);
-          const erc::checks::Sender from = erc::dds::sender_of(info);
-          if (!checks_.pass(checks_.status(status_message, from), from)) return;
-          const erc::monitor::StatusSample s = to_monitor(std::move(status_message));
-          std::lock_guard<std::mutex> lock(mutex_);
-          model_.on_status(s, now_s_());
-        });
+    states_ = reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>(
+        erc::dds::kStateTopic, "monitor_reader",
+        [this](const erc::dds::StateMessage& m, const erc::checks::Sender& from) { return checks_.state(m, from); },
+        [](erc::dds::StateMessage m) { return to_monitor(m); },
+        [this](const erc::monitor::StateSample& m, double t) { model_.on_state(m, t); },
+        participant_->any_partition_subscriber());  // every robot's, in whatever partition
+    status_ = reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>(
+        erc::dds::kWorldStatusTopic, "monitor_reader",
+        [this](const erc::dds::StatusMessage& m, const erc::checks::Sender& from) { return checks_.status(m, from); },
+        [](erc::dds::StatusMessage m) { return to_monitor(std::move(m)); },
+        [this](const erc::monitor::StatusSample& m, double t) { model_.on_status(m, t); });
     // Link reports and fault control are few and cumulative: reliable, and a late monitor
     // gets the newest ones (the profile the world reads erc/links with).
-    links_ = std::make_unique<erc::dds::Reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>>(
-        participant, erc::dds::kLinksTopic, "lockstep_reader",
-        [this](const erc::msg::LinkReport& m, const erc::dds::fdds::SampleInfo& info) {
-          const erc::dds::LinkReportMessage report = erc::dds::from_wire(m);
-          const erc::checks::Sender from = erc::dds::sender_of(info);
-          if (!checks_.pass(checks_.report(report.receiver, from), from)) return;
-          const erc::monitor::LinkReportSample r = to_monitor(report);
-          std::lock_guard<std::mutex> lock(mutex_);
-          model_.on_links(r, now_s_());
-        });
-    fault_control_ = std::make_unique<erc::dds::Reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>>(
-        participant, erc::dds::kFaultControlTopic, "lockstep_reader",
-        [this](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo& info) {
-          const erc::checks::Sender from = erc::dds::sender_of(info);
-          if (!checks_.pass(checks_.fault_control(from), from)) return;
-          const erc::monitor::FaultControlSample c = to_monitor(erc::dds::from_wire(m), robots_);
-          std::lock_guard<std::mutex> lock(mutex_);
-          model_.on_fault_control(c, now_s_());
-        });
-    refused_ = std::make_unique<erc::dds::Reader<erc::msg::RejectedReport, erc::msg::RejectedReportPubSubType>>(
-        participant, erc::dds::kRejectedTopic, "lockstep_reader",
-        [this](const erc::msg::RejectedReport& m, const erc::dds::fdds::SampleInfo& info) {
-          const erc::dds::RejectedReportMessage report = erc::dds::from_wire(m);
-          const erc::checks::Sender from = erc::dds::sender_of(info);
-          if (!checks_.pass(checks_.report(report.receiver, from), from)) return;
-          const erc::monitor::RefusedSample r = to_monitor(report);
-          std::lock_guard<std::mutex> lock(mutex_);
-          model_.on_refused(r, now_s_());
-        });
+    links_ = reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>(
+        erc::dds::kLinksTopic, "lockstep_reader",
+        [this](const erc::dds::LinkReportMessage& m, const erc::checks::Sender& from) { return checks_.report(m.receiver, from); },
+        [](erc::dds::LinkReportMessage m) { return to_monitor(m); },
+        [this](const erc::monitor::LinkReportSample& m, double t) { model_.on_links(m, t); });
+    fault_control_ = reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>(
+        erc::dds::kFaultControlTopic, "lockstep_reader",
+        [this](const erc::dds::FaultControlMessage&, const erc::checks::Sender& from) { return checks_.fault_control(from); },
+        [this](erc::dds::FaultControlMessage m) { return to_monitor(m, robots_); },
+        [this](const erc::monitor::FaultControlSample& m, double t) { model_.on_fault_control(m, t); });
+    refused_ = reader<erc::msg::RejectedReport, erc::msg::RejectedReportPubSubType>(
+        erc::dds::kRejectedTopic, "lockstep_reader",
+        [this](const erc::dds::RejectedReportMessage& m, const erc::checks::Sender& from) { return checks_.report(m.receiver, from); },
+        [](erc::dds::RejectedReportMessage m) { return to_monitor(m); },
+        [this](const erc::monitor::RefusedSample& m, double t) { model_.on_refused(m, t); });
   }
 
  private:
+  // A reader of `topic` whose samples pass `check` (the sample and its sender) before they are
+  // converted for the model and `feed` gives them to it, under the lock.
+  template <class Wire, class PubSub, class Check, class Convert, class Feed>
+  std::unique_ptr<erc::dds::Reader<Wire, PubSub>> reader(const std::string& topic, const char* profile, Check check,
+                                                         Convert convert, Feed feed,
+                                                         erc::dds::fdds::Subscriber* subscriber = nullptr) {
+    return std::make_unique<erc::dds::Reader<Wire, PubSub>>(
+        *participant_, topic, profile,
+        [this, check, convert, feed](const Wire& m, const erc::dds::fdds::SampleInfo& info) {
+          auto message = erc::dds::from_wire(m);
+          const erc::checks::Sender from = erc::dds::sender_of(info);
+          if (!checks_.pass(check(message, from), from)) return;
+          const auto sample = convert(std::move(message));
+          std::lock_guard<std::mutex> lock(mutex_);
+          feed(sample, now_s_());
+        },
+        subscriber);
+  }
+
   erc::monitor::MonitorModel& model_;
   std::mutex& mutex_;
   MonitorChecks& checks_;
