@@ -98,8 +98,9 @@ int run_swarm(const SwarmSetup& setup) {
   }
 
   Supervisor supervisor(hosts);
-  const std::vector<SwarmProcess> processes = swarm_processes(setup, files);
+  std::vector<SwarmProcess> processes;
   try {
+    processes = swarm_processes(setup, files);
     for (const SwarmProcess& p : processes) supervisor.start(p.spec);
     if (setup.options.monitor) log::hold();  // the dashboard owns the terminal until it closes
   } catch (const std::exception& e) {
