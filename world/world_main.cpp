@@ -31,8 +31,7 @@ int run(int argc, char** argv) {
   app.add_option("--summary", summary_path, "write the summary JSON here");
   app.add_flag("--quiet", quiet, "no progress line");
   erc::cli::add_log_level_option(app, log_level);
-  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-world", log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-world", log_level)) return *rc;
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

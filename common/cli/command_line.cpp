@@ -24,4 +24,11 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const
   return std::nullopt;
 }
 
+std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const* argv, std::string_view program,
+                                      const log::Level& level) {
+  if (const auto rc = parse_command_line(app, argc, argv)) return rc;
+  log::setup(program, level);
+  return std::nullopt;
+}
+
 }  // namespace erc::cli

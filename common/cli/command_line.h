@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
@@ -17,5 +18,9 @@ CLI::Option* add_log_level_option(CLI::App& app, log::Level& level);
 // must not go on: 0 after --help, 2 for a bad command line (CLI11's message on stderr), as
 // for any other bad input; nullopt to go on.
 std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const* argv);
+// The same, and then, to go on, the log set up for `program` at `level` as parsed (log::setup):
+// what every program does first.
+std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const* argv, std::string_view program,
+                                      const log::Level& level);
 
 }  // namespace erc::cli

@@ -353,8 +353,7 @@ static int run(int argc, char** argv) {
                "Exit code: 0 done, 1 no swarm or the swarm did not confirm, 2 bad input."};
   FaultCommand command;
   declare(app, command);
-  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-fault", command.log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-fault", command.log_level)) return *rc;
   Checked checked;
   try {
     checked = check(command);

@@ -36,8 +36,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", request.quiet, "no progress line");
   app.add_flag("--monitor", request.monitor, "show the live dashboard (erc-monitor) on this terminal while the swarm runs");
   erc::cli::add_log_level_option(app, request.log_level);
-  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-launch", request.log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-launch", request.log_level)) return *rc;
   request.agent_bin_given = agent_bin->count() > 0;
 
   std::optional<erc::launch::SwarmSetup> setup;

@@ -423,8 +423,7 @@ static int run(int argc, char** argv) {
       "1 no swarm seen within --timeout (with --once or --json), 2 bad input."};
   MonitorOptions options;
   declare(app, options);
-  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-monitor", options.log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-monitor", options.log_level)) return *rc;
   if (options.interval_s < 0) options.interval_s = (options.json || options.once) ? 1.0 : 0.1;
   if (options.dashboard() && (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO))) {
     spdlog::error("the dashboard needs a terminal; use --json or --once");

@@ -29,8 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
   app.add_flag("--quiet", quiet, "print nothing but errors");
   erc::cli::add_log_level_option(app, log_level);
-  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-sim", log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-sim", log_level)) return *rc;
   if (describe_keys) {
     std::cout << erc::scenario_keys_markdown() << std::flush;
     return 0;

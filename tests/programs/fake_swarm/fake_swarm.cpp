@@ -32,8 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "states per robot per second")->check(CLI::Range(0.1, 1000.0));
   app.add_option("--duration", duration_s, "seconds to run")->check(CLI::PositiveNumber);
   erc::cli::add_log_level_option(app, log_level);
-  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-fake-swarm", log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-fake-swarm", log_level)) return *rc;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

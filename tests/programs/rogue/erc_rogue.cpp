@@ -371,8 +371,7 @@ int main(int argc, char** argv) {
       "writes states and commands whether or not anyone matched (what an outsider gets in)."};
   RogueOptions o;
   declare(app, o);
-  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-rogue", o.log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-rogue", o.log_level)) return *rc;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

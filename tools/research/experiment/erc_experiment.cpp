@@ -257,8 +257,7 @@ int main(int argc, char** argv) {
       "Exit code: 0 every trial ran, 1 interrupted or some trial could not run, 2 bad input."};
   ExperimentOptions o;
   declare(app, o);
-  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-experiment", o.log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-experiment", o.log_level)) return *rc;
   Experiment e;
   try {
     e = plan_experiment(o);

@@ -60,8 +60,7 @@ int main(int argc, char** argv) {
   app.add_option("--gap", gap_text, "the narrowest free width in metres, MIN-MAX (default 1.0-2.6)");
   app.add_option("--time-limit", time_limit_s, "each scenario's time.limit_s (default 180)")->check(CLI::Range(1.0, 1e7));
   erc::cli::add_log_level_option(app, log_level);
-  if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
-  erc::log::setup("erc-mapgen", log_level);
+  if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-mapgen", log_level)) return *rc;
   try {
     erc::mapgen::Ranges ranges;
     if (!robots_text.empty()) parse_range(robots_text, "--robots", ranges.robots_min, ranges.robots_max);

@@ -58,5 +58,20 @@ TEST(CommandLine, BadCommandLineExitsTwoLikeAnyBadInput) {
   EXPECT_EQ(parse({"--help"}).first, 0);
 }
 
+// Parsed, a program's log is set up under its name at the level the command line gave.
+TEST(CommandLine, ParsedProgramsLogUnderTheirNameAtTheParsedLevel) {
+  CLI::App app{"t"};
+  Level level = Level::info;
+  add_log_level_option(app, level);
+  std::vector<const char*> args = {"prog", "--log-level", "warn"};
+  ASSERT_EQ(parse_command_line(app, static_cast<int>(args.size()), args.data(), "erc-test", level), std::nullopt);
+  const std::string err = stderr_of([] {
+    spdlog::info("not shown");
+    spdlog::warn("shown");
+  });
+  EXPECT_EQ(err, "erc-test: warning: shown\n");
+  log::setup("unit_tests");
+}
+
 }  // namespace
 }  // namespace erc::cli
