@@ -302,7 +302,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
       std::lock_guard<std::mutex> lock(mutex_);
       const PeerTable& known = lockstep_ ? runner_.drive().heard() : inputs_.peers();
       for (const IncomingLink& l : incoming_links(id_, std::move(counts), known, report_step_, scenario_.step_s)) {
-        r.links.push_back(dds::LinkEntry{l.from, l.counts, l.age_s});
+        r.entries.push_back(dds::LinkEntry{l.from, l.counts, l.age_s});
       }
     }
     r.header = links_stamper_.next(report_step_);

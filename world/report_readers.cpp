@@ -36,7 +36,7 @@ void ReportReaders::on_links(const msg::LinkReport& wire, const checks::Sender& 
   const dds::LinkReportMessage r = dds::from_wire(wire);
   if (!passes(r.receiver, r.header.step, sender, "link report")) return;
   LinkReport report{r.receiver, r.header.incarnation, r.header.step, r.final, {}};
-  for (const dds::LinkEntry& e : r.links) report.links.emplace_back(e.from, e.counts);
+  for (const dds::LinkEntry& e : r.entries) report.links.emplace_back(e.from, e.counts);
   std::lock_guard<std::mutex> lock(mutex_);
   reports_.add(std::move(report));
   changed_.notify();
@@ -47,7 +47,7 @@ void ReportReaders::on_rejected(const msg::RejectedReport& wire, const checks::S
   if (r.receiver == faults::kWorld && sender.is_world()) return;  // its own, on the same topic
   if (!passes(r.receiver, r.header.step, sender, "report of refused samples")) return;
   RejectedReport report{r.receiver, r.header.incarnation, r.final, {}};
-  for (const dds::RejectedCountEntry& e : r.counts) report.counts.push_back({e.sender, e.reason, e.count});
+  for (const dds::RejectedCountEntry& e : r.entries) report.counts.push_back({e.sender, e.reason, e.count});
   std::lock_guard<std::mutex> lock(mutex_);
   reports_.add(std::move(report));
   changed_.notify();

@@ -40,7 +40,7 @@ void RejectedReporter::report(std::int64_t step, bool final) {
   r.receiver = receiver_;
   r.header = stamper_.next(step);
   r.final = final;
-  for (const checks::Rejections::Row& row : counts_.rows()) r.counts.push_back({row.sender, row.reason, row.count});
+  for (const checks::Rejections::Row& row : counts_.rows()) r.entries.push_back({row.sender, row.reason, row.count});
   msg::RejectedReport m = to_wire(r);
   writer_.write(m);
 }

@@ -239,7 +239,7 @@ msg::LinkReport to_wire(const LinkReportMessage& m) {
   out.receiver(m.receiver);
   out.header(header_to_wire(m.header));
   out.final_report(m.final);
-  for (const LinkEntry& e : m.links) {
+  for (const LinkEntry& e : m.entries) {
     if (out.links().size() == 256) break;
     msg::LinkCount c;
     c.from_id(e.from);
@@ -270,7 +270,7 @@ LinkReportMessage from_wire(const msg::LinkReport& m) {
     e.counts.duplicated = c.duplicated();
     e.counts.partitioned = c.partitioned();
     e.age_s = c.age_s();
-    out.links.push_back(e);
+    out.entries.push_back(e);
   }
   return out;
 }
@@ -280,7 +280,7 @@ msg::RejectedReport to_wire(const RejectedReportMessage& m) {
   out.receiver(m.receiver);
   out.header(header_to_wire(m.header));
   out.final_report(m.final);
-  for (const RejectedCountEntry& e : m.counts) {
+  for (const RejectedCountEntry& e : m.entries) {
     if (out.counts().size() == 64) break;
     msg::RejectedCount c;
     c.sender(e.sender.substr(0, 64));
@@ -302,7 +302,7 @@ RejectedReportMessage from_wire(const msg::RejectedReport& m) {
     e.sender = c.sender();
     e.reason = static_cast<checks::Reason>(c.reason());
     e.count = c.count();
-    out.counts.push_back(e);
+    out.entries.push_back(e);
   }
   return out;
 }

@@ -91,12 +91,17 @@ struct LinkEntry {
   faults::LinkCounts counts;
   double age_s = -1.0;  // < 0: none
 };
-struct LinkReportMessage {
+// A participant's report (erc/links, erc/rejected): whose it is, and its entries as a whole;
+// `final` once more at the end of the run.
+template <class Entry>
+struct ReportMessage {
   int receiver = 0;  // robot id or faults::kWorld
   Header header;
   bool final = false;
-  std::vector<LinkEntry> links;  // at most 256 go on the wire
+  std::vector<Entry> entries;
 };
+// At most 256 entries go on the wire.
+using LinkReportMessage = ReportMessage<LinkEntry>;
 
 // erc/rejected
 inline constexpr const char* kRejectedTopic = "erc/rejected";
@@ -106,12 +111,8 @@ struct RejectedCountEntry {
   std::uint64_t count = 0;
   bool operator==(const RejectedCountEntry&) const = default;
 };
-struct RejectedReportMessage {
-  int receiver = 0;  // robot id or faults::kWorld
-  Header header;
-  bool final = false;
-  std::vector<RejectedCountEntry> counts;  // at most 64 go on the wire
-};
+// At most 64 entries go on the wire.
+using RejectedReportMessage = ReportMessage<RejectedCountEntry>;
 
 // erc/fault_control (erc-fault's live faults, as a whole; the highest revision counts)
 inline constexpr const char* kFaultControlTopic = "erc/fault_control";

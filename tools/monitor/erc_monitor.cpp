@@ -66,7 +66,7 @@ erc::monitor::StatusSample to_monitor(erc::dds::StatusMessage m) {
 
 erc::monitor::LinkReportSample to_monitor(const erc::dds::LinkReportMessage& m) {
   erc::monitor::LinkReportSample r{m.receiver, m.header.incarnation, m.header.seq, {}};
-  for (const erc::dds::LinkEntry& e : m.links) r.links.push_back({e.from, e.counts, e.age_s});
+  for (const erc::dds::LinkEntry& e : m.entries) r.links.push_back({e.from, e.counts, e.age_s});
   return r;
 }
 
@@ -85,7 +85,7 @@ erc::monitor::FaultControlSample to_monitor(const erc::dds::FaultControlMessage&
 
 erc::monitor::RefusedSample to_monitor(const erc::dds::RejectedReportMessage& m) {
   erc::monitor::RefusedSample r{m.receiver, m.header.incarnation, m.header.seq, {}};
-  for (const erc::dds::RejectedCountEntry& e : m.counts) r.counts.push_back({e.sender, erc::checks::reason_name(e.reason), e.count});
+  for (const erc::dds::RejectedCountEntry& e : m.entries) r.counts.push_back({e.sender, erc::checks::reason_name(e.reason), e.count});
   return r;
 }
 

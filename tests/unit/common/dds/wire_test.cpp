@@ -47,7 +47,7 @@ TEST(Wire, RejectedReportRoundTripDropsUnknownReasons) {
   in.receiver = 3;
   in.header = kHeader;
   in.final = true;
-  in.counts = {{"robot 4", checks::Reason::kOldSequence, 12}, {std::string(80, 'x'), checks::Reason::kWrongSender, 1}};
+  in.entries = {{"robot 4", checks::Reason::kOldSequence, 12}, {std::string(80, 'x'), checks::Reason::kWrongSender, 1}};
   msg::RejectedReport wire = to_wire(in);
   EXPECT_EQ(wire.counts()[1].sender().size(), 64u);  // cut to the wire's bound
   msg::RejectedCount unknown;
@@ -57,9 +57,9 @@ TEST(Wire, RejectedReportRoundTripDropsUnknownReasons) {
   EXPECT_EQ(out.receiver, 3);
   expect_header(out.header);
   EXPECT_TRUE(out.final);
-  ASSERT_EQ(out.counts.size(), 2u);
-  EXPECT_EQ(out.counts[0], in.counts[0]);
-  EXPECT_EQ(out.counts[1].sender, std::string(64, 'x'));
+  ASSERT_EQ(out.entries.size(), 2u);
+  EXPECT_EQ(out.entries[0], in.entries[0]);
+  EXPECT_EQ(out.entries[1].sender, std::string(64, 'x'));
 }
 
 TEST(Wire, ModeCodes) {
