@@ -4,6 +4,11 @@
 add_library(erc_core STATIC
   yaml_reader.cpp
   scenario.cpp
+  scenario_keys.cpp
+  scenario_description.cpp
+  scenario_robots.cpp
+  scenario_map.cpp
+  scenario_faults.cpp
   formation.cpp
   metrics.cpp
   run_record.cpp
