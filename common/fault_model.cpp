@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/yaml_reader.h"
+
 namespace erc::faults {
 namespace {
 
@@ -37,8 +39,10 @@ std::string ids_text(const std::vector<int>& ids) {
 
 std::string set_text(const EndpointSet& set) { return set.all ? "*" : ids_text(set.ids); }
 
-std::string number(double x) {
+// Up to `digits` significant digits, no trailing zeros (6: as a stream writes it).
+std::string number(double x, int digits = 6) {
   std::ostringstream out;
+  out.precision(digits);
   out << x;
   return out.str();
 }
@@ -52,15 +56,48 @@ void check_window(const TimeWindow& w, const std::string& path) {
   if (!(w.until_s > w.at_s)) bad(path + ".until_s", "a time after at_s = " + number(w.at_s), w.until_s);
 }
 
-void check_probability(double p, const std::string& field) {
-  if (!(p >= 0.0 && p <= 1.0)) bad(field, "a probability in [0, 1]", p);
-}
-
-void check_non_negative(double x, const std::string& field) {
-  if (!(std::isfinite(x) && x >= 0.0)) bad(field, "a finite number >= 0", x);
-}
-
 }  // namespace
+
+const std::vector<LinkField>& link_fields() {
+  static const std::vector<LinkField> fields = {
+      {"loss", &LinkRule::loss, 0.0, 1.0, "", "", "loss", "loss", "long-run fraction of messages lost"},
+      {"burst_len", &LinkRule::burst_len, 1.0, 1e9, "1, or 1 / (1 - loss) to 1000000000", "", "burst", "burst",
+       "mean losses in a row; above 1: Gilbert-Elliott bursts"},
+      {"delay_ms", &LinkRule::delay_ms, 0.0, 1e7, "", "ms", "delay", "delay",
+       "added to every message that arrives (simulated ms)"},
+      {"jitter_ms", &LinkRule::jitter_ms, 0.0, 1e7, "", "ms", "", "",
+       "the delay is uniform in delay_ms +- jitter_ms: messages may overtake"},
+      {"duplicate", &LinkRule::duplicate, 0.0, 1.0, "", "", "duplicate", "dup", "probability that a message arrives twice"},
+      {"bandwidth_kbps", &LinkRule::bandwidth_kbps, 0.0, 1e9, "", "kbps", "bandwidth", "bw",
+       "link capacity, messages queue behind each other; 0: unlimited"},
+  };
+  return fields;
+}
+
+std::string burst_len_needs(const LinkRule& r) {
+  if (r.burst_len <= 1.0 || r.loss >= 1.0 || r.burst_len >= 1.0 / (1.0 - r.loss)) return "";
+  return "1 or at least 1 / (1 - loss) = " + yaml::format_double(1.0 / (1.0 - r.loss));
+}
+
+std::vector<std::string> link_effects(const LinkRule& r, bool brief) {
+  const std::vector<LinkField>& fields = link_fields();
+  const LinkRule none;
+  const auto set = [&](std::size_t i) { return r.*fields[i].member != none.*fields[i].member; };
+  const auto value = [&](std::size_t i) { return number(r.*fields[i].member, brief ? 3 : 6); };
+  const std::string space = brief ? "" : " ";
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const LinkField& f = fields[i];
+    if (f.word.empty()) continue;  // written with the field before it
+    const bool spread = i + 1 < fields.size() && fields[i + 1].word.empty();
+    if (!set(i) && !(spread && set(i + 1))) continue;
+    std::string phrase = std::string(brief ? f.brief_word : f.word) + " " + value(i);
+    if (spread && set(i + 1)) phrase += space + "+-" + space + value(i + 1);
+    if (!f.unit.empty()) phrase += space + std::string(f.unit);
+    out.push_back(std::move(phrase));
+  }
+  return out;
+}
 
 std::string endpoint_name(int endpoint) {
   return endpoint == kWorld ? "world" : "robot " + std::to_string(endpoint);
@@ -103,15 +140,11 @@ void validate(const NetworkFaults& faults) {
   for (std::size_t i = 0; i < faults.links.size(); ++i) {
     const LinkRule& r = faults.links[i];
     const std::string path = "links[" + std::to_string(i) + "]";
-    check_probability(r.loss, path + ".loss");
-    check_probability(r.duplicate, path + ".duplicate");
-    check_non_negative(r.delay_ms, path + ".delay_ms");
-    check_non_negative(r.jitter_ms, path + ".jitter_ms");
-    check_non_negative(r.bandwidth_kbps, path + ".bandwidth_kbps");
-    if (!(std::isfinite(r.burst_len) && r.burst_len >= 1.0)) bad(path + ".burst_len", "a mean burst length >= 1", r.burst_len);
-    if (r.burst_len > 1.0 && r.loss < 1.0 && r.burst_len < 1.0 / (1.0 - r.loss)) {
-      bad(path + ".burst_len", "1 or at least 1 / (1 - loss) = " + number(1.0 / (1.0 - r.loss)), r.burst_len);
+    for (const LinkField& f : link_fields()) {
+      const yaml::Range range = yaml::within(f.low, f.high);
+      if (!range.admits(r.*f.member)) bad(path + "." + std::string(f.key), range.expected(), r.*f.member);
     }
+    if (const std::string needs = burst_len_needs(r); !needs.empty()) bad(path + ".burst_len", needs, r.burst_len);
     check_window(r.window, path);
   }
   for (std::size_t i = 0; i < faults.partitions.size(); ++i) {
@@ -219,13 +252,11 @@ Fate FaultModel::send(int from, int to, double t_s, std::size_t bytes) {
 }
 
 std::string describe(const LinkRule& r) {
-  std::ostringstream d;
-  d << set_text(r.from) << " -> " << set_text(r.to) << " loss " << r.loss;
-  if (r.burst_len > 1.0) d << " burst " << r.burst_len;
-  if (r.delay_ms > 0.0 || r.jitter_ms > 0.0) d << " delay " << r.delay_ms << " +- " << r.jitter_ms << " ms";
-  if (r.duplicate > 0.0) d << " duplicate " << r.duplicate;
-  if (r.bandwidth_kbps > 0.0) d << " bandwidth " << r.bandwidth_kbps << " kbps";
-  return d.str();
+  std::string out = set_text(r.from) + " -> " + set_text(r.to);
+  const std::vector<std::string> effects = link_effects(r, false);
+  if (effects.empty()) return out + " no effect";
+  for (const std::string& e : effects) out += " " + e;
+  return out;
 }
 
 std::string describe(const Partition& p) {

@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -43,25 +44,51 @@ struct TimeWindow {
 // What one rule does to every message on the links it names while its window is open.
 // Rules that match the same link apply one after the other: their losses are independent draws,
 // their delays add up, any one of them may duplicate, and the smallest bandwidth limits.
+// Each number's name, unit, bounds and meaning are stated once, in link_fields().
 struct LinkRule {
   EndpointSet from;
   EndpointSet to;
-  double loss = 0.0;       // long-run fraction of messages lost, [0, 1]
-  // Mean number of messages lost in a row. 1: every message is lost independently (the bursts
-  // of independent losses then average 1 / (1 - loss)). Above 1: a two-state Gilbert-Elliott
-  // chain that loses every message in its bad state, leaves it after each message with
-  // probability 1 / burst_len and enters it with the probability that keeps the long-run loss
-  // at `loss`; that needs burst_len >= 1 / (1 - loss).
+  double loss = 0.0;
+  // 1: every message is lost independently (the bursts of independent losses then average
+  // 1 / (1 - loss)). Above 1: a two-state Gilbert-Elliott chain that loses every message in its
+  // bad state, leaves it after each message with probability 1 / burst_len and enters it with
+  // the probability that keeps the long-run loss at `loss`; that needs burst_len >= 1 / (1 - loss).
   double burst_len = 1.0;
-  double delay_ms = 0.0;   // added to every message that arrives
-  double jitter_ms = 0.0;  // the delay is drawn uniformly in delay_ms +- jitter_ms (at least 0),
-                           // so messages on one link may overtake each other
-  double duplicate = 0.0;  // probability that a message that arrives arrives twice
-  // Link capacity: messages leave one after the other at this rate and queue behind each other;
-  // one that would wait more than kMaxQueueS is dropped (a full radio queue). 0: unlimited.
+  double delay_ms = 0.0;
+  double jitter_ms = 0.0;  // the delay is drawn in delay_ms +- jitter_ms, at least 0
+  double duplicate = 0.0;
+  // Messages leave one after the other at this rate; one that would wait more than kMaxQueueS
+  // is dropped (a full radio queue).
   double bandwidth_kbps = 0.0;
   TimeWindow window;
 };
+
+// One number of a link rule, described once: the scenario's faults.network items and erc-fault
+// link's options (--KEY, dashes for underscores) read it, validate() and the scenario reader
+// check it, and the YAML and the texts of describe() and the monitor write it.
+struct LinkField {
+  std::string_view key;  // "delay_ms"
+  double LinkRule::*member;
+  double low, high;  // the values it may take, [low, high]
+  std::string_view bounds_note;  // the bounds as the key table says them when [low, high] is not all
+  std::string_view unit;         // "ms", "kbps", "" for none
+  // In texts: the word before the value ("delay"), and the monitor's shorter one ("dup"). A
+  // field without words goes with the one before it, as "+- value" (the jitter of the delay).
+  std::string_view word, brief_word;
+  std::string_view doc;  // one line
+};
+// In the order the YAML and the texts give them.
+const std::vector<LinkField>& link_fields();
+
+// "" when the rule's burst_len can be had with its loss, else what it needs ("1 or at least
+// 1 / (1 - loss) = 2"): below 1 / (1 - loss) the bad state alone loses more than `loss` in the
+// long run.
+std::string burst_len_needs(const LinkRule& rule);
+
+// What a rule does, one phrase per field that differs from its default (the value at which it
+// does nothing), in link_fields() order: "loss 0.2", "delay 100 +- 20 ms". `brief`: the
+// monitor's words, numbers to 3 digits and units without a space ("delay 100+-20ms", "dup 0.05").
+std::vector<std::string> link_effects(const LinkRule& rule, bool brief);
 
 // While open, no message passes between endpoints of different groups. An endpoint that is in
 // no group keeps all its links.
@@ -82,7 +109,8 @@ struct NetworkFaults {
   bool empty() const { return links.empty() && partitions.empty(); }
 };
 
-// "* -> [1, 2] loss 0.2 delay 100 +- 20 ms", "[0, 1] | [2, 3, 4]": what a rule or partition does.
+// "* -> [1, 2] loss 0.2 delay 100 +- 20 ms", "[0, 1] | [2, 3, 4]": what a rule or partition does
+// ("* -> * no effect" for a rule that sets nothing).
 std::string describe(const LinkRule& rule);
 std::string describe(const Partition& partition);
 
@@ -91,7 +119,7 @@ std::string describe(const Partition& partition);
 NetworkFaults with_live(const NetworkFaults& planned, const NetworkFaults& live);
 
 // Throws std::invalid_argument naming the first bad field (e.g. "links[1].loss: expected a
-// probability in [0, 1], found 1.5"). The scenario loader reports the same with file and line.
+// number in [0, 1], found 1.5"). The scenario loader reports the same with file and line.
 void validate(const NetworkFaults& faults);
 
 // A message waits at most this long for a bandwidth-limited link before it is dropped.

@@ -24,21 +24,23 @@ using yaml::index_path;
 using yaml::kNonNegative;
 using yaml::MapView;
 using yaml::Node;
-using yaml::Range;
 
-// The faults section's lists (common/fault_model.h has what each value does).
-const std::vector<ItemKey> kLinkFaultKeys = {
-    {"from", "\"*\", an id, world or a list", "", "the senders the rule applies to (default \"*\")"},
-    {"to", "\"*\", an id, world or a list", "", "the receivers the rule applies to (default \"*\")"},
-    {"loss", "number", "[0, 1]", "long-run fraction of messages lost"},
-    {"burst_len", "number", "1, or 1 / (1 - loss) to 1000000000", "mean losses in a row; above 1: Gilbert-Elliott bursts"},
-    {"delay_ms", "number", "[0, 10000000]", "added to every message that arrives (simulated ms)"},
-    {"jitter_ms", "number", "[0, 10000000]", "the delay is uniform in delay_ms +- jitter_ms: messages may overtake"},
-    {"duplicate", "number", "[0, 1]", "probability that a message arrives twice"},
-    {"bandwidth_kbps", "number", "[0, 1000000000]", "link capacity, messages queue behind each other; 0: unlimited"},
-    {"at_s", "number", ">= 0", "simulated time the rule starts (default 0)"},
-    {"until_s", "number or null", "> at_s", "when it ends; null (default): at the end of the run"},
-};
+// The faults section's lists (common/fault_model.h has what each value does). A link rule's
+// numbers are described by the fault model's link_fields().
+const std::vector<ItemKey> kLinkFaultKeys = [] {
+  std::vector<ItemKey> keys = {
+      {"from", "\"*\", an id, world or a list", "", "the senders the rule applies to (default \"*\")"},
+      {"to", "\"*\", an id, world or a list", "", "the receivers the rule applies to (default \"*\")"},
+  };
+  for (const faults::LinkField& f : faults::link_fields()) {
+    keys.push_back({std::string(f.key), "number",
+                    f.bounds_note.empty() ? yaml::within(f.low, f.high).text() : std::string(f.bounds_note),
+                    std::string(f.doc)});
+  }
+  keys.push_back({"at_s", "number", ">= 0", "simulated time the rule starts (default 0)"});
+  keys.push_back({"until_s", "number or null", "> at_s", "when it ends; null (default): at the end of the run"});
+  return keys;
+}();
 const std::vector<ItemKey> kPartitionKeys = {
     {"groups", "[[ids], ...]", ">= 2 groups, disjoint", "no message passes between groups; ids or world"},
     {"at_s", "number", ">= 0", "simulated time the partition starts (default 0)"},
@@ -113,20 +115,12 @@ void read_link_faults(const Node& n, const std::string& path, Scenario& s) {
     faults::LinkRule r;
     if (const Node* v = m.find("from")) r.from = read_endpoints(*v, m.key_path("from"), s);
     if (const Node* v = m.find("to")) r.to = read_endpoints(*v, m.key_path("to"), s);
-    const auto number_of = [&m](std::string_view key, double& out, const Range& range) {
-      if (const Node* v = m.find(key)) out = as_number(*v, m.key_path(key), range);
-    };
-    number_of("loss", r.loss, yaml::within(0.0, 1.0));
-    number_of("delay_ms", r.delay_ms, yaml::within(0.0, 1e7));
-    number_of("jitter_ms", r.jitter_ms, yaml::within(0.0, 1e7));
-    number_of("duplicate", r.duplicate, yaml::within(0.0, 1.0));
-    number_of("bandwidth_kbps", r.bandwidth_kbps, yaml::within(0.0, 1e9));
-    number_of("burst_len", r.burst_len, yaml::within(1.0, 1e9));
-    if (r.burst_len > 1.0 && r.loss < 1.0 && r.burst_len < 1.0 / (1.0 - r.loss)) {
-      // The bad state alone already loses more than `loss` in the long run.
+    for (const faults::LinkField& f : faults::link_fields()) {
+      if (const Node* v = m.find(f.key)) r.*f.member = as_number(*v, m.key_path(f.key), yaml::within(f.low, f.high));
+    }
+    if (const std::string needs = faults::burst_len_needs(r); !needs.empty()) {
       const Node& v = *m.find("burst_len");
-      fail(v.loc, m.key_path("burst_len"), "1 or at least 1 / (1 - loss) = " + format_double(1.0 / (1.0 - r.loss)),
-           v.text);
+      fail(v.loc, m.key_path("burst_len"), needs, v.text);
     }
     r.window = read_window(m);
     s.faults.network.links.push_back(r);
@@ -134,10 +128,9 @@ void read_link_faults(const Node& n, const std::string& path, Scenario& s) {
 }
 
 std::string link_fault_text(const faults::LinkRule& r) {
-  return "{from: " + endpoints_text(r.from) + ", to: " + endpoints_text(r.to) + ", loss: " + format_double(r.loss) +
-         ", burst_len: " + format_double(r.burst_len) + ", delay_ms: " + format_double(r.delay_ms) +
-         ", jitter_ms: " + format_double(r.jitter_ms) + ", duplicate: " + format_double(r.duplicate) +
-         ", bandwidth_kbps: " + format_double(r.bandwidth_kbps) + ", " + window_text(r.window) + "}";
+  std::string out = "{from: " + endpoints_text(r.from) + ", to: " + endpoints_text(r.to);
+  for (const faults::LinkField& f : faults::link_fields()) out += ", " + std::string(f.key) + ": " + format_double(r.*f.member);
+  return out + ", " + window_text(r.window) + "}";
 }
 
 void read_partitions(const Node& n, const std::string& path, Scenario& s) {

@@ -157,8 +157,7 @@ void list_keys(const std::vector<Key>& keys, const std::string& parent, const Sc
     out.push_back({path, k.type, k.has_default ? one_line(k.write(defaults)) : "", k.bounds, k.doc});
     for (const auto& [suffix, item_keys] : k.items) {
       for (const ItemKey& ik : *item_keys) {
-        out.push_back({path + suffix + "." + std::string(ik.key), std::string(ik.type), "", std::string(ik.bounds),
-                       std::string(ik.doc)});
+        out.push_back({path + suffix + "." + ik.key, ik.type, "", ik.bounds, ik.doc});
       }
     }
   }

@@ -30,7 +30,7 @@ constexpr int kMaxSteps = 100000000;  // of a run: well inside an int
 // The keys of a record inside a list item, described once: the reader allows exactly these and
 // the key table lists them.
 struct ItemKey {
-  std::string_view key, type, bounds, doc;
+  std::string key, type, bounds, doc;
 };
 std::vector<std::string_view> key_names(const std::vector<ItemKey>& keys);
 

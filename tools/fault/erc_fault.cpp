@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -96,12 +97,11 @@ static int run(int argc, char** argv) {
   CLI::App* link = app.add_subcommand("link", "loss, delay, duplication or a bandwidth limit on links from -> to");
   link->add_option("--from", from, "senders: *, or ids comma-separated (world: w)");
   link->add_option("--to", to, "receivers: *, or ids comma-separated (world: w)");
-  link->add_option("--loss", rule.loss, "fraction lost")->check(CLI::Range(0.0, 1.0));
-  link->add_option("--burst-len", rule.burst_len, "mean losses in a row (Gilbert-Elliott); 1: independent")->check(CLI::Range(1.0, 1e6));
-  link->add_option("--delay-ms", rule.delay_ms, "added delay")->check(CLI::NonNegativeNumber);
-  link->add_option("--jitter-ms", rule.jitter_ms, "delay drawn in delay +- jitter")->check(CLI::NonNegativeNumber);
-  link->add_option("--duplicate", rule.duplicate, "probability of a second copy")->check(CLI::Range(0.0, 1.0));
-  link->add_option("--bandwidth-kbps", rule.bandwidth_kbps, "link capacity; 0: unlimited")->check(CLI::NonNegativeNumber);
+  for (const erc::faults::LinkField& f : erc::faults::link_fields()) {  // --loss, --burst-len, ...
+    std::string name = "--" + std::string(f.key);
+    std::replace(name.begin(), name.end(), '_', '-');
+    link->add_option(name, rule.*f.member, std::string(f.doc))->check(CLI::Range(f.low, f.high));
+  }
   link->add_option("--for", for_s, "simulated seconds; default: until cleared")->check(CLI::PositiveNumber);
   CLI::App* clear = app.add_subcommand("clear", "end every live network fault (not the scenario's own)");
   std::string target_text;

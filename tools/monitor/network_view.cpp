@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace erc::monitor {
 namespace {
@@ -21,29 +20,13 @@ std::string set_text(const faults::EndpointSet& set) {
   return set.ids.size() == 1 ? endpoint(set.ids.front()) : ids(set.ids);
 }
 
-// Up to 3 significant digits, no trailing zeros: 0.2, 100, 0.05.
-std::string number(double x) {
-  std::ostringstream o;
-  o.precision(3);
-  o << x;
-  return o.str();
-}
-
 }  // namespace
 
 std::string short_text(const faults::LinkRule& r) {
   std::string out;
-  const auto add = [&](const std::string& part) { out += (out.empty() ? "" : " ") + part; };
-  if (r.loss > 0.0) add("loss " + number(r.loss));
-  if (r.burst_len > 1.0) add("burst " + number(r.burst_len));
-  if (r.delay_ms > 0.0 || r.jitter_ms > 0.0) {
-    add("delay " + number(r.delay_ms) + (r.jitter_ms > 0.0 ? "+-" + number(r.jitter_ms) : "") + "ms");
-  }
-  if (r.duplicate > 0.0) add("dup " + number(r.duplicate));
-  if (r.bandwidth_kbps > 0.0) add("bw " + number(r.bandwidth_kbps) + "kbps");
-  if (out.empty()) add("no effect");
-  add(set_text(r.from) + " -> " + set_text(r.to));
-  return out;
+  for (const std::string& effect : faults::link_effects(r, true)) out += effect + " ";
+  if (out.empty()) out = "no effect ";
+  return out + set_text(r.from) + " -> " + set_text(r.to);
 }
 
 std::string short_text(const faults::Partition& p) {

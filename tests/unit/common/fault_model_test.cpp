@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -267,7 +269,7 @@ TEST(FaultModel, ValidationNamesTheField) {
     }
     return "";
   };
-  EXPECT_EQ(error_of(with({rule(1.5)})), "links[0].loss: expected a probability in [0, 1], found 1.5");
+  EXPECT_EQ(error_of(with({rule(1.5)})), "links[0].loss: expected a number in [0, 1], found 1.5");
   LinkRule burst = rule(0.5);
   burst.burst_len = 1.5;
   EXPECT_EQ(error_of(with({rule(), burst})), "links[1].burst_len: expected 1 or at least 1 / (1 - loss) = 2, found 1.5");
@@ -276,7 +278,10 @@ TEST(FaultModel, ValidationNamesTheField) {
   EXPECT_EQ(error_of(with({late})), "links[0].until_s: expected a time after at_s = 4, found 3");
   LinkRule neg = rule();
   neg.delay_ms = -1.0;
-  EXPECT_EQ(error_of(with({neg})), "links[0].delay_ms: expected a finite number >= 0, found -1");
+  EXPECT_EQ(error_of(with({neg})), "links[0].delay_ms: expected a number in [0, 10000000], found -1");
+  LinkRule endless = rule();
+  endless.bandwidth_kbps = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(error_of(with({endless})), "links[0].bandwidth_kbps: expected a number in [0, 1000000000], found inf");
   Partition one;
   one.groups = {{0, 1}};
   EXPECT_EQ(error_of(with({}, {one})), "partitions[0].groups: expected at least 2 groups, found 1");
@@ -285,6 +290,37 @@ TEST(FaultModel, ValidationNamesTheField) {
   EXPECT_EQ(error_of(with({}, {twice})), "partitions[0].groups: expected each endpoint in one group, found robot 1 twice");
   EXPECT_THROW(FaultModel(with({rule(-0.1)})), std::invalid_argument);
   EXPECT_EQ(error_of(with({rule(0.2)}, {})), "");
+}
+
+// Every number of a rule is in the one table, with a default its bounds admit, and the texts
+// name only what a rule changes from those defaults.
+TEST(FaultModel, EveryNumberOfARuleIsDescribedOnce) {
+  const LinkRule none;
+  std::vector<double LinkRule::*> members;
+  for (const LinkField& f : link_fields()) {
+    SCOPED_TRACE(std::string(f.key));
+    EXPECT_FALSE(f.doc.empty());
+    EXPECT_GE(none.*f.member, f.low);
+    EXPECT_LE(none.*f.member, f.high);
+    EXPECT_EQ(std::count(members.begin(), members.end(), f.member), 0);
+    members.push_back(f.member);
+  }
+  EXPECT_EQ(members.size(), 6u);  // loss, burst_len, delay_ms, jitter_ms, duplicate, bandwidth_kbps
+  EXPECT_EQ(describe(none), "* -> * no effect");
+  LinkRule r;
+  r.delay_ms = 100.0;
+  EXPECT_EQ(describe(r), "* -> * delay 100 ms");
+  r.jitter_ms = 12.5;
+  r.burst_len = 4.0;
+  r.loss = 0.5;
+  r.duplicate = 0.125;
+  r.bandwidth_kbps = 64.0;
+  EXPECT_EQ(describe(r), "* -> * loss 0.5 burst 4 delay 100 +- 12.5 ms duplicate 0.125 bandwidth 64 kbps");
+  EXPECT_EQ(link_effects(r, true),
+            (std::vector<std::string>{"loss 0.5", "burst 4", "delay 100+-12.5ms", "dup 0.125", "bw 64kbps"}));
+  r = none;
+  r.jitter_ms = 3.0;
+  EXPECT_EQ(describe(r), "* -> * delay 0 +- 3 ms");
 }
 
 }  // namespace

@@ -1073,6 +1073,22 @@ TEST(ScenarioFaults, TheFaultsSectionAloneGoesThereAndBack) {
   EXPECT_TRUE(read_faults_yaml(plain, "", "live").empty());
 }
 
+// Each number of a link rule is read, bounded and written by the fault model's one table.
+TEST(ScenarioFaults, EveryLinkNumberIsReadBoundedAndWrittenFromTheFieldTable) {
+  for (const faults::LinkField& f : faults::link_fields()) {
+    const std::string key = "faults.network[0]." + std::string(f.key);
+    SCOPED_TRACE(key);
+    const Scenario s = load(kFaultsBase, {"faults.network[0].loss=1", key + "=" + yaml::format_double(f.high)});
+    ASSERT_EQ(s.faults.network.links.size(), 1u);
+    EXPECT_EQ(s.faults.network.links[0].*f.member, f.high);
+    expect_same(load_scenario_text(to_yaml(s), "again.yaml"), s);
+    const std::string above = key + "=" + yaml::format_double(f.high * 2);
+    EXPECT_EQ(error_of(kFaultsBase, {above}),
+              "--set " + above + ": " + key + ": expected " + yaml::within(f.low, f.high).expected() + ", found " +
+                  yaml::format_double(f.high * 2));
+  }
+}
+
 TEST(ScenarioFaults, AFaultsSectionAloneIsCheckedAgainstTheRobots) {
   const Scenario s = load(kFaultsBase);
   try {
