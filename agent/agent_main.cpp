@@ -57,7 +57,7 @@ int agent_main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const Scenario scenario = load_scenario(scenario_path, overrides);
+    const Scenario scenario = load_scenario(scenario_path, overrides, {presets_file(data_path("presets.yaml"))});
     // A restart (a process fault) runs this program again with the same arguments.
     std::vector<std::string> restart_argv(argv, argv + argc);
     std::error_code ec;

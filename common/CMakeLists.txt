@@ -9,6 +9,7 @@ add_library(erc_core STATIC
   scenario_robots.cpp
   scenario_map.cpp
   scenario_faults.cpp
+  presets.cpp
   formation.cpp
   metrics.cpp
   run_record.cpp

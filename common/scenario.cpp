@@ -49,11 +49,34 @@ std::string default_name(const std::string& origin) {
   return name.empty() ? "scenario" : name;
 }
 
-Scenario load_document(Node root, const std::string& origin, const Overrides& overrides) {
+// The settings of the preset the document names, below it: where the file or an override gives
+// a key, that value stays.
+void apply_preset(Node& root, const ScenarioSources& sources) {
+  const auto entry = std::find_if(root.entries.begin(), root.entries.end(),
+                                  [](const yaml::Entry& e) { return e.key == "preset"; });
+  if (entry == root.entries.end()) return;
+  const Node name = entry->value;  // a copy: the settings add entries to the root
+  if (name.kind != Node::Kind::kScalar || name.text.empty()) fail(name.loc, "preset", "a preset's name", describe(name));
+  if (!sources.presets) fail(name.loc, "preset", "no preset (this program reads no presets)", describe(name));
+  const Presets& presets = sources.presets();
+  const auto preset = presets.find(name.text);
+  if (preset == presets.end()) {
+    std::vector<std::string_view> names;
+    for (const auto& [n, p] : presets) names.push_back(n);
+    fail(name.loc, "preset", "one of " + yaml::join(names), describe(name));
+  }
+  for (std::size_t i = 0; i < preset->second.set.size(); ++i) {
+    yaml::apply_default(root, preset->second.set[i], preset->second.set_locs[i]);
+  }
+}
+
+Scenario load_document(Node root, const std::string& origin, const Overrides& overrides,
+                       const ScenarioSources& sources) {
   if (root.kind != Node::Kind::kMap) {
     fail(root.loc, "(top level)", "a mapping of name, seed, robots, task, ...", describe(root));
   }
   for (const std::string& o : overrides) yaml::apply_override(root, o);
+  apply_preset(root, sources);
   Scenario s = build(root, default_name(origin));
   s.source_path = origin;
   return s;
@@ -106,13 +129,13 @@ int Scenario::steps_limit() const { return static_cast<int>(std::lround(time_lim
 
 bool Scenario::operator==(const Scenario& other) const { return scenario_differences(*this, other).empty(); }
 
-Scenario load_scenario_text(const std::string& yaml_text, const std::string& origin,
-                            const Overrides& overrides) {
-  return load_document(yaml::parse_document(yaml_text, origin), origin, overrides);
+Scenario load_scenario_text(const std::string& yaml_text, const std::string& origin, const Overrides& overrides,
+                            const ScenarioSources& sources) {
+  return load_document(yaml::parse_document(yaml_text, origin), origin, overrides, sources);
 }
 
-Scenario load_scenario(const std::string& path, const Overrides& overrides) {
-  return load_document(yaml::parse_file(path), path, overrides);
+Scenario load_scenario(const std::string& path, const Overrides& overrides, const ScenarioSources& sources) {
+  return load_document(yaml::parse_file(path), path, overrides, sources);
 }
 
 const char* to_string(ClockMode mode) {

@@ -12,6 +12,7 @@
 
 #include "common/fault_model.h"
 #include "common/geometry.h"
+#include "common/presets.h"
 #include "common/yaml_reader.h"  // ScenarioError
 
 namespace erc {
@@ -255,11 +256,18 @@ struct Scenario {
 // "key.sub=value" overrides applied on top of the file, in order. Keys use the YAML paths.
 using Overrides = std::vector<std::string>;
 
-// Loads, applies overrides, resolves the task offsets and validates. Throws ScenarioError.
-Scenario load_scenario(const std::string& path, const Overrides& overrides = {});
+// What a scenario file may name beyond itself, as the program that reads it knows it.
+struct ScenarioSources {
+  // The presets its `preset:` key names one of; none: naming one is an error.
+  PresetsSource presets;
+};
+
+// Loads, applies overrides, then the preset it names below them, resolves the task offsets and
+// validates. Throws ScenarioError.
+Scenario load_scenario(const std::string& path, const Overrides& overrides = {}, const ScenarioSources& sources = {});
 // The same from YAML text; `origin` names it in error messages.
 Scenario load_scenario_text(const std::string& yaml_text, const std::string& origin,
-                            const Overrides& overrides = {});
+                            const Overrides& overrides = {}, const ScenarioSources& sources = {});
 // The resolved scenario as YAML that load_scenario_text accepts and that gives the same run.
 std::string to_yaml(const Scenario& scenario);
 

@@ -97,6 +97,14 @@ const std::vector<Key>& description() {
     const auto c = [](auto member) { return at(&Scenario::controller, member); };
     const auto run = [](auto member) { return at(&Scenario::run, member); };
 
+    // Applied before the keys are read (scenario.cpp), and never written: a resolved scenario
+    // holds the preset's settings.
+    Key preset = value(
+        "preset", "a preset's name", "a preset of presets.yaml", nullptr, [](const Scenario&) { return std::string(); },
+        "the settings of a preset of presets.yaml, under the file's own: the file's keys, then --set, replace them; "
+        "written out as the settings");
+    preset.has_default = false;
+    preset.omit = [](const Scenario&) { return true; };
     Key name = value(
         "name", "string", "non-empty",
         [](const Node& n, const std::string& path, Scenario& s) {
@@ -194,6 +202,7 @@ const std::vector<Key>& description() {
          avoid_sensed, fit_trigger, stall_escape, stall_window, stall_progress, escape_exit});
 
     return std::vector<Key>{
+        preset,
         name,
         seed,
         robots_section(),

@@ -398,10 +398,19 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-}  // namespace
+// Every node of `n` located at `loc`.
+void locate(Node& n, const Loc& loc) {
+  n.loc = loc;
+  for (Node& item : n.items) locate(item, loc);
+  for (Entry& e : n.entries) {
+    e.key_loc = loc;
+    locate(e.value, loc);
+  }
+}
 
-void apply_override(Node& root, const std::string& text) {
-  const Loc loc{"--set " + text, 0};
+// apply_override and apply_default: `replace` false keeps whatever the document gives on the
+// way (a value at the path, a list the path goes through, a value that is no mapping).
+void apply_setting(Node& root, const std::string& text, const Loc& loc, bool replace) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos) fail(loc, text, "key=value", "no \"=\"");
   const std::string key(trim(std::string_view(text).substr(0, eq)));
@@ -420,6 +429,7 @@ void apply_override(Node& root, const std::string& text) {
   }
   std::size_t budget = kMaxNodes;
   Node replacement = convert(parsed, loc.origin, false, 0, key, budget);
+  if (loc.line > 0) locate(replacement, loc);
 
   Node* cur = &root;
   std::string path;
@@ -429,6 +439,7 @@ void apply_override(Node& root, const std::string& text) {
       cur->loc = loc;
     }
     if (cur->kind != Node::Kind::kMap) {
+      if (!replace) return;
       fail(loc, path.empty() ? "(top level)" : path, "a mapping", describe(*cur));
     }
     path = child_path(path, part.key);
@@ -439,6 +450,8 @@ void apply_override(Node& root, const std::string& text) {
         break;
       }
     }
+    // Given, or a list given: the document's.
+    if (next && !replace && (&part == &parts.back() || !part.indices.empty())) return;
     if (!next) {
       Entry e;
       e.key = part.key;
@@ -473,6 +486,12 @@ void apply_override(Node& root, const std::string& text) {
   }
   *cur = std::move(replacement);
 }
+
+}  // namespace
+
+void apply_override(Node& root, const std::string& text) { apply_setting(root, text, Loc{"--set " + text, 0}, true); }
+
+void apply_default(Node& root, const std::string& text, const Loc& loc) { apply_setting(root, text, loc, false); }
 
 // ---------------------------------------------------------------------------------------------
 // Mappings

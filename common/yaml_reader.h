@@ -61,6 +61,10 @@ Node parse_file(const std::string& path);
 // node at that path, located at "--set key=value". An index one past a list's end (or 0 of a
 // list that is not there) adds an item.
 void apply_override(Node& root, const std::string& text);
+// The same setting as a default below the document (a preset's, located at its line of the
+// presets file): set only where the document gives nothing. A value at the path, a list on the
+// way or a value on the way that is no mapping is the document's, and stays.
+void apply_default(Node& root, const std::string& text, const Loc& loc);
 
 // Text helpers for messages and for writing YAML.
 // `text` on one line, safe to print to a terminal: line breaks as spaces, control bytes, C1

@@ -1,5 +1,8 @@
-# Controller presets for erc-experiment (--preset NAME): named sets of scenario overrides, applied
-# after the scenario file and before the trial's own settings.
+# Controller presets: named sets of scenario settings. erc-experiment --preset NAME applies one
+# after the scenario file and before the trial's own settings; a scenario's `preset: NAME` key
+# puts one under the file's own keys (README, Scenarios).
+# A preset with a `base:` has its base's settings, less the keys it lists in `drop:`, with its
+# own `set:` changing the base's setting of the same key or adding one.
 paper:
   description: the paper's algorithm as stated (kappa applied, 3 m sensing, + v_j), simultaneous update
   set: []
@@ -11,10 +14,8 @@ published:
     - controller.inter_agent_peer_velocity=false
 published-sequential:
   description: the published implementation with its sequential update (reproduces its figures)
+  base: published
   set:
-    - controller.apply_kappa=false
-    - controller.width_range=unlimited
-    - controller.inter_agent_peer_velocity=false
     - run.update=sequential
 # The safe presets cruise at v_ref = 1.3 m/s. The paper gives no v_ref; the published
 # implementation uses 1.0, but its sequential update makes the swarm cruise at 1.11 m/s in
@@ -54,145 +55,46 @@ safe:
     - controller.stall_escape=true
 safe-no-speed-cap:
   description: ablation, safe without the braking-envelope speed cap
-  set:
-    - controller.v_ref_mps=1.3
-    - controller.peer_velocity_approach_only=true
-    - controller.brake_aware_alert=true
-    - controller.remember_peers=true
-    - controller.extrapolate_peers=true
-    - sensing.detect_robots=true
-    - controller.avoid_sensed_robots=true
-    - run.stale_command=brake
-    - controller.fit_trigger=true
-    - controller.stall_escape=true
+  base: safe
+  drop: [controller.speed_cap]
 safe-no-approach-only:
   description: ablation, safe with the paper's full + v_j term
-  set:
-    - controller.v_ref_mps=1.3
-    - controller.speed_cap=true
-    - controller.brake_aware_alert=true
-    - controller.remember_peers=true
-    - controller.extrapolate_peers=true
-    - sensing.detect_robots=true
-    - controller.avoid_sensed_robots=true
-    - run.stale_command=brake
-    - controller.fit_trigger=true
-    - controller.stall_escape=true
+  base: safe
+  drop: [controller.peer_velocity_approach_only]
 safe-no-brake-alert:
   description: ablation, safe without the braking-aware alert radius
-  set:
-    - controller.v_ref_mps=1.3
-    - controller.speed_cap=true
-    - controller.peer_velocity_approach_only=true
-    - controller.remember_peers=true
-    - controller.extrapolate_peers=true
-    - sensing.detect_robots=true
-    - controller.avoid_sensed_robots=true
-    - run.stale_command=brake
-    - controller.fit_trigger=true
-    - controller.stall_escape=true
+  base: safe
+  drop: [controller.brake_aware_alert]
 safe-no-sensed-robots:
   description: ablation, safe whose ERC ignores the robot bodies its sensor returns
-  set:
-    - controller.v_ref_mps=1.3
-    - controller.speed_cap=true
-    - controller.peer_velocity_approach_only=true
-    - controller.brake_aware_alert=true
-    - controller.remember_peers=true
-    - controller.extrapolate_peers=true
-    - sensing.detect_robots=true
-    - run.stale_command=brake
-    - controller.fit_trigger=true
-    - controller.stall_escape=true
+  base: safe
+  drop: [controller.avoid_sensed_robots]
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)
+  base: safe
   set:
-    - controller.v_ref_mps=1.3
-    - controller.speed_cap=true
-    - controller.peer_velocity_approach_only=true
-    - controller.brake_aware_alert=true
     - controller.slot_assignment=true
-    - controller.remember_peers=true
-    - controller.extrapolate_peers=true
-    - sensing.detect_robots=true
-    - controller.avoid_sensed_robots=true
-    - run.stale_command=brake
-    - controller.fit_trigger=true
-    - controller.stall_escape=true
 safe-at-1mps:
   description: safe at the published implementation's v_ref = 1.0 m/s
-  set:
-    - controller.speed_cap=true
-    - controller.peer_velocity_approach_only=true
-    - controller.brake_aware_alert=true
-    - controller.remember_peers=true
-    - controller.extrapolate_peers=true
-    - sensing.detect_robots=true
-    - controller.avoid_sensed_robots=true
-    - run.stale_command=brake
-    - controller.fit_trigger=true
-    - controller.stall_escape=true
+  base: safe
+  drop: [controller.v_ref_mps]
 safe-no-remember-peers:
   description: ablation, safe forgetting a peer unheard for 10 periods (matters only with faults)
-  set:
-    - controller.v_ref_mps=1.3
-    - controller.speed_cap=true
-    - controller.peer_velocity_approach_only=true
-    - controller.brake_aware_alert=true
-    - controller.extrapolate_peers=true
-    - sensing.detect_robots=true
-    - controller.avoid_sensed_robots=true
-    - run.stale_command=brake
-    - controller.fit_trigger=true
-    - controller.stall_escape=true
+  base: safe
+  drop: [controller.remember_peers]
 safe-no-extrapolation:
   description: ablation, safe steering by peers' states as received, however late (matters only with faults)
-  set:
-    - controller.v_ref_mps=1.3
-    - controller.speed_cap=true
-    - controller.peer_velocity_approach_only=true
-    - controller.brake_aware_alert=true
-    - controller.remember_peers=true
-    - sensing.detect_robots=true
-    - controller.avoid_sensed_robots=true
-    - run.stale_command=brake
-    - controller.fit_trigger=true
-    - controller.stall_escape=true
+  base: safe
+  drop: [controller.extrapolate_peers]
 safe-no-fit-trigger:
   description: ablation, safe tailgating only when w_e <= lambda r (the paper's trigger)
-  set:
-    - controller.v_ref_mps=1.3
-    - controller.speed_cap=true
-    - controller.peer_velocity_approach_only=true
-    - controller.brake_aware_alert=true
-    - controller.remember_peers=true
-    - controller.extrapolate_peers=true
-    - sensing.detect_robots=true
-    - controller.avoid_sensed_robots=true
-    - run.stale_command=brake
-    - controller.stall_escape=true
+  base: safe
+  drop: [controller.fit_trigger]
 safe-no-stall-escape:
   description: ablation, safe without the stall escape
-  set:
-    - controller.v_ref_mps=1.3
-    - controller.speed_cap=true
-    - controller.peer_velocity_approach_only=true
-    - controller.brake_aware_alert=true
-    - controller.remember_peers=true
-    - controller.extrapolate_peers=true
-    - sensing.detect_robots=true
-    - controller.avoid_sensed_robots=true
-    - run.stale_command=brake
-    - controller.fit_trigger=true
+  base: safe
+  drop: [controller.stall_escape]
 safe-no-liveness:
   description: ablation, safe with neither liveness addition (the safe preset before them)
-  set:
-    - controller.v_ref_mps=1.3
-    - controller.speed_cap=true
-    - controller.peer_velocity_approach_only=true
-    - controller.brake_aware_alert=true
-    - controller.remember_peers=true
-    - controller.extrapolate_peers=true
-    - sensing.detect_robots=true
-    - controller.avoid_sensed_robots=true
-    - run.stale_command=brake
+  base: safe
+  drop: [controller.fit_trigger, controller.stall_escape]

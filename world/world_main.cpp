@@ -46,7 +46,8 @@ int run(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides,
+                                                      {erc::presets_file(erc::data_path("presets.yaml"))});
     erc::world::WorldNodeOptions options{domain, profiles, record_dir, summary_path, quiet, hosts_file,
                                          erc::ids::parse_discovery(discovery), launched};
     const erc::RunSummary summary = erc::world::run_world_node(scenario, options, g_stop);

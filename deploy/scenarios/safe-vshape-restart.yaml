@@ -1,6 +1,7 @@
 # safe-vshape with robot 2's agent crashing at 12 s (SIGKILL in a realtime run) and a new agent
 # process for it starting 3 s later (README, Fault injection).
 name: safe-vshape-restart
+preset: safe  # deploy/presets.yaml: v_ref 1.3, the safety and liveness additions on
 seed: 1
 robots:
   radius_m: 0.3
@@ -10,7 +11,6 @@ task:
   spacing_m: 1.0
 controller:
   name: erc
-  v_ref_mps: 1.3                     # the safe preset's cruise speed (deploy/presets.yaml says why)
   u_ref: [1, 0, 0]
   d_ref_m: 1.0
   lambda: 8.0
@@ -26,21 +26,11 @@ controller:
   apply_kappa: true
   width_range: sensing
   inter_agent_peer_velocity: true
-  # Safety additions (all false in paper-*.yaml, the defaults).
-  speed_cap: true                    # braking-envelope cap toward every obstacle point and peer
+  # The speed cap's constants (the preset turns the cap on).
   speed_cap_margin_m: 0.1
   speed_cap_decel_fraction: 0.9      # of u_max
-  peer_velocity_approach_only: true  # "+ v_j" keeps only the part of v_j pointing at the robot
-  brake_aware_alert: true            # r_a grown with the closing speed's braking distance
-  remember_peers: true               # a peer no longer heard stays in view, its possible positions growing
-  extrapolate_peers: true            # late states moved on by velocity x age before steering by them
-  avoid_sensed_robots: true          # robot bodies the sensor returns are threats too
-  # Liveness additions (all false in paper-*.yaml, the defaults).
-  fit_trigger: true                  # tailgate where the scaled-down formation cannot fit
-  stall_escape: true                 # a robot that stops progressing follows the obstacle boundary
 sensing:
   range_m: 3.0
-  detect_robots: true                # the sensor returns other robots' bodies, apart from obstacles
 limits:
   v_max_mps: 2.0
   u_max_mps2: 2.0
@@ -58,7 +48,6 @@ time: {step_s: 0.05, limit_s: 60.0}
 run:
   clock: lockstep
   update: simultaneous
-  stale_command: brake               # the watchdog brakes at once when a step's command is missing
 faults:
   processes:
     - {robot: 2, action: restart, at_s: 12, for_s: 3}

@@ -8,10 +8,24 @@
 
 #include "common/scenario.h"
 
+namespace {
+
+// The shipped scenarios among the seeds name `safe`; a preset with a base and a list setting.
+const erc::Presets& presets() {
+  static const erc::Presets p = erc::read_presets(
+      "base: {set: [controller.v_ref_mps=1.3, sensing.detect_robots=true, faults.network[0].loss=0.1]}\n"
+      "safe: {base: base, drop: [faults.network[0].loss], set: [controller.speed_cap=true]}\n",
+      "presets.yaml");
+  return p;
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const erc::Scenario s = erc::load_scenario_text(text, "fuzz.yaml");
+    const erc::ScenarioSources sources{[]() -> const erc::Presets& { return presets(); }};
+    const erc::Scenario s = erc::load_scenario_text(text, "fuzz.yaml", {}, sources);
     if (!(erc::load_scenario_text(erc::to_yaml(s), "again.yaml") == s)) std::abort();  // to_yaml must round-trip
   } catch (const erc::ScenarioError&) {
   }

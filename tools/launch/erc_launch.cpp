@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
   // Validate everything before anything starts.
   erc::Scenario scenario;
   try {
-    scenario = erc::load_scenario(scenario_path, overrides);
+    scenario = erc::load_scenario(scenario_path, overrides, {erc::presets_file(erc::data_path("presets.yaml"))});
     if (!scenario.run.security.empty()) {
       // Every child finds the directory wherever it starts; every member's certificate is there.
       scenario.run.security = std::filesystem::absolute(scenario.run.security).lexically_normal().string();

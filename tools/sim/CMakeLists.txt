@@ -5,4 +5,4 @@ add_library(erc::sim ALIAS erc_sim)
 target_link_libraries(erc_sim PUBLIC erc::world_core erc::agent_core)
 
 add_executable(erc-sim erc_sim.cpp)
-target_link_libraries(erc-sim PRIVATE erc::sim erc::cli)
+target_link_libraries(erc-sim PRIVATE erc::sim erc::os erc::cli)

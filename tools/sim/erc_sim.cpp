@@ -7,6 +7,7 @@
 #include "common/cli/command_line.h"
 #include "common/log.h"
 #include "common/run_record.h"
+#include "common/os/paths.h"
 #include "common/scenario.h"
 #include "tools/sim/inprocess_runner.h"
 
@@ -41,7 +42,8 @@ int main(int argc, char** argv) {
   }
   if (!update.empty()) overrides.push_back("run.update=" + update);
   try {
-    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides,
+                                                      {erc::presets_file(erc::data_path("presets.yaml"))});
     if (!scenario.faults.hosts.empty()) {
       spdlog::warn("faults.hosts: {} host fault(s) not carried out: they cut hosts of a swarm on several hosts "
                    "(erc-launch --hosts, realtime)",

@@ -197,7 +197,8 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
-    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides,
+                                                      {erc::presets_file(erc::data_path("presets.yaml"))});
     const std::optional<int> impersonate = as_robot >= 0 ? std::optional<int>(as_robot) : std::nullopt;
     for (const auto& [flag, id] : {std::pair<const char*, int>{"--as-robot", as_robot}, {"--about", about}}) {
       if (id >= 0 && scenario.index_of(id) < 0) {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/scenario.h"
+#include "tests/unit/shipped_sources.h"
 
 namespace erc::checks {
 namespace {
@@ -13,7 +14,8 @@ namespace {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-Scenario pentagon() { return load_scenario(std::string(ERC_SCENARIO_DIR) + "/safe-pentagon.yaml"); }
+Scenario pentagon() { return load_scenario(std::string(ERC_SCENARIO_DIR) + "/safe-pentagon.yaml", {},
+                                           test::shipped_sources()); }
 
 TEST(SampleCheck, EnvelopeFromTheScenario) {
   const Envelope e = Envelope::of(pentagon());

@@ -115,7 +115,8 @@ TEST(ScenarioDescription, EqualityDetectsAChangeOfEveryKey) {
   };
   int checked = 0;
   for (const ScenarioKey& k : scenario_keys()) {
-    if (!plain_key(k)) continue;
+    // A preset is no part of the resolved scenario: its settings are (ScenarioPreset tests).
+    if (!plain_key(k) || k.path == "preset") continue;
     SCOPED_TRACE(k.path);
     Scenario changed = base;
     if (const auto it = special.find(k.path); it != special.end()) {

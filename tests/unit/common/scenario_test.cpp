@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/formation.h"
+#include "tests/unit/shipped_sources.h"
 
 namespace erc {
 namespace {
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 
 const std::string kScenarioDir = std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/";
 const std::string kTopKeys =
-    "name, seed, robots, task, controller, sensing, limits, map, goal, time, run, faults";
+    "preset, name, seed, robots, task, controller, sensing, limits, map, goal, time, run, faults";
 // The controller's keys in the description's order: the list every unknown-key message gives.
 std::string controller_keys() {
   std::string out;
@@ -307,6 +308,68 @@ TEST(Scenario, OverrideMayReachIntoListsAndStartFromNothing) {
   EXPECT_EQ(s.radius_m, 0.25);
   const Scenario t = load("robots:\n  starts: [[0, 0], [1, 0]]\n", {"robots.starts[1]=[5, 6]"});
   expect_vec(t.robots[1].start, Vec3(5, 6, 0), "indexed override");
+}
+
+// ---------------------------------------------------------------------------------------------
+// A preset named by the scenario: under the file's keys and the overrides
+
+const Presets& test_presets() {
+  static const Presets presets = read_presets(
+      "fast:\n"
+      "  set:\n"
+      "    - controller.v_ref_mps=1.5\n"
+      "    - controller.lambda=9\n"
+      "    - sensing.detect_robots=true\n"
+      "    - faults.network[0].loss=0.1\n"
+      "typo:\n"
+      "  set:\n"
+      "    - controller.lamda=9\n",
+      "presets.yaml");
+  return presets;
+}
+const ScenarioSources kWithPresets{[]() -> const Presets& { return test_presets(); }};
+
+TEST(ScenarioPreset, ItsSettingsGoUnderTheFileAndTheOverrides) {
+  const std::string text = "preset: fast\nrobots: {count: 2}\ncontroller: {lambda: 10}\n";
+  const Scenario s = load_scenario_text(text, "test.yaml", {"controller.v_ref_mps=2"}, kWithPresets);
+  EXPECT_EQ(s.controller.lambda, 10.0);    // the file's
+  EXPECT_EQ(s.controller.v_ref_mps, 2.0);  // the override's
+  EXPECT_TRUE(s.detect_robots);            // the preset's, in a section the file does not have
+  ASSERT_EQ(s.faults.network.links.size(), 1u);
+  EXPECT_EQ(s.faults.network.links[0].loss, 0.1);
+  // A list the file gives is the file's.
+  const Scenario own = load_scenario_text(text + "faults: {network: [{loss: 0.3}]}\n", "test.yaml", {}, kWithPresets);
+  ASSERT_EQ(own.faults.network.links.size(), 1u);
+  EXPECT_EQ(own.faults.network.links[0].loss, 0.3);
+  // The resolved scenario holds the settings, not the preset: it reads back alike without it.
+  const std::string yaml = to_yaml(s);
+  EXPECT_EQ(yaml.find("preset"), std::string::npos) << yaml;
+  expect_same(load_scenario_text(yaml, "again.yaml"), s);
+  // Named by an override as well.
+  expect_same(load_scenario_text("robots: {count: 2}\ncontroller: {lambda: 10}\n", "test.yaml",
+                                 {"preset=fast", "controller.v_ref_mps=2"}, kWithPresets),
+              s);
+}
+
+TEST(ScenarioPreset, ErrorsNameTheScenarioOrThePresetsFile) {
+  const auto error = [](const std::string& text, const ScenarioSources& sources) {
+    try {
+      load_scenario_text(text, "test.yaml", {}, sources);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string robots = "robots: {count: 2}\n";
+  EXPECT_EQ(error(robots + "preset: slow\n", kWithPresets),
+            "test.yaml:2: preset: expected one of fast, typo, found \"slow\"");
+  EXPECT_EQ(error(robots + "preset: [fast]\n", kWithPresets),
+            "test.yaml:2: preset: expected a preset's name, found a sequence [fast]");
+  EXPECT_EQ(error(robots + "preset: fast\n", {}),
+            "test.yaml:2: preset: expected no preset (this program reads no presets), found \"fast\"");
+  // A bad setting of the preset is reported where the presets file gives it.
+  EXPECT_EQ(error(robots + "preset: typo\n", kWithPresets),
+            "presets.yaml:9: controller.lamda: expected one of " + kControllerKeys + ", found lamda");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -678,7 +741,7 @@ TEST(ShippedScenarios, AllLoad) {
   for (const char* name : kShipped) {
     SCOPED_TRACE(name);
     Scenario s;
-    ASSERT_NO_THROW(s = load_scenario(kScenarioDir + name + ".yaml"));
+    ASSERT_NO_THROW(s = load_scenario(kScenarioDir + name + ".yaml", {}, test::shipped_sources()));
     EXPECT_EQ(s.name, name);
     EXPECT_EQ(s.robot_count(), 5);
     EXPECT_EQ(s.map.obstacles.size(), 6u);
@@ -687,7 +750,7 @@ TEST(ShippedScenarios, AllLoad) {
 }
 
 TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
-  const Scenario s = load_scenario(kScenarioDir + "paper-pentagon.yaml");
+  const Scenario s = load_scenario(kScenarioDir + "paper-pentagon.yaml", {}, test::shipped_sources());
   EXPECT_EQ(s.seed, 1u);
   EXPECT_EQ(s.radius_m, 0.3);
   const Vec3 starts[] = {Vec3(-18.0, 3, 0), Vec3(-18.1, 5, 0), Vec3(-18.2, 4, 0),
@@ -760,8 +823,8 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
 }
 
 TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
-  const Scenario paper = load_scenario(kScenarioDir + "paper-pentagon.yaml");
-  const Scenario paper_v = load_scenario(kScenarioDir + "paper-vshape.yaml");
+  const Scenario paper = load_scenario(kScenarioDir + "paper-pentagon.yaml", {}, test::shipped_sources());
+  const Scenario paper_v = load_scenario(kScenarioDir + "paper-vshape.yaml", {}, test::shipped_sources());
   EXPECT_EQ(paper_v.task.shape, TaskShape::kVshape);
   EXPECT_EQ(paper_v.task.spacing_m, 1.0);
   const std::vector<Vec3> v = vshape_offsets(5, 1.0);
@@ -769,7 +832,7 @@ TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
 
   for (const char* name : {"published-pentagon", "published-vshape"}) {
     SCOPED_TRACE(name);
-    const Scenario pub = load_scenario(kScenarioDir + name + ".yaml");
+    const Scenario pub = load_scenario(kScenarioDir + name + ".yaml", {}, test::shipped_sources());
     EXPECT_FALSE(pub.controller.apply_kappa);
     EXPECT_EQ(pub.controller.width_range, WidthRange::kUnlimited);
     EXPECT_FALSE(pub.controller.inter_agent_peer_velocity);
@@ -788,8 +851,8 @@ TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
 TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAndLivenessAdditionsOnAtTheirCruiseSpeed) {
   for (const char* shape : {"pentagon", "vshape"}) {
     SCOPED_TRACE(shape);
-    const Scenario paper = load_scenario(kScenarioDir + "paper-" + shape + ".yaml");
-    const Scenario safe = load_scenario(kScenarioDir + "safe-" + shape + ".yaml");
+    const Scenario paper = load_scenario(kScenarioDir + "paper-" + shape + ".yaml", {}, test::shipped_sources());
+    const Scenario safe = load_scenario(kScenarioDir + "safe-" + shape + ".yaml", {}, test::shipped_sources());
     EXPECT_TRUE(safe.controller.speed_cap);
     EXPECT_EQ(safe.controller.speed_cap_margin_m, 0.1);
     EXPECT_EQ(safe.controller.speed_cap_decel_fraction, 0.9);
@@ -889,7 +952,7 @@ TEST(ScenarioSensing, RobotDetectionAndItsUseAreOffByDefaultAndWrittenOnlyWhenOn
 TEST(ScenarioYaml, ShippedScenariosRoundTrip) {
   for (const char* name : kShipped) {
     SCOPED_TRACE(name);
-    const Scenario s = load_scenario(kScenarioDir + name + ".yaml");
+    const Scenario s = load_scenario(kScenarioDir + name + ".yaml", {}, test::shipped_sources());
     const std::string yaml = to_yaml(s);
     Scenario back;
     ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip")) << yaml;

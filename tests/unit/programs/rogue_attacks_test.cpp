@@ -6,11 +6,13 @@
 #include <limits>
 
 #include "common/sample_check.h"
+#include "tests/unit/shipped_sources.h"
 
 namespace erc::rogue {
 namespace {
 
-Scenario pentagon() { return load_scenario(std::string(ERC_SCENARIO_DIR) + "/safe-pentagon.yaml"); }
+Scenario pentagon() { return load_scenario(std::string(ERC_SCENARIO_DIR) + "/safe-pentagon.yaml", {},
+                                           test::shipped_sources()); }
 
 Sight sight_at(std::int64_t step) {
   Sight s;

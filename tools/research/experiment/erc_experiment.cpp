@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
   erc::log::setup("erc-experiment", log_level);
 
   ex::Plan plan;
-  std::map<std::string, ex::Preset> preset_table;
+  erc::Presets preset_table;
   std::vector<ex::Trial> all;
   try {
     if (!plan_file.empty()) plan = ex::load_plan(plan_file);
@@ -150,8 +150,8 @@ int main(int argc, char** argv) {
     for (const std::string& sw : sweeps) plan.sweeps.push_back(ex::parse_sweep(sw));
     if (plan.scenarios.empty()) throw erc::ScenarioError("no scenario: give a plan file or --scenario FILE");
     if (domain_base + jobs > 231) throw erc::ScenarioError("--domain-base + --jobs must stay <= 231");
-    preset_table = ex::load_presets(presets_file);
-    all = ex::expand(plan);
+    preset_table = erc::load_presets(presets_file);
+    all = ex::expand(plan, preset_table);
     // Validate every trial's scenario before anything runs.
     for (const ex::Trial& t : all) ex::trial_scenario(plan, preset_table, t);
   } catch (const std::exception& e) {

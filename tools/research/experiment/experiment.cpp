@@ -17,6 +17,11 @@
 namespace erc::experiment {
 namespace {
 
+// The plan's scenarios read the same presets as its --preset.
+ScenarioSources sources_of(const Presets& presets) {
+  return {[&presets]() -> const Presets& { return presets; }};
+}
+
 std::string lower_name(std::string s) {
   for (char& c : s) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '.') c = '_';
@@ -25,26 +30,6 @@ std::string lower_name(std::string s) {
 }
 
 }  // namespace
-
-std::map<std::string, Preset> load_presets(const std::string& path) {
-  const yaml::Node root = yaml::parse_file(path);
-  if (root.kind != yaml::Node::Kind::kMap) {
-    yaml::fail(root.loc, "(top level)", "a mapping of preset names", yaml::describe(root));
-  }
-  std::map<std::string, Preset> out;
-  for (const yaml::Entry& e : root.entries) {
-    if (out.count(e.key)) yaml::fail(e.key_loc, e.key, "each preset at most once", e.key + " again");
-    Preset p;
-    p.name = e.key;
-    const yaml::MapView m(e.value, e.key, {"description", "set"});
-    if (const yaml::Node* d = m.find("description")) p.description = yaml::as_string(*d, m.key_path("description"));
-    if (const yaml::Node* set = m.find("set")) {
-      p.set = yaml::as_string_list(*set, m.key_path("set"), "a list of overrides", "an override key=value");
-    }
-    out[p.name] = p;
-  }
-  return out;
-}
 
 Plan load_plan(const std::string& path) {
   const yaml::Node root = yaml::parse_file(path);
@@ -156,11 +141,11 @@ std::vector<Overrides> sweep_cells(const std::vector<Sweep>& sweeps) {
   return cells;
 }
 
-std::vector<Trial> expand(const Plan& plan) {
+std::vector<Trial> expand(const Plan& plan, const Presets& preset_table) {
   std::vector<Trial> out;
   const std::vector<std::string> presets = plan.presets.empty() ? std::vector<std::string>{"paper"} : plan.presets;
   for (const std::string& file : plan.scenarios) {
-    const Scenario base = load_scenario(file);
+    const Scenario base = load_scenario(file, {}, sources_of(preset_table));
     const std::vector<std::string> controllers =
         plan.controllers.empty() ? std::vector<std::string>{base.controller.name.text()} : plan.controllers;
     for (const std::string& c : controllers) {
@@ -228,7 +213,7 @@ std::vector<Vec3> perturbed_starts(const std::vector<Vec3>& nominal, const Start
   return out;
 }
 
-Scenario trial_scenario(const Plan& plan, const std::map<std::string, Preset>& presets, const Trial& t) {
+Scenario trial_scenario(const Plan& plan, const Presets& presets, const Trial& t) {
   Overrides o;
   const auto preset = presets.find(t.preset);
   if (preset == presets.end()) {
@@ -240,7 +225,7 @@ Scenario trial_scenario(const Plan& plan, const std::map<std::string, Preset>& p
   o.push_back("controller.name=" + t.controller);
   o.insert(o.end(), plan.set.begin(), plan.set.end());
   o.insert(o.end(), t.cell.begin(), t.cell.end());
-  Scenario s = load_scenario(t.scenario_file, o);
+  Scenario s = load_scenario(t.scenario_file, o, sources_of(presets));
   std::vector<Vec3> nominal;
   for (const RobotSpec& r : s.robots) nominal.push_back(r.start);
   StartPerturbation p = plan.start;

@@ -22,11 +22,6 @@ struct StartPerturbation {
   double contact_m = 0.0;                // kJitter: draws closer than this are drawn again (2r)
 };
 
-struct Preset {
-  std::string name, description;
-  Overrides set;
-};
-
 // One swept key: every trial group runs once per value (--sweep KEY=V1,V2,...). Several
 // sweeps multiply: the cells are every combination, the first sweep varying slowest.
 struct Sweep {
@@ -49,9 +44,7 @@ struct Plan {
   std::vector<Sweep> sweeps;             // after `set`
 };
 
-// Presets file (deploy/presets.yaml). Throws ScenarioError naming file, line and key.
-std::map<std::string, Preset> load_presets(const std::string& path);
-// Plan file. Throws ScenarioError.
+// Plan file. Throws ScenarioError. (The presets file: load_presets, common/presets.h.)
 Plan load_plan(const std::string& path);
 
 struct Trial {
@@ -64,10 +57,11 @@ struct Trial {
   std::string cell_label() const;  // the cell's overrides by their keys' last parts: "loss=0.2, delay_ms=100"
 };
 
-// Every trial of the plan; trial i of every group shares its seed, hence its starts.
-std::vector<Trial> expand(const Plan& plan);
+// Every trial of the plan; trial i of every group shares its seed, hence its starts. `presets`:
+// those the plan's presets and its scenarios' `preset:` keys name.
+std::vector<Trial> expand(const Plan& plan, const Presets& presets);
 // The scenario a trial runs: file + preset + controller + plan overrides + perturbed starts + seed.
-Scenario trial_scenario(const Plan& plan, const std::map<std::string, Preset>& presets, const Trial& t);
+Scenario trial_scenario(const Plan& plan, const Presets& presets, const Trial& t);
 // Starts of `n` robots perturbed from `nominal` by `p`, from `seed`. Throws if random starts
 // cannot be placed with the separation.
 std::vector<Vec3> perturbed_starts(const std::vector<Vec3>& nominal, const StartPerturbation& p,

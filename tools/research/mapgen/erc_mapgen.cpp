@@ -12,6 +12,7 @@
 #include "common/cli/command_line.h"
 #include "common/log.h"
 #include "common/run_record.h"
+#include "common/os/paths.h"
 #include "common/scenario.h"
 #include "tools/research/mapgen/mapgen.h"
 
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--families: expected forest, funnel, angled, chain, forest_funnel or all, found \"" + name + "\"");
       }
     }
-    const erc::Scenario base = erc::load_scenario(base_path);
+    const erc::Scenario base = erc::load_scenario(base_path, {}, {erc::presets_file(erc::data_path("presets.yaml"))});
     const double clearance = base.radius_m + base.controller.speed_cap_margin_m;
     // Every map drawn before any file is written: a family without passable maps leaves nothing.
     std::vector<std::pair<std::string, std::string>> files;  // name, scenario

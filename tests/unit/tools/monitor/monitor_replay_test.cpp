@@ -1,4 +1,5 @@
 #include "tools/monitor/replay.h"
+#include "tests/unit/shipped_sources.h"
 
 #include <gtest/gtest.h>
 
@@ -96,7 +97,7 @@ class MonitorRecordedRun : public ::testing::Test {
              ::testing::UnitTest::GetInstance()->current_test_info()->name()))
                .string();
     std::filesystem::remove_all(dir_);
-    scenario_ = load_scenario(scenario_file("safe-pentagon.yaml"));
+    scenario_ = load_scenario(scenario_file("safe-pentagon.yaml"), {}, test::shipped_sources());
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 

@@ -1,5 +1,7 @@
 #include "tools/research/experiment/experiment.h"
 
+#include "tests/unit/shipped_sources.h"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -150,7 +152,7 @@ TEST(ShippedPresets, SafePresetOnThePaperScenariosEqualsTheSafeScenarioFiles) {
     SCOPED_TRACE(shape);
     const std::string dir = top + "/deploy/scenarios/";
     Scenario from_preset = load_scenario(dir + "paper-" + shape + ".yaml", presets.at("safe").set);
-    Scenario from_file = load_scenario(dir + "safe-" + shape + ".yaml");
+    Scenario from_file = load_scenario(dir + "safe-" + shape + ".yaml", {}, test::shipped_sources());
     from_preset.name = from_file.name;
     EXPECT_EQ(to_yaml(from_preset), to_yaml(from_file));
   }
@@ -186,7 +188,7 @@ TEST(ShippedPresets, AblationsRemoveOneThingEach) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Presets and plan files: the same located reader and one-line errors as scenarios
+// Plan files: the same located reader and one-line errors as scenarios (presets: presets_test)
 
 class InputFiles : public ::testing::Test {
  protected:
@@ -224,26 +226,6 @@ struct FileCase {
   std::string text;
   std::string message;  // after "FILE:"
 };
-
-TEST_F(InputFiles, PresetErrorsNameFileLineAndKey) {
-  const std::vector<FileCase> cases = {
-      {"not_a_mapping", "- a\n", "1: (top level): expected a mapping of preset names, found a sequence [a]"},
-      {"unknown_key", "safe:\n  set: []\n  sett: [a=1]\n", "3: safe.sett: expected one of description, set, found sett"},
-      {"set_not_a_list", "safe:\n  set: {a: 1}\n", "2: safe.set: expected a list of overrides, found a mapping {a: 1}"},
-      {"set_item_not_text", "safe:\n  set:\n    - a=1\n    - [b]\n",
-       "4: safe.set[1]: expected an override key=value, found a sequence [b]"},
-      {"preset_not_a_mapping", "safe: 3\n", "1: safe: expected a mapping of description, set, found \"3\""},
-      {"description_not_text", "safe: {description: [a]}\n",
-       "1: safe.description: expected a string, found a sequence [a]"},
-      {"twice", "safe: {}\nsafe: {}\n", "2: safe: expected each preset at most once, found safe again"},
-  };
-  expect_errors(cases, [](const std::string& path) { load_presets(path); });
-  const auto ok = load_presets(write("ok.yaml", "a:\n  description: d\n  set: [x.y=1, z=2]\nb: {set: w=3}\n"));
-  ASSERT_EQ(ok.size(), 2u);
-  EXPECT_EQ(ok.at("a").description, "d");
-  EXPECT_EQ(ok.at("a").set, (Overrides{"x.y=1", "z=2"}));
-  EXPECT_EQ(ok.at("b").set, (Overrides{"w=3"}));
-}
 
 TEST_F(InputFiles, PlanErrorsNameFileLineAndKey) {
   const std::string keys = "scenarios, controllers, presets, trials, seed, start, set";
@@ -313,17 +295,17 @@ TEST(Sweep, EveryGroupRunsOncePerCellWithItsOwnRowAndFolder) {
   plan.scenarios = {std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/paper-pentagon.yaml"};
   plan.trials = 2;
   plan.sweeps = {parse_sweep("faults.network[0].loss=0,0.5")};
-  const std::vector<Trial> trials = expand(plan);
+  const auto presets = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
+  const std::vector<Trial> trials = expand(plan, presets);
   ASSERT_EQ(trials.size(), 4u);
   EXPECT_EQ(trials[2].cell, Overrides{"faults.network[0].loss=0.5"});
   EXPECT_EQ(trials[2].cell_label(), "loss=0.5");
   EXPECT_NE(trials[0].id(), trials[2].id());
   EXPECT_EQ(trials[0].seed, trials[2].seed);  // the same starts in every cell
-  const auto presets = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
   EXPECT_EQ(trial_scenario(plan, presets, trials[2]).faults.network.links.at(0).loss, 0.5);
   // Without sweeps, trial folders keep their names (an older experiment resumes).
   plan.sweeps.clear();
-  EXPECT_EQ(expand(plan)[0].id().find("__c"), std::string::npos);
+  EXPECT_EQ(expand(plan, presets)[0].id().find("__c"), std::string::npos);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "tools/research/mapgen/mapgen.h"
+#include "tests/unit/shipped_sources.h"
 
 #include <gtest/gtest.h>
 
@@ -73,7 +74,7 @@ TEST(MapgenPassable, AGapPassesOnlyWhenWideEnoughForTheClearance) {
 }
 
 TEST(MapgenGenerate, TheSameSeedGivesTheSameMapAndEveryFamilyItsOwn) {
-  const Scenario base = load_scenario(kBase);
+  const Scenario base = load_scenario(kBase, {}, test::shipped_sources());
   for (Family f : all_families()) {
     const Map a = generate(f, 7), b = generate(f, 7), c = generate(f, 8);
     EXPECT_EQ(scenario_yaml(a, base, "x", 180), scenario_yaml(b, base, "x", 180)) << family_name(f);
@@ -86,7 +87,7 @@ TEST(MapgenGenerate, TheSameSeedGivesTheSameMapAndEveryFamilyItsOwn) {
 // Every map of every family within the documented ranges, passable or not, is a valid
 // scenario; most are passable by their own check, and a passable one keeps its starts clear.
 TEST(MapgenGenerate, MapsAreValidScenariosWithinTheRanges) {
-  const Scenario base = load_scenario(kBase);
+  const Scenario base = load_scenario(kBase, {}, test::shipped_sources());
   const Ranges r;
   const double clearance = base.radius_m + base.controller.speed_cap_margin_m;
   for (Family f : all_families()) {

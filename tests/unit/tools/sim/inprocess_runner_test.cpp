@@ -7,6 +7,7 @@
 
 #include "agent/controller.h"
 #include "world/world.h"
+#include "tests/unit/shipped_sources.h"
 
 #include <unistd.h>
 
@@ -34,7 +35,7 @@ class PublishedRerun : public ::testing::TestWithParam<PublishedCase> {};
 
 TEST_P(PublishedRerun, Reproduced) {
   const PublishedCase& c = GetParam();
-  const RunSummary s = run_inprocess(load_scenario(scenario_file(c.file)));
+  const RunSummary s = run_inprocess(load_scenario(scenario_file(c.file), {}, test::shipped_sources()));
   EXPECT_EQ(s.outcome, Outcome::kSuccess);
   EXPECT_EQ(s.steps, c.steps);
   EXPECT_NEAR(s.travel_time_s, c.steps * 0.05, 1e-9);
@@ -59,7 +60,7 @@ INSTANTIATE_TEST_SUITE_P(InprocessRunner, PublishedRerun,
 TEST(InprocessRunner, ShippedFaultScenariosSucceedWithoutContact) {
   for (const char* file : {"safe-pentagon-lossy.yaml", "safe-vshape-partition.yaml", "safe-vshape-restart.yaml"}) {
     SCOPED_TRACE(file);
-    const Scenario scenario = load_scenario(scenario_file(file));
+    const Scenario scenario = load_scenario(scenario_file(file), {}, test::shipped_sources());
     EXPECT_FALSE(scenario.faults.empty());
     const RunSummary s = run_inprocess(scenario);
     EXPECT_EQ(s.outcome, Outcome::kSuccess) << s.reason;
@@ -69,7 +70,8 @@ TEST(InprocessRunner, ShippedFaultScenariosSucceedWithoutContact) {
 }
 
 TEST(InprocessRunner, SameScenarioSameRun) {
-  const Scenario s = load_scenario(scenario_file("safe-pentagon.yaml"), {"robots.starts[1]=[-18.3,4.6]"});
+  const Scenario s = load_scenario(scenario_file("safe-pentagon.yaml"), {"robots.starts[1]=[-18.3,4.6]"},
+                                   test::shipped_sources());
   RunSummary a = run_inprocess(s), b = run_inprocess(s);
   a.wall_time_s = b.wall_time_s = 0.0;
   EXPECT_EQ(to_json(a), to_json(b));
@@ -83,8 +85,8 @@ TEST(InprocessRunner, TheWatchdogNeverBrakesALockstepRun) {
     const Overrides base{std::string("run.update=") + update};
     Overrides tight = base;
     tight.push_back("run.command_timeout_s=0.0500001");
-    RunSummary a = run_inprocess(load_scenario(scenario_file("safe-pentagon.yaml"), base));
-    RunSummary b = run_inprocess(load_scenario(scenario_file("safe-pentagon.yaml"), tight));
+    RunSummary a = run_inprocess(load_scenario(scenario_file("safe-pentagon.yaml"), base, test::shipped_sources()));
+    RunSummary b = run_inprocess(load_scenario(scenario_file("safe-pentagon.yaml"), tight, test::shipped_sources()));
     EXPECT_EQ(a.outcome, Outcome::kSuccess);
     a.wall_time_s = b.wall_time_s = 0.0;
     EXPECT_EQ(to_json(a), to_json(b));
@@ -94,8 +96,9 @@ TEST(InprocessRunner, TheWatchdogNeverBrakesALockstepRun) {
 TEST(InprocessRunner, UpdateOrderChangesTheRun) {
   // Robots that see the earlier robots' next states (sequential) move differently from robots
   // that all decide on the same step's states (simultaneous).
-  const Scenario seq = load_scenario(scenario_file("published-vshape.yaml"));
-  const Scenario sim = load_scenario(scenario_file("published-vshape.yaml"), {"run.update=simultaneous"});
+  const Scenario seq = load_scenario(scenario_file("published-vshape.yaml"), {}, test::shipped_sources());
+  const Scenario sim = load_scenario(scenario_file("published-vshape.yaml"), {"run.update=simultaneous"},
+                                     test::shipped_sources());
   const RunSummary a = run_inprocess(seq), b = run_inprocess(sim);
   EXPECT_EQ(b.update, "simultaneous");
   EXPECT_NE(a.steps, b.steps);
@@ -104,7 +107,7 @@ TEST(InprocessRunner, UpdateOrderChangesTheRun) {
 
 TEST(InprocessRunner, CollisionEndsTheRunAtTheFirstContact) {
   // The paper's algorithm run decentralized touches on its own pentagon (paper-reference.md).
-  const RunSummary s = run_inprocess(load_scenario(scenario_file("paper-pentagon.yaml")));
+  const RunSummary s = run_inprocess(load_scenario(scenario_file("paper-pentagon.yaml"), {}, test::shipped_sources()));
   ASSERT_EQ(s.outcome, Outcome::kCollision);
   ASSERT_FALSE(s.collisions.empty());
   EXPECT_DOUBLE_EQ(s.collisions.front().t_s, s.travel_time_s);
@@ -113,7 +116,7 @@ TEST(InprocessRunner, CollisionEndsTheRunAtTheFirstContact) {
 }
 
 TEST(InprocessRunner, TimeLimitEndsTheRun) {
-  const Scenario sc = load_scenario(scenario_file("safe-pentagon.yaml"), {"time.limit_s=2"});
+  const Scenario sc = load_scenario(scenario_file("safe-pentagon.yaml"), {"time.limit_s=2"}, test::shipped_sources());
   const RunSummary s = run_inprocess(sc);
   EXPECT_EQ(s.outcome, Outcome::kTimeout);
   EXPECT_EQ(s.steps, sc.steps_limit());
@@ -121,7 +124,7 @@ TEST(InprocessRunner, TimeLimitEndsTheRun) {
 }
 
 TEST(InprocessRunner, OnStepSeesEveryStepAndCanStop) {
-  const Scenario sc = load_scenario(scenario_file("safe-pentagon.yaml"));
+  const Scenario sc = load_scenario(scenario_file("safe-pentagon.yaml"), {}, test::shipped_sources());
   std::vector<long> seen;
   InprocessOptions o;
   o.on_step = [&](long step, long limit) {
@@ -139,7 +142,7 @@ TEST(InprocessRunner, RecordsTheRun) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("erc-runner-test-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  const Scenario sc = load_scenario(scenario_file("safe-pentagon.yaml"), {"time.limit_s=1"});
+  const Scenario sc = load_scenario(scenario_file("safe-pentagon.yaml"), {"time.limit_s=1"}, test::shipped_sources());
   InprocessOptions o;
   o.record_dir = dir.string();
   const RunSummary s = run_inprocess(sc, o);
@@ -150,7 +153,7 @@ TEST(InprocessRunner, RecordsTheRun) {
   EXPECT_EQ(lines, 1 + sc.robot_count() * (s.steps + 1));
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
   // The recorded scenario gives the same run again.
-  RunSummary again = run_inprocess(load_scenario((dir / "scenario.yaml").string()));
+  RunSummary again = run_inprocess(load_scenario((dir / "scenario.yaml").string(), {}, test::shipped_sources()));
   RunSummary first = s;
   again.wall_time_s = first.wall_time_s = 0.0;
   EXPECT_EQ(to_json(again), to_json(first));
@@ -168,8 +171,8 @@ TEST(InprocessRunner, SensedRobotsThatArePeersChangeNothing) {
   for (const char* file : {"safe-pentagon.yaml", "safe-vshape.yaml"}) {
     SCOPED_TRACE(file);
     Overrides off = {"sensing.detect_robots=false", "controller.avoid_sensed_robots=false"};
-    RunSummary a = run_inprocess(load_scenario(scenario_file(file), off));
-    RunSummary b = run_inprocess(load_scenario(scenario_file(file), kSensedRobots));
+    RunSummary a = run_inprocess(load_scenario(scenario_file(file), off, test::shipped_sources()));
+    RunSummary b = run_inprocess(load_scenario(scenario_file(file), kSensedRobots, test::shipped_sources()));
     a.wall_time_s = b.wall_time_s = 0.0;
     b.scenario = a.scenario;
     EXPECT_EQ(to_json(a), to_json(b));
@@ -178,9 +181,11 @@ TEST(InprocessRunner, SensedRobotsThatArePeersChangeNothing) {
 
 // The sensor on and the controller not using it (or the other way round): the run as without.
 TEST(InprocessRunner, SensorOrControllerOptionAloneChangesNothing) {
-  RunSummary base = run_inprocess(load_scenario(scenario_file("paper-vshape.yaml")));
-  RunSummary sensor = run_inprocess(load_scenario(scenario_file("paper-vshape.yaml"), {"sensing.detect_robots=true"}));
-  RunSummary use = run_inprocess(load_scenario(scenario_file("paper-vshape.yaml"), {"controller.avoid_sensed_robots=true"}));
+  RunSummary base = run_inprocess(load_scenario(scenario_file("paper-vshape.yaml"), {}, test::shipped_sources()));
+  RunSummary sensor = run_inprocess(load_scenario(scenario_file("paper-vshape.yaml"), {"sensing.detect_robots=true"},
+                                                  test::shipped_sources()));
+  RunSummary use = run_inprocess(load_scenario(scenario_file("paper-vshape.yaml"), {"controller.avoid_sensed_robots=true"},
+                                               test::shipped_sources()));
   base.wall_time_s = sensor.wall_time_s = use.wall_time_s = 0.0;
   EXPECT_EQ(to_json(sensor), to_json(base));
   EXPECT_EQ(to_json(use), to_json(base));
@@ -263,7 +268,8 @@ namespace erc::runner {
 namespace {
 
 Scenario safe_pentagon_with(const Overrides& o) {
-  return load_scenario(std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/safe-pentagon.yaml", o);
+  return load_scenario(std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/safe-pentagon.yaml", o,
+                       test::shipped_sources());
 }
 
 TEST(InprocessProcessFaults, ADeadAgentsRobotBrakesIsLostAndARestartTakesItBack) {
@@ -313,7 +319,7 @@ Scenario dying_mid_turn(const std::string& stale_command) {
                         "[-18.01523468683054, 5.196777464555627, 0], [-18.277700836576106, 4.252537087086048, 0], "
                         "[-18.48309178526494, 1.7110599913131321, 0], [-18.46210383080374, 0.792034161873421, 0]]",
                         "seed=1000007", "faults.processes[0]={robot: 2, action: kill, at_s: 12}",
-                        "run.stale_command=" + stale_command});
+                        "run.stale_command=" + stale_command}, test::shipped_sources());
 }
 
 TEST(InprocessProcessFaults, ARobotWhoseAgentDiesBrakesAtOnceAndTouchesNoNeighbour) {
