@@ -1,3 +1,9 @@
+# erc::controller_params: the built-in controllers' parameters and the catalog of controller
+# tables, which every program that reads scenarios checks their keys with (pure, no controller).
+add_library(erc_controller_params STATIC controller_params.cpp)
+add_library(erc::controller_params ALIAS erc_controller_params)
+target_link_libraries(erc_controller_params PUBLIC erc::core)
+
 # erc::agent_core: controllers and the peer table, pure (no DDS).
 add_library(erc_agent_core STATIC
   behaviors.cpp
@@ -7,7 +13,7 @@ add_library(erc_agent_core STATIC
   slot_assignment.cpp
   stall_escape.cpp)
 add_library(erc::agent_core ALIAS erc_agent_core)
-target_link_libraries(erc_agent_core PUBLIC erc::core)
+target_link_libraries(erc_agent_core PUBLIC erc::controller_params)
 
 # erc::agent_node: one robot's DDS edge and erc-agent's whole program (agent_main), for programs
 # that register controllers of their own.

@@ -1,10 +1,13 @@
 #include "agent/agent_main.h"
 
 #include <CLI/CLI.hpp>
-#include <filesystem>
+
+#include <algorithm>
 #include <atomic>
+#include <filesystem>
 #include <csignal>
 #include <iostream>
+#include <string_view>
 
 #include "agent/agent_node.h"
 #include "agent/controller.h"
@@ -28,7 +31,14 @@ int agent_main(int argc, char** argv) {
   std::vector<std::string> overrides;
   int domain = 0, robot_id = -1;
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
-  app.add_option("--id", robot_id, "this robot's id in the scenario")->required();
+  // Checking a scenario needs no robot.
+  const bool checking =
+      std::any_of(argv + 1, argv + argc, [](const char* a) { return std::string_view(a) == "--check"; });
+  app.add_option("--id", robot_id, "this robot's id in the scenario")->required(!checking);
+  bool check = false;
+  app.add_flag("--check", check,
+               "read the scenario (with --set) as this program runs it, its controller's own keys too, and exit: 0 "
+               "when it runs it, 2 printing why not (erc-launch asks this of a program running an external controller)");
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 231));
   app.add_option("--dds-profiles", profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
@@ -51,13 +61,29 @@ int agent_main(int argc, char** argv) {
   log::Level log_level = log::Level::info;
   cli::add_log_level_option(app, log_level);
   if (const auto rc = cli::parse_command_line(app, argc, argv)) return *rc;
+  if (check) {
+    try {
+      const Scenario scenario = load_scenario(scenario_path, overrides, scenario_sources(data_path("presets.yaml")));
+      const std::vector<std::string> names = controller_names();
+      const std::string wanted = scenario.controller.name.text();
+      if (std::find(names.begin(), names.end(), wanted) == names.end()) {
+        std::string runs;
+        for (const std::string& n : names) runs += (runs.empty() ? "" : ", ") + n;
+        throw ScenarioError(scenario_path + ": controller.name: expected one of " + runs + ", found " + wanted);
+      }
+      return 0;
+    } catch (const std::exception& e) {
+      std::cout << e.what() << "\n";
+      return 2;
+    }
+  }
   log::setup("erc-agent " + std::to_string(robot_id), log_level);
 
   dds::set_wall_clock_offset_s(clock_offset_s);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const Scenario scenario = load_scenario(scenario_path, overrides, {presets_file(data_path("presets.yaml"))});
+    const Scenario scenario = load_scenario(scenario_path, overrides, scenario_sources(data_path("presets.yaml")));
     // A restart (a process fault) runs this program again with the same arguments.
     std::vector<std::string> restart_argv(argv, argv + argc);
     std::error_code ec;

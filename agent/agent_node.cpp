@@ -71,7 +71,7 @@ class AgentNode {
         peers_(options.robot_id, scenario.robot_ids()),
         inbox_(options.robot_id, scenario.faults.network),
         heard_(options.robot_id, scenario.robot_ids()),
-        forget_after_s_(forget_peer_after_s(scenario.controller, scenario.step_s)),
+        forget_after_s_(forget_peer_after_s(builtin_params(scenario), scenario.step_s)),
         link_faults_(realtime_link_faults(scenario, options.robot_id, sim_time_s_)),
         incarnation_(dds::new_incarnation()),
         state_stamper_(incarnation_),

@@ -1,6 +1,7 @@
 // What a robot's controller sees and decides. Pure values: no middleware types.
 #pragma once
 
+#include <any>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -8,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "agent/controller_params.h"
 #include "common/dynamics.h"
 #include "common/geometry.h"
 #include "common/run_record.h"
@@ -68,7 +70,18 @@ struct ControllerContext {
   double u_max_mps2 = 2.0;
   double v_max_mps = 2.0;            // what a robot of unknown velocity may approach at
   std::uint64_t seed = 1;
+  // The built-in controllers' parameters with the scenario's controller name and migration
+  // (v_ref_mps, u_ref): every controller's; for a controller of another table, the built-in
+  // defaults stand in for its own.
   ControllerParams params;
+  // The scenario's controller's own parameters, of the type its table declares
+  // (register_controller): own_params<P>().
+  std::any own;
+
+  template <class P>
+  const P& own_params() const {
+    return std::any_cast<const P&>(own);
+  }
 };
 
 ControllerContext make_context(const Scenario& scenario, int robot_id);
@@ -81,9 +94,12 @@ class Controller {
 };
 
 // A controller from outside the project, registered by name before the run starts (a program
-// built on agent_main, agent/agent_main.h). A scenario selects it as `external:NAME`.
+// built on agent_main, agent/agent_main.h). A scenario selects it as `external:NAME`, and gives
+// the keys of its `parameters` (common/controller_keys.h; none: it has no keys of its own) in
+// its controller section, which this program then reads and checks.
 using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;
-void register_controller(const std::string& name, ControllerFactory factory);
+void register_controller(const std::string& name, ControllerFactory factory,
+                         std::shared_ptr<const ControllerTable> parameters = nullptr);
 
 // `erc`, `apf`, `iapf`, or `external:NAME` of a registered controller; anything else throws
 // std::invalid_argument listing the names there are.

@@ -26,7 +26,8 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   ctx.u_max_mps2 = scenario.u_max_mps2;
   ctx.v_max_mps = scenario.v_max_mps;
   ctx.seed = scenario.seed;
-  ctx.params = scenario.controller;
+  ctx.params = builtin_params(scenario);
+  ctx.own = scenario.controller.params;
   return ctx;
 }
 
@@ -195,7 +196,11 @@ std::map<std::string, ControllerFactory>& registry() {
 }
 }  // namespace
 
-void register_controller(const std::string& name, ControllerFactory factory) {
+void register_controller(const std::string& name, ControllerFactory factory,
+                         std::shared_ptr<const ControllerTable> parameters) {
+  struct NoParameters {};
+  add_controller_table(ControllerName{ControllerKind::kExternal, name}.text(),
+                       parameters ? std::move(parameters) : controller_table<NoParameters>({}));
   registry()[name] = std::move(factory);
 }
 

@@ -4,6 +4,7 @@
 add_library(erc_core STATIC
   yaml_reader.cpp
   scenario.cpp
+  controller_keys.cpp
   scenario_keys.cpp
   scenario_description.cpp
   scenario_robots.cpp

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "common/controller_keys.h"
 #include "common/scenario_keys.h"
 
 namespace erc {
@@ -18,9 +19,11 @@ using yaml::fail;
 using yaml::MapView;
 using yaml::Node;
 
-Scenario build(const Node& root, const std::string& default_name) {
+Scenario build(const Node& root, const std::string& default_name, std::shared_ptr<const ControllerTable> table) {
   Scenario s;
   s.name = default_name;
+  s.controller.params = table->defaults;
+  s.controller.table = std::move(table);
   const MapView top(root, "", keys::key_names(keys::description()));
   for (const bool early : {true, false}) {
     for (const Key& k : keys::description()) {
@@ -70,6 +73,28 @@ void apply_preset(Node& root, const ScenarioSources& sources) {
   }
 }
 
+const Node* entry_value(const Node& map, std::string_view key) {
+  if (map.kind != Node::Kind::kMap) return nullptr;
+  for (const yaml::Entry& e : map.entries) {
+    if (e.key == key) return &e.value;
+  }
+  return nullptr;
+}
+
+// The table of the controller the document names, read before its keys: the program's, or,
+// for a controller it does not know, its keys as given. (A bad name is reported when it is read.)
+std::shared_ptr<const ControllerTable> controller_table_of(const Node& root, const ScenarioSources& sources) {
+  const Node* section = entry_value(root, "controller");
+  std::optional<ControllerName> name = ControllerName{};
+  if (const Node* n = section ? entry_value(*section, "name") : nullptr) {
+    name = n->kind == Node::Kind::kScalar ? ControllerName::parse(n->text) : std::nullopt;
+  }
+  if (sources.controllers && name) {
+    if (auto table = sources.controllers->find(name->text())) return table;
+  }
+  return table_as_given(section && section->kind == Node::Kind::kMap ? section : nullptr);
+}
+
 Scenario load_document(Node root, const std::string& origin, const Overrides& overrides,
                        const ScenarioSources& sources) {
   if (root.kind != Node::Kind::kMap) {
@@ -77,7 +102,7 @@ Scenario load_document(Node root, const std::string& origin, const Overrides& ov
   }
   for (const std::string& o : overrides) yaml::apply_override(root, o);
   apply_preset(root, sources);
-  Scenario s = build(root, default_name(origin));
+  Scenario s = build(root, default_name(origin), controller_table_of(root, sources));
   s.source_path = origin;
   return s;
 }
@@ -190,16 +215,6 @@ const char* to_string(ProcessAction action) {
       return "pause";
     case ProcessAction::kRestart:
       return "restart";
-  }
-  return "?";
-}
-
-const char* to_string(WidthRange range) {
-  switch (range) {
-    case WidthRange::kSensing:
-      return "sensing";
-    case WidthRange::kUnlimited:
-      return "unlimited";
   }
   return "?";
 }

@@ -1,9 +1,11 @@
 // A scenario: everything one run needs, loaded from YAML and validated before anything starts.
 #pragma once
 
+#include <any>
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -63,12 +65,6 @@ struct TaskSpec {
   std::vector<Vec3> offsets;      // resolved, whatever the shape
 };
 
-// How the width estimate (eq. 12) picks its points.
-enum class WidthRange {
-  kSensing,    // the paper: only points within the sensing range
-  kUnlimited,  // published implementation: every obstacle's nearest point, however far
-};
-
 enum class ControllerKind { kErc, kApf, kIapf, kExternal };
 
 // The controllers every program has, by name: the one list of them.
@@ -92,61 +88,30 @@ struct ControllerName {
   bool operator==(const ControllerName&) const = default;
 };
 
-struct ControllerParams {
+struct ControllerTable;     // common/controller_keys.h
+class ControllerCatalog;
+
+// The controller section: every controller's name and migration, and the controller's own
+// parameters, as the table it registers describes them (common/controller_keys.h; the built-in
+// controllers' are agent/controller_params.h).
+struct ControllerSettings {
   ControllerName name;
   double v_ref_mps = 1.0;
   Vec3 u_ref = Vec3(1.0, 0.0, 0.0);  // unit after loading
-  double d_ref_m = 1.0;
-  double lambda = 8.0;               // tailgating when w_e <= lambda * r
-  double alert_radius_m = 0.9;       // r_a
-  double k_f = 1.0, k_t = 1.0, k_o = 8.0, k_i = 8.0;
-  double obstacle_term_scale = 0.5;  // published implementation multiplies v^o by 0.5 ...
-  double inter_agent_term_scale = 2.0;  // ... and v^i by 2
-  double random_gain = 0.02;         // apf, iapf: random term 0.02 * U[0,1)^2
-  // Fidelity options (docs/paper-reference.md, notes 1, 2, 5). Paper: true, kSensing, true.
-  bool apply_kappa = true;
-  WidthRange width_range = WidthRange::kSensing;
-  bool inter_agent_peer_velocity = true;  // the paper's "+ v_j" in v_ij
-  // Safety additions to ERC (not in the paper; all off reproduces it). Each can be measured
-  // alone; the safe scenarios turn them all on. See agent/behaviors.h for the equations.
-  // Alert radius of each threat grown with its closing speed to cover the braking distance.
-  bool brake_aware_alert = false;
-  // Braking-envelope caps on the velocity component toward every sensed obstacle point and
-  // every peer, so that the robot can always stop short of contact (r, 2r) plus a margin; the
-  // next velocity is the reachable one (within u_max tau) nearest to ERC's that meets them.
-  bool speed_cap = false;
-  double speed_cap_margin_m = 0.1;    // kept on top of the contact distance (r, 2r)
-  double speed_cap_decel_fraction = 0.9;  // of u_max: the deceleration a robot plans with
-  // The "+ v_j" term keeps only the part of v_j pointing at robot i (an approaching peer
-  // pushes, a peer moving alongside or away does not drag).
-  bool peer_velocity_approach_only = false;
-  // Project option: the swarm agrees at the start on who takes which formation slot (least
-  // squared distance, computed alike by every robot) instead of slot i for robot i.
-  bool slot_assignment = false;
-  // A peer the robot no longer hears from stays in its view however old its newest state is;
-  // the speed cap then takes its worst possible position (agent/behaviors.h). Off: a peer
-  // unheard for 10 control periods is left out (agent/peer_table.h).
-  bool remember_peers = false;
-  // The behaviours (formation, tailgating, avoidance) use each peer's state moved on by its
-  // velocity times its age: late states no longer drag the formation backward.
-  bool extrapolate_peers = false;
-  // Safety addition: ERC also avoids the robot bodies its range sensor returns
-  // (Observation::robot_points, with sensing.detect_robots), so that a robot it hears nothing
-  // from is still never touched. See agent/behaviors.h, sensed_robots() and speed_limits().
-  bool avoid_sensed_robots = false;
-  // Liveness additions to ERC (not in the paper; all off reproduces it), measured alone like the
-  // safety additions. See agent/behaviors.h.
-  // Tailgating also when the free width cannot hold the formation at the smallest scale at which
-  // its two nearest robots still keep 2r + speed_cap_margin_m apart: the trigger lambda r was
-  // tuned for five robots, while w_f grows with the robot count.
-  bool fit_trigger = false;
-  // A robot that has made less than stall_progress_m of progress along u_ref in stall_window_s
-  // follows the boundary of the obstacle in front of it until it is escape_exit_m past the
-  // furthest point it had reached (agent/stall_escape.h).
-  bool stall_escape = false;
-  double stall_window_s = 4.0;
-  double stall_progress_m = 0.5;
-  double escape_exit_m = 1.0;
+  // The table the parameters were read with, and the parameters, of the type it declares; no
+  // table: none were given. A program that does not have the controller's table (one it does
+  // not run) keeps its keys as the file gives them: the program that runs it checks them.
+  std::shared_ptr<const ControllerTable> table;
+  std::any params;
+
+  template <class P>
+  P& params_as() {
+    return std::any_cast<P&>(params);
+  }
+  template <class P>
+  const P& params_as() const {
+    return std::any_cast<const P&>(params);
+  }
 };
 
 enum class ClockMode { kLockstep, kRealtime };
@@ -222,7 +187,7 @@ struct Scenario {
   double radius_m = 0.3;      // r, every robot
   std::vector<RobotSpec> robots;
   TaskSpec task;
-  ControllerParams controller;
+  ControllerSettings controller;
   double sensing_range_m = 3.0;
   // The range sensor also returns the nearest point of every other robot's body within
   // sensing_range_m, apart from the obstacle points (World::scan).
@@ -260,6 +225,9 @@ using Overrides = std::vector<std::string>;
 struct ScenarioSources {
   // The presets its `preset:` key names one of; none: naming one is an error.
   PresetsSource presets;
+  // The parameter tables of the controllers the program knows (agent::controller_catalog());
+  // a controller's keys without its table are kept as given.
+  const ControllerCatalog* controllers = nullptr;
 };
 
 // Loads, applies overrides, then the preset it names below them, resolves the task offsets and
@@ -290,15 +258,14 @@ struct ScenarioKey {
   std::string bounds;         // "> 0", ">= 0", "(0, 1]"; "" when any value of the type goes
   std::string doc;            // one line
 };
-// Every key, in file order.
-std::vector<ScenarioKey> scenario_keys();
+// Every key, in file order, with the keys of every controller table of `controllers`.
+std::vector<ScenarioKey> scenario_keys(const ControllerCatalog* controllers = nullptr);
 // The keys as a Markdown table (key, type, default, bounds, doc), as README's Scenarios has it.
-std::string scenario_keys_markdown();
+std::string scenario_keys_markdown(const ControllerCatalog* controllers = nullptr);
 
 const char* to_string(ClockMode mode);
 const char* to_string(UpdateOrder order);
 const char* to_string(StaleCommand policy);
-const char* to_string(WidthRange range);
 const char* to_string(TaskShape shape);
 
 }  // namespace erc

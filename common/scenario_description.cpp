@@ -1,9 +1,11 @@
 // The description of a scenario file: every key in file order (common/scenario_keys.h). The
-// sections with records of their own come from their subject's file; the rest is here.
+// sections with records of their own come from their subject's file, a controller's own keys
+// from its table (common/controller_keys.h); the rest is here.
 #include <cmath>
 #include <limits>
 #include <optional>
 
+#include "common/controller_keys.h"
 #include "common/scenario_keys.h"
 
 namespace erc::keys {
@@ -120,29 +122,6 @@ const std::vector<Key>& description() {
         [](const Scenario& s) { return std::to_string(s.seed); }, "seeds the baselines' random terms");
     seed.early = true;
 
-    // Written only when on, so that the recordings of scenarios without it stay as they were.
-    Key avoid_sensed = flag("avoid_sensed_robots", c(&ControllerParams::avoid_sensed_robots),
-                            "safety: ERC avoids the robot bodies its sensor returns (sensing.detect_robots), "
-                            "taking one no peer state explains to approach at up to v_max");
-    avoid_sensed.omit = [](const Scenario& s) { return !s.controller.avoid_sensed_robots; };
-    Key fit_trigger = flag("fit_trigger", c(&ControllerParams::fit_trigger),
-                           "liveness: tailgating also when w_e cannot hold the formation scaled down to the "
-                           "smallest kappa that keeps its nearest two robots 2r + speed_cap_margin_m apart");
-    fit_trigger.omit = [](const Scenario& s) { return !s.controller.fit_trigger; };
-    // The escape's keys are written only when it is on.
-    const auto escape_off = [](const Scenario& s) { return !s.controller.stall_escape; };
-    Key stall_escape = flag("stall_escape", c(&ControllerParams::stall_escape),
-                            "liveness: a robot that stops progressing along u_ref follows the boundary of the "
-                            "obstacle in front of it until it is past where it stopped");
-    Key stall_window = number("stall_window_s", c(&ControllerParams::stall_window_s), yaml::above_at_most(0.0, 1e4),
-                              "stall escape: the window progress is measured over");
-    Key stall_progress = number("stall_progress_m", c(&ControllerParams::stall_progress_m),
-                                yaml::above_at_most(0.0, 1e4),
-                                "stall escape: less progress along u_ref than this in the window is a stall "
-                                "(and less motion across it while escaping, a dead end)");
-    Key escape_exit = number("escape_exit_m", c(&ControllerParams::escape_exit_m), yaml::above_at_most(0.0, 1e4),
-                             "stall escape: ends this far past the furthest point reached before the stall");
-    for (Key* k : {&stall_escape, &stall_window, &stall_progress, &escape_exit}) k->omit = escape_off;
     Key comm_range = number("comm_range_m", at(&Scenario::comm_range_m), yaml::within(0.0, 1e4),
                             "the radio: a robot receives the states of the peers within this distance (true positions, "
                             "each step) and its controller uses those whose newest state is within it; 0: every peer");
@@ -157,49 +136,17 @@ const std::vector<Key>& description() {
                              "range_m, apart from the obstacle points");
     detect_robots.omit = [](const Scenario& s) { return !s.detect_robots; };
 
+    // Every controller's keys, then those of the table of the scenario's controller.
     Key controller = section(
         "controller",
         {controller_name_key(),
-         number("v_ref_mps", c(&ControllerParams::v_ref_mps), yaml::above_at_most(0.0, 1e3), "migration speed v_ref"),
-         u_ref_key(),
-         number("d_ref_m", c(&ControllerParams::d_ref_m), yaml::kLength, "tailgating distance to the leader"),
-         number("lambda", c(&ControllerParams::lambda), yaml::above_at_most(2.0, 1e4),
-                "tailgating when the estimated width w_e <= lambda * r"),
-         number("alert_radius_m", c(&ControllerParams::alert_radius_m), yaml::kLength, "r_a: avoidance acts within it"),
-         number("k_f", c(&ControllerParams::k_f), yaml::kGain, "formation gain"),
-         number("k_t", c(&ControllerParams::k_t), yaml::kGain, "tailgating gain"),
-         number("k_o", c(&ControllerParams::k_o), yaml::kGain, "obstacle avoidance gain"),
-         number("k_i", c(&ControllerParams::k_i), yaml::kGain, "inter-agent avoidance gain"),
-         number("obstacle_term_scale", c(&ControllerParams::obstacle_term_scale), yaml::kGain,
-                "the published implementation's factor on v^o"),
-         number("inter_agent_term_scale", c(&ControllerParams::inter_agent_term_scale), yaml::kGain,
-                "the published implementation's factor on v^i"),
-         number("random_gain", c(&ControllerParams::random_gain), yaml::kGain,
-                "apf, iapf: random term gain * U[0,1)^2"),
-         flag("apply_kappa", c(&ControllerParams::apply_kappa), "paper; false: published implementation (note 1)"),
-         choice<WidthRange>("width_range", c(&ControllerParams::width_range),
-                            {WidthRange::kSensing, WidthRange::kUnlimited},
-                            "width estimate from points in sensing range (paper) or every obstacle (published, note 2)"),
-         flag("inter_agent_peer_velocity", c(&ControllerParams::inter_agent_peer_velocity),
-              "the paper's \"+ v_j\" in eq. 10; false: published (note 5)"),
-         flag("brake_aware_alert", c(&ControllerParams::brake_aware_alert),
-              "safety: each threat's alert radius grows with its closing speed"),
-         flag("speed_cap", c(&ControllerParams::speed_cap),
-              "safety: braking-envelope caps on the velocity toward every obstacle point and peer"),
-         number("speed_cap_margin_m", c(&ControllerParams::speed_cap_margin_m), yaml::within(0.0, 1e4),
-                "speed cap: kept on top of the contact distance (r, 2r)"),
-         number("speed_cap_decel_fraction", c(&ControllerParams::speed_cap_decel_fraction),
-                yaml::above_at_most(0.0, 1.0), "speed cap: the deceleration planned with, as a fraction of u_max"),
-         flag("peer_velocity_approach_only", c(&ControllerParams::peer_velocity_approach_only),
-              "safety: \"+ v_j\" keeps only the part of v_j pointing at the robot"),
-         flag("slot_assignment", c(&ControllerParams::slot_assignment),
-              "agree at the start on who takes which slot (least squared distance)"),
-         flag("remember_peers", c(&ControllerParams::remember_peers),
-              "safety: a peer no longer heard stays in view, its possible positions growing; "
-              "false: left out after 10 periods"),
-         flag("extrapolate_peers", c(&ControllerParams::extrapolate_peers),
-              "faults: behaviours use each peer's state moved on by velocity x age"),
-         avoid_sensed, fit_trigger, stall_escape, stall_window, stall_progress, escape_exit});
+         number("v_ref_mps", c(&ControllerSettings::v_ref_mps), yaml::above_at_most(0.0, 1e3), "migration speed v_ref"),
+         u_ref_key()});
+    controller.keys_of = [common = controller.keys](const Scenario& s) {
+      std::vector<Key> keys = common;
+      if (s.controller.table) keys.insert(keys.end(), s.controller.table->keys.begin(), s.controller.table->keys.end());
+      return keys;
+    };
 
     return std::vector<Key>{
         preset,

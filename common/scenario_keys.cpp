@@ -2,6 +2,10 @@
 // read, write, compare and list them; from it to_yaml, scenario_differences and the key table.
 #include "common/scenario_keys.h"
 
+#include <algorithm>
+
+#include "common/controller_keys.h"
+
 namespace erc::keys {
 namespace {
 
@@ -69,9 +73,17 @@ std::vector<std::string_view> key_names(const std::vector<Key>& keys) {
 // ---------------------------------------------------------------------------------------------
 // Walking the description
 
+namespace {
+
+bool is_section(const Key& k) { return !k.keys.empty() || k.keys_of; }
+
+std::vector<Key> children(const Key& k, const Scenario& s) { return k.keys_of ? k.keys_of(s) : k.keys; }
+
+}  // namespace
+
 void read_key(const Key& k, const MapView& parent, Scenario& s) {
   const Node* n = parent.find(k.key);
-  if (k.keys.empty()) {
+  if (!is_section(k)) {
     if (n && k.read) k.read(*n, parent.key_path(k.key), s);
     return;
   }
@@ -79,17 +91,18 @@ void read_key(const Key& k, const MapView& parent, Scenario& s) {
     if (k.finish) k.finish(nullptr, parent.node().loc, s);
     return;
   }
-  const MapView m(*n, parent.key_path(k.key), key_names(k.keys));
-  for (const Key& child : k.keys) read_key(child, m, s);
+  const std::vector<Key> keys = children(k, s);
+  const MapView m(*n, parent.key_path(k.key), key_names(keys));
+  for (const Key& child : keys) read_key(child, m, s);
   if (k.finish) k.finish(&m, parent.node().loc, s);
 }
 
 namespace {
 
 std::string value_text(const Key& k, const Scenario& s) {
-  if (k.keys.empty()) return k.write(s);
+  if (!is_section(k)) return k.write(s);
   std::string out = "{";
-  for (const Key& child : k.keys) {
+  for (const Key& child : children(k, s)) {
     if (child.omit && child.omit(s)) continue;
     if (out.size() > 1) out += ", ";
     out += child.key + ": " + value_text(child, s);
@@ -116,9 +129,9 @@ std::string one_line(std::string text) {
 void write_keys(const std::vector<Key>& keys, const Scenario& s, const std::string& indent, std::string& out) {
   for (const Key& k : keys) {
     if (k.omit && k.omit(s)) continue;
-    if (!k.keys.empty() && !k.flow) {
+    if (is_section(k) && !k.flow) {
       out += indent + k.key + ":\n";
-      write_keys(k.keys, s, indent + "  ", out);
+      write_keys(children(k, s), s, indent + "  ", out);
       continue;
     }
     const std::string text = value_text(k, s);
@@ -137,8 +150,30 @@ void differences(const std::vector<Key>& keys, const std::string& parent, const 
                  std::vector<std::string>& out) {
   for (const Key& k : keys) {
     const std::string path = yaml::child_path(parent, k.key);
-    if (!k.keys.empty()) {
+    if (!k.keys_of && !k.keys.empty()) {
       differences(k.keys, path, a, b, out);
+      continue;
+    }
+    if (k.keys_of) {
+      // Each scenario's own keys (two controllers' tables may differ): a key one of them does
+      // not have differs as "none".
+      const std::vector<Key> ka = k.keys_of(a), kb = k.keys_of(b);
+      const auto text = [](const std::vector<Key>& ks, const std::string& key, const Scenario& s) {
+        for (const Key& c : ks) {
+          if (c.key == key) return c.write(s);
+        }
+        return std::string("none");
+      };
+      std::vector<std::string> names;
+      for (const std::vector<Key>* ks : {&ka, &kb}) {
+        for (const Key& c : *ks) {
+          if (std::find(names.begin(), names.end(), c.key) == names.end()) names.push_back(c.key);
+        }
+      }
+      for (const std::string& name : names) {
+        const std::string ta = text(ka, name, a), tb = text(kb, name, b);
+        if (ta != tb) out.push_back(yaml::child_path(path, name) + ": " + one_line(ta) + " vs " + one_line(tb));
+      }
       continue;
     }
     const std::string ta = k.write(a), tb = k.write(b);
@@ -147,11 +182,24 @@ void differences(const std::vector<Key>& keys, const std::string& parent, const 
 }
 
 void list_keys(const std::vector<Key>& keys, const std::string& parent, const Scenario& defaults,
-               std::vector<ScenarioKey>& out) {
+               const std::vector<Scenario>& variants, std::vector<ScenarioKey>& out) {
   for (const Key& k : keys) {
     const std::string path = yaml::child_path(parent, k.key);
+    if (k.keys_of) {
+      std::vector<const Scenario*> each = {&defaults};
+      for (const Scenario& v : variants) each.push_back(&v);
+      for (const Scenario* d : each) {
+        std::vector<ScenarioKey> listed;
+        list_keys(k.keys_of(*d), path, *d, variants, listed);
+        for (ScenarioKey& sk : listed) {
+          const bool seen = std::any_of(out.begin(), out.end(), [&](const ScenarioKey& o) { return o.path == sk.path; });
+          if (!seen) out.push_back(std::move(sk));
+        }
+      }
+      continue;
+    }
     if (!k.keys.empty()) {
-      list_keys(k.keys, path, defaults, out);
+      list_keys(k.keys, path, defaults, variants, out);
       continue;
     }
     out.push_back({path, k.type, k.has_default ? one_line(k.write(defaults)) : "", k.bounds, k.doc});
@@ -173,13 +221,20 @@ std::vector<std::string> scenario_differences(const Scenario& a, const Scenario&
   return out;
 }
 
-std::vector<ScenarioKey> scenario_keys() {
+std::vector<ScenarioKey> scenario_keys(const ControllerCatalog* controllers) {
+  // One scenario with each table's defaults, for the controller section's keys.
+  std::vector<Scenario> variants;
+  for (const auto& table : controllers ? controllers->tables() : std::vector<std::shared_ptr<const ControllerTable>>{}) {
+    Scenario& v = variants.emplace_back();
+    v.controller.table = table;
+    v.controller.params = table->defaults;
+  }
   std::vector<ScenarioKey> out;
-  keys::list_keys(keys::description(), "", Scenario{}, out);
+  keys::list_keys(keys::description(), "", Scenario{}, variants, out);
   return out;
 }
 
-std::string scenario_keys_markdown() {
+std::string scenario_keys_markdown(const ControllerCatalog* controllers) {
   std::string out = "| key | type | default | bounds | doc |\n|---|---|---|---|---|\n";
   const auto cell = [](const std::string& text) {
     std::string escaped;
@@ -187,7 +242,7 @@ std::string scenario_keys_markdown() {
     return escaped;
   };
   const auto code = [&cell](const std::string& text) { return text.empty() ? std::string() : "`" + cell(text) + "`"; };
-  for (const ScenarioKey& k : scenario_keys()) {
+  for (const ScenarioKey& k : scenario_keys(controllers)) {
     out += "| " + code(k.path) + " | " + cell(k.type) + " | " + code(k.default_value) + " | " + cell(k.bounds) + " | " +
            cell(k.doc) + " |\n";
   }

@@ -3,9 +3,10 @@
 //
 // The description itself is description() (common/scenario_description.cpp); the sections whose
 // lists hold records of their own are with their subject: robots and task
-// (scenario_robots.cpp), map (scenario_map.cpp), faults (scenario_faults.cpp). Documents come
-// from the located reader (common/yaml_reader.h): every error names its origin, line and dotted
-// key path in one line.
+// (scenario_robots.cpp), map (scenario_map.cpp), faults (scenario_faults.cpp); a controller's
+// own keys are in the table it registers (common/controller_keys.h). Documents come from the
+// located reader (common/yaml_reader.h): every error names its origin, line and dotted key path
+// in one line.
 #pragma once
 
 #include <functional>
@@ -69,6 +70,9 @@ struct Key {
   std::function<bool(const Scenario&)> omit;
   // A section:
   std::vector<Key> keys;
+  // A section whose keys depend on the scenario (the controller's: its table's follow `keys`):
+  // they are keys_of(s).
+  std::function<std::vector<Key>(const Scenario&)> keys_of;
   bool flow = false;  // written on one line, {a: 1, b: 2}
   // After the section's keys: the section (nullptr when absent) and the enclosing mapping's
   // location, for checks that involve several keys.
@@ -120,9 +124,10 @@ void write_keys(const std::vector<Key>& keys, const Scenario& s, const std::stri
 // One "PATH: A vs B" line per key that writes differently.
 void differences(const std::vector<Key>& keys, const std::string& parent, const Scenario& a, const Scenario& b,
                  std::vector<std::string>& out);
-// Every key under `parent`, with its default as `defaults` writes it.
+// Every key under `parent`, with its default as `defaults` writes it; a section whose keys depend
+// on the scenario lists those of `defaults` and then those of each of `variants` (once each).
 void list_keys(const std::vector<Key>& keys, const std::string& parent, const Scenario& defaults,
-               std::vector<ScenarioKey>& out);
+               const std::vector<Scenario>& variants, std::vector<ScenarioKey>& out);
 
 // The description: every key of a scenario file, in file order.
 const std::vector<Key>& description();

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -160,6 +161,38 @@ std::string render(const Node& n) {
   render(n, out, kLimit);
   if (out.size() > kLimit) out = out.substr(0, kLimit - 3) + "...";
   return out;
+}
+
+std::string flow_text(const Node& n) {
+  // Letters, digits and . _ + - / with inner spaces: words and numbers, which a flow keeps.
+  const auto safe = [](const std::string& t) {
+    if (t.empty() || t.front() == ' ' || t.back() == ' ' || (t.front() == '-' && t.size() > 1 && t[1] == ' ')) {
+      return false;
+    }
+    return std::all_of(t.begin(), t.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '+' || c == '-' || c == '/' ||
+             c == ' ';
+    });
+  };
+  switch (n.kind) {
+    case Node::Kind::kNull:
+      return "null";
+    case Node::Kind::kScalar:
+      return n.plain && safe(n.text) ? n.text : quote(n.text);
+    case Node::Kind::kSequence: {
+      std::string out;
+      for (const Node& item : n.items) out += (out.empty() ? "" : ", ") + flow_text(item);
+      return "[" + out + "]";
+    }
+    case Node::Kind::kMap: {
+      std::string out;
+      for (const Entry& e : n.entries) {
+        out += (out.empty() ? "" : ", ") + (safe(e.key) ? e.key : quote(e.key)) + ": " + flow_text(e.value);
+      }
+      return "{" + out + "}";
+    }
+  }
+  return "";
 }
 
 std::string describe(const Node& n) {

@@ -79,6 +79,9 @@ std::string child_path(const std::string& parent, std::string_view key);
 std::string index_path(const std::string& parent, std::size_t i);
 // Compact flow rendering, cut short past 60 characters: [1, 2], {a: 1}.
 std::string render(const Node& n);
+// The whole node as YAML on one line that reads back to the same node: [1, 2], {a: x}, null;
+// a scalar quoted unless it was plain and holds nothing a flow would read otherwise.
+std::string flow_text(const Node& n);
 // What a node is, for "found ...": "abc" for a scalar, "a sequence [1, 2]", "a mapping {...}".
 std::string describe(const Node& n);
 // A number out of range shows as written; anything else as describe() shows it.

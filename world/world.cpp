@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "agent/controller_params.h"
+
 namespace erc::world {
 
 double realtime_command_age_s(std::int64_t steps_since_arrival, double wall_since_arrival_s, const Scenario& scenario) {
@@ -23,7 +25,7 @@ World::World(const Scenario& scenario)
       obstacles_(solid_obstacles(scenario.map)),
       scene_(obstacles_),
       limits_{scenario.v_max_mps, scenario.u_max_mps2},
-      scan_range_m_(scenario.controller.width_range == WidthRange::kUnlimited
+      scan_range_m_(agent::builtin_params(scenario).width_range == agent::WidthRange::kUnlimited
                         ? std::numeric_limits<double>::infinity()
                         : scenario.sensing_range_m),
       metrics_(scenario.robot_count(), scenario.step_s),

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "agent/controller_params.h"
 #include "common/dds/dds_node.h"
 #include "common/os/paths.h"
 #include "common/cli/command_line.h"
@@ -47,7 +48,7 @@ int run(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides,
-                                                      {erc::presets_file(erc::data_path("presets.yaml"))});
+                                                      erc::agent::scenario_sources(erc::data_path("presets.yaml")));
     erc::world::WorldNodeOptions options{domain, profiles, record_dir, summary_path, quiet, hosts_file,
                                          erc::ids::parse_discovery(discovery), launched};
     const erc::RunSummary summary = erc::world::run_world_node(scenario, options, g_stop);

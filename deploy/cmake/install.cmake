@@ -7,7 +7,7 @@ set(ERC_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/erc)
 set(ERC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/erc)
 set(ERC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/erc)
 
-set(erc_libraries erc_core erc_os erc_cli erc_security erc_agent_core erc_world_core erc_msgs erc_dds erc_agent_node)
+set(erc_libraries erc_core erc_os erc_cli erc_security erc_controller_params erc_agent_core erc_world_core erc_msgs erc_dds erc_agent_node)
 foreach(lib ${erc_libraries})
   string(REGEX REPLACE "^erc_" "" export_name ${lib})
   set_target_properties(${lib} PROPERTIES EXPORT_NAME ${export_name})

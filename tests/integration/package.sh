@@ -17,6 +17,20 @@ agent=$WORK/example/example-agent
 "$agent" --list-controllers > "$WORK/names"
 cat "$WORK/names"
 [ "$(cat "$WORK/names")" = "$(printf 'erc\napf\niapf\nexternal:example')" ] || fail "--list-controllers"
+# The example's own key: checked by the program that runs the controller, before anything starts
+# (the installed launcher keeps it as given and asks the agent program), and recorded.
+set +e
+"$prefix/bin/erc-launch" "$ERC_TOP/tests/package/open-field.yaml" --agent-bin "$agent" --domain "$ERC_DOMAIN" \
+  --set controller.example_gain=-1 > "$WORK/bad-gain" 2>&1; rc=$?
+set -e
+cat "$WORK/bad-gain"
+[ $rc -eq 2 ] || fail "a bad controller.example_gain: exit code $rc, expected 2"
+grep -qF -- "--set controller.example_gain=-1: controller.example_gain: expected a number in [0, 10], found -1" "$WORK/bad-gain" ||
+  fail "a bad controller.example_gain is not reported with its key and bounds"
+"$agent" "$ERC_TOP/tests/package/open-field.yaml" --check --set controller.lambda=8 > "$WORK/other-key" &&
+  fail "--check took a key of another controller"
+grep -qF "controller.lambda: expected one of name, v_ref_mps, u_ref, example_gain, found lambda" "$WORK/other-key" ||
+  fail "--check: $(cat "$WORK/other-key")"
 # The installed launcher starts the installed world; every robot is the example agent.
 set +e
 "$prefix/bin/erc-launch" "$ERC_TOP/tests/package/open-field.yaml" --agent-bin "$agent" --domain "$ERC_DOMAIN" \
@@ -25,6 +39,7 @@ set -e
 cat "$WORK/out"
 [ $rc -eq 0 ] || fail "exit code $rc, expected 0"
 [ "$(json "$WORK/summary.json" outcome)" = success ] || fail "outcome"
+grep -q "^  example_gain: 1.0$" "$WORK/run/scenario.yaml" || fail "the recorded scenario lacks controller.example_gain"
 # The example's own code drove the robots: it decides mode "none", which ERC never does.
 "$PY" - "$WORK/run/steps.csv" <<'PYEOF' || fail "the example controller did not decide every step"
 import csv, sys

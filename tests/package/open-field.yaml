@@ -16,6 +16,7 @@ controller:
   name: external:example
   v_ref_mps: 1.0
   u_ref: [1, 0, 0]
+  example_gain: 1.0                  # the example controller's own parameter
 sensing:
   range_m: 3.0
 limits:

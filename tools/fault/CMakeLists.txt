@@ -4,4 +4,4 @@ add_library(erc::fault_core ALIAS erc_fault_core)
 target_link_libraries(erc_fault_core PUBLIC erc::core)
 
 add_executable(erc-fault erc_fault.cpp)
-target_link_libraries(erc-fault PRIVATE erc::fault_core erc::dds erc::os erc::cli)
+target_link_libraries(erc-fault PRIVATE erc::fault_core erc::controller_params erc::dds erc::os erc::cli)

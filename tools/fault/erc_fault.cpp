@@ -13,6 +13,7 @@
 #include <optional>
 #include <thread>
 
+#include "agent/controller_params.h"
 #include "common/dds/dds_node.h"
 #include "common/os/paths.h"
 #include "common/dds/wire.h"
@@ -149,7 +150,7 @@ static int run(int argc, char** argv) {
     if (!secure_dir.empty() && scenario_path.empty()) throw std::invalid_argument("--secure needs --scenario (the swarm's robots)");
     if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
     if (!scenario_path.empty()) scenario = erc::load_scenario(scenario_path, overrides,
-                                                              {erc::presets_file(erc::data_path("presets.yaml"))});
+                                                              erc::agent::scenario_sources(erc::data_path("presets.yaml")));
     erc::tool_place_on(hosts_file, host_name, erc::ids::tool_slots().front());  // the file and host, checked now
     if (cut_host->parsed() || heal_host->parsed()) {
       if (hosts_file.empty()) throw std::invalid_argument("cut-host and heal-host need --hosts FILE and --host NAME");

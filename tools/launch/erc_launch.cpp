@@ -20,10 +20,12 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "agent/controller_params.h"
 #include "common/hosts.h"
 #include "common/cli/command_line.h"
 #include "common/log.h"
@@ -124,26 +126,52 @@ void prepare_hosts(const erc::HostsFile& hosts, const erc::Placement& placement,
   }
 }
 
+// `text` as one word of a shell command line.
+std::string quoted(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// What the shell command `command` prints (standard output), with its exit status in `status`.
+std::string output_of(const std::string& command, const std::string& program, int& status) {
+  FILE* out = popen(command.c_str(), "r");
+  if (out == nullptr) throw std::runtime_error(program + ": cannot run: " + std::strerror(errno));
+  std::string text;
+  for (int c; (c = std::fgetc(out)) != EOF;) text += static_cast<char>(c);
+  status = pclose(out);
+  return text;
+}
+
 // The controller names `agent_bin --list-controllers` prints, one per line. A program that does
 // not answer within 10 s is an error, not a launcher that hangs.
 std::vector<std::string> agent_controllers(const std::string& agent_bin) {
-  const std::string command = "timeout 10 '" + agent_bin + "' --list-controllers 2>/dev/null";
-  FILE* out = popen(command.c_str(), "r");
-  if (out == nullptr) throw std::runtime_error(agent_bin + ": cannot run: " + std::strerror(errno));
-  std::vector<std::string> names;
-  std::string line;
-  for (int c; (c = std::fgetc(out)) != EOF;) {
-    if (c != '\n') {
-      line += static_cast<char>(c);
-    } else if (!line.empty()) {
-      names.push_back(line);
-      line.clear();
-    }
-  }
-  if (!line.empty()) names.push_back(line);
-  const int status = pclose(out);
+  int status = 0;
+  std::stringstream lines(
+      output_of("timeout 10 " + quoted(agent_bin) + " --list-controllers 2>/dev/null", agent_bin, status));
   if (status != 0) throw std::runtime_error(agent_bin + " --list-controllers: " + describe(status));
+  std::vector<std::string> names;
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty()) names.push_back(line);
+  }
   return names;
+}
+
+// The agent program's own reading of the scenario (`--check`): "" when it runs it, else its error
+// ("FILE:LINE: KEY: expected ..."). A controller's own keys are known only to the program that
+// registers it.
+std::string agent_check(const std::string& agent_bin, const std::string& scenario_path,
+                        const std::vector<std::string>& overrides) {
+  std::string command = "timeout 10 " + quoted(agent_bin) + " " + quoted(scenario_path) + " --check";
+  for (const std::string& o : overrides) command += " --set " + quoted(o);
+  int status = 0;
+  std::string error = output_of(command + " 2>/dev/null", agent_bin, status);
+  if (status == 0) return "";
+  while (!error.empty() && error.back() == '\n') error.pop_back();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 2 || error.empty()) {
+    throw std::runtime_error(agent_bin + " --check: " + describe(status));
+  }
+  return error;
 }
 
 }  // namespace
@@ -214,7 +242,8 @@ int main(int argc, char** argv) {
   // Validate everything before anything starts.
   erc::Scenario scenario;
   try {
-    scenario = erc::load_scenario(scenario_path, overrides, {erc::presets_file(erc::data_path("presets.yaml"))});
+    scenario = erc::load_scenario(scenario_path, overrides,
+                                  erc::agent::scenario_sources(erc::data_path("presets.yaml")));
     if (!scenario.run.security.empty()) {
       // Every child finds the directory wherever it starts; every member's certificate is there.
       scenario.run.security = std::filesystem::absolute(scenario.run.security).lexically_normal().string();
@@ -337,6 +366,14 @@ int main(int argc, char** argv) {
         spdlog::error("--agent-bin {}: expected a program that runs controller {}, found one that lists {}", agent_bin,
                       wanted, listed.empty() ? "none" : listed);
         return 2;
+      }
+      // This launcher keeps the keys of a controller it does not know as given: the program
+      // that runs it checks them, before anything starts.
+      if (scenario.controller.name.kind == erc::ControllerKind::kExternal) {
+        if (const std::string error = agent_check(agent_bin, scenario_path, overrides); !error.empty()) {
+          spdlog::error("{}", error);
+          return 2;
+        }
       }
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());

@@ -16,6 +16,7 @@
 #include <optional>
 #include <thread>
 
+#include "agent/controller_params.h"
 #include "common/dds/dds_node.h"
 #include "common/os/paths.h"
 #include "common/dds/rejected_reports.h"
@@ -228,7 +229,8 @@ static int run(int argc, char** argv) {
       config.fault_events = recording->fault_events;  // scheduled and live, as the run had them
     } else if (!scenario_path.empty()) {
       if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
-      scenario = erc::load_scenario(scenario_path, overrides, {erc::presets_file(erc::data_path("presets.yaml"))});
+      scenario = erc::load_scenario(scenario_path, overrides,
+                                    erc::agent::scenario_sources(erc::data_path("presets.yaml")));
       configure(config, *scenario);
       // Live runs carry out the scenario's network faults, and realtime ones its process faults.
       config.fault_events = erc::faults::FaultModel(scenario->faults.network).schedule();

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "agent/controller_params.h"
 #include "common/cli/command_line.h"
 #include "common/log.h"
 #include "common/run_record.h"
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv)) return *rc;
   erc::log::setup("erc-sim", log_level);
   if (describe_keys) {
-    std::cout << erc::scenario_keys_markdown() << std::flush;
+    std::cout << erc::scenario_keys_markdown(&erc::agent::controller_catalog()) << std::flush;
     return 0;
   }
   if (scenario_path.empty()) {
@@ -43,7 +44,7 @@ int main(int argc, char** argv) {
   if (!update.empty()) overrides.push_back("run.update=" + update);
   try {
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides,
-                                                      {erc::presets_file(erc::data_path("presets.yaml"))});
+                                                      erc::agent::scenario_sources(erc::data_path("presets.yaml")));
     if (!scenario.faults.hosts.empty()) {
       spdlog::warn("faults.hosts: {} host fault(s) not carried out: they cut hosts of a swarm on several hosts "
                    "(erc-launch --hosts, realtime)",

@@ -43,7 +43,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
     inboxes.emplace_back(id, scenario.faults.network);
     heard.emplace_back(id, ids);
   }
-  const double forget_after_s = agent::forget_peer_after_s(scenario.controller, scenario.step_s);
+  const double forget_after_s = agent::forget_peer_after_s(agent::builtin_params(scenario), scenario.step_s);
 
   // Process faults in simulated time: a dead or paused agent neither publishes nor commands (the
   // world's watchdog brakes its robot, which is lost after run.agent_timeout_s); a restarted one

@@ -20,6 +20,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <spdlog/spdlog.h>
 
+#include "agent/controller_params.h"
 #include "common/dds/dds_node.h"
 #include "common/os/paths.h"
 #include "common/dds/rejected_reports.h"
@@ -198,7 +199,7 @@ int main(int argc, char** argv) {
   try {
     if (!secure_dir.empty()) overrides.push_back("run.security=" + secure_dir);
     const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides,
-                                                      {erc::presets_file(erc::data_path("presets.yaml"))});
+                                                      erc::agent::scenario_sources(erc::data_path("presets.yaml")));
     const std::optional<int> impersonate = as_robot >= 0 ? std::optional<int>(as_robot) : std::nullopt;
     for (const auto& [flag, id] : {std::pair<const char*, int>{"--as-robot", as_robot}, {"--about", about}}) {
       if (id >= 0 && scenario.index_of(id) < 0) {

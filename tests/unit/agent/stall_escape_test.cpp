@@ -8,6 +8,7 @@
 
 #include "common/scenario.h"
 #include "tools/sim/inprocess_runner.h"
+#include "tests/unit/shipped_sources.h"
 
 namespace erc::agent {
 namespace {
@@ -151,11 +152,11 @@ time: {step_s: 0.05, limit_s: 60}
 )";
 
 TEST(StallEscape, ASingleRobotGetsOutOfTheTrapInFrontOfAWall) {
-  const RunSummary stuck = runner::run_inprocess(load_scenario_text(kTrap, "trap.yaml"));
+  const RunSummary stuck = runner::run_inprocess(load_scenario_text(kTrap, "trap.yaml", {}, test::shipped_sources()));
   EXPECT_EQ(stuck.outcome, Outcome::kTimeout);
   EXPECT_TRUE(stuck.collisions.empty());
   const RunSummary out =
-      runner::run_inprocess(load_scenario_text(kTrap, "trap.yaml", {"controller.stall_escape=true"}));
+      runner::run_inprocess(load_scenario_text(kTrap, "trap.yaml", {"controller.stall_escape=true"}, test::shipped_sources()));
   EXPECT_EQ(out.outcome, Outcome::kSuccess);
   EXPECT_TRUE(out.collisions.empty());
   EXPECT_GE(out.min_obstacle_clearance_m, 0.3);

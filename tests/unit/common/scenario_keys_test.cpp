@@ -13,11 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "tests/unit/shipped_sources.h"
+
 namespace erc {
 namespace {
 
 Scenario load(const std::string& text, const Overrides& overrides = {}) {
-  return load_scenario_text(text, "test.yaml", overrides);
+  return load_scenario_text(text, "test.yaml", overrides, test::shipped_sources());
 }
 
 std::string format_double_for_test(double v) {
@@ -30,14 +32,14 @@ std::string format_double_for_test(double v) {
 // The controller's keys in the description's order.
 std::string controller_keys() {
   std::string out;
-  for (const ScenarioKey& k : scenario_keys()) {
+  for (const ScenarioKey& k : scenario_keys(&test::builtin_catalog())) {
     if (k.path.starts_with("controller.")) out += (out.empty() ? "" : ", ") + k.path.substr(11);
   }
   return out;
 }
 
 TEST(ScenarioDescription, EveryKeyHasATypeAndOneDocLine) {
-  const std::vector<ScenarioKey> keys = scenario_keys();
+  const std::vector<ScenarioKey> keys = scenario_keys(&test::builtin_catalog());
   ASSERT_GT(keys.size(), 50u);
   for (const ScenarioKey& k : keys) {
     SCOPED_TRACE(k.path);
@@ -56,7 +58,7 @@ bool plain_key(const ScenarioKey& k) { return k.path.find("[]") == std::string::
 TEST(ScenarioDescription, EveryDefaultReadsBackAsTheDefault) {
   const Scenario base = load(kTwoRobots);
   int checked = 0;
-  for (const ScenarioKey& k : scenario_keys()) {
+  for (const ScenarioKey& k : scenario_keys(&test::builtin_catalog())) {
     if (!plain_key(k) || k.default_value.empty()) continue;
     SCOPED_TRACE(k.path);
     const Scenario given = load(kTwoRobots, {k.path + "=" + k.default_value});
@@ -114,7 +116,7 @@ TEST(ScenarioDescription, EqualityDetectsAChangeOfEveryKey) {
       {"run.security", [](Scenario& s) { s.run.security = "certs"; }},
   };
   int checked = 0;
-  for (const ScenarioKey& k : scenario_keys()) {
+  for (const ScenarioKey& k : scenario_keys(&test::builtin_catalog())) {
     // A preset is no part of the resolved scenario: its settings are (ScenarioPreset tests).
     if (!plain_key(k) || k.path == "preset") continue;
     SCOPED_TRACE(k.path);
@@ -151,7 +153,7 @@ TEST(ScenarioDescription, ControllerKeysKeepTheirFileOrder) {
 TEST(ScenarioDescription, DifferencesNameKeyAndBothValues) {
   const Scenario a = load(kTwoRobots);
   Scenario b = a;
-  b.controller.lambda = 9.5;
+  agent::mutable_builtin_params(b).lambda = 9.5;
   b.map.arena_walls = true;
   EXPECT_EQ(scenario_differences(a, b),
             (std::vector<std::string>{"controller.lambda: 8 vs 9.5", "map.arena.walls: false vs true"}));
@@ -172,12 +174,12 @@ TEST(ScenarioDescription, ReadmeKeyTableIsTheGeneratedOne) {
   ASSERT_NE(begin, std::string::npos);
   const std::size_t end = readme.find(close, begin);
   ASSERT_NE(end, std::string::npos);
-  EXPECT_EQ(readme.substr(begin + open.size(), end - begin - open.size()), scenario_keys_markdown())
+  EXPECT_EQ(readme.substr(begin + open.size(), end - begin - open.size()), scenario_keys_markdown(&test::builtin_catalog()))
       << "regenerate it: erc-sim --describe-keys";
 }
 
 TEST(ScenarioDescription, MarkdownRowsEscapeBars) {
-  const std::string md = scenario_keys_markdown();
+  const std::string md = scenario_keys_markdown(&test::builtin_catalog());
   EXPECT_EQ(md.substr(0, md.find('\n')), "| key | type | default | bounds | doc |");
   EXPECT_NE(md.find("| `run.clock` | lockstep \\| realtime | `lockstep` |  | "), std::string::npos) << md;
   EXPECT_NE(md.find("| `controller.speed_cap_decel_fraction` | number | `0.9` | (0, 1] | "), std::string::npos);

@@ -25,7 +25,7 @@ const std::string kTopKeys =
 // The controller's keys in the description's order: the list every unknown-key message gives.
 std::string controller_keys() {
   std::string out;
-  for (const ScenarioKey& k : scenario_keys()) {
+  for (const ScenarioKey& k : scenario_keys(&test::builtin_catalog())) {
     if (k.path.starts_with("controller.")) out += (out.empty() ? "" : ", ") + k.path.substr(11);
   }
   return out;
@@ -36,7 +36,7 @@ const std::string kNoRobots =
 const std::string kConvex = "expected a convex polygon of at least 3 points, found ";
 
 Scenario load(const std::string& text, const Overrides& overrides = {}) {
-  return load_scenario_text(text, "test.yaml", overrides);
+  return load_scenario_text(text, "test.yaml", overrides, test::shipped_sources());
 }
 
 // The ScenarioError message of loading `text`, or "" (and a test failure) if it loads.
@@ -52,7 +52,7 @@ std::string error_of(const std::string& text, const Overrides& overrides = {}) {
 
 std::string error_of_file(const std::string& path) {
   try {
-    load_scenario(path);
+    load_scenario(path, {}, test::shipped_sources());
   } catch (const ScenarioError& e) {
     return e.what();
   }
@@ -123,7 +123,7 @@ TEST(Scenario, MinimalFileGivesTheDefaults) {
   expect_vec(s.task.offsets[0], Vec3(1, 0, 0), "offset 0");
   EXPECT_NEAR(s.task.offsets[1].x(), -1.0, 1e-15);
   EXPECT_EQ(s.controller.name.text(), "erc");
-  EXPECT_EQ(s.controller.lambda, defaults.controller.lambda);
+  EXPECT_EQ(agent::builtin_params(s).lambda, agent::builtin_params(defaults).lambda);
   expect_vec(s.controller.u_ref, Vec3(1, 0, 0), "u_ref");
   EXPECT_EQ(s.sensing_range_m, defaults.sensing_range_m);
   EXPECT_EQ(s.map.x_min_m, -20.0);
@@ -139,16 +139,16 @@ TEST(Scenario, MinimalFileGivesTheDefaults) {
 
 TEST(Scenario, EmptySectionsMeanDefaults) {
   const Scenario s = load("robots: {count: 1}\ncontroller:\nrun: {}\nmap:\n  obstacles:\n");
-  EXPECT_EQ(s.controller.lambda, 8.0);
+  EXPECT_EQ(agent::builtin_params(s).lambda, 8.0);
   EXPECT_TRUE(s.map.obstacles.empty());
 }
 
 TEST(Scenario, NameDefaultsToTheFileNameWithoutExtension) {
   const std::string text = "robots: {count: 1}\n";
-  EXPECT_EQ(load_scenario_text(text, "/some/dir/narrow-gap.yaml").name, "narrow-gap");
-  EXPECT_EQ(load_scenario_text(text, "other.yml").name, "other");
-  EXPECT_EQ(load_scenario_text(text, "plain").name, "plain");
-  EXPECT_EQ(load_scenario_text("name: given\n" + text, "x.yaml").name, "given");
+  EXPECT_EQ(load_scenario_text(text, "/some/dir/narrow-gap.yaml", {}, test::shipped_sources()).name, "narrow-gap");
+  EXPECT_EQ(load_scenario_text(text, "other.yml", {}, test::shipped_sources()).name, "other");
+  EXPECT_EQ(load_scenario_text(text, "plain", {}, test::shipped_sources()).name, "plain");
+  EXPECT_EQ(load_scenario_text("name: given\n" + text, "x.yaml", {}, test::shipped_sources()).name, "given");
 }
 
 TEST(Scenario, CountAlonePlacesAColumnAtTheArenaEdge) {
@@ -273,8 +273,8 @@ TEST(Scenario, ToStringNamesMatchTheYamlWords) {
   EXPECT_STREQ(to_string(UpdateOrder::kSequential), "sequential");
   EXPECT_STREQ(to_string(StaleCommand::kHold), "hold");
   EXPECT_STREQ(to_string(StaleCommand::kBrake), "brake");
-  EXPECT_STREQ(to_string(WidthRange::kSensing), "sensing");
-  EXPECT_STREQ(to_string(WidthRange::kUnlimited), "unlimited");
+  EXPECT_STREQ(agent::to_string(agent::WidthRange::kSensing), "sensing");
+  EXPECT_STREQ(agent::to_string(agent::WidthRange::kUnlimited), "unlimited");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -289,10 +289,10 @@ TEST(Scenario, OverridesSetValuesAtTheirPaths) {
                                  "sensing.range_m=4.5", "map.obstacles[0].z=[0, 2]",
                                  "controller.width_range=unlimited", "name=from-override",
                                  "seed=42", "controller.lambda=9"});
-  EXPECT_EQ(s.controller.lambda, 9.0);  // later overrides win
+  EXPECT_EQ(agent::builtin_params(s).lambda, 9.0);  // later overrides win
   EXPECT_EQ(s.run.update, UpdateOrder::kSequential);
-  EXPECT_FALSE(s.controller.apply_kappa);
-  EXPECT_EQ(s.controller.width_range, WidthRange::kUnlimited);
+  EXPECT_FALSE(agent::builtin_params(s).apply_kappa);
+  EXPECT_EQ(agent::builtin_params(s).width_range, agent::WidthRange::kUnlimited);
   ASSERT_EQ(s.robot_count(), 2);
   expect_vec(s.robots[1].start, Vec3(1, 1, 0), "overridden start");
   ASSERT_EQ(s.task.offsets.size(), 2u);  // offsets follow the overridden robots
@@ -327,12 +327,12 @@ const Presets& test_presets() {
       "presets.yaml");
   return presets;
 }
-const ScenarioSources kWithPresets{[]() -> const Presets& { return test_presets(); }};
+const ScenarioSources kWithPresets{[]() -> const Presets& { return test_presets(); }, &agent::controller_catalog()};
 
 TEST(ScenarioPreset, ItsSettingsGoUnderTheFileAndTheOverrides) {
   const std::string text = "preset: fast\nrobots: {count: 2}\ncontroller: {lambda: 10}\n";
   const Scenario s = load_scenario_text(text, "test.yaml", {"controller.v_ref_mps=2"}, kWithPresets);
-  EXPECT_EQ(s.controller.lambda, 10.0);    // the file's
+  EXPECT_EQ(agent::builtin_params(s).lambda, 10.0);    // the file's
   EXPECT_EQ(s.controller.v_ref_mps, 2.0);  // the override's
   EXPECT_TRUE(s.detect_robots);            // the preset's, in a section the file does not have
   ASSERT_EQ(s.faults.network.links.size(), 1u);
@@ -344,7 +344,7 @@ TEST(ScenarioPreset, ItsSettingsGoUnderTheFileAndTheOverrides) {
   // The resolved scenario holds the settings, not the preset: it reads back alike without it.
   const std::string yaml = to_yaml(s);
   EXPECT_EQ(yaml.find("preset"), std::string::npos) << yaml;
-  expect_same(load_scenario_text(yaml, "again.yaml"), s);
+  expect_same(load_scenario_text(yaml, "again.yaml", {}, test::shipped_sources()), s);
   // Named by an override as well.
   expect_same(load_scenario_text("robots: {count: 2}\ncontroller: {lambda: 10}\n", "test.yaml",
                                  {"preset=fast", "controller.v_ref_mps=2"}, kWithPresets),
@@ -704,7 +704,7 @@ TEST(ScenarioRun, SecurityIsAPathWrittenOnlyWhenSet) {
   EXPECT_EQ(secure.run.security, "/srv/swarm certs");
   const std::string yaml = to_yaml(secure);
   EXPECT_NE(yaml.find("security: \"/srv/swarm certs\""), std::string::npos) << yaml;
-  EXPECT_EQ(load_scenario_text(yaml, "again.yaml").run.security, "/srv/swarm certs");
+  EXPECT_EQ(load_scenario_text(yaml, "again.yaml", {}, test::shipped_sources()).run.security, "/srv/swarm certs");
   EXPECT_EQ(error_of(kBase + "run: {security: \"\"}\n"), "test.yaml:3: run.security: expected a directory's path, found \"\"");
 }
 
@@ -724,7 +724,7 @@ TEST(ScenarioFile, ErrorsNameTheFilePath) {
 TEST(ScenarioFile, LoadsFromAFileWithOverrides) {
   const TempDir dir;
   const std::string path = dir.write("small-run.yaml", "robots:\n  count: 2\n");
-  const Scenario s = load_scenario(path, {"controller.name=apf"});
+  const Scenario s = load_scenario(path, {"controller.name=apf"}, test::shipped_sources());
   EXPECT_EQ(s.name, "small-run");
   EXPECT_EQ(s.source_path, path);
   EXPECT_EQ(s.controller.name.text(), "apf");
@@ -768,7 +768,7 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
   EXPECT_NEAR(formation_width(s.task.offsets, s.controller.u_ref),
               2.0 * std::sin(72.0 * std::numbers::pi / 180.0), 1e-12);
 
-  const ControllerParams& c = s.controller;
+  const agent::ControllerParams c = agent::builtin_params(s);
   EXPECT_EQ(c.name.text(), "erc");
   EXPECT_EQ(c.v_ref_mps, 1.0);
   expect_vec(c.u_ref, Vec3(1, 0, 0), "u_ref");
@@ -782,7 +782,7 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
   EXPECT_EQ(c.obstacle_term_scale, 0.5);
   EXPECT_EQ(c.inter_agent_term_scale, 2.0);
   EXPECT_TRUE(c.apply_kappa);
-  EXPECT_EQ(c.width_range, WidthRange::kSensing);
+  EXPECT_EQ(c.width_range, agent::WidthRange::kSensing);
   EXPECT_TRUE(c.inter_agent_peer_velocity);
   // The paper's algorithm: no safety addition.
   EXPECT_FALSE(c.brake_aware_alert);
@@ -833,16 +833,16 @@ TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
   for (const char* name : {"published-pentagon", "published-vshape"}) {
     SCOPED_TRACE(name);
     const Scenario pub = load_scenario(kScenarioDir + name + ".yaml", {}, test::shipped_sources());
-    EXPECT_FALSE(pub.controller.apply_kappa);
-    EXPECT_EQ(pub.controller.width_range, WidthRange::kUnlimited);
-    EXPECT_FALSE(pub.controller.inter_agent_peer_velocity);
+    EXPECT_FALSE(agent::builtin_params(pub).apply_kappa);
+    EXPECT_EQ(agent::builtin_params(pub).width_range, agent::WidthRange::kUnlimited);
+    EXPECT_FALSE(agent::builtin_params(pub).inter_agent_peer_velocity);
     EXPECT_EQ(pub.run.update, UpdateOrder::kSequential);
     // Everything else is the paper's.
     Scenario same = std::string(name) == "published-pentagon" ? paper : paper_v;
     same.name = pub.name;
-    same.controller.apply_kappa = false;
-    same.controller.width_range = WidthRange::kUnlimited;
-    same.controller.inter_agent_peer_velocity = false;
+    agent::mutable_builtin_params(same).apply_kappa = false;
+    agent::mutable_builtin_params(same).width_range = agent::WidthRange::kUnlimited;
+    agent::mutable_builtin_params(same).inter_agent_peer_velocity = false;
     same.run.update = UpdateOrder::kSequential;
     expect_same(pub, same);
   }
@@ -853,34 +853,34 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAndLivenessAdditionsO
     SCOPED_TRACE(shape);
     const Scenario paper = load_scenario(kScenarioDir + "paper-" + shape + ".yaml", {}, test::shipped_sources());
     const Scenario safe = load_scenario(kScenarioDir + "safe-" + shape + ".yaml", {}, test::shipped_sources());
-    EXPECT_TRUE(safe.controller.speed_cap);
-    EXPECT_EQ(safe.controller.speed_cap_margin_m, 0.1);
-    EXPECT_EQ(safe.controller.speed_cap_decel_fraction, 0.9);
-    EXPECT_TRUE(safe.controller.peer_velocity_approach_only);
-    EXPECT_TRUE(safe.controller.brake_aware_alert);
+    EXPECT_TRUE(agent::builtin_params(safe).speed_cap);
+    EXPECT_EQ(agent::builtin_params(safe).speed_cap_margin_m, 0.1);
+    EXPECT_EQ(agent::builtin_params(safe).speed_cap_decel_fraction, 0.9);
+    EXPECT_TRUE(agent::builtin_params(safe).peer_velocity_approach_only);
+    EXPECT_TRUE(agent::builtin_params(safe).brake_aware_alert);
     EXPECT_EQ(safe.controller.v_ref_mps, 1.3);
-    EXPECT_TRUE(safe.controller.remember_peers);
-    EXPECT_TRUE(safe.controller.extrapolate_peers);
+    EXPECT_TRUE(agent::builtin_params(safe).remember_peers);
+    EXPECT_TRUE(agent::builtin_params(safe).extrapolate_peers);
     EXPECT_TRUE(safe.detect_robots);
-    EXPECT_TRUE(safe.controller.avoid_sensed_robots);
+    EXPECT_TRUE(agent::builtin_params(safe).avoid_sensed_robots);
     EXPECT_EQ(safe.run.stale_command, StaleCommand::kBrake);
-    EXPECT_TRUE(safe.controller.fit_trigger);
-    EXPECT_TRUE(safe.controller.stall_escape);
-    EXPECT_FALSE(paper.controller.fit_trigger);
-    EXPECT_FALSE(paper.controller.stall_escape);
+    EXPECT_TRUE(agent::builtin_params(safe).fit_trigger);
+    EXPECT_TRUE(agent::builtin_params(safe).stall_escape);
+    EXPECT_FALSE(agent::builtin_params(paper).fit_trigger);
+    EXPECT_FALSE(agent::builtin_params(paper).stall_escape);
     Scenario same = paper;
     same.name = safe.name;
     same.controller.v_ref_mps = 1.3;
-    same.controller.speed_cap = true;
-    same.controller.peer_velocity_approach_only = true;
-    same.controller.brake_aware_alert = true;
-    same.controller.remember_peers = true;
-    same.controller.extrapolate_peers = true;
+    agent::mutable_builtin_params(same).speed_cap = true;
+    agent::mutable_builtin_params(same).peer_velocity_approach_only = true;
+    agent::mutable_builtin_params(same).brake_aware_alert = true;
+    agent::mutable_builtin_params(same).remember_peers = true;
+    agent::mutable_builtin_params(same).extrapolate_peers = true;
     same.detect_robots = true;
-    same.controller.avoid_sensed_robots = true;
+    agent::mutable_builtin_params(same).avoid_sensed_robots = true;
     same.run.stale_command = StaleCommand::kBrake;
-    same.controller.fit_trigger = true;
-    same.controller.stall_escape = true;
+    agent::mutable_builtin_params(same).fit_trigger = true;
+    agent::mutable_builtin_params(same).stall_escape = true;
     expect_same(safe, same);
   }
 }
@@ -919,7 +919,7 @@ TEST(ScenarioMap, ArenaWallsAreFourSlabsOutsideTheArena) {
   EXPECT_EQ(solid[4].name, "arena-right");
   EXPECT_EQ(solid_obstacles(load("robots: {starts: [[1, 1, 0]]}\n").map).size(), 0u);
   // The flag survives the resolved scenario, and can be set from the command line.
-  EXPECT_TRUE(load_scenario_text(to_yaml(s), "resolved.yaml").map.arena_walls);
+  EXPECT_TRUE(load_scenario_text(to_yaml(s), "resolved.yaml", {}, test::shipped_sources()).map.arena_walls);
   EXPECT_TRUE(load("robots: {starts: [[1, 1, 0]]}\n", {"map.arena.walls=true"}).map.arena_walls);
   EXPECT_NE(error_of("robots: {starts: [[1, 1, 0]]}\nmap: {arena: {walls: 3}}\n").find("map.arena.walls"),
             std::string::npos);
@@ -929,18 +929,18 @@ TEST(ScenarioSensing, RobotDetectionAndItsUseAreOffByDefaultAndWrittenOnlyWhenOn
   const std::string text = "robots: {starts: [[1, 1, 0]]}\n";
   const Scenario plain = load(text);
   EXPECT_FALSE(plain.detect_robots);
-  EXPECT_FALSE(plain.controller.avoid_sensed_robots);
+  EXPECT_FALSE(agent::builtin_params(plain).avoid_sensed_robots);
   // Off: the resolved scenario reads as before the keys existed (recordings stay the same).
   EXPECT_EQ(to_yaml(plain).find("detect_robots"), std::string::npos);
   EXPECT_EQ(to_yaml(plain).find("avoid_sensed_robots"), std::string::npos);
   const Scenario on = load("robots: {starts: [[1, 1, 0]]}\nsensing: {range_m: 2, detect_robots: true}\n",
                            {"controller.avoid_sensed_robots=true"});
   EXPECT_TRUE(on.detect_robots);
-  EXPECT_TRUE(on.controller.avoid_sensed_robots);
+  EXPECT_TRUE(agent::builtin_params(on).avoid_sensed_robots);
   EXPECT_EQ(on.sensing_range_m, 2.0);
-  const Scenario back = load_scenario_text(to_yaml(on), "resolved.yaml");
+  const Scenario back = load_scenario_text(to_yaml(on), "resolved.yaml", {}, test::shipped_sources());
   EXPECT_TRUE(back.detect_robots);
-  EXPECT_TRUE(back.controller.avoid_sensed_robots);
+  EXPECT_TRUE(agent::builtin_params(back).avoid_sensed_robots);
   EXPECT_EQ(scenario_differences(plain, load(text, {"sensing.detect_robots=true"})),
             (std::vector<std::string>{"sensing.detect_robots: false vs true"}));
   EXPECT_NE(error_of(text + "sensing: {detect_robots: 2}\n").find("sensing.detect_robots"), std::string::npos);
@@ -955,7 +955,7 @@ TEST(ScenarioYaml, ShippedScenariosRoundTrip) {
     const Scenario s = load_scenario(kScenarioDir + name + ".yaml", {}, test::shipped_sources());
     const std::string yaml = to_yaml(s);
     Scenario back;
-    ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip")) << yaml;
+    ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip", {}, test::shipped_sources())) << yaml;
     expect_same(back, s);
     EXPECT_EQ(to_yaml(back), yaml);
   }
@@ -1017,7 +1017,7 @@ run:
   EXPECT_EQ(s.seed, 18446744073709551615u);
   const std::string yaml = to_yaml(s);
   Scenario back;
-  ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip")) << yaml;
+  ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip", {}, test::shipped_sources())) << yaml;
   expect_same(back, s);
   EXPECT_EQ(to_yaml(back), yaml);
 }
@@ -1028,7 +1028,7 @@ TEST(ScenarioYaml, GeneratedRobotsAndShapesRoundTrip) {
     const Scenario s = load("robots: {count: 7}\ncontroller: {u_ref: [0.3, -0.7, 0.1]}\n",
                             {std::string("task.shape=") + shape, "task.spacing_m=0.3",
                              "task.radius_m=2.7"});
-    const Scenario back = load_scenario_text(to_yaml(s), "round-trip");
+    const Scenario back = load_scenario_text(to_yaml(s), "round-trip", {}, test::shipped_sources());
     expect_same(back, s);
   }
 }
@@ -1043,7 +1043,7 @@ TEST(ScenarioControllerName, ExternalNamesAreStoredAndWrittenBack) {
   EXPECT_EQ(s.controller.name.kind, ControllerKind::kExternal);
   EXPECT_EQ(s.controller.name.external, "my_ctl-2");
   EXPECT_EQ(s.controller.name.text(), "external:my_ctl-2");
-  const Scenario back = load_scenario_text(to_yaml(s), "round-trip");
+  const Scenario back = load_scenario_text(to_yaml(s), "round-trip", {}, test::shipped_sources());
   EXPECT_EQ(back.controller.name, s.controller.name);
   EXPECT_EQ(load(kTwoRobots, {"controller.name=iapf"}).controller.name.kind, ControllerKind::kIapf);
   EXPECT_EQ(builtin_controller_names(), "erc, apf, iapf");
@@ -1107,7 +1107,8 @@ TEST(ScenarioFaults, ReadsLinksPartitionsAndProcesses) {
   EXPECT_DOUBLE_EQ(s.faults.processes[0].for_s, 3);
   EXPECT_EQ(s.faults.processes[1].target, faults::kWorld);
   // And back: to_yaml gives the same faults.
-  EXPECT_TRUE(scenario_differences(s, load_scenario_text(to_yaml(s), "again.yaml")).empty()) << to_yaml(s);
+  const Scenario again = load_scenario_text(to_yaml(s), "again.yaml", {}, test::shipped_sources());
+  EXPECT_TRUE(scenario_differences(s, again).empty()) << to_yaml(s);
 }
 
 TEST(ScenarioFaults, OverridesReachIntoTheLists) {
@@ -1144,7 +1145,7 @@ TEST(ScenarioFaults, EveryLinkNumberIsReadBoundedAndWrittenFromTheFieldTable) {
     const Scenario s = load(kFaultsBase, {"faults.network[0].loss=1", key + "=" + yaml::format_double(f.high)});
     ASSERT_EQ(s.faults.network.links.size(), 1u);
     EXPECT_EQ(s.faults.network.links[0].*f.member, f.high);
-    expect_same(load_scenario_text(to_yaml(s), "again.yaml"), s);
+    expect_same(load_scenario_text(to_yaml(s), "again.yaml", {}, test::shipped_sources()), s);
     const std::string above = key + "=" + yaml::format_double(f.high * 2);
     EXPECT_EQ(error_of(kFaultsBase, {above}),
               "--set " + above + ": " + key + ": expected " + yaml::within(f.low, f.high).expected() + ", found " +

@@ -149,6 +149,41 @@ TEST(YamlReader, OverridesReplaceOrCreateAtTheirPath) {
   EXPECT_EQ(error_of([&] { apply_override(root, "a.b"); }), "--set a.b: a.b: expected key=value, found no \"=\"");
 }
 
+// A default goes under the document: it fills only what the document does not give.
+TEST(YamlReader, DefaultsFillOnlyWhatTheDocumentDoesNotGive) {
+  Node root = parse_document("a: {b: 1}\nl: [x]\ns: 3\nn:\n", "t.yaml");
+  const Loc at{"presets.yaml", 7};
+  apply_default(root, "a.b=2", at);     // given: stays
+  apply_default(root, "a.c=4", at);     // added, located at the preset's line
+  apply_default(root, "l[0].z=1", at);  // a list the document gives is its own
+  apply_default(root, "s.t=1", at);     // a value on the way that is no mapping: the document's
+  apply_default(root, "n.m=5", at);     // an empty section is filled
+  apply_default(root, "new[0].k=6", at);
+  EXPECT_EQ(flow_text(root), "{a: {b: 1, c: 4}, l: [x], s: 3, n: {m: 5}, new: [{k: 6}]}");
+  const Node& c = root.entries.at(0).value.entries.at(1).value;
+  EXPECT_EQ(c.loc.origin, "presets.yaml");
+  EXPECT_EQ(c.loc.line, 7);
+  EXPECT_EQ(root.entries.at(0).value.entries.at(1).key_loc.line, 7);
+  EXPECT_EQ(error_of([&] { apply_default(root, "x", at); }), "presets.yaml:7: x: expected key=value, found no \"=\"");
+}
+
+// flow_text gives back what the document gave: a value kept as given reads back the same.
+TEST(YamlReader, FlowTextReadsBackToTheSameNode) {
+  for (const std::string value : {"1.50", "-3e-05", "word", "two words", "\"quoted\"", "\"a, b\"", "'x: y'", "[1, [2, c]]",
+                                  "{k: v, \"odd key\": [a]}", "[]", "{}", "\"\"", "null", "~", "!!str 5", "\"line\\nbreak\"",
+                                  "a#b", "\"#c\"", "\"- x\"", "-1"}) {
+    SCOPED_TRACE(value);
+    const Node n = value_of(value);
+    const std::string text = flow_text(n);
+    const Node back = value_of(text);
+    EXPECT_EQ(flow_text(back), text);
+    EXPECT_EQ(back.kind, n.kind);
+    EXPECT_EQ(back.text, n.text);
+  }
+  EXPECT_EQ(flow_text(value_of("[1, \"b, c\", {k: x}]")), "[1, \"b, c\", {k: x}]");
+  EXPECT_EQ(flow_text(value_of("plain words")), "plain words");
+}
+
 TEST(YamlReader, RangeTextForTables) {
   EXPECT_EQ(kAny.text(), "");
   EXPECT_EQ(kPositive.text(), "> 0");

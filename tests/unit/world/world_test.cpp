@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/scenario.h"
+#include "tests/unit/shipped_sources.h"
 
 namespace erc::world {
 namespace {
@@ -20,7 +21,7 @@ Scenario two_robots(const std::string& extra = "") {
       "    - {name: floor, polygon: [[-1, 0], [5, 0], [5, 1], [-1, 1]], z: [-1, 3]}\n"
       "goal: {x: 1.0}\n"
       "time: {step_s: 0.1, limit_s: 2.0}\n" + extra,
-      "test.yaml");
+      "test.yaml", {}, test::shipped_sources());
 }
 
 TEST(World, IntegratesWithBoundsAndRecordsRows) {
@@ -62,7 +63,7 @@ Scenario crowd(const std::string& sensing = "sensing: {range_m: 3.0}\n") {
       "  arena: {x: [-5, 5], y: [-3, 5]}\n"
       "  obstacles:\n"
       "    - {name: floor, polygon: [[-5, -3], [5, -3], [5, -2.8], [-5, -2.8]], z: [-1, 3]}\n" + sensing,
-      "crowd.yaml");
+      "crowd.yaml", {}, test::shipped_sources());
 }
 
 TEST(World, ScanReturnsTheNearestPointOfEveryRobotBodyInRangeNearestFirst) {
@@ -116,7 +117,7 @@ TEST(World, RobotPointsKeepTheSensingRangeWhenTheWidthRangeIsUnlimited) {
 TEST(World, RobotPointOfABodyAroundTheSensorIsTheSensorItself) {
   const World w(load_scenario_text("robots: {radius_m: 0.3, starts: [[0, 0, 0], [0.2, 0, 0]]}\n"
                                    "sensing: {detect_robots: true}\n",
-                                   "contact.yaml"));
+                                   "contact.yaml", {}, test::shipped_sources()));
   ASSERT_EQ(w.scan(0).robot_points.size(), 1u);
   EXPECT_EQ(w.scan(0).robot_points[0], Vec3(0, 0, 0));
 }

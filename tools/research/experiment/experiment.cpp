@@ -11,6 +11,7 @@
 #include <tuple>
 #include <sstream>
 
+#include "agent/controller_params.h"
 #include "common/formation.h"
 #include "common/yaml_reader.h"
 
@@ -19,7 +20,7 @@ namespace {
 
 // The plan's scenarios read the same presets as its --preset.
 ScenarioSources sources_of(const Presets& presets) {
-  return {[&presets]() -> const Presets& { return presets; }};
+  return {[&presets]() -> const Presets& { return presets; }, &agent::controller_catalog()};
 }
 
 std::string lower_name(std::string s) {

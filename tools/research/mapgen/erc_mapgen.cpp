@@ -9,6 +9,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "agent/controller_params.h"
 #include "common/cli/command_line.h"
 #include "common/log.h"
 #include "common/run_record.h"
@@ -80,8 +81,9 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--families: expected forest, funnel, angled, chain, forest_funnel or all, found \"" + name + "\"");
       }
     }
-    const erc::Scenario base = erc::load_scenario(base_path, {}, {erc::presets_file(erc::data_path("presets.yaml"))});
-    const double clearance = base.radius_m + base.controller.speed_cap_margin_m;
+    const erc::Scenario base = erc::load_scenario(base_path, {},
+                                                  erc::agent::scenario_sources(erc::data_path("presets.yaml")));
+    const double clearance = base.radius_m + erc::agent::builtin_params(base).speed_cap_margin_m;
     // Every map drawn before any file is written: a family without passable maps leaves nothing.
     std::vector<std::pair<std::string, std::string>> files;  // name, scenario
     std::string index = "file,family,seed,robots,shape,gap_m,length_m,width_m,obstacles\n";

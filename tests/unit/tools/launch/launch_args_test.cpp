@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "common/scenario.h"
+#include "tests/unit/shipped_sources.h"
 
 namespace erc::launch {
 namespace {
@@ -48,11 +49,11 @@ TEST(LaunchArgs, TinyTimeScaleAndPaceReachTheScenarioUnchanged) {
   RunFlags f;
   f.time_scale = 1e-7;
   f.pace = 3e-7;
-  const Scenario s = load_scenario_text("robots: {count: 2}\n", "t.yaml", run_overrides(f));
+  const Scenario s = load_scenario_text("robots: {count: 2}\n", "t.yaml", run_overrides(f), test::shipped_sources());
   EXPECT_EQ(s.run.time_scale, 1e-7);
   EXPECT_EQ(s.run.lockstep_pace, 3e-7);
   // And through the resolved file the children read.
-  const Scenario again = load_scenario_text(to_yaml(s), "resolved.yaml");
+  const Scenario again = load_scenario_text(to_yaml(s), "resolved.yaml", {}, test::shipped_sources());
   EXPECT_EQ(again.run.time_scale, 1e-7);
   EXPECT_EQ(again.run.lockstep_pace, 3e-7);
 }

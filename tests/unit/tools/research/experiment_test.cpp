@@ -151,7 +151,8 @@ TEST(ShippedPresets, SafePresetOnThePaperScenariosEqualsTheSafeScenarioFiles) {
   for (const char* shape : {"pentagon", "vshape"}) {
     SCOPED_TRACE(shape);
     const std::string dir = top + "/deploy/scenarios/";
-    Scenario from_preset = load_scenario(dir + "paper-" + shape + ".yaml", presets.at("safe").set);
+    Scenario from_preset =
+        load_scenario(dir + "paper-" + shape + ".yaml", presets.at("safe").set, test::shipped_sources());
     Scenario from_file = load_scenario(dir + "safe-" + shape + ".yaml", {}, test::shipped_sources());
     from_preset.name = from_file.name;
     EXPECT_EQ(to_yaml(from_preset), to_yaml(from_file));
@@ -162,12 +163,14 @@ TEST(ShippedPresets, SafePresetOnThePaperScenariosEqualsTheSafeScenarioFiles) {
 TEST(ShippedPresets, AblationsRemoveOneThingEach) {
   const auto presets = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
   const std::string paper = std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/paper-pentagon.yaml";
-  const Scenario safe = load_scenario(paper, presets.at("safe").set);
-  const auto with = [&](const char* name) { return load_scenario(paper, presets.at(name).set); };
+  const Scenario safe = load_scenario(paper, presets.at("safe").set, test::shipped_sources());
+  const auto with = [&](const char* name) {
+    return load_scenario(paper, presets.at(name).set, test::shipped_sources());
+  };
   const auto expect_only = [&](Scenario ablated, const std::string& what, auto restore) {
     SCOPED_TRACE(what);
     EXPECT_NE(to_yaml(ablated), to_yaml(safe));
-    restore(ablated.controller);
+    restore(ablated);
     EXPECT_EQ(to_yaml(ablated), to_yaml(safe));
   };
   EXPECT_TRUE(safe.detect_robots);
@@ -175,16 +178,19 @@ TEST(ShippedPresets, AblationsRemoveOneThingEach) {
                            "safe-at-1mps", "safe-slots", "safe-no-remember-peers", "safe-no-extrapolation"}) {
     EXPECT_TRUE(with(name).detect_robots) << name;  // every safe preset senses robots
   }
-  expect_only(with("safe-no-speed-cap"), "speed cap", [](ControllerParams& c) { c.speed_cap = true; });
+  // The built-in parameter an ablation leaves at its default, set back.
+  const auto set_back = [](bool agent::BuiltinParams::*member, bool value) {
+    return [member, value](Scenario& s) { agent::mutable_builtin_params(s).*member = value; };
+  };
+  expect_only(with("safe-no-speed-cap"), "speed cap", set_back(&agent::BuiltinParams::speed_cap, true));
   expect_only(with("safe-no-approach-only"), "approach only",
-              [](ControllerParams& c) { c.peer_velocity_approach_only = true; });
-  expect_only(with("safe-no-brake-alert"), "brake alert", [](ControllerParams& c) { c.brake_aware_alert = true; });
-  expect_only(with("safe-no-sensed-robots"), "sensed robots",
-              [](ControllerParams& c) { c.avoid_sensed_robots = true; });
-  expect_only(with("safe-at-1mps"), "v_ref", [](ControllerParams& c) { c.v_ref_mps = 1.3; });
-  expect_only(with("safe-slots"), "slots", [](ControllerParams& c) { c.slot_assignment = false; });
-  expect_only(with("safe-no-remember-peers"), "remember peers", [](ControllerParams& c) { c.remember_peers = true; });
-  expect_only(with("safe-no-extrapolation"), "extrapolation", [](ControllerParams& c) { c.extrapolate_peers = true; });
+              set_back(&agent::BuiltinParams::peer_velocity_approach_only, true));
+  expect_only(with("safe-no-brake-alert"), "brake alert", set_back(&agent::BuiltinParams::brake_aware_alert, true));
+  expect_only(with("safe-no-sensed-robots"), "sensed robots", set_back(&agent::BuiltinParams::avoid_sensed_robots, true));
+  expect_only(with("safe-at-1mps"), "v_ref", [](Scenario& s) { s.controller.v_ref_mps = 1.3; });
+  expect_only(with("safe-slots"), "slots", set_back(&agent::BuiltinParams::slot_assignment, false));
+  expect_only(with("safe-no-remember-peers"), "remember peers", set_back(&agent::BuiltinParams::remember_peers, true));
+  expect_only(with("safe-no-extrapolation"), "extrapolation", set_back(&agent::BuiltinParams::extrapolate_peers, true));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -89,7 +89,7 @@ TEST(MapgenGenerate, TheSameSeedGivesTheSameMapAndEveryFamilyItsOwn) {
 TEST(MapgenGenerate, MapsAreValidScenariosWithinTheRanges) {
   const Scenario base = load_scenario(kBase, {}, test::shipped_sources());
   const Ranges r;
-  const double clearance = base.radius_m + base.controller.speed_cap_margin_m;
+  const double clearance = base.radius_m + agent::builtin_params(base).speed_cap_margin_m;
   for (Family f : all_families()) {
     int passed = 0;
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
@@ -102,10 +102,10 @@ TEST(MapgenGenerate, MapsAreValidScenariosWithinTheRanges) {
       EXPECT_LE(m.gap_m, r.gap_max_m);
       EXPECT_TRUE(m.arena.arena_walls);
       EXPECT_GT(m.goal_x_m, m.starts.back().x());
-      const Scenario s = load_scenario_text(scenario_yaml(m, base, "map", 180), "map.yaml");
+      const Scenario s = load_scenario_text(scenario_yaml(m, base, "map", 180), "map.yaml", {}, test::shipped_sources());
       EXPECT_EQ(s.robot_count(), m.robots);
       EXPECT_EQ(s.map.obstacles.size(), m.arena.obstacles.size());
-      EXPECT_EQ(s.controller.speed_cap, base.controller.speed_cap);
+      EXPECT_EQ(agent::builtin_params(s).speed_cap, agent::builtin_params(base).speed_cap);
       passed += passable(m, clearance) ? 1 : 0;
     }
     EXPECT_GE(passed, 9) << family_name(f);

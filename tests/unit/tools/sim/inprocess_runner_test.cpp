@@ -209,7 +209,7 @@ CutNetworkRun head_on_without_peers(const Overrides& extra, double lateral_offse
   set.insert(set.end(), extra.begin(), extra.end());
   const Scenario sc = load_scenario_text("robots: {radius_m: 0.3, starts: [[0, 0], [1, 0]]}\n"
                                          "map: {arena: {x: [-10, 10], y: [-5, 11]}}\n",
-                                         "head-on.yaml", set);
+                                         "head-on.yaml", set, test::shipped_sources());
   world::World w(sc);
   std::vector<std::unique_ptr<agent::Controller>> controllers;
   for (const RobotSpec& r : sc.robots) {
