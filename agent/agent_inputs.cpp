@@ -28,7 +28,7 @@ AgentInputs::AgentInputs(const Scenario& scenario, int self_id)
       lockstep_(scenario.run.clock == ClockMode::kLockstep),
       ranged_(scenario.comm_range_m > 0.0),
       step_s_(scenario.step_s),
-      forget_after_s_(forget_peer_after_s(scenario.controller, scenario.step_s)),
+      forget_after_s_(forget_peer_after_s(builtin_params(scenario), scenario.step_s)),
       envelope_(checks::Envelope::of(scenario)),
       peers_(self_id, scenario.robot_ids()) {
   if (ranged_) peers_.set_audible({});  // in range of nobody until the world's first sensors say

@@ -12,7 +12,7 @@ LockstepDrive::LockstepDrive(const Scenario& scenario, int self_id)
       step_s_(scenario.step_s),
       startup_timeout_s_(scenario.run.startup_timeout_s),
       agent_timeout_s_(scenario.run.agent_timeout_s),
-      forget_after_s_(forget_peer_after_s(scenario.controller, scenario.step_s)),
+      forget_after_s_(forget_peer_after_s(builtin_params(scenario), scenario.step_s)),
       limits_{scenario.v_max_mps, scenario.u_max_mps2},
       schedule_(scenario),
       inbox_(self_id, scenario.faults.network),

@@ -61,6 +61,10 @@ Node parse_file(const std::string& path);
 // node at that path, located at "--set key=value". An index one past a list's end (or 0 of a
 // list that is not there) adds an item.
 void apply_override(Node& root, const std::string& text);
+// The same setting as a default below the document (a preset's, located at its line of the
+// presets file): set only where the document gives nothing. A value at the path, a list on the
+// way or a value on the way that is no mapping is the document's, and stays.
+void apply_default(Node& root, const std::string& text, const Loc& loc);
 
 // Text helpers for messages and for writing YAML.
 // `text` on one line, safe to print to a terminal: line breaks as spaces, control bytes, C1
@@ -75,6 +79,9 @@ std::string child_path(const std::string& parent, std::string_view key);
 std::string index_path(const std::string& parent, std::size_t i);
 // Compact flow rendering, cut short past 60 characters: [1, 2], {a: 1}.
 std::string render(const Node& n);
+// The whole node as YAML on one line that reads back to the same node: [1, 2], {a: x}, null;
+// a scalar quoted unless it was plain and holds nothing a flow would read otherwise.
+std::string flow_text(const Node& n);
 // What a node is, for "found ...": "abc" for a scalar, "a sequence [1, 2]", "a mapping {...}".
 std::string describe(const Node& n);
 // A number out of range shows as written; anything else as describe() shows it.

@@ -8,7 +8,7 @@ add_library(erc_world_core STATIC
   run_reports.cpp
   world.cpp)
 add_library(erc::world_core ALIAS erc_world_core)
-target_link_libraries(erc_world_core PUBLIC erc::core fcl)
+target_link_libraries(erc_world_core PUBLIC erc::controller_params fcl)
 
 # erc-world: the simulator process, a DDS edge around the world core: the node, what it writes,
 # the agents' reports it reads, erc-fault's live faults.

@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <iostream>
 
+#include "agent/controller_params.h"
 #include "common/dds/dds_node.h"
 #include "common/cli/command_line.h"
 #include "common/cli/swarm_options.h"
+#include "common/os/paths.h"
 #include "common/log.h"
 #include "common/scenario.h"
 #include "world/world_node.h"
@@ -36,7 +38,8 @@ int run(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const erc::Scenario scenario = erc::load_scenario(swarm.scenario, swarm.scenario_overrides());
+    const erc::Scenario scenario = erc::load_scenario(swarm.scenario, swarm.scenario_overrides(),
+                                                      erc::agent::scenario_sources(erc::data_path("presets.yaml")));
     erc::world::WorldNodeOptions options{swarm.domain, swarm.dds_profiles, record_dir, summary_path, quiet, swarm.hosts_file,
                                          swarm.discovery_mode(), launched};
     const erc::RunSummary summary = erc::world::run_world_node(scenario, options, g_stop);

@@ -7,12 +7,6 @@
 namespace erc {
 namespace {
 
-std::string quote_for_shell(const std::string& word) {
-  std::string q = "'";
-  for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 constexpr const char* kCutTable = "inet erc_cut";
 
 void check_can_cut(const Host& host) {
@@ -25,6 +19,12 @@ void check_can_cut(const Host& host) {
 }
 
 }  // namespace
+
+std::string quote_for_shell(const std::string& word) {
+  std::string q = "'";
+  for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
 
 std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv) {
   switch (host.run.kind) {

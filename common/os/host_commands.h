@@ -10,6 +10,9 @@
 
 namespace erc {
 
+// `word` as one word of a shell command line (single-quoted).
+std::string quote_for_shell(const std::string& word);
+
 // The command that runs `argv` on `host`: as is when local, under `ip netns exec NAME`, or
 // through ssh (batch mode, every word quoted for the remote shell).
 std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv);

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -12,6 +13,7 @@
 #include <optional>
 #include <thread>
 
+#include "agent/controller_params.h"
 #include "common/cli/command_line.h"
 #include "common/cli/swarm_options.h"
 #include "common/dds/dds_node.h"
@@ -19,6 +21,7 @@
 #include "common/hosts.h"
 #include "common/log.h"
 #include "common/os/host_commands.h"
+#include "common/os/paths.h"
 #include "common/os/process_signals.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -75,12 +78,11 @@ void declare_link(CLI::App& app, FaultCommand& c) {
   c.link = app.add_subcommand("link", "loss, delay, duplication or a bandwidth limit on links from -> to");
   c.link->add_option("--from", c.from, "senders: *, or ids comma-separated (world: w)");
   c.link->add_option("--to", c.to, "receivers: *, or ids comma-separated (world: w)");
-  c.link->add_option("--loss", c.rule.loss, "fraction lost")->check(CLI::Range(0.0, 1.0));
-  c.link->add_option("--burst-len", c.rule.burst_len, "mean losses in a row (Gilbert-Elliott); 1: independent")->check(CLI::Range(1.0, 1e6));
-  c.link->add_option("--delay-ms", c.rule.delay_ms, "added delay")->check(CLI::NonNegativeNumber);
-  c.link->add_option("--jitter-ms", c.rule.jitter_ms, "delay drawn in delay +- jitter")->check(CLI::NonNegativeNumber);
-  c.link->add_option("--duplicate", c.rule.duplicate, "probability of a second copy")->check(CLI::Range(0.0, 1.0));
-  c.link->add_option("--bandwidth-kbps", c.rule.bandwidth_kbps, "link capacity; 0: unlimited")->check(CLI::NonNegativeNumber);
+  for (const erc::faults::LinkField& f : erc::faults::link_fields()) {  // --loss, --burst-len, ...
+    std::string name = "--" + std::string(f.key);
+    std::replace(name.begin(), name.end(), '_', '-');
+    c.link->add_option(name, c.rule.*f.member, std::string(f.doc))->check(CLI::Range(f.low, f.high));
+  }
   c.link->add_option("--for", c.for_s, "simulated seconds; default: until cleared")->check(CLI::PositiveNumber);
 }
 
@@ -141,7 +143,8 @@ Checked check(FaultCommand& c) {
       throw std::invalid_argument("the world can only be killed, not paused or restarted");
     }
   }
-  if (!c.swarm.scenario.empty()) k.scenario = erc::load_scenario(c.swarm.scenario, c.swarm.scenario_overrides());
+  if (!c.swarm.scenario.empty()) k.scenario = erc::load_scenario(c.swarm.scenario, c.swarm.scenario_overrides(),
+                                                              erc::agent::scenario_sources(erc::data_path("presets.yaml")));
   erc::tool_place_on(c.swarm.hosts_file, c.swarm.host, erc::ids::tool_slots().front());  // the file and host, checked now
   if (c.on_host()) {
     if (c.swarm.hosts_file.empty()) throw std::invalid_argument("cut-host and heal-host need --hosts FILE and --host NAME");

@@ -1,5 +1,6 @@
 #include "tools/launch/preflight.h"
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -10,6 +11,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "agent/controller_params.h"
 #include "common/hosts.h"
 #include "common/os/host_commands.h"
 #include "common/os/paths.h"
@@ -22,13 +24,20 @@
 namespace erc::launch {
 namespace {
 
-// The scenario with every override; a secure swarm's directory made absolute (every child
-// finds it wherever it starts) and every member's certificate there.
-Scenario load_checked_scenario(const LaunchRequest& request) {
-  // Numbers go on as the exact text of the double given (std::to_string kept 6 decimals).
+// Every override of the scenario: --set, --secure and what the run's flags say. Numbers go on as
+// the exact text of the double given (std::to_string kept 6 decimals).
+std::vector<std::string> scenario_overrides(const LaunchRequest& request) {
   std::vector<std::string> overrides = request.swarm.scenario_overrides(run_overrides(request.run));
   if (request.monitor) overrides = with_dashboard_delay(std::move(overrides));
-  Scenario scenario = load_scenario(request.swarm.scenario, overrides);
+  return overrides;
+}
+
+// The scenario with every override; a secure swarm's directory made absolute (every child
+// finds it wherever it starts) and every member's certificate there. This launcher keeps the
+// keys of a controller it does not know as given: the program that runs it checks them.
+Scenario load_checked_scenario(const LaunchRequest& request) {
+  Scenario scenario = load_scenario(request.swarm.scenario, scenario_overrides(request),
+                                    agent::scenario_sources(data_path("presets.yaml")));
   if (!scenario.run.security.empty()) {
     scenario.run.security = std::filesystem::absolute(scenario.run.security).lexically_normal().string();
     security::certificate_book(scenario.run.security, scenario.robot_ids());
@@ -120,17 +129,40 @@ Programs checked_programs(const SwarmSetup& setup, const std::string& agent_bin)
   return p;
 }
 
+// What the shell command `command` prints (standard output), with its exit status in `status`.
+std::string output_of(const std::string& command, const std::string& program, int& status) {
+  FILE* out = popen(command.c_str(), "r");
+  if (out == nullptr) throw std::runtime_error(program + ": cannot run: " + std::strerror(errno));
+  std::string text;
+  for (int c; (c = std::fgetc(out)) != EOF;) text += static_cast<char>(c);
+  status = pclose(out);
+  return text;
+}
+
 // The controller names `agent_bin --list-controllers` prints. A program that does not answer
 // within 10 s is an error, not a launcher that hangs.
 std::vector<std::string> agent_controllers(const std::string& agent_bin) {
-  const std::string command = "timeout 10 '" + agent_bin + "' --list-controllers 2>/dev/null";
-  FILE* out = popen(command.c_str(), "r");
-  if (out == nullptr) throw std::runtime_error(agent_bin + ": cannot run: " + std::strerror(errno));
-  std::string text;
-  for (int c; (c = std::fgetc(out)) != EOF;) text += static_cast<char>(c);
-  const int status = pclose(out);
+  int status = 0;
+  const std::string text = output_of("timeout 10 " + quote_for_shell(agent_bin) + " --list-controllers 2>/dev/null", agent_bin, status);
   if (status != 0) throw std::runtime_error(agent_bin + " --list-controllers: " + describe_exit(status));
   return listed_controllers(text);
+}
+
+// The agent program's own reading of the scenario (`--check`): "" when it runs it, else its error
+// ("FILE:LINE: KEY: expected ..."). A controller's own keys are known only to the program that
+// registers it.
+std::string agent_check(const std::string& agent_bin, const std::string& scenario_path,
+                        const std::vector<std::string>& overrides) {
+  std::string command = "timeout 10 " + quote_for_shell(agent_bin) + " " + quote_for_shell(scenario_path) + " --check";
+  for (const std::string& o : overrides) command += " --set " + quote_for_shell(o);
+  int status = 0;
+  std::string error = output_of(command + " 2>/dev/null", agent_bin, status);
+  if (status == 0) return "";
+  while (!error.empty() && error.back() == '\n') error.pop_back();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 2 || error.empty()) {
+    throw std::runtime_error(agent_bin + " --check: " + describe_exit(status));
+  }
+  return error;
 }
 
 // Where the results go must take them before anything starts: the world would find out only
@@ -192,6 +224,10 @@ SwarmSetup preflight(LaunchRequest request) {
     const std::string refusal = controller_refusal(request.agent_bin, agent_controllers(request.agent_bin),
                                                    setup.scenario.controller.name.text());
     if (!refusal.empty()) throw std::runtime_error(refusal);
+    if (setup.scenario.controller.name.kind == ControllerKind::kExternal) {
+      const std::string error = agent_check(request.agent_bin, request.swarm.scenario, scenario_overrides(request));
+      if (!error.empty()) throw std::runtime_error(error);
+    }
   }
   check_outputs(setup);
   return setup;

@@ -17,6 +17,7 @@
 #include <optional>
 #include <thread>
 
+#include "agent/controller_params.h"
 #include "common/dds/dds_node.h"
 #include "common/dds/rejected_reports.h"
 #include "common/fault_model.h"
@@ -25,6 +26,7 @@
 #include "common/cli/command_line.h"
 #include "common/cli/swarm_options.h"
 #include "common/log.h"
+#include "common/os/paths.h"
 #include "common/scenario.h"
 #include "common/dds/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -228,7 +230,8 @@ bool prepare(const MonitorOptions& options, Inputs& inputs) {
       configure(config, *scenario);
       config.fault_events = recording->fault_events;  // scheduled and live, as the run had them
     } else if (!swarm.scenario.empty()) {
-      scenario = erc::load_scenario(swarm.scenario, swarm.scenario_overrides());
+      scenario = erc::load_scenario(swarm.scenario, swarm.scenario_overrides(),
+                                    erc::agent::scenario_sources(erc::data_path("presets.yaml")));
       configure(config, *scenario);
       // Live runs carry out the scenario's network faults, and realtime ones its process faults.
       erc::FaultTimelineParts timeline;

@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <iostream>
 
+#include "agent/controller_params.h"
 #include "common/cli/command_line.h"
 #include "common/log.h"
 #include "common/run_record.h"
+#include "common/os/paths.h"
 #include "common/scenario.h"
 #include "tools/sim/inprocess_runner.h"
 
@@ -31,7 +33,7 @@ int main(int argc, char** argv) {
   erc::cli::add_log_level_option(app, log_level);
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-sim", log_level)) return *rc;
   if (describe_keys) {
-    std::cout << erc::scenario_keys_markdown() << std::flush;
+    std::cout << erc::scenario_keys_markdown(&erc::agent::controller_catalog()) << std::flush;
     return 0;
   }
   if (scenario_path.empty()) {
@@ -40,7 +42,8 @@ int main(int argc, char** argv) {
   }
   if (!update.empty()) overrides.push_back("run.update=" + update);
   try {
-    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides);
+    const erc::Scenario scenario = erc::load_scenario(scenario_path, overrides,
+                                                      erc::agent::scenario_sources(erc::data_path("presets.yaml")));
     if (!scenario.faults.hosts.empty()) {
       spdlog::warn("faults.hosts: {} host fault(s) not carried out: they cut hosts of a swarm on several hosts "
                    "(erc-launch --hosts, realtime)",

@@ -20,12 +20,14 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <spdlog/spdlog.h>
 
+#include "agent/controller_params.h"
 #include "common/dds/dds_node.h"
 #include "common/dds/rejected_reports.h"
 #include "common/dds/wire.h"
 #include "common/cli/command_line.h"
 #include "common/cli/swarm_options.h"
 #include "common/log.h"
+#include "common/os/paths.h"
 #include "common/scenario.h"
 #include "common/yaml_reader.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -375,7 +377,8 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const erc::Scenario scenario = erc::load_scenario(o.swarm.scenario, o.swarm.scenario_overrides());
+    const erc::Scenario scenario = erc::load_scenario(o.swarm.scenario, o.swarm.scenario_overrides(),
+                                                      erc::agent::scenario_sources(erc::data_path("presets.yaml")));
     const std::optional<int> impersonate = o.as_robot >= 0 ? std::optional<int>(o.as_robot) : std::nullopt;
     erc::rogue::check_robot_flags(scenario, o.as_robot, o.about);
     if (impersonate && !o.swarm.secure_dir.empty()) throw std::invalid_argument("--as-robot is for a plain swarm; --member takes a certificate");

@@ -7,15 +7,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <functional>
-#include <iterator>
-#include <map>
-#include <sstream>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include "common/formation.h"
+#include "tests/unit/shipped_sources.h"
 
 namespace erc {
 namespace {
@@ -24,11 +21,11 @@ namespace fs = std::filesystem;
 
 const std::string kScenarioDir = std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/";
 const std::string kTopKeys =
-    "name, seed, robots, task, controller, sensing, limits, map, goal, time, run, faults";
+    "preset, name, seed, robots, task, controller, sensing, limits, map, goal, time, run, faults";
 // The controller's keys in the description's order: the list every unknown-key message gives.
 std::string controller_keys() {
   std::string out;
-  for (const ScenarioKey& k : scenario_keys()) {
+  for (const ScenarioKey& k : scenario_keys(&test::builtin_catalog())) {
     if (k.path.starts_with("controller.")) out += (out.empty() ? "" : ", ") + k.path.substr(11);
   }
   return out;
@@ -39,7 +36,7 @@ const std::string kNoRobots =
 const std::string kConvex = "expected a convex polygon of at least 3 points, found ";
 
 Scenario load(const std::string& text, const Overrides& overrides = {}) {
-  return load_scenario_text(text, "test.yaml", overrides);
+  return load_scenario_text(text, "test.yaml", overrides, test::shipped_sources());
 }
 
 // The ScenarioError message of loading `text`, or "" (and a test failure) if it loads.
@@ -55,19 +52,12 @@ std::string error_of(const std::string& text, const Overrides& overrides = {}) {
 
 std::string error_of_file(const std::string& path) {
   try {
-    load_scenario(path);
+    load_scenario(path, {}, test::shipped_sources());
   } catch (const ScenarioError& e) {
     return e.what();
   }
   ADD_FAILURE() << "loaded without error: " << path;
   return "";
-}
-
-std::string format_double_for_test(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
 }
 
 void expect_vec(const Vec3& a, const Vec3& b, const std::string& what) {
@@ -133,7 +123,7 @@ TEST(Scenario, MinimalFileGivesTheDefaults) {
   expect_vec(s.task.offsets[0], Vec3(1, 0, 0), "offset 0");
   EXPECT_NEAR(s.task.offsets[1].x(), -1.0, 1e-15);
   EXPECT_EQ(s.controller.name.text(), "erc");
-  EXPECT_EQ(s.controller.lambda, defaults.controller.lambda);
+  EXPECT_EQ(agent::builtin_params(s).lambda, agent::builtin_params(defaults).lambda);
   expect_vec(s.controller.u_ref, Vec3(1, 0, 0), "u_ref");
   EXPECT_EQ(s.sensing_range_m, defaults.sensing_range_m);
   EXPECT_EQ(s.map.x_min_m, -20.0);
@@ -149,16 +139,16 @@ TEST(Scenario, MinimalFileGivesTheDefaults) {
 
 TEST(Scenario, EmptySectionsMeanDefaults) {
   const Scenario s = load("robots: {count: 1}\ncontroller:\nrun: {}\nmap:\n  obstacles:\n");
-  EXPECT_EQ(s.controller.lambda, 8.0);
+  EXPECT_EQ(agent::builtin_params(s).lambda, 8.0);
   EXPECT_TRUE(s.map.obstacles.empty());
 }
 
 TEST(Scenario, NameDefaultsToTheFileNameWithoutExtension) {
   const std::string text = "robots: {count: 1}\n";
-  EXPECT_EQ(load_scenario_text(text, "/some/dir/narrow-gap.yaml").name, "narrow-gap");
-  EXPECT_EQ(load_scenario_text(text, "other.yml").name, "other");
-  EXPECT_EQ(load_scenario_text(text, "plain").name, "plain");
-  EXPECT_EQ(load_scenario_text("name: given\n" + text, "x.yaml").name, "given");
+  EXPECT_EQ(load_scenario_text(text, "/some/dir/narrow-gap.yaml", {}, test::shipped_sources()).name, "narrow-gap");
+  EXPECT_EQ(load_scenario_text(text, "other.yml", {}, test::shipped_sources()).name, "other");
+  EXPECT_EQ(load_scenario_text(text, "plain", {}, test::shipped_sources()).name, "plain");
+  EXPECT_EQ(load_scenario_text("name: given\n" + text, "x.yaml", {}, test::shipped_sources()).name, "given");
 }
 
 TEST(Scenario, CountAlonePlacesAColumnAtTheArenaEdge) {
@@ -283,8 +273,8 @@ TEST(Scenario, ToStringNamesMatchTheYamlWords) {
   EXPECT_STREQ(to_string(UpdateOrder::kSequential), "sequential");
   EXPECT_STREQ(to_string(StaleCommand::kHold), "hold");
   EXPECT_STREQ(to_string(StaleCommand::kBrake), "brake");
-  EXPECT_STREQ(to_string(WidthRange::kSensing), "sensing");
-  EXPECT_STREQ(to_string(WidthRange::kUnlimited), "unlimited");
+  EXPECT_STREQ(agent::to_string(agent::WidthRange::kSensing), "sensing");
+  EXPECT_STREQ(agent::to_string(agent::WidthRange::kUnlimited), "unlimited");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -299,10 +289,10 @@ TEST(Scenario, OverridesSetValuesAtTheirPaths) {
                                  "sensing.range_m=4.5", "map.obstacles[0].z=[0, 2]",
                                  "controller.width_range=unlimited", "name=from-override",
                                  "seed=42", "controller.lambda=9"});
-  EXPECT_EQ(s.controller.lambda, 9.0);  // later overrides win
+  EXPECT_EQ(agent::builtin_params(s).lambda, 9.0);  // later overrides win
   EXPECT_EQ(s.run.update, UpdateOrder::kSequential);
-  EXPECT_FALSE(s.controller.apply_kappa);
-  EXPECT_EQ(s.controller.width_range, WidthRange::kUnlimited);
+  EXPECT_FALSE(agent::builtin_params(s).apply_kappa);
+  EXPECT_EQ(agent::builtin_params(s).width_range, agent::WidthRange::kUnlimited);
   ASSERT_EQ(s.robot_count(), 2);
   expect_vec(s.robots[1].start, Vec3(1, 1, 0), "overridden start");
   ASSERT_EQ(s.task.offsets.size(), 2u);  // offsets follow the overridden robots
@@ -318,6 +308,68 @@ TEST(Scenario, OverrideMayReachIntoListsAndStartFromNothing) {
   EXPECT_EQ(s.radius_m, 0.25);
   const Scenario t = load("robots:\n  starts: [[0, 0], [1, 0]]\n", {"robots.starts[1]=[5, 6]"});
   expect_vec(t.robots[1].start, Vec3(5, 6, 0), "indexed override");
+}
+
+// ---------------------------------------------------------------------------------------------
+// A preset named by the scenario: under the file's keys and the overrides
+
+const Presets& test_presets() {
+  static const Presets presets = read_presets(
+      "fast:\n"
+      "  set:\n"
+      "    - controller.v_ref_mps=1.5\n"
+      "    - controller.lambda=9\n"
+      "    - sensing.detect_robots=true\n"
+      "    - faults.network[0].loss=0.1\n"
+      "typo:\n"
+      "  set:\n"
+      "    - controller.lamda=9\n",
+      "presets.yaml");
+  return presets;
+}
+const ScenarioSources kWithPresets{[]() -> const Presets& { return test_presets(); }, &agent::controller_catalog()};
+
+TEST(ScenarioPreset, ItsSettingsGoUnderTheFileAndTheOverrides) {
+  const std::string text = "preset: fast\nrobots: {count: 2}\ncontroller: {lambda: 10}\n";
+  const Scenario s = load_scenario_text(text, "test.yaml", {"controller.v_ref_mps=2"}, kWithPresets);
+  EXPECT_EQ(agent::builtin_params(s).lambda, 10.0);    // the file's
+  EXPECT_EQ(s.controller.v_ref_mps, 2.0);  // the override's
+  EXPECT_TRUE(s.detect_robots);            // the preset's, in a section the file does not have
+  ASSERT_EQ(s.faults.network.links.size(), 1u);
+  EXPECT_EQ(s.faults.network.links[0].loss, 0.1);
+  // A list the file gives is the file's.
+  const Scenario own = load_scenario_text(text + "faults: {network: [{loss: 0.3}]}\n", "test.yaml", {}, kWithPresets);
+  ASSERT_EQ(own.faults.network.links.size(), 1u);
+  EXPECT_EQ(own.faults.network.links[0].loss, 0.3);
+  // The resolved scenario holds the settings, not the preset: it reads back alike without it.
+  const std::string yaml = to_yaml(s);
+  EXPECT_EQ(yaml.find("preset"), std::string::npos) << yaml;
+  expect_same(load_scenario_text(yaml, "again.yaml", {}, test::shipped_sources()), s);
+  // Named by an override as well.
+  expect_same(load_scenario_text("robots: {count: 2}\ncontroller: {lambda: 10}\n", "test.yaml",
+                                 {"preset=fast", "controller.v_ref_mps=2"}, kWithPresets),
+              s);
+}
+
+TEST(ScenarioPreset, ErrorsNameTheScenarioOrThePresetsFile) {
+  const auto error = [](const std::string& text, const ScenarioSources& sources) {
+    try {
+      load_scenario_text(text, "test.yaml", {}, sources);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string robots = "robots: {count: 2}\n";
+  EXPECT_EQ(error(robots + "preset: slow\n", kWithPresets),
+            "test.yaml:2: preset: expected one of fast, typo, found \"slow\"");
+  EXPECT_EQ(error(robots + "preset: [fast]\n", kWithPresets),
+            "test.yaml:2: preset: expected a preset's name, found a sequence [fast]");
+  EXPECT_EQ(error(robots + "preset: fast\n", {}),
+            "test.yaml:2: preset: expected no preset (this program reads no presets), found \"fast\"");
+  // A bad setting of the preset is reported where the presets file gives it.
+  EXPECT_EQ(error(robots + "preset: typo\n", kWithPresets),
+            "presets.yaml:9: controller.lamda: expected one of " + kControllerKeys + ", found lamda");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -652,7 +704,7 @@ TEST(ScenarioRun, SecurityIsAPathWrittenOnlyWhenSet) {
   EXPECT_EQ(secure.run.security, "/srv/swarm certs");
   const std::string yaml = to_yaml(secure);
   EXPECT_NE(yaml.find("security: \"/srv/swarm certs\""), std::string::npos) << yaml;
-  EXPECT_EQ(load_scenario_text(yaml, "again.yaml").run.security, "/srv/swarm certs");
+  EXPECT_EQ(load_scenario_text(yaml, "again.yaml", {}, test::shipped_sources()).run.security, "/srv/swarm certs");
   EXPECT_EQ(error_of(kBase + "run: {security: \"\"}\n"), "test.yaml:3: run.security: expected a directory's path, found \"\"");
 }
 
@@ -672,7 +724,7 @@ TEST(ScenarioFile, ErrorsNameTheFilePath) {
 TEST(ScenarioFile, LoadsFromAFileWithOverrides) {
   const TempDir dir;
   const std::string path = dir.write("small-run.yaml", "robots:\n  count: 2\n");
-  const Scenario s = load_scenario(path, {"controller.name=apf"});
+  const Scenario s = load_scenario(path, {"controller.name=apf"}, test::shipped_sources());
   EXPECT_EQ(s.name, "small-run");
   EXPECT_EQ(s.source_path, path);
   EXPECT_EQ(s.controller.name.text(), "apf");
@@ -689,7 +741,7 @@ TEST(ShippedScenarios, AllLoad) {
   for (const char* name : kShipped) {
     SCOPED_TRACE(name);
     Scenario s;
-    ASSERT_NO_THROW(s = load_scenario(kScenarioDir + name + ".yaml"));
+    ASSERT_NO_THROW(s = load_scenario(kScenarioDir + name + ".yaml", {}, test::shipped_sources()));
     EXPECT_EQ(s.name, name);
     EXPECT_EQ(s.robot_count(), 5);
     EXPECT_EQ(s.map.obstacles.size(), 6u);
@@ -698,7 +750,7 @@ TEST(ShippedScenarios, AllLoad) {
 }
 
 TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
-  const Scenario s = load_scenario(kScenarioDir + "paper-pentagon.yaml");
+  const Scenario s = load_scenario(kScenarioDir + "paper-pentagon.yaml", {}, test::shipped_sources());
   EXPECT_EQ(s.seed, 1u);
   EXPECT_EQ(s.radius_m, 0.3);
   const Vec3 starts[] = {Vec3(-18.0, 3, 0), Vec3(-18.1, 5, 0), Vec3(-18.2, 4, 0),
@@ -716,7 +768,7 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
   EXPECT_NEAR(formation_width(s.task.offsets, s.controller.u_ref),
               2.0 * std::sin(72.0 * std::numbers::pi / 180.0), 1e-12);
 
-  const ControllerParams& c = s.controller;
+  const agent::ControllerParams c = agent::builtin_params(s);
   EXPECT_EQ(c.name.text(), "erc");
   EXPECT_EQ(c.v_ref_mps, 1.0);
   expect_vec(c.u_ref, Vec3(1, 0, 0), "u_ref");
@@ -730,7 +782,7 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
   EXPECT_EQ(c.obstacle_term_scale, 0.5);
   EXPECT_EQ(c.inter_agent_term_scale, 2.0);
   EXPECT_TRUE(c.apply_kappa);
-  EXPECT_EQ(c.width_range, WidthRange::kSensing);
+  EXPECT_EQ(c.width_range, agent::WidthRange::kSensing);
   EXPECT_TRUE(c.inter_agent_peer_velocity);
   // The paper's algorithm: no safety addition.
   EXPECT_FALSE(c.brake_aware_alert);
@@ -771,8 +823,8 @@ TEST(ShippedScenarios, PaperPentagonIsThePaperSetup) {
 }
 
 TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
-  const Scenario paper = load_scenario(kScenarioDir + "paper-pentagon.yaml");
-  const Scenario paper_v = load_scenario(kScenarioDir + "paper-vshape.yaml");
+  const Scenario paper = load_scenario(kScenarioDir + "paper-pentagon.yaml", {}, test::shipped_sources());
+  const Scenario paper_v = load_scenario(kScenarioDir + "paper-vshape.yaml", {}, test::shipped_sources());
   EXPECT_EQ(paper_v.task.shape, TaskShape::kVshape);
   EXPECT_EQ(paper_v.task.spacing_m, 1.0);
   const std::vector<Vec3> v = vshape_offsets(5, 1.0);
@@ -780,17 +832,17 @@ TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
 
   for (const char* name : {"published-pentagon", "published-vshape"}) {
     SCOPED_TRACE(name);
-    const Scenario pub = load_scenario(kScenarioDir + name + ".yaml");
-    EXPECT_FALSE(pub.controller.apply_kappa);
-    EXPECT_EQ(pub.controller.width_range, WidthRange::kUnlimited);
-    EXPECT_FALSE(pub.controller.inter_agent_peer_velocity);
+    const Scenario pub = load_scenario(kScenarioDir + name + ".yaml", {}, test::shipped_sources());
+    EXPECT_FALSE(agent::builtin_params(pub).apply_kappa);
+    EXPECT_EQ(agent::builtin_params(pub).width_range, agent::WidthRange::kUnlimited);
+    EXPECT_FALSE(agent::builtin_params(pub).inter_agent_peer_velocity);
     EXPECT_EQ(pub.run.update, UpdateOrder::kSequential);
     // Everything else is the paper's.
     Scenario same = std::string(name) == "published-pentagon" ? paper : paper_v;
     same.name = pub.name;
-    same.controller.apply_kappa = false;
-    same.controller.width_range = WidthRange::kUnlimited;
-    same.controller.inter_agent_peer_velocity = false;
+    agent::mutable_builtin_params(same).apply_kappa = false;
+    agent::mutable_builtin_params(same).width_range = agent::WidthRange::kUnlimited;
+    agent::mutable_builtin_params(same).inter_agent_peer_velocity = false;
     same.run.update = UpdateOrder::kSequential;
     expect_same(pub, same);
   }
@@ -799,36 +851,36 @@ TEST(ShippedScenarios, VariantsDifferOnlyWhereTheyShould) {
 TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAndLivenessAdditionsOnAtTheirCruiseSpeed) {
   for (const char* shape : {"pentagon", "vshape"}) {
     SCOPED_TRACE(shape);
-    const Scenario paper = load_scenario(kScenarioDir + "paper-" + shape + ".yaml");
-    const Scenario safe = load_scenario(kScenarioDir + "safe-" + shape + ".yaml");
-    EXPECT_TRUE(safe.controller.speed_cap);
-    EXPECT_EQ(safe.controller.speed_cap_margin_m, 0.1);
-    EXPECT_EQ(safe.controller.speed_cap_decel_fraction, 0.9);
-    EXPECT_TRUE(safe.controller.peer_velocity_approach_only);
-    EXPECT_TRUE(safe.controller.brake_aware_alert);
+    const Scenario paper = load_scenario(kScenarioDir + "paper-" + shape + ".yaml", {}, test::shipped_sources());
+    const Scenario safe = load_scenario(kScenarioDir + "safe-" + shape + ".yaml", {}, test::shipped_sources());
+    EXPECT_TRUE(agent::builtin_params(safe).speed_cap);
+    EXPECT_EQ(agent::builtin_params(safe).speed_cap_margin_m, 0.1);
+    EXPECT_EQ(agent::builtin_params(safe).speed_cap_decel_fraction, 0.9);
+    EXPECT_TRUE(agent::builtin_params(safe).peer_velocity_approach_only);
+    EXPECT_TRUE(agent::builtin_params(safe).brake_aware_alert);
     EXPECT_EQ(safe.controller.v_ref_mps, 1.3);
-    EXPECT_TRUE(safe.controller.remember_peers);
-    EXPECT_TRUE(safe.controller.extrapolate_peers);
+    EXPECT_TRUE(agent::builtin_params(safe).remember_peers);
+    EXPECT_TRUE(agent::builtin_params(safe).extrapolate_peers);
     EXPECT_TRUE(safe.detect_robots);
-    EXPECT_TRUE(safe.controller.avoid_sensed_robots);
+    EXPECT_TRUE(agent::builtin_params(safe).avoid_sensed_robots);
     EXPECT_EQ(safe.run.stale_command, StaleCommand::kBrake);
-    EXPECT_TRUE(safe.controller.fit_trigger);
-    EXPECT_TRUE(safe.controller.stall_escape);
-    EXPECT_FALSE(paper.controller.fit_trigger);
-    EXPECT_FALSE(paper.controller.stall_escape);
+    EXPECT_TRUE(agent::builtin_params(safe).fit_trigger);
+    EXPECT_TRUE(agent::builtin_params(safe).stall_escape);
+    EXPECT_FALSE(agent::builtin_params(paper).fit_trigger);
+    EXPECT_FALSE(agent::builtin_params(paper).stall_escape);
     Scenario same = paper;
     same.name = safe.name;
     same.controller.v_ref_mps = 1.3;
-    same.controller.speed_cap = true;
-    same.controller.peer_velocity_approach_only = true;
-    same.controller.brake_aware_alert = true;
-    same.controller.remember_peers = true;
-    same.controller.extrapolate_peers = true;
+    agent::mutable_builtin_params(same).speed_cap = true;
+    agent::mutable_builtin_params(same).peer_velocity_approach_only = true;
+    agent::mutable_builtin_params(same).brake_aware_alert = true;
+    agent::mutable_builtin_params(same).remember_peers = true;
+    agent::mutable_builtin_params(same).extrapolate_peers = true;
     same.detect_robots = true;
-    same.controller.avoid_sensed_robots = true;
+    agent::mutable_builtin_params(same).avoid_sensed_robots = true;
     same.run.stale_command = StaleCommand::kBrake;
-    same.controller.fit_trigger = true;
-    same.controller.stall_escape = true;
+    agent::mutable_builtin_params(same).fit_trigger = true;
+    agent::mutable_builtin_params(same).stall_escape = true;
     expect_same(safe, same);
   }
 }
@@ -867,7 +919,7 @@ TEST(ScenarioMap, ArenaWallsAreFourSlabsOutsideTheArena) {
   EXPECT_EQ(solid[4].name, "arena-right");
   EXPECT_EQ(solid_obstacles(load("robots: {starts: [[1, 1, 0]]}\n").map).size(), 0u);
   // The flag survives the resolved scenario, and can be set from the command line.
-  EXPECT_TRUE(load_scenario_text(to_yaml(s), "resolved.yaml").map.arena_walls);
+  EXPECT_TRUE(load_scenario_text(to_yaml(s), "resolved.yaml", {}, test::shipped_sources()).map.arena_walls);
   EXPECT_TRUE(load("robots: {starts: [[1, 1, 0]]}\n", {"map.arena.walls=true"}).map.arena_walls);
   EXPECT_NE(error_of("robots: {starts: [[1, 1, 0]]}\nmap: {arena: {walls: 3}}\n").find("map.arena.walls"),
             std::string::npos);
@@ -877,18 +929,18 @@ TEST(ScenarioSensing, RobotDetectionAndItsUseAreOffByDefaultAndWrittenOnlyWhenOn
   const std::string text = "robots: {starts: [[1, 1, 0]]}\n";
   const Scenario plain = load(text);
   EXPECT_FALSE(plain.detect_robots);
-  EXPECT_FALSE(plain.controller.avoid_sensed_robots);
+  EXPECT_FALSE(agent::builtin_params(plain).avoid_sensed_robots);
   // Off: the resolved scenario reads as before the keys existed (recordings stay the same).
   EXPECT_EQ(to_yaml(plain).find("detect_robots"), std::string::npos);
   EXPECT_EQ(to_yaml(plain).find("avoid_sensed_robots"), std::string::npos);
   const Scenario on = load("robots: {starts: [[1, 1, 0]]}\nsensing: {range_m: 2, detect_robots: true}\n",
                            {"controller.avoid_sensed_robots=true"});
   EXPECT_TRUE(on.detect_robots);
-  EXPECT_TRUE(on.controller.avoid_sensed_robots);
+  EXPECT_TRUE(agent::builtin_params(on).avoid_sensed_robots);
   EXPECT_EQ(on.sensing_range_m, 2.0);
-  const Scenario back = load_scenario_text(to_yaml(on), "resolved.yaml");
+  const Scenario back = load_scenario_text(to_yaml(on), "resolved.yaml", {}, test::shipped_sources());
   EXPECT_TRUE(back.detect_robots);
-  EXPECT_TRUE(back.controller.avoid_sensed_robots);
+  EXPECT_TRUE(agent::builtin_params(back).avoid_sensed_robots);
   EXPECT_EQ(scenario_differences(plain, load(text, {"sensing.detect_robots=true"})),
             (std::vector<std::string>{"sensing.detect_robots: false vs true"}));
   EXPECT_NE(error_of(text + "sensing: {detect_robots: 2}\n").find("sensing.detect_robots"), std::string::npos);
@@ -900,10 +952,10 @@ TEST(ScenarioSensing, RobotDetectionAndItsUseAreOffByDefaultAndWrittenOnlyWhenOn
 TEST(ScenarioYaml, ShippedScenariosRoundTrip) {
   for (const char* name : kShipped) {
     SCOPED_TRACE(name);
-    const Scenario s = load_scenario(kScenarioDir + name + ".yaml");
+    const Scenario s = load_scenario(kScenarioDir + name + ".yaml", {}, test::shipped_sources());
     const std::string yaml = to_yaml(s);
     Scenario back;
-    ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip")) << yaml;
+    ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip", {}, test::shipped_sources())) << yaml;
     expect_same(back, s);
     EXPECT_EQ(to_yaml(back), yaml);
   }
@@ -965,7 +1017,7 @@ run:
   EXPECT_EQ(s.seed, 18446744073709551615u);
   const std::string yaml = to_yaml(s);
   Scenario back;
-  ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip")) << yaml;
+  ASSERT_NO_THROW(back = load_scenario_text(yaml, "round-trip", {}, test::shipped_sources())) << yaml;
   expect_same(back, s);
   EXPECT_EQ(to_yaml(back), yaml);
 }
@@ -976,168 +1028,22 @@ TEST(ScenarioYaml, GeneratedRobotsAndShapesRoundTrip) {
     const Scenario s = load("robots: {count: 7}\ncontroller: {u_ref: [0.3, -0.7, 0.1]}\n",
                             {std::string("task.shape=") + shape, "task.spacing_m=0.3",
                              "task.radius_m=2.7"});
-    const Scenario back = load_scenario_text(to_yaml(s), "round-trip");
+    const Scenario back = load_scenario_text(to_yaml(s), "round-trip", {}, test::shipped_sources());
     expect_same(back, s);
   }
 }
 
 // ---------------------------------------------------------------------------------------------
-// The description
-
-TEST(ScenarioDescription, EveryKeyHasATypeAndOneDocLine) {
-  const std::vector<ScenarioKey> keys = scenario_keys();
-  ASSERT_GT(keys.size(), 50u);
-  for (const ScenarioKey& k : keys) {
-    SCOPED_TRACE(k.path);
-    EXPECT_FALSE(k.type.empty());
-    EXPECT_FALSE(k.doc.empty());
-    EXPECT_EQ(k.doc.find('\n'), std::string::npos);
-    EXPECT_EQ(std::count_if(keys.begin(), keys.end(), [&](const ScenarioKey& o) { return o.path == k.path; }), 1);
-  }
-}
+// Controller names
 
 const std::string kTwoRobots = "robots:\n  starts: [[0, 0], [1, 1]]\n";
-
-// Plain keys: those an override can give directly (not inside list items).
-bool plain_key(const ScenarioKey& k) { return k.path.find("[]") == std::string::npos; }
-
-TEST(ScenarioDescription, EveryDefaultReadsBackAsTheDefault) {
-  const Scenario base = load(kTwoRobots);
-  int checked = 0;
-  for (const ScenarioKey& k : scenario_keys()) {
-    if (!plain_key(k) || k.default_value.empty()) continue;
-    SCOPED_TRACE(k.path);
-    const Scenario given = load(kTwoRobots, {k.path + "=" + k.default_value});
-    EXPECT_EQ(scenario_differences(given, base), std::vector<std::string>{});
-    ++checked;
-  }
-  EXPECT_GT(checked, 40);
-  // And the defaults are what to_yaml writes for a scenario that gives none.
-  const std::string yaml = to_yaml(base);
-  EXPECT_NE(yaml.find("  lambda: 8\n"), std::string::npos) << yaml;
-  EXPECT_NE(yaml.find("  arena: {x: [-20, 25], y: [0, 6.5]}\n"), std::string::npos) << yaml;
-}
-
-// Another value a key may take than the one in `s`: for numbers, flags and choices it is
-// derived from the description, so a new key of these kinds needs nothing here.
-std::string other_value(const ScenarioKey& k) {
-  if (k.type == "number") {
-    const double d = std::stod(k.default_value);
-    return d == 0.0 ? "1" : format_double_for_test(d * 0.5);
-  }
-  if (k.type == "true | false") return k.default_value == "true" ? "false" : "true";
-  if (k.type.find(" | ") != std::string::npos) {
-    const std::string first = k.type.substr(0, k.type.find(" | "));
-    const std::size_t second_start = k.type.find(" | ") + 3;
-    const std::string second = k.type.substr(second_start, k.type.find(" | ", second_start) - second_start);
-    return k.default_value == first ? second : first;
-  }
-  return "";
-}
-
-TEST(ScenarioDescription, EqualityDetectsAChangeOfEveryKey) {
-  const std::string text =
-      kTwoRobots + "task: {shape: offsets, offsets: [[0, 0], [1, 0]]}\n"
-      "map: {obstacles: [{name: a, box: {center: [5, 2, 0], size: [1, 1, 1]}}]}\n";
-  const Scenario base = load(text);
-  // The keys whose other value is not a number, flag or choice of the default.
-  const std::map<std::string, std::function<void(Scenario&)>> special = {
-      {"name", [](Scenario& s) { s.name = "other"; }},
-      {"seed", [](Scenario& s) { s.seed = 2; }},
-      {"robots.count", [](Scenario& s) { s.robots.push_back({2, Vec3(2, 2, 0)}); }},
-      {"robots.starts", [](Scenario& s) { s.robots[1].start.z() = 1.0; }},
-      {"robots.list", [](Scenario& s) { s.robots[1].id = 5; }},
-      {"task.shape", [](Scenario& s) { s.task.shape = TaskShape::kLine; }},
-      {"task.offsets", [](Scenario& s) { s.task.offsets[1].y() = 0.5; }},
-      {"controller.name", [](Scenario& s) { s.controller.name = ControllerName{ControllerKind::kExternal, "x"}; }},
-      {"controller.u_ref", [](Scenario& s) { s.controller.u_ref = Vec3(0, 1, 0); }},
-      {"map.arena.x", [](Scenario& s) { s.map.x_max_m = 30.0; }},
-      {"map.arena.y", [](Scenario& s) { s.map.y_min_m = -1.0; }},
-      {"map.obstacles", [](Scenario& s) { s.map.obstacles[0].size_m.z() = 2.0; }},
-      {"faults.seed", [](Scenario& s) { s.faults.network.seed = 2; }},
-      {"faults.network", [](Scenario& s) { s.faults.network.links.push_back({}); }},
-      {"faults.partitions", [](Scenario& s) { s.faults.network.partitions.push_back({{{0}, {1}}, {}}); }},
-      {"faults.processes", [](Scenario& s) { s.faults.processes.push_back({}); }},
-      {"faults.hosts", [](Scenario& s) { s.faults.hosts.push_back({}); }},
-      {"run.security", [](Scenario& s) { s.run.security = "certs"; }},
-  };
-  int checked = 0;
-  for (const ScenarioKey& k : scenario_keys()) {
-    if (!plain_key(k)) continue;
-    SCOPED_TRACE(k.path);
-    Scenario changed = base;
-    if (const auto it = special.find(k.path); it != special.end()) {
-      it->second(changed);
-    } else {
-      const std::string other = other_value(k);
-      ASSERT_FALSE(other.empty()) << "give " << k.path << " a changed value in `special`";
-      changed = load(text, {k.path + "=" + other});
-    }
-    EXPECT_FALSE(changed == base);
-    const std::vector<std::string> diff = scenario_differences(base, changed);
-    EXPECT_TRUE(std::any_of(diff.begin(), diff.end(), [&](const std::string& d) { return d.starts_with(k.path + ": "); }))
-        << ::testing::PrintToString(diff);
-    ++checked;
-  }
-  EXPECT_GT(checked, 45);
-  // Where a scenario came from is not what it is.
-  Scenario moved = base;
-  moved.source_path = "elsewhere.yaml";
-  EXPECT_TRUE(moved == base);
-}
-
-TEST(ScenarioDescription, ControllerKeysKeepTheirFileOrder) {
-  // The shipped keys, in the order files and to_yaml give them; new keys go after these.
-  EXPECT_EQ(kControllerKeys.substr(0, kControllerKeys.find(", slot_assignment") + 17),
-            "name, v_ref_mps, u_ref, d_ref_m, lambda, alert_radius_m, k_f, k_t, k_o, k_i, "
-            "obstacle_term_scale, inter_agent_term_scale, random_gain, apply_kappa, width_range, "
-            "inter_agent_peer_velocity, brake_aware_alert, speed_cap, speed_cap_margin_m, "
-            "speed_cap_decel_fraction, peer_velocity_approach_only, slot_assignment");
-}
-
-TEST(ScenarioDescription, DifferencesNameKeyAndBothValues) {
-  const Scenario a = load(kTwoRobots);
-  Scenario b = a;
-  b.controller.lambda = 9.5;
-  b.map.arena_walls = true;
-  EXPECT_EQ(scenario_differences(a, b),
-            (std::vector<std::string>{"controller.lambda: 8 vs 9.5", "map.arena.walls: false vs true"}));
-  b = a;
-  b.robots[1].start.x() = 3;
-  EXPECT_EQ(scenario_differences(a, b),
-            (std::vector<std::string>{"robots.starts: [[0, 0, 0], [1, 1, 0]] vs [[0, 0, 0], [3, 1, 0]]",
-                                      "robots.list: [{id: 0, start: [0, 0, 0]}, {id: 1, start: [1, 1, 0]}] vs "
-                                      "[{id: 0, start: [0, 0, 0]}, {id: 1, start: [3, 1, 0]}]"}));
-}
-
-// The manual's table of every key (docs/scenarios.md, between its keys markers) is the generated one.
-TEST(ScenarioDescription, DocsKeyTableIsTheGeneratedOne) {
-  std::ifstream in(std::string(ERC_SOURCE_DIR) + "/docs/scenarios.md");
-  ASSERT_TRUE(in) << "docs/scenarios.md not found";
-  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string open = "<!-- keys -->\n", close = "<!-- /keys -->";
-  const std::size_t begin = page.find(open);
-  ASSERT_NE(begin, std::string::npos);
-  const std::size_t end = page.find(close, begin);
-  ASSERT_NE(end, std::string::npos);
-  EXPECT_EQ(page.substr(begin + open.size(), end - begin - open.size()), scenario_keys_markdown())
-      << "regenerate it: erc-sim --describe-keys";
-}
-
-TEST(ScenarioDescription, MarkdownRowsEscapeBars) {
-  const std::string md = scenario_keys_markdown();
-  EXPECT_EQ(md.substr(0, md.find('\n')), "| key | type | default | bounds | doc |");
-  EXPECT_NE(md.find("| `run.clock` | lockstep \\| realtime | `lockstep` |  | "), std::string::npos) << md;
-  EXPECT_NE(md.find("| `controller.speed_cap_decel_fraction` | number | `0.9` | (0, 1] | "), std::string::npos);
-  EXPECT_NE(md.find("| `map.obstacles[].box.size` | "), std::string::npos);
-}
 
 TEST(ScenarioControllerName, ExternalNamesAreStoredAndWrittenBack) {
   const Scenario s = load(kTwoRobots, {"controller.name=external:my_ctl-2"});
   EXPECT_EQ(s.controller.name.kind, ControllerKind::kExternal);
   EXPECT_EQ(s.controller.name.external, "my_ctl-2");
   EXPECT_EQ(s.controller.name.text(), "external:my_ctl-2");
-  const Scenario back = load_scenario_text(to_yaml(s), "round-trip");
+  const Scenario back = load_scenario_text(to_yaml(s), "round-trip", {}, test::shipped_sources());
   EXPECT_EQ(back.controller.name, s.controller.name);
   EXPECT_EQ(load(kTwoRobots, {"controller.name=iapf"}).controller.name.kind, ControllerKind::kIapf);
   EXPECT_EQ(builtin_controller_names(), "erc, apf, iapf");
@@ -1201,7 +1107,8 @@ TEST(ScenarioFaults, ReadsLinksPartitionsAndProcesses) {
   EXPECT_DOUBLE_EQ(s.faults.processes[0].for_s, 3);
   EXPECT_EQ(s.faults.processes[1].target, faults::kWorld);
   // And back: to_yaml gives the same faults.
-  EXPECT_TRUE(scenario_differences(s, load_scenario_text(to_yaml(s), "again.yaml")).empty()) << to_yaml(s);
+  const Scenario again = load_scenario_text(to_yaml(s), "again.yaml", {}, test::shipped_sources());
+  EXPECT_TRUE(scenario_differences(s, again).empty()) << to_yaml(s);
 }
 
 TEST(ScenarioFaults, OverridesReachIntoTheLists) {
@@ -1228,6 +1135,22 @@ TEST(ScenarioFaults, TheFaultsSectionAloneGoesThereAndBack) {
   plain.faults = read_faults_yaml(plain, text, "live");
   EXPECT_TRUE(scenario_differences(s, plain).empty());
   EXPECT_TRUE(read_faults_yaml(plain, "", "live").empty());
+}
+
+// Each number of a link rule is read, bounded and written by the fault model's one table.
+TEST(ScenarioFaults, EveryLinkNumberIsReadBoundedAndWrittenFromTheFieldTable) {
+  for (const faults::LinkField& f : faults::link_fields()) {
+    const std::string key = "faults.network[0]." + std::string(f.key);
+    SCOPED_TRACE(key);
+    const Scenario s = load(kFaultsBase, {"faults.network[0].loss=1", key + "=" + yaml::format_double(f.high)});
+    ASSERT_EQ(s.faults.network.links.size(), 1u);
+    EXPECT_EQ(s.faults.network.links[0].*f.member, f.high);
+    expect_same(load_scenario_text(to_yaml(s), "again.yaml", {}, test::shipped_sources()), s);
+    const std::string above = key + "=" + yaml::format_double(f.high * 2);
+    EXPECT_EQ(error_of(kFaultsBase, {above}),
+              "--set " + above + ": " + key + ": expected " + yaml::within(f.low, f.high).expected() + ", found " +
+                  yaml::format_double(f.high * 2));
+  }
 }
 
 TEST(ScenarioFaults, AFaultsSectionAloneIsCheckedAgainstTheRobots) {

@@ -122,7 +122,7 @@ void declare(CLI::App& app, ExperimentOptions& o) {
 // The plan with its presets and trials, every trial's scenario validated before anything runs.
 struct Experiment {
   ex::Plan plan;
-  std::map<std::string, ex::Preset> presets;
+  erc::Presets presets;
   std::vector<ex::Trial> trials;
 };
 
@@ -130,8 +130,8 @@ Experiment plan_experiment(const ExperimentOptions& o) {
   Experiment e;
   e.plan = ex::with_flags(o.plan_file.empty() ? ex::Plan{} : ex::load_plan(o.plan_file), o.plan);
   if (o.domain_base + o.jobs > 231) throw erc::ScenarioError("--domain-base + --jobs must stay <= 231");
-  e.presets = ex::load_presets(o.presets_file);
-  e.trials = ex::expand(e.plan);
+  e.presets = erc::load_presets(o.presets_file);
+  e.trials = ex::expand(e.plan, e.presets);
   for (const ex::Trial& t : e.trials) ex::trial_scenario(e.plan, e.presets, t);
   return e;
 }

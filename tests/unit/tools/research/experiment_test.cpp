@@ -1,5 +1,7 @@
 #include "tools/research/experiment/experiment.h"
 
+#include "tests/unit/shipped_sources.h"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -149,8 +151,9 @@ TEST(ShippedPresets, SafePresetOnThePaperScenariosEqualsTheSafeScenarioFiles) {
   for (const char* shape : {"pentagon", "vshape"}) {
     SCOPED_TRACE(shape);
     const std::string dir = top + "/deploy/scenarios/";
-    Scenario from_preset = load_scenario(dir + "paper-" + shape + ".yaml", presets.at("safe").set);
-    Scenario from_file = load_scenario(dir + "safe-" + shape + ".yaml");
+    Scenario from_preset =
+        load_scenario(dir + "paper-" + shape + ".yaml", presets.at("safe").set, test::shipped_sources());
+    Scenario from_file = load_scenario(dir + "safe-" + shape + ".yaml", {}, test::shipped_sources());
     from_preset.name = from_file.name;
     EXPECT_EQ(to_yaml(from_preset), to_yaml(from_file));
   }
@@ -160,12 +163,14 @@ TEST(ShippedPresets, SafePresetOnThePaperScenariosEqualsTheSafeScenarioFiles) {
 TEST(ShippedPresets, AblationsRemoveOneThingEach) {
   const auto presets = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
   const std::string paper = std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/paper-pentagon.yaml";
-  const Scenario safe = load_scenario(paper, presets.at("safe").set);
-  const auto with = [&](const char* name) { return load_scenario(paper, presets.at(name).set); };
+  const Scenario safe = load_scenario(paper, presets.at("safe").set, test::shipped_sources());
+  const auto with = [&](const char* name) {
+    return load_scenario(paper, presets.at(name).set, test::shipped_sources());
+  };
   const auto expect_only = [&](Scenario ablated, const std::string& what, auto restore) {
     SCOPED_TRACE(what);
     EXPECT_NE(to_yaml(ablated), to_yaml(safe));
-    restore(ablated.controller);
+    restore(ablated);
     EXPECT_EQ(to_yaml(ablated), to_yaml(safe));
   };
   EXPECT_TRUE(safe.detect_robots);
@@ -173,20 +178,23 @@ TEST(ShippedPresets, AblationsRemoveOneThingEach) {
                            "safe-at-1mps", "safe-slots", "safe-no-remember-peers", "safe-no-extrapolation"}) {
     EXPECT_TRUE(with(name).detect_robots) << name;  // every safe preset senses robots
   }
-  expect_only(with("safe-no-speed-cap"), "speed cap", [](ControllerParams& c) { c.speed_cap = true; });
+  // The built-in parameter an ablation leaves at its default, set back.
+  const auto set_back = [](bool agent::BuiltinParams::*member, bool value) {
+    return [member, value](Scenario& s) { agent::mutable_builtin_params(s).*member = value; };
+  };
+  expect_only(with("safe-no-speed-cap"), "speed cap", set_back(&agent::BuiltinParams::speed_cap, true));
   expect_only(with("safe-no-approach-only"), "approach only",
-              [](ControllerParams& c) { c.peer_velocity_approach_only = true; });
-  expect_only(with("safe-no-brake-alert"), "brake alert", [](ControllerParams& c) { c.brake_aware_alert = true; });
-  expect_only(with("safe-no-sensed-robots"), "sensed robots",
-              [](ControllerParams& c) { c.avoid_sensed_robots = true; });
-  expect_only(with("safe-at-1mps"), "v_ref", [](ControllerParams& c) { c.v_ref_mps = 1.3; });
-  expect_only(with("safe-slots"), "slots", [](ControllerParams& c) { c.slot_assignment = false; });
-  expect_only(with("safe-no-remember-peers"), "remember peers", [](ControllerParams& c) { c.remember_peers = true; });
-  expect_only(with("safe-no-extrapolation"), "extrapolation", [](ControllerParams& c) { c.extrapolate_peers = true; });
+              set_back(&agent::BuiltinParams::peer_velocity_approach_only, true));
+  expect_only(with("safe-no-brake-alert"), "brake alert", set_back(&agent::BuiltinParams::brake_aware_alert, true));
+  expect_only(with("safe-no-sensed-robots"), "sensed robots", set_back(&agent::BuiltinParams::avoid_sensed_robots, true));
+  expect_only(with("safe-at-1mps"), "v_ref", [](Scenario& s) { s.controller.v_ref_mps = 1.3; });
+  expect_only(with("safe-slots"), "slots", set_back(&agent::BuiltinParams::slot_assignment, false));
+  expect_only(with("safe-no-remember-peers"), "remember peers", set_back(&agent::BuiltinParams::remember_peers, true));
+  expect_only(with("safe-no-extrapolation"), "extrapolation", set_back(&agent::BuiltinParams::extrapolate_peers, true));
 }
 
 // ---------------------------------------------------------------------------------------------
-// Presets and plan files: the same located reader and one-line errors as scenarios
+// Plan files: the same located reader and one-line errors as scenarios (presets: presets_test)
 
 class InputFiles : public ::testing::Test {
  protected:
@@ -224,26 +232,6 @@ struct FileCase {
   std::string text;
   std::string message;  // after "FILE:"
 };
-
-TEST_F(InputFiles, PresetErrorsNameFileLineAndKey) {
-  const std::vector<FileCase> cases = {
-      {"not_a_mapping", "- a\n", "1: (top level): expected a mapping of preset names, found a sequence [a]"},
-      {"unknown_key", "safe:\n  set: []\n  sett: [a=1]\n", "3: safe.sett: expected one of description, set, found sett"},
-      {"set_not_a_list", "safe:\n  set: {a: 1}\n", "2: safe.set: expected a list of overrides, found a mapping {a: 1}"},
-      {"set_item_not_text", "safe:\n  set:\n    - a=1\n    - [b]\n",
-       "4: safe.set[1]: expected an override key=value, found a sequence [b]"},
-      {"preset_not_a_mapping", "safe: 3\n", "1: safe: expected a mapping of description, set, found \"3\""},
-      {"description_not_text", "safe: {description: [a]}\n",
-       "1: safe.description: expected a string, found a sequence [a]"},
-      {"twice", "safe: {}\nsafe: {}\n", "2: safe: expected each preset at most once, found safe again"},
-  };
-  expect_errors(cases, [](const std::string& path) { load_presets(path); });
-  const auto ok = load_presets(write("ok.yaml", "a:\n  description: d\n  set: [x.y=1, z=2]\nb: {set: w=3}\n"));
-  ASSERT_EQ(ok.size(), 2u);
-  EXPECT_EQ(ok.at("a").description, "d");
-  EXPECT_EQ(ok.at("a").set, (Overrides{"x.y=1", "z=2"}));
-  EXPECT_EQ(ok.at("b").set, (Overrides{"w=3"}));
-}
 
 TEST_F(InputFiles, PlanErrorsNameFileLineAndKey) {
   const std::string keys = "scenarios, controllers, presets, trials, seed, start, set";
@@ -313,17 +301,17 @@ TEST(Sweep, EveryGroupRunsOncePerCellWithItsOwnRowAndFolder) {
   plan.scenarios = {std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/paper-pentagon.yaml"};
   plan.trials = 2;
   plan.sweeps = {parse_sweep("faults.network[0].loss=0,0.5")};
-  const std::vector<Trial> trials = expand(plan);
+  const auto presets = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
+  const std::vector<Trial> trials = expand(plan, presets);
   ASSERT_EQ(trials.size(), 4u);
   EXPECT_EQ(trials[2].cell, Overrides{"faults.network[0].loss=0.5"});
   EXPECT_EQ(trials[2].cell_label(), "loss=0.5");
   EXPECT_NE(trials[0].id(), trials[2].id());
   EXPECT_EQ(trials[0].seed, trials[2].seed);  // the same starts in every cell
-  const auto presets = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
   EXPECT_EQ(trial_scenario(plan, presets, trials[2]).faults.network.links.at(0).loss, 0.5);
   // Without sweeps, trial folders keep their names (an older experiment resumes).
   plan.sweeps.clear();
-  EXPECT_EQ(expand(plan)[0].id().find("__c"), std::string::npos);
+  EXPECT_EQ(expand(plan, presets)[0].id().find("__c"), std::string::npos);
 }
 
 TEST(PlanFlags, TheCommandLineOverThePlan) {

@@ -1,4 +1,5 @@
 #include "tools/research/mapgen/mapgen.h"
+#include "tests/unit/shipped_sources.h"
 
 #include <gtest/gtest.h>
 
@@ -73,7 +74,7 @@ TEST(MapgenPassable, AGapPassesOnlyWhenWideEnoughForTheClearance) {
 }
 
 TEST(MapgenGenerate, TheSameSeedGivesTheSameMapAndEveryFamilyItsOwn) {
-  const Scenario base = load_scenario(kBase);
+  const Scenario base = load_scenario(kBase, {}, test::shipped_sources());
   for (Family f : all_families()) {
     const Map a = generate(f, 7), b = generate(f, 7), c = generate(f, 8);
     EXPECT_EQ(scenario_yaml(a, base, "x", 180), scenario_yaml(b, base, "x", 180)) << family_name(f);
@@ -86,9 +87,9 @@ TEST(MapgenGenerate, TheSameSeedGivesTheSameMapAndEveryFamilyItsOwn) {
 // Every map of every family within the documented ranges, passable or not, is a valid
 // scenario; most are passable by their own check, and a passable one keeps its starts clear.
 TEST(MapgenGenerate, MapsAreValidScenariosWithinTheRanges) {
-  const Scenario base = load_scenario(kBase);
+  const Scenario base = load_scenario(kBase, {}, test::shipped_sources());
   const Ranges r;
-  const double clearance = base.radius_m + base.controller.speed_cap_margin_m;
+  const double clearance = base.radius_m + agent::builtin_params(base).speed_cap_margin_m;
   for (Family f : all_families()) {
     int passed = 0;
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
@@ -101,10 +102,10 @@ TEST(MapgenGenerate, MapsAreValidScenariosWithinTheRanges) {
       EXPECT_LE(m.gap_m, r.gap_max_m);
       EXPECT_TRUE(m.arena.arena_walls);
       EXPECT_GT(m.goal_x_m, m.starts.back().x());
-      const Scenario s = load_scenario_text(scenario_yaml(m, base, "map", 180), "map.yaml");
+      const Scenario s = load_scenario_text(scenario_yaml(m, base, "map", 180), "map.yaml", {}, test::shipped_sources());
       EXPECT_EQ(s.robot_count(), m.robots);
       EXPECT_EQ(s.map.obstacles.size(), m.arena.obstacles.size());
-      EXPECT_EQ(s.controller.speed_cap, base.controller.speed_cap);
+      EXPECT_EQ(agent::builtin_params(s).speed_cap, agent::builtin_params(base).speed_cap);
       passed += passable(m, clearance) ? 1 : 0;
     }
     EXPECT_GE(passed, 9) << family_name(f);
