@@ -11,18 +11,6 @@
 namespace erc::keys {
 namespace {
 
-using yaml::as_point3;
-using yaml::as_string;
-using yaml::as_uint64;
-using yaml::describe;
-using yaml::fail;
-using yaml::format_double;
-using yaml::Loc;
-using yaml::MapView;
-using yaml::Node;
-using yaml::quote;
-using yaml::render;
-
 Key controller_name_key() {
   std::string type;
   for (const BuiltinController& c : kBuiltinControllers) type += std::string(c.name) + " | ";

@@ -12,19 +12,6 @@ namespace erc {
 namespace keys {
 namespace {
 
-using yaml::as_choice;
-using yaml::as_int;
-using yaml::as_number;
-using yaml::as_sequence;
-using yaml::as_uint64;
-using yaml::describe;
-using yaml::fail;
-using yaml::format_double;
-using yaml::index_path;
-using yaml::kNonNegative;
-using yaml::MapView;
-using yaml::Node;
-
 // The faults section's lists (common/fault_model.h has what each value does). A link rule's
 // numbers are described by the fault model's link_fields().
 const std::vector<ItemKey> kLinkFaultKeys = [] {

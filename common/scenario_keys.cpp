@@ -9,13 +9,6 @@
 namespace erc::keys {
 namespace {
 
-using yaml::as_bool;
-using yaml::as_number;
-using yaml::format_double;
-using yaml::MapView;
-using yaml::Node;
-using yaml::Range;
-
 const char* yaml_bool(bool b) { return b ? "true" : "false"; }
 
 }  // namespace

@@ -20,6 +20,30 @@
 
 namespace erc::keys {
 
+// The located reader's vocabulary, which every section's reader speaks (common/yaml_reader.h).
+using yaml::as_bool;
+using yaml::as_choice;
+using yaml::as_int;
+using yaml::as_interval;
+using yaml::as_number;
+using yaml::as_point2;
+using yaml::as_point3;
+using yaml::as_sequence;
+using yaml::as_string;
+using yaml::as_uint64;
+using yaml::describe;
+using yaml::Entry;
+using yaml::fail;
+using yaml::format_double;
+using yaml::index_path;
+using yaml::kNonNegative;
+using yaml::Loc;
+using yaml::MapView;
+using yaml::Node;
+using yaml::quote;
+using yaml::Range;
+using yaml::render;
+
 // Bounds of a scenario's sizes: the in-process runner's memory grows with the square of the
 // robot count (1000 robots took 0.6 GB here, 3000 5.5 GB), and every scan looks at every
 // obstacle.

@@ -10,21 +10,6 @@ namespace erc {
 namespace keys {
 namespace {
 
-using yaml::as_interval;
-using yaml::as_number;
-using yaml::as_point2;
-using yaml::as_point3;
-using yaml::as_sequence;
-using yaml::as_string;
-using yaml::describe;
-using yaml::Entry;
-using yaml::fail;
-using yaml::format_double;
-using yaml::index_path;
-using yaml::MapView;
-using yaml::Node;
-using yaml::quote;
-
 const std::vector<ItemKey> kObstacleKeys = {
     {"name", "string", "", "for messages and plots"},
     {"polygon", "[[x, y], ...]", "convex", "a convex polygon (either orientation), extruded over z"},

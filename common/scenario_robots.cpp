@@ -9,15 +9,6 @@
 namespace erc::keys {
 namespace {
 
-using yaml::as_int;
-using yaml::as_point3;
-using yaml::as_sequence;
-using yaml::fail;
-using yaml::index_path;
-using yaml::Loc;
-using yaml::MapView;
-using yaml::Node;
-
 const std::vector<ItemKey> kRobotListKeys = {
     {"id", "integer", ">= 0", "the robot's id, unique"},
     {"start", "[x, y] or [x, y, z]", "", "its start position"},
