@@ -262,6 +262,24 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
                   gap_m / (step_s + speed_bound_mps / (2.0 * decel_mps2)));
 }
 
+namespace {
+
+// A cap along the line from the robot at `position` toward `point`, with the gap left before
+// `contact_m` and the margin; none when the point is the robot's own position (no direction).
+std::optional<SpeedLimit> limit_toward(const Vec3& point, const Vec3& position, double contact_m, double margin_m,
+                                       bool from_obstacle) {
+  const Vec3 to = point - position;
+  const double d = to.norm();
+  if (!(d > 0.0)) return std::nullopt;
+  SpeedLimit l;
+  l.normal = to / d;
+  l.from_obstacle = from_obstacle;
+  l.gap_m = d - contact_m - margin_m;
+  return l;
+}
+
+}  // namespace
+
 std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx) {
   const ControllerParams& p = ctx.params;
   const double a = p.speed_cap_decel_fraction * ctx.u_max_mps2;
@@ -280,27 +298,20 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     return age > 0.0 ? std::max(w - ctx.u_max_mps2 * age, -ctx.v_max_mps) : w;
   };
   for (const Vec3& o : obs.obstacle_points) {
-    const Vec3 to = o - obs.position;
-    const double d = to.norm();
-    if (!(d > 0.0)) continue;
-    SpeedLimit l;
-    l.normal = to / d;
-    l.from_obstacle = true;
-    l.gap_m = d - ctx.radius_m - p.speed_cap_margin_m;
-    l.max_mps = straight_stop_cap(l.gap_m, reach, a, ctx.step_s);
-    limits.push_back(l);
+    std::optional<SpeedLimit> l = limit_toward(o, obs.position, ctx.radius_m, p.speed_cap_margin_m, true);
+    if (!l) continue;
+    l->max_mps = straight_stop_cap(l->gap_m, reach, a, ctx.step_s);
+    limits.push_back(*l);
   }
   // Each peer's own cap (+infinity: none), for the sensed bodies it explains.
   std::vector<double> peer_cap(obs.peers.size(), std::numeric_limits<double>::infinity());
   std::vector<Vec3> peer_normal(obs.peers.size(), Vec3::Zero());
   for (std::size_t j = 0; j < obs.peers.size(); ++j) {
     const PeerState& peer = obs.peers[j];
-    const Vec3 to = peer.position - obs.position;
-    const double d = to.norm();
-    if (!(d > 0.0)) continue;
-    SpeedLimit l;
-    l.normal = to / d;
-    l.from_obstacle = false;
+    const std::optional<SpeedLimit> toward = limit_toward(peer.position, obs.position, 2.0 * ctx.radius_m,
+                                                          p.speed_cap_margin_m, false);
+    if (!toward) continue;
+    SpeedLimit l = *toward;
     // A state `age` old (late or lost messages): since then the peer may have come closer by up
     // to -w_seen age + u_max age^2 / 2, and be approaching faster by u_max age, though never
     // faster than v_max: past that its possible positions grow at v_max.
@@ -308,7 +319,6 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     const bool lost = age > lost_peer_age_s(ctx.step_s);
     if (p.avoid_sensed_robots && lost) continue;  // the sensor stands for it
     const double w_seen = peer.velocity.dot(l.normal);
-    l.gap_m = d - 2.0 * ctx.radius_m - p.speed_cap_margin_m;
     const double to_v_max_s = (ctx.v_max_mps + w_seen) / ctx.u_max_mps2;  // until it approaches at v_max
     if (age > 0.0 && age <= to_v_max_s) {
       l.gap_m += w_seen * age - 0.5 * ctx.u_max_mps2 * age * age;
@@ -338,13 +348,9 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   // stops within one step and a brake at a (behaviors.h says why that is enough).
   const double unknown_stop = -(ctx.v_max_mps * ctx.step_s + ctx.v_max_mps * ctx.v_max_mps / (2.0 * a));
   for (const SensedRobot& body : sensed_robots(obs, ctx)) {
-    const Vec3 to = body.point - obs.position;
-    const double d = to.norm();
-    if (!(d > 0.0)) continue;
-    SpeedLimit l;
-    l.normal = to / d;
-    l.from_obstacle = false;
-    l.gap_m = d - ctx.radius_m - p.speed_cap_margin_m;
+    const std::optional<SpeedLimit> toward = limit_toward(body.point, obs.position, ctx.radius_m, p.speed_cap_margin_m, false);
+    if (!toward) continue;
+    SpeedLimit l = *toward;
     double body_stop = unknown_stop;
     if (body.peer >= 0) {
       const PeerState& peer = obs.peers[body.peer];
