@@ -40,7 +40,7 @@ AgentInputs::StateVerdict AgentInputs::take_state(const PeerSample& s, const che
   // step may come before this robot's sensors say who is in range at that step.)
   if (ranged_ && !lockstep_ && !peers_.audible(s.id)) return {};
   StateVerdict v;
-  v.refused = checks::check_state(envelope_, s.id, s.step, s.position, s.velocity, s.kappa, s.leader);
+  v.refused = checks::check_state(envelope_, s.id, s.step, s.odometry(), s.position, s.velocity, s.kappa, s.leader);
   if (!v.refused && !sender.is_robot(s.id)) v.refused = checks::Reason::kWrongSender;
   if (!v.refused) {
     v.refused = checks::check_step(checks::peer_state_window(world_step_, lockstep_, step_s_, forget_after_s_), s.step);

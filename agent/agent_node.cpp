@@ -101,10 +101,9 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   // dropped and counted.
   void on_state(const msg::RobotState& m, const checks::Sender& sender) {
     const dds::StateMessage s = dds::from_wire(m);
-    const PeerSample sample{s.robot_id,         s.header.incarnation, s.header.seq,
-                            s.header.step,      s.header.stamp_ns,    s.body.position,
-                            s.body.velocity,    s.mode,               s.kappa,
-                            s.leader};
+    const PeerSample sample{s.robot_id,      s.header.incarnation, s.header.seq,  s.header.step,
+                            s.header.stamp_ns, s.body.position,    s.body.velocity, s.mode,
+                            s.kappa,         s.leader,             s.odometry_step};
     std::lock_guard<std::mutex> lock(mutex_);
     const AgentInputs::StateVerdict v = inputs_.take_state(sample, sender, now_s());
     if (v.restarted) spdlog::info("peer {} restarted: a new incarnation from step {}", s.robot_id, s.header.step);
@@ -116,7 +115,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
     std::lock_guard<std::mutex> lock(mutex_);
     if (const std::optional<checks::Reason> refused = inputs_.take_sensors(
             Sensors{o.header.step, o.body, std::move(o.in_range), std::move(o.nearby), std::move(o.points),
-                    std::move(o.robot_points)},
+                    std::move(o.robot_points), o.command_step},
             o.robot_id, o.range_m, sender)) {
       return rejected_.refuse(sender, *refused, "sensors");
     }

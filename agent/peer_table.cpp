@@ -62,7 +62,7 @@ std::vector<PeerState> PeerTable::known_peers(std::int64_t step, double step_s, 
   for (int id : peer_ids_) {
     const std::optional<Entry>& e = entries_.at(id);
     if (!e) continue;
-    const double age = static_cast<double>(std::max<std::int64_t>(0, step - e->sample.step)) * step_s;
+    const double age = static_cast<double>(std::max<std::int64_t>(0, step - e->sample.odometry())) * step_s;
     if (age > forget_after_s) continue;
     out.push_back(PeerState{id, e->sample.position, e->sample.velocity, age});
   }

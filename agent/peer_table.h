@@ -23,6 +23,10 @@ struct PeerSample {
   Mode mode = Mode::kFormation;
   double kappa = 1.0;
   int leader = -1;
+  // The step of the odometry the state is from (at most `step`, the step the peer speaks at:
+  // below it when the peer's own odometry is late); < 0: `step`. A peer's age counts from it.
+  std::int64_t odometry_step = -1;
+  std::int64_t odometry() const { return odometry_step < 0 ? step : odometry_step; }
 };
 
 enum class PeerVerdict {

@@ -16,6 +16,9 @@ struct Sensors {
   std::vector<int> in_range;  // with a communication range: whose states reach this robot
   std::vector<int> nearby;    // and who is just beyond it
   std::vector<Vec3> points, robot_points;
+  // The step of this robot's command the world held when it integrated into this body (-1: none
+  // yet): how late the robot's commands take effect.
+  std::int64_t command_step = -1;
 };
 
 }  // namespace erc::agent

@@ -84,9 +84,10 @@ Envelope Envelope::of(const Scenario& s) {
 
 bool Envelope::has_robot(int id) const { return std::binary_search(robot_ids.begin(), robot_ids.end(), id); }
 
-std::optional<Reason> check_state(const Envelope& e, int robot_id, std::int64_t step, const Vec3& position,
-                                  const Vec3& velocity, double kappa, int leader) {
+std::optional<Reason> check_state(const Envelope& e, int robot_id, std::int64_t step, std::int64_t odometry_step,
+                                  const Vec3& position, const Vec3& velocity, double kappa, int leader) {
   if (auto r = check_id_and_step(e, robot_id, step)) return r;
+  if (odometry_step < 0 || odometry_step > step) return Reason::kFutureStep;
   if (auto r = check_leader(e, leader)) return r;
   if (!finite(position) || !finite(velocity) || !std::isfinite(kappa)) return Reason::kNonFinite;
   if (!reachable(e, position) || velocity.norm() > e.max_speed_mps || kappa < 0.0 || kappa > 1.0) {

@@ -79,9 +79,10 @@ struct Envelope {
 inline constexpr double kCommandAccelFactor = 1000.0;
 
 // The content checks, the same for every receiver; nullopt: the sample may pass on to the
-// sender and history checks. A state's leader is -1 or a robot of the scenario.
-std::optional<Reason> check_state(const Envelope& envelope, int robot_id, std::int64_t step, const Vec3& position,
-                                  const Vec3& velocity, double kappa, int leader);
+// sender and history checks. A state's leader is -1 or a robot of the scenario, and the step of
+// its odometry is not after the step it speaks at (kFutureStep).
+std::optional<Reason> check_state(const Envelope& envelope, int robot_id, std::int64_t step, std::int64_t odometry_step,
+                                  const Vec3& position, const Vec3& velocity, double kappa, int leader);
 // A robot's sensors: its body and the scan's range (the scan's points are checked by the wire
 // decoding, which drops non-finite ones).
 std::optional<Reason> check_sensors(const Envelope& envelope, int robot_id, std::int64_t step, const Vec3& position,

@@ -71,6 +71,7 @@ std::vector<ControlInput> CommandInbox::lockstep_commands(std::int64_t step) con
     const Latest& l = latest(i);
     out.push_back(l.input);
     out.back().age_s = static_cast<double>(std::max<std::int64_t>(0, step - l.step)) * scenario_.step_s;
+    out.back().step = l.step;
   }
   return out;
 }
@@ -82,6 +83,7 @@ CommandInbox::Tick CommandInbox::realtime_tick(Clock::time_point now) const {
     const double age_wall_s = std::chrono::duration<double>(now - l.received).count();
     tick.commands.push_back(l.input);
     tick.commands.back().age_s = realtime_command_age_s(world_step_ - l.received_at_step, age_wall_s, scenario_);
+    tick.commands.back().step = l.step;
     if (lost_since_[i]) {
       if (heard_since_lost(i)) tick.back.push_back(i);
       continue;

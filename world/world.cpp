@@ -31,7 +31,8 @@ World::World(const Scenario& scenario)
                         : scenario.sensing_range_m),
       metrics_(scenario.robot_count(), scenario.step_s),
       lost_(scenario.robots.size(), false),
-      timed_out_(scenario.robots.size(), false) {
+      timed_out_(scenario.robots.size(), false),
+      command_steps_(scenario.robots.size(), -1) {
   for (const RobotSpec& r : scenario.robots) {
     bodies_.push_back(BodyState{r.start, Vec3::Zero()});
     StepRow row;
@@ -112,6 +113,7 @@ Outcome World::advance(const std::vector<ControlInput>& commands) {
   std::vector<Vec3> velocities, accelerations;
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     const ControlInput& c = commands[i];
+    command_steps_[i] = c.step;
     // The robot's own watchdog: without a fresh command it stops rather than hold the last one,
     // after the timeout, or (run.stale_command: brake) once its command is two steps old: one
     // late tick is held (a realtime command that missed the tick by a little), the next brakes.

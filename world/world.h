@@ -36,6 +36,7 @@ struct ControlInput {
   // realtime realtime_command_age_s since it arrived. Older than run.command_timeout_s, the
   // robot's watchdog brakes it instead.
   double age_s = 0.0;
+  std::int64_t step = -1;  // the step the command was decided at; -1: none (the robot never commanded)
 };
 
 // One robot's range scan, as a sensor driver that segments the robots out of the returns
@@ -80,6 +81,9 @@ class World {
   // brakes instead (watchdog_acceleration); the row reads braking. Returns the outcome so
   // far (kRunning to go on): success once every robot not lost is past the goal.
   Outcome advance(const std::vector<ControlInput>& commands);
+  // The step of robot `index`'s command the last advance held (ControlInput::step; -1 before the
+  // first): the sensors tell the robot how late its commands take effect.
+  std::int64_t command_step(int index) const { return command_steps_.at(index); }
   // Ends the run from outside (an interrupt, agents that never joined: `lost`, from this step).
   void finish(Outcome outcome, const std::string& reason, const std::vector<int>& lost = {});
   // Agents that never sent their first command (ids) within run.startup_timeout_s: the start
@@ -131,6 +135,7 @@ class World {
   std::string reason_;
   std::vector<bool> lost_;  // by robot index, now
   std::vector<bool> timed_out_;  // by robot index: the watchdog's timeout braked it at the last step
+  std::vector<std::int64_t> command_steps_;  // by robot index: of the command the last step held
   std::vector<LossEvent> losses_;
   std::set<int> left_arena_;  // ids
 };

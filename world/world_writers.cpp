@@ -23,8 +23,15 @@ void WorldWriters::sensors(const World& world) {
   for (int i = 0; i < world.robot_count(); ++i) {
     const int id = scenario_.robots[i].id;
     SensorScan sensed = world.scan(i);
-    dds::SensorsMessage m{id, sensors_stamper_.next(step), world.body(i), {}, {}, world.scan_range_m(),
-                          std::move(sensed.obstacle_points), std::move(sensed.robot_points)};
+    dds::SensorsMessage m{id,
+                          sensors_stamper_.next(step),
+                          world.body(i),
+                          {},
+                          {},
+                          world.scan_range_m(),
+                          std::move(sensed.obstacle_points),
+                          std::move(sensed.robot_points),
+                          world.command_step(i)};
     // With a communication range the robot learns whose states reach it (the radio) and who is
     // about to come into range (for its subscriptions), else nothing.
     if (scenario_.comm_range_m > 0.0) {

@@ -93,6 +93,7 @@ msg::RobotState to_wire(const StateMessage& m) {
   out.kappa(m.kappa);
   out.leader(m.leader);
   out.controller(m.controller.substr(0, 16));
+  out.odometry_step(static_cast<std::uint32_t>(m.odometry_step < 0 ? m.header.step : m.odometry_step));
   return out;
 }
 
@@ -105,6 +106,7 @@ StateMessage from_wire(const msg::RobotState& m) {
   out.kappa = m.kappa();
   out.leader = m.leader();
   out.controller = m.controller();
+  out.odometry_step = m.odometry_step();
   return out;
 }
 
@@ -122,6 +124,7 @@ msg::Sensors to_wire(const SensorsMessage& m) {
     if (out.robot_points().size() >= kMaxRobotPoints) break;
     out.robot_points().push_back(to_wire(p));
   }
+  out.command_step(static_cast<std::int32_t>(std::max<std::int64_t>(-1, m.command_step)));
   return out;
 }
 
@@ -141,6 +144,7 @@ SensorsMessage from_wire(const msg::Sensors& m) {
   };
   finite_points(m.points(), out.points);
   finite_points(m.robot_points(), out.robot_points);
+  out.command_step = m.command_step();
   return out;
 }
 

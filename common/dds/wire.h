@@ -33,6 +33,8 @@ struct StateMessage {
   double kappa = 1.0;
   int leader = -1;
   std::string controller;  // cut to 16 characters on the wire
+  // The step of the odometry the state is from; < 0: header.step (idl/erc_msgs.idl).
+  std::int64_t odometry_step = -1;
 };
 
 // erc/sensors/<id>: one sample per robot and step
@@ -47,6 +49,7 @@ struct SensorsMessage {
   double range_m = 0.0;  // of the scan; +infinity: unlimited (-1 on the wire)
   std::vector<Vec3> points;        // obstacles
   std::vector<Vec3> robot_points;  // other robots' bodies, nearest first; the first 512 go on the wire
+  std::int64_t command_step = -1;  // of the robot's command the world held for this state; -1: none
 };
 
 // erc/command

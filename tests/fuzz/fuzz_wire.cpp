@@ -45,7 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       msg::RobotState m;
       if (!decode<msg::RobotState, msg::RobotStatePubSubType>(data, size, m)) break;
       const dds::StateMessage s = dds::from_wire(m);
-      checks::check_state(envelope, s.robot_id, s.header.step, s.body.position, s.body.velocity, s.kappa, s.leader);
+      checks::check_state(envelope, s.robot_id, s.header.step, s.odometry_step, s.body.position, s.body.velocity, s.kappa, s.leader);
       break;
     }
     case 1: {

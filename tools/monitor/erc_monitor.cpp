@@ -102,7 +102,7 @@ struct MonitorChecks {
 
   std::optional<erc::checks::Reason> state(const erc::dds::StateMessage& m, const erc::checks::Sender& from) const {
     if (envelope) {
-      if (auto r = erc::checks::check_state(*envelope, m.robot_id, m.header.step, m.body.position, m.body.velocity,
+      if (auto r = erc::checks::check_state(*envelope, m.robot_id, m.header.step, m.odometry_step, m.body.position, m.body.velocity,
                                             m.kappa, m.leader)) {
         return r;
       }

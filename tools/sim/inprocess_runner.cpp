@@ -91,7 +91,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
       const agent::Decision d = controllers[i]->compute(
           agent::make_observation(k, world.body(i), std::move(scan.obstacle_points), std::move(scan.robot_points),
                                   heard[i].known_peers(k, scenario.step_s, forget_after_s), scenario.comm_range_m));
-      commands[i] = {d.acceleration, d.mode, d.kappa, d.leader, /*age_s=*/0.0};  // every command is the step's own
+      commands[i] = {d.acceleration, d.mode, d.kappa, d.leader, /*age_s=*/0.0, k};  // every command is the step's own
       if (schedule.predicts_next_state()) {
         predicted[i] = world.body(i);
         integrate(predicted[i], d.acceleration, scenario.step_s, limits);

@@ -304,7 +304,7 @@ class RogueLink {
     const erc::dds::StateMessage s = erc::dds::from_wire(m);
     // Only the real robots' states (another rogue may speak for one of them too).
     if (!from.is_robot(s.robot_id) || participant_.wrote(i) ||
-        erc::checks::check_state(envelope_, s.robot_id, s.header.step, s.body.position, s.body.velocity, s.kappa, s.leader)) {
+        erc::checks::check_state(envelope_, s.robot_id, s.header.step, s.odometry_step, s.body.position, s.body.velocity, s.kappa, s.leader)) {
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);

@@ -93,6 +93,19 @@ TEST(PeerTable, KnownPeersSortedByIdAgedInStepsAndForgottenPastTheLimit) {
   EXPECT_DOUBLE_EQ(all[2].age_s, 10 * 0.05);
 }
 
+// A state the peer speaks at step 20 but of its odometry of step 17 (its own sensors late) is
+// three steps old at step 20.
+TEST(PeerTable, APeersAgeCountsFromItsOdometrysStep) {
+  PeerTable t(1, {0, 1});
+  PeerSample s = sample(0, 1, 1, 1);
+  s.step = 20;
+  s.odometry_step = 17;
+  ASSERT_TRUE(accepted(t.update(s, 0.0)));
+  const std::vector<PeerState> known = t.known_peers(20, 0.05, 1.0);
+  ASSERT_EQ(known.size(), 1u);
+  EXPECT_DOUBLE_EQ(known[0].age_s, 3 * 0.05);
+}
+
 TEST(PeerTable, RememberPeersKeepsThemForEver) {
   ControllerParams p;
   EXPECT_DOUBLE_EQ(forget_peer_after_s(p, 0.05), kLostPeerSteps * 0.05);

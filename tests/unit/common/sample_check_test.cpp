@@ -30,26 +30,30 @@ TEST(SampleCheck, EnvelopeFromTheScenario) {
 TEST(SampleCheck, StateChecksInOrder) {
   const Envelope e = Envelope::of(pentagon());
   const Vec3 p(1, 2, 0), v(1, 1, 0);
-  EXPECT_EQ(check_state(e, 3, 10, p, v, 0.5, -1), std::nullopt);
-  EXPECT_EQ(check_state(e, 3, 10, p, v, 0.5, 4), std::nullopt);
-  EXPECT_EQ(check_state(e, 7, 10, p, v, 0.5, -1), Reason::kUnknownRobot);
-  EXPECT_EQ(check_state(e, -1, 10, p, v, 0.5, -1), Reason::kUnknownRobot);
-  EXPECT_EQ(check_state(e, 3, 10, p, v, 0.5, 9), Reason::kUnknownRobot);  // leader
-  EXPECT_EQ(check_state(e, 3, 1201, p, v, 0.5, -1), Reason::kFutureStep);
-  EXPECT_EQ(check_state(e, 3, 0xFFFFFFFFll, p, v, 0.5, -1), Reason::kFutureStep);
-  EXPECT_EQ(check_state(e, 3, 10, Vec3(kNaN, 0, 0), v, 0.5, -1), Reason::kNonFinite);
-  EXPECT_EQ(check_state(e, 3, 10, p, Vec3(0, kInf, 0), 0.5, -1), Reason::kNonFinite);
-  EXPECT_EQ(check_state(e, 3, 10, p, v, kNaN, -1), Reason::kNonFinite);
-  EXPECT_EQ(check_state(e, 3, 10, Vec3(0, 9.2e18, 0), v, 0.5, -1), Reason::kOutOfBounds);
-  EXPECT_EQ(check_state(e, 3, 10, Vec3(0, 0, -147), v, 0.5, -1), Reason::kOutOfBounds);
-  EXPECT_EQ(check_state(e, 3, 10, Vec3(0, 0, -146), v, 0.5, -1), std::nullopt);
-  EXPECT_EQ(check_state(e, 3, 10, p, Vec3(1e6, 0, 0), 0.5, -1), Reason::kOutOfBounds);
-  EXPECT_EQ(check_state(e, 3, 10, p, Vec3(2.0, 0, 0), 0.5, -1), std::nullopt);  // v_max exactly
-  EXPECT_EQ(check_state(e, 3, 10, p, Vec3(2.01, 0, 0), 0.5, -1), Reason::kOutOfBounds);
-  EXPECT_EQ(check_state(e, 3, 10, p, v, 1.5, -1), Reason::kOutOfBounds);
-  EXPECT_EQ(check_state(e, 3, 10, p, v, -0.1, -1), Reason::kOutOfBounds);
+  EXPECT_EQ(check_state(e, 3, 10, 10, p, v, 0.5, -1), std::nullopt);
+  EXPECT_EQ(check_state(e, 3, 10, 10, p, v, 0.5, 4), std::nullopt);
+  EXPECT_EQ(check_state(e, 7, 10, 10, p, v, 0.5, -1), Reason::kUnknownRobot);
+  EXPECT_EQ(check_state(e, -1, 10, 10, p, v, 0.5, -1), Reason::kUnknownRobot);
+  EXPECT_EQ(check_state(e, 3, 10, 10, p, v, 0.5, 9), Reason::kUnknownRobot);  // leader
+  EXPECT_EQ(check_state(e, 3, 1201, 1201, p, v, 0.5, -1), Reason::kFutureStep);
+  EXPECT_EQ(check_state(e, 3, 0xFFFFFFFFll, 0xFFFFFFFFll, p, v, 0.5, -1), Reason::kFutureStep);
+  EXPECT_EQ(check_state(e, 3, 10, 10, Vec3(kNaN, 0, 0), v, 0.5, -1), Reason::kNonFinite);
+  EXPECT_EQ(check_state(e, 3, 10, 10, p, Vec3(0, kInf, 0), 0.5, -1), Reason::kNonFinite);
+  EXPECT_EQ(check_state(e, 3, 10, 10, p, v, kNaN, -1), Reason::kNonFinite);
+  EXPECT_EQ(check_state(e, 3, 10, 10, Vec3(0, 9.2e18, 0), v, 0.5, -1), Reason::kOutOfBounds);
+  EXPECT_EQ(check_state(e, 3, 10, 10, Vec3(0, 0, -147), v, 0.5, -1), Reason::kOutOfBounds);
+  EXPECT_EQ(check_state(e, 3, 10, 10, Vec3(0, 0, -146), v, 0.5, -1), std::nullopt);
+  EXPECT_EQ(check_state(e, 3, 10, 10, p, Vec3(1e6, 0, 0), 0.5, -1), Reason::kOutOfBounds);
+  EXPECT_EQ(check_state(e, 3, 10, 10, p, Vec3(2.0, 0, 0), 0.5, -1), std::nullopt);  // v_max exactly
+  EXPECT_EQ(check_state(e, 3, 10, 10, p, Vec3(2.01, 0, 0), 0.5, -1), Reason::kOutOfBounds);
+  EXPECT_EQ(check_state(e, 3, 10, 10, p, v, 1.5, -1), Reason::kOutOfBounds);
+  EXPECT_EQ(check_state(e, 3, 10, 10, p, v, -0.1, -1), Reason::kOutOfBounds);
   // The first failing check names the reason: an unknown robot with a NaN is an unknown robot.
-  EXPECT_EQ(check_state(e, 9, 10, Vec3(kNaN, 0, 0), v, 0.5, -1), Reason::kUnknownRobot);
+  EXPECT_EQ(check_state(e, 9, 10, 10, Vec3(kNaN, 0, 0), v, 0.5, -1), Reason::kUnknownRobot);
+  // A state of an older odometry is fine, one of a later one or of none is not.
+  EXPECT_EQ(check_state(e, 3, 10, 7, p, v, 0.5, -1), std::nullopt);
+  EXPECT_EQ(check_state(e, 3, 10, 11, p, v, 0.5, -1), Reason::kFutureStep);
+  EXPECT_EQ(check_state(e, 3, 10, -1, p, v, 0.5, -1), Reason::kFutureStep);
 }
 
 TEST(SampleCheck, OtherMessages) {

@@ -52,7 +52,7 @@ TEST(RogueAttacks, BrokenKindsFailTheContentChecksPlausibleOnesPassThem) {
     const Attack a = make_attack(sc, sight_at(40), i, all, std::nullopt, 9, seq);
     std::optional<checks::Reason> r;
     if (a.topic == Topic::kState) {
-      r = checks::check_state(e, a.robot_id, a.step, a.position, a.velocity, a.kappa, a.leader);
+      r = checks::check_state(e, a.robot_id, a.step, a.step, a.position, a.velocity, a.kappa, a.leader);
       if (!r) r = checks::check_step(checks::peer_state_window(40, true, sc.step_s, 0.5), a.step);
     } else if (a.topic == Topic::kCommand) {
       r = checks::check_command(e, a.robot_id, a.step, a.acceleration, a.kappa, a.leader);

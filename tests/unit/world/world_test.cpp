@@ -37,6 +37,22 @@ TEST(World, IntegratesWithBoundsAndRecordsRows) {
   EXPECT_EQ(w.rows()[1].p, Vec3(0, 4, 0));
 }
 
+// The world says, per robot, which command it held at the last step: the robot learns from its
+// sensors how late its commands take effect.
+TEST(World, RemembersTheStepOfTheCommandItHeld) {
+  World w(two_robots());
+  EXPECT_EQ(w.command_step(0), -1);
+  ControlInput late{Vec3(1, 0, 0)};
+  late.step = 0;
+  ControlInput none{Vec3(0, 0, 0)};
+  w.advance({late, none});
+  EXPECT_EQ(w.command_step(0), 0);
+  EXPECT_EQ(w.command_step(1), -1);
+  late.age_s = 0.1;  // held a second step
+  w.advance({late, none});
+  EXPECT_EQ(w.command_step(0), 0);
+}
+
 TEST(World, ScanSeesTheFloorWithinRange) {
   World w(two_robots());
   const std::vector<Vec3> near = w.scan(0).obstacle_points;  // 1 m above the floor's top

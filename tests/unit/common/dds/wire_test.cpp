@@ -34,6 +34,10 @@ TEST(Wire, StateRoundTrip) {
   EXPECT_EQ(out.kappa, 0.75);
   EXPECT_EQ(out.leader, 4);
   EXPECT_EQ(out.controller, "erc");
+  EXPECT_EQ(out.odometry_step, kHeader.step);  // none given: the step it speaks at
+  StateMessage late = in;
+  late.odometry_step = kHeader.step - 3;  // its odometry three steps late
+  EXPECT_EQ(from_wire(to_wire(late)).odometry_step, kHeader.step - 3);
 }
 
 TEST(Wire, StateControllerNameIsCutToTheWireBound) {
@@ -79,8 +83,10 @@ SensorsMessage scan(double range_m, std::vector<Vec3> points, std::vector<Vec3> 
 
 TEST(Wire, SensorsRoundTripAndFiniteCheck) {
   const SensorsMessage in{2, kHeader, BodyState{Vec3(5, 6, 7), Vec3(-1, -2, -3)}, {0, 3, 17}, {4}, 3.0,
-                          {Vec3(1, 2, 0)}, {Vec3(0.5, 0.25, 0)}};
+                          {Vec3(1, 2, 0)}, {Vec3(0.5, 0.25, 0)}, kHeader.step - 2};
   const SensorsMessage out = from_wire(to_wire(in));
+  EXPECT_EQ(out.command_step, kHeader.step - 2);
+  EXPECT_EQ(from_wire(to_wire(scan(3.0, {}, {}))).command_step, -1);  // no command yet
   EXPECT_EQ(out.robot_id, 2);
   EXPECT_EQ(out.in_range, (std::vector<int>{0, 3, 17}));
   EXPECT_EQ(out.nearby, (std::vector<int>{4}));
