@@ -16,6 +16,7 @@ add_library(erc_agent_core STATIC
   peer_table.cpp
   peer_inbox.cpp
   radio_subscriptions.cpp
+  sensors_link.cpp
   realtime_loop.cpp
   slot_assignment.cpp
   stall_escape.cpp)

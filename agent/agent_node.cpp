@@ -142,9 +142,11 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
     };
   }
 
-  void publish_state(std::int64_t step, const BodyState& body) override {
-    msg::RobotState m = dds::to_wire(dds::StateMessage{id_, state_stamper_.next(step), body, last_.mode,
-                                                       last_.kappa, last_.leader, scenario_.controller.name.text()});
+  void publish_state(std::int64_t step, const BodyState& body) override { write_state(step, body, step); }
+  // The state of `body` (the odometry of `odometry_step`), at `step`.
+  void write_state(std::int64_t step, const BodyState& body, std::int64_t odometry_step) {
+    msg::RobotState m = dds::to_wire(dds::StateMessage{id_, state_stamper_.next(step), body, last_.mode, last_.kappa,
+                                                       last_.leader, scenario_.controller.name.text(), odometry_step});
     state_writer_.write(m);
   }
   void publish_command(std::int64_t step, const Decision& d) {
@@ -170,7 +172,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   // A lockstep step's sensors are in. Only the thread that drives uses the radio subscriptions.
   void begin(const LockstepDrive::StepStart& start) override {
     if (partitioned_ && radio_.follow(start.step, start.in_range, start.nearby)) runner_.subscribe_later(radio_.peers());
-    if (start.publish_state) publish_state(start.step, start.body);
+    if (start.publish_state) write_state(start.step, start.body, start.odometry_step);
   }
   // A lockstep step's decision and what it publishes (next_state reads only the schedule: no lock).
   void decide(LockstepDrive::StepInputs in) override {
@@ -296,7 +298,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
     r.receiver = id_;
     r.final = final;
     std::map<std::pair<int, int>, faults::LinkCounts> counts =
-        lockstep_ ? runner_.drive().inbox().model().counts() : link_faults_->counts();
+        lockstep_ ? runner_.drive().link_counts() : link_faults_->counts();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const PeerTable& known = lockstep_ ? runner_.drive().heard() : inputs_.peers();

@@ -15,6 +15,7 @@ LockstepDrive::LockstepDrive(const Scenario& scenario, int self_id)
       forget_after_s_(forget_peer_after_s(builtin_params(scenario), scenario.step_s)),
       limits_{scenario.v_max_mps, scenario.u_max_mps2},
       schedule_(scenario),
+      sensors_link_(self_id, scenario.faults.network, scenario.step_s),
       inbox_(self_id, scenario.faults.network),
       heard_(self_id, scenario.robot_ids()) {}
 
@@ -72,14 +73,18 @@ LockstepDrive::Work LockstepDrive::next(AgentInputs& inputs, bool& give_up_on_pe
 
 LockstepDrive::StepStart LockstepDrive::take_sensors(const Sensors& sensors, Clock::time_point now) {
   step_ = sensors.step;
-  body_ = sensors.body;
-  points_ = sensors.points;
-  robot_points_ = sensors.robot_points;
+  const Sensors& measured = sensors_link_.deliver(sensors);
+  body_ = measured.body;
+  odometry_step_ = measured.step;
+  points_ = measured.points;
+  robot_points_ = measured.robot_points;
   have_sensors_ = true;
   since_ = now;
   const bool publish = !schedule_.predicts_next_state() || !published_initial_;
   published_initial_ = true;
-  return StepStart{step_, body_, publish, sensors.in_range, sensors.nearby};
+  // The radio's lists are the world's of this step, whatever the robot measures: they stand for
+  // whose states reach it now.
+  return StepStart{step_, body_, odometry_step_, publish, sensors.in_range, sensors.nearby};
 }
 
 LockstepDrive::StepInputs LockstepDrive::take_peers(const PeerTable& delivered, Clock::time_point now) {
@@ -93,12 +98,18 @@ LockstepDrive::StepInputs LockstepDrive::take_peers(const PeerTable& delivered, 
     }
   }
   for (const PeerSample& s : inbox_.take_arrived(t)) heard_.update(s, t);
-  StepInputs in{step_, body_, std::move(points_), std::move(robot_points_),
+  StepInputs in{step_, body_, odometry_step_, std::move(points_), std::move(robot_points_),
                 heard_.known_peers(step_, step_s_, forget_after_s_)};
   step_ = in.step + 1;
   have_sensors_ = false;
   since_ = now;
   return in;
+}
+
+std::map<std::pair<int, int>, faults::LinkCounts> LockstepDrive::link_counts() const {
+  std::map<std::pair<int, int>, faults::LinkCounts> counts = inbox_.model().counts();
+  for (const auto& [link, c] : sensors_link_.model().counts()) counts[link] += c;
+  return counts;
 }
 
 std::optional<LockstepDrive::NextState> LockstepDrive::next_state(BodyState body, const Vec3& acceleration) const {

@@ -7,7 +7,9 @@
 // Every state a peer in range published for the step passes the network fault model of its link
 // once (PeerInbox, in simulated time, as in the in-process runner); what has arrived by then is
 // what the robot knows, and whoever did not report in time is known by an older state, or not
-// at all.
+// at all. The robot's own sensors pass the model of its link from the world likewise
+// (SensorsLink): the step's sample over DDS says the step has begun, what the robot measures is
+// the newest that has arrived.
 //
 // Not thread-safe: the caller serialises every call (but next_state's, which reads only what
 // the constructor set).
@@ -25,6 +27,7 @@
 #include "agent/peer_inbox.h"
 #include "agent/peer_table.h"
 #include "agent/sensors.h"
+#include "agent/sensors_link.h"
 #include "common/lockstep.h"
 #include "common/scenario.h"
 
@@ -76,15 +79,19 @@ class LockstepDrive {
   //   those the sensors list (AgentInputs::hear_in_range);
   // - with the peers' states in, or `give_up_on_peers` (cleared then), the step decides
   //   (StepInputs) and the drive moves on to the next step.
+  // The body is the newest odometry the robot has at the step: the step's own, or with faults
+  // on its link from the world an older one (odometry_step), which its state says.
   struct StepStart {
     std::int64_t step = 0;
     BodyState body;
+    std::int64_t odometry_step = 0;
     bool publish_state = false;
     std::vector<int> in_range, nearby;  // the radio's lists of the step
   };
   struct StepInputs {
     std::int64_t step = 0;
     BodyState body;
+    std::int64_t odometry_step = 0;
     std::vector<Vec3> points, robot_points;
     std::vector<PeerState> peers;  // what has passed the fault model by the step's time
   };
@@ -100,8 +107,9 @@ class LockstepDrive {
   };
   std::optional<NextState> next_state(BodyState body, const Vec3& acceleration) const;
 
-  // The fault model's counts and what has passed it (link reports).
-  const PeerInbox& inbox() const { return inbox_; }
+  // The fault models' counts of this robot's incoming links (from its peers and from the world),
+  // and what has passed them (link reports).
+  std::map<std::pair<int, int>, faults::LinkCounts> link_counts() const;
   const PeerTable& heard() const { return heard_; }
 
  private:
@@ -120,6 +128,8 @@ class LockstepDrive {
   Clock::time_point since_{};
   BodyState body_;
   std::vector<Vec3> points_, robot_points_;
+  std::int64_t odometry_step_ = 0;
+  SensorsLink sensors_link_;
   PeerInbox inbox_;
   PeerTable heard_;
   std::map<int, std::int64_t> fed_step_;  // by peer: the step of the last state put in the inbox

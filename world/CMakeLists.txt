@@ -3,6 +3,7 @@
 # progress line). No DDS.
 add_library(erc_world_core STATIC
   command_inbox.cpp
+  command_links.cpp
   obstacle_scene.cpp
   progress_line.cpp
   run_reports.cpp

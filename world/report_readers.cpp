@@ -53,7 +53,8 @@ void ReportReaders::on_rejected(const msg::RejectedReport& wire, const checks::S
   changed_.notify();
 }
 
-std::vector<LinkSummary> ReportReaders::links(const std::vector<int>& lost, const dds::LinkFaults* own) {
+std::vector<LinkSummary> ReportReaders::links(const std::vector<int>& lost,
+                                              const std::map<std::pair<int, int>, faults::LinkCounts>& own) {
   const RunReports reports = [&] {
     std::unique_lock<std::mutex> lock(mutex_);
     if (!changed_.wait_for(lock, std::chrono::seconds(2), [&] { return reports_.links_final(lost); })) {
@@ -61,9 +62,7 @@ std::vector<LinkSummary> ReportReaders::links(const std::vector<int>& lost, cons
     }
     return reports_;
   }();
-  // The world's own counts with mutex_ let go: the link fault model has a lock of its own, and
-  // this thread holds one lock at a time.
-  return reports.links(own ? own->counts() : std::map<std::pair<int, int>, faults::LinkCounts>{});
+  return reports.links(own);
 }
 
 std::vector<RejectedSummary> ReportReaders::rejected(const std::vector<int>& lost) {

@@ -27,10 +27,10 @@ class ReportReaders {
   ReportReaders(dds::Participant& participant, const Scenario& scenario, dds::RejectedReporter& rejected,
                 bool read_links);
 
-  // Every link's counts: the agents' reports and the world's own incoming links (`own`, when it
-  // has a fault transport). Waits up to 2 s for the final reports of the robots not in `lost`
-  // (ids), which they send when they see the run end.
-  std::vector<LinkSummary> links(const std::vector<int>& lost, const dds::LinkFaults* own);
+  // Every link's counts: the agents' reports and the world's own incoming links (`own`: its fault
+  // transport's, or its links in simulated time). Waits up to 2 s for the final reports of the
+  // robots not in `lost` (ids), which they send when they see the run end.
+  std::vector<LinkSummary> links(const std::vector<int>& lost, const std::map<std::pair<int, int>, faults::LinkCounts>& own);
   // What every participant refused: the world's own counts and the agents' reports. An agent that
   // has refused anything sends a final report when it sees the run end; the world waits a second
   // for those of the robots not in `lost` (ids).

@@ -22,6 +22,7 @@
 #include "common/wake_condition.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "world/command_inbox.h"
+#include "world/command_links.h"
 #include "world/lockstep_turns.h"
 #include "world/progress_line.h"
 #include "world/realtime_cadence.h"
@@ -81,7 +82,11 @@ class WorldNode {
     summary.startup_wall_s = std::chrono::duration<double>(started_ - wall_start).count();
     writers_.status(world_, dds::WorldPhase::kEnded);
     const bool live = live_faults_ && live_faults_->changed();
-    if (!scenario_.faults.network.empty() || live) summary.links = reports_.links(world_.lost_robots(), link_faults_.get());
+    if (!scenario_.faults.network.empty() || live) {
+      // The world's own incoming links: on real datagrams (realtime) or in simulated time. (The
+      // transport's model has a lock of its own, taken here before any of the readers'.)
+      summary.links = reports_.links(world_.lost_robots(), link_faults_ ? link_faults_->counts() : command_links_.model().counts());
+    }
     FaultTimelineParts timeline;
     timeline.processes = !lockstep();  // where agents carry out process faults
     timeline.ended_s = world_.time_s();
@@ -259,7 +264,8 @@ class WorldNode {
   // One lockstep step with these commands, recorded, and the next step's sensors out while the run
   // goes on (which it returns).
   bool integrate_and_publish(const std::vector<ControlInput>& commands, std::optional<RunRecorder>& recorder) {
-    world_.advance(commands);
+    // Network faults on the robots' links to the world, in simulated time (lockstep only calls this).
+    world_.advance(command_links_.pass(world_.step(), commands));
     if (recorder) recorder->add(world_.rows(), world_.step_metrics());
     progress();
     if (world_.outcome() != Outcome::kRunning) return false;
@@ -367,6 +373,9 @@ class WorldNode {
   WakeCondition changed_;
   CommandInbox inbox_{scenario_};               // under mutex_
   LockstepTurns turns_{scenario_.run};          // under mutex_
+  // Lockstep: the robots' links to the world in simulated time; only the thread that takes a
+  // step touches it (turns_).
+  CommandLinks command_links_{scenario_};
   const std::atomic<bool>* stop_ = nullptr;     // run_lockstep's, for the listeners' steps; under mutex_
   std::optional<RunRecorder>* recorder_ = nullptr;  // likewise
   // Realtime: erc-fault's changes and agents that came back as new incarnations, at the world's

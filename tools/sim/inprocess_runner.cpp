@@ -7,10 +7,12 @@
 #include "agent/controller.h"
 #include "agent/peer_inbox.h"
 #include "agent/peer_table.h"
+#include "agent/sensors_link.h"
 #include "common/dynamics.h"
 #include "common/fault_timeline.h"
 #include "common/lockstep.h"
 #include "common/process_faults.h"
+#include "world/command_links.h"
 #include "world/world.h"
 
 namespace erc::runner {
@@ -39,10 +41,17 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
   const std::vector<int> ids = scenario.robot_ids();
   std::vector<agent::PeerInbox> inboxes;
   std::vector<agent::PeerTable> heard;
+  // What each robot measures: its sensors through its link from the world, and what the world
+  // applies: each command through its robot's link to the world (in simulated time, as a lockstep
+  // agent and the world node do).
+  std::vector<agent::SensorsLink> sensors_links;
   for (int id : ids) {
     inboxes.emplace_back(id, scenario.faults.network);
     heard.emplace_back(id, ids);
+    sensors_links.emplace_back(id, scenario.faults.network, scenario.step_s);
   }
+  world::CommandLinks command_links(scenario);
+  std::vector<agent::Sensors> measured(n);  // at the step, each robot's newest sensors
   const double forget_after_s = agent::forget_peer_after_s(agent::builtin_params(scenario), scenario.step_s);
 
   // Process faults in simulated time: a dead or paused agent neither publishes nor commands (the
@@ -68,37 +77,44 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
       agents[i] = st;
     }
     const auto running = [&](int i) { return agents[i].condition == AgentCondition::kRunning; };
+    for (int i = 0; i < n; ++i) {
+      if (!running(i)) continue;
+      world::SensorScan scan = world.scan(i);
+      agent::Sensors s{k, world.body(i), {}, {}, std::move(scan.obstacle_points), std::move(scan.robot_points),
+                       world.command_step(i)};
+      measured[i] = sensors_links[i].deliver(std::move(s));
+    }
     for (int i : decision_order) {
       const int self = ids[i];
       for (int j : decision_order) {
         if (j == i || !running(j) || !world.in_comm_range(j, i)) continue;  // the radio, as the world's odometry says
         const std::int64_t seen_step = schedule.peer_step_seen(self, ids[j], k);
-        const BodyState& seen = seen_step == k ? world.body(j) : predicted[j];
-        agent::PeerSample sample = agent::state_sample(ids[j], seen_step, seen);
+        agent::PeerSample sample = agent::state_sample(ids[j], seen_step, seen_step == k ? measured[j].body : predicted[j]);
+        if (seen_step == k) sample.odometry_step = measured[j].step;
         sample.incarnation += static_cast<std::uint64_t>(agents[j].restarts);
         inboxes[i].send(sample, now_s, agent::kStateSampleBytes);
       }
       if (!running(i)) {
         for (const agent::PeerSample& s : inboxes[i].take_arrived(now_s)) heard[i].update(s, now_s);
-        commands[i].age_s = static_cast<double>(k - commanded_step[i]) * scenario.step_s;
-        if (commands[i].age_s > scenario.run.agent_timeout_s && !world.lost(i)) world.set_lost(i, true);
+        if (static_cast<double>(k - commanded_step[i]) * scenario.step_s > scenario.run.agent_timeout_s && !world.lost(i)) {
+          world.set_lost(i, true);
+        }
         continue;
       }
       if (world.lost(i)) world.set_lost(i, false);
       commanded_step[i] = k;
       for (const agent::PeerSample& s : inboxes[i].take_arrived(now_s)) heard[i].update(s, now_s);
-      world::SensorScan scan = world.scan(i);
       const agent::Decision d = controllers[i]->compute(
-          agent::make_observation(k, world.body(i), std::move(scan.obstacle_points), std::move(scan.robot_points),
+          agent::make_observation(k, measured[i].body, measured[i].points, measured[i].robot_points,
                                   heard[i].known_peers(k, scenario.step_s, forget_after_s), scenario.comm_range_m));
-      commands[i] = {d.acceleration, d.mode, d.kappa, d.leader, /*age_s=*/0.0, k};  // every command is the step's own
+      commands[i] = {d.acceleration, d.mode, d.kappa, d.leader, /*age_s=*/0.0, k};
       if (schedule.predicts_next_state()) {
         predicted[i] = world.body(i);
         integrate(predicted[i], d.acceleration, scenario.step_s, limits);
       }
     }
     if (world.outcome() != Outcome::kRunning) break;  // every robot lost
-    world.advance(commands);
+    world.advance(command_links.pass(k, commands));
     if (recorder) recorder->add(world.rows(), world.step_metrics());
     if (options.on_step && !options.on_step(world.step(), scenario.steps_limit()) &&
         world.outcome() == Outcome::kRunning) {
@@ -106,7 +122,16 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
     }
   }
   RunSummary summary = world.summary();
-  if (!scenario.faults.network.empty()) summary.links = agent::link_summaries(inboxes);
+  if (!scenario.faults.network.empty()) {
+    std::map<std::pair<int, int>, faults::LinkCounts> counts = command_links.model().counts();
+    for (const agent::PeerInbox& inbox : inboxes) {
+      for (const auto& [link, c] : inbox.model().counts()) counts[link] += c;
+    }
+    for (const agent::SensorsLink& link : sensors_links) {
+      for (const auto& [l, c] : link.model().counts()) counts[l] += c;
+    }
+    summary.links = link_summaries(counts);
+  }
   FaultTimelineParts timeline;
   timeline.ended_s = world.time_s();
   summary.faults = fault_timeline(scenario.faults, timeline);

@@ -138,7 +138,7 @@ TEST(LockstepDrive, GivingUpOnPeersDecidesWithWhatCameAndOnlyAtThePeersStage) {
   EXPECT_DOUBLE_EQ(in.peers[0].age_s, 0.0);
   EXPECT_DOUBLE_EQ(in.peers[1].age_s, 0.05);
   // Its old state passed the fault model once, not at every step.
-  EXPECT_EQ(f.drive.inbox().model().counts().at({2, 1}).sent, 1u);
+  EXPECT_EQ(f.drive.link_counts().at({2, 1}).sent, 1u);
   EXPECT_EQ(f.drive.heard().latest(2)->step, 0);
 }
 
