@@ -15,7 +15,7 @@ PeerInbox::PeerInbox(int self_id, const faults::NetworkFaults& faults) : self_id
 void PeerInbox::send(const PeerSample& sample, double sent_s, std::size_t bytes) {
   const faults::Fate fate = model_.send(sample.id, self_id_, sent_s, bytes);
   for (int copy = 0; copy < fate.copies; ++copy) {
-    held_.push_back({sent_s + fate.delay_s[static_cast<std::size_t>(copy)], sent_++, sample});
+    held_.push_back({sent_s + fate.delay_s[static_cast<std::size_t>(copy)], sent_++, copy != fate.first_copy(), fate, sample});
   }
 }
 
@@ -29,7 +29,17 @@ std::vector<PeerSample> PeerInbox::take_arrived(double now_s) {
   });
   std::vector<PeerSample> out;
   out.reserve(arrived.size());
-  for (Held& h : arrived) out.push_back(std::move(h.sample));
+  for (Held& h : arrived) {
+    if (h.copy) continue;
+    const auto [it, first] = newest_.try_emplace({h.sample.id, h.sample.incarnation}, h.sample.seq);
+    if (!first) {
+      // Older than what was delivered: overtaken. The same again: a copy.
+      if (h.sample.seq < it->second) model_.overtake(h.sample.id, self_id_, h.fate);
+      if (h.sample.seq <= it->second) continue;
+      it->second = h.sample.seq;
+    }
+    out.push_back(std::move(h.sample));
+  }
   return out;
 }
 

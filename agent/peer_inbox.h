@@ -1,12 +1,18 @@
 // Network faults in simulated time, for lockstep and in-process runs: every peer state a robot
 // would receive passes the fault model of its link (peer -> robot) once, in the order it was
-// sent, and is held until it arrives. Realtime runs apply the same model to real datagrams
-// (common/dds/fault_transport.h). The lockstep agent and the in-process runner feed an inbox the
-// same samples in the same order, so one seed gives the same run in both.
+// sent, and is held until it arrives. What arrives is delivered by one rule, that of a
+// best-effort reader on real packets: only a state newer (higher seq) than every state of the
+// same sender's incarnation delivered before it; an older one was overtaken (counted), and the
+// second copy of a duplicated one is a copy (dropped). Realtime runs apply the same model and count the
+// same way on real datagrams (common/dds/fault_transport.h). The lockstep agent and the
+// in-process runner feed an inbox the same samples in the same order, so one seed gives the
+// same run in both.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "agent/peer_table.h"
@@ -30,7 +36,8 @@ class PeerInbox {
   // `sample` leaves its sender at simulated time sent_s, `bytes` long on the wire.
   void send(const PeerSample& sample, double sent_s, std::size_t bytes);
   // The held samples that have arrived by now_s, in arrival order (equal times: sending order),
-  // removed from the inbox. A duplicated sample comes out twice.
+  // removed from the inbox: those newer than what was delivered from their sender before. A
+  // duplicated sample comes out once.
   std::vector<PeerSample> take_arrived(double now_s);
 
   const faults::FaultModel& model() const { return model_; }
@@ -40,12 +47,16 @@ class PeerInbox {
   struct Held {
     double arrive_s = 0.0;
     std::uint64_t order = 0;
+    bool copy = false;  // the copy of a duplicated sample that arrives second
+    faults::Fate fate;  // the model's, for the count of an overtaken one
     PeerSample sample;
   };
   int self_id_;
   faults::FaultModel model_;
   std::vector<Held> held_;
   std::uint64_t sent_ = 0;
+  // The newest seq delivered per sender and incarnation (a restarted writer counts anew).
+  std::map<std::pair<int, std::uint64_t>, std::uint64_t> newest_;
 };
 
 // The counts of every inbox's links, summed per link and sorted by (from, to).

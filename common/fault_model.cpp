@@ -1,6 +1,7 @@
 #include "common/fault_model.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -36,8 +37,6 @@ std::string ids_text(const std::vector<int>& ids) {
   out << "]";
   return out.str();
 }
-
-std::string set_text(const EndpointSet& set) { return set.all ? "*" : ids_text(set.ids); }
 
 // Up to `digits` significant digits, no trailing zeros (6: as a stream writes it).
 std::string number(double x, int digits = 6) {
@@ -104,7 +103,33 @@ std::string endpoint_name(int endpoint) {
 }
 
 bool EndpointSet::contains(int endpoint) const {
-  return all || std::find(ids.begin(), ids.end(), endpoint) != ids.end();
+  switch (kind) {
+    case Kind::kAll: return true;
+    case Kind::kRobots: return endpoint != kWorld;
+    case Kind::kList: break;
+  }
+  return std::find(ids.begin(), ids.end(), endpoint) != ids.end();
+}
+
+std::string endpoints_text(const EndpointSet& set) {
+  switch (set.kind) {
+    case EndpointSet::Kind::kAll: return "*";
+    case EndpointSet::Kind::kRobots: return "robots";
+    case EndpointSet::Kind::kList: break;
+  }
+  return ids_text(set.ids);
+}
+
+bool names_a_link(const EndpointSet& from, const EndpointSet& to, const std::vector<int>& robot_ids) {
+  std::vector<int> endpoints = robot_ids;
+  endpoints.push_back(kWorld);
+  for (int a : endpoints) {
+    if (!from.contains(a)) continue;
+    for (int b : endpoints) {
+      if (a != b && to.contains(b)) return true;
+    }
+  }
+  return false;
 }
 
 int Partition::group_of(int endpoint) const {
@@ -252,12 +277,22 @@ Fate FaultModel::send(int from, int to, double t_s, std::size_t bytes) {
 }
 
 std::string describe(const LinkRule& r) {
-  std::string out = set_text(r.from) + " -> " + set_text(r.to);
+  std::string out = endpoints_text(r.from) + " -> " + endpoints_text(r.to);
   const std::vector<std::string> effects = link_effects(r, false);
   if (effects.empty()) return out + " no effect";
   for (const std::string& e : effects) out += " " + e;
   return out;
 }
+
+void LinkCounts::overtake(const Fate& fate) {
+  assert(delivered > 0 && fate.arrives());
+  --delivered;
+  ++overtaken;
+  if (fate.delay_s[0] > 0.0) --delayed;
+  if (fate.copies == 2) --duplicated;
+}
+
+void FaultModel::overtake(int from, int to, const Fate& fate) { counts_.at({from, to}).overtake(fate); }
 
 std::string describe(const Partition& p) {
   std::string groups;

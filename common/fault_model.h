@@ -23,15 +23,25 @@ constexpr int kWorld = -1;
 // "robot 3", "world".
 std::string endpoint_name(int endpoint);
 
-// The endpoints a rule applies to: all of them ("*"), or the listed ones.
+// The endpoints a rule applies to: all of them ("*": the robots and the world), every robot
+// ("robots": not the world), or the listed ones.
 struct EndpointSet {
-  bool all = true;
-  std::vector<int> ids;  // when !all: robot ids and/or kWorld
+  enum class Kind { kAll, kRobots, kList };
+  Kind kind = Kind::kAll;
+  std::vector<int> ids;  // kList: robot ids and/or kWorld
 
   bool contains(int endpoint) const;
   static EndpointSet any() { return {}; }
-  static EndpointSet of(std::vector<int> ids) { return {false, std::move(ids)}; }
+  static EndpointSet robots() { return {Kind::kRobots, {}}; }
+  static EndpointSet of(std::vector<int> ids) { return {Kind::kList, std::move(ids)}; }
 };
+
+// "*", "robots" or "[0, world]", as describe() writes a rule's ends.
+std::string endpoints_text(const EndpointSet& set);
+
+// Whether a rule from -> to matches at least one link of a swarm of robots `robot_ids` and the
+// world: a sender and a receiver that is another endpoint ({from: 3, to: 3} matches none).
+bool names_a_link(const EndpointSet& from, const EndpointSet& to, const std::vector<int>& robot_ids);
 
 // [at_s, until_s) in the run's simulated time; until_s infinite: to the end of the run.
 struct TimeWindow {
@@ -136,16 +146,25 @@ struct Fate {
   std::array<double, 2> delay_s{0.0, 0.0};
 
   bool arrives() const { return copies > 0; }
+  // The copy that arrives first: the one with the smaller delay (equal: copy 0). It decides
+  // whether the message is delivered or overtaken; the other is a copy.
+  int first_copy() const { return copies == 2 && delay_s[1] < delay_s[0] ? 1 : 0; }
 };
 
-// Per directed link, since the model was made.
+// Per directed link, since the model was made. Each message counts once: sent = delivered +
+// dropped + overtaken. A duplicated message's copy that arrives after the first is a copy, not
+// a new message: it is counted nowhere but in `duplicated` (the receiver drops it, as it is not
+// newer than what it has). Which of the two copies arrives first decides the message's fate.
 struct LinkCounts {
   std::uint64_t sent = 0;
-  std::uint64_t delivered = 0;   // messages that arrive at least once
-  std::uint64_t dropped = 0;
-  std::uint64_t delayed = 0;     // delivered later than sent (delay or queueing > 0)
-  std::uint64_t duplicated = 0;  // delivered twice
+  std::uint64_t delivered = 0;    // messages that reached the receiver
+  std::uint64_t dropped = 0;      // lost, cut or queued out by the faults
+  std::uint64_t delayed = 0;      // of delivered: later than sent (delay or queueing > 0)
+  std::uint64_t duplicated = 0;   // of delivered: arrived twice
   std::uint64_t partitioned = 0;  // of dropped: cut by a partition
+  // Arrived after a newer message of the same sender (writer) had arrived, and dropped for it:
+  // the receiver keeps only what is newer than what it has (the jitter of the delays reorders).
+  std::uint64_t overtaken = 0;
 
   LinkCounts& operator+=(const LinkCounts& o) {
     sent += o.sent;
@@ -154,8 +173,11 @@ struct LinkCounts {
     delayed += o.delayed;
     duplicated += o.duplicated;
     partitioned += o.partitioned;
+    overtaken += o.overtaken;
     return *this;
   }
+  // A message counted as delivered with `fate` turned out overtaken when it arrived.
+  void overtake(const Fate& fate);
 };
 
 // A change of the fault schedule: a rule or a partition that opens or closes.
@@ -173,6 +195,10 @@ class FaultModel {
   // counts it. Deterministic: the same sequence of calls per link gives the same fates, whatever
   // happens on other links (each link draws from its own stream of the seed).
   Fate send(int from, int to, double t_s, std::size_t bytes);
+
+  // The message on from -> to whose fate send() gave as `fate` arrived overtaken (its receiver
+  // had a newer one of the same sender): it moves from delivered to overtaken. Draws nothing.
+  void overtake(int from, int to, const Fate& fate);
 
   // True when a partition cuts from -> to at t_s (no randomness, nothing counted).
   bool cut(int from, int to, double t_s) const;

@@ -207,6 +207,16 @@ Field<R> plain(std::string key, T R::*member) {
           [=](const Fields& f, R& r) { r.*member = read_as<T>(f, key); }};
 }
 
+// A count written only when it is not 0, and 0 when absent: a key added later leaves the
+// summaries of runs that never count it as they were, and older summaries readable.
+template <class R>
+Field<R> count_if_any(std::string key, std::uint64_t R::*member) {
+  return {[=](const R& r, Json& j) {
+            if (r.*member != 0) j[key] = r.*member;
+          },
+          [=](const Fields& f, R& r) { r.*member = f.has(key) ? f.unsigned_integer(key) : 0; }};
+}
+
 // A link's end: a robot id, or "world".
 template <class R>
 Field<R> endpoint(std::string key, int R::*member) {
@@ -317,6 +327,8 @@ const std::vector<Field<faults::LinkCounts>>& link_count_fields() {
   static const std::vector<Field<C>> fields = {
       plain("sent", &C::sent),           plain("delivered", &C::delivered),   plain("dropped", &C::dropped),
       plain("delayed", &C::delayed),     plain("duplicated", &C::duplicated), plain("partitioned", &C::partitioned),
+      // Only in runs whose links reordered (jitter): summaries from before it was counted have none.
+      count_if_any("overtaken", &C::overtaken),
   };
   return fields;
 }
@@ -484,7 +496,8 @@ std::string format_result_table(const RunSummary& s) {
     };
     const auto line = [&](const faults::LinkCounts& c) {
       return std::to_string(c.sent) + " sent, " + share(c.dropped, c.sent) + " dropped (" + share(c.partitioned, c.sent) +
-             " by partitions), " + share(c.delayed, c.sent) + " delayed, " + share(c.duplicated, c.sent) + " duplicated";
+             " by partitions), " + share(c.overtaken, c.sent) + " overtaken, " + share(c.delayed, c.sent) + " delayed, " +
+             share(c.duplicated, c.sent) + " duplicated";
     };
     if (robots.sent > 0) row("robot-robot messages", line(robots));
     if (world.sent > 0) row("world-robot messages", line(world));

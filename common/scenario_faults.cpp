@@ -16,8 +16,8 @@ namespace {
 // numbers are described by the fault model's link_fields().
 const std::vector<ItemKey> kLinkFaultKeys = [] {
   std::vector<ItemKey> keys = {
-      {"from", "\"*\", an id, world or a list", "", "the senders the rule applies to (default \"*\")"},
-      {"to", "\"*\", an id, world or a list", "", "the receivers the rule applies to (default \"*\")"},
+      {"from", "\"*\", robots, an id, world or a list", "", "the senders the rule applies to (default \"*\": all)"},
+      {"to", "\"*\", robots, an id, world or a list", "", "the receivers the rule applies to (default \"*\": all)"},
   };
   for (const faults::LinkField& f : faults::link_fields()) {
     keys.push_back({std::string(f.key), "number",
@@ -67,9 +67,10 @@ std::string id_list_text(const std::vector<int>& ids) {
   return out + "]";
 }
 
-// "*" (every endpoint), one endpoint, or a list of them.
+// "*" (every endpoint), robots (every robot), one endpoint, or a list of them.
 faults::EndpointSet read_endpoints(const Node& n, const std::string& path, const Scenario& s) {
   if (n.kind == Node::Kind::kScalar && n.text == "*") return faults::EndpointSet::any();
+  if (n.kind == Node::Kind::kScalar && n.text == "robots") return faults::EndpointSet::robots();
   if (n.kind != Node::Kind::kSequence) return faults::EndpointSet::of({read_endpoint(n, path, s)});
   std::vector<int> ids;
   for (std::size_t i = 0; i < n.items.size(); ++i) ids.push_back(read_endpoint(n.items[i], index_path(path, i), s));
@@ -77,7 +78,22 @@ faults::EndpointSet read_endpoints(const Node& n, const std::string& path, const
   return faults::EndpointSet::of(std::move(ids));
 }
 
-std::string endpoints_text(const faults::EndpointSet& set) { return set.all ? "\"*\"" : id_list_text(set.ids); }
+std::string endpoints_yaml(const faults::EndpointSet& set) {
+  return set.kind == faults::EndpointSet::Kind::kAll ? "\"*\"" : faults::endpoints_text(set);
+}
+
+// A rule whose ends name no link (from: 3, to: 3) would do nothing: refused at its receivers.
+void check_names_a_link(const faults::LinkRule& r, const MapView& m, const Scenario& s) {
+  const std::vector<int> robots = s.robot_ids();
+  if (faults::names_a_link(r.from, r.to, robots)) return;
+  int sender = faults::kWorld;
+  for (int id : robots) {
+    if (r.from.contains(id)) sender = id;
+  }
+  const Node& to = *m.find("to");  // both ends are given: "*" at either end names a link
+  fail(to.loc, m.key_path("to"),
+       "a receiver other than the only sender " + endpoint_text(sender) + " (a link joins two endpoints)", describe(to));
+}
 
 // at_s and until_s of a list item.
 faults::TimeWindow read_window(const MapView& m) {
@@ -102,6 +118,7 @@ void read_link_faults(const Node& n, const std::string& path, Scenario& s) {
     faults::LinkRule r;
     if (const Node* v = m.find("from")) r.from = read_endpoints(*v, m.key_path("from"), s);
     if (const Node* v = m.find("to")) r.to = read_endpoints(*v, m.key_path("to"), s);
+    check_names_a_link(r, m, s);
     for (const faults::LinkField& f : faults::link_fields()) {
       if (const Node* v = m.find(f.key)) r.*f.member = as_number(*v, m.key_path(f.key), yaml::within(f.low, f.high));
     }
@@ -115,7 +132,7 @@ void read_link_faults(const Node& n, const std::string& path, Scenario& s) {
 }
 
 std::string link_fault_text(const faults::LinkRule& r) {
-  std::string out = "{from: " + endpoints_text(r.from) + ", to: " + endpoints_text(r.to);
+  std::string out = "{from: " + endpoints_yaml(r.from) + ", to: " + endpoints_yaml(r.to);
   for (const faults::LinkField& f : faults::link_fields()) out += ", " + std::string(f.key) + ": " + format_double(r.*f.member);
   return out + ", " + window_text(r.window) + "}";
 }

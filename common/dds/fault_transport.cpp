@@ -5,6 +5,7 @@
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstring>
@@ -30,14 +31,27 @@ LinkFaults::LinkFaults(faults::NetworkFaults faults, int self,
       time_scale_(time_scale),
       model_(std::move(faults)) {}
 
-std::optional<faults::Fate> LinkFaults::on_datagram(std::uint32_t sender, std::size_t bytes) {
+std::optional<LinkFaults::DatagramFate> LinkFaults::on_datagram(std::uint32_t sender, std::size_t bytes) {
   const std::optional<int> from = endpoint_of_(sender);
   if (!from || *from == self_) return std::nullopt;
   const double now_s = sim_now_s_();
   std::lock_guard<std::mutex> lock(mutex_);
-  faults::Fate fate = model_.send(*from, self_, now_s, bytes);
-  for (double& d : fate.delay_s) d /= time_scale_;
-  return fate;
+  DatagramFate d{model_.send(*from, self_, now_s, bytes), *from, model_number_};
+  for (double& delay : d.fate.delay_s) delay /= time_scale_;
+  return d;
+}
+
+bool LinkFaults::on_arrival(const DatagramFate& d, const std::uint8_t* data, std::size_t size) {
+  const RtpsSamples samples = rtps_samples(data, size);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!newest_.overtaken(samples)) return false;
+  // Counted where it was counted as delivered: by a model replaced since, its counts are earlier.
+  if (d.model == model_number_) {
+    model_.overtake(d.from, self_, d.fate);
+  } else {
+    earlier_counts_.at({d.from, self_}).overtake(d.fate);
+  }
+  return true;
 }
 
 void LinkFaults::replace(faults::NetworkFaults faults) {
@@ -45,6 +59,7 @@ void LinkFaults::replace(faults::NetworkFaults faults) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& [link, c] : model_.counts()) earlier_counts_[link] += c;
   model_ = std::move(next);
+  ++model_number_;
 }
 
 std::map<std::pair<int, int>, faults::LinkCounts> LinkFaults::counts() const {
@@ -59,6 +74,74 @@ std::optional<std::uint32_t> rtps_sender_identity(const std::uint8_t* data, std:
   // (common/participant_ids.h: plain or a secure swarm's certificate prefix).
   if (size < 20 || std::memcmp(data, "RTPS", 4) != 0) return std::nullopt;
   return ids::identity_in_prefix(data + 8);
+}
+
+namespace {
+
+// Submessage ids (RTPS 2.3, 9.4.5.1.1).
+constexpr std::uint8_t kPad = 0x01, kHeartbeat = 0x07, kInfoTs = 0x09, kInfoSrc = 0x0c, kData = 0x15;
+
+std::uint32_t read_u32(const std::uint8_t* p, bool little_endian) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[little_endian ? i : 3 - i]) << (8 * i);
+  return v;
+}
+
+}  // namespace
+
+RtpsSamples rtps_samples(const std::uint8_t* data, std::size_t size) {
+  RtpsSamples out;
+  if (!rtps_sender_identity(data, size)) return out;
+  constexpr std::size_t kHeaderBytes = 20;  // "RTPS", version, vendor id, GUID prefix (bytes 8-19)
+  std::array<std::uint8_t, 12> prefix{};
+  std::copy_n(data + 8, prefix.size(), prefix.begin());
+  std::size_t at = kHeaderBytes;
+  while (size - at >= 4) {
+    // id, flags (bit 0: little endian), octetsToNextHeader.
+    const std::uint8_t id = data[at];
+    const bool little = (data[at + 1] & 0x01) != 0;
+    const std::size_t declared = little ? data[at + 2] | data[at + 3] << 8 : data[at + 2] << 8 | data[at + 3];
+    const std::uint8_t* body = data + at + 4;
+    const std::size_t rest = size - at - 4;
+    // 0: the last submessage, up to the end of the message (PAD and INFO_TS may be empty).
+    const std::size_t length = declared == 0 && id != kPad && id != kInfoTs ? rest : declared;
+    if (length > rest) break;
+    const auto writer_at = [&](std::size_t offset) {
+      RtpsWriter w{prefix, {}};
+      std::copy_n(body + offset, w.entity.size(), w.entity.begin());
+      return w;
+    };
+    if (id == kData && length >= 20) {
+      // extraFlags (2), octetsToInlineQos (2), readerId (4), writerId (4), writerSN: high
+      // int32, low uint32.
+      const std::uint64_t high = read_u32(body + 12, little), low = read_u32(body + 16, little);
+      out.data.push_back({writer_at(8), static_cast<std::int64_t>(high << 32 | low)});
+    } else if (id == kHeartbeat && length >= 8) {
+      out.heartbeats.push_back(writer_at(4));  // readerId (4), writerId (4), firstSN, lastSN, count
+    } else if (id == kInfoSrc && length >= 20) {
+      std::copy_n(body + 8, prefix.size(), prefix.begin());  // unused (4), version, vendor id, prefix
+    }
+    at += 4 + length;
+  }
+  return out;
+}
+
+bool NewestSamples::overtaken(const RtpsSamples& samples) {
+  for (const RtpsWriter& w : samples.heartbeats) {
+    if (reliable_.insert(w).second) highest_.erase(w);
+  }
+  bool newer = false, older = false;
+  for (const RtpsSamples::Data& d : samples.data) {
+    if (reliable_.count(d.writer) != 0) continue;
+    const auto [it, first] = highest_.try_emplace(d.writer, d.sequence);
+    if (first || d.sequence > it->second) {
+      it->second = d.sequence;
+      newer = true;
+    } else if (d.sequence < it->second) {
+      older = true;
+    }
+  }
+  return older && !newer;
 }
 
 namespace {
@@ -83,20 +166,25 @@ class FaultTransport : public ChainedTransport {
   void receive(rtps::TransportReceiverInterface* next, const octet* buffer, uint32_t size,
                const Locator_t& local, const Locator_t& remote) override {
     const std::optional<std::uint32_t> sender = rtps_sender_identity(buffer, size);
-    const std::optional<faults::Fate> fate = sender ? faults_->on_datagram(*sender, size) : std::nullopt;
-    if (!fate) {
+    const std::optional<LinkFaults::DatagramFate> d = sender ? faults_->on_datagram(*sender, size) : std::nullopt;
+    if (!d) {
       next->OnDataReceived(buffer, size, local, remote);
       return;
     }
     const Clock::time_point now = Clock::now();
-    for (int copy = 0; copy < fate->copies; ++copy) {
-      const double delay_s = fate->delay_s[static_cast<std::size_t>(copy)];
+    const faults::Fate& fate = d->fate;
+    for (int copy = 0; copy < fate.copies; ++copy) {
+      const double delay_s = fate.delay_s[static_cast<std::size_t>(copy)];
+      // Only the copy that arrives first is judged: the other is a copy (Fast DDS drops it).
+      std::optional<LinkFaults::DatagramFate> judge;
+      if (copy == fate.first_copy()) judge = d;
       if (delay_s <= 0.0) {
+        if (judge) faults_->on_arrival(*judge, buffer, size);
         next->OnDataReceived(buffer, size, local, remote);
         continue;
       }
       Pending p{now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(delay_s)),
-                0, next, local, remote, std::vector<octet>(buffer, buffer + size)};
+                0, next, local, remote, std::vector<octet>(buffer, buffer + size), judge};
       {
         std::lock_guard<std::mutex> lock(mutex_);
         if (closed_.count(local) != 0) return;
@@ -131,6 +219,7 @@ class FaultTransport : public ChainedTransport {
     rtps::TransportReceiverInterface* next = nullptr;
     Locator_t local, remote;
     std::vector<octet> data;
+    std::optional<LinkFaults::DatagramFate> judge;  // the first copy's fate; none for the other
   };
   struct Later {
     bool operator()(const Pending& a, const Pending& b) const {
@@ -158,6 +247,7 @@ class FaultTransport : public ChainedTransport {
       delivering_ = true;
       delivering_local_ = p.local;
       lock.unlock();
+      if (p.judge) faults_->on_arrival(*p.judge, p.data.data(), p.data.size());
       // Fast DDS serializes this with its own receive thread (ReceiverResource's mutex).
       p.next->OnDataReceived(p.data.data(), static_cast<uint32_t>(p.data.size()), p.local, p.remote);
       lock.lock();

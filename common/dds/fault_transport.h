@@ -9,15 +9,28 @@
 // Datagrams from participants that are no endpoint of the model (monitors, the fault tool)
 // pass untouched. Shared memory and data sharing bypass every transport: faulted participants
 // must have them off (the default profiles do).
+//
+// Delays reorder datagrams, and Fast DDS's best-effort reader takes a sample only if its
+// sequence number is above every one it has taken from that writer: a sample overtaken by a
+// newer one is lost. The transport counts those as the model's `overtaken`, by the rule the
+// simulated runs' inbox applies (agent/peer_inbox.h): it reads the DATA submessages of each
+// datagram it hands on and keeps the highest sequence number handed on per writer. The
+// overtaken datagram is still handed on (Fast DDS drops it). Writers that send HEARTBEATs are
+// reliable: their readers take a late sample (a repair), so their DATA is never overtaken.
+// A secure swarm encrypts its submessages: no DATA can be read, nothing counts as overtaken.
 #pragma once
 
+#include <array>
+#include <compare>
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <utility>
+#include <vector>
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
@@ -26,6 +39,41 @@
 #include "common/scenario.h"
 
 namespace erc::dds {
+
+// An RTPS writer: its participant's GUID prefix and its entity id (bytes as on the wire).
+struct RtpsWriter {
+  std::array<std::uint8_t, 12> prefix{};
+  std::array<std::uint8_t, 4> entity{};
+  auto operator<=>(const RtpsWriter&) const = default;
+};
+
+// What of a datagram's submessages decides whether it is overtaken: each DATA's writer and
+// sequence number, and the writers that send a HEARTBEAT in it.
+struct RtpsSamples {
+  struct Data {
+    RtpsWriter writer;
+    std::int64_t sequence = 0;
+  };
+  std::vector<Data> data;
+  std::vector<RtpsWriter> heartbeats;
+};
+// Reads the submessages of the RTPS message `data` (the writers' prefix is the header's, or an
+// INFO_SRC's); stops at the first one that does not fit. Nothing for a datagram that is no RTPS.
+RtpsSamples rtps_samples(const std::uint8_t* data, std::size_t size);
+
+// The highest sequence number handed on per writer, and which writers are reliable; judges
+// datagrams in the order they are handed on. Not thread-safe.
+class NewestSamples {
+ public:
+  // Whether a datagram carrying `samples` is overtaken: it has DATA of best-effort writers below
+  // what was handed on from their writer before, and none above. Records what is above. DATA
+  // equal to the highest is a copy (a participant's announcement is sent again with its number).
+  bool overtaken(const RtpsSamples& samples);
+
+ private:
+  std::map<RtpsWriter, std::int64_t> highest_;
+  std::set<RtpsWriter> reliable_;
+};
 
 // The model of one participant's incoming links, shared by its transport and its node (which
 // reads the counts and may change the faults while the run goes on). Thread-safe.
@@ -42,7 +90,15 @@ class LinkFaults {
 
   // The fate of a datagram of `bytes` from the participant whose identity code is `sender`,
   // counted; nullopt when the sender is not on the model's links. The delays are in wall seconds.
-  std::optional<faults::Fate> on_datagram(std::uint32_t sender, std::size_t bytes);
+  struct DatagramFate {
+    faults::Fate fate;
+    int from = 0;
+    std::uint64_t model = 0;  // which model decided it: replace() makes a new one
+  };
+  std::optional<DatagramFate> on_datagram(std::uint32_t sender, std::size_t bytes);
+  // The first copy (faults::Fate::first_copy) of the datagram `data` on_datagram decided as `d`
+  // is handed to Fast DDS now: true when it is overtaken, counted as such.
+  bool on_arrival(const DatagramFate& d, const std::uint8_t* data, std::size_t size);
 
   // Replaces the faults from now on (live control); the link streams start again from the seed.
   void replace(faults::NetworkFaults faults);
@@ -56,7 +112,9 @@ class LinkFaults {
   const double time_scale_;
   mutable std::mutex mutex_;
   faults::FaultModel model_;
+  std::uint64_t model_number_ = 0;
   std::map<std::pair<int, int>, faults::LinkCounts> earlier_counts_;  // of replaced models
+  NewestSamples newest_;  // what Fast DDS has taken: kept when the faults change
 };
 
 // The fault model's endpoint of a sender's identity code: faults::kWorld for the world, the id of

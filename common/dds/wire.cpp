@@ -249,6 +249,7 @@ msg::LinkReport to_wire(const LinkReportMessage& m) {
     c.delayed(e.counts.delayed);
     c.duplicated(e.counts.duplicated);
     c.partitioned(e.counts.partitioned);
+    c.overtaken(e.counts.overtaken);
     c.age_s(e.age_s);
     out.links().push_back(c);
   }
@@ -269,6 +270,7 @@ LinkReportMessage from_wire(const msg::LinkReport& m) {
     e.counts.delayed = c.delayed();
     e.counts.duplicated = c.duplicated();
     e.counts.partitioned = c.partitioned();
+    e.counts.overtaken = c.overtaken();
     e.age_s = c.age_s();
     out.entries.push_back(e);
   }

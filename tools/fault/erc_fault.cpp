@@ -76,8 +76,8 @@ struct FaultCommand {
 // `link` and its fault rule's options, all in one place.
 void declare_link(CLI::App& app, FaultCommand& c) {
   c.link = app.add_subcommand("link", "loss, delay, duplication or a bandwidth limit on links from -> to");
-  c.link->add_option("--from", c.from, "senders: *, or ids comma-separated (world: w)");
-  c.link->add_option("--to", c.to, "receivers: *, or ids comma-separated (world: w)");
+  c.link->add_option("--from", c.from, "senders: * (all), robots, or ids comma-separated (world: w)");
+  c.link->add_option("--to", c.to, "receivers: * (all), robots, or ids comma-separated (world: w)");
   for (const erc::faults::LinkField& f : erc::faults::link_fields()) {  // --loss, --burst-len, ...
     std::string name = "--" + std::string(f.key);
     std::replace(name.begin(), name.end(), '_', '-');
@@ -145,6 +145,11 @@ Checked check(FaultCommand& c) {
   }
   if (!c.swarm.scenario.empty()) k.scenario = erc::load_scenario(c.swarm.scenario, c.swarm.scenario_overrides(),
                                                               erc::agent::scenario_sources(erc::data_path("presets.yaml")));
+  // Against the scenario's robots when it is given; against the swarm's, the change is checked
+  // as the swarm will check it (to_message).
+  if (c.link->parsed()) {
+    ft::check_link_ends(c.rule, k.scenario ? std::optional(k.scenario->robot_ids()) : std::nullopt);
+  }
   erc::tool_place_on(c.swarm.hosts_file, c.swarm.host, erc::ids::tool_slots().front());  // the file and host, checked now
   if (c.on_host()) {
     if (c.swarm.hosts_file.empty()) throw std::invalid_argument("cut-host and heal-host need --hosts FILE and --host NAME");

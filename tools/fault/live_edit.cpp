@@ -71,7 +71,21 @@ std::vector<int> parse_ids(const std::string& text) {
 
 faults::EndpointSet parse_endpoints(const std::string& text) {
   if (text == "*") return faults::EndpointSet::any();
+  if (text == "robots") return faults::EndpointSet::robots();
   return faults::EndpointSet::of(parse_ids(text));
+}
+
+void check_link_ends(const faults::LinkRule& rule, const std::optional<std::vector<int>>& robot_ids) {
+  using Kind = faults::EndpointSet::Kind;
+  if (!robot_ids && (rule.from.kind != Kind::kList || rule.to.kind != Kind::kList)) return;
+  // Lists name their endpoints whatever the swarm (an id it does not have is refused later).
+  std::vector<int> ids = robot_ids.value_or(std::vector<int>{});
+  for (const faults::EndpointSet* set : {&rule.from, &rule.to}) ids.insert(ids.end(), set->ids.begin(), set->ids.end());
+  std::erase(ids, faults::kWorld);
+  if (faults::names_a_link(rule.from, rule.to, ids)) return;
+  throw std::invalid_argument("link --from " + faults::endpoints_text(rule.from) + " --to " +
+                              faults::endpoints_text(rule.to) +
+                              ": expected a receiver other than the only sender (a link joins two endpoints)");
 }
 
 std::string add_partition(LiveFaults& live, std::vector<std::vector<int>> groups, double now_s, double for_s) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,10 +21,14 @@ struct LiveFaults {
   std::vector<ProcessCommand> commands;  // the newest last
 };
 
-// "12,3" -> {12, 3}; "world" and "w" name the world; "*" (for link ends) is every endpoint.
-// Throws std::invalid_argument naming what is wrong.
+// "12,3" -> {12, 3}; "world" and "w" name the world; for link ends "*" is every endpoint and
+// "robots" every robot. Throws std::invalid_argument naming what is wrong.
 std::vector<int> parse_ids(const std::string& text);
 faults::EndpointSet parse_endpoints(const std::string& text);
+// Throws std::invalid_argument when `rule` (link --from --to) can match no link of a swarm of
+// robots `robot_ids` and the world ("--from 3 --to 3"). Without the ids (the swarm not seen
+// yet) only ends that are both lists are checked.
+void check_link_ends(const faults::LinkRule& rule, const std::optional<std::vector<int>>& robot_ids);
 
 // for_s <= 0: until cleared. Rules and partitions whose window is over are dropped first.
 std::string add_partition(LiveFaults& live, std::vector<std::vector<int>> groups, double now_s, double for_s);

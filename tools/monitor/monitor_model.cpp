@@ -406,6 +406,7 @@ std::string to_json_line(const Snapshot& s, std::uint64_t events_after) {
   for (const LinkView& l : s.links) {
     o << (first ? "" : ", ") << "{\"from\": " << json_endpoint(l.from) << ", \"to\": " << json_endpoint(l.to)
       << ", \"sent\": " << l.sent << ", \"delivered\": " << l.delivered << ", \"dropped\": " << l.dropped
+      << ", \"overtaken\": " << l.overtaken
       << ", \"loss_recent\": " << num(l.loss_recent) << ", \"age_s\": " << num(l.age_s >= 0 ? l.age_s : kNaN)
       << ", \"cut\": " << (l.cut ? "true" : "false") << "}";
     first = false;

@@ -16,7 +16,7 @@ std::string ids(const std::vector<int>& list) {
 
 // One robot alone reads as its id, more as a list.
 std::string set_text(const faults::EndpointSet& set) {
-  if (set.all) return "*";
+  if (set.kind != faults::EndpointSet::Kind::kList) return faults::endpoints_text(set);
   return set.ids.size() == 1 ? endpoint(set.ids.front()) : ids(set.ids);
 }
 
@@ -67,8 +67,11 @@ std::string join_to_width(const std::vector<std::string>& items, std::size_t wid
 LinkView link_view(int to, const LinkSample& newest, const faults::LinkCounts* previous) {
   const faults::LinkCounts& now = newest.counts;
   faults::LinkCounts before;
-  if (previous != nullptr && previous->sent <= now.sent && previous->delivered <= now.delivered &&
-      previous->dropped <= now.dropped && previous->partitioned <= now.partitioned) {
+  // What arrives overtaken leaves delivered: delivered + overtaken only grows (counted as sent).
+  const auto passed = [](const faults::LinkCounts& c) { return c.delivered + c.overtaken; };
+  if (previous != nullptr && previous->sent <= now.sent && passed(*previous) <= passed(now) &&
+      previous->dropped <= now.dropped && previous->partitioned <= now.partitioned &&
+      previous->overtaken <= now.overtaken) {
     before = *previous;
   }
   LinkView v;
@@ -77,11 +80,12 @@ LinkView link_view(int to, const LinkSample& newest, const faults::LinkCounts* p
   v.sent = now.sent;
   v.delivered = now.delivered;
   v.dropped = now.dropped;
+  v.overtaken = now.overtaken;
   v.age_s = newest.age_s;
   const std::uint64_t sent = now.sent - before.sent;
   v.loss_recent = sent > 0 ? static_cast<double>(now.dropped - before.dropped) / static_cast<double>(sent)
                            : std::numeric_limits<double>::quiet_NaN();
-  v.cut = now.partitioned > before.partitioned && now.delivered == before.delivered;
+  v.cut = now.partitioned > before.partitioned && passed(now) == passed(before);
   return v;
 }
 

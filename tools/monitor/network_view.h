@@ -19,7 +19,7 @@ struct FaultWindow {
 
 // The scenario's link rules and partitions, one window each, in the scenario's order.
 std::vector<FaultWindow> fault_windows(const faults::NetworkFaults& network);
-// Short forms for a narrow header: "loss 0.2 delay 100+-20ms [0,1] -> *", "partition [0,1]|[2,W]".
+// Short forms for a narrow header: "loss 0.2 delay 100+-20ms [0,1] -> robots", "partition [0,1]|[2,W]".
 std::string short_text(const faults::LinkRule& rule);
 std::string short_text(const faults::Partition& partition);
 
@@ -49,7 +49,7 @@ struct LinkSample {
 // and whether the link was cut then.
 struct LinkView {
   int from = 0, to = 0;
-  std::uint64_t sent = 0, delivered = 0, dropped = 0;
+  std::uint64_t sent = 0, delivered = 0, dropped = 0, overtaken = 0;
   double loss_recent = 0.0;  // delta dropped / delta sent; NaN when nothing was sent
   double age_s = -1.0;
   bool cut = false;          // partitioned in the interval and nothing delivered

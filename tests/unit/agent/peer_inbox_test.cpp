@@ -69,23 +69,45 @@ TEST(PeerInbox, LossAndLinkDirection) {
   EXPECT_EQ(inbox.model().counts().at({2, 0}).dropped, 1u);
 }
 
-TEST(PeerInbox, DuplicatesComeOutTwiceAndReorderedStatesInArrivalOrder) {
+// A real best-effort reader takes a sample only if it is newer than every one it took from
+// that writer: the second copy of a duplicate and a state overtaken by a newer one are dropped.
+TEST(PeerInbox, DeliversOnlyWhatIsNewerThanWhatItDelivered) {
   faults::LinkRule r;
   r.duplicate = 1.0;
   PeerInbox inbox(3, one_rule(r));
   inbox.send(state_of(1, 0), 0.0, 100);
-  EXPECT_EQ(inbox.take_arrived(0.0).size(), 2u);
+  EXPECT_EQ(inbox.take_arrived(0.0).size(), 1u);
+  EXPECT_EQ(inbox.model().counts().at({1, 3}).duplicated, 1u);
 
   faults::LinkRule jitter;
   jitter.delay_ms = 100.0;
   jitter.jitter_ms = 100.0;
   PeerInbox late(3, one_rule(jitter));
-  for (std::int64_t k = 0; k < 40; ++k) late.send(state_of(1, k), k * kStep, 100);
-  const std::vector<PeerSample> got = late.take_arrived(10.0);
-  ASSERT_EQ(got.size(), 40u);
-  int reordered = 0;
-  for (std::size_t i = 1; i < got.size(); ++i) reordered += got[i].step < got[i - 1].step;
-  EXPECT_GT(reordered, 0);
+  std::vector<PeerSample> got;
+  for (std::int64_t k = 0; k < 40; ++k) {
+    late.send(state_of(1, k), k * kStep, 100);
+    for (PeerSample& s : late.take_arrived(k * kStep)) got.push_back(std::move(s));
+  }
+  for (PeerSample& s : late.take_arrived(10.0)) got.push_back(std::move(s));
+  ASSERT_FALSE(got.empty());
+  for (std::size_t i = 1; i < got.size(); ++i) ASSERT_GT(got[i].step, got[i - 1].step);
+  const faults::LinkCounts& c = late.model().counts().at({1, 3});
+  EXPECT_EQ(c.sent, 40u);
+  EXPECT_EQ(c.delivered, got.size());
+  EXPECT_GT(c.overtaken, 0u);  // jitter of +-2 steps reorders
+  EXPECT_EQ(c.delivered + c.overtaken + c.dropped, c.sent);
+}
+
+// A restarted sender counts its seq anew: its first state is not taken for an overtaken one.
+TEST(PeerInbox, ARestartedSenderIsNewAgain) {
+  PeerInbox inbox(0, faults::NetworkFaults{});
+  PeerSample a = state_of(1, 30);
+  inbox.send(a, 0.0, 100);
+  PeerSample b = state_of(1, 31);
+  b.incarnation = a.incarnation + 1;
+  b.seq = 0;
+  inbox.send(b, 0.0, 100);
+  EXPECT_EQ(inbox.take_arrived(0.0).size(), 2u);
 }
 
 TEST(PeerInbox, SameFaultsSameArrivals) {

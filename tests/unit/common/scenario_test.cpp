@@ -1091,8 +1091,8 @@ TEST(ScenarioFaults, ReadsLinksPartitionsAndProcesses) {
   const faults::NetworkFaults& n = s.faults.network;
   EXPECT_EQ(n.seed, 7u);
   ASSERT_EQ(n.links.size(), 2u);
-  EXPECT_TRUE(n.links[0].from.all);
-  EXPECT_FALSE(n.links[0].to.all);
+  EXPECT_EQ(n.links[0].from.kind, faults::EndpointSet::Kind::kAll);
+  EXPECT_EQ(n.links[0].to.kind, faults::EndpointSet::Kind::kList);
   EXPECT_EQ(n.links[0].to.ids, (std::vector<int>{1, faults::kWorld}));
   EXPECT_DOUBLE_EQ(n.links[0].delay_ms, 100);
   EXPECT_TRUE(std::isinf(n.links[0].window.until_s));
@@ -1115,7 +1115,7 @@ TEST(ScenarioFaults, OverridesReachIntoTheLists) {
   const Scenario s = load(kFaultsBase, {"faults.network[0].loss=0.3", "faults.network[0].delay_ms=50"});
   ASSERT_EQ(s.faults.network.links.size(), 1u);
   EXPECT_DOUBLE_EQ(s.faults.network.links[0].loss, 0.3);
-  EXPECT_TRUE(s.faults.network.links[0].from.all);
+  EXPECT_EQ(s.faults.network.links[0].from.kind, faults::EndpointSet::Kind::kAll);
   const Scenario a = load(kFaultsBase, {"faults.seed=5"});
   EXPECT_EQ(a.faults.network.seed, 5u);
   EXPECT_NE(to_yaml(a).find("faults:"), std::string::npos);  // a non-default seed is written
@@ -1151,6 +1151,18 @@ TEST(ScenarioFaults, EveryLinkNumberIsReadBoundedAndWrittenFromTheFieldTable) {
               "--set " + above + ": " + key + ": expected " + yaml::within(f.low, f.high).expected() + ", found " +
                   yaml::format_double(f.high * 2));
   }
+}
+
+// "*" is every endpoint, the world's links too; "robots" every robot and not the world.
+TEST(ScenarioFaults, RobotsIsEveryRobotAndNotTheWorld) {
+  const Scenario s = load(kFaultsBase + "faults:\n  network: [{from: robots, to: \"*\", loss: 0.1}]\n");
+  const faults::LinkRule& r = s.faults.network.links.at(0);
+  EXPECT_EQ(r.from.kind, faults::EndpointSet::Kind::kRobots);
+  EXPECT_TRUE(r.from.contains(2));
+  EXPECT_FALSE(r.from.contains(faults::kWorld));
+  EXPECT_TRUE(r.to.contains(faults::kWorld));
+  expect_same(load_scenario_text(to_yaml(s), "again.yaml", {}, test::shipped_sources()), s);
+  EXPECT_NE(faults_yaml(s).find("from: robots"), std::string::npos) << faults_yaml(s);
 }
 
 TEST(ScenarioFaults, AFaultsSectionAloneIsCheckedAgainstTheRobots) {
@@ -1195,6 +1207,12 @@ INSTANTIATE_TEST_SUITE_P(
         FaultErrorCase{"unknown_key", "  network: [{los: 0.1}]\n",
                        "test.yaml:4: faults.network[0].los: expected one of from, to, loss, burst_len, delay_ms, "
                        "jitter_ms, duplicate, bandwidth_kbps, at_s, until_s, found los"},
+        FaultErrorCase{"link_to_itself", "  network: [{from: 1, to: [1], loss: 0.1}]\n",
+                       "test.yaml:4: faults.network[0].to: expected a receiver other than the only sender 1 (a link "
+                       "joins two endpoints), found a sequence [1]"},
+        FaultErrorCase{"world_to_world", "  network: [{from: world, to: world, loss: 0.1}]\n",
+                       "test.yaml:4: faults.network[0].to: expected a receiver other than the only sender world (a "
+                       "link joins two endpoints), found \"world\""},
         FaultErrorCase{"one_group", "  partitions: [{groups: [[0, 1, 2]]}]\n",
                        "test.yaml:4: faults.partitions[0].groups: expected at least 2 groups of endpoints "
                        "[[ids], ...], found a sequence [[0, 1, 2]]"},

@@ -140,6 +140,71 @@ TEST(FaultTransport, SenderIdentityFromTheHeader) {
   EXPECT_FALSE(rtps_sender_identity(m, sizeof m));
 }
 
+// An RTPS message of the participant above, with submessages appended little endian.
+struct RtpsMessage {
+  std::vector<std::uint8_t> bytes{'R', 'T', 'P', 'S', 2, 3, 1, 15, 1, 15, 7, 7, 1, 2, 3, 4, 0x2a, 0x01, 0, 0};
+  void submessage(std::uint8_t id, std::vector<std::uint8_t> body) {
+    bytes.insert(bytes.end(), {id, 0x01, static_cast<std::uint8_t>(body.size()), static_cast<std::uint8_t>(body.size() >> 8)});
+    bytes.insert(bytes.end(), body.begin(), body.end());
+  }
+  // DATA of writer entity {0, 0, writer, 2} with sequence number `sn` and a 4-byte payload.
+  void data(std::uint8_t writer, std::uint32_t sn) {
+    submessage(0x15, {0, 0, 16, 0, 0, 0, 0, 0, 0, 0, writer, 2, 0, 0, 0, 0, static_cast<std::uint8_t>(sn),
+                      static_cast<std::uint8_t>(sn >> 8), 0, 0, 0, 1, 0, 0});
+  }
+  void heartbeat(std::uint8_t writer) {
+    submessage(0x07, {0, 0, 0, 0, 0, 0, writer, 2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 9, 0, 0, 0, 1, 0, 0, 0});
+  }
+  RtpsSamples samples() const { return rtps_samples(bytes.data(), bytes.size()); }
+};
+
+TEST(FaultTransport, ReadsTheWriterAndSequenceOfEachData) {
+  RtpsMessage m;
+  m.submessage(0x09, {1, 2, 3, 4, 5, 6, 7, 8});  // INFO_TS
+  m.data(3, 300);
+  m.data(4, 7);
+  m.heartbeat(5);
+  const RtpsSamples s = m.samples();
+  ASSERT_EQ(s.data.size(), 2u);
+  EXPECT_EQ(s.data[0].sequence, 300);
+  EXPECT_EQ(s.data[0].writer.entity, (std::array<std::uint8_t, 4>{0, 0, 3, 2}));
+  EXPECT_EQ(s.data[0].writer.prefix[0], 1);
+  EXPECT_EQ(s.data[1].sequence, 7);
+  ASSERT_EQ(s.heartbeats.size(), 1u);
+  EXPECT_EQ(s.heartbeats[0].entity[2], 5);
+  // A submessage longer than what is left ends the reading; no RTPS, nothing.
+  RtpsMessage cut = m;
+  cut.bytes.resize(cut.bytes.size() - 3);
+  EXPECT_EQ(cut.samples().data.size(), 2u);
+  EXPECT_TRUE(cut.samples().heartbeats.empty());
+  m.bytes[0] = 'X';
+  EXPECT_TRUE(m.samples().data.empty());
+}
+
+// The rule of Fast DDS's best-effort reader: a sample below the newest taken from its writer is
+// overtaken; the same number again is a copy; a reliable writer's late sample is a repair.
+TEST(FaultTransport, OvertakenIsOlderThanTheNewestOfItsBestEffortWriter) {
+  NewestSamples newest;
+  const auto of = [](std::uint8_t writer, std::uint32_t sn) {
+    RtpsMessage m;
+    m.data(writer, sn);
+    return m.samples();
+  };
+  EXPECT_FALSE(newest.overtaken(of(3, 5)));
+  EXPECT_TRUE(newest.overtaken(of(3, 4)));
+  EXPECT_FALSE(newest.overtaken(of(3, 5)));  // a copy
+  EXPECT_FALSE(newest.overtaken(of(4, 1)));  // another writer
+  EXPECT_FALSE(newest.overtaken(of(3, 6)));
+  RtpsMessage both;  // one newer sample in the datagram: handed on for it
+  both.data(3, 2);
+  both.data(4, 2);
+  EXPECT_FALSE(newest.overtaken(both.samples()));
+  RtpsMessage reliable;
+  reliable.heartbeat(3);
+  EXPECT_FALSE(newest.overtaken(reliable.samples()));
+  EXPECT_FALSE(newest.overtaken(of(3, 1)));
+}
+
 std::vector<double> latencies(const std::vector<Receiver::Arrival>& a) {
   std::vector<double> l;
   for (const auto& x : a) l.push_back(x.latency_s);
@@ -184,7 +249,8 @@ TEST(FaultTransport, LossAndDelayOnRealDatagrams) {
 
 // Jitter reorders datagrams, and Fast DDS 2.9.1's best-effort reader takes a sample only if it
 // is newer than every sample it has seen from that writer (WriterProxy::received_change_set
-// marks the ones in between lost): on a best-effort topic, reordering turns into loss.
+// marks the ones in between lost): on a best-effort topic, reordering turns into loss. The
+// transport reads each datagram's DATA and counts those as overtaken, by the simulated runs' rule.
 TEST(FaultTransport, JitterReordersAndBestEffortDropsTheOvertaken) {
   Pair pair(unit_dds_domain(1), robot_links(0.0, 30.0, 10.0), [] { return 1.0; });
   const int n = 1000;
@@ -196,8 +262,12 @@ TEST(FaultTransport, JitterReordersAndBestEffortDropsTheOvertaken) {
   EXPECT_GE(l.front(), 0.020);  // 30 - 10 ms at the earliest
   EXPECT_LT(quantile(l, 0.9), 0.045);
   const faults::LinkCounts c = pair.link->counts().at({0, 1});
-  EXPECT_EQ(c.dropped, 0u);  // the transport delivered everything, Fast DDS dropped the late
-  EXPECT_EQ(c.delivered, c.sent);
+  EXPECT_EQ(c.dropped, 0u);  // the transport handed on everything, Fast DDS dropped the late
+  EXPECT_EQ(c.delivered + c.overtaken, c.sent);
+  // What the reader took is what the transport counted delivered, but for the other datagrams
+  // on the link (discovery, no DATA of the state writer): within them.
+  EXPECT_GT(c.overtaken, static_cast<std::uint64_t>(n) - a.size() - 20);
+  EXPECT_LE(c.overtaken, static_cast<std::uint64_t>(n) - a.size());
 }
 
 TEST(FaultTransport, PartitionCutsDataUntilItHeals) {

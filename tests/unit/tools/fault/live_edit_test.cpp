@@ -10,7 +10,7 @@ namespace {
 TEST(LiveEdit, ParsesIdsAndEndpoints) {
   EXPECT_EQ(parse_ids("0,1,w"), (std::vector<int>{0, 1, faults::kWorld}));
   EXPECT_EQ(parse_ids("world"), std::vector<int>{faults::kWorld});
-  EXPECT_TRUE(parse_endpoints("*").all);
+  EXPECT_EQ(parse_endpoints("*").kind, faults::EndpointSet::Kind::kAll);
   EXPECT_EQ(parse_endpoints("3").ids, std::vector<int>{3});
   EXPECT_THROW(parse_ids(""), std::invalid_argument);
   EXPECT_THROW(parse_ids("1,,2"), std::invalid_argument);

@@ -221,7 +221,7 @@ TEST(MonitorModel, LinkMatrixFromTheTwoNewestReportsOfEachReceiver) {
   EXPECT_DOUBLE_EQ(l->age_s, 0.05);
   const std::string j = to_json_line(s);
   EXPECT_NE(j.find("{\"from\": 1, \"to\": 0, \"sent\": 20, \"delivered\": 13, \"dropped\": 7, "
-                   "\"loss_recent\": 0.5, \"age_s\": 0.05, \"cut\": false}"), std::string::npos) << j;
+                   "\"overtaken\": 0, \"loss_recent\": 0.5, \"age_s\": 0.05, \"cut\": false}"), std::string::npos) << j;
   EXPECT_NE(j.find("{\"from\": \"world\", \"to\": 0"), std::string::npos) << j;
   EXPECT_NE(j.find("\"age_s\": null"), std::string::npos) << j;
 
