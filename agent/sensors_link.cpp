@@ -21,27 +21,27 @@ SensorsLink::SensorsLink(int self_id, const faults::NetworkFaults& faults, doubl
 const Sensors& SensorsLink::deliver(Sensors sensors) {
   const double now_s = static_cast<double>(sensors.step) * step_s_;
   if (sensors.step == 0) {
-    held_.push_back({now_s, std::move(sensors)});
+    held_.push_back({now_s, std::nullopt, std::move(sensors)});
   } else {
     const faults::Fate fate = model_.send(faults::kWorld, self_id_, now_s, sensors_sample_bytes(sensors));
-    // A second copy can only arrive with the same content: the first that arrives counts.
+    // The copy that arrives first decides; the other is a copy (a reader drops it).
     if (fate.arrives()) {
-      const double delay_s = fate.copies > 1 ? std::min(fate.delay_s[0], fate.delay_s[1]) : fate.delay_s[0];
-      held_.push_back({now_s + delay_s, std::move(sensors)});
+      held_.push_back({now_s + fate.delay_s[static_cast<std::size_t>(fate.first_copy())], fate, std::move(sensors)});
     }
   }
-  // What has arrived by now, and of it the newest step.
-  for (auto it = held_.begin(); it != held_.end();) {
-    if (it->arrive_s > now_s + kTimeSlackS) {
-      ++it;
-      continue;
-    }
+  // What has arrived by now, in arrival order (equal times: sending order): each is taken if it
+  // is newer than what was taken before, else it was overtaken.
+  std::stable_sort(held_.begin(), held_.end(), [](const Held& a, const Held& b) { return a.arrive_s < b.arrive_s; });
+  auto it = held_.begin();
+  for (; it != held_.end() && it->arrive_s <= now_s + kTimeSlackS; ++it) {
     if (!have_ || it->sensors.step > newest_.step) {
       newest_ = std::move(it->sensors);
       have_ = true;
+    } else {
+      model_.overtake(faults::kWorld, self_id_, *it->fate);  // step 0 is the first: never overtaken
     }
-    it = held_.erase(it);
   }
+  held_.erase(held_.begin(), it);
   return newest_;
 }
 

@@ -2,8 +2,9 @@
 // runner), through the network fault model of its link from the world (faults::kWorld -> robot):
 // each step's sample leaves the world at the step's time, and the robot decides at a step with
 // the newest sample that has arrived by then. A sample that arrives after a newer one is of no
-// use any more and is dropped, as a best-effort reader drops it on real packets. The start
-// (step 0) is the handshake a world repeats until every robot has it: it always arrives, at once.
+// use any more: it is dropped and counted overtaken, as a best-effort reader drops it on real
+// packets. The start (step 0) is the handshake a world repeats until every robot has it: it
+// always arrives, at once.
 // Without faults on the link every step's own sample is the newest, and nothing changes.
 //
 // Realtime runs apply the same model to the real datagrams (common/dds/fault_transport.h).
@@ -11,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "agent/sensors.h"
@@ -35,6 +37,7 @@ class SensorsLink {
  private:
   struct Held {
     double arrive_s = 0.0;
+    std::optional<faults::Fate> fate;  // none for the start's
     Sensors sensors;
   };
   int self_id_;

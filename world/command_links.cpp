@@ -18,14 +18,13 @@ void CommandLinks::send(int index, const ControlInput& command) {
   Link& link = links_.at(static_cast<std::size_t>(index));
   const double sent_s = static_cast<double>(command.step) * step_s_;
   if (command.step == 0) {
-    link.held.push_back({sent_s, command});
+    link.held.push_back({sent_s, std::nullopt, command});
     return;
   }
   const faults::Fate fate = model_.send(link.robot_id, faults::kWorld, sent_s, kCommandSampleBytes);
-  // A second copy can only arrive with the same content: the first that arrives counts.
+  // The copy that arrives first decides; the other is a copy (a reader drops it).
   if (fate.arrives()) {
-    const double delay_s = fate.copies > 1 ? std::min(fate.delay_s[0], fate.delay_s[1]) : fate.delay_s[0];
-    link.held.push_back({sent_s + delay_s, command});
+    link.held.push_back({sent_s + fate.delay_s[static_cast<std::size_t>(fate.first_copy())], fate, command});
   }
 }
 
@@ -41,18 +40,21 @@ std::vector<ControlInput> CommandLinks::applied(std::int64_t step) {
   std::vector<ControlInput> out;
   out.reserve(links_.size());
   for (Link& link : links_) {
-    for (auto it = link.held.begin(); it != link.held.end();) {
-      if (it->arrive_s > end_s + kTimeSlackS) {
-        ++it;
-        continue;
-      }
+    // Arrived by the step's end, in arrival order (equal times: sending order): taken if newer
+    // than what was taken before, else overtaken.
+    std::stable_sort(link.held.begin(), link.held.end(),
+                     [](const Held& a, const Held& b) { return a.arrive_s < b.arrive_s; });
+    auto it = link.held.begin();
+    for (; it != link.held.end() && it->arrive_s <= end_s + kTimeSlackS; ++it) {
       if (!link.newest || it->command.step > link.newest->step) {
         link.newest = it->command;
         // A command applies from the step it was decided at on, whenever it arrived before.
         link.usable_from = std::max(step, it->command.step);
+      } else {
+        model_.overtake(link.robot_id, faults::kWorld, *it->fate);  // step 0 is the first: never overtaken
       }
-      it = link.held.erase(it);
     }
+    link.held.erase(link.held.begin(), it);
     ControlInput c = link.newest.value_or(ControlInput{});
     const std::int64_t from = link.newest ? link.usable_from : -1;
     c.age_s = static_cast<double>(std::max<std::int64_t>(0, step - from)) * step_s_;

@@ -3,8 +3,9 @@
 // faults::kWorld): a command leaves its robot at the time of the step it was decided at, and the
 // world's integration of a step applies each robot's newest command that has arrived by the
 // step's end, as a realtime world's tick applies the newest it has. A command that arrives after
-// a newer one is of no use any more and is dropped. Its age, which the robot's watchdog reads,
-// counts from the step it first could apply at (a realtime world counts it from its arrival).
+// a newer one is of no use any more: it is dropped and counted overtaken. Its age, which the
+// robot's watchdog reads, counts from the step it first could apply at (a realtime world counts
+// it from its arrival).
 // The start's commands (step 0) are a handshake the world repeats until it has every one: they
 // always arrive, at once. Without faults on the links every step's own command applies, 0 s old.
 //
@@ -45,6 +46,7 @@ class CommandLinks {
  private:
   struct Held {
     double arrive_s = 0.0;
+    std::optional<faults::Fate> fate;  // none for the start's
     ControlInput command;
   };
   struct Link {

@@ -68,6 +68,10 @@ TEST(SensorsLink, AnOvertakenSampleIsNotMeasured) {
     newest = got;
   }
   EXPECT_TRUE(lagged);
+  // Counted as a real reader counts: what arrives after a newer one is overtaken, not delivered.
+  const faults::LinkCounts& c = link.model().counts().at({faults::kWorld, 0});
+  EXPECT_GT(c.overtaken, 20u);  // +-50 ms at 50 ms a step: often
+  EXPECT_EQ(c.delivered + c.overtaken, c.sent);
 }
 
 // Links to other robots are not this robot's.

@@ -55,6 +55,21 @@ TEST(CommandLinks, LostCommandsAgeAndNoneIsAsOldAsTheRun) {
   EXPECT_EQ(links.model().counts().at({0, faults::kWorld}).dropped, 4u);
 }
 
+// With jitter commands overtake each other: the world never goes back to an older command, and
+// one that arrives after a newer one is counted overtaken.
+TEST(CommandLinks, AnOvertakenCommandIsNotApplied) {
+  CommandLinks links(two_robots("faults: {seed: 3, network: [{from: 1, to: world, delay_ms: 60, jitter_ms: 50}]}\n"));
+  std::int64_t newest = 0;
+  for (std::int64_t k = 0; k < 400; ++k) {
+    const std::int64_t got = links.pass(k, {command(k, 0.0), command(k, 1.0)})[1].step;
+    EXPECT_GE(got, newest) << k;
+    newest = got;
+  }
+  const faults::LinkCounts& c = links.model().counts().at({1, faults::kWorld});
+  EXPECT_GT(c.overtaken, 20u);
+  EXPECT_EQ(c.delivered + c.overtaken, c.sent);
+}
+
 // A command already passed is not sent again when it is still a robot's newest.
 TEST(CommandLinks, ACommandLeavesItsRobotOnce) {
   CommandLinks links(two_robots("faults: {network: [{from: \"*\", to: \"*\", delay_ms: 10}]}\n"));
