@@ -13,6 +13,7 @@ add_library(erc_agent_core STATIC
   controllers.cpp
   lockstep_drive.cpp
   lockstep_runner.cpp
+  own_latency.cpp
   peer_table.cpp
   peer_inbox.cpp
   radio_subscriptions.cpp

@@ -176,7 +176,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   }
   // A lockstep step's decision and what it publishes (next_state reads only the schedule: no lock).
   void decide(LockstepDrive::StepInputs in) override {
-    const Decision d = controller_->compute(make_observation(in.step, in.body, std::move(in.points),
+    const Decision d = controller_->compute(make_observation(in.step, {in.odometry_step, in.body, in.command_step}, std::move(in.points),
                                                              std::move(in.robot_points), std::move(in.peers),
                                                              scenario_.comm_range_m));
     last_ = d;
@@ -252,7 +252,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
         }
       }
       // A late peer's state is older than our own by whole steps: the controller's age.
-      obs = make_observation(step, body, inputs_.sensors()->points, inputs_.sensors()->robot_points,
+      obs = make_observation(step, {step, body, inputs_.sensors()->command_step}, inputs_.sensors()->points, inputs_.sensors()->robot_points,
                              inputs_.known_peers(step), scenario_.comm_range_m);
     }
     last_ = controller_->compute(obs);

@@ -151,6 +151,25 @@ Observation behaviour_view(const Observation& obs, const ControllerContext& ctx)
   return out;
 }
 
+Observation predicted_view(const Observation& obs, const std::vector<Vec3>& pending, const ControllerContext& ctx) {
+  Observation out = obs;
+  BodyState body{obs.position, obs.velocity};
+  const BodyLimits limits{ctx.v_max_mps, ctx.u_max_mps2};
+  for (const Vec3& a : pending) integrate(body, a, ctx.step_s, limits);
+  out.position = body.position;
+  out.velocity = body.velocity;
+  const double later_s = static_cast<double>(obs.odometry_step + static_cast<std::int64_t>(pending.size()) - obs.step) * ctx.step_s;
+  for (PeerState& peer : out.peers) peer.age_s += later_s;
+  return out;
+}
+
+Observation odometry_view(const Observation& obs, const ControllerContext& ctx) {
+  Observation out = obs;
+  const double earlier_s = static_cast<double>(obs.step - obs.odometry_step) * ctx.step_s;
+  for (PeerState& peer : out.peers) peer.age_s -= earlier_s;
+  return out;
+}
+
 double closing_speed(const Vec3& to_threat, const Vec3& relative_velocity) {
   const double d = to_threat.norm();
   if (!(d > 0.0)) return 0.0;
@@ -280,11 +299,19 @@ std::optional<SpeedLimit> limit_toward(const Vec3& point, const Vec3& position, 
 
 }  // namespace
 
-std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx) {
+std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx, const OwnSlack& slack) {
   const ControllerParams& p = ctx.params;
   const double a = p.speed_cap_decel_fraction * ctx.u_max_mps2;
+  const double T = slack.unknown_s;
+  const bool late = T > 0.0 || slack.position_m > 0.0 || slack.velocity_mps > 0.0 || slack.scan_age_s > 0.0;
+  // The robot's own motion until its command takes effect, toward n, beyond what obs says: the
+  // gap it may take, and the approach speed it may gain.
+  const auto own_travel = [&](const Vec3& n) {
+    return obs.velocity.dot(n) * T + 0.5 * ctx.u_max_mps2 * T * T + slack.position_m;
+  };
+  const double own_gain = ctx.u_max_mps2 * T + slack.velocity_mps;
   // No next velocity is faster than this: the caps can then bound a straight stop from it.
-  const double reach = obs.velocity.norm() + ctx.u_max_mps2 * ctx.step_s;
+  const double reach = obs.velocity.norm() + ctx.u_max_mps2 * ctx.step_s + own_gain;
   std::vector<SpeedLimit> limits;
   // The gap a threat leaves once it has stopped, from its approach w along the normal (w < 0:
   // approaching): a receding one (w > 0) may stop at u_max and still adds w^2 / (2 u_max); an
@@ -300,7 +327,8 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   for (const Vec3& o : obs.obstacle_points) {
     std::optional<SpeedLimit> l = limit_toward(o, obs.position, ctx.radius_m, p.speed_cap_margin_m, true);
     if (!l) continue;
-    l->max_mps = straight_stop_cap(l->gap_m, reach, a, ctx.step_s);
+    if (late) l->gap_m -= own_travel(l->normal);
+    l->max_mps = straight_stop_cap(l->gap_m, reach, a, ctx.step_s) - own_gain;
     limits.push_back(*l);
   }
   // Each peer's own cap (+infinity: none), for the sensed bodies it explains.
@@ -315,9 +343,10 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     // A state `age` old (late or lost messages): since then the peer may have come closer by up
     // to -w_seen age + u_max age^2 / 2, and be approaching faster by u_max age, though never
     // faster than v_max: past that its possible positions grow at v_max.
-    const double age = std::max(0.0, peer.age_s);
+    const double age = std::max(0.0, peer.age_s + T);
     const bool lost = age > lost_peer_age_s(ctx.step_s);
     if (p.avoid_sensed_robots && lost) continue;  // the sensor stands for it
+    if (late) l.gap_m -= own_travel(l.normal);
     const double w_seen = peer.velocity.dot(l.normal);
     const double to_v_max_s = (ctx.v_max_mps + w_seen) / ctx.u_max_mps2;  // until it approaches at v_max
     if (age > 0.0 && age <= to_v_max_s) {
@@ -326,7 +355,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
       const double t1 = std::max(0.0, to_v_max_s);
       l.gap_m += w_seen * t1 - 0.5 * ctx.u_max_mps2 * t1 * t1 - ctx.v_max_mps * (age - t1);
     }
-    l.max_mps = straight_stop_cap(l.gap_m + stop_of(worst_approach(w_seen, age)), reach, a, ctx.step_s);
+    l.max_mps = straight_stop_cap(l.gap_m + stop_of(worst_approach(w_seen, age)), reach, a, ctx.step_s) - own_gain;
     peer_cap[j] = l.max_mps;
     peer_normal[j] = l.normal;
     limits.push_back(l);
@@ -352,11 +381,17 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     if (!toward) continue;
     SpeedLimit l = *toward;
     double body_stop = unknown_stop;
+    // Since the scan, a body nobody explains may have come v_max T_b closer, one a peer explains
+    // as far as that peer's state lets it (its approach growing at u_max).
+    double body_travel = ctx.v_max_mps * slack.scan_age_s;
     if (body.peer >= 0) {
       const PeerState& peer = obs.peers[body.peer];
-      body_stop = stop_of(worst_approach(peer.velocity.dot(l.normal), std::max(0.0, peer.age_s)));
+      const double w = peer.velocity.dot(l.normal), tb = slack.scan_age_s;
+      body_stop = stop_of(worst_approach(w, std::max(0.0, peer.age_s + T)));
+      body_travel = std::min(body_travel, std::max(0.0, -w * tb + 0.5 * ctx.u_max_mps2 * tb * tb));
     }
-    l.max_mps = straight_stop_cap(l.gap_m + body_stop, reach, a, ctx.step_s);
+    if (late) l.gap_m -= own_travel(l.normal) + body_travel;
+    l.max_mps = straight_stop_cap(l.gap_m + body_stop, reach, a, ctx.step_s) - own_gain;
     // Where the peer's own cap is as tight (to rounding) along the same normal, this one would
     // only repeat it. Along another normal it is another constraint, however loose its bound: a
     // late state places the peer off its body's bearing, and with both caps at 0 the body's was

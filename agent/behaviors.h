@@ -71,6 +71,17 @@ Observation extrapolate_peers(const Observation& obs);
 // a guess stalls), with params.extrapolate_peers extrapolated.
 Observation behaviour_view(const Observation& obs, const ControllerContext& ctx);
 
+// A control loop that is late (faults on the robot's own links to and from the world): its
+// odometry is (step - odometry_step) tau old, and a command decided now takes effect H steps
+// after that odometry (agent/own_latency.h), while the world applies the robot's earlier
+// commands, `pending` (H of them).
+// The observation as of when the command takes effect (params.own_state_prediction): the robot's
+// own body integrated over `pending` as the world integrates it, every peer's age counted from
+// then (older by H tau less the odometry's age). The scan stays as measured.
+Observation predicted_view(const Observation& obs, const std::vector<Vec3>& pending, const ControllerContext& ctx);
+// The observation as of its odometry: every peer's age counted from the odometry's step.
+Observation odometry_view(const Observation& obs, const ControllerContext& ctx);
+
 // Speed at which a threat closes in on the robot: the component of the robot's velocity
 // relative to the threat along the direction to it, 0 when it is not closing.
 double closing_speed(const Vec3& to_threat, const Vec3& relative_velocity);
@@ -156,7 +167,21 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
 // u_max >= a, which keeps that sum within the gap (exact along the line of centres; a turning
 // line of sight is left to the margin). The sum must hold when the two first sense each other:
 // the sensing range less r and m at least 2 E(v_max) (2.6 m against 2.42 m at the defaults).
-std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx);
+//
+// A late control loop (params.latency_cap) takes its own state as uncertain until the command
+// takes effect: OwnSlack says how. Toward each threat the robot may be up to
+// (v . n) T + u_max T^2 / 2 + dp closer and approach up to u_max T + dv faster than obs says, so
+// every gap is that much smaller and every cap that much lower (below 0 the robot must back
+// off), and the speed bound s is higher by as much. The peers' states are T older, and a sensed
+// body, sensed T_b before the command takes effect, may have come v_max T_b closer. All zero: as
+// above.
+struct OwnSlack {
+  double unknown_s = 0.0;     // T: the robot moves this long under commands taken at their worst
+  double position_m = 0.0;    // dp: its position is off by up to this, in any direction
+  double velocity_mps = 0.0;  // dv: its velocity likewise
+  double scan_age_s = 0.0;    // T_b: how much older the scan is than the command's effect
+};
+std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx, const OwnSlack& slack = {});
 // The acceleration toward the velocity that the robot can reach in one step (|w - v| <= u_max
 // tau) nearest to the desired velocity among those that respect every cap; if no reachable
 // velocity does, toward the reachable one that exceeds the obstacles' caps least, then the

@@ -32,10 +32,22 @@ struct PeerState {
                        // controller's time (simulated s; 0 in lockstep)
 };
 
-struct Observation {
+// A robot's odometry as the world sent it: the body of a step, and which of the robot's own
+// commands the world held when it integrated into it.
+struct Odometry {
   std::int64_t step = 0;
+  BodyState body;
+  std::int64_t command_step = -1;  // ControlInput step; -1: none yet (the start)
+};
+
+struct Observation {
+  std::int64_t step = 0;         // the step the robot decides at
   Vec3 position = Vec3::Zero();  // own odometry
   Vec3 velocity = Vec3::Zero();
+  // The odometry's own step: the decision's step, or with faults on the link from the world an
+  // earlier one; and the command the world held for it (Odometry).
+  std::int64_t odometry_step = 0;
+  std::int64_t command_step = -1;
   std::vector<PeerState> peers;            // sorted by id, self excluded
   std::vector<Vec3> obstacle_points;       // own range sensor: nearest point of each obstacle
   // The same sensor's returns from other robots' bodies (sensing.detect_robots; else empty):
@@ -47,7 +59,7 @@ struct Observation {
 // The one way an observation is put together (the agent node and the in-process runner): the
 // robot's own body and scan, and its peers sorted by id; with `comm_range_m` > 0 only the peers
 // within it (sensing.comm_range_m).
-Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
+Observation make_observation(std::int64_t step, const Odometry& odometry, std::vector<Vec3> obstacle_points,
                              std::vector<Vec3> robot_points, std::vector<PeerState> peers, double comm_range_m = 0.0);
 
 struct Decision {

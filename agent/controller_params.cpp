@@ -18,6 +18,15 @@ std::shared_ptr<const ControllerTable> make_builtin_table() {
                           "safety: ERC avoids the robot bodies its sensor returns (sensing.detect_robots), "
                           "taking one no peer state explains to approach at up to v_max");
   avoid_sensed.omit = [](const Scenario& s) { return !own(s).avoid_sensed_robots; };
+  // Added later: written only when on, so that older runs' scenario.yaml stay as they were.
+  Key own_prediction = flag("own_state_prediction", param(&BuiltinParams::own_state_prediction),
+                            "faults: ERC steers and caps its speed from its own state as of when its command takes "
+                            "effect (its odometry moved on by the commands the world still applies)");
+  own_prediction.omit = [](const Scenario& s) { return !own(s).own_state_prediction; };
+  Key latency_cap = flag("latency_cap", param(&BuiltinParams::latency_cap),
+                         "safety: the speed cap takes the robot's own state as uncertain until its command takes "
+                         "effect (its commands meanwhile at their worst), its scan and peers' states older by as much");
+  latency_cap.omit = [](const Scenario& s) { return !own(s).latency_cap; };
   Key fit_trigger = flag("fit_trigger", param(&BuiltinParams::fit_trigger),
                          "liveness: tailgating also when w_e cannot hold the formation scaled down to the "
                          "smallest kappa that keeps its nearest two robots 2r + speed_cap_margin_m apart");
@@ -75,7 +84,7 @@ std::shared_ptr<const ControllerTable> make_builtin_table() {
            "false: left out after 10 periods"),
       flag("extrapolate_peers", param(&BuiltinParams::extrapolate_peers),
            "faults: behaviours use each peer's state moved on by velocity x age"),
-      avoid_sensed, fit_trigger, stall_escape, stall_window, stall_progress, escape_exit});
+      avoid_sensed, own_prediction, latency_cap, fit_trigger, stall_escape, stall_window, stall_progress, escape_exit});
 }
 
 ControllerCatalog& catalog() {

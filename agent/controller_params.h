@@ -59,6 +59,16 @@ struct BuiltinParams {
   // (Observation::robot_points, with sensing.detect_robots), so that a robot it hears nothing
   // from is still never touched. See agent/behaviors.h, sensed_robots() and speed_limits().
   bool avoid_sensed_robots = false;
+  // Safety additions for a late control loop (faults on the robot's own links to and from the
+  // world): the robot measures how long after its odometry its commands take effect
+  // (agent/own_latency.h). With own_state_prediction it steers, and caps its speed, from its
+  // state as of then (its odometry integrated over the commands the world still applies); with
+  // latency_cap the speed cap takes that state as uncertain: moved by its own commands at their
+  // worst (without the prediction: at u_max) until then, its scan and its peers' states older
+  // by as much (agent/behaviors.h, OwnSlack). Without faults on those links the loop is not late
+  // and neither changes anything.
+  bool own_state_prediction = false;
+  bool latency_cap = false;
   // Liveness additions to ERC (not in the paper; all off reproduces it), measured alone like the
   // safety additions. See agent/behaviors.h.
   // Tailgating also when the free width cannot hold the formation at the smallest scale at which

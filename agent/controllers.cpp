@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "agent/behaviors.h"
+#include "agent/own_latency.h"
 #include "agent/slot_assignment.h"
 #include "agent/stall_escape.h"
 #include "common/formation.h"
@@ -31,8 +32,9 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   return ctx;
 }
 
-Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
+Observation make_observation(std::int64_t step, const Odometry& odometry, std::vector<Vec3> obstacle_points,
                              std::vector<Vec3> robot_points, std::vector<PeerState> peers, double comm_range_m) {
+  const BodyState& body = odometry.body;
   if (comm_range_m > 0.0) {
     std::erase_if(peers, [&](const PeerState& p) { return (p.position - body.position).norm() > comm_range_m; });
   }
@@ -41,6 +43,8 @@ Observation make_observation(std::int64_t step, const BodyState& body, std::vect
   obs.step = step;
   obs.position = body.position;
   obs.velocity = body.velocity;
+  obs.odometry_step = odometry.step;
+  obs.command_step = odometry.command_step;
   obs.peers = std::move(peers);
   obs.obstacle_points = std::move(obstacle_points);
   obs.robot_points = std::move(robot_points);
@@ -64,9 +68,22 @@ class ErcController final : public Controller {
  public:
   explicit ErcController(ControllerContext ctx) : ctx_(std::move(ctx)) {}
 
-  Decision compute(const Observation& observed) override {
-    settle_slots(ctx_, observed, slots_settled_);
+  Decision compute(const Observation& measured) override {
     const ControllerParams& p = ctx_.params;
+    // A late loop (faults on the robot's own links): how late, and as of when the command takes
+    // effect. On time, the observation as it is.
+    latency_.measured(measured.odometry_step, measured.command_step);
+    const bool knows_latency = p.own_state_prediction || p.latency_cap;
+    // Decided at its step, a command cannot take effect before it, whatever was measured lately.
+    const int delay =
+        knows_latency ? std::max(latency_.delay_steps(), static_cast<int>(measured.step - measured.odometry_step)) : 0;
+    const bool late = delay > 0 || measured.odometry_step != measured.step;
+    const OwnLatency::Pending pending =
+        late ? latency_.pending(measured.odometry_step, ctx_.step_s, ctx_.u_max_mps2) : OwnLatency::Pending{};
+    const bool predict = late && p.own_state_prediction;
+    const Observation ahead = predict ? predicted_view(measured, pending.accelerations, ctx_) : Observation{};
+    const Observation& observed = predict ? ahead : measured;
+    settle_slots(ctx_, observed, slots_settled_);
     // The behaviours steer by where the peers are now, as far as the robot can tell, and only by
     // peers heard lately; the speed cap takes the worst of where any remembered peer could be
     // (from the states as received).
@@ -94,16 +111,38 @@ class ErcController final : public Controller {
     v += inter_agent_avoidance(obs, ctx_);
     d.desired_velocity = v;
     if (p.speed_cap) {
-      d.acceleration = acceleration_with_limits(v, obs.velocity, speed_limits(observed, ctx_),
+      d.acceleration = acceleration_with_limits(v, obs.velocity, late_speed_limits(measured, predict ? &ahead : nullptr, pending, delay),
                                                 ctx_.step_s, ctx_.u_max_mps2);
     } else {
       d.acceleration = acceleration_toward(v, obs.velocity, ctx_.step_s, ctx_.u_max_mps2);
     }
+    latency_.sent(measured.step, measured.odometry_step, d.acceleration);
     return d;
   }
 
  private:
+  // The speed cap of the state the robot steers from: `predicted` (as of when the command takes
+  // effect) or, without it, `measured`. With the latency cap the predicted state is uncertain by
+  // the pending commands' spread, the measured one moved by commands at u_max until the command
+  // takes effect (agent/behaviors.h, OwnSlack); either way the scan is `delay` steps old then.
+  std::vector<SpeedLimit> late_speed_limits(const Observation& measured, const Observation* predicted,
+                                            const OwnLatency::Pending& pending, int delay) const {
+    if (!ctx_.params.latency_cap || (delay == 0 && measured.odometry_step == measured.step)) {
+      return speed_limits(predicted != nullptr ? *predicted : measured, ctx_);
+    }
+    OwnSlack slack;
+    slack.scan_age_s = static_cast<double>(delay) * ctx_.step_s;
+    if (predicted != nullptr) {
+      slack.position_m = pending.position_spread_m;
+      slack.velocity_mps = pending.velocity_spread_mps;
+      return speed_limits(*predicted, ctx_, slack);
+    }
+    slack.unknown_s = static_cast<double>(delay) * ctx_.step_s;
+    return speed_limits(odometry_view(measured, ctx_), ctx_, slack);
+  }
+
   ControllerContext ctx_;
+  OwnLatency latency_;
   bool slots_settled_ = false;
   StallEscape escape_;
 };

@@ -76,6 +76,7 @@ LockstepDrive::StepStart LockstepDrive::take_sensors(const Sensors& sensors, Clo
   const Sensors& measured = sensors_link_.deliver(sensors);
   body_ = measured.body;
   odometry_step_ = measured.step;
+  command_step_ = measured.command_step;
   points_ = measured.points;
   robot_points_ = measured.robot_points;
   have_sensors_ = true;
@@ -98,7 +99,7 @@ LockstepDrive::StepInputs LockstepDrive::take_peers(const PeerTable& delivered, 
     }
   }
   for (const PeerSample& s : inbox_.take_arrived(t)) heard_.update(s, t);
-  StepInputs in{step_, body_, odometry_step_, std::move(points_), std::move(robot_points_),
+  StepInputs in{step_, body_, odometry_step_, command_step_, std::move(points_), std::move(robot_points_),
                 heard_.known_peers(step_, step_s_, forget_after_s_)};
   step_ = in.step + 1;
   have_sensors_ = false;

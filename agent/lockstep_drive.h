@@ -92,6 +92,7 @@ class LockstepDrive {
     std::int64_t step = 0;
     BodyState body;
     std::int64_t odometry_step = 0;
+    std::int64_t command_step = -1;  // the robot's command the world held for this odometry
     std::vector<Vec3> points, robot_points;
     std::vector<PeerState> peers;  // what has passed the fault model by the step's time
   };
@@ -129,6 +130,7 @@ class LockstepDrive {
   BodyState body_;
   std::vector<Vec3> points_, robot_points_;
   std::int64_t odometry_step_ = 0;
+  std::int64_t command_step_ = -1;
   SensorsLink sensors_link_;
   PeerInbox inbox_;
   PeerTable heard_;

@@ -35,6 +35,10 @@ published-sequential:
 # speed cap counts on; held for 0.25 s, a dead agent's last acceleration carried its robot into a
 # neighbour (README, Faults). Only a missing command changes anything: runs in which every agent
 # answers every step are the same.
+# A robot whose own links to and from the world are late or lossy (a controller off board, over a
+# radio) measures how late its commands take effect (controller.own_state_prediction steers from
+# its state as of then, controller.latency_cap takes that state as uncertain). Without faults on
+# those links the loop is never late and they change nothing.
 # The liveness additions (controller.fit_trigger, controller.stall_escape) keep swarms of any
 # size moving through narrow spaces: on the map suite (tools/research/results/map_suite.sh) they took the
 # safe preset from 63 to 200 of 200 maps; on the paper's map they change no jittered run's
@@ -50,6 +54,8 @@ safe:
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
+    - controller.own_state_prediction=true
+    - controller.latency_cap=true
     - run.stale_command=brake
     - controller.fit_trigger=true
     - controller.stall_escape=true
@@ -69,6 +75,14 @@ safe-no-sensed-robots:
   description: ablation, safe whose ERC ignores the robot bodies its sensor returns
   base: safe
   drop: [controller.avoid_sensed_robots]
+safe-no-own-prediction:
+  description: ablation, safe that steers from its odometry however late its control loop is
+  base: safe
+  drop: [controller.own_state_prediction]
+safe-no-latency-cap:
+  description: ablation, safe whose speed cap takes its own state as of when its command takes effect as certain
+  base: safe
+  drop: [controller.latency_cap]
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)
   base: safe

@@ -105,7 +105,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
       commanded_step[i] = k;
       for (const agent::PeerSample& s : inboxes[i].take_arrived(now_s)) heard[i].update(s, now_s);
       const agent::Decision d = controllers[i]->compute(
-          agent::make_observation(k, measured[i].body, measured[i].points, measured[i].robot_points,
+          agent::make_observation(k, {measured[i].step, measured[i].body, measured[i].command_step}, measured[i].points, measured[i].robot_points,
                                   heard[i].known_peers(k, scenario.step_s, forget_after_s), scenario.comm_range_m));
       commands[i] = {d.acceleration, d.mode, d.kappa, d.leader, /*age_s=*/0.0, k};
       if (schedule.predicts_next_state()) {

@@ -56,10 +56,12 @@ TEST(ControllerRegistry, OnlyExternalNamesReachTheRegistry) {
 }
 
 TEST(MakeObservation, SortsPeersById) {
-  const Observation obs = make_observation(3, BodyState{Vec3(1, 2, 0), Vec3(0, 1, 0)}, {Vec3(5, 5, 0)},
+  const Observation obs = make_observation(3, {2, BodyState{Vec3(1, 2, 0), Vec3(0, 1, 0)}, 1}, {Vec3(5, 5, 0)},
                                            {Vec3(1, 3, 0), Vec3(1, 0, 0)},
                                            {{4, Vec3::Zero(), Vec3::Zero(), 0.0}, {2, Vec3::Zero(), Vec3::Zero(), 0.0}});
   EXPECT_EQ(obs.step, 3);
+  EXPECT_EQ(obs.odometry_step, 2);
+  EXPECT_EQ(obs.command_step, 1);
   EXPECT_EQ(obs.position, Vec3(1, 2, 0));
   EXPECT_EQ(obs.velocity, Vec3(0, 1, 0));
   ASSERT_EQ(obs.peers.size(), 2u);
@@ -73,7 +75,7 @@ TEST(MakeObservation, SortsPeersById) {
 }
 
 TEST(MakeObservation, HearsOnlyPeersWithinTheCommunicationRange) {
-  const BodyState self{Vec3(0, 0, 0), Vec3::Zero()};
+  const Odometry self{0, {Vec3(0, 0, 0), Vec3::Zero()}};
   const std::vector<PeerState> peers = {{1, Vec3(3, 4, 0), Vec3::Zero(), 0.0},    // 5 m away
                                         {2, Vec3(5.01, 0, 0), Vec3::Zero(), 0.0},  // just beyond
                                         {3, Vec3(0, -1, 0), Vec3::Zero(), 0.0}};

@@ -224,7 +224,7 @@ CutNetworkRun head_on_without_peers(const Overrides& extra, double lateral_offse
     for (int i = 0; i < w.robot_count(); ++i) {
       world::SensorScan scan = w.scan(i);
       const agent::Decision d = controllers[i]->compute(agent::make_observation(
-          w.step(), w.body(i), std::move(scan.obstacle_points), std::move(scan.robot_points), {}));
+          w.step(), {w.step(), w.body(i), w.command_step(i)}, std::move(scan.obstacle_points), std::move(scan.robot_points), {}));
       commands.push_back({d.acceleration, d.mode, d.kappa, d.leader});
     }
     run.outcome = w.advance(commands);
