@@ -151,16 +151,11 @@ Observation behaviour_view(const Observation& obs, const ControllerContext& ctx)
   return out;
 }
 
-Observation predicted_view(const Observation& obs, const std::vector<Vec3>& pending, const ControllerContext& ctx) {
-  Observation out = obs;
+BodyState own_prediction(const Observation& obs, const std::vector<Vec3>& pending, const ControllerContext& ctx) {
   BodyState body{obs.position, obs.velocity};
   const BodyLimits limits{ctx.v_max_mps, ctx.u_max_mps2};
   for (const Vec3& a : pending) integrate(body, a, ctx.step_s, limits);
-  out.position = body.position;
-  out.velocity = body.velocity;
-  const double later_s = static_cast<double>(obs.odometry_step + static_cast<std::int64_t>(pending.size()) - obs.step) * ctx.step_s;
-  for (PeerState& peer : out.peers) peer.age_s += later_s;
-  return out;
+  return body;
 }
 
 Observation odometry_view(const Observation& obs, const ControllerContext& ctx) {
@@ -303,15 +298,18 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   const ControllerParams& p = ctx.params;
   const double a = p.speed_cap_decel_fraction * ctx.u_max_mps2;
   const double T = slack.unknown_s;
-  const bool late = T > 0.0 || slack.position_m > 0.0 || slack.velocity_mps > 0.0 || slack.scan_age_s > 0.0;
-  // The robot's own motion until its command takes effect, toward n, beyond what obs says: the
-  // gap it may take, and the approach speed it may gain.
+  const bool late = slack.prediction || T > 0.0 || slack.position_m > 0.0 || slack.velocity_mps > 0.0 ||
+                    slack.others_age_s > 0.0;
+  const Vec3 moved = slack.prediction ? Vec3(slack.prediction->position - obs.position) : Vec3::Zero();
+  const Vec3 velocity = slack.prediction ? slack.prediction->velocity : obs.velocity;
+  // The robot's own motion until its command takes effect, toward n: the gap it takes, and the
+  // approach speed it may have beyond `velocity`.
   const auto own_travel = [&](const Vec3& n) {
-    return obs.velocity.dot(n) * T + 0.5 * ctx.u_max_mps2 * T * T + slack.position_m;
+    return moved.dot(n) + obs.velocity.dot(n) * T + 0.5 * ctx.u_max_mps2 * T * T + slack.position_m;
   };
   const double own_gain = ctx.u_max_mps2 * T + slack.velocity_mps;
   // No next velocity is faster than this: the caps can then bound a straight stop from it.
-  const double reach = obs.velocity.norm() + ctx.u_max_mps2 * ctx.step_s + own_gain;
+  const double reach = velocity.norm() + ctx.u_max_mps2 * ctx.step_s + own_gain;
   std::vector<SpeedLimit> limits;
   // The gap a threat leaves once it has stopped, from its approach w along the normal (w < 0:
   // approaching): a receding one (w > 0) may stop at u_max and still adds w^2 / (2 u_max); an
@@ -343,7 +341,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     // A state `age` old (late or lost messages): since then the peer may have come closer by up
     // to -w_seen age + u_max age^2 / 2, and be approaching faster by u_max age, though never
     // faster than v_max: past that its possible positions grow at v_max.
-    const double age = std::max(0.0, peer.age_s + T);
+    const double age = std::max(0.0, peer.age_s + slack.others_age_s);
     const bool lost = age > lost_peer_age_s(ctx.step_s);
     if (p.avoid_sensed_robots && lost) continue;  // the sensor stands for it
     if (late) l.gap_m -= own_travel(l.normal);
@@ -383,11 +381,11 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     double body_stop = unknown_stop;
     // Since the scan, a body nobody explains may have come v_max T_b closer, one a peer explains
     // as far as that peer's state lets it (its approach growing at u_max).
-    double body_travel = ctx.v_max_mps * slack.scan_age_s;
+    double body_travel = ctx.v_max_mps * slack.others_age_s;
     if (body.peer >= 0) {
       const PeerState& peer = obs.peers[body.peer];
-      const double w = peer.velocity.dot(l.normal), tb = slack.scan_age_s;
-      body_stop = stop_of(worst_approach(w, std::max(0.0, peer.age_s + T)));
+      const double w = peer.velocity.dot(l.normal), tb = slack.others_age_s;
+      body_stop = stop_of(worst_approach(w, std::max(0.0, peer.age_s + tb)));
       body_travel = std::min(body_travel, std::max(0.0, -w * tb + 0.5 * ctx.u_max_mps2 * tb * tb));
     }
     if (late) l.gap_m -= own_travel(l.normal) + body_travel;

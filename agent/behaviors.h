@@ -75,10 +75,9 @@ Observation behaviour_view(const Observation& obs, const ControllerContext& ctx)
 // odometry is (step - odometry_step) tau old, and a command decided now takes effect H steps
 // after that odometry (agent/own_latency.h), while the world applies the robot's earlier
 // commands, `pending` (H of them).
-// The observation as of when the command takes effect (params.own_state_prediction): the robot's
-// own body integrated over `pending` as the world integrates it, every peer's age counted from
-// then (older by H tau less the odometry's age). The scan stays as measured.
-Observation predicted_view(const Observation& obs, const std::vector<Vec3>& pending, const ControllerContext& ctx);
+// The robot's own body when the command takes effect (params.own_state_prediction): its
+// odometry integrated over `pending`, as the world integrates it.
+BodyState own_prediction(const Observation& obs, const std::vector<Vec3>& pending, const ControllerContext& ctx);
 // The observation as of its odometry: every peer's age counted from the odometry's step.
 Observation odometry_view(const Observation& obs, const ControllerContext& ctx);
 
@@ -168,18 +167,21 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
 // line of sight is left to the margin). The sum must hold when the two first sense each other:
 // the sensing range less r and m at least 2 E(v_max) (2.6 m against 2.42 m at the defaults).
 //
-// A late control loop (params.latency_cap) takes its own state as uncertain until the command
-// takes effect: OwnSlack says how. Toward each threat the robot may be up to
-// (v . n) T + u_max T^2 / 2 + dp closer and approach up to u_max T + dv faster than obs says, so
-// every gap is that much smaller and every cap that much lower (below 0 the robot must back
-// off), and the speed bound s is higher by as much. The peers' states are T older, and a sensed
-// body, sensed T_b before the command takes effect, may have come v_max T_b closer. All zero: as
-// above.
+// A late control loop (obs as of its odometry, odometry_view): the robot moves on under commands
+// it already gave until the new one takes effect, as OwnSlack says. Toward each threat it comes
+// (p^ - p) . n closer as predicted (params.own_state_prediction), or up to
+// (v . n) T + u_max T^2 / 2 without a prediction, and dp more for what the prediction may miss;
+// every gap is that much smaller. The caps bound the velocity reached from v^ (the predicted
+// one, else v), which may be off by dv, or u_max T: every cap is that much lower (below 0 the
+// robot must back off), and the speed bound s is |v^| + u_max tau + that much. The peers' states
+// and the scan are T_o older when the command takes effect: a sensed body may have come v_max
+// T_o closer (one a peer explains: as far as that peer's state lets it). All zero: as above.
 struct OwnSlack {
-  double unknown_s = 0.0;     // T: the robot moves this long under commands taken at their worst
-  double position_m = 0.0;    // dp: its position is off by up to this, in any direction
-  double velocity_mps = 0.0;  // dv: its velocity likewise
-  double scan_age_s = 0.0;    // T_b: how much older the scan is than the command's effect
+  std::optional<BodyState> prediction;  // p^, v^
+  double unknown_s = 0.0;               // T: without a prediction, commands taken at their worst
+  double position_m = 0.0;              // dp
+  double velocity_mps = 0.0;            // dv
+  double others_age_s = 0.0;            // T_o (params.latency_cap)
 };
 std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx, const OwnSlack& slack = {});
 // The acceleration toward the velocity that the robot can reach in one step (|w - v| <= u_max

@@ -70,19 +70,31 @@ class ErcController final : public Controller {
 
   Decision compute(const Observation& measured) override {
     const ControllerParams& p = ctx_.params;
-    // A late loop (faults on the robot's own links): how late, and as of when the command takes
-    // effect. On time, the observation as it is.
+    // A late loop (faults on the robot's own links): its odometry is old, and its command takes
+    // effect `delay` steps after that odometry. On time, the observation as it is.
     latency_.measured(measured.odometry_step, measured.command_step);
     const bool knows_latency = p.own_state_prediction || p.latency_cap;
     // Decided at its step, a command cannot take effect before it, whatever was measured lately.
     const int delay =
         knows_latency ? std::max(latency_.delay_steps(), static_cast<int>(measured.step - measured.odometry_step)) : 0;
-    const bool late = delay > 0 || measured.odometry_step != measured.step;
-    const OwnLatency::Pending pending =
-        late ? latency_.pending(measured.odometry_step, ctx_.step_s, ctx_.u_max_mps2) : OwnLatency::Pending{};
-    const bool predict = late && p.own_state_prediction;
-    const Observation ahead = predict ? predicted_view(measured, pending.accelerations, ctx_) : Observation{};
-    const Observation& observed = predict ? ahead : measured;
+    const bool late = delay > 0 || (knows_latency && measured.odometry_step != measured.step);
+    // Late, the robot sees everything as of its odometry (peers' ages counted from it), one
+    // picture in which the scan, its peers and its own body are of one time.
+    const Observation frame = late ? odometry_view(measured, ctx_) : Observation{};
+    const Observation& observed = late ? frame : measured;
+    OwnSlack slack;
+    OwnLatency::Pending pending;
+    if (late) pending = latency_.pending(measured.odometry_step, ctx_.step_s, ctx_.u_max_mps2);
+    if (late && p.own_state_prediction) slack.prediction = own_prediction(measured, pending.accelerations, ctx_);
+    if (late && p.latency_cap) {
+      slack.others_age_s = static_cast<double>(delay) * ctx_.step_s;
+      if (slack.prediction) {
+        slack.position_m = pending.position_spread_m;
+        slack.velocity_mps = pending.velocity_spread_mps;
+      } else {
+        slack.unknown_s = static_cast<double>(delay) * ctx_.step_s;
+      }
+    }
     settle_slots(ctx_, observed, slots_settled_);
     // The behaviours steer by where the peers are now, as far as the robot can tell, and only by
     // peers heard lately; the speed cap takes the worst of where any remembered peer could be
@@ -110,37 +122,19 @@ class ErcController final : public Controller {
     v += obstacle_term;
     v += inter_agent_avoidance(obs, ctx_);
     d.desired_velocity = v;
+    // The command changes the velocity the robot will have when it takes effect.
+    const Vec3 velocity = slack.prediction ? slack.prediction->velocity : obs.velocity;
     if (p.speed_cap) {
-      d.acceleration = acceleration_with_limits(v, obs.velocity, late_speed_limits(measured, predict ? &ahead : nullptr, pending, delay),
-                                                ctx_.step_s, ctx_.u_max_mps2);
+      d.acceleration = acceleration_with_limits(v, velocity, speed_limits(observed, ctx_, slack), ctx_.step_s,
+                                                ctx_.u_max_mps2);
     } else {
-      d.acceleration = acceleration_toward(v, obs.velocity, ctx_.step_s, ctx_.u_max_mps2);
+      d.acceleration = acceleration_toward(v, velocity, ctx_.step_s, ctx_.u_max_mps2);
     }
     latency_.sent(measured.step, measured.odometry_step, d.acceleration);
     return d;
   }
 
  private:
-  // The speed cap of the state the robot steers from: `predicted` (as of when the command takes
-  // effect) or, without it, `measured`. With the latency cap the predicted state is uncertain by
-  // the pending commands' spread, the measured one moved by commands at u_max until the command
-  // takes effect (agent/behaviors.h, OwnSlack); either way the scan is `delay` steps old then.
-  std::vector<SpeedLimit> late_speed_limits(const Observation& measured, const Observation* predicted,
-                                            const OwnLatency::Pending& pending, int delay) const {
-    if (!ctx_.params.latency_cap || (delay == 0 && measured.odometry_step == measured.step)) {
-      return speed_limits(predicted != nullptr ? *predicted : measured, ctx_);
-    }
-    OwnSlack slack;
-    slack.scan_age_s = static_cast<double>(delay) * ctx_.step_s;
-    if (predicted != nullptr) {
-      slack.position_m = pending.position_spread_m;
-      slack.velocity_mps = pending.velocity_spread_mps;
-      return speed_limits(*predicted, ctx_, slack);
-    }
-    slack.unknown_s = static_cast<double>(delay) * ctx_.step_s;
-    return speed_limits(odometry_view(measured, ctx_), ctx_, slack);
-  }
-
   ControllerContext ctx_;
   OwnLatency latency_;
   bool slots_settled_ = false;

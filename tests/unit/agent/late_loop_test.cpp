@@ -23,7 +23,10 @@ struct LateLoop {
   BodyState end;
 };
 
-LateLoop run_late(const std::string& preset, int sensors_delay, int command_delay, double wall_x, int steps) {
+// command_delay: every command's; with jitter > 0, each command's own delay is command_delay plus
+// 0 to jitter steps (a fixed pseudo-random sequence), and the world applies the newest arrived.
+LateLoop run_late(const std::string& preset, int sensors_delay, int command_delay, double wall_x, int steps,
+                  int jitter = 0) {
   const Scenario s = load_scenario_text("preset: " + preset + "\nrobots: {starts: [[0, 3, 0]]}\n"
                                         "map: {arena: {x: [-5, 60], y: [0, 6]}}\n",
                                         "late.yaml", {}, test::shipped_sources());
@@ -34,6 +37,8 @@ LateLoop run_late(const std::string& preset, int sensors_delay, int command_dela
   std::vector<BodyState> bodies{BodyState{Vec3(0, 3, 0), Vec3::Zero()}};  // by step
   std::vector<std::int64_t> held{-1};                                      // command the world held, by body step
   std::map<std::int64_t, Vec3> commands;                                   // by the step decided at
+  std::map<std::int64_t, std::int64_t> arrives;                            // by the step decided at
+  std::uint64_t random = 12345;
   double previous_ux = 0.0;
   for (std::int64_t t = 0; t < steps; ++t) {
     const std::int64_t o = std::max<std::int64_t>(0, t - sensors_delay);
@@ -42,12 +47,14 @@ LateLoop run_late(const std::string& preset, int sensors_delay, int command_dela
     if (wall_x - p.x() < s.sensing_range_m) points.push_back(Vec3(wall_x, p.y(), 0));
     const Decision d = c->compute(make_observation(t, {o, bodies[o], held[o]}, points, {}, {}));
     commands[t] = d.acceleration;
+    random = random * 6364136223846793005ULL + 1442695040888963407ULL;
+    arrives[t] = t + command_delay + (jitter > 0 ? static_cast<int>((random >> 33) % static_cast<std::uint64_t>(jitter + 1)) : 0);
     if (d.acceleration.x() * previous_ux < 0 && std::abs(d.acceleration.x() - previous_ux) > s.u_max_mps2) ++out.flips;
     previous_ux = d.acceleration.x();
     // The world integrates step t with the newest command that has arrived (decided at t - dc).
     std::int64_t applied = -1;
     for (const auto& [k, a] : commands) {
-      if (k + command_delay <= t) applied = k;
+      if (arrives[k] <= t) applied = k;
     }
     BodyState next = bodies[t];
     integrate(next, applied >= 0 ? commands[applied] : Vec3::Zero(), s.step_s, limits);
@@ -66,11 +73,25 @@ TEST(LateLoop, OnTimeNothingChanges) {
   EXPECT_GT(a.min_gap_m, 0.0);
 }
 
-TEST(LateLoop, Debug) {
-  for (const char* preset : {"safe", "safe-no-own-prediction", "safe-no-latency-cap", "paper"}) {
-    const LateLoop a = run_late(preset, 2, 1, 12.0, 300);
-    std::printf("%s: gap %.3f flips %d end %.2f v %.2f\n", preset, a.min_gap_m, a.flips, a.end.position.x(), a.end.velocity.x());
-  }
+// 100 ms from the world and 50 ms back: each command takes effect 3 steps after the odometry it
+// was decided on. Steering from its odometry the robot overshoots every correction and its
+// commands swing from one bound to the other; from its predicted state they do not.
+TEST(LateLoop, OwnStatePredictionKeepsALateLoopFromSwinging) {
+  const LateLoop with = run_late("safe", 2, 1, 12.0, 300);
+  const LateLoop without = run_late("safe-no-own-prediction", 2, 1, 12.0, 300);
+  EXPECT_LE(with.flips, 5);
+  EXPECT_GT(without.flips, 20);
+  EXPECT_GT(with.min_gap_m, 0.1);
+}
+
+// The commands' own delay varies (1 to 4 steps): the prediction is off by which command the world
+// applied when. The speed cap still keeps the robot its margin (0.1 m) from the wall only when
+// it takes that into account.
+TEST(LateLoop, LatencyCapKeepsTheMarginWhenTheDelayVaries) {
+  const LateLoop with = run_late("safe", 2, 1, 12.0, 300, 3);
+  const LateLoop without = run_late("safe-no-latency-cap", 2, 1, 12.0, 300, 3);
+  EXPECT_GE(with.min_gap_m, 0.1);
+  EXPECT_LT(without.min_gap_m, 0.1);
 }
 
 }  // namespace
