@@ -315,8 +315,12 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   // approaching): a receding one (w > 0) may stop at u_max and still adds w^2 / (2 u_max); an
   // approaching one stops at a by its own cap and takes w^2 / (2 a). This robot must stop in
   // what remains. Each robot bounds only its own approach, so standing still satisfies every
-  // cap, even when squeezed between two threats.
-  const auto stop_of = [&](double w) { return w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a); };
+  // cap, even when squeezed between two threats. A late threat (a peer whose loop is as late as
+  // this robot's, T_o) begins to brake only T_o on: it comes -w T_o closer first.
+  const double threat_late_s = slack.others_age_s;
+  const auto stop_of = [&](double w) {
+    return w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a) + w * threat_late_s;
+  };
   // A peer's velocity along the normal, `age` after its state said w: at worst approaching
   // faster by u_max age, never faster than v_max.
   const auto worst_approach = [&](double w, double age) {
