@@ -74,17 +74,18 @@ class ErcController final : public Controller {
     // effect `delay` steps after that odometry. On time, the observation as it is.
     latency_.measured(measured.odometry_step, measured.command_step);
     const bool knows_latency = p.own_state_prediction || p.latency_cap;
-    // Decided at its step, a command cannot take effect before it, whatever was measured lately.
-    const int delay =
-        knows_latency ? std::max(latency_.delay_steps(), static_cast<int>(measured.step - measured.odometry_step)) : 0;
-    const bool late = delay > 0 || (knows_latency && measured.odometry_step != measured.step);
+    // Integrations from the odometry until the command decided now takes effect.
+    const int delay = knows_latency ? static_cast<int>(measured.step - measured.odometry_step) +
+                                          latency_.command_delay_steps()
+                                    : 0;
+    const bool late = delay > 0;
     // Late, the robot sees everything as of its odometry (peers' ages counted from it), one
     // picture in which the scan, its peers and its own body are of one time.
     const Observation frame = late ? odometry_view(measured, ctx_) : Observation{};
     const Observation& observed = late ? frame : measured;
     OwnSlack slack;
     OwnLatency::Pending pending;
-    if (late) pending = latency_.pending(measured.odometry_step, ctx_.step_s, ctx_.u_max_mps2);
+    if (late) pending = latency_.pending(measured.step, measured.odometry_step, ctx_.step_s, ctx_.u_max_mps2);
     if (late && p.own_state_prediction) slack.prediction = own_prediction(measured, pending.accelerations, ctx_);
     if (late && p.latency_cap) {
       slack.others_age_s = static_cast<double>(delay) * ctx_.step_s;
@@ -130,7 +131,7 @@ class ErcController final : public Controller {
     } else {
       d.acceleration = acceleration_toward(v, velocity, ctx_.step_s, ctx_.u_max_mps2);
     }
-    latency_.sent(measured.step, measured.odometry_step, d.acceleration);
+    latency_.sent(measured.step, d.acceleration);
     return d;
   }
 
