@@ -2,7 +2,7 @@
 # The safe preset under faults, in-process (the same model as a lockstep multi-process run, bit
 # for bit), 100 trials per row:
 #   fault-sweep.md       success and smallest robot-robot distance over loss x delay (jitter
-#                        +-20 ms on every link; the figure: erc_plot.py RUNS/fault-sweep)
+#                        +-20 ms on every robot-robot link; the figure: erc_plot.py RUNS/fault-sweep)
 #   fault-partitions.md  10 s partitions starting at four points of the run, with and without
 #                        remembering lost peers and sensing robots (and with neither:
 #                        fault-partitions-neither.md)
@@ -17,7 +17,7 @@ exp=$bin/erc-experiment
 shapes=("$top/deploy/scenarios/paper-pentagon.yaml" "$top/deploy/scenarios/paper-vshape.yaml")
 mkdir -p "$out"
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe --trials 100 --jitter 0.3 --inprocess \
-  --set 'faults.network[0].jitter_ms=20' \
+  --set 'faults.network[0].from=robots' --set 'faults.network[0].to=robots' --set 'faults.network[0].jitter_ms=20' \
   --sweep 'faults.network[0].loss=0,0.1,0.2,0.3,0.5' --sweep 'faults.network[0].delay_ms=0,50,100,200,300' \
   --out "$out/fault-sweep" --quiet > "$res/fault-sweep.md"
 partition() { echo "{groups: [[0, 1], [2, 3, 4]], at_s: $1, until_s: $(( $1 + 10 ))}"; }
@@ -30,6 +30,7 @@ partition() { echo "{groups: [[0, 1], [2, 3, 4]], at_s: $1, until_s: $(( $1 + 10
   --out "$out/fault-partitions-neither" --quiet > "$res/fault-partitions-neither.md"
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe safe-no-extrapolation safe-no-remember-peers safe-no-sensed-robots \
   --trials 100 --jitter 0.3 --inprocess \
+  --set 'faults.network[0].from=robots' --set 'faults.network[0].to=robots' \
   --set 'faults.network[0].loss=0.2' --set 'faults.network[0].delay_ms=100' --set 'faults.network[0].jitter_ms=20' \
   --out "$out/fault-ablations" --quiet > "$res/fault-ablations.md"
 # Process faults on robot 2 mid-run (12 s, in the passage's approach): killed for good, killed

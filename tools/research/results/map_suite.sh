@@ -28,8 +28,9 @@ mkdir -p "$out"
 "$bin/erc-mapgen" --out "$out/maps" --base "$top/deploy/scenarios/paper-pentagon.yaml" --count "$count" --seed "$seed"
 "$bin/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${presets[@]}" --trials 1 --inprocess \
   --jobs "$(nproc)" --out "$out/runs" --quiet > /dev/null
-# The first and last presets again with every link losing 20 % and 100 +- 20 ms late.
-faults=(--set 'faults.network[0].loss=0.2' 'faults.network[0].delay_ms=100' 'faults.network[0].jitter_ms=20')
+# The first and last presets again with every robot-robot link losing 20 % and 100 +- 20 ms late.
+faults=(--set 'faults.network[0].from=robots' 'faults.network[0].to=robots' 'faults.network[0].loss=0.2'
+  'faults.network[0].delay_ms=100' 'faults.network[0].jitter_ms=20')
 ends=("${presets[0]}")
 [ ${#presets[@]} -gt 1 ] && ends+=("${presets[-1]}")
 "$bin/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${ends[@]}" --trials 1 \
