@@ -298,18 +298,21 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   const ControllerParams& p = ctx.params;
   const double a = p.speed_cap_decel_fraction * ctx.u_max_mps2;
   const double T = slack.unknown_s;
-  const bool late = slack.prediction || T > 0.0 || slack.position_m > 0.0 || slack.velocity_mps > 0.0 ||
-                    slack.others_age_s > 0.0;
+  const bool late = slack.prediction || T > 0.0 || slack.spread != nullptr || slack.others_age_s > 0.0;
   const Vec3 moved = slack.prediction ? Vec3(slack.prediction->position - obs.position) : Vec3::Zero();
   const Vec3 velocity = slack.prediction ? slack.prediction->velocity : obs.velocity;
   // The robot's own motion until its command takes effect, toward n: the gap it takes, and the
   // approach speed it may have beyond `velocity`.
   const auto own_travel = [&](const Vec3& n) {
-    return moved.dot(n) + obs.velocity.dot(n) * T + 0.5 * ctx.u_max_mps2 * T * T + slack.position_m;
+    return moved.dot(n) + obs.velocity.dot(n) * T + 0.5 * ctx.u_max_mps2 * T * T +
+           (slack.spread != nullptr ? slack.spread->position_spread_m(&n) : 0.0);
   };
-  const double own_gain = ctx.u_max_mps2 * T + slack.velocity_mps;
+  const auto own_gain = [&](const Vec3& n) {
+    return ctx.u_max_mps2 * T + (slack.spread != nullptr ? slack.spread->velocity_spread_mps(&n) : 0.0);
+  };
   // No next velocity is faster than this: the caps can then bound a straight stop from it.
-  const double reach = velocity.norm() + ctx.u_max_mps2 * ctx.step_s + own_gain;
+  const double reach = velocity.norm() + ctx.u_max_mps2 * ctx.step_s + ctx.u_max_mps2 * T +
+                       (slack.spread != nullptr ? slack.spread->velocity_spread_mps() : 0.0);
   std::vector<SpeedLimit> limits;
   // The gap a threat leaves once it has stopped, from its approach w along the normal (w < 0:
   // approaching): a receding one (w > 0) may stop at u_max and still adds w^2 / (2 u_max); an
@@ -330,7 +333,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     std::optional<SpeedLimit> l = limit_toward(o, obs.position, ctx.radius_m, p.speed_cap_margin_m, true);
     if (!l) continue;
     if (late) l->gap_m -= own_travel(l->normal);
-    l->max_mps = straight_stop_cap(l->gap_m, reach, a, ctx.step_s) - own_gain;
+    l->max_mps = straight_stop_cap(l->gap_m, reach, a, ctx.step_s) - own_gain(l->normal);
     limits.push_back(*l);
   }
   // Each peer's own cap (+infinity: none), for the sensed bodies it explains.
@@ -357,7 +360,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
       const double t1 = std::max(0.0, to_v_max_s);
       l.gap_m += w_seen * t1 - 0.5 * ctx.u_max_mps2 * t1 * t1 - ctx.v_max_mps * (age - t1);
     }
-    l.max_mps = straight_stop_cap(l.gap_m + stop_of(worst_approach(w_seen, age)), reach, a, ctx.step_s) - own_gain;
+    l.max_mps = straight_stop_cap(l.gap_m + stop_of(worst_approach(w_seen, age)), reach, a, ctx.step_s) - own_gain(l.normal);
     peer_cap[j] = l.max_mps;
     peer_normal[j] = l.normal;
     limits.push_back(l);
@@ -393,7 +396,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
       body_travel = std::min(body_travel, std::max(0.0, -w * tb + 0.5 * ctx.u_max_mps2 * tb * tb));
     }
     if (late) l.gap_m -= own_travel(l.normal) + body_travel;
-    l.max_mps = straight_stop_cap(l.gap_m + body_stop, reach, a, ctx.step_s) - own_gain;
+    l.max_mps = straight_stop_cap(l.gap_m + body_stop, reach, a, ctx.step_s) - own_gain(l.normal);
     // Where the peer's own cap is as tight (to rounding) along the same normal, this one would
     // only repeat it. Along another normal it is another constraint, however loose its bound: a
     // late state places the peer off its body's bearing, and with both caps at 0 the body's was

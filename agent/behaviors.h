@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "agent/controller.h"
+#include "agent/own_latency.h"
 
 namespace erc::agent {
 
@@ -179,8 +180,9 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
 struct OwnSlack {
   std::optional<BodyState> prediction;  // p^, v^
   double unknown_s = 0.0;               // T: without a prediction, commands taken at their worst
-  double position_m = 0.0;              // dp
-  double velocity_mps = 0.0;            // dv
+  // dp and dv along each threat's normal: what the world may apply instead of the prediction
+  // (params.latency_cap); none: 0.
+  const OwnLatency::Pending* spread = nullptr;
   double others_age_s = 0.0;            // T_o (params.latency_cap)
 };
 std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx, const OwnSlack& slack = {});

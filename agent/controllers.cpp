@@ -90,8 +90,7 @@ class ErcController final : public Controller {
     if (late && p.latency_cap) {
       slack.others_age_s = static_cast<double>(delay) * ctx_.step_s;
       if (slack.prediction) {
-        slack.position_m = pending.position_spread_m;
-        slack.velocity_mps = pending.velocity_spread_mps;
+        slack.spread = &pending;
       } else {
         slack.unknown_s = static_cast<double>(delay) * ctx_.step_s;
       }

@@ -1,6 +1,7 @@
 #include "agent/own_latency.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace erc::agent {
 namespace {
@@ -32,21 +33,44 @@ OwnLatency::Pending OwnLatency::pending(std::int64_t step, std::int64_t odometry
   const int shortest = delays_.empty() ? 0 : *std::min_element(delays_.begin(), delays_.end());
   const std::int64_t effect = step + longest;  // the integration the command of `step` drives first
   Pending out;
+  out.step_s = step_s;
   const auto clipped = [&](const Vec3& a) { return a.norm() > u_max_mps2 ? Vec3(a.normalized() * u_max_mps2) : a; };
   for (std::int64_t j = odometry_step; j < effect; ++j) {
     // The newest command sent at least the longest delay before j (none: at rest, as at the start).
     const auto newest = sent_.upper_bound(j - longest);
     const Vec3 expected = newest == sent_.begin() ? Vec3::Zero() : clipped(std::prev(newest)->second);
     // Any command sent between the longest and the shortest delay before j may be the one applied.
-    double spread = 0.0;
+    std::vector<Vec3> instead;
     for (auto it = sent_.lower_bound(j - longest); it != sent_.end() && it->first <= j - shortest; ++it) {
-      spread = std::max(spread, (clipped(it->second) - expected).norm());
+      instead.push_back(clipped(it->second) - expected);
     }
     out.accelerations.push_back(expected);
-    out.velocity_spread_mps += spread * step_s;
-    out.position_spread_m += spread * step_s * step_s * static_cast<double>(effect - j);
+    out.instead.push_back(std::move(instead));
   }
   return out;
+}
+
+namespace {
+double largest(const std::vector<Vec3>& offsets, const Vec3* n) {
+  double out = 0.0;
+  for (const Vec3& d : offsets) out = std::max(out, n != nullptr ? std::abs(d.dot(*n)) : d.norm());
+  return out;
+}
+}  // namespace
+
+double OwnLatency::Pending::velocity_spread_mps(const Vec3* n) const {
+  double sum = 0.0;
+  for (const std::vector<Vec3>& offsets : instead) sum += largest(offsets, n) * step_s;
+  return sum;
+}
+
+double OwnLatency::Pending::position_spread_m(const Vec3* n) const {
+  double sum = 0.0;
+  const std::size_t count = instead.size();
+  for (std::size_t j = 0; j < count; ++j) {
+    sum += largest(instead[j], n) * step_s * step_s * static_cast<double>(count - j);
+  }
+  return sum;
 }
 
 }  // namespace erc::agent

@@ -38,12 +38,15 @@ class OwnLatency {
   struct Pending {
     // At each, the newest command sent at least the longest delay before it.
     std::vector<Vec3> accelerations;
-    // How far the robot's velocity and position when the command takes effect can be from what
-    // `accelerations` give, if the world applied instead at each integration any command sent
-    // between the longest and the shortest delay seen lately before it: the sums of the largest
-    // differences, |a' - a| tau and |a' - a| tau^2 times the steps left.
-    double velocity_spread_mps = 0.0;
-    double position_spread_m = 0.0;
+    // What the world may apply instead at each: any command sent between the longest and the
+    // shortest delay seen lately before it, as differences a' - a.
+    std::vector<std::vector<Vec3>> instead;
+    double step_s = 0.0;
+    // How far, along the unit vector n, the robot's velocity and position when the command takes
+    // effect can be from what `accelerations` give: the sums over the integrations of the
+    // largest |(a' - a) . n| tau, and of it tau^2 times the steps left. Without n: of |a' - a|.
+    double velocity_spread_mps(const Vec3* n = nullptr) const;
+    double position_spread_m(const Vec3* n = nullptr) const;
   };
   Pending pending(std::int64_t step, std::int64_t odometry_step, double step_s, double u_max_mps2) const;
 

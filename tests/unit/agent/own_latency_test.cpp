@@ -32,7 +32,7 @@ TEST(OwnLatency, MeasuresTheDelayAndWhatIsPending) {
   ASSERT_EQ(p.accelerations.size(), 3u);
   EXPECT_DOUBLE_EQ(p.accelerations[0].x(), 0.27);  // the integration of 28: the command of 27
   EXPECT_DOUBLE_EQ(p.accelerations[2].x(), 0.29);
-  EXPECT_DOUBLE_EQ(p.velocity_spread_mps, 0.0);  // the same delay every time: no doubt
+  EXPECT_DOUBLE_EQ(p.velocity_spread_mps(), 0.0);  // the same delay every time: no doubt
   // Odometry that stops coming: the commands sent meanwhile are pending too.
   EXPECT_EQ(l.pending(33, 28, 0.05, 2.0).accelerations.size(), 6u);
 }
@@ -47,7 +47,9 @@ TEST(OwnLatency, TheLongestRecentDelayAndTheSpreadOfWhatMayApply) {
   EXPECT_EQ(l.command_delay_steps(), 3);
   const OwnLatency::Pending p = l.pending(12, 12, 0.05, 2.0);
   EXPECT_EQ(p.accelerations.size(), 3u);
-  EXPECT_NEAR(p.velocity_spread_mps, 3 * 2.0 * 0.05, 1e-12);  // +1 against -1 at each
+  EXPECT_NEAR(p.velocity_spread_mps(), 3 * 2.0 * 0.05, 1e-12);  // +1 against -1 at each
+  const Vec3 across(0, 1, 0);
+  EXPECT_DOUBLE_EQ(p.velocity_spread_mps(&across), 0.0);  // they differ along x only
   for (int k = 12; k < 12 + OwnLatency::kWindow; ++k) l.measured(k, k - 2);  // delay 1 again
   EXPECT_EQ(l.command_delay_steps(), 1);
 }
