@@ -3,6 +3,8 @@
 # for bit), 100 trials per row:
 #   fault-sweep.md       success and smallest robot-robot distance over loss x delay (jitter
 #                        +-20 ms on every robot-robot link; the figure: erc_plot.py RUNS/fault-sweep)
+#   fault-sweep-all-links.md, fault-sweep-all-links-neither.md: the same on every link, the
+#                        world's too, with and without the late-loop settings
 #   fault-partitions.md  10 s partitions starting at four points of the run, with and without
 #                        remembering lost peers and sensing robots (and with neither:
 #                        fault-partitions-neither.md)
@@ -10,7 +12,7 @@
 #   fault-processes.md   robot 2's agent killed, restarted, paused
 #   fault-isolated.md    robot 2 cut off from every peer for 10 s, with each safety addition
 #                        removed alone and with both (fault-isolated-neither.md)
-# About 2 minutes on 2 cores. Usage: tools/research/results/fault_sweep.sh [RUNS_DIR]   (build first)
+# About 4 minutes on 2 cores. Usage: tools/research/results/fault_sweep.sh [RUNS_DIR]   (build first)
 source "$(dirname "$0")/lib.sh"
 out=${1:-$top/runs/results}
 exp=$bin/erc-experiment
@@ -20,6 +22,17 @@ mkdir -p "$out"
   --set 'faults.network[0].from=robots' --set 'faults.network[0].to=robots' --set 'faults.network[0].jitter_ms=20' \
   --sweep 'faults.network[0].loss=0,0.1,0.2,0.3,0.5' --sweep 'faults.network[0].delay_ms=0,50,100,200,300' \
   --out "$out/fault-sweep" --quiet > "$res/fault-sweep.md"
+# The same sweep on every link, the world's included (each robot's odometry, scan and commands
+# late and lost, as for a controller off board over a radio): with the late-loop settings of the
+# safe preset and without them.
+"$exp" --scenario "${shapes[@]}" --controller erc --preset safe --trials 100 --jitter 0.3 --inprocess \
+  --set 'faults.network[0].jitter_ms=20' \
+  --sweep 'faults.network[0].loss=0,0.1,0.2,0.3,0.5' --sweep 'faults.network[0].delay_ms=0,50,100,200,300' \
+  --out "$out/fault-sweep-all-links" --quiet > "$res/fault-sweep-all-links.md"
+"$exp" --scenario "${shapes[@]}" --controller erc --preset safe --trials 100 --jitter 0.3 --inprocess \
+  --set 'faults.network[0].jitter_ms=20' --set controller.own_state_prediction=false --set controller.latency_cap=false \
+  --sweep 'faults.network[0].loss=0,0.1,0.2,0.3,0.5' --sweep 'faults.network[0].delay_ms=0,50,100,200,300' \
+  --out "$out/fault-sweep-all-links-neither" --quiet > "$res/fault-sweep-all-links-neither.md"
 partition() { echo "{groups: [[0, 1], [2, 3, 4]], at_s: $1, until_s: $(( $1 + 10 ))}"; }
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe safe-no-remember-peers safe-no-sensed-robots --trials 100 \
   --jitter 0.3 --inprocess --sweep "faults.partitions[0]=$(partition 8),$(partition 12),$(partition 16),$(partition 20)" \
