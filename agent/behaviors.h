@@ -73,9 +73,9 @@ Observation extrapolate_peers(const Observation& obs);
 Observation behaviour_view(const Observation& obs, const ControllerContext& ctx);
 
 // A control loop that is late (faults on the robot's own links to and from the world): its
-// odometry is (step - odometry_step) tau old, and a command decided now takes effect H steps
-// after that odometry (agent/own_latency.h), while the world applies the robot's earlier
-// commands, `pending` (H of them).
+// odometry is (step - odometry_step) tau old, and a command decided now takes effect that plus
+// the command delay later (agent/own_latency.h), while the world applies the robot's earlier
+// commands, `pending` (one an integration until then).
 // The robot's own body when the command takes effect (params.own_state_prediction): its
 // odometry integrated over `pending`, as the world integrates it.
 BodyState own_prediction(const Observation& obs, const std::vector<Vec3>& pending, const ControllerContext& ctx);
