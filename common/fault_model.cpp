@@ -222,14 +222,16 @@ bool FaultModel::cut(int from, int to, double t_s) const {
 }
 
 Fate FaultModel::send(int from, int to, double t_s, std::size_t bytes) {
-  LinkCounts& count = counts_[{from, to}];
-  ++count.sent;
+  const Fate fate = decide(from, to, t_s, bytes);
+  counts_[{from, to}].count(fate);
+  return fate;
+}
+
+Fate FaultModel::decide(int from, int to, double t_s, std::size_t bytes) {
   Fate fate;
   const auto drop = [&](DropCause cause) {
     fate.dropped = cause;
     fate.copies = 0;
-    ++count.dropped;
-    if (cause == DropCause::kPartition) ++count.partitioned;
     return fate;
   };
   if (cut(from, to, t_s)) return drop(DropCause::kPartition);
@@ -270,9 +272,6 @@ Fate FaultModel::send(int from, int to, double t_s, std::size_t bytes) {
     fate.delay_s[1] += draw_delay();
   }
   fate.copies = duplicate ? 2 : 1;
-  ++count.delivered;
-  if (fate.delay_s[0] > 0.0) ++count.delayed;
-  if (duplicate) ++count.duplicated;
   return fate;
 }
 
@@ -282,6 +281,18 @@ std::string describe(const LinkRule& r) {
   if (effects.empty()) return out + " no effect";
   for (const std::string& e : effects) out += " " + e;
   return out;
+}
+
+void LinkCounts::count(const Fate& fate) {
+  ++sent;
+  if (!fate.arrives()) {
+    ++dropped;
+    if (fate.dropped == DropCause::kPartition) ++partitioned;
+    return;
+  }
+  ++delivered;
+  if (fate.delay_s[0] > 0.0) ++delayed;
+  if (fate.copies == 2) ++duplicated;
 }
 
 void LinkCounts::overtake(const Fate& fate) {

@@ -176,6 +176,8 @@ struct LinkCounts {
     overtaken += o.overtaken;
     return *this;
   }
+  // One more message, whose fate was `fate`.
+  void count(const Fate& fate);
   // A message counted as delivered with `fate` turned out overtaken when it arrived.
   void overtake(const Fate& fate);
 };
@@ -195,6 +197,8 @@ class FaultModel {
   // counts it. Deterministic: the same sequence of calls per link gives the same fates, whatever
   // happens on other links (each link draws from its own stream of the seed).
   Fate send(int from, int to, double t_s, std::size_t bytes);
+  // The same decision, counted nowhere: for a caller that counts only some of what it sends.
+  Fate decide(int from, int to, double t_s, std::size_t bytes);
 
   // The message on from -> to whose fate send() gave as `fate` arrived overtaken (its receiver
   // had a newer one of the same sender): it moves from delivered to overtaken. Draws nothing.

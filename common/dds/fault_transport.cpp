@@ -31,42 +31,37 @@ LinkFaults::LinkFaults(faults::NetworkFaults faults, int self,
       time_scale_(time_scale),
       model_(std::move(faults)) {}
 
-std::optional<LinkFaults::DatagramFate> LinkFaults::on_datagram(std::uint32_t sender, std::size_t bytes) {
+std::optional<LinkFaults::DatagramFate> LinkFaults::on_datagram(std::uint32_t sender, const std::uint8_t* data,
+                                                                std::size_t size) {
   const std::optional<int> from = endpoint_of_(sender);
   if (!from || *from == self_) return std::nullopt;
   const double now_s = sim_now_s_();
+  DatagramFate d{{}, *from, false, rtps_samples(data, size)};
   std::lock_guard<std::mutex> lock(mutex_);
-  DatagramFate d{model_.send(*from, self_, now_s, bytes), *from, model_number_};
+  d.fate = model_.decide(*from, self_, now_s, size);
+  const bool message = messages_.is_message(d.samples);  // learns from every datagram
+  d.counted = message && now_s > 0.0;  // not the start-up's handshake
+  if (d.counted) counts_[{*from, self_}].count(d.fate);
   for (double& delay : d.fate.delay_s) delay /= time_scale_;
   return d;
 }
 
-bool LinkFaults::on_arrival(const DatagramFate& d, const std::uint8_t* data, std::size_t size) {
-  const RtpsSamples samples = rtps_samples(data, size);
+bool LinkFaults::on_arrival(const DatagramFate& d) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!newest_.overtaken(samples)) return false;
-  // Counted where it was counted as delivered: by a model replaced since, its counts are earlier.
-  if (d.model == model_number_) {
-    model_.overtake(d.from, self_, d.fate);
-  } else {
-    earlier_counts_.at({d.from, self_}).overtake(d.fate);
-  }
+  if (!newest_.overtaken(d.samples)) return false;
+  if (d.counted) counts_.at({d.from, self_}).overtake(d.fate);
   return true;
 }
 
 void LinkFaults::replace(faults::NetworkFaults faults) {
   faults::FaultModel next(std::move(faults));  // validates before anything changes
   std::lock_guard<std::mutex> lock(mutex_);
-  for (const auto& [link, c] : model_.counts()) earlier_counts_[link] += c;
   model_ = std::move(next);
-  ++model_number_;
 }
 
 std::map<std::pair<int, int>, faults::LinkCounts> LinkFaults::counts() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  std::map<std::pair<int, int>, faults::LinkCounts> all = earlier_counts_;
-  for (const auto& [link, c] : model_.counts()) all[link] += c;
-  return all;
+  return counts_;
 }
 
 std::optional<std::uint32_t> rtps_sender_identity(const std::uint8_t* data, std::size_t size) {
@@ -79,7 +74,8 @@ std::optional<std::uint32_t> rtps_sender_identity(const std::uint8_t* data, std:
 namespace {
 
 // Submessage ids (RTPS 2.3, 9.4.5.1.1).
-constexpr std::uint8_t kPad = 0x01, kHeartbeat = 0x07, kInfoTs = 0x09, kInfoSrc = 0x0c, kData = 0x15;
+constexpr std::uint8_t kPad = 0x01, kHeartbeat = 0x07, kInfoTs = 0x09, kInfoSrc = 0x0c, kData = 0x15,
+                       kSecPrefix = 0x31, kSrtpsPrefix = 0x33;
 
 std::uint32_t read_u32(const std::uint8_t* p, bool little_endian) {
   std::uint32_t v = 0;
@@ -118,12 +114,23 @@ RtpsSamples rtps_samples(const std::uint8_t* data, std::size_t size) {
       out.data.push_back({writer_at(8), static_cast<std::int64_t>(high << 32 | low)});
     } else if (id == kHeartbeat && length >= 8) {
       out.heartbeats.push_back(writer_at(4));  // readerId (4), writerId (4), firstSN, lastSN, count
+    } else if (id == kSecPrefix || id == kSrtpsPrefix) {
+      out.encrypted = true;
     } else if (id == kInfoSrc && length >= 20) {
       std::copy_n(body + 8, prefix.size(), prefix.begin());  // unused (4), version, vendor id, prefix
     }
     at += 4 + length;
   }
   return out;
+}
+
+bool SwarmMessages::is_message(const RtpsSamples& samples) {
+  for (const RtpsWriter& w : samples.heartbeats) reliable_.insert(w);
+  // The entity kind's two high bits: 00 user-defined, 11 builtin (RTPS 2.3, 9.3.1.2).
+  const auto best_effort_user = [&](const RtpsSamples::Data& d) {
+    return (d.writer.entity[3] & 0xc0) == 0 && reliable_.count(d.writer) == 0;
+  };
+  return samples.encrypted || std::any_of(samples.data.begin(), samples.data.end(), best_effort_user);
 }
 
 bool NewestSamples::overtaken(const RtpsSamples& samples) {
@@ -166,7 +173,7 @@ class FaultTransport : public ChainedTransport {
   void receive(rtps::TransportReceiverInterface* next, const octet* buffer, uint32_t size,
                const Locator_t& local, const Locator_t& remote) override {
     const std::optional<std::uint32_t> sender = rtps_sender_identity(buffer, size);
-    const std::optional<LinkFaults::DatagramFate> d = sender ? faults_->on_datagram(*sender, size) : std::nullopt;
+    const std::optional<LinkFaults::DatagramFate> d = sender ? faults_->on_datagram(*sender, buffer, size) : std::nullopt;
     if (!d) {
       next->OnDataReceived(buffer, size, local, remote);
       return;
@@ -179,7 +186,7 @@ class FaultTransport : public ChainedTransport {
       std::optional<LinkFaults::DatagramFate> judge;
       if (copy == fate.first_copy()) judge = d;
       if (delay_s <= 0.0) {
-        if (judge) faults_->on_arrival(*judge, buffer, size);
+        if (judge) faults_->on_arrival(*judge);
         next->OnDataReceived(buffer, size, local, remote);
         continue;
       }
@@ -247,7 +254,7 @@ class FaultTransport : public ChainedTransport {
       delivering_ = true;
       delivering_local_ = p.local;
       lock.unlock();
-      if (p.judge) faults_->on_arrival(*p.judge, p.data.data(), p.data.size());
+      if (p.judge) faults_->on_arrival(*p.judge);
       // Fast DDS serializes this with its own receive thread (ReceiverResource's mutex).
       p.next->OnDataReceived(p.data.data(), static_cast<uint32_t>(p.data.size()), p.local, p.remote);
       lock.lock();

@@ -10,6 +10,16 @@
 // pass untouched. Shared memory and data sharing bypass every transport: faulted participants
 // must have them off (the default profiles do).
 //
+// The link counts count the swarm's messages as the simulated runs do, one per sample: the
+// datagrams with DATA of a best-effort user topic (a realtime run's states, sensors and commands)
+// received once the run has begun (simulated time above 0). Discovery, the reliable control
+// topics with their heartbeats and acknowledgements, and the start-up's handshake (the start,
+// which the world repeats every 20 ms and the agents answer until all have it, and which the
+// simulated runs let through at once) share the links and their faults but are counted nowhere:
+// on the world's links they were most of the datagrams (a 20 s run of the safe pentagon: 1,100
+// to 1,600 a link for about 400 samples), and counted they made the shares incomparable with the
+// simulated runs'.
+//
 // Delays reorder datagrams, and Fast DDS's best-effort reader takes a sample only if its
 // sequence number is above every one it has taken from that writer: a sample overtaken by a
 // newer one is lost. The transport counts those as the model's `overtaken`, by the rule the
@@ -17,7 +27,8 @@
 // datagram it hands on and keeps the highest sequence number handed on per writer. The
 // overtaken datagram is still handed on (Fast DDS drops it). Writers that send HEARTBEATs are
 // reliable: their readers take a late sample (a repair), so their DATA is never overtaken.
-// A secure swarm encrypts its submessages: no DATA can be read, nothing counts as overtaken.
+// A secure swarm encrypts its submessages: no DATA can be read, nothing counts as overtaken, and
+// each encrypted datagram counts as a message.
 #pragma once
 
 #include <array>
@@ -47,8 +58,9 @@ struct RtpsWriter {
   auto operator<=>(const RtpsWriter&) const = default;
 };
 
-// What of a datagram's submessages decides whether it is overtaken: each DATA's writer and
-// sequence number, and the writers that send a HEARTBEAT in it.
+// What of a datagram's submessages decides whether it is a message of the swarm and whether it
+// is overtaken: each DATA's writer and sequence number, the writers that send a HEARTBEAT in it,
+// and whether any submessage is encrypted (SEC_PREFIX, SRTPS_PREFIX).
 struct RtpsSamples {
   struct Data {
     RtpsWriter writer;
@@ -56,6 +68,7 @@ struct RtpsSamples {
   };
   std::vector<Data> data;
   std::vector<RtpsWriter> heartbeats;
+  bool encrypted = false;
 };
 // Reads the submessages of the RTPS message `data` (the writers' prefix is the header's, or an
 // INFO_SRC's); stops at the first one that does not fit. Nothing for a datagram that is no RTPS.
@@ -75,6 +88,18 @@ class NewestSamples {
   std::set<RtpsWriter> reliable_;
 };
 
+// Which received datagrams are messages of the swarm: those with DATA of a user writer (not a
+// builtin one: discovery) that has not been heard sending a HEARTBEAT (reliable), and the
+// encrypted ones, which cannot be told apart. Judges datagrams in the order they are received,
+// before their faults. Not thread-safe.
+class SwarmMessages {
+ public:
+  bool is_message(const RtpsSamples& samples);
+
+ private:
+  std::set<RtpsWriter> reliable_;
+};
+
 // The model of one participant's incoming links, shared by its transport and its node (which
 // reads the counts and may change the faults while the run goes on). Thread-safe.
 class LinkFaults {
@@ -88,17 +113,19 @@ class LinkFaults {
              std::function<std::optional<int>(std::uint32_t identity)> endpoint_of,
              std::function<double()> sim_now_s, double time_scale);
 
-  // The fate of a datagram of `bytes` from the participant whose identity code is `sender`,
-  // counted; nullopt when the sender is not on the model's links. The delays are in wall seconds.
+  // The fate of the RTPS message `data` from the participant whose identity code is `sender`,
+  // counted when it is a message of the swarm (SwarmMessages) and the run has begun; nullopt when
+  // the sender is not on the model's links. The delays are in wall seconds.
   struct DatagramFate {
     faults::Fate fate;
     int from = 0;
-    std::uint64_t model = 0;  // which model decided it: replace() makes a new one
+    bool counted = false;
+    RtpsSamples samples;  // read once, where it is received
   };
-  std::optional<DatagramFate> on_datagram(std::uint32_t sender, std::size_t bytes);
-  // The first copy (faults::Fate::first_copy) of the datagram `data` on_datagram decided as `d`
-  // is handed to Fast DDS now: true when it is overtaken, counted as such.
-  bool on_arrival(const DatagramFate& d, const std::uint8_t* data, std::size_t size);
+  std::optional<DatagramFate> on_datagram(std::uint32_t sender, const std::uint8_t* data, std::size_t size);
+  // The first copy (faults::Fate::first_copy) of the datagram on_datagram decided as `d` is
+  // handed to Fast DDS now: true when it is overtaken, counted as such if it was counted.
+  bool on_arrival(const DatagramFate& d);
 
   // Replaces the faults from now on (live control); the link streams start again from the seed.
   void replace(faults::NetworkFaults faults);
@@ -112,9 +139,10 @@ class LinkFaults {
   const double time_scale_;
   mutable std::mutex mutex_;
   faults::FaultModel model_;
-  std::uint64_t model_number_ = 0;
-  std::map<std::pair<int, int>, faults::LinkCounts> earlier_counts_;  // of replaced models
-  NewestSamples newest_;  // what Fast DDS has taken: kept when the faults change
+  // Kept when the faults change: the counts since the start, what was heard and taken.
+  std::map<std::pair<int, int>, faults::LinkCounts> counts_;
+  SwarmMessages messages_;
+  NewestSamples newest_;
 };
 
 // The fault model's endpoint of a sender's identity code: faults::kWorld for the world, the id of

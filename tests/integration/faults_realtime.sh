@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Network faults on real packets: a realtime run (time scale 2) of the safe pentagon with 20 %
 # loss and 100 +- 20 ms delay on every robot-robot link completes without contact, and the
-# summary's per-link counts (datagrams, counted by each receiver's fault transport) show about
-# 20 % of the robot-robot datagrams dropped and none of the world's.
+# summary's per-link counts (the messages of the swarm, counted by each receiver's fault transport)
+# show about 20 % of the robots' states dropped and none of the world's messages.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
 cat "$SCEN/safe-pentagon.yaml" - > "$WORK/faulted.yaml" <<'YAML'
@@ -24,10 +24,10 @@ assert len(robot) == 20, f"{len(robot)} robot-robot links"
 sent = sum(l["sent"] for l in robot)
 share = sum(l["dropped"] for l in robot) / sent
 sd = (0.2 * 0.8 / sent) ** 0.5
-assert abs(share - 0.2) < 4 * sd, f"robot-robot loss {share:.4f} of {sent} datagrams"
-assert all(l["delayed"] == l["delivered"] for l in robot), "a delivered robot-robot datagram was not delayed"
+assert abs(share - 0.2) < 4 * sd, f"robot-robot loss {share:.4f} of {sent} states"
+assert all(l["delayed"] == l["delivered"] for l in robot), "a delivered robot-robot state was not delayed"
 assert world and all(l["dropped"] == 0 and l["delayed"] == 0 for l in world), "the world's links are not faulted"
-print(f"{sent} robot-robot datagrams, {share:.3f} dropped; {sum(l['sent'] for l in world)} world datagrams untouched")
+print(f"{sent} robot-robot states, {share:.3f} dropped; {sum(l['sent'] for l in world)} world messages untouched")
 PY
 assert_no_leftovers
 echo PASS

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace erc::faults {
@@ -228,6 +229,35 @@ TEST(FaultModel, SameSeedSameFatesWhateverOtherLinksDo) {
     differ += fo.copies != fa.copies || fo.delay_s[0] != fa.delay_s[0];
   }
   EXPECT_GT(differ, 100);
+}
+
+// decide() is send() without the counting: the same fates from the same seed; LinkCounts::count
+// then counts one as send() does (the fault transport counts only some of what it decides).
+TEST(FaultModel, DecideIsSendUncounted) {
+  LinkRule r = rule(0.3);
+  r.delay_ms = 50.0;
+  r.jitter_ms = 30.0;
+  r.duplicate = 0.2;
+  Partition p;
+  p.groups = {{1}, {2}};
+  p.window = {10.0, 15.0};
+  FaultModel sent(with({r}, {p})), decided(with({r}, {p}));
+  LinkCounts counted;
+  for (int i = 0; i < 500; ++i) {
+    const Fate a = sent.send(1, 2, i * 0.05, 64);
+    const Fate b = decided.decide(1, 2, i * 0.05, 64);
+    ASSERT_EQ(a.dropped, b.dropped);
+    ASSERT_EQ(a.copies, b.copies);
+    ASSERT_EQ(a.delay_s, b.delay_s);
+    counted.count(b);
+  }
+  EXPECT_TRUE(decided.counts().empty());
+  const LinkCounts& c = sent.counts().at({1, 2});
+  EXPECT_GT(c.partitioned, 0u);
+  EXPECT_GT(c.duplicated, 0u);
+  EXPECT_EQ(std::tie(c.sent, c.delivered, c.dropped, c.delayed, c.duplicated, c.partitioned, c.overtaken),
+            std::tie(counted.sent, counted.delivered, counted.dropped, counted.delayed, counted.duplicated,
+                     counted.partitioned, counted.overtaken));
 }
 
 TEST(FaultModel, LinksAreIndependentStreams) {

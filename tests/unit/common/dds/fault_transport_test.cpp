@@ -17,6 +17,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -142,14 +143,18 @@ TEST(FaultTransport, SenderIdentityFromTheHeader) {
 
 // An RTPS message of the participant above, with submessages appended little endian.
 struct RtpsMessage {
-  std::vector<std::uint8_t> bytes{'R', 'T', 'P', 'S', 2, 3, 1, 15, 1, 15, 7, 7, 1, 2, 3, 4, 0x2a, 0x01, 0, 0};
+  // From an array: g++ 12 warns (falsely) of an uninitialized read for the list in place.
+  static constexpr std::array<std::uint8_t, 20> kHeader{
+      'R', 'T', 'P', 'S', 2, 3, 1, 15, 1, 15, 7, 7, 1, 2, 3, 4, 0x2a, 0x01, 0, 0};
+  std::vector<std::uint8_t> bytes{kHeader.begin(), kHeader.end()};
   void submessage(std::uint8_t id, std::vector<std::uint8_t> body) {
     bytes.insert(bytes.end(), {id, 0x01, static_cast<std::uint8_t>(body.size()), static_cast<std::uint8_t>(body.size() >> 8)});
     bytes.insert(bytes.end(), body.begin(), body.end());
   }
-  // DATA of writer entity {0, 0, writer, 2} with sequence number `sn` and a 4-byte payload.
-  void data(std::uint8_t writer, std::uint32_t sn) {
-    submessage(0x15, {0, 0, 16, 0, 0, 0, 0, 0, 0, 0, writer, 2, 0, 0, 0, 0, static_cast<std::uint8_t>(sn),
+  // DATA of writer entity {0, 0, writer, kind} (2: a user writer, 0xc2: a builtin one) with
+  // sequence number `sn` and a 4-byte payload.
+  void data(std::uint8_t writer, std::uint32_t sn, std::uint8_t kind = 2) {
+    submessage(0x15, {0, 0, 16, 0, 0, 0, 0, 0, 0, 0, writer, kind, 0, 0, 0, 0, static_cast<std::uint8_t>(sn),
                       static_cast<std::uint8_t>(sn >> 8), 0, 0, 0, 1, 0, 0});
   }
   void heartbeat(std::uint8_t writer) {
@@ -205,6 +210,72 @@ TEST(FaultTransport, OvertakenIsOlderThanTheNewestOfItsBestEffortWriter) {
   EXPECT_FALSE(newest.overtaken(of(3, 1)));
 }
 
+// The swarm's messages are DATA of best-effort user writers. Discovery (builtin writers),
+// heartbeats, acknowledgements and the DATA of a writer heard sending heartbeats (reliable) are
+// not; an encrypted datagram cannot be told apart and counts.
+TEST(FaultTransport, MessagesOfTheSwarmAreBestEffortUserData) {
+  SwarmMessages messages;
+  const auto is_message = [&](const RtpsMessage& m) { return messages.is_message(m.samples()); };
+  RtpsMessage state;
+  state.data(3, 1);
+  EXPECT_TRUE(is_message(state));
+  RtpsMessage announcement;
+  announcement.data(1, 1, 0xc2);
+  EXPECT_FALSE(is_message(announcement));
+  RtpsMessage heartbeat;
+  heartbeat.heartbeat(4);
+  EXPECT_FALSE(is_message(heartbeat));
+  RtpsMessage control;  // of writer 4, reliable since its heartbeat
+  control.data(4, 1);
+  EXPECT_FALSE(is_message(control));
+  RtpsMessage acknack;  // readerId, writerId, an empty sequence number set, count
+  acknack.submessage(0x06, {0, 0, 3, 7, 0, 0, 3, 2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0});
+  EXPECT_FALSE(is_message(acknack));
+  RtpsMessage secure;  // SEC_PREFIX: the transformation's id and its data
+  secure.submessage(0x31, {0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0});
+  EXPECT_TRUE(is_message(secure));
+  EXPECT_TRUE(is_message(state));
+}
+
+// The link counts are the run's messages: what comes at simulated time 0 (the start-up) or is no
+// message of the swarm gets its fate but is not counted; the counts go on when the faults change.
+TEST(FaultTransport, LinkCountsCountTheRunsMessages) {
+  double sim_s = 0.0;
+  LinkFaults link(robot_links(1.0, 0.0, 0.0), 1, [](std::uint32_t) { return std::optional<int>(0); },
+                  [&] { return sim_s; }, 1.0);
+  const auto fate_of = [&](const RtpsMessage& m) {
+    const std::optional<LinkFaults::DatagramFate> d = link.on_datagram(0x12a, m.bytes.data(), m.bytes.size());
+    EXPECT_TRUE(d);
+    return d.value_or(LinkFaults::DatagramFate{});
+  };
+  RtpsMessage state;
+  state.data(3, 1);
+  RtpsMessage heartbeat;
+  heartbeat.heartbeat(4);
+  LinkFaults::DatagramFate d = fate_of(state);
+  EXPECT_FALSE(d.fate.arrives());
+  EXPECT_FALSE(d.counted);
+  EXPECT_TRUE(link.counts().empty());
+  sim_s = 0.05;
+  d = fate_of(heartbeat);
+  EXPECT_FALSE(d.fate.arrives());
+  EXPECT_FALSE(d.counted);
+  EXPECT_TRUE(fate_of(state).counted);
+  link.replace(robot_links(0.0, 0.0, 0.0));
+  RtpsMessage newer, older;
+  newer.data(3, 5);
+  older.data(3, 4);
+  d = fate_of(newer);
+  EXPECT_TRUE(d.fate.arrives());
+  EXPECT_FALSE(link.on_arrival(d));
+  EXPECT_TRUE(link.on_arrival(fate_of(older)));
+  const faults::LinkCounts c = link.counts().at({0, 1});
+  EXPECT_EQ(c.sent, 3u);
+  EXPECT_EQ(c.dropped, 1u);
+  EXPECT_EQ(c.delivered, 1u);
+  EXPECT_EQ(c.overtaken, 1u);
+}
+
 std::vector<double> latencies(const std::vector<Receiver::Arrival>& a) {
   std::vector<double> l;
   for (const auto& x : a) l.push_back(x.latency_s);
@@ -240,9 +311,9 @@ TEST(FaultTransport, LossAndDelayOnRealDatagrams) {
   EXPECT_GE(l.front(), 0.030);
   EXPECT_LT(quantile(l, 0.5), 0.033);
   EXPECT_LT(quantile(l, 0.9), 0.040);
-  // Discovery and heartbeats share the link: the transport saw more than the data.
+  // Discovery shares the link, but only the states are messages of the swarm.
   const faults::LinkCounts c = pair.link->counts().at({0, 1});
-  EXPECT_GE(c.sent, static_cast<std::uint64_t>(n));
+  EXPECT_EQ(c.sent, static_cast<std::uint64_t>(n));
   EXPECT_NEAR(static_cast<double>(c.dropped) / c.sent, 0.2, 0.04);
   EXPECT_EQ(c.delivered + c.dropped, c.sent);
 }
@@ -264,8 +335,8 @@ TEST(FaultTransport, JitterReordersAndBestEffortDropsTheOvertaken) {
   const faults::LinkCounts c = pair.link->counts().at({0, 1});
   EXPECT_EQ(c.dropped, 0u);  // the transport handed on everything, Fast DDS dropped the late
   EXPECT_EQ(c.delivered + c.overtaken, c.sent);
-  // What the reader took is what the transport counted delivered, but for the other datagrams
-  // on the link (discovery, no DATA of the state writer): within them.
+  // What the reader did not take is what the transport counted overtaken (within a few the
+  // reader missed otherwise).
   EXPECT_GT(c.overtaken, static_cast<std::uint64_t>(n) - a.size() - 20);
   EXPECT_LE(c.overtaken, static_cast<std::uint64_t>(n) - a.size());
 }
