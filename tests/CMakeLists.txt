@@ -67,6 +67,9 @@ erc_integration_test(closed_output)
 erc_integration_test(faults_lockstep)
 erc_integration_test(faults_realtime)
 set_tests_properties(integration.faults_realtime PROPERTIES RUN_SERIAL TRUE)
+# One faulted scenario in simulated time and on real packets at time scale 1: the cores' time.
+erc_integration_test(faults_cross_clock)
+set_tests_properties(integration.faults_cross_clock PROPERTIES RUN_SERIAL TRUE)
 erc_integration_test(agent_rejoin)
 erc_integration_test(monitor_replay)
 # Real processes with real signals and live faults at time scale 1: they need the cores' time.
