@@ -151,6 +151,20 @@ Observation behaviour_view(const Observation& obs, const ControllerContext& ctx)
   return out;
 }
 
+BodyState own_prediction(const Observation& obs, const std::vector<Vec3>& pending, const ControllerContext& ctx) {
+  BodyState body{obs.position, obs.velocity};
+  const BodyLimits limits{ctx.v_max_mps, ctx.u_max_mps2};
+  for (const Vec3& a : pending) integrate(body, a, ctx.step_s, limits);
+  return body;
+}
+
+Observation odometry_view(const Observation& obs, const ControllerContext& ctx) {
+  Observation out = obs;
+  const double earlier_s = static_cast<double>(obs.step - obs.odometry_step) * ctx.step_s;
+  for (PeerState& peer : out.peers) peer.age_s -= earlier_s;
+  return out;
+}
+
 double closing_speed(const Vec3& to_threat, const Vec3& relative_velocity) {
   const double d = to_threat.norm();
   if (!(d > 0.0)) return 0.0;
@@ -280,18 +294,36 @@ std::optional<SpeedLimit> limit_toward(const Vec3& point, const Vec3& position, 
 
 }  // namespace
 
-std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx) {
+std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx, const OwnSlack& slack) {
   const ControllerParams& p = ctx.params;
   const double a = p.speed_cap_decel_fraction * ctx.u_max_mps2;
+  const double T = slack.unknown_s;
+  const bool late = slack.prediction || T > 0.0 || slack.spread != nullptr || slack.others_age_s > 0.0;
+  const Vec3 moved = slack.prediction ? Vec3(slack.prediction->position - obs.position) : Vec3::Zero();
+  const Vec3 velocity = slack.prediction ? slack.prediction->velocity : obs.velocity;
+  // The robot's own motion until its command takes effect, toward n: the gap it takes, and the
+  // approach speed it may have beyond `velocity`.
+  const auto own_travel = [&](const Vec3& n) {
+    return moved.dot(n) + obs.velocity.dot(n) * T + 0.5 * ctx.u_max_mps2 * T * T +
+           (slack.spread != nullptr ? slack.spread->position_spread_m(&n) : 0.0);
+  };
+  const auto own_gain = [&](const Vec3& n) {
+    return ctx.u_max_mps2 * T + (slack.spread != nullptr ? slack.spread->velocity_spread_mps(&n) : 0.0);
+  };
   // No next velocity is faster than this: the caps can then bound a straight stop from it.
-  const double reach = obs.velocity.norm() + ctx.u_max_mps2 * ctx.step_s;
+  const double reach = velocity.norm() + ctx.u_max_mps2 * ctx.step_s + ctx.u_max_mps2 * T +
+                       (slack.spread != nullptr ? slack.spread->velocity_spread_mps() : 0.0);
   std::vector<SpeedLimit> limits;
   // The gap a threat leaves once it has stopped, from its approach w along the normal (w < 0:
   // approaching): a receding one (w > 0) may stop at u_max and still adds w^2 / (2 u_max); an
   // approaching one stops at a by its own cap and takes w^2 / (2 a). This robot must stop in
   // what remains. Each robot bounds only its own approach, so standing still satisfies every
-  // cap, even when squeezed between two threats.
-  const auto stop_of = [&](double w) { return w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a); };
+  // cap, even when squeezed between two threats. A late threat (a peer whose loop is as late as
+  // this robot's, T_o) begins to brake only T_o on: it comes -w T_o closer first.
+  const double threat_late_s = slack.others_age_s;
+  const auto stop_of = [&](double w) {
+    return w >= 0.0 ? w * w / (2.0 * ctx.u_max_mps2) : -w * w / (2.0 * a) + w * threat_late_s;
+  };
   // A peer's velocity along the normal, `age` after its state said w: at worst approaching
   // faster by u_max age, never faster than v_max.
   const auto worst_approach = [&](double w, double age) {
@@ -300,7 +332,8 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   for (const Vec3& o : obs.obstacle_points) {
     std::optional<SpeedLimit> l = limit_toward(o, obs.position, ctx.radius_m, p.speed_cap_margin_m, true);
     if (!l) continue;
-    l->max_mps = straight_stop_cap(l->gap_m, reach, a, ctx.step_s);
+    if (late) l->gap_m -= own_travel(l->normal);
+    l->max_mps = straight_stop_cap(l->gap_m, reach, a, ctx.step_s) - own_gain(l->normal);
     limits.push_back(*l);
   }
   // Each peer's own cap (+infinity: none), for the sensed bodies it explains.
@@ -315,9 +348,10 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     // A state `age` old (late or lost messages): since then the peer may have come closer by up
     // to -w_seen age + u_max age^2 / 2, and be approaching faster by u_max age, though never
     // faster than v_max: past that its possible positions grow at v_max.
-    const double age = std::max(0.0, peer.age_s);
+    const double age = std::max(0.0, peer.age_s + slack.others_age_s);
     const bool lost = age > lost_peer_age_s(ctx.step_s);
     if (p.avoid_sensed_robots && lost) continue;  // the sensor stands for it
+    if (late) l.gap_m -= own_travel(l.normal);
     const double w_seen = peer.velocity.dot(l.normal);
     const double to_v_max_s = (ctx.v_max_mps + w_seen) / ctx.u_max_mps2;  // until it approaches at v_max
     if (age > 0.0 && age <= to_v_max_s) {
@@ -326,7 +360,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
       const double t1 = std::max(0.0, to_v_max_s);
       l.gap_m += w_seen * t1 - 0.5 * ctx.u_max_mps2 * t1 * t1 - ctx.v_max_mps * (age - t1);
     }
-    l.max_mps = straight_stop_cap(l.gap_m + stop_of(worst_approach(w_seen, age)), reach, a, ctx.step_s);
+    l.max_mps = straight_stop_cap(l.gap_m + stop_of(worst_approach(w_seen, age)), reach, a, ctx.step_s) - own_gain(l.normal);
     peer_cap[j] = l.max_mps;
     peer_normal[j] = l.normal;
     limits.push_back(l);
@@ -352,11 +386,17 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     if (!toward) continue;
     SpeedLimit l = *toward;
     double body_stop = unknown_stop;
+    // Since the scan, a body nobody explains may have come v_max T_b closer, one a peer explains
+    // as far as that peer's state lets it (its approach growing at u_max).
+    double body_travel = ctx.v_max_mps * slack.others_age_s;
     if (body.peer >= 0) {
       const PeerState& peer = obs.peers[body.peer];
-      body_stop = stop_of(worst_approach(peer.velocity.dot(l.normal), std::max(0.0, peer.age_s)));
+      const double w = peer.velocity.dot(l.normal), tb = slack.others_age_s;
+      body_stop = stop_of(worst_approach(w, std::max(0.0, peer.age_s + tb)));
+      body_travel = std::min(body_travel, std::max(0.0, -w * tb + 0.5 * ctx.u_max_mps2 * tb * tb));
     }
-    l.max_mps = straight_stop_cap(l.gap_m + body_stop, reach, a, ctx.step_s);
+    if (late) l.gap_m -= own_travel(l.normal) + body_travel;
+    l.max_mps = straight_stop_cap(l.gap_m + body_stop, reach, a, ctx.step_s) - own_gain(l.normal);
     // Where the peer's own cap is as tight (to rounding) along the same normal, this one would
     // only repeat it. Along another normal it is another constraint, however loose its bound: a
     // late state places the peer off its body's bearing, and with both caps at 0 the body's was

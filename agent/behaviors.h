@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "agent/controller.h"
+#include "agent/own_latency.h"
 
 namespace erc::agent {
 
@@ -70,6 +71,16 @@ Observation extrapolate_peers(const Observation& obs);
 // kLostPeerSteps periods: where they are now is anyone's guess, and a formation pulled toward
 // a guess stalls), with params.extrapolate_peers extrapolated.
 Observation behaviour_view(const Observation& obs, const ControllerContext& ctx);
+
+// A control loop that is late (faults on the robot's own links to and from the world): its
+// odometry is (step - odometry_step) tau old, and a command decided now takes effect that plus
+// the command delay later (agent/own_latency.h), while the world applies the robot's earlier
+// commands, `pending` (one an integration until then).
+// The robot's own body when the command takes effect (params.own_state_prediction): its
+// odometry integrated over `pending`, as the world integrates it.
+BodyState own_prediction(const Observation& obs, const std::vector<Vec3>& pending, const ControllerContext& ctx);
+// The observation as of its odometry: every peer's age counted from the odometry's step.
+Observation odometry_view(const Observation& obs, const ControllerContext& ctx);
 
 // Speed at which a threat closes in on the robot: the component of the robot's velocity
 // relative to the threat along the direction to it, 0 when it is not closing.
@@ -156,7 +167,25 @@ double straight_stop_cap(double gap_m, double speed_bound_mps, double decel_mps2
 // u_max >= a, which keeps that sum within the gap (exact along the line of centres; a turning
 // line of sight is left to the margin). The sum must hold when the two first sense each other:
 // the sensing range less r and m at least 2 E(v_max) (2.6 m against 2.42 m at the defaults).
-std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx);
+//
+// A late control loop (obs as of its odometry, odometry_view): the robot moves on under commands
+// it already gave until the new one takes effect, as OwnSlack says. Toward each threat it comes
+// (p^ - p) . n closer as predicted (params.own_state_prediction), or up to
+// (v . n) T + u_max T^2 / 2 without a prediction, and dp more for what the prediction may miss;
+// every gap is that much smaller. The caps bound the velocity reached from v^ (the predicted
+// one, else v), which may be off by dv, or u_max T: every cap is that much lower (below 0 the
+// robot must back off), and the speed bound s is |v^| + u_max tau + that much. The peers' states
+// and the scan are T_o older when the command takes effect: a sensed body may have come v_max
+// T_o closer (one a peer explains: as far as that peer's state lets it). All zero: as above.
+struct OwnSlack {
+  std::optional<BodyState> prediction;  // p^, v^
+  double unknown_s = 0.0;               // T: without a prediction, commands taken at their worst
+  // dp and dv along each threat's normal: what the world may apply instead of the prediction
+  // (params.latency_cap); none: 0.
+  const OwnLatency::Pending* spread = nullptr;
+  double others_age_s = 0.0;            // T_o (params.latency_cap)
+};
+std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx, const OwnSlack& slack = {});
 // The acceleration toward the velocity that the robot can reach in one step (|w - v| <= u_max
 // tau) nearest to the desired velocity among those that respect every cap; if no reachable
 // velocity does, toward the reachable one that exceeds the obstacles' caps least, then the

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "agent/behaviors.h"
+#include "agent/own_latency.h"
 #include "agent/slot_assignment.h"
 #include "agent/stall_escape.h"
 #include "common/formation.h"
@@ -31,8 +32,9 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   return ctx;
 }
 
-Observation make_observation(std::int64_t step, const BodyState& body, std::vector<Vec3> obstacle_points,
+Observation make_observation(std::int64_t step, const Odometry& odometry, std::vector<Vec3> obstacle_points,
                              std::vector<Vec3> robot_points, std::vector<PeerState> peers, double comm_range_m) {
+  const BodyState& body = odometry.body;
   if (comm_range_m > 0.0) {
     std::erase_if(peers, [&](const PeerState& p) { return (p.position - body.position).norm() > comm_range_m; });
   }
@@ -41,6 +43,8 @@ Observation make_observation(std::int64_t step, const BodyState& body, std::vect
   obs.step = step;
   obs.position = body.position;
   obs.velocity = body.velocity;
+  obs.odometry_step = odometry.step;
+  obs.command_step = odometry.command_step;
   obs.peers = std::move(peers);
   obs.obstacle_points = std::move(obstacle_points);
   obs.robot_points = std::move(robot_points);
@@ -64,9 +68,34 @@ class ErcController final : public Controller {
  public:
   explicit ErcController(ControllerContext ctx) : ctx_(std::move(ctx)) {}
 
-  Decision compute(const Observation& observed) override {
-    settle_slots(ctx_, observed, slots_settled_);
+  Decision compute(const Observation& measured) override {
     const ControllerParams& p = ctx_.params;
+    // A late loop (faults on the robot's own links): its odometry is old, and its command takes
+    // effect `delay` steps after that odometry. On time, the observation as it is.
+    latency_.measured(measured.odometry_step, measured.command_step);
+    const bool knows_latency = p.own_state_prediction || p.latency_cap;
+    // Integrations from the odometry until the command decided now takes effect.
+    const int delay = knows_latency ? static_cast<int>(measured.step - measured.odometry_step) +
+                                          latency_.command_delay_steps()
+                                    : 0;
+    const bool late = delay > 0;
+    // Late, the robot sees everything as of its odometry (peers' ages counted from it), one
+    // picture in which the scan, its peers and its own body are of one time.
+    const Observation frame = late ? odometry_view(measured, ctx_) : Observation{};
+    const Observation& observed = late ? frame : measured;
+    OwnSlack slack;
+    OwnLatency::Pending pending;
+    if (late) pending = latency_.pending(measured.step, measured.odometry_step, ctx_.step_s, ctx_.u_max_mps2);
+    if (late && p.own_state_prediction) slack.prediction = own_prediction(measured, pending.accelerations, ctx_);
+    if (late && p.latency_cap) {
+      slack.others_age_s = static_cast<double>(delay) * ctx_.step_s;
+      if (slack.prediction) {
+        slack.spread = &pending;
+      } else {
+        slack.unknown_s = static_cast<double>(delay) * ctx_.step_s;
+      }
+    }
+    settle_slots(ctx_, observed, slots_settled_);
     // The behaviours steer by where the peers are now, as far as the robot can tell, and only by
     // peers heard lately; the speed cap takes the worst of where any remembered peer could be
     // (from the states as received).
@@ -93,17 +122,21 @@ class ErcController final : public Controller {
     v += obstacle_term;
     v += inter_agent_avoidance(obs, ctx_);
     d.desired_velocity = v;
+    // The command changes the velocity the robot will have when it takes effect.
+    const Vec3 velocity = slack.prediction ? slack.prediction->velocity : obs.velocity;
     if (p.speed_cap) {
-      d.acceleration = acceleration_with_limits(v, obs.velocity, speed_limits(observed, ctx_),
-                                                ctx_.step_s, ctx_.u_max_mps2);
+      d.acceleration = acceleration_with_limits(v, velocity, speed_limits(observed, ctx_, slack), ctx_.step_s,
+                                                ctx_.u_max_mps2);
     } else {
-      d.acceleration = acceleration_toward(v, obs.velocity, ctx_.step_s, ctx_.u_max_mps2);
+      d.acceleration = acceleration_toward(v, velocity, ctx_.step_s, ctx_.u_max_mps2);
     }
+    latency_.sent(measured.step, d.acceleration);
     return d;
   }
 
  private:
   ControllerContext ctx_;
+  OwnLatency latency_;
   bool slots_settled_ = false;
   StallEscape escape_;
 };
