@@ -72,6 +72,11 @@ class ErcController final : public Controller {
     const ControllerParams& p = ctx_.params;
     // A late loop (faults on the robot's own links): its odometry is old, and its command takes
     // effect `delay` steps after that odometry. On time, the observation as it is.
+    // A loop that did not run for a while (its process paused, or no odometry for a second) is
+    // not late: what it measured before says nothing of its links, and its last command may have
+    // left only when it ran again.
+    if (measured.step - last_decided_ > OwnLatency::kWindow) latency_ = OwnLatency{};
+    last_decided_ = measured.step;
     latency_.measured(measured.odometry_step, measured.command_step);
     const bool knows_latency = p.own_state_prediction || p.latency_cap;
     // Integrations from the odometry until the command decided now takes effect.
@@ -137,6 +142,7 @@ class ErcController final : public Controller {
  private:
   ControllerContext ctx_;
   OwnLatency latency_;
+  std::int64_t last_decided_ = 0;
   bool slots_settled_ = false;
   StallEscape escape_;
 };

@@ -17,8 +17,13 @@ void OwnLatency::measured(std::int64_t odometry_step, std::int64_t command_step)
   newest_measured_ = odometry_step;
   sent_.erase(sent_.begin(), sent_.lower_bound(odometry_step - kKeptSteps));
   if (command_step < 0 || sent_.count(command_step) == 0) return;  // the start, or not this robot's
-  // The integration into this odometry (of odometry_step - 1) held the command of command_step.
-  const std::int64_t delay = odometry_step - 1 - command_step;
+  // The integration into this odometry (of odometry_step - 1) held the command of command_step:
+  // the next command the robot sent had not arrived, it is at least odometry_step - next late.
+  // When the robot sent none that could have (stopped, paused), the world held its newest or
+  // braked: that says nothing of latency.
+  const auto next = sent_.upper_bound(command_step);
+  if (next == sent_.end() || next->first > odometry_step - 1) return;
+  const std::int64_t delay = odometry_step - next->first;
   delays_.push_back(static_cast<int>(std::clamp<std::int64_t>(delay, 0, kKeptSteps)));
   if (delays_.size() > static_cast<std::size_t>(kWindow)) delays_.pop_front();
 }

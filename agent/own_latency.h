@@ -1,9 +1,9 @@
 // How late a robot's own control loop is, from what it sent and what the world says it applied.
 // Each odometry the robot measures says which of its commands the world held when it integrated
-// into that body (Sensors::command_step): the command of step c, held for the integration into
-// the odometry of step m, took m - 1 - c steps to take effect (0 on time: the command of step k
-// drives the integration of step k). A lost command shows as a longer delay (the one before it
-// is held). The robot knows this without any clock shared with the world. It expects its next
+// into that body (Sensors::command_step): held for the integration into the odometry of step m,
+// the command of step c says that the next one the robot sent, of step c' <= m - 1, had not
+// arrived: it takes at least m - c' steps to take effect (0 on time: the command of step k drives
+// the integration of step k). A lost command shows as a longer delay (the one before it is held). The robot knows this without any clock shared with the world. It expects its next
 // command to take as long as the longest delay it saw lately, and its odometry to be as old as
 // it is: until its command takes effect the world integrates from that odometry on, with the
 // commands the robot sent before.
@@ -26,7 +26,8 @@ class OwnLatency {
   // The robot sends its command of `step` (the step it speaks at). A step sent again replaces it.
   void sent(std::int64_t step, const Vec3& acceleration);
   // The robot measures its odometry of `odometry_step`, into which the world integrated with its
-  // command of `command_step` held (-1: none yet). An odometry measured before says nothing new.
+  // command of `command_step` held (-1: none yet). An odometry measured before says nothing new,
+  // nor one whose command was the newest the robot had sent by then.
   void measured(std::int64_t odometry_step, std::int64_t command_step);
 
   // How many steps after its step a command takes effect, at most, lately.

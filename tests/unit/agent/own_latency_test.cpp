@@ -54,5 +54,20 @@ TEST(OwnLatency, TheLongestRecentDelayAndTheSpreadOfWhatMayApply) {
   EXPECT_EQ(l.command_delay_steps(), 1);
 }
 
+// A robot that sent nothing for a while (paused): that the world still held its last command is
+// no latency (the world held it, or braked), and the loop stays on time.
+TEST(OwnLatency, HoldingTheNewestCommandIsNoDelay) {
+  OwnLatency l;
+  for (std::int64_t k = 0; k <= 320; ++k) {
+    l.measured(k, k - 1);
+    l.sent(k, Vec3(1, 0, 0));
+  }
+  l.measured(360, 320);  // resumed: the world's last integration held the command of 320
+  EXPECT_EQ(l.command_delay_steps(), 0);
+  l.sent(360, Vec3(0, 0, 0));
+  l.measured(362, 320);  // but the command of 360 had not arrived for the integration of 361
+  EXPECT_EQ(l.command_delay_steps(), 2);
+}
+
 }  // namespace
 }  // namespace erc::agent
