@@ -18,12 +18,13 @@ void OwnLatency::measured(std::int64_t odometry_step, std::int64_t command_step)
   sent_.erase(sent_.begin(), sent_.lower_bound(odometry_step - kKeptSteps));
   if (command_step < 0 || sent_.count(command_step) == 0) return;  // the start, or not this robot's
   // The integration into this odometry (of odometry_step - 1) held the command of command_step:
-  // the next command the robot sent had not arrived, it is at least odometry_step - next late.
-  // When the robot sent none that could have (stopped, paused), the world held its newest or
-  // braked: that says nothing of latency.
+  // on time when that is the command of odometry_step - 1; else the next command the robot sent
+  // had not arrived, and it is at least odometry_step - next late. When the robot sent none that
+  // could have (it decided nothing since), the world held its newest: that says nothing.
   const auto next = sent_.upper_bound(command_step);
-  if (next == sent_.end() || next->first > odometry_step - 1) return;
-  const std::int64_t delay = odometry_step - next->first;
+  const bool on_time = command_step == odometry_step - 1;
+  if (!on_time && (next == sent_.end() || next->first > odometry_step - 1)) return;
+  const std::int64_t delay = on_time ? 0 : odometry_step - next->first;
   delays_.push_back(static_cast<int>(std::clamp<std::int64_t>(delay, 0, kKeptSteps)));
   if (delays_.size() > static_cast<std::size_t>(kWindow)) delays_.pop_front();
 }

@@ -37,8 +37,9 @@ published-sequential:
 # answers every step are the same.
 # A robot whose own links to and from the world are late or lossy (a controller off board, over a
 # radio) measures how late its commands take effect (controller.own_state_prediction steers from
-# its state as of then, controller.latency_cap takes that state as uncertain). Without faults on
-# those links the loop is never late and they change nothing.
+# its state as of then, controller.latency_cap takes that state as uncertain): the safe-late-loop
+# preset. Without faults on those links the loop is never late and they change nothing; with them
+# they are not safe yet (docs/faults.md), so `safe` leaves them off.
 # The liveness additions (controller.fit_trigger, controller.stall_escape) keep swarms of any
 # size moving through narrow spaces: on the map suite (tools/research/results/map_suite.sh) they took the
 # safe preset from 63 to 200 of 200 maps; on the paper's map they change no jittered run's
@@ -54,8 +55,6 @@ safe:
     - controller.extrapolate_peers=true
     - sensing.detect_robots=true
     - controller.avoid_sensed_robots=true
-    - controller.own_state_prediction=true
-    - controller.latency_cap=true
     - run.stale_command=brake
     - controller.fit_trigger=true
     - controller.stall_escape=true
@@ -75,13 +74,19 @@ safe-no-sensed-robots:
   description: ablation, safe whose ERC ignores the robot bodies its sensor returns
   base: safe
   drop: [controller.avoid_sensed_robots]
-safe-no-own-prediction:
-  description: ablation, safe that steers from its odometry however late its control loop is
+safe-late-loop:
+  description: safe with the late-loop settings (a robot whose own links to the world are late), not yet safe there
   base: safe
+  set:
+    - controller.own_state_prediction=true
+    - controller.latency_cap=true
+safe-late-loop-no-prediction:
+  description: ablation, safe-late-loop that steers from its odometry however late its control loop is
+  base: safe-late-loop
   drop: [controller.own_state_prediction]
-safe-no-latency-cap:
-  description: ablation, safe whose speed cap takes its own state as of when its command takes effect as certain
-  base: safe
+safe-late-loop-no-latency-cap:
+  description: ablation, safe-late-loop whose speed cap takes its own predicted state as certain
+  base: safe-late-loop
   drop: [controller.latency_cap]
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)

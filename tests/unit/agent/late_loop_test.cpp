@@ -67,8 +67,8 @@ LateLoop run_late(const std::string& preset, int sensors_delay, int command_dela
 }
 
 TEST(LateLoop, OnTimeNothingChanges) {
-  const LateLoop a = run_late("safe", 0, 0, 12.0, 300);
-  const LateLoop b = run_late("safe-no-own-prediction", 0, 0, 12.0, 300);
+  const LateLoop a = run_late("safe-late-loop", 0, 0, 12.0, 300);
+  const LateLoop b = run_late("safe-late-loop-no-prediction", 0, 0, 12.0, 300);
   EXPECT_EQ(a.end.position, b.end.position);
   EXPECT_GT(a.min_gap_m, 0.0);
 }
@@ -77,8 +77,8 @@ TEST(LateLoop, OnTimeNothingChanges) {
 // was decided on. Steering from its odometry the robot overshoots every correction and its
 // commands swing from one bound to the other; from its predicted state they do not.
 TEST(LateLoop, OwnStatePredictionKeepsALateLoopFromSwinging) {
-  const LateLoop with = run_late("safe", 2, 1, 12.0, 300);
-  const LateLoop without = run_late("safe-no-own-prediction", 2, 1, 12.0, 300);
+  const LateLoop with = run_late("safe-late-loop", 2, 1, 12.0, 300);
+  const LateLoop without = run_late("safe-late-loop-no-prediction", 2, 1, 12.0, 300);
   EXPECT_LE(with.flips, 5);
   EXPECT_GT(without.flips, 20);
   EXPECT_GT(with.min_gap_m, 0.1);
@@ -88,8 +88,8 @@ TEST(LateLoop, OwnStatePredictionKeepsALateLoopFromSwinging) {
 // applied when. The speed cap still keeps the robot its margin (0.1 m) from the wall only when
 // it takes that into account.
 TEST(LateLoop, LatencyCapKeepsTheMarginWhenTheDelayVaries) {
-  const LateLoop with = run_late("safe", 2, 1, 12.0, 300, 3);
-  const LateLoop without = run_late("safe-no-latency-cap", 2, 1, 12.0, 300, 3);
+  const LateLoop with = run_late("safe-late-loop", 2, 1, 12.0, 300, 3);
+  const LateLoop without = run_late("safe-late-loop-no-latency-cap", 2, 1, 12.0, 300, 3);
   EXPECT_GE(with.min_gap_m, 0.1);
   EXPECT_LT(without.min_gap_m, 0.1);
 }

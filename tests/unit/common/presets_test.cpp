@@ -104,7 +104,7 @@ TEST(Presets, AFileSourceReadsTheFileOnlyWhenAskedAndOnce) {
 TEST(ShippedPresets, AblationsAreSafeLessWhatTheyDrop) {
   const Presets p = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
   const std::vector<std::string>& safe = p.at("safe").set;
-  ASSERT_EQ(safe.size(), 13u);
+  ASSERT_EQ(safe.size(), 11u);
   const auto less = [&](std::vector<std::string> keys) {
     std::vector<std::string> out;
     for (const std::string& s : safe) {
@@ -114,8 +114,13 @@ TEST(ShippedPresets, AblationsAreSafeLessWhatTheyDrop) {
   };
   EXPECT_EQ(p.at("safe-no-speed-cap").set, less({"controller.speed_cap"}));
   EXPECT_EQ(p.at("safe-at-1mps").set, less({"controller.v_ref_mps"}));
-  EXPECT_EQ(p.at("safe-no-own-prediction").set, less({"controller.own_state_prediction"}));
-  EXPECT_EQ(p.at("safe-no-latency-cap").set, less({"controller.latency_cap"}));
+  std::vector<std::string> late = safe;
+  late.push_back("controller.own_state_prediction=true");
+  late.push_back("controller.latency_cap=true");
+  EXPECT_EQ(p.at("safe-late-loop").set, late);
+  std::vector<std::string> no_prediction = safe;
+  no_prediction.push_back("controller.latency_cap=true");
+  EXPECT_EQ(p.at("safe-late-loop-no-prediction").set, no_prediction);
   EXPECT_EQ(p.at("safe-no-liveness").set, less({"controller.fit_trigger", "controller.stall_escape"}));
   std::vector<std::string> slots = safe;
   slots.push_back("controller.slot_assignment=true");

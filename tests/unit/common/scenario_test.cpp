@@ -863,8 +863,8 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAndLivenessAdditionsO
     EXPECT_TRUE(agent::builtin_params(safe).extrapolate_peers);
     EXPECT_TRUE(safe.detect_robots);
     EXPECT_TRUE(agent::builtin_params(safe).avoid_sensed_robots);
-    EXPECT_TRUE(agent::builtin_params(safe).own_state_prediction);
-    EXPECT_TRUE(agent::builtin_params(safe).latency_cap);
+    EXPECT_FALSE(agent::builtin_params(safe).own_state_prediction);  // safe-late-loop
+    EXPECT_FALSE(agent::builtin_params(safe).latency_cap);
     EXPECT_EQ(safe.run.stale_command, StaleCommand::kBrake);
     EXPECT_TRUE(agent::builtin_params(safe).fit_trigger);
     EXPECT_TRUE(agent::builtin_params(safe).stall_escape);
@@ -880,8 +880,6 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAndLivenessAdditionsO
     agent::mutable_builtin_params(same).extrapolate_peers = true;
     same.detect_robots = true;
     agent::mutable_builtin_params(same).avoid_sensed_robots = true;
-    agent::mutable_builtin_params(same).own_state_prediction = true;
-    agent::mutable_builtin_params(same).latency_cap = true;
     same.run.stale_command = StaleCommand::kBrake;
     agent::mutable_builtin_params(same).fit_trigger = true;
     agent::mutable_builtin_params(same).stall_escape = true;

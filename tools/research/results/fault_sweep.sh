@@ -23,14 +23,14 @@ mkdir -p "$out"
   --sweep 'faults.network[0].loss=0,0.1,0.2,0.3,0.5' --sweep 'faults.network[0].delay_ms=0,50,100,200,300' \
   --out "$out/fault-sweep" --quiet > "$res/fault-sweep.md"
 # The same sweep on every link, the world's included (each robot's odometry, scan and commands
-# late and lost, as for a controller off board over a radio): with the late-loop settings of the
-# safe preset and without them.
-"$exp" --scenario "${shapes[@]}" --controller erc --preset safe --trials 100 --jitter 0.3 --inprocess \
+# late and lost, as for a controller off board over a radio): with the late-loop settings
+# (safe-late-loop) and without them (safe).
+"$exp" --scenario "${shapes[@]}" --controller erc --preset safe-late-loop --trials 100 --jitter 0.3 --inprocess \
   --set 'faults.network[0].jitter_ms=20' \
   --sweep 'faults.network[0].loss=0,0.1,0.2,0.3,0.5' --sweep 'faults.network[0].delay_ms=0,50,100,200,300' \
   --out "$out/fault-sweep-all-links" --quiet > "$res/fault-sweep-all-links.md"
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe --trials 100 --jitter 0.3 --inprocess \
-  --set 'faults.network[0].jitter_ms=20' --set controller.own_state_prediction=false --set controller.latency_cap=false \
+  --set 'faults.network[0].jitter_ms=20' \
   --sweep 'faults.network[0].loss=0,0.1,0.2,0.3,0.5' --sweep 'faults.network[0].delay_ms=0,50,100,200,300' \
   --out "$out/fault-sweep-all-links-neither" --quiet > "$res/fault-sweep-all-links-neither.md"
 partition() { echo "{groups: [[0, 1], [2, 3, 4]], at_s: $1, until_s: $(( $1 + 10 ))}"; }
