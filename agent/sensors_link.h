@@ -12,11 +12,11 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 #include "agent/sensors.h"
 #include "common/fault_model.h"
+#include "common/newest_arrival.h"
 
 namespace erc::agent {
 
@@ -35,17 +35,10 @@ class SensorsLink {
   const faults::FaultModel& model() const { return model_; }
 
  private:
-  struct Held {
-    double arrive_s = 0.0;
-    std::optional<faults::Fate> fate;  // none for the start's
-    Sensors sensors;
-  };
   int self_id_;
   double step_s_;
   faults::FaultModel model_;
-  std::vector<Held> held_;  // in sending order
-  Sensors newest_;
-  bool have_ = false;
+  faults::NewestArrival<Sensors> arrivals_;
 };
 
 }  // namespace erc::agent

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "common/fault_model.h"
+#include "common/newest_arrival.h"
 #include "common/scenario.h"
 #include "world/world.h"
 
@@ -44,15 +45,9 @@ class CommandLinks {
   const faults::FaultModel& model() const { return model_; }
 
  private:
-  struct Held {
-    double arrive_s = 0.0;
-    std::optional<faults::Fate> fate;  // none for the start's
-    ControlInput command;
-  };
   struct Link {
     int robot_id = 0;
-    std::vector<Held> held;  // in sending order
-    std::optional<ControlInput> newest;
+    faults::NewestArrival<ControlInput> arrivals;
     std::int64_t usable_from = 0;  // the first step the newest could apply at
   };
   double step_s_;
