@@ -120,6 +120,10 @@ Discovery parse_discovery(const std::string& text) {
   throw std::invalid_argument("discovery: expected simple, server or single-server, found " + text);
 }
 
+Discovery auto_discovery(int robot_count, bool secure) {
+  return secure || robot_count <= kSimpleDiscoveryMaxRobots ? Discovery::kSimple : Discovery::kSingleServer;
+}
+
 int server_count(Discovery discovery) {
   switch (discovery) {
     case Discovery::kSimple:

@@ -67,9 +67,18 @@ std::optional<std::uint32_t> identity_in_prefix(const std::uint8_t* prefix);
 // but once it is gone nobody new is found (the matched keep working).
 enum class Discovery { kSimple, kServer, kSingleServer };
 Discovery parse_discovery(const std::string& text);  // throws std::invalid_argument
-inline const std::vector<std::string> kDiscoveryNames = {"simple", "server", "single-server"};
+inline const std::vector<std::string> kDiscoveryNames = {"simple", "server", "single-server"};  // in enum order
+inline const std::string& discovery_name(Discovery d) { return kDiscoveryNames[static_cast<std::size_t>(d)]; }
 // How many discovery servers a swarm runs: 0, 2 or 1.
 int server_count(Discovery discovery);
+
+// erc-launch's default: it chooses the discovery from the swarm. Measured on two cores (open-field
+// swarms, lockstep start-up, docs/benchmarks.md "Which discovery"): simple started 25 robots in
+// 0.9 s against 1.2 s with one server, both 35 in 1.5-1.7 s, and 50 in 4.7 s against 2.6 s; 100
+// did not start at all. A secure swarm has simple discovery only (the servers have no identity).
+inline const std::string kAutoDiscovery = "auto";
+inline constexpr int kSimpleDiscoveryMaxRobots = 35;
+Discovery auto_discovery(int robot_count, bool secure);
 
 // A discovery server as its clients reach it: the address and port it listens on and its
 // identity (its GUID prefix is fixed by the identity alone, so that clients know it beforehand).

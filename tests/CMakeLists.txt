@@ -105,3 +105,7 @@ set_tests_properties(integration.world_stall PROPERTIES RUN_SERIAL TRUE)
 # One host reached through a real ssh server (dropbear in its namespace): needs root.
 erc_integration_test(ssh_host)
 set_tests_properties(integration.ssh_host PROPERTIES SKIP_RETURN_CODE 77)
+# Every scenario of deploy/scenarios/ started with erc-launch and no option but a short time
+# limit (the 100-robot one too: serial).
+erc_integration_test(shipped_scenarios)
+set_tests_properties(integration.shipped_scenarios PROPERTIES RUN_SERIAL TRUE)

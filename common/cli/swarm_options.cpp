@@ -8,6 +8,8 @@ namespace {
 
 // What each discovery does, as --discovery's help says it.
 const std::vector<std::pair<std::string, std::string>> kDiscoveryWhat = {
+    {"auto", "simple up to " + std::to_string(ids::kSimpleDiscoveryMaxRobots) +
+                 " robots and for a secure swarm, single-server for more; the launcher says which"},
     {"simple", "each announces itself to every peer"},
     {"server", "through the swarm's discovery server, erc-discovery 0, and its backup 1"},
     {"single-server", "through erc-discovery 0 alone: half the discovery traffic, no backup"},
@@ -77,9 +79,13 @@ SwarmOptions add_swarm_options(CLI::App& app, SwarmFlags& flags, unsigned which)
         ->check(CLI::ExistingFile);
   }
   if (which & kHost) app.add_option("--host", flags.host, "the host of the --hosts file this program runs on");
-  if (which & (kDiscovery | kServerDiscovery)) {
-    const std::vector<std::string> names =
-        which & kDiscovery ? ids::kDiscoveryNames : std::vector<std::string>{"server", "single-server"};
+  if (which & (kDiscovery | kServerDiscovery | kAutoDiscovery)) {
+    std::vector<std::string> names = {"server", "single-server"};
+    if (which & kDiscovery) names = ids::kDiscoveryNames;
+    if (which & kAutoDiscovery) {
+      names = {ids::kAutoDiscovery};
+      names.insert(names.end(), ids::kDiscoveryNames.begin(), ids::kDiscoveryNames.end());
+    }
     flags.discovery = names.front();
     app.add_option("--discovery", flags.discovery, discovery_help(names))->check(CLI::IsMember(names));
   }

@@ -25,6 +25,7 @@ enum SwarmOption : unsigned {
   kHost = 1u << 5,             // --host NAME
   kDiscovery = 1u << 6,        // --discovery simple|server|single-server (default simple)
   kServerDiscovery = 1u << 7,  // --discovery server|single-server (default server): a server's own
+  kAutoDiscovery = 1u << 8,    // --discovery auto|simple|server|single-server (default auto): the launcher's
 };
 
 // What the command line gave; the defaults where it gave nothing.

@@ -317,16 +317,20 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Initial ACKNACK after 50 ms. Fast DDS 2.9.1 repeats a reader's first ACKNACK to a writer
-           at this interval until it hears a heartbeat from that writer (WriterProxy's initial
-           acknack event), and the writer answers only once it has matched the reader itself. In a
-           large swarm's start many pairs wait like that for seconds: at 1 ms, 50 robots with the
-           Discovery Server spent their start-up sending these (8.9-10.3 s to start; 2.5-3.5 s at
-           50 ms). A writer sends its heartbeat itself when it matches a reader, so a small swarm
-           does not wait for this (the 5-robot run is as fast at 50 ms as at 1 ms). -->
+      <!-- Initial ACKNACK after 1 s. Fast DDS 2.9.1 repeats a reader's first ACKNACK to a writer
+           at this interval, without backing off, until it hears a heartbeat from that writer
+           (WriterProxy::perform_initial_ack_nack), and the writer ignores it until it has matched
+           the reader itself; when it does, it sends the reader a heartbeat at once
+           (StatefulWriter::matched_reader_add). So the repeats only help when that heartbeat is
+           lost, and in a large swarm's start, where many pairs wait seconds for the writer's side
+           of discovery, they are most of the traffic: 100 robots that all hear each other (10,000
+           reliable state pairs) sent 35,000 of these a second 8 s into their start at 50 ms and
+           did not start in 60 s; at 1 s they started in 9.2-9.7 s (3 starts). 5, 25 and 50 robots
+           start as fast as at 50 ms (at 1 ms, 50 robots with the Discovery Server took 8.9-10.3 s
+           to start, 2.5-3.5 s at 50 ms). -->
       <times>
         <initialAcknackDelay>
-          <nanosec>50000000</nanosec>
+          <sec>1</sec>
         </initialAcknackDelay>
         <heartbeatResponseDelay>
           <sec>0</sec>

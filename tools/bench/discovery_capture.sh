@@ -5,11 +5,11 @@
 # tcpdump, and counts the submessages by kind, endpoint, sender and receiving port
 # (tools/bench/discovery_capture.py). The run is bounded by its start-up timeout (60 s) and a
 # 10 s limit once started. Needs root (the namespace) and tcpdump.
-# Usage: tools/bench/discovery_capture.sh [--robots 50] [--discovery simple|server|single-server]
+# Usage: tools/bench/discovery_capture.sh [--robots 50] [--discovery auto|simple|server|single-server]
 #          [--clock lockstep|realtime] [--after 5] [--window 3] [--domain 92] [--set KEY=VALUE ...]
 #          (build first; --set goes to erc-launch)
 source "$(dirname "$0")/lib.sh"
-robots=50 discovery=simple clock=lockstep after=5 window=3 domain=92 sets=()
+robots=50 discovery=auto clock=lockstep after=5 window=3 domain=92 sets=()
 while [ $# -gt 0 ]; do
   case $1 in
     --robots) robots=$2; shift 2 ;;
@@ -25,7 +25,7 @@ while [ $# -gt 0 ]; do
 done
 scenario=$top/deploy/scenarios/open-$robots.yaml
 [ -f "$scenario" ] || { echo "discovery_capture.sh: no deploy/scenarios/open-$robots.yaml (tools/bench/open_field.py $robots writes it)" >&2; exit 2; }
-case $discovery in simple | server | single-server) ;; *) echo "discovery_capture.sh: --discovery: expected simple, server or single-server, found $discovery" >&2; exit 2 ;; esac
+case $discovery in auto | simple | server | single-server) ;; *) echo "discovery_capture.sh: --discovery: expected auto, simple, server or single-server, found $discovery" >&2; exit 2 ;; esac
 case $clock in lockstep | realtime) ;; *) echo "discovery_capture.sh: --clock: expected lockstep or realtime, found $clock" >&2; exit 2 ;; esac
 command -v tcpdump > /dev/null || { echo "discovery_capture.sh: needs tcpdump" >&2; exit 2; }
 [ "$(id -u)" -eq 0 ] || { echo "discovery_capture.sh: needs root (a network namespace of its own)" >&2; exit 2; }

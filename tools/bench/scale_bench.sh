@@ -9,11 +9,11 @@
 # median of the agents, sampled while they run).
 # Runs inside a private network namespace with only loopback when the machine allows. Each run is
 # bounded: lockstep by --steps, realtime by --seconds, and by the scenario's start-up timeout.
-# Usage: tools/bench/scale_bench.sh [--counts "10 25 50 100"] [--discovery simple|server|single-server]
+# Usage: tools/bench/scale_bench.sh [--counts "10 25 50 100"] [--discovery auto|simple|server|single-server]
 #          [--steps 200] [--seconds 20] [--domain 170] [--startup-timeout 60] [--set KEY=VALUE ...]
 #          (build first; --set goes to every run, e.g. --set sensing.comm_range_m=3)
 source "$(dirname "$0")/lib.sh"
-counts="10 25 50 100" discovery=simple steps=200 seconds=20 domain=170 startup=60 sets=()
+counts="10 25 50 100" discovery=auto steps=200 seconds=20 domain=170 startup=60 sets=()
 while [ $# -gt 0 ]; do
   case $1 in
     --counts) counts=$2; shift 2 ;;
@@ -27,7 +27,7 @@ while [ $# -gt 0 ]; do
     *) echo "scale_bench.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
-case $discovery in simple | server | single-server) ;; *) echo "scale_bench.sh: --discovery: expected simple, server or single-server, found $discovery" >&2; exit 2 ;; esac
+case $discovery in auto | simple | server | single-server) ;; *) echo "scale_bench.sh: --discovery: expected auto, simple, server or single-server, found $discovery" >&2; exit 2 ;; esac
 for n in $counts; do
   [ -f "$top/deploy/scenarios/open-$n.yaml" ] || { echo "scale_bench.sh: no deploy/scenarios/open-$n.yaml (tools/bench/open_field.py $n writes it)" >&2; exit 2; }
 done

@@ -7,14 +7,14 @@
 # buffer was full (UDP RcvbufErrors of the run's own network namespace). Runs inside a private
 # network namespace with only loopback when the machine allows (the drops are counted only then).
 # Usage: tools/bench/startup_stress.sh [RUNS=200] [SCENARIO=safe-pentagon] [DOMAIN=150]
-#          [--clock realtime|lockstep] [--discovery simple|server|single-server] [--startup-timeout S]
+#          [--clock realtime|lockstep] [--discovery auto|simple|server|single-server] [--startup-timeout S]
 #          [--time-scale X] [--dds-profiles FILE] [--set KEY=VALUE ...]
 #        (build first; realtime runs at time scale 4 unless --time-scale says otherwise)
 # e.g. tools/bench/startup_stress.sh 20 deploy/scenarios/open-100.yaml --clock lockstep \
 #        --discovery server --startup-timeout 60 --set sensing.comm_range_m=3
 source "$(dirname "$0")/lib.sh"
 all_args=("$@")
-positional=() clock=realtime discovery=simple startup_timeout="" time_scale=4 profiles="" sets=()
+positional=() clock=realtime discovery=auto startup_timeout="" time_scale=4 profiles="" sets=()
 while [ $# -gt 0 ]; do
   case $1 in
     --clock) clock=$2; shift 2 ;;
@@ -32,7 +32,7 @@ runs=${positional[0]:-200}
 scenario=${positional[1]:-$top/deploy/scenarios/safe-pentagon.yaml}
 domain=${positional[2]:-150}
 case $clock in realtime | lockstep) ;; *) echo "startup_stress.sh: --clock: expected realtime or lockstep, found $clock" >&2; exit 2 ;; esac
-case $discovery in simple | server | single-server) ;; *) echo "startup_stress.sh: --discovery: expected simple, server or single-server, found $discovery" >&2; exit 2 ;; esac
+case $discovery in auto | simple | server | single-server) ;; *) echo "startup_stress.sh: --discovery: expected auto, simple, server or single-server, found $discovery" >&2; exit 2 ;; esac
 [ -f "$scenario" ] || { echo "startup_stress.sh: $scenario: no such scenario" >&2; exit 2; }
 [ -z "$profiles" ] || [ -f "$profiles" ] || { echo "startup_stress.sh: --dds-profiles: $profiles: no such file" >&2; exit 2; }
 if [ -z "${ERC_ISOLATED:-}" ] && unshare -n true 2> /dev/null; then

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   request.agent_bin = erc::program_path("erc-agent");
   erc::launch::RunFlags& run = request.run;
   erc::cli::add_swarm_options(app, request.swarm,
-                              erc::cli::kScenarioFile | erc::cli::kSet | erc::cli::kSecure | erc::cli::kHosts | erc::cli::kDiscovery);
+                              erc::cli::kScenarioFile | erc::cli::kSet | erc::cli::kSecure | erc::cli::kHosts | erc::cli::kAutoDiscovery);
   app.add_option("--clock", run.clock, "lockstep (default) or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--update", run.update, "simultaneous (default) or sequential (lockstep only)")
       ->check(CLI::IsMember({"simultaneous", "sequential"}));

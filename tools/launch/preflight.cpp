@@ -41,7 +41,7 @@ Scenario load_checked_scenario(const LaunchRequest& request) {
   if (!scenario.run.security.empty()) {
     scenario.run.security = std::filesystem::absolute(scenario.run.security).lexically_normal().string();
     security::certificate_book(scenario.run.security, scenario.robot_ids());
-    if (request.swarm.discovery != "simple") {
+    if (request.swarm.discovery != "simple" && request.swarm.discovery != ids::kAutoDiscovery) {
       throw std::invalid_argument("--discovery " + request.swarm.discovery +
                                   ": a secure swarm runs with simple discovery only (the discovery "
                                   "servers would need certificates and permissions of their own)");
@@ -196,6 +196,17 @@ std::string host_label(const Host& host) {
 
 }  // namespace
 
+// --discovery auto: the launcher's choice for this swarm, said in one line.
+std::string chosen_discovery(const LaunchRequest& request, const Scenario& scenario) {
+  if (request.swarm.discovery != ids::kAutoDiscovery) return request.swarm.discovery;
+  const bool secure = !scenario.run.security.empty();
+  const std::string& name = ids::discovery_name(ids::auto_discovery(scenario.robot_count(), secure));
+  spdlog::info("discovery: {} ({} robots{}; --discovery to choose another)", name, scenario.robot_count(),
+               secure ? ", a secure swarm" : name == "simple" ? fmt::format(", at most {}", ids::kSimpleDiscoveryMaxRobots)
+                                                              : fmt::format(", more than {}", ids::kSimpleDiscoveryMaxRobots));
+  return name;
+}
+
 SwarmSetup preflight(LaunchRequest request) {
   if (request.monitor && !(isatty(STDIN_FILENO) && isatty(STDOUT_FILENO))) {
     spdlog::warn("--monitor needs a terminal; going on without it");
@@ -207,6 +218,7 @@ SwarmSetup preflight(LaunchRequest request) {
                    request.summary_path, request.record_dir, request.quiet, request.monitor};
   // Validate everything before anything starts.
   setup.scenario = load_checked_scenario(request);
+  setup.options.discovery = chosen_discovery(request, setup.scenario);
   // Several hosts: where every process runs, checked against the scenario.
   if (!request.swarm.hosts_file.empty()) {
     setup.hosts_path = request.swarm.hosts_file;

@@ -132,5 +132,14 @@ TEST(ParticipantIds, ClearErrorsPastTheLimits) {
   EXPECT_LT(discovery_port(3, kPortSlots - 1) + 1, 7400 + 250 * 4);
 }
 
+TEST(ParticipantIds, AutoDiscoveryIsSimpleForSmallAndSecureSwarms) {
+  EXPECT_EQ(auto_discovery(1, false), Discovery::kSimple);
+  EXPECT_EQ(auto_discovery(kSimpleDiscoveryMaxRobots, false), Discovery::kSimple);
+  EXPECT_EQ(auto_discovery(kSimpleDiscoveryMaxRobots + 1, false), Discovery::kSingleServer);
+  EXPECT_EQ(auto_discovery(200, false), Discovery::kSingleServer);
+  EXPECT_EQ(auto_discovery(200, true), Discovery::kSimple);
+  for (const std::string& name : kDiscoveryNames) EXPECT_EQ(discovery_name(parse_discovery(name)), name);
+}
+
 }  // namespace
 }  // namespace erc::ids
