@@ -20,7 +20,8 @@ add_library(erc_agent_core STATIC
   sensors_link.cpp
   realtime_loop.cpp
   slot_assignment.cpp
-  stall_escape.cpp)
+  stall_escape.cpp
+  state_repeat.cpp)
 add_library(erc::agent_core ALIAS erc_agent_core)
 target_link_libraries(erc_agent_core PUBLIC erc::controller_params)
 

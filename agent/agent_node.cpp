@@ -15,6 +15,7 @@
 #include "agent/lockstep_runner.h"
 #include "agent/radio_subscriptions.h"
 #include "agent/realtime_loop.h"
+#include "agent/state_repeat.h"
 #include "common/dds/dds_node.h"
 #include "common/dds/fault_transport.h"
 #include "common/dds/live_faults.h"
@@ -72,9 +73,9 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
                                     options.hosts_file, options.domain_id), "erc_loopback", link_faults_,
                      security::secure_or_null(secure_)),
         radio_(scenario, options.robot_id),
-        state_writer_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_writer" : "realtime_writer", state_publisher_),
+        state_writer_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_state_writer" : "realtime_writer", state_publisher_),
         command_writer_(participant_, dds::kCommandTopic, lockstep_ ? "lockstep_writer" : "realtime_writer"),
-        state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_reader" : "realtime_reader",
+        state_reader_(participant_, dds::kStateTopic, lockstep_ ? "lockstep_state_reader" : "realtime_reader",
                       [this](const msg::RobotState& m, const dds::fdds::SampleInfo& i) {
                         if (!participant_.wrote(i)) on_state(m, dds::sender_of(i));  // not our own
                         sample_taken();
@@ -145,9 +146,12 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   void publish_state(std::int64_t step, const BodyState& body) override { write_state(step, body, step); }
   // The state of `body` (the odometry of `odometry_step`), at `step`.
   void write_state(std::int64_t step, const BodyState& body, std::int64_t odometry_step) {
-    msg::RobotState m = dds::to_wire(dds::StateMessage{id_, state_stamper_.next(step), body, last_.mode, last_.kappa,
-                                                       last_.leader, scenario_.controller.name.text(), odometry_step});
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    newest_state_ = dds::StateMessage{id_, state_stamper_.next(step), body, last_.mode, last_.kappa,
+                                      last_.leader, scenario_.controller.name.text(), odometry_step};
+    msg::RobotState m = dds::to_wire(*newest_state_);
     state_writer_.write(m);
+    state_repeat_.wrote(step, Clock::now());
   }
   void publish_command(std::int64_t step, const Decision& d) {
     msg::Command m = dds::to_wire(
@@ -188,6 +192,21 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   }
   void subscribe(const std::vector<int>& peers) override {  // see follow_radio
     dds::set_partitions(state_subscriber_, partitions_of(peers));
+  }
+  // Lockstep states are best-effort and repeated instead (agent/state_repeat.h): under mutex_.
+  std::optional<Clock::time_point> repeat_due() override {
+    const std::int64_t sensors_step = inputs_.sensors() ? inputs_.sensors()->step : -1;
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    return state_repeat_.due(sensors_step);
+  }
+  // The newest state once more, with a seq of its own (a reader takes only what is newer).
+  void repeat_state() override {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (!newest_state_) return;
+    newest_state_->header = state_stamper_.next(newest_state_->header.step);
+    msg::RobotState m = dds::to_wire(*newest_state_);
+    state_writer_.write(m);
+    state_repeat_.repeated(Clock::now());
   }
 
   // Realtime (agent/realtime_loop.h): this thread runs the loop; it waits at most a period for
@@ -338,6 +357,12 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   Decision last_;
   std::uint64_t incarnation_;
   dds::HeaderStamper state_stamper_, command_stamper_;  // seq is per writer
+  // The newest state written, and when it goes again (lockstep); state_stamper_ too is under
+  // state_mutex_, which is taken after mutex_ where both are. The first repeat after 250 ms, as the
+  // reliable states' repair came with the writers' heartbeats; then at most every second.
+  std::mutex state_mutex_;
+  std::optional<dds::StateMessage> newest_state_;
+  StateRepeat state_repeat_{std::chrono::milliseconds(250), std::chrono::seconds(1)};
   Clock::time_point epoch_;
   std::optional<security::Files> secure_;  // a secure swarm's: this robot's certificate
   dds::Participant participant_;

@@ -32,7 +32,9 @@ LockstepRunner::End LockstepRunner::run(const std::atomic<bool>& stop, bool list
       std::unique_lock<std::mutex> lock(mutex_);
       const LockstepDrive::Progress waited_on = drive_.progress();
       const Clock::time_point deadline = drive_.deadline();
-      const auto wake_at = listener_driven_ ? std::min(deadline, Clock::now() + kDriveCheck) : deadline;
+      auto wake_at = listener_driven_ ? std::min(deadline, Clock::now() + kDriveCheck) : deadline;
+      const std::optional<Clock::time_point> repeat_at = steps_.repeat_due();
+      if (repeat_at) wake_at = std::min(wake_at, *repeat_at);
       const bool ready = changed_.wait_until(lock, wake_at, [&] {
         return inputs_.ended() || stop || error_ || subscriptions_due_ ||
                (!listener_driven_ && drive_.inputs_ready(inputs_));
@@ -47,6 +49,11 @@ LockstepRunner::End LockstepRunner::run(const std::atomic<bool>& stop, bool list
         subscriptions_due_.reset();
         lock.unlock();
         hand_errors_on([&] { steps_.subscribe(peers); });
+        continue;
+      }
+      if (repeat_at && Clock::now() >= *repeat_at) {
+        lock.unlock();
+        hand_errors_on([&] { steps_.repeat_state(); });
         continue;
       }
       const LockstepDrive::Wake wake = drive_.wake(waited_on, ready, listener_driven_, Clock::now());

@@ -36,6 +36,11 @@ class LockstepRunner {
     // In run's thread, without the mutex: the peers whose states to subscribe to, as a step
     // asked (subscribe_later).
     virtual void subscribe(const std::vector<int>& peers) = 0;
+    // In run's thread, with the mutex: when the newest state is due to go out again
+    // (agent/state_repeat.h); nullopt: it is not.
+    virtual std::optional<LockstepDrive::Clock::time_point> repeat_due() = 0;
+    // In run's thread, without the mutex: the newest state again.
+    virtual void repeat_state() = 0;
   };
 
   // `mutex` guards `inputs`, and every call of `changed` holds it: whoever changes the inputs

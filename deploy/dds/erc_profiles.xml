@@ -395,6 +395,65 @@
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
+    <!-- A lockstep robot's state: best-effort as in realtime. The writer repeats its newest state
+         while a peer may still wait for it (agent/state_repeat.h) instead of heartbeats and
+         acknowledgements on every pair: with every robot hearing every robot those were more
+         than half of a 100-robot swarm's datagrams (docs/benchmarks.md). -->
+    <data_writer profile_name="lockstep_state_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <!-- One instance per robot: Fast DDS keeps only 10 instances by default, so a
+             reader of a keyed topic would drop robots beyond the tenth. -->
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="lockstep_state_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <!-- One instance per robot: Fast DDS keeps only 10 instances by default, so a
+             reader of a keyed topic would drop robots beyond the tenth. -->
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
 
     <data_reader profile_name="monitor_reader">
       <topic>

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -41,6 +43,12 @@ class Recorder : public LockstepRunner::Steps {
     if (throw_at_decide) throw std::runtime_error("the controller failed");
   }
   void subscribe(const std::vector<int>& peers) override { note("subscribe " + std::to_string(peers.at(0))); }
+  // Due at repeat_at while it is set; each repeat is due `repeat_every` after the one before.
+  std::optional<LockstepDrive::Clock::time_point> repeat_due() override { return repeat_at; }
+  void repeat_state() override {
+    note("repeat");
+    repeat_at = LockstepDrive::Clock::now() + repeat_every;
+  }
 
   std::vector<std::string> done() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -52,6 +60,8 @@ class Recorder : public LockstepRunner::Steps {
   }
 
   LockstepRunner* runner = nullptr;
+  std::optional<LockstepDrive::Clock::time_point> repeat_at;  // read and set in run's thread only
+  std::chrono::milliseconds repeat_every{1000};
   bool subscribe_at_begin = false;
   bool throw_at_decide = false;
 
@@ -194,6 +204,25 @@ TEST(LockstepRunner, StopsWhenAsked) {
     f.changed.notify();
   }
   run.join();
+}
+
+TEST(LockstepRunner, RepeatsTheStateWhenDueInItsOwnThreadWhileItWaits) {
+  Fixture f;  // robot 2 never sends: step 0 waits for it until the timeout
+  f.steps.repeat_every = std::chrono::milliseconds(30);
+  f.steps.repeat_at = LockstepDrive::Clock::now();
+  f.sensors(0);
+  f.state(0, 0);
+  f.runner.run(f.stop, false);
+  const Done done = f.steps.done();
+  ASSERT_GE(done.size(), 3u);
+  EXPECT_EQ(done[0], "begin 0");  // what arrived before the run, driven first
+  EXPECT_EQ(done[1], "repeat");   // due at once
+  const auto repeats = std::count(done.begin(), done.end(), "repeat");
+  // Every 30 ms while step 0 waits for robot 2 and step 1 for its sensors (the timeouts): a few,
+  // not hundreds (a wait that did not move on would spin).
+  EXPECT_GE(repeats, 3);
+  EXPECT_LE(repeats, static_cast<long>(2 * kTimeout / 0.030) + 2);
+  EXPECT_NE(std::find(done.begin(), done.end(), "decide 0 with 0"), done.end());
 }
 
 }  // namespace
