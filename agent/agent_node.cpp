@@ -199,10 +199,12 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
     std::lock_guard<std::mutex> lock(state_mutex_);
     return state_repeat_.due(sensors_step);
   }
-  // The newest state once more, with a seq of its own (a reader takes only what is newer).
+  // The newest state once more, with a seq of its own (a reader takes only what is newer); not
+  // when a new state went out since run's thread found the repeat due.
   void repeat_state() override {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    if (!newest_state_) return;
+    const std::optional<Clock::time_point> due = state_repeat_.due(state_repeat_.step());
+    if (!newest_state_ || !due || Clock::now() < *due) return;
     newest_state_->header = state_stamper_.next(newest_state_->header.step);
     msg::RobotState m = dds::to_wire(*newest_state_);
     state_writer_.write(m);
@@ -358,11 +360,12 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   std::uint64_t incarnation_;
   dds::HeaderStamper state_stamper_, command_stamper_;  // seq is per writer
   // The newest state written, and when it goes again (lockstep); state_stamper_ too is under
-  // state_mutex_, which is taken after mutex_ where both are. The first repeat after 250 ms, as the
-  // reliable states' repair came with the writers' heartbeats; then at most every second.
+  // state_mutex_, which is taken after mutex_ where both are. The first repeat after twice the
+  // last step, at least 50 ms (a lost state of a small swarm's sub-millisecond step costs 50 ms,
+  // not the 250 ms the reliable states' heartbeats took), at most 1 s.
   std::mutex state_mutex_;
   std::optional<dds::StateMessage> newest_state_;
-  StateRepeat state_repeat_{std::chrono::milliseconds(250), std::chrono::seconds(1)};
+  StateRepeat state_repeat_{std::chrono::milliseconds(50), std::chrono::seconds(1)};
   Clock::time_point epoch_;
   std::optional<security::Files> secure_;  // a secure swarm's: this robot's certificate
   dds::Participant participant_;

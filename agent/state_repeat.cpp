@@ -5,16 +5,17 @@
 
 namespace erc::agent {
 
-StateRepeat::StateRepeat(Clock::duration first, Clock::duration longest) : first_(first), longest_(longest), wait_(first) {
-  if (first <= Clock::duration::zero() || longest < first) {
-    throw std::invalid_argument("StateRepeat: expected 0 < first <= longest");
+StateRepeat::StateRepeat(Clock::duration shortest, Clock::duration longest)
+    : shortest_(shortest), longest_(longest), wait_(shortest) {
+  if (shortest <= Clock::duration::zero() || longest < shortest) {
+    throw std::invalid_argument("StateRepeat: expected 0 < shortest <= longest");
   }
 }
 
 void StateRepeat::wrote(std::int64_t step, Clock::time_point now) {
+  wait_ = step_ >= 0 && step > step_ ? std::clamp<Clock::duration>(2 * (now - written_), shortest_, longest_) : shortest_;
   step_ = step;
-  last_ = now;
-  wait_ = first_;
+  written_ = last_ = now;
 }
 
 void StateRepeat::repeated(Clock::time_point now) {

@@ -4,9 +4,10 @@
 // instead: its writer repeats the newest state as long as a peer may still wait for it, that is
 // until the world's sensors of a later step show that every robot has decided that state's step
 // (simultaneous update; with the sequential one the state is the next step's, and the rule is
-// the same). The first repeat comes after `first`, each later one after twice the wait before,
-// at most `longest`: a swarm that waits long (discovery still going on at step 0) does not flood
-// itself with repeats.
+// the same). The first repeat comes after twice the time between the robot's last two states
+// (a step that takes twice as long as the one before is waiting for something), at least
+// `shortest`; each later one after twice the wait before, at most `longest`, so that a swarm
+// that waits long (discovery still going on at step 0) does not flood itself with repeats.
 //
 // Pure: the caller passes the times and says what it wrote.
 #pragma once
@@ -20,7 +21,7 @@ namespace erc::agent {
 class StateRepeat {
  public:
   using Clock = std::chrono::steady_clock;
-  StateRepeat(Clock::duration first, Clock::duration longest);
+  StateRepeat(Clock::duration shortest, Clock::duration longest);
 
   // A new state, of `step`, went out at `now`.
   void wrote(std::int64_t step, Clock::time_point now);
@@ -33,9 +34,10 @@ class StateRepeat {
   std::int64_t step() const { return step_; }
 
  private:
-  Clock::duration first_, longest_;
+  Clock::duration shortest_, longest_;
   std::int64_t step_ = -1;
-  Clock::time_point last_{};
+  Clock::time_point written_{};  // the newest state's first write
+  Clock::time_point last_{};     // its last write, repeats included
   Clock::duration wait_{};
 };
 

@@ -74,8 +74,8 @@ int server_count(Discovery discovery);
 
 // erc-launch's default: it chooses the discovery from the swarm. Measured on two cores (open-field
 // swarms, lockstep start-up, docs/benchmarks.md "Which discovery"): simple started 25 robots in
-// 0.9 s against 1.2 s with one server, both 35 in 1.5-1.7 s, and 50 in 4.7 s against 2.6 s; 100
-// did not start at all. A secure swarm has simple discovery only (the servers have no identity).
+// 0.8 s against 1.3 s with one server, both 35 in 1.6-1.8 s, and 50 in 4.4-4.5 s against 2.7-2.8 s;
+// 100 did not start at all. A secure swarm has simple discovery only (the servers have no identity).
 inline const std::string kAutoDiscovery = "auto";
 inline constexpr int kSimpleDiscoveryMaxRobots = 35;
 Discovery auto_discovery(int robot_count, bool secure);

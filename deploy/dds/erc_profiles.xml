@@ -317,20 +317,22 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Initial ACKNACK after 1 s. Fast DDS 2.9.1 repeats a reader's first ACKNACK to a writer
+      <!-- Initial ACKNACK after 50 ms. Fast DDS 2.9.1 repeats a reader's first ACKNACK to a writer
            at this interval, without backing off, until it hears a heartbeat from that writer
            (WriterProxy::perform_initial_ack_nack), and the writer ignores it until it has matched
            the reader itself; when it does, it sends the reader a heartbeat at once
-           (StatefulWriter::matched_reader_add). So the repeats only help when that heartbeat is
-           lost, and in a large swarm's start, where many pairs wait seconds for the writer's side
-           of discovery, they are most of the traffic: 100 robots that all hear each other (10,000
-           reliable state pairs) sent 35,000 of these a second 8 s into their start at 50 ms and
-           did not start in 60 s; at 1 s they started in 9.2-9.7 s (3 starts). 5, 25 and 50 robots
-           start as fast as at 50 ms (at 1 ms, 50 robots with the Discovery Server took 8.9-10.3 s
-           to start, 2.5-3.5 s at 50 ms). -->
+           (StatefulWriter::matched_reader_add). So the repeats help only when that heartbeat is
+           lost, and they cost in a large swarm's start, where many pairs wait seconds for the
+           writer's side of discovery: at 1 ms, 50 robots with the Discovery Server took 8.9-10.3 s
+           to start (2.5-3.5 s at 50 ms). When the states were reliable too, the 9,900 state pairs
+           of 100 robots that all hear each other sent 35,000 of these a second and never started
+           (1 s helped: 9.2-9.7 s); the states are best-effort now (lockstep_state_*), the reliable
+           pairs are a few per robot, and at 50 ms the same 100 robots start in 8.5 s (median of
+           5) while no start of the 5-robot paper run waits for a writer's periodic heartbeat (at
+           1 s, 1 in 8 took 0.33 s instead of 0.08 s). -->
       <times>
         <initialAcknackDelay>
-          <sec>1</sec>
+          <nanosec>50000000</nanosec>
         </initialAcknackDelay>
         <heartbeatResponseDelay>
           <sec>0</sec>
