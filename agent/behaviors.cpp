@@ -304,15 +304,11 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   // The robot's own motion until its command takes effect, toward n: the gap it takes, and the
   // approach speed it may have beyond `velocity`.
   const auto own_travel = [&](const Vec3& n) {
-    return moved.dot(n) + obs.velocity.dot(n) * T + 0.5 * ctx.u_max_mps2 * T * T +
-           (slack.spread != nullptr ? slack.spread->position_spread_m(&n) : 0.0);
+    return moved.dot(n) + obs.velocity.dot(n) * T + 0.5 * ctx.u_max_mps2 * T * T + slack.position_spread_m(&n);
   };
-  const auto own_gain = [&](const Vec3& n) {
-    return ctx.u_max_mps2 * T + (slack.spread != nullptr ? slack.spread->velocity_spread_mps(&n) : 0.0);
-  };
+  const auto own_gain = [&](const Vec3& n) { return ctx.u_max_mps2 * T + slack.velocity_spread_mps(&n); };
   // No next velocity is faster than this: the caps can then bound a straight stop from it.
-  const double reach = velocity.norm() + ctx.u_max_mps2 * ctx.step_s + ctx.u_max_mps2 * T +
-                       (slack.spread != nullptr ? slack.spread->velocity_spread_mps() : 0.0);
+  const double reach = velocity.norm() + ctx.u_max_mps2 * ctx.step_s + ctx.u_max_mps2 * T + slack.velocity_spread_mps();
   std::vector<SpeedLimit> limits;
   // The gap a threat leaves once it has stopped, from its approach w along the normal (w < 0:
   // approaching): a receding one (w > 0) may stop at u_max and still adds w^2 / (2 u_max); an

@@ -184,6 +184,9 @@ struct OwnSlack {
   // (params.latency_cap); none: 0.
   const OwnLatency::Pending* spread = nullptr;
   double others_age_s = 0.0;            // T_o (params.latency_cap)
+  // dv and dp along n (without n: of the whole offsets); 0 without a spread.
+  double velocity_spread_mps(const Vec3* n = nullptr) const { return spread ? spread->velocity_spread_mps(n) : 0.0; }
+  double position_spread_m(const Vec3* n = nullptr) const { return spread ? spread->position_spread_m(n) : 0.0; }
 };
 std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerContext& ctx, const OwnSlack& slack = {});
 // The acceleration toward the velocity that the robot can reach in one step (|w - v| <= u_max

@@ -3,7 +3,8 @@
 // into that body (Sensors::command_step): held for the integration into the odometry of step m,
 // the command of step c says that the next one the robot sent, of step c' <= m - 1, had not
 // arrived: it takes at least m - c' steps to take effect (0 on time: the command of step k drives
-// the integration of step k). A lost command shows as a longer delay (the one before it is held). The robot knows this without any clock shared with the world. It expects its next
+// the integration of step k). A lost command shows as a longer delay (the one before it is held).
+// The robot knows this without any clock shared with the world. It expects its next
 // command to take as long as the longest delay it saw lately, and its odometry to be as old as
 // it is: until its command takes effect the world integrates from that odometry on, with the
 // commands the robot sent before.

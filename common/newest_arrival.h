@@ -21,22 +21,17 @@ class NewestArrival {
  public:
   // `message` of `step` leaves at sent_s on the link from -> to of `model`, `bytes` long.
   void send(T message, std::int64_t step, double sent_s, FaultModel& model, int from, int to, std::size_t bytes) {
-    if (step == 0) {
-      held_.push_back({sent_s, step, std::nullopt, std::move(message)});
-      return;
-    }
+    if (step == 0) return hold({sent_s, step, std::nullopt, std::move(message)});
     const Fate fate = model.send(from, to, sent_s, bytes);
     // The copy that arrives first decides; the other is a copy (a reader drops it).
     if (fate.arrives()) {
-      held_.push_back({sent_s + fate.delay_s[static_cast<std::size_t>(fate.first_copy())], step, fate,
-                       std::move(message)});
+      hold({sent_s + fate.delay_s[static_cast<std::size_t>(fate.first_copy())], step, fate, std::move(message)});
     }
   }
   // Takes what has arrived by until_s, in arrival order (equal times: sending order): each is
   // taken if it is newer than what was taken before, else it was overtaken. Whether a newer one
   // was taken.
   bool take(double until_s, FaultModel& model, int from, int to) {
-    std::stable_sort(held_.begin(), held_.end(), [](const Held& a, const Held& b) { return a.arrive_s < b.arrive_s; });
     bool took = false;
     auto it = held_.begin();
     for (; it != held_.end() && it->arrive_s <= until_s + kTimeSlackS; ++it) {
@@ -63,7 +58,14 @@ class NewestArrival {
     std::optional<Fate> fate;  // none for the start's
     T message;
   };
-  std::vector<Held> held_;  // in sending order until taken
+  // After every held message that arrives no later: arrival order, equal times in sending order.
+  void hold(Held held) {
+    const auto at = std::upper_bound(held_.begin(), held_.end(), held.arrive_s,
+                                     [](double t, const Held& h) { return t < h.arrive_s; });
+    held_.insert(at, std::move(held));
+  }
+
+  std::vector<Held> held_;  // in arrival order until taken
   std::optional<T> newest_;
   std::int64_t newest_step_ = 0;
 };

@@ -25,7 +25,7 @@ while [ $# -gt 0 ]; do
 done
 scenario=$top/deploy/scenarios/open-$robots.yaml
 [ -f "$scenario" ] || { echo "discovery_capture.sh: no deploy/scenarios/open-$robots.yaml (tools/bench/open_field.py $robots writes it)" >&2; exit 2; }
-case $discovery in auto | simple | server | single-server) ;; *) echo "discovery_capture.sh: --discovery: expected auto, simple, server or single-server, found $discovery" >&2; exit 2 ;; esac
+check_discovery "$discovery"
 case $clock in lockstep | realtime) ;; *) echo "discovery_capture.sh: --clock: expected lockstep or realtime, found $clock" >&2; exit 2 ;; esac
 command -v tcpdump > /dev/null || { echo "discovery_capture.sh: needs tcpdump" >&2; exit 2; }
 [ "$(id -u)" -eq 0 ] || { echo "discovery_capture.sh: needs root (a network namespace of its own)" >&2; exit 2; }

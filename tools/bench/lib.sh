@@ -13,3 +13,12 @@ work_dir() {
   work=$(mktemp -d /tmp/erc-bench-XXXXXX)
   trap "${1:+$1; }"'rm -rf "$work"' EXIT
 }
+
+# check_discovery VALUE: exits with the benchmark's error unless VALUE is one of erc-launch's
+# --discovery choices.
+check_discovery() {
+  case $1 in auto | simple | server | single-server) ;; *)
+    echo "$(basename "$0"): --discovery: expected auto, simple, server or single-server, found $1" >&2
+    exit 2 ;;
+  esac
+}

@@ -27,7 +27,7 @@ while [ $# -gt 0 ]; do
     *) echo "scale_bench.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
-case $discovery in auto | simple | server | single-server) ;; *) echo "scale_bench.sh: --discovery: expected auto, simple, server or single-server, found $discovery" >&2; exit 2 ;; esac
+check_discovery "$discovery"
 for n in $counts; do
   [ -f "$top/deploy/scenarios/open-$n.yaml" ] || { echo "scale_bench.sh: no deploy/scenarios/open-$n.yaml (tools/bench/open_field.py $n writes it)" >&2; exit 2; }
 done

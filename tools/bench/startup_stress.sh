@@ -32,7 +32,7 @@ runs=${positional[0]:-200}
 scenario=${positional[1]:-$top/deploy/scenarios/safe-pentagon.yaml}
 domain=${positional[2]:-150}
 case $clock in realtime | lockstep) ;; *) echo "startup_stress.sh: --clock: expected realtime or lockstep, found $clock" >&2; exit 2 ;; esac
-case $discovery in auto | simple | server | single-server) ;; *) echo "startup_stress.sh: --discovery: expected auto, simple, server or single-server, found $discovery" >&2; exit 2 ;; esac
+check_discovery "$discovery"
 [ -f "$scenario" ] || { echo "startup_stress.sh: $scenario: no such scenario" >&2; exit 2; }
 [ -z "$profiles" ] || [ -f "$profiles" ] || { echo "startup_stress.sh: --dds-profiles: $profiles: no such file" >&2; exit 2; }
 if [ -z "${ERC_ISOLATED:-}" ] && unshare -n true 2> /dev/null; then

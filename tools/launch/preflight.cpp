@@ -200,10 +200,12 @@ std::string host_label(const Host& host) {
 std::string chosen_discovery(const LaunchRequest& request, const Scenario& scenario) {
   if (request.swarm.discovery != ids::kAutoDiscovery) return request.swarm.discovery;
   const bool secure = !scenario.run.security.empty();
-  const std::string& name = ids::discovery_name(ids::auto_discovery(scenario.robot_count(), secure));
-  spdlog::info("discovery: {} ({} robots{}; --discovery to choose another)", name, scenario.robot_count(),
-               secure ? ", a secure swarm" : name == "simple" ? fmt::format(", at most {}", ids::kSimpleDiscoveryMaxRobots)
-                                                              : fmt::format(", more than {}", ids::kSimpleDiscoveryMaxRobots));
+  const int robots = scenario.robot_count();
+  const std::string& name = ids::discovery_name(ids::auto_discovery(robots, secure));
+  const std::string why = secure ? std::string("a secure swarm")
+                                 : (robots <= ids::kSimpleDiscoveryMaxRobots ? "at most " : "more than ") +
+                                       std::to_string(ids::kSimpleDiscoveryMaxRobots);
+  spdlog::info("discovery: {} ({} robots, {}; --discovery to choose another)", name, robots, why);
   return name;
 }
 
