@@ -24,7 +24,7 @@ declare -A group=(
            libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libncurses-dev libssl-dev libzstd-dev"
   [run]="python3"
   [test]="libgtest-dev python3 python3-matplotlib python3-yaml
-          tmux iproute2 procps systemd nftables openssl openssh-client dropbear-bin
+          tmux iproute2 procps systemd nftables openssl openssh-client openssh-server dropbear-bin
           clang libclang-rt-14-dev"
   [plot]="python3 python3-matplotlib python3-yaml"
   [bench]="libbenchmark-dev python3 python3-matplotlib tcpdump tmux iproute2 procps"

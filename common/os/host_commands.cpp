@@ -44,25 +44,11 @@ std::vector<std::string> command_on(const Host& host, const std::vector<std::str
   return argv;
 }
 
-std::vector<std::string> supervised_command_on(const Host& host, const std::vector<std::string>& argv) {
-  if (host.run.kind != HostAccess::Kind::kSsh) return command_on(host, argv);
-  // sh -c SCRIPT NAME ARGV...: a reader of the connection's input in the background (it holds
-  // none of the connection's output, so the session ends with the program), then the program
-  // in the shell's place: its pid, its exit code, SIGINT as on entry (an asynchronous command of
-  // a shell would ignore it), SIGPIPE ignored (a connection gone before the program must not
-  // kill it mid-shutdown). The reader signals its parent only while it is that parent's child,
-  // and repeats SIGINT each second (one sent while the shell was replacing itself is lost); a
-  // SIGINT before the program has started ends the shell with 130. sleep 0.1 where it can.
-  static const std::string script =
-      "trap 'exit 130' INT; trap '' PIPE; exec 3<&0 < /dev/null; "
-      "{ while read -r _; do :; done; "
-      "alive() { read -r _ _ _ parent _ < /proc/self/stat && [ \"$parent\" = $$ ]; }; i=0; "
-      "while alive && [ $i -lt 50 ]; do [ $((i % 10)) -eq 0 ] && kill -INT $$; "
-      "sleep 0.1 2> /dev/null || { sleep 1; i=$((i + 9)); }; i=$((i + 1)); done; alive && kill -KILL $$; "
-      "} <&3 > /dev/null 2>&1 3<&- & exec \"$@\" 3<&-";
-  std::vector<std::string> wrapped = {"sh", "-c", script, "erc-remote"};
-  wrapped.insert(wrapped.end(), argv.begin(), argv.end());
-  return command_on(host, wrapped);
+std::vector<std::string> host_part_command(const Host& host, const std::vector<std::string>& argv) {
+  std::vector<std::string> c = command_on(host, argv);
+  if (host.run.kind != HostAccess::Kind::kSsh) return c;
+  c.insert(c.begin() + 1, {"-o", "ServerAliveInterval=2", "-o", "ServerAliveCountMax=3"});
+  return c;
 }
 
 std::vector<std::string> cut_off_command(const Host& host, double loss) {

@@ -17,15 +17,11 @@ std::string quote_for_shell(const std::string& word);
 // through ssh (batch mode, every word quoted for the remote shell).
 std::vector<std::string> command_on(const Host& host, const std::vector<std::string>& argv);
 
-// The same for a process the launcher supervises until it ends (the world, an agent, a server,
-// a tool). ssh forwards no signal: a remote program outlives the connection, and a Ctrl-C to
-// the local ssh ends only ssh. So on an ssh host the program runs under a small shell that
-// waits for the end of its standard input: give the local ssh a pipe as input, with SIGINT
-// ignored (ssh then leaves it alone), and close the pipe to interrupt the program: it gets
-// SIGINT (each second), and SIGKILL if still there 5 s later, also when the connection or this
-// process dies. ssh then ends with the program's exit code (255 if a signal killed it). Local and
-// network namespace hosts: command_on.
-std::vector<std::string> supervised_command_on(const Host& host, const std::vector<std::string>& argv);
+// The ssh connection to the launcher's part on an ssh host (erc-launch --host-part), which
+// starts and watches everything of that host: command_on, with ssh asking the server every 2 s
+// whether it is still there, so that a cut connection ends ssh within about 8 s (without it, a
+// connection cut silently stays open). Local and network namespace hosts: command_on.
+std::vector<std::string> host_part_command(const Host& host, const std::vector<std::string>& argv);
 
 // Cutting a host off the others: nftables rules in the host's own network namespace that drop
 // every packet in and out but on loopback (its processes still talk among themselves), or with

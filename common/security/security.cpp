@@ -45,7 +45,10 @@ std::vector<std::string> members(const std::vector<int>& robot_ids) {
   return out;
 }
 
-Files files_of(const std::string& dir, const std::string& member) {
+namespace {
+
+// `member`'s files but its private key: what every host of the swarm holds.
+Files public_files_of(const std::string& dir, const std::string& member) {
   const std::filesystem::path root(dir);
   std::error_code error;
   if (!std::filesystem::is_directory(root, error)) {
@@ -57,7 +60,14 @@ Files files_of(const std::string& dir, const std::string& member) {
   f.governance = readable_file((root / "governance.p7s").string(), "the signed governance document");
   f.permissions = readable_file((root / "permissions.p7s").string(), "the signed permissions document");
   f.certificate = readable_file((root / "members" / (member + ".pem")).string(), member + "'s certificate");
-  f.private_key = readable_file((root / "members" / (member + ".key")).string(), member + "'s private key");
+  return f;
+}
+
+}  // namespace
+
+Files files_of(const std::string& dir, const std::string& member) {
+  Files f = public_files_of(dir, member);
+  f.private_key = readable_file((std::filesystem::path(dir) / "members" / (member + ".key")).string(), member + "'s private key");
   return f;
 }
 
@@ -82,7 +92,8 @@ std::map<ids::SubjectKey, std::uint32_t> certificate_book(const std::string& dir
   std::map<ids::SubjectKey, std::uint32_t> book;
   std::map<ids::SubjectKey, std::string> whose;
   for (const std::string& member : members(robot_ids)) {
-    const ids::SubjectKey key = subject_key(files_of(dir, member).certificate);
+    // Certificates only: a host holds the private keys of its own members alone.
+    const ids::SubjectKey key = subject_key(public_files_of(dir, member).certificate);
     const std::uint32_t identity = identity_of_member(member, robot_ids);
     if (const auto it = whose.find(key); it != whose.end() && book[key] != identity) {
       throw SecurityError(dir + ": " + member + " and " + it->second + " have certificates with one subject name");

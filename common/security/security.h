@@ -48,7 +48,8 @@ Files files_of(const std::string& dir, const std::string& member);
 // certificate (ids::SubjectKey). Throws SecurityError for a file that holds no certificate.
 ids::SubjectKey subject_key(const std::string& certificate_file);
 
-// Every member's subject key and identity code, from the certificates in `dir`.
+// Every member's subject key and identity code, from the certificates in `dir` (its private keys
+// are not needed: a host of several holds its own members' only).
 std::map<ids::SubjectKey, std::uint32_t> certificate_book(const std::string& dir, const std::vector<int>& robot_ids);
 
 // A process of the swarm joins it as `member`: checks that `dir` holds every member's

@@ -43,7 +43,7 @@ assert_hosts_empty "after the secure run"
 echo "three hosts, secure: identical again"
 # The ssh access, through a stand-in for ssh that takes the same arguments (options, the
 # destination, "--", the remote shell command) and runs the command in host right's namespace:
-# the quoting, the copies of the scenario and hosts file, and their clean-up.
+# the quoting, one connection for the whole host, and the clean-up.
 mkdir -p "$WORK/bin"
 cat > "$WORK/bin/ssh" << EOF
 #!/usr/bin/env bash
@@ -59,9 +59,10 @@ rc=$(PATH="$WORK/bin:$PATH" status_of "$WORK/ssh.out" "$LAUNCH" "$SCEN/paper-pen
 [ "$rc" -eq 0 ] || [ "$rc" -eq 1 ] || fail "the run with an ssh host exited with $rc"
 cmp "$WORK/one/steps.csv" "$WORK/ssh/steps.csv" || fail "the run with an ssh host differs from the single-host one"
 grep -qx "robot@10.252.0.3" "$WORK/ssh-destinations" || fail "ssh was not asked for the host's destination"
-copied_to=$(grep "mkdir -p" "$WORK/ssh-commands" | grep -o "/tmp/erc-launch-[A-Za-z0-9]*" | head -1)
-[ -n "$copied_to" ] || fail "the scenario was not copied to the ssh host"
-grep -qx "exec 'rm' '-rf' '$copied_to'" "$WORK/ssh-commands" || fail "the copies on the ssh host were not removed"
+# One connection for everything of that host: the launcher's part there (erc-launch --host-part).
+[ "$(wc -l < "$WORK/ssh-commands")" -eq 1 ] || fail "more than one ssh connection to the host: $(cat "$WORK/ssh-commands")"
+copied_to=$(grep -o "^exec '$LAUNCH' '--host-part' '/tmp/erc-launch-[A-Za-z0-9]*'\$" "$WORK/ssh-commands" | grep -o "/tmp/erc-launch-[A-Za-z0-9]*")
+[ -n "$copied_to" ] || fail "the host's part was not started with the run's directory: $(cat "$WORK/ssh-commands")"
 [ ! -e "$copied_to" ] || fail "$copied_to was left behind"
 echo "an ssh host (through the stand-in): the same recording"
 # A monitor attaches from one of the hosts (a tool's port slot on that host's address), sees all

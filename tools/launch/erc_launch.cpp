@@ -4,15 +4,19 @@
 #include <CLI/CLI.hpp>
 
 #include <optional>
+#include <string>
 
 #include "common/cli/command_line.h"
 #include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "common/os/paths.h"
+#include "tools/launch/host_part.h"
 #include "tools/launch/preflight.h"
 #include "tools/launch/swarm_run.h"
 
 int main(int argc, char** argv) {
+  // The launcher's part on an ssh host, started by the launcher over its connection there.
+  if (argc == 3 && std::string(argv[1]) == "--host-part") return erc::launch::run_host_part(argv[2]);
   CLI::App app{"erc-launch: runs a scenario as a decentralized swarm: one erc-world process and one\n"
                "erc-agent process per robot, talking over DDS on this host's loopback, or on\n"
                "several hosts (--hosts).\n"

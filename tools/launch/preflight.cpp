@@ -1,12 +1,18 @@
 #include "tools/launch/preflight.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <set>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -33,7 +39,8 @@ std::vector<std::string> scenario_overrides(const LaunchRequest& request) {
 }
 
 // The scenario with every override; a secure swarm's directory made absolute (every child
-// finds it wherever it starts) and every member's certificate there. This launcher keeps the
+// finds it wherever it starts) and every member's certificate and private key there (the
+// launcher hands each host its members' keys). This launcher keeps the
 // keys of a controller it does not know as given: the program that runs it checks them.
 Scenario load_checked_scenario(const LaunchRequest& request) {
   Scenario scenario = load_scenario(request.swarm.scenario, scenario_overrides(request),
@@ -41,6 +48,7 @@ Scenario load_checked_scenario(const LaunchRequest& request) {
   if (!scenario.run.security.empty()) {
     scenario.run.security = std::filesystem::absolute(scenario.run.security).lexically_normal().string();
     security::certificate_book(scenario.run.security, scenario.robot_ids());
+    for (const std::string& member : security::members(scenario.robot_ids())) security::files_of(scenario.run.security, member);
     if (request.swarm.discovery != "simple" && request.swarm.discovery != ids::kAutoDiscovery) {
       throw std::invalid_argument("--discovery " + request.swarm.discovery +
                                   ": a secure swarm runs with simple discovery only (the discovery "
@@ -118,7 +126,7 @@ HostFaultPlan plan_the_host_faults(const SwarmSetup& setup) {
 // The programs the run needs, each an executable file.
 Programs checked_programs(const SwarmSetup& setup, const std::string& agent_bin) {
   Programs p{program_path("erc-world"), agent_bin, setup.server_count() > 0 ? program_path("erc-discovery") : "",
-             program_path("erc-fault"), program_path("erc-monitor")};
+             program_path("erc-fault"), program_path("erc-monitor"), program_path("erc-launch")};
   std::vector<std::string> needed = {p.world, p.agent};
   if (setup.options.monitor) needed.push_back(p.monitor);
   if (setup.server_count() > 0) needed.push_back(p.discovery);
@@ -247,37 +255,94 @@ SwarmSetup preflight(LaunchRequest request) {
   return setup;
 }
 
-void prepare_hosts(const SwarmSetup& setup, const std::string& dir, const std::vector<std::string>& files) {
+namespace {
+
+std::string file_content(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read: " + std::strerror(errno));
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
+}  // namespace
+
+std::vector<Supervisor::RunFile> security_copies(const std::string& security_dir, const Scenario& scenario,
+                                                 const std::vector<std::string>& members) {
+  std::vector<Supervisor::RunFile> copies;
+  std::set<std::string> taken;
+  const auto add = [&](const std::string& path, const char* mode) {
+    const std::string name = "security/" + std::filesystem::path(path).lexically_relative(security_dir).string();
+    if (taken.insert(name).second) copies.push_back({name, mode, file_content(path)});
+  };
+  for (const std::string& member : security::members(scenario.robot_ids())) {
+    const security::Files f = security::files_of(security_dir, member);
+    for (const std::string& path : {f.identity_ca, f.permissions_ca, f.governance, f.permissions, f.certificate}) add(path, "644");
+    if (std::find(members.begin(), members.end(), member) != members.end()) add(f.private_key, "600");
+  }
+  return copies;
+}
+
+void write_copies(const std::string& dir, const std::vector<Supervisor::RunFile>& copies) {
+  for (const Supervisor::RunFile& f : copies) {
+    const std::filesystem::path path = std::filesystem::path(dir) / f.name;
+    std::filesystem::path at = dir;
+    for (const auto& component : std::filesystem::path(f.name).parent_path()) {
+      at /= component;
+      mkdir(at.c_str(), 0700);  // private folders: keys go there
+    }
+    const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, std::stoi(f.mode, nullptr, 8));
+    if (fd < 0) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
+    const bool whole = write(fd, f.content.data(), f.content.size()) == static_cast<ssize_t>(f.content.size());
+    if (close(fd) != 0 || !whole) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
+  }
+}
+
+void prepare_hosts(const SwarmSetup& setup, const std::string& security_dir, Supervisor& supervisor, const std::string& dir,
+                   const std::vector<std::string>& names) {
   const HostsFile& hosts = *setup.hosts;
+  std::vector<Supervisor::HostNeeds> ssh_hosts;
+  std::vector<std::string> here_members;  // of the hosts that share this file system
   for (std::size_t h = 0; h < hosts.hosts.size(); ++h) {
     const Host& host = hosts.hosts[h];
     const bool world_here = setup.placement.world_host == static_cast<int>(h);
     const bool robots_here = !robots_on(setup.placement, setup.scenario, static_cast<int>(h)).empty();
     bool server_here = false;
     for (int i = 0; i < setup.server_count(); ++i) server_here = server_here || server_host(hosts, i) == static_cast<int>(h);
+    const bool ssh = host.run.kind == HostAccess::Kind::kSsh;
+    if (!ssh) {
+      for (const std::string& m : members_on(setup, static_cast<int>(h))) here_members.push_back(m);
+    }
     if (!world_here && !robots_here && !server_here) continue;
+    std::vector<std::string> programs;
+    for (const std::string& bin : {world_here ? setup.programs.world : std::string(), robots_here ? setup.programs.agent : std::string(),
+                                   server_here ? setup.programs.discovery : std::string()}) {
+      if (!bin.empty()) programs.push_back(bin);
+    }
     const std::string name = host_label(host);
-    auto run = [&](const std::vector<std::string>& argv, const std::string& input = "") {
-      return run_to_end(command_on(host, argv), 20.0, input);
-    };
+    if (ssh) {
+      // Its part there takes the files and checks the programs, all over one connection.
+      Supervisor::HostNeeds needs{static_cast<int>(h), name, {}, programs};
+      for (const std::string& file : names) needs.files.push_back({file, "644", file_content(dir + "/" + file)});
+      if (!security_dir.empty()) {
+        for (Supervisor::RunFile& f : security_copies(security_dir, setup.scenario, members_on(setup, static_cast<int>(h)))) {
+          needs.files.push_back(std::move(f));
+        }
+      }
+      ssh_hosts.push_back(std::move(needs));
+      continue;
+    }
+    auto run = [&](const std::vector<std::string>& argv) { return run_to_end(command_on(host, argv), 20.0); };
     const int answer = run({"true"});
     if (answer < 0) throw std::runtime_error(name + " does not answer (20 s)");
     if (answer != 0) throw std::runtime_error(name + ": cannot run a command there (" + describe_exit(answer) + ")");
-    if (host.run.kind == HostAccess::Kind::kSsh) {
-      for (const std::string& file : files) {
-        // Through a temporary name: a host that shares this file system (ssh to this machine)
-        // would otherwise truncate the file it is reading.
-        const int rc = run({"sh", "-c", "mkdir -p '" + dir + "' && cat > '" + file + ".part' && mv '" + file + ".part' '" + file + "'"}, file);
-        if (rc != 0) throw std::runtime_error(name + ": cannot copy " + file + " there: " + (rc < 0 ? "no answer in 20 s" : describe_exit(rc)));
-      }
-    }
-    for (const std::string& bin : {world_here ? setup.programs.world : std::string(), robots_here ? setup.programs.agent : std::string(),
-                                   server_here ? setup.programs.discovery : std::string()}) {
-      if (bin.empty()) continue;
+    for (const std::string& bin : programs) {
       const int rc = run({"test", "-x", bin});
       if (rc != 0) throw std::runtime_error(name + ": " + bin + " is not an executable program there (" + describe_exit(rc) + ")");
     }
   }
+  if (!security_dir.empty()) write_copies(dir, security_copies(security_dir, setup.scenario, here_members));
+  if (!ssh_hosts.empty()) supervisor.connect(ssh_hosts, setup.programs.launcher, dir);
 }
 
 }  // namespace erc::launch

@@ -10,6 +10,7 @@
 #include "common/cli/swarm_options.h"
 #include "common/log.h"
 #include "tools/launch/launch_args.h"
+#include "tools/launch/supervisor.h"
 #include "tools/launch/swarm_processes.h"
 
 namespace erc::launch {
@@ -29,9 +30,18 @@ struct LaunchRequest {
 // scenario's or hosts file's own errors among them) naming the first problem.
 SwarmSetup preflight(LaunchRequest request);
 
-// The checks that need the run's files, once they are in `dir`: every host in use answers and
-// has its program; an ssh host gets `files` at the same paths. Throws std::runtime_error naming
-// the host and how it was reached.
-void prepare_hosts(const SwarmSetup& setup, const std::string& dir, const std::vector<std::string>& files);
+// The checks that need the run's files, once they are in `dir` (`names`, relative to it): every
+// host in use answers and has its programs; an ssh host is connected (`supervisor`) and gets
+// those files at the same paths. A secure swarm (`security_dir`, the user's, not empty) gets its
+// copy in dir/security on every host: every certificate, and the private keys of the members
+// whose processes run on that host (members_on). Throws std::runtime_error naming the host and
+// how it was reached.
+void prepare_hosts(const SwarmSetup& setup, const std::string& security_dir, Supervisor& supervisor, const std::string& dir,
+                   const std::vector<std::string>& names);
+
+// A secure swarm's files for a host with `members`: "security/..." (as in `security_dir`), the
+// keys private (600).
+std::vector<Supervisor::RunFile> security_copies(const std::string& security_dir, const Scenario& scenario,
+                                                 const std::vector<std::string>& members);
 
 }  // namespace erc::launch

@@ -1,6 +1,7 @@
 #include "tools/launch/swarm_processes.h"
 
 #include "common/participant_ids.h"
+#include "common/security/security.h"
 #include "common/yaml_reader.h"
 
 namespace erc::launch {
@@ -65,6 +66,18 @@ SwarmProcess host_fault(const SwarmSetup& setup, const RunFiles& files, std::siz
 }
 
 }  // namespace
+
+std::vector<std::string> members_on(const SwarmSetup& setup, int host) {
+  if (!setup.hosts) return security::members(setup.scenario.robot_ids());
+  std::vector<std::string> members;
+  if (setup.placement.world_host == host) {
+    members.push_back(security::kWorldMember);
+    if (setup.options.monitor) members.push_back(security::kMonitorMember);
+  }
+  for (const int id : robots_on(setup.placement, setup.scenario, host)) members.push_back(security::robot_member(id));
+  if (!setup.host_faults.steps.empty() && setup.host_faults.acting_host == host) members.push_back(security::kToolMember);
+  return members;
+}
 
 int SwarmSetup::server_count() const { return ids::server_count(ids::parse_discovery(options.discovery)); }
 

@@ -15,9 +15,9 @@
 
 namespace erc::launch {
 
-// The programs the launcher starts (their paths).
+// The programs the launcher starts (their paths); `launcher` is this one, its part on an ssh host.
 struct Programs {
-  std::string world, agent, discovery, fault, monitor;
+  std::string world, agent, discovery, fault, monitor, launcher;
 };
 
 // What the launcher's own flags hand on to its children.
@@ -55,6 +55,10 @@ struct RunFiles {
   std::string world_out() const { return dir + "/world.out"; }
   std::string world_err() const { return dir + "/world.err"; }
   std::string agents_err() const { return dir + "/agents.err"; }
+  // On several hosts, every process's copies: the DDS profiles, and a secure swarm's directory
+  // (every certificate, the private keys of the members on that host only).
+  std::string dds_profiles() const { return dir + "/dds_profiles.xml"; }
+  std::string security() const { return dir + "/security"; }
 };
 
 enum class ProcessGroup {
@@ -80,6 +84,11 @@ struct SwarmProcess {
   std::size_t step = 0;         // kHostFault: its step in SwarmSetup::host_faults.steps
   bool killed_by_plan = false;  // kAgent: faults.processes kill or restart it (a SIGKILL is no failure)
 };
+
+// The members of a secure swarm (common/security/security.h) whose processes run on host `host`:
+// the world and the dashboard on the world's host, erc-fault on the host acting for
+// faults.hosts, and the robots placed there. On one host (no hosts file): every member.
+std::vector<std::string> members_on(const SwarmSetup& setup, int host);
 
 // In the order they start: the discovery servers (each in a group of its own, so that a Ctrl-C
 // forwarded to the swarm does not end them while the others still say goodbye), the world

@@ -21,12 +21,21 @@ namespace {
 
 void log_note(const Note& note) { spdlog::log(note.level, "{}", note.text); }
 
-// Children read the resolved scenario, so all of them run exactly what was validated here.
-void stage(const SwarmSetup& setup, const RunFiles& files) {
-  write_file_atomically(files.scenario(), to_yaml(setup.scenario));
-  if (!setup.hosts) return;
+// Children read the resolved scenario, so all of them run exactly what was validated here. On
+// several hosts every process reads the run's own copies, at the same paths on every host (the
+// hosts file, the DDS profiles, a secure swarm's files), so a host needs only the programs.
+SwarmSetup stage(const SwarmSetup& setup, Supervisor& supervisor, const RunFiles& files) {
+  SwarmSetup staged = setup;
+  if (setup.hosts) {
+    staged.options.dds_profiles = files.dds_profiles();
+    if (!setup.scenario.run.security.empty()) staged.scenario.run.security = files.security();
+  }
+  write_file_atomically(files.scenario(), to_yaml(staged.scenario));
+  if (!setup.hosts) return staged;
   std::filesystem::copy_file(setup.hosts_path, files.hosts());
-  prepare_hosts(setup, files.dir, {files.scenario(), files.hosts()});
+  std::filesystem::copy_file(setup.options.dds_profiles, files.dds_profiles());
+  prepare_hosts(staged, setup.scenario.run.security, supervisor, files.dir, {"scenario.yaml", "hosts.yaml", "dds_profiles.xml"});
+  return staged;
 }
 
 // Until no process is left, restarted ones included.
@@ -83,25 +92,28 @@ int run_swarm(const SwarmSetup& setup) {
   const HostsFile* hosts = setup.hosts ? &*setup.hosts : nullptr;
   std::optional<RunDirectory> dir;
   try {
-    dir.emplace(hosts);
+    dir.emplace();
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
   }
   const RunFiles files{dir->path()};
+  Supervisor supervisor(hosts);
+  SwarmSetup staged;
   try {
-    stage(setup, files);
+    staged = stage(setup, supervisor, files);
   } catch (const std::exception& e) {
-    dir->remove();
     spdlog::error("{}", e.what());
+    supervisor.kill_all();  // the hosts connected so far: their parts end
+    dir->remove();
     return 2;
   }
 
-  Supervisor supervisor(hosts);
   std::vector<SwarmProcess> processes;
   try {
-    processes = swarm_processes(setup, files);
+    processes = swarm_processes(staged, files);
     for (const SwarmProcess& p : processes) supervisor.start(p.spec);
+    supervisor.started_all();
     if (setup.options.monitor) log::hold();  // the dashboard owns the terminal until it closes
   } catch (const std::exception& e) {
     log::release();

@@ -2,12 +2,6 @@
 #include "common/os/host_commands.h"
 
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-
-#include <chrono>
-
-#include "common/os/process_signals.h"
 
 namespace erc {
 namespace {
@@ -33,39 +27,21 @@ TEST(HostCommands, CommandsOnAHost) {
   EXPECT_EQ(ssh.back(), "exec '/opt/erc/bin/erc-agent' '--scenario' 'it'\\''s.yaml'");
 }
 
-// What the remote shell of an ssh host runs for a supervised program, run here by sh with its
-// input from a pipe that ends after 0.5 s: the end interrupts the program with SIGINT, and its
-// exit code comes back; one that ignores SIGINT is killed 5 s later.
-int remote_shell_status(const std::vector<std::string>& program, const std::string& input_for = "0.5") {
+// The connection to an ssh host's part: ssh's own command, asking for the server's sign of
+// life; the other hosts as any command.
+TEST(HostCommands, TheConnectionToAHostPart) {
   const HostsFile f = read_hosts(kThree, "h.yaml");
-  EXPECT_EQ(supervised_command_on(f.hosts[0], program), program);
-  EXPECT_EQ(supervised_command_on(f.hosts[1], program), command_on(f.hosts[1], program));
-  const std::vector<std::string> ssh = supervised_command_on(f.hosts[2], program);
-  const std::vector<std::string> plain = command_on(f.hosts[2], program);
-  EXPECT_EQ(std::vector<std::string>(ssh.begin(), ssh.end() - 1), std::vector<std::string>(plain.begin(), plain.end() - 1));
-  return run_to_end({"sh", "-c", "sleep " + input_for + " | " + ssh.back()}, 20.0);
-}
-
-TEST(HostCommands, ASupervisedSshProgramEndsWithItsInput) {
-  const auto start = std::chrono::steady_clock::now();
-  const int status = remote_shell_status({"sh", "-c", "trap 'exit 7' INT; while :; do sleep 0.1; done"});
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 7);
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(4));
-}
-
-TEST(HostCommands, ASupervisedSshProgramThatIgnoresSigintIsKilled) {
-  const int status = remote_shell_status({"sh", "-c", "trap '' INT; exec sleep 30"});
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGKILL);  // sh's code for a command killed (ssh says 255)
-}
-
-// A program that ends by itself while its input is still open: its own exit code, and the
-// reader, no longer its parent's child when the input ends, signals nobody.
-TEST(HostCommands, ASupervisedSshProgramThatEndsKeepsItsExitCode) {
-  const int status = remote_shell_status({"sh", "-c", "exit 3"}, "1");
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 3);
+  const std::vector<std::string> part = {"/opt/erc/bin/erc-launch", "--host-part", "/tmp/erc-launch-x"};
+  EXPECT_EQ(host_part_command(f.hosts[0], part), part);
+  EXPECT_EQ(host_part_command(f.hosts[1], part), command_on(f.hosts[1], part));
+  const std::vector<std::string> ssh = host_part_command(f.hosts[2], part);
+  const std::vector<std::string> plain = command_on(f.hosts[2], part);
+  ASSERT_EQ(ssh.size(), plain.size() + 4);
+  EXPECT_EQ(ssh.front(), "ssh");
+  EXPECT_EQ((std::vector<std::string>(ssh.begin() + 1, ssh.begin() + 5)),
+            (std::vector<std::string>{"-o", "ServerAliveInterval=2", "-o", "ServerAliveCountMax=3"}));
+  EXPECT_EQ((std::vector<std::string>(ssh.begin() + 5, ssh.end())), (std::vector<std::string>(plain.begin() + 1, plain.end())));
+  EXPECT_EQ(ssh.back(), "exec '/opt/erc/bin/erc-launch' '--host-part' '/tmp/erc-launch-x'");
 }
 
 TEST(HostCommands, CutOffCommands) {

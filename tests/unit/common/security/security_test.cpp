@@ -96,6 +96,21 @@ TEST_F(SecurityFiles, JoinInstallsTheBookOfEveryMember) {
   EXPECT_EQ(book.at(subject_key((dir_ / "members" / "tool.pem").string())), ids::encode({ids::Role::kTool}));
 }
 
+// A host of a swarm on several hosts holds its own members' private keys only: a member joins
+// with every certificate and its own key; one whose key is not there cannot.
+TEST_F(SecurityFiles, AMemberJoinsWithItsOwnKeyAlone) {
+  make_swarm({1, 2});
+  for (const std::string& m : {"world", "robot_1", "monitor", "tool"}) fs::remove(dir_ / "members" / (m + ".key"));
+  EXPECT_EQ(certificate_book(dir_.string(), {1, 2}).size(), 5u);
+  EXPECT_EQ(join(dir_.string(), "robot_2", {1, 2}).private_key, (dir_ / "members" / "robot_2.key").string());
+  try {
+    join(dir_.string(), "robot_1", {1, 2});
+    FAIL() << "no error";
+  } catch (const SecurityError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot_1.key: no such file (robot_1's private key)"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(SecurityFiles, UnknownMembersAndMissingCertificatesAreRefused) {
   make_swarm({1, 2});
   try {

@@ -22,7 +22,7 @@ robots: {spread: [left, right]}
 SwarmSetup one_host() {
   SwarmSetup s;
   s.scenario = load_scenario(ERC_SCENARIO_DIR "/paper-pentagon.yaml");
-  s.programs = {"/b/erc-world", "/b/erc-agent", "/b/erc-discovery", "/b/erc-fault", "/b/erc-monitor"};
+  s.programs = {"/b/erc-world", "/b/erc-agent", "/b/erc-discovery", "/b/erc-fault", "/b/erc-monitor", "/b/erc-launch"};
   s.options.domain = 7;
   s.options.dds_profiles = "/p.xml";
   return s;
@@ -138,6 +138,12 @@ TEST(SwarmProcesses, SeveralHostsWithHostFaults) {
   // The dashboard joins from the world's host.
   EXPECT_EQ(ps[9].spec.host, 0);
   EXPECT_EQ((Args(ps[9].spec.argv.end() - 2, ps[9].spec.argv.end())), (Args{"--host", "base"}));
+  // A secure swarm's keys: each host only its own members'.
+  EXPECT_EQ(members_on(s, 0), (Args{"world", "monitor", "tool"}));
+  EXPECT_EQ(members_on(s, 1), (Args{"robot_0", "robot_1", "robot_2"}));
+  EXPECT_EQ(members_on(s, 2), (Args{"robot_3", "robot_4"}));
+  s.hosts.reset();
+  EXPECT_EQ(members_on(s, 0), (Args{"world", "robot_0", "robot_1", "robot_2", "robot_3", "robot_4", "monitor", "tool"}));
 }
 
 }  // namespace
