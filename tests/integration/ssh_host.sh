@@ -22,15 +22,7 @@ if [ -z "${ERC_SSH_MOUNTS:-}" ]; then
 fi
 source "$(dirname "$0")/three_hosts.sh"
 user=$(id -un)
-# ssh finds its keys and settings in the home directory of the password database, not $HOME.
-home=$(getent passwd "$user" | cut -d: -f6)
-mkdir -p "$WORK/home-upper" "$WORK/home-work"
-mount -t overlay overlay -o "lowerdir=$home,upperdir=$WORK/home-upper,workdir=$WORK/home-work" "$home"
-mkdir -p -m 700 "$home/.ssh"
-ssh-keygen -q -t ed25519 -N '' -f "$WORK/id_ed25519"
-cp "$WORK/id_ed25519.pub" "$home/.ssh/authorized_keys"
-printf 'IdentityFile %s\nIdentitiesOnly yes\nStrictHostKeyChecking no\nUserKnownHostsFile /dev/null\nLogLevel ERROR\n' \
-  "$WORK/id_ed25519" > "$home/.ssh/config"
+home=$(ssh_client_home "$WORK")
 # OpenSSH's server in the same host, on a port of its own, reached by a name of the client's.
 printf 'Host openssh-right\n  HostName 10.252.0.3\n  Port 2222\n' >> "$home/.ssh/config"
 dropbearkey -t ed25519 -f "$WORK/host_key" > /dev/null 2>&1
@@ -88,7 +80,7 @@ echo "an ssh host: the same recording, nothing left there"
 # The world and discovery server 0 on the ssh host: the server is stopped last, through ssh too.
 rc=$(status_of "$WORK/server.out" on_base "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/ssh-world.yaml" --discovery server --domain "$ERC_DOMAIN" --record "$WORK/server" --quiet)
 [ "$rc" -eq 0 ] || [ "$rc" -eq 1 ] || fail "the run with the world and a discovery server on the ssh host exited with $rc"
-grep -q "discovery server 0 of DDS domain $ERC_DOMAIN listening on 10.252.0.3:" "$WORK/server.out" || fail "server 0 not on the ssh host"
+grep -q "^\[right\] erc-discovery 0: discovery server 0 of DDS domain $ERC_DOMAIN listening on 10.252.0.3:" "$WORK/server.out" || fail "server 0 not on the ssh host (or its line without the host's name)"
 cmp "$WORK/one/steps.csv" "$WORK/server/steps.csv" || fail "the run with the world on the ssh host differs from the single-host one"
 left_on_ssh_host "after the run with the world and a discovery server there"
 echo "the world and a discovery server on the ssh host: the same recording, nothing left there"
@@ -119,6 +111,23 @@ for hosts_file in ssh-hosts ssh-world; do
   nothing_left_on "after kill -9 of the launcher ($hosts_file.yaml)" "${hosts[@]}"
 done
 echo "kill -9 of the launcher, with the world on base or on the ssh host: nothing left on any host"
+
+# An agent of the ssh host restarted by a process fault (realtime): its new process, started by
+# its dying predecessor, is adopted by the launcher's part there, which reports its end and
+# leaves nothing behind.
+cat "$SCEN/safe-pentagon.yaml" - > "$WORK/restart.yaml" << 'YAML'
+faults:
+  processes:
+    - {robot: 3, action: restart, at_s: 3, for_s: 2}
+YAML
+rc=$(status_of "$WORK/restart.out" on_base "$LAUNCH" "$WORK/restart.yaml" --hosts "$WORK/ssh-hosts.yaml" --clock realtime --time-scale 2 \
+     --set time.limit_s=10 --domain "$ERC_DOMAIN" --quiet)
+[ "$rc" -eq 1 ] || fail "the run with a restarted agent on the ssh host exited with $rc, expected 1 (the time limit)"
+grep -q "erc-world: robot 3 has a new agent at t = " "$WORK/restart.out" || fail "robot 3's new agent on the ssh host was not heard"
+grep -q "erc-agent 3 killed by signal 9 (Killed) (faults.processes)" "$WORK/restart.out" || fail "robot 3's first agent was not reported killed"
+! grep -q "a restarted agent" "$WORK/restart.out" || fail "the restarted agent did not end well"
+left_on_ssh_host "after an agent there was restarted"
+echo "an agent restarted on the ssh host: adopted there, nothing left"
 
 # OpenSSH's server: the same recording.
 sed "s/ssh: $user@10.252.0.3/ssh: $user@openssh-right/" "$WORK/ssh-hosts.yaml" > "$WORK/openssh-hosts.yaml"

@@ -4,15 +4,11 @@
 # spreads the robots over left and right. Everything is removed when the test exits. Needs root
 # (ip netns): skips the test without it. Source after lib.sh.
 if [ "$(id -u)" -ne 0 ] || ! command -v ip > /dev/null; then echo "SKIP: needs root and iproute2"; exit 77; fi
+source "$ERC_TOP/tools/netns/hosts.sh"
 tag=erc$$
-bridge_ns=${tag}br
 hosts=("${tag}h0" "${tag}h1" "${tag}h2")
 cleanup() {
-  for ns in "${hosts[@]}" "$bridge_ns"; do
-    pids=$(ip netns pids "$ns" 2> /dev/null || true)
-    [ -z "$pids" ] || kill -9 $pids 2> /dev/null || true
-    ip netns del "$ns" 2> /dev/null || true
-  done
+  netns_hosts_down "$tag" 3
   rm -rf "$WORK"
 }
 trap cleanup EXIT
@@ -25,22 +21,7 @@ assert_hosts_empty() {
     [ -z "$left" ] || fail "processes left in $ns $1: $(ps -o pid=,args= -p $left)"
   done
 }
-ip netns add "$bridge_ns"
-ip netns exec "$bridge_ns" ip link add br0 type bridge
-ip netns exec "$bridge_ns" ip link set br0 up
-for i in 0 1 2; do
-  ns=${hosts[$i]}
-  ip netns add "$ns"
-  ip link add "${tag}v$i" type veth peer name "${tag}p$i"
-  ip link set "${tag}v$i" netns "$ns"
-  ip link set "${tag}p$i" netns "$bridge_ns"
-  ip netns exec "$bridge_ns" ip link set "${tag}p$i" master br0
-  ip netns exec "$bridge_ns" ip link set "${tag}p$i" up
-  ip netns exec "$ns" sysctl -qw net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1
-  ip netns exec "$ns" ip link set lo up
-  ip netns exec "$ns" ip addr add "10.252.0.$((i + 1))/24" dev "${tag}v$i"
-  ip netns exec "$ns" ip link set "${tag}v$i" up
-done
+netns_hosts_up "$tag" 3 10.252.0
 
 cat > "$WORK/hosts.yaml" << EOF
 hosts:

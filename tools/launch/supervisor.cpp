@@ -170,6 +170,8 @@ void Supervisor::connect(const std::vector<HostNeeds>& needs, const std::string&
                               : "its part (" + launcher + " --host-part) " + describe_exit(c.end_status));
       }
       if (c.ready && !handed[i]) {
+        spdlog::debug("{}: its part answered {:.2f} s after its connection was opened", c.label,
+                      std::chrono::duration<double>(Clock::now() - opened[i]).count());
         // Ready: its files and checks, then their answers.
         for (const RunFile& f : needs[i].files) send(c, {"file", f.name, f.mode, f.content});
         for (const std::string& p : needs[i].programs) send(c, {"check-exec", p});
@@ -185,7 +187,11 @@ void Supervisor::connect(const std::vector<HostNeeds>& needs, const std::string&
       }
       all_done = all_done && done;
     }
-    if (all_done) return;
+    if (all_done) {
+      spdlog::debug("{} ssh hosts connected and prepared in {:.2f} s", needs.size(),
+                    std::chrono::duration<double>(Clock::now() - opened[0]).count());
+      return;
+    }
     // Reap an ssh that ended (connection refused, program missing): pump() saw its output.
     int status = 0;
     for (Connection& c : connections_) {
@@ -198,7 +204,7 @@ void Supervisor::connect(const std::vector<HostNeeds>& needs, const std::string&
 int Supervisor::start(const ProcessSpec& spec) {
   const Host* host = hosts_ ? &hosts_->hosts[static_cast<std::size_t>(spec.host)] : nullptr;
   const pid_t pgid = spec.group == ProcessGroup::kOwn ? 0 : spec.group == ProcessGroup::kSwarm ? swarm_group_ : -1;
-  Child child{0, spec.group, -1, true, spec.out, spec.err};
+  Child child{0, spec.group, -1, true, spec.out, spec.err, true};
   // A child that needs the terminal keeps it: through an ssh of its own, with the terminal.
   if (host != nullptr && host->run.kind == HostAccess::Kind::kSsh && spec.group != ProcessGroup::kTerminal) {
     Connection* c = connection_of(spec.host);
@@ -235,9 +241,19 @@ void Supervisor::handle(Connection& c, const std::vector<std::string>& m) {
   } else if ((what == "wrote" || what == "checked") && m.size() == 3) {
     c.replies.push_back(m);
   } else if ((what == "out" || what == "err") && m.size() == 3) {
-    if (const Child* child = child_of(m[1])) {
-      if (what == "out") write_out(child->out, STDOUT_FILENO, m[2]);
-      else write_out(child->err, STDERR_FILENO, m[2]);
+    if (Child* child = child_of(m[1])) {
+      if (what == "out") {
+        write_out(child->out, STDOUT_FILENO, m[2]);
+      } else {
+        // Each line of its log with its host's name: "[right] erc-agent 3: warning: ...".
+        std::string text;
+        for (const char ch : m[2]) {
+          if (child->err_at_line_start) text += "[" + hosts_->hosts[static_cast<std::size_t>(c.host)].name + "] ";
+          text += ch;
+          child->err_at_line_start = ch == '\n';
+        }
+        write_out(child->err, STDERR_FILENO, text);
+      }
     }
   } else if (what == "exit" && m.size() == 3) {
     if (Child* child = child_of(m[1]); child != nullptr && child->running) {

@@ -90,6 +90,7 @@ class Supervisor {
     int connection = -1;  // on an ssh host: its host's connection
     bool running = true;
     std::string out, err;  // on an ssh host: where its forwarded output goes (empty: ours)
+    bool err_at_line_start = true;
   };
   struct Connection {
     int host = 0;
