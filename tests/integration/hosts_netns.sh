@@ -4,7 +4,7 @@
 # world on one and spreads the five agents over the other two; the lockstep recording equals the
 # single-host one byte for byte, the agents' traffic crossed the bridge, and nothing is left
 # running in any namespace; so does a secure swarm's; a monitor attaches from one of the hosts; an ssh host (through a
-# stand-in) and an unreachable host. Needs root (ip netns); skipped without it.
+# stand-in) and an unreachable host, in a network namespace and over ssh. Needs root (ip netns); skipped without it.
 source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/three_hosts.sh"
 rx() { ip netns exec "${hosts[$1]}" cat "/sys/class/net/${tag}v$1/statistics/rx_packets"; }
@@ -48,6 +48,7 @@ mkdir -p "$WORK/bin"
 cat > "$WORK/bin/ssh" << EOF
 #!/usr/bin/env bash
 while [ "\$1" = -o ]; do shift 2; done
+[ "\$1" != nobody@unreachable ] || { echo "ssh: connect to host unreachable port 22: No route to host" >&2; exit 255; }
 echo "\$1" >> "$WORK/ssh-destinations"
 echo "\$3" >> "$WORK/ssh-commands"
 [ "\$2" = -- ] || exit 255
@@ -86,4 +87,12 @@ rc=$(status_of "$WORK/bad.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$W
 grep -q "host right (network namespace ${tag}gone): cannot run a command there" "$WORK/bad.out" ||
   fail "the error does not name the unreachable host"
 for ns in "${hosts[@]}"; do [ -z "$(ip netns pids "$ns")" ] || fail "something started in $ns for an unreachable host"; done
+# So is an ssh host that cannot be reached: ssh's own words, then the launcher's.
+sed "s/run: {ssh: robot@10.252.0.3}/run: {ssh: nobody@unreachable}/" "$WORK/ssh-hosts.yaml" > "$WORK/bad-ssh.yaml"
+rc=$(PATH="$WORK/bin:$PATH" status_of "$WORK/bad-ssh.out" "$LAUNCH" "$SCEN/paper-pentagon.yaml" --hosts "$WORK/bad-ssh.yaml" --domain "$ERC_DOMAIN" --quiet)
+[ "$rc" -eq 2 ] || fail "an unreachable ssh host gave exit code $rc, expected 2"
+grep -q "No route to host" "$WORK/bad-ssh.out" || fail "ssh's own error was not shown"
+grep -q "host right (ssh nobody@unreachable): no connection (ssh exited with code 255)" "$WORK/bad-ssh.out" ||
+  fail "the error does not name the unreachable ssh host"
+for ns in "${hosts[@]}"; do [ -z "$(ip netns pids "$ns")" ] || fail "something started in $ns for an unreachable ssh host"; done
 echo PASS
