@@ -6,10 +6,11 @@
 # the ssh host through one connection, to its part there. The lockstep recording equals the
 # single-host one: on both servers, with the world and a discovery server on the ssh host (which
 # writes it: the hosts share this file system), and with all 25 robots of open-25 on the ssh host
-# (one accepted connection per run). Ctrl-C to the launcher, with the world on base or on the ssh
-# host, leaves nothing running on the ssh host; a kill -9 of the launcher nothing on any host, and
-# neither does a connection cut mid-run (nftables in host right), 25 agents there. Needs root,
-# iproute2, nftables, dropbear, sshd and ssh: skipped without them.
+# (one accepted connection per run). Ctrl-C to the launcher (the world on base, on the ssh host,
+# 25 agents there), a kill -9 of the launcher and a connection cut mid-run (nftables in host
+# right, 25 agents there) leave nothing running on any host. An agent restarted there ends with
+# the run; a secure swarm's ssh host holds only its own members' keys. Needs root, iproute2,
+# nftables, dropbear, sshd and ssh: skipped without them.
 source "$(dirname "$0")/lib.sh"
 for tool in dropbear dropbearkey sshd ssh ssh-keygen unshare nft; do
   command -v "$tool" > /dev/null || { echo "SKIP: needs $tool"; exit 77; }
@@ -98,17 +99,16 @@ interrupted() {
   kill "-$2" $launcher
   wait $launcher || rc=$?
   [ "$rc" -eq "$3" ] || { cat "$WORK/out"; fail "$(basename "$1"), SIG$2: the launcher exited with $rc, expected $3"; }
-  left_on_ssh_host "after SIG$2 to the launcher ($(basename "$1"))"
+  nothing_left_on "after SIG$2 to the launcher ($(basename "$1"))" "${hosts[@]}"
   # A launcher that is interrupted removes it; one killed cannot, so the test does.
   if [ "$2" = KILL ]; then rm -rf "$tmp"; elif [ -e "$tmp" ]; then fail "SIG$2: the launcher left $tmp"; fi
 }
 interrupted "$WORK/ssh-hosts.yaml" INT 130
-echo "Ctrl-C: nothing left on the ssh host"
+echo "Ctrl-C: nothing left on any host"
 interrupted "$WORK/ssh-world.yaml" INT 130
-echo "Ctrl-C with the world on the ssh host: nothing left there"
+echo "Ctrl-C with the world on the ssh host: nothing left on any host"
 for hosts_file in ssh-hosts ssh-world; do
   interrupted "$WORK/$hosts_file.yaml" KILL 137
-  nothing_left_on "after kill -9 of the launcher ($hosts_file.yaml)" "${hosts[@]}"
 done
 echo "kill -9 of the launcher, with the world on base or on the ssh host: nothing left on any host"
 
@@ -162,9 +162,8 @@ for server in dropbear openssh; do
   echo "25 agents on the ssh host ($server): the same recording, one connection, nothing left there"
 done
 interrupted "$WORK/many-dropbear.yaml" INT 130 "$many"
-echo "Ctrl-C, 25 agents on the ssh host (dropbear): nothing left there"
+echo "Ctrl-C, 25 agents on the ssh host (dropbear): nothing left on any host"
 interrupted "$WORK/many-openssh.yaml" KILL 137 "$many"
-nothing_left_on "after kill -9 of the launcher, 25 agents through OpenSSH" "${hosts[@]}"
 echo "kill -9 of the launcher, 25 agents on the ssh host (OpenSSH): nothing left on any host"
 
 # The connection cut mid-run, without either end being told: every packet of host right dropped
