@@ -22,6 +22,48 @@
 namespace erc::launch {
 namespace {
 
+// `name` a path inside the run's directory: relative, without "." or "..".
+bool inside(const std::string& name) {
+  if (name.empty() || name.front() == '/') return false;
+  for (const auto& part : std::filesystem::path(name)) {
+    if (part == "." || part == ".." || part.empty()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string write_run_file(const std::string& dir, const std::string& name, const std::string& mode, const std::string& content) {
+  if (!inside(name)) return "not a path inside the run's directory";
+  // Folders private to this user: a secure swarm's keys go there.
+  std::filesystem::path at = dir;
+  for (const auto& component : std::filesystem::path(name).parent_path()) {
+    at /= component;
+    mkdir(at.c_str(), 0700);
+  }
+  const std::string path = dir + "/" + name, part = path + ".part";
+  const auto bits = static_cast<mode_t>(std::stoi(mode, nullptr, 8) & 0777);
+  // Through a temporary name: a host that shares the launcher's file system (ssh to the same
+  // machine) would otherwise truncate the file it reads.
+  const int fd = open(part.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, bits);
+  if (fd < 0) return std::strerror(errno);
+  fchmod(fd, bits);  // whatever the umask
+  std::string why;
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  if (done != content.size()) why = std::strerror(errno);
+  if (close(fd) != 0 && why.empty()) why = std::strerror(errno);
+  if (why.empty() && rename(part.c_str(), path.c_str()) != 0) why = std::strerror(errno);
+  return why;
+}
+
+namespace {
+
 volatile sig_atomic_t g_signal = 0;
 void on_signal(int sig) { g_signal = sig; }
 
@@ -51,8 +93,8 @@ class HostPart {
   void start(int n, bool own_group, const std::vector<std::string>& argv);
   void write_file(const std::string& name, const std::string& mode, const std::string& content);
   void read_input();
-  // Forwards what child n's output holds now; true while the pipe may hold more later.
-  bool forward(int n, int& fd, const char* kind);
+  // Forwards what child n's output holds now; closes `fd` (-1) at its end.
+  void forward(int n, int& fd, const char* kind);
   void reap();
   void signal_everything(int sig);
   void flush(bool wait);
@@ -70,48 +112,8 @@ class HostPart {
   bool killed_ = false;
 };
 
-// `name` a path inside the part's directory: relative, without "." or "..".
-bool inside(const std::string& name) {
-  if (name.empty() || name.front() == '/') return false;
-  for (const auto& part : std::filesystem::path(name)) {
-    if (part == "." || part == ".." || part.empty()) return false;
-  }
-  return true;
-}
-
 void HostPart::write_file(const std::string& name, const std::string& mode, const std::string& content) {
-  std::string why;
-  if (!inside(name)) {
-    why = "not a path inside the run's directory";
-  } else {
-    const std::string path = dir_ + "/" + name, part = path + ".part";
-    // Folders private to this user: a secure swarm's keys go there.
-    std::filesystem::path at = dir_;
-    for (const auto& component : std::filesystem::path(name).parent_path()) {
-      at /= component;
-      mkdir(at.c_str(), 0700);
-    }
-    const auto bits = static_cast<mode_t>(std::stoi(mode, nullptr, 8) & 0777);
-    // Through a temporary name: a host that shares the launcher's file system (ssh to the same
-    // machine) would otherwise truncate the file it reads.
-    const int fd = open(part.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, bits);
-    if (fd < 0) {
-      why = std::strerror(errno);
-    } else {
-      fchmod(fd, bits);
-      std::size_t done = 0;
-      while (done < content.size()) {
-        const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) break;
-        done += static_cast<std::size_t>(n);
-      }
-      if (done != content.size()) why = std::strerror(errno);
-      if (close(fd) != 0 && why.empty()) why = std::strerror(errno);
-      if (why.empty() && rename(part.c_str(), path.c_str()) != 0) why = std::strerror(errno);
-    }
-  }
-  send({"wrote", name, why});
+  send({"wrote", name, write_run_file(dir_, name, mode, content)});
 }
 
 void HostPart::start(int n, bool own_group, const std::vector<std::string>& argv) {
@@ -206,7 +208,7 @@ void HostPart::read_input() {
   }
 }
 
-bool HostPart::forward(int n, int& fd, const char* kind) {
+void HostPart::forward(int n, int& fd, const char* kind) {
   char buf[16384];
   while (fd >= 0) {
     const ssize_t got = ::read(fd, buf, sizeof buf);
@@ -215,11 +217,10 @@ bool HostPart::forward(int n, int& fd, const char* kind) {
       continue;
     }
     if (got < 0 && errno == EINTR) continue;
-    if (got < 0 && errno == EAGAIN) return true;
+    if (got < 0 && errno == EAGAIN) return;
     close(fd);  // its end: every writer (a restarted agent too) has gone
     fd = -1;
   }
-  return false;
 }
 
 void HostPart::reap() {

@@ -14,6 +14,12 @@
 
 namespace erc::launch {
 
+// Writes `content` to `name`, a path inside the run's directory `dir`, with permission bits
+// `mode` (octal text, e.g. "600"), through a temporary name, the folders on the way made private
+// to this user (700). Returns "" or why not. (The part writes the files the launcher sends; the
+// launcher writes its own host's copies with it too.)
+std::string write_run_file(const std::string& dir, const std::string& name, const std::string& mode, const std::string& content);
+
 // Returns the part's exit code: 0 after the launcher's last start, 1 when it had to stop its
 // processes, 2 when it could not begin (DIR).
 int run_host_part(const std::string& dir);

@@ -24,6 +24,7 @@
 #include "common/os/process_signals.h"
 #include "common/participant_ids.h"
 #include "common/security/security.h"
+#include "tools/launch/host_part.h"
 #include "tools/launch/launch_checks.h"
 #include "tools/launch/run_watch.h"
 
@@ -265,6 +266,13 @@ std::string file_content(const std::string& path) {
   return content.str();
 }
 
+void write_copies(const std::string& dir, const std::vector<Supervisor::RunFile>& copies) {
+  for (const Supervisor::RunFile& f : copies) {
+    const std::string why = write_run_file(dir, f.name, f.mode, f.content);
+    if (!why.empty()) throw std::runtime_error(dir + "/" + f.name + ": cannot write: " + why);
+  }
+}
+
 }  // namespace
 
 std::vector<Supervisor::RunFile> security_copies(const std::string& security_dir, const Scenario& scenario,
@@ -283,21 +291,6 @@ std::vector<Supervisor::RunFile> security_copies(const std::string& security_dir
   return copies;
 }
 
-void write_copies(const std::string& dir, const std::vector<Supervisor::RunFile>& copies) {
-  for (const Supervisor::RunFile& f : copies) {
-    const std::filesystem::path path = std::filesystem::path(dir) / f.name;
-    std::filesystem::path at = dir;
-    for (const auto& component : std::filesystem::path(f.name).parent_path()) {
-      at /= component;
-      mkdir(at.c_str(), 0700);  // private folders: keys go there
-    }
-    const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, std::stoi(f.mode, nullptr, 8));
-    if (fd < 0) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
-    const bool whole = write(fd, f.content.data(), f.content.size()) == static_cast<ssize_t>(f.content.size());
-    if (close(fd) != 0 || !whole) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
-  }
-}
-
 void prepare_hosts(const SwarmSetup& setup, const std::string& security_dir, Supervisor& supervisor, const std::string& dir,
                    const std::vector<std::string>& names) {
   const HostsFile& hosts = *setup.hosts;
@@ -310,7 +303,7 @@ void prepare_hosts(const SwarmSetup& setup, const std::string& security_dir, Sup
     bool server_here = false;
     for (int i = 0; i < setup.server_count(); ++i) server_here = server_here || server_host(hosts, i) == static_cast<int>(h);
     const bool ssh = host.run.kind == HostAccess::Kind::kSsh;
-    if (!ssh) {
+    if (!ssh && !security_dir.empty()) {
       for (const std::string& m : members_on(setup, static_cast<int>(h))) here_members.push_back(m);
     }
     if (!world_here && !robots_here && !server_here) continue;

@@ -46,7 +46,8 @@ class Supervisor {
   // Opens the connection to every host of `needs` (its part is `launcher` there, with `dir` as
   // the run's directory), at most kMaxAuthenticating not yet answering at once, and hands each
   // its files and checks. Throws std::runtime_error naming the first host that does not answer
-  // within 20 s, cannot run `launcher`, cannot take a file or lacks a program.
+  // within 20 s, cannot run `launcher`, cannot take a file or lacks a program. Once, before
+  // the first start.
   static constexpr int kMaxAuthenticating = 8;
   void connect(const std::vector<HostNeeds>& needs, const std::string& launcher, const std::string& dir);
 
