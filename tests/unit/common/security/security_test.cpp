@@ -100,7 +100,7 @@ TEST_F(SecurityFiles, JoinInstallsTheBookOfEveryMember) {
 // with every certificate and its own key; one whose key is not there cannot.
 TEST_F(SecurityFiles, AMemberJoinsWithItsOwnKeyAlone) {
   make_swarm({1, 2});
-  for (const std::string& m : {"world", "robot_1", "monitor", "tool"}) fs::remove(dir_ / "members" / (m + ".key"));
+  for (const std::string m : {"world", "robot_1", "monitor", "tool"}) fs::remove(dir_ / "members" / (m + ".key"));
   EXPECT_EQ(certificate_book(dir_.string(), {1, 2}).size(), 5u);
   EXPECT_EQ(join(dir_.string(), "robot_2", {1, 2}).private_key, (dir_ / "members" / "robot_2.key").string());
   try {
