@@ -20,7 +20,7 @@
 #include "common/dds/fault_transport.h"
 #include "common/dds/live_faults.h"
 #include "common/dds/rejected_reports.h"
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "common/hosts.h"
 #include "common/os/process_signals.h"
 #include "common/wake_condition.h"
@@ -101,7 +101,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   // Every sample is checked before anything uses it (agent/agent_inputs.h); what fails is
   // dropped and counted.
   void on_state(const msg::RobotState& m, const checks::Sender& sender) {
-    const dds::StateMessage s = dds::from_wire(m);
+    const wire::StateMessage s = wire::from_wire(m);
     const PeerSample sample{s.robot_id,      s.header.incarnation, s.header.seq,  s.header.step,
                             s.header.stamp_ns, s.body.position,    s.body.velocity, s.mode,
                             s.kappa,         s.leader,             s.odometry_step};
@@ -112,7 +112,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
     if (v.refused) rejected_.refuse(sender, *v.refused, "state");
   }
   void on_sensors(const msg::Sensors& m, const checks::Sender& sender) {
-    dds::SensorsMessage o = dds::from_wire(m);
+    wire::SensorsMessage o = wire::from_wire(m);
     std::lock_guard<std::mutex> lock(mutex_);
     if (const std::optional<checks::Reason> refused = inputs_.take_sensors(
             Sensors{o.header.step, o.body, std::move(o.in_range), std::move(o.nearby), std::move(o.points),
@@ -124,10 +124,10 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
     changed_.notify();
   }
   void on_status(const msg::WorldStatus& m, const checks::Sender& sender) {
-    dds::StatusMessage s = dds::from_wire(m);
+    wire::StatusMessage s = wire::from_wire(m);
     std::lock_guard<std::mutex> lock(mutex_);
     if (const std::optional<checks::Reason> refused = inputs_.take_status(
-            s.header.step, s.phase == dds::WorldPhase::kEnded, std::move(s.lost_robots), sender)) {
+            s.header.step, s.phase == wire::WorldPhase::kEnded, std::move(s.lost_robots), sender)) {
       return rejected_.refuse(sender, *refused, "world status");
     }
     changed_.notify();
@@ -147,15 +147,15 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   // The state of `body` (the odometry of `odometry_step`), at `step`.
   void write_state(std::int64_t step, const BodyState& body, std::int64_t odometry_step) {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    newest_state_ = dds::StateMessage{id_, state_stamper_.next(step), body, last_.mode, last_.kappa,
+    newest_state_ = wire::StateMessage{id_, state_stamper_.next(step), body, last_.mode, last_.kappa,
                                       last_.leader, scenario_.controller.name.text(), odometry_step};
-    msg::RobotState m = dds::to_wire(*newest_state_);
+    msg::RobotState m = wire::to_wire(*newest_state_);
     state_writer_.write(m);
     state_repeat_.wrote(step, Clock::now());
   }
   void publish_command(std::int64_t step, const Decision& d) {
-    msg::Command m = dds::to_wire(
-        dds::CommandMessage{id_, command_stamper_.next(step), d.acceleration, d.mode, d.kappa, d.leader});
+    msg::Command m = wire::to_wire(
+        wire::CommandMessage{id_, command_stamper_.next(step), d.acceleration, d.mode, d.kappa, d.leader});
     command_writer_.write(m);
   }
 
@@ -206,7 +206,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
     const std::optional<Clock::time_point> due = state_repeat_.due(state_repeat_.step());
     if (!newest_state_ || !due || Clock::now() < *due) return;
     newest_state_->header = state_stamper_.next(newest_state_->header.step);
-    msg::RobotState m = dds::to_wire(*newest_state_);
+    msg::RobotState m = wire::to_wire(*newest_state_);
     state_writer_.write(m);
     state_repeat_.repeated(Clock::now());
   }
@@ -299,7 +299,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   }
   void on_live_faults(const dds::LiveFaultChange& c) {
     spdlog::info("live faults, revision {}: {}", c.revision, c.change);
-    for (const dds::LiveProcessCommand& command : c.mine) carry_out(command.action, command.for_s, "erc-fault");
+    for (const wire::LiveProcessCommand& command : c.mine) carry_out(command.action, command.for_s, "erc-fault");
   }
 
   bool reporting_links() const {
@@ -315,7 +315,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   }
   void report_links(bool final) {
     last_report_ = Clock::now();
-    dds::LinkReportMessage r;
+    wire::LinkReportMessage r;
     r.receiver = id_;
     r.final = final;
     std::map<std::pair<int, int>, faults::LinkCounts> counts =
@@ -324,11 +324,11 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
       std::lock_guard<std::mutex> lock(mutex_);
       const PeerTable& known = lockstep_ ? runner_.drive().heard() : inputs_.peers();
       for (const IncomingLink& l : incoming_links(id_, std::move(counts), known, report_step_, scenario_.step_s)) {
-        r.entries.push_back(dds::LinkEntry{l.from, l.counts, l.age_s});
+        r.entries.push_back(wire::LinkEntry{l.from, l.counts, l.age_s});
       }
     }
     r.header = links_stamper_.next(report_step_);
-    msg::LinkReport m = dds::to_wire(r);
+    msg::LinkReport m = wire::to_wire(r);
     links_writer_->write(m);
   }
 
@@ -364,7 +364,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   // last step, at least 50 ms (a lost state of a small swarm's sub-millisecond step costs 50 ms,
   // not the 250 ms the reliable states' heartbeats took), at most 1 s.
   std::mutex state_mutex_;
-  std::optional<dds::StateMessage> newest_state_;
+  std::optional<wire::StateMessage> newest_state_;
   StateRepeat state_repeat_{std::chrono::milliseconds(50), std::chrono::seconds(1)};
   Clock::time_point epoch_;
   std::optional<security::Files> secure_;  // a secure swarm's: this robot's certificate
@@ -388,7 +388,7 @@ class AgentNode : private LockstepRunner::Steps, private RealtimeActions {
   std::unique_ptr<dds::Writer<msg::LinkReport, msg::LinkReportPubSubType>> links_writer_ =
       scenario_.faults.network.empty() && lockstep_
           ? nullptr
-          : std::make_unique<dds::Writer<msg::LinkReport, msg::LinkReportPubSubType>>(participant_, dds::kLinksTopic,
+          : std::make_unique<dds::Writer<msg::LinkReport, msg::LinkReportPubSubType>>(participant_, wire::kLinksTopic,
                                                                                       "control_writer");
   dds::HeaderStamper links_stamper_{incarnation_};
   Clock::time_point last_report_{};

@@ -34,6 +34,8 @@ add_subdirectory(os)
 add_subdirectory(cli)
 # erc::mcap: MCAP recordings.
 add_subdirectory(mcap)
+# erc::wire: the wire types' conversions (Fast CDR, no DDS).
+add_subdirectory(wire)
 # erc::security: a secure swarm's files and certificates.
 add_subdirectory(security)
 # erc::dds: the DDS edge.

@@ -6,7 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 
 namespace erc::world {
 
@@ -16,10 +16,10 @@ ReportReaders::ReportReaders(dds::Participant& participant, const Scenario& scen
       envelope_(checks::Envelope::of(scenario)),
       reports_(scenario.robot_ids()),
       links_(read_links ? std::make_unique<dds::Reader<msg::LinkReport, msg::LinkReportPubSubType>>(
-                              participant, dds::kLinksTopic, "lockstep_reader",
+                              participant, wire::kLinksTopic, "lockstep_reader",
                               [this](const msg::LinkReport& m, const dds::fdds::SampleInfo& i) { on_links(m, dds::sender_of(i)); })
                         : nullptr),
-      rejected_reader_(participant, dds::kRejectedTopic, "lockstep_reader",
+      rejected_reader_(participant, wire::kRejectedTopic, "lockstep_reader",
                        [this](const msg::RejectedReport& m, const dds::fdds::SampleInfo& i) { on_rejected(m, dds::sender_of(i)); }) {}
 
 // An agent's report comes from the robot it is about; what fails is counted, and false is
@@ -33,21 +33,21 @@ bool ReportReaders::passes(int receiver, std::int64_t step, const checks::Sender
 }
 
 void ReportReaders::on_links(const msg::LinkReport& wire, const checks::Sender& sender) {
-  const dds::LinkReportMessage r = dds::from_wire(wire);
+  const wire::LinkReportMessage r = wire::from_wire(wire);
   if (!passes(r.receiver, r.header.step, sender, "link report")) return;
   LinkReport report{r.receiver, r.header.incarnation, r.header.step, r.final, {}};
-  for (const dds::LinkEntry& e : r.entries) report.links.emplace_back(e.from, e.counts);
+  for (const wire::LinkEntry& e : r.entries) report.links.emplace_back(e.from, e.counts);
   std::lock_guard<std::mutex> lock(mutex_);
   reports_.add(std::move(report));
   changed_.notify();
 }
 
 void ReportReaders::on_rejected(const msg::RejectedReport& wire, const checks::Sender& sender) {
-  const dds::RejectedReportMessage r = dds::from_wire(wire);
+  const wire::RejectedReportMessage r = wire::from_wire(wire);
   if (r.receiver == faults::kWorld && sender.is_world()) return;  // its own, on the same topic
   if (!passes(r.receiver, r.header.step, sender, "report of refused samples")) return;
   RejectedReport report{r.receiver, r.header.incarnation, r.final, {}};
-  for (const dds::RejectedCountEntry& e : r.entries) report.counts.push_back({e.sender, e.reason, e.count});
+  for (const wire::RejectedCountEntry& e : r.entries) report.counts.push_back({e.sender, e.reason, e.count});
   std::lock_guard<std::mutex> lock(mutex_);
   reports_.add(std::move(report));
   changed_.notify();

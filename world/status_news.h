@@ -1,6 +1,6 @@
 // When the world says what: its status (erc/world_status, for monitors and tools) at 50 Hz of
 // wall time at most while it runs, and its events (erc/world_events, read by the agents) only
-// when the status is news. The phase is the wire's (common/dds/wire.h), which this core does not
+// when the status is news. The phase is the wire's (common/wire/wire.h), which this core does not
 // know: it is a parameter.
 #pragma once
 

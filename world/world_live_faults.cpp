@@ -23,7 +23,7 @@ WorldLiveFaults::WorldLiveFaults(dds::Participant& participant, const Scenario& 
       sim_time_s_(std::move(sim_time_s)),
       on_change_(std::move(on_change)),
       echo_stamper_(incarnation),
-      echo_(participant, dds::kFaultControlTopic, "control_writer"),
+      echo_(participant, wire::kFaultControlTopic, "control_writer"),
       receiver_(participant, scenario, faults::kWorld, incarnation, std::move(link_faults), rejected,
                 [this](const dds::LiveFaultChange& c) { this->on_change(c); }) {}
 
@@ -31,11 +31,11 @@ void WorldLiveFaults::on_change(const dds::LiveFaultChange& c) {
   const double t = live_change_time_s(c.message.header.step, scenario_.step_s, sim_time_s_());
   spdlog::info("live faults, revision {} at t = {:.2f} s: {}", c.revision, t, c.change);
   on_change_(t, c);
-  dds::FaultControlMessage echo = c.message;
+  wire::FaultControlMessage echo = c.message;
   echo.header = echo_stamper_.next(std::llround(t / scenario_.step_s));
-  msg::FaultControl m = dds::to_wire(echo);
+  msg::FaultControl m = wire::to_wire(echo);
   echo_.write(m);
-  for (const dds::LiveProcessCommand& command : c.mine) carry_out_world_fault("erc-fault", command.action, sim_time_s_());
+  for (const wire::LiveProcessCommand& command : c.mine) carry_out_world_fault("erc-fault", command.action, sim_time_s_());
 }
 
 }  // namespace erc::world

@@ -13,7 +13,7 @@
 #include "common/dds/fault_transport.h"
 #include "common/dds/live_faults.h"
 #include "common/dds/rejected_reports.h"
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
 

@@ -15,7 +15,7 @@
 #include "common/dds/fault_transport.h"
 #include "common/dds/live_faults.h"
 #include "common/dds/rejected_reports.h"
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "common/fault_timeline.h"
 #include "common/hosts.h"
 #include "common/process_faults.h"
@@ -80,7 +80,7 @@ class WorldNode {
     RunSummary summary = world_.summary();
     summary.wall_time_s = seconds_since(wall_start);
     summary.startup_wall_s = std::chrono::duration<double>(started_ - wall_start).count();
-    writers_.status(world_, dds::WorldPhase::kEnded);
+    writers_.status(world_, wire::WorldPhase::kEnded);
     const bool live = live_faults_ && live_faults_->changed();
     if (!scenario_.faults.network.empty() || live) {
       // The world's own incoming links: on real datagrams (realtime) or in simulated time. (The
@@ -119,7 +119,7 @@ class WorldNode {
   // (robot k's command from robot k's participant), a step whose sensors are out, then against
   // the robot's newest command. What fails is dropped and counted.
   void on_command(const msg::Command& wire, const checks::Sender& sender) {
-    const dds::CommandMessage c = dds::from_wire(wire);
+    const wire::CommandMessage c = wire::from_wire(wire);
     const CommandInbox::Command command{c.robot_id, c.header.step, c.header.incarnation, c.header.seq,
                                         ControlInput{c.acceleration, c.mode, c.kappa, c.leader}};
     const std::int64_t sensors_step = sensors_step_.load();
@@ -178,7 +178,7 @@ class WorldNode {
     } else {
       spdlog::info("robot {} rejoined at t={:.2f} s", id, world_.time_s());
     }
-    writers_.status(world_, dds::WorldPhase::kRunning);
+    writers_.status(world_, wire::WorldPhase::kRunning);
   }
 
   // Lockstep: the sensors of step k out, every robot's command for k in, integrate, and on. From
@@ -312,7 +312,7 @@ class WorldNode {
     std::vector<int> missing;
     while (!stop) {
       publish_sensors();
-      writers_.status(world_, dds::WorldPhase::kWaiting);
+      writers_.status(world_, wire::WorldPhase::kWaiting);
       missing = under_lock([&] { return inbox_.never_heard(); });
       if (missing.empty() || seconds_since(start) > scenario_.run.startup_timeout_s) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

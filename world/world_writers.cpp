@@ -23,7 +23,7 @@ void WorldWriters::sensors(const World& world) {
   for (int i = 0; i < world.robot_count(); ++i) {
     const int id = scenario_.robots[i].id;
     SensorScan sensed = world.scan(i);
-    dds::SensorsMessage m{id,
+    wire::SensorsMessage m{id,
                           sensors_stamper_.next(step),
                           world.body(i),
                           {},
@@ -40,13 +40,13 @@ void WorldWriters::sensors(const World& world) {
         if (!std::binary_search(m.in_range.begin(), m.in_range.end(), near)) m.nearby.push_back(near);
       }
     }
-    msg::Sensors wire = dds::to_wire(m);
+    msg::Sensors wire = wire::to_wire(m);
     sensors_[i]->write(wire);
   }
 }
 
-void WorldWriters::status(const World& world, dds::WorldPhase phase) {
-  dds::StatusMessage s;
+void WorldWriters::status(const World& world, wire::WorldPhase phase) {
+  wire::StatusMessage s;
   s.header = status_stamper_.next(world.step());
   s.scenario = scenario_.name;
   s.realtime = scenario_.run.clock != ClockMode::kLockstep;
@@ -66,7 +66,7 @@ void WorldWriters::status(const World& world, dds::WorldPhase phase) {
   s.run_order_polarization = world.run_order_polarization();
   s.run_order_pairwise = world.run_order_pairwise();
   s.collisions = world.collisions();
-  msg::WorldStatus m = dds::to_wire(s);
+  msg::WorldStatus m = wire::to_wire(s);
   status_.write(m);
   if (news_.is_news(s.phase, s.outcome, s.lost_robots)) {
     events_.write(m);
@@ -78,26 +78,26 @@ void WorldWriters::waiting(const World& world, double for_s, const std::atomic<b
   using Clock = std::chrono::steady_clock;
   const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(for_s));
   while (Clock::now() < end && !stop) {
-    status(world, dds::WorldPhase::kWaiting);
+    status(world, wire::WorldPhase::kWaiting);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 }
 
 void WorldWriters::running_status(const World& world) {
-  if (news_.running_status_due(std::chrono::steady_clock::now(), world.collisions().size(), dds::WorldPhase::kRunning,
+  if (news_.running_status_due(std::chrono::steady_clock::now(), world.collisions().size(), wire::WorldPhase::kRunning,
                                world.outcome(), world.lost_robots())) {
-    status(world, dds::WorldPhase::kRunning);
+    status(world, wire::WorldPhase::kRunning);
   }
 }
 
 void WorldWriters::announce_end(const World& world) {
-  status(world, dds::WorldPhase::kEnded);
+  status(world, wire::WorldPhase::kEnded);
   events_.wait_for_acknowledgments(1.0);
   status_.wait_for_acknowledgments(1.0);
   if (status_.matched() == 0) return;
   for (int i = 0; i < 2; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    status(world, dds::WorldPhase::kEnded);
+    status(world, wire::WorldPhase::kEnded);
   }
 }
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "common/dds/dds_node.h"
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "world/status_news.h"
@@ -26,7 +26,7 @@ class WorldWriters {
   // Every robot's sensors at the world's current step.
   void sensors(const World& world);
   // The status in `phase`, and the agents' events when it is news for them.
-  void status(const World& world, dds::WorldPhase phase);
+  void status(const World& world, wire::WorldPhase phase);
   // The waiting status every 50 ms for `for_s` seconds, or until `stop`: before the start goes
   // out, so that observers find every participant meanwhile.
   void waiting(const World& world, double for_s, const std::atomic<bool>& stop);
@@ -50,7 +50,7 @@ class WorldWriters {
   StatusWriter status_;
   StatusWriter events_;  // for the agents
   std::vector<std::unique_ptr<SensorsWriter>> sensors_;  // by robot index
-  StatusNews<dds::WorldPhase> news_;
+  StatusNews<wire::WorldPhase> news_;
 };
 
 }  // namespace erc::world

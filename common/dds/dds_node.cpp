@@ -45,6 +45,8 @@ std::int64_t wall_clock_ns() {
          g_clock_offset_ns.load();
 }
 
+wire::Header HeaderStamper::next(std::int64_t step) { return wire::Header{incarnation_, ++seq_, step, wall_clock_ns()}; }
+
 void exit_process(int code) {
   eprosima::fastdds::dds::Log::Flush();
   spdlog::apply_all([](const std::shared_ptr<spdlog::logger>& logger) { logger->flush(); });

@@ -23,6 +23,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "common/participant_ids.h"
+#include "common/wire/wire.h"
 #include "common/security/security.h"
 
 namespace erc::dds {
@@ -68,6 +69,17 @@ std::uint64_t new_incarnation();
 std::int64_t wall_clock_ns();
 // Shifts this process's wall_clock_ns() (tests: a host whose clock is off).
 void set_wall_clock_offset_s(double offset_s);
+
+// Stamps headers: the writer's incarnation, its next seq, the step, the wall clock.
+class HeaderStamper {
+ public:
+  explicit HeaderStamper(std::uint64_t incarnation) : incarnation_(incarnation) {}
+  wire::Header next(std::int64_t step);
+
+ private:
+  std::uint64_t incarnation_;
+  std::uint64_t seq_ = 0;
+};
 
 // Ends the process with `code` once its participants are gone: flushes Fast DDS's log, spdlog
 // and the standard streams, then skips the static destructors, where Fast DDS 2.9.1's

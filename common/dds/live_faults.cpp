@@ -13,10 +13,10 @@ LiveFaultReceiver::LiveFaultReceiver(Participant& participant, const Scenario& s
       link_faults_(std::move(link_faults)),
       rejected_(rejected),
       on_change_(std::move(on_change)),
-      reader_(participant, kFaultControlTopic, "lockstep_reader", [this](const msg::FaultControl& m, const fdds::SampleInfo& i) {
+      reader_(participant, wire::kFaultControlTopic, "lockstep_reader", [this](const msg::FaultControl& m, const fdds::SampleInfo& i) {
         const checks::Sender sender = sender_of(i);
         if (sender.is_world() || (sender.identity && sender.identity->role == ids::Role::kTool)) {
-          on_control(from_wire(m));
+          on_control(wire::from_wire(m));
         } else {
           rejected_.refuse(sender, checks::Reason::kWrongSender, "live fault change");
         }
@@ -27,7 +27,7 @@ bool LiveFaultReceiver::changed() const {
   return revision_ > 0;
 }
 
-void LiveFaultReceiver::on_control(const FaultControlMessage& m) {
+void LiveFaultReceiver::on_control(const wire::FaultControlMessage& m) {
   LiveFaultChange change;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -44,7 +44,7 @@ void LiveFaultReceiver::on_control(const FaultControlMessage& m) {
     change.revision = m.revision;
     change.change = m.change;
     change.message = m;
-    for (const LiveProcessCommand& c : m.processes) {
+    for (const wire::LiveProcessCommand& c : m.processes) {
       if (c.command_id <= last_command_) continue;
       last_command_ = c.command_id;
       change.commands.push_back(c);

@@ -12,7 +12,7 @@
 #include "common/dds/dds_node.h"
 #include "common/dds/fault_transport.h"
 #include "common/dds/rejected_reports.h"
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
 
@@ -22,9 +22,9 @@ struct LiveFaultChange {
   std::uint32_t revision = 0;
   std::string change;                        // erc-fault's description of it
   faults::NetworkFaults live;                // now applied on top of the scenario's
-  std::vector<LiveProcessCommand> commands;  // new commands, for anyone
-  std::vector<LiveProcessCommand> mine;      // of those, the ones for this process (its incarnation)
-  FaultControlMessage message;               // as received
+  std::vector<wire::LiveProcessCommand> commands;  // new commands, for anyone
+  std::vector<wire::LiveProcessCommand> mine;      // of those, the ones for this process (its incarnation)
+  wire::FaultControlMessage message;               // as received
 };
 
 class LiveFaultReceiver {
@@ -41,7 +41,7 @@ class LiveFaultReceiver {
   bool changed() const;
 
  private:
-  void on_control(const FaultControlMessage& m);
+  void on_control(const wire::FaultControlMessage& m);
 
   const Scenario& scenario_;
   const int self_;

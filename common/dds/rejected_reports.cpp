@@ -9,7 +9,7 @@ checks::Sender sender_of(const fdds::SampleInfo& info) {
 }
 
 RejectedReporter::RejectedReporter(Participant& participant, int receiver, std::uint64_t incarnation)
-    : receiver_(receiver), stamper_(incarnation), writer_(participant, kRejectedTopic, "control_writer") {}
+    : receiver_(receiver), stamper_(incarnation), writer_(participant, wire::kRejectedTopic, "control_writer") {}
 
 void RejectedReporter::refuse(const checks::Sender& sender, checks::Reason reason, const char* what) {
   counts_.count(sender, reason);
@@ -36,12 +36,12 @@ void RejectedReporter::final_report(std::int64_t step) {
 }
 
 void RejectedReporter::report(std::int64_t step, bool final) {
-  RejectedReportMessage r;
+  wire::RejectedReportMessage r;
   r.receiver = receiver_;
   r.header = stamper_.next(step);
   r.final = final;
   for (const checks::Rejections::Row& row : counts_.rows()) r.entries.push_back({row.sender, row.reason, row.count});
-  msg::RejectedReport m = to_wire(r);
+  msg::RejectedReport m = wire::to_wire(r);
   writer_.write(m);
 }
 

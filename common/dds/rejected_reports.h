@@ -12,7 +12,7 @@
 #include <utility>
 
 #include "common/dds/dds_node.h"
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "common/sample_check.h"
 #include "idl/erc_msgsPubSubTypes.h"
 

@@ -7,7 +7,7 @@ set(ERC_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/erc)
 set(ERC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/erc)
 set(ERC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/erc)
 
-set(erc_libraries erc_core erc_os erc_cli erc_security erc_controller_params erc_agent_core erc_world_core erc_msgs erc_dds erc_agent_node)
+set(erc_libraries erc_core erc_os erc_cli erc_security erc_controller_params erc_agent_core erc_world_core erc_msgs_types erc_msgs erc_wire erc_dds erc_agent_node)
 foreach(lib ${erc_libraries})
   string(REGEX REPLACE "^erc_" "" export_name ${lib})
   set_target_properties(${lib} PROPERTIES EXPORT_NAME ${export_name})
@@ -24,6 +24,7 @@ foreach(dir common agent world)
 endforeach()
 install(FILES ${PROJECT_BINARY_DIR}/idl/generated/idl/erc_msgs.h
               ${PROJECT_BINARY_DIR}/idl/generated/idl/erc_msgsPubSubTypes.h
+              ${PROJECT_SOURCE_DIR}/idl/idl_text.h
         DESTINATION ${ERC_INSTALL_INCLUDEDIR}/idl)
 
 # The same layout as the build tree's share/erc (CMakeLists.txt): the programs find it beside them.

@@ -7,7 +7,7 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "common/sample_check.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
@@ -44,39 +44,39 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 0: {
       msg::RobotState m;
       if (!decode<msg::RobotState, msg::RobotStatePubSubType>(data, size, m)) break;
-      const dds::StateMessage s = dds::from_wire(m);
+      const wire::StateMessage s = wire::from_wire(m);
       checks::check_state(envelope, s.robot_id, s.header.step, s.odometry_step, s.body.position, s.body.velocity, s.kappa, s.leader);
       break;
     }
     case 1: {
       msg::Sensors m;
       if (!decode<msg::Sensors, msg::SensorsPubSubType>(data, size, m)) break;
-      const dds::SensorsMessage o = dds::from_wire(m);
+      const wire::SensorsMessage o = wire::from_wire(m);
       checks::check_sensors(envelope, o.robot_id, o.header.step, o.body.position, o.body.velocity, o.range_m);
       break;
     }
     case 2: {
       msg::Command m;
       if (!decode<msg::Command, msg::CommandPubSubType>(data, size, m)) break;
-      const dds::CommandMessage c = dds::from_wire(m);
+      const wire::CommandMessage c = wire::from_wire(m);
       checks::check_command(envelope, c.robot_id, c.header.step, c.acceleration, c.kappa, c.leader);
       break;
     }
     case 3: {
       msg::WorldStatus m;
       if (!decode<msg::WorldStatus, msg::WorldStatusPubSubType>(data, size, m)) break;
-      checks::check_status(envelope, dds::from_wire(m).header.step);
+      checks::check_status(envelope, wire::from_wire(m).header.step);
       break;
     }
     case 4: {
       msg::LinkReport m;
-      if (decode<msg::LinkReport, msg::LinkReportPubSubType>(data, size, m)) dds::from_wire(m);
+      if (decode<msg::LinkReport, msg::LinkReportPubSubType>(data, size, m)) wire::from_wire(m);
       break;
     }
     case 5: {
       msg::FaultControl m;
       if (!decode<msg::FaultControl, msg::FaultControlPubSubType>(data, size, m)) break;
-      const dds::FaultControlMessage c = dds::from_wire(m);
+      const wire::FaultControlMessage c = wire::from_wire(m);
       try {
         erc::read_faults_yaml(scenario, c.network_yaml, "live faults");  // as every participant does
       } catch (const erc::ScenarioError&) {
@@ -85,7 +85,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     case 6: {
       msg::RejectedReport m;
-      if (decode<msg::RejectedReport, msg::RejectedReportPubSubType>(data, size, m)) dds::from_wire(m);
+      if (decode<msg::RejectedReport, msg::RejectedReportPubSubType>(data, size, m)) wire::from_wire(m);
       break;
     }
   }

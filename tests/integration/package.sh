@@ -7,7 +7,7 @@ prefix=$WORK/prefix
 cmake --install "$ERC_BUILD" --prefix "$prefix" > "$WORK/install.log" || { cat "$WORK/install.log"; fail "install"; }
 for f in bin/erc-agent bin/erc-world bin/erc-launch share/erc/dds/erc_profiles.xml \
          share/erc/scenarios/paper-pentagon.yaml lib/cmake/erc/ercConfig.cmake include/erc/idl/erc_msgs.h \
-         include/erc/agent/agent_main.h include/erc/common/dds/wire.h; do
+         include/erc/agent/agent_main.h include/erc/common/wire/wire.h include/erc/idl/idl_text.h; do
   [ -e "$prefix/$f" ] || fail "not installed: $f"
 done
 cmake -S "$ERC_TOP/tests/package/example_controller" -B "$WORK/example" -DCMAKE_PREFIX_PATH="$prefix" \

@@ -17,7 +17,7 @@
 #include "common/cli/command_line.h"
 #include "common/cli/swarm_options.h"
 #include "common/dds/dds_node.h"
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "common/hosts.h"
 #include "common/log.h"
 #include "common/os/host_commands.h"
@@ -32,7 +32,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace ft = erc::fault_tool;
 
-erc::fault_tool::LiveFaults to_live(const erc::dds::FaultControlMessage& m, const erc::Scenario& robots) {
+erc::fault_tool::LiveFaults to_live(const erc::wire::FaultControlMessage& m, const erc::Scenario& robots) {
   ft::LiveFaults live;
   live.revision = m.revision;
   live.network = erc::read_faults_yaml(robots, m.network_yaml, "the swarm's live faults").network;
@@ -40,9 +40,9 @@ erc::fault_tool::LiveFaults to_live(const erc::dds::FaultControlMessage& m, cons
   return live;
 }
 
-erc::dds::FaultControlMessage to_message(const ft::LiveFaults& live, const std::string& change, const erc::Scenario& robots,
+erc::wire::FaultControlMessage to_message(const ft::LiveFaults& live, const std::string& change, const erc::Scenario& robots,
                                          double now_s) {
-  erc::dds::FaultControlMessage m;
+  erc::wire::FaultControlMessage m;
   m.revision = live.revision;
   m.change = change;
   erc::Scenario s = robots;
@@ -165,9 +165,9 @@ Checked check(FaultCommand& c) {
 
 // What erc-fault has seen of the swarm when it acts.
 struct Seen {
-  std::optional<erc::dds::StatusMessage> status;
+  std::optional<erc::wire::StatusMessage> status;
   std::map<int, std::uint64_t> incarnations;  // by robot id, from their states
-  std::optional<erc::dds::FaultControlMessage> current;
+  std::optional<erc::wire::FaultControlMessage> current;
 };
 
 // erc-fault's participant in the swarm: it reads the world's status, the robots' states and the
@@ -183,7 +183,7 @@ class SwarmLink {
         status_reader_(participant_, erc::dds::kWorldStatusTopic, "lockstep_reader",
                        [this](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo&) {
                          std::lock_guard<std::mutex> lock(mutex_);
-                         seen_.status = erc::dds::from_wire(m);
+                         seen_.status = erc::wire::from_wire(m);
                          status_received_ = Clock::now();
                        }),
         states_(participant_, erc::dds::kStateTopic, "monitor_reader",
@@ -192,12 +192,12 @@ class SwarmLink {
                   seen_.incarnations[static_cast<int>(m.robot_id())] = m.header().incarnation();
                 },
                 participant_.any_partition_subscriber()),
-        control_(participant_, erc::dds::kFaultControlTopic, "lockstep_reader",
+        control_(participant_, erc::wire::kFaultControlTopic, "lockstep_reader",
                  [this](const erc::msg::FaultControl& m, const erc::dds::fdds::SampleInfo&) {
                    std::lock_guard<std::mutex> lock(mutex_);
-                   if (!seen_.current || m.revision() > seen_.current->revision) seen_.current = erc::dds::from_wire(m);
+                   if (!seen_.current || m.revision() > seen_.current->revision) seen_.current = erc::wire::from_wire(m);
                  }),
-        writer_(participant_, erc::dds::kFaultControlTopic, "control_writer") {}
+        writer_(participant_, erc::wire::kFaultControlTopic, "control_writer") {}
 
   // The swarm is there when its world's status is, every robot has been heard, and the world's
   // copy of the live faults has matched (its history then follows); or the timeout has passed.
@@ -218,7 +218,7 @@ class SwarmLink {
     while (true) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (!seen_.status || seen_.status->phase == erc::dds::WorldPhase::kEnded || seen_.status->sim_time_s >= at_s) return true;
+        if (!seen_.status || seen_.status->phase == erc::wire::WorldPhase::kEnded || seen_.status->sim_time_s >= at_s) return true;
         if (Clock::now() - status_received_ > std::chrono::duration<double>(timeout_s)) {
           spdlog::error("the world on domain {} fell silent at t = {:.2f} s, before t = {:.2f} s", domain,
                         seen_.status->sim_time_s, at_s);
@@ -236,8 +236,8 @@ class SwarmLink {
   }
 
   // Every participant of the swarm reads the topic: the world, and one agent per live robot.
-  bool publish(const erc::dds::FaultControlMessage& m, double timeout_s) {
-    erc::msg::FaultControl wire = erc::dds::to_wire(m);
+  bool publish(const erc::wire::FaultControlMessage& m, double timeout_s) {
+    erc::msg::FaultControl wire = erc::wire::to_wire(m);
     writer_.write(wire);
     return writer_.wait_for_acknowledgments(timeout_s);
   }
@@ -321,7 +321,7 @@ int act(const FaultCommand& c, Checked& k) {
                   "(a lockstep run is deterministic; put its faults in the scenario's faults section)", domain);
     return 2;
   }
-  if (seen.status->phase == erc::dds::WorldPhase::kEnded) {
+  if (seen.status->phase == erc::wire::WorldPhase::kEnded) {
     spdlog::error("the run on domain {} has ended", domain);
     return 1;
   }
@@ -340,7 +340,7 @@ int act(const FaultCommand& c, Checked& k) {
   const std::optional<std::string> change = make_change(c, k, seen, live, after_ack, rc);
   if (!change) return rc;
   ++live.revision;
-  erc::dds::FaultControlMessage m = to_message(live, *change, *k.scenario, now_s);
+  erc::wire::FaultControlMessage m = to_message(live, *change, *k.scenario, now_s);
   m.header = erc::dds::HeaderStamper(erc::dds::new_incarnation()).next(seen.status->header.step);
   if (!swarm.publish(m, c.timeout_s)) {
     spdlog::error("revision {} was not acknowledged by every reader within {} s", live.revision, c.timeout_s);

@@ -28,7 +28,7 @@
 #include "common/log.h"
 #include "common/os/paths.h"
 #include "common/scenario.h"
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "tools/monitor/dashboard.h"
 #include "tools/monitor/monitor_model.h"
@@ -43,22 +43,22 @@ void on_signal(int) { g_stop = true; }
 
 using Clock = std::chrono::steady_clock;
 
-erc::monitor::Phase to_monitor(erc::dds::WorldPhase p) {
+erc::monitor::Phase to_monitor(erc::wire::WorldPhase p) {
   switch (p) {
-    case erc::dds::WorldPhase::kWaiting: return erc::monitor::Phase::kWaiting;
-    case erc::dds::WorldPhase::kRunning: return erc::monitor::Phase::kRunning;
-    case erc::dds::WorldPhase::kEnded: return erc::monitor::Phase::kEnded;
-    case erc::dds::WorldPhase::kUnknown: break;
+    case erc::wire::WorldPhase::kWaiting: return erc::monitor::Phase::kWaiting;
+    case erc::wire::WorldPhase::kRunning: return erc::monitor::Phase::kRunning;
+    case erc::wire::WorldPhase::kEnded: return erc::monitor::Phase::kEnded;
+    case erc::wire::WorldPhase::kUnknown: break;
   }
   return erc::monitor::Phase::kUnknown;
 }
 
-erc::monitor::StateSample to_monitor(const erc::dds::StateMessage& m) {
+erc::monitor::StateSample to_monitor(const erc::wire::StateMessage& m) {
   return {m.robot_id, m.header.incarnation, m.header.seq, m.header.step,
           m.body.position, m.body.velocity, m.mode, m.kappa, m.leader};
 }
 
-erc::monitor::StatusSample to_monitor(erc::dds::StatusMessage m) {
+erc::monitor::StatusSample to_monitor(erc::wire::StatusMessage m) {
   return {std::move(m.scenario), m.realtime, m.header.step, m.sim_time_s, m.step_s,
           to_monitor(m.phase), m.outcome, m.robots_expected, m.robots_alive,
           m.min_robot_distance_m, m.min_obstacle_clearance_m, m.run_min_robot_distance_m,
@@ -66,17 +66,17 @@ erc::monitor::StatusSample to_monitor(erc::dds::StatusMessage m) {
           m.run_order_polarization, m.run_order_pairwise, std::move(m.collisions), std::move(m.lost_robots)};
 }
 
-erc::monitor::LinkReportSample to_monitor(const erc::dds::LinkReportMessage& m) {
+erc::monitor::LinkReportSample to_monitor(const erc::wire::LinkReportMessage& m) {
   erc::monitor::LinkReportSample r{m.receiver, m.header.incarnation, m.header.seq, {}};
-  for (const erc::dds::LinkEntry& e : m.entries) r.links.push_back({e.from, e.counts, e.age_s});
+  for (const erc::wire::LinkEntry& e : m.entries) r.links.push_back({e.from, e.counts, e.age_s});
   return r;
 }
 
 // `robots`: the scenario's robots, against which the live faults are read (without a scenario:
 // every id a swarm's participants can have).
-erc::monitor::FaultControlSample to_monitor(const erc::dds::FaultControlMessage& m, const erc::Scenario& robots) {
+erc::monitor::FaultControlSample to_monitor(const erc::wire::FaultControlMessage& m, const erc::Scenario& robots) {
   erc::monitor::FaultControlSample c{m.revision, m.change, {}, {}};
-  for (const erc::dds::LiveFaultLine& f : m.active) c.active.push_back({f.what, f.at_s, f.until_s});
+  for (const erc::wire::LiveFaultLine& f : m.active) c.active.push_back({f.what, f.at_s, f.until_s});
   try {
     c.partitions = erc::read_faults_yaml(robots, m.network_yaml, "live faults").network.partitions;
   } catch (const std::exception& e) {
@@ -85,9 +85,9 @@ erc::monitor::FaultControlSample to_monitor(const erc::dds::FaultControlMessage&
   return c;
 }
 
-erc::monitor::RefusedSample to_monitor(const erc::dds::RejectedReportMessage& m) {
+erc::monitor::RefusedSample to_monitor(const erc::wire::RejectedReportMessage& m) {
   erc::monitor::RefusedSample r{m.receiver, m.header.incarnation, m.header.seq, {}};
-  for (const erc::dds::RejectedCountEntry& e : m.entries) r.counts.push_back({e.sender, erc::checks::reason_name(e.reason), e.count});
+  for (const erc::wire::RejectedCountEntry& e : m.entries) r.counts.push_back({e.sender, erc::checks::reason_name(e.reason), e.count});
   return r;
 }
 
@@ -100,19 +100,19 @@ struct MonitorChecks {
   erc::checks::Rejections refused;
   std::uint64_t reports = 0;  // of the refused counts to the model
 
-  std::optional<erc::checks::Reason> state(const erc::dds::StateMessage& m, const erc::checks::Sender& from) const {
+  std::optional<erc::checks::Reason> state(const erc::wire::StateMessage& m, const erc::checks::Sender& from) const {
     if (envelope) {
       if (auto r = erc::checks::check_state(*envelope, m.robot_id, m.header.step, m.odometry_step, m.body.position, m.body.velocity,
                                             m.kappa, m.leader)) {
         return r;
       }
-    } else if (!erc::dds::finite(m.body) || !std::isfinite(m.kappa)) {
+    } else if (!erc::wire::finite(m.body) || !std::isfinite(m.kappa)) {
       return erc::checks::Reason::kNonFinite;
     }
     if (!any_sender && !from.is_robot(m.robot_id)) return erc::checks::Reason::kWrongSender;
     return std::nullopt;
   }
-  std::optional<erc::checks::Reason> status(const erc::dds::StatusMessage& m, const erc::checks::Sender& from) const {
+  std::optional<erc::checks::Reason> status(const erc::wire::StatusMessage& m, const erc::checks::Sender& from) const {
     if (envelope) {
       if (auto r = erc::checks::check_status(*envelope, m.header.step)) return r;
     }
@@ -274,31 +274,31 @@ class LiveFeed {
         "erc_loopback", nullptr, erc::security::secure_or_null(secure));
     states_ = reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>(
         erc::dds::kStateTopic, "monitor_reader",
-        [this](const erc::dds::StateMessage& m, const erc::checks::Sender& from) { return checks_.state(m, from); },
-        [](erc::dds::StateMessage m) { return to_monitor(m); },
+        [this](const erc::wire::StateMessage& m, const erc::checks::Sender& from) { return checks_.state(m, from); },
+        [](erc::wire::StateMessage m) { return to_monitor(m); },
         [this](const erc::monitor::StateSample& m, double t) { model_.on_state(m, t); },
         participant_->any_partition_subscriber());  // every robot's, in whatever partition
     status_ = reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>(
         erc::dds::kWorldStatusTopic, "monitor_reader",
-        [this](const erc::dds::StatusMessage& m, const erc::checks::Sender& from) { return checks_.status(m, from); },
-        [](erc::dds::StatusMessage m) { return to_monitor(std::move(m)); },
+        [this](const erc::wire::StatusMessage& m, const erc::checks::Sender& from) { return checks_.status(m, from); },
+        [](erc::wire::StatusMessage m) { return to_monitor(std::move(m)); },
         [this](const erc::monitor::StatusSample& m, double t) { model_.on_status(m, t); });
     // Link reports and fault control are few and cumulative: reliable, and a late monitor
     // gets the newest ones (the profile the world reads erc/links with).
     links_ = reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>(
-        erc::dds::kLinksTopic, "lockstep_reader",
-        [this](const erc::dds::LinkReportMessage& m, const erc::checks::Sender& from) { return checks_.report(m.receiver, from); },
-        [](erc::dds::LinkReportMessage m) { return to_monitor(m); },
+        erc::wire::kLinksTopic, "lockstep_reader",
+        [this](const erc::wire::LinkReportMessage& m, const erc::checks::Sender& from) { return checks_.report(m.receiver, from); },
+        [](erc::wire::LinkReportMessage m) { return to_monitor(m); },
         [this](const erc::monitor::LinkReportSample& m, double t) { model_.on_links(m, t); });
     fault_control_ = reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>(
-        erc::dds::kFaultControlTopic, "lockstep_reader",
-        [this](const erc::dds::FaultControlMessage&, const erc::checks::Sender& from) { return checks_.fault_control(from); },
-        [this](erc::dds::FaultControlMessage m) { return to_monitor(m, robots_); },
+        erc::wire::kFaultControlTopic, "lockstep_reader",
+        [this](const erc::wire::FaultControlMessage&, const erc::checks::Sender& from) { return checks_.fault_control(from); },
+        [this](erc::wire::FaultControlMessage m) { return to_monitor(m, robots_); },
         [this](const erc::monitor::FaultControlSample& m, double t) { model_.on_fault_control(m, t); });
     refused_ = reader<erc::msg::RejectedReport, erc::msg::RejectedReportPubSubType>(
-        erc::dds::kRejectedTopic, "lockstep_reader",
-        [this](const erc::dds::RejectedReportMessage& m, const erc::checks::Sender& from) { return checks_.report(m.receiver, from); },
-        [](erc::dds::RejectedReportMessage m) { return to_monitor(m); },
+        erc::wire::kRejectedTopic, "lockstep_reader",
+        [this](const erc::wire::RejectedReportMessage& m, const erc::checks::Sender& from) { return checks_.report(m.receiver, from); },
+        [](erc::wire::RejectedReportMessage m) { return to_monitor(m); },
         [this](const erc::monitor::RefusedSample& m, double t) { model_.on_refused(m, t); });
   }
 
@@ -312,7 +312,7 @@ class LiveFeed {
     return std::make_unique<erc::dds::Reader<Wire, PubSub>>(
         *participant_, topic, profile,
         [this, check, convert, feed](const Wire& m, const erc::dds::fdds::SampleInfo& info) {
-          auto message = erc::dds::from_wire(m);
+          auto message = erc::wire::from_wire(m);
           const erc::checks::Sender from = erc::dds::sender_of(info);
           if (!checks_.pass(check(message, from), from)) return;
           const auto sample = convert(std::move(message));

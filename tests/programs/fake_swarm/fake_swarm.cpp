@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "common/dds/dds_node.h"
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "common/cli/command_line.h"
 #include "common/cli/swarm_options.h"
 #include "common/log.h"
@@ -51,22 +51,22 @@ int main(int argc, char** argv) {
         const double a = 0.2 * t + 2.0 * M_PI * i / robots;
         const erc::BodyState body{erc::Vec3(10 * std::cos(a), 10 * std::sin(a), 0),
                                   erc::Vec3(-2 * std::sin(a), 2 * std::cos(a), 0)};
-        erc::msg::RobotState m = erc::dds::to_wire(erc::dds::StateMessage{
+        erc::msg::RobotState m = erc::wire::to_wire(erc::wire::StateMessage{
             i, stamper.next(step), body, i % 3 == 0 ? erc::Mode::kTailgating : erc::Mode::kFormation, 1.0, -1, "fake"});
         states.write(m);
       }
       if (step % std::max(1, static_cast<int>(rate_hz / 10)) == 0) {
-        erc::dds::StatusMessage s;
+        erc::wire::StatusMessage s;
         s.header = stamper.next(step);
         s.scenario = "fake-swarm";
         s.realtime = true;
         s.sim_time_s = t;
         s.step_s = 1.0 / rate_hz;
-        s.phase = erc::dds::WorldPhase::kRunning;
+        s.phase = erc::wire::WorldPhase::kRunning;
         s.robots_expected = s.robots_alive = robots;
         s.min_robot_distance_m = s.min_obstacle_clearance_m = 1.0;
         s.run_min_robot_distance_m = s.run_min_obstacle_clearance_m = 1.0;
-        erc::msg::WorldStatus w = erc::dds::to_wire(s);
+        erc::msg::WorldStatus w = erc::wire::to_wire(s);
         status.write(w);
       }
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);

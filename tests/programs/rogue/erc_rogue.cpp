@@ -23,7 +23,7 @@
 #include "agent/controller_params.h"
 #include "common/dds/dds_node.h"
 #include "common/dds/rejected_reports.h"
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 #include "common/cli/command_line.h"
 #include "common/cli/swarm_options.h"
 #include "common/log.h"
@@ -127,11 +127,11 @@ int listen(int domain, const std::string& profiles, const erc::ids::Place& place
   while (Clock::now() < end && !g_stop) {
     ++seq;
     for (const erc::RobotSpec& robot : scenario.robots) {
-      const erc::dds::Header header{kForeignIdentity, seq, 1, erc::dds::wall_clock_ns()};
-      erc::msg::RobotState state = erc::dds::to_wire(erc::dds::StateMessage{
+      const erc::wire::Header header{kForeignIdentity, seq, 1, erc::dds::wall_clock_ns()};
+      erc::msg::RobotState state = erc::wire::to_wire(erc::wire::StateMessage{
           robot.id, header, {robot.start, erc::Vec3::Zero()}, erc::Mode::kFormation, 1.0, -1, "erc"});
-      erc::msg::Command command = erc::dds::to_wire(
-          erc::dds::CommandMessage{robot.id, header, erc::Vec3(0.0, 1.0, 0.0), erc::Mode::kFormation, 1.0, -1});
+      erc::msg::Command command = erc::wire::to_wire(
+          erc::wire::CommandMessage{robot.id, header, erc::Vec3(0.0, 1.0, 0.0), erc::Mode::kFormation, 1.0, -1});
       written += state_writer && state_writer->write(state) ? 1 : 0;
       written += command_writer && command_writer->write(command) ? 1 : 0;
     }
@@ -202,10 +202,10 @@ class RogueLink {
         status_(participant_, erc::dds::kWorldStatusTopic, "monitor_reader",
                 [this](const erc::msg::WorldStatus& m, const erc::dds::fdds::SampleInfo& i) {
                   if (!erc::dds::sender_of(i).is_world()) return;
-                  const erc::dds::StatusMessage s = erc::dds::from_wire(m);
+                  const erc::wire::StatusMessage s = erc::wire::from_wire(m);
                   std::lock_guard<std::mutex> lock(mutex_);
                   sight_.step = std::max(sight_.step, s.header.step);
-                  running_ = s.phase == erc::dds::WorldPhase::kRunning;
+                  running_ = s.phase == erc::wire::WorldPhase::kRunning;
                 }),
         // Reliable writers that keep every sample until every reader has acknowledged it (profile
         // rogue_writer): each reaches every receiver, so that the receivers' counts can be compared
@@ -255,32 +255,32 @@ class RogueLink {
 
   // False when the sample could not be written within 5 s.
   bool send(const erc::rogue::Attack& a) {
-    const erc::dds::Header header{a.incarnation, a.seq, a.step, a.stamp_ns};
+    const erc::wire::Header header{a.incarnation, a.seq, a.step, a.stamp_ns};
     switch (a.topic) {
       case erc::rogue::Topic::kState: {
-        erc::msg::RobotState m = erc::dds::to_wire(
-            erc::dds::StateMessage{a.robot_id, header, {a.position, a.velocity}, erc::Mode::kFormation, a.kappa, a.leader, "erc"});
+        erc::msg::RobotState m = erc::wire::to_wire(
+            erc::wire::StateMessage{a.robot_id, header, {a.position, a.velocity}, erc::Mode::kFormation, a.kappa, a.leader, "erc"});
         return state_writer_.write(m);
       }
       case erc::rogue::Topic::kCommand: {
-        erc::msg::Command m = erc::dds::to_wire(
-            erc::dds::CommandMessage{a.robot_id, header, a.acceleration, erc::Mode::kFormation, a.kappa, a.leader});
+        erc::msg::Command m = erc::wire::to_wire(
+            erc::wire::CommandMessage{a.robot_id, header, a.acceleration, erc::Mode::kFormation, a.kappa, a.leader});
         return command_writer_.write(m);
       }
       case erc::rogue::Topic::kStatus: {
-        erc::dds::StatusMessage s;
+        erc::wire::StatusMessage s;
         s.header = header;
         s.scenario = scenario_.name;
         s.step_s = scenario_.step_s;
         s.sim_time_s = static_cast<double>(a.step) * scenario_.step_s;
-        s.phase = erc::dds::WorldPhase::kEnded;
+        s.phase = erc::wire::WorldPhase::kEnded;
         s.outcome = erc::Outcome::kSuccess;
         s.robots_expected = s.robots_alive = scenario_.robot_count();
-        erc::msg::WorldStatus m = erc::dds::to_wire(s);
+        erc::msg::WorldStatus m = erc::wire::to_wire(s);
         return status_writer_->write(m);
       }
       case erc::rogue::Topic::kSensors: {  // no obstacle in sight, the body where the attack puts it
-        erc::msg::Sensors m = erc::dds::to_wire(erc::dds::SensorsMessage{
+        erc::msg::Sensors m = erc::wire::to_wire(erc::wire::SensorsMessage{
             a.robot_id, header, {a.position, a.velocity}, {}, {}, scenario_.sensing_range_m, {}, {}});
         return sensors_writers_.at(a.robot_id)->write(m);
       }
@@ -301,7 +301,7 @@ class RogueLink {
 
   void on_state(const erc::msg::RobotState& m, const erc::dds::fdds::SampleInfo& i) {
     const erc::checks::Sender from = erc::dds::sender_of(i);
-    const erc::dds::StateMessage s = erc::dds::from_wire(m);
+    const erc::wire::StateMessage s = erc::wire::from_wire(m);
     // Only the real robots' states (another rogue may speak for one of them too).
     if (!from.is_robot(s.robot_id) || participant_.wrote(i) ||
         erc::checks::check_state(envelope_, s.robot_id, s.header.step, s.odometry_step, s.body.position, s.body.velocity, s.kappa, s.leader)) {

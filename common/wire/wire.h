@@ -15,7 +15,7 @@
 #include "common/scenario.h"
 #include "idl/erc_msgs.h"
 
-namespace erc::dds {
+namespace erc::wire {
 
 struct Header {
   std::uint64_t incarnation = 0;
@@ -162,15 +162,5 @@ FaultControlMessage from_wire(const msg::FaultControl& m);
 // Whether a body or command can be used at all (no NaN, no infinity).
 bool finite(const BodyState& body);
 
-// Stamps headers: the writer's incarnation, its next seq, the step, the wall clock.
-class HeaderStamper {
- public:
-  explicit HeaderStamper(std::uint64_t incarnation) : incarnation_(incarnation) {}
-  Header next(std::int64_t step);
 
- private:
-  std::uint64_t incarnation_;
-  std::uint64_t seq_ = 0;
-};
-
-}  // namespace erc::dds
+}  // namespace erc::wire

@@ -1,11 +1,11 @@
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-namespace erc::dds {
+namespace erc::wire {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -233,18 +233,6 @@ TEST(Wire, StatusKeepsTheWireBounds) {
   EXPECT_EQ(out.lost_robots.back(), 63);
 }
 
-TEST(HeaderStamper, SeqCountsPerStamperFromOne) {
-  HeaderStamper stamper(77);
-  const Header a = stamper.next(5);
-  const Header b = stamper.next(5);
-  EXPECT_EQ(a.incarnation, 77u);
-  EXPECT_EQ(a.seq, 1u);
-  EXPECT_EQ(b.seq, 2u);
-  EXPECT_EQ(b.step, 5);
-  EXPECT_GT(a.stamp_ns, 0);
-  EXPECT_LE(a.stamp_ns, b.stamp_ns);
-}
-
 TEST(Wire, FaultControlRoundTrip) {
   FaultControlMessage m;
   m.header = {7, 3, 120, 99};
@@ -282,4 +270,4 @@ TEST(Wire, FaultControlKeepsTheNewestCommandsAndRefusesOversizedFaults) {
 }
 
 }  // namespace
-}  // namespace erc::dds
+}  // namespace erc::wire

@@ -1,12 +1,11 @@
-#include "common/dds/wire.h"
+#include "common/wire/wire.h"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "common/dds/dds_node.h"
 
-namespace erc::dds {
+namespace erc::wire {
 namespace {
 
 msg::MsgHeader header_to_wire(const Header& h) {
@@ -234,10 +233,6 @@ StatusMessage from_wire(const msg::WorldStatus& m) {
 
 bool finite(const BodyState& body) { return body.position.allFinite() && body.velocity.allFinite(); }
 
-Header HeaderStamper::next(std::int64_t step) {
-  return Header{incarnation_, ++seq_, step, wall_clock_ns()};
-}
-
 msg::LinkReport to_wire(const LinkReportMessage& m) {
   msg::LinkReport out;
   out.receiver(m.receiver);
@@ -370,4 +365,4 @@ FaultControlMessage from_wire(const msg::FaultControl& m) {
   return out;
 }
 
-}  // namespace erc::dds
+}  // namespace erc::wire
