@@ -36,6 +36,8 @@ add_subdirectory(cli)
 add_subdirectory(mcap)
 # erc::wire: the wire types' conversions (Fast CDR, no DDS).
 add_subdirectory(wire)
+# erc::recording: run.mcap.
+add_subdirectory(recording)
 # erc::security: a secure swarm's files and certificates.
 add_subdirectory(security)
 # erc::dds: the DDS edge.

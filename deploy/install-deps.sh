@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs, from Debian 12's packages, what a group of the project's commands needs and the
-# machine does not have yet. Idempotent: a second run installs nothing, and needs no root.
+# machine does not have yet; for the test group also the Node.js client libraries the interop
+# tests check the recordings with (tests/interop/package-lock.json, from the npm registry, into
+# tests/interop/node_modules; never part of the product). Idempotent: a second run installs
+# nothing, and needs no root.
 #
 #   deploy/install-deps.sh [--check] [GROUP...]     (default group: build)
 #
@@ -21,11 +24,11 @@ declare -A group=(
   [build]="build-essential cmake pkg-config
            libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
            libeigen3-dev libfcl-dev libccd-dev
-           libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libncurses-dev libssl-dev libzstd-dev"
+           libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libncurses-dev libssl-dev libzstd-dev zlib1g-dev"
   [run]="python3"
   [test]="libgtest-dev python3 python3-matplotlib python3-yaml
           tmux iproute2 procps systemd nftables openssl openssh-client openssh-server dropbear-bin
-          clang libclang-rt-14-dev"
+          clang libclang-rt-14-dev nodejs"
   [plot]="python3 python3-matplotlib python3-yaml"
   [bench]="libbenchmark-dev python3 python3-matplotlib tcpdump tmux iproute2 procps"
   [security]="openssl"
@@ -59,12 +62,36 @@ for p in $(printf '%s\n' "${packages[@]}" | sort -u); do
 done
 
 what=$(printf '%s\n' "${wanted[@]}" | sort -u | paste -sd, -)
+
+# The interop tests' npm packages, exactly as the lock file pins them, when the test group is
+# wanted: installed again only when the lock file changed since the last install.
+interop=$(cd "$(dirname "$0")/../tests/interop" && pwd)
+interop_stamp=$interop/node_modules/.erc-installed-lock
+npm_wanted=0
+for g in "${wanted[@]}"; do [ "$g" = test ] && npm_wanted=1; done
+npm_missing() {
+  [ $npm_wanted -eq 1 ] || return 1
+  ! { [ -f "$interop_stamp" ] && cmp -s "$interop_stamp" "$interop/package-lock.json"; }
+}
+npm_install() {
+  npm_missing || return 0
+  command -v npm > /dev/null || { echo "install-deps: npm is missing (it comes with the nodejs package)" >&2; exit 2; }
+  echo "install-deps: installing the interop tests' npm packages (tests/interop/package-lock.json)"
+  (cd "$interop" && npm ci --ignore-scripts --no-audit --no-fund --loglevel=error)
+  cp "$interop/package-lock.json" "$interop_stamp"
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
+  if [ $check_only -eq 1 ] && npm_missing; then
+    echo "install-deps: missing for $what: the interop tests' npm packages (tests/interop)"
+    exit 1
+  fi
+  npm_install
   echo "install-deps: everything for $what is installed"
   exit 0
 fi
 if [ $check_only -eq 1 ]; then
-  echo "install-deps: missing for $what: ${missing[*]}"
+  echo "install-deps: missing for $what: ${missing[*]}$(npm_missing && echo ', the interop tests'"'"' npm packages (tests/interop)')"
   exit 1
 fi
 if [ "$(id -u)" -ne 0 ]; then
@@ -77,3 +104,4 @@ echo "install-deps: installing for $what: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${missing[@]}"
+npm_install

@@ -52,6 +52,8 @@ erc_integration_test(monitor_dashboard)
 set_tests_properties(integration.monitor_dashboard PROPERTIES SKIP_RETURN_CODE 77)
 erc_integration_test(experiment)
 erc_integration_test(plots)
+# run.mcap read by Foxglove's and MCAP's own Node.js libraries (tests/interop).
+erc_integration_test(interop_mcap)
 # Installs into a temporary prefix and builds the example controller against it.
 erc_integration_test(package)
 # The installed programs run on the installed data with the source and build trees hidden (root).

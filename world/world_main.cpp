@@ -29,7 +29,7 @@ int run(int argc, char** argv) {
   bool quiet = false;
   erc::log::Level log_level = erc::log::Level::info;
   erc::cli::add_swarm_options(app, swarm, erc::cli::kScenarioFile | erc::cli::kSet | erc::cli::kHosts | erc::cli::kDiscovery);
-  app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
+  app.add_option("--record", record_dir, "write the run's recording here (steps.csv, metrics.csv, summary.json, scenario.yaml, run.mcap)");
   app.add_option("--summary", summary_path, "write the summary JSON here");
   app.add_flag("--quiet", quiet, "no progress line");
   erc::cli::add_log_level_option(app, log_level);

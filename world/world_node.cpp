@@ -19,6 +19,7 @@
 #include "common/fault_timeline.h"
 #include "common/hosts.h"
 #include "common/process_faults.h"
+#include "common/recording/run_recording.h"
 #include "common/wake_condition.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "world/command_inbox.h"
@@ -61,10 +62,10 @@ class WorldNode {
 
   RunSummary run(const std::atomic<bool>& stop) {
     const auto wall_start = options_.launched;
-    std::optional<RunRecorder> recorder;
+    std::optional<recording::RunRecording> recorder;
     if (!options_.record_dir.empty()) {
-      recorder.emplace(options_.record_dir, to_yaml(scenario_));
-      recorder->add(world_.rows(), world_.step_metrics());
+      recorder.emplace(options_.record_dir, scenario_);
+      recorder->step(world_.rows(), world_.step_metrics());
     }
     try {
       if (lockstep()) {
@@ -80,7 +81,7 @@ class WorldNode {
     RunSummary summary = world_.summary();
     summary.wall_time_s = seconds_since(wall_start);
     summary.startup_wall_s = std::chrono::duration<double>(started_ - wall_start).count();
-    writers_.status(world_, wire::WorldPhase::kEnded);
+    writers_.status(world_, wire::WorldPhase::kEnded, messages(recorder));
     const bool live = live_faults_ && live_faults_->changed();
     if (!scenario_.faults.network.empty() || live) {
       // The world's own incoming links: on real datagrams (realtime) or in simulated time. (The
@@ -141,10 +142,13 @@ class WorldNode {
     if (lockstep()) step_from_listener();
   }
 
-  void publish_sensors() {
+  void publish_sensors(recording::RunRecording* recording) {
     sensors_step_.store(world_.step());  // before the sensors go out: an agent may answer at once
     under_lock([&] { turns_.sensors_out(Clock::now()); });  // a step's commands are awaited from here
-    writers_.sensors(world_);
+    writers_.sensors(world_, recording);
+  }
+  static recording::RunRecording* messages(std::optional<recording::RunRecording>& recorder) {
+    return recorder ? &*recorder : nullptr;
   }
 
   void progress(bool final = false) {
@@ -187,14 +191,14 @@ class WorldNode {
   // step does not wait for this thread to wake; this thread keeps the time (a robot whose
   // command does not come is lost) and does everything else: the start, losses and returns,
   // pacing, the end. Who takes a step is decided in LockstepTurns.
-  void run_lockstep(const std::atomic<bool>& stop, std::optional<RunRecorder>& recorder) {
+  void run_lockstep(const std::atomic<bool>& stop, std::optional<recording::RunRecording>& recorder) {
     writers_.waiting(world_, scenario_.run.start_delay_s, stop);
     under_lock([&] {
       stop_ = &stop;
       recorder_ = &recorder;
     });
-    publish_sensors();
-    writers_.running_status(world_);
+    publish_sensors(messages(recorder));
+    writers_.running_status(world_, messages(recorder));
     while (world_.outcome() == Outcome::kRunning) {
       std::vector<int> missing;  // indices of robots not lost without this step's command
       std::vector<int> back;     // indices of lost robots heard again
@@ -263,14 +267,14 @@ class WorldNode {
   }
   // One lockstep step with these commands, recorded, and the next step's sensors out while the run
   // goes on (which it returns).
-  bool integrate_and_publish(const std::vector<ControlInput>& commands, std::optional<RunRecorder>& recorder) {
+  bool integrate_and_publish(const std::vector<ControlInput>& commands, std::optional<recording::RunRecording>& recorder) {
     // Network faults on the robots' links to the world, in simulated time (lockstep only calls this).
     world_.advance(command_links_.pass(world_.step(), commands));
-    if (recorder) recorder->add(world_.rows(), world_.step_metrics());
+    if (recorder) recorder->step(world_.rows(), world_.step_metrics());
     progress();
     if (world_.outcome() != Outcome::kRunning) return false;
-    publish_sensors();
-    writers_.running_status(world_);
+    publish_sensors(messages(recorder));
+    writers_.running_status(world_, messages(recorder));
     return true;
   }
   // Returns once no command listener is in a step (`lock` holds mutex_).
@@ -306,13 +310,16 @@ class WorldNode {
     }
   }
 
-  void run_realtime(const std::atomic<bool>& stop, std::optional<RunRecorder>& recorder) {
+  void run_realtime(const std::atomic<bool>& stop, std::optional<recording::RunRecording>& recorder) {
     const auto start = Clock::now();
     // Start-up: publish the start until every agent has sent a command, or give up.
     std::vector<int> missing;
+    bool first = true;
     while (!stop) {
-      publish_sensors();
-      writers_.status(world_, wire::WorldPhase::kWaiting);
+      // The recording has the start's first sensors and status (step 0).
+      publish_sensors(first ? messages(recorder) : nullptr);
+      writers_.status(world_, wire::WorldPhase::kWaiting, first ? messages(recorder) : nullptr);
+      first = false;
       missing = under_lock([&] { return inbox_.never_heard(); });
       if (missing.empty() || seconds_since(start) > scenario_.run.startup_timeout_s) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -343,9 +350,10 @@ class WorldNode {
       sim_time_s_.store(world_.time_s());
       for (const StepRow& row : world_.rows()) braked += row.braking ? 1 : 0;
       under_lock([&] { inbox_.set_world_step(world_.step()); });
-      if (recorder) recorder->add(world_.rows(), world_.step_metrics());
-      publish_sensors();
-      writers_.running_status(world_);
+      if (recorder) recorder->step(world_.rows(), world_.step_metrics());
+      if (world_.outcome() != Outcome::kRunning) break;  // as in lockstep: no sensors after the end
+      publish_sensors(messages(recorder));
+      writers_.running_status(world_, messages(recorder));
       progress();
       std::this_thread::sleep_until(cadence.next_due(Clock::now()));
     }
@@ -377,7 +385,7 @@ class WorldNode {
   // step touches it (turns_).
   CommandLinks command_links_{scenario_};
   const std::atomic<bool>* stop_ = nullptr;     // run_lockstep's, for the listeners' steps; under mutex_
-  std::optional<RunRecorder>* recorder_ = nullptr;  // likewise
+  std::optional<recording::RunRecording>* recorder_ = nullptr;  // likewise
   // Realtime: erc-fault's changes and agents that came back as new incarnations, at the world's
   // time (under mutex_).
   std::vector<faults::FaultEvent> node_events_;

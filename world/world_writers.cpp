@@ -1,6 +1,5 @@
 #include "world/world_writers.h"
 
-#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -18,54 +17,22 @@ WorldWriters::WorldWriters(dds::Participant& participant, const Scenario& scenar
   }
 }
 
-void WorldWriters::sensors(const World& world) {
+void WorldWriters::sensors(const World& world, recording::RunRecording* recording) {
   const std::int64_t step = world.step();
   for (int i = 0; i < world.robot_count(); ++i) {
-    const int id = scenario_.robots[i].id;
-    SensorScan sensed = world.scan(i);
-    wire::SensorsMessage m{id,
-                          sensors_stamper_.next(step),
-                          world.body(i),
-                          {},
-                          {},
-                          world.scan_range_m(),
-                          std::move(sensed.obstacle_points),
-                          std::move(sensed.robot_points),
-                          world.command_step(i)};
-    // With a communication range the robot learns whose states reach it (the radio) and who is
-    // about to come into range (for its subscriptions), else nothing.
-    if (scenario_.comm_range_m > 0.0) {
-      m.in_range = world.heard_by(i);
-      for (int near : world.robots_within(i, scenario_.comm_range_m + scenario_.comm_margin_m)) {
-        if (!std::binary_search(m.in_range.begin(), m.in_range.end(), near)) m.nearby.push_back(near);
-      }
-    }
+    const wire::SensorsMessage m = sensors_message(world, scenario_, i, world.scan(i), sensors_stamper_.next(step));
     msg::Sensors wire = wire::to_wire(m);
     sensors_[i]->write(wire);
+    if (recording) recording->sensors(m);
   }
 }
 
-void WorldWriters::status(const World& world, wire::WorldPhase phase) {
-  wire::StatusMessage s;
-  s.header = status_stamper_.next(world.step());
-  s.scenario = scenario_.name;
-  s.realtime = scenario_.run.clock != ClockMode::kLockstep;
-  s.sim_time_s = world.time_s();
-  s.step_s = scenario_.step_s;
-  s.phase = phase;
-  s.outcome = world.outcome();
-  s.robots_expected = world.robot_count();
-  s.lost_robots = world.lost_robots();
-  s.robots_alive = world.robot_count() - static_cast<int>(s.lost_robots.size());
-  s.min_robot_distance_m = world.min_robot_distance_m();
-  s.min_obstacle_clearance_m = world.min_obstacle_clearance_m();
-  s.run_min_robot_distance_m = world.run_min_robot_distance_m();
-  s.run_min_obstacle_clearance_m = world.run_min_obstacle_clearance_m();
-  s.order_polarization = world.step_metrics().order_polarization;
-  s.order_pairwise = world.step_metrics().order_pairwise;
-  s.run_order_polarization = world.run_order_polarization();
-  s.run_order_pairwise = world.run_order_pairwise();
-  s.collisions = world.collisions();
+void WorldWriters::status(const World& world, wire::WorldPhase phase, recording::RunRecording* recording) {
+  write_status(status_message(world, scenario_, phase, status_stamper_.next(world.step())), recording);
+}
+
+void WorldWriters::write_status(const wire::StatusMessage& s, recording::RunRecording* recording) {
+  if (recording) recording->status(s);
   msg::WorldStatus m = wire::to_wire(s);
   status_.write(m);
   if (news_.is_news(s.phase, s.outcome, s.lost_robots)) {
@@ -83,10 +50,15 @@ void WorldWriters::waiting(const World& world, double for_s, const std::atomic<b
   }
 }
 
-void WorldWriters::running_status(const World& world) {
-  if (news_.running_status_due(std::chrono::steady_clock::now(), world.collisions().size(), wire::WorldPhase::kRunning,
-                               world.outcome(), world.lost_robots())) {
-    status(world, wire::WorldPhase::kRunning);
+void WorldWriters::running_status(const World& world, recording::RunRecording* recording) {
+  const bool due = news_.running_status_due(std::chrono::steady_clock::now(), world.collisions().size(),
+                                            wire::WorldPhase::kRunning, world.outcome(), world.lost_robots());
+  if (!due && !recording) return;
+  const wire::StatusMessage s = status_message(world, scenario_, wire::WorldPhase::kRunning, status_stamper_.next(world.step()));
+  if (due) {
+    write_status(s, recording);
+  } else {
+    recording->status(s);  // every step's, though not every one goes out
   }
 }
 

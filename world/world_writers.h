@@ -11,11 +11,13 @@
 #include <vector>
 
 #include "common/dds/dds_node.h"
+#include "common/recording/run_recording.h"
 #include "common/wire/wire.h"
 #include "common/scenario.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "world/status_news.h"
 #include "world/world.h"
+#include "world/world_messages.h"
 
 namespace erc::world {
 
@@ -23,15 +25,16 @@ class WorldWriters {
  public:
   WorldWriters(dds::Participant& participant, const Scenario& scenario, std::uint64_t incarnation);
 
-  // Every robot's sensors at the world's current step.
-  void sensors(const World& world);
-  // The status in `phase`, and the agents' events when it is news for them.
-  void status(const World& world, wire::WorldPhase phase);
+  // Every robot's sensors at the world's current step, recorded too when `recording` is given.
+  void sensors(const World& world, recording::RunRecording* recording = nullptr);
+  // The status in `phase`, and the agents' events when it is news for them (recorded likewise).
+  void status(const World& world, wire::WorldPhase phase, recording::RunRecording* recording = nullptr);
   // The waiting status every 50 ms for `for_s` seconds, or until `stop`: before the start goes
   // out, so that observers find every participant meanwhile.
   void waiting(const World& world, double for_s, const std::atomic<bool>& stop);
-  // While running: the status when it is due (StatusNews::running_status_due).
-  void running_status(const World& world);
+  // While running: the status when it is due (StatusNews::running_status_due); recorded at every
+  // step.
+  void running_status(const World& world, recording::RunRecording* recording = nullptr);
   // The run has ended: said until every reliable reader (the agents, tools) has it, and twice
   // more for best-effort monitors, before the participant goes away. (A fixed 3 x 70 ms was a
   // seventh of a lockstep paper run's launch to exit.) The repeats only when the status has
@@ -42,6 +45,8 @@ class WorldWriters {
   std::string sensor_matches() const;
 
  private:
+  void write_status(const wire::StatusMessage& s, recording::RunRecording* recording);
+
   using SensorsWriter = dds::Writer<msg::Sensors, msg::SensorsPubSubType>;
   using StatusWriter = dds::Writer<msg::WorldStatus, msg::WorldStatusPubSubType>;
 

@@ -1,5 +1,6 @@
 #include "common/mcap/mcap_writer.h"
 
+#include <zlib.h>
 #include <zstd.h>
 
 #include <algorithm>
@@ -81,26 +82,12 @@ std::string channel_record(std::uint16_t id, const Channel& ch) {
       .record(kChannel);
 }
 
-const std::array<std::uint32_t, 256>& crc_table() {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  return table;
-}
-
 }  // namespace
 
+// zlib's, which is this CRC, several bytes at a time (a table a byte was a tenth of a recorded
+// in-process run).
 std::uint32_t crc32(std::string_view data, std::uint32_t crc) {
-  const std::array<std::uint32_t, 256>& table = crc_table();
-  crc = ~crc;
-  for (char ch : data) crc = table[(crc ^ static_cast<std::uint8_t>(ch)) & 0xFF] ^ (crc >> 8);
-  return ~crc;
+  return static_cast<std::uint32_t>(::crc32_z(crc, reinterpret_cast<const Bytef*>(data.data()), data.size()));
 }
 
 Writer::Writer(std::ostream& out, WriterOptions options) : out_(out), options_(std::move(options)) {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Two lockstep runs of the same scenario give byte-identical recordings (steps.csv, the world's
-# metrics.csv), equal to the in-process runner's, for both update orders; and so does a run whose
+# metrics.csv, run.mcap), equal to the in-process runner's, for both update orders; and so does a run whose
 # robots sense each other's bodies.
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
@@ -17,7 +17,9 @@ for update in simultaneous sequential; do
   cmp "$WORK/a-$update/metrics.csv" "$WORK/b-$update/metrics.csv" || fail "$update: two lockstep runs' metrics differ"
   cmp "$WORK/a-$update/metrics.csv" "$WORK/sim-$update/metrics.csv" || fail "$update: lockstep metrics differ from the in-process runner's"
   cmp "$WORK/a-$update/scenario.yaml" "$WORK/sim-$update/scenario.yaml" || fail "$update: resolved scenarios differ"
-  echo "$update: $rows step rows and $metric_rows metrics rows identical in two distributed runs and the in-process run"
+  cmp "$WORK/a-$update/run.mcap" "$WORK/b-$update/run.mcap" || fail "$update: two lockstep runs' run.mcap differ"
+  cmp "$WORK/a-$update/run.mcap" "$WORK/sim-$update/run.mcap" || fail "$update: lockstep run.mcap differs from the in-process runner's"
+  echo "$update: $rows step rows, $metric_rows metrics rows and run.mcap identical in two distributed runs and the in-process run"
 done
 # The robot points of the range scan travel over DDS as in the in-process runner: with the
 # sequential update a robot sees the earlier robots' next states while its sensor sees their
@@ -30,6 +32,7 @@ grep -q "detect_robots: true" "$WORK/sensed/scenario.yaml" || fail "the run did 
 ! cmp -s "$WORK/sim-sensed/steps.csv" "$WORK/sim-unsensed/steps.csv" || fail "sensed robots changed nothing: the check would prove nothing"
 cmp "$WORK/sensed/steps.csv" "$WORK/sim-sensed/steps.csv" || fail "sensed robots: lockstep differs from the in-process runner"
 cmp "$WORK/sensed/metrics.csv" "$WORK/sim-sensed/metrics.csv" || fail "sensed robots: lockstep metrics differ from the in-process runner's"
+cmp "$WORK/sensed/run.mcap" "$WORK/sim-sensed/run.mcap" || fail "sensed robots: lockstep run.mcap differs from the in-process runner's"
 echo "sensed robots (safe-pentagon, sequential): distributed run identical to the in-process run"
 assert_no_leftovers
 echo PASS

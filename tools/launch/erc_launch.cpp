@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   app.add_option("--pace", run.pace, "lockstep: at most this many simulated seconds per wall second (to watch; same trajectory)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--summary", request.summary_path, "write the run's summary JSON to this file");
-  app.add_option("--record", request.record_dir, "write steps.csv, summary.json and scenario.yaml to this directory");
+  app.add_option("--record", request.record_dir, "write the run's recording to this directory (steps.csv, metrics.csv, summary.json, scenario.yaml, run.mcap)");
   CLI::Option* agent_bin =
       app.add_option("--agent-bin", request.agent_bin, "the agent program to start for every robot (default: the built erc-agent)");
   app.add_flag("--quiet", request.quiet, "no progress line");

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"simultaneous", "sequential"}));
   app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.lambda=8");
   app.add_option("--summary", summary_path, "write the summary JSON here");
-  app.add_option("--record", record_dir, "write steps.csv, summary.json and scenario.yaml here");
+  app.add_option("--record", record_dir, "write the run's recording here (steps.csv, metrics.csv, summary.json, scenario.yaml, run.mcap)");
   app.add_flag("--quiet", quiet, "print nothing but errors");
   erc::cli::add_log_level_option(app, log_level);
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-sim", log_level)) return *rc;

@@ -12,8 +12,10 @@
 #include "common/fault_timeline.h"
 #include "common/lockstep.h"
 #include "common/process_faults.h"
+#include "common/recording/run_recording.h"
 #include "world/command_links.h"
 #include "world/world.h"
+#include "world/world_messages.h"
 
 namespace erc::runner {
 
@@ -25,10 +27,10 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
   for (const RobotSpec& r : scenario.robots) {
     controllers.push_back(agent::make_controller(agent::make_context(scenario, r.id)));
   }
-  std::optional<RunRecorder> recorder;
+  std::optional<recording::RunRecording> recorder;
   if (!options.record_dir.empty()) {
-    recorder.emplace(options.record_dir, to_yaml(scenario));
-    recorder->add(world.rows(), world.step_metrics());
+    recorder.emplace(options.record_dir, scenario);
+    recorder->step(world.rows(), world.step_metrics());
   }
   const LockstepSchedule schedule(scenario);
   const BodyLimits limits{scenario.v_max_mps, scenario.u_max_mps2};
@@ -78,11 +80,18 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
     }
     const auto running = [&](int i) { return agents[i].condition == AgentCondition::kRunning; };
     for (int i = 0; i < n; ++i) {
-      if (!running(i)) continue;
+      // The recording has every robot's sensors, as the world node sends them (its headers'
+      // stamps are 0 in a lockstep recording).
+      if (!running(i) && !recorder) continue;
       world::SensorScan scan = world.scan(i);
+      if (recorder) recorder->sensors(world::sensors_message(world, scenario, i, scan, wire::Header{0, 0, k, 0}));
+      if (!running(i)) continue;
       agent::Sensors s{k, world.body(i), {}, {}, std::move(scan.obstacle_points), std::move(scan.robot_points),
                        world.command_step(i)};
       measured[i] = sensors_links[i].deliver(std::move(s));
+    }
+    if (recorder) {
+      recorder->status(world::status_message(world, scenario, wire::WorldPhase::kRunning, wire::Header{0, 0, k, 0}));
     }
     for (int i : decision_order) {
       const int self = ids[i];
@@ -115,7 +124,7 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
     }
     if (world.outcome() != Outcome::kRunning) break;  // every robot lost
     world.advance(command_links.pass(k, commands));
-    if (recorder) recorder->add(world.rows(), world.step_metrics());
+    if (recorder) recorder->step(world.rows(), world.step_metrics());
     if (options.on_step && !options.on_step(world.step(), scenario.steps_limit()) &&
         world.outcome() == Outcome::kRunning) {
       world.finish(Outcome::kInterrupted, "interrupted");
@@ -137,7 +146,10 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
   summary.faults = fault_timeline(scenario.faults, timeline);
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  if (recorder) recorder->finish(summary);
+  if (recorder) {
+    recorder->status(world::status_message(world, scenario, wire::WorldPhase::kEnded, wire::Header{0, 0, world.step(), 0}));
+    recorder->finish(summary);
+  }
   return summary;
 }
 

@@ -112,7 +112,7 @@ void declare(CLI::App& app, ExperimentOptions& o) {
                  "(repeatable: every combination; the table gets one row per cell)");
   app.add_option("--jobs", o.jobs, "trials run at once")->check(CLI::Range(1, 64));
   app.add_flag("--inprocess", o.inprocess, "run trials with the in-process runner (no DDS, much faster)");
-  app.add_flag("--record", o.record, "keep each trial's steps.csv (for plots)");
+  app.add_flag("--record", o.record, "keep each trial's recording (steps.csv for plots, run.mcap for Foxglove)");
   app.add_option("--domain-base", o.domain_base, "first DDS domain id; job k uses base + k")->check(CLI::Range(0, 200));
   app.add_option("--out", o.out_dir, "output directory")->required();
   app.add_flag("--quiet", o.quiet, "no progress bar");

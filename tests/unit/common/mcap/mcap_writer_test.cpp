@@ -4,6 +4,8 @@
 // every record read back, zstd chunks decompressed, every CRC and offset checked.
 #include "common/mcap/mcap_writer.h"
 
+#include "tests/unit/common/mcap/mcap_test_reader.h"
+
 #include <gtest/gtest.h>
 #include <zstd.h>
 
@@ -15,64 +17,10 @@
 namespace erc::mcap {
 namespace {
 
-// A minimal reader for the tests: the records of a file, with their offsets.
-struct Record {
-  std::uint8_t op = 0;
-  std::uint64_t offset = 0;
-  std::string content;
-};
-
-template <class T>
-T le_at(const std::string& b, std::size_t at) {
-  std::uint64_t v = 0;
-  for (std::size_t i = 0; i < sizeof(T); ++i) v |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(b.at(at + i))) << (8 * i);
-  return static_cast<T>(v);
-}
-
-// Records from `at` to the end of `bytes` (a file without its magic, or a chunk's records).
-std::vector<Record> records(const std::string& bytes, std::size_t at, std::size_t end) {
-  std::vector<Record> out;
-  while (at < end) {
-    Record r;
-    r.op = static_cast<std::uint8_t>(bytes.at(at));
-    r.offset = at;
-    const auto len = le_at<std::uint64_t>(bytes, at + 1);
-    r.content = bytes.substr(at + 9, len);
-    EXPECT_EQ(r.content.size(), len) << "record at " << at << " runs past the end";
-    at += 9 + len;
-    out.push_back(r);
-  }
-  return out;
-}
-
-struct File {
-  std::string bytes;
-  std::vector<Record> all;  // between the magics
-  const Record& first(std::uint8_t op) const {
-    for (const Record& r : all) {
-      if (r.op == op) return r;
-    }
-    throw std::runtime_error("no record " + std::to_string(op));
-  }
-  std::vector<const Record*> each(std::uint8_t op) const {
-    std::vector<const Record*> out;
-    for (const Record& r : all) {
-      if (r.op == op) out.push_back(&r);
-    }
-    return out;
-  }
-};
-
-const std::string kMagic("\x89MCAP0\r\n", 8);
-
-File parse(std::string bytes) {
-  File f;
-  f.bytes = std::move(bytes);
-  EXPECT_EQ(f.bytes.substr(0, 8), kMagic);
-  EXPECT_EQ(f.bytes.substr(f.bytes.size() - 8), kMagic);
-  f.all = records(f.bytes, 8, f.bytes.size() - 8);
-  return f;
-}
+using test::File;
+using test::le_at;
+using test::parse;
+using test::Record;
 
 // What the conformance examples' writers are given: no profile, no library name.
 WriterOptions conformance() {

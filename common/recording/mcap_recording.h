@@ -1,0 +1,65 @@
+// run.mcap: a run's recording in the container the robotics tools open (Foxglove, the mcap CLI,
+// rosbag2's default storage), beside the CSV files. It holds:
+//   - the swarm's own messages as the DDS topics carry them: schema encoding omgidl with the text
+//     of idl/erc_msgs.idl, message encoding cdr (Fast CDR with its encapsulation header), one
+//     channel per topic: /erc/world_status, /erc/sensors/<id>;
+//   - what to look at, in Foxglove's well-known schemas as JSON: /erc/scene
+//     (foxglove.SceneUpdate: the map once, the robots at every step), /erc/frames
+//     (foxglove.FrameTransforms: a frame per robot), /erc/log (foxglove.Log: the run's events);
+//     and /erc/metrics (erc.StepMetrics, metrics.csv's row) to plot.
+// Log and publish times are simulated time. In a lockstep run (and the in-process runner's) the
+// headers' incarnation, seq and stamp_ns, the only facts of the processes and their wall clocks
+// in a message, are written as 0: the recording is then the scenario's alone, byte for byte the
+// same from either runner. A realtime recording keeps them as sent.
+#pragma once
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/mcap/mcap_writer.h"
+#include "common/run_record.h"
+#include "common/scenario.h"
+#include "common/wire/wire.h"
+
+namespace erc::recording {
+
+inline constexpr const char* kMcapFile = "run.mcap";
+
+class McapRecording {
+ public:
+  // Creates DIR/run.mcap (DIR must exist: RunRecorder makes it) with its schemas and channels.
+  // Throws RecordError naming the file when it cannot be written; every call below too.
+  McapRecording(const std::string& dir, const Scenario& scenario);
+  ~McapRecording();
+  McapRecording(const McapRecording&) = delete;
+  McapRecording& operator=(const McapRecording&) = delete;
+
+  // One step of ground truth, as RunRecorder::add has it: the robots' scene and frames, and the
+  // metrics. The first call also writes the map.
+  void step(const std::vector<StepRow>& rows, const StepMetrics& metrics);
+  // The world's messages as it sent (or, for a status it sent less often than every step, as it
+  // had them): at the time of the header's step.
+  void sensors(const wire::SensorsMessage& message);
+  void status(const wire::StatusMessage& message);
+  // The run's events in the log, then the summary section and the footer.
+  void finish(const RunSummary& summary);
+
+ private:
+  void write(std::uint16_t channel, std::int64_t step, const std::string& data);
+  void write_map();
+  wire::Header recorded(const wire::Header& header) const;
+
+  std::string path_;
+  const Scenario& scenario_;
+  std::ofstream file_;
+  std::unique_ptr<mcap::Writer> writer_;
+  bool keep_stamps_ = false;
+  bool map_written_ = false;
+  std::uint16_t status_channel_ = 0, scene_channel_ = 0, frames_channel_ = 0, log_channel_ = 0, metrics_channel_ = 0;
+  std::vector<std::uint16_t> sensors_channels_;  // by robot index
+  std::vector<std::uint32_t> sequence_;          // per channel id, the next message's
+};
+
+}  // namespace erc::recording

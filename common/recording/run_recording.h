@@ -1,0 +1,58 @@
+// Everything a recorded run writes into its directory: scenario.yaml, steps.csv, metrics.csv and
+// summary.json (RunRecorder), and run.mcap (McapRecording), fed by the same calls from the world
+// node and the in-process runner. The files are written by a thread of their own, in the order
+// of the calls: formatting and compressing a step take longer than the step itself in a fast
+// lockstep run, and the world must not keep its robots waiting for its recording.
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/recording/mcap_recording.h"
+#include "common/run_record.h"
+#include "common/scenario.h"
+#include "common/wire/wire.h"
+
+namespace erc::recording {
+
+class RunRecording {
+ public:
+  // Creates `dir` and the files at once (RecordError naming the path when it cannot). A write
+  // that fails later is a RecordError too, thrown by the next call after it (or by finish()).
+  RunRecording(const std::string& dir, const Scenario& scenario);
+  // Without finish(): what was handed over and not yet written is dropped.
+  ~RunRecording();
+  RunRecording(const RunRecording&) = delete;
+  RunRecording& operator=(const RunRecording&) = delete;
+
+  // One step's ground truth (row 0: the start).
+  void step(const std::vector<StepRow>& rows, const StepMetrics& metrics);
+  // What the world sent at the step (McapRecording::sensors and ::status).
+  void sensors(const wire::SensorsMessage& message);
+  void status(const wire::StatusMessage& message);
+  // Writes the summary and closes the files; returns when everything is written.
+  void finish(const RunSummary& summary);
+
+ private:
+  // Hands `write` to the writing thread; waits while it is this far behind.
+  void post(std::function<void()> write);
+  void run();
+
+  RunRecorder files_;
+  McapRecording mcap_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::function<void()>> queue_;
+  std::exception_ptr error_;  // the first write that failed
+  bool idle_ = true;  // nothing queued and nothing being written
+  bool stopping_ = false;
+  std::thread writer_;
+};
+
+}  // namespace erc::recording
