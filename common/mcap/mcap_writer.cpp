@@ -68,6 +68,12 @@ class Bytes {
   std::string bytes_;
 };
 
+// `v` little-endian at the end of `out`.
+template <class T>
+void append_le(std::string& out, T v) {
+  for (std::size_t i = 0; i < sizeof(T); ++i) out.push_back(static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF));
+}
+
 std::string schema_record(std::uint16_t id, const Schema& s) {
   return Bytes().u16(id).text(s.name).text(s.encoding).text(s.data).record(kSchema);
 }
@@ -91,9 +97,12 @@ std::uint32_t crc32(std::string_view data, std::uint32_t crc) {
 }
 
 Writer::Writer(std::ostream& out, WriterOptions options) : out_(out), options_(std::move(options)) {
+  chunk_.reserve(options_.chunk_bytes + (64 << 10));  // a chunk grows in place, not by copies
   put(kMagic);
   put(Bytes().text(options_.profile).text(options_.library).record(kHeader));
 }
+
+void Writer::FreeZstd::operator()(void* context) const { ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(context)); }
 
 Writer::~Writer() {
   try {
@@ -126,7 +135,15 @@ void Writer::write(const Message& m) {
     throw std::invalid_argument("mcap: no channel " + std::to_string(m.channel_id));
   }
   chunk_index_[m.channel_id].emplace_back(m.log_time_ns, chunk_.size());
-  chunk_ += Bytes().u16(m.channel_id).u32(m.sequence).u64(m.log_time_ns).u64(m.publish_time_ns).raw(m.data).record(kMessage);
+  // Straight into the chunk (the builder's two copies of every message were a tenth of a
+  // recording's cost): opcode, length, channel, sequence, log and publish times, data.
+  chunk_.push_back(static_cast<char>(kMessage));
+  append_le<std::uint64_t>(chunk_, 2 + 4 + 8 + 8 + m.data.size());
+  append_le(chunk_, m.channel_id);
+  append_le(chunk_, m.sequence);
+  append_le(chunk_, m.log_time_ns);
+  append_le(chunk_, m.publish_time_ns);
+  chunk_.append(m.data);
   chunk_start_ = chunk_has_messages_ ? std::min(chunk_start_, m.log_time_ns) : m.log_time_ns;
   chunk_end_ = chunk_has_messages_ ? std::max(chunk_end_, m.log_time_ns) : m.log_time_ns;
   start_time_ = message_count_ > 0 ? std::min(start_time_, m.log_time_ns) : m.log_time_ns;
@@ -146,15 +163,22 @@ void Writer::put(std::string_view bytes) {
 
 void Writer::flush_chunk() {
   if (chunk_.empty()) return;
-  std::string stored;
   const bool zstd = options_.compression == Compression::kZstd;
+  std::string_view records = chunk_;
   if (zstd) {
-    stored.resize(ZSTD_compressBound(chunk_.size()));
-    const std::size_t n = ZSTD_compress(stored.data(), stored.size(), chunk_.data(), chunk_.size(), options_.zstd_level);
+    // One context and one output buffer for every chunk: a new one each time was a fresh
+    // allocation of several megabytes, and its page faults, per chunk.
+    if (!zstd_) zstd_.reset(ZSTD_createCCtx());
+    const std::size_t bound = ZSTD_compressBound(chunk_.size());
+    if (compressed_capacity_ < bound) {
+      compressed_.reset(new char[bound]);
+      compressed_capacity_ = bound;
+    }
+    const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_.get()), compressed_.get(), bound, chunk_.data(),
+                                            chunk_.size(), options_.zstd_level);
     if (ZSTD_isError(n)) throw std::runtime_error(std::string("mcap: zstd: ") + ZSTD_getErrorName(n));
-    stored.resize(n);
+    records = std::string_view(compressed_.get(), n);
   }
-  const std::string& records = zstd ? stored : chunk_;
   ChunkIndexEntry e;
   e.start_time = chunk_has_messages_ ? chunk_start_ : 0;
   e.end_time = chunk_has_messages_ ? chunk_end_ : 0;

@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -33,7 +34,7 @@ struct WriterOptions {
   Compression compression = Compression::kZstd;
   // A chunk is closed once its records reach this many bytes (uncompressed).
   std::size_t chunk_bytes = 1 << 20;
-  int zstd_level = 3;
+  int zstd_level = 1;  // level 3 made the paper run's file 3 % smaller and its recording a quarter slower
 };
 
 struct Schema {
@@ -88,8 +89,15 @@ class Writer {
   void put(std::string_view bytes);  // to the file, counted and in the data section's CRC
   void flush_chunk();
 
+  struct FreeZstd {
+    void operator()(void* context) const;
+  };
+
   std::ostream& out_;
   WriterOptions options_;
+  std::unique_ptr<void, FreeZstd> zstd_;  // the compression context (ZSTD_CCtx), made at the first chunk
+  std::unique_ptr<char[]> compressed_;    // the compressed chunk
+  std::size_t compressed_capacity_ = 0;
   std::uint64_t offset_ = 0;     // bytes written so far
   std::uint32_t data_crc_ = 0;  // of everything written, until the data end
   std::vector<std::string> schema_records_, channel_records_;  // as written, for the summary

@@ -48,7 +48,6 @@ class McapRecording {
 
  private:
   void write(std::uint16_t channel, std::int64_t step, const std::string& data);
-  void write_map();
   wire::Header recorded(const wire::Header& header) const;
 
   std::string path_;

@@ -25,34 +25,36 @@ void RunRecording::step(const std::vector<StepRow>& rows, const StepMetrics& met
   post([this, rows, metrics] {
     files_.add(rows, metrics);
     mcap_.step(rows, metrics);
-  });
+  }, true);
 }
 
 void RunRecording::sensors(const wire::SensorsMessage& message) {
-  post([this, message] { mcap_.sensors(message); });
+  post([this, message] { mcap_.sensors(message); }, false);
 }
 
 void RunRecording::status(const wire::StatusMessage& message) {
-  post([this, message] { mcap_.status(message); });
+  post([this, message] { mcap_.status(message); }, false);
 }
 
 void RunRecording::finish(const RunSummary& summary) {
   post([this, summary] {
     files_.finish(summary);
     mcap_.finish(summary);
-  });
+  }, true);
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [&] { return idle_ || error_; });
   if (error_) std::rethrow_exception(error_);
 }
 
-void RunRecording::post(std::function<void()> write) {
+void RunRecording::post(std::function<void()> write, bool wake) {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [&] { return queue_.size() < kMaxQueued || error_; });
   if (error_) std::rethrow_exception(error_);
   queue_.push_back(std::move(write));
   idle_ = false;
-  changed_.notify_all();
+  // The writer is woken once a step (a wake-up per message cost more than the writing), and
+  // whenever the queue is full.
+  if (wake || queue_.size() >= kMaxQueued) changed_.notify_all();
 }
 
 void RunRecording::run() {

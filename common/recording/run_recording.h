@@ -40,8 +40,8 @@ class RunRecording {
   void finish(const RunSummary& summary);
 
  private:
-  // Hands `write` to the writing thread; waits while it is this far behind.
-  void post(std::function<void()> write);
+  // Hands `write` to the writing thread, woken when `wake`; waits while the thread is far behind.
+  void post(std::function<void()> write, bool wake);
   void run();
 
   RunRecorder files_;

@@ -2,34 +2,44 @@
 # Benchmark (not a test): what --record costs a run (the CSV files, summary.json and run.mcap),
 # launch to exit, in interleaved pairs (a run without, a run with, REPEATS times), for the
 # distributed lockstep run and the in-process runner; and run.mcap's size per robot and simulated
-# second. Usage:
-#   tools/bench/record_cost.sh [SCENARIO] [REPEATS]     (build first: deploy/build.sh)
+# second. With BASE_BUILD, the build of another revision (e.g. one before run.mcap), also pairs
+# of recorded runs of that build and this one: what this build's recording adds. Usage:
+#   tools/bench/record_cost.sh [SCENARIO] [REPEATS] [BASE_BUILD]     (build first: deploy/build.sh)
 source "$(dirname "$0")/lib.sh"
 scenario=${1:-$top/deploy/scenarios/safe-pentagon.yaml}
 repeats=${2:-10}
+base=${3:-}
 domain=${ERC_DOMAIN:-91}
+[ -z "$base" ] || [ -x "$base/bin/erc-launch" ] || { echo "record_cost.sh: $base/bin/erc-launch is missing" >&2; exit 2; }
 work_dir
 
-run() {  # mode recorded index: the launch-to-exit microseconds, the summary, the recording
-  local mode=$1 rec=$2 i=$3 start end args=()
-  [ "$rec" = yes ] && args=(--record "$work/rec-$mode-$i")
+run() {  # mode recorded index [BUILD]: the launch-to-exit microseconds, the summary, the recording
+  local mode=$1 rec=$2 i=$3 bin=${4:-$build}/bin start end args=()
+  [ "$rec" != no ] && args=(--record "$work/rec-$mode-$i")
   start=$(date +%s%N)
   if [ "$mode" = inprocess ]; then
-    "$build/bin/erc-sim" "$scenario" --summary "$work/$mode-$rec-$i.json" --quiet "${args[@]}" > /dev/null || [ $? -eq 1 ]
+    "$bin/erc-sim" "$scenario" --summary "$work/$mode-$rec-$i.json" --quiet "${args[@]}" > /dev/null || [ $? -eq 1 ]
   else
-    "$build/bin/erc-launch" "$scenario" --domain "$domain" --summary "$work/$mode-$rec-$i.json" --quiet "${args[@]}" > /dev/null 2>&1 || [ $? -eq 1 ]
+    "$bin/erc-launch" "$scenario" --domain "$domain" --summary "$work/$mode-$rec-$i.json" --quiet "${args[@]}" > /dev/null 2>&1 || [ $? -eq 1 ]
   fi
   end=$(date +%s%N)
   echo $(((end - start) / 1000)) > "$work/$mode-$rec-$i.us"
 }
 for i in $(seq "$repeats"); do
-  for mode in lockstep inprocess; do run $mode no "$i"; run $mode yes "$i"; done
+  for mode in lockstep inprocess; do
+    run $mode no "$i"
+    run $mode yes "$i"
+    if [ -n "$base" ]; then
+      [ "$i" -gt 1 ] && rm -rf "$work/rec-$mode-$i"
+      run $mode base "$i" "$base"
+    fi
+  done
   [ "$i" -gt 1 ] && rm -rf "$work/rec-lockstep-$i" "$work/rec-inprocess-$i"
 done
 
-"$py" - "$work" "$repeats" "$(basename "$scenario")" "$(nproc)" <<'PYEOF'
+"$py" - "$work" "$repeats" "$(basename "$scenario")" "$(nproc)" "$base" <<'PYEOF'
 import json, os, statistics, sys
-work, repeats, name, cores = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
+work, repeats, name, cores, base = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5]
 us = lambda m, r, i: int(open(f"{work}/{m}-{r}-{i}.us").read()) / 1e6
 print(f"scenario {name}, {repeats} interleaved pairs, {cores} cores; launch to exit, medians")
 print(f"{'runner':<22}{'without':>10}{'with':>10}{'ratio (median of pairs)':>26}")
@@ -39,6 +49,14 @@ for mode in ("lockstep", "inprocess"):
     ratio = statistics.median(w / wo for w, wo in zip(with_, without))
     label = "distributed lockstep" if mode == "lockstep" else "in-process runner"
     print(f"{label:<22}{statistics.median(without):>8.3f} s{statistics.median(with_):>8.3f} s{ratio:>24.3f}x")
+if base:
+    print(f"recorded runs, {base} against this build:")
+    for mode in ("lockstep", "inprocess"):
+        before = [us(mode, "base", i) for i in range(1, repeats + 1)]
+        with_ = [us(mode, "yes", i) for i in range(1, repeats + 1)]
+        ratio = statistics.median(w / b for w, b in zip(with_, before))
+        label = "distributed lockstep" if mode == "lockstep" else "in-process runner"
+        print(f"{label:<22}{statistics.median(before):>8.3f} s{statistics.median(with_):>8.3f} s{ratio:>24.3f}x")
 s = json.load(open(f"{work}/lockstep-yes-1.json"))
 robots = len([l for l in open(f"{work}/rec-lockstep-1/steps.csv")][1:]) // (s["steps"] + 1)
 size = os.path.getsize(f"{work}/rec-lockstep-1/run.mcap")
