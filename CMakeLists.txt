@@ -34,11 +34,11 @@ find_package(spdlog REQUIRED)
 find_package(zstd REQUIRED)
 
 # The build tree is laid out as an installed prefix: every program in bin/, the data they read
-# (DDS profiles, presets, scenarios, systemd units) in share/erc/, here links to deploy/. A
+# (DDS profiles, presets, scenarios, systemd units, the Foxglove layout) in share/erc/, here links to deploy/. A
 # program finds its siblings and its data next to itself (common/os/paths.h), wherever it runs.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/erc)
-foreach(item dds presets.yaml scenarios systemd)
+foreach(item dds presets.yaml scenarios systemd foxglove)
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/deploy/${item} ${PROJECT_BINARY_DIR}/share/erc/${item} SYMBOLIC)
 endforeach()
 

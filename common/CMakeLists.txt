@@ -38,6 +38,8 @@ add_subdirectory(mcap)
 add_subdirectory(wire)
 # erc::recording: run.mcap.
 add_subdirectory(recording)
+# erc::foxglove: the live view's WebSocket server.
+add_subdirectory(foxglove)
 # erc::security: a secure swarm's files and certificates.
 add_subdirectory(security)
 # erc::dds: the DDS edge.

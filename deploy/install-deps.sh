@@ -24,7 +24,7 @@ declare -A group=(
   [build]="build-essential cmake pkg-config
            libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
            libeigen3-dev libfcl-dev libccd-dev
-           libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libncurses-dev libssl-dev libzstd-dev zlib1g-dev"
+           libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libncurses-dev libssl-dev libzstd-dev zlib1g-dev libwebsocketpp-dev libasio-dev"
   [run]="python3"
   [test]="libgtest-dev python3 python3-matplotlib python3-yaml
           tmux iproute2 procps systemd nftables openssl openssh-client openssh-server dropbear-bin

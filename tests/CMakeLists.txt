@@ -54,6 +54,9 @@ erc_integration_test(experiment)
 erc_integration_test(plots)
 # run.mcap read by Foxglove's and MCAP's own Node.js libraries (tests/interop).
 erc_integration_test(interop_mcap)
+# The live view for Foxglove, with Foxglove's own client (a realtime run: the cores' time).
+erc_integration_test(interop_foxglove)
+set_tests_properties(integration.interop_foxglove PROPERTIES RUN_SERIAL TRUE)
 # Installs into a temporary prefix and builds the example controller against it.
 erc_integration_test(package)
 # The installed programs run on the installed data with the source and build trees hidden (root).

@@ -32,6 +32,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/deploy/dds/erc_profiles.xml DESTINATION ${ER
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/presets.yaml DESTINATION ${ERC_INSTALL_DATADIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/scenarios/ DESTINATION ${ERC_INSTALL_DATADIR}/scenarios)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/systemd/ DESTINATION ${ERC_INSTALL_DATADIR}/systemd)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/foxglove/ DESTINATION ${ERC_INSTALL_DATADIR}/foxglove)
 
 install(EXPORT ercTargets NAMESPACE erc:: DESTINATION ${ERC_INSTALL_CMAKEDIR})
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/ercConfig.cmake.in

@@ -8,6 +8,6 @@ add_library(erc::launch_core ALIAS erc_launch_core)
 target_link_libraries(erc_launch_core PUBLIC erc::core erc::os erc::security)
 
 add_executable(erc-launch erc_launch.cpp preflight.cpp supervisor.cpp host_part.cpp swarm_run.cpp)
-target_link_libraries(erc-launch PRIVATE erc::launch_core erc::controller_params erc::security erc::os erc::cli)
+target_link_libraries(erc-launch PRIVATE erc::launch_core erc::controller_params erc::security erc::os erc::cli erc::foxglove)
 # The programs it starts are its siblings in bin/: built with it.
 add_dependencies(erc-launch erc-world erc-agent erc-monitor erc-discovery erc-fault)

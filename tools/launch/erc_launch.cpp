@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
       app.add_option("--agent-bin", request.agent_bin, "the agent program to start for every robot (default: the built erc-agent)");
   app.add_flag("--quiet", request.quiet, "no progress line");
   app.add_flag("--monitor", request.monitor, "show the live dashboard (erc-monitor) on this terminal while the swarm runs");
+  app.add_option("--foxglove", request.foxglove,
+                 "serve the live view to Foxglove on [ADDR:]PORT (erc-monitor --foxglove, on the world's host; "
+                 "127.0.0.1 unless ADDR is given)");
   erc::cli::add_log_level_option(app, request.log_level);
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-launch", request.log_level)) return *rc;
   request.agent_bin_given = agent_bin->count() > 0;

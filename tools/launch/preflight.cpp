@@ -1,5 +1,7 @@
 #include "tools/launch/preflight.h"
 
+#include "common/foxglove/foxglove_server.h"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -129,7 +131,7 @@ Programs checked_programs(const SwarmSetup& setup, const std::string& agent_bin)
   Programs p{program_path("erc-world"), agent_bin, setup.server_count() > 0 ? program_path("erc-discovery") : "",
              program_path("erc-fault"), program_path("erc-monitor"), program_path("erc-launch")};
   std::vector<std::string> needed = {p.world, p.agent};
-  if (setup.options.monitor) needed.push_back(p.monitor);
+  if (setup.options.monitor || !setup.options.foxglove.empty()) needed.push_back(p.monitor);
   if (setup.server_count() > 0) needed.push_back(p.discovery);
   if (!setup.host_faults.steps.empty()) needed.push_back(p.fault);
   for (const std::string& bin : needed) {
@@ -226,9 +228,18 @@ SwarmSetup preflight(LaunchRequest request) {
   SwarmSetup setup;
   setup.scenario_path = request.swarm.scenario;
   setup.options = {request.swarm.domain, request.swarm.dds_profiles, request.log_level, request.swarm.discovery,
-                   request.summary_path, request.record_dir, request.quiet, request.monitor};
+                   request.summary_path, request.record_dir, request.quiet, request.monitor, request.foxglove};
   // Validate everything before anything starts.
   setup.scenario = load_checked_scenario(request);
+  if (!request.foxglove.empty()) {
+    const foxglove::ServerOptions at = foxglove::parse_address(request.foxglove);
+    // On one host the monitor listens here: a port in use is an error now, not a monitor that
+    // fails after the swarm started.
+    if (request.swarm.hosts_file.empty() && !foxglove::can_listen(at)) {
+      throw std::runtime_error("--foxglove: cannot listen on " + at.address + ":" + std::to_string(at.port) +
+                               " (in use, or not an address of this host)");
+    }
+  }
   setup.options.discovery = chosen_discovery(request, setup.scenario);
   // Several hosts: where every process runs, checked against the scenario.
   if (!request.swarm.hosts_file.empty()) {

@@ -23,6 +23,7 @@ struct LaunchRequest {
   std::string agent_bin;         // the agent program
   bool agent_bin_given = false;  // --agent-bin: ask it which controllers it runs
   bool quiet = false, monitor = false;
+  std::string foxglove;  // [ADDR:]PORT of the live view for Foxglove; "": none
   log::Level log_level = log::Level::info;
 };
 

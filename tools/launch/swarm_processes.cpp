@@ -98,13 +98,19 @@ std::vector<SwarmProcess> swarm_processes(const SwarmSetup& setup, const RunFile
     out.push_back(std::move(agent));
   }
   for (std::size_t k = 0; k < setup.host_faults.steps.size(); ++k) out.push_back(host_fault(setup, files, k, agents_err));
-  if (setup.options.monitor) {
-    std::vector<std::string> argv = {setup.programs.monitor, "--scenario", files.scenario(), "--exit-after-end", "3"};
+  const bool foxglove = !setup.options.foxglove.empty();
+  if (setup.options.monitor || foxglove) {
+    // The dashboard, and with --foxglove the live view for Foxglove (from the same monitor, or
+    // alone from one without a terminal, which leaves a second after the run's end).
+    std::vector<std::string> argv = {setup.programs.monitor, "--scenario", files.scenario(), "--exit-after-end",
+                                     setup.options.monitor ? "3" : "1"};
+    if (foxglove) append(argv, {"--foxglove", setup.options.foxglove});
     append(argv, common);
-    // On several hosts, the dashboard joins from the world's host.
+    // On several hosts, the monitor joins from the world's host.
     const int host = setup.placement.world_host;
     if (setup.hosts) append(argv, {"--host", setup.hosts->hosts[static_cast<std::size_t>(host)].name});
-    out.push_back({"erc-monitor", Role::kMonitor, {argv, host, ProcessGroup::kTerminal, "", ""}});
+    const ProcessGroup group = setup.options.monitor ? ProcessGroup::kTerminal : ProcessGroup::kSwarm;
+    out.push_back({"erc-monitor", Role::kMonitor, {argv, host, group, "", ""}});
   }
   return out;
 }

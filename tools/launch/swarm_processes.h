@@ -29,6 +29,7 @@ struct ChildOptions {
   std::string summary_path, record_dir;      // the world's; empty: none
   bool quiet = false;
   bool monitor = false;  // the dashboard on this terminal; the swarm's output then goes to files
+  std::string foxglove;  // [ADDR:]PORT: a monitor serves the live view for Foxglove there
 };
 
 // A swarm as checked before anything starts (preflight.h).

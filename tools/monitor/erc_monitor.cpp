@@ -16,6 +16,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <type_traits>
 
 #include "agent/controller_params.h"
 #include "common/dds/dds_node.h"
@@ -30,7 +31,9 @@
 #include "common/scenario.h"
 #include "common/wire/wire.h"
 #include "idl/erc_msgsPubSubTypes.h"
+#include "common/wire/cdr_bytes.h"
 #include "tools/monitor/dashboard.h"
+#include "tools/monitor/foxglove_view.h"
 #include "tools/monitor/monitor_model.h"
 #include "tools/monitor/network_view.h"
 #include "tools/monitor/replay.h"
@@ -162,13 +165,16 @@ void configure(erc::monitor::MonitorConfig& config, const erc::Scenario& scenari
 // erc-monitor's command line.
 struct MonitorOptions {
   erc::cli::SwarmFlags swarm;
-  std::string csv_path, replay_dir;
+  std::string csv_path, replay_dir, foxglove;
   bool json = false, once = false, accept_any_sender = false;
   double interval_s = -1.0, timeout_s = 10.0, exit_after_end_s = -1.0, lost_after_s = 1.0;
   double stale_after_s = 0.25, speed = 1.0;
   erc::log::Level log_level = erc::log::Level::info;
 
-  bool dashboard() const { return !json && !once; }
+  // Without a terminal, --foxglove alone serves the live view and shows nothing else.
+  bool serve_only = false;
+
+  bool dashboard() const { return !json && !once && !serve_only; }
 };
 
 void declare(CLI::App& app, MonitorOptions& o) {
@@ -198,6 +204,11 @@ void declare(CLI::App& app, MonitorOptions& o) {
   app.add_option("--speed", o.speed, "--replay: this many times the recorded speed (default 1)")
       ->check(CLI::Range(1e-3, 1e6))
       ->needs(replay_option);
+  app.add_option("--foxglove", o.foxglove,
+                 "serve the live view to Foxglove on [ADDR:]PORT (WebSocket, 127.0.0.1 unless ADDR is given), "
+                 "alongside the dashboard or --json; without a terminal, alone")
+      ->excludes(replay_option)
+      ->excludes(once_option);
   erc::cli::add_log_level_option(app, o.log_level);
 }
 
@@ -208,6 +219,7 @@ struct Inputs {
   erc::Scenario robots;  // the robots live faults are checked against
   std::optional<erc::monitor::Recording> recording;
   std::ofstream csv;
+  std::optional<erc::foxglove::ServerOptions> foxglove;
 };
 
 // The recording or the scenario, the fault events to log, the robots, the hosts file, the CSV
@@ -245,6 +257,10 @@ bool prepare(const MonitorOptions& options, Inputs& inputs) {
       for (int id = 0; id < 256; ++id) robots.robots.push_back(erc::RobotSpec{id});
     }
     erc::tool_place_on(swarm.hosts_file, swarm.host, erc::ids::tool_slots().front());  // the file and host, checked now
+    if (!options.foxglove.empty()) {
+      inputs.foxglove = erc::foxglove::parse_address(options.foxglove);
+      inputs.foxglove->name = "erc-monitor";
+    }
     if (!csv_path.empty()) {
       csv.open(csv_path, std::ios::trunc);
       if (!csv) throw std::runtime_error(csv_path + ": cannot write");
@@ -261,9 +277,10 @@ bool prepare(const MonitorOptions& options, Inputs& inputs) {
 // `mutex`, at `now_s` of the monitor's clock).
 class LiveFeed {
  public:
+  // `view`: the live view for Foxglove, or none; it gets every sample that passed the checks.
   LiveFeed(const MonitorOptions& o, const Inputs& in, erc::monitor::MonitorModel& model, std::mutex& mutex,
-           MonitorChecks& checks, std::function<double()> now_s)
-      : model_(model), mutex_(mutex), checks_(checks), robots_(in.robots), now_s_(std::move(now_s)) {
+           MonitorChecks& checks, std::function<double()> now_s, erc::monitor::FoxgloveView* view)
+      : model_(model), mutex_(mutex), checks_(checks), robots_(in.robots), now_s_(std::move(now_s)), view_(view) {
     const erc::cli::SwarmFlags& swarm = o.swarm;
     // A secure swarm's monitor authenticates as "monitor", whose permissions only read.
     const std::optional<erc::security::Files> secure =
@@ -277,19 +294,22 @@ class LiveFeed {
         [this](const erc::wire::StateMessage& m, const erc::checks::Sender& from) { return checks_.state(m, from); },
         [](erc::wire::StateMessage m) { return to_monitor(m); },
         [this](const erc::monitor::StateSample& m, double t) { model_.on_state(m, t); },
-        participant_->any_partition_subscriber());  // every robot's, in whatever partition
+        participant_->any_partition_subscriber(),  // every robot's, in whatever partition
+        [this](const erc::msg::RobotState& w, const erc::wire::StateMessage& m) { view_->on_state(m, erc::wire::cdr_bytes(w)); });
     status_ = reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>(
         erc::dds::kWorldStatusTopic, "monitor_reader",
         [this](const erc::wire::StatusMessage& m, const erc::checks::Sender& from) { return checks_.status(m, from); },
         [](erc::wire::StatusMessage m) { return to_monitor(std::move(m)); },
-        [this](const erc::monitor::StatusSample& m, double t) { model_.on_status(m, t); });
+        [this](const erc::monitor::StatusSample& m, double t) { model_.on_status(m, t); }, nullptr,
+        [this](const erc::msg::WorldStatus& w, const erc::wire::StatusMessage& m) { view_->on_status(m, erc::wire::cdr_bytes(w)); });
     // Link reports and fault control are few and cumulative: reliable, and a late monitor
     // gets the newest ones (the profile the world reads erc/links with).
     links_ = reader<erc::msg::LinkReport, erc::msg::LinkReportPubSubType>(
         erc::wire::kLinksTopic, "lockstep_reader",
         [this](const erc::wire::LinkReportMessage& m, const erc::checks::Sender& from) { return checks_.report(m.receiver, from); },
         [](erc::wire::LinkReportMessage m) { return to_monitor(m); },
-        [this](const erc::monitor::LinkReportSample& m, double t) { model_.on_links(m, t); });
+        [this](const erc::monitor::LinkReportSample& m, double t) { model_.on_links(m, t); }, nullptr,
+        [this](const erc::msg::LinkReport& w, const erc::wire::LinkReportMessage& m) { view_->on_links(m, erc::wire::cdr_bytes(w)); });
     fault_control_ = reader<erc::msg::FaultControl, erc::msg::FaultControlPubSubType>(
         erc::wire::kFaultControlTopic, "lockstep_reader",
         [this](const erc::wire::FaultControlMessage&, const erc::checks::Sender& from) { return checks_.fault_control(from); },
@@ -304,17 +324,22 @@ class LiveFeed {
 
  private:
   // A reader of `topic` whose samples pass `check` (the sample and its sender) before they are
-  // converted for the model and `feed` gives them to it, under the lock.
-  template <class Wire, class PubSub, class Check, class Convert, class Feed>
+  // converted for the model and `feed` gives them to it, under the lock; with a live view, `tap`
+  // hands it each of them too, as received and as read.
+  struct NoTap {};
+  template <class Wire, class PubSub, class Check, class Convert, class Feed, class Tap = NoTap>
   std::unique_ptr<erc::dds::Reader<Wire, PubSub>> reader(const std::string& topic, const char* profile, Check check,
                                                          Convert convert, Feed feed,
-                                                         erc::dds::fdds::Subscriber* subscriber = nullptr) {
+                                                         erc::dds::fdds::Subscriber* subscriber = nullptr, Tap tap = {}) {
     return std::make_unique<erc::dds::Reader<Wire, PubSub>>(
         *participant_, topic, profile,
-        [this, check, convert, feed](const Wire& m, const erc::dds::fdds::SampleInfo& info) {
+        [this, check, convert, feed, tap](const Wire& m, const erc::dds::fdds::SampleInfo& info) {
           auto message = erc::wire::from_wire(m);
           const erc::checks::Sender from = erc::dds::sender_of(info);
           if (!checks_.pass(check(message, from), from)) return;
+          if constexpr (!std::is_same_v<Tap, NoTap>) {
+            if (view_) tap(m, message);
+          }
           const auto sample = convert(std::move(message));
           std::lock_guard<std::mutex> lock(mutex_);
           feed(sample, now_s_());
@@ -327,6 +352,7 @@ class LiveFeed {
   MonitorChecks& checks_;
   const erc::Scenario& robots_;
   const std::function<double()> now_s_;
+  erc::monitor::FoxgloveView* view_;
   std::unique_ptr<erc::dds::Participant> participant_;
   std::unique_ptr<erc::dds::Reader<erc::msg::RobotState, erc::msg::RobotStatePubSubType>> states_;
   std::unique_ptr<erc::dds::Reader<erc::msg::WorldStatus, erc::msg::WorldStatusPubSubType>> status_;
@@ -351,8 +377,13 @@ int watch(const MonitorOptions& o, Inputs& in) {
   auto replay_last = Clock::now();
   std::unique_ptr<erc::monitor::Dashboard> ui;
   try {
+    std::unique_ptr<erc::monitor::FoxgloveView> view;
+    if (in.foxglove) {
+      view = std::make_unique<erc::monitor::FoxgloveView>(*in.foxglove, in.scenario ? &*in.scenario : nullptr);
+      spdlog::info("foxglove: serving the live view on ws://{}:{}", in.foxglove->address, view->port());
+    }
     std::unique_ptr<LiveFeed> live;
-    if (!replay) live = std::make_unique<LiveFeed>(o, in, model, mutex, checks, now_s);
+    if (!replay) live = std::make_unique<LiveFeed>(o, in, model, mutex, checks, now_s, view.get());
     if (o.dashboard()) {
       // The dashboard owns the terminal: lines logged meanwhile are written once it closes.
       erc::log::hold();
@@ -360,9 +391,9 @@ int watch(const MonitorOptions& o, Inputs& in) {
       if (replay) std::snprintf(source, sizeof source, "REPLAY x%g", o.speed);
       ui = std::make_unique<erc::monitor::Dashboard>(in.scenario ? &*in.scenario : nullptr, source);
     }
-    erc::monitor::Session session({o.dashboard() ? erc::monitor::Output::kDashboard
-                                   : o.once      ? erc::monitor::Output::kOnce
-                                                 : erc::monitor::Output::kJson,
+    erc::monitor::Session session({o.dashboard() || o.serve_only ? erc::monitor::Output::kDashboard
+                                   : o.once                      ? erc::monitor::Output::kOnce
+                                                                 : erc::monitor::Output::kJson,
                                    o.interval_s, o.timeout_s, o.exit_after_end_s});
     std::uint64_t events_printed = 0;
     int rc = 0;
@@ -405,6 +436,11 @@ int watch(const MonitorOptions& o, Inputs& in) {
     }
     ui.reset();
     erc::log::release();
+    live.reset();  // no sample reaches the view from here on
+    if (view) {
+      const erc::foxglove::ServerStats st = view->stats();
+      spdlog::info("foxglove: {} clients connected, {} messages sent, {} dropped for slow clients", st.connected, st.sent, st.dropped);
+    }
     return rc;
   } catch (const std::exception& e) {
     ui.reset();
@@ -428,7 +464,9 @@ static int run(int argc, char** argv) {
   declare(app, options);
   if (const auto rc = erc::cli::parse_command_line(app, argc, argv, "erc-monitor", options.log_level)) return *rc;
   if (options.interval_s < 0) options.interval_s = (options.json || options.once) ? 1.0 : 0.1;
-  if (options.dashboard() && (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO))) {
+  const bool terminal = isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
+  if (!options.foxglove.empty() && !terminal && !options.json && !options.once) options.serve_only = true;
+  if (options.dashboard() && !terminal) {
     spdlog::error("the dashboard needs a terminal; use --json or --once");
     return 2;
   }

@@ -1,0 +1,126 @@
+#include "common/recording/swarm_channels.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "idl/idl_text.h"
+#include "tests/unit/shipped_sources.h"
+
+namespace erc::recording {
+namespace {
+
+using Json = nlohmann::json;
+
+std::set<std::string> topics() {
+  std::set<std::string> out;
+  for (const SwarmChannel& c : {world_status_channel(), sensors_channel(0), state_channel(), links_channel(), scene_channel(),
+                                frames_channel(), log_channel(), metrics_channel()}) {
+    out.insert(c.topic);
+  }
+  return out;
+}
+
+// The IDL's text of struct `name` (up to its closing brace).
+std::string idl_struct(const std::string& name) {
+  const std::string idl(msg::idl_text());
+  const std::size_t at = idl.find("struct " + name + "\n");
+  if (at == std::string::npos) return "";
+  return idl.substr(at, idl.find("};", at) - at);
+}
+
+// The shipped layout plots and logs what the channels have: its topics are channels, and the
+// fields it plots are fields of the channel's IDL type.
+TEST(SwarmChannels, TheShippedFoxgloveLayoutNamesWhatTheChannelsHold) {
+  std::ifstream in(std::string(ERC_SOURCE_DIR) + "/deploy/foxglove/erc-layout.json");
+  ASSERT_TRUE(in);
+  const Json layout = Json::parse(in);
+  const std::set<std::string> known = topics();
+  int plotted = 0;
+  for (const auto& [id, config] : layout.at("configById").items()) {
+    if (id.rfind("Plot!", 0) == 0) {
+      for (const Json& path : config.at("paths")) {
+        const std::string value = path.at("value");
+        const std::string topic = value.substr(0, value.find('.'));
+        const std::string field = value.substr(value.find('.') + 1);
+        EXPECT_TRUE(known.count(topic)) << value;
+        ASSERT_EQ(topic, "/erc/world_status") << "plots read the status, which the recording and the live view both have";
+        EXPECT_NE(idl_struct("WorldStatus").find(" " + field + ";"), std::string::npos) << value;
+        ++plotted;
+      }
+    } else if (id.rfind("RosOut!", 0) == 0) {
+      EXPECT_EQ(config.at("topicToRender"), log_channel().topic);
+    } else if (id.rfind("3D!", 0) == 0) {
+      for (const auto& [topic, settings] : config.at("topics").items()) EXPECT_TRUE(known.count(topic)) << topic;
+    }
+  }
+  EXPECT_EQ(plotted, 3);
+}
+
+TEST(SwarmChannels, TheSceneHasTheMapAndEveryRobot) {
+  const Scenario s = load_scenario(std::string(ERC_SOURCE_DIR) + "/deploy/scenarios/paper-pentagon.yaml", {}, test::shipped_sources());
+  const Json map = Json::parse(map_scene_json(s));
+  ASSERT_EQ(map.at("entities").size(), 1u);
+  const Json& e = map["entities"][0];
+  EXPECT_EQ(e.at("id"), "map");
+  std::size_t shapes = 0;
+  for (const char* kind : {"triangles", "cubes", "cylinders", "spheres"}) shapes += e.at(kind).size();
+  EXPECT_EQ(shapes, s.map.obstacles.size());
+  EXPECT_EQ(e.at("lines").size(), 2u);  // the arena and the goal line
+
+  StepRow a, b;
+  a.robot = 3;
+  a.p = Vec3(1.23456, -2, 0);
+  a.v = Vec3(0, 1, 0);
+  b.robot = 4;
+  b.braking = true;
+  const SceneAndFrames robots = robots_json({a, b}, 1'500'000'000, 0.3);
+  const Json scene = Json::parse(robots.scene);
+  ASSERT_EQ(scene.at("entities").size(), 2u);
+  EXPECT_EQ(scene["entities"][0].at("id"), "robot_3");
+  EXPECT_EQ(scene["entities"][0]["timestamp"], Json({{"sec", 1}, {"nsec", 500000000}}));
+  EXPECT_DOUBLE_EQ(scene["entities"][0]["spheres"][0]["pose"]["position"]["x"].get<double>(), 1.2346);  // to 0.1 mm
+  EXPECT_EQ(scene["entities"][0]["arrows"].size(), 1u);  // moving: its velocity
+  EXPECT_EQ(scene["entities"][1]["arrows"].size(), 0u);  // at rest
+  EXPECT_EQ(scene["entities"][1]["metadata"][0]["value"], "braking");
+  const Json frames = Json::parse(robots.frames);
+  ASSERT_EQ(frames.at("transforms").size(), 2u);
+  EXPECT_EQ(frames["transforms"][1]["child_frame_id"], "robot_4");
+  EXPECT_EQ(frames["transforms"][1]["parent_frame_id"], "world");
+}
+
+TEST(SwarmChannels, MetricsAsMetricsCsvHasThem) {
+  StepMetrics m;
+  m.step = 7;
+  m.nearest_obstacle = "wall, \"north\"";
+  const Json j = Json::parse(metrics_json(m));
+  EXPECT_EQ(j.at("step"), 7);
+  EXPECT_TRUE(j.at("min_robot_distance_m").is_null());  // infinite: null, as in metrics.csv
+  EXPECT_TRUE(j.at("kappa_mean_formation").is_null());  // NaN
+  EXPECT_EQ(j.at("nearest_obstacle"), "wall, \"north\"");
+}
+
+TEST(SwarmChannels, TheLogEndsWithTheOutcome) {
+  RunSummary s;
+  s.outcome = Outcome::kCollision;
+  s.steps = 20;
+  s.collisions.push_back({0.95, 19, CollisionKind::kRobotRobot, 1, 2, "", 0.59});
+  s.faults.push_back({0.5, "partition 0 starts"});
+  const std::vector<LogEntry> log = run_events(s, 0.05);
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_EQ(log[0].message, "fault: partition 0 starts");
+  EXPECT_EQ(log[1].level, kError);
+  EXPECT_EQ(log[1].time_ns, 950'000'000u);
+  EXPECT_EQ(log[2].message, "the run ended: collision");
+  EXPECT_EQ(log[2].time_ns, 1'000'000'000u);
+  EXPECT_EQ(Json::parse(log_json(log[2])).at("name"), "warning");
+}
+
+}  // namespace
+}  // namespace erc::recording
