@@ -9,8 +9,8 @@
 
 namespace erc::recording {
 
-McapRecording::McapRecording(const std::string& dir, const Scenario& scenario)
-    : path_(dir + "/" + kMcapFile), scenario_(scenario), keep_stamps_(scenario.run.clock != ClockMode::kLockstep) {
+McapRecording::McapRecording(const std::string& path, const Scenario& scenario, Source source)
+    : path_(path), scenario_(scenario), keep_stamps_(scenario.run.clock != ClockMode::kLockstep) {
   file_.open(path_, std::ios::binary | std::ios::trunc);
   if (!file_) throw RecordError(path_ + ": cannot be written");
   try {
@@ -26,8 +26,12 @@ McapRecording::McapRecording(const std::string& dir, const Scenario& scenario)
       if (sequence_.size() <= id) sequence_.resize(id + 1, 0);
       return id;
     };
-    status_channel_ = channel(world_status_channel());
-    for (const RobotSpec& r : scenario.robots) sensors_channels_.push_back(channel(sensors_channel(r.id)));
+    if (source == Source::kWorld) {
+      status_channel_ = channel(world_status_channel());
+      for (const RobotSpec& r : scenario.robots) sensors_channels_.push_back(channel(sensors_channel(r.id)));
+    } else {
+      state_channel_ = channel(state_channel());
+    }
     scene_channel_ = channel(scene_channel());
     frames_channel_ = channel(frames_channel());
     log_channel_ = channel(log_channel());
@@ -68,6 +72,13 @@ void McapRecording::sensors(const wire::SensorsMessage& message) {
   wire::SensorsMessage m = message;
   m.header = recorded(message.header);
   write(sensors_channels_.at(static_cast<std::size_t>(index)), message.header.step, wire::cdr_bytes(wire::to_wire(m)));
+}
+
+void McapRecording::state(const wire::StateMessage& message) {
+  if (state_channel_ == 0) throw std::logic_error("McapRecording: no state channel in a recording of the world's messages");
+  wire::StateMessage m = message;
+  m.header = recorded(message.header);
+  write(state_channel_, message.header.step, wire::cdr_bytes(wire::to_wire(m)));
 }
 
 void McapRecording::status(const wire::StatusMessage& message) {

@@ -29,9 +29,14 @@ inline constexpr const char* kMcapFile = "run.mcap";
 
 class McapRecording {
  public:
-  // Creates DIR/run.mcap (DIR must exist: RunRecorder makes it) with its schemas and channels.
-  // Throws RecordError naming the file when it cannot be written; every call below too.
-  McapRecording(const std::string& dir, const Scenario& scenario);
+  // What a recording holds beside the scene, frames, metrics and log: the world's sensors and
+  // status (a run's recording), or every robot's state (one made from an older recording's
+  // steps.csv by erc-mcap, which has neither scans nor the world's status).
+  enum class Source { kWorld, kStepsCsv };
+
+  // Creates the file at `path` (its folder must exist) with its schemas and channels. Throws
+  // RecordError naming the file when it cannot be written; every call below too.
+  McapRecording(const std::string& path, const Scenario& scenario, Source source = Source::kWorld);
   ~McapRecording();
   McapRecording(const McapRecording&) = delete;
   McapRecording& operator=(const McapRecording&) = delete;
@@ -43,6 +48,8 @@ class McapRecording {
   // had them): at the time of the header's step.
   void sensors(const wire::SensorsMessage& message);
   void status(const wire::StatusMessage& message);
+  // Source::kStepsCsv: a robot's state, as its agent would have sent it (erc::msg::RobotState).
+  void state(const wire::StateMessage& message);
   // The run's events in the log, then the summary section and the footer.
   void finish(const RunSummary& summary);
 
@@ -56,7 +63,7 @@ class McapRecording {
   std::unique_ptr<mcap::Writer> writer_;
   bool keep_stamps_ = false;
   bool map_written_ = false;
-  std::uint16_t status_channel_ = 0, scene_channel_ = 0, frames_channel_ = 0, log_channel_ = 0, metrics_channel_ = 0;
+  std::uint16_t status_channel_ = 0, state_channel_ = 0, scene_channel_ = 0, frames_channel_ = 0, log_channel_ = 0, metrics_channel_ = 0;
   std::vector<std::uint16_t> sensors_channels_;  // by robot index
   std::vector<std::uint32_t> sequence_;          // per channel id, the next message's
 };

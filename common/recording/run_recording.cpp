@@ -9,7 +9,7 @@ constexpr std::size_t kMaxQueued = 4096;
 }  // namespace
 
 RunRecording::RunRecording(const std::string& dir, const Scenario& scenario)
-    : files_(dir, to_yaml(scenario)), mcap_(dir, scenario), writer_([this] { run(); }) {}
+    : files_(dir, to_yaml(scenario)), mcap_(dir + "/" + kMcapFile, scenario), writer_([this] { run(); }) {}
 
 RunRecording::~RunRecording() {
   {

@@ -15,7 +15,7 @@ foreach(lib ${erc_libraries})
 endforeach()
 install(TARGETS ${erc_libraries} EXPORT ercTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(TARGETS erc-agent erc-world erc-launch erc-monitor erc-fault erc-discovery erc-sim erc-experiment erc-mapgen
+install(TARGETS erc-agent erc-world erc-launch erc-monitor erc-fault erc-discovery erc-sim erc-experiment erc-mapgen erc-mcap
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 foreach(dir common agent world)

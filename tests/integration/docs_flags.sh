@@ -17,6 +17,7 @@ declare -A help_of=(
   [erc-discovery]="$ERC_BUILD/bin/erc-discovery --help"
   [erc-rogue]="$ERC_BUILD/bin/erc-rogue --help"
   [erc-mapgen]="$ERC_BUILD/bin/erc-mapgen --help"
+  [erc-mcap]="$ERC_BUILD/bin/erc-mcap --help"
   [erc_plot]="$PY $ERC_TOP/tools/research/plot/erc_plot.py --help"
 )
 # The options of erc-fault's commands (erc-fault link --help, ...) count as its own.

@@ -3,8 +3,8 @@
 # indexed reader with every CRC, @foxglove/omgidl-serialization with the file's own schemas): a
 # faulted paper run (every link faulted, the world's included, and a partition) recorded by the
 # in-process runner and by a lockstep swarm, the two files byte-identical and each equal to its
-# CSV files; a realtime swarm's recording with the header stamps as sent; and an experiment's
-# kept trial.
+# CSV files; a realtime swarm's recording with the header stamps as sent; an experiment's kept
+# trial; and the file erc-mcap makes for a recording without one (an agent restarted: braked rows).
 source "$(dirname "$0")/lib.sh"
 isolate "$@"
 INTEROP=$ERC_TOP/tests/interop
@@ -42,5 +42,17 @@ check "$WORK/realtime" --stamps kept
 trial=$(dirname "$(find "$WORK/experiment" -name run.mcap | head -1)")
 [ -n "$trial" ] && [ "$trial" != . ] || fail "the experiment's trial has no run.mcap"
 check "$trial"
+
+# A recording without run.mcap (as before recordings had one): erc-mcap writes it from the CSV
+# files, with every state an agent decided; it does not replace a file that is there.
+"$SIM" "$SCEN/safe-vshape-restart.yaml" --record "$WORK/older" --quiet || fail "erc-sim exited $?"
+grep -q ",braking," "$WORK/older/steps.csv" || fail "no braked rows: the check would prove less"
+rm "$WORK/older/run.mcap"
+"$ERC_BUILD/bin/erc-mcap" "$WORK/older" || fail "erc-mcap exited $?"
+check "$WORK/older" --from-csv
+rc=0
+"$ERC_BUILD/bin/erc-mcap" "$WORK/older" 2> "$WORK/again.err" || rc=$?
+[ "$rc" -eq 2 ] && grep -q "run.mcap exists" "$WORK/again.err" || fail "erc-mcap replaced a file (exit $rc)"
+[ ! -e "$WORK/older/run.mcap.tmp" ] || fail "a temporary file was left"
 assert_no_leftovers
 echo PASS

@@ -5,7 +5,9 @@
 // equal to metrics.csv, the scene and frames at every step, the log's last word the summary's
 // outcome.
 //
-// node check_recording.mjs RUN_DIR [--stamps zero|kept]
+// node check_recording.mjs RUN_DIR [--stamps zero|kept] [--from-csv]
+// --from-csv: a file erc-mcap made from the CSV files: every robot's state at every step it was
+// not braked by the world's watchdog (/erc/state) instead of the world's sensors and status.
 // Exits 0 and prints one line of counts, or 1 with what differs.
 import { readFileSync } from "node:fs";
 import { join } from "node:path";
@@ -15,12 +17,19 @@ import { loadDecompressHandlers } from "@mcap/support";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 
-const [dir, flag, stampsArg] = process.argv.slice(2);
-if (!dir || (flag !== undefined && flag !== "--stamps") || (flag && !["zero", "kept"].includes(stampsArg))) {
-  console.error("usage: node check_recording.mjs RUN_DIR [--stamps zero|kept]");
+const args = process.argv.slice(2);
+let dir = args.shift();
+let stamps = "zero", fromCsv = false;
+while (args.length > 0) {
+  const a = args.shift();
+  if (a === "--stamps" && ["zero", "kept"].includes(args[0])) stamps = args.shift();
+  else if (a === "--from-csv") fromCsv = true;
+  else dir = undefined;
+}
+if (!dir) {
+  console.error("usage: node check_recording.mjs RUN_DIR [--stamps zero|kept] [--from-csv]");
   process.exit(2);
 }
-const stamps = stampsArg ?? "zero";
 
 function fail(message) {
   console.error(`FAIL: ${dir}/run.mcap: ${message}`);
@@ -101,7 +110,8 @@ function decoderOf(channel) {
   return readers.get(schema.id);
 }
 
-const counts = { sensors: 0, status: 0, scene: 0, frames: 0, metrics: 0, log: 0 };
+const counts = { sensors: 0, status: 0, state: 0, scene: 0, frames: 0, metrics: 0, log: 0 };
+const modes = ["formation", "tailgating", "none"];
 const sensorsSeen = new Set();
 let mapSeen = false;
 let lastLog;
@@ -136,6 +146,18 @@ for await (const message of reader.readMessages({ validateCrcs: true })) {
       check(!sensorsSeen.has(`${id}/${step}`), `${topic}: step ${step} twice`);
       sensorsSeen.add(`${id}/${step}`);
       counts.sensors++;
+    } else if (topic === "/erc/state") {
+      const row = rowOf.get(`${m.robot_id}/${step}`);
+      check(row !== undefined && row.mode !== "braking", `/erc/state: robot ${m.robot_id} step ${step} is no agent's row of steps.csv`);
+      for (const [field, column] of [["x", "px"], ["y", "py"], ["z", "pz"]]) {
+        check(same(m.position[field], num(row[column])), `/erc/state robot ${m.robot_id} step ${step}: position.${field}`);
+      }
+      for (const [field, column] of [["x", "vx"], ["y", "vy"], ["z", "vz"]]) {
+        check(same(m.velocity[field], num(row[column])), `/erc/state robot ${m.robot_id} step ${step}: velocity.${field}`);
+      }
+      check(same(m.kappa, num(row.kappa)) && m.leader === Number(row.leader) && modes[m.mode] === row.mode,
+            `/erc/state robot ${m.robot_id} step ${step}: mode, kappa or leader differ from steps.csv`);
+      counts.state++;
     } else if (topic === "/erc/world_status") {
       const row = metrics[step];
       check(row !== undefined && Number(row.step) === step, `/erc/world_status: step ${step} is not in metrics.csv`);
@@ -182,9 +204,16 @@ for await (const message of reader.readMessages({ validateCrcs: true })) {
   }
 }
 
-// Every robot's sensors at every step but the last (the run ended there, nothing more was sent).
-check(counts.sensors === robots.length * lastStep, `${counts.sensors} sensors messages for ${robots.length} robots and ${lastStep} steps`);
-check(counts.status === lastStep + 1, `${counts.status} status messages for ${lastStep + 1} steps`);
+if (fromCsv) {
+  const agentRows = steps.filter((r) => r.mode !== "braking").length;
+  check(counts.state === agentRows && counts.sensors === 0 && counts.status === 0,
+        `${counts.state} states for ${agentRows} rows an agent decided, ${counts.sensors} sensors, ${counts.status} status`);
+} else {
+  // Every robot's sensors at every step but the last (the run ended there, nothing more was sent).
+  check(counts.sensors === robots.length * lastStep, `${counts.sensors} sensors messages for ${robots.length} robots and ${lastStep} steps`);
+  check(counts.status === lastStep + 1, `${counts.status} status messages for ${lastStep + 1} steps`);
+  check(counts.state === 0, `${counts.state} states in a recording of the world's messages`);
+}
 check(mapSeen, "/erc/scene has no map");
 check(counts.scene === metrics.length && counts.frames === metrics.length && counts.metrics === metrics.length,
       `scene ${counts.scene}, frames ${counts.frames}, metrics ${counts.metrics} for ${metrics.length} steps`);
@@ -194,5 +223,6 @@ const statistics = reader.statistics;
 check(Number(statistics.messageCount) === Object.values(counts).reduce((a, b) => a + b, 0) + 1,
       `statistics count ${statistics.messageCount} messages`);
 console.log(`${dir}/run.mcap: ${statistics.messageCount} messages in ${reader.chunkIndexes.length} chunks, every CRC right; ` +
-            `${counts.sensors} sensors and ${counts.status} status messages decoded from the file's omgidl schemas equal steps.csv and metrics.csv; ` +
+            (fromCsv ? `${counts.state} states` : `${counts.sensors} sensors and ${counts.status} status messages`) +
+            ` decoded from the file's omgidl schemas equal steps.csv and metrics.csv; ` +
             `scene, frames and metrics at ${metrics.length} steps; ${counts.log} log entries`);

@@ -86,7 +86,7 @@ std::string record(const Scenario& s, const std::string& name) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("mcap_recording_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
-  McapRecording rec(dir.string(), s);
+  McapRecording rec((dir / kMcapFile).string(), s);
   StepRow row;
   StepMetrics metrics;
   rec.step({row, row}, metrics);
