@@ -30,7 +30,9 @@ outsider=$!
 "$ROGUE" --domain "$ERC_DOMAIN" --scenario "$scenario" --secure "$WORK/foreign-ca" --member robot_2 --listen 8 \
   > "$WORK/forger.json" 2> "$WORK/forger.err" &
 forger=$!
-"$ROGUE" --domain "$ERC_DOMAIN" --scenario "$scenario" --secure "$certs" --member robot_2 --about 3 --samples 2000 \
+# Paced: the agents' state readers keep one sample per robot (depth 1, best effort), so a burst
+# loses samples before a busy listener takes them, and the counts below would not be exact.
+"$ROGUE" --domain "$ERC_DOMAIN" --scenario "$scenario" --secure "$certs" --member robot_2 --about 3 --samples 2000 --pace-ms 4 \
   > "$WORK/insider.json" 2> "$WORK/insider.err" || {
   cat "$WORK/insider.err" >&2
   fail "the insider with robot 2's certificate failed"

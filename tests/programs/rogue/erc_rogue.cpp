@@ -155,7 +155,7 @@ struct RogueOptions {
   erc::cli::SwarmFlags swarm;
   int as_robot = -1, about = -1;
   std::uint64_t samples = 10000;
-  double timeout_s = 30.0, listen_s = 0.0;
+  double timeout_s = 30.0, listen_s = 0.0, pace_ms = 0.0;
   std::string member;
   erc::log::Level log_level = erc::log::Level::info;
 };
@@ -165,6 +165,10 @@ void declare(CLI::App& app, RogueOptions& o) {
       erc::cli::add_swarm_options(app, o.swarm, erc::cli::kScenario | erc::cli::kSet | erc::cli::kSecure);
   joined.scenario->required();
   app.add_option("--samples", o.samples, "how many samples to send (default 10000)")->check(CLI::Range(1, 10000000));
+  app.add_option("--pace-ms", o.pace_ms,
+                 "wait this long after each sample (default 0): a reader that keeps only the newest sample of a robot "
+                 "(the lockstep state reader) loses the earlier ones of a burst before its listener takes them")
+      ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--as-robot", o.as_robot,
                  "take this robot's identity (as a robot with a bug would have) and send only broken samples; "
                  "default: an identity of its own, and every kind")
@@ -351,6 +355,7 @@ int attack(const RogueOptions& o, const erc::Scenario& scenario, const erc::ids:
       return 1;
     }
     tally.count(a);
+    if (o.pace_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(o.pace_ms));
     if (tally.sent % kBatch == 0 && !link.wait_acks()) {
       spdlog::error("a reader did not acknowledge the rogue's samples within 5 s (after {} samples)", tally.sent);
       return 1;
