@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ++data;
   --size;
   namespace msg = erc::msg;
-  namespace dds = erc::dds;
+  namespace wire = erc::wire;
   namespace checks = erc::checks;
   switch (which) {
     case 0: {
