@@ -44,7 +44,10 @@ McapRecording::McapRecording(const std::string& path, const Scenario& scenario, 
 McapRecording::~McapRecording() = default;
 
 void McapRecording::write(std::uint16_t channel, std::int64_t step, const std::string& data) {
-  const std::uint64_t ns = time_ns(static_cast<double>(step) * scenario_.step_s);
+  write_at(channel, time_ns(static_cast<double>(step) * scenario_.step_s), data);
+}
+
+void McapRecording::write_at(std::uint16_t channel, std::uint64_t ns, const std::string& data) {
   try {
     writer_->write({channel, sequence_[channel]++, ns, ns, data});
   } catch (const std::runtime_error& e) {
@@ -88,13 +91,7 @@ void McapRecording::status(const wire::StatusMessage& message) {
 }
 
 void McapRecording::finish(const RunSummary& summary) {
-  for (const LogEntry& entry : run_events(summary, scenario_.step_s)) {
-    try {
-      writer_->write({log_channel_, sequence_[log_channel_]++, entry.time_ns, entry.time_ns, log_json(entry)});
-    } catch (const std::runtime_error& e) {
-      throw RecordError(path_ + ": " + e.what());
-    }
-  }
+  for (const LogEntry& entry : run_events(summary, scenario_.step_s)) write_at(log_channel_, entry.time_ns, log_json(entry));
   try {
     writer_->close();
     file_.close();

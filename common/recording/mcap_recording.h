@@ -54,7 +54,8 @@ class McapRecording {
   void finish(const RunSummary& summary);
 
  private:
-  void write(std::uint16_t channel, std::int64_t step, const std::string& data);
+  void write(std::uint16_t channel, std::int64_t step, const std::string& data);  // at the step's time
+  void write_at(std::uint16_t channel, std::uint64_t time_ns, const std::string& data);
   wire::Header recorded(const wire::Header& header) const;
 
   std::string path_;

@@ -42,21 +42,18 @@ import json, os, statistics, sys
 work, repeats, name, cores, base = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5]
 us = lambda m, r, i: int(open(f"{work}/{m}-{r}-{i}.us").read()) / 1e6
 print(f"scenario {name}, {repeats} interleaved pairs, {cores} cores; launch to exit, medians")
+def rows(reference):  # each runner: the medians of `reference` and of the recorded runs, and of their ratios
+    for mode in ("lockstep", "inprocess"):
+        ref = [us(mode, reference, i) for i in range(1, repeats + 1)]
+        with_ = [us(mode, "yes", i) for i in range(1, repeats + 1)]
+        ratio = statistics.median(w / r for w, r in zip(with_, ref))
+        label = "distributed lockstep" if mode == "lockstep" else "in-process runner"
+        print(f"{label:<22}{statistics.median(ref):>8.3f} s{statistics.median(with_):>8.3f} s{ratio:>24.3f}x")
 print(f"{'runner':<22}{'without':>10}{'with':>10}{'ratio (median of pairs)':>26}")
-for mode in ("lockstep", "inprocess"):
-    without = [us(mode, "no", i) for i in range(1, repeats + 1)]
-    with_ = [us(mode, "yes", i) for i in range(1, repeats + 1)]
-    ratio = statistics.median(w / wo for w, wo in zip(with_, without))
-    label = "distributed lockstep" if mode == "lockstep" else "in-process runner"
-    print(f"{label:<22}{statistics.median(without):>8.3f} s{statistics.median(with_):>8.3f} s{ratio:>24.3f}x")
+rows("no")
 if base:
     print(f"recorded runs, {base} against this build:")
-    for mode in ("lockstep", "inprocess"):
-        before = [us(mode, "base", i) for i in range(1, repeats + 1)]
-        with_ = [us(mode, "yes", i) for i in range(1, repeats + 1)]
-        ratio = statistics.median(w / b for w, b in zip(with_, before))
-        label = "distributed lockstep" if mode == "lockstep" else "in-process runner"
-        print(f"{label:<22}{statistics.median(before):>8.3f} s{statistics.median(with_):>8.3f} s{ratio:>24.3f}x")
+    rows("base")
 s = json.load(open(f"{work}/lockstep-yes-1.json"))
 robots = len([l for l in open(f"{work}/rec-lockstep-1/steps.csv")][1:]) // (s["steps"] + 1)
 size = os.path.getsize(f"{work}/rec-lockstep-1/run.mcap")
