@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -37,11 +38,22 @@ const char* to_string(Mode mode) {
   return "?";
 }
 
+void append_number(std::string& out, double x, int significant) {
+  if (!std::isfinite(x)) {
+    out += "null";
+    return;
+  }
+  // printf's %.*g text (std::to_chars with a precision is defined as printf's), in a quarter of
+  // snprintf's time: a recording writes a dozen numbers per robot and step.
+  char buf[64];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, significant);
+  out.append(buf, r.ptr);
+}
+
 std::string json_number(double x, int significant) {
-  if (!std::isfinite(x)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", significant, x);
-  return buf;
+  std::string out;
+  append_number(out, x, significant);
+  return out;
 }
 
 namespace {
@@ -405,11 +417,21 @@ void write_csv_header(std::ostream& out) {
 }
 
 void write_csv_row(std::ostream& out, const StepRow& r) {
-  out << r.robot << ',' << r.step << ',' << num(r.t_s);
+  // The row as one string, written at once: a stream insertion per field was most of its cost.
+  std::string row = std::to_string(r.robot) + ',' + std::to_string(r.step) + ',';
+  append_number(row, r.t_s);
   for (const Vec3* v : {&r.p, &r.v, &r.u}) {
-    out << ',' << num(v->x()) << ',' << num(v->y()) << ',' << num(v->z());
+    for (int axis = 0; axis < 3; ++axis) {
+      row += ',';
+      append_number(row, (*v)[axis]);
+    }
   }
-  out << ',' << (r.braking ? "braking" : to_string(r.mode)) << ',' << num(r.kappa) << ',' << r.leader << '\n';
+  row += ',';
+  row += r.braking ? "braking" : to_string(r.mode);
+  row += ',';
+  append_number(row, r.kappa);
+  row += ',' + std::to_string(r.leader) + '\n';
+  out.write(row.data(), static_cast<std::streamsize>(row.size()));
 }
 
 void write_metrics_header(std::ostream& out) {

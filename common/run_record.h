@@ -171,6 +171,7 @@ RunSummary read_summary(const std::string& path);
 // x with `significant` digits (17: the shortest text that reads back to the same double);
 // "null" when not finite, as JSON has no NaN or infinity.
 std::string json_number(double x, int significant = 17);
+void append_number(std::string& out, double x, int significant = 17);  // json_number's text, onto `out`
 // The human-readable result table printed at the end of a run.
 std::string format_result_table(const RunSummary& summary);
 

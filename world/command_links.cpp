@@ -25,10 +25,12 @@ std::vector<ControlInput> CommandLinks::applied(std::int64_t step) {
   const double end_s = static_cast<double>(step + 1) * step_s_;
   std::vector<ControlInput> out;
   out.reserve(links_.size());
+  arrived_.clear();
   for (Link& link : links_) {
     // A command applies from the step it was decided at on, whenever it arrived before.
     if (link.arrivals.take(end_s, model_, link.robot_id, faults::kWorld)) {
       link.usable_from = std::max(step, link.arrivals.newest()->step);
+      arrived_.push_back(static_cast<int>(out.size()));
     }
     const std::optional<ControlInput>& newest = link.arrivals.newest();
     ControlInput c = newest.value_or(ControlInput{});

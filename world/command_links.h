@@ -41,6 +41,9 @@ class CommandLinks {
   // step's end, aged from the step it first could apply at; a robot with none yet gets no
   // acceleration, as old as the run (step -1).
   std::vector<ControlInput> applied(std::int64_t step);
+  // The robots (by index) whose newest command arrived in the last applied(): what reached the
+  // world then, as its recording has it.
+  const std::vector<int>& arrived() const { return arrived_; }
 
   const faults::FaultModel& model() const { return model_; }
 
@@ -53,6 +56,7 @@ class CommandLinks {
   double step_s_;
   faults::FaultModel model_;
   std::vector<Link> links_;  // by robot index
+  std::vector<int> arrived_;
 };
 
 }  // namespace erc::world

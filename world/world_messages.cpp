@@ -50,4 +50,9 @@ wire::StatusMessage status_message(const World& world, const Scenario& scenario,
   return s;
 }
 
+wire::CommandMessage command_message(const Scenario& scenario, int index, const ControlInput& command) {
+  return wire::CommandMessage{scenario.robots[index].id, wire::Header{0, 0, command.step, 0}, command.acceleration,
+                              command.mode, command.kappa, command.leader};
+}
+
 }  // namespace erc::world

@@ -1,6 +1,7 @@
 // What the world says at a step, as the wire's values: each robot's sensors and the world's
-// status. The world node publishes them and the recordings (common/recording) write them, the
-// in-process runner's too, so that both hold the same messages.
+// status; and, for the recordings, a command as it reached the world in simulated time. The world
+// node publishes them and the recordings (common/recording) write them, the in-process runner's
+// too, so that both hold the same messages.
 #pragma once
 
 #include "common/scenario.h"
@@ -17,5 +18,10 @@ wire::SensorsMessage sensors_message(const World& world, const Scenario& scenari
 // The world's status at its current step in `phase`.
 wire::StatusMessage status_message(const World& world, const Scenario& scenario, wire::WorldPhase phase,
                                    const wire::Header& header);
+
+// Robot `index`'s command as it reached the world in simulated time (CommandLinks::arrived): its
+// robot, the step it was decided at and what it asks for; the header's other fields 0, as a
+// lockstep recording has them.
+wire::CommandMessage command_message(const Scenario& scenario, int index, const ControlInput& command);
 
 }  // namespace erc::world

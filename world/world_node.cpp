@@ -133,7 +133,15 @@ class WorldNode {
         spdlog::info("robot {} has a new agent at t = {:.2f} s (incarnation {:016x})", c.robot_id, t, c.header.incarnation);
         node_events_.push_back({t, "robot " + std::to_string(c.robot_id) + " has a new agent (a new incarnation)"});
       }
-      if (!taken.refused) changed_.notify();
+      if (!taken.refused) {
+        changed_.notify();
+        // A realtime recording has each command the world kept, as it came, when it came. A
+        // recording that failed is the run loop's to report (its next write throws too).
+        try {
+          if (recorded_commands_) recorded_commands_->command(c, sim_time_s_.load());
+        } catch (const RecordError&) {
+        }
+      }
     }
     if (taken.refused) {
       rejected_.refuse(sender, *taken.refused, "command");
@@ -142,10 +150,27 @@ class WorldNode {
     if (lockstep()) step_from_listener();
   }
 
-  void publish_sensors(recording::RunRecording* recording) {
+  // What a step sent and applied, for its recording: written once the sensors are out, while the
+  // agents decide (written before them, the recording made a lockstep paper run 5 % slower).
+  struct SentStep {
+    std::vector<wire::SensorsMessage> sensors;
+    std::optional<wire::StatusMessage> status;
+  };
+  void publish_sensors(SentStep* sent = nullptr) {
     sensors_step_.store(world_.step());  // before the sensors go out: an agent may answer at once
     under_lock([&] { turns_.sensors_out(Clock::now()); });  // a step's commands are awaited from here
-    writers_.sensors(world_, recording);
+    writers_.sensors(world_, sent ? &sent->sensors : nullptr);
+  }
+  // A running step's sensors and status out; what they were when `keep` (for the recording).
+  SentStep publish_step(bool keep) {
+    SentStep sent;
+    publish_sensors(keep ? &sent : nullptr);
+    writers_.running_status(world_, keep ? &sent.status : nullptr);
+    return sent;
+  }
+  static void record(recording::RunRecording& recording, SentStep& sent) {
+    for (wire::SensorsMessage& m : sent.sensors) recording.sensors(std::move(m));
+    if (sent.status) recording.status(*sent.status);
   }
   static recording::RunRecording* messages(std::optional<recording::RunRecording>& recorder) {
     return recorder ? &*recorder : nullptr;
@@ -197,8 +222,8 @@ class WorldNode {
       stop_ = &stop;
       recorder_ = &recorder;
     });
-    publish_sensors(messages(recorder));
-    writers_.running_status(world_, messages(recorder));
+    SentStep start = publish_step(recorder.has_value());
+    if (recorder) record(*recorder, start);
     while (world_.outcome() == Outcome::kRunning) {
       std::vector<int> missing;  // indices of robots not lost without this step's command
       std::vector<int> back;     // indices of lost robots heard again
@@ -269,13 +294,24 @@ class WorldNode {
   // goes on (which it returns).
   bool integrate_and_publish(const std::vector<ControlInput>& commands, std::optional<recording::RunRecording>& recorder) {
     // Network faults on the robots' links to the world, in simulated time (lockstep only calls this).
-    world_.advance(command_links_.pass(world_.step(), commands));
-    if (recorder) recorder->step(world_.rows(), world_.step_metrics());
+    const std::vector<ControlInput> applied = command_links_.pass(world_.step(), commands);
+    std::vector<wire::CommandMessage> arrived;  // what reached the world, for the recording
+    if (recorder) {
+      for (int i : command_links_.arrived()) arrived.push_back(command_message(scenario_, i, applied[i]));
+    }
+    const double arrived_at_s = world_.time_s();
+    world_.advance(applied);
     progress();
-    if (world_.outcome() != Outcome::kRunning) return false;
-    publish_sensors(messages(recorder));
-    writers_.running_status(world_, messages(recorder));
-    return true;
+    const bool running = world_.outcome() == Outcome::kRunning;
+    SentStep sent = running ? publish_step(recorder.has_value()) : SentStep{};
+    // The step into the recording once the next sensors are out (as the in-process runner orders
+    // it: the commands, the step's rows, the next sensors and status).
+    if (recorder) {
+      for (const wire::CommandMessage& c : arrived) recorder->command(c, arrived_at_s);
+      recorder->step(world_.rows(), world_.step_metrics());
+      record(*recorder, sent);
+    }
+    return running;
   }
   // Returns once no command listener is in a step (`lock` holds mutex_).
   void wait_for_no_listener_step(std::unique_lock<std::mutex>& lock) {
@@ -312,12 +348,21 @@ class WorldNode {
 
   void run_realtime(const std::atomic<bool>& stop, std::optional<recording::RunRecording>& recorder) {
     const auto start = Clock::now();
+    // The commands the world keeps are recorded from the start-up on until the run ends, before
+    // the recording is finished.
+    under_lock([&] { recorded_commands_ = messages(recorder); });
+    struct StopRecording {
+      WorldNode& node;
+      ~StopRecording() { node.under_lock([&] { node.recorded_commands_ = nullptr; }); }
+    } stop_recording{*this};
     // Start-up: publish the start until every agent has sent a command, or give up.
     std::vector<int> missing;
     bool first = true;
     while (!stop) {
       // The recording has the start's first sensors and status (step 0).
-      publish_sensors(first ? messages(recorder) : nullptr);
+      SentStep sent;
+      publish_sensors(first && recorder ? &sent : nullptr);
+      if (recorder) record(*recorder, sent);
       writers_.status(world_, wire::WorldPhase::kWaiting, first ? messages(recorder) : nullptr);
       first = false;
       missing = under_lock([&] { return inbox_.never_heard(); });
@@ -350,10 +395,14 @@ class WorldNode {
       sim_time_s_.store(world_.time_s());
       for (const StepRow& row : world_.rows()) braked += row.braking ? 1 : 0;
       under_lock([&] { inbox_.set_world_step(world_.step()); });
-      if (recorder) recorder->step(world_.rows(), world_.step_metrics());
-      if (world_.outcome() != Outcome::kRunning) break;  // as in lockstep: no sensors after the end
-      publish_sensors(messages(recorder));
-      writers_.running_status(world_, messages(recorder));
+      // The step into the recording after its sensors are out, as in lockstep; none after the end.
+      const bool running = world_.outcome() == Outcome::kRunning;
+      SentStep sent = running ? publish_step(recorder.has_value()) : SentStep{};
+      if (recorder) {
+        recorder->step(world_.rows(), world_.step_metrics());
+        record(*recorder, sent);
+      }
+      if (!running) break;
       progress();
       std::this_thread::sleep_until(cadence.next_due(Clock::now()));
     }
@@ -386,6 +435,7 @@ class WorldNode {
   CommandLinks command_links_{scenario_};
   const std::atomic<bool>* stop_ = nullptr;     // run_lockstep's, for the listeners' steps; under mutex_
   std::optional<recording::RunRecording>* recorder_ = nullptr;  // likewise
+  recording::RunRecording* recorded_commands_ = nullptr;         // realtime: where on_command records; under mutex_
   // Realtime: erc-fault's changes and agents that came back as new incarnations, at the world's
   // time (under mutex_).
   std::vector<faults::FaultEvent> node_events_;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <thread>
+#include <utility>
 
 namespace erc::world {
 
@@ -17,13 +18,13 @@ WorldWriters::WorldWriters(dds::Participant& participant, const Scenario& scenar
   }
 }
 
-void WorldWriters::sensors(const World& world, recording::RunRecording* recording) {
+void WorldWriters::sensors(const World& world, std::vector<wire::SensorsMessage>* sent) {
   const std::int64_t step = world.step();
   for (int i = 0; i < world.robot_count(); ++i) {
-    const wire::SensorsMessage m = sensors_message(world, scenario_, i, world.scan(i), sensors_stamper_.next(step));
+    wire::SensorsMessage m = sensors_message(world, scenario_, i, world.scan(i), sensors_stamper_.next(step));
     msg::Sensors wire = wire::to_wire(m);
     sensors_[i]->write(wire);
-    if (recording) recording->sensors(m);
+    if (sent) sent->push_back(std::move(m));
   }
 }
 
@@ -50,16 +51,13 @@ void WorldWriters::waiting(const World& world, double for_s, const std::atomic<b
   }
 }
 
-void WorldWriters::running_status(const World& world, recording::RunRecording* recording) {
+void WorldWriters::running_status(const World& world, std::optional<wire::StatusMessage>* every_step) {
   const bool due = news_.running_status_due(std::chrono::steady_clock::now(), world.collisions().size(),
                                             wire::WorldPhase::kRunning, world.outcome(), world.lost_robots());
-  if (!due && !recording) return;
-  const wire::StatusMessage s = status_message(world, scenario_, wire::WorldPhase::kRunning, status_stamper_.next(world.step()));
-  if (due) {
-    write_status(s, recording);
-  } else {
-    recording->status(s);  // every step's, though not every one goes out
-  }
+  if (!due && !every_step) return;
+  wire::StatusMessage s = status_message(world, scenario_, wire::WorldPhase::kRunning, status_stamper_.next(world.step()));
+  if (due) write_status(s, nullptr);
+  if (every_step) *every_step = std::move(s);
 }
 
 void WorldWriters::announce_end(const World& world) {

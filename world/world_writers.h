@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,16 +26,17 @@ class WorldWriters {
  public:
   WorldWriters(dds::Participant& participant, const Scenario& scenario, std::uint64_t incarnation);
 
-  // Every robot's sensors at the world's current step, recorded too when `recording` is given.
-  void sensors(const World& world, recording::RunRecording* recording = nullptr);
+  // Every robot's sensors at the world's current step; with `sent`, the messages too (for a
+  // recording, written once they are out).
+  void sensors(const World& world, std::vector<wire::SensorsMessage>* sent = nullptr);
   // The status in `phase`, and the agents' events when it is news for them (recorded likewise).
   void status(const World& world, wire::WorldPhase phase, recording::RunRecording* recording = nullptr);
   // The waiting status every 50 ms for `for_s` seconds, or until `stop`: before the start goes
   // out, so that observers find every participant meanwhile.
   void waiting(const World& world, double for_s, const std::atomic<bool>& stop);
-  // While running: the status when it is due (StatusNews::running_status_due); recorded at every
-  // step.
-  void running_status(const World& world, recording::RunRecording* recording = nullptr);
+  // While running: the status when it is due (StatusNews::running_status_due); with `every_step`,
+  // the step's status whether it went out or not (a recording has every step's).
+  void running_status(const World& world, std::optional<wire::StatusMessage>* every_step = nullptr);
   // The run has ended: said until every reliable reader (the agents, tools) has it, and twice
   // more for best-effort monitors, before the participant goes away. (A fixed 3 x 70 ms was a
   // seventh of a lockstep paper run's launch to exit.) The repeats only when the status has

@@ -34,7 +34,10 @@ struct WriterOptions {
   Compression compression = Compression::kZstd;
   // A chunk is closed once its records reach this many bytes (uncompressed).
   std::size_t chunk_bytes = 1 << 20;
-  int zstd_level = 1;  // level 3 made the paper run's file 3 % smaller and its recording a quarter slower
+  // zstd's fast level -1: 3 % larger files than level 1 for the paper's run, and 7 % less of an
+  // in-process recorded run's CPU; level 3 made the file another 3 % smaller and the recording a
+  // quarter slower.
+  int zstd_level = -1;
 };
 
 struct Schema {

@@ -29,6 +29,7 @@ McapRecording::McapRecording(const std::string& path, const Scenario& scenario, 
     if (source == Source::kWorld) {
       status_channel_ = channel(world_status_channel());
       for (const RobotSpec& r : scenario.robots) sensors_channels_.push_back(channel(sensors_channel(r.id)));
+      command_channel_ = channel(command_channel());
     } else {
       state_channel_ = channel(state_channel());
     }
@@ -70,11 +71,10 @@ void McapRecording::step(const std::vector<StepRow>& rows, const StepMetrics& me
   write(metrics_channel_, metrics.step, metrics_json(metrics));
 }
 
-void McapRecording::sensors(const wire::SensorsMessage& message) {
+void McapRecording::sensors(wire::SensorsMessage message) {
   const int index = scenario_.index_of(message.robot_id);
-  wire::SensorsMessage m = message;
-  m.header = recorded(message.header);
-  write(sensors_channels_.at(static_cast<std::size_t>(index)), message.header.step, wire::cdr_bytes(wire::to_wire(m)));
+  message.header = recorded(message.header);
+  write(sensors_channels_.at(static_cast<std::size_t>(index)), message.header.step, wire::cdr_bytes(wire::to_wire(message)));
 }
 
 void McapRecording::state(const wire::StateMessage& message) {
@@ -88,6 +88,13 @@ void McapRecording::status(const wire::StatusMessage& message) {
   wire::StatusMessage m = message;
   m.header = recorded(message.header);
   write(status_channel_, message.header.step, wire::cdr_bytes(wire::to_wire(m)));
+}
+
+void McapRecording::command(const wire::CommandMessage& message, double at_s) {
+  if (command_channel_ == 0) throw std::logic_error("McapRecording: no command channel in a recording made from steps.csv");
+  wire::CommandMessage m = message;
+  m.header = recorded(message.header);
+  write_at(command_channel_, time_ns(at_s), wire::cdr_bytes(wire::to_wire(m)));
 }
 
 void McapRecording::finish(const RunSummary& summary) {

@@ -34,23 +34,29 @@ class RunRecording {
   // One step's ground truth (row 0: the start).
   void step(const std::vector<StepRow>& rows, const StepMetrics& metrics);
   // What the world sent at the step (McapRecording::sensors and ::status).
-  void sensors(const wire::SensorsMessage& message);
+  void sensors(wire::SensorsMessage message);
   void status(const wire::StatusMessage& message);
+  // A robot's command as it reached the world, at simulated time `at_s` (McapRecording::command).
+  void command(const wire::CommandMessage& message, double at_s);
   // Writes the summary and closes the files; returns when everything is written.
   void finish(const RunSummary& summary);
 
  private:
-  // Hands `write` to the writing thread, woken when `wake`; waits while the thread is far behind.
-  void post(std::function<void()> write, bool wake);
+  // Hands `write` to the writing thread; `ends_step` counts the steps it has to write. Waits
+  // while the thread is far behind.
+  void post(std::function<void()> write, bool ends_step);
   void run();
+  bool writer_has_work() const;  // under mutex_
 
   RunRecorder files_;
   McapRecording mcap_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<std::function<void()>> queue_;
+  std::size_t queued_steps_ = 0;
   std::exception_ptr error_;  // the first write that failed
   bool idle_ = true;  // nothing queued and nothing being written
+  bool finishing_ = false;
   bool stopping_ = false;
   std::thread writer_;
 };

@@ -98,17 +98,14 @@ Json entity_json(const std::string& id, std::uint64_t ns) {
 }
 
 // Blue in formation, orange tailgating, grey without modes, red braked by the world's watchdog.
-struct Color {
-  double r, g, b;
-};
-Color mode_color(const StepRow& row) {
-  if (row.braking) return {0.85, 0.1, 0.1};
+const char* mode_color_json(const StepRow& row) {
+  if (row.braking) return R"({"r":0.85,"g":0.1,"b":0.1,"a":1})";
   switch (row.mode) {
-    case Mode::kFormation: return {0.2, 0.45, 0.9};
-    case Mode::kTailgating: return {0.95, 0.55, 0.1};
+    case Mode::kFormation: return R"({"r":0.2,"g":0.45,"b":0.9,"a":1})";
+    case Mode::kTailgating: return R"({"r":0.95,"g":0.55,"b":0.1,"a":1})";
     case Mode::kNone: break;
   }
-  return {0.55, 0.55, 0.55};
+  return R"({"r":0.55,"g":0.55,"b":0.55,"a":1})";
 }
 
 Json line_json(int type, std::vector<Vec3> points, Json color, double thickness) {
@@ -152,6 +149,9 @@ SwarmChannel world_status_channel() {
 SwarmChannel sensors_channel(int robot_id) {
   const std::string topic = "erc/sensors/" + std::to_string(robot_id);
   return {"/" + topic, "cdr", "erc::msg::Sensors", "omgidl", std::string(msg::idl_text()), topic};
+}
+SwarmChannel command_channel() {
+  return {"/erc/command", "cdr", "erc::msg::Command", "omgidl", std::string(msg::idl_text()), "erc/command"};
 }
 SwarmChannel state_channel() {
   return {"/erc/state", "cdr", "erc::msg::RobotState", "omgidl", std::string(msg::idl_text()), "erc/state"};
@@ -204,13 +204,35 @@ const auto out_of = [](std::string& s) { return std::back_inserter(s); };
 std::string stamp_json(std::uint64_t ns) { return fmt::format(FMT_COMPILE(R"({{"sec":{},"nsec":{}}})"), ns / 1000000000, ns % 1000000000); }
 // Positions to 0.1 mm, and angles' sines to 1e-4: plenty to look at, and a third of the text
 // (the scene was two thirds of a recording's bytes with every double in full).
+// x to four decimals, the text {:.4f} writes, through integers: fmt's fixed precision was a
+// third of the scene's cost. fmt's own beyond 1e12 (never a position) and for non-finite values.
+void fixed4(std::string& s, double x) {
+  if (!(std::abs(x) < 1e12)) {
+    fmt::format_to(out_of(s), FMT_COMPILE("{:.4f}"), x);
+    return;
+  }
+  const long long q = std::llround(x * 1e4);
+  const unsigned long long a = static_cast<unsigned long long>(q < 0 ? -q : q);
+  if (std::signbit(x)) s += '-';  // -0.00004 is "-0.0000", as {:.4f} has it
+  fmt::format_to(out_of(s), FMT_COMPILE("{}.{:04}"), a / 10000, a % 10000);
+}
 void vec_text(std::string& s, const Vec3& v) {
-  fmt::format_to(out_of(s), FMT_COMPILE(R"({{"x":{:.4f},"y":{:.4f},"z":{:.4f}}})"), v.x(), v.y(), v.z());
+  s += R"({"x":)";
+  fixed4(s, v.x());
+  s += R"(,"y":)";
+  fixed4(s, v.y());
+  s += R"(,"z":)";
+  fixed4(s, v.z());
+  s += '}';
 }
 void pose_text(std::string& s, const Vec3& p, double yaw) {
   s += R"({"position":)";
   vec_text(s, p);
-  fmt::format_to(out_of(s), FMT_COMPILE(R"(,"orientation":{{"x":0,"y":0,"z":{:.4f},"w":{:.4f}}}}})"), std::sin(yaw / 2), std::cos(yaw / 2));
+  s += R"(,"orientation":{"x":0,"y":0,"z":)";
+  fixed4(s, std::sin(yaw / 2));
+  s += R"(,"w":)";
+  fixed4(s, std::cos(yaw / 2));
+  s += "}}";
 }
 }  // namespace
 
@@ -219,11 +241,11 @@ void pose_text(std::string& s, const Vec3& p, double yaw) {
 SceneAndFrames robots_json(const std::vector<StepRow>& rows, std::uint64_t ns, double radius_m) {
   const std::string stamp = stamp_json(ns);
   const double d = 2 * radius_m;
+  const std::string body_size = fmt::format(R"("size":{{"x":{},"y":{},"z":{}}})", d, d, d);
   std::string scene = R"({"deletions":[],"entities":[)";
   std::string frames = R"({"transforms":[)";
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const StepRow& row = rows[k];
-    const Color c = mode_color(row);
     if (k > 0) {
       scene += ',';
       frames += ',';
@@ -235,13 +257,13 @@ SceneAndFrames robots_json(const std::vector<StepRow>& rows, std::uint64_t ns, d
     if (speed > 1e-9) {
       scene += R"({"pose":)";
       pose_text(scene, row.p, std::atan2(row.v.y(), row.v.x()));
-      fmt::format_to(out_of(scene), FMT_COMPILE(R"(,"shaft_length":{:.4f},"shaft_diameter":0.05,"head_length":0.15,"head_diameter":0.12,)"
-                     R"("color":{{"r":0.1,"g":0.1,"b":0.1,"a":1}}}})"),
-                     speed);
+      scene += R"(,"shaft_length":)";
+      fixed4(scene, speed);
+      scene += R"(,"shaft_diameter":0.05,"head_length":0.15,"head_diameter":0.12,"color":{"r":0.1,"g":0.1,"b":0.1,"a":1}})";
     }
     scene += R"(],"cubes":[],"spheres":[{"pose":)";
     pose_text(scene, row.p, 0.0);
-    fmt::format_to(out_of(scene), FMT_COMPILE(R"(,"size":{{"x":{},"y":{},"z":{}}},"color":{{"r":{},"g":{},"b":{},"a":1}}}}],)"), d, d, d, c.r, c.g, c.b);
+    fmt::format_to(out_of(scene), FMT_COMPILE(R"(,{},"color":{}}}],)"), body_size, mode_color_json(row));
     scene += R"("cylinders":[],"lines":[],"triangles":[],"texts":[{"pose":)";
     pose_text(scene, row.p + Vec3(0, 0, d), 0.0);
     fmt::format_to(out_of(scene), FMT_COMPILE(R"(,"billboard":true,"font_size":14,"scale_invariant":true,"color":{{"r":0,"g":0,"b":0,"a":1}},"text":"{}"}}]}})"),

@@ -24,6 +24,7 @@ struct SwarmChannel {
 
 SwarmChannel world_status_channel();        // /erc/world_status: erc::msg::WorldStatus
 SwarmChannel sensors_channel(int robot_id);  // /erc/sensors/<id>: erc::msg::Sensors
+SwarmChannel command_channel();             // /erc/command: erc::msg::Command, every robot's
 SwarmChannel state_channel();               // /erc/state: erc::msg::RobotState, every robot's
 SwarmChannel links_channel();               // /erc/links: erc::msg::LinkReport
 SwarmChannel scene_channel();               // /erc/scene: foxglove.SceneUpdate

@@ -2,8 +2,8 @@
 // files: @mcap/core's indexed reader (the summary's and every chunk's CRC), the data section's
 // CRC, every omgidl message decoded by @foxglove/omgidl-serialization with the schema the file
 // carries, the robots' states equal to steps.csv, the world's status and the metrics channel
-// equal to metrics.csv, the scene and frames at every step, the log's last word the summary's
-// outcome.
+// equal to metrics.csv, the commands that reached the world equal to what it applied (steps.csv's
+// next row), the scene and frames at every step, the log's last word the summary's outcome.
 //
 // node check_recording.mjs RUN_DIR [--stamps zero|kept] [--from-csv]
 // --from-csv: a file erc-mcap made from the CSV files: every robot's state at every step it was
@@ -110,7 +110,9 @@ function decoderOf(channel) {
   return readers.get(schema.id);
 }
 
-const counts = { sensors: 0, status: 0, state: 0, scene: 0, frames: 0, metrics: 0, log: 0 };
+const counts = { sensors: 0, status: 0, state: 0, command: 0, scene: 0, frames: 0, metrics: 0, log: 0 };
+const commandsSeen = new Set();
+const stepAt = new Map(metrics.map((r) => [BigInt(Math.round(Number(r.t_s) * 1e9)), Number(r.step)]));  // log time -> step
 const modes = ["formation", "tailgating", "none"];
 const sensorsSeen = new Set();
 let mapSeen = false;
@@ -126,7 +128,12 @@ for await (const message of reader.readMessages({ validateCrcs: true })) {
     const m = decoderOf(channel).readMessage(message.data);
     const step = m.header.step;
     const t = metrics[step] === undefined ? NaN : Math.round(Number(metrics[step].t_s) * 1e9);
-    check(message.logTime === BigInt(Number.isNaN(t) ? -1 : t), `${topic} step ${step}: log time ${message.logTime} ns, not the step's`);
+    if (topic === "/erc/command") {
+      // A command is logged when it reached the world: at its step or later.
+      check(!Number.isNaN(t) && message.logTime >= BigInt(t), `/erc/command step ${step}: log time ${message.logTime} ns, before its step`);
+    } else {
+      check(message.logTime === BigInt(Number.isNaN(t) ? -1 : t), `${topic} step ${step}: log time ${message.logTime} ns, not the step's`);
+    }
     if (stamps === "zero") {
       check(m.header.incarnation === 0n && m.header.seq === 0n && m.header.stamp_ns === 0n,
             `${topic} step ${step}: header stamps not 0 in a lockstep recording`);
@@ -158,6 +165,26 @@ for await (const message of reader.readMessages({ validateCrcs: true })) {
       check(same(m.kappa, num(row.kappa)) && m.leader === Number(row.leader) && modes[m.mode] === row.mode,
             `/erc/state robot ${m.robot_id} step ${step}: mode, kappa or leader differ from steps.csv`);
       counts.state++;
+    } else if (topic === "/erc/command") {
+      check(robots.includes(m.robot_id), `/erc/command: a command of robot ${m.robot_id}, which is not in steps.csv`);
+      if (stamps === "zero") {
+        // Simulated time: each command once, logged at the step whose integration first applied
+        // it, so steps.csv's next row has it (unless the world's watchdog braked the robot).
+        const key = `${m.robot_id}/${step}`;
+        check(!commandsSeen.has(key), `/erc/command: robot ${m.robot_id}'s command of step ${step} twice`);
+        commandsSeen.add(key);
+        const applied = stepAt.get(message.logTime) + 1;
+        const row = rowOf.get(`${m.robot_id}/${applied}`);
+        check(row !== undefined, `/erc/command robot ${m.robot_id} step ${step}: no row for step ${applied} in steps.csv`);
+        if (row.mode !== "braking") {
+          for (const [field, column] of [["x", "ux"], ["y", "uy"], ["z", "uz"]]) {
+            check(same(m.acceleration[field], num(row[column])), `/erc/command robot ${m.robot_id} step ${step}: acceleration.${field} ${m.acceleration[field]}, steps.csv step ${applied} has ${row[column]}`);
+          }
+          check(same(m.kappa, num(row.kappa)) && m.leader === Number(row.leader) && modes[m.mode] === row.mode,
+                `/erc/command robot ${m.robot_id} step ${step}: mode, kappa or leader differ from steps.csv step ${applied}`);
+        }
+      }
+      counts.command++;
     } else if (topic === "/erc/world_status") {
       const row = metrics[step];
       check(row !== undefined && Number(row.step) === step, `/erc/world_status: step ${step} is not in metrics.csv`);
@@ -213,6 +240,8 @@ if (fromCsv) {
   check(counts.sensors === robots.length * lastStep, `${counts.sensors} sensors messages for ${robots.length} robots and ${lastStep} steps`);
   check(counts.status === lastStep + 1, `${counts.status} status messages for ${lastStep + 1} steps`);
   check(counts.state === 0, `${counts.state} states in a recording of the world's messages`);
+  // At least the start's command of every robot (the handshake always arrives).
+  check(counts.command >= robots.length, `${counts.command} commands for ${robots.length} robots`);
 }
 check(mapSeen, "/erc/scene has no map");
 check(counts.scene === metrics.length && counts.frames === metrics.length && counts.metrics === metrics.length,
@@ -223,6 +252,6 @@ const statistics = reader.statistics;
 check(Number(statistics.messageCount) === Object.values(counts).reduce((a, b) => a + b, 0) + 1,
       `statistics count ${statistics.messageCount} messages`);
 console.log(`${dir}/run.mcap: ${statistics.messageCount} messages in ${reader.chunkIndexes.length} chunks, every CRC right; ` +
-            (fromCsv ? `${counts.state} states` : `${counts.sensors} sensors and ${counts.status} status messages`) +
+            (fromCsv ? `${counts.state} states` : `${counts.sensors} sensors, ${counts.status} status and ${counts.command} command messages`) +
             ` decoded from the file's omgidl schemas equal steps.csv and metrics.csv; ` +
             `scene, frames and metrics at ${metrics.length} steps; ${counts.log} log entries`);

@@ -123,7 +123,11 @@ RunSummary run_inprocess(const Scenario& scenario, const InprocessOptions& optio
       }
     }
     if (world.outcome() != Outcome::kRunning) break;  // every robot lost
-    world.advance(command_links.pass(k, commands));
+    const std::vector<world::ControlInput> applied = command_links.pass(k, commands);
+    if (recorder) {
+      for (int i : command_links.arrived()) recorder->command(world::command_message(scenario, i, applied[i]), now_s);
+    }
+    world.advance(applied);
     if (recorder) recorder->step(world.rows(), world.step_metrics());
     if (options.on_step && !options.on_step(world.step(), scenario.steps_limit()) &&
         world.outcome() == Outcome::kRunning) {

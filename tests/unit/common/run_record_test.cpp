@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <sstream>
 
 namespace erc {
@@ -48,6 +51,30 @@ RunSummary sample_summary() {
   s.wall_time_s = std::numeric_limits<double>::quiet_NaN();
   s.startup_wall_s = 0.25;
   return s;
+}
+
+// json_number (every number of the CSV files and summary.json) writes printf's %.17g, as it always
+// has: the recorded files of a run do not change with the way they are formatted.
+TEST(RunRecord, NumbersArePrintfsText) {
+  std::mt19937_64 bits(7);
+  std::uniform_real_distribution<double> metres(-100.0, 100.0);
+  char expected[64];
+  for (int i = 0; i < 20000; ++i) {
+    std::uint64_t b = bits();
+    double any;
+    std::memcpy(&any, &b, sizeof any);
+    for (double x : {any, metres(bits), metres(bits) * 1e-9, std::round(metres(bits) * 100) / 100}) {
+      if (!std::isfinite(x)) continue;
+      for (int significant : {17, 4}) {
+        std::snprintf(expected, sizeof expected, "%.*g", significant, x);
+        ASSERT_EQ(json_number(x, significant), expected) << significant;
+      }
+    }
+  }
+  EXPECT_EQ(json_number(-0.0), "-0");
+  EXPECT_EQ(json_number(5e-324), "4.9406564584124654e-324");
+  EXPECT_EQ(json_number(std::numeric_limits<double>::infinity()), "null");
+  EXPECT_EQ(json_number(std::nan("")), "null");
 }
 
 TEST(RunRecord, StepsCsvRow) {

@@ -40,6 +40,24 @@ TEST(CommandLinks, ALateCommandAppliesFromTheStepItArrivesIn) {
   }
 }
 
+// What reached the world (a recording's /erc/command): each command once, at the step it first
+// applies in; robot 0's late by a step, robot 1's at once.
+TEST(CommandLinks, ArrivedNamesEachCommandOnceWhenItFirstApplies) {
+  CommandLinks links(two_robots("faults: {network: [{from: 0, to: world, delay_ms: 70}]}\n"));
+  for (std::int64_t k = 0; k < 20; ++k) {
+    links.pass(k, {command(k, 0.0), command(k, 0.0)});
+    const std::vector<int> expected = k == 1 ? std::vector<int>{1} : std::vector<int>{0, 1};  // step 1: robot 0's is underway
+    EXPECT_EQ(links.arrived(), expected) << k;
+  }
+  CommandLinks lossy(two_robots("faults: {network: [{from: 1, to: world, loss: 1}]}\n"));
+  lossy.pass(0, {command(0, 0.0), command(0, 0.0)});
+  EXPECT_EQ(lossy.arrived(), (std::vector<int>{0, 1}));  // the start's always arrive
+  for (std::int64_t k = 1; k < 10; ++k) {
+    lossy.pass(k, {command(k, 0.0), command(k, 0.0)});
+    EXPECT_EQ(lossy.arrived(), std::vector<int>{0}) << k;
+  }
+}
+
 // Commands that never arrive: the robot's newest is held and ages (the watchdog brakes it), and
 // a robot that never commanded has none at all, as old as the run.
 TEST(CommandLinks, LostCommandsAgeAndNoneIsAsOldAsTheRun) {

@@ -122,10 +122,16 @@ TEST(McapWriter, TenMessagesAsTheConformanceExample) {
 TEST(McapWriter, ZstdChunksHoldTheSameRecords) {
   WriterOptions zstd = conformance();
   zstd.compression = Compression::kZstd;
+  zstd.zstd_level = 1;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> times;
   for (std::uint64_t t = 0; t < 500; ++t) times.emplace_back(t * 50'000'000, t * 50'000'000);
   const File stored = parse(example_file(conformance(), times, 0));
   const File packed = parse(example_file(zstd, times, 0));
+  // The default, zstd's fast level -1, packs them too, if less tightly.
+  WriterOptions fast = conformance();
+  fast.compression = Compression::kZstd;
+  const File fast_packed = parse(example_file(fast, times, 0));
+  EXPECT_LT(le_at<std::uint64_t>(fast_packed.first(0x06).content, 36), le_at<std::uint64_t>(stored.first(0x06).content, 16) / 3);
   const std::string& plain_chunk = stored.first(0x06).content;
   const std::string& chunk = packed.first(0x06).content;
   const auto uncompressed_size = le_at<std::uint64_t>(chunk, 16);

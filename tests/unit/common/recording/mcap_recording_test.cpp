@@ -82,6 +82,18 @@ wire::SensorsMessage sensors_of_robot_1() {
   return m;
 }
 
+// Robot 1's command of step 3, as it reached the world at step 4 (a step late).
+wire::CommandMessage command_of_robot_1() {
+  wire::CommandMessage m;
+  m.robot_id = 1;
+  m.header = {0xabcdef, 18, 3, 1'700'000'000'000'000'001};
+  m.acceleration = Vec3(0.5, -0.25, 0.0);
+  m.mode = Mode::kTailgating;
+  m.kappa = 0.75;
+  m.leader = 0;
+  return m;
+}
+
 std::string record(const Scenario& s, const std::string& name) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("mcap_recording_" + name);
   fs::remove_all(dir);
@@ -91,6 +103,7 @@ std::string record(const Scenario& s, const std::string& name) {
   StepMetrics metrics;
   rec.step({row, row}, metrics);
   rec.sensors(sensors_of_robot_1());
+  rec.command(command_of_robot_1(), 0.2);
   RunSummary summary;
   summary.outcome = Outcome::kTimeout;
   rec.finish(summary);
@@ -118,11 +131,18 @@ TEST(McapRecording, LockstepHeadersHoldTheStepAlone) {
   expected.header = {0, 0, 3, 0};
   EXPECT_EQ(m.data, wire::cdr_bytes(wire::to_wire(expected)));
   EXPECT_EQ(m.log_time_ns, 150'000'000u);  // step 3 of 0.05 s
+  // A command at the time it reached the world, not its step's.
+  const Message& c = only(r, "/erc/command");
+  wire::CommandMessage command = command_of_robot_1();
+  command.header = {0, 0, 3, 0};
+  EXPECT_EQ(c.data, wire::cdr_bytes(wire::to_wire(command)));
+  EXPECT_EQ(c.log_time_ns, 200'000'000u);
 }
 
 TEST(McapRecording, RealtimeHeadersAreAsSent) {
   const Read r = read_file(record(scenario("realtime"), "realtime"));
   EXPECT_EQ(only(r, "/erc/sensors/1").data, wire::cdr_bytes(wire::to_wire(sensors_of_robot_1())));
+  EXPECT_EQ(only(r, "/erc/command").data, wire::cdr_bytes(wire::to_wire(command_of_robot_1())));
 }
 
 // The swarm's channels carry the IDL itself as their omgidl schema, named by the scoped type.
@@ -130,7 +150,7 @@ TEST(McapRecording, ChannelsAndSchemas) {
   const Read r = read_file(record(scenario("lockstep"), "channels"));
   std::map<std::string, std::string> schema_of_topic;
   for (const auto& [id, topic] : r.topics) schema_of_topic[topic] = "";
-  for (const char* topic : {"/erc/world_status", "/erc/sensors/0", "/erc/sensors/1", "/erc/scene", "/erc/frames", "/erc/log", "/erc/metrics"}) {
+  for (const char* topic : {"/erc/world_status", "/erc/sensors/0", "/erc/sensors/1", "/erc/command", "/erc/scene", "/erc/frames", "/erc/log", "/erc/metrics"}) {
     EXPECT_EQ(schema_of_topic.count(topic), 1u) << topic;
   }
   bool sensors_schema = false;
