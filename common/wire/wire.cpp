@@ -113,12 +113,16 @@ msg::Sensors to_wire(const SensorsMessage& m) {
   msg::Sensors out = body_to_wire<msg::Sensors>(m.robot_id, m.header, m.body);
   // A scenario has at most 1000 robots, so the lists always fit the wire's 1024.
   if (m.in_range.size() > 1024 || m.nearby.size() > 1024) throw std::length_error("sensors: more than 1024 robots listed");
+  out.in_range().reserve(m.in_range.size());
   for (int id : m.in_range) out.in_range().push_back(static_cast<std::uint32_t>(id));
+  out.nearby().reserve(m.nearby.size());
   for (int id : m.nearby) out.nearby().push_back(static_cast<std::uint32_t>(id));
   out.range_m(std::isfinite(m.range_m) ? m.range_m : -1.0);
+  out.points().reserve(m.points.size());
   for (const Vec3& p : m.points) out.points().push_back(to_wire(p));
   // The sequence's bound; nearest first, so a cut keeps the bodies that matter.
   constexpr std::size_t kMaxRobotPoints = 512;
+  out.robot_points().reserve(std::min(m.robot_points.size(), kMaxRobotPoints));
   for (const Vec3& p : m.robot_points) {
     if (out.robot_points().size() >= kMaxRobotPoints) break;
     out.robot_points().push_back(to_wire(p));
