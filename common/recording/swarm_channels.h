@@ -56,7 +56,8 @@ struct LogEntry {
   int level = kInfo;
   std::string message;
 };
-// A run's events in time order: faults, robots lost and back, contacts, and last its outcome.
+// A run's events in time order: faults, robots lost and back, contacts; at the end each faulted
+// link's counts and the samples refused (the summary's links and rejected), and last the outcome.
 std::vector<LogEntry> run_events(const RunSummary& summary, double step_s);
 std::string log_json(const LogEntry& entry);
 

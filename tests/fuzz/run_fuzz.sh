@@ -19,8 +19,15 @@ grep -E "^#[0-9]+.*(DONE|pulse|NEW|REDUCE)" "$work/log" | tail -1
 grep -E "stat::number_of_executed_units" "$work/log" | tail -1 || true
 if [ $rc -ne 0 ]; then
   tail -60 "$work/log" >&2
+  # The input that failed, kept beside the harness and printed whole (base64), so that a failure
+  # seen only in a CI log can be run again: base64 -d > input; HARNESS input.
+  keep="$(dirname "$harness")/fuzz-failures"
+  mkdir -p "$keep"
   for f in "$work"/crash-* "$work"/leak-* "$work"/timeout-* "$work"/oom-*; do
-    [ -e "$f" ] && { echo "input $f:" >&2; od -c "$f" | head -20 >&2; }
+    [ -e "$f" ] || continue
+    cp "$f" "$keep/"
+    echo "input $(basename "$f") ($(stat -c %s "$f") bytes, kept in $keep), base64:" >&2
+    base64 -w 100 "$f" >&2
   done
   exit 1
 fi

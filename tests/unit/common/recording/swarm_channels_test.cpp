@@ -122,5 +122,26 @@ TEST(SwarmChannels, TheLogEndsWithTheOutcome) {
   EXPECT_EQ(Json::parse(log_json(log[2])).at("name"), "warning");
 }
 
+// The summary's counts over the run go in at its end, before the outcome.
+TEST(SwarmChannels, TheLogHasTheLinksAndTheRefusalsAtTheEnd) {
+  RunSummary s;
+  s.outcome = Outcome::kSuccess;
+  s.steps = 20;
+  faults::LinkCounts c;
+  c.sent = 20;
+  c.delivered = 15;
+  c.dropped = 5;
+  c.overtaken = 2;
+  s.links.push_back({0, faults::kWorld, c});
+  s.rejected.push_back({faults::kWorld, "participant 0102", "not its robot's participant", 3});
+  const std::vector<LogEntry> log = run_events(s, 0.05);
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_EQ(log[0].message, "link robot 0 -> world: 20 sent, 15 delivered, 5 dropped (0 by a partition), 0 delayed, 0 duplicated, 2 overtaken");
+  EXPECT_EQ(log[0].time_ns, 1'000'000'000u);
+  EXPECT_EQ(log[1].message, "refused by world: 3 from participant 0102 (not its robot's participant)");
+  EXPECT_EQ(log[1].level, kWarning);
+  EXPECT_EQ(log[2].message, "the run ended: success");
+}
+
 }  // namespace
 }  // namespace erc::recording
