@@ -3,6 +3,7 @@
 #include <chrono>
 #include <map>
 #include <optional>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
@@ -40,6 +41,7 @@ void ReportReaders::on_links(const msg::LinkReport& wire, const checks::Sender& 
   std::lock_guard<std::mutex> lock(mutex_);
   reports_.add(std::move(report));
   changed_.notify();
+  record([&] { recording_->link_report(r, now_s_()); });
 }
 
 void ReportReaders::on_rejected(const msg::RejectedReport& wire, const checks::Sender& sender) {
@@ -51,6 +53,24 @@ void ReportReaders::on_rejected(const msg::RejectedReport& wire, const checks::S
   std::lock_guard<std::mutex> lock(mutex_);
   reports_.add(std::move(report));
   changed_.notify();
+  record([&] { recording_->rejected_report(r, now_s_()); });
+}
+
+void ReportReaders::record_into(recording::RunRecording* recording, std::function<double()> now_s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  recording_ = recording;
+  now_s_ = std::move(now_s);
+}
+
+// Under mutex_, on Fast DDS's thread: a recording that failed is the run loop's to report (its
+// next write throws too).
+template <class Write>
+void ReportReaders::record(Write write) {
+  if (!recording_) return;
+  try {
+    write();
+  } catch (const RecordError&) {
+  }
 }
 
 std::vector<LinkSummary> ReportReaders::links(const std::vector<int>& lost,

@@ -4,6 +4,7 @@
 // with the world's own refusals.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "common/dds/dds_node.h"
 #include "common/dds/fault_transport.h"
 #include "common/dds/rejected_reports.h"
+#include "common/recording/run_recording.h"
 #include "common/run_record.h"
 #include "common/sample_check.h"
 #include "common/scenario.h"
@@ -35,17 +37,24 @@ class ReportReaders {
   // has refused anything sends a final report when it sees the run end; the world waits a second
   // for those of the robots not in `lost` (ids).
   std::vector<RejectedSummary> rejected(const std::vector<int>& lost);
+  // From now on each report that passes goes into `recording` too, at `now_s()` (a realtime
+  // world's simulated time); nullptr stops that (before the recording is finished).
+  void record_into(recording::RunRecording* recording, std::function<double()> now_s = {});
 
  private:
   bool passes(int receiver, std::int64_t step, const checks::Sender& sender, const char* what);
   void on_links(const msg::LinkReport& wire, const checks::Sender& sender);
   void on_rejected(const msg::RejectedReport& wire, const checks::Sender& sender);
+  template <class Write>
+  void record(Write write);  // under mutex_
 
   dds::RejectedReporter& rejected_;
   checks::Envelope envelope_;
   std::mutex mutex_;
   WakeCondition changed_;
   RunReports reports_;  // under mutex_
+  recording::RunRecording* recording_ = nullptr;  // under mutex_
+  std::function<double()> now_s_;                  // under mutex_
   // Readers last: their callbacks use everything above.
   std::unique_ptr<dds::Reader<msg::LinkReport, msg::LinkReportPubSubType>> links_;
   dds::Reader<msg::RejectedReport, msg::RejectedReportPubSubType> rejected_reader_;

@@ -63,6 +63,11 @@ class WorldNode {
   RunSummary run(const std::atomic<bool>& stop) {
     const auto wall_start = options_.launched;
     std::optional<recording::RunRecording> recorder;
+    // The report readers stop recording before the recording goes, also when the run throws.
+    struct StopReportRecording {
+      ReportReaders& readers;
+      ~StopReportRecording() { readers.record_into(nullptr); }
+    } stop_report_recording{reports_};
     if (!options_.record_dir.empty()) {
       recorder.emplace(options_.record_dir, scenario_);
       recorder->step(world_.rows(), world_.step_metrics());
@@ -95,6 +100,7 @@ class WorldNode {
     summary.faults = fault_timeline(scenario_.faults, timeline);
     summary.rejected = reports_.rejected(world_.lost_robots());
     rejected_.final_report(world_.step());
+    reports_.record_into(nullptr);  // the agents' final reports are in
     if (recorder) recorder->finish(summary);
     if (!options_.summary_path.empty()) write_file_atomically(options_.summary_path, to_json(summary));
     writers_.announce_end(world_);
@@ -351,6 +357,8 @@ class WorldNode {
     // The commands the world keeps are recorded from the start-up on until the run ends, before
     // the recording is finished.
     under_lock([&] { recorded_commands_ = messages(recorder); });
+    // And the agents' reports that reach it, up to their final ones after the end.
+    reports_.record_into(messages(recorder), [this] { return sim_time_s_.load(); });
     struct StopRecording {
       WorldNode& node;
       ~StopRecording() { node.under_lock([&] { node.recorded_commands_ = nullptr; }); }

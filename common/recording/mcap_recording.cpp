@@ -30,6 +30,10 @@ McapRecording::McapRecording(const std::string& path, const Scenario& scenario, 
       status_channel_ = channel(world_status_channel());
       for (const RobotSpec& r : scenario.robots) sensors_channels_.push_back(channel(sensors_channel(r.id)));
       command_channel_ = channel(command_channel());
+      if (keep_stamps_) {
+        links_channel_ = channel(links_channel());
+        rejected_channel_ = channel(rejected_channel());
+      }
     } else {
       state_channel_ = channel(state_channel());
     }
@@ -95,6 +99,16 @@ void McapRecording::command(const wire::CommandMessage& message, double at_s) {
   wire::CommandMessage m = message;
   m.header = recorded(message.header);
   write_at(command_channel_, time_ns(at_s), wire::cdr_bytes(wire::to_wire(m)));
+}
+
+void McapRecording::link_report(const wire::LinkReportMessage& message, double at_s) {
+  if (links_channel_ == 0) throw std::logic_error("McapRecording: link reports are recorded in realtime only");
+  write_at(links_channel_, time_ns(at_s), wire::cdr_bytes(wire::to_wire(message)));
+}
+
+void McapRecording::rejected_report(const wire::RejectedReportMessage& message, double at_s) {
+  if (rejected_channel_ == 0) throw std::logic_error("McapRecording: reports of refused samples are recorded in realtime only");
+  write_at(rejected_channel_, time_ns(at_s), wire::cdr_bytes(wire::to_wire(message)));
 }
 
 void McapRecording::finish(const RunSummary& summary) {

@@ -2,7 +2,8 @@
 // rosbag2's default storage), beside the CSV files. It holds:
 //   - the swarm's own messages as the DDS topics carry them: schema encoding omgidl with the text
 //     of idl/erc_msgs.idl, message encoding cdr (Fast CDR with its encapsulation header), one
-//     channel per topic: /erc/world_status, /erc/sensors/<id>, /erc/command;
+//     channel per topic: /erc/world_status, /erc/sensors/<id>, /erc/command, and in realtime
+//     /erc/links and /erc/rejected;
 //   - what to look at, in Foxglove's well-known schemas as JSON: /erc/scene
 //     (foxglove.SceneUpdate: the map once, the robots at every step), /erc/frames
 //     (foxglove.FrameTransforms: a frame per robot), /erc/log (foxglove.Log: the run's events);
@@ -52,6 +53,12 @@ class McapRecording {
   // lockstep world, the in-process runner) at the step whose integration first applied it, in
   // realtime when the world kept it. A command lost or overtaken on its link never reached it.
   void command(const wire::CommandMessage& message, double at_s);
+  // A realtime recording's: an agent's report of its links' counts (/erc/links) or of the
+  // samples it refused (/erc/rejected) as it reached the world, at the world's simulated time
+  // `at_s`. (In simulated time the reports come on wall-clock time, so their place in the file
+  // would be the machine's, not the scenario's: their counts are in the log at the end.)
+  void link_report(const wire::LinkReportMessage& message, double at_s);
+  void rejected_report(const wire::RejectedReportMessage& message, double at_s);
   // Source::kStepsCsv: a robot's state, as its agent would have sent it (erc::msg::RobotState).
   void state(const wire::StateMessage& message);
   // The run's events in the log, then the summary section and the footer.
@@ -68,7 +75,7 @@ class McapRecording {
   std::unique_ptr<mcap::Writer> writer_;
   bool keep_stamps_ = false;
   bool map_written_ = false;
-  std::uint16_t status_channel_ = 0, command_channel_ = 0, state_channel_ = 0, scene_channel_ = 0, frames_channel_ = 0, log_channel_ = 0, metrics_channel_ = 0;
+  std::uint16_t status_channel_ = 0, command_channel_ = 0, links_channel_ = 0, rejected_channel_ = 0, state_channel_ = 0, scene_channel_ = 0, frames_channel_ = 0, log_channel_ = 0, metrics_channel_ = 0;
   std::vector<std::uint16_t> sensors_channels_;  // by robot index
   std::vector<std::uint32_t> sequence_;          // per channel id, the next message's
 };

@@ -45,6 +45,14 @@ void RunRecording::command(const wire::CommandMessage& message, double at_s) {
   post([this, message, at_s] { mcap_.command(message, at_s); }, false);
 }
 
+void RunRecording::link_report(const wire::LinkReportMessage& message, double at_s) {
+  post([this, message, at_s] { mcap_.link_report(message, at_s); }, false);
+}
+
+void RunRecording::rejected_report(const wire::RejectedReportMessage& message, double at_s) {
+  post([this, message, at_s] { mcap_.rejected_report(message, at_s); }, false);
+}
+
 void RunRecording::finish(const RunSummary& summary) {
   post([this, summary] {
     files_.finish(summary);

@@ -38,6 +38,9 @@ class RunRecording {
   void status(const wire::StatusMessage& message);
   // A robot's command as it reached the world, at simulated time `at_s` (McapRecording::command).
   void command(const wire::CommandMessage& message, double at_s);
+  // An agent's report as it reached a realtime world (McapRecording::link_report, ::rejected_report).
+  void link_report(const wire::LinkReportMessage& message, double at_s);
+  void rejected_report(const wire::RejectedReportMessage& message, double at_s);
   // Writes the summary and closes the files; returns when everything is written.
   void finish(const RunSummary& summary);
 

@@ -159,6 +159,9 @@ SwarmChannel state_channel() {
 SwarmChannel links_channel() {
   return {"/erc/links", "cdr", "erc::msg::LinkReport", "omgidl", std::string(msg::idl_text()), "erc/links"};
 }
+SwarmChannel rejected_channel() {
+  return {"/erc/rejected", "cdr", "erc::msg::RejectedReport", "omgidl", std::string(msg::idl_text()), "erc/rejected"};
+}
 SwarmChannel scene_channel() { return {"/erc/scene", "json", "foxglove.SceneUpdate", "jsonschema", scene_update_schema(), ""}; }
 SwarmChannel frames_channel() {
   return {"/erc/frames", "json", "foxglove.FrameTransforms", "jsonschema", frame_transforms_schema(), ""};

@@ -27,6 +27,7 @@ SwarmChannel sensors_channel(int robot_id);  // /erc/sensors/<id>: erc::msg::Sen
 SwarmChannel command_channel();             // /erc/command: erc::msg::Command, every robot's
 SwarmChannel state_channel();               // /erc/state: erc::msg::RobotState, every robot's
 SwarmChannel links_channel();               // /erc/links: erc::msg::LinkReport
+SwarmChannel rejected_channel();            // /erc/rejected: erc::msg::RejectedReport
 SwarmChannel scene_channel();               // /erc/scene: foxglove.SceneUpdate
 SwarmChannel frames_channel();              // /erc/frames: foxglove.FrameTransforms
 SwarmChannel log_channel();                 // /erc/log: foxglove.Log

@@ -110,7 +110,7 @@ function decoderOf(channel) {
   return readers.get(schema.id);
 }
 
-const counts = { sensors: 0, status: 0, state: 0, command: 0, scene: 0, frames: 0, metrics: 0, log: 0 };
+const counts = { sensors: 0, status: 0, state: 0, command: 0, links: 0, rejected: 0, scene: 0, frames: 0, metrics: 0, log: 0 };
 const commandsSeen = new Set();
 const stepAt = new Map(metrics.map((r) => [BigInt(Math.round(Number(r.t_s) * 1e9)), Number(r.step)]));  // log time -> step
 const modes = ["formation", "tailgating", "none"];
@@ -128,9 +128,9 @@ for await (const message of reader.readMessages({ validateCrcs: true })) {
     const m = decoderOf(channel).readMessage(message.data);
     const step = m.header.step;
     const t = metrics[step] === undefined ? NaN : Math.round(Number(metrics[step].t_s) * 1e9);
-    if (topic === "/erc/command") {
-      // A command is logged when it reached the world: at its step or later.
-      check(!Number.isNaN(t) && message.logTime >= BigInt(t), `/erc/command step ${step}: log time ${message.logTime} ns, before its step`);
+    if (["/erc/command", "/erc/links", "/erc/rejected"].includes(topic)) {
+      // What came to the world is logged when it came: at its step or later.
+      check(!Number.isNaN(t) && message.logTime >= BigInt(t), `${topic} step ${step}: log time ${message.logTime} ns, before its step`);
     } else {
       check(message.logTime === BigInt(Number.isNaN(t) ? -1 : t), `${topic} step ${step}: log time ${message.logTime} ns, not the step's`);
     }
@@ -185,6 +185,17 @@ for await (const message of reader.readMessages({ validateCrcs: true })) {
         }
       }
       counts.command++;
+    } else if (topic === "/erc/links" || topic === "/erc/rejected") {
+      // An agent's report, in a realtime recording only (in simulated time the reports go on
+      // wall-clock time; their counts are in the log).
+      check(stamps === "kept", `${topic} in a recording in simulated time`);
+      check(robots.includes(m.receiver), `${topic}: a report of robot ${m.receiver}, which is not in steps.csv`);
+      if (topic === "/erc/links") {
+        for (const e of m.links) check(e.delivered <= e.sent + e.duplicated, `/erc/links robot ${m.receiver}: ${e.delivered} delivered of ${e.sent} sent`);
+        counts.links++;
+      } else {
+        counts.rejected++;
+      }
     } else if (topic === "/erc/world_status") {
       const row = metrics[step];
       check(row !== undefined && Number(row.step) === step, `/erc/world_status: step ${step} is not in metrics.csv`);
@@ -252,6 +263,7 @@ const statistics = reader.statistics;
 check(Number(statistics.messageCount) === Object.values(counts).reduce((a, b) => a + b, 0) + 1,
       `statistics count ${statistics.messageCount} messages`);
 console.log(`${dir}/run.mcap: ${statistics.messageCount} messages in ${reader.chunkIndexes.length} chunks, every CRC right; ` +
-            (fromCsv ? `${counts.state} states` : `${counts.sensors} sensors, ${counts.status} status and ${counts.command} command messages`) +
+            (fromCsv ? `${counts.state} states` : `${counts.sensors} sensors, ${counts.status} status, ${counts.command} command, ` +
+                                                  `${counts.links} link report and ${counts.rejected} refusal report messages`) +
             ` decoded from the file's omgidl schemas equal steps.csv and metrics.csv; ` +
             `scene, frames and metrics at ${metrics.length} steps; ${counts.log} log entries`);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "common/wire/cdr_bytes.h"
@@ -143,6 +144,32 @@ TEST(McapRecording, RealtimeHeadersAreAsSent) {
   const Read r = read_file(record(scenario("realtime"), "realtime"));
   EXPECT_EQ(only(r, "/erc/sensors/1").data, wire::cdr_bytes(wire::to_wire(sensors_of_robot_1())));
   EXPECT_EQ(only(r, "/erc/command").data, wire::cdr_bytes(wire::to_wire(command_of_robot_1())));
+}
+
+// An agent's link report as it reached a realtime world, at the world's time; a recording in
+// simulated time has no such channel (the reports come on wall-clock time there).
+TEST(McapRecording, LinkReportsInRealtimeOnly) {
+  wire::LinkReportMessage report;
+  report.receiver = 1;
+  report.header = {0x1234, 5, 7, 1'700'000'000'000'000'002};
+  faults::LinkCounts counts;
+  counts.sent = 10;
+  counts.delivered = 9;
+  counts.dropped = 1;
+  report.entries.push_back({0, counts, 0.1});
+  const fs::path dir = fs::path(::testing::TempDir()) / "mcap_recording_links";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    McapRecording rec((dir / kMcapFile).string(), scenario("realtime"));
+    rec.link_report(report, 0.4);
+    rec.finish(RunSummary{});
+  }
+  const Read r = read_file((dir / kMcapFile).string());
+  EXPECT_EQ(only(r, "/erc/links").data, wire::cdr_bytes(wire::to_wire(report)));
+  EXPECT_EQ(only(r, "/erc/links").log_time_ns, 400'000'000u);
+  McapRecording lockstep((dir / "lockstep.mcap").string(), scenario("lockstep"));
+  EXPECT_THROW(lockstep.link_report(report, 0.4), std::logic_error);
 }
 
 // The swarm's channels carry the IDL itself as their omgidl schema, named by the scoped type.
