@@ -31,8 +31,12 @@ std::shared_ptr<const ControllerTable> make_builtin_table() {
                          "liveness: tailgating also when w_e cannot hold the formation scaled down to the "
                          "smallest kappa that keeps its nearest two robots 2r + speed_cap_margin_m apart");
   fit_trigger.omit = [](const Scenario& s) { return !own(s).fit_trigger; };
-  // The escape's keys are written only when it is on.
+  // The escape's keys are written when it is on, or when set to other than their default with the
+  // escape off (left out then, they would read back as the default: to_yaml must round-trip).
   const auto escape_off = [](const Scenario& s) { return !own(s).stall_escape; };
+  const auto escape_off_and_default = [](double BuiltinParams::*field) {
+    return [field](const Scenario& s) { return !own(s).stall_escape && own(s).*field == BuiltinParams{}.*field; };
+  };
   Key stall_escape = flag("stall_escape", param(&BuiltinParams::stall_escape),
                           "liveness: a robot that stops progressing along u_ref follows the boundary of the "
                           "obstacle in front of it until it is past where it stopped");
@@ -44,7 +48,10 @@ std::shared_ptr<const ControllerTable> make_builtin_table() {
                               "(and less motion across it while escaping, a dead end)");
   Key escape_exit = number("escape_exit_m", param(&BuiltinParams::escape_exit_m), yaml::above_at_most(0.0, 1e4),
                            "stall escape: ends this far past the furthest point reached before the stall");
-  for (Key* k : {&stall_escape, &stall_window, &stall_progress, &escape_exit}) k->omit = escape_off;
+  stall_escape.omit = escape_off;
+  stall_window.omit = escape_off_and_default(&BuiltinParams::stall_window_s);
+  stall_progress.omit = escape_off_and_default(&BuiltinParams::stall_progress_m);
+  escape_exit.omit = escape_off_and_default(&BuiltinParams::escape_exit_m);
   // In the order the shipped files and to_yaml give them; new keys go after these.
   return controller_table<BuiltinParams>({
       number("d_ref_m", param(&BuiltinParams::d_ref_m), yaml::kLength, "tailgating distance to the leader"),

@@ -28,6 +28,19 @@ TEST(ControllerParams, TheBuiltInControllersShareOneTable) {
   EXPECT_EQ(p.u_ref, Vec3(1, 0, 0));
 }
 
+// The stall escape's settings are written with the escape off too when they are not the defaults
+// (found by fuzz.scenario: a window set with the escape off read back as the default), and left
+// out when they are, so that older recordings' scenario.yaml stay as they were.
+TEST(ControllerParams, TheEscapesSettingsRoundTripWithTheEscapeOff) {
+  const Scenario set = load("controller: {name: erc, stall_window_s: 0.9, escape_exit_m: 2}\n");
+  const std::string text = to_yaml(set);
+  EXPECT_NE(text.find("stall_window_s: 0.9"), std::string::npos) << text;
+  EXPECT_EQ(text.find("stall_progress_m"), std::string::npos) << text;
+  EXPECT_EQ(text.find("stall_escape"), std::string::npos) << text;
+  EXPECT_TRUE(load_scenario_text(text, "again.yaml", {}, {nullptr, &controller_catalog()}) == set);
+  EXPECT_EQ(to_yaml(load("controller: {name: erc}\n")).find("stall_"), std::string::npos);
+}
+
 TEST(ControllerParams, AnotherControllersScenarioHasTheDefaultsWithItsMigration) {
   Scenario s;
   s.controller.name = {ControllerKind::kExternal, "x"};
