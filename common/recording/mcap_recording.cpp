@@ -38,6 +38,10 @@ McapRecording::McapRecording(const std::string& path, const Scenario& scenario, 
     } else {
       state_channel_ = channel(state_channel());
     }
+    if (source == Source::kWorld) {
+      scan_channel_ = channel(scan_channel());
+      positions_.assign(scenario.robots.size(), Vec3::Zero());
+    }
     scene_channel_ = channel(scene_channel());
     frames_channel_ = channel(frames_channel());
     log_channel_ = channel(log_channel());
@@ -79,6 +83,10 @@ void McapRecording::step(const std::vector<StepRow>& rows, const StepMetrics& me
 void McapRecording::sensors(wire::SensorsMessage message) {
   const int index = scenario_.index_of(message.robot_id);
   message.header = recorded(message.header);
+  scan_.insert(scan_.end(), message.points.begin(), message.points.end());
+  scan_.insert(scan_.end(), message.robot_points.begin(), message.robot_points.end());
+  scanned_ = true;
+  positions_.at(static_cast<std::size_t>(index)) = message.body.position;
   write(sensors_channels_.at(static_cast<std::size_t>(index)), message.header.step, wire::cdr_bytes(wire::to_wire(message)));
 }
 
@@ -98,6 +106,20 @@ void McapRecording::status(const wire::StatusMessage& message) {
   wire::StatusMessage m = message;
   m.header = recorded(message.header);
   write(status_channel_, message.header.step, wire::cdr_bytes(wire::to_wire(m)));
+  const std::uint64_t ns = time_ns(static_cast<double>(message.header.step) * scenario_.step_s);
+  if (scanned_) write_at(scan_channel_, ns, scan_json(scan_, ns));
+  scan_.clear();
+  scanned_ = false;
+  // Contacts, where the newest sensors had the robots: between the two, or at the robot.
+  for (; contacts_ < message.collisions.size(); ++contacts_) {
+    const CollisionEvent& c = message.collisions[contacts_];
+    const int a = scenario_.index_of(c.robot);
+    const int b = c.kind == CollisionKind::kRobotRobot ? scenario_.index_of(c.other) : -1;
+    if (a < 0) continue;
+    const Vec3 at = b < 0 ? positions_[static_cast<std::size_t>(a)]
+                          : 0.5 * (positions_[static_cast<std::size_t>(a)] + positions_[static_cast<std::size_t>(b)]);
+    write_at(scene_channel_, ns, contact_json(static_cast<int>(contacts_), at, ns, scenario_.radius_m));
+  }
 }
 
 void McapRecording::command(const wire::CommandMessage& message, double at_s) {

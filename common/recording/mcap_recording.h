@@ -5,7 +5,8 @@
 //     channel per topic: /erc/world_status, /erc/sensors/<id>, /erc/command, and in realtime
 //     /erc/state, /erc/links and /erc/rejected;
 //   - what to look at, in Foxglove's well-known schemas as JSON: /erc/scene
-//     (foxglove.SceneUpdate: the map once, the robots at every step), /erc/frames
+//     (foxglove.SceneUpdate: the map once, the robots at every step, a ring at each contact),
+//     /erc/scan (foxglove.PointCloud: every step's sensed points, from the sensors), /erc/frames
 //     (foxglove.FrameTransforms: a frame per robot), /erc/log (foxglove.Log: the run's events);
 //     and /erc/metrics (erc.StepMetrics, metrics.csv's row) to plot.
 // Log and publish times are simulated time. In a lockstep run (and the in-process runner's) the
@@ -47,7 +48,8 @@ class McapRecording {
   // metrics. The first call also writes the map.
   void step(const std::vector<StepRow>& rows, const StepMetrics& metrics);
   // The world's messages as it sent (or, for a status it sent less often than every step, as it
-  // had them): at the time of the header's step.
+  // had them): at the time of the header's step. A status also writes the step's scan (the
+  // sensors' points since the last status) and a marker at each collision it lists first.
   void sensors(wire::SensorsMessage message);
   void status(const wire::StatusMessage& message);
   // A robot's command as it reached the world, at simulated time `at_s`: in simulated time (a
@@ -78,7 +80,12 @@ class McapRecording {
   bool keep_stamps_ = false;
   bool map_written_ = false;
   std::uint16_t status_channel_ = 0, command_channel_ = 0, links_channel_ = 0, rejected_channel_ = 0, state_channel_ = 0, scene_channel_ = 0, frames_channel_ = 0, log_channel_ = 0, metrics_channel_ = 0;
+  std::uint16_t scan_channel_ = 0;
   std::vector<std::uint16_t> sensors_channels_;  // by robot index
+  std::vector<Vec3> scan_;                       // the points of the sensors since the last status
+  bool scanned_ = false;
+  std::vector<Vec3> positions_;                  // by robot index, as the newest sensors had them
+  std::size_t contacts_ = 0;                     // the status's collisions marked so far
   std::vector<std::uint32_t> sequence_;          // per channel id, the next message's
 };
 

@@ -1,6 +1,8 @@
 #include "common/recording/swarm_channels.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iterator>
 #include <map>
 #include <utility>
@@ -64,6 +66,13 @@ std::string frame_transforms_schema() {
                                  {"translation", vector3_schema()},
                                  {"rotation", object({{"x", number()}, {"y", number()}, {"z", number()}, {"w", number()}})}});
   return object({{"transforms", array_of(transform)}}).dump();
+}
+
+std::string point_cloud_schema() {
+  const Json field = object({{"name", string()}, {"offset", integer()}, {"type", integer()}});
+  return object({{"timestamp", time_schema()}, {"frame_id", string()}, {"pose", pose_schema()}, {"point_stride", integer()},
+                 {"fields", array_of(field)}, {"data", string()}})
+      .dump();
 }
 
 std::string log_schema() {
@@ -166,6 +175,7 @@ SwarmChannel scene_channel() { return {"/erc/scene", "json", "foxglove.SceneUpda
 SwarmChannel frames_channel() {
   return {"/erc/frames", "json", "foxglove.FrameTransforms", "jsonschema", frame_transforms_schema(), ""};
 }
+SwarmChannel scan_channel() { return {"/erc/scan", "json", "foxglove.PointCloud", "jsonschema", point_cloud_schema(), ""}; }
 SwarmChannel log_channel() { return {"/erc/log", "json", "foxglove.Log", "jsonschema", log_schema(), ""}; }
 SwarmChannel metrics_channel() { return {"/erc/metrics", "json", "erc.StepMetrics", "jsonschema", metrics_schema(), ""}; }
 
@@ -278,6 +288,50 @@ SceneAndFrames robots_json(const std::vector<StepRow>& rows, std::uint64_t ns, d
   scene += "]}";
   frames += "]}";
   return {std::move(scene), std::move(frames)};
+}
+
+namespace {
+std::string base64(const std::string& bytes) {
+  static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 3; ++k) v = v << 8 | (k < n ? static_cast<std::uint8_t>(bytes[i + k]) : 0u);
+    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kDigits[(v >> (18 - 6 * k)) & 63] : '=';
+  }
+  return out;
+}
+}  // namespace
+
+std::string scan_json(const std::vector<Vec3>& points, std::uint64_t ns) {
+  std::string data;
+  data.reserve(points.size() * 12);
+  for (const Vec3& p : points) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const float f = static_cast<float>(p[axis]);
+      char b[sizeof f];
+      std::memcpy(b, &f, sizeof f);  // little endian, as the machines this runs on
+      data.append(b, sizeof f);
+    }
+  }
+  // foxglove.NumericType FLOAT32 = 7.
+  return fmt::format(R"({{"timestamp":{},"frame_id":"world","pose":{{"position":{{"x":0,"y":0,"z":0}},"orientation":{{"x":0,"y":0,"z":0,"w":1}}}},)"
+                     R"("point_stride":12,"fields":[{{"name":"x","offset":0,"type":7}},{{"name":"y","offset":4,"type":7}},)"
+                     R"({{"name":"z","offset":8,"type":7}}],"data":"{}"}})",
+                     stamp_json(ns), base64(data));
+}
+
+std::string contact_json(int index, const Vec3& at, std::uint64_t ns, double radius_m) {
+  Json e = entity_json("contact_" + std::to_string(index), ns);
+  std::vector<Vec3> ring;
+  for (int k = 0; k <= 24; ++k) {
+    const double a = 6.283185307179586 * k / 24;
+    ring.push_back(at + radius_m * Vec3(std::cos(a), std::sin(a), 0));
+  }
+  e["lines"].push_back(line_json(0, std::move(ring), color_json(0.9, 0.05, 0.05), 0.08));  // a line strip
+  return Json({{"deletions", Json::array()}, {"entities", Json::array({e})}}).dump();
 }
 
 std::string metrics_json(const StepMetrics& metrics) {

@@ -30,6 +30,7 @@ SwarmChannel links_channel();               // /erc/links: erc::msg::LinkReport
 SwarmChannel rejected_channel();            // /erc/rejected: erc::msg::RejectedReport
 SwarmChannel scene_channel();               // /erc/scene: foxglove.SceneUpdate
 SwarmChannel frames_channel();              // /erc/frames: foxglove.FrameTransforms
+SwarmChannel scan_channel();                // /erc/scan: foxglove.PointCloud
 SwarmChannel log_channel();                 // /erc/log: foxglove.Log
 SwarmChannel metrics_channel();             // /erc/metrics: erc.StepMetrics (metrics.csv's row)
 
@@ -46,6 +47,13 @@ struct SceneAndFrames {
   std::string scene, frames;
 };
 SceneAndFrames robots_json(const std::vector<StepRow>& rows, std::uint64_t time_ns, double radius_m);
+
+// What every robot sensed at one time, as one point cloud in the world frame (x, y, z as float32,
+// the bytes base64 as Foxglove's JSON has them).
+std::string scan_json(const std::vector<Vec3>& points, std::uint64_t time_ns);
+// A marker where robot `robot` touched something (`other`: a robot id, or -1 for an obstacle) at
+// `at`: a red ring of entity contact_<index>, kept to the end.
+std::string contact_json(int index, const Vec3& at, std::uint64_t time_ns, double radius_m);
 
 // metrics.csv's row as JSON (non-finite numbers null).
 std::string metrics_json(const StepMetrics& metrics);

@@ -110,7 +110,7 @@ function decoderOf(channel) {
   return readers.get(schema.id);
 }
 
-const counts = { sensors: 0, status: 0, state: 0, command: 0, links: 0, rejected: 0, scene: 0, frames: 0, metrics: 0, log: 0 };
+const counts = { sensors: 0, status: 0, state: 0, command: 0, links: 0, rejected: 0, scene: 0, contacts: 0, scan: 0, frames: 0, metrics: 0, log: 0 };
 const commandsSeen = new Set();
 const stepAt = new Map(metrics.map((r) => [BigInt(Math.round(Number(r.t_s) * 1e9)), Number(r.step)]));  // log time -> step
 const modes = ["formation", "tailgating", "none"];
@@ -216,11 +216,20 @@ for await (const message of reader.readMessages({ validateCrcs: true })) {
     check(schema.name === "foxglove.SceneUpdate", `/erc/scene: schema ${schema.name}`);
     if (m.entities.length === 1 && m.entities[0].id === "map") {
       mapSeen = true;
+    } else if (m.entities.length === 1 && m.entities[0].id.startsWith("contact_")) {
+      check(m.entities[0].lines.length === 1, `/erc/scene: ${m.entities[0].id} has no ring`);
+      counts.contacts++;
     } else {
       check(m.entities.length === robots.length, `/erc/scene: ${m.entities.length} entities for ${robots.length} robots`);
       for (const e of m.entities) check(e.spheres.length === 1, `/erc/scene: ${e.id} has no body`);
       counts.scene++;
     }
+  } else if (topic === "/erc/scan") {
+    check(schema.name === "foxglove.PointCloud", `/erc/scan: schema ${schema.name}`);
+    const data = Buffer.from(m.data, "base64");
+    check(m.point_stride === 12 && data.length % 12 === 0, `/erc/scan: ${data.length} bytes of points`);
+    for (let i = 0; i < data.length; i += 4) check(Number.isFinite(data.readFloatLE(i)), "/erc/scan: a point is not finite");
+    counts.scan++;
   } else if (topic === "/erc/frames") {
     check(schema.name === "foxglove.FrameTransforms", `/erc/frames: schema ${schema.name}`);
     check(m.transforms.length === robots.length, `/erc/frames: ${m.transforms.length} transforms`);
@@ -260,6 +269,11 @@ if (fromCsv) {
   check(counts.command >= robots.length, `${counts.command} commands for ${robots.length} robots`);
 }
 check(mapSeen, "/erc/scene has no map");
+if (!fromCsv) {
+  // A scan at every step the robots sensed, a ring at every contact the summary has.
+  check(counts.scan === lastStep, `${counts.scan} scans for ${lastStep} steps`);
+  check(counts.contacts === summary.collisions.length, `${counts.contacts} contact markers, summary.json has ${summary.collisions.length} contacts`);
+}
 check(counts.scene === metrics.length && counts.frames === metrics.length && counts.metrics === metrics.length,
       `scene ${counts.scene}, frames ${counts.frames}, metrics ${counts.metrics} for ${metrics.length} steps`);
 check(lastLog !== undefined && lastLog.message.startsWith(`the run ended: ${summary.outcome}`),

@@ -20,8 +20,9 @@ using Json = nlohmann::json;
 
 std::set<std::string> topics() {
   std::set<std::string> out;
-  for (const SwarmChannel& c : {world_status_channel(), sensors_channel(0), state_channel(), links_channel(), scene_channel(),
-                                frames_channel(), log_channel(), metrics_channel()}) {
+  for (const SwarmChannel& c : {world_status_channel(), sensors_channel(0), command_channel(), state_channel(), links_channel(),
+                                rejected_channel(), scene_channel(), scan_channel(), frames_channel(), log_channel(),
+                                metrics_channel()}) {
     out.insert(c.topic);
   }
   return out;
@@ -61,6 +62,22 @@ TEST(SwarmChannels, TheShippedFoxgloveLayoutNamesWhatTheChannelsHold) {
     }
   }
   EXPECT_EQ(plotted, 3);
+}
+
+// The sensed points as float32 x, y, z, base64 (1, 2, 3 and -0.5, 0, 4); a contact as a ring.
+TEST(SwarmChannels, TheScanIsAPointCloudAndAContactARing) {
+  const Json scan = Json::parse(scan_json({Vec3(1, 2, 3), Vec3(-0.5, 0, 4)}, 1'500'000'000));
+  EXPECT_EQ(scan.at("data"), "AACAPwAAAEAAAEBAAAAAvwAAAAAAAIBA");
+  EXPECT_EQ(scan.at("point_stride"), 12);
+  EXPECT_EQ(scan.at("fields").size(), 3u);
+  EXPECT_EQ(scan.at("timestamp").at("sec"), 1);
+  EXPECT_EQ(Json::parse(scan_json({}, 0)).at("data"), "");
+  const Json contact = Json::parse(contact_json(2, Vec3(3, 4, 0), 0, 0.3));
+  const Json& e = contact.at("entities").at(0);
+  EXPECT_EQ(e.at("id"), "contact_2");
+  ASSERT_EQ(e.at("lines").size(), 1u);
+  EXPECT_EQ(e["lines"][0].at("points").size(), 25u);
+  EXPECT_NEAR(e["lines"][0]["points"][0].at("x").get<double>(), 3.3, 1e-12);
 }
 
 TEST(SwarmChannels, TheSceneHasTheMapAndEveryRobot) {
