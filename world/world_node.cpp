@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -21,7 +20,6 @@
 #include "common/hosts.h"
 #include "common/process_faults.h"
 #include "common/recording/run_recording.h"
-#include "common/sample_check.h"
 #include "common/wake_condition.h"
 #include "idl/erc_msgsPubSubTypes.h"
 #include "world/command_inbox.h"
@@ -146,7 +144,7 @@ class WorldNode {
         // A realtime recording has each command the world kept, as it came, when it came. A
         // recording that failed is the run loop's to report (its next write throws too).
         try {
-          if (realtime_recording_) realtime_recording_->command(c, sim_time_s_.load());
+          if (recorded_commands_) recorded_commands_->command(c, sim_time_s_.load());
         } catch (const RecordError&) {
         }
       }
@@ -164,23 +162,6 @@ class WorldNode {
     std::vector<wire::SensorsMessage> sensors;
     std::optional<wire::StatusMessage> status;
   };
-  // A realtime recording's robot states, as they reach the world: those of a robot's own
-  // participant that pass the content checks (others are not the world's to count: it does not
-  // act on states).
-  void on_state(const msg::RobotState& wire, const checks::Sender& sender) {
-    const wire::StateMessage m = wire::from_wire(wire);
-    if (checks::check_state(envelope_, m.robot_id, m.header.step, m.odometry_step, m.body.position, m.body.velocity, m.kappa,
-                            m.leader) ||
-        !sender.is_robot(m.robot_id)) {
-      return;
-    }
-    std::lock_guard<std::mutex> lock(mutex_);
-    try {
-      if (realtime_recording_) realtime_recording_->state(m, sim_time_s_.load());
-    } catch (const RecordError&) {  // the run loop's to report
-    }
-  }
-
   void publish_sensors(SentStep* sent = nullptr) {
     sensors_step_.store(world_.step());  // before the sensors go out: an agent may answer at once
     under_lock([&] { turns_.sensors_out(Clock::now()); });  // a step's commands are awaited from here
@@ -375,19 +356,12 @@ class WorldNode {
     const auto start = Clock::now();
     // The commands the world keeps are recorded from the start-up on until the run ends, before
     // the recording is finished.
-    under_lock([&] { realtime_recording_ = messages(recorder); });
-    // And the agents' reports that reach it, up to their final ones after the end; and their
-    // states, which only a recording reads (every robot's, in whatever partition).
+    under_lock([&] { recorded_commands_ = messages(recorder); });
+    // And the agents' reports that reach it, up to their final ones after the end.
     reports_.record_into(messages(recorder), [this] { return sim_time_s_.load(); });
-    if (recorder && !states_) {
-      states_ = std::make_unique<dds::Reader<msg::RobotState, msg::RobotStatePubSubType>>(
-          participant_, dds::kStateTopic, "monitor_reader",
-          [this](const msg::RobotState& m, const dds::fdds::SampleInfo& i) { on_state(m, dds::sender_of(i)); },
-          participant_.any_partition_subscriber());
-    }
     struct StopRecording {
       WorldNode& node;
-      ~StopRecording() { node.under_lock([&] { node.realtime_recording_ = nullptr; }); }
+      ~StopRecording() { node.under_lock([&] { node.recorded_commands_ = nullptr; }); }
     } stop_recording{*this};
     // Start-up: publish the start until every agent has sent a command, or give up.
     std::vector<int> missing;
@@ -469,8 +443,7 @@ class WorldNode {
   CommandLinks command_links_{scenario_};
   const std::atomic<bool>* stop_ = nullptr;     // run_lockstep's, for the listeners' steps; under mutex_
   std::optional<recording::RunRecording>* recorder_ = nullptr;  // likewise
-  recording::RunRecording* realtime_recording_ = nullptr;  // realtime: where on_command and on_state record; under mutex_
-  const checks::Envelope envelope_ = checks::Envelope::of(scenario_);
+  recording::RunRecording* recorded_commands_ = nullptr;         // realtime: where on_command records; under mutex_
   // Realtime: erc-fault's changes and agents that came back as new incarnations, at the world's
   // time (under mutex_).
   std::vector<faults::FaultEvent> node_events_;
@@ -488,7 +461,6 @@ class WorldNode {
   dds::Reader<msg::Command, msg::CommandPubSubType> commands_{
       participant_, dds::kCommandTopic, lockstep() ? "lockstep_reader" : "realtime_reader",
       [this](const msg::Command& c, const dds::fdds::SampleInfo& i) { on_command(c, dds::sender_of(i)); }};
-  std::unique_ptr<dds::Reader<msg::RobotState, msg::RobotStatePubSubType>> states_;  // a realtime recording's
 };
 
 }  // namespace

@@ -31,7 +31,6 @@ McapRecording::McapRecording(const std::string& path, const Scenario& scenario, 
       for (const RobotSpec& r : scenario.robots) sensors_channels_.push_back(channel(sensors_channel(r.id)));
       command_channel_ = channel(command_channel());
       if (keep_stamps_) {
-        state_channel_ = channel(state_channel());
         links_channel_ = channel(links_channel());
         rejected_channel_ = channel(rejected_channel());
       }
@@ -90,16 +89,11 @@ void McapRecording::sensors(wire::SensorsMessage message) {
   write(sensors_channels_.at(static_cast<std::size_t>(index)), message.header.step, wire::cdr_bytes(wire::to_wire(message)));
 }
 
-void McapRecording::state(const wire::StateMessage& message, std::optional<double> at_s) {
-  if (state_channel_ == 0) throw std::logic_error("McapRecording: states are recorded in realtime and from steps.csv only");
+void McapRecording::state(const wire::StateMessage& message) {
+  if (state_channel_ == 0) throw std::logic_error("McapRecording: no state channel in a recording of the world's messages");
   wire::StateMessage m = message;
   m.header = recorded(message.header);
-  const std::string bytes = wire::cdr_bytes(wire::to_wire(m));
-  if (at_s) {
-    write_at(state_channel_, time_ns(*at_s), bytes);
-  } else {
-    write(state_channel_, message.header.step, bytes);
-  }
+  write(state_channel_, message.header.step, wire::cdr_bytes(wire::to_wire(m)));
 }
 
 void McapRecording::status(const wire::StatusMessage& message) {

@@ -3,7 +3,7 @@
 //   - the swarm's own messages as the DDS topics carry them: schema encoding omgidl with the text
 //     of idl/erc_msgs.idl, message encoding cdr (Fast CDR with its encapsulation header), one
 //     channel per topic: /erc/world_status, /erc/sensors/<id>, /erc/command, and in realtime
-//     /erc/state, /erc/links and /erc/rejected;
+//     /erc/links and /erc/rejected;
 //   - what to look at, in Foxglove's well-known schemas as JSON: /erc/scene
 //     (foxglove.SceneUpdate: the map once, the robots at every step, a ring at each contact),
 //     /erc/scan (foxglove.PointCloud: every step's sensed points, from the sensors), /erc/frames
@@ -17,7 +17,6 @@
 
 #include <fstream>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,9 +61,8 @@ class McapRecording {
   // would be the machine's, not the scenario's: their counts are in the log at the end.)
   void link_report(const wire::LinkReportMessage& message, double at_s);
   void rejected_report(const wire::RejectedReportMessage& message, double at_s);
-  // A robot's state (erc::msg::RobotState): Source::kStepsCsv, as its agent would have sent it, at
-  // its step; a realtime recording of the world's, as it reached the world, at `at_s`.
-  void state(const wire::StateMessage& message, std::optional<double> at_s = std::nullopt);
+  // Source::kStepsCsv: a robot's state, as its agent would have sent it (erc::msg::RobotState).
+  void state(const wire::StateMessage& message);
   // The run's events in the log, then the summary section and the footer.
   void finish(const RunSummary& summary);
 

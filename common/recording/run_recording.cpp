@@ -45,10 +45,6 @@ void RunRecording::command(const wire::CommandMessage& message, double at_s) {
   post([this, message, at_s] { mcap_.command(message, at_s); }, false);
 }
 
-void RunRecording::state(const wire::StateMessage& message, double at_s) {
-  post([this, message, at_s] { mcap_.state(message, at_s); }, false);
-}
-
 void RunRecording::link_report(const wire::LinkReportMessage& message, double at_s) {
   post([this, message, at_s] { mcap_.link_report(message, at_s); }, false);
 }

@@ -38,8 +38,6 @@ class RunRecording {
   void status(const wire::StatusMessage& message);
   // A robot's command as it reached the world, at simulated time `at_s` (McapRecording::command).
   void command(const wire::CommandMessage& message, double at_s);
-  // A robot's state as it reached a realtime world, at its simulated time `at_s`.
-  void state(const wire::StateMessage& message, double at_s);
   // An agent's report as it reached a realtime world (McapRecording::link_report, ::rejected_report).
   void link_report(const wire::LinkReportMessage& message, double at_s);
   void rejected_report(const wire::RejectedReportMessage& message, double at_s);

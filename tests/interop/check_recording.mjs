@@ -128,7 +128,7 @@ for await (const message of reader.readMessages({ validateCrcs: true })) {
     const m = decoderOf(channel).readMessage(message.data);
     const step = m.header.step;
     const t = metrics[step] === undefined ? NaN : Math.round(Number(metrics[step].t_s) * 1e9);
-    if (["/erc/command", "/erc/links", "/erc/rejected"].includes(topic) || (topic === "/erc/state" && !fromCsv)) {
+    if (["/erc/command", "/erc/links", "/erc/rejected"].includes(topic)) {
       // What came to the world is logged when it came: at its step or later.
       check(!Number.isNaN(t) && message.logTime >= BigInt(t), `${topic} step ${step}: log time ${message.logTime} ns, before its step`);
     } else {
@@ -259,12 +259,7 @@ if (fromCsv) {
   // Every robot's sensors at every step but the last (the run ended there, nothing more was sent).
   check(counts.sensors === robots.length * lastStep, `${counts.sensors} sensors messages for ${robots.length} robots and ${lastStep} steps`);
   check(counts.status === lastStep + 1, `${counts.status} status messages for ${lastStep + 1} steps`);
-  // The world reads the robots' states for a realtime recording only.
-  if (stamps === "kept") {
-    check(counts.state >= robots.length, `${counts.state} states for ${robots.length} robots in a realtime recording`);
-  } else {
-    check(counts.state === 0, `${counts.state} states in a recording in simulated time`);
-  }
+  check(counts.state === 0, `${counts.state} states in a recording of the world's messages`);
   // At least the start's command of every robot (the handshake always arrives).
   check(counts.command >= robots.length, `${counts.command} commands for ${robots.length} robots`);
 }
@@ -282,7 +277,7 @@ const statistics = reader.statistics;
 check(Number(statistics.messageCount) === Object.values(counts).reduce((a, b) => a + b, 0) + 1,
       `statistics count ${statistics.messageCount} messages`);
 console.log(`${dir}/run.mcap: ${statistics.messageCount} messages in ${reader.chunkIndexes.length} chunks, every CRC right; ` +
-            (fromCsv ? `${counts.state} states` : `${counts.sensors} sensors, ${counts.status} status, ${counts.command} command, ${counts.state} state, ` +
+            (fromCsv ? `${counts.state} states` : `${counts.sensors} sensors, ${counts.status} status, ${counts.command} command, ` +
                                                   `${counts.links} link report and ${counts.rejected} refusal report messages`) +
             ` decoded from the file's omgidl schemas equal steps.csv and metrics.csv; ` +
             `scene, frames and metrics at ${metrics.length} steps; ${counts.log} log entries`);

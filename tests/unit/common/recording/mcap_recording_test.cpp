@@ -146,14 +146,9 @@ TEST(McapRecording, RealtimeHeadersAreAsSent) {
   EXPECT_EQ(only(r, "/erc/command").data, wire::cdr_bytes(wire::to_wire(command_of_robot_1())));
 }
 
-// A robot's state and an agent's link report as they reached a realtime world, at the world's
-// time; a recording in simulated time has no such channels (the world reads no states there, and
-// the reports come on wall-clock time).
-TEST(McapRecording, StatesAndLinkReportsInRealtimeOnly) {
-  wire::StateMessage state;
-  state.robot_id = 0;
-  state.header = {0x99, 4, 6, 1'700'000'000'000'000'003};
-  state.body.position = Vec3(1.0, 2.0, 0.0);
+// An agent's link report as it reached a realtime world, at the world's time; a recording in
+// simulated time has no such channel (the reports come on wall-clock time there).
+TEST(McapRecording, LinkReportsInRealtimeOnly) {
   wire::LinkReportMessage report;
   report.receiver = 1;
   report.header = {0x1234, 5, 7, 1'700'000'000'000'000'002};
@@ -168,17 +163,13 @@ TEST(McapRecording, StatesAndLinkReportsInRealtimeOnly) {
   {
     McapRecording rec((dir / kMcapFile).string(), scenario("realtime"));
     rec.link_report(report, 0.4);
-    rec.state(state, 0.35);
     rec.finish(RunSummary{});
   }
   const Read r = read_file((dir / kMcapFile).string());
-  EXPECT_EQ(only(r, "/erc/state").data, wire::cdr_bytes(wire::to_wire(state)));
-  EXPECT_EQ(only(r, "/erc/state").log_time_ns, 350'000'000u);
   EXPECT_EQ(only(r, "/erc/links").data, wire::cdr_bytes(wire::to_wire(report)));
   EXPECT_EQ(only(r, "/erc/links").log_time_ns, 400'000'000u);
   McapRecording lockstep((dir / "lockstep.mcap").string(), scenario("lockstep"));
   EXPECT_THROW(lockstep.link_report(report, 0.4), std::logic_error);
-  EXPECT_THROW(lockstep.state(state, 0.35), std::logic_error);
 }
 
 // The swarm's channels carry the IDL itself as their omgidl schema, named by the scoped type.
