@@ -157,7 +157,7 @@ class WorldNode {
   }
 
   // What a step sent and applied, for its recording: written once the sensors are out, while the
-  // agents decide (written before them, the recording made a lockstep paper run 5 % slower).
+  // agents decide (written before them, it sat on every step's critical path: docs/benchmarks.md).
   struct SentStep {
     std::vector<wire::SensorsMessage> sensors;
     std::optional<wire::StatusMessage> status;

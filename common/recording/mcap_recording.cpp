@@ -37,10 +37,8 @@ McapRecording::McapRecording(const std::string& path, const Scenario& scenario, 
     } else {
       state_channel_ = channel(state_channel());
     }
-    if (source == Source::kWorld) {
-      scan_channel_ = channel(scan_channel());
-      positions_.assign(scenario.robots.size(), Vec3::Zero());
-    }
+    if (source == Source::kWorld) scan_channel_ = channel(scan_channel());
+    positions_.assign(scenario.robots.size(), Vec3::Zero());
     scene_channel_ = channel(scene_channel());
     frames_channel_ = channel(frames_channel());
     log_channel_ = channel(log_channel());

@@ -160,15 +160,16 @@ TEST(McapRecording, LinkReportsInRealtimeOnly) {
   const fs::path dir = fs::path(::testing::TempDir()) / "mcap_recording_links";
   fs::remove_all(dir);
   fs::create_directories(dir);
+  const Scenario realtime = scenario("realtime"), lockstep_scenario = scenario("lockstep");  // the recordings keep a reference
   {
-    McapRecording rec((dir / kMcapFile).string(), scenario("realtime"));
+    McapRecording rec((dir / kMcapFile).string(), realtime);
     rec.link_report(report, 0.4);
     rec.finish(RunSummary{});
   }
   const Read r = read_file((dir / kMcapFile).string());
   EXPECT_EQ(only(r, "/erc/links").data, wire::cdr_bytes(wire::to_wire(report)));
   EXPECT_EQ(only(r, "/erc/links").log_time_ns, 400'000'000u);
-  McapRecording lockstep((dir / "lockstep.mcap").string(), scenario("lockstep"));
+  McapRecording lockstep((dir / "lockstep.mcap").string(), lockstep_scenario);
   EXPECT_THROW(lockstep.link_report(report, 0.4), std::logic_error);
 }
 
