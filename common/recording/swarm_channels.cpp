@@ -365,16 +365,15 @@ std::vector<LogEntry> run_events(const RunSummary& summary, double step_s) {
   const double end_s = static_cast<double>(summary.steps) * step_s;
   // What the summary counts over the whole run, at its end: each faulted link's deliveries and
   // the samples refused.
-  const auto end = [](int e) { return e == faults::kWorld ? std::string("world") : "robot " + std::to_string(e); };
   for (const LinkSummary& l : summary.links) {
     const faults::LinkCounts& c = l.counts;
     events.emplace(end_s, std::pair{2, fmt::format("link {} -> {}: {} sent, {} delivered, {} dropped ({} by a partition), {} delayed, "
                                                    "{} duplicated, {} overtaken",
-                                                   end(l.from), end(l.to), c.sent, c.delivered, c.dropped, c.partitioned, c.delayed,
+                                                   faults::endpoint_name(l.from), faults::endpoint_name(l.to), c.sent, c.delivered, c.dropped, c.partitioned, c.delayed,
                                                    c.duplicated, c.overtaken)});
   }
   for (const RejectedSummary& r : summary.rejected) {
-    events.emplace(end_s, std::pair{3, fmt::format("refused by {}: {} from {} ({})", end(r.receiver), r.count, r.sender, r.reason)});
+    events.emplace(end_s, std::pair{3, fmt::format("refused by {}: {} from {} ({})", faults::endpoint_name(r.receiver), r.count, r.sender, r.reason)});
   }
   events.emplace(end_s, std::pair{summary.outcome == Outcome::kSuccess ? 2 : 3,
                                   std::string("the run ended: ") + to_string(summary.outcome) +
