@@ -185,17 +185,19 @@ void Writer::flush_chunk() {
   e.compressed_size = records.size();
   e.uncompressed_size = chunk_.size();
   e.offset = offset_;
-  const std::string chunk = Bytes()
-                                .u64(e.start_time)
-                                .u64(e.end_time)
-                                .u64(chunk_.size())
-                                .u32(crc32(chunk_))
-                                .text(zstd ? "zstd" : "")
-                                .u64(records.size())
-                                .raw(records)
-                                .record(kChunk);
-  e.length = chunk.size();
-  put(chunk);
+  // The record's fields, then the (compressed) records straight from their buffer: copied into
+  // one string with the fields, they were two copies of every chunk and their page faults.
+  const std::string fields = Bytes()
+                                 .u64(e.start_time)
+                                 .u64(e.end_time)
+                                 .u64(chunk_.size())
+                                 .u32(crc32(chunk_))
+                                 .text(zstd ? "zstd" : "")
+                                 .u64(records.size())
+                                 .str();
+  put(Bytes().u8(kChunk).u64(fields.size() + records.size()).raw(fields).str());
+  put(records);
+  e.length = 1 + 8 + fields.size() + records.size();
   // One message index per channel of the chunk, by channel id.
   const std::uint64_t indexes_start = offset_;
   for (const auto& [channel, entries] : chunk_index_) {

@@ -1,6 +1,7 @@
 #include "common/recording/swarm_channels.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <iterator>
@@ -226,27 +227,21 @@ void fixed4(std::string& s, double x) {
   }
   const long long q = std::llround(x * 1e4);
   const unsigned long long a = static_cast<unsigned long long>(q < 0 ? -q : q);
-  if (std::signbit(x)) s += '-';  // -0.00004 is "-0.0000", as {:.4f} has it
-  fmt::format_to(out_of(s), FMT_COMPILE("{}.{:04}"), a / 10000, a % 10000);
+  // Into a buffer and appended once (fmt's appends, one per part, were most of this).
+  char text[32];
+  char* end = text;
+  if (std::signbit(x)) *end++ = '-';  // -0.00004 is "-0.0000", as {:.4f} has it
+  end = std::to_chars(end, text + sizeof text, a / 10000).ptr;
+  const unsigned long long frac = a % 10000;
+  end[0] = '.';
+  end[1] = static_cast<char>('0' + frac / 1000);
+  end[2] = static_cast<char>('0' + frac / 100 % 10);
+  end[3] = static_cast<char>('0' + frac / 10 % 10);
+  end[4] = static_cast<char>('0' + frac % 10);
+  s.append(text, static_cast<std::size_t>(end + 5 - text));
 }
-void vec_text(std::string& s, const Vec3& v) {
-  s += R"({"x":)";
-  fixed4(s, v.x());
-  s += R"(,"y":)";
-  fixed4(s, v.y());
-  s += R"(,"z":)";
-  fixed4(s, v.z());
-  s += '}';
-}
-void pose_text(std::string& s, const Vec3& p, double yaw) {
-  s += R"({"position":)";
-  vec_text(s, p);
-  s += R"(,"orientation":{"x":0,"y":0,"z":)";
-  fixed4(s, std::sin(yaw / 2));
-  s += R"(,"w":)";
-  fixed4(s, std::cos(yaw / 2));
-  s += "}}";
-}
+// A pose's orientation without a turn: sin 0 and cos 0 as fixed4 writes them.
+constexpr std::string_view kUprightText = R"(,"orientation":{"x":0,"y":0,"z":0.0000,"w":1.0000}})";
 }  // namespace
 
 // Written as text, not built as JSON values: these are most of a recording's cost (a run of the
@@ -257,32 +252,50 @@ SceneAndFrames robots_json(const std::vector<StepRow>& rows, std::uint64_t ns, d
   const std::string body_size = fmt::format(R"("size":{{"x":{},"y":{},"z":{}}})", d, d, d);
   std::string scene = R"({"deletions":[],"entities":[)";
   std::string frames = R"({"transforms":[)";
+  std::string xy, at;  // a robot's position as text, once for its arrow, body, label and frame
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const StepRow& row = rows[k];
     if (k > 0) {
       scene += ',';
       frames += ',';
     }
+    xy = R"({"x":)";
+    fixed4(xy, row.p.x());
+    xy += R"(,"y":)";
+    fixed4(xy, row.p.y());
+    xy += R"(,"z":)";
+    at = xy;
+    fixed4(at, row.p.z());
+    at += '}';
     fmt::format_to(out_of(scene), FMT_COMPILE(R"({{"timestamp":{},"frame_id":"world","id":"robot_{}","lifetime":{{"sec":0,"nsec":0}},"frame_locked":false,)"
                    R"("metadata":[{{"key":"mode","value":"{}"}}],"arrows":[)"),
                    stamp, row.robot, row.braking ? "braking" : to_string(row.mode));
     const double speed = row.v.norm();
     if (speed > 1e-9) {
-      scene += R"({"pose":)";
-      pose_text(scene, row.p, std::atan2(row.v.y(), row.v.x()));
-      scene += R"(,"shaft_length":)";
+      const double yaw = std::atan2(row.v.y(), row.v.x());
+      scene += R"({"pose":{"position":)";
+      scene += at;
+      scene += R"(,"orientation":{"x":0,"y":0,"z":)";
+      fixed4(scene, std::sin(yaw / 2));
+      scene += R"(,"w":)";
+      fixed4(scene, std::cos(yaw / 2));
+      scene += R"(}},"shaft_length":)";
       fixed4(scene, speed);
       scene += R"(,"shaft_diameter":0.05,"head_length":0.15,"head_diameter":0.12,"color":{"r":0.1,"g":0.1,"b":0.1,"a":1}})";
     }
-    scene += R"(],"cubes":[],"spheres":[{"pose":)";
-    pose_text(scene, row.p, 0.0);
+    scene += R"(],"cubes":[],"spheres":[{"pose":{"position":)";
+    scene += at;
+    scene += kUprightText;
     fmt::format_to(out_of(scene), FMT_COMPILE(R"(,{},"color":{}}}],)"), body_size, mode_color_json(row));
-    scene += R"("cylinders":[],"lines":[],"triangles":[],"texts":[{"pose":)";
-    pose_text(scene, row.p + Vec3(0, 0, d), 0.0);
+    scene += R"("cylinders":[],"lines":[],"triangles":[],"texts":[{"pose":{"position":)";
+    scene += xy;
+    fixed4(scene, row.p.z() + d);
+    scene += '}';
+    scene += kUprightText;
     fmt::format_to(out_of(scene), FMT_COMPILE(R"(,"billboard":true,"font_size":14,"scale_invariant":true,"color":{{"r":0,"g":0,"b":0,"a":1}},"text":"{}"}}]}})"),
                    row.robot);
     fmt::format_to(out_of(frames), FMT_COMPILE(R"({{"timestamp":{},"parent_frame_id":"world","child_frame_id":"robot_{}","translation":)"), stamp, row.robot);
-    vec_text(frames, row.p);
+    frames += at;
     frames += R"(,"rotation":{"x":0,"y":0,"z":0,"w":1}})";
   }
   scene += "]}";

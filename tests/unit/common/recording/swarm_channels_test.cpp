@@ -4,10 +4,12 @@
 
 #include <fstream>
 #include <limits>
+#include <random>
 #include <set>
 #include <sstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "idl/idl_text.h"
@@ -110,6 +112,20 @@ TEST(SwarmChannels, TheSceneHasTheMapAndEveryRobot) {
   ASSERT_EQ(frames.at("transforms").size(), 2u);
   EXPECT_EQ(frames["transforms"][1]["child_frame_id"], "robot_4");
   EXPECT_EQ(frames["transforms"][1]["parent_frame_id"], "world");
+}
+
+// The scene's numbers are fmt's {:.4f} text, written faster: the same text for any position.
+TEST(SwarmChannels, TheScenesNumbersAreFixedFourDecimals) {
+  std::mt19937_64 random(29);
+  std::uniform_real_distribution<double> wide(-1e6, 1e6), narrow(-1e-3, 1e-3);
+  for (int i = 0; i < 20000; ++i) {
+    StepRow row;
+    row.robot = 1;
+    row.p = Vec3(wide(random), narrow(random), i % 2 ? wide(random) * 1e-6 : -0.0);
+    const std::string frames = robots_json({row}, 0, 0.3).frames;
+    const std::string expected = fmt::format(R"("translation":{{"x":{:.4f},"y":{:.4f},"z":{:.4f}}})", row.p.x(), row.p.y(), row.p.z());
+    ASSERT_NE(frames.find(expected), std::string::npos) << expected << " not in " << frames;
+  }
 }
 
 TEST(SwarmChannels, MetricsAsMetricsCsvHasThem) {
