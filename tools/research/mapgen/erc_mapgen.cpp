@@ -40,7 +40,8 @@ void parse_range(const std::string& text, const std::string& flag, T& lo, T& hi)
 int main(int argc, char** argv) {
   CLI::App app{
       "erc-mapgen: draws random narrow-space maps (walled arenas: a forest of small obstacles, a funnel into a\n"
-      "straight passage, an angled passage, a chain of gaps at different heights, a forest before a funnel) and\n"
+      "straight passage, an angled passage, a chain of gaps at different heights, a forest before a funnel, a\n"
+      "gapped wall with robot-wide pockets beside its gap, a corridor that bends up and down) and\n"
       "writes each as a scenario with the base scenario's controller and settings, 3-12 robots in a block at the\n"
       "low-x end and the goal past the last obstacle. Every map is checked passable for one robot that keeps\n"
       "its radius plus the speed cap's margin from everything; a map that is not is drawn again from the next\n"
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
   app.add_option("--base", base_path, "the scenario whose controller, sensing, limits and run settings every map takes")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--families", families_text, "comma-separated: forest, funnel, angled, chain, forest_funnel, or all (default)");
+  app.add_option("--families", families_text, "comma-separated: forest, funnel, angled, chain, forest_funnel, pocket, bends, or all (default)");
   app.add_option("--count", count, "maps per family (default 10)")->check(CLI::Range(1, 10000));
   app.add_option("--seed", first_seed, "the first seed tried (default 1); each map's seed is in maps.csv");
   app.add_option("--robots", robots_text, "robot count, MIN-MAX (default 3-12)");
@@ -77,7 +78,7 @@ int main(int argc, char** argv) {
       } else if (const auto f = erc::mapgen::parse_family(name)) {
         families.push_back(*f);
       } else {
-        throw std::invalid_argument("--families: expected forest, funnel, angled, chain, forest_funnel or all, found \"" + name + "\"");
+        throw std::invalid_argument("--families: expected forest, funnel, angled, chain, forest_funnel, pocket, bends or all, found \"" + name + "\"");
       }
     }
     const erc::Scenario base = erc::load_scenario(base_path, {},

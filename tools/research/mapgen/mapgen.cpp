@@ -119,6 +119,73 @@ void place_robots(Map& m, Stream& s, const Ranges& r) {
   }
 }
 
+
+// Fins from the face of the wall at x_wall back towards the starts, on the stretch of wall from
+// y_from (the arena's wall) towards y_to (the gap's edge): each leaves a cul-de-sac a robot fits
+// in, between it and the arena's wall or the fin before it, closed by the wall. Stops where the
+// way left to the gap would be narrower than `keep`.
+void add_pockets(Map& m, Stream& s, const Ranges& r, double x_wall, double y_from, double y_to, double keep,
+                 const std::string& tag) {
+  const double dir = y_to > y_from ? 1.0 : -1.0;
+  const int wanted = s.integer(1, 2);
+  double y = y_from;
+  for (int k = 0; k < wanted; ++k) {
+    const double width = s.uniform(r.pocket_width_min_m, r.pocket_width_max_m);
+    const double depth = s.uniform(r.pocket_depth_min_m, r.pocket_depth_max_m);
+    const double fin = s.uniform(0.2, 0.5);
+    const double near = y + dir * width, far = near + dir * fin;
+    if (std::abs(y_to - far) < keep) break;
+    m.arena.obstacles.push_back(box(tag + std::to_string(k + 1), x_wall - depth, x_wall, std::min(near, far), std::max(near, far)));
+    y = far;
+  }
+}
+
+// A corridor of width w from p0 through `turns` bends, each segment `len` long or less, its
+// centre line within [lo, hi] in y; the walls on both sides as convex quads that meet at mitred
+// joints (no slit between two of them). Returns where the corridor ends in x.
+double build_bends(Map& m, Stream& s, const Ranges& r, Vec2 p, double w, double lo, double hi) {
+  const double width = m.arena.y_max_m;
+  const int turns = s.integer(r.bends_min, r.bends_max);
+  double sign = s.coin() ? 1.0 : -1.0;
+  std::vector<Vec2> centre{p};
+  std::vector<Vec2> dirs;
+  for (int i = 0; i <= turns; ++i, sign = -sign) {
+    const double angle = sign * s.uniform(r.angle_min_deg, r.angle_max_deg) * std::numbers::pi / 180.0;
+    const double wanted = s.uniform(2.0 + 1.5 * w, 4.0 + 1.5 * w);
+    Vec2 dir(std::cos(angle), std::sin(angle));
+    const auto room = [&](const Vec2& d) { return d.y() > 0 ? (hi - p.y()) / d.y() : (p.y() - lo) / -d.y(); };
+    // A segment that would leave [lo, hi] turns the way with more room (and the turns after it
+    // alternate from there); one way has at least half the range.
+    if (const Vec2 other(dir.x(), -dir.y()); room(dir) < wanted && room(other) > room(dir)) {
+      dir = other;
+      sign = -sign;
+    }
+    const double len = std::max(0.0, std::min(wanted, room(dir)));
+    p += len * dir;
+    centre.push_back(p);
+    dirs.push_back(dir);
+  }
+  // The walls' edges: w/2 off the centre line, along each joint's mitre.
+  const auto normal = [](const Vec2& d) { return Vec2(-d.y(), d.x()); };
+  std::vector<Vec2> upper, lower;
+  for (std::size_t j = 0; j < centre.size(); ++j) {
+    const Vec2 n_in = normal(dirs[j == 0 ? 0 : j - 1]), n_out = normal(dirs[std::min(j, dirs.size() - 1)]);
+    const Vec2 mitre = (n_in + n_out).normalized();
+    const Vec2 off = mitre * (w / 2 / mitre.dot(n_out));
+    upper.push_back(centre[j] + off);
+    lower.push_back(centre[j] - off);
+  }
+  double end = 0.0;
+  for (std::size_t j = 0; j + 1 < centre.size(); ++j) {
+    const Vec2 a = upper[j], b = upper[j + 1], c = lower[j], d = lower[j + 1];
+    const std::string tag = "bend" + std::to_string(j + 1);
+    if (b.x() > a.x()) m.arena.obstacles.push_back(polygon(tag + "_upper", {a, b, {b.x(), width}, {a.x(), width}}));
+    if (d.x() > c.x()) m.arena.obstacles.push_back(polygon(tag + "_lower", {c, {c.x(), 0.0}, {d.x(), 0.0}, d}));
+    end = std::max({end, b.x(), d.x()});
+  }
+  return end;
+}
+
 }  // namespace
 
 const char* family_name(Family family) {
@@ -128,6 +195,8 @@ const char* family_name(Family family) {
     case Family::kAngled: return "angled";
     case Family::kChain: return "chain";
     case Family::kForestFunnel: return "forest_funnel";
+    case Family::kPocket: return "pocket";
+    case Family::kBends: return "bends";
   }
   return "?";
 }
@@ -140,7 +209,7 @@ std::optional<Family> parse_family(std::string_view name) {
 }
 
 std::vector<Family> all_families() {
-  return {Family::kForest, Family::kFunnel, Family::kAngled, Family::kChain, Family::kForestFunnel};
+  return {Family::kForest, Family::kFunnel, Family::kAngled, Family::kChain, Family::kForestFunnel, Family::kPocket, Family::kBends};
 }
 
 Map generate(Family family, std::uint64_t seed, const Ranges& r) {
@@ -217,6 +286,30 @@ Map generate(Family family, std::uint64_t seed, const Ranges& r) {
       const double passage = s.uniform(r.passage_length_min_m, r.passage_length_max_m);
       const double funnel = s.uniform(r.funnel_length_min_m, r.funnel_length_max_m);
       end = build_funnel(m, forest_end + s.uniform(2.0, 4.0), funnel, passage, m.gap_m, centre, "funnel");
+      break;
+    }
+    case Family::kPocket: {
+      const double w = m.gap_m = s.uniform(r.gap_min_m, r.gap_max_m);
+      const double x = s.uniform(kFirstObstacleX + 6.0, kFirstObstacleX + 10.0), thick = s.uniform(0.5, 1.5);
+      const double yc = passage_centre(s, width, w);
+      m.arena.obstacles.push_back(box("wall_lower", x, x + thick, 0.0, yc - w / 2));
+      m.arena.obstacles.push_back(box("wall_upper", x, x + thick, yc + w / 2, width));
+      // Pockets in the corners where the wall meets the arena's walls; the way past them to the
+      // gap at least as wide as the gap (the gap stays the narrowest place) and 1.2 m.
+      const double keep = std::max(w, 1.2);
+      add_pockets(m, s, r, x, 0.0, yc - w / 2, keep, "pocket_lower");
+      add_pockets(m, s, r, x, width, yc + w / 2, keep, "pocket_upper");
+      end = x + thick;
+      break;
+    }
+    case Family::kBends: {
+      const double w = m.gap_m = s.uniform(r.gap_min_m, r.gap_max_m);
+      // The centre line's room: the walls' edges, up to w/(2 cos 40 deg) off it, keep
+      // kWallMargin of wall to the arena's walls.
+      const double lo = kWallMargin + 0.7 * w, hi = width - kWallMargin - 0.7 * w;
+      const double y0 = s.uniform(lo, std::max(lo, hi));
+      const Vec2 p0(s.uniform(kFirstObstacleX + 2.0, kFirstObstacleX + 8.0), y0);
+      end = build_bends(m, s, r, p0, w, lo, std::max(lo, hi));
       break;
     }
   }

@@ -1,6 +1,7 @@
 // Random narrow-space maps for benchmarking a swarm's controller beyond the paper's map: walled
 // arenas with a forest of small obstacles, a funnel into a straight passage, an angled passage,
-// a chain of gaps at different heights, or a forest before a funnel. Each map is drawn from a
+// a chain of gaps at different heights, a forest before a funnel, a gapped wall with pockets
+// (robot-wide cul-de-sacs) beside its gap, or a corridor that bends up and down. Each map is drawn from a
 // seed (the same seed, the same map), checked to be passable by one robot with the speed cap's
 // margins, and written as a scenario. Pure: no DDS, no files.
 #pragma once
@@ -16,8 +17,9 @@
 
 namespace erc::mapgen {
 
-enum class Family { kForest, kFunnel, kAngled, kChain, kForestFunnel };
-const char* family_name(Family family);  // "forest", "funnel", "angled", "chain", "forest_funnel"
+enum class Family { kForest, kFunnel, kAngled, kChain, kForestFunnel, kPocket, kBends };
+// "forest", "funnel", "angled", "chain", "forest_funnel", "pocket", "bends"
+const char* family_name(Family family);
 std::optional<Family> parse_family(std::string_view name);
 std::vector<Family> all_families();
 
@@ -31,6 +33,9 @@ struct Ranges {
   double funnel_length_min_m = 3.0, funnel_length_max_m = 8.0;  // mouth to passage
   double angle_min_deg = 15.0, angle_max_deg = 40.0;  // angled: the passage's turn from x
   int chain_min = 2, chain_max = 3;                   // chain: gaps in a row
+  double pocket_width_min_m = 0.9, pocket_width_max_m = 1.6;  // pocket: a cul-de-sac's width
+  double pocket_depth_min_m = 1.0, pocket_depth_max_m = 3.0;  // and its depth from the wall
+  int bends_min = 3, bends_max = 4;                   // bends: the corridor's turns
   int trees_min = 8, trees_max = 30;                  // forest: obstacles
   double tree_radius_min_m = 0.2, tree_radius_max_m = 0.7;
 };

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The narrow-space map suite (docs/results.md, Liveness in narrow spaces): 40 maps of each erc-mapgen family from seed 1
-# (200 maps, 3-12 robots, the paper's scenario as the base), each run in-process once per preset:
+# (280 maps: 3-12 robots, pockets and bends 3-16; the paper's scenario as the base), each run in-process once per preset:
 # the safe preset and its liveness ablations. Writes docs/results/map-suite.md (tables by
 # preset, family and robot count) and prints it. The maps are drawn again each time; the same
 # seeds give the same files, and a unit test pins them (tests/unit/tools/research/mapgen_test.cpp), so
@@ -25,7 +25,13 @@ done
 [ ${#presets[@]} -gt 0 ] || presets=(safe safe-no-fit-trigger safe-no-stall-escape safe-no-liveness)
 rm -rf "$out"
 mkdir -p "$out"
-"$bin/erc-mapgen" --out "$out/maps" --base "$top/deploy/scenarios/paper-pentagon.yaml" --count "$count" --seed "$seed"
+# The first five families with 3-12 robots, pockets and bends with 3-16 (maps.csv of both in one).
+"$bin/erc-mapgen" --out "$out/maps" --base "$top/deploy/scenarios/paper-pentagon.yaml" --count "$count" --seed "$seed" \
+  --families forest,funnel,angled,chain,forest_funnel
+"$bin/erc-mapgen" --out "$out/maps-16" --base "$top/deploy/scenarios/paper-pentagon.yaml" --count "$count" --seed "$seed" \
+  --families pocket,bends --robots 3-16
+tail -n +2 "$out/maps-16/maps.csv" >> "$out/maps/maps.csv"
+mv "$out"/maps-16/*.yaml "$out/maps/" && rm -r "$out/maps-16"
 "$bin/erc-experiment" --scenario "$out"/maps/*.yaml --preset "${presets[@]}" --trials 1 --inprocess \
   --jobs "$(nproc)" --out "$out/runs" --quiet > /dev/null
 # The first and last presets again with every robot-robot link losing 20 % and 100 +- 20 ms late.
@@ -64,7 +70,7 @@ for p in presets:
 for p in dict.fromkeys([presets[0], presets[-1]]):
     print("| %s, 20 %% loss, 100 ± 20 ms | %s |" % (p, cells([x for x in faulty if x[1] == p])))
 print()
-families = ["forest", "funnel", "angled", "chain", "forest_funnel"]
+families = ["forest", "funnel", "angled", "chain", "forest_funnel", "pocket", "bends"]
 for p in presets[:1] + presets[-1:] if len(presets) > 1 else presets:
     print("Preset `%s` by family and by robot count:\n" % p)
     print("| family" + head); print(rule)
@@ -96,7 +102,7 @@ if [ "$count" = 40 ] && [ "$seed" = 1 ] && [ -z "${MAP_SUITE_NO_FIGURES:-}" ]; t
     "$top/tools/research/plot/erc_plot.py" "$out/pictures/$1-$2" --only paths --dpi 70 --out "$out/pictures/$1-$2" > /dev/null
     cp "$out/pictures/$1-$2/paths.png" "$figures/$1-$2.png"
   }
-  for m in funnel-1 angled-2 chain-38 forest-4; do picture "$m" "${presets[0]}"; done
+  for m in funnel-1 angled-2 chain-38 forest-4 pocket-2; do picture "$m" "${presets[0]}"; done
   for m in funnel-1 angled-2; do picture "$m" "${presets[-1]}"; done
 fi
 cat "$table"

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace erc::mapgen {
 namespace {
@@ -139,14 +140,64 @@ std::string map_text(const Map& m) {
   return s + "\n";
 }
 
-TEST(MapgenGenerate, TheSuitesMapsAreTheOnesItsResultsAreFor) {
+std::uint64_t suite_digest(const std::vector<Family>& families, const Ranges& ranges) {
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bits
-  for (Family f : all_families()) {
+  for (Family f : families) {
     for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-      for (unsigned char c : map_text(generate(f, seed))) h = (h ^ c) * 1099511628211ull;
+      for (unsigned char c : map_text(generate(f, seed, ranges))) h = (h ^ c) * 1099511628211ull;
     }
   }
-  EXPECT_EQ(h, 0x92ed8d9bd48c99a7ull) << std::hex << "digest 0x" << h;
+  return h;
+}
+
+TEST(MapgenGenerate, TheSuitesMapsAreTheOnesItsResultsAreFor) {
+  // The first five families with the default ranges; pockets and bends with 3-16 robots.
+  const std::uint64_t first = suite_digest({Family::kForest, Family::kFunnel, Family::kAngled, Family::kChain, Family::kForestFunnel}, {});
+  EXPECT_EQ(first, 0x92ed8d9bd48c99a7ull) << std::hex << "digest 0x" << first;
+  Ranges up_to_16;
+  up_to_16.robots_max = 16;
+  const std::uint64_t second = suite_digest({Family::kPocket, Family::kBends}, up_to_16);
+  EXPECT_EQ(second, 0x481e1f8fc8a97b85ull) << std::hex << "digest 0x" << second;
+}
+
+// The only way past a pocket map's wall or through a bends map's corridor is as wide as the map's
+// gap: one robot in the open passes with a clearance a little under half of it, not a little
+// over (a slit between two of the corridor's walls, or a way round the wall, would let it).
+TEST(MapgenGenerate, PocketsAndBendsHaveNoWayWiderThanTheirGap) {
+  for (Family f : {Family::kPocket, Family::kBends}) {
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      Map m = generate(f, seed);
+      SCOPED_TRACE(std::string(family_name(f)) + " " + std::to_string(seed));
+      m.starts = {Vec3(2.0, m.arena.y_max_m / 2, 0.0)};
+      EXPECT_TRUE(passable(m, m.gap_m / 2 - 0.1));
+      EXPECT_FALSE(passable(m, m.gap_m / 2 + 0.1));
+    }
+  }
+}
+
+// A pocket is a cul-de-sac a robot fits in: a fin against the wall's face, and a robot at the
+// bottom of the pocket (next to the wall) can leave it only back the way it came, towards the starts.
+TEST(MapgenGenerate, APocketIsARobotWideCulDeSacAgainstTheWall) {
+  const Ranges r;
+  int pockets = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Map m = generate(Family::kPocket, seed);
+    SCOPED_TRACE("pocket " + std::to_string(seed));
+    const Obstacle* wall = nullptr;
+    for (const Obstacle& o : m.arena.obstacles) {
+      if (o.name == "wall_lower") wall = &o;
+    }
+    ASSERT_NE(wall, nullptr);
+    const double face = wall->center.x() - wall->size_m.x() / 2;
+    for (const Obstacle& o : m.arena.obstacles) {
+      if (o.name.rfind("pocket_", 0) != 0) continue;
+      ++pockets;
+      EXPECT_NEAR(o.center.x() + o.size_m.x() / 2, face, 1e-9) << o.name;  // closed by the wall
+      EXPECT_GE(o.size_m.x(), r.pocket_depth_min_m - 1e-9);
+      EXPECT_LE(o.size_m.x(), r.pocket_depth_max_m + 1e-9);
+    }
+  }
+  EXPECT_GE(pockets, 20);  // one or two on either side of the gap, where there is room
 }
 
 }  // namespace
