@@ -467,21 +467,29 @@ Vec3 acceleration_with_limits(const Vec3& desired_velocity, const Vec3& velocity
   }
   if (!found) {
     // No reachable velocity respects every cap: the one that exceeds the obstacles' caps least
-    // (obstacles cannot make room), then the peers' caps least, then the nearest.
-    auto excess_of = [&](const Vec3& w, bool obstacles) {
+    // (obstacles cannot make room), then the caps of the peers the robot could close on within
+    // this step least, then the other peers' caps least, then the nearest. One largest excess
+    // over every peer let a robot braking for a peer coming at it from 1.3 m press 0.04 m/s
+    // into one already at its margin, step after step, until they touched (a bent corridor
+    // of 15 robots with 20 % loss and 100 ms delay).
+    const double near_gap_m = (std::hypot(velocity.x(), velocity.y()) + reach) * step_s;
+    enum Tier { kObstacles, kNearPeers, kFarPeers };
+    auto tier_of = [&](const SpeedLimit& l) {
+      return l.from_obstacle ? kObstacles : l.gap_m <= near_gap_m ? kNearPeers : kFarPeers;
+    };
+    auto excess_of = [&](const Vec3& w, Tier tier) {
       double worst = 0.0;
       for (const SpeedLimit& l : limits) {
-        if (l.from_obstacle == obstacles) worst = std::max(worst, w.dot(l.normal) - l.max_mps);
+        if (tier_of(l) == tier) worst = std::max(worst, w.dot(l.normal) - l.max_mps);
       }
       return worst;
     };
     auto better = [&](const Vec3& w, const Vec3& than) {
-      const double eo = excess_of(w, true), to = excess_of(than, true);
-      if (eo < to - kTol) return true;
-      if (eo > to + kTol) return false;
-      const double ep = excess_of(w, false), tp = excess_of(than, false);
-      if (ep < tp - kTol) return true;
-      if (ep > tp + kTol) return false;
+      for (const Tier tier : {kObstacles, kNearPeers, kFarPeers}) {
+        const double e = excess_of(w, tier), t = excess_of(than, tier);
+        if (e < t - kTol) return true;
+        if (e > t + kTol) return false;
+      }
       return (w - target).squaredNorm() < (than - target).squaredNorm();
     };
     best = velocity;

@@ -323,6 +323,26 @@ TEST(SafetyAdditions, AccelerationWithLimitsPutsObstaclesBeforePeers) {
   EXPECT_LT((v + 0.05 * u).x(), 1.0);                    // and braking on the peer
 }
 
+TEST(SafetyAdditions, AccelerationWithLimitsDoesNotPressIntoAPeerAtItsMarginToBrakeForAFarOne) {
+  // From a bent corridor of 15 robots under 20 % loss and 100 ms delay: robot 0 backs out at
+  // about 1.2 m/s while a peer comes at it from behind (two caps of 0.50-0.54 m/s along -x,
+  // 1.3 m left before the margin), and another peer is at its margin beside it (cap 0, 1.4 cm
+  // left). Braking along -x at u_max cannot meet the far caps this step. Traded against each
+  // other by their excess alone, the caps let the robot turn its 0.03 m/s away from the near
+  // peer into 0.04 m/s toward it, step after step, until they touched; weighed by the room
+  // each leaves, the near one is kept and the robot still brakes on the far ones.
+  const Vec3 near_n = Vec3(0.551, 0.835, 0).normalized();
+  const std::vector<SpeedLimit> caps = {{Vec3(-0.998, -0.070, 0).normalized(), 0.498, 1.317, false},
+                                        {near_n, 0.0, 0.014, false},
+                                        {Vec3(-0.999, -0.036, 0).normalized(), 0.536, 1.333, false}};
+  const Vec3 v(-1.022, 0.645, 0);
+  ASSERT_LT(v.dot(near_n), 0.0);  // moving away from the near peer
+  const Vec3 w = v + 0.05 * acceleration_with_limits(Vec3(-5, 10, 0), v, caps, 0.05, 2.0);
+  EXPECT_LE(w.dot(near_n), 1e-9);                           // still not toward it
+  EXPECT_LT(w.dot(caps[0].normal), v.dot(caps[0].normal));  // braking on the far ones
+  EXPECT_LT(w.dot(caps[2].normal), v.dot(caps[2].normal));
+}
+
 TEST(SafetyAdditions, SpeedCapStopsAtTheMarginWhatTheAlertRadiusCannot) {
   // A robot at v_max with the migration term driving it into a wall 3 m ahead: the paper's
   // repulsion acts only within r_a = 0.9 m, too late to stop from 2 m/s (1 m at u_max). With
