@@ -52,7 +52,7 @@ partition() { echo "{groups: [[0, 1], [2, 3, 4]], at_s: $1, until_s: $(( $1 + 10
   --sweep 'faults.processes[0]={robot: 2, action: kill, at_s: 12},{robot: 2, action: restart, at_s: 12, for_s: 3},{robot: 2, action: pause, at_s: 12, for_s: 2}' \
   --out "$out/fault-processes" --quiet > "$res/fault-processes.md"
 # Robot 2 alone in a partition from 12 s to 22 s: the fail-safes of a robot that hears no peer.
-isolated='faults.partitions[0]={groups: [[2], [0, 1, 3, 4, world]], at_s: 12, until_s: 22}'
+isolated='faults.partitions[0]={groups: [[2], [0, 1, 3, 4]], at_s: 12, until_s: 22}'  # the world unlisted: robot 2 keeps its odometry
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe safe-no-remember-peers safe-no-sensed-robots \
   --trials 100 --jitter 0.3 --inprocess --sweep "$isolated" --out "$out/fault-isolated" --quiet > "$res/fault-isolated.md"
 "$exp" --scenario "${shapes[@]}" --controller erc --preset safe-no-remember-peers --trials 100 --jitter 0.3 --inprocess \
