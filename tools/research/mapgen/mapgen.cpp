@@ -119,7 +119,6 @@ void place_robots(Map& m, Stream& s, const Ranges& r) {
   }
 }
 
-
 // Fins from the face of the wall at x_wall back towards the starts, on the stretch of wall from
 // y_from (the arena's wall) towards y_to (the gap's edge): each leaves a cul-de-sac a robot fits
 // in, between it and the arena's wall or the fin before it, closed by the wall. Stops where the
@@ -140,9 +139,10 @@ void add_pockets(Map& m, Stream& s, const Ranges& r, double x_wall, double y_fro
   }
 }
 
-// A corridor of width w from p0 through `turns` bends, each segment `len` long or less, its
-// centre line within [lo, hi] in y; the walls on both sides as convex quads that meet at mitred
-// joints (no slit between two of them). Returns where the corridor ends in x.
+// A corridor of width w from p through 3-4 turns (Ranges::bends_*), each straight piece as long
+// as drawn or shorter where its centre line would leave [lo, hi] in y; the walls on both sides as
+// convex quads that meet at mitred joints (no slit between two of them). Returns where the
+// corridor ends in x.
 double build_bends(Map& m, Stream& s, const Ranges& r, Vec2 p, double w, double lo, double hi) {
   const double width = m.arena.y_max_m;
   const int turns = s.integer(r.bends_min, r.bends_max);

@@ -26,7 +26,8 @@ std::vector<Family> all_families();
 // What the maps are drawn from (every value uniformly within its range).
 struct Ranges {
   int robots_min = 3, robots_max = 12;
-  double gap_min_m = 1.0, gap_max_m = 2.6;            // the narrowest free width the map has
+  // The narrowest free width on the way to the goal (a pocket's cul-de-sac may be narrower).
+  double gap_min_m = 1.0, gap_max_m = 2.6;
   double arena_length_min_m = 40.0, arena_length_max_m = 50.0;
   double arena_width_min_m = 9.0, arena_width_max_m = 14.0;
   double passage_length_min_m = 2.0, passage_length_max_m = 8.0;
