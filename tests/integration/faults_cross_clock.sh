@@ -8,9 +8,11 @@
 # its odometry arrives (the world's jitter spreads those times, and states a few ms apart then
 # overtake more: 8.5 % against 4.3 % in simulated time, where every state leaves at its step's
 # time); the simulated runs do not model when a state leaves yet.
-# Where: the pentagon's formation on an open field 80 m long, so that every run lasts its whole
-# 40 s (a contact would end it early and leave too few messages to compare; on the paper's map
-# with every link faulted the safe preset touches an obstacle in some runs, see docs/faults.md).
+# Where: the pentagon's formation four times its size (neighbours 4.7 m apart, starting in their
+# slots) on an open field 80 m long, so that every run lasts its whole 40 s: a contact would end
+# it early and leave too few messages to compare, and with every link faulted the safe preset
+# does touch (docs/faults.md: not safe yet; at the paper's size a realtime run here touched at
+# 6.7 s). What is compared is the links', not the controller's.
 # How close: each message is dropped, or not, by its own draw, so a share over n messages has a
 # binomial standard deviation; two runs agree when their shares are within 4.5 standard
 # deviations of the difference (sqrt(p (1 - p) (1/n1 + 1/n2)), p pooled): a chance failure about
@@ -27,7 +29,11 @@ compare() {
   "$PY" - "$SCEN/safe-pentagon.yaml" > "$WORK/$name.yaml" <<'PY'
 import sys, yaml
 s = yaml.safe_load(open(sys.argv[1]))
-s.update(name="open-pentagon", map={"arena": {"x": [-20, 60], "y": [0, 6.5]}, "obstacles": []}, goal={"x": 58.0})
+scale = 4.0
+offsets = [[scale * o[0], scale * o[1], 0.0] for o in s["task"]["offsets"]]
+s["task"]["offsets"] = offsets
+s["robots"]["starts"] = [[-14.0 + o[0], 3.0 + o[1], 0.0] for o in offsets]
+s.update(name="open-pentagon", map={"arena": {"x": [-20, 60], "y": [-6, 12]}, "obstacles": []}, goal={"x": 58.0})
 yaml.safe_dump(s, sys.stdout, sort_keys=False)
 PY
   cat >> "$WORK/$name.yaml" <<YAML
