@@ -35,6 +35,15 @@ void parse_range(const std::string& text, const std::string& flag, T& lo, T& hi)
   hi = b;
 }
 
+// "forest, funnel, ..., bends": every family's name, from the generator's own list.
+std::string family_names() {
+  std::string names;
+  for (const erc::mapgen::Family f : erc::mapgen::all_families()) {
+    names += (names.empty() ? "" : ", ") + std::string(erc::mapgen::family_name(f));
+  }
+  return names;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,7 +65,7 @@ int main(int argc, char** argv) {
   app.add_option("--base", base_path, "the scenario whose controller, sensing, limits and run settings every map takes")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--families", families_text, "comma-separated: forest, funnel, angled, chain, forest_funnel, pocket, bends, or all (default)");
+  app.add_option("--families", families_text, "comma-separated: " + family_names() + ", or all (default)");
   app.add_option("--count", count, "maps per family (default 10)")->check(CLI::Range(1, 10000));
   app.add_option("--seed", first_seed, "the first seed tried (default 1); each map's seed is in maps.csv");
   app.add_option("--robots", robots_text, "robot count, MIN-MAX (default 3-12)");
@@ -78,7 +87,7 @@ int main(int argc, char** argv) {
       } else if (const auto f = erc::mapgen::parse_family(name)) {
         families.push_back(*f);
       } else {
-        throw std::invalid_argument("--families: expected forest, funnel, angled, chain, forest_funnel, pocket, bends or all, found \"" + name + "\"");
+        throw std::invalid_argument("--families: expected " + family_names() + " or all, found \"" + name + "\"");
       }
     }
     const erc::Scenario base = erc::load_scenario(base_path, {},

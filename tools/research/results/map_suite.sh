@@ -70,7 +70,7 @@ for p in presets:
 for p in dict.fromkeys([presets[0], presets[-1]]):
     print("| %s, 20 %% loss, 100 ± 20 ms | %s |" % (p, cells([x for x in faulty if x[1] == p])))
 print()
-families = ["forest", "funnel", "angled", "chain", "forest_funnel", "pocket", "bends"]
+families = list(dict.fromkeys(m["family"] for m in maps.values()))  # as maps.csv lists them
 for p in presets[:1] + presets[-1:] if len(presets) > 1 else presets:
     print("Preset `%s` by family and by robot count:\n" % p)
     print("| family" + head); print(rule)
