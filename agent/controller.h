@@ -4,6 +4,7 @@
 #include <any>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -81,6 +82,7 @@ struct ControllerContext {
   double step_s = 0.05;
   double u_max_mps2 = 2.0;
   double v_max_mps = 2.0;            // what a robot of unknown velocity may approach at
+  double goal_x_m = std::numeric_limits<double>::infinity();  // the run ends with every robot past it
   std::uint64_t seed = 1;
   // The built-in controllers' parameters with the scenario's controller name and migration
   // (v_ref_mps, u_ref): every controller's; for a controller of another table, the built-in

@@ -48,6 +48,15 @@ std::shared_ptr<const ControllerTable> make_builtin_table() {
                               "(and less motion across it while escaping, a dead end)");
   Key escape_exit = number("escape_exit_m", param(&BuiltinParams::escape_exit_m), yaml::above_at_most(0.0, 1e4),
                            "stall escape: ends this far past the furthest point reached before the stall");
+  Key pocket_escape = flag("pocket_escape", param(&BuiltinParams::pocket_escape),
+                           "liveness, with stall_escape: a robot whose escape met a dead end on both sides follows "
+                           "the boundary on one hand out of the pocket, toward the peers ahead of it");
+  pocket_escape.omit = [](const Scenario& s) { return !own(s).pocket_escape; };
+  Key wait_past_narrow = flag("wait_past_narrow", param(&BuiltinParams::wait_past_narrow),
+                              "liveness: once past a narrow space (tailgating, then formation), the formation "
+                              "draws the robot back along u_ref no further than the formation is deep, and past "
+                              "the goal it does not escape a stall: it waits for the others");
+  wait_past_narrow.omit = [](const Scenario& s) { return !own(s).wait_past_narrow; };
   stall_escape.omit = escape_off;
   stall_window.omit = escape_off_and_default(&BuiltinParams::stall_window_s);
   stall_progress.omit = escape_off_and_default(&BuiltinParams::stall_progress_m);
@@ -91,7 +100,8 @@ std::shared_ptr<const ControllerTable> make_builtin_table() {
            "false: left out after 10 periods"),
       flag("extrapolate_peers", param(&BuiltinParams::extrapolate_peers),
            "faults: behaviours use each peer's state moved on by velocity x age"),
-      avoid_sensed, own_prediction, latency_cap, fit_trigger, stall_escape, stall_window, stall_progress, escape_exit});
+      avoid_sensed, own_prediction, latency_cap, fit_trigger, stall_escape, stall_window, stall_progress, escape_exit,
+      pocket_escape, wait_past_narrow});
 }
 
 ControllerCatalog& catalog() {

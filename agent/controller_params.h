@@ -82,6 +82,16 @@ struct BuiltinParams {
   double stall_window_s = 4.0;
   double stall_progress_m = 0.5;
   double escape_exit_m = 1.0;
+  // With the stall escape: a robot whose escape met a dead end on both sides (a pocket) follows
+  // the boundary on one hand, back out along the pocket's sides, toward the peers that got past
+  // (agent/stall_escape.h). Nothing without stall_escape.
+  bool pocket_escape = false;
+  // Once a robot has gone from tailgating back to formation (it is past a narrow space), the
+  // formation draws it backward along u_ref no further than the task formation is deep behind
+  // the furthest point it reached (enough to re-form): it waits for a straggler instead of going
+  // back through the narrow space to it, and re-forms as the others arrive. Past the goal line
+  // it does not escape a stall either (agent/stall_escape.h).
+  bool wait_past_narrow = false;
 };
 
 // What a built-in controller reads: its name and the scenario's migration (every controller's

@@ -2,6 +2,7 @@
 // in docs/paper-reference.md (formation + migration + avoidance, no modes, a random term).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -26,6 +27,7 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   ctx.step_s = scenario.step_s;
   ctx.u_max_mps2 = scenario.u_max_mps2;
   ctx.v_max_mps = scenario.v_max_mps;
+  ctx.goal_x_m = scenario.goal_x_m;
   ctx.seed = scenario.seed;
   ctx.params = builtin_params(scenario);
   ctx.own = scenario.controller.params;
@@ -63,6 +65,16 @@ bool settle_slots(ControllerContext& ctx, const Observation& obs, bool& settled)
 }
 
 namespace {
+
+double formation_depth(const std::vector<Vec3>& slots, const Vec3& u_ref) {
+  if (slots.empty()) return 0.0;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Vec3& s : slots) lo = std::min(lo, s.dot(u_ref)), hi = std::max(hi, s.dot(u_ref));
+  return hi - lo;
+}
+
+// How fast (1/s) a robot past a narrow space may still fall back, per metre of room it has left.
+constexpr double kFallBackGain = 2.0;
 
 class ErcController final : public Controller {
  public:
@@ -117,6 +129,8 @@ class ErcController final : public Controller {
       v = escape->velocity;
     } else if (choice.mode == Mode::kFormation) {
       v += formation(obs, ctx_, p.apply_kappa ? choice.kappa : 1.0);
+      if (last_mode_ == Mode::kTailgating) past_narrow_ = true;
+      if (p.wait_past_narrow && past_narrow_) v = waiting_past_narrow(v, obs.position.dot(p.u_ref));
     } else {
       d.leader = select_leader(obs, p.u_ref);
       v += tailgating(obs, ctx_, d.leader);
@@ -127,6 +141,7 @@ class ErcController final : public Controller {
     v += obstacle_term;
     v += inter_agent_avoidance(obs, ctx_);
     d.desired_velocity = v;
+    last_mode_ = d.mode;
     // The command changes the velocity the robot will have when it takes effect.
     const Vec3 velocity = slack.prediction ? slack.prediction->velocity : obs.velocity;
     if (p.speed_cap) {
@@ -140,11 +155,29 @@ class ErcController final : public Controller {
   }
 
  private:
+  // Past a narrow space the formation does not draw the robot back into it after a straggler:
+  // it may fall back as far as the formation is deep (to re-form, when it came out of the
+  // narrow space ahead of its place), no further; there it waits for the others. The backward
+  // speed allowed falls to 0 at that depth behind the furthest point it reached.
+  Vec3 waiting_past_narrow(const Vec3& v, double along_m) {
+    const Vec3& u = ctx_.params.u_ref;
+    furthest_along_m_ = std::max(furthest_along_m_, along_m);
+    const double room = std::max(0.0, along_m - (furthest_along_m_ - formation_depth_m_));
+    const double back_allowed = kFallBackGain * room;
+    const double along_v = v.dot(u);
+    return along_v < -back_allowed ? Vec3(v - (along_v + back_allowed) * u) : v;
+  }
+
   ControllerContext ctx_;
   OwnLatency latency_;
   std::int64_t last_decided_ = 0;
   bool slots_settled_ = false;
   StallEscape escape_;
+  Mode last_mode_ = Mode::kFormation;
+  bool past_narrow_ = false;  // it has gone from tailgating to formation once
+  double furthest_along_m_ = -std::numeric_limits<double>::infinity();  // since then
+  // The task formation's extent along u_ref.
+  double formation_depth_m_ = formation_depth(ctx_.slots, ctx_.params.u_ref);
 };
 
 // Random term of the baselines: 0.02 * (U[0,1), U[0,1), 0), one generator per robot and seed.

@@ -12,6 +12,7 @@
 #include <deque>
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include "agent/controller.h"
 
@@ -26,6 +27,28 @@ int escape_side(const Observation& obs, const ControllerContext& ctx);
 // that goes toward `side`, turning forward (along u_ref) where the tangent is square to that
 // side; `side` times the left of u_ref when no obstacle is in range. Unit.
 Vec3 boundary_tangent(const Observation& obs, const ControllerContext& ctx, int side);
+
+// The direction that follows a boundary as a wall follower does, the boundary kept on one hand:
+// hand -1 on the robot's left, +1 on its right, so that facing a wall across u_ref, hand h first
+// goes toward h times the left of u_ref (as `side` does for boundary_tangent). The boundary is
+// that of the nearest obstacle point on the hand's side of `heading` (the direction it went
+// last) or ahead of it; of the nearest of all when there is none. Unlike boundary_tangent it
+// never turns forward on its own: along a pocket's side it goes back out, and around the side's
+// end. Beyond kFollowDistanceM from the point it also steers toward it (around a convex
+// corner). Nothing in range: along u_ref. Unit.
+Vec3 boundary_hand_tangent(const Observation& obs, const ControllerContext& ctx, int hand, const Vec3& heading);
+// Closed in by obstacles as at the bottom of a pocket: not clear_ahead, and obstacle points
+// between r and kPocketSideM across u_ref on both sides, beside the robot or ahead of it (up to
+// kEscapeLookaheadM).
+bool enclosed(const Observation& obs, const ControllerContext& ctx);
+constexpr double kPocketSideM = 1.3;
+// The side toward which the peers ahead of the robot (further along u_ref by more than its
+// body) are, on average across u_ref; `fallback` when none is.
+int side_of_peers_ahead(const Observation& obs, const ControllerContext& ctx, int fallback);
+constexpr double kFollowDistanceM = 0.9;
+// A robot following a boundary that a peer this near holds up waits for it instead of turning
+// back (StallEscape).
+constexpr double kPeerHoldM = 1.5;
 
 // How far ahead an escaping robot looks for an opening.
 constexpr double kEscapeLookaheadM = 2.0;
@@ -55,15 +78,31 @@ class StallEscape {
   //           v_ref along boundary_tangent plus v_ref / 2 along u_ref;
   //   dead end: while escaping, less than stall_progress_m of motion across u_ref over a window:
   //           the other side;
-  //   done:   escape_exit_m past the furthest point along u_ref reached before the stall.
+  //   pocket: with pocket_escape, the second dead end where the robot is enclosed (both sides
+  //           and the way ahead closed by obstacles, not by peers): the robot follows the
+  //           boundary with it on one hand (boundary_hand_tangent) at half v_ref, along the
+  //           pocket's side and around its end, the hand turning it first toward where the
+  //           peers ahead of it are; openings in the lanes of its dead ends do not count;
+  //           less than stall_progress_m of motion at all over a window, with no peer within
+  //           kPeerHoldM: the other hand; out of those lanes: the sweep again, toward the side
+  //           it went (the pocket is behind it);
+  //   done:   escape_exit_m past the furthest point along u_ref reached before the stall;
+  //           with wait_past_narrow, past the goal line too (and no stall there: the robot has
+  //           arrived and waits for the others).
   std::optional<EscapeStep> update(const Observation& obs, const ControllerContext& ctx);
   bool escaping() const { return escaping_; }
   int side() const { return side_; }
+  bool following() const { return following_; }
 
  private:
   struct Sample {
     double t_s, along_m, across_m;
   };
+  // Not escaping (any more); the progress window starts again at `now`.
+  void end(const Sample& now);
+  // Within a body and the speed cap's margin, across u_ref, of where this escape met a pocket's
+  // dead end.
+  bool in_dead_end_lane(double across_m, const ControllerContext& ctx) const;
   struct Opening {
     double seen_s, across_m;  // when and where across u_ref the way ahead was last clear
   };
@@ -73,6 +112,10 @@ class StallEscape {
   // Before the stall: the furthest point along u_ref the robot had reached.
   double best_along_m_ = -std::numeric_limits<double>::infinity();
   std::optional<Opening> opening_;
+  int dead_ends_ = 0;       // in this escape
+  bool following_ = false;  // the pocket phase
+  Vec3 heading_ = Vec3::Zero();  // while following: the direction it went last
+  std::vector<double> dead_end_lanes_;  // across u_ref, where this escape met a dead end
 };
 
 }  // namespace erc::agent

@@ -40,10 +40,11 @@ published-sequential:
 # its state as of then, controller.latency_cap takes that state as uncertain): the safe-late-loop
 # preset. Without faults on those links the loop is never late and they change nothing; with them
 # they are not safe yet (docs/faults.md), so `safe` leaves them off.
-# The liveness additions (controller.fit_trigger, controller.stall_escape) keep swarms of any
-# size moving through narrow spaces: on the map suite (tools/research/results/map_suite.sh) they took the
-# safe preset from 63 to 200 of 200 maps; on the paper's map they change no jittered run's
-# outcome and end the few random-start timeouts (README, Results, Liveness in narrow spaces).
+# The liveness additions (controller.fit_trigger, controller.stall_escape, controller.pocket_escape,
+# controller.wait_past_narrow) keep swarms of any size moving through narrow spaces: on the map
+# suite (tools/research/results/map_suite.sh) they take the safe preset from 174 to 560 of 560
+# maps; on the paper's map they change no jittered run's outcome and end the few random-start
+# timeouts (docs/results.md, Liveness in narrow spaces).
 safe:
   description: the project's default preset, the paper's algorithm with ERC's safety and liveness additions on
   set:
@@ -58,6 +59,8 @@ safe:
     - run.stale_command=brake
     - controller.fit_trigger=true
     - controller.stall_escape=true
+    - controller.pocket_escape=true
+    - controller.wait_past_narrow=true
 safe-no-speed-cap:
   description: ablation, safe without the braking-envelope speed cap
   base: safe
@@ -112,8 +115,16 @@ safe-no-fit-trigger:
 safe-no-stall-escape:
   description: ablation, safe without the stall escape
   base: safe
-  drop: [controller.stall_escape]
-safe-no-liveness:
-  description: ablation, safe with neither liveness addition (the safe preset before them)
+  drop: [controller.stall_escape, controller.pocket_escape]
+safe-no-pocket-escape:
+  description: ablation, safe whose stall escape does not follow the boundary out of a pocket
   base: safe
-  drop: [controller.fit_trigger, controller.stall_escape]
+  drop: [controller.pocket_escape]
+safe-no-wait-past-narrow:
+  description: ablation, safe whose formation draws a robot past a narrow space back to a straggler
+  base: safe
+  drop: [controller.wait_past_narrow]
+safe-no-liveness:
+  description: ablation, safe with no liveness addition (the safe preset before them)
+  base: safe
+  drop: [controller.fit_trigger, controller.stall_escape, controller.pocket_escape, controller.wait_past_narrow]

@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include "common/scenario.h"
@@ -69,6 +75,54 @@ TEST(BoundaryTangent, FollowsTheNearestPointsBoundaryTowardTheSide) {
   EXPECT_NEAR(boundary_tangent(at(0, Vec3::Zero()), ctx, -1).y(), -1.0, 1e-12);
 }
 
+TEST(BoundaryHandTangent, KeepsTheBoundaryOnItsHandAcrossANarrowPocket) {
+  const ControllerContext ctx = context();
+  // At the bottom of a pocket 1.16 m wide: its two sides 0.58 m to the left and right (the left
+  // one listed first), its end wall 0.6 m ahead.
+  const Observation bottom = at(0, Vec3::Zero(), {Vec3(0, 0.58, 0), Vec3(0, -0.58, 0), Vec3(0.6, 0, 0)});
+  // Hand -1 (the boundary on the robot's left) turned toward the right of u_ref along the end
+  // wall: the right side is ahead, the left one behind its hand; back out along the right side.
+  const Vec3 out = boundary_hand_tangent(bottom, ctx, -1, Vec3(0, -1, 0));
+  EXPECT_NEAR(out.x(), -1.0, 1e-12);
+  EXPECT_NEAR(out.y(), 0.0, 1e-12);
+  // Going back out: the same side still (the nearest point of all would be the left one, which
+  // would send it back in).
+  const Vec3 on = boundary_hand_tangent(bottom, ctx, -1, Vec3(-1, 0, 0));
+  EXPECT_NEAR(on.x(), -1.0, 1e-12);
+  EXPECT_NEAR(on.y(), 0.0, 1e-12);
+  // The other hand keeps the left side.
+  EXPECT_NEAR(boundary_hand_tangent(bottom, ctx, 1, Vec3(0, 1, 0)).x(), -1.0, 1e-12);
+}
+
+TEST(BoundaryHandTangent, TurnsAroundACornerAndIsDrawnBackBeyondTheFollowDistance) {
+  const ControllerContext ctx = context();
+  // Past the end of a side (its corner at the origin, the side along +x below the robot's path),
+  // going back (-x) with it on the left: turning down around it.
+  const Vec3 around = boundary_hand_tangent(at(0, Vec3(-0.3, 0.7, 0), {Vec3::Zero()}), ctx, -1, Vec3(-1, 0, 0));
+  EXPECT_LT(around.x(), 0.0);
+  EXPECT_LT(around.y(), 0.0);
+  EXPECT_NEAR(around.norm(), 1.0, 1e-12);
+  // 1.5 m from the corner (beyond kFollowDistanceM = 0.9): the tangent (down) and toward it.
+  const Vec3 back = boundary_hand_tangent(at(0, Vec3(-1.5, 0, 0), {Vec3::Zero()}), ctx, -1, Vec3(0, -1, 0));
+  EXPECT_NEAR(back.x(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(back.y(), -std::sqrt(0.5), 1e-12);
+  // Nothing in range: along u_ref.
+  EXPECT_NEAR(boundary_hand_tangent(at(0, Vec3::Zero()), ctx, 1, Vec3(0, 1, 0)).x(), 1.0, 1e-12);
+}
+
+TEST(SideOfPeersAhead, TheAverageSideOfThePeersFurtherAlong) {
+  const ControllerContext ctx = context();
+  Observation obs = at(0, Vec3(0, 5, 0));
+  EXPECT_EQ(side_of_peers_ahead(obs, ctx, 1), 1);  // no peer: the fallback
+  obs.peers = {PeerState{1, Vec3(0.5, 0, 0)}};     // ahead by less than the body (0.6 m)
+  EXPECT_EQ(side_of_peers_ahead(obs, ctx, 1), 1);
+  obs.peers.push_back(PeerState{2, Vec3(3, 2, 0)});   // 3 m to the right
+  obs.peers.push_back(PeerState{3, Vec3(3, 7.5, 0)});  // 2.5 m to the left
+  EXPECT_EQ(side_of_peers_ahead(obs, ctx, 1), -1);
+  obs.peers.push_back(PeerState{4, Vec3(-3, 9, 0)});  // behind: not counted
+  EXPECT_EQ(side_of_peers_ahead(obs, ctx, 1), -1);
+}
+
 TEST(StallEscape, StartsAfterAWindowWithoutProgressAndEndsPastTheBestPoint) {
   const ControllerContext ctx = context();
   StallEscape escape;
@@ -120,6 +174,47 @@ TEST(StallEscape, TurnsBackAtADeadEnd) {
   EXPECT_EQ(escape.side(), -first);
 }
 
+// Held at the bottom of a pocket: two dead ends (one per side), then with pocket_escape the
+// robot follows the boundary with the hand toward the peers that got past, at half v_ref; an
+// opening straight ahead in the pocket's own lane (beyond the scan) does not count then.
+TEST(StallEscape, FollowsTheBoundaryOutOfAPocketAfterADeadEndOnEachSide) {
+  for (const bool pocket : {false, true}) {
+    ControllerContext ctx = context();
+    ctx.params.pocket_escape = pocket;
+    StallEscape escape;
+    Observation held = at(0, Vec3::Zero(), {Vec3(0, 0.58, 0), Vec3(0, -0.58, 0), Vec3(0.6, 0, 0)});
+    held.peers = {PeerState{1, Vec3(3, -4, 0)}};  // past the wall, to the right
+    std::int64_t step = 0;
+    for (; step <= 80; ++step) held.step = step, escape.update(held, ctx);
+    ASSERT_TRUE(escape.escaping());
+    const int first = escape.side();
+    for (; step <= 161; ++step) held.step = step, escape.update(held, ctx);
+    EXPECT_EQ(escape.side(), -first);
+    EXPECT_FALSE(escape.following());
+    for (; step <= 242; ++step) held.step = step, escape.update(held, ctx);
+    EXPECT_EQ(escape.following(), pocket);
+    held.step = step++;
+    const auto out = escape.update(held, ctx);
+    ASSERT_TRUE(out);
+    if (!pocket) {
+      EXPECT_EQ(escape.side(), first);  // the sides in turn, for good
+      continue;
+    }
+    EXPECT_EQ(escape.side(), -1);  // toward the peer
+    EXPECT_FALSE(out->through_opening);
+    EXPECT_NEAR(out->velocity.x(), -0.65, 1e-12);  // back out along the right side
+    EXPECT_NEAR(out->velocity.y(), 0.0, 1e-12);
+    // Back at the pocket's mouth, the scan no longer reaching the end wall: still not an opening.
+    const auto mouth = escape.update(at(step++, Vec3(-2, 0.1, 0), {Vec3(-1.9, -0.58, 0)}), ctx);
+    ASSERT_TRUE(mouth);
+    EXPECT_FALSE(mouth->through_opening);
+    // Clear ahead in another lane: an opening.
+    const auto beside = escape.update(at(step++, Vec3(-1.9, -1.5, 0), {Vec3(-1.9, -0.58, 0)}), ctx);
+    ASSERT_TRUE(beside);
+    EXPECT_TRUE(beside->through_opening);
+  }
+}
+
 TEST(StallEscape, OffDoesNothing) {
   ControllerContext ctx = context();
   ctx.params.stall_escape = false;
@@ -160,6 +255,85 @@ TEST(StallEscape, ASingleRobotGetsOutOfTheTrapInFrontOfAWall) {
   EXPECT_EQ(out.outcome, Outcome::kSuccess);
   EXPECT_TRUE(out.collisions.empty());
   EXPECT_GE(out.min_obstacle_clearance_m, 0.3);
+}
+
+// Three robots before a wall whose only opening (1.4 m) is low on it; robot 0 starts at the bottom
+// of a pocket 1.0 m wide and 2 m deep, two fins against the wall's face, with another pocket of
+// 1.6 m between the upper fin and the arena wall and a cul-de-sac of 1.4 m between the lower fin
+// and the opening. The safe preset without pocket_escape leaves robot 0 there for good (its
+// escape turns from side to side at the bottom); with it, all three reach the goal.
+constexpr const char* kPocket = R"(name: pocket
+seed: 1
+preset: safe
+robots:
+  radius_m: 0.3
+  starts: [[7.3, 5.6, 0], [4, 2.7, 0], [2.5, 2.7, 0]]
+task: {shape: polygon, radius_m: 1}
+map:
+  arena: {x: [0, 20], y: [0, 8], walls: true}
+  obstacles:
+    - {name: wall_lower, box: {center: [8.25, 1.0, 1], size: [0.5, 2.0, 4]}}
+    - {name: wall_upper, box: {center: [8.25, 5.7, 1], size: [0.5, 4.6, 4]}}
+    - {name: fin_lower, box: {center: [7.0, 4.95, 1], size: [2.0, 0.3, 4]}}
+    - {name: fin_upper, box: {center: [7.0, 6.25, 1], size: [2.0, 0.3, 4]}}
+goal: {x: 14}
+time: {step_s: 0.05, limit_s: 90}
+)";
+
+TEST(StallEscape, ARobotStartingInAPocketGetsOutWithThePocketEscape) {
+  const RunSummary stuck = runner::run_inprocess(
+      load_scenario_text(kPocket, "pocket.yaml", {"controller.pocket_escape=false"}, test::shipped_sources()));
+  EXPECT_EQ(stuck.outcome, Outcome::kTimeout);
+  EXPECT_TRUE(stuck.collisions.empty());
+  const RunSummary out = runner::run_inprocess(load_scenario_text(kPocket, "pocket.yaml", {}, test::shipped_sources()));
+  EXPECT_EQ(out.outcome, Outcome::kSuccess);
+  EXPECT_TRUE(out.collisions.empty());
+}
+
+// The same map, robot 0 left in its pocket (no pocket escape) and the other two starting before
+// the opening. Once through it, without controller.wait_past_narrow the formation draws them
+// back toward robot 0, over the goal line and up to the wall; with it they fall back no more
+// than the formation is deep (a triangle of radius 1 m: 1.5 m) and wait past the goal.
+TEST(WaitPastNarrow, RobotsPastTheOpeningDoNotGoBackForAStraggler) {
+  std::string straggler = kPocket;
+  const std::string starts = "[[7.3, 5.6, 0], [4, 2.7, 0], [2.5, 2.7, 0]]";
+  straggler.replace(straggler.find(starts), starts.size(), "[[7.3, 5.6, 0], [7.2, 2.7, 0], [6.0, 2.7, 0]]");
+  const auto furthest_retreat = [&](bool wait) {
+    const std::filesystem::path dir =
+        std::filesystem::path(::testing::TempDir()) / ("wait-past-narrow-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    runner::InprocessOptions options;
+    options.record_dir = dir.string();
+    const RunSummary s = runner::run_inprocess(
+        load_scenario_text(straggler, "straggler.yaml",
+                           {"controller.pocket_escape=false", "controller.wait_past_narrow=" + std::string(wait ? "true" : "false")},
+                           test::shipped_sources()),
+        options);
+    EXPECT_EQ(s.outcome, Outcome::kTimeout);  // robot 0 stays in its pocket
+    EXPECT_TRUE(s.collisions.empty());
+    // Per robot 1 and 2: how far it went back along x from the furthest point it had reached,
+    // once past the wall (its far face at x = 8.5, a body beyond); and whether it got past the goal.
+    std::map<int, double> furthest, retreat;
+    std::ifstream csv(dir / "steps.csv");
+    std::string line;
+    std::getline(csv, line);  // header: robot,step,t,px,...
+    while (std::getline(csv, line)) {
+      std::stringstream cells(line);
+      std::string robot, step, t, px;
+      std::getline(cells, robot, ','), std::getline(cells, step, ','), std::getline(cells, t, ','), std::getline(cells, px, ',');
+      const int id = std::stoi(robot);
+      const double x = std::stod(px);
+      if (id == 0 || (!furthest.count(id) && x <= 8.8)) continue;
+      furthest[id] = std::max(furthest.count(id) ? furthest[id] : x, x);
+      retreat[id] = std::max(retreat[id], furthest[id] - x);
+    }
+    std::filesystem::remove_all(dir);
+    EXPECT_EQ(furthest.size(), 2u);
+    for (const auto& [id, x] : furthest) EXPECT_GT(x, 14.0) << "robot " << id << " did not reach the goal line";
+    return std::max(retreat[1], retreat[2]);
+  };
+  EXPECT_GT(furthest_retreat(false), 5.0);  // back to the wall
+  EXPECT_LT(furthest_retreat(true), 1.5 + 0.05);
 }
 
 }  // namespace

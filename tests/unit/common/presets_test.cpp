@@ -99,12 +99,13 @@ TEST(Presets, AFileSourceReadsTheFileOnlyWhenAskedAndOnce) {
   }
 }
 
-// Each ablation of the shipped file is `safe` less one setting (safe-no-liveness less two), and
+// Each ablation of the shipped file is `safe` less one setting (safe-no-stall-escape less the
+// pocket escape too, safe-no-liveness less every liveness addition), and
 // safe-slots is `safe` and the slot agreement.
 TEST(ShippedPresets, AblationsAreSafeLessWhatTheyDrop) {
   const Presets p = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
   const std::vector<std::string>& safe = p.at("safe").set;
-  ASSERT_EQ(safe.size(), 11u);
+  ASSERT_EQ(safe.size(), 13u);
   const auto less = [&](std::vector<std::string> keys) {
     std::vector<std::string> out;
     for (const std::string& s : safe) {
@@ -121,7 +122,11 @@ TEST(ShippedPresets, AblationsAreSafeLessWhatTheyDrop) {
   std::vector<std::string> no_prediction = safe;
   no_prediction.push_back("controller.latency_cap=true");
   EXPECT_EQ(p.at("safe-late-loop-no-prediction").set, no_prediction);
-  EXPECT_EQ(p.at("safe-no-liveness").set, less({"controller.fit_trigger", "controller.stall_escape"}));
+  EXPECT_EQ(p.at("safe-no-liveness").set, less({"controller.fit_trigger", "controller.stall_escape",
+                                                "controller.pocket_escape", "controller.wait_past_narrow"}));
+  EXPECT_EQ(p.at("safe-no-stall-escape").set, less({"controller.stall_escape", "controller.pocket_escape"}));
+  EXPECT_EQ(p.at("safe-no-pocket-escape").set, less({"controller.pocket_escape"}));
+  EXPECT_EQ(p.at("safe-no-wait-past-narrow").set, less({"controller.wait_past_narrow"}));
   std::vector<std::string> slots = safe;
   slots.push_back("controller.slot_assignment=true");
   EXPECT_EQ(p.at("safe-slots").set, slots);

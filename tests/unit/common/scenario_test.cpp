@@ -868,8 +868,12 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAndLivenessAdditionsO
     EXPECT_EQ(safe.run.stale_command, StaleCommand::kBrake);
     EXPECT_TRUE(agent::builtin_params(safe).fit_trigger);
     EXPECT_TRUE(agent::builtin_params(safe).stall_escape);
+    EXPECT_TRUE(agent::builtin_params(safe).pocket_escape);
+    EXPECT_TRUE(agent::builtin_params(safe).wait_past_narrow);
     EXPECT_FALSE(agent::builtin_params(paper).fit_trigger);
     EXPECT_FALSE(agent::builtin_params(paper).stall_escape);
+    EXPECT_FALSE(agent::builtin_params(paper).pocket_escape);
+    EXPECT_FALSE(agent::builtin_params(paper).wait_past_narrow);
     Scenario same = paper;
     same.name = safe.name;
     same.controller.v_ref_mps = 1.3;
@@ -883,6 +887,8 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAndLivenessAdditionsO
     same.run.stale_command = StaleCommand::kBrake;
     agent::mutable_builtin_params(same).fit_trigger = true;
     agent::mutable_builtin_params(same).stall_escape = true;
+    agent::mutable_builtin_params(same).pocket_escape = true;
+    agent::mutable_builtin_params(same).wait_past_narrow = true;
     expect_same(safe, same);
   }
 }
