@@ -4,7 +4,7 @@
 # docs/results/figures/, runs in runs/results/.
 # In-process trials for the large sweeps (the in-process runner equals the distributed lockstep
 # run bit for bit; the experiment test checks it), real multi-process runs for the safe rows.
-# About 12 minutes on 2 cores. Usage: tools/research/results/make_results.sh   (build first)
+# About 25 minutes on 2 cores. Usage: tools/research/results/make_results.sh   (build first)
 source "$(dirname "$0")/lib.sh"
 out=$top/runs/results
 exp=$bin/erc-experiment
@@ -31,9 +31,10 @@ echo "7/10 the arena's edges as walls (no way around the passage), in-process"
 "$exp" --scenario "${shapes[@]}" --controller erc --preset paper safe safe-slots --trials 100 --random-starts --set map.arena.walls=true --inprocess --out "$out/walls-random" --quiet > "$res/walls-random.md"
 echo "8/10 the fault sweep, partitions, process faults (fault_sweep.sh), in-process"
 "$top/tools/research/results/fault_sweep.sh" "$out" > /dev/null
-echo "9/10 the narrow-space map suite, seed 1 and seed 1001 (map_suite.sh), in-process"
+echo "9/10 the narrow-space map suite, seed 1 and seed 1001 (map_suite.sh), and the pocket escape (pocket_escape.sh), in-process"
 "$top/tools/research/results/map_suite.sh" --out "$out/map-suite" > /dev/null
 "$top/tools/research/results/map_suite.sh" --seed 1001 --out "$out/map-suite-1001" --table "$res/map-suite-seed1001.md" safe safe-no-liveness > /dev/null
+"$top/tools/research/results/pocket_escape.sh" > /dev/null
 echo "10/10 figures"
 "$bin/erc-sim" "$scen/safe-pentagon.yaml" --record "$out/safe-pentagon-run" --quiet
 "$bin/erc-sim" "$scen/paper-pentagon.yaml" --record "$out/paper-pentagon-run" --quiet || true

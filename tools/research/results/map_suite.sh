@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
-# The narrow-space map suite (docs/results.md, Liveness in narrow spaces): 40 maps of each erc-mapgen family from seed 1
-# (280 maps: 3-12 robots, pockets and bends 3-16; the paper's scenario as the base), each run in-process once per preset:
+# The narrow-space map suite (docs/results.md, Liveness in narrow spaces): 80 maps of each erc-mapgen family from seed 1
+# (560 maps: 3-12 robots, pockets and bends 3-16; the paper's scenario as the base), each run in-process once per preset:
 # the safe preset and its liveness ablations. Writes docs/results/map-suite.md (tables by
 # preset, family and robot count) and prints it. The maps are drawn again each time; the same
 # seeds give the same files, and a unit test pins them (tests/unit/tools/research/mapgen_test.cpp), so
 # the suite stays fixed. The first and the last preset run again with 20 % loss and 100 +- 20 ms
-# delay on every link. About 3 minutes on 2 cores.
+# delay on every link. About 10 minutes on 2 cores.
 # Usage: tools/research/results/map_suite.sh [--count N] [--seed S] [--out DIR] [--table FILE] [PRESET ...]
-#   (build first; default presets: safe safe-no-fit-trigger safe-no-stall-escape safe-no-liveness)
+#   (build first; default presets: safe safe-no-fit-trigger safe-no-stall-escape safe-no-pocket-escape
+#   safe-no-wait-past-narrow safe-no-liveness)
 source "$(dirname "$0")/lib.sh"
-count=40 seed=1 out=$top/runs/results/map-suite table=$res/map-suite.md
+count=80 seed=1 out=$top/runs/results/map-suite table=$res/map-suite.md
 presets=()
 while [ $# -gt 0 ]; do
   case $1 in
@@ -17,12 +18,13 @@ while [ $# -gt 0 ]; do
     --seed) seed=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --table) table=$2; shift 2 ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     -*) echo "map_suite.sh: unknown option $1" >&2; exit 2 ;;
     *) presets+=("$1"); shift ;;
   esac
 done
-[ ${#presets[@]} -gt 0 ] || presets=(safe safe-no-fit-trigger safe-no-stall-escape safe-no-liveness)
+[ ${#presets[@]} -gt 0 ] || presets=(safe safe-no-fit-trigger safe-no-stall-escape safe-no-pocket-escape safe-no-wait-past-narrow
+  safe-no-liveness)
 rm -rf "$out"
 mkdir -p "$out"
 # The first five families with 3-12 robots, pockets and bends with 3-16 (maps.csv of both in one).
@@ -90,9 +92,9 @@ if left:
     print("Not reached with `%s`: %s.\n" % (presets[0], ", ".join("%s (%s robots, gap %.2f m)" % (
         m["file"][:-5], m["robots"], float(m["gap_m"])) for m, p in left)))
 PYEOF
-# Pictures of a few maps (the default suite only): each with the safe preset, two of them also
-# with the first preset's ablation of both additions, as they stalled.
-if [ "$count" = 40 ] && [ "$seed" = 1 ] && [ -z "${MAP_SUITE_NO_FIGURES:-}" ]; then
+# Pictures of a few maps (the default suite only): each with the first preset, two of them also
+# with the last (the ablation of every liveness addition), one without the pocket escape, as they stalled.
+if [ "$count" = 80 ] && [ "$seed" = 1 ] && [ -z "${MAP_SUITE_NO_FIGURES:-}" ]; then
   figures=$res/figures/map-suite
   rm -rf "$figures" && mkdir -p "$figures"
   picture() {  # MAP PRESET
@@ -104,5 +106,6 @@ if [ "$count" = 40 ] && [ "$seed" = 1 ] && [ -z "${MAP_SUITE_NO_FIGURES:-}" ]; t
   }
   for m in funnel-1 angled-2 chain-38 forest-4 pocket-2; do picture "$m" "${presets[0]}"; done
   for m in funnel-1 angled-2; do picture "$m" "${presets[-1]}"; done
+  picture pocket-2 safe-no-pocket-escape
 fi
 cat "$table"

@@ -114,7 +114,7 @@ TEST(MapgenGenerate, MapsAreValidScenariosWithinTheRanges) {
 }
 
 
-// The map suite (tools/research/results/map_suite.sh: seeds 1-40 of every family) is fixed: its results in
+// The map suite (tools/research/results/map_suite.sh: seeds 1-80 of every family) is fixed: its results in
 // docs/results.md hold for these maps only. A change to the generator that moves any of them fails
 // here; then re-run the suite (tools/research/results/make_results.sh writes docs/results/map-suite.md
 // and the table of docs/results.md), check the text around it, and update this digest.
@@ -143,7 +143,7 @@ std::string map_text(const Map& m) {
 std::uint64_t suite_digest(const std::vector<Family>& families, const Ranges& ranges) {
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bits
   for (Family f : families) {
-    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    for (std::uint64_t seed = 1; seed <= 80; ++seed) {
       for (unsigned char c : map_text(generate(f, seed, ranges))) h = (h ^ c) * 1099511628211ull;
     }
   }
@@ -153,11 +153,11 @@ std::uint64_t suite_digest(const std::vector<Family>& families, const Ranges& ra
 TEST(MapgenGenerate, TheSuitesMapsAreTheOnesItsResultsAreFor) {
   // The first five families with the default ranges; pockets and bends with 3-16 robots.
   const std::uint64_t first = suite_digest({Family::kForest, Family::kFunnel, Family::kAngled, Family::kChain, Family::kForestFunnel}, {});
-  EXPECT_EQ(first, 0x92ed8d9bd48c99a7ull) << std::hex << "digest 0x" << first;
+  EXPECT_EQ(first, 0x9b9403d771656ef5ull) << std::hex << "digest 0x" << first;
   Ranges up_to_16;
   up_to_16.robots_max = 16;
   const std::uint64_t second = suite_digest({Family::kPocket, Family::kBends}, up_to_16);
-  EXPECT_EQ(second, 0x481e1f8fc8a97b85ull) << std::hex << "digest 0x" << second;
+  EXPECT_EQ(second, 0x622d72b3300aae1eull) << std::hex << "digest 0x" << second;
 }
 
 // The only way past a pocket map's wall or through a bends map's corridor is as wide as the map's
