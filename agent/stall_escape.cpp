@@ -70,8 +70,6 @@ bool enclosed(const Observation& obs, const ControllerContext& ctx) {
   for (const Vec3& o : obs.obstacle_points) {
     const Vec3 rel = o - obs.position;
     const double ahead = rel.dot(u), across = rel.dot(left_of(u));
-    // A side beside the robot, as a pocket's sides are along its whole depth (the corners of an
-    // angled or bent passage's mouth are ahead of it).
     if (std::abs(ahead) > ctx.radius_m || std::abs(across) < ctx.radius_m || std::abs(across) > kPocketSideM) continue;
     (across > 0.0 ? left : right) = true;
   }

@@ -7,6 +7,10 @@
 // The trap it gets out of: in front of a wall or an obstacle whose opening lies to one side, the
 // migration term, the obstacle term and the formation term cancel, and the paper's controller
 // (a potential field there) stays put for good.
+//
+// With controller.pocket_escape it also gets out of a pocket, a cul-de-sac about a robot wide,
+// where the sweep from side to side finds a dead end both ways: it follows the boundary on one
+// hand back out along the pocket's side.
 #pragma once
 
 #include <deque>
@@ -38,8 +42,9 @@ Vec3 boundary_tangent(const Observation& obs, const ControllerContext& ctx, int 
 // corner). Nothing in range: along u_ref. Unit.
 Vec3 boundary_hand_tangent(const Observation& obs, const ControllerContext& ctx, int hand, const Vec3& heading);
 // Closed in by obstacles as at the bottom of a pocket: not clear_ahead, and obstacle points
-// between r and kPocketSideM across u_ref on both sides, beside the robot or ahead of it (up to
-// kEscapeLookaheadM).
+// between r and kPocketSideM across u_ref on both sides, beside the robot (within r of it along
+// u_ref: a pocket's sides run along its whole depth, while the corners of an angled or bent
+// passage's mouth lie ahead).
 bool enclosed(const Observation& obs, const ControllerContext& ctx);
 constexpr double kPocketSideM = 1.3;
 // The side toward which the peers ahead of the robot (further along u_ref by more than its
@@ -115,7 +120,7 @@ class StallEscape {
   int dead_ends_ = 0;       // in this escape
   bool following_ = false;  // the pocket phase
   Vec3 heading_ = Vec3::Zero();  // while following: the direction it went last
-  std::vector<double> dead_end_lanes_;  // across u_ref, where this escape met a dead end
+  std::vector<double> dead_end_lanes_;  // across u_ref, where this escape met an enclosed dead end
 };
 
 }  // namespace erc::agent
