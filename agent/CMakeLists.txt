@@ -9,6 +9,7 @@ target_link_libraries(erc_controller_params PUBLIC erc::core)
 add_library(erc_agent_core STATIC
   agent_inputs.cpp
   agent_reports.cpp
+  body_track.cpp
   behaviors.cpp
   controllers.cpp
   lockstep_drive.cpp

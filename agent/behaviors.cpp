@@ -1,5 +1,7 @@
 #include "agent/behaviors.h"
 
+#include "agent/body_track.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -182,13 +184,11 @@ double threat_alert_radius(const ControllerParams& params, double contact_m, dou
 std::vector<SensedRobot> sensed_robots(const Observation& obs, const ControllerContext& ctx) {
   std::vector<SensedRobot> bodies;
   if (!ctx.params.avoid_sensed_robots) return bodies;
-  for (const Vec3& q : obs.robot_points) {
+  for (std::size_t i = 0; i < obs.robot_points.size(); ++i) {
     SensedRobot b;
-    b.point = q;
-    const Vec3 sight = q - obs.position;
-    const double d = sight.norm();
-    // A point at the robot's own centre (inside a body: contact) has no line of sight.
-    b.centre = d > 0.0 ? Vec3(q + (ctx.radius_m / d) * sight) : q;
+    b.point = obs.robot_points[i];
+    b.centre = body_centre(b.point, obs.position, ctx.radius_m);
+    if (i < obs.robot_velocities.size()) b.velocity = obs.robot_velocities[i];
     bodies.push_back(b);
   }
   // Candidate pairs within tolerance, nearest first; then one to one.
@@ -310,6 +310,7 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   // No next velocity is faster than this: the caps can then bound a straight stop from it.
   const double reach = velocity.norm() + ctx.u_max_mps2 * ctx.step_s + ctx.u_max_mps2 * T + slack.velocity_spread_mps();
   std::vector<SpeedLimit> limits;
+  const bool tracked = p.avoid_sensed_robots && p.track_sensed_robots && !obs.robot_velocities.empty() && !late;
   // The gap a threat leaves once it has stopped, from its approach w along the normal (w < 0:
   // approaching): a receding one (w > 0) may stop at u_max and still adds w^2 / (2 u_max); an
   // approaching one stops at a by its own cap and takes w^2 / (2 a). This robot must stop in
@@ -347,6 +348,14 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     const double age = std::max(0.0, peer.age_s + slack.others_age_s);
     const bool lost = age > lost_peer_age_s(ctx.step_s);
     if (p.avoid_sensed_robots && lost) continue;  // the sensor stands for it
+    // Surely within the sensor's range (every position its state allows), the peer is one of
+    // the bodies the scan returns, each capped by its own motion as tracked.
+    // Only for a state older than the track's own uncertainty (half a step): a fresh state is
+    // the better bound.
+    if (tracked && age > 0.5 * ctx.step_s &&
+        (peer.position - obs.position).norm() + ctx.v_max_mps * age <= ctx.sensing_range_m) {
+      continue;
+    }
     if (late) l.gap_m -= own_travel(l.normal);
     const double w_seen = peer.velocity.dot(l.normal);
     const double to_v_max_s = (ctx.v_max_mps + w_seen) / ctx.u_max_mps2;  // until it approaches at v_max
@@ -385,7 +394,11 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     // Since the scan, a body nobody explains may have come v_max T_b closer, one a peer explains
     // as far as that peer's state lets it (its approach growing at u_max).
     double body_travel = ctx.v_max_mps * slack.others_age_s;
-    if (body.peer >= 0) {
+    const bool fresh_peer = body.peer >= 0 && std::max(0.0, obs.peers[body.peer].age_s + slack.others_age_s) <= 0.5 * ctx.step_s;
+    if (tracked && body.velocity && !fresh_peer) {
+      // Measured over the last step: now off by at most u_max tau / 2.
+      body_stop = stop_of(worst_approach(body.velocity->dot(l.normal), 0.5 * ctx.step_s));
+    } else if (body.peer >= 0) {
       const PeerState& peer = obs.peers[body.peer];
       const double w = peer.velocity.dot(l.normal), tb = slack.others_age_s;
       body_stop = stop_of(worst_approach(w, std::max(0.0, peer.age_s + tb)));

@@ -98,6 +98,7 @@ struct SensedRobot {
   Vec3 point = Vec3::Zero();   // the body's nearest point
   Vec3 centre = Vec3::Zero();  // that point pushed r further along the line of sight
   int peer = -1;               // index into obs.peers of the peer whose state explains it; -1: none
+  std::optional<Vec3> velocity;  // as tracked from the previous scan (obs.robot_velocities)
 };
 // Every robot point with its body's centre, matched one to one with the peers: a body matches
 // a peer when its centre lies within r + u_max t^2 / 2 of the peer's position extrapolated by

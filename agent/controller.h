@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,10 @@ struct Observation {
   // the nearest point of each body within range, nearest first. Which robot it is, and how fast
   // it moves, the sensor does not say.
   std::vector<Vec3> robot_points;
+  // The controller's own estimate of each sensed body's velocity, parallel to robot_points
+  // (controller.track_sensed_robots: the body's centre now less where it was one step before,
+  // over the step); none where the body was not seen then. Empty: not tracked.
+  std::vector<std::optional<Vec3>> robot_velocities;
 };
 
 // The one way an observation is put together (the agent node and the in-process runner): the
@@ -83,6 +88,7 @@ struct ControllerContext {
   double u_max_mps2 = 2.0;
   double v_max_mps = 2.0;            // what a robot of unknown velocity may approach at
   double goal_x_m = std::numeric_limits<double>::infinity();  // the run ends with every robot past it
+  double sensing_range_m = 3.0;  // the range sensor's (sensing.range_m)
   std::uint64_t seed = 1;
   // The built-in controllers' parameters with the scenario's controller name and migration
   // (v_ref_mps, u_ref): every controller's; for a controller of another table, the built-in

@@ -57,6 +57,10 @@ std::shared_ptr<const ControllerTable> make_builtin_table() {
                               "draws the robot back along u_ref no further than the formation is deep, and past "
                               "the goal it does not escape a stall: it waits for the others");
   wait_past_narrow.omit = [](const Scenario& s) { return !own(s).wait_past_narrow; };
+  Key track_sensed = flag("track_sensed_robots", param(&BuiltinParams::track_sensed_robots),
+                          "faults, with avoid_sensed_robots: the sensed bodies tracked from scan to scan; their caps "
+                          "take the velocity measured so, and a peer surely within range is capped by its body only");
+  track_sensed.omit = [](const Scenario& s) { return !own(s).track_sensed_robots; };
   stall_escape.omit = escape_off;
   stall_window.omit = escape_off_and_default(&BuiltinParams::stall_window_s);
   stall_progress.omit = escape_off_and_default(&BuiltinParams::stall_progress_m);
@@ -101,7 +105,7 @@ std::shared_ptr<const ControllerTable> make_builtin_table() {
       flag("extrapolate_peers", param(&BuiltinParams::extrapolate_peers),
            "faults: behaviours use each peer's state moved on by velocity x age"),
       avoid_sensed, own_prediction, latency_cap, fit_trigger, stall_escape, stall_window, stall_progress, escape_exit,
-      pocket_escape, wait_past_narrow});
+      pocket_escape, wait_past_narrow, track_sensed});
 }
 
 ControllerCatalog& catalog() {

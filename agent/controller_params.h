@@ -92,6 +92,11 @@ struct BuiltinParams {
   // back through the narrow space to it, and re-forms as the others arrive. Past the goal line
   // it does not escape a stall either (agent/stall_escape.h).
   bool wait_past_narrow = false;
+  // With avoid_sensed_robots: each sensed body tracked from one scan to the next, its velocity
+  // measured (agent/body_track.h); its cap takes that velocity, off by at most u_max tau / 2,
+  // instead of its peer's late state; and a peer that must be within the sensor's range (its
+  // state's possible positions are) has no cap of its own: its body's stands for it.
+  bool track_sensed_robots = false;
 };
 
 // What a built-in controller reads: its name and the scenario's migration (every controller's

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "agent/behaviors.h"
+#include "agent/body_track.h"
 #include "agent/own_latency.h"
 #include "agent/slot_assignment.h"
 #include "agent/stall_escape.h"
@@ -28,6 +29,7 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   ctx.u_max_mps2 = scenario.u_max_mps2;
   ctx.v_max_mps = scenario.v_max_mps;
   ctx.goal_x_m = scenario.goal_x_m;
+  ctx.sensing_range_m = scenario.sensing_range_m;
   ctx.seed = scenario.seed;
   ctx.params = builtin_params(scenario);
   ctx.own = scenario.controller.params;
@@ -145,7 +147,17 @@ class ErcController final : public Controller {
     // The command changes the velocity the robot will have when it takes effect.
     const Vec3 velocity = slack.prediction ? slack.prediction->velocity : obs.velocity;
     if (p.speed_cap) {
-      d.acceleration = acceleration_with_limits(v, velocity, speed_limits(observed, ctx_, slack), ctx_.step_s,
+      // Tracked bodies: their velocities from this scan and the one before, for a scan of now
+      // (a late scan's bodies have moved on since: the caps then keep the peers' states).
+      const bool track = p.track_sensed_robots && p.avoid_sensed_robots;
+      Observation capped;
+      if (track) {
+        capped = observed;
+        std::vector<std::optional<Vec3>> velocities = bodies_.update(observed, ctx_);
+        if (measured.odometry_step == measured.step) capped.robot_velocities = std::move(velocities);
+      }
+      const Observation& seen = track ? capped : observed;
+      d.acceleration = acceleration_with_limits(v, velocity, speed_limits(seen, ctx_, slack), ctx_.step_s,
                                                 ctx_.u_max_mps2);
     } else {
       d.acceleration = acceleration_toward(v, velocity, ctx_.step_s, ctx_.u_max_mps2);
@@ -173,6 +185,7 @@ class ErcController final : public Controller {
   std::int64_t last_decided_ = 0;
   bool slots_settled_ = false;
   StallEscape escape_;
+  BodyTrack bodies_;
   Mode last_mode_ = Mode::kFormation;
   bool past_narrow_ = false;  // it has gone from tailgating to formation once
   double furthest_along_m_ = -std::numeric_limits<double>::infinity();  // since then

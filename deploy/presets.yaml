@@ -91,6 +91,11 @@ safe-late-loop-no-latency-cap:
   description: ablation, safe-late-loop whose speed cap takes its own predicted state as certain
   base: safe-late-loop
   drop: [controller.latency_cap]
+safe-tracked:
+  description: safe with the sensed bodies tracked from scan to scan (for late robot-robot links), not yet in safe
+  base: safe
+  set:
+    - controller.track_sensed_robots=true
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)
   base: safe

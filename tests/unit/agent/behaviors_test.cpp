@@ -463,6 +463,43 @@ TEST(SensedRobots, BodyAPeerExplainsAddsOnlyATighterCap) {
   ASSERT_EQ(speed_limits(sensing(Vec3::Zero(), {stale}, {Vec3(2.7, 0, 0)}), ctx).size(), 1u);
 }
 
+// controller.track_sensed_robots: a peer 0.3 s late ahead, its body sensed 3 m ahead and
+// tracked coming at 1 m/s. The peer's aged cap goes (every position its state allows is within
+// the sensor's range), and the body's takes the tracked velocity, off by u_max tau / 2, instead
+// of the state's, off by u_max 0.3 s: a higher cap.
+TEST(SensedRobots, ATrackedBodyStandsForAPeerSurelyInRange) {
+  ControllerContext ctx = context();  // r 0.3, tau 0.05, u_max 2, v_max 2
+  ctx.params.speed_cap_margin_m = 0.1;
+  ctx.params.speed_cap_decel_fraction = 0.5;  // a = 1
+  ctx.params.avoid_sensed_robots = true;
+  ctx.sensing_range_m = 6.0;
+  const PeerState late{1, Vec3(3.3, 0, 0), Vec3(-1, 0, 0), 0.3};  // now at (3, 0) at 1 m/s
+  Observation obs = sensing(Vec3::Zero(), {late}, {Vec3(2.7, 0, 0)});
+  const std::vector<SpeedLimit> untracked = speed_limits(obs, ctx);
+  ASSERT_EQ(untracked.size(), 1u);  // the peer's aged cap; the body's repeats it
+  obs.robot_velocities = {Vec3(-1, 0, 0)};
+  EXPECT_EQ(speed_limits(obs, ctx).size(), 1u);  // the option off: the velocities are not used
+  ctx.params.track_sensed_robots = true;
+  const std::vector<SpeedLimit> tracked = speed_limits(obs, ctx);
+  ASSERT_EQ(tracked.size(), 1u);
+  // The body's: the sensed gap, an approach at 1 + 2 x 0.025 m/s that brakes at a.
+  const double w = -1.0 - 2.0 * 0.025;
+  EXPECT_NEAR(tracked[0].max_mps, straight_stop_cap(2.7 - 0.3 - 0.1 - w * w / 2.0, 0.1, 1.0, 0.05), 1e-12);
+  EXPECT_GT(tracked[0].max_mps, untracked[0].max_mps + 0.2);
+  // A peer that may be beyond the range keeps its own cap, the tighter one here: the body's
+  // only repeats it along the same normal and is left out.
+  ctx.sensing_range_m = 3.0;
+  expect_same_limits(speed_limits(obs, ctx), untracked);
+  // A body first seen now (no velocity yet) takes its peer's velocity at its worst since the
+  // state, as untracked, on the gap the sensor measures.
+  ctx.sensing_range_m = 6.0;
+  obs.robot_velocities = {std::nullopt};
+  const std::vector<SpeedLimit> first_seen = speed_limits(obs, ctx);
+  ASSERT_EQ(first_seen.size(), 1u);
+  EXPECT_NEAR(first_seen[0].gap_m, 2.7 - 0.3 - 0.1, 1e-12);
+  EXPECT_LT(first_seen[0].max_mps, tracked[0].max_mps);
+}
+
 TEST(SensedRobots, BodyOffTheLateStatesBearingKeepsItsCapEvenWhenNotTighter) {
   // A late state puts the peer 0.65 m straight ahead (+y), its body is sensed 17 degrees to the
   // right (its centre 0.2 m from the state's place: the peer explains it), both within contact +

@@ -101,7 +101,7 @@ TEST(Presets, AFileSourceReadsTheFileOnlyWhenAskedAndOnce) {
 
 // Each ablation of the shipped file is `safe` less one setting (safe-no-stall-escape less the
 // pocket escape too, safe-no-liveness less every liveness addition), and
-// safe-slots is `safe` and the slot agreement.
+// safe-slots and safe-tracked are `safe` and the slot agreement, the tracked bodies.
 TEST(ShippedPresets, AblationsAreSafeLessWhatTheyDrop) {
   const Presets p = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
   const std::vector<std::string>& safe = p.at("safe").set;
@@ -127,6 +127,9 @@ TEST(ShippedPresets, AblationsAreSafeLessWhatTheyDrop) {
   EXPECT_EQ(p.at("safe-no-stall-escape").set, less({"controller.stall_escape", "controller.pocket_escape"}));
   EXPECT_EQ(p.at("safe-no-pocket-escape").set, less({"controller.pocket_escape"}));
   EXPECT_EQ(p.at("safe-no-wait-past-narrow").set, less({"controller.wait_past_narrow"}));
+  std::vector<std::string> tracked = safe;
+  tracked.push_back("controller.track_sensed_robots=true");
+  EXPECT_EQ(p.at("safe-tracked").set, tracked);
   std::vector<std::string> slots = safe;
   slots.push_back("controller.slot_assignment=true");
   EXPECT_EQ(p.at("safe-slots").set, slots);
