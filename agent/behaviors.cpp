@@ -1,11 +1,11 @@
 #include "agent/behaviors.h"
 
-#include "agent/body_track.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <tuple>
+
+#include "agent/body_track.h"
 
 namespace erc::agent {
 
@@ -348,10 +348,9 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     const double age = std::max(0.0, peer.age_s + slack.others_age_s);
     const bool lost = age > lost_peer_age_s(ctx.step_s);
     if (p.avoid_sensed_robots && lost) continue;  // the sensor stands for it
-    // Surely within the sensor's range (every position its state allows), the peer is one of
-    // the bodies the scan returns, each capped by its own motion as tracked.
-    // Only for a state older than the track's own uncertainty (half a step): a fresh state is
-    // the better bound.
+    // A state older than the track's own uncertainty (half a step), of a peer surely within the
+    // sensor's range (every position the state allows): the peer is one of the bodies the scan
+    // returns, each capped by its motion as tracked. A fresher state is the better bound.
     if (tracked && age > 0.5 * ctx.step_s &&
         (peer.position - obs.position).norm() + ctx.v_max_mps * age <= ctx.sensing_range_m) {
       continue;
