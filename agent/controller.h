@@ -83,6 +83,7 @@ struct ControllerContext {
   std::vector<Vec3> slots;           // the same offsets in scenario order, for slot agreement
   double formation_width_m = 0.0;    // w_f
   double formation_spacing_m = 0.0;  // d_min: the smallest distance between two task offsets
+  double formation_depth_m = 0.0;    // the task offsets' extent along u_ref
   double radius_m = 0.3;
   double step_s = 0.05;
   double u_max_mps2 = 2.0;

@@ -24,6 +24,7 @@ ControllerContext make_context(const Scenario& scenario, int robot_id) {
   ctx.slots = scenario.task.offsets;
   ctx.formation_width_m = formation_width(scenario.task.offsets, scenario.controller.u_ref);
   ctx.formation_spacing_m = formation_spacing(scenario.task.offsets);
+  ctx.formation_depth_m = formation_depth(scenario.task.offsets, scenario.controller.u_ref);
   ctx.radius_m = scenario.radius_m;
   ctx.step_s = scenario.step_s;
   ctx.u_max_mps2 = scenario.u_max_mps2;
@@ -67,13 +68,6 @@ bool settle_slots(ControllerContext& ctx, const Observation& obs, bool& settled)
 }
 
 namespace {
-
-double formation_depth(const std::vector<Vec3>& slots, const Vec3& u_ref) {
-  if (slots.empty()) return 0.0;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const Vec3& s : slots) lo = std::min(lo, s.dot(u_ref)), hi = std::max(hi, s.dot(u_ref));
-  return hi - lo;
-}
 
 // How fast (1/s) a robot past a narrow space may still fall back, per metre of room it has left.
 constexpr double kFallBackGain = 2.0;
@@ -174,7 +168,7 @@ class ErcController final : public Controller {
   Vec3 waiting_past_narrow(const Vec3& v, double along_m) {
     const Vec3& u = ctx_.params.u_ref;
     furthest_along_m_ = std::max(furthest_along_m_, along_m);
-    const double room = std::max(0.0, along_m - (furthest_along_m_ - formation_depth_m_));
+    const double room = std::max(0.0, along_m - (furthest_along_m_ - ctx_.formation_depth_m));
     const double back_allowed = kFallBackGain * room;
     const double along_v = v.dot(u);
     return along_v < -back_allowed ? Vec3(v - (along_v + back_allowed) * u) : v;
@@ -189,8 +183,6 @@ class ErcController final : public Controller {
   Mode last_mode_ = Mode::kFormation;
   bool past_narrow_ = false;  // it has gone from tailgating to formation once
   double furthest_along_m_ = -std::numeric_limits<double>::infinity();  // since then
-  // The task formation's extent along u_ref.
-  double formation_depth_m_ = formation_depth(ctx_.slots, ctx_.params.u_ref);
 };
 
 // Random term of the baselines: 0.02 * (U[0,1), U[0,1), 0), one generator per robot and seed.

@@ -17,20 +17,42 @@ int escape_side(const Observation& obs, const ControllerContext& ctx) {
   return 1;
 }
 
+namespace {
+
+struct Nearest {
+  const Vec3* point = nullptr;
+  double distance_m = std::numeric_limits<double>::infinity();
+};
+
+// The obstacle point nearest to the robot in the xy plane among those `accept` takes (given the
+// offset to it, z dropped); none is the robot's own position.
+template <class Accept>
+Nearest nearest_point(const Observation& obs, Accept accept) {
+  Nearest n;
+  for (const Vec3& o : obs.obstacle_points) {
+    Vec3 rel = o - obs.position;
+    rel.z() = 0.0;
+    const double d = rel.norm();
+    if (d > 0.0 && d < n.distance_m && accept(rel)) n = {&o, d};
+  }
+  return n;
+}
+
+// Unit, in the xy plane, from `point` toward the robot.
+Vec3 away_from(const Observation& obs, const Vec3& point) {
+  Vec3 away = obs.position - point;
+  away.z() = 0.0;
+  return away / away.norm();
+}
+
+}  // namespace
+
 Vec3 boundary_tangent(const Observation& obs, const ControllerContext& ctx, int side) {
   const Vec3& u = ctx.params.u_ref;
   const Vec3 toward = static_cast<double>(side) * left_of(u);
-  const Vec3* nearest = nullptr;
-  double best = std::numeric_limits<double>::infinity();
-  for (const Vec3& o : obs.obstacle_points) {
-    const double d = (o - obs.position).head<2>().norm();
-    if (d > 0.0 && d < best) best = d, nearest = &o;
-  }
-  if (!nearest) return toward;
-  Vec3 away = obs.position - *nearest;
-  away.z() = 0.0;
-  away /= away.norm();
-  Vec3 tangent = left_of(away);
+  const Nearest nearest = nearest_point(obs, [](const Vec3&) { return true; });
+  if (!nearest.point) return toward;
+  Vec3 tangent = left_of(away_from(obs, *nearest.point));
   // The tangent's sign: toward the side; where it is square to the side, forward.
   const double pick = tangent.dot(toward) + 1e-6 * tangent.dot(u);
   return pick >= 0.0 ? tangent : Vec3(-tangent);
@@ -40,25 +62,15 @@ Vec3 boundary_hand_tangent(const Observation& obs, const ControllerContext& ctx,
   // The boundary on the hand's side of the heading, or ahead of it (a concave corner); the
   // other side's boundary (across a narrow pocket, as near) is not the one followed.
   const Vec3 hand_side = -static_cast<double>(hand) * left_of(heading);
-  const Vec3* nearest = nullptr;
-  const Vec3* nearest_on_hand = nullptr;
-  double best = std::numeric_limits<double>::infinity(), best_on_hand = best;
-  for (const Vec3& o : obs.obstacle_points) {
-    Vec3 rel = o - obs.position;
-    rel.z() = 0.0;
-    const double d = rel.norm();
-    if (d <= 0.0) continue;
-    if (d < best) best = d, nearest = &o;
-    if ((rel.dot(hand_side) > 0.0 || rel.dot(heading) > 0.0) && d < best_on_hand) best_on_hand = d, nearest_on_hand = &o;
-  }
-  if (nearest_on_hand) nearest = nearest_on_hand, best = best_on_hand;
-  if (!nearest) return ctx.params.u_ref;
-  Vec3 away = obs.position - *nearest;
-  away.z() = 0.0;
-  away /= away.norm();
+  Nearest nearest =
+      nearest_point(obs, [&](const Vec3& rel) { return rel.dot(hand_side) > 0.0 || rel.dot(heading) > 0.0; });
+  if (!nearest.point) nearest = nearest_point(obs, [](const Vec3&) { return true; });
+  if (!nearest.point) return ctx.params.u_ref;
+  const Vec3 away = away_from(obs, *nearest.point);
   Vec3 direction = -static_cast<double>(hand) * left_of(away);
   // Drawn back toward the boundary beyond the follow distance: around a convex corner the
   // tangent alone would leave it.
+  const double best = nearest.distance_m;
   if (best > kFollowDistanceM) direction -= std::min(1.0, kOpeningGain * (best - kFollowDistanceM)) * away;
   return direction / direction.norm();
 }

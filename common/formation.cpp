@@ -45,11 +45,13 @@ std::vector<Vec3> line_offsets(int n, double spacing_m) {
   return out;
 }
 
-double formation_width(const std::vector<Vec3>& offsets, const Vec3& u_ref) {
-  const Vec3 left = left_of(u_ref);
-  const double norm = left.norm();
+namespace {
+// Max minus min of the offsets' components along `direction` (made unit); 0 for no offsets or
+// no direction.
+double extent_along(const std::vector<Vec3>& offsets, const Vec3& direction) {
+  const double norm = direction.norm();
   if (offsets.empty() || norm == 0.0) return 0.0;
-  const Vec3 unit = left / norm;
+  const Vec3 unit = direction / norm;
   double lo = unit.dot(offsets.front());
   double hi = lo;
   for (const Vec3& o : offsets) {
@@ -59,6 +61,13 @@ double formation_width(const std::vector<Vec3>& offsets, const Vec3& u_ref) {
   }
   return hi - lo;
 }
+}  // namespace
+
+double formation_width(const std::vector<Vec3>& offsets, const Vec3& u_ref) {
+  return extent_along(offsets, left_of(u_ref));
+}
+
+double formation_depth(const std::vector<Vec3>& offsets, const Vec3& u_ref) { return extent_along(offsets, u_ref); }
 
 double formation_spacing(const std::vector<Vec3>& offsets) {
   if (offsets.size() < 2) return 0.0;

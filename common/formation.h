@@ -24,6 +24,10 @@ std::vector<Vec3> line_offsets(int n, double spacing_m);
 // x or y component.
 double formation_width(const std::vector<Vec3>& offsets, const Vec3& u_ref);
 
+// Extent of the offsets along the direction of travel: max minus min of their components along
+// u_ref made unit. 0 for no offsets, or no u_ref.
+double formation_depth(const std::vector<Vec3>& offsets, const Vec3& u_ref);
+
 // The smallest distance between two offsets; 0 for fewer than two.
 double formation_spacing(const std::vector<Vec3>& offsets);
 
