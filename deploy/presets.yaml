@@ -29,6 +29,10 @@ published-sequential:
 # them (controller.avoid_sensed_robots), so that a robot whose states do not arrive is still
 # never touched; while every state arrives in lockstep this changes no run (each sensed body is
 # a known peer where its state says).
+# Each sensed body is tracked from one scan to the next (controller.track_sensed_robots): a body no
+# fresh state explains is capped by the velocity its own track shows, not by a worst-case v_max
+# approach, so that swarms keep moving through 200-300 ms robot-robot links (docs/faults.md,
+# Tracking the sensed bodies); without late states it changes no run.
 # The world's watchdog brakes a robot at once when its agent misses a step
 # (run.stale_command=brake) instead of holding the last command for run.command_timeout_s: a
 # command is chosen to be safe for one step followed by a brake, which is what every neighbour's
@@ -61,6 +65,7 @@ safe:
     - controller.stall_escape=true
     - controller.pocket_escape=true
     - controller.wait_past_narrow=true
+    - controller.track_sensed_robots=true
 safe-no-speed-cap:
   description: ablation, safe without the braking-envelope speed cap
   base: safe
@@ -91,11 +96,10 @@ safe-late-loop-no-latency-cap:
   description: ablation, safe-late-loop whose speed cap takes its own predicted state as certain
   base: safe-late-loop
   drop: [controller.latency_cap]
-safe-tracked:
-  description: safe with the sensed bodies tracked from scan to scan (for late robot-robot links), not yet in safe
+safe-no-tracking:
+  description: ablation, safe whose speed cap takes a sensed body no fresh state explains to approach at v_max (matters only with late robot-robot links)
   base: safe
-  set:
-    - controller.track_sensed_robots=true
+  drop: [controller.track_sensed_robots]
 safe-slots:
   description: safe with the decentralized slot agreement (for random starts)
   base: safe

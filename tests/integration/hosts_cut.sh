@@ -12,7 +12,9 @@ source "$(dirname "$0")/three_hosts.sh"
 FAULT=$ERC_BUILD/bin/erc-fault
 fault() { ip netns exec "${hosts[0]}" "$FAULT" --hosts "$WORK/hosts.yaml" --host base --domain "$ERC_DOMAIN" \
   --scenario "$SCEN/safe-pentagon.yaml" --timeout 20 "$@"; }
-"$LAUNCH" "$SCEN/safe-pentagon.yaml" --hosts "$WORK/hosts.yaml" --clock realtime --time-scale 2 --domain "$ERC_DOMAIN" \
+# At time scale 1 the run (about 40 s of wall time) outlasts the four erc-fault commands and the
+# loss probe (about 15 s) with room to spare; at 2 it once ended before the last heal-host.
+"$LAUNCH" "$SCEN/safe-pentagon.yaml" --hosts "$WORK/hosts.yaml" --clock realtime --time-scale 1 --domain "$ERC_DOMAIN" \
   --summary "$WORK/s.json" --quiet > "$WORK/run.out" 2>&1 &
 launcher=$!
 fault cut-host right > "$WORK/cut.out" 2>&1 || { cat "$WORK/cut.out"; fail "cut-host exited $?"; }

@@ -101,11 +101,11 @@ TEST(Presets, AFileSourceReadsTheFileOnlyWhenAskedAndOnce) {
 
 // Each ablation of the shipped file is `safe` less one setting (safe-no-stall-escape less the
 // pocket escape too, safe-no-liveness less every liveness addition), and
-// safe-slots and safe-tracked are `safe` and the slot agreement, the tracked bodies.
+// safe-slots is `safe` and the slot agreement.
 TEST(ShippedPresets, AblationsAreSafeLessWhatTheyDrop) {
   const Presets p = load_presets(std::string(ERC_SOURCE_DIR) + "/deploy/presets.yaml");
   const std::vector<std::string>& safe = p.at("safe").set;
-  ASSERT_EQ(safe.size(), 13u);
+  ASSERT_EQ(safe.size(), 14u);
   const auto less = [&](std::vector<std::string> keys) {
     std::vector<std::string> out;
     for (const std::string& s : safe) {
@@ -127,9 +127,7 @@ TEST(ShippedPresets, AblationsAreSafeLessWhatTheyDrop) {
   EXPECT_EQ(p.at("safe-no-stall-escape").set, less({"controller.stall_escape", "controller.pocket_escape"}));
   EXPECT_EQ(p.at("safe-no-pocket-escape").set, less({"controller.pocket_escape"}));
   EXPECT_EQ(p.at("safe-no-wait-past-narrow").set, less({"controller.wait_past_narrow"}));
-  std::vector<std::string> tracked = safe;
-  tracked.push_back("controller.track_sensed_robots=true");
-  EXPECT_EQ(p.at("safe-tracked").set, tracked);
+  EXPECT_EQ(p.at("safe-no-tracking").set, less({"controller.track_sensed_robots"}));
   std::vector<std::string> slots = safe;
   slots.push_back("controller.slot_assignment=true");
   EXPECT_EQ(p.at("safe-slots").set, slots);

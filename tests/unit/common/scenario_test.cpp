@@ -870,6 +870,8 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAndLivenessAdditionsO
     EXPECT_TRUE(agent::builtin_params(safe).stall_escape);
     EXPECT_TRUE(agent::builtin_params(safe).pocket_escape);
     EXPECT_TRUE(agent::builtin_params(safe).wait_past_narrow);
+    EXPECT_TRUE(agent::builtin_params(safe).track_sensed_robots);
+    EXPECT_FALSE(agent::builtin_params(paper).track_sensed_robots);
     EXPECT_FALSE(agent::builtin_params(paper).fit_trigger);
     EXPECT_FALSE(agent::builtin_params(paper).stall_escape);
     EXPECT_FALSE(agent::builtin_params(paper).pocket_escape);
@@ -889,6 +891,7 @@ TEST(ShippedScenarios, SafeVariantsAreThePaperWithTheSafetyAndLivenessAdditionsO
     agent::mutable_builtin_params(same).stall_escape = true;
     agent::mutable_builtin_params(same).pocket_escape = true;
     agent::mutable_builtin_params(same).wait_past_narrow = true;
+    agent::mutable_builtin_params(same).track_sensed_robots = true;
     expect_same(safe, same);
   }
 }

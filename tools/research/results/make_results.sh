@@ -29,7 +29,7 @@ echo "6/10 the safe presets on 500 other trials (seed 2; the presets were chosen
 echo "7/10 the arena's edges as walls (no way around the passage), in-process"
 "$exp" --scenario "${shapes[@]}" --controller erc --preset paper safe safe-slots --trials 100 --jitter 0.3 --set map.arena.walls=true --inprocess --out "$out/walls-jitter" --quiet > "$res/walls-jitter.md"
 "$exp" --scenario "${shapes[@]}" --controller erc --preset paper safe safe-slots --trials 100 --random-starts --set map.arena.walls=true --inprocess --out "$out/walls-random" --quiet > "$res/walls-random.md"
-echo "8/10 the fault sweep, partitions, process faults (fault_sweep.sh), the tracked bodies (tracked_bodies.sh), in-process"
+echo "8/10 the fault sweep, partitions, process faults (fault_sweep.sh), the tracking ablation (tracked_bodies.sh), in-process"
 "$top/tools/research/results/fault_sweep.sh" "$out" > /dev/null
 "$top/tools/research/results/tracked_bodies.sh" "$out" > /dev/null
 echo "9/10 the narrow-space map suite, seed 1 and seed 1001 (map_suite.sh), and the pocket escape (pocket_escape.sh), in-process"
