@@ -29,10 +29,11 @@ published-sequential:
 # them (controller.avoid_sensed_robots), so that a robot whose states do not arrive is still
 # never touched; while every state arrives in lockstep this changes no run (each sensed body is
 # a known peer where its state says).
-# Each sensed body is tracked from one scan to the next (controller.track_sensed_robots): a body no
-# fresh state explains is capped by the velocity its own track shows, not by a worst-case v_max
-# approach, so that swarms keep moving through 200-300 ms robot-robot links (docs/faults.md,
-# Tracking the sensed bodies); without late states it changes no run.
+# Each sensed body is tracked from one scan to the next (controller.track_sensed_robots) and
+# capped by the velocity its track shows, instead of by a late peer state taken at its worst (or,
+# for a body no state explains, an approach at v_max), so that swarms keep moving through
+# 200-300 ms robot-robot links (docs/faults.md, Tracking the sensed bodies); without late states
+# it changes no run.
 # The world's watchdog brakes a robot at once when its agent misses a step
 # (run.stale_command=brake) instead of holding the last command for run.command_timeout_s: a
 # command is chosen to be safe for one step followed by a brake, which is what every neighbour's
@@ -97,7 +98,7 @@ safe-late-loop-no-latency-cap:
   base: safe-late-loop
   drop: [controller.latency_cap]
 safe-no-tracking:
-  description: ablation, safe whose speed cap takes a sensed body no fresh state explains to approach at v_max (matters only with late robot-robot links)
+  description: ablation, safe whose speed cap takes late peer states at their worst instead of tracking the sensed bodies (matters only with late robot-robot links)
   base: safe
   drop: [controller.track_sensed_robots]
 safe-slots:
@@ -134,6 +135,6 @@ safe-no-wait-past-narrow:
   base: safe
   drop: [controller.wait_past_narrow]
 safe-no-liveness:
-  description: ablation, safe with no liveness addition (the safe preset before them)
+  description: ablation, safe with no liveness addition
   base: safe
   drop: [controller.fit_trigger, controller.stall_escape, controller.pocket_escape, controller.wait_past_narrow]

@@ -7,7 +7,7 @@
 #   fault-slow-links.md         20 % loss with 300 +- 50 ms, and bursty 30 % loss (mean burst 8)
 #                               with 200 +- 100 ms, at seed 31 (the tracking was tuned on seed 1),
 #                               safe and safe-no-tracking
-# About 4 minutes on 2 cores. Usage: tools/research/results/tracked_bodies.sh [RUNS_DIR]   (build first)
+# About 2 minutes on 2 cores. Usage: tools/research/results/tracked_bodies.sh [RUNS_DIR]   (build first)
 source "$(dirname "$0")/lib.sh"
 out=${1:-$top/runs/results}
 exp=$bin/erc-experiment
