@@ -311,6 +311,11 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
   const double reach = velocity.norm() + ctx.u_max_mps2 * ctx.step_s + ctx.u_max_mps2 * T + slack.velocity_spread_mps();
   std::vector<SpeedLimit> limits;
   const bool tracked = p.avoid_sensed_robots && p.track_sensed_robots && !obs.robot_velocities.empty() && !late;
+  // A velocity tracked over the last step is off by at most u_max tau / 2 now, as a state half a
+  // step old is: a peer's state at most that old is the better bound, an older one is not.
+  const double track_age_s = 0.5 * ctx.step_s;
+  // How old a peer's state is by the time this robot's command takes effect.
+  const auto state_age = [&](const PeerState& peer) { return std::max(0.0, peer.age_s + slack.others_age_s); };
   // The gap a threat leaves once it has stopped, from its approach w along the normal (w < 0:
   // approaching): a receding one (w > 0) may stop at u_max and still adds w^2 / (2 u_max); an
   // approaching one stops at a by its own cap and takes w^2 / (2 a). This robot must stop in
@@ -345,13 +350,13 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     // A state `age` old (late or lost messages): since then the peer may have come closer by up
     // to -w_seen age + u_max age^2 / 2, and be approaching faster by u_max age, though never
     // faster than v_max: past that its possible positions grow at v_max.
-    const double age = std::max(0.0, peer.age_s + slack.others_age_s);
+    const double age = state_age(peer);
     const bool lost = age > lost_peer_age_s(ctx.step_s);
     if (p.avoid_sensed_robots && lost) continue;  // the sensor stands for it
-    // A state older than the track's own uncertainty (half a step), of a peer surely within the
-    // sensor's range (every position the state allows): the peer is one of the bodies the scan
-    // returns, each capped by its motion as tracked. A fresher state is the better bound.
-    if (tracked && age > 0.5 * ctx.step_s &&
+    // A state older than a track, of a peer surely within the sensor's range (every position the
+    // state allows): the peer is one of the bodies the scan returns, each capped by its motion as
+    // tracked.
+    if (tracked && age > track_age_s &&
         (peer.position - obs.position).norm() + ctx.v_max_mps * age <= ctx.sensing_range_m) {
       continue;
     }
@@ -393,14 +398,13 @@ std::vector<SpeedLimit> speed_limits(const Observation& obs, const ControllerCon
     // Since the scan, a body nobody explains may have come v_max T_b closer, one a peer explains
     // as far as that peer's state lets it (its approach growing at u_max).
     double body_travel = ctx.v_max_mps * slack.others_age_s;
-    const bool fresh_peer = body.peer >= 0 && std::max(0.0, obs.peers[body.peer].age_s + slack.others_age_s) <= 0.5 * ctx.step_s;
+    const bool fresh_peer = body.peer >= 0 && state_age(obs.peers[body.peer]) <= track_age_s;
     if (tracked && body.velocity && !fresh_peer) {
-      // Measured over the last step: now off by at most u_max tau / 2.
-      body_stop = stop_of(worst_approach(body.velocity->dot(l.normal), 0.5 * ctx.step_s));
+      body_stop = stop_of(worst_approach(body.velocity->dot(l.normal), track_age_s));
     } else if (body.peer >= 0) {
       const PeerState& peer = obs.peers[body.peer];
       const double w = peer.velocity.dot(l.normal), tb = slack.others_age_s;
-      body_stop = stop_of(worst_approach(w, std::max(0.0, peer.age_s + tb)));
+      body_stop = stop_of(worst_approach(w, state_age(peer)));
       body_travel = std::min(body_travel, std::max(0.0, -w * tb + 0.5 * ctx.u_max_mps2 * tb * tb));
     }
     if (late) l.gap_m -= own_travel(l.normal) + body_travel;
